@@ -1,0 +1,399 @@
+#include "case_config.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
+#include "units.h"
+
+namespace lbdem::coupling {
+
+InputError::InputError(const std::string& file, const std::string& key, const std::string& message)
+    : std::runtime_error(key.empty() ? fmt::format("{}: {}", file, message)
+                                     : fmt::format("{}: {}: {}", file, key, message)),
+      file_(file),
+      key_(key) {}
+
+namespace {
+
+// Edit distance with adjacent transpositions counted as one edit (optimal string alignment),
+// so that "tua" is nearer to "tau" than to "nu".
+std::size_t editDistance(const std::string& a, const std::string& b) {
+  std::vector<std::vector<std::size_t>> d(a.size() + 1, std::vector<std::size_t>(b.size() + 1));
+  for (std::size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
+  for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] != b[j - 1])});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) {
+        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+      }
+    }
+  }
+  return d[a.size()][b.size()];
+}
+
+std::string typeName(const toml::node& n) {
+  switch (n.type()) {
+    case toml::node_type::string: return "a string";
+    case toml::node_type::integer: return "an integer";
+    case toml::node_type::floating_point: return "a number";
+    case toml::node_type::boolean: return "a boolean";
+    case toml::node_type::array: return "an array";
+    case toml::node_type::table: return "a table";
+    default: return "a date or time";
+  }
+}
+
+std::string show(const toml::node& n) {
+  std::ostringstream s;
+  if (auto v = n.as_string()) {
+    s << '"' << v->get() << '"';
+  } else if (n.is_table()) {
+    s << "{...}";
+  } else {
+    n.visit([&](auto&& x) { s << x; });
+  }
+  return s.str();
+}
+
+// Reads the keys of one table, remembering which were asked for, so that whatever is left
+// is an unknown key (with the nearest known one suggested).
+class TableReader {
+ public:
+  TableReader(const toml::table* table, std::string path, std::string file)
+      : table_(table), path_(std::move(path)), file_(std::move(file)) {}
+
+  std::string key(const std::string& k) const { return path_.empty() ? k : path_ + "." + k; }
+  [[noreturn]] void fail(const std::string& k, const std::string& message) const {
+    throw InputError(file_, key(k), message);
+  }
+
+  const toml::node* node(const std::string& k) {
+    known_.insert(k);
+    return table_ ? table_->get(k) : nullptr;
+  }
+
+  std::optional<double> number(const std::string& k) {
+    const toml::node* n = node(k);
+    if (!n) return std::nullopt;
+    if (auto v = n->value<double>(); v && (n->is_floating_point() || n->is_integer())) {
+      if (!std::isfinite(*v)) fail(k, fmt::format("{} is not a finite number", show(*n)));
+      return *v;
+    }
+    fail(k, fmt::format("expected a number, got {} {}", typeName(*n), show(*n)));
+  }
+  double number(const std::string& k, double fallback) { return number(k).value_or(fallback); }
+
+  std::optional<long> integer(const std::string& k) {
+    const toml::node* n = node(k);
+    if (!n) return std::nullopt;
+    if (auto v = n->as_integer()) return long(v->get());
+    if (auto v = n->as_floating_point(); v && std::floor(v->get()) == v->get() &&
+                                         std::abs(v->get()) < 9e15) {
+      return long(v->get());
+    }
+    fail(k, fmt::format("expected an integer, got {} {}", typeName(*n), show(*n)));
+  }
+
+  std::optional<bool> boolean(const std::string& k) {
+    const toml::node* n = node(k);
+    if (!n) return std::nullopt;
+    if (auto v = n->as_boolean()) return v->get();
+    fail(k, fmt::format("expected true or false, got {} {}", typeName(*n), show(*n)));
+  }
+
+  std::optional<std::string> choice(const std::string& k, const std::vector<std::string>& allowed) {
+    const toml::node* n = node(k);
+    if (!n) return std::nullopt;
+    const auto v = n->as_string();
+    const std::string list = fmt::format("\"{}\"", fmt::join(allowed, "\", \""));
+    if (!v) fail(k, fmt::format("expected one of {}, got {} {}", list, typeName(*n), show(*n)));
+    if (std::find(allowed.begin(), allowed.end(), v->get()) == allowed.end()) {
+      fail(k, fmt::format("\"{}\" is not one of {}", v->get(), list));
+    }
+    return v->get();
+  }
+
+  template <std::size_t N, class T>
+  std::optional<std::array<T, N>> array(const std::string& k) {
+    const toml::node* n = node(k);
+    if (!n) return std::nullopt;
+    const auto a = n->as_array();
+    const char* what = std::is_integral_v<T> ? "integers" : "numbers";
+    if (!a || a->size() != N) {
+      fail(k, fmt::format("expected an array of {} {}, got {} {}", N, what, typeName(*n), show(*n)));
+    }
+    std::array<T, N> out{};
+    for (std::size_t i = 0; i < N; ++i) {
+      const toml::node& e = *a->get(i);
+      const bool ok = std::is_integral_v<T> ? e.is_integer() : (e.is_integer() || e.is_floating_point());
+      if (!ok) fail(k, fmt::format("expected an array of {} {}, got {}", N, what, show(*n)));
+      out[i] = T(*e.value<double>());
+      if (!std::isfinite(double(out[i]))) fail(k, fmt::format("{} is not finite", show(*n)));
+    }
+    return out;
+  }
+
+  TableReader sub(const std::string& k) {
+    const toml::node* n = node(k);
+    if (n && !n->is_table()) fail(k, fmt::format("expected a table [{}], got {}", key(k), typeName(*n)));
+    return TableReader(n ? n->as_table() : nullptr, key(k), file_);
+  }
+
+  // Refuses every key that was not asked for.
+  void finish() const {
+    if (!table_) return;
+    for (auto&& [k, v] : *table_) {
+      const std::string name(k.str());
+      if (known_.count(name)) continue;
+      std::string best;
+      std::size_t bestDistance = 1000;
+      for (const auto& candidate : known_) {
+        const std::size_t d = editDistance(name, candidate);
+        if (d < bestDistance) bestDistance = d, best = candidate;
+      }
+      std::string hint;
+      if (!best.empty() && bestDistance <= std::max<std::size_t>(2, name.size() / 3)) {
+        hint = fmt::format("; did you mean \"{}\"?", key(best));
+      } else {
+        hint = fmt::format("; known keys here: {}", fmt::join(known_, ", "));
+      }
+      throw InputError(file_, key(name), fmt::format("unknown key{}", hint));
+    }
+  }
+
+ private:
+  const toml::table* table_;
+  std::string path_, file_;
+  std::set<std::string> known_;
+};
+
+// Applies "a.b.c=value" to the table.
+void applyOverride(toml::table& root, const std::string& text, const std::string& file) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    throw InputError(file, text, "--set expects section.key=value");
+  }
+  std::string path = text.substr(0, eq);
+  const std::string value = text.substr(eq + 1);
+  path.erase(std::remove_if(path.begin(), path.end(), ::isspace), path.end());
+  std::vector<std::string> parts;
+  std::stringstream ss(path);
+  for (std::string p; std::getline(ss, p, '.');) {
+    if (p.empty()) throw InputError(file, path, "--set has an empty key component");
+    parts.push_back(p);
+  }
+  toml::table* t = &root;
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    toml::node* n = t->get(parts[i]);
+    if (!n) {
+      t->insert(parts[i], toml::table{});
+      n = t->get(parts[i]);
+    }
+    if (!n->is_table()) throw InputError(file, path, "--set: " + parts[i] + " is not a table");
+    t = n->as_table();
+  }
+  toml::table parsed;
+  try {
+    parsed = toml::parse("v = " + value);
+  } catch (const toml::parse_error&) {
+    parsed = toml::table{{"v", value}};  // a bare word: take it as a string
+  }
+  t->insert_or_assign(parts.back(), *parsed.get("v"));
+}
+
+const std::vector<std::string> sideKeys = {"left", "right", "bottom", "top"};
+
+CaseConfig readCase(const toml::table& root, const std::string& file) {
+  CaseConfig c;
+  c.sourceFile = file;
+  TableReader top(&root, "", file);
+
+  {
+    TableReader t = top.sub("domain");
+    auto need = [&](const char* k) {
+      auto v = t.number(k);
+      if (!v) t.fail(k, "is required (in metres)");
+      if (!(*v > 0.0)) t.fail(k, fmt::format("{} must be positive", *v));
+      return *v;
+    };
+    c.domain.dx = need("dx");
+    c.domain.width = need("width");
+    c.domain.height = need("height");
+    c.domain.depth = t.number("depth", 1.0);
+    if (!(c.domain.depth > 0.0)) t.fail("depth", "must be positive");
+    auto nodes = [&](const char* k, double length) {
+      const double n = length / c.domain.dx;
+      const double r = std::round(n);
+      if (std::abs(n - r) > 1e-6 * std::max(1.0, r) || r < 3) {
+        t.fail(k, fmt::format("{} m is not a whole number (at least 3) of domain.dx = {} m "
+                              "({:.6g} nodes)", length, c.domain.dx, n));
+      }
+      if (r > 1e8) t.fail(k, fmt::format("{} m gives {:.3g} nodes, more than lbdem handles", length, r));
+      return int(r);
+    };
+    c.domain.nx = nodes("width", c.domain.width);
+    c.domain.ny = nodes("height", c.domain.height);
+    if (double(c.domain.nx) * c.domain.ny > 2e9) t.fail("width", "the lattice exceeds 2e9 nodes");
+    t.finish();
+  }
+  {
+    TableReader t = top.sub("fluid");
+    c.fluid.rho = t.number("rho", c.fluid.rho);
+    c.fluid.nu = t.number("nu");
+    c.fluid.dt = t.number("dt");
+    c.fluid.tau = t.number("tau");
+    c.fluid.collision = t.choice("collision", {"bgk", "trt"}).value_or(c.fluid.collision);
+    c.fluid.magic = t.number("magic", c.fluid.magic);
+    if (!(c.fluid.magic > 0.0)) t.fail("magic", fmt::format("{} must be positive", c.fluid.magic));
+    c.fluid.bodyAcceleration = t.array<2, double>("body_acceleration").value_or(c.fluid.bodyAcceleration);
+    c.fluid.initialVelocity = t.array<2, double>("initial_velocity").value_or(c.fluid.initialVelocity);
+    t.finish();
+    try {
+      lbm::Units::fromInput({c.domain.dx, c.fluid.rho, c.fluid.nu, c.fluid.dt, c.fluid.tau});
+    } catch (const lbm::UnitsError& e) {
+      throw InputError(file, "", e.what());
+    }
+  }
+  {
+    TableReader b = top.sub("boundary");
+    for (int s = 0; s < 4; ++s) {
+      TableReader t = b.sub(sideKeys[s]);
+      SideConfig& side = c.sides[s];
+      side.type = t.choice("type", {"wall", "periodic", "pressure", "velocity"}).value_or("wall");
+      const auto velocity = t.array<2, double>("velocity");
+      const auto pressure = t.number("pressure");
+      const auto profile = t.choice("profile", {"uniform", "parabolic"});
+      if (velocity && side.type != "wall" && side.type != "velocity") {
+        t.fail("velocity", fmt::format("only a wall or a velocity side takes a velocity (this side is \"{}\")", side.type));
+      }
+      if (pressure && side.type != "pressure") {
+        t.fail("pressure", fmt::format("only a pressure side takes a pressure (this side is \"{}\")", side.type));
+      }
+      if (profile && side.type != "velocity") {
+        t.fail("profile", fmt::format("only a velocity side takes a profile (this side is \"{}\")", side.type));
+      }
+      if (side.type == "velocity" && !velocity) t.fail("velocity", "a velocity side needs velocity = [ux, uy] in m/s");
+      if (side.type == "pressure" && !pressure) t.fail("pressure", "a pressure side needs pressure = p in Pa (gauge)");
+      side.velocity = velocity.value_or(side.velocity);
+      side.pressure = pressure.value_or(0.0);
+      side.profile = profile.value_or("uniform");
+      const bool vertical = s < 2;  // left, right
+      if (side.type == "wall" && side.velocity[vertical ? 0 : 1] != 0.0) {
+        t.fail("velocity", "a wall moves along itself only: its normal velocity component must be 0");
+      }
+      t.finish();
+    }
+    b.finish();
+    for (int axis = 0; axis < 2; ++axis) {
+      const bool low = c.sides[2 * axis].type == "periodic";
+      const bool high = c.sides[2 * axis + 1].type == "periodic";
+      if (low != high) {
+        throw InputError(file, "boundary." + sideKeys[2 * axis + (low ? 1 : 0)] + ".type",
+                         fmt::format("boundary.{} is periodic, so boundary.{} must be periodic too",
+                                     sideKeys[2 * axis + (low ? 0 : 1)], sideKeys[2 * axis + (low ? 1 : 0)]));
+      }
+    }
+  }
+  {
+    TableReader t = top.sub("run");
+    c.run.endTime = t.number("end_time");
+    if (c.run.endTime && !(*c.run.endTime > 0.0)) t.fail("end_time", "must be positive (seconds)");
+    c.run.maxSteps = t.integer("max_steps").value_or(c.run.maxSteps);
+    if (c.run.maxSteps <= 0) t.fail("max_steps", fmt::format("{} must be positive", c.run.maxSteps));
+    c.run.steadyTolerance = t.number("steady_tolerance", c.run.steadyTolerance);
+    if (!(c.run.steadyTolerance >= 0.0)) t.fail("steady_tolerance", "must be >= 0 (0 disables the steady-state stop)");
+    c.run.steadyWindow = t.number("steady_window");
+    if (c.run.steadyWindow && !(*c.run.steadyWindow > 0.0)) t.fail("steady_window", "must be positive (seconds)");
+    c.run.progressInterval = t.number("progress_interval", c.run.progressInterval);
+    if (!(c.run.progressInterval > 0.0)) t.fail("progress_interval", "must be positive (wall-clock seconds)");
+    t.finish();
+  }
+  {
+    TableReader t = top.sub("output");
+    c.output.interval = t.number("interval");
+    if (c.output.interval && !(*c.output.interval > 0.0)) t.fail("interval", "must be positive (seconds)");
+    c.output.vtk = t.boolean("vtk").value_or(c.output.vtk);
+    c.output.hdf5 = t.boolean("hdf5").value_or(c.output.hdf5);
+    t.finish();
+  }
+  {
+    TableReader t = top.sub("parallel");
+    c.parallel.grid = t.array<2, int>("grid").value_or(c.parallel.grid);
+    if (c.parallel.grid[0] < 0 || c.parallel.grid[1] < 0 || (c.parallel.grid[0] == 0) != (c.parallel.grid[1] == 0)) {
+      t.fail("grid", "expected [px, py] with px, py >= 1, or [0, 0] for automatic");
+    }
+    t.finish();
+  }
+  top.finish();
+  return c;
+}
+
+}  // namespace
+
+CaseConfig parseCase(const std::string& text, const std::string& name,
+                     const std::vector<std::string>& overrides) {
+  toml::table root;
+  try {
+    root = toml::parse(text, name);
+  } catch (const toml::parse_error& e) {
+    const auto& where = e.source().begin;
+    throw InputError(name, "", fmt::format("line {}, column {}: {}", where.line, where.column, e.description()));
+  }
+  for (const auto& o : overrides) applyOverride(root, o, name);
+  return readCase(root, name);
+}
+
+CaseConfig loadCase(const std::string& path, const std::vector<std::string>& overrides) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "", "cannot open the case file (does it exist and is it readable?)");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return parseCase(buffer.str(), path, overrides);
+}
+
+std::string toToml(const CaseConfig& c) {
+  auto arr = [](auto a) { return toml::array{a[0], a[1]}; };
+  toml::table fluid{{"rho", c.fluid.rho}, {"collision", c.fluid.collision}, {"magic", c.fluid.magic},
+                    {"body_acceleration", arr(c.fluid.bodyAcceleration)},
+                    {"initial_velocity", arr(c.fluid.initialVelocity)}};
+  if (c.fluid.nu) fluid.insert("nu", *c.fluid.nu);
+  if (c.fluid.dt) fluid.insert("dt", *c.fluid.dt);
+  if (c.fluid.tau) fluid.insert("tau", *c.fluid.tau);
+  toml::table boundary;
+  for (int s = 0; s < 4; ++s) {
+    const SideConfig& side = c.sides[s];
+    toml::table t{{"type", side.type}};
+    if (side.type == "wall" || side.type == "velocity") t.insert("velocity", arr(side.velocity));
+    if (side.type == "pressure") t.insert("pressure", side.pressure);
+    if (side.type == "velocity") t.insert("profile", side.profile);
+    boundary.insert(sideKeys[s], t);
+  }
+  toml::table run{{"max_steps", int64_t(c.run.maxSteps)}, {"steady_tolerance", c.run.steadyTolerance},
+                  {"progress_interval", c.run.progressInterval}};
+  if (c.run.endTime) run.insert("end_time", *c.run.endTime);
+  if (c.run.steadyWindow) run.insert("steady_window", *c.run.steadyWindow);
+  toml::table output{{"vtk", c.output.vtk}, {"hdf5", c.output.hdf5}};
+  if (c.output.interval) output.insert("interval", *c.output.interval);
+  toml::table root{
+      {"domain", toml::table{{"dx", c.domain.dx}, {"width", c.domain.width}, {"height", c.domain.height},
+                             {"depth", c.domain.depth}}},
+      {"fluid", fluid},
+      {"boundary", boundary},
+      {"run", run},
+      {"output", output},
+      {"parallel", toml::table{{"grid", arr(c.parallel.grid)}}},
+  };
+  std::ostringstream s;
+  s << fmt::format("# resolved case from {} ({} x {} nodes)\n", c.sourceFile, c.domain.nx, c.domain.ny);
+  s << root << "\n";
+  return s.str();
+}
+
+}  // namespace lbdem::coupling

@@ -1,0 +1,84 @@
+#pragma once
+// The case file: a plain struct, parsed and validated in one place (case_config.cpp). The rest
+// of lbdem never sees text. Every value is SI; 2D quantities are per unit depth.
+
+#include <array>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace lbdem::coupling {
+
+// A refusal of an input: names the file, the key and what is allowed. lbdem exits with 2.
+class InputError : public std::runtime_error {
+ public:
+  InputError(const std::string& file, const std::string& key, const std::string& message);
+  const std::string& file() const { return file_; }
+  const std::string& key() const { return key_; }
+
+ private:
+  std::string file_, key_;
+};
+
+struct SideConfig {
+  std::string type = "wall";                 // "wall", "periodic", "pressure", "velocity"
+  std::array<double, 2> velocity{0.0, 0.0};  // wall: tangential wall speed; velocity: inlet [m/s]
+  double pressure = 0.0;                     // pressure: gauge pressure [Pa]
+  std::string profile = "uniform";           // velocity: "uniform" or "parabolic" (peak value)
+};
+
+struct CaseConfig {
+  std::string sourceFile;  // where it was read from (for messages)
+
+  struct Domain {
+    double dx = 0.0;      // lattice spacing [m]
+    double width = 0.0;   // along x [m]
+    double height = 0.0;  // along y [m]
+    double depth = 1.0;   // out-of-plane depth the 2D results are quoted for [m]
+    int nx = 0, ny = 0;   // derived: width / dx, height / dx
+  } domain;
+
+  struct Fluid {
+    double rho = 1000.0;                  // [kg/m^3]
+    std::optional<double> nu;             // [m^2/s]
+    std::optional<double> dt;             // [s]
+    std::optional<double> tau;            // [-]
+    std::string collision = "bgk";        // "bgk" or "trt"
+    double magic = 3.0 / 16.0;            // TRT magic parameter
+    std::array<double, 2> bodyAcceleration{0.0, 0.0};  // body force per unit mass [m/s^2]
+    std::array<double, 2> initialVelocity{0.0, 0.0};   // [m/s]
+  } fluid;
+
+  std::array<SideConfig, 4> sides;  // left, right, bottom, top
+
+  struct Run {
+    std::optional<double> endTime;       // [s]
+    long maxSteps = 1000000;             // hard cap on time steps
+    double steadyTolerance = 1e-6;       // relative change of u over a window; 0 disables
+    std::optional<double> steadyWindow;  // [s]; default 201 time steps (made odd)
+    double progressInterval = 2.0;       // wall-clock seconds between progress lines
+  } run;
+
+  struct Output {
+    std::optional<double> interval;  // simulated seconds between field outputs; none: final only
+    bool vtk = true;
+    bool hdf5 = true;
+  } output;
+
+  struct Parallel {
+    std::array<int, 2> grid{0, 0};  // ranks along x, y; 0, 0 = automatic
+  } parallel;
+};
+
+// Reads and validates a case file; overrides are "section.key=value" (value in TOML syntax,
+// bare words taken as strings), applied before validation. Throws InputError.
+CaseConfig loadCase(const std::string& path, const std::vector<std::string>& overrides = {});
+// The same from TOML text (tests, fuzzing); `name` stands for the file in messages.
+CaseConfig parseCase(const std::string& text, const std::string& name,
+                     const std::vector<std::string>& overrides = {});
+
+// The whole resolved case, defaults and derived values included, as TOML.
+std::string toToml(const CaseConfig& config);
+
+}  // namespace lbdem::coupling

@@ -1,0 +1,400 @@
+#include "simulation.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <limits>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "field_output.h"
+
+namespace lbdem::coupling {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+lbm::BoundaryType boundaryType(const std::string& t) {
+  if (t == "periodic") return lbm::BoundaryType::Periodic;
+  if (t == "pressure") return lbm::BoundaryType::Pressure;
+  if (t == "velocity") return lbm::BoundaryType::Velocity;
+  return lbm::BoundaryType::Wall;
+}
+
+// Inward unit normal of each side, as (x, y).
+constexpr std::array<std::array<int, 2>, 4> inwardNormal = {{{1, 0}, {-1, 0}, {0, 1}, {0, -1}}};
+
+bool isRoot(MPI_Comm comm) {
+  int rank = 0;
+  MPI_Comm_rank(comm, &rank);
+  return rank == 0;
+}
+
+std::string formatDuration(double seconds) {
+  if (!std::isfinite(seconds) || seconds < 0) return "?";
+  const long s = long(seconds + 0.5);
+  return fmt::format("{}:{:02d}:{:02d}", s / 3600, (s / 60) % 60, s % 60);
+}
+
+// Writes text to path through a temporary file renamed into place.
+void writeAtomically(const fs::path& path, const std::string& text) {
+  const fs::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out << text;
+    if (!out) throw std::runtime_error("cannot write " + tmp.string());
+  }
+  fs::rename(tmp, path);
+}
+
+}  // namespace
+
+Simulation::Simulation(const CaseConfig& config, MPI_Comm comm)
+    : config_(config),
+      units_(lbm::Units::fromInput(
+          {config.domain.dx, config.fluid.rho, config.fluid.nu, config.fluid.dt, config.fluid.tau})) {
+  const std::string& file = config.sourceFile;
+  const std::array<bool, 2> periodic = {config.sides[0].type == "periodic",
+                                        config.sides[2].type == "periodic"};
+  try {
+    decomposition_ = std::make_unique<lbm::Decomposition>(comm, config.domain.nx, config.domain.ny,
+                                                          periodic, config.parallel.grid);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(file, "parallel.grid", e.what());
+  }
+
+  lbm::FluidParameters p;
+  p.collision = config.fluid.collision == "trt" ? lbm::CollisionModel::Trt : lbm::CollisionModel::Bgk;
+  p.tau = units_.tau();
+  p.magic = config.fluid.magic;
+  // Body-force density rho_0 g in lattice units (rho_0 = 1).
+  p.force = {units_.accelerationToLattice(config.fluid.bodyAcceleration[0]),
+             units_.accelerationToLattice(config.fluid.bodyAcceleration[1])};
+
+  static const char* sideKey[4] = {"left", "right", "bottom", "top"};
+  auto checkSpeed = [&](const std::string& key, std::array<double, 2> v) {
+    const double lu = units_.velocityToLattice(std::hypot(v[0], v[1]));
+    if (lu > 0.3) {
+      throw InputError(file, key, fmt::format(
+          "[{}, {}] m/s is {:.3g} in lattice units, above the 0.3 the scheme tolerates; "
+          "reduce fluid.dt (or tau) or domain.dx", v[0], v[1], lu));
+    }
+    if (lu > 0.1) {
+      warnings_.push_back(fmt::format(
+          "{}: {} = [{}, {}] m/s is {:.3g} in lattice units (above 0.1: compressibility errors "
+          "of order Ma^2 = {:.2g})", file, key, v[0], v[1], lu, lu * lu * 3.0));
+    }
+  };
+  checkSpeed("fluid.initial_velocity", config.fluid.initialVelocity);
+  for (int s = 0; s < 4; ++s) {
+    const SideConfig& side = config.sides[s];
+    lbm::SideCondition& c = p.sides[s];
+    c.type = boundaryType(side.type);
+    c.velocity = {units_.velocityToLattice(side.velocity[0]), units_.velocityToLattice(side.velocity[1])};
+    c.density = units_.pressureToLatticeDensity(side.pressure);
+    c.profile = side.profile == "parabolic" ? lbm::Profile::Parabolic : lbm::Profile::Uniform;
+    if (side.type == "wall" || side.type == "velocity") {
+      checkSpeed(fmt::format("boundary.{}.velocity", sideKey[s]), side.velocity);
+    }
+    if (side.type == "pressure" && !(c.density > 0.1 && c.density < 1.9)) {
+      throw InputError(file, fmt::format("boundary.{}.pressure", sideKey[s]), fmt::format(
+          "{} Pa is a lattice density of {:.4g}; the weakly compressible scheme needs it close to "
+          "1 (pressure differences well below rho c_s^2 = {:.4g} Pa)", side.pressure, c.density,
+          units_.pressureToSI(2.0)));
+    }
+  }
+  const double u = units_.velocityToLattice(characteristicSpeed());
+  if (u > 0.1) {
+    warnings_.push_back(fmt::format(
+        "{}: the estimated flow speed {:.3g} m/s is {:.3g} in lattice units (above 0.1)", file,
+        characteristicSpeed(), u));
+  }
+
+  solver_ = std::make_unique<lbm::FluidSolver>(*decomposition_, p);
+  initialise();
+}
+
+// Equilibrium at the initial velocity. Between two opposite pressure sides the density starts
+// on the straight line between them: starting from a uniform density instead excites the
+// lattice's staggered momentum, sum over nodes of (-1)^(x + t) j_x, which streaming, collision,
+// bounce-back and Zou-He pressure nodes all conserve, so it would never decay (a period-2
+// oscillation of a few % in a pressure-driven channel).
+void Simulation::initialise() {
+  const lbm::Box& box = decomposition_->local();
+  const auto& sides = solver_->parameters().sides;
+  lbm::MacroscopicFields m;
+  m.resize(box.nx, box.ny);
+  const double ux = units_.velocityToLattice(config_.fluid.initialVelocity[0]);
+  const double uy = units_.velocityToLattice(config_.fluid.initialVelocity[1]);
+  const int n[2] = {config_.domain.nx, config_.domain.ny};
+  for (int y = 0; y < box.ny; ++y) {
+    for (int x = 0; x < box.nx; ++x) {
+      double rho = 1.0;
+      const int global[2] = {box.x0 + x, box.y0 + y};
+      for (int axis = 0; axis < 2; ++axis) {
+        const auto& low = sides[2 * axis];
+        const auto& high = sides[2 * axis + 1];
+        if (low.type == lbm::BoundaryType::Pressure && high.type == lbm::BoundaryType::Pressure) {
+          const double s = double(global[axis]) / (n[axis] - 1);
+          rho += (1.0 - s) * (low.density - 1.0) + s * (high.density - 1.0);
+        }
+      }
+      const std::size_t k = m.at(x, y);
+      m.rho[k] = rho;
+      m.ux[k] = ux;
+      m.uy[k] = uy;
+    }
+  }
+  solver_->initialiseEquilibrium(m);
+}
+
+double Simulation::characteristicSpeed() const {
+  double u = std::hypot(config_.fluid.initialVelocity[0], config_.fluid.initialVelocity[1]);
+  for (const auto& side : config_.sides) u = std::max(u, std::hypot(side.velocity[0], side.velocity[1]));
+  // Plane Poiseuille peak between walls a distance h apart: G h^2 / (8 rho nu), G the driving
+  // force density (body force, or pressure drop per length).
+  const double h = std::min(config_.domain.width, config_.domain.height);
+  const double g = std::hypot(config_.fluid.bodyAcceleration[0], config_.fluid.bodyAcceleration[1]);
+  u = std::max(u, g * h * h / (8.0 * units_.nu()));
+  for (int axis = 0; axis < 2; ++axis) {
+    const double dp = std::abs(config_.sides[2 * axis].pressure - config_.sides[2 * axis + 1].pressure);
+    const double length = axis == 0 ? config_.domain.width : config_.domain.height;
+    const double across = axis == 0 ? config_.domain.height : config_.domain.width;
+    u = std::max(u, dp / length * across * across / (8.0 * units_.rho() * units_.nu()));
+  }
+  return u;
+}
+
+std::string Simulation::describe() const {
+  const double u = characteristicSpeed();
+  const double l = std::min(config_.domain.width, config_.domain.height);
+  const auto grid = decomposition_->grid();
+  return fmt::format(
+      "{}\nlattice: {} x {} nodes ({:.6g} m x {:.6g} m, 2D per {:g} m of depth), {} rank(s) as "
+      "{} x {}, {} collision\nestimates: speed {:.4g} m/s, Mach {:.3g}, Reynolds {:.4g} (on {:.4g} m)",
+      units_.describe(), config_.domain.nx, config_.domain.ny, config_.domain.width,
+      config_.domain.height, config_.domain.depth, decomposition_->size(), grid[0], grid[1],
+      config_.fluid.collision == "trt" ? fmt::format("TRT (magic {:g})", config_.fluid.magic) : "BGK",
+      u, units_.mach(u), units_.reynolds(u, l), l);
+}
+
+void Simulation::prepareOutputDir(const RunOptions& o) const {
+  const MPI_Comm comm = decomposition_->comm();
+  std::string error;
+  if (isRoot(comm)) {
+    std::error_code ec;
+    if (fs::exists(o.outDir / "summary.json") && !o.overwrite) {
+      error = fmt::format("{}: holds an earlier run (summary.json); choose another --out or pass "
+                          "--overwrite", o.outDir.string());
+    } else {
+      fs::create_directories(o.outDir, ec);
+      if (ec) error = fmt::format("{}: cannot create the output folder: {}", o.outDir.string(), ec.message());
+      if (error.empty() && o.overwrite) {
+        for (const auto& entry : fs::directory_iterator(o.outDir)) {
+          const std::string n = entry.path().filename().string();
+          if (n.rfind("fields", 0) == 0 || n == "summary.json") fs::remove_all(entry.path(), ec);
+        }
+      }
+    }
+  }
+  int length = int(error.size());
+  MPI_Bcast(&length, 1, MPI_INT, 0, comm);
+  error.resize(length);
+  MPI_Bcast(error.data(), length, MPI_CHAR, 0, comm);
+  if (!error.empty()) throw InputError(config_.sourceFile, "--out", error);
+}
+
+RunResult Simulation::run(const RunOptions& options) {
+  using Clock = std::chrono::steady_clock;
+  const MPI_Comm comm = decomposition_->comm();
+  const bool root = isRoot(comm);
+  prepareOutputDir(options);
+
+  const lbm::Box& box = decomposition_->local();
+  const io::GridGeometry grid{config_.domain.nx, config_.domain.ny, config_.domain.dx};
+  std::unique_ptr<io::VtkSeries> vtk;
+  std::unique_ptr<io::Hdf5Fields> hdf5;
+  if (config_.output.vtk) vtk = std::make_unique<io::VtkSeries>(comm, options.outDir, "fields", grid, box);
+  if (config_.output.hdf5) hdf5 = std::make_unique<io::Hdf5Fields>(comm, options.outDir, "fields", grid, box);
+
+  const double dt = units_.dt();
+  long totalSteps = config_.run.maxSteps;
+  if (config_.run.endTime) totalSteps = std::min(totalSteps, long(std::ceil(*config_.run.endTime / dt - 1e-9)));
+  // An odd window, so that a period-2 oscillation cannot pass for a steady state.
+  long window = config_.run.steadyWindow ? std::max(1L, long(std::lround(*config_.run.steadyWindow / dt))) : 201;
+  if (window % 2 == 0) ++window;
+  const long outputEvery = config_.output.interval ? std::max(1L, long(std::lround(*config_.output.interval / dt))) : 0;
+  const double nodes = double(config_.domain.nx) * config_.domain.ny;
+
+  lbm::MacroscopicFields m, previous;
+  std::vector<double> velocity, speed, pressure, density;
+  auto writeFields = [&](long step) {
+    solver_->computeMoments(m);
+    const std::size_t n = m.rho.size();
+    velocity.resize(3 * n);
+    speed.resize(n);
+    pressure.resize(n);
+    density.resize(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      const double ux = units_.velocityToSI(m.ux[k]), uy = units_.velocityToSI(m.uy[k]);
+      velocity[3 * k] = ux;
+      velocity[3 * k + 1] = uy;
+      velocity[3 * k + 2] = 0.0;
+      speed[k] = std::hypot(ux, uy);
+      pressure[k] = units_.pressureToSI(m.rho[k]);
+      density[k] = units_.densityToSI(m.rho[k]);
+    }
+    const std::vector<io::CellField> fields = {{"velocity", 3, velocity.data(), "m/s"},
+                                               {"speed", 1, speed.data(), "m/s"},
+                                               {"pressure", 1, pressure.data(), "Pa (gauge)"},
+                                               {"density", 1, density.data(), "kg/m^3"}};
+    if (vtk) vtk->write(step, step * dt, fields);
+    if (hdf5) hdf5->write(step, step * dt, fields, {{"dt", dt}, {"tau", units_.tau()}, {"nu", units_.nu()}});
+  };
+
+  // Relative change of the velocity field since the last check, reduced over ranks.
+  auto residual = [&]() {
+    solver_->computeMoments(m);
+    double sums[2] = {0.0, 0.0};
+    const bool first = previous.rho.empty();
+    for (std::size_t k = 0; k < m.ux.size(); ++k) {
+      const double px = first ? 0.0 : previous.ux[k], py = first ? 0.0 : previous.uy[k];
+      sums[0] += (m.ux[k] - px) * (m.ux[k] - px) + (m.uy[k] - py) * (m.uy[k] - py);
+      sums[1] += m.ux[k] * m.ux[k] + m.uy[k] * m.uy[k];
+    }
+    MPI_Allreduce(MPI_IN_PLACE, sums, 2, MPI_DOUBLE, MPI_SUM, comm);
+    previous = m;
+    return sums[1] > 0.0 ? std::sqrt(sums[0] / sums[1]) : (first ? 1.0 : 0.0);
+  };
+
+  if (root && !options.quiet) {
+    fmt::print("{}\nrunning up to {} steps ({:.6g} s), steady when the relative change of u over {} "
+               "steps < {:g}; output in {}\n", describe(), totalSteps, totalSteps * dt, window,
+               config_.run.steadyTolerance, options.outDir.string());
+    std::fflush(stdout);
+  }
+  const double massStart = solver_->totalMass();
+  if (outputEvery > 0) writeFields(0);
+
+  RunResult r;
+  r.residual = std::numeric_limits<double>::infinity();
+  const auto start = Clock::now();
+  auto lastProgress = start;
+  double steppingSeconds = 0.0;
+  residual();
+  while (solver_->stepCount() < totalSteps) {
+    const auto t0 = Clock::now();
+    solver_->step();
+    steppingSeconds += std::chrono::duration<double>(Clock::now() - t0).count();
+    const long step = solver_->stepCount();
+    if (step % window == 0) {
+      r.residual = residual();
+      if (config_.run.steadyTolerance > 0.0 && r.residual < config_.run.steadyTolerance) r.converged = true;
+    }
+    if (outputEvery > 0 && step % outputEvery == 0) writeFields(step);
+    if (r.converged) break;
+    // Rank 0 decides when to print; the others do not need to know.
+    if (root && !options.quiet) {
+      const auto now = Clock::now();
+      if (std::chrono::duration<double>(now - lastProgress).count() >= config_.run.progressInterval) {
+        lastProgress = now;
+        const double elapsed = std::chrono::duration<double>(now - start).count();
+        const double mlups = nodes * step / steppingSeconds / 1e6;
+        fmt::print("step {:>9}/{}  t = {:.6g} s  {:.1f} MLUPS  residual {:.3g}  ETA {}\n", step,
+                   totalSteps, step * dt, mlups, r.residual,
+                   formatDuration(elapsed / step * (totalSteps - step)));
+        std::fflush(stdout);
+      }
+    }
+  }
+  r.steps = solver_->stepCount();
+  r.time = r.steps * dt;
+  r.wallTime = std::chrono::duration<double>(Clock::now() - start).count();
+  r.mlups = steppingSeconds > 0 ? nodes * r.steps / steppingSeconds / 1e6 : 0.0;
+  r.massChange = solver_->totalMass() / massStart - 1.0;
+  if (outputEvery == 0 || r.steps % outputEvery != 0) writeFields(r.steps);
+
+  // Speeds and fluxes from the final moments (m holds them after writeFields).
+  solver_->computeMoments(m);
+  double stats[6] = {0.0, 0.0, 0, 0, 0, 0};  // sum of speed, then outward flux per side
+  double maxSpeed = 0.0;
+  for (std::size_t k = 0; k < m.ux.size(); ++k) {
+    const double s = units_.velocityToSI(std::hypot(m.ux[k], m.uy[k]));
+    stats[0] += s;
+    maxSpeed = std::max(maxSpeed, s);
+  }
+  for (lbm::Side side : lbm::allSides) {
+    const int s = int(side);
+    if (!decomposition_->touches(side) || config_.sides[s].type == "periodic") continue;
+    const bool vertical = s < 2;
+    const int along = vertical ? m.ny : m.nx;
+    for (int a = 0; a < along; ++a) {
+      const int x = vertical ? (s == 0 ? 0 : m.nx - 1) : a;
+      const int y = vertical ? a : (s == 2 ? 0 : m.ny - 1);
+      const std::size_t k = m.at(x, y);
+      const double un = -(m.ux[k] * inwardNormal[s][0] + m.uy[k] * inwardNormal[s][1]);
+      stats[2 + s] += units_.velocityToSI(un) * config_.domain.dx;
+    }
+  }
+  MPI_Allreduce(MPI_IN_PLACE, stats, 6, MPI_DOUBLE, MPI_SUM, comm);
+  MPI_Allreduce(MPI_IN_PLACE, &maxSpeed, 1, MPI_DOUBLE, MPI_MAX, comm);
+  r.meanSpeed = stats[0] / nodes;
+  r.maxSpeed = maxSpeed;
+  for (int s = 0; s < 4; ++s) r.outwardFlux[s] = stats[2 + s];
+
+  if (root) writeSummary(options, r);
+  if (root && !options.quiet) {
+    fmt::print("done: {} steps, {:.6g} s simulated, {} wall, {:.1f} MLUPS, {} (residual {:.3g}); "
+               "max speed {:.4g} m/s, mean {:.4g} m/s\n", r.steps, r.time, formatDuration(r.wallTime),
+               r.mlups, r.converged ? "steady" : "not steady", r.residual, r.maxSpeed, r.meanSpeed);
+  }
+  return r;
+}
+
+void Simulation::writeSummary(const RunOptions& options, const RunResult& r) const {
+  using nlohmann::json;
+  static const char* sideKey[4] = {"left", "right", "bottom", "top"};
+  json boundaries = json::object();
+  double inlet = 0.0, outlet = 0.0;
+  for (int s = 0; s < 4; ++s) {
+    json b = {{"type", config_.sides[s].type}};
+    if (config_.sides[s].type != "periodic") {
+      b["outward_flux_m2_per_s"] = r.outwardFlux[s];
+      if (config_.sides[s].type == "pressure" || config_.sides[s].type == "velocity") {
+        if (r.outwardFlux[s] < 0) inlet -= r.outwardFlux[s]; else outlet += r.outwardFlux[s];
+      }
+    }
+    boundaries[sideKey[s]] = b;
+  }
+  const auto grid = decomposition_->grid();
+  json summary = {
+      {"case", config_.sourceFile},
+      {"note", "SI units; 2D quantities are per unit depth (fluxes m^2/s, forces N/m)"},
+      {"steps", r.steps},
+      {"physical_time_s", r.time},
+      {"wall_time_s", r.wallTime},
+      {"mlups", r.mlups},
+      {"converged", r.converged},
+      {"residual", std::isfinite(r.residual) ? json(r.residual) : json(nullptr)},
+      {"lattice", {{"nx", config_.domain.nx}, {"ny", config_.domain.ny}}},
+      {"parallel", {{"ranks", decomposition_->size()}, {"grid", {grid[0], grid[1]}}}},
+      {"units",
+       {{"dx_m", units_.dx()}, {"dt_s", units_.dt()}, {"tau", units_.tau()}, {"nu_m2_per_s", units_.nu()},
+        {"rho_kg_per_m3", units_.rho()}, {"derived", units_.derived()},
+        {"lattice_speed_m_per_s", units_.latticeSpeed()}, {"depth_m", config_.domain.depth}}},
+      {"collision", config_.fluid.collision},
+      {"max_speed_m_per_s", r.maxSpeed},
+      {"mean_speed_m_per_s", r.meanSpeed},
+      {"boundaries", boundaries},
+      {"inlet_flux_m2_per_s", inlet},
+      {"outlet_flux_m2_per_s", outlet},
+      {"relative_mass_change", r.massChange},
+  };
+  writeAtomically(options.outDir / "summary.json", summary.dump(2) + "\n");
+}
+
+}  // namespace lbdem::coupling

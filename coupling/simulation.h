@@ -1,0 +1,68 @@
+#pragma once
+// One run of a case: builds the units, the decomposition and the fluid solver from the case,
+// steps to the end time or to steady state, and writes fields, summary and progress.
+
+#include <array>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <mpi.h>
+
+#include "case_config.h"
+#include "decomposition.h"
+#include "fluid_solver.h"
+#include "units.h"
+
+namespace lbdem::coupling {
+
+struct RunOptions {
+  std::filesystem::path outDir;
+  bool overwrite = false;  // replace an earlier run's outputs in outDir
+  bool quiet = false;      // no progress lines
+};
+
+struct RunResult {
+  long steps = 0;
+  double time = 0.0;      // simulated [s]
+  double wallTime = 0.0;  // [s]
+  double mlups = 0.0;
+  bool converged = false;
+  double residual = 0.0;  // last relative change of u over the steady window
+  double maxSpeed = 0.0, meanSpeed = 0.0;           // [m/s]
+  std::array<double, 4> outwardFlux{0, 0, 0, 0};    // per side [m^2/s per unit depth]
+  double massChange = 0.0;                          // relative change of total mass
+};
+
+class Simulation {
+ public:
+  // Throws InputError for what the case file cannot ask for (e.g. a lattice speed above 0.3).
+  Simulation(const CaseConfig& config, MPI_Comm comm);
+
+  // Warnings found while setting up (printed by the caller), e.g. lattice speed above 0.1.
+  const std::vector<std::string>& warnings() const { return warnings_; }
+  // Units, lattice size, ranks, Mach and Reynolds estimates.
+  std::string describe() const;
+
+  RunResult run(const RunOptions& options);
+
+  const lbm::Units& units() const { return units_; }
+  lbm::FluidSolver& solver() { return *solver_; }
+  const lbm::Decomposition& decomposition() const { return *decomposition_; }
+  const CaseConfig& config() const { return config_; }
+
+ private:
+  void initialise();
+  double characteristicSpeed() const;  // [m/s], for the Mach and Reynolds estimates
+  void prepareOutputDir(const RunOptions& options) const;
+  void writeSummary(const RunOptions& options, const RunResult& result) const;
+
+  CaseConfig config_;
+  lbm::Units units_;
+  std::unique_ptr<lbm::Decomposition> decomposition_;
+  std::unique_ptr<lbm::FluidSolver> solver_;
+  std::vector<std::string> warnings_;
+};
+
+}  // namespace lbdem::coupling

@@ -1,0 +1,12 @@
+# The fluid solver: D2Q9 lattice Boltzmann, knows nothing of LIGGGHTS.
+add_library(lbdem_lbm
+  units.cpp
+  decomposition.cpp
+  lattice.cpp
+  boundary.cpp
+  fluid_solver.cpp
+)
+target_include_directories(lbdem_lbm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(lbdem_lbm PUBLIC lbdem_options MPI::MPI_CXX PRIVATE fmt::fmt)
+
+add_subdirectory(io)

@@ -1,0 +1,74 @@
+#pragma once
+// The D2Q9 fluid solver on one rank's block: fused pull stream-collide on two lattices,
+// boundaries written into the halo beforehand, collision operator chosen once per sweep.
+// Everything here is in lattice units; Units converts at the edges.
+
+#include <array>
+#include <memory>
+#include <vector>
+
+#include "boundary.h"
+#include "collision.h"
+#include "decomposition.h"
+#include "lattice.h"
+
+namespace lbdem::lbm {
+
+struct FluidParameters {
+  CollisionModel collision = CollisionModel::Bgk;
+  double tau = 0.8;
+  double magic = 3.0 / 16.0;           // TRT magic parameter Lambda
+  std::array<double, 2> force{0, 0};   // body-force density (Guo), lattice units
+  SideConditions sides{};
+};
+
+// Density and velocity of the local block (no halo), node (x, y) at x + y * nx.
+struct MacroscopicFields {
+  int nx = 0, ny = 0;
+  std::vector<double> rho, ux, uy;
+  void resize(int nxLocal, int nyLocal);
+  std::size_t at(int x, int y) const { return std::size_t(x) + std::size_t(y) * std::size_t(nx); }
+};
+
+class FluidSolver {
+ public:
+  FluidSolver(const Decomposition& decomposition, const FluidParameters& parameters);
+
+  // Sets every node to the equilibrium of (rho, ux, uy).
+  void initialiseEquilibrium(double rho, double ux, double uy);
+  // Sets each node to the equilibrium of the given fields (local block).
+  void initialiseEquilibrium(const MacroscopicFields& fields);
+
+  // Advances one time step.
+  void step();
+
+  // Density and velocity at the current time (the moments the next collision will use,
+  // boundary nodes included).
+  void computeMoments(MacroscopicFields& out);
+
+  // Total mass of the domain (sum of rho over the nodes), reduced over ranks.
+  double totalMass() const;
+
+  long stepCount() const { return steps_; }
+  const Decomposition& decomposition() const { return decomposition_; }
+  const FluidParameters& parameters() const { return parameters_; }
+  const Boundaries& boundaries() const { return boundaries_; }
+  Lattice& lattice() { return lattice_; }
+  const Lattice& lattice() const { return lattice_; }
+
+ private:
+  // Exchange and boundaries: the halo then holds what the pull of the next step reads.
+  void prepareHalo();
+  template <class Collision, bool Forced>
+  void sweep(const Collision& collision);
+
+  const Decomposition& decomposition_;
+  FluidParameters parameters_;
+  Lattice lattice_;
+  HaloExchange halo_;
+  Boundaries boundaries_;
+  bool haloFresh_ = false;
+  long steps_ = 0;
+};
+
+}  // namespace lbdem::lbm

@@ -1,0 +1,17 @@
+# Field output: VTK XML ImageData series (.vti/.pvti/.pvd) and parallel HDF5 snapshots.
+add_library(lbdem_io
+  vtk_series.cpp
+  hdf5_fields.cpp
+)
+target_include_directories(lbdem_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(lbdem_io
+  PUBLIC lbdem_lbm
+  PRIVATE ${VTK_LIBRARIES} fmt::fmt
+)
+if(TARGET HDF5::HDF5)
+  target_link_libraries(lbdem_io PRIVATE HDF5::HDF5)
+else()
+  target_include_directories(lbdem_io PRIVATE ${HDF5_C_INCLUDE_DIRS})
+  target_link_libraries(lbdem_io PRIVATE ${HDF5_C_LIBRARIES})
+endif()
+vtk_module_autoinit(TARGETS lbdem_io MODULES ${VTK_LIBRARIES})

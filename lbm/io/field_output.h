@@ -1,0 +1,78 @@
+#pragma once
+// Writers of lattice fields for ParaView (VTK XML ImageData with a .pvd series) and for
+// analysis (HDF5). Each rank passes the fields of its own block; the files describe the
+// whole domain. Every file is written under a temporary name and renamed into place, so a
+// killed run never leaves a truncated file that looks complete.
+//
+// Geometry: node (i, j) is the VTK *cell* [i dx, (i+1) dx] x [j dx, (j+1) dx], so the image's
+// points run over [0, nx] x [0, ny] with spacing dx and origin (0, 0), and every field is
+// CellData. Blocks of different ranks then tile the domain without overlap.
+
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <mpi.h>
+
+#include "decomposition.h"
+
+namespace lbdem::io {
+
+// One field of the local block: data[c + components * (x + nx * y)] for component c of local
+// node (x, y). Units are written into the file (VTK: a one-value string array "<name>_units"
+// in the FieldData; HDF5: a "units" attribute on the dataset).
+struct CellField {
+  std::string name;        // e.g. "velocity", "speed", "pressure", "density"
+  int components = 1;      // 1 (scalar) or 3 (vector; 2D vectors are padded with z = 0 by the caller)
+  const double* data = nullptr;
+  std::string units;       // e.g. "m/s"
+};
+
+struct GridGeometry {
+  int nx = 0, ny = 0;      // global lattice size
+  double dx = 1.0;         // lattice spacing [m]
+};
+
+// A time series of VTK ImageData files and the .pvd index that ParaView opens.
+// Serial: DIR/NAME_<step>.vti. Under MPI (more than one rank): DIR/NAME_<step>.pvti with its
+// pieces DIR/NAME_<step>/piece_<rank>.vti. DIR/NAME.pvd lists every step written so far and is
+// rewritten (atomically) after each write.
+class VtkSeries {
+ public:
+  VtkSeries(MPI_Comm comm, std::filesystem::path dir, std::string name, GridGeometry grid,
+            lbm::Box local);
+  // Collective. Writes one time step; time in seconds.
+  void write(long step, double time, const std::vector<CellField>& fields);
+  std::filesystem::path pvdPath() const;
+
+ private:
+  MPI_Comm comm_;
+  std::filesystem::path dir_;
+  std::string name_;
+  GridGeometry grid_;
+  lbm::Box local_;
+  std::vector<std::pair<double, std::string>> entries_;  // (time, file relative to dir)
+};
+
+// Writes DIR/NAME_<step>.h5 with one dataset per field of shape [ny][nx] (scalars) or
+// [ny][nx][components], collectively with parallel HDF5 (each rank its hyperslab), and
+// attributes: on each dataset "units"; on the root "step", "time" [s], "dx" [m], and the
+// given extra scalar attributes.
+class Hdf5Fields {
+ public:
+  Hdf5Fields(MPI_Comm comm, std::filesystem::path dir, std::string name, GridGeometry grid,
+             lbm::Box local);
+  // Collective. Returns the path written.
+  std::filesystem::path write(long step, double time, const std::vector<CellField>& fields,
+                              const std::map<std::string, double>& attributes = {});
+
+ private:
+  MPI_Comm comm_;
+  std::filesystem::path dir_;
+  std::string name_;
+  GridGeometry grid_;
+  lbm::Box local_;
+};
+
+}  // namespace lbdem::io

@@ -1,0 +1,184 @@
+// Hdf5Fields: one HDF5 file per step, written collectively with parallel HDF5 (MPI-IO).
+
+#include <cstdint>
+#include <stdexcept>
+#include <system_error>
+#include <utility>
+
+#include <fmt/format.h>
+#include <hdf5.h>
+
+#include "field_output.h"
+
+namespace lbdem::io {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Owns one HDF5 identifier and closes it with the matching H5?close function.
+class Handle {
+ public:
+  Handle(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
+  ~Handle() {
+    if (id_ >= 0) close_(id_);
+  }
+  Handle(const Handle&) = delete;
+  Handle& operator=(const Handle&) = delete;
+  hid_t get() const { return id_; }
+  // Closes now (reporting failure), so that errors of H5Fclose are not lost in a destructor.
+  herr_t close() { return id_ >= 0 ? close_(std::exchange(id_, -1)) : 0; }
+
+ private:
+  hid_t id_;
+  herr_t (*close_)(hid_t);
+};
+
+// Throws, naming the file, when an HDF5 call returned a negative id or status.
+template <typename T>
+T check(T result, const fs::path& file, const char* what) {
+  if (result < 0) {
+    throw std::runtime_error(fmt::format("Hdf5Fields: {} failed for {}", what, file.string()));
+  }
+  return result;
+}
+
+// Throws on every rank when any rank reports failure (keeps collective calls in step).
+void agree(MPI_Comm comm, const std::string& localError) {
+  int ok = localError.empty() ? 1 : 0;
+  int allOk = 0;
+  MPI_Allreduce(&ok, &allOk, 1, MPI_INT, MPI_LAND, comm);
+  if (!allOk) {
+    throw std::runtime_error(localError.empty() ? "Hdf5Fields: output failed on another rank"
+                                                : localError);
+  }
+}
+
+// Writes a scalar attribute of the given file and memory types on an object.
+void scalarAttribute(hid_t object, const std::string& name, hid_t fileType, hid_t memType,
+                     const void* value, const fs::path& file) {
+  Handle space(check(H5Screate(H5S_SCALAR), file, "H5Screate"), H5Sclose);
+  Handle attr(check(H5Acreate2(object, name.c_str(), fileType, space.get(), H5P_DEFAULT,
+                               H5P_DEFAULT),
+                    file, ("H5Acreate2 " + name).c_str()),
+              H5Aclose);
+  check(H5Awrite(attr.get(), memType, value), file, ("H5Awrite " + name).c_str());
+  check(attr.close(), file, "H5Aclose");
+}
+
+// Writes a fixed-length, null-terminated string attribute on an object.
+void stringAttribute(hid_t object, const std::string& name, const std::string& value,
+                     const fs::path& file) {
+  Handle type(check(H5Tcopy(H5T_C_S1), file, "H5Tcopy"), H5Tclose);
+  check(H5Tset_size(type.get(), value.size() + 1), file, "H5Tset_size");
+  check(H5Tset_strpad(type.get(), H5T_STR_NULLTERM), file, "H5Tset_strpad");
+  scalarAttribute(object, name, type.get(), type.get(), value.c_str(), file);
+}
+
+// Creates one [ny][nx]([components]) dataset and writes this rank's block collectively.
+void writeField(hid_t fileId, const CellField& f, const GridGeometry& grid, const lbm::Box& box,
+                const fs::path& file) {
+  const int rank = f.components == 1 ? 2 : 3;
+  const hsize_t dims[3] = {hsize_t(grid.ny), hsize_t(grid.nx), hsize_t(f.components)};
+  const hsize_t start[3] = {hsize_t(box.y0), hsize_t(box.x0), 0};
+  const hsize_t count[3] = {hsize_t(box.ny), hsize_t(box.nx), hsize_t(f.components)};
+
+  Handle fileSpace(check(H5Screate_simple(rank, dims, nullptr), file, "H5Screate_simple"),
+                   H5Sclose);
+  Handle dset(check(H5Dcreate2(fileId, f.name.c_str(), H5T_IEEE_F64LE, fileSpace.get(),
+                               H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                    file, ("H5Dcreate2 " + f.name).c_str()),
+              H5Dclose);
+  check(H5Sselect_hyperslab(fileSpace.get(), H5S_SELECT_SET, start, nullptr, count, nullptr),
+        file, "H5Sselect_hyperslab");
+  Handle memSpace(check(H5Screate_simple(rank, count, nullptr), file, "H5Screate_simple"),
+                  H5Sclose);
+  Handle dxpl(check(H5Pcreate(H5P_DATASET_XFER), file, "H5Pcreate"), H5Pclose);
+  check(H5Pset_dxpl_mpio(dxpl.get(), H5FD_MPIO_COLLECTIVE), file, "H5Pset_dxpl_mpio");
+  check(H5Dwrite(dset.get(), H5T_NATIVE_DOUBLE, memSpace.get(), fileSpace.get(), dxpl.get(),
+                 f.data),
+        file, ("H5Dwrite " + f.name).c_str());
+  stringAttribute(dset.get(), "units", f.units, file);
+  check(dset.close(), file, "H5Dclose");
+}
+
+}  // namespace
+
+Hdf5Fields::Hdf5Fields(MPI_Comm comm, std::filesystem::path dir, std::string name,
+                       GridGeometry grid, lbm::Box local)
+    : comm_(comm), dir_(std::move(dir)), name_(std::move(name)), grid_(grid), local_(local) {
+  if (local_.nx < 1 || local_.ny < 1 || local_.x0 < 0 || local_.y0 < 0 ||
+      local_.x0 + local_.nx > grid_.nx || local_.y0 + local_.ny > grid_.ny) {
+    throw std::invalid_argument(fmt::format(
+        "Hdf5Fields: block [{}, {}) x [{}, {}) is empty or outside the {} x {} lattice",
+        local_.x0, local_.x0 + local_.nx, local_.y0, local_.y0 + local_.ny, grid_.nx, grid_.ny));
+  }
+}
+
+std::filesystem::path Hdf5Fields::write(long step, double time,
+                                        const std::vector<CellField>& fields,
+                                        const std::map<std::string, double>& attributes) {
+  int rank = 0;
+  MPI_Comm_rank(comm_, &rank);
+  const fs::path path = dir_ / fmt::format("{}_{:08d}.h5", name_, step);
+  const fs::path tmp = fs::path(path.string() + ".tmp");
+
+  std::string error;
+  for (const CellField& f : fields) {
+    if (f.name.empty() || f.components < 1 || !f.data) {
+      error = fmt::format("Hdf5Fields: field '{}' has no name, components or data ({})", f.name,
+                          path.string());
+    }
+  }
+  if (error.empty() && rank == 0) {
+    std::error_code ec;
+    fs::create_directories(dir_, ec);
+    if (ec) error = fmt::format("Hdf5Fields: cannot create {}: {}", dir_.string(), ec.message());
+  }
+  agree(comm_, error);
+
+  try {
+    Handle fapl(check(H5Pcreate(H5P_FILE_ACCESS), tmp, "H5Pcreate"), H5Pclose);
+    check(H5Pset_fapl_mpio(fapl.get(), comm_, MPI_INFO_NULL), tmp, "H5Pset_fapl_mpio");
+    Handle fileId(check(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), tmp,
+                        "H5Fcreate"),
+                  H5Fclose);
+    for (const CellField& f : fields) writeField(fileId.get(), f, grid_, local_, tmp);
+
+    const std::int64_t step64 = step;
+    const int nx = grid_.nx, ny = grid_.ny;
+    const hid_t root = fileId.get();
+    scalarAttribute(root, "step", H5T_STD_I64LE, H5T_NATIVE_INT64, &step64, tmp);
+    scalarAttribute(root, "time", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &time, tmp);
+    scalarAttribute(root, "dx", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &grid_.dx, tmp);
+    scalarAttribute(root, "nx", H5T_STD_I32LE, H5T_NATIVE_INT, &nx, tmp);
+    scalarAttribute(root, "ny", H5T_STD_I32LE, H5T_NATIVE_INT, &ny, tmp);
+    for (const auto& [key, value] : attributes) {
+      scalarAttribute(root, key, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &value, tmp);
+    }
+    check(fileId.close(), tmp, "H5Fclose");
+  } catch (const std::runtime_error& e) {
+    error = e.what();
+  }
+  // The file is closed on every rank here; on failure the partial file is removed.
+  int ok = error.empty() ? 1 : 0, allOk = 0;
+  MPI_Allreduce(&ok, &allOk, 1, MPI_INT, MPI_LAND, comm_);
+  if (!allOk) {
+    if (rank == 0) {
+      std::error_code ignore;
+      fs::remove(tmp, ignore);
+    }
+    agree(comm_, error);
+  }
+
+  if (rank == 0) {
+    std::error_code ec;
+    fs::rename(tmp, path, ec);
+    if (ec) error = fmt::format("Hdf5Fields: cannot rename {} to {}: {}", tmp.string(),
+                                path.string(), ec.message());
+  }
+  agree(comm_, error);
+  return path;
+}
+
+}  // namespace lbdem::io

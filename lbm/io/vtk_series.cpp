@@ -1,0 +1,236 @@
+// VtkSeries: VTK XML ImageData pieces (vtkXMLImageDataWriter), a hand-written .pvti index of
+// the pieces under MPI, and the .pvd collection that ParaView opens.
+//
+// Units: every field "<f>" is accompanied by a one-value vtkStringArray named "<f>_units" in
+// the FieldData of each .vti piece (vtkXMLPImageDataReader passes it on from the pieces).
+
+#include <algorithm>
+#include <cstring>
+#include <fstream>
+#include <stdexcept>
+#include <system_error>
+
+#include <fmt/format.h>
+
+#include <vtkCellData.h>
+#include <vtkDoubleArray.h>
+#include <vtkFieldData.h>
+#include <vtkImageData.h>
+#include <vtkNew.h>
+#include <vtkStringArray.h>
+#include <vtkXMLImageDataWriter.h>
+
+#include "field_output.h"
+
+namespace lbdem::io {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Throws on every rank when any rank reports failure (keeps collective calls in step).
+void agree(MPI_Comm comm, const std::string& localError) {
+  int ok = localError.empty() ? 1 : 0;
+  int allOk = 0;
+  MPI_Allreduce(&ok, &allOk, 1, MPI_INT, MPI_LAND, comm);
+  if (!allOk) {
+    throw std::runtime_error(localError.empty() ? "VtkSeries: output failed on another rank"
+                                                : localError);
+  }
+}
+
+// Escapes the characters that may not appear inside an XML attribute value.
+std::string xmlEscape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+// The temporary name a file is written under before it is renamed into place.
+fs::path tmpName(const fs::path& p) { return fs::path(p.string() + ".tmp"); }
+
+// Writes text to path atomically (temporary file, then rename); returns an error or "".
+std::string writeTextAtomic(const fs::path& path, const std::string& text) {
+  const fs::path tmp = tmpName(path);
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out << text;
+    out.close();
+    if (!out) return fmt::format("VtkSeries: cannot write {}", tmp.string());
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) return fmt::format("VtkSeries: cannot rename {} to {}: {}", tmp.string(), path.string(),
+                             ec.message());
+  return {};
+}
+
+// Whether this machine stores numbers little-endian (for the byte_order attribute).
+bool littleEndian() {
+  const unsigned one = 1;
+  unsigned char first = 0;
+  std::memcpy(&first, &one, 1);
+  return first == 1;
+}
+
+// Writes the local block as one .vti file (via a temporary name); returns an error or "".
+std::string writePiece(const fs::path& path, const GridGeometry& grid, const lbm::Box& box,
+                       const std::vector<CellField>& fields) {
+  vtkNew<vtkImageData> image;
+  image->SetExtent(box.x0, box.x0 + box.nx, box.y0, box.y0 + box.ny, 0, 0);
+  image->SetSpacing(grid.dx, grid.dx, grid.dx);
+  image->SetOrigin(0.0, 0.0, 0.0);
+  const vtkIdType cells = box.cells();
+  for (const CellField& f : fields) {
+    vtkNew<vtkDoubleArray> array;
+    array->SetName(f.name.c_str());
+    array->SetNumberOfComponents(f.components);
+    array->SetNumberOfTuples(cells);
+    std::copy(f.data, f.data + cells * f.components, array->GetPointer(0));
+    image->GetCellData()->AddArray(array);
+
+    vtkNew<vtkStringArray> units;
+    units->SetName((f.name + "_units").c_str());
+    units->InsertNextValue(f.units);
+    image->GetFieldData()->AddArray(units);
+  }
+
+  const fs::path tmp = tmpName(path);
+  vtkNew<vtkXMLImageDataWriter> writer;
+  writer->SetFileName(tmp.c_str());
+  writer->SetInputData(image);
+  writer->SetDataModeToAppended();
+  writer->EncodeAppendedDataOff();
+  writer->SetCompressorTypeToZLib();
+  writer->SetHeaderTypeToUInt64();
+  if (writer->Write() != 1 || writer->GetErrorCode() != 0) {
+    std::error_code ignore;
+    fs::remove(tmp, ignore);
+    return fmt::format("VtkSeries: vtkXMLImageDataWriter failed on {}", tmp.string());
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) return fmt::format("VtkSeries: cannot rename {} to {}: {}", tmp.string(), path.string(),
+                             ec.message());
+  return {};
+}
+
+// The text of a .pvti file that lists the pieces (extents as x0 x1 y0 y1, sources relative).
+std::string pvtiText(const GridGeometry& grid, const std::vector<CellField>& fields,
+                     const std::vector<int>& extents, const std::vector<std::string>& sources) {
+  const std::string dx = fmt::format("{}", grid.dx);  // shortest exact decimal
+  std::string s = fmt::format(
+      "<?xml version=\"1.0\"?>\n"
+      "<VTKFile type=\"PImageData\" version=\"1.0\" byte_order=\"{}\" header_type=\"UInt64\">\n"
+      "  <PImageData WholeExtent=\"0 {} 0 {} 0 0\" GhostLevel=\"0\" Origin=\"0 0 0\" "
+      "Spacing=\"{} {} {}\" Direction=\"1 0 0 0 1 0 0 0 1\">\n"
+      "    <PCellData>\n",
+      littleEndian() ? "LittleEndian" : "BigEndian", grid.nx, grid.ny, dx, dx, dx);
+  for (const CellField& f : fields) {
+    s += fmt::format(
+        "      <PDataArray type=\"Float64\" Name=\"{}\" NumberOfComponents=\"{}\"/>\n",
+        xmlEscape(f.name), f.components);
+  }
+  s += "    </PCellData>\n";
+  for (std::size_t r = 0; r < sources.size(); ++r) {
+    const int* e = &extents[4 * r];
+    s += fmt::format("    <Piece Extent=\"{} {} {} {} 0 0\" Source=\"{}\"/>\n", e[0], e[1], e[2],
+                     e[3], xmlEscape(sources[r]));
+  }
+  s += "  </PImageData>\n</VTKFile>\n";
+  return s;
+}
+
+// The text of the .pvd collection listing (time, file) entries.
+std::string pvdText(const std::vector<std::pair<double, std::string>>& entries) {
+  std::string s = fmt::format(
+      "<?xml version=\"1.0\"?>\n"
+      "<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"{}\">\n"
+      "  <Collection>\n",
+      littleEndian() ? "LittleEndian" : "BigEndian");
+  for (const auto& [time, file] : entries) {
+    s += fmt::format("    <DataSet timestep=\"{}\" group=\"\" part=\"0\" file=\"{}\"/>\n",
+                     time, xmlEscape(file));
+  }
+  s += "  </Collection>\n</VTKFile>\n";
+  return s;
+}
+
+// Checks the fields passed by the caller; returns an error or "".
+std::string checkFields(const std::vector<CellField>& fields) {
+  for (const CellField& f : fields) {
+    if (f.name.empty()) return "VtkSeries: a field has no name";
+    if (f.components < 1) return fmt::format("VtkSeries: field {} has no components", f.name);
+    if (!f.data) return fmt::format("VtkSeries: field {} has no data", f.name);
+  }
+  return {};
+}
+
+}  // namespace
+
+VtkSeries::VtkSeries(MPI_Comm comm, std::filesystem::path dir, std::string name,
+                     GridGeometry grid, lbm::Box local)
+    : comm_(comm), dir_(std::move(dir)), name_(std::move(name)), grid_(grid), local_(local) {
+  if (local_.nx < 1 || local_.ny < 1 || local_.x0 < 0 || local_.y0 < 0 ||
+      local_.x0 + local_.nx > grid_.nx || local_.y0 + local_.ny > grid_.ny) {
+    throw std::invalid_argument(fmt::format(
+        "VtkSeries: block [{}, {}) x [{}, {}) is empty or outside the {} x {} lattice", local_.x0,
+        local_.x0 + local_.nx, local_.y0, local_.y0 + local_.ny, grid_.nx, grid_.ny));
+  }
+}
+
+std::filesystem::path VtkSeries::pvdPath() const { return dir_ / (name_ + ".pvd"); }
+
+void VtkSeries::write(long step, double time, const std::vector<CellField>& fields) {
+  int rank = 0, size = 1;
+  MPI_Comm_rank(comm_, &rank);
+  MPI_Comm_size(comm_, &size);
+  const std::string stem = fmt::format("{}_{:08d}", name_, step);
+  const std::string file = size == 1 ? stem + ".vti" : stem + ".pvti";
+
+  std::string error = checkFields(fields);
+  if (error.empty() && rank == 0) {
+    std::error_code ec;
+    fs::create_directories(size == 1 ? dir_ : dir_ / stem, ec);
+    if (ec) error = fmt::format("VtkSeries: cannot create {}: {}", (dir_ / stem).string(),
+                                ec.message());
+  }
+  agree(comm_, error);
+
+  const std::string pieceFile =
+      size == 1 ? file : fmt::format("{}/piece_{}.vti", stem, rank);
+  agree(comm_, writePiece(dir_ / pieceFile, grid_, local_, fields));
+
+  // Every piece exists now (agree() is a barrier); rank 0 writes the index files.
+  const int extent[4] = {local_.x0, local_.x0 + local_.nx, local_.y0, local_.y0 + local_.ny};
+  std::vector<int> extents(rank == 0 ? 4 * size : 0);
+  MPI_Gather(extent, 4, MPI_INT, extents.data(), 4, MPI_INT, 0, comm_);
+
+  auto entry = std::find_if(entries_.begin(), entries_.end(),
+                            [&](const auto& e) { return e.second == file; });
+  if (entry != entries_.end()) {
+    entry->first = time;
+  } else {
+    entries_.emplace_back(time, file);
+  }
+
+  if (rank == 0) {
+    if (size > 1) {
+      std::vector<std::string> sources;
+      for (int r = 0; r < size; ++r) sources.push_back(fmt::format("{}/piece_{}.vti", stem, r));
+      error = writeTextAtomic(dir_ / file, pvtiText(grid_, fields, extents, sources));
+    }
+    if (error.empty()) error = writeTextAtomic(pvdPath(), pvdText(entries_));
+  }
+  agree(comm_, error);
+}
+
+}  // namespace lbdem::io

@@ -1,0 +1,113 @@
+#include "units.h"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "d2q9.h"
+
+namespace lbdem::lbm {
+
+namespace {
+
+void requirePositive(const char* key, double v) {
+  if (!(v > 0.0) || !std::isfinite(v)) {
+    throw UnitsError(fmt::format("{} = {} must be a positive number", key, v));
+  }
+}
+
+void requireTau(double tau) {
+  if (!(tau > 0.5) || !std::isfinite(tau)) {
+    throw UnitsError(fmt::format(
+        "fluid.tau = {} must be greater than 0.5 (tau = 1/2 is zero viscosity; below it the "
+        "viscosity is negative and the scheme unstable)",
+        tau));
+  }
+}
+
+}  // namespace
+
+double Units::nuLattice() const { return d2q9::cs2 * (tau_ - 0.5); }
+
+Units Units::fromInput(const UnitsInput& in) {
+  requirePositive("lattice.dx", in.dx);
+  requirePositive("fluid.rho", in.rho);
+  const int given = int(in.nu.has_value()) + int(in.dt.has_value()) + int(in.tau.has_value());
+  if (given < 2) {
+    throw UnitsError(
+        "two of fluid.nu, fluid.dt and fluid.tau are needed to define the time scale; the third "
+        "follows from nu = (tau - 1/2) dx^2 / (3 dt)");
+  }
+  if (in.nu) requirePositive("fluid.nu", *in.nu);
+  if (in.dt) requirePositive("fluid.dt", *in.dt);
+  if (in.tau) requireTau(*in.tau);
+
+  Units u;
+  u.dx_ = in.dx;
+  u.rho_ = in.rho;
+  const double dx2 = in.dx * in.dx;
+  auto nuFrom = [&](double dt, double tau) { return d2q9::cs2 * (tau - 0.5) * dx2 / dt; };
+  auto dtFrom = [&](double nu, double tau) { return d2q9::cs2 * (tau - 0.5) * dx2 / nu; };
+  auto tauFrom = [&](double nu, double dt) { return 0.5 + nu * dt / (d2q9::cs2 * dx2); };
+
+  if (given == 3) {
+    const double tauImplied = tauFrom(*in.nu, *in.dt);
+    if (std::abs(tauImplied - *in.tau) > 1e-6 * *in.tau) {
+      throw UnitsError(fmt::format(
+          "fluid.nu = {:g} m^2/s, fluid.dt = {:g} s and fluid.tau = {:g} conflict at "
+          "lattice.dx = {:g} m (nu = (tau - 1/2) dx^2 / (3 dt)): nu and dt imply tau = {:.6g}; "
+          "nu and tau imply dt = {:.6g} s; dt and tau imply nu = {:.6g} m^2/s. Give only two "
+          "of them.",
+          *in.nu, *in.dt, *in.tau, in.dx, tauImplied, dtFrom(*in.nu, *in.tau),
+          nuFrom(*in.dt, *in.tau)));
+    }
+    u.nu_ = *in.nu;
+    u.dt_ = *in.dt;
+    u.tau_ = *in.tau;
+    u.derived_ = "none";
+  } else if (!in.tau) {
+    u.nu_ = *in.nu;
+    u.dt_ = *in.dt;
+    u.tau_ = tauFrom(u.nu_, u.dt_);
+    requireTau(u.tau_);
+    u.derived_ = "tau";
+  } else if (!in.dt) {
+    u.nu_ = *in.nu;
+    u.tau_ = *in.tau;
+    u.dt_ = dtFrom(u.nu_, u.tau_);
+    u.derived_ = "dt";
+  } else {
+    u.dt_ = *in.dt;
+    u.tau_ = *in.tau;
+    u.nu_ = nuFrom(u.dt_, u.tau_);
+    u.derived_ = "nu";
+  }
+  return u;
+}
+
+double Units::pressureToSI(double rhoLattice) const {
+  const double c = latticeSpeed();
+  return d2q9::cs2 * (rhoLattice - 1.0) * rho_ * c * c;
+}
+
+double Units::pressureToLatticeDensity(double pascal) const {
+  const double c = latticeSpeed();
+  return 1.0 + pascal / (d2q9::cs2 * rho_ * c * c);
+}
+
+double Units::mach(double speedSI) const {
+  return velocityToLattice(speedSI) / std::sqrt(d2q9::cs2);
+}
+
+std::string Units::describe() const {
+  return fmt::format(
+      "units: dx = {:.6g} m, dt = {:.6g} s, tau = {:.6g}, nu = {:.6g} m^2/s, rho = {:.6g} kg/m^3 "
+      "({} derived)\n"
+      "       lattice speed C = dx/dt = {:.6g} m/s, c_s = {:.6g} m/s, nu_lattice = {:.6g}\n"
+      "       1 lattice velocity = {:.6g} m/s, 1 lattice force = {:.6g} N/m per unit depth, "
+      "lattice density 1 + 1e-3 = {:.6g} Pa gauge",
+      dx_, dt_, tau_, nu_, rho_, derived_, latticeSpeed(), latticeSpeed() * std::sqrt(d2q9::cs2),
+      nuLattice(), velocityToSI(1.0), forcePerDepthToSI(1.0), pressureToSI(1.001));
+}
+
+}  // namespace lbdem::lbm

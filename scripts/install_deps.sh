@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# Installs every Debian package lbdem needs to build, test and post-process.
+# Idempotent: packages already present are skipped, and apt is called only when one is missing.
+set -euo pipefail
+
+packages=(
+  # toolchain
+  build-essential cmake pkg-config
+  # DEM engine, used as a library
+  liggghts libliggghts-dev
+  # parallelism and numerics
+  openmpi-bin libopenmpi-dev libeigen3-dev
+  # output
+  libhdf5-openmpi-dev libvtk9-dev
+  # case files, command line, logging, JSON
+  libtomlplusplus-dev libcli11-dev libfmt-dev libspdlog-dev nlohmann-json3-dev
+  # tests and benchmarks
+  libgtest-dev libgmock-dev libbenchmark-dev
+  # post-processing scripts (run with /usr/bin/python3)
+  python3 python3-numpy python3-h5py
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install_deps: all ${#packages[@]} packages present"
+  exit 0
+fi
+
+echo "install_deps: installing ${missing[*]}"
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

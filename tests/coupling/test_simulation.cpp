@@ -1,0 +1,110 @@
+// The SI path end to end: a case in SI units runs through the units, the boundaries and the
+// summary, and gives the analytic plane Poiseuille flow between walls a distance H apart,
+// driven by a pressure drop dp over the length L between the Zou-He nodes:
+//   u_max = dp / L * H^2 / (8 rho nu),  flux per unit depth q = (2/3) u_max H.
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "case_config.h"
+#include "simulation.h"
+
+using namespace lbdem::coupling;
+namespace fs = std::filesystem;
+
+namespace {
+
+const char* channel = R"(
+[domain]
+dx = 1e-4            # m
+width = 4e-3         # 40 nodes
+height = 1e-3        # 10 nodes
+[fluid]
+rho = 1000.0
+nu = 1e-6
+tau = 0.8
+collision = "trt"    # Lambda = 3/16: bounce-back Poiseuille without wall-slip error
+[boundary.left]
+type = "pressure"
+pressure = 0.005     # Pa: a lattice density drop of 1.5e-3
+[boundary.right]
+type = "pressure"
+pressure = 0.0
+[run]
+max_steps = 200000
+steady_tolerance = 1e-10
+[output]
+vtk = false
+hdf5 = false
+)";
+
+fs::path scratch(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / ("lbdem_test_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(p);
+  return p;
+}
+
+}  // namespace
+
+TEST(Simulation, PressureDrivenChannelInSIUnits) {
+  const CaseConfig config = parseCase(channel, "channel.toml");
+  Simulation sim(config, MPI_COMM_SELF);
+  RunOptions o;
+  o.outDir = scratch("channel");
+  o.quiet = true;
+  const RunResult r = sim.run(o);
+  ASSERT_TRUE(r.converged);
+
+  const double dp = 0.005, length = 39 * 1e-4, h = 1e-3, rho = 1000.0, nu = 1e-6;
+  const double umax = dp / length * h * h / (8.0 * rho * nu);
+  // Nodes sit at cell centres: the fastest node is half a cell from the midline,
+  // u = umax (1 - (dx/h)^2) at 10 nodes across.
+  const double fastestNode = umax * (1.0 - 0.01);
+  // What is left is compressibility: the density falls by 1.5e-3 along the channel, and the
+  // fastest node (at the outlet, where the density is lowest) is faster by about half that.
+  EXPECT_NEAR(r.maxSpeed / fastestNode, 1.0, 1.5e-3);
+
+  // Flux per unit depth: the midpoint sum of the parabola over 10 nodes is (2/3) umax h
+  // (1 + (dx/h)^2 / 2): the midpoint rule overshoots a concave parabola by 0.5 % here.
+  const double q = 2.0 / 3.0 * umax * h * (1.0 + 0.005);
+  EXPECT_NEAR(-r.outwardFlux[0] / q, 1.0, 1.5e-3);
+  EXPECT_NEAR(r.outwardFlux[1] / q, 1.0, 1.5e-3);
+  // Steady mass balance: the volume fluxes differ by the density ratio of the two sides.
+  const double rhoIn = sim.units().pressureToLatticeDensity(dp), rhoOut = 1.0;
+  EXPECT_NEAR(r.outwardFlux[1] / -r.outwardFlux[0], rhoIn / rhoOut, 1e-7);
+
+  std::ifstream in(o.outDir / "summary.json");
+  const auto summary = nlohmann::json::parse(in);
+  EXPECT_TRUE(summary["converged"].get<bool>());
+  EXPECT_NEAR(summary["max_speed_m_per_s"].get<double>(), r.maxSpeed, 1e-15);
+  EXPECT_NEAR(summary["units"]["dt_s"].get<double>(), (0.3 / 3.0) * 1e-8 / 1e-6, 1e-15);
+  EXPECT_EQ(summary["units"]["derived"].get<std::string>(), "dt");
+  EXPECT_NEAR(summary["inlet_flux_m2_per_s"].get<double>(), -r.outwardFlux[0], 1e-15);
+  fs::remove_all(o.outDir);
+}
+
+TEST(Simulation, RefusesAnEarlierRunUnlessOverwriting) {
+  CaseConfig config = parseCase(channel, "channel.toml", {"run.max_steps=10"});
+  RunOptions o;
+  o.outDir = scratch("overwrite");
+  o.quiet = true;
+  {
+    Simulation sim(config, MPI_COMM_SELF);
+    sim.run(o);
+  }
+  Simulation again(config, MPI_COMM_SELF);
+  EXPECT_THROW(again.run(o), InputError);
+  o.overwrite = true;
+  EXPECT_NO_THROW(again.run(o));
+  fs::remove_all(o.outDir);
+}
+
+TEST(Simulation, RefusesALatticeSpeedAboveThreeTenths) {
+  // 1 m/s at dx = 1e-4 m, dt = 3e-3 s... C = dx/dt; here dt = 1e-3 s, C = 0.1 m/s: 0.04 m/s is 0.4.
+  EXPECT_THROW(Simulation(parseCase(channel, "channel.toml",
+                                    {"boundary.left.type=velocity", "boundary.left.velocity=[0.04, 0]"}),
+                          MPI_COMM_SELF),
+               InputError);
+}

@@ -1,0 +1,20 @@
+# Tests of the field output (VTK series and parallel HDF5), on 1 and on 2 ranks.
+add_executable(test_field_output test_field_output.cpp)
+target_link_libraries(test_field_output PRIVATE lbdem_io GTest::gtest ${VTK_LIBRARIES})
+if(TARGET HDF5::HDF5)
+  target_link_libraries(test_field_output PRIVATE HDF5::HDF5)
+else()
+  target_include_directories(test_field_output PRIVATE ${HDF5_C_INCLUDE_DIRS})
+  target_link_libraries(test_field_output PRIVATE ${HDF5_C_LIBRARIES})
+endif()
+vtk_module_autoinit(TARGETS test_field_output MODULES ${VTK_LIBRARIES})
+
+set(_lbdem_io_mpi_env "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+add_test(NAME io.field_output COMMAND test_field_output)
+add_test(NAME io.field_output_mpi2
+  COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --oversubscribe ${MPIEXEC_PREFLAGS}
+          $<TARGET_FILE:test_field_output> ${MPIEXEC_POSTFLAGS})
+set_tests_properties(io.field_output io.field_output_mpi2 PROPERTIES
+  LABELS unit
+  ENVIRONMENT "${_lbdem_io_mpi_env}")
+set_tests_properties(io.field_output_mpi2 PROPERTIES PROCESSORS 2)

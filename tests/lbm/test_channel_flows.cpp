@@ -1,0 +1,210 @@
+// Analytic channel flows with half-way bounce-back walls at y = 0 and y = H = ny (node j at
+// y = j + 1/2, lattice units):
+//   Poiseuille by body force F:  u(y) = F / (2 rho nu) y (H - y)
+//   Poiseuille by pressure drop: the same with F = -dp/dx, dp = c_s^2 (rho_out - rho_in) over the
+//                                (nx - 1) links between the two Zou-He node columns
+//   Couette, top wall at U:      u(y) = U y / H (exact on the lattice: linear profiles carry no
+//                                bounce-back slip error)
+// Accuracy is checked by the convergence order over three resolutions in diffusive scaling
+// (tau fixed, the physical problem fixed), where BGK's bounce-back error is O(dx^2) (He, Zou,
+// Luo & Dembo 1997); and by TRT with Lambda = 3/16, for which bounce-back Poiseuille is exact
+// (Ginzburg & d'Humieres 2003).
+#include <cmath>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "fluid_solver.h"
+
+using namespace lbdem::lbm;
+
+namespace {
+
+struct ColumnProfile {
+  std::vector<double> u;  // ux along y at one column
+};
+
+// Runs to steady state (relative change of ux at the column below 1e-12 over 100 steps).
+ColumnProfile runToSteady(FluidSolver& solver, int column, long maxSteps) {
+  MacroscopicFields m;
+  std::vector<double> last;
+  for (long s = 0; s < maxSteps; s += 100) {
+    for (int k = 0; k < 100; ++k) solver.step();
+    solver.computeMoments(m);
+    std::vector<double> u(m.ny);
+    double change = 0, norm = 0;
+    for (int y = 0; y < m.ny; ++y) {
+      u[y] = m.ux[m.at(column, y)];
+      if (!last.empty()) change += (u[y] - last[y]) * (u[y] - last[y]);
+      norm += u[y] * u[y];
+    }
+    if (!last.empty() && std::sqrt(change / norm) < 1e-12) return {u};
+    last = u;
+  }
+  ADD_FAILURE() << "no steady state within " << maxSteps << " steps";
+  return {last};
+}
+
+double relativeL2(const std::vector<double>& u, const std::vector<double>& exact) {
+  double e = 0, n = 0;
+  for (std::size_t k = 0; k < u.size(); ++k) {
+    e += (u[k] - exact[k]) * (u[k] - exact[k]);
+    n += exact[k] * exact[k];
+  }
+  return std::sqrt(e / n);
+}
+
+std::vector<double> parabola(int ny, double peak) {
+  std::vector<double> u(ny);
+  for (int j = 0; j < ny; ++j) {
+    const double y = j + 0.5;
+    u[j] = 4.0 * peak * y * (ny - y) / (double(ny) * ny);
+  }
+  return u;
+}
+
+SideConditions channel(BoundaryType x) {
+  SideConditions s;
+  s[int(Side::Left)].type = x;
+  s[int(Side::Right)].type = x;
+  return s;  // bottom and top stay resting walls
+}
+
+// Body-force Poiseuille at ny nodes across: the error against the parabola. Diffusive
+// scaling: the peak velocity is 0.05 * 16 / ny in lattice units.
+double bodyForcePoiseuilleError(int ny, CollisionModel model, double tau) {
+  const double nu = (tau - 0.5) / 3.0;
+  const double peak = 0.05 * 16.0 / ny;
+  FluidParameters p;
+  p.collision = model;
+  p.tau = tau;
+  p.force = {8.0 * nu * peak / (double(ny) * ny), 0.0};
+  p.sides = channel(BoundaryType::Periodic);
+  Decomposition d(MPI_COMM_SELF, 4, ny, {true, false});
+  FluidSolver solver(d, p);
+  const ColumnProfile u = runToSteady(solver, 1, 400L * ny * ny);
+  return relativeL2(u.u, parabola(ny, peak));
+}
+
+double order(double coarse, double fine) { return std::log2(coarse / fine); }
+
+}  // namespace
+
+TEST(PoiseuilleBodyForce, BgkConvergesAtSecondOrder) {
+  const double tau = 0.8;
+  const double e16 = bodyForcePoiseuilleError(16, CollisionModel::Bgk, tau);
+  const double e32 = bodyForcePoiseuilleError(32, CollisionModel::Bgk, tau);
+  const double e64 = bodyForcePoiseuilleError(64, CollisionModel::Bgk, tau);
+  RecordProperty("error_16", std::to_string(e16));
+  RecordProperty("error_64", std::to_string(e64));
+  std::printf("BGK body-force Poiseuille, tau = %.2f: L2 errors %.3e %.3e %.3e, orders %.3f %.3f\n",
+              tau, e16, e32, e64, order(e16, e32), order(e32, e64));
+  // Second order: each halving of dx divides the error by 4 (order 2 +- 0.1).
+  EXPECT_NEAR(order(e16, e32), 2.0, 0.1);
+  EXPECT_NEAR(order(e32, e64), 2.0, 0.1);
+  // And the error is that of a wall offset of order dx^2: below 1 % at 16 nodes.
+  EXPECT_LT(e16, 1e-2);
+}
+
+TEST(PoiseuilleBodyForce, TrtWithMagicThreeSixteenthsIsExact) {
+  // Exact whatever tau: the bounce-back wall sits mid-link for Lambda = 3/16. Round-off over
+  // the steady-state iterations leaves about 1e-12.
+  for (double tau : {0.6, 0.8, 1.5}) {
+    EXPECT_LT(bodyForcePoiseuilleError(16, CollisionModel::Trt, tau), 1e-10) << "tau " << tau;
+  }
+}
+
+namespace {
+
+// Pressure-driven Poiseuille through Zou-He density nodes on the left and right, nx = 2 ny.
+// Diffusive scaling: the density drop falls as 1/ny^2 and the peak lattice speed as 1/ny
+// (0.017 at ny = 16), so the compressibility error, of order Ma^2 = 3 u_max^2, is O(dx^2) as
+// well. Compared at the middle column.
+double pressurePoiseuilleError(int ny, double tau) {
+  const int nx = 2 * ny;
+  const double nu = (tau - 0.5) / 3.0;
+  const double drop = 0.005 * (16.0 / ny) * (16.0 / ny);
+  FluidParameters p;
+  p.tau = tau;
+  p.sides = channel(BoundaryType::Pressure);
+  p.sides[int(Side::Left)].density = 1.0 + 0.5 * drop;
+  p.sides[int(Side::Right)].density = 1.0 - 0.5 * drop;
+  Decomposition d(MPI_COMM_SELF, nx, ny, {false, false});
+  FluidSolver solver(d, p);
+  const ColumnProfile u = runToSteady(solver, nx / 2, 400L * nx * nx);
+  const double gradient = (1.0 / 3.0) * drop / (nx - 1);
+  const double peak = gradient * double(ny) * ny / (8.0 * nu);
+  return relativeL2(u.u, parabola(ny, peak));
+}
+
+}  // namespace
+
+TEST(PoiseuillePressure, ZouHeBgkConvergesAtSecondOrder) {
+  const double tau = 0.8;
+  const double e8 = pressurePoiseuilleError(8, tau);
+  const double e16 = pressurePoiseuilleError(16, tau);
+  const double e32 = pressurePoiseuilleError(32, tau);
+  std::printf("BGK Zou-He pressure Poiseuille, tau = %.2f: L2 errors %.3e %.3e %.3e, orders %.3f %.3f\n",
+              tau, e8, e16, e32, order(e8, e16), order(e16, e32));
+  EXPECT_GT(order(e8, e16), 1.8);
+  EXPECT_GT(order(e16, e32), 1.8);
+  // At 32 nodes: BGK's bounce-back slip (7e-4, the body-force test's error at 32 nodes) plus
+  // the compressibility error 3 u_max^2 ~ 2e-4.
+  EXPECT_LT(e32, 1.5e-3);
+}
+
+TEST(Couette, MovingTopWallGivesTheLinearProfile) {
+  const int ny = 20;
+  const double u0 = 0.05;
+  for (CollisionModel model : {CollisionModel::Bgk, CollisionModel::Trt}) {
+    FluidParameters p;
+    p.collision = model;
+    p.tau = 0.9;
+    p.sides = channel(BoundaryType::Periodic);
+    p.sides[int(Side::Top)].velocity = {u0, 0.0};
+    Decomposition d(MPI_COMM_SELF, 4, ny, {true, false});
+    FluidSolver solver(d, p);
+    const ColumnProfile u = runToSteady(solver, 2, 200000);
+    double worst = 0;
+    for (int j = 0; j < ny; ++j) worst = std::max(worst, std::abs(u.u[j] - u0 * (j + 0.5) / ny));
+    // Exact up to the steady-state stop (1e-12 relative change per 100 steps).
+    EXPECT_LT(worst / u0, 1e-9) << (model == CollisionModel::Bgk ? "BGK" : "TRT");
+  }
+}
+
+TEST(VelocityInlet, ParabolicInletIsCarriedDownstreamAndMassIsConserved) {
+  // Zou-He parabolic inlet on the left, Zou-He pressure outlet on the right: the inlet nodes
+  // take the prescribed velocity, the steady flow downstream is the inlet's parabola, and the
+  // mass flux in equals the mass flux out.
+  const int ny = 16, nx = 48;
+  const double peak = 0.01;
+  FluidParameters p;
+  p.collision = CollisionModel::Trt;
+  p.tau = 0.8;
+  p.sides = channel(BoundaryType::Pressure);
+  p.sides[int(Side::Left)].type = BoundaryType::Velocity;
+  p.sides[int(Side::Left)].velocity = {peak, 0.0};
+  p.sides[int(Side::Left)].profile = lbdem::lbm::Profile::Parabolic;
+  Decomposition d(MPI_COMM_SELF, nx, ny, {false, false});
+  FluidSolver solver(d, p);
+  const ColumnProfile mid = runToSteady(solver, nx / 2, 400000);
+  MacroscopicFields m;
+  solver.computeMoments(m);
+  const std::vector<double> inlet = parabola(ny, peak);
+  double in = 0, out = 0, sumMid = 0, sumInlet = 0;
+  for (int y = 0; y < ny; ++y) {
+    EXPECT_NEAR(m.ux[m.at(0, y)], inlet[y], 1e-12 * peak);
+    EXPECT_NEAR(m.uy[m.at(0, y)], 0.0, 1e-12 * peak);
+    in += m.rho[m.at(0, y)] * m.ux[m.at(0, y)];
+    out += m.rho[m.at(nx - 1, y)] * m.ux[m.at(nx - 1, y)];
+    sumMid += mid.u[y];
+    sumInlet += inlet[y];
+  }
+  EXPECT_NEAR(out / in, 1.0, 1e-9);
+  // Shape: TRT with Lambda = 3/16 carries a parabola exactly; what is left is the change of
+  // density along the channel (0.4 % here), which scales the profile but keeps its shape.
+  std::vector<double> scaled(ny);
+  for (int y = 0; y < ny; ++y) scaled[y] = mid.u[y] * sumInlet / sumMid;
+  EXPECT_LT(relativeL2(scaled, inlet), 1e-4);
+  EXPECT_NEAR(sumMid / sumInlet, 1.0, 1e-2);
+}
