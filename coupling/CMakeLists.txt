@@ -2,6 +2,8 @@
 # interface and its LIGGGHTS implementation (the only code that includes LIGGGHTS headers).
 add_library(lbdem_coupling
   case_config.cpp
+  particle_file.cpp
+  prescribed_engine.cpp
   simulation.cpp
 )
 target_include_directories(lbdem_coupling PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -12,3 +14,7 @@ target_link_libraries(lbdem_coupling
 add_executable(lbdem main.cpp)
 target_link_libraries(lbdem PRIVATE lbdem_coupling CLI11::CLI11 fmt::fmt)
 set_target_properties(lbdem PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+# The LIGGGHTS engine: LIGGGHTS' headers stay private to liggghts_engine.cpp.
+target_sources(lbdem_coupling PRIVATE liggghts_engine.cpp)
+target_link_libraries(lbdem_coupling PRIVATE LIGGGHTS::LIGGGHTS)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -302,6 +303,25 @@ CaseConfig readCase(const toml::table& root, const std::string& file) {
     }
   }
   {
+    TableReader t = top.sub("particles");
+    if (const toml::node* n = t.node("file")) {
+      if (!n->is_string() || n->as_string()->get().empty()) t.fail("file", "expected the path of a particle file (CSV)");
+      c.particles.file = n->as_string()->get();
+      namespace fs = std::filesystem;
+      if (fs::path(c.particles.file).is_relative()) {
+        c.particles.file = fs::absolute(fs::path(file).parent_path() / c.particles.file).lexically_normal().string();
+      }
+    }
+    c.particles.motion = t.choice("motion", {"fixed", "prescribed"}).value_or(c.particles.motion);
+    c.particles.hydraulicRadiusRatio = t.number("hydraulic_radius_ratio", c.particles.hydraulicRadiusRatio);
+    if (!(c.particles.hydraulicRadiusRatio > 0.0 && c.particles.hydraulicRadiusRatio <= 1.0)) {
+      t.fail("hydraulic_radius_ratio", fmt::format("{} must be in (0, 1] (Table 1: 0.8)", c.particles.hydraulicRadiusRatio));
+    }
+    c.particles.solidOperator = t.choice("solid_operator", {"noble_torczynski", "superposition"}).value_or(c.particles.solidOperator);
+    c.particles.weighting = t.choice("weighting", {"tau", "fraction"}).value_or(c.particles.weighting);
+    t.finish();
+  }
+  {
     TableReader t = top.sub("run");
     c.run.endTime = t.number("end_time");
     if (c.run.endTime && !(*c.run.endTime > 0.0)) t.fail("end_time", "must be positive (seconds)");
@@ -381,11 +401,17 @@ std::string toToml(const CaseConfig& c) {
   if (c.run.steadyWindow) run.insert("steady_window", *c.run.steadyWindow);
   toml::table output{{"vtk", c.output.vtk}, {"hdf5", c.output.hdf5}};
   if (c.output.interval) output.insert("interval", *c.output.interval);
+  toml::table particles{{"motion", c.particles.motion},
+                        {"hydraulic_radius_ratio", c.particles.hydraulicRadiusRatio},
+                        {"solid_operator", c.particles.solidOperator},
+                        {"weighting", c.particles.weighting}};
+  if (!c.particles.file.empty()) particles.insert("file", c.particles.file);
   toml::table root{
       {"domain", toml::table{{"dx", c.domain.dx}, {"width", c.domain.width}, {"height", c.domain.height},
                              {"depth", c.domain.depth}}},
       {"fluid", fluid},
       {"boundary", boundary},
+      {"particles", particles},
       {"run", run},
       {"output", output},
       {"parallel", toml::table{{"grid", arr(c.parallel.grid)}}},

@@ -52,6 +52,14 @@ struct CaseConfig {
 
   std::array<SideConfig, 4> sides;  // left, right, bottom, top
 
+  struct Particles {
+    std::string file;                  // particle file (CSV); relative to the case file's folder
+    std::string motion = "fixed";      // "fixed" or "prescribed" (moving with their velocities)
+    double hydraulicRadiusRatio = 0.8; // R_h: the fluid sees a disk of R_h times the contact radius
+    std::string solidOperator = "noble_torczynski";  // or "superposition" (Holdych et al. 2004)
+    std::string weighting = "tau";     // "tau" (paper eq. 11) or "fraction" (B = eps)
+  } particles;
+
   struct Run {
     std::optional<double> endTime;       // [s]
     long maxSteps = 1000000;             // hard cap on time steps

@@ -11,6 +11,8 @@
 #include <nlohmann/json.hpp>
 
 #include "field_output.h"
+#include "particle_file.h"
+#include "particle_output.h"
 
 namespace lbdem::coupling {
 
@@ -116,6 +118,76 @@ Simulation::Simulation(const CaseConfig& config, MPI_Comm comm)
 
   solver_ = std::make_unique<lbm::FluidSolver>(*decomposition_, p);
   initialise();
+  setUpParticles();
+}
+
+void Simulation::setUpParticles() {
+  if (config_.particles.file.empty()) return;
+  const std::string& file = config_.particles.file;
+  std::vector<Particle> particles = readParticleFile(file);
+  const double w = config_.domain.width, h = config_.domain.height, dx = config_.domain.dx;
+  const bool periodicX = config_.sides[0].type == "periodic", periodicY = config_.sides[2].type == "periodic";
+  const double rh = config_.particles.hydraulicRadiusRatio;
+  for (const Particle& q : particles) {
+    const std::string where = fmt::format("particle {}", q.id);
+    if (q.x < 0 || q.x > w || q.y < 0 || q.y > h) {
+      throw InputError(file, where, fmt::format("centre ({}, {}) m lies outside the domain [0, {}] x [0, {}] m", q.x, q.y, w, h));
+    }
+    if ((!periodicX && (q.x - q.radius < 0 || q.x + q.radius > w)) ||
+        (!periodicY && (q.y - q.radius < 0 || q.y + q.radius > h))) {
+      throw InputError(file, where, fmt::format("the disk at ({}, {}) m of radius {} m overlaps a wall of the domain", q.x, q.y, q.radius));
+    }
+    if (2.0 * rh * q.radius < 2.0 * dx) {
+      throw InputError(file, where, fmt::format(
+          "the fluid sees a disk of diameter {:.4g} m (R_h = {} times the radius {} m), under 2 lattice cells of {} m; "
+          "refine domain.dx", 2.0 * rh * q.radius, rh, q.radius, dx));
+    }
+    if (config_.particles.motion == "prescribed") {
+      const double lu = units_.velocityToLattice(std::hypot(q.vx, q.vy) + std::abs(q.omega) * q.radius);
+      if (lu > 0.3) {
+        throw InputError(file, where, fmt::format("its surface speed is {:.3g} in lattice units, above 0.3", lu));
+      }
+    }
+  }
+  engine_ = std::make_unique<PrescribedEngine>(std::move(particles), units_.dt(),
+                                               config_.particles.motion == "prescribed");
+  solids_ = std::make_unique<lbm::SolidField>(*decomposition_, solver_->lattice());
+  lbm::ImmersedBoundaryParameters ib;
+  ib.solidOperator = config_.particles.solidOperator == "superposition" ? lbm::SolidOperator::Superposition
+                                                                         : lbm::SolidOperator::NobleTorczynski;
+  ib.weighting = config_.particles.weighting == "fraction" ? lbm::SolidWeighting::Fraction
+                                                           : lbm::SolidWeighting::TauDependent;
+  mapParticles();
+  solver_->setSolids(solids_.get(), ib);
+}
+
+void Simulation::mapParticles() {
+  particles_ = engine_->particles();
+  const double dx = config_.domain.dx, rh = config_.particles.hydraulicRadiusRatio;
+  disks_.resize(particles_.size());
+  for (std::size_t k = 0; k < particles_.size(); ++k) {
+    const Particle& q = particles_[k];
+    disks_[k] = {q.x / dx, q.y / dx, rh * q.radius / dx, units_.velocityToLattice(q.vx),
+                 units_.velocityToLattice(q.vy), q.omega * units_.dt()};
+  }
+  solids_->build(disks_);
+}
+
+std::vector<HydrodynamicLoad> Simulation::hydrodynamicLoads() const {
+  const auto& local = solver_->diskLoads();
+  std::vector<double> sums(3 * particles_.size(), 0.0);
+  for (std::size_t k = 0; k < local.size() && k < particles_.size(); ++k) {
+    sums[3 * k] = local[k].fx;
+    sums[3 * k + 1] = local[k].fy;
+    sums[3 * k + 2] = local[k].torque;
+  }
+  MPI_Allreduce(MPI_IN_PLACE, sums.data(), int(sums.size()), MPI_DOUBLE, MPI_SUM, decomposition_->comm());
+  std::vector<HydrodynamicLoad> loads(particles_.size());
+  for (std::size_t k = 0; k < loads.size(); ++k) {
+    loads[k] = {units_.forcePerDepthToSI(sums[3 * k]), units_.forcePerDepthToSI(sums[3 * k + 1]),
+                units_.torquePerDepthToSI(sums[3 * k + 2])};
+  }
+  return loads;
 }
 
 // Equilibrium at the initial velocity. Between two opposite pressure sides the density starts
@@ -196,7 +268,9 @@ void Simulation::prepareOutputDir(const RunOptions& o) const {
       if (error.empty() && o.overwrite) {
         for (const auto& entry : fs::directory_iterator(o.outDir)) {
           const std::string n = entry.path().filename().string();
-          if (n.rfind("fields", 0) == 0 || n == "summary.json") fs::remove_all(entry.path(), ec);
+          if (n.rfind("fields", 0) == 0 || n.rfind("particles", 0) == 0 || n == "summary.json") {
+        fs::remove_all(entry.path(), ec);
+      }
         }
       }
     }
@@ -231,10 +305,15 @@ RunResult Simulation::run(const RunOptions& options) {
   const double nodes = double(config_.domain.nx) * config_.domain.ny;
 
   lbm::MacroscopicFields m, previous;
-  std::vector<double> velocity, speed, pressure, density;
+  std::vector<double> velocity, speed, pressure, density, solid;
+  std::unique_ptr<io::ParticleSeries> particleSeries;
+  if (root && engine_ && config_.output.vtk) {
+    particleSeries = std::make_unique<io::ParticleSeries>(options.outDir, "particles");
+  }
   auto writeFields = [&](long step) {
     solver_->computeMoments(m);
     const std::size_t n = m.rho.size();
+    solid = solids_ ? solids_->fractionField() : std::vector<double>(n, 0.0);
     velocity.resize(3 * n);
     speed.resize(n);
     pressure.resize(n);
@@ -251,8 +330,21 @@ RunResult Simulation::run(const RunOptions& options) {
     const std::vector<io::CellField> fields = {{"velocity", 3, velocity.data(), "m/s"},
                                                {"speed", 1, speed.data(), "m/s"},
                                                {"pressure", 1, pressure.data(), "Pa (gauge)"},
-                                               {"density", 1, density.data(), "kg/m^3"}};
+                                               {"density", 1, density.data(), "kg/m^3"},
+                                               {"solid_fraction", 1, solid.data(), "1"}};
     if (vtk) vtk->write(step, step * dt, fields);
+    if (engine_) {
+      const auto loads = hydrodynamicLoads();
+      if (particleSeries) {
+        std::vector<io::ParticleRow> rows;
+        for (std::size_t k = 0; k < particles_.size(); ++k) {
+          const Particle& q = particles_[k];
+          rows.push_back({q.id, q.x, q.y, q.radius, q.radius * config_.particles.hydraulicRadiusRatio, q.vx, q.vy,
+                          q.omega, loads[k].fx, loads[k].fy, loads[k].torque});
+        }
+        particleSeries->write(step, step * dt, rows);
+      }
+    }
     if (hdf5) hdf5->write(step, step * dt, fields, {{"dt", dt}, {"tau", units_.tau()}, {"nu", units_.nu()}});
   };
 
@@ -289,6 +381,10 @@ RunResult Simulation::run(const RunOptions& options) {
   while (solver_->stepCount() < totalSteps) {
     const auto t0 = Clock::now();
     solver_->step();
+    if (engine_ && engine_->moving()) {
+      engine_->advance(1);
+      mapParticles();
+    }
     steppingSeconds += std::chrono::duration<double>(Clock::now() - t0).count();
     const long step = solver_->stepCount();
     if (step % window == 0) {
@@ -318,14 +414,20 @@ RunResult Simulation::run(const RunOptions& options) {
   r.massChange = solver_->totalMass() / massStart - 1.0;
   if (outputEvery == 0 || r.steps % outputEvery != 0) writeFields(r.steps);
 
-  // Speeds and fluxes from the final moments (m holds them after writeFields).
+  // Speeds over the fluid (each node weighted by its fluid fraction 1 - eps; the maximum over
+  // nodes not wholly covered) and fluxes, from the final moments.
   solver_->computeMoments(m);
-  double stats[6] = {0.0, 0.0, 0, 0, 0, 0};  // sum of speed, then outward flux per side
+  double stats[6] = {0.0, 0.0, 0, 0, 0, 0};  // weighted speed, fluid area, outward flux per side
   double maxSpeed = 0.0;
-  for (std::size_t k = 0; k < m.ux.size(); ++k) {
-    const double s = units_.velocityToSI(std::hypot(m.ux[k], m.uy[k]));
-    stats[0] += s;
-    maxSpeed = std::max(maxSpeed, s);
+  for (int y = 0; y < m.ny; ++y) {
+    for (int x = 0; x < m.nx; ++x) {
+      const std::size_t k = m.at(x, y);
+      const double fluid = solids_ ? 1.0 - solids_->fraction(x, y) : 1.0;
+      const double s = units_.velocityToSI(std::hypot(m.ux[k], m.uy[k]));
+      stats[0] += fluid * s;
+      stats[1] += fluid;
+      if (fluid > 0.0) maxSpeed = std::max(maxSpeed, s);
+    }
   }
   for (lbm::Side side : lbm::allSides) {
     const int s = int(side);
@@ -342,10 +444,12 @@ RunResult Simulation::run(const RunOptions& options) {
   }
   MPI_Allreduce(MPI_IN_PLACE, stats, 6, MPI_DOUBLE, MPI_SUM, comm);
   MPI_Allreduce(MPI_IN_PLACE, &maxSpeed, 1, MPI_DOUBLE, MPI_MAX, comm);
-  r.meanSpeed = stats[0] / nodes;
+  r.meanSpeed = stats[1] > 0 ? stats[0] / stats[1] : 0.0;
   r.maxSpeed = maxSpeed;
   for (int s = 0; s < 4; ++s) r.outwardFlux[s] = stats[2 + s];
 
+  r.particles = particles_;
+  if (engine_) r.loads = hydrodynamicLoads();
   if (root) writeSummary(options, r);
   if (root && !options.quiet) {
     fmt::print("done: {} steps, {:.6g} s simulated, {} wall, {:.1f} MLUPS, {} (residual {:.3g}); "
@@ -394,6 +498,23 @@ void Simulation::writeSummary(const RunOptions& options, const RunResult& r) con
       {"outlet_flux_m2_per_s", outlet},
       {"relative_mass_change", r.massChange},
   };
+  if (engine_) {
+    json particles = json::array();
+    for (std::size_t k = 0; k < r.particles.size(); ++k) {
+      const Particle& q = r.particles[k];
+      particles.push_back({{"id", q.id}, {"position_m", {q.x, q.y}}, {"radius_m", q.radius},
+                           {"hydraulic_radius_m", q.radius * config_.particles.hydraulicRadiusRatio},
+                           {"velocity_m_per_s", {q.vx, q.vy}}, {"omega_rad_per_s", q.omega},
+                           {"force_N_per_m", {r.loads[k].fx, r.loads[k].fy}},
+                           {"torque_N", r.loads[k].torque}});
+    }
+    summary["particles"] = particles;
+    summary["particle_file"] = config_.particles.file;
+    summary["immersed_boundary"] = {{"solid_operator", config_.particles.solidOperator},
+                                    {"weighting", config_.particles.weighting},
+                                    {"hydraulic_radius_ratio", config_.particles.hydraulicRadiusRatio},
+                                    {"force_sign", "force and torque the fluid exerts on the particle"}};
+  }
   writeAtomically(options.outDir / "summary.json", summary.dump(2) + "\n");
 }
 

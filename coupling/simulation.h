@@ -13,6 +13,8 @@
 #include "case_config.h"
 #include "decomposition.h"
 #include "fluid_solver.h"
+#include "prescribed_engine.h"
+#include "solid_field.h"
 #include "units.h"
 
 namespace lbdem::coupling {
@@ -33,6 +35,8 @@ struct RunResult {
   double maxSpeed = 0.0, meanSpeed = 0.0;           // [m/s]
   std::array<double, 4> outwardFlux{0, 0, 0, 0};    // per side [m^2/s per unit depth]
   double massChange = 0.0;                          // relative change of total mass
+  std::vector<Particle> particles;                  // final state
+  std::vector<HydrodynamicLoad> loads;              // on each particle, last step [N/m, N]
 };
 
 class Simulation {
@@ -51,9 +55,17 @@ class Simulation {
   lbm::FluidSolver& solver() { return *solver_; }
   const lbm::Decomposition& decomposition() const { return *decomposition_; }
   const CaseConfig& config() const { return config_; }
+  // Particle bed (empty without a particle file) and the solid field the fluid sees.
+  const std::vector<Particle>& particles() const { return particles_; }
+  const lbm::SolidField* solids() const { return solids_.get(); }
+  // Hydrodynamic loads of the last step, summed over ranks (collective), SI per unit depth.
+  std::vector<HydrodynamicLoad> hydrodynamicLoads() const;
 
  private:
   void initialise();
+  void setUpParticles();
+  // Puts the particles on the lattice (disks of R_h times the contact radius).
+  void mapParticles();
   double characteristicSpeed() const;  // [m/s], for the Mach and Reynolds estimates
   void prepareOutputDir(const RunOptions& options) const;
   void writeSummary(const RunOptions& options, const RunResult& result) const;
@@ -63,6 +75,10 @@ class Simulation {
   std::unique_ptr<lbm::Decomposition> decomposition_;
   std::unique_ptr<lbm::FluidSolver> solver_;
   std::vector<std::string> warnings_;
+  std::unique_ptr<PrescribedEngine> engine_;
+  std::vector<Particle> particles_;
+  std::unique_ptr<lbm::SolidField> solids_;
+  std::vector<lbm::Disk> disks_;
 };
 
 }  // namespace lbdem::coupling

@@ -5,6 +5,7 @@ add_library(lbdem_lbm
   lattice.cpp
   boundary.cpp
   fluid_solver.cpp
+  solid_field.cpp
 )
 target_include_directories(lbdem_lbm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lbdem_lbm PUBLIC lbdem_options MPI::MPI_CXX PRIVATE fmt::fmt)

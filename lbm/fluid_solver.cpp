@@ -1,5 +1,6 @@
 #include "fluid_solver.h"
 
+#include <cmath>
 #include <stdexcept>
 
 namespace lbdem::lbm {
@@ -51,10 +52,34 @@ void FluidSolver::prepareHalo() {
   haloFresh_ = true;
 }
 
+void FluidSolver::setSolids(const SolidField* solids, const ImmersedBoundaryParameters& parameters) {
+  solids_ = solids;
+  ibParameters_ = parameters;
+  spansVersion_ = -1;
+  loads_.clear();
+}
+
+void FluidSolver::updateSpans() {
+  const long version = solids_ ? solids_->version() : 0;
+  if (version == spansVersion_ && !spans_.empty()) return;
+  spansVersion_ = version;
+  spans_.clear();
+  const auto& cells = solids_ ? solids_->cells() : std::vector<SolidField::Cell>{};
+  std::size_t c = 0;
+  for (int y = 0; y < lattice_.ny(); ++y) {
+    std::ptrdiff_t begin = lattice_.index(0, y);
+    const std::ptrdiff_t rowEnd = begin + lattice_.nx();
+    for (; c < cells.size() && cells[c].index < rowEnd; ++c) {
+      if (cells[c].index > begin) spans_.push_back({begin, cells[c].index});
+      begin = cells[c].index + 1;
+    }
+    if (begin < rowEnd) spans_.push_back({begin, rowEnd});
+  }
+}
+
 template <class Collision, bool Forced>
 void FluidSolver::sweep(const Collision& collision) {
   constexpr int Q = d2q9::Q;
-  const int nx = lattice_.nx(), ny = lattice_.ny();
   const double fx = parameters_.force[0], fy = parameters_.force[1];
   // Pull: the population arriving at node k along c_i left node k - c_i.
   const double* __restrict in[Q];
@@ -63,11 +88,9 @@ void FluidSolver::sweep(const Collision& collision) {
     in[i] = lattice_.src(i) - lattice_.offset(i);
     out[i] = lattice_.dst(i);
   }
-  for (int y = 0; y < ny; ++y) {
-    const std::ptrdiff_t begin = lattice_.index(0, y);
-    const std::ptrdiff_t end = begin + nx;
+  for (const Span& span : spans_) {
 #pragma GCC ivdep
-    for (std::ptrdiff_t k = begin; k < end; ++k) {
+    for (std::ptrdiff_t k = span.begin; k < span.end; ++k) {
       double f[Q];
       for (int i = 0; i < Q; ++i) f[i] = in[i][k];
       const Moments m = moments(f, fx, fy);
@@ -77,15 +100,82 @@ void FluidSolver::sweep(const Collision& collision) {
   }
 }
 
+// The covered cells (eq. 10), one at a time, with the loads on their disks.
+template <class Collision, bool Forced, SolidOperator Op>
+void FluidSolver::solidSweep(const Collision& collision) {
+  using namespace d2q9;
+  const double fx = parameters_.force[0], fy = parameters_.force[1];
+  const auto& disks = solids_->disks();
+  loads_.assign(disks.size(), DiskLoad{});
+  const auto& entries = solids_->entries();
+  const Box& box = decomposition_.local();
+  const double period[2] = {double(decomposition_.globalNx()), double(decomposition_.globalNy())};
+  const auto periodic = decomposition_.periodic();
+  for (const SolidField::Cell& cell : solids_->cells()) {
+    const std::ptrdiff_t k = cell.index;
+    double f[Q];
+    for (int i = 0; i < Q; ++i) f[i] = lattice_.src(i)[k - lattice_.offset(i)];
+    const Moments m = moments(f, fx, fy);
+    double fluid[Q];
+    for (int i = 0; i < Q; ++i) fluid[i] = f[i];
+    collision.template relax<Forced>(fluid, m, fx, fy);  // f + Omega^fluid
+    const double b = solidWeight(ibParameters_.weighting, cell.eps, parameters_.tau);
+    double eqFluid[Q];
+    for (int i = 0; i < Q; ++i) eqFluid[i] = equilibrium(i, m.rho, m.ux, m.uy);
+    double post[Q];
+    for (int i = 0; i < Q; ++i) post[i] = f[i] + (1.0 - b) * (fluid[i] - f[i]);
+    const double xc = box.x0 + cell.x + 0.5, yc = box.y0 + cell.y + 0.5;
+    for (int e = cell.first; e < cell.first + cell.count; ++e) {
+      const SolidField::Entry& entry = entries[e];
+      const double bp = b * entry.eps / cell.eps;
+      double jx = 0.0, jy = 0.0;
+      for (int i = 0; i < Q; ++i) {
+        const double eqSolid = equilibrium(i, m.rho, entry.ux, entry.uy);
+        double omega;
+        if constexpr (Op == SolidOperator::NobleTorczynski) {
+          const int o = opposite[i];
+          omega = (f[o] - eqFluid[o]) - (f[i] - eqSolid);
+        } else {
+          omega = (fluid[i] - f[i]) + eqSolid - eqFluid[i];
+        }
+        post[i] += bp * omega;
+        jx += bp * omega * cx[i];
+        jy += bp * omega * cy[i];
+      }
+      // Lever arm to the disk centre, through the nearest periodic image.
+      double rx = xc - disks[entry.disk].x, ry = yc - disks[entry.disk].y;
+      if (periodic[0]) rx -= period[0] * std::round(rx / period[0]);
+      if (periodic[1]) ry -= period[1] * std::round(ry / period[1]);
+      DiskLoad& load = loads_[entry.disk];
+      load.fx -= jx;
+      load.fy -= jy;
+      load.torque -= rx * jy - ry * jx;
+    }
+    for (int i = 0; i < Q; ++i) lattice_.dst(i)[k] = post[i];
+  }
+}
+
+template <class Collision, bool Forced>
+void FluidSolver::collideAll(const Collision& collision) {
+  sweep<Collision, Forced>(collision);
+  if (!solids_) return;
+  if (ibParameters_.solidOperator == SolidOperator::NobleTorczynski) {
+    solidSweep<Collision, Forced, SolidOperator::NobleTorczynski>(collision);
+  } else {
+    solidSweep<Collision, Forced, SolidOperator::Superposition>(collision);
+  }
+}
+
 void FluidSolver::step() {
   prepareHalo();
+  updateSpans();
   const bool forced = parameters_.force[0] != 0.0 || parameters_.force[1] != 0.0;
   if (parameters_.collision == CollisionModel::Bgk) {
     const Bgk c(parameters_.tau);
-    forced ? sweep<Bgk, true>(c) : sweep<Bgk, false>(c);
+    forced ? collideAll<Bgk, true>(c) : collideAll<Bgk, false>(c);
   } else {
     const Trt c(parameters_.tau, parameters_.magic);
-    forced ? sweep<Trt, true>(c) : sweep<Trt, false>(c);
+    forced ? collideAll<Trt, true>(c) : collideAll<Trt, false>(c);
   }
   lattice_.swap();
   haloFresh_ = false;

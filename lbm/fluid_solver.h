@@ -10,7 +10,9 @@
 #include "boundary.h"
 #include "collision.h"
 #include "decomposition.h"
+#include "immersed_boundary.h"
 #include "lattice.h"
+#include "solid_field.h"
 
 namespace lbdem::lbm {
 
@@ -39,6 +41,13 @@ class FluidSolver {
   // Sets each node to the equilibrium of the given fields (local block).
   void initialiseEquilibrium(const MacroscopicFields& fields);
 
+  // Puts a solid field on the lattice (nullptr removes it). The field is read at every step;
+  // rebuild it in place when the particles move. Covered cells collide by eq. 10.
+  void setSolids(const SolidField* solids, const ImmersedBoundaryParameters& parameters = {});
+  // Hydrodynamic load of the last step on each disk of the solid field (the disks given to its
+  // last build()), from this rank's cells only: sum over ranks for a disk that spans several.
+  const std::vector<DiskLoad>& diskLoads() const { return loads_; }
+
   // Advances one time step.
   void step();
 
@@ -61,6 +70,12 @@ class FluidSolver {
   void prepareHalo();
   template <class Collision, bool Forced>
   void sweep(const Collision& collision);
+  template <class Collision, bool Forced, SolidOperator Op>
+  void solidSweep(const Collision& collision);
+  template <class Collision, bool Forced>
+  void collideAll(const Collision& collision);
+  // Memory ranges [begin, end) of the fluid sweep: whole rows, or the gaps between covered cells.
+  void updateSpans();
 
   const Decomposition& decomposition_;
   FluidParameters parameters_;
@@ -69,6 +84,15 @@ class FluidSolver {
   Boundaries boundaries_;
   bool haloFresh_ = false;
   long steps_ = 0;
+
+  const SolidField* solids_ = nullptr;
+  ImmersedBoundaryParameters ibParameters_;
+  long spansVersion_ = -1;
+  struct Span {
+    std::ptrdiff_t begin, end;
+  };
+  std::vector<Span> spans_;
+  std::vector<DiskLoad> loads_;
 };
 
 }  // namespace lbdem::lbm

@@ -1,6 +1,8 @@
 # Field output: VTK XML ImageData series (.vti/.pvti/.pvd) and parallel HDF5 snapshots.
 add_library(lbdem_io
+  vtk_files.cpp
   vtk_series.cpp
+  particle_output.cpp
   hdf5_fields.cpp
 )
 target_include_directories(lbdem_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

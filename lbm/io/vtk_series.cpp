@@ -21,65 +21,19 @@
 #include <vtkXMLImageDataWriter.h>
 
 #include "field_output.h"
+#include "vtk_files.h"
 
 namespace lbdem::io {
 
 namespace fs = std::filesystem;
 
+using detail::littleEndian;
+using detail::pvdText;
+using detail::tmpName;
+using detail::writeTextAtomic;
+using detail::xmlEscape;
+
 namespace {
-
-// Throws on every rank when any rank reports failure (keeps collective calls in step).
-void agree(MPI_Comm comm, const std::string& localError) {
-  int ok = localError.empty() ? 1 : 0;
-  int allOk = 0;
-  MPI_Allreduce(&ok, &allOk, 1, MPI_INT, MPI_LAND, comm);
-  if (!allOk) {
-    throw std::runtime_error(localError.empty() ? "VtkSeries: output failed on another rank"
-                                                : localError);
-  }
-}
-
-// Escapes the characters that may not appear inside an XML attribute value.
-std::string xmlEscape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
-
-// The temporary name a file is written under before it is renamed into place.
-fs::path tmpName(const fs::path& p) { return fs::path(p.string() + ".tmp"); }
-
-// Writes text to path atomically (temporary file, then rename); returns an error or "".
-std::string writeTextAtomic(const fs::path& path, const std::string& text) {
-  const fs::path tmp = tmpName(path);
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << text;
-    out.close();
-    if (!out) return fmt::format("VtkSeries: cannot write {}", tmp.string());
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) return fmt::format("VtkSeries: cannot rename {} to {}: {}", tmp.string(), path.string(),
-                             ec.message());
-  return {};
-}
-
-// Whether this machine stores numbers little-endian (for the byte_order attribute).
-bool littleEndian() {
-  const unsigned one = 1;
-  unsigned char first = 0;
-  std::memcpy(&first, &one, 1);
-  return first == 1;
-}
 
 // Writes the local block as one .vti file (via a temporary name); returns an error or "".
 std::string writePiece(const fs::path& path, const GridGeometry& grid, const lbm::Box& box,
@@ -118,7 +72,7 @@ std::string writePiece(const fs::path& path, const GridGeometry& grid, const lbm
   }
   std::error_code ec;
   fs::rename(tmp, path, ec);
-  if (ec) return fmt::format("VtkSeries: cannot rename {} to {}: {}", tmp.string(), path.string(),
+  if (ec) return fmt::format("cannot rename {} to {}: {}", tmp.string(), path.string(),
                              ec.message());
   return {};
 }
@@ -149,19 +103,16 @@ std::string pvtiText(const GridGeometry& grid, const std::vector<CellField>& fie
   return s;
 }
 
-// The text of the .pvd collection listing (time, file) entries.
-std::string pvdText(const std::vector<std::pair<double, std::string>>& entries) {
-  std::string s = fmt::format(
-      "<?xml version=\"1.0\"?>\n"
-      "<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"{}\">\n"
-      "  <Collection>\n",
-      littleEndian() ? "LittleEndian" : "BigEndian");
-  for (const auto& [time, file] : entries) {
-    s += fmt::format("    <DataSet timestep=\"{}\" group=\"\" part=\"0\" file=\"{}\"/>\n",
-                     time, xmlEscape(file));
+
+// Throws on every rank when any rank reports failure (keeps collective calls in step).
+void agree(MPI_Comm comm, const std::string& localError) {
+  int ok = localError.empty() ? 1 : 0;
+  int allOk = 0;
+  MPI_Allreduce(&ok, &allOk, 1, MPI_INT, MPI_LAND, comm);
+  if (!allOk) {
+    throw std::runtime_error(localError.empty() ? "VtkSeries: output failed on another rank"
+                                                : localError);
   }
-  s += "  </Collection>\n</VTKFile>\n";
-  return s;
 }
 
 // Checks the fields passed by the caller; returns an error or "".

@@ -1,3 +1,57 @@
 lbdem_add_test(test_case_config SOURCES test_case_config.cpp LIBS lbdem_coupling LABELS unit)
 lbdem_add_test(test_simulation SOURCES test_simulation.cpp
                LIBS lbdem_coupling nlohmann_json::nlohmann_json LABELS verification)
+
+# LiggghtsEngine (LIGGGHTS as a library) on liggghts_inputs/single_disk.lmp, 1 and 2 ranks.
+set(LIGGGHTS_SCRATCH ${CMAKE_CURRENT_BINARY_DIR}/liggghts_scratch)
+file(MAKE_DIRECTORY ${LIGGGHTS_SCRATCH})
+lbdem_add_test(test_liggghts_engine SOURCES test_liggghts_engine.cpp LIBS lbdem_coupling LABELS unit)
+target_compile_definitions(test_liggghts_engine PRIVATE LBDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           LBDEM_TEST_SCRATCH="${LIGGGHTS_SCRATCH}")
+add_test(NAME test_liggghts_engine_np2
+         COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --oversubscribe ${MPIEXEC_PREFLAGS}
+                 $<TARGET_FILE:test_liggghts_engine> ${MPIEXEC_POSTFLAGS})
+set_tests_properties(test_liggghts_engine_np2 PROPERTIES LABELS "unit;mpi"
+                     ENVIRONMENT "${LBDEM_MPI_ENV}" PROCESSORS 2)
+
+# What a user sees of a bad deck: liggghts_deck_probe DECK LOG [NAME=VALUE...] starts a
+# LiggghtsEngine on it. LIGGGHTS ends the process on a deck error (status 1) and its ERROR line
+# must be on the terminal; a deck checkDeck refuses never reaches LIGGGHTS (status 2).
+add_executable(liggghts_deck_probe liggghts_deck_probe.cpp)
+target_link_libraries(liggghts_deck_probe PRIVATE lbdem_coupling MPI::MPI_CXX)
+set(LIGGGHTS_DECKS ${CMAKE_CURRENT_BINARY_DIR}/liggghts_decks)
+file(WRITE ${LIGGGHTS_DECKS}/unknown_command.lmp
+     "units si\ndimension 2\nfrobnicate 1 2 3\nfix lb all couple/lb/onetoone\nfix e2d all enforce2d\n")
+file(WRITE ${LIGGGHTS_DECKS}/zero_gravity.lmp
+     "units si\ndimension 2\natom_style granular\nboundary f f p\n"
+     "region box block 0 1 0 1 -0.5 0.5 units box\ncreate_box 1 box\n"
+     "fix grav all gravity 0 vector 0 0 0\nfix lb all couple/lb/onetoone\nfix e2d all enforce2d\n")
+file(WRITE ${LIGGGHTS_DECKS}/enforce2d_first.lmp
+     "units si\ndimension 2\nfix e2d all enforce2d\nfix lb all couple/lb/onetoone\n")
+set(PROBE $<TARGET_FILE:liggghts_deck_probe>)
+set(EXPECT ${PROJECT_SOURCE_DIR}/tests/cli/expect.sh)
+set(DISK_VARS dt_dem=1e-5 rho_p=2500 xmin=0 xmax=0.1 ymin=0 ymax=0.1 young=1e7 poisson=0.3
+              restitution=0.9 friction=0.5 x0=0.05 y0=0.05 d=0.01 gx=0 gy=-9.81)
+add_test(NAME liggghts.deck_ok
+         COMMAND ${EXPECT} 0 "single_disk.lmp: 1 particles"
+                 ${PROBE} ${PROJECT_SOURCE_DIR}/liggghts_inputs/single_disk.lmp
+                 ${LIGGGHTS_SCRATCH}/deck_ok.log ${DISK_VARS})
+# error->all: MPI_Finalize, exit(1)
+add_test(NAME liggghts.deck_error
+         COMMAND ${EXPECT} 1 "lbdem: LIGGGHTS error \\(see .*deck_error.log\\): ERROR: Unknown command: frobnicate 1 2 3"
+                 ${PROBE} ${LIGGGHTS_DECKS}/unknown_command.lmp ${LIGGGHTS_SCRATCH}/deck_error.log)
+add_test(NAME liggghts.deck_error_np2
+         COMMAND ${EXPECT} 1 "lbdem: LIGGGHTS error \\(see .*\\): ERROR: Unknown command: frobnicate"
+                 ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --oversubscribe
+                 ${PROBE} ${LIGGGHTS_DECKS}/unknown_command.lmp ${LIGGGHTS_SCRATCH}/deck_error_np2.log)
+# error->one: MPI_Abort(world, 1), buffers lost: the message comes through the line-wise sink
+add_test(NAME liggghts.deck_error_one
+         COMMAND ${EXPECT} 1 "lbdem: LIGGGHTS error \\(see .*\\): ERROR on proc 0: Gravity direction vector = 0"
+                 ${PROBE} ${LIGGGHTS_DECKS}/zero_gravity.lmp ${LIGGGHTS_SCRATCH}/deck_error_one.log)
+add_test(NAME liggghts.deck_check
+         COMMAND ${EXPECT} 2 "enforce2d_first.lmp:3: fix enforce2d comes before fix couple/lb/onetoone \\(line 4\\)"
+                 ${PROBE} ${LIGGGHTS_DECKS}/enforce2d_first.lmp ${LIGGGHTS_SCRATCH}/deck_check.log)
+set_tests_properties(liggghts.deck_ok liggghts.deck_error liggghts.deck_error_one liggghts.deck_check
+                     PROPERTIES LABELS cli ENVIRONMENT "${LBDEM_MPI_ENV}")
+set_tests_properties(liggghts.deck_error_np2 PROPERTIES LABELS "cli;mpi"
+                     ENVIRONMENT "${LBDEM_MPI_ENV}" PROCESSORS 2)

@@ -1,0 +1,46 @@
+#pragma once
+// The DEM side as lbdem's coupling loop sees it: particles to put on the lattice, hydrodynamic
+// loads to hand back, DEM steps to run. Everything in SI units, per unit depth in 2D (forces
+// N/m, torques N). Implementations: LiggghtsEngine (LIGGGHTS as a library) and, for fixed or
+// prescribed-motion beds, PrescribedEngine.
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace lbdem::coupling {
+
+struct Particle {
+  long id = 0;             // stable across steps and ranks
+  double x = 0, y = 0;     // centre [m]
+  double radius = 0;       // contact radius [m]
+  double vx = 0, vy = 0;   // [m/s]
+  double omega = 0;        // angular velocity about z [rad/s], counter-clockwise positive
+  bool ghost = false;      // a copy of a particle owned by another rank
+};
+
+struct HydrodynamicLoad {
+  double fx = 0, fy = 0;   // [N/m]
+  double torque = 0;       // [N] (N m per m of depth)
+};
+
+class DemEngine {
+ public:
+  virtual ~DemEngine() = default;
+
+  // Owned particles of this rank and the ghost copies it holds (in a stable order until the
+  // next advance()).
+  virtual std::vector<Particle> particles() const = 0;
+
+  // Loads for the particles of the last particles() call, in the same order. A ghost's load
+  // is added to its owner's; the total acts on every DEM step until the next call.
+  virtual void setHydrodynamicLoads(const std::vector<HydrodynamicLoad>& loads) = 0;
+
+  // Runs n DEM time steps.
+  virtual void advance(int steps) = 0;
+
+  // DEM time step [s].
+  virtual double timestep() const = 0;
+};
+
+}  // namespace lbdem::coupling

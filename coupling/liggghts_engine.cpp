@@ -1,0 +1,470 @@
+#include "liggghts_engine.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+// LIGGGHTS 3.8.0 (Debian's libliggghts-dev). Only this file includes these.
+#include "atom.h"
+#include "comm.h"
+#include "domain.h"
+#include "fix.h"
+#include "fix_lb_coupling_onetoone.h"
+#include "input.h"
+#include "lammps.h"
+#include "modify.h"
+#include "update.h"
+
+// How LIGGGHTS 3.8.0 ends a run on an error (checked on this build, see the tests
+// liggghts.deck_error*): Error::all(), reached by all ranks (unknown command, bad arguments,
+// lost atoms, ...), prints "ERROR: ..." on rank 0's screen and log, closes them, then calls
+// MPI_Finalize() and exit(1). Error::one(), reached by one rank (e.g. `fix gravity` with a zero
+// direction vector, found in its init()), prints "ERROR on proc N: ..." on that rank's screen
+// only and calls MPI_Abort(world, 1): the process dies with status 1 (one rank; under mpirun,
+// mpirun's status is 1 too), without atexit handlers and without flushing stdio buffers, so
+// a message sitting in a fully buffered screen file or pipe is lost (the plain `liggghts`
+// binary with its stdout in a pipe shows nothing of it). Neither throws.
+//
+// Hence the screen stream LIGGGHTS gets here: a glibc cookie stream, line buffered, that hands
+// every line to a LogSink at once. The sink writes the line to the log file with write(2) (rank
+// 0) and copies lines starting with "ERROR" to stderr (every rank). Nothing is left in a buffer
+// when MPI_Abort or exit comes, and no atexit handler is needed. LIGGGHTS' own log file is off
+// (-log none) and commands are echoed to the screen (-echo screen), so the one file holds the
+// echoed deck, thermo, warnings and errors, in order.
+
+namespace lbdem::coupling {
+
+namespace {
+
+constexpr const char* kCouplingStyle = "couple/lb/onetoone";
+constexpr const char* kEnforce2dStyle = "enforce2d";
+
+bool startsWith(const std::string& s, const char* prefix) {
+  return s.compare(0, std::strlen(prefix), prefix) == 0;
+}
+
+void writeAll(int fd, const char* data, std::size_t n) {
+  while (n > 0) {
+    const ssize_t w = ::write(fd, data, n);
+    if (w < 0) {
+      if (errno == EINTR) continue;
+      return;  // best effort: a log that cannot be written must not stop the run
+    }
+    data += w;
+    n -= std::size_t(w);
+  }
+}
+
+std::string formatValue(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+bool validVariableName(const std::string& name) {
+  if (name.empty()) return false;
+  for (char c : name)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_')) return false;
+  return true;
+}
+
+// Broadcasts rank 0's message (empty: nothing wrong) so that every rank throws the same.
+std::string broadcastMessage(MPI_Comm comm, const std::string& message) {
+  int rank = 0;
+  MPI_Comm_rank(comm, &rank);
+  int n = rank == 0 ? int(message.size()) : 0;
+  MPI_Bcast(&n, 1, MPI_INT, 0, comm);
+  std::string out = rank == 0 ? message : std::string(std::size_t(n), '\0');
+  if (n > 0) MPI_Bcast(out.data(), n, MPI_CHAR, 0, comm);
+  return out;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// The screen sink.
+
+struct LiggghtsEngine::LogSink {
+  int fd = -1;            // the log file (rank 0 only), -1 elsewhere
+  std::string errorPrefix;
+  std::string partial;    // a line not yet ended
+  bool quiet = false;     // drop lines other than ERROR and WARNING from the log
+
+  void emit(const std::string& line) {  // line ends with '\n'
+    const bool error = startsWith(line, "ERROR");
+    if (fd >= 0 && (!quiet || error || startsWith(line, "WARNING")))
+      writeAll(fd, line.data(), line.size());
+    if (error) {
+      const std::string msg = errorPrefix + line;
+      writeAll(STDERR_FILENO, msg.data(), msg.size());
+    }
+  }
+
+  static ssize_t write(void* cookie, const char* buf, std::size_t n) {
+    auto* s = static_cast<LogSink*>(cookie);
+    s->partial.append(buf, n);
+    std::size_t start = 0, nl;
+    while ((nl = s->partial.find('\n', start)) != std::string::npos) {
+      s->emit(s->partial.substr(start, nl + 1 - start));
+      start = nl + 1;
+    }
+    s->partial.erase(0, start);
+    return ssize_t(n);
+  }
+
+  static int close(void* cookie) {
+    auto* s = static_cast<LogSink*>(cookie);
+    if (!s->partial.empty()) s->emit(s->partial + "\n");
+    s->partial.clear();
+    if (s->fd >= 0) ::close(s->fd);
+    s->fd = -1;
+    return 0;
+  }
+};
+
+// ---------------------------------------------------------------------------------------------
+// checkDeck
+
+void LiggghtsEngine::checkDeck(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::exists(path, ec))
+    throw std::invalid_argument(path + ": cannot open the LIGGGHTS deck: no such file");
+  if (fs::is_directory(path, ec))
+    throw std::invalid_argument(path + ": cannot open the LIGGGHTS deck: it is a directory");
+  std::ifstream in(path);
+  if (!in)
+    throw std::invalid_argument(path + ": cannot open the LIGGGHTS deck: " +
+                                std::strerror(errno));
+
+  int lineNo = 0;
+  int dim2Line = 0, otherDimLine = 0, couplingLine = 0, enforceLine = 0;
+  std::string otherDim, couplingId;
+  std::string raw;
+  while (std::getline(in, raw)) {
+    ++lineNo;
+    const int start = lineNo;
+    // '&' as the last non-blank character continues the command on the next line.
+    std::string cmd = raw;
+    for (;;) {
+      const auto last = cmd.find_last_not_of(" \t\r");
+      if (last == std::string::npos || cmd[last] != '&') break;
+      cmd.erase(last);
+      std::string next;
+      if (!std::getline(in, next)) break;
+      ++lineNo;
+      cmd += " " + next;
+    }
+    // '#' outside quotes starts a comment.
+    char quote = 0;
+    for (std::size_t k = 0; k < cmd.size(); ++k) {
+      const char c = cmd[k];
+      if (quote) {
+        if (c == quote) quote = 0;
+      } else if (c == '"' || c == '\'') {
+        quote = c;
+      } else if (c == '#') {
+        cmd.erase(k);
+        break;
+      }
+    }
+    std::istringstream words(cmd);
+    std::vector<std::string> w;
+    for (std::string t; words >> t;) w.push_back(t);
+    if (w.empty()) continue;
+
+    const std::string where = path + ":" + std::to_string(start) + ": ";
+    if (w[0] == "dimension" && w.size() >= 2) {
+      if (w[1] == "2") {
+        if (!dim2Line) dim2Line = start;
+      } else if (!otherDimLine) {
+        otherDimLine = start;
+        otherDim = w[1];
+      }
+    } else if (w[0] == "fix" && w.size() >= 4 && w[3] == kCouplingStyle) {
+      if (couplingLine)
+        throw std::invalid_argument(
+            where + "a second fix couple/lb/onetoone (the first is on line " +
+            std::to_string(couplingLine) + "): LIGGGHTS allows only one");
+      couplingLine = start;
+      couplingId = w[1];
+      if (enforceLine)
+        throw std::invalid_argument(
+            path + ":" + std::to_string(enforceLine) +
+            ": fix enforce2d comes before fix couple/lb/onetoone (line " +
+            std::to_string(couplingLine) +
+            "): define the coupling fix first, so that enforce2d zeroes the z components of "
+            "the hydrodynamic loads after the coupling fix has added them");
+    } else if (w[0] == "fix" && w.size() >= 4 && w[3] == kEnforce2dStyle) {
+      if (!enforceLine) enforceLine = start;
+    } else if (w[0] == "unfix" && w.size() >= 2 && couplingLine && w[1] == couplingId) {
+      throw std::invalid_argument(where + "unfix " + couplingId +
+                                  " removes the fix couple/lb/onetoone lbdem couples through");
+    }
+  }
+  if (in.bad())
+    throw std::invalid_argument(path + ":" + std::to_string(lineNo) +
+                                ": read error in the LIGGGHTS deck");
+
+  if (otherDimLine)
+    throw std::invalid_argument(path + ":" + std::to_string(otherDimLine) + ": dimension " +
+                                otherDim + ": lbdem couples in 2D, the deck needs `dimension 2`");
+  if (!dim2Line)
+    throw std::invalid_argument(
+        path + ":" + std::to_string(lineNo) +
+        ": no `dimension 2` line in the deck (lbdem couples in 2D; put it before create_box)");
+  if (!couplingLine) {
+    std::string hint = enforceLine ? "before line " + std::to_string(enforceLine) +
+                                         " (fix enforce2d)"
+                                   : "before fix enforce2d";
+    throw std::invalid_argument(
+        path + ":" + std::to_string(enforceLine ? enforceLine : lineNo) +
+        ": no `fix ID all couple/lb/onetoone` in the deck (lbdem hands the hydrodynamic loads "
+        "to LIGGGHTS through it): add one " + hint);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The engine.
+
+LiggghtsEngine::LiggghtsEngine(MPI_Comm comm, const LiggghtsSetup& setup)
+    : logFile_(setup.logFile), quietRuns_(setup.quietRuns) {
+  int rank = 0;
+  MPI_Comm_rank(comm, &rank);
+
+  // Everything LIGGGHTS would die on that can be seen beforehand, checked on rank 0 (the rank
+  // that reads the deck) and thrown on all.
+  std::string problem;
+  if (rank == 0) {
+    try {
+      checkDeck(setup.deck);
+      for (const auto& [name, value] : setup.variables) {
+        if (!validVariableName(name))
+          throw std::invalid_argument("LIGGGHTS variable '" + name +
+                                      "': a name is letters, digits and '_'");
+        if (!std::isfinite(value))
+          throw std::invalid_argument("LIGGGHTS variable " + name + " = " +
+                                      formatValue(value) + ": not a finite number");
+      }
+    } catch (const std::invalid_argument& e) {
+      problem = e.what();
+    }
+  }
+  problem = broadcastMessage(comm, problem);
+  if (!problem.empty()) throw std::invalid_argument(problem);
+
+  sink_ = std::make_unique<LogSink>();
+  sink_->errorPrefix = "lbdem: LIGGGHTS error (see " + logFile_ + "): ";
+  if (rank == 0) {
+    sink_->fd = ::open(logFile_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (sink_->fd < 0) problem = logFile_ + ": cannot open the LIGGGHTS log: " + std::strerror(errno);
+  }
+  problem = broadcastMessage(comm, problem);
+  if (!problem.empty()) throw std::runtime_error(problem);
+
+  cookie_io_functions_t io{};
+  io.write = &LogSink::write;
+  io.close = &LogSink::close;
+  screen_ = fopencookie(sink_.get(), "w", io);
+  if (!screen_) {
+    LogSink::close(sink_.get());
+    throw std::runtime_error("cannot create the LIGGGHTS screen stream");
+  }
+  std::setvbuf(screen_, nullptr, _IOLBF, BUFSIZ);
+
+  // -screen none and -log none: nothing is opened by LIGGGHTS; its screen is set to screen_
+  // below, on every rank (LIGGGHTS writes all regular output on rank 0 only, but an
+  // error->one message on whichever rank finds it).
+  std::vector<std::string> args = {"lbdem-liggghts", "-screen", "none", "-log", "none",
+                                   "-echo", "screen", "-nocite"};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+
+  try {
+    lmp_ = new LAMMPS_NS::LAMMPS(int(args.size()), argv.data(), comm);
+    lmp_->screen = screen_;
+    if (rank == 0) std::fprintf(screen_, "lbdem: LIGGGHTS deck %s\n", setup.deck.c_str());
+
+    for (const auto& [name, value] : setup.variables)
+      lmp_->input->one(("variable " + name + " equal " + formatValue(value)).c_str());
+    lmp_->input->file(setup.deck.c_str());
+
+    // What checkDeck saw in the text, checked again on what LIGGGHTS made of it (the deck
+    // may define fixes through if/include).
+    if (lmp_->domain->dimension != 2)
+      throw std::runtime_error(setup.deck + ": LIGGGHTS runs in 3D after the deck; lbdem "
+                               "couples in 2D (`dimension 2`)");
+    const LAMMPS_NS::Atom* atom = lmp_->atom;
+    if (!(atom->radius_flag && atom->rmass_flag && atom->omega_flag && atom->torque_flag))
+      throw std::runtime_error(setup.deck + ": the atoms have no radius, mass, angular velocity "
+                               "or torque: use `atom_style granular`");
+    int couplingIndex = -1, enforceIndex = -1, nCoupling = 0;
+    for (int i = 0; i < lmp_->modify->nfix; ++i) {
+      const char* style = lmp_->modify->fix[i]->style;
+      if (std::strcmp(style, kCouplingStyle) == 0) {
+        ++nCoupling;
+        couplingIndex = i;
+      } else if (std::strcmp(style, kEnforce2dStyle) == 0 && enforceIndex < 0) {
+        enforceIndex = i;
+      }
+    }
+    if (nCoupling != 1)
+      throw std::runtime_error(setup.deck + ": " + std::to_string(nCoupling) +
+                               " fixes couple/lb/onetoone after the deck, lbdem needs one");
+    if (enforceIndex >= 0 && enforceIndex < couplingIndex)
+      throw std::runtime_error(setup.deck + ": fix enforce2d is defined before fix "
+                               "couple/lb/onetoone after the deck; define the coupling fix first");
+    fix_ = static_cast<LAMMPS_NS::FixLbCouplingOnetoone*>(lmp_->modify->fix[couplingIndex]);
+
+    const bool quiet = quietRuns_;
+    quietRuns_ = false;  // the first setup run is logged in full
+    setupRun();
+    quietRuns_ = quiet;
+  } catch (...) {
+    release();  // the destructor does not run for an object never completed
+    throw;
+  }
+}
+
+LiggghtsEngine::~LiggghtsEngine() { release(); }
+
+void LiggghtsEngine::release() {
+  if (lmp_) {
+    // LIGGGHTS must not close (or write to) the stream it did not open.
+    lmp_->screen = nullptr;
+    delete lmp_;
+    lmp_ = nullptr;
+  }
+  if (screen_) {
+    std::fclose(screen_);  // flushes, then LogSink::close closes the log file
+    screen_ = nullptr;
+  }
+  fix_ = nullptr;
+}
+
+void LiggghtsEngine::addHeldLoadsToForces() {
+  LAMMPS_NS::Atom* atom = lmp_->atom;
+  double** fd = fix_->get_force_ptr();
+  double** td = fix_->get_torque_ptr();
+  for (int i = 0; i < atom->nlocal; ++i) {
+    atom->f[i][0] += fd[i][0];
+    atom->f[i][1] += fd[i][1];
+    atom->torque[i][2] += td[i][2];
+  }
+}
+
+// A `run 0` (init and setup). The setup computes the forces, but the coupling fix has no
+// setup(): its post_force() runs in the steps only, so the forces the first half step of the
+// next run uses would lack the held loads. Added here by hand, which keeps the invariant the
+// rest relies on: between calls, atom->f and atom->torque of the owned atoms contain the loads
+// held in the fix's arrays.
+void LiggghtsEngine::setupRun() {
+  sink_->quiet = quietRuns_;
+  lmp_->input->one("run 0 post no");
+  sink_->quiet = false;
+  addHeldLoadsToForces();
+  needSetup_ = false;
+}
+
+std::vector<Particle> LiggghtsEngine::particles() const {
+  const LAMMPS_NS::Atom* atom = lmp_->atom;
+  const int nlocal = atom->nlocal;
+  const int n = nlocal + atom->nghost;
+  const double* r = (atom->contact_radius_flag && atom->contact_radius) ? atom->contact_radius
+                                                                        : atom->radius;
+  std::vector<Particle> out(std::size_t(n > 0 ? n : 0));
+  for (int i = 0; i < n; ++i) {
+    Particle& p = out[std::size_t(i)];
+    p.id = long(atom->tag[i]);
+    p.x = atom->x[i][0];
+    p.y = atom->x[i][1];
+    p.radius = r[i];
+    p.vx = atom->v[i][0];
+    p.vy = atom->v[i][1];
+    p.omega = atom->omega[i][2];
+    p.ghost = i >= nlocal;
+  }
+  listedEpoch_ = epoch_;
+  listedCount_ = out.size();
+  return out;
+}
+
+void LiggghtsEngine::setHydrodynamicLoads(const std::vector<HydrodynamicLoad>& loads) {
+  if (listedEpoch_ != epoch_)
+    throw std::logic_error("LiggghtsEngine::setHydrodynamicLoads: the atoms may have been "
+                           "reordered since the last particles(); call particles() first");
+  LAMMPS_NS::Atom* atom = lmp_->atom;
+  const int nlocal = atom->nlocal;
+  const std::size_t n = std::size_t(nlocal + atom->nghost);
+  if (loads.size() != listedCount_ || n != listedCount_)
+    throw std::invalid_argument("LiggghtsEngine::setHydrodynamicLoads: " +
+                                std::to_string(loads.size()) + " loads for " +
+                                std::to_string(listedCount_) + " particles");
+
+  double** fd = fix_->get_force_ptr();
+  double** td = fix_->get_torque_ptr();
+  // The owned totals now in atom->f / atom->torque (see setupRun).
+  std::vector<double> old(3 * std::size_t(nlocal));
+  for (int i = 0; i < nlocal; ++i) {
+    old[3 * i] = fd[i][0];
+    old[3 * i + 1] = fd[i][1];
+    old[3 * i + 2] = td[i][2];
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    fd[i][0] = loads[i].fx;
+    fd[i][1] = loads[i].fy;
+    fd[i][2] = 0.0;
+    td[i][0] = 0.0;
+    td[i][1] = 0.0;
+    td[i][2] = loads[i].torque;
+  }
+  fix_->comm_force_torque();  // ghosts' parts added onto their owners
+  // The next run's first half step uses the forces of the last force evaluation: swap the old
+  // loads in them for the new ones. The later steps get them from the fix's post_force().
+  for (int i = 0; i < nlocal; ++i) {
+    atom->f[i][0] += fd[i][0] - old[3 * i];
+    atom->f[i][1] += fd[i][1] - old[3 * i + 1];
+    atom->torque[i][2] += td[i][2] - old[3 * i + 2];
+  }
+}
+
+void LiggghtsEngine::advance(int steps) {
+  if (steps < 0)
+    throw std::invalid_argument("LiggghtsEngine::advance: " + std::to_string(steps) + " steps");
+  bool ran = false;
+  if (needSetup_) {
+    setupRun();
+    ran = true;
+  }
+  if (steps > 0) {
+    // pre no: no init, no setup (no force recomputation, no neighbor rebuild at the start):
+    // the forces of the last step (or of setupRun) carry over, as does the neighbor list;
+    // Verlet decides on rebuilds every step as always (neigh_modify). post no: no statistics.
+    sink_->quiet = quietRuns_;
+    lmp_->input->one(("run " + std::to_string(steps) + " pre no post no").c_str());
+    sink_->quiet = false;
+    // The last half step updated the owned velocities only: bring the ghosts' up to date.
+    lmp_->comm->forward_comm();
+    ran = true;
+  }
+  if (ran) ++epoch_;
+}
+
+double LiggghtsEngine::timestep() const { return lmp_->update->dt; }
+
+void LiggghtsEngine::command(const std::string& line) {
+  lmp_->input->one(line.c_str());
+  needSetup_ = true;
+  ++epoch_;
+}
+
+}  // namespace lbdem::coupling

@@ -1,0 +1,113 @@
+#pragma once
+// The DEM side run by LIGGGHTS 3.8 as a library: lbdem starts it on its communicator, sets the
+// case's parameters as LIGGGHTS variables, runs the user's deck, and then drives it through the
+// deck's `fix ID all couple/lb/onetoone`, whose per-atom force and torque arrays hold the
+// hydrodynamic loads over the DEM steps. This file and liggghts_engine.cpp are the only code of
+// lbdem that sees LIGGGHTS' headers.
+//
+// What a deck must contain (checkDeck() refuses the rest before LIGGGHTS starts, since LIGGGHTS
+// ends the whole process on an error in a deck): `dimension 2`, and one
+// `fix ID all couple/lb/onetoone` defined before `fix ID all enforce2d` (enforce2d then zeroes
+// the z components after the coupling fix has added its loads). See liggghts_inputs/.
+//
+// Output and errors: everything LIGGGHTS writes to its screen (the echoed commands, thermo,
+// warnings, errors) goes to setup.logFile, one line at a time as written. Every line that starts
+// with "ERROR" is also printed at once on stderr, prefixed "lbdem: LIGGGHTS error (see LOG): ",
+// by every rank. That matters because LIGGGHTS 3.8.0 does not throw: an error found by all ranks
+// (error->all, e.g. an unknown command) calls MPI_Finalize() and exit(1); one found by a single
+// rank (error->one, e.g. `fix gravity` with a zero vector) calls MPI_Abort(world, 1), which
+// kills the process at once (exit status 1 with one rank, no atexit handlers, stdio buffers
+// lost). Both end the process with status 1; the message is on the terminal either way.
+
+#include <cstddef>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <mpi.h>
+
+#include "dem_engine.h"
+
+namespace LAMMPS_NS {
+class LAMMPS;
+class FixLbCouplingOnetoone;
+}  // namespace LAMMPS_NS
+
+namespace lbdem::coupling {
+
+struct LiggghtsSetup {
+  std::string deck;  // path of the user's input deck (relative paths in it: from the cwd)
+  // Set as `variable NAME equal VALUE` (17 significant digits) before the deck runs; the deck
+  // reads them as ${NAME}. Names: letters, digits and '_'.
+  std::vector<std::pair<std::string, double>> variables;
+  std::string logFile;  // LIGGGHTS' screen output (rank 0) goes here; the file is replaced
+  // advance() keeps LIGGGHTS' chatter of every `run` (thermo header, thermo lines, "Loop time")
+  // out of the log, which would otherwise grow by a few lines per coupling step. ERROR and
+  // WARNING lines always pass. The deck and the first setup run are always logged in full.
+  bool quietRuns = true;
+};
+
+class LiggghtsEngine : public DemEngine {
+ public:
+  // Checks the deck (checkDeck) and the variable names, starts LIGGGHTS on comm (collective),
+  // sets the variables, runs the deck, finds the couple/lb/onetoone fix and runs the setup
+  // (`run 0`), so that particles() is valid at once. Throws std::invalid_argument for a deck
+  // checkDeck refuses or a bad variable name, std::runtime_error when the log cannot be opened
+  // or the deck, once run, is not 2D or has no coupling fix before enforce2d.
+  LiggghtsEngine(MPI_Comm comm, const LiggghtsSetup& setup);
+  ~LiggghtsEngine() override;
+  LiggghtsEngine(const LiggghtsEngine&) = delete;
+  LiggghtsEngine& operator=(const LiggghtsEngine&) = delete;
+
+  // Owned atoms of this rank (ghost = false), then the ghost atoms it holds (ghost = true), in
+  // LIGGGHTS' local order: id = atom tag, contact radius, z angular velocity. Local (not
+  // collective); ghosts are up to date after the constructor and every advance().
+  std::vector<Particle> particles() const override;
+
+  // Loads for the atoms of the last particles() call, same order and count (throws
+  // std::invalid_argument otherwise, std::logic_error when advance() or command() came since).
+  // Writes fx, fy and the z torque into the fix's arrays, for owned and ghost atoms, then sums
+  // the ghosts' parts onto their owners (reverse communication: collective). The totals act on
+  // every DEM step until the next call, the first half step of the next advance() included.
+  void setHydrodynamicLoads(const std::vector<HydrodynamicLoad>& loads) override;
+
+  // Runs `run N pre no post no` (collective), after a setup run (`run 0`) if command() was
+  // called since the last one. advance(0) only does that setup, if due, and refreshes ghosts.
+  void advance(int steps) override;
+
+  double timestep() const override;  // update->dt [s]
+
+  // Runs one LIGGGHTS command on every rank (collective), e.g. "set atom 1 vx 0.1". The next
+  // advance() starts with a setup run. A LIGGGHTS error in it ends the process (see above).
+  void command(const std::string& line);
+
+  const std::string& logFile() const { return logFile_; }
+
+  // Static pre-flight check of a deck, before LIGGGHTS could kill the process on it: the file
+  // can be read, has `dimension 2` (and no other dimension), exactly one
+  // `fix ... couple/lb/onetoone`, and no `fix ... enforce2d` before it. Comments and '&'
+  // continuation lines are understood; include files and if/then commands are not followed.
+  // Throws std::invalid_argument "PATH:LINE: what is wrong" (PATH alone where no line is).
+  static void checkDeck(const std::string& path);
+
+ private:
+  struct LogSink;
+  void setupRun();
+  void release();
+  void addHeldLoadsToForces();
+
+  std::string logFile_;
+  std::unique_ptr<LogSink> sink_;
+  std::FILE* screen_ = nullptr;  // the line-buffered stream LIGGGHTS writes its screen to
+  LAMMPS_NS::LAMMPS* lmp_ = nullptr;
+  LAMMPS_NS::FixLbCouplingOnetoone* fix_ = nullptr;
+  bool quietRuns_ = true;
+  bool needSetup_ = true;
+  long epoch_ = 0;                  // advanced whenever LIGGGHTS may have reordered its atoms
+  mutable long listedEpoch_ = -1;   // epoch_ at the last particles()
+  mutable std::size_t listedCount_ = 0;
+};
+
+}  // namespace lbdem::coupling

@@ -1,0 +1,96 @@
+#include "particle_output.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include <vtkCellArray.h>
+#include <vtkDoubleArray.h>
+#include <vtkFieldData.h>
+#include <vtkIdTypeArray.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkStringArray.h>
+#include <vtkXMLPolyDataWriter.h>
+
+#include "vtk_files.h"
+
+namespace lbdem::io {
+
+namespace fs = std::filesystem;
+
+ParticleSeries::ParticleSeries(fs::path dir, std::string name)
+    : dir_(std::move(dir)), name_(std::move(name)) {}
+
+fs::path ParticleSeries::pvdPath() const { return dir_ / (name_ + ".pvd"); }
+
+void ParticleSeries::write(long step, double time, const std::vector<ParticleRow>& particles) {
+  const std::string file = fmt::format("{}_{:08d}.vtp", name_, step);
+  vtkNew<vtkPolyData> poly;
+  vtkNew<vtkPoints> points;
+  vtkNew<vtkCellArray> vertices;
+  points->SetDataTypeToDouble();
+  vtkNew<vtkFieldData> units;
+  auto array = [&](const char* name, int components, const char* unit) {
+    vtkNew<vtkDoubleArray> a;
+    a->SetName(name);
+    a->SetNumberOfComponents(components);
+    a->SetNumberOfTuples(vtkIdType(particles.size()));
+    poly->GetPointData()->AddArray(a);
+    vtkNew<vtkStringArray> u;
+    u->SetName(fmt::format("{}_units", name).c_str());
+    u->InsertNextValue(unit);
+    units->AddArray(u);
+    return a.GetPointer();
+  };
+  vtkNew<vtkIdTypeArray> ids;
+  ids->SetName("id");
+  ids->SetNumberOfTuples(vtkIdType(particles.size()));
+  poly->GetPointData()->AddArray(ids);
+  auto* radius = array("radius", 1, "m");
+  auto* hydraulic = array("hydraulic_radius", 1, "m");
+  auto* velocity = array("velocity", 3, "m/s");
+  auto* omega = array("omega", 1, "rad/s");
+  auto* force = array("force", 3, "N/m (per unit depth)");
+  auto* torque = array("torque", 1, "N (N m per m of depth)");
+  for (std::size_t k = 0; k < particles.size(); ++k) {
+    const ParticleRow& p = particles[k];
+    const vtkIdType n = vtkIdType(k);
+    points->InsertNextPoint(p.x, p.y, 0.0);
+    vertices->InsertNextCell(1, &n);
+    ids->SetValue(n, p.id);
+    radius->SetValue(n, p.radius);
+    hydraulic->SetValue(n, p.hydraulicRadius);
+    velocity->SetTuple3(n, p.vx, p.vy, 0.0);
+    omega->SetValue(n, p.omega);
+    force->SetTuple3(n, p.fx, p.fy, 0.0);
+    torque->SetValue(n, p.torque);
+  }
+  poly->SetPoints(points);
+  poly->SetVerts(vertices);
+  poly->SetFieldData(units);
+
+  std::error_code ec;
+  fs::create_directories(dir_, ec);
+  const fs::path path = dir_ / file;
+  const fs::path tmp = detail::tmpName(path);
+  vtkNew<vtkXMLPolyDataWriter> writer;
+  writer->SetFileName(tmp.string().c_str());
+  writer->SetInputData(poly);
+  writer->SetDataModeToAppended();
+  writer->SetCompressorTypeToZLib();
+  if (writer->Write() != 1) throw std::runtime_error("cannot write " + tmp.string());
+  fs::rename(tmp, path, ec);
+  if (ec) throw std::runtime_error(fmt::format("cannot rename {}: {}", tmp.string(), ec.message()));
+
+  auto entry = std::find_if(entries_.begin(), entries_.end(), [&](const auto& e) { return e.second == file; });
+  if (entry != entries_.end()) entry->first = time;
+  else entries_.emplace_back(time, file);
+  const std::string error = detail::writeTextAtomic(pvdPath(), detail::pvdText(entries_));
+  if (!error.empty()) throw std::runtime_error(error);
+}
+
+}  // namespace lbdem::io

@@ -1,0 +1,39 @@
+#pragma once
+// Particles for ParaView: one VTK XML PolyData file (.vtp) per output step, a vertex per disk
+// with its data, and a .pvd series. Written by one rank (the caller gathers the particles).
+
+#include <array>
+#include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace lbdem::io {
+
+// One disk, SI units, 2D per unit depth.
+struct ParticleRow {
+  long id = 0;
+  double x = 0, y = 0;
+  double radius = 0;           // contact radius [m]
+  double hydraulicRadius = 0;  // radius the fluid sees [m]
+  double vx = 0, vy = 0, omega = 0;
+  double fx = 0, fy = 0;       // hydrodynamic force [N/m]
+  double torque = 0;           // hydrodynamic torque [N]
+};
+
+// DIR/NAME_<step>.vtp and DIR/NAME.pvd. Point data: id, radius [m], hydraulic_radius [m],
+// velocity [m/s], omega [rad/s], force [N/m], torque [N]; the units are in the FieldData as
+// "<array>_units", as for the lattice fields.
+class ParticleSeries {
+ public:
+  ParticleSeries(std::filesystem::path dir, std::string name);
+  void write(long step, double time, const std::vector<ParticleRow>& particles);
+  std::filesystem::path pvdPath() const;
+
+ private:
+  std::filesystem::path dir_;
+  std::string name_;
+  std::vector<std::pair<double, std::string>> entries_;
+};
+
+}  // namespace lbdem::io

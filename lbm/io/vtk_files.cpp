@@ -1,0 +1,71 @@
+// Files shared by the VTK series writers: atomic text files and the .pvd collection.
+#include "vtk_files.h"
+
+#include <cstring>
+#include <fstream>
+#include <system_error>
+
+#include <fmt/format.h>
+
+namespace lbdem::io::detail {
+
+namespace fs = std::filesystem;
+
+// Escapes the characters that may not appear inside an XML attribute value.
+std::string xmlEscape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+// The temporary name a file is written under before it is renamed into place.
+fs::path tmpName(const fs::path& p) { return fs::path(p.string() + ".tmp"); }
+
+// Writes text to path atomically (temporary file, then rename); returns an error or "".
+std::string writeTextAtomic(const fs::path& path, const std::string& text) {
+  const fs::path tmp = tmpName(path);
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out << text;
+    out.close();
+    if (!out) return fmt::format("cannot write {}", tmp.string());
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) return fmt::format("cannot rename {} to {}: {}", tmp.string(), path.string(),
+                             ec.message());
+  return {};
+}
+
+// Whether this machine stores numbers little-endian (for the byte_order attribute).
+bool littleEndian() {
+  const unsigned one = 1;
+  unsigned char first = 0;
+  std::memcpy(&first, &one, 1);
+  return first == 1;
+}
+
+// The text of the .pvd collection listing (time, file) entries.
+std::string pvdText(const std::vector<std::pair<double, std::string>>& entries) {
+  std::string s = fmt::format(
+      "<?xml version=\"1.0\"?>\n"
+      "<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"{}\">\n"
+      "  <Collection>\n",
+      littleEndian() ? "LittleEndian" : "BigEndian");
+  for (const auto& [time, file] : entries) {
+    s += fmt::format("    <DataSet timestep=\"{}\" group=\"\" part=\"0\" file=\"{}\"/>\n",
+                     time, xmlEscape(file));
+  }
+  s += "  </Collection>\n</VTKFile>\n";
+  return s;
+}
+
+}  // namespace lbdem::io::detail

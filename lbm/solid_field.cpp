@@ -1,0 +1,242 @@
+#include "solid_field.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <utility>
+
+namespace lbdem::lbm {
+
+namespace {
+
+constexpr double pi = 3.14159265358979323846;
+
+// theta - sin(theta) without cancellation: the series sum_k (-1)^(k+1) theta^(2k+1) / (2k+1)!
+// below 1/2 (eight terms leave a relative error under 1e-20), the direct difference above.
+double thetaMinusSin(double theta) {
+  if (theta > 0.5) return theta - std::sin(theta);
+  const double t2 = theta * theta;
+  double term = theta * t2 / 6.0, sum = 0.0;
+  for (int k = 1; k <= 8; ++k) {
+    sum += term;
+    term *= -t2 / ((2.0 * k + 2.0) * (2.0 * k + 3.0));
+  }
+  return sum;
+}
+
+// Half-chord of the circle of radius r at abscissa u, sqrt(r^2 - u^2), factored as
+// sqrt((r - u)(r + u)) to keep its relative accuracy near |u| = r.
+double halfChord(double r, double u) { return std::sqrt(std::max(0.0, (r - u) * (r + u))); }
+
+// Area of {a <= u <= b, q <= v <= h(u)} for 0 <= a < b <= r where h >= q on [a, b], given the
+// heights ha = h(a), hb = h(b): the trapezoid under the chord from (a, ha) to (b, hb) plus the
+// circular segment between chord and arc, (r^2 / 2)(theta - sin theta), theta = 2 asin(c / 2r)
+// for the chord length c.
+double areaUnderArc(double r, double a, double ha, double b, double hb, double q) {
+  const double trapezoid = 0.5 * (b - a) * (std::max(0.0, ha - q) + std::max(0.0, hb - q));
+  const double chord = std::hypot(b - a, ha - hb);
+  const double theta = 2.0 * std::asin(std::min(1.0, chord / (2.0 * r)));
+  return trapezoid + 0.5 * r * r * thetaMinusSin(theta);
+}
+
+// Area of the disk of radius r about the origin within [p0, p1] x [q0, q1], p0, q0 >= 0 (one
+// quadrant): full height q1 - q0 for u <= s1 = sqrt(r^2 - q1^2), the area under the arc down to
+// q0 for s1 < u < s0 = sqrt(r^2 - q0^2), nothing beyond s0. Where the arc part starts at s1 or
+// ends at s0 its height is q1 or q0 exactly: recomputing h(s0) = sqrt((r - s0)(r + s0)) would
+// lose digits to r - s0 when q0 << r.
+double quadrantArea(double r, double p0, double p1, double q0, double q1) {
+  p1 = std::min(p1, r);
+  q1 = std::min(q1, r);
+  if (p0 >= p1 || q0 >= q1) return 0.0;
+  const double s1 = halfChord(r, q1), s0 = halfChord(r, q0);
+  const double full = (q1 - q0) * std::max(0.0, std::min(p1, s1) - p0);
+  const bool cutLeft = p0 > s1, cutRight = p1 < s0;
+  const double a = cutLeft ? p0 : s1, b = cutRight ? p1 : s0;
+  if (!(b > a)) return full;
+  const double ha = cutLeft ? halfChord(r, p0) : q1, hb = cutRight ? halfChord(r, p1) : q0;
+  return full + areaUnderArc(r, a, ha, b, hb, q0);
+}
+
+// Centre coordinate wrapped into [0, n) on a periodic axis, c - n floor(c / n) (kept as is on
+// a non-periodic one), so that the image range below stays short.
+double wrap(bool periodic, int n, double c) {
+  return periodic && n > 0 ? c - n * std::floor(c / n) : c;
+}
+
+// Range [first, last] of periodic image shifts k for which the extent [c - r + k n, c + r + k n]
+// of the wrapped centre c can reach the cells [lo, hi) ({0, 0} on a non-periodic axis).
+std::pair<int, int> imageRange(bool periodic, int n, double c, double r, int lo, int hi) {
+  if (!periodic || n <= 0) return {0, 0};
+  // r may exceed the period; the cap (absurd sizes only) keeps the casts defined.
+  const double reach = std::min(std::ceil(r / n) + 1.0, 1024.0);
+  return {int(std::max(std::floor((lo - (c + r)) / n), -reach)),
+          int(std::min(std::ceil((hi - (c - r)) / n), reach))};
+}
+
+}  // namespace
+
+// Exact overlap: shift to the centre, split the rectangle at the centre's axes, reflect each
+// piece into the first quadrant and add the quadrant areas (with exact shortcuts for a disk
+// inside the rectangle, pi r^2, and a rectangle inside the disk, its own area).
+double diskRectangleOverlap(double cx, double cy, double r, double x0, double y0, double x1,
+                            double y1) {
+  if (!(r > 0.0) || !(x1 > x0) || !(y1 > y0)) return 0.0;
+  const double u0 = x0 - cx, u1 = x1 - cx, v0 = y0 - cy, v1 = y1 - cy;
+  if (u0 >= r || u1 <= -r || v0 >= r || v1 <= -r) return 0.0;
+  if (u0 <= -r && u1 >= r && v0 <= -r && v1 >= r) return pi * r * r;
+  const double rectangle = (x1 - x0) * (y1 - y0);
+  const double fu = std::max(-u0, u1), fv = std::max(-v0, v1);
+  if (fu * fu + fv * fv <= r * r) return rectangle;
+
+  // Each axis' pieces on either side of the centre, reflected to non-negative coordinates.
+  auto split = [](double lo, double hi, double(&piece)[2][2], int& n) {
+    if (hi > 0.0) {
+      piece[n][0] = std::max(lo, 0.0);
+      piece[n++][1] = hi;
+    }
+    if (lo < 0.0) {
+      piece[n][0] = std::max(-hi, 0.0);
+      piece[n++][1] = -lo;
+    }
+  };
+  double pu[2][2], pv[2][2];
+  int nu = 0, nv = 0;
+  split(u0, u1, pu, nu);
+  split(v0, v1, pv, nv);
+  double area = 0.0;
+  for (int i = 0; i < nu; ++i) {
+    for (int j = 0; j < nv; ++j) area += quadrantArea(r, pu[i][0], pu[i][1], pv[j][0], pv[j][1]);
+  }
+  return std::min(area, rectangle);
+}
+
+// Stores the decomposition and lattice; the lattice must hold this rank's block.
+SolidField::SolidField(const Decomposition& decomposition, const Lattice& lattice)
+    : decomposition_(decomposition), lattice_(lattice) {
+  const Box& box = decomposition.local();
+  if (lattice.nx() != box.nx || lattice.ny() != box.ny) {
+    throw std::invalid_argument("SolidField: the lattice does not match the rank's block");
+  }
+  cellOf_.assign(std::size_t(box.nx) * std::size_t(box.ny), -1);
+}
+
+// Collects (node, entry) pairs over each disk's (and periodic image's) bounding box, groups them
+// by node with a counting sort (stable: disk order within a node, no allocation once sizes
+// settle), and caps each cell's total at 1 by scaling its entries by 1 / sum.
+void SolidField::build(const std::vector<Disk>& disks) {
+  const Box& box = decomposition_.local();
+  const std::array<bool, 2> periodic = decomposition_.periodic();
+  const int gnx = decomposition_.globalNx(), gny = decomposition_.globalNy();
+  const int nx = box.nx, ny = box.ny;
+  raw_.clear();
+  cells_.clear();
+  entries_.clear();
+  disks_.assign(disks.begin(), disks.end());
+  ++version_;
+
+  // One disk image centred at (X, Y): its cells in this block, u = V + omega x (x_c - X).
+  auto addImage = [&](int disk, const Disk& d, double X, double Y) {
+    const double xlo = std::max(std::floor(X - d.r), double(box.x0));
+    const double xhi = std::min(std::ceil(X + d.r), double(box.x0 + nx));
+    const double ylo = std::max(std::floor(Y - d.r), double(box.y0));
+    const double yhi = std::min(std::ceil(Y + d.r), double(box.y0 + ny));
+    if (xlo >= xhi || ylo >= yhi) return;
+    for (int gy = int(ylo); gy < int(yhi); ++gy) {
+      for (int gx = int(xlo); gx < int(xhi); ++gx) {
+        const double eps = diskRectangleOverlap(X, Y, d.r, gx, gy, gx + 1.0, gy + 1.0);
+        if (eps <= 1e-14) continue;
+        const double xc = gx + 0.5, yc = gy + 0.5;
+        const Entry e{disk, eps, d.vx - d.omega * (yc - Y), d.vy + d.omega * (xc - X)};
+        raw_.push_back({(gx - box.x0) + nx * (gy - box.y0), e});
+      }
+    }
+  };
+  // A container: every cell of the block, covered by what lies outside the circle (no images).
+  auto addContainer = [&](int disk, const Disk& d) {
+    for (int gy = box.y0; gy < box.y0 + ny; ++gy) {
+      for (int gx = box.x0; gx < box.x0 + nx; ++gx) {
+        const double eps = 1.0 - diskRectangleOverlap(d.x, d.y, d.r, gx, gy, gx + 1.0, gy + 1.0);
+        if (eps <= 1e-14) continue;
+        const double xc = gx + 0.5, yc = gy + 0.5;
+        const Entry e{disk, eps, d.vx - d.omega * (yc - d.y), d.vy + d.omega * (xc - d.x)};
+        raw_.push_back({(gx - box.x0) + nx * (gy - box.y0), e});
+      }
+    }
+  };
+  for (int i = 0; i < int(disks.size()); ++i) {
+    const Disk& d = disks[i];
+    if (!(d.r > 0.0) || !std::isfinite(d.r) || !std::isfinite(d.x) || !std::isfinite(d.y)) {
+      continue;
+    }
+    if (d.container) {
+      addContainer(i, d);
+      continue;
+    }
+    const double x = wrap(periodic[0], gnx, d.x), y = wrap(periodic[1], gny, d.y);
+    const auto [kx0, kx1] = imageRange(periodic[0], gnx, x, d.r, box.x0, box.x0 + nx);
+    const auto [ky0, ky1] = imageRange(periodic[1], gny, y, d.r, box.y0, box.y0 + ny);
+    for (int ky = ky0; ky <= ky1; ++ky) {
+      for (int kx = kx0; kx <= kx1; ++kx) {
+        addImage(i, d, x + double(kx) * gnx, y + double(ky) * gny);
+      }
+    }
+  }
+
+  // Counting sort by node: count, lay the cells out in node (= memory index) order, fill.
+  std::fill(cellOf_.begin(), cellOf_.end(), 0);
+  for (const Raw& w : raw_) ++cellOf_[w.node];
+  int first = 0;
+  for (int y = 0; y < ny; ++y) {
+    for (int x = 0; x < nx; ++x) {
+      int& c = cellOf_[std::size_t(x) + std::size_t(nx) * y];
+      if (c == 0) {
+        c = -1;
+        continue;
+      }
+      cells_.push_back({lattice_.index(x, y), x, y, 0.0, first, 0});
+      first += c;
+      c = int(cells_.size()) - 1;
+    }
+  }
+  entries_.resize(raw_.size());
+  for (const Raw& w : raw_) {
+    Cell& cell = cells_[cellOf_[w.node]];
+    entries_[cell.first + cell.count++] = w.entry;
+  }
+
+  // Totals; an over-full cell is scaled to exactly 1, the last entry taking the remainder so
+  // that its entries, added in order, give exactly 1.
+  for (Cell& cell : cells_) {
+    Entry* e = entries_.data() + cell.first;
+    double total = 0.0;
+    for (int k = 0; k < cell.count; ++k) total += e[k].eps;
+    if (total > 1.0) {
+      double partial = 0.0;
+      for (int k = 0; k + 1 < cell.count; ++k) {
+        e[k].eps /= total;
+        partial += e[k].eps;
+      }
+      e[cell.count - 1].eps = std::max(0.0, 1.0 - partial);
+      total = 1.0;
+    }
+    cell.eps = total;
+  }
+}
+
+// Total fraction of local node (x, y): its cell's eps, 0 where none (or outside the block).
+double SolidField::fraction(int x, int y) const {
+  const int nx = decomposition_.local().nx, ny = decomposition_.local().ny;
+  if (x < 0 || y < 0 || x >= nx || y >= ny) return 0.0;
+  const int c = cellOf_[std::size_t(x) + std::size_t(nx) * y];
+  return c < 0 ? 0.0 : cells_[c].eps;
+}
+
+// The block's total fractions, x + nx * y, zero where no disk covers a node.
+std::vector<double> SolidField::fractionField() const {
+  const int nx = decomposition_.local().nx, ny = decomposition_.local().ny;
+  std::vector<double> field(std::size_t(nx) * std::size_t(ny), 0.0);
+  for (const Cell& cell : cells_) field[std::size_t(cell.x) + std::size_t(nx) * cell.y] = cell.eps;
+  return field;
+}
+
+}  // namespace lbdem::lbm
