@@ -64,7 +64,7 @@ struct CaseConfig {
     std::optional<double> endTime;       // [s]
     long maxSteps = 1000000;             // hard cap on time steps
     double steadyTolerance = 1e-6;       // relative change of u over a window; 0 disables
-    std::optional<double> steadyWindow;  // [s]; default 201 time steps (made odd)
+    std::optional<double> steadyWindow;  // [s]; default 200 time steps
     double progressInterval = 2.0;       // wall-clock seconds between progress lines
   } run;
 

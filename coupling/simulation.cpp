@@ -228,7 +228,9 @@ double Simulation::characteristicSpeed() const {
   double u = std::hypot(config_.fluid.initialVelocity[0], config_.fluid.initialVelocity[1]);
   for (const auto& side : config_.sides) u = std::max(u, std::hypot(side.velocity[0], side.velocity[1]));
   // Plane Poiseuille peak between walls a distance h apart: G h^2 / (8 rho nu), G the driving
-  // force density (body force, or pressure drop per length).
+  // force density (body force, or pressure drop per length). A bed resists far more: no
+  // estimate then.
+  if (!config_.particles.file.empty()) return u;
   const double h = std::min(config_.domain.width, config_.domain.height);
   const double g = std::hypot(config_.fluid.bodyAcceleration[0], config_.fluid.bodyAcceleration[1]);
   u = std::max(u, g * h * h / (8.0 * units_.nu()));
@@ -298,9 +300,8 @@ RunResult Simulation::run(const RunOptions& options) {
   const double dt = units_.dt();
   long totalSteps = config_.run.maxSteps;
   if (config_.run.endTime) totalSteps = std::min(totalSteps, long(std::ceil(*config_.run.endTime / dt - 1e-9)));
-  // An odd window, so that a period-2 oscillation cannot pass for a steady state.
-  long window = config_.run.steadyWindow ? std::max(1L, long(std::lround(*config_.run.steadyWindow / dt))) : 201;
-  if (window % 2 == 0) ++window;
+  // At least 2 steps: the check averages the last two.
+  const long window = config_.run.steadyWindow ? std::max(2L, long(std::lround(*config_.run.steadyWindow / dt))) : 200;
   const long outputEvery = config_.output.interval ? std::max(1L, long(std::lround(*config_.output.interval / dt))) : 0;
   const double nodes = double(config_.domain.nx) * config_.domain.ny;
 
@@ -348,15 +349,31 @@ RunResult Simulation::run(const RunOptions& options) {
     if (hdf5) hdf5->write(step, step * dt, fields, {{"dt", dt}, {"tau", units_.tau()}, {"nu", units_.nu()}});
   };
 
-  // Relative change of the velocity field since the last check, reduced over ranks.
+  // Relative change of the fluid's velocity field since the last check, each node weighted by
+  // its fluid fraction (inside a disk the populations keep a reversed non-equilibrium part that
+  // never relaxes and says nothing about the flow), reduced over ranks. The field is the mean of
+  // two consecutive steps: a period-2 oscillation of the staggered momentum, which periodic and
+  // pressure sides conserve and solids keep exciting, carries no flow and would otherwise stall
+  // the check at its amplitude.
+  std::vector<double> fluidWeight;
+  lbm::MacroscopicFields half;
   auto residual = [&]() {
     solver_->computeMoments(m);
+    if (solids_ && (fluidWeight.empty() || (engine_ && engine_->moving()))) {
+      fluidWeight = solids_->fractionField();
+      for (double& w : fluidWeight) w = 1.0 - w;
+    }
+    for (std::size_t k = 0; k < m.ux.size(); ++k) {
+      m.ux[k] = 0.5 * (m.ux[k] + half.ux[k]);
+      m.uy[k] = 0.5 * (m.uy[k] + half.uy[k]);
+    }
     double sums[2] = {0.0, 0.0};
     const bool first = previous.rho.empty();
     for (std::size_t k = 0; k < m.ux.size(); ++k) {
       const double px = first ? 0.0 : previous.ux[k], py = first ? 0.0 : previous.uy[k];
-      sums[0] += (m.ux[k] - px) * (m.ux[k] - px) + (m.uy[k] - py) * (m.uy[k] - py);
-      sums[1] += m.ux[k] * m.ux[k] + m.uy[k] * m.uy[k];
+      const double w = fluidWeight.empty() ? 1.0 : fluidWeight[k];
+      sums[0] += w * ((m.ux[k] - px) * (m.ux[k] - px) + (m.uy[k] - py) * (m.uy[k] - py));
+      sums[1] += w * (m.ux[k] * m.ux[k] + m.uy[k] * m.uy[k]);
     }
     MPI_Allreduce(MPI_IN_PLACE, sums, 2, MPI_DOUBLE, MPI_SUM, comm);
     previous = m;
@@ -377,7 +394,6 @@ RunResult Simulation::run(const RunOptions& options) {
   const auto start = Clock::now();
   auto lastProgress = start;
   double steppingSeconds = 0.0;
-  residual();
   while (solver_->stepCount() < totalSteps) {
     const auto t0 = Clock::now();
     solver_->step();
@@ -387,7 +403,8 @@ RunResult Simulation::run(const RunOptions& options) {
     }
     steppingSeconds += std::chrono::duration<double>(Clock::now() - t0).count();
     const long step = solver_->stepCount();
-    if (step % window == 0) {
+    if ((step + 1) % window == 0) solver_->computeMoments(half);
+    if (step % window == 0 && step >= window) {
       r.residual = residual();
       if (config_.run.steadyTolerance > 0.0 && r.residual < config_.run.steadyTolerance) r.converged = true;
     }

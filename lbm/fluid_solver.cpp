@@ -115,13 +115,25 @@ void FluidSolver::solidSweep(const Collision& collision) {
     const std::ptrdiff_t k = cell.index;
     double f[Q];
     for (int i = 0; i < Q; ++i) f[i] = lattice_.src(i)[k - lattice_.offset(i)];
+    // The fluid part carries the body force (Guo, with its half-force shift of u); the solid
+    // term uses the unforced velocity j / rho, so that a fully covered cell leaves with exactly
+    // the solid's momentum rho V_s and the body force acts on the fluid fraction (1 - B) only.
     const Moments m = moments(f, fx, fy);
-    double fluid[Q];
+    const Moments raw = Forced ? moments(f) : m;
+    double fluid[Q], fluidRaw[Q];
     for (int i = 0; i < Q; ++i) fluid[i] = f[i];
-    collision.template relax<Forced>(fluid, m, fx, fy);  // f + Omega^fluid
+    collision.template relax<Forced>(fluid, m, fx, fy);  // f + Omega^fluid + S
+    if constexpr (Op == SolidOperator::Superposition) {
+      for (int i = 0; i < Q; ++i) fluidRaw[i] = f[i];
+      if constexpr (Forced) {
+        collision.template relax<false>(fluidRaw, raw, 0.0, 0.0);
+      } else {
+        for (int i = 0; i < Q; ++i) fluidRaw[i] = fluid[i];
+      }
+    }
     const double b = solidWeight(ibParameters_.weighting, cell.eps, parameters_.tau);
     double eqFluid[Q];
-    for (int i = 0; i < Q; ++i) eqFluid[i] = equilibrium(i, m.rho, m.ux, m.uy);
+    for (int i = 0; i < Q; ++i) eqFluid[i] = equilibrium(i, raw.rho, raw.ux, raw.uy);
     double post[Q];
     for (int i = 0; i < Q; ++i) post[i] = f[i] + (1.0 - b) * (fluid[i] - f[i]);
     const double xc = box.x0 + cell.x + 0.5, yc = box.y0 + cell.y + 0.5;
@@ -130,13 +142,13 @@ void FluidSolver::solidSweep(const Collision& collision) {
       const double bp = b * entry.eps / cell.eps;
       double jx = 0.0, jy = 0.0;
       for (int i = 0; i < Q; ++i) {
-        const double eqSolid = equilibrium(i, m.rho, entry.ux, entry.uy);
+        const double eqSolid = equilibrium(i, raw.rho, entry.ux, entry.uy);
         double omega;
         if constexpr (Op == SolidOperator::NobleTorczynski) {
           const int o = opposite[i];
           omega = (f[o] - eqFluid[o]) - (f[i] - eqSolid);
         } else {
-          omega = (fluid[i] - f[i]) + eqSolid - eqFluid[i];
+          omega = (fluidRaw[i] - f[i]) + eqSolid - eqFluid[i];
         }
         post[i] += bp * omega;
         jx += bp * omega * cx[i];

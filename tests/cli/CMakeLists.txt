@@ -26,3 +26,23 @@ add_test(NAME cli.run_cavity_mpi2
                  $<TARGET_FILE:lbdem> run ${CASES}/cavity.toml --out ${SCRATCH}/cavity_mpi2 --overwrite
                  --set run.end_time=2.0 output.interval=1.0)
 set_tests_properties(cli.run_cavity_mpi2 PROPERTIES LABELS "cli;mpi" ENVIRONMENT "${LBDEM_MPI_ENV}" PROCESSORS 2)
+
+# Particle beds.
+set(BAD ${CMAKE_CURRENT_BINARY_DIR}/bad_particles)
+file(MAKE_DIRECTORY ${BAD})
+file(WRITE ${BAD}/missing_column.csv "id,x,y\n1,0.01,0.01\n")
+file(WRITE ${BAD}/not_a_number.csv "id,x,y,r\n1,0.01,abc,0.002\n")
+file(WRITE ${BAD}/outside.csv "id,x,y,r\n1,0.01,0.05,0.002\n")
+file(WRITE ${BAD}/on_wall.csv "id,x,y,r\n1,0.0005,0.02,0.002\n")
+file(WRITE ${BAD}/tiny.csv "id,x,y,r\n1,0.01,0.02,0.0001\n")
+file(WRITE ${BAD}/duplicate.csv "id,x,y,r\n1,0.01,0.02,0.002\n1,0.01,0.03,0.002\n")
+lbdem_cli_test(check_fixed_bed 0 "valid" $<TARGET_FILE:lbdem> check ${CASES}/fixed_bed.toml)
+lbdem_cli_test(particles_missing_file 2 "nope.csv: cannot open the particle file" $<TARGET_FILE:lbdem> check ${CASES}/fixed_bed.toml --set particles.file=${BAD}/nope.csv)
+lbdem_cli_test(particles_missing_column 2 "missing_column.csv: line 1: .* \"r\" is missing" $<TARGET_FILE:lbdem> check ${CASES}/fixed_bed.toml --set particles.file=${BAD}/missing_column.csv)
+lbdem_cli_test(particles_not_a_number 2 "not_a_number.csv: line 2: y = \"abc\" is not a finite number" $<TARGET_FILE:lbdem> check ${CASES}/fixed_bed.toml --set particles.file=${BAD}/not_a_number.csv)
+lbdem_cli_test(particles_outside 2 "outside.csv: particle 1: centre .* lies outside the domain" $<TARGET_FILE:lbdem> check ${CASES}/fixed_bed.toml --set particles.file=${BAD}/outside.csv)
+lbdem_cli_test(particles_on_wall 2 "on_wall.csv: particle 1: .* overlaps a wall" $<TARGET_FILE:lbdem> check ${CASES}/fixed_bed.toml --set particles.file=${BAD}/on_wall.csv)
+lbdem_cli_test(particles_tiny 2 "tiny.csv: particle 1: .* under 2 lattice cells" $<TARGET_FILE:lbdem> check ${CASES}/fixed_bed.toml --set particles.file=${BAD}/tiny.csv)
+lbdem_cli_test(particles_duplicate 2 "duplicate.csv: line 3: id 1 appears twice" $<TARGET_FILE:lbdem> check ${CASES}/fixed_bed.toml --set particles.file=${BAD}/duplicate.csv)
+lbdem_cli_test(bad_operator 2 "particles.solid_operator: .nt. is not one of" $<TARGET_FILE:lbdem> check ${CASES}/fixed_bed.toml --set particles.solid_operator=nt)
+lbdem_cli_test(run_fixed_bed 0 "done: .* steady" $<TARGET_FILE:lbdem> run ${CASES}/fixed_bed.toml --out ${SCRATCH}/fixed_bed --overwrite)

@@ -55,3 +55,7 @@ set_tests_properties(liggghts.deck_ok liggghts.deck_error liggghts.deck_error_on
                      PROPERTIES LABELS cli ENVIRONMENT "${LBDEM_MPI_ENV}")
 set_tests_properties(liggghts.deck_error_np2 PROPERTIES LABELS "cli;mpi"
                      ENVIRONMENT "${LBDEM_MPI_ENV}" PROCESSORS 2)
+lbdem_add_test(test_fixed_bed SOURCES test_fixed_bed.cpp LIBS lbdem_coupling nlohmann_json::nlohmann_json
+               LABELS verification)
+lbdem_add_test(test_fixed_bed_mpi SOURCES test_fixed_bed.cpp LIBS lbdem_coupling nlohmann_json::nlohmann_json
+               LABELS verification RANKS 2 4)

@@ -18,3 +18,9 @@ set_tests_properties(io.field_output io.field_output_mpi2 PROPERTIES
   LABELS unit
   ENVIRONMENT "${_lbdem_io_mpi_env}")
 set_tests_properties(io.field_output_mpi2 PROPERTIES PROCESSORS 2)
+
+add_executable(test_particle_output test_particle_output.cpp)
+target_link_libraries(test_particle_output PRIVATE lbdem_io GTest::gtest ${VTK_LIBRARIES})
+vtk_module_autoinit(TARGETS test_particle_output MODULES ${VTK_LIBRARIES})
+add_test(NAME io.particle_output COMMAND test_particle_output)
+set_tests_properties(io.particle_output PROPERTIES LABELS unit ENVIRONMENT "${_lbdem_io_mpi_env}")

@@ -202,16 +202,19 @@ TEST(SchaferTurek, DragConvergesToTheBenchmark) {
   const bool longRun = std::getenv("LBDEM_LONG") != nullptr;
   std::vector<int> diameters = {10, 20};
   if (longRun) diameters.push_back(40);
-  std::vector<double> errors;
-  for (int dnodes : diameters) {
-    const Coefficients c = schaferTurek(dnodes, tau, SolidOperator::NobleTorczynski, SolidWeighting::TauDependent);
-    errors.push_back(std::abs(c.drag / referenceDrag - 1.0));
-    std::printf("Schafer-Turek 2D-1, tau = %.2f, D = %d nodes: c_D = %.5f (error %.2f %%), c_L = %.5f\n", tau,
-                dnodes, c.drag, 100 * errors.back(), c.lift);
+  for (SolidOperator op : {SolidOperator::NobleTorczynski, SolidOperator::Superposition}) {
+    const char* name = op == SolidOperator::NobleTorczynski ? "Noble-Torczynski" : "superposition";
+    std::vector<double> errors;
+    for (int dnodes : diameters) {
+      const Coefficients c = schaferTurek(dnodes, tau, op, SolidWeighting::TauDependent);
+      errors.push_back(std::abs(c.drag / referenceDrag - 1.0));
+      std::printf("Schafer-Turek 2D-1, %s, tau = %.2f, D = %d nodes: c_D = %.5f (error %.2f %%), c_L = %.5f\n", name,
+                  tau, dnodes, c.drag, 100 * errors.back(), c.lift);
+    }
+    for (std::size_t k = 1; k < errors.size(); ++k) EXPECT_LT(errors[k], errors[k - 1]) << name << ", D = " << diameters[k];
+    // Published PSM studies report drag within a few % at 20 nodes per diameter.
+    EXPECT_LT(errors[1], 0.05) << name;
   }
-  for (std::size_t k = 1; k < errors.size(); ++k) EXPECT_LT(errors[k], errors[k - 1]) << "D = " << diameters[k];
-  // Published PSM studies report drag within a few % at 20 nodes per diameter.
-  EXPECT_LT(errors[1], 0.05);
 }
 
 TEST(TaylorCouette, TorqueOnATurningDiskConverges) {
