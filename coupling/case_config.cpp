@@ -1,6 +1,7 @@
 #include "case_config.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -322,6 +323,46 @@ CaseConfig readCase(const toml::table& root, const std::string& file) {
     t.finish();
   }
   {
+    TableReader t = top.sub("dem");
+    if (const toml::node* n = t.node("deck")) {
+      if (!n->is_string() || n->as_string()->get().empty()) t.fail("deck", "expected the path of a LIGGGHTS input deck");
+      namespace fs = std::filesystem;
+      fs::path deck = n->as_string()->get();
+      if (deck.is_relative()) deck = fs::absolute(fs::path(file).parent_path() / deck);
+      c.dem.deck = deck.lexically_normal().string();
+    }
+    auto positive = [&](const char* k, double fallback) {
+      const double v = t.number(k, fallback);
+      if (!(v > 0.0)) t.fail(k, fmt::format("{} must be positive", v));
+      return v;
+    };
+    c.dem.dt = positive("dt", c.dem.dt);
+    c.dem.density = positive("density", c.dem.density);
+    c.dem.young = positive("young", c.dem.young);
+    c.dem.poisson = t.number("poisson", c.dem.poisson);
+    if (!(c.dem.poisson > -1.0 && c.dem.poisson < 0.5)) t.fail("poisson", fmt::format("{} must lie in (-1, 0.5)", c.dem.poisson));
+    c.dem.restitution = t.number("restitution", c.dem.restitution);
+    if (!(c.dem.restitution > 0.0 && c.dem.restitution <= 1.0)) t.fail("restitution", fmt::format("{} must lie in (0, 1]", c.dem.restitution));
+    c.dem.friction = t.number("friction", c.dem.friction);
+    if (!(c.dem.friction >= 0.0)) t.fail("friction", fmt::format("{} must be >= 0", c.dem.friction));
+    c.dem.gravity = t.array<2, double>("gravity").value_or(c.dem.gravity);
+    TableReader v = t.sub("variables");
+    if (const toml::node* n = t.node("variables")) {
+      for (auto&& [k, value] : *n->as_table()) {
+        const std::string name(k.str());
+        const bool ok = !name.empty() && std::all_of(name.begin(), name.end(), [](char ch) { return std::isalnum((unsigned char)ch) || ch == '_'; });
+        if (!ok) v.fail(name, "a LIGGGHTS variable name has letters, digits and '_' only");
+        const auto number = v.number(name);
+        c.dem.variables.emplace_back(name, *number);
+      }
+    }
+    v.finish();
+    t.finish();
+    if (!c.dem.deck.empty() && c.particles.motion != "fixed") {
+      throw InputError(file, "particles.motion", "with a [dem] deck the particles move as LIGGGHTS integrates them; leave motion out");
+    }
+  }
+  {
     TableReader t = top.sub("run");
     c.run.endTime = t.number("end_time");
     if (c.run.endTime && !(*c.run.endTime > 0.0)) t.fail("end_time", "must be positive (seconds)");
@@ -406,12 +447,20 @@ std::string toToml(const CaseConfig& c) {
                         {"solid_operator", c.particles.solidOperator},
                         {"weighting", c.particles.weighting}};
   if (!c.particles.file.empty()) particles.insert("file", c.particles.file);
+  toml::table dem{{"dt", c.dem.dt}, {"density", c.dem.density}, {"young", c.dem.young},
+                  {"poisson", c.dem.poisson}, {"restitution", c.dem.restitution},
+                  {"friction", c.dem.friction}, {"gravity", arr(c.dem.gravity)}};
+  if (!c.dem.deck.empty()) dem.insert("deck", c.dem.deck);
+  toml::table variables;
+  for (const auto& [k, v] : c.dem.variables) variables.insert(k, v);
+  dem.insert("variables", variables);
   toml::table root{
       {"domain", toml::table{{"dx", c.domain.dx}, {"width", c.domain.width}, {"height", c.domain.height},
                              {"depth", c.domain.depth}}},
       {"fluid", fluid},
       {"boundary", boundary},
       {"particles", particles},
+      {"dem", dem},
       {"run", run},
       {"output", output},
       {"parallel", toml::table{{"grid", arr(c.parallel.grid)}}},

@@ -6,6 +6,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace lbdem::coupling {
@@ -59,6 +60,20 @@ struct CaseConfig {
     std::string solidOperator = "noble_torczynski";  // or "superposition" (Holdych et al. 2004)
     std::string weighting = "tau";     // "tau" (paper eq. 11) or "fraction" (B = eps)
   } particles;
+
+  // The DEM side: LIGGGHTS runs this deck (liggghts_inputs/), driven by lbdem. Absent deck:
+  // no DEM (the particles of [particles] stay fixed or move as prescribed).
+  struct Dem {
+    std::string deck;                        // relative to the case file's folder
+    double dt = 2.5e-5;                      // DEM time step [s] (Table 1); dt_LBM / dt whole
+    double density = 2500.0;                 // particle density [kg/m^3] (Table 1)
+    double young = 5e6;                      // Young's modulus [Pa]
+    double poisson = 0.45;                   // Poisson's ratio
+    double restitution = 0.3;                // coefficient of restitution
+    double friction = 0.3;                   // friction coefficient (Table 1)
+    std::array<double, 2> gravity{0.0, -9.81};  // acting on the particles [m/s^2]
+    std::vector<std::pair<std::string, double>> variables;  // further deck variables
+  } dem;
 
   struct Run {
     std::optional<double> endTime;       // [s]

@@ -41,6 +41,10 @@ class DemEngine {
 
   // DEM time step [s].
   virtual double timestep() const = 0;
+
+  // Whether every rank holds every particle (a prescribed bed), rather than LIGGGHTS' owned
+  // particles and ghost copies.
+  virtual bool replicated() const { return false; }
 };
 
 }  // namespace lbdem::coupling

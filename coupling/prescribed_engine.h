@@ -19,6 +19,7 @@ class PrescribedEngine : public DemEngine {
   void setHydrodynamicLoads(const std::vector<HydrodynamicLoad>& loads) override { loads_ = loads; }
   void advance(int steps) override;
   double timestep() const override { return dt_; }
+  bool replicated() const override { return true; }
   const std::vector<HydrodynamicLoad>& loads() const { return loads_; }
   bool moving() const { return moving_; }
 

@@ -121,48 +121,135 @@ Simulation::Simulation(const CaseConfig& config, MPI_Comm comm)
   setUpParticles();
 }
 
-void Simulation::setUpParticles() {
-  if (config_.particles.file.empty()) return;
-  const std::string& file = config_.particles.file;
-  std::vector<Particle> particles = readParticleFile(file);
+// Checks a bed against the domain and the lattice: inside, clear of the walls, seen by the
+// fluid as a disk of at least 2 cells. `source` names the file in messages.
+void Simulation::checkParticles(const std::vector<Particle>& particles, const std::string& source) const {
   const double w = config_.domain.width, h = config_.domain.height, dx = config_.domain.dx;
   const bool periodicX = config_.sides[0].type == "periodic", periodicY = config_.sides[2].type == "periodic";
   const double rh = config_.particles.hydraulicRadiusRatio;
   for (const Particle& q : particles) {
     const std::string where = fmt::format("particle {}", q.id);
     if (q.x < 0 || q.x > w || q.y < 0 || q.y > h) {
-      throw InputError(file, where, fmt::format("centre ({}, {}) m lies outside the domain [0, {}] x [0, {}] m", q.x, q.y, w, h));
+      throw InputError(source, where, fmt::format("centre ({}, {}) m lies outside the domain [0, {}] x [0, {}] m", q.x, q.y, w, h));
     }
     if ((!periodicX && (q.x - q.radius < 0 || q.x + q.radius > w)) ||
         (!periodicY && (q.y - q.radius < 0 || q.y + q.radius > h))) {
-      throw InputError(file, where, fmt::format("the disk at ({}, {}) m of radius {} m overlaps a wall of the domain", q.x, q.y, q.radius));
+      throw InputError(source, where, fmt::format("the disk at ({}, {}) m of radius {} m overlaps a wall of the domain", q.x, q.y, q.radius));
     }
     if (2.0 * rh * q.radius < 2.0 * dx) {
-      throw InputError(file, where, fmt::format(
+      throw InputError(source, where, fmt::format(
           "the fluid sees a disk of diameter {:.4g} m (R_h = {} times the radius {} m), under 2 lattice cells of {} m; "
           "refine domain.dx", 2.0 * rh * q.radius, rh, q.radius, dx));
     }
-    if (config_.particles.motion == "prescribed") {
-      const double lu = units_.velocityToLattice(std::hypot(q.vx, q.vy) + std::abs(q.omega) * q.radius);
-      if (lu > 0.3) {
-        throw InputError(file, where, fmt::format("its surface speed is {:.3g} in lattice units, above 0.3", lu));
-      }
+    const double lu = units_.velocityToLattice(std::hypot(q.vx, q.vy) + std::abs(q.omega) * q.radius);
+    if (lu > 0.3) {
+      throw InputError(source, where, fmt::format("its surface speed is {:.3g} in lattice units, above 0.3", lu));
     }
   }
-  engine_ = std::make_unique<PrescribedEngine>(std::move(particles), units_.dt(),
-                                               config_.particles.motion == "prescribed");
+}
+
+void Simulation::setUpParticles() {
+  const bool dem = !config_.dem.deck.empty();
+  if (config_.particles.file.empty() && !dem) return;
+  if (!config_.particles.file.empty()) {
+    fileParticles_ = readParticleFile(config_.particles.file);
+    checkParticles(fileParticles_, config_.particles.file);
+  }
+  if (dem) {
+    try {
+      LiggghtsEngine::checkDeck(config_.dem.deck);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(config_.sourceFile, "dem.deck", e.what());
+    }
+    // N = dt_LBM / dt_DEM DEM steps per lattice step, a whole number.
+    const double ratio = units_.dt() / config_.dem.dt;
+    demSubSteps_ = int(std::lround(ratio));
+    if (demSubSteps_ < 1 || std::abs(ratio - demSubSteps_) > 1e-6 * ratio) {
+      throw InputError(config_.sourceFile, "dem.dt", fmt::format(
+          "the lattice time step {:.6g} s is {:.6g} DEM time steps of {:.6g} s; it must be a whole number "
+          "(e.g. dem.dt = {:.6g} s)", units_.dt(), ratio, config_.dem.dt, units_.dt() / std::max(1L, std::lround(std::ceil(ratio)))));
+    }
+  } else {
+    engine_ = std::make_unique<PrescribedEngine>(fileParticles_, units_.dt(), config_.particles.motion == "prescribed");
+  }
   solids_ = std::make_unique<lbm::SolidField>(*decomposition_, solver_->lattice());
   lbm::ImmersedBoundaryParameters ib;
   ib.solidOperator = config_.particles.solidOperator == "superposition" ? lbm::SolidOperator::Superposition
                                                                          : lbm::SolidOperator::NobleTorczynski;
   ib.weighting = config_.particles.weighting == "fraction" ? lbm::SolidWeighting::Fraction
                                                            : lbm::SolidWeighting::TauDependent;
-  mapParticles();
+  if (engine_) mapParticles();
   solver_->setSolids(solids_.get(), ib);
 }
 
+// Starts LIGGGHTS (collective): the case's parameters as deck variables, the deck, then the
+// disks of the particle file, if any, as atoms of type 1.
+void Simulation::startDem(const std::filesystem::path& outDir) {
+  LiggghtsSetup setup;
+  setup.deck = config_.dem.deck;
+  setup.logFile = (outDir / "liggghts.log").string();
+  setup.variables = {{"dt_dem", config_.dem.dt},
+                     {"xmin", 0.0},
+                     {"xmax", config_.domain.width},
+                     {"ymin", 0.0},
+                     {"ymax", config_.domain.height},
+                     {"rho_p", config_.dem.density},
+                     {"young", config_.dem.young},
+                     {"poisson", config_.dem.poisson},
+                     {"restitution", config_.dem.restitution},
+                     {"friction", config_.dem.friction},
+                     {"gx", config_.dem.gravity[0]},
+                     {"gy", config_.dem.gravity[1]}};
+  for (const auto& v : config_.dem.variables) setup.variables.push_back(v);
+  auto engine = std::make_unique<LiggghtsEngine>(decomposition_->comm(), setup);
+  if (!fileParticles_.empty()) {
+    long tag = 0;
+    for (const Particle& q : engine->particles()) tag = std::max(tag, q.id);
+    MPI_Allreduce(MPI_IN_PLACE, &tag, 1, MPI_LONG, MPI_MAX, decomposition_->comm());
+    for (const Particle& q : fileParticles_) {
+      ++tag;
+      engine->command(fmt::format("create_atoms 1 single {:.17g} {:.17g} 0 units box", q.x, q.y));
+      engine->command(fmt::format("set atom {} diameter {:.17g} density {:.17g} vx {:.17g} vy {:.17g} omegaz {:.17g}",
+                                  tag, 2.0 * q.radius, config_.dem.density, q.vx, q.vy, q.omega));
+    }
+    engine->advance(0);
+  }
+  engine_ = std::move(engine);
+  mapParticles();
+  checkParticles(particles_, config_.dem.deck);
+}
+
+// The bed every rank puts on its lattice: a prescribed bed as it is; LIGGGHTS' owned particles
+// gathered from all ranks and sorted by id, so that every rank maps every disk that may cover
+// its block and the loads can be summed over ranks by position in the list.
+void Simulation::gatherParticles() {
+  if (engine_->replicated()) {
+    particles_ = engine_->particles();
+    return;
+  }
+  std::vector<double> mine;
+  for (const Particle& q : engine_->particles()) {
+    if (q.ghost) continue;
+    mine.insert(mine.end(), {double(q.id), q.x, q.y, q.radius, q.vx, q.vy, q.omega});
+  }
+  const MPI_Comm comm = decomposition_->comm();
+  int count = int(mine.size());
+  std::vector<int> counts(decomposition_->size()), displs(decomposition_->size());
+  MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, comm);
+  int total = 0;
+  for (std::size_t r = 0; r < counts.size(); ++r) displs[r] = total, total += counts[r];
+  std::vector<double> all(total);
+  MPI_Allgatherv(mine.data(), count, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, comm);
+  particles_.resize(total / 7);
+  for (std::size_t k = 0; k < particles_.size(); ++k) {
+    const double* v = &all[7 * k];
+    particles_[k] = {long(v[0]), v[1], v[2], v[3], v[4], v[5], v[6], false};
+  }
+  std::sort(particles_.begin(), particles_.end(), [](const Particle& a, const Particle& b) { return a.id < b.id; });
+}
+
 void Simulation::mapParticles() {
-  particles_ = engine_->particles();
+  gatherParticles();
   const double dx = config_.domain.dx, rh = config_.particles.hydraulicRadiusRatio;
   disks_.resize(particles_.size());
   for (std::size_t k = 0; k < particles_.size(); ++k) {
@@ -171,6 +258,24 @@ void Simulation::mapParticles() {
                  units_.velocityToLattice(q.vy), q.omega * units_.dt()};
   }
   solids_->build(disks_);
+}
+
+// Hands the loads of the last lattice step to the DEM: each owned particle its total over all
+// ranks, ghost copies nothing (LIGGGHTS adds ghosts onto owners).
+void Simulation::passLoadsToDem(const std::vector<HydrodynamicLoad>& loads) {
+  if (engine_->replicated()) {
+    engine_->setHydrodynamicLoads(loads);
+    return;
+  }
+  const std::vector<Particle> local = engine_->particles();
+  std::vector<HydrodynamicLoad> out(local.size());
+  for (std::size_t k = 0; k < local.size(); ++k) {
+    if (local[k].ghost) continue;
+    const auto it = std::lower_bound(particles_.begin(), particles_.end(), local[k].id,
+                                     [](const Particle& p, long id) { return p.id < id; });
+    if (it != particles_.end() && it->id == local[k].id) out[k] = loads[std::size_t(it - particles_.begin())];
+  }
+  engine_->setHydrodynamicLoads(out);
 }
 
 std::vector<HydrodynamicLoad> Simulation::hydrodynamicLoads() const {
@@ -289,6 +394,7 @@ RunResult Simulation::run(const RunOptions& options) {
   const MPI_Comm comm = decomposition_->comm();
   const bool root = isRoot(comm);
   prepareOutputDir(options);
+  if (!config_.dem.deck.empty() && !engine_) startDem(options.outDir);
 
   const lbm::Box& box = decomposition_->local();
   const io::GridGeometry grid{config_.domain.nx, config_.domain.ny, config_.domain.dx};
@@ -359,7 +465,7 @@ RunResult Simulation::run(const RunOptions& options) {
   lbm::MacroscopicFields half;
   auto residual = [&]() {
     solver_->computeMoments(m);
-    if (solids_ && (fluidWeight.empty() || (engine_ && engine_->moving()))) {
+    if (solids_ && (fluidWeight.empty() || dynamicParticles())) {
       fluidWeight = solids_->fractionField();
       for (double& w : fluidWeight) w = 1.0 - w;
     }
@@ -397,9 +503,15 @@ RunResult Simulation::run(const RunOptions& options) {
   while (solver_->stepCount() < totalSteps) {
     const auto t0 = Clock::now();
     solver_->step();
-    if (engine_ && engine_->moving()) {
-      engine_->advance(1);
+    const auto t1 = Clock::now();
+    lbmSeconds_ += std::chrono::duration<double>(t1 - t0).count();
+    if (dynamicParticles()) {
+      passLoadsToDem(hydrodynamicLoads());
+      engine_->advance(demSubSteps_);
+      const auto t2 = Clock::now();
+      demSeconds_ += std::chrono::duration<double>(t2 - t1).count();
       mapParticles();
+      mapSeconds_ += std::chrono::duration<double>(Clock::now() - t2).count();
     }
     steppingSeconds += std::chrono::duration<double>(Clock::now() - t0).count();
     const long step = solver_->stepCount();
@@ -472,6 +584,11 @@ RunResult Simulation::run(const RunOptions& options) {
     fmt::print("done: {} steps, {:.6g} s simulated, {} wall, {:.1f} MLUPS, {} (residual {:.3g}); "
                "max speed {:.4g} m/s, mean {:.4g} m/s\n", r.steps, r.time, formatDuration(r.wallTime),
                r.mlups, r.converged ? "steady" : "not steady", r.residual, r.maxSpeed, r.meanSpeed);
+    if (dynamicParticles()) {
+      const double n = double(std::max(1L, r.steps));
+      fmt::print("per lattice step: LBM {:.3f} ms, mapping {:.3f} ms, DEM {:.3f} ms ({} DEM steps)\n",
+                 1e3 * lbmSeconds_ / n, 1e3 * mapSeconds_ / n, 1e3 * demSeconds_ / n, demSubSteps_);
+    }
   }
   return r;
 }
@@ -515,6 +632,13 @@ void Simulation::writeSummary(const RunOptions& options, const RunResult& r) con
       {"outlet_flux_m2_per_s", outlet},
       {"relative_mass_change", r.massChange},
   };
+  const long steps = std::max(1L, r.steps);
+  summary["timing_ms_per_step"] = {{"lbm", 1e3 * lbmSeconds_ / steps}, {"mapping", 1e3 * mapSeconds_ / steps},
+                                   {"dem", 1e3 * demSeconds_ / steps}};
+  if (!config_.dem.deck.empty()) {
+    summary["dem"] = {{"deck", config_.dem.deck}, {"dt_s", config_.dem.dt}, {"substeps_per_lattice_step", demSubSteps_},
+                      {"log", (options.outDir / "liggghts.log").string()}};
+  }
   if (engine_) {
     json particles = json::array();
     for (std::size_t k = 0; k < r.particles.size(); ++k) {
@@ -526,7 +650,7 @@ void Simulation::writeSummary(const RunOptions& options, const RunResult& r) con
                            {"torque_N", r.loads[k].torque}});
     }
     summary["particles"] = particles;
-    summary["particle_file"] = config_.particles.file;
+    if (!config_.particles.file.empty()) summary["particle_file"] = config_.particles.file;
     summary["immersed_boundary"] = {{"solid_operator", config_.particles.solidOperator},
                                     {"weighting", config_.particles.weighting},
                                     {"hydraulic_radius_ratio", config_.particles.hydraulicRadiusRatio},

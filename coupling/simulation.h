@@ -13,6 +13,7 @@
 #include "case_config.h"
 #include "decomposition.h"
 #include "fluid_solver.h"
+#include "liggghts_engine.h"
 #include "prescribed_engine.h"
 #include "solid_field.h"
 #include "units.h"
@@ -55,7 +56,9 @@ class Simulation {
   lbm::FluidSolver& solver() { return *solver_; }
   const lbm::Decomposition& decomposition() const { return *decomposition_; }
   const CaseConfig& config() const { return config_; }
-  // Particle bed (empty without a particle file) and the solid field the fluid sees.
+  // DEM steps per lattice step (1 without DEM).
+  int demSubSteps() const { return demSubSteps_; }
+  // Particle bed (empty without particles) and the solid field the fluid sees.
   const std::vector<Particle>& particles() const { return particles_; }
   const lbm::SolidField* solids() const { return solids_.get(); }
   // Hydrodynamic loads of the last step, summed over ranks (collective), SI per unit depth.
@@ -64,8 +67,16 @@ class Simulation {
  private:
   void initialise();
   void setUpParticles();
+  void checkParticles(const std::vector<Particle>& particles, const std::string& source) const;
+  void startDem(const std::filesystem::path& outDir);
+  void gatherParticles();
   // Puts the particles on the lattice (disks of R_h times the contact radius).
   void mapParticles();
+  void passLoadsToDem(const std::vector<HydrodynamicLoad>& loads);
+  // Whether the particles move during the run (LIGGGHTS, or a prescribed moving bed).
+  bool dynamicParticles() const {
+    return engine_ && (!engine_->replicated() || static_cast<const PrescribedEngine&>(*engine_).moving());
+  }
   double characteristicSpeed() const;  // [m/s], for the Mach and Reynolds estimates
   void prepareOutputDir(const RunOptions& options) const;
   void writeSummary(const RunOptions& options, const RunResult& result) const;
@@ -75,8 +86,11 @@ class Simulation {
   std::unique_ptr<lbm::Decomposition> decomposition_;
   std::unique_ptr<lbm::FluidSolver> solver_;
   std::vector<std::string> warnings_;
-  std::unique_ptr<PrescribedEngine> engine_;
-  std::vector<Particle> particles_;
+  std::unique_ptr<DemEngine> engine_;
+  std::vector<Particle> fileParticles_;  // from the particle file
+  std::vector<Particle> particles_;      // the bed on the lattice now, by id
+  int demSubSteps_ = 1;                  // DEM steps per lattice step
+  double lbmSeconds_ = 0, mapSeconds_ = 0, demSeconds_ = 0;  // wall time of each part
   std::unique_ptr<lbm::SolidField> solids_;
   std::vector<lbm::Disk> disks_;
 };

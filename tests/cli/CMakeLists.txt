@@ -46,3 +46,14 @@ lbdem_cli_test(particles_tiny 2 "tiny.csv: particle 1: .* under 2 lattice cells"
 lbdem_cli_test(particles_duplicate 2 "duplicate.csv: line 3: id 1 appears twice" $<TARGET_FILE:lbdem> check ${CASES}/fixed_bed.toml --set particles.file=${BAD}/duplicate.csv)
 lbdem_cli_test(bad_operator 2 "particles.solid_operator: .nt. is not one of" $<TARGET_FILE:lbdem> check ${CASES}/fixed_bed.toml --set particles.solid_operator=nt)
 lbdem_cli_test(run_fixed_bed 0 "done: .* steady" $<TARGET_FILE:lbdem> run ${CASES}/fixed_bed.toml --out ${SCRATCH}/fixed_bed --overwrite)
+
+# LIGGGHTS decks and sub-cycling.
+file(WRITE ${BAD}/no_coupling.lmp "units si\ndimension 2\natom_style granular\nfix two_d all enforce2d\n")
+file(WRITE ${BAD}/broken.lmp "units si\ndimension 2\natom_style granular\nboundary f f p\nregion domain block 0 0.02 0 0.06 -0.5 0.5 units box\ncreate_box 1 domain\nfix lb all couple/lb/onetoone\nfix two_d all enforce2d\nfrobnicate 1 2 3\n")
+lbdem_cli_test(check_settling_disk 0 "valid" $<TARGET_FILE:lbdem> check ${CASES}/settling_disk.toml)
+lbdem_cli_test(dem_substeps 2 "dem.dt: the lattice time step 4e-05 s is 1.33333 DEM time steps of 3e-05 s. it must be a whole number" $<TARGET_FILE:lbdem> check ${CASES}/settling_disk.toml --set dem.dt=3e-5)
+lbdem_cli_test(dem_missing_deck 2 "dem.deck: .*nope.lmp" $<TARGET_FILE:lbdem> check ${CASES}/settling_disk.toml --set dem.deck=${BAD}/nope.lmp)
+lbdem_cli_test(dem_no_coupling_fix 2 "no_coupling.lmp.*couple/lb/onetoone" $<TARGET_FILE:lbdem> check ${CASES}/settling_disk.toml --set dem.deck=${BAD}/no_coupling.lmp)
+lbdem_cli_test(dem_deck_error 1 "LIGGGHTS error .*Unknown command: frobnicate" $<TARGET_FILE:lbdem> run ${CASES}/settling_disk.toml --out ${SCRATCH}/broken_deck --overwrite --set dem.deck=${BAD}/broken.lmp)
+lbdem_cli_test(dem_motion_conflict 2 "particles.motion: with a .dem. deck" $<TARGET_FILE:lbdem> check ${CASES}/settling_disk.toml --set particles.motion=prescribed)
+lbdem_cli_test(run_settling_disk 0 "per lattice step: LBM .* DEM" $<TARGET_FILE:lbdem> run ${CASES}/settling_disk.toml --out ${SCRATCH}/settling --overwrite --set run.end_time=0.05)

@@ -59,3 +59,11 @@ lbdem_add_test(test_fixed_bed SOURCES test_fixed_bed.cpp LIBS lbdem_coupling nlo
                LABELS verification)
 lbdem_add_test(test_fixed_bed_mpi SOURCES test_fixed_bed.cpp LIBS lbdem_coupling nlohmann_json::nlohmann_json
                LABELS verification RANKS 2 4)
+
+# lbdem driving LIGGGHTS: settling, shear, ranks.
+lbdem_add_test(test_coupled SOURCES test_coupled.cpp LIBS lbdem_coupling LABELS verification)
+target_compile_definitions(test_coupled PRIVATE LBDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_test(NAME test_coupled_np2
+         COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --oversubscribe ${MPIEXEC_PREFLAGS}
+                 $<TARGET_FILE:test_coupled> --gtest_filter=*Ranks* ${MPIEXEC_POSTFLAGS})
+set_tests_properties(test_coupled_np2 PROPERTIES LABELS "verification;mpi" ENVIRONMENT "${LBDEM_MPI_ENV}" PROCESSORS 2)
