@@ -377,6 +377,37 @@ CaseConfig readCase(const toml::table& root, const std::string& file) {
     t.finish();
   }
   {
+    TableReader t = top.sub("irrigation");
+    c.irrigation.rate = t.number("rate");
+    if (c.irrigation.rate && !(*c.irrigation.rate > 0.0)) t.fail("rate", fmt::format("{} mL/s must be positive", *c.irrigation.rate));
+    c.irrigation.columnDiameter = t.number("column_diameter", c.irrigation.columnDiameter);
+    if (!(c.irrigation.columnDiameter > 0.0)) t.fail("column_diameter", "must be positive (m)");
+    c.irrigation.mapping = t.choice("mapping", {"superficial", "slab"}).value_or(c.irrigation.mapping);
+    c.irrigation.inlet = t.choice("inlet", {"pressure", "velocity"}).value_or(c.irrigation.inlet);
+    c.irrigation.side = t.choice("side", sideKeys).value_or(c.irrigation.side);
+    c.irrigation.tolerance = t.number("tolerance", c.irrigation.tolerance);
+    if (!(c.irrigation.tolerance > 0.0 && c.irrigation.tolerance < 0.5)) t.fail("tolerance", "must lie in (0, 0.5)");
+    c.irrigation.controlInterval = t.number("control_interval");
+    if (c.irrigation.controlInterval && !(*c.irrigation.controlInterval > 0.0)) t.fail("control_interval", "must be positive (s)");
+    t.finish();
+    if (c.irrigation.rate) {
+      // The inlet and the outlet (the opposite side) are set by the irrigation.
+      const int in = int(std::find(sideKeys.begin(), sideKeys.end(), c.irrigation.side) - sideKeys.begin());
+      const int out = in ^ 1;
+      for (int sIdx : {in, out}) {
+        if (c.sides[sIdx].type == "periodic") {
+          throw InputError(file, "irrigation.side", fmt::format("the {} side is periodic; irrigation needs an inlet and an outlet", sideKeys[sIdx]));
+        }
+      }
+      c.sides[in].type = c.irrigation.inlet;
+      c.sides[in].pressure = 0.0;
+      c.sides[in].velocity = {0.0, 0.0};
+      c.sides[out].type = "pressure";
+      c.sides[out].pressure = 0.0;
+      c.sides[out].velocity = {0.0, 0.0};
+    }
+  }
+  {
     TableReader t = top.sub("output");
     c.output.interval = t.number("interval");
     if (c.output.interval && !(*c.output.interval > 0.0)) t.fail("interval", "must be positive (seconds)");
@@ -454,6 +485,11 @@ std::string toToml(const CaseConfig& c) {
   toml::table variables;
   for (const auto& [k, v] : c.dem.variables) variables.insert(k, v);
   dem.insert("variables", variables);
+  toml::table irrigation{{"column_diameter", c.irrigation.columnDiameter}, {"mapping", c.irrigation.mapping},
+                         {"inlet", c.irrigation.inlet}, {"side", c.irrigation.side},
+                         {"tolerance", c.irrigation.tolerance}};
+  if (c.irrigation.rate) irrigation.insert("rate", *c.irrigation.rate);
+  if (c.irrigation.controlInterval) irrigation.insert("control_interval", *c.irrigation.controlInterval);
   toml::table root{
       {"domain", toml::table{{"dx", c.domain.dx}, {"width", c.domain.width}, {"height", c.domain.height},
                              {"depth", c.domain.depth}}},
@@ -461,6 +497,7 @@ std::string toToml(const CaseConfig& c) {
       {"boundary", boundary},
       {"particles", particles},
       {"dem", dem},
+      {"irrigation", irrigation},
       {"run", run},
       {"output", output},
       {"parallel", toml::table{{"grid", arr(c.parallel.grid)}}},

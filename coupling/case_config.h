@@ -83,6 +83,22 @@ struct CaseConfig {
     double progressInterval = 2.0;       // wall-clock seconds between progress lines
   } run;
 
+  // The irrigation rate of a leaching column (paper section 4): a volumetric rate Q through a
+  // column of circular cross-section, mapped to the 2D section's inflow. Absent rate: the
+  // boundary sides are as given.
+  struct Irrigation {
+    std::optional<double> rate;          // Q [mL/s]
+    double columnDiameter = 0.06;        // [m] (the paper's column: 60 mm)
+    std::string mapping = "superficial"; // "superficial": U = Q / (pi D^2 / 4);
+                                         // "slab": U = Q / (width * domain.depth)
+    std::string inlet = "pressure";      // "pressure": a pressure inlet adjusted until the outlet
+                                         // flux is U * width; "velocity": a uniform velocity inlet
+    std::string side = "top";            // the inlet side; the opposite side is the outlet (p = 0)
+    double tolerance = 1e-3;             // relative flux error the pressure inlet settles to
+    std::optional<double> controlInterval;  // [s] between pressure updates (default: 4 sound
+                                            // crossings of the domain along the flow)
+  } irrigation;
+
   struct Output {
     std::optional<double> interval;  // simulated seconds between field outputs; none: final only
     bool vtk = true;

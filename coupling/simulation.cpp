@@ -1,6 +1,7 @@
 #include "simulation.h"
 
 #include <chrono>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -116,9 +117,59 @@ Simulation::Simulation(const CaseConfig& config, MPI_Comm comm)
         characteristicSpeed(), u));
   }
 
+  setUpIrrigation(p);
   solver_ = std::make_unique<lbm::FluidSolver>(*decomposition_, p);
   initialise();
   setUpParticles();
+}
+
+// The irrigation rate Q [mL/s] as the section's inflow: the superficial velocity over the
+// column's circular cross-section, U = Q / (pi D^2 / 4), or over the slab the 2D model stands
+// for, U = Q / (width depth); the target is the flux per unit depth U * (inlet length).
+void Simulation::setUpIrrigation(lbm::FluidParameters& p) {
+  if (!config_.irrigation.rate) return;
+  const auto& ir = config_.irrigation;
+  static const std::vector<std::string> keys = {"left", "right", "bottom", "top"};
+  inletSide_ = int(std::find(keys.begin(), keys.end(), ir.side) - keys.begin());
+  outletSide_ = inletSide_ ^ 1;
+  const double q = *ir.rate * 1e-6;  // m^3/s
+  const double across = inletSide_ < 2 ? config_.domain.height : config_.domain.width;
+  irrigationVelocity_ = ir.mapping == "superficial" ? q / (M_PI * ir.columnDiameter * ir.columnDiameter / 4.0)
+                                                    : q / (across * config_.domain.depth);
+  const double u = units_.velocityToLattice(irrigationVelocity_);
+  targetFlux_ = u * (across / config_.domain.dx);
+  lbm::SideCondition& in = p.sides[inletSide_];
+  if (ir.inlet == "velocity") {
+    in.velocity = {u * inwardNormal[inletSide_][0], u * inwardNormal[inletSide_][1]};
+  } else {
+    // First guess of the inlet pressure: Kozeny-Carman for a bed of the fluid-seen porosity, or
+    // plane Poiseuille between the side walls without particles (lattice units, rho = 1).
+    const double length = (inletSide_ < 2 ? config_.domain.width : config_.domain.height) / config_.domain.dx;
+    const double width = across / config_.domain.dx;
+    double gradient = 12.0 * units_.nuLattice() * u / (width * width);
+    if (!config_.particles.file.empty() || !config_.dem.deck.empty()) {
+      const double porosity = 0.45, d = 10.0 * 1e-3 * 0.8 / config_.domain.dx;  // a bed of 8-12 mm beads
+      gradient = 180.0 * units_.nuLattice() * u * (1 - porosity) * (1 - porosity) / (porosity * porosity * porosity * d * d);
+    }
+    in.density = 1.0 + gradient * length / lbm::d2q9::cs2;
+  }
+}
+
+double Simulation::outwardFlux(lbm::Side side, const lbm::MacroscopicFields& m) const {
+  const int s = int(side);
+  double flux = 0.0;
+  if (decomposition_->touches(side)) {
+    const bool vertical = s < 2;
+    const int along = vertical ? m.ny : m.nx;
+    for (int a = 0; a < along; ++a) {
+      const int x = vertical ? (s == 0 ? 0 : m.nx - 1) : a;
+      const int y = vertical ? a : (s == 2 ? 0 : m.ny - 1);
+      const std::size_t k = m.at(x, y);
+      flux -= m.ux[k] * inwardNormal[s][0] + m.uy[k] * inwardNormal[s][1];
+    }
+  }
+  MPI_Allreduce(MPI_IN_PLACE, &flux, 1, MPI_DOUBLE, MPI_SUM, decomposition_->comm());
+  return flux;
 }
 
 // Checks a bed against the domain and the lattice: inside, clear of the walls, seen by the
@@ -495,6 +546,37 @@ RunResult Simulation::run(const RunOptions& options) {
   const double massStart = solver_->totalMass();
   if (outputEvery > 0) writeFields(0);
 
+  // The pressure inlet of an irrigation: every `controlEvery` steps the outlet flux is
+  // measured and the inlet's gauge pressure scaled towards the target (Darcy: flux ~ pressure
+  // drop), by 0.7 of the step that would reach it.
+  const bool controlled = inletSide_ >= 0 && config_.irrigation.inlet == "pressure";
+  long controlEvery = 0;
+  if (controlled) {
+    const double length = outletSide_ < 2 ? config_.domain.nx : config_.domain.ny;
+    controlEvery = config_.irrigation.controlInterval
+                       ? std::max(2L, long(std::lround(*config_.irrigation.controlInterval / dt)))
+                       : long(std::ceil(2.0 * length * std::sqrt(3.0)));
+  }
+  double fluxError = controlled ? std::numeric_limits<double>::infinity() : 0.0;
+  int pressureUpdates = 0;
+  auto controlInlet = [&]() {
+    solver_->computeMoments(m);
+    const double flux = outwardFlux(lbm::Side(outletSide_), m);
+    const double ratio = flux / targetFlux_;
+    fluxError = std::abs(ratio - 1.0);
+    if (fluxError < 0.5 * config_.irrigation.tolerance) return;
+    lbm::SideCondition in = solver_->parameters().sides[inletSide_];
+    const double gauge = in.density - 1.0;
+    in.density = 1.0 + (ratio > 0.05 ? gauge * (1.0 + 0.7 * (1.0 / ratio - 1.0)) : 2.0 * gauge);
+    if (!(in.density < 1.5)) {
+      throw std::runtime_error(fmt::format(
+          "the irrigation's pressure inlet needs more than {:.4g} Pa to reach {:.4g} m^2/s; the bed is too tight "
+          "for this rate at this lattice (reduce irrigation.rate or fluid.dt)", units_.pressureToSI(1.5), targetFlux()));
+    }
+    solver_->setSide(lbm::Side(inletSide_), in);
+    ++pressureUpdates;
+  };
+
   RunResult r;
   r.residual = std::numeric_limits<double>::infinity();
   const auto start = Clock::now();
@@ -516,9 +598,13 @@ RunResult Simulation::run(const RunOptions& options) {
     steppingSeconds += std::chrono::duration<double>(Clock::now() - t0).count();
     const long step = solver_->stepCount();
     if ((step + 1) % window == 0) solver_->computeMoments(half);
+    if (controlled && step % controlEvery == 0) controlInlet();
     if (step % window == 0 && step >= window) {
       r.residual = residual();
-      if (config_.run.steadyTolerance > 0.0 && r.residual < config_.run.steadyTolerance) r.converged = true;
+      if (config_.run.steadyTolerance > 0.0 && r.residual < config_.run.steadyTolerance &&
+          fluxError < config_.irrigation.tolerance) {
+        r.converged = true;
+      }
     }
     if (outputEvery > 0 && step % outputEvery == 0) writeFields(step);
     if (r.converged) break;
@@ -546,7 +632,8 @@ RunResult Simulation::run(const RunOptions& options) {
   // Speeds over the fluid (each node weighted by its fluid fraction 1 - eps; the maximum over
   // nodes not wholly covered) and fluxes, from the final moments.
   solver_->computeMoments(m);
-  double stats[6] = {0.0, 0.0, 0, 0, 0, 0};  // weighted speed, fluid area, outward flux per side
+  // weighted speed, fluid area; per side: outward volume flux, mass flux / rho_0, mean density
+  double stats[14] = {};
   double maxSpeed = 0.0;
   for (int y = 0; y < m.ny; ++y) {
     for (int x = 0; x < m.nx; ++x) {
@@ -569,15 +656,23 @@ RunResult Simulation::run(const RunOptions& options) {
       const std::size_t k = m.at(x, y);
       const double un = -(m.ux[k] * inwardNormal[s][0] + m.uy[k] * inwardNormal[s][1]);
       stats[2 + s] += units_.velocityToSI(un) * config_.domain.dx;
+      stats[6 + s] += units_.velocityToSI(un) * config_.domain.dx * m.rho[k];  // mass flux / rho_0
+      stats[10 + s] += m.rho[k] / (vertical ? config_.domain.ny : config_.domain.nx);
     }
   }
-  MPI_Allreduce(MPI_IN_PLACE, stats, 6, MPI_DOUBLE, MPI_SUM, comm);
+  MPI_Allreduce(MPI_IN_PLACE, stats, 14, MPI_DOUBLE, MPI_SUM, comm);
   MPI_Allreduce(MPI_IN_PLACE, &maxSpeed, 1, MPI_DOUBLE, MPI_MAX, comm);
   r.meanSpeed = stats[1] > 0 ? stats[0] / stats[1] : 0.0;
   r.maxSpeed = maxSpeed;
-  for (int s = 0; s < 4; ++s) r.outwardFlux[s] = stats[2 + s];
+  for (int s = 0; s < 4; ++s) {
+    r.outwardFlux[s] = stats[2 + s];
+    r.outwardMassFlux[s] = stats[6 + s];
+    r.sidePressure[s] = units_.pressureToSI(stats[10 + s]);
+  }
 
   r.particles = particles_;
+  if (inletSide_ >= 0) r.inletPressure = units_.pressureToSI(solver_->parameters().sides[inletSide_].density);
+  r.pressureUpdates = pressureUpdates;
   if (engine_) r.loads = hydrodynamicLoads();
   if (root) writeSummary(options, r);
   if (root && !options.quiet) {
@@ -602,6 +697,8 @@ void Simulation::writeSummary(const RunOptions& options, const RunResult& r) con
     json b = {{"type", config_.sides[s].type}};
     if (config_.sides[s].type != "periodic") {
       b["outward_flux_m2_per_s"] = r.outwardFlux[s];
+      b["outward_mass_flux_kg_per_m_s"] = r.outwardMassFlux[s] * units_.rho();
+      b["mean_pressure_pa"] = r.sidePressure[s];
       if (config_.sides[s].type == "pressure" || config_.sides[s].type == "velocity") {
         if (r.outwardFlux[s] < 0) inlet -= r.outwardFlux[s]; else outlet += r.outwardFlux[s];
       }
@@ -632,6 +729,21 @@ void Simulation::writeSummary(const RunOptions& options, const RunResult& r) con
       {"outlet_flux_m2_per_s", outlet},
       {"relative_mass_change", r.massChange},
   };
+  if (inletSide_ >= 0) {
+    static const char* keys[4] = {"left", "right", "bottom", "top"};
+    summary["irrigation"] = {
+        {"rate_ml_per_s", *config_.irrigation.rate},
+        {"mapping", config_.irrigation.mapping},
+        {"column_diameter_m", config_.irrigation.columnDiameter},
+        {"superficial_velocity_m_per_s", irrigationVelocity_},
+        {"inlet", config_.irrigation.inlet},
+        {"inlet_side", keys[inletSide_]},
+        {"target_flux_m2_per_s", targetFlux()},
+        {"outlet_flux_m2_per_s", r.outwardFlux[outletSide_]},
+        {"relative_flux_error", r.outwardFlux[outletSide_] / targetFlux() - 1.0},
+        {"inlet_pressure_pa", r.inletPressure},
+        {"pressure_updates", r.pressureUpdates}};
+  }
   const long steps = std::max(1L, r.steps);
   summary["timing_ms_per_step"] = {{"lbm", 1e3 * lbmSeconds_ / steps}, {"mapping", 1e3 * mapSeconds_ / steps},
                                    {"dem", 1e3 * demSeconds_ / steps}};

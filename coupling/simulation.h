@@ -35,8 +35,12 @@ struct RunResult {
   double residual = 0.0;  // last relative change of u over the steady window
   double maxSpeed = 0.0, meanSpeed = 0.0;           // [m/s]
   std::array<double, 4> outwardFlux{0, 0, 0, 0};    // per side [m^2/s per unit depth]
+  std::array<double, 4> outwardMassFlux{0, 0, 0, 0};  // per side, divided by rho [m^2/s]
+  std::array<double, 4> sidePressure{0, 0, 0, 0};   // mean gauge pressure along each side [Pa]
   double massChange = 0.0;                          // relative change of total mass
   std::vector<Particle> particles;                  // final state
+  double inletPressure = 0.0;                       // irrigation: the final inlet pressure [Pa]
+  int pressureUpdates = 0;                          // irrigation: pressure inlet adjustments
   std::vector<HydrodynamicLoad> loads;              // on each particle, last step [N/m, N]
 };
 
@@ -56,6 +60,10 @@ class Simulation {
   lbm::FluidSolver& solver() { return *solver_; }
   const lbm::Decomposition& decomposition() const { return *decomposition_; }
   const CaseConfig& config() const { return config_; }
+  // Irrigation: the inflow's superficial velocity [m/s] and the target flux per unit depth
+  // [m^2/s] (0 without irrigation).
+  double irrigationVelocity() const { return irrigationVelocity_; }
+  double targetFlux() const { return units_.fluxPerDepthToSI(targetFlux_); }
   // DEM steps per lattice step (1 without DEM).
   int demSubSteps() const { return demSubSteps_; }
   // Particle bed (empty without particles) and the solid field the fluid sees.
@@ -66,6 +74,9 @@ class Simulation {
 
  private:
   void initialise();
+  void setUpIrrigation(lbm::FluidParameters& p);
+  // Outward volume flux through one side [lattice units: nodes x lattice velocity], reduced.
+  double outwardFlux(lbm::Side side, const lbm::MacroscopicFields& m) const;
   void setUpParticles();
   void checkParticles(const std::vector<Particle>& particles, const std::string& source) const;
   void startDem(const std::filesystem::path& outDir);
@@ -90,6 +101,9 @@ class Simulation {
   std::vector<Particle> fileParticles_;  // from the particle file
   std::vector<Particle> particles_;      // the bed on the lattice now, by id
   int demSubSteps_ = 1;                  // DEM steps per lattice step
+  // Irrigation: inlet and outlet sides, target outward flux at the outlet (lattice units).
+  int inletSide_ = -1, outletSide_ = -1;
+  double targetFlux_ = 0.0, irrigationVelocity_ = 0.0;
   double lbmSeconds_ = 0, mapSeconds_ = 0, demSeconds_ = 0;  // wall time of each part
   std::unique_ptr<lbm::SolidField> solids_;
   std::vector<lbm::Disk> disks_;

@@ -39,6 +39,8 @@ class Boundaries {
   Boundaries(const Decomposition& decomposition, const SideConditions& sides);
   void apply(Lattice& lattice) const;
   const SideConditions& sides() const { return sides_; }
+  // Changes the condition of one side (e.g. a controlled inlet pressure) between steps.
+  void set(Side s, const SideCondition& condition) { sides_[int(s)] = condition; }
 
   // The prescribed velocity at a node along a side (global along-side index), lattice units.
   std::array<double, 2> inletVelocity(Side s, int alongGlobal) const;

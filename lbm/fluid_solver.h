@@ -62,6 +62,12 @@ class FluidSolver {
   const Decomposition& decomposition() const { return decomposition_; }
   const FluidParameters& parameters() const { return parameters_; }
   const Boundaries& boundaries() const { return boundaries_; }
+  // Changes one side's condition from the next step on (same type of condition or another).
+  void setSide(Side s, const SideCondition& condition) {
+    boundaries_.set(s, condition);
+    parameters_.sides[int(s)] = condition;
+    haloFresh_ = false;
+  }
   Lattice& lattice() { return lattice_; }
   const Lattice& lattice() const { return lattice_; }
 

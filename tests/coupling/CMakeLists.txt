@@ -67,3 +67,6 @@ add_test(NAME test_coupled_np2
          COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --oversubscribe ${MPIEXEC_PREFLAGS}
                  $<TARGET_FILE:test_coupled> --gtest_filter=*Ranks* ${MPIEXEC_POSTFLAGS})
 set_tests_properties(test_coupled_np2 PROPERTIES LABELS "verification;mpi" ENVIRONMENT "${LBDEM_MPI_ENV}" PROCESSORS 2)
+
+lbdem_add_test(test_irrigation SOURCES test_irrigation.cpp LIBS lbdem_coupling LABELS verification)
+target_compile_definitions(test_irrigation PRIVATE LBDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,0 +1,53 @@
+#pragma once
+// A packing from an image of a section (paper, sections 5.1-5.2): the grey-scale or binary image
+// of a packed column (an MRI slice) is thresholded and binarised, and the particles are
+// identified as disks (centre and radius), which then stand for the bed. The disks go to a
+// particle file (particle_file.h) that the fixed-bed mode and LIGGGHTS read.
+//
+// Image coordinates: pixel (column i, row j) covers [i, i+1] x [j, j+1] with rows top-down; its
+// centre is (i + 1/2, j + 1/2). In SI the image's lower-left corner is (0, 0), x to the right and
+// y up: x = u * pixelSize, y = (height - v) * pixelSize for an image point (u, v).
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "dem_engine.h"
+
+namespace lbdem::coupling {
+
+struct ImagePackingOptions {
+  std::string image;                // path of the image: PNG, TIFF or PGM; 8 or 16 bit (or float
+                                    // TIFF in [0, 1]); colour is converted to grey
+  double pixelSize = 0;             // [m] per pixel (required > 0)
+  std::optional<double> threshold;  // grey level in [0, 1] of the full scale (255, 65535); none:
+                                    // Otsu's method
+  bool solidIsDark = false;         // false: the particles are brighter than the threshold; true:
+                                    // darker (the paper's Fig. 6c, solid in black)
+  double minRadius = 0;             // [m]: disks smaller than this are dropped; 0: 2 pixels
+  std::string method = "distance";  // "distance": distance transform, peaks and suppression;
+                                    // "hough": Hough circles. Both refine each disk by a circle
+                                    // fit to its sub-pixel boundary.
+};
+
+struct ImagePacking {
+  std::vector<Particle> particles;  // SI, ids 1..N, at rest; ordered as found (largest first)
+  double threshold = 0;             // the grey level used, in [0, 1] of the full scale
+  double solidFraction = 0;         // solid pixels / all pixels of the binarised image
+  int width = 0, height = 0;        // [pixels]
+};
+
+// Throws InputError naming the image file and what is wrong: bad options (pixel size,
+// threshold, minimum radius, method), a file that cannot be read, an empty image, an image that
+// is empty after thresholding (no solid, or all solid), no disks found.
+ImagePacking packingFromImage(const ImagePackingOptions& options);
+
+// Renders disks (SI, the convention above) into a grey image width x height: solid 255 (0 if
+// solidIsDark), background the other. antialias: a boundary pixel gets the grey level of its
+// area covered by disks (overlaps added, at most full); otherwise a pixel is solid when its centre
+// lies in a disk. Writes an 8-bit image in the format of the extension (.png, .pgm, .tif).
+// Throws std::runtime_error when the file cannot be written.
+void renderPacking(const std::vector<Particle>& disks, double pixelSize, int width, int height,
+                   bool solidIsDark, const std::string& path, bool antialias = true);
+
+}  // namespace lbdem::coupling
