@@ -323,6 +323,54 @@ CaseConfig readCase(const toml::table& root, const std::string& file) {
     t.finish();
   }
   {
+    TableReader t = top.sub("packing");
+    namespace fs = std::filesystem;
+    auto path = [&](const char* k) {
+      const toml::node* n = t.node(k);
+      if (!n) return std::string();
+      if (!n->is_string() || n->as_string()->get().empty()) t.fail(k, "expected a file path");
+      fs::path p = n->as_string()->get();
+      if (p.is_relative()) p = fs::absolute(fs::path(file).parent_path() / p);
+      return p.lexically_normal().string();
+    };
+    c.packing.source = t.choice("source", {"liggghts", "file", "image"}).value_or("");
+    c.packing.deck = path("deck");
+    c.packing.file = path("file");
+    c.packing.image = path("image");
+    c.packing.pixelSize = t.number("pixel_size", 0.0);
+    c.packing.threshold = t.number("threshold");
+    c.packing.solidIsDark = t.boolean("solid_is_dark").value_or(false);
+    c.packing.method = t.choice("method", {"distance", "hough"}).value_or(c.packing.method);
+    c.packing.targetPorosity = t.number("target_porosity");
+    c.packing.porosityOf = t.choice("porosity_of", {"contact", "hydraulic"}).value_or(c.packing.porosityOf);
+    c.packing.relaxTime = t.number("relax_time", c.packing.relaxTime);
+    TableReader v = t.sub("variables");
+    if (const toml::node* n = t.node("variables")) {
+      for (auto&& [k, value] : *n->as_table()) {
+        const std::string name(k.str());
+        c.packing.variables.emplace_back(name, *v.number(name));
+      }
+    }
+    v.finish();
+    t.finish();
+    const auto& pk = c.packing;
+    if (pk.source.empty() && (!pk.deck.empty() || !pk.file.empty() || !pk.image.empty() || pk.targetPorosity)) {
+      t.fail("source", "say where the bed comes from: \"liggghts\", \"file\" or \"image\"");
+    }
+    if (pk.source == "liggghts" && pk.deck.empty()) t.fail("deck", "a LIGGGHTS packing needs the pour deck");
+    if (pk.source == "file" && pk.file.empty()) t.fail("file", "a file packing needs the particle file");
+    if (pk.source == "image" && pk.image.empty()) t.fail("image", "an image packing needs the image");
+    if (pk.source == "image" && !(pk.pixelSize > 0.0)) t.fail("pixel_size", "an image packing needs the pixel size in metres");
+    if (pk.threshold && !(*pk.threshold >= 0.0 && *pk.threshold <= 1.0)) t.fail("threshold", fmt::format("{} must lie in [0, 1]", *pk.threshold));
+    if (pk.targetPorosity && !(*pk.targetPorosity > 0.0 && *pk.targetPorosity < 1.0)) {
+      t.fail("target_porosity", fmt::format("{} must lie in (0, 1) (a fraction, e.g. 0.35)", *pk.targetPorosity));
+    }
+    if (!(pk.relaxTime >= 0.0)) t.fail("relax_time", "must be >= 0 (s)");
+    if (!pk.source.empty() && !c.particles.file.empty()) {
+      throw InputError(file, "particles.file", "the bed comes from [packing]; leave particles.file out");
+    }
+  }
+  {
     TableReader t = top.sub("dem");
     if (const toml::node* n = t.node("deck")) {
       if (!n->is_string() || n->as_string()->get().empty()) t.fail("deck", "expected the path of a LIGGGHTS input deck");
@@ -490,12 +538,25 @@ std::string toToml(const CaseConfig& c) {
                          {"tolerance", c.irrigation.tolerance}};
   if (c.irrigation.rate) irrigation.insert("rate", *c.irrigation.rate);
   if (c.irrigation.controlInterval) irrigation.insert("control_interval", *c.irrigation.controlInterval);
+  toml::table packing{{"porosity_of", c.packing.porosityOf}, {"relax_time", c.packing.relaxTime},
+                      {"method", c.packing.method}, {"solid_is_dark", c.packing.solidIsDark}};
+  if (!c.packing.source.empty()) packing.insert("source", c.packing.source);
+  if (!c.packing.deck.empty()) packing.insert("deck", c.packing.deck);
+  if (!c.packing.file.empty()) packing.insert("file", c.packing.file);
+  if (!c.packing.image.empty()) packing.insert("image", c.packing.image);
+  if (c.packing.pixelSize > 0) packing.insert("pixel_size", c.packing.pixelSize);
+  if (c.packing.threshold) packing.insert("threshold", *c.packing.threshold);
+  if (c.packing.targetPorosity) packing.insert("target_porosity", *c.packing.targetPorosity);
+  toml::table packingVariables;
+  for (const auto& [k, v] : c.packing.variables) packingVariables.insert(k, v);
+  packing.insert("variables", packingVariables);
   toml::table root{
       {"domain", toml::table{{"dx", c.domain.dx}, {"width", c.domain.width}, {"height", c.domain.height},
                              {"depth", c.domain.depth}}},
       {"fluid", fluid},
       {"boundary", boundary},
       {"particles", particles},
+      {"packing", packing},
       {"dem", dem},
       {"irrigation", irrigation},
       {"run", run},

@@ -61,6 +61,24 @@ struct CaseConfig {
     std::string weighting = "tau";     // "tau" (paper eq. 11) or "fraction" (B = eps)
   } particles;
 
+  // Where the bed comes from, before the flow run: poured and settled by LIGGGHTS, a particle
+  // file, or an image of the section; optionally brought to a target porosity. The result is
+  // written to the run folder as packing.csv and used as the run's particle file.
+  struct Packing {
+    std::string source;                 // "", "liggghts", "file" or "image"
+    std::string deck;                   // liggghts: the pour deck (relative to the case file)
+    std::vector<std::pair<std::string, double>> variables;  // liggghts: its deck variables
+    std::string file;                   // file: a particle file
+    std::string image;                  // image: PNG, TIFF or PGM of the section
+    double pixelSize = 0.0;             // image: [m] per pixel
+    std::optional<double> threshold;    // image: grey level in [0, 1]; none: Otsu
+    bool solidIsDark = false;           // image: the particles are the dark phase
+    std::string method = "distance";    // image: "distance" or "hough"
+    std::optional<double> targetPorosity;  // bring the bed to this porosity (0-1)
+    std::string porosityOf = "contact"; // "contact": of the contact radii; "hydraulic": of R_h r
+    double relaxTime = 0.2;             // [s] of DEM after radii grew, to remove overlaps
+  } packing;
+
   // The DEM side: LIGGGHTS runs this deck (liggghts_inputs/), driven by lbdem. Absent deck:
   // no DEM (the particles of [particles] stay fixed or move as prescribed).
   struct Dem {

@@ -31,7 +31,7 @@ struct ImagePackingOptions {
 };
 
 struct ImagePacking {
-  std::vector<Particle> particles;  // SI, ids 1..N, at rest; ordered as found (largest first)
+  std::vector<Particle> particles;  // SI, ids 1..N, at rest, largest first
   double threshold = 0;             // the grey level used, in [0, 1] of the full scale
   double solidFraction = 0;         // solid pixels / all pixels of the binarised image
   int width = 0, height = 0;        // [pixels]

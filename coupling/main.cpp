@@ -1,6 +1,8 @@
 // lbdem: the command-line driver.
 //   lbdem run CASE.toml [--set section.key=value ...] [--out DIR] [--overwrite]
 //   lbdem check CASE.toml [--set ...] [--print]
+//   lbdem sweep SWEEP.toml [--out DIR] [--overwrite] [--jobs N]
+//   lbdem image-packing IMAGE --pixel-size M [--out FILE] [--threshold L] [--solid-dark] [--method M]
 // Exit status: 0 success, 2 invalid input (the message names file, key and reason),
 // 1 failure during the run.
 
@@ -8,6 +10,7 @@
 #include <exception>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,7 +19,10 @@
 #include <mpi.h>
 
 #include "case_config.h"
+#include "image_packing.h"
+#include "particle_file.h"
 #include "simulation.h"
+#include "sweep.h"
 
 namespace {
 
@@ -54,6 +60,20 @@ int runMain(int argc, char** argv) {
   check->add_option("--set", overrides, "override a case key: section.key=value")->take_all();
   check->add_flag("--print", print, "print the whole resolved case, defaults included, as TOML");
 
+  CLI::App* image = app.add_subcommand("image-packing", "identify the disks of an image of a section and write a particle file");
+  std::string imagePath, particleOut;
+  double pixelSize = 0.0;
+  std::optional<double> threshold;
+  bool solidDark = false;
+  std::string method = "distance";
+  image->add_option("image", imagePath, "PNG, TIFF or PGM image")->required();
+  image->add_option("--pixel-size", pixelSize, "pixel size [m]")->required();
+  image->add_option("--out", particleOut, "particle file to write (default: IMAGE with .csv)");
+  image->add_option("--threshold", threshold, "grey level in [0, 1] (default: Otsu)");
+  image->add_flag("--solid-dark", solidDark, "the particles are the dark phase");
+  image->add_option("--method", method, "distance or hough")->check(CLI::IsMember({"distance", "hough"}));
+  app.add_subcommand("sweep", "run a sweep file's cases (see lbdem sweep --help)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -62,6 +82,22 @@ int runMain(int argc, char** argv) {
   }
 
   try {
+    if (image->parsed()) {
+      ImagePackingOptions o;
+      o.image = imagePath;
+      o.pixelSize = pixelSize;
+      o.threshold = threshold;
+      o.solidIsDark = solidDark;
+      o.method = method;
+      const ImagePacking packing = packingFromImage(o);
+      if (particleOut.empty()) particleOut = std::filesystem::path(imagePath).replace_extension(".csv").string();
+      if (rank() == 0) {
+        writeParticleFile(particleOut, packing.particles);
+        fmt::print("{}: {} disks (threshold {:.4f}, solid fraction {:.4f}) written to {}\n", imagePath,
+                   packing.particles.size(), packing.threshold, packing.solidFraction, particleOut);
+      }
+      return 0;
+    }
     const CaseConfig config = loadCase(casePath, overrides);
     Simulation simulation(config, MPI_COMM_WORLD);
     if (rank() == 0) {
@@ -90,7 +126,39 @@ int runMain(int argc, char** argv) {
 
 }  // namespace
 
+// A sweep runs its cases as separate lbdem processes and needs no MPI itself.
+int sweepMain(int argc, char** argv) {
+  using namespace lbdem::coupling;
+  CLI::App app{"lbdem sweep: run the cases of a sweep file, each in its own folder, and tabulate them"};
+  std::string file, outDir;
+  bool overwrite = false;
+  int jobs = 1;
+  app.add_option("sweep", file, "sweep file (TOML)")->required();
+  app.add_option("--out", outDir, "output folder (default: runs/<sweep name>)");
+  app.add_flag("--overwrite", overwrite, "replace earlier runs of the cases");
+  app.add_option("--jobs", jobs, "cases run at once (default 1)")->check(CLI::PositiveNumber);
+  try {
+    app.parse(argc - 1, argv + 1);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return e.get_exit_code() == 0 ? 0 : 2;
+  }
+  try {
+    const Sweep sweep = loadSweep(file);
+    if (outDir.empty()) outDir = (std::filesystem::path("runs") / std::filesystem::path(file).stem()).string();
+    const std::string self = std::filesystem::canonical("/proc/self/exe").string();
+    return runSweep(sweep, self, outDir, overwrite, jobs) == 0 ? 0 : 1;
+  } catch (const InputError& e) {
+    fmt::print(stderr, "lbdem: error: {}\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "lbdem: error: {}\n", e.what());
+    return 1;
+  }
+}
+
 int main(int argc, char** argv) {
+  if (argc > 1 && std::string(argv[1]) == "sweep") return sweepMain(argc, argv);
   MPI_Init(&argc, &argv);
   int status = 0;
   try {

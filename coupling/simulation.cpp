@@ -1,7 +1,7 @@
 #include "simulation.h"
 
-#include <chrono>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -12,6 +12,8 @@
 #include <nlohmann/json.hpp>
 
 #include "field_output.h"
+#include "image_packing.h"
+#include "packing.h"
 #include "particle_file.h"
 #include "particle_output.h"
 
@@ -174,7 +176,8 @@ double Simulation::outwardFlux(lbm::Side side, const lbm::MacroscopicFields& m) 
 
 // Checks a bed against the domain and the lattice: inside, clear of the walls, seen by the
 // fluid as a disk of at least 2 cells. `source` names the file in messages.
-void Simulation::checkParticles(const std::vector<Particle>& particles, const std::string& source) const {
+void Simulation::checkParticles(const std::vector<Particle>& particles, const std::string& source,
+                                double wallOverlap) const {
   const double w = config_.domain.width, h = config_.domain.height, dx = config_.domain.dx;
   const bool periodicX = config_.sides[0].type == "periodic", periodicY = config_.sides[2].type == "periodic";
   const double rh = config_.particles.hydraulicRadiusRatio;
@@ -183,8 +186,8 @@ void Simulation::checkParticles(const std::vector<Particle>& particles, const st
     if (q.x < 0 || q.x > w || q.y < 0 || q.y > h) {
       throw InputError(source, where, fmt::format("centre ({}, {}) m lies outside the domain [0, {}] x [0, {}] m", q.x, q.y, w, h));
     }
-    if ((!periodicX && (q.x - q.radius < 0 || q.x + q.radius > w)) ||
-        (!periodicY && (q.y - q.radius < 0 || q.y + q.radius > h))) {
+    const double r = (1.0 - wallOverlap) * q.radius;
+    if ((!periodicX && (q.x - r < 0 || q.x + r > w)) || (!periodicY && (q.y - r < 0 || q.y + r > h))) {
       throw InputError(source, where, fmt::format("the disk at ({}, {}) m of radius {} m overlaps a wall of the domain", q.x, q.y, q.radius));
     }
     if (2.0 * rh * q.radius < 2.0 * dx) {
@@ -201,7 +204,16 @@ void Simulation::checkParticles(const std::vector<Particle>& particles, const st
 
 void Simulation::setUpParticles() {
   const bool dem = !config_.dem.deck.empty();
-  if (config_.particles.file.empty() && !dem) return;
+  const bool packing = !config_.packing.source.empty();
+  if (config_.particles.file.empty() && !dem && !packing) return;
+  if (packing && config_.packing.source == "liggghts") {
+    try {
+      LiggghtsEngine::checkDeck(config_.packing.deck);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(config_.sourceFile, "packing.deck", e.what());
+    }
+  }
+  if (packing && config_.packing.source == "file") checkParticles(readParticleFile(config_.packing.file), config_.packing.file);
   if (!config_.particles.file.empty()) {
     fileParticles_ = readParticleFile(config_.particles.file);
     checkParticles(fileParticles_, config_.particles.file);
@@ -220,7 +232,7 @@ void Simulation::setUpParticles() {
           "the lattice time step {:.6g} s is {:.6g} DEM time steps of {:.6g} s; it must be a whole number "
           "(e.g. dem.dt = {:.6g} s)", units_.dt(), ratio, config_.dem.dt, units_.dt() / std::max(1L, std::lround(std::ceil(ratio)))));
     }
-  } else {
+  } else if (!packing) {
     engine_ = std::make_unique<PrescribedEngine>(fileParticles_, units_.dt(), config_.particles.motion == "prescribed");
   }
   solids_ = std::make_unique<lbm::SolidField>(*decomposition_, solver_->lattice());
@@ -231,6 +243,107 @@ void Simulation::setUpParticles() {
                                                            : lbm::SolidWeighting::TauDependent;
   if (engine_) mapParticles();
   solver_->setSolids(solids_.get(), ib);
+}
+
+void Simulation::preparePacking(const std::filesystem::path& outDir) {
+  using Clock = std::chrono::steady_clock;
+  const auto start = Clock::now();
+  const auto& pk = config_.packing;
+  const double w = config_.domain.width, h = config_.domain.height, rh = config_.particles.hydraulicRadiusRatio;
+  const bool root = decomposition_->rank() == 0;
+  std::vector<Particle> bed;
+  std::unique_ptr<LiggghtsEngine> pour;
+  auto gather = [&]() {
+    std::vector<double> mine;
+    for (const Particle& q : pour->particles()) {
+      if (!q.ghost) mine.insert(mine.end(), {double(q.id), q.x, q.y, q.radius});
+    }
+    int count = int(mine.size());
+    std::vector<int> counts(decomposition_->size()), displs(decomposition_->size());
+    MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, decomposition_->comm());
+    int total = 0;
+    for (std::size_t r = 0; r < counts.size(); ++r) displs[r] = total, total += counts[r];
+    std::vector<double> all(total);
+    MPI_Allgatherv(mine.data(), count, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE,
+                   decomposition_->comm());
+    bed.resize(total / 4);
+    for (std::size_t k = 0; k < bed.size(); ++k) bed[k] = {long(all[4 * k]), all[4 * k + 1], all[4 * k + 2], all[4 * k + 3]};
+    std::sort(bed.begin(), bed.end(), [](const Particle& a, const Particle& b) { return a.id < b.id; });
+  };
+  if (pk.source == "liggghts") {
+    LiggghtsSetup setup;
+    setup.deck = pk.deck;
+    setup.logFile = (outDir / "liggghts_packing.log").string();
+    setup.variables = {{"dt_dem", config_.dem.dt}, {"xmin", 0.0}, {"xmax", w}, {"ymin", 0.0}, {"ymax", h},
+                       {"rho_p", config_.dem.density}, {"young", config_.dem.young}, {"poisson", config_.dem.poisson},
+                       {"restitution", config_.dem.restitution}, {"friction", config_.dem.friction},
+                       {"gx", config_.dem.gravity[0]}, {"gy", config_.dem.gravity[1]}};
+    for (const auto& v : pk.variables) setup.variables.push_back(v);
+    if (root) fmt::print("packing: pouring with {} (log in {})\n", pk.deck, setup.logFile);
+    pour = std::make_unique<LiggghtsEngine>(decomposition_->comm(), setup);
+    gather();
+  } else if (pk.source == "file") {
+    bed = readParticleFile(pk.file);
+  } else {
+    ImagePackingOptions o;
+    o.image = pk.image;
+    o.pixelSize = pk.pixelSize;
+    o.threshold = pk.threshold;
+    o.solidIsDark = pk.solidIsDark;
+    o.method = pk.method;
+    bed = packingFromImage(o).particles;
+  }
+  if (bed.empty()) throw InputError(config_.sourceFile, "packing", "the packing has no particles");
+
+  // Porosity control: scale the radii about the fixed centres; where they grew, let the DEM
+  // push the overlapping disks apart for relax_time, and measure again.
+  const double factor = pk.porosityOf == "hydraulic" ? rh : 1.0;
+  if (pk.targetPorosity) {
+    // Growing radii make the bed swell as the DEM pushes the disks apart, so a few rounds
+    // are needed; each round closes most of the gap.
+    for (int it = 0; it < 20; ++it) {
+      const double n = bedPorosity(bed, factor, w, h);
+      if (std::abs(n - *pk.targetPorosity) < 1e-3) break;
+      const double s = porosityScale(n, *pk.targetPorosity);
+      packingReport_.scale *= s;
+      ++packingReport_.iterations;
+      if (pour && s > 1.0) {
+        for (const Particle& q : bed) {
+          pour->command(fmt::format("set atom {} diameter {:.17g} density {:.17g}", q.id, 2.0 * s * q.radius, config_.dem.density));
+        }
+        pour->advance(std::max(1, int(std::lround(pk.relaxTime / config_.dem.dt))));
+        gather();
+      } else {
+        for (Particle& q : bed) q.radius *= s;
+        if (pour) {
+          for (const Particle& q : bed) {
+            pour->command(fmt::format("set atom {} diameter {:.17g} density {:.17g}", q.id, 2.0 * q.radius, config_.dem.density));
+          }
+        }
+      }
+    }
+  }
+  pour.reset();
+  for (Particle& q : bed) q.vx = q.vy = q.omega = 0.0;
+  packingReport_.count = bed.size();
+  packingReport_.porosityContact = bedPorosity(bed, 1.0, w, h);
+  packingReport_.porosityHydraulic = bedPorosity(bed, rh, w, h);
+  if (root) {
+    writeParticleFile((outDir / "packing.csv").string(), bed);
+    fmt::print("packing: {} disks, porosity {:.4f} of the contact radii, {:.4f} seen by the fluid (R_h = {}){}\n",
+               bed.size(), packingReport_.porosityContact, packingReport_.porosityHydraulic, rh,
+               pk.targetPorosity ? fmt::format(", target {:.4f} ({}), radii scaled by {:.4f}", *pk.targetPorosity,
+                                               pk.porosityOf, packingReport_.scale)
+                                 : std::string());
+  }
+  // A settled bed presses into the walls by its contact deformation (a few % of a radius).
+  checkParticles(bed, (outDir / "packing.csv").string(), 0.05);
+  fileParticles_ = bed;
+  packingReport_.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  if (config_.dem.deck.empty()) {
+    engine_ = std::make_unique<PrescribedEngine>(fileParticles_, units_.dt(), false);
+    mapParticles();
+  }
 }
 
 // Starts LIGGGHTS (collective): the case's parameters as deck variables, the deck, then the
@@ -267,7 +380,7 @@ void Simulation::startDem(const std::filesystem::path& outDir) {
   }
   engine_ = std::move(engine);
   mapParticles();
-  checkParticles(particles_, config_.dem.deck);
+  checkParticles(particles_, config_.dem.deck, 0.05);
 }
 
 // The bed every rank puts on its lattice: a prescribed bed as it is; LIGGGHTS' owned particles
@@ -445,6 +558,7 @@ RunResult Simulation::run(const RunOptions& options) {
   const MPI_Comm comm = decomposition_->comm();
   const bool root = isRoot(comm);
   prepareOutputDir(options);
+  if (!config_.packing.source.empty() && fileParticles_.empty()) preparePacking(options.outDir);
   if (!config_.dem.deck.empty() && !engine_) startDem(options.outDir);
 
   const lbm::Box& box = decomposition_->local();
@@ -664,6 +778,24 @@ RunResult Simulation::run(const RunOptions& options) {
   MPI_Allreduce(MPI_IN_PLACE, &maxSpeed, 1, MPI_DOUBLE, MPI_MAX, comm);
   r.meanSpeed = stats[1] > 0 ? stats[0] / stats[1] : 0.0;
   r.maxSpeed = maxSpeed;
+  // The speed distribution over the fluid area (Figs. 10 and 12): 100 bins from 0 to the
+  // maximum, each node counted with its fluid fraction; the mode is the fullest bin's centre.
+  {
+    constexpr int bins = 100;
+    std::vector<double> histogram(bins, 0.0);
+    const double width = maxSpeed > 0 ? maxSpeed / bins : 1.0;
+    for (int y = 0; y < m.ny; ++y) {
+      for (int x = 0; x < m.nx; ++x) {
+        const std::size_t k = m.at(x, y);
+        const double fluid = solids_ ? 1.0 - solids_->fraction(x, y) : 1.0;
+        const double sp = units_.velocityToSI(std::hypot(m.ux[k], m.uy[k]));
+        histogram[std::min(bins - 1, int(sp / width))] += fluid;
+      }
+    }
+    MPI_Allreduce(MPI_IN_PLACE, histogram.data(), bins, MPI_DOUBLE, MPI_SUM, comm);
+    const int mode = int(std::max_element(histogram.begin(), histogram.end()) - histogram.begin());
+    r.modeSpeed = (mode + 0.5) * width;
+  }
   for (int s = 0; s < 4; ++s) {
     r.outwardFlux[s] = stats[2 + s];
     r.outwardMassFlux[s] = stats[6 + s];
@@ -724,11 +856,26 @@ void Simulation::writeSummary(const RunOptions& options, const RunResult& r) con
       {"collision", config_.fluid.collision},
       {"max_speed_m_per_s", r.maxSpeed},
       {"mean_speed_m_per_s", r.meanSpeed},
+      {"mode_speed_m_per_s", r.modeSpeed},
+      {"speed_statistics", "over the fluid: nodes weighted by their fluid fraction; mode of 100 bins up to the maximum"},
       {"boundaries", boundaries},
       {"inlet_flux_m2_per_s", inlet},
       {"outlet_flux_m2_per_s", outlet},
       {"relative_mass_change", r.massChange},
   };
+  if (!config_.packing.source.empty()) {
+    json packing = {{"source", config_.packing.source}, {"particles", packingReport_.count},
+                    {"porosity_contact", packingReport_.porosityContact},
+                    {"porosity_hydraulic", packingReport_.porosityHydraulic},
+                    {"porosity_definition", "1 - disk area / area of the band from the bottom to the top of the highest disk"},
+                    {"radius_scale", packingReport_.scale}, {"wall_time_s", packingReport_.seconds},
+                    {"file", (options.outDir / "packing.csv").string()}};
+    if (config_.packing.targetPorosity) {
+      packing["target_porosity"] = *config_.packing.targetPorosity;
+      packing["porosity_of"] = config_.packing.porosityOf;
+    }
+    summary["packing"] = packing;
+  }
   if (inletSide_ >= 0) {
     static const char* keys[4] = {"left", "right", "bottom", "top"};
     summary["irrigation"] = {

@@ -34,6 +34,7 @@ struct RunResult {
   bool converged = false;
   double residual = 0.0;  // last relative change of u over the steady window
   double maxSpeed = 0.0, meanSpeed = 0.0;           // [m/s]
+  double modeSpeed = 0.0;                           // the speed distribution's peak [m/s]
   std::array<double, 4> outwardFlux{0, 0, 0, 0};    // per side [m^2/s per unit depth]
   std::array<double, 4> outwardMassFlux{0, 0, 0, 0};  // per side, divided by rho [m^2/s]
   std::array<double, 4> sidePressure{0, 0, 0, 0};   // mean gauge pressure along each side [Pa]
@@ -78,8 +79,12 @@ class Simulation {
   // Outward volume flux through one side [lattice units: nodes x lattice velocity], reduced.
   double outwardFlux(lbm::Side side, const lbm::MacroscopicFields& m) const;
   void setUpParticles();
-  void checkParticles(const std::vector<Particle>& particles, const std::string& source) const;
+  // wallOverlap: the fraction of a radius a disk may press into a wall (DEM contact).
+  void checkParticles(const std::vector<Particle>& particles, const std::string& source,
+                      double wallOverlap = 0.0) const;
   void startDem(const std::filesystem::path& outDir);
+  // Makes the bed of [packing] (pour, file or image; then the porosity), writes packing.csv.
+  void preparePacking(const std::filesystem::path& outDir);
   void gatherParticles();
   // Puts the particles on the lattice (disks of R_h times the contact radius).
   void mapParticles();
@@ -105,6 +110,12 @@ class Simulation {
   int inletSide_ = -1, outletSide_ = -1;
   double targetFlux_ = 0.0, irrigationVelocity_ = 0.0;
   double lbmSeconds_ = 0, mapSeconds_ = 0, demSeconds_ = 0;  // wall time of each part
+  struct PackingReport {
+    std::size_t count = 0;
+    double porosityContact = 1, porosityHydraulic = 1, scale = 1;
+    int iterations = 0;
+    double seconds = 0;
+  } packingReport_;
   std::unique_ptr<lbm::SolidField> solids_;
   std::vector<lbm::Disk> disks_;
 };

@@ -16,6 +16,8 @@ packages=(
   libtomlplusplus-dev libcli11-dev libfmt-dev libspdlog-dev nlohmann-json3-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
+  # images of a section (particles identified as disks)
+  libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
   # post-processing scripts (run with /usr/bin/python3)
   python3 python3-numpy python3-h5py
 )

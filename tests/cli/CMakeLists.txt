@@ -57,3 +57,13 @@ lbdem_cli_test(dem_no_coupling_fix 2 "no_coupling.lmp.*couple/lb/onetoone" $<TAR
 lbdem_cli_test(dem_deck_error 1 "LIGGGHTS error .*Unknown command: frobnicate" $<TARGET_FILE:lbdem> run ${CASES}/settling_disk.toml --out ${SCRATCH}/broken_deck --overwrite --set dem.deck=${BAD}/broken.lmp)
 lbdem_cli_test(dem_motion_conflict 2 "particles.motion: with a .dem. deck" $<TARGET_FILE:lbdem> check ${CASES}/settling_disk.toml --set particles.motion=prescribed)
 lbdem_cli_test(run_settling_disk 0 "per lattice step: LBM .* DEM" $<TARGET_FILE:lbdem> run ${CASES}/settling_disk.toml --out ${SCRATCH}/settling --overwrite --set run.end_time=0.05)
+
+# Sweeps: two small cases of the fixed bed, each in its folder, and the table.
+file(WRITE ${SCRATCH}/small_sweep.toml "base = \"${CASES}/fixed_bed.toml\"\n[[case]]\nname = \"Q0.3\"\nset = [\"irrigation.rate = 0.3\", \"output.vtk = false\"]\n[[case]]\nname = \"Q0.5\"\nset = [\"irrigation.rate = 0.5\", \"output.vtk = false\"]\n")
+file(WRITE ${SCRATCH}/bad_sweep.toml "base = \"${CASES}/fixed_bed.toml\"\n[[case]]\nname = \"typo\"\nset = [\"irrigation.rat = 0.3\"]\n")
+lbdem_cli_test(sweep_two_cases 0 "sweep: 2 cases, 0 failed" $<TARGET_FILE:lbdem> sweep ${SCRATCH}/small_sweep.toml --out ${SCRATCH}/sweep --overwrite --jobs 2)
+set_tests_properties(cli.sweep_two_cases PROPERTIES FIXTURES_SETUP sweep_run PROCESSORS 2)
+lbdem_cli_test(sweep_table 0 "^Q0.5,0,0.5,.*,true," bash -c "grep -q '^Q0.3,0,0.3,.*,true,' ${SCRATCH}/sweep/sweep.csv && test -f ${SCRATCH}/sweep/Q0.3/summary.json && test -f ${SCRATCH}/sweep/Q0.5/summary.json && grep -v '^#' ${SCRATCH}/sweep/sweep.csv")
+set_tests_properties(cli.sweep_table PROPERTIES FIXTURES_REQUIRED sweep_run)
+lbdem_cli_test(sweep_bad_case 2 "irrigation.rat: unknown key. did you mean .irrigation.rate." $<TARGET_FILE:lbdem> sweep ${SCRATCH}/bad_sweep.toml --out ${SCRATCH}/bad_sweep)
+lbdem_cli_test(check_column 0 "dt = 0.0015 s" $<TARGET_FILE:lbdem> check ${CASES}/column.toml)

@@ -70,3 +70,12 @@ set_tests_properties(test_coupled_np2 PROPERTIES LABELS "verification;mpi" ENVIR
 
 lbdem_add_test(test_irrigation SOURCES test_irrigation.cpp LIBS lbdem_coupling LABELS verification)
 target_compile_definitions(test_irrigation PRIVATE LBDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Disks from images of known packings (rendered, blurred, noisy, dark, 16 bit), and refusals.
+lbdem_add_test(test_image_packing SOURCES test_image_packing.cpp LIBS lbdem_coupling lbdem_opencv LABELS unit)
+
+lbdem_add_test(test_packing SOURCES test_packing.cpp LIBS lbdem_coupling nlohmann_json::nlohmann_json LABELS verification)
+target_compile_definitions(test_packing PRIVATE LBDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+lbdem_add_test(test_column SOURCES test_column.cpp LIBS lbdem_coupling nlohmann_json::nlohmann_json LABELS verification)
+target_compile_definitions(test_column PRIVATE LBDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,0 +1,130 @@
+// Packings and porosity control. The porosity of a bed is 1 - (disk area) / (area of the band
+// from the bottom to the top of the highest disk); radii scaled by s change the solid area by
+// s^2. Targets are reached within 0.5 porosity points (the issue's requirement; the control
+// stops at 1e-3), for a file bed (shrinking) and a LIGGGHTS bed (shrinking, and growing with a
+// DEM relaxation that pushes the overlapping disks apart).
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "case_config.h"
+#include "packing.h"
+#include "particle_file.h"
+#include "simulation.h"
+
+using namespace lbdem::coupling;
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path scratch(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / ("lbdem_packing_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(p);
+  fs::create_directories(p);
+  return p;
+}
+
+nlohmann::json runPacking(const fs::path& dir, const std::string& text, const std::vector<std::string>& set) {
+  std::ofstream(dir / "case.toml") << text;
+  Simulation sim(loadCase((dir / "case.toml").string(), set), MPI_COMM_SELF);
+  RunOptions o;
+  o.outDir = dir / "out";
+  o.quiet = true;
+  sim.run(o);
+  std::ifstream in(o.outDir / "summary.json");
+  return nlohmann::json::parse(in)["packing"];
+}
+
+const std::string source = LBDEM_SOURCE_DIR;
+
+}  // namespace
+
+TEST(Packing, PorosityOfAKnownBed) {
+  // Two disks of radius 1 resting on the bottom of a 10 wide domain, the higher top at y = 3.
+  const std::vector<Particle> bed = {{1, 2.0, 1.0, 1.0}, {2, 6.0, 2.0, 1.0}};
+  EXPECT_NEAR(bedPorosity(bed, 1.0, 10.0, 20.0), 1.0 - 2.0 * M_PI / 30.0, 1e-14);
+  // R_h = 0.8: the same band, 0.64 of the area.
+  EXPECT_NEAR(bedPorosity(bed, 0.8, 10.0, 20.0), 1.0 - 0.64 * 2.0 * M_PI / 30.0, 1e-14);
+  EXPECT_NEAR(porosityScale(0.2, 0.36), std::sqrt(0.64 / 0.8), 1e-15);
+}
+
+TEST(Packing, FileBedIsBroughtToTheTargetPorosity) {
+  const fs::path dir = scratch("file");
+  std::string text;
+  {
+    std::ifstream in(source + "/cases/fixed_bed.toml");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    text = ss.str();
+  }
+  // The fixed bed, taken as a packing instead of a particle file.
+  const std::string csv = source + "/cases/fixed_bed_particles.csv";
+  text.replace(text.find("file = \"fixed_bed_particles.csv\""), std::string("file = \"fixed_bed_particles.csv\"").size(), "");
+  text += "\n[packing]\nsource = \"file\"\nfile = \"" + csv + "\"\n";
+  const auto before = bedPorosity(readParticleFile(csv), 1.0, 0.02, 0.04);
+  for (double target : {0.65, 0.8}) {
+    const auto p = runPacking(dir, text, {"packing.target_porosity=" + std::to_string(target), "run.max_steps=2",
+                                          "output.vtk=false", "output.hdf5=false"});
+    std::printf("file bed: porosity %.4f -> %.4f (target %.2f), radii x %.4f\n", before,
+                p["porosity_contact"].get<double>(), target, p["radius_scale"].get<double>());
+    EXPECT_NEAR(p["porosity_contact"].get<double>(), target, 0.005);
+    fs::remove_all(dir / "out");
+  }
+}
+
+TEST(Packing, PouredBedIsBroughtToTheTargetPorosity) {
+  // 24 disks of 4-6 mm poured into a 24 mm wide column by LIGGGHTS (pour_column.lmp).
+  const fs::path dir = scratch("poured");
+  const std::string text = R"(
+[domain]
+dx = 4e-4
+width = 0.024
+height = 0.06
+[fluid]
+nu = 1e-6
+tau = 0.6
+[particles]
+hydraulic_radius_ratio = 0.8
+[packing]
+source = "liggghts"
+deck = ")" + source + R"(/liggghts_inputs/pour_column.lmp"
+[packing.variables]
+n_particles = 24
+dmin = 0.004
+dmax = 0.006
+seed = 7
+fill_ymin = 0.005
+fill_ymax = 0.055
+settle_time = 0.6
+[dem]
+dt = 1e-5
+young = 5e8
+[run]
+max_steps = 2
+[output]
+vtk = false
+hdf5 = false
+)";
+  const auto settled = runPacking(dir, text, {});
+  const double n0 = settled["porosity_contact"].get<double>();
+  std::printf("poured bed: porosity %.4f of the contact radii, %.4f seen by the fluid\n", n0,
+              settled["porosity_hydraulic"].get<double>());
+  EXPECT_EQ(settled["particles"].get<int>(), 24);
+  // A 2D pile of disks settles to 0.15-0.25 inside; the band up to the highest disk adds the
+  // voids of the uneven top (a few disks high here), so 0.1-0.4.
+  EXPECT_GT(n0, 0.1);
+  EXPECT_LT(n0, 0.4);
+  fs::remove_all(dir / "out");
+  for (double target : {n0 + 0.1, n0 - 0.04}) {
+    const auto p = runPacking(dir, text, {"packing.target_porosity=" + std::to_string(target)});
+    std::printf("poured bed: target %.4f -> %.4f, radii x %.4f\n", target, p["porosity_contact"].get<double>(),
+                p["radius_scale"].get<double>());
+    EXPECT_NEAR(p["porosity_contact"].get<double>(), target, 0.005);
+    fs::remove_all(dir / "out");
+  }
+  fs::remove_all(dir);
+}
