@@ -67,3 +67,11 @@ lbdem_cli_test(sweep_table 0 "^Q0.5,0,0.5,.*,true," bash -c "grep -q '^Q0.3,0,0.
 set_tests_properties(cli.sweep_table PROPERTIES FIXTURES_REQUIRED sweep_run)
 lbdem_cli_test(sweep_bad_case 2 "irrigation.rat: unknown key. did you mean .irrigation.rate." $<TARGET_FILE:lbdem> sweep ${SCRATCH}/bad_sweep.toml --out ${SCRATCH}/bad_sweep)
 lbdem_cli_test(check_column 0 "dt = 0.0015 s" $<TARGET_FILE:lbdem> check ${CASES}/column.toml)
+lbdem_cli_test(check_pour_column 0 "valid" $<TARGET_FILE:lbdem> check ${CASES}/pour_column.toml)
+lbdem_cli_test(check_pour_column_hooke 0 "valid" $<TARGET_FILE:lbdem> check ${CASES}/pour_column_hooke.toml)
+lbdem_cli_test(run_pour_column 0 "per lattice step: LBM .* DEM .* .60 DEM steps." $<TARGET_FILE:lbdem> run ${CASES}/pour_column.toml --out ${SCRATCH}/pour --overwrite --set run.end_time=0.015 output.interval=0.015)
+
+# The picture of a run (postprocess/plot_fields.py on the fixed bed's output).
+set_tests_properties(cli.run_fixed_bed PROPERTIES FIXTURES_SETUP fixed_bed_run)
+lbdem_cli_test(plot_fields 0 "plot_fields: wrote .*speed.png" /usr/bin/python3 ${PROJECT_SOURCE_DIR}/postprocess/plot_fields.py ${SCRATCH}/fixed_bed)
+set_tests_properties(cli.plot_fields PROPERTIES FIXTURES_REQUIRED fixed_bed_run)

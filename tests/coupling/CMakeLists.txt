@@ -63,10 +63,12 @@ lbdem_add_test(test_fixed_bed_mpi SOURCES test_fixed_bed.cpp LIBS lbdem_coupling
 # lbdem driving LIGGGHTS: settling, shear, ranks.
 lbdem_add_test(test_coupled SOURCES test_coupled.cpp LIBS lbdem_coupling LABELS verification)
 target_compile_definitions(test_coupled PRIVATE LBDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_test(NAME test_coupled_np2
-         COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --oversubscribe ${MPIEXEC_PREFLAGS}
-                 $<TARGET_FILE:test_coupled> --gtest_filter=*Ranks* ${MPIEXEC_POSTFLAGS})
-set_tests_properties(test_coupled_np2 PROPERTIES LABELS "verification;mpi" ENVIRONMENT "${LBDEM_MPI_ENV}" PROCESSORS 2)
+foreach(n 2 4)
+  add_test(NAME test_coupled_np${n}
+           COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${n} --oversubscribe ${MPIEXEC_PREFLAGS}
+                   $<TARGET_FILE:test_coupled> --gtest_filter=*Ranks* ${MPIEXEC_POSTFLAGS})
+  set_tests_properties(test_coupled_np${n} PROPERTIES LABELS "verification;mpi" ENVIRONMENT "${LBDEM_MPI_ENV}" PROCESSORS ${n})
+endforeach()
 
 lbdem_add_test(test_irrigation SOURCES test_irrigation.cpp LIBS lbdem_coupling LABELS verification)
 target_compile_definitions(test_irrigation PRIVATE LBDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
