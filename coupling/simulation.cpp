@@ -33,6 +33,45 @@ lbm::BoundaryType boundaryType(const std::string& t) {
 // Inward unit normal of each side, as (x, y).
 constexpr std::array<std::array<int, 2>, 4> inwardNormal = {{{1, 0}, {-1, 0}, {0, 1}, {0, -1}}};
 
+// Calls fn(k, u_n) for the local nodes of the first layer along a side of the domain (this
+// rank must touch it), with k the node in m and u_n its outward normal velocity.
+template <class Fn>
+void forEachSideNode(lbm::Side side, const lbm::MacroscopicFields& m, Fn&& fn) {
+  const int s = int(side);
+  const bool vertical = s < 2;
+  const int along = vertical ? m.ny : m.nx;
+  for (int a = 0; a < along; ++a) {
+    const int x = vertical ? (s == 0 ? 0 : m.nx - 1) : a;
+    const int y = vertical ? a : (s == 2 ? 0 : m.ny - 1);
+    const std::size_t k = m.at(x, y);
+    fn(k, -(m.ux[k] * inwardNormal[s][0] + m.uy[k] * inwardNormal[s][1]));
+  }
+}
+
+// The owned particles of every rank, gathered on all ranks and sorted by id.
+std::vector<Particle> gatherOwned(const DemEngine& engine, MPI_Comm comm) {
+  std::vector<double> mine;
+  for (const Particle& q : engine.particles()) {
+    if (!q.ghost) mine.insert(mine.end(), {double(q.id), q.x, q.y, q.radius, q.vx, q.vy, q.omega});
+  }
+  int size = 1;
+  MPI_Comm_size(comm, &size);
+  int count = int(mine.size());
+  std::vector<int> counts(size), displs(size);
+  MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, comm);
+  int total = 0;
+  for (int r = 0; r < size; ++r) displs[r] = total, total += counts[r];
+  std::vector<double> all(total);
+  MPI_Allgatherv(mine.data(), count, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, comm);
+  std::vector<Particle> out(total / 7);
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    const double* v = &all[7 * k];
+    out[k] = {long(v[0]), v[1], v[2], v[3], v[4], v[5], v[6], false};
+  }
+  std::sort(out.begin(), out.end(), [](const Particle& a, const Particle& b) { return a.id < b.id; });
+  return out;
+}
+
 bool isRoot(MPI_Comm comm) {
   int rank = 0;
   MPI_Comm_rank(comm, &rank);
@@ -158,17 +197,12 @@ void Simulation::setUpIrrigation(lbm::FluidParameters& p) {
 }
 
 double Simulation::outwardFlux(lbm::Side side, const lbm::MacroscopicFields& m) const {
-  const int s = int(side);
   double flux = 0.0;
   if (decomposition_->touches(side)) {
-    const bool vertical = s < 2;
-    const int along = vertical ? m.ny : m.nx;
-    for (int a = 0; a < along; ++a) {
-      const int x = vertical ? (s == 0 ? 0 : m.nx - 1) : a;
-      const int y = vertical ? a : (s == 2 ? 0 : m.ny - 1);
-      const std::size_t k = m.at(x, y);
-      flux -= m.ux[k] * inwardNormal[s][0] + m.uy[k] * inwardNormal[s][1];
-    }
+    forEachSideNode(side, m, [&](std::size_t k, double un) {
+      (void)k;
+      flux += un;
+    });
   }
   MPI_Allreduce(MPI_IN_PLACE, &flux, 1, MPI_DOUBLE, MPI_SUM, decomposition_->comm());
   return flux;
@@ -253,23 +287,7 @@ void Simulation::preparePacking(const std::filesystem::path& outDir) {
   const bool root = decomposition_->rank() == 0;
   std::vector<Particle> bed;
   std::unique_ptr<LiggghtsEngine> pour;
-  auto gather = [&]() {
-    std::vector<double> mine;
-    for (const Particle& q : pour->particles()) {
-      if (!q.ghost) mine.insert(mine.end(), {double(q.id), q.x, q.y, q.radius});
-    }
-    int count = int(mine.size());
-    std::vector<int> counts(decomposition_->size()), displs(decomposition_->size());
-    MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, decomposition_->comm());
-    int total = 0;
-    for (std::size_t r = 0; r < counts.size(); ++r) displs[r] = total, total += counts[r];
-    std::vector<double> all(total);
-    MPI_Allgatherv(mine.data(), count, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE,
-                   decomposition_->comm());
-    bed.resize(total / 4);
-    for (std::size_t k = 0; k < bed.size(); ++k) bed[k] = {long(all[4 * k]), all[4 * k + 1], all[4 * k + 2], all[4 * k + 3]};
-    std::sort(bed.begin(), bed.end(), [](const Particle& a, const Particle& b) { return a.id < b.id; });
-  };
+  auto gather = [&]() { bed = gatherOwned(*pour, decomposition_->comm()); };
   if (pk.source == "liggghts") {
     LiggghtsSetup setup;
     setup.deck = pk.deck;
@@ -391,25 +409,7 @@ void Simulation::gatherParticles() {
     particles_ = engine_->particles();
     return;
   }
-  std::vector<double> mine;
-  for (const Particle& q : engine_->particles()) {
-    if (q.ghost) continue;
-    mine.insert(mine.end(), {double(q.id), q.x, q.y, q.radius, q.vx, q.vy, q.omega});
-  }
-  const MPI_Comm comm = decomposition_->comm();
-  int count = int(mine.size());
-  std::vector<int> counts(decomposition_->size()), displs(decomposition_->size());
-  MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, comm);
-  int total = 0;
-  for (std::size_t r = 0; r < counts.size(); ++r) displs[r] = total, total += counts[r];
-  std::vector<double> all(total);
-  MPI_Allgatherv(mine.data(), count, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, comm);
-  particles_.resize(total / 7);
-  for (std::size_t k = 0; k < particles_.size(); ++k) {
-    const double* v = &all[7 * k];
-    particles_[k] = {long(v[0]), v[1], v[2], v[3], v[4], v[5], v[6], false};
-  }
-  std::sort(particles_.begin(), particles_.end(), [](const Particle& a, const Particle& b) { return a.id < b.id; });
+  particles_ = gatherOwned(*engine_, decomposition_->comm());
 }
 
 void Simulation::mapParticles() {
@@ -762,17 +762,12 @@ RunResult Simulation::run(const RunOptions& options) {
   for (lbm::Side side : lbm::allSides) {
     const int s = int(side);
     if (!decomposition_->touches(side) || config_.sides[s].type == "periodic") continue;
-    const bool vertical = s < 2;
-    const int along = vertical ? m.ny : m.nx;
-    for (int a = 0; a < along; ++a) {
-      const int x = vertical ? (s == 0 ? 0 : m.nx - 1) : a;
-      const int y = vertical ? a : (s == 2 ? 0 : m.ny - 1);
-      const std::size_t k = m.at(x, y);
-      const double un = -(m.ux[k] * inwardNormal[s][0] + m.uy[k] * inwardNormal[s][1]);
+    const double nodes = s < 2 ? config_.domain.ny : config_.domain.nx;
+    forEachSideNode(side, m, [&](std::size_t k, double un) {
       stats[2 + s] += units_.velocityToSI(un) * config_.domain.dx;
       stats[6 + s] += units_.velocityToSI(un) * config_.domain.dx * m.rho[k];  // mass flux / rho_0
-      stats[10 + s] += m.rho[k] / (vertical ? config_.domain.ny : config_.domain.nx);
-    }
+      stats[10 + s] += m.rho[k] / nodes;
+    });
   }
   MPI_Allreduce(MPI_IN_PLACE, stats, 14, MPI_DOUBLE, MPI_SUM, comm);
   MPI_Allreduce(MPI_IN_PLACE, &maxSpeed, 1, MPI_DOUBLE, MPI_MAX, comm);
