@@ -151,6 +151,7 @@ Simulation::Simulation(const CaseConfig& config, MPI_Comm comm)
           units_.pressureToSI(2.0)));
     }
   }
+  setUpIrrigation(p);
   const double u = units_.velocityToLattice(characteristicSpeed());
   if (u > 0.1) {
     warnings_.push_back(fmt::format(
@@ -158,7 +159,6 @@ Simulation::Simulation(const CaseConfig& config, MPI_Comm comm)
         characteristicSpeed(), u));
   }
 
-  setUpIrrigation(p);
   solver_ = std::make_unique<lbm::FluidSolver>(*decomposition_, p);
   initialise();
   setUpParticles();
@@ -496,6 +496,7 @@ void Simulation::initialise() {
 double Simulation::characteristicSpeed() const {
   double u = std::hypot(config_.fluid.initialVelocity[0], config_.fluid.initialVelocity[1]);
   for (const auto& side : config_.sides) u = std::max(u, std::hypot(side.velocity[0], side.velocity[1]));
+  u = std::max(u, irrigationVelocity_);  // the superficial velocity; pores run faster
   // Plane Poiseuille peak between walls a distance h apart: G h^2 / (8 rho nu), G the driving
   // force density (body force, or pressure drop per length). A bed resists far more: no
   // estimate then.
