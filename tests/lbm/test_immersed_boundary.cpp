@@ -219,7 +219,9 @@ TEST(SchaferTurek, DragConvergesToTheBenchmark) {
     }
     // Published PSM studies report drag within a few % at 20 nodes per diameter, 1 % at 40.
     EXPECT_LT(errors[1], 0.05) << name;
-    if (errors.size() > 2) EXPECT_LT(errors[2], 0.01) << name;
+    if (errors.size() > 2) {
+      EXPECT_LT(errors[2], 0.01) << name;
+    }
   }
 }
 
