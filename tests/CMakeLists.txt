@@ -4,6 +4,7 @@ find_package(GTest REQUIRED)
 
 add_library(lbdem_test_main STATIC mpi_main.cpp)
 target_link_libraries(lbdem_test_main PUBLIC GTest::gtest MPI::MPI_CXX lbdem_options)
+target_include_directories(lbdem_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
 set(LBDEM_MPI_ENV "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
 

@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include "case_config.h"
+#include "scratch_dir.h"
 #include "simulation.h"
 
 using namespace lbdem::coupling;
@@ -26,15 +27,6 @@ int rank() {
   return r;
 }
 
-fs::path scratch(const std::string& name) {
-  // One folder for all ranks (rank 0's pid), as a run folder is shared.
-  long id = ::getpid();
-  MPI_Bcast(&id, 1, MPI_LONG, 0, MPI_COMM_WORLD);
-  const fs::path p = fs::temp_directory_path() / ("lbdem_coupled_" + name + "_" + std::to_string(id));
-  if (rank() == 0) fs::remove_all(p);
-  MPI_Barrier(MPI_COMM_WORLD);
-  return p;
-}
 
 const std::string deck = std::string(LBDEM_SOURCE_DIR) + "/liggghts_inputs/single_disk.lmp";
 
@@ -87,7 +79,7 @@ TEST(Coupled, SettlingDiskReachesFaxensTerminalVelocity) {
   int size = 1;
   MPI_Comm_size(MPI_COMM_WORLD, &size);
   if (size > 1) GTEST_SKIP() << "serial test";
-  const fs::path dir = scratch("settling");
+  const fs::path dir = scratchDir("settling");
   Simulation sim(parseCase(settlingCase(1.0), "settling.toml"), MPI_COMM_SELF);
   EXPECT_EQ(sim.demSubSteps(), 4);
   RunOptions o;
@@ -128,7 +120,7 @@ TEST(Coupled, FreeDiskInShearTurnsAtHalfTheVorticity) {
   // along x: gamma = 2 U / H. A neutrally buoyant free disk at the centre turns at -gamma / 2
   // (Jeffery's rate for a circle) up to a confinement correction of order (d/H)^2 small
   // at d/H = 0.2.
-  const fs::path dir = scratch("shear");
+  const fs::path dir = scratchDir("shear");
   const double uWall = 1e-3, h = 0.02, gamma = 2 * uWall / h;
   std::string text = settlingCase(0.8);
   CaseConfig config = parseCase(text, "shear.toml",
@@ -148,7 +140,7 @@ TEST(Coupled, FreeDiskInShearTurnsAtHalfTheVorticity) {
 }
 
 TEST(Coupled, RanksAgreeOnTheTrajectory) {
-  const fs::path dir = scratch("ranks");
+  const fs::path dir = scratchDir("ranks");
   const CaseConfig config = parseCase(settlingCase(0.1), "settling.toml");
   RunOptions o;
   o.quiet = true;

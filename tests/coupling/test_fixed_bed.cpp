@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "case_config.h"
+#include "scratch_dir.h"
 #include "simulation.h"
 
 using namespace lbdem::coupling;
@@ -19,17 +20,12 @@ namespace fs = std::filesystem;
 
 namespace {
 
-fs::path scratch(const std::string& name) {
-  int rank = 0;
-  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-  const fs::path p = fs::temp_directory_path() / ("lbdem_test_" + name + "_" + std::to_string(::getpid()) + "_" +
-                                                 std::to_string(rank));
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
-}
 
 std::string bedCase(const fs::path& dir) {
+  // Rank 0 writes the files; every rank reads them (collective over MPI_COMM_WORLD).
+  int rank = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  if (rank == 0) {
   {
     std::ofstream bed(dir / "bed.csv");
     bed << "# three disks, one across the periodic corner\nid,x,y,r\n"
@@ -66,7 +62,9 @@ steady_tolerance = 1e-8   # the remaining acceleration is ~20 times this relativ
 vtk = false
 hdf5 = false
 )";
-  std::ofstream((dir / "bed.toml")) << text;
+    std::ofstream((dir / "bed.toml")) << text;
+  }
+  MPI_Barrier(MPI_COMM_WORLD);
   return (dir / "bed.toml").string();
 }
 
@@ -76,7 +74,7 @@ TEST(FixedBed, DisksTakeTheBodyForceOfThePeriodicBed) {
   int size = 1;
   MPI_Comm_size(MPI_COMM_WORLD, &size);
   if (size > 1) GTEST_SKIP() << "serial test";
-  const fs::path dir = scratch("bed_balance");
+  const fs::path dir = scratchDir("bed_balance");
   const CaseConfig config = loadCase(bedCase(dir));
   Simulation sim(config, MPI_COMM_SELF);
   RunOptions o;
@@ -115,7 +113,7 @@ TEST(FixedBed, RanksAgreeOnTheLoads) {
   int size = 1, rank = 0;
   MPI_Comm_size(MPI_COMM_WORLD, &size);
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-  const fs::path dir = scratch("bed_ranks");
+  const fs::path dir = scratchDir("bed_ranks");
   CaseConfig config = loadCase(bedCase(dir), {"run.max_steps=300", "run.steady_tolerance=0"});
   RunOptions o;
   o.quiet = true;
@@ -134,5 +132,5 @@ TEST(FixedBed, RanksAgreeOnTheLoads) {
     }
   }
   MPI_Barrier(MPI_COMM_WORLD);
-  fs::remove_all(dir);
+  if (rank == 0) fs::remove_all(dir);
 }

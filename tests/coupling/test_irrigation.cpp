@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "case_config.h"
+#include "scratch_dir.h"
 #include "simulation.h"
 
 using namespace lbdem::coupling;
@@ -19,11 +20,6 @@ namespace {
 
 const std::string bed = std::string(LBDEM_SOURCE_DIR) + "/cases/fixed_bed.toml";
 
-fs::path scratch(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("lbdem_irrigation_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  return p;
-}
 
 }  // namespace
 
@@ -44,7 +40,7 @@ TEST(Irrigation, PressureInletSettlesOnTheTargetFlux) {
   const CaseConfig c = loadCase(bed, {"irrigation.rate=0.4", "output.vtk=false", "output.hdf5=false"});
   Simulation sim(c, MPI_COMM_SELF);
   RunOptions o;
-  o.outDir = scratch("pressure");
+  o.outDir = scratchDir("pressure");
   o.quiet = true;
   const RunResult r = sim.run(o);
   ASSERT_TRUE(r.converged);
@@ -63,7 +59,7 @@ TEST(Irrigation, VelocityInletCarriesTheTargetFlux) {
                                       "output.hdf5=false", "particles.solid_operator=superposition"});
   Simulation sim(c, MPI_COMM_SELF);
   RunOptions o;
-  o.outDir = scratch("velocity");
+  o.outDir = scratchDir("velocity");
   o.quiet = true;
   const RunResult r = sim.run(o);
   ASSERT_TRUE(r.converged);

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "case_config.h"
+#include "scratch_dir.h"
 #include "packing.h"
 #include "particle_file.h"
 #include "simulation.h"
@@ -21,12 +22,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-fs::path scratch(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("lbdem_packing_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
-}
 
 nlohmann::json runPacking(const fs::path& dir, const std::string& text, const std::vector<std::string>& set) {
   std::ofstream(dir / "case.toml") << text;
@@ -53,7 +48,7 @@ TEST(Packing, PorosityOfAKnownBed) {
 }
 
 TEST(Packing, FileBedIsBroughtToTheTargetPorosity) {
-  const fs::path dir = scratch("file");
+  const fs::path dir = scratchDir("file");
   std::string text;
   {
     std::ifstream in(source + "/cases/fixed_bed.toml");
@@ -78,7 +73,7 @@ TEST(Packing, FileBedIsBroughtToTheTargetPorosity) {
 
 TEST(Packing, PouredBedIsBroughtToTheTargetPorosity) {
   // 24 disks of 4-6 mm poured into a 24 mm wide column by LIGGGHTS (pour_column.lmp).
-  const fs::path dir = scratch("poured");
+  const fs::path dir = scratchDir("poured");
   const std::string text = R"(
 [domain]
 dx = 4e-4

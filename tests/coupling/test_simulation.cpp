@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "case_config.h"
+#include "scratch_dir.h"
 #include "simulation.h"
 
 using namespace lbdem::coupling;
@@ -40,11 +41,6 @@ vtk = false
 hdf5 = false
 )";
 
-fs::path scratch(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("lbdem_test_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  return p;
-}
 
 }  // namespace
 
@@ -52,7 +48,7 @@ TEST(Simulation, PressureDrivenChannelInSIUnits) {
   const CaseConfig config = parseCase(channel, "channel.toml");
   Simulation sim(config, MPI_COMM_SELF);
   RunOptions o;
-  o.outDir = scratch("channel");
+  o.outDir = scratchDir("channel");
   o.quiet = true;
   const RunResult r = sim.run(o);
   ASSERT_TRUE(r.converged);
@@ -88,7 +84,7 @@ TEST(Simulation, PressureDrivenChannelInSIUnits) {
 TEST(Simulation, RefusesAnEarlierRunUnlessOverwriting) {
   CaseConfig config = parseCase(channel, "channel.toml", {"run.max_steps=10"});
   RunOptions o;
-  o.outDir = scratch("overwrite");
+  o.outDir = scratchDir("overwrite");
   o.quiet = true;
   {
     Simulation sim(config, MPI_COMM_SELF);
