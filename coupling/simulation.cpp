@@ -119,7 +119,6 @@ Simulation::Simulation(const CaseConfig& config, MPI_Comm comm)
   p.force = {units_.accelerationToLattice(config.fluid.bodyAcceleration[0]),
              units_.accelerationToLattice(config.fluid.bodyAcceleration[1])};
 
-  static const char* sideKey[4] = {"left", "right", "bottom", "top"};
   auto checkSpeed = [&](const std::string& key, std::array<double, 2> v) {
     const double lu = units_.velocityToLattice(std::hypot(v[0], v[1]));
     if (lu > 0.3) {
@@ -142,10 +141,10 @@ Simulation::Simulation(const CaseConfig& config, MPI_Comm comm)
     c.density = units_.pressureToLatticeDensity(side.pressure);
     c.profile = side.profile == "parabolic" ? lbm::Profile::Parabolic : lbm::Profile::Uniform;
     if (side.type == "wall" || side.type == "velocity") {
-      checkSpeed(fmt::format("boundary.{}.velocity", sideKey[s]), side.velocity);
+      checkSpeed(fmt::format("boundary.{}.velocity", lbm::sideName(lbm::Side(s))), side.velocity);
     }
     if (side.type == "pressure" && !(c.density > 0.1 && c.density < 1.9)) {
-      throw InputError(file, fmt::format("boundary.{}.pressure", sideKey[s]), fmt::format(
+      throw InputError(file, fmt::format("boundary.{}.pressure", lbm::sideName(lbm::Side(s))), fmt::format(
           "{} Pa is a lattice density of {:.4g}; the weakly compressible scheme needs it close to "
           "1 (pressure differences well below rho c_s^2 = {:.4g} Pa)", side.pressure, c.density,
           units_.pressureToSI(2.0)));
@@ -170,8 +169,9 @@ Simulation::Simulation(const CaseConfig& config, MPI_Comm comm)
 void Simulation::setUpIrrigation(lbm::FluidParameters& p) {
   if (!config_.irrigation.rate) return;
   const auto& ir = config_.irrigation;
-  static const std::vector<std::string> keys = {"left", "right", "bottom", "top"};
-  inletSide_ = int(std::find(keys.begin(), keys.end(), ir.side) - keys.begin());
+  for (lbm::Side side : lbm::allSides) {
+    if (ir.side == lbm::sideName(side)) inletSide_ = int(side);
+  }
   outletSide_ = inletSide_ ^ 1;
   const double q = *ir.rate * 1e-6;  // m^3/s
   const double across = inletSide_ < 2 ? config_.domain.height : config_.domain.width;
@@ -208,6 +208,23 @@ double Simulation::outwardFlux(lbm::Side side, const lbm::MacroscopicFields& m) 
   return flux;
 }
 
+// What lbdem sets for every deck (liggghts_inputs/README.md), then the deck's own variables.
+LiggghtsSetup Simulation::demSetup(const std::string& deck, const fs::path& log,
+                                   const std::vector<std::pair<std::string, double>>& own) const {
+  const auto& d = config_.dem;
+  LiggghtsSetup setup;
+  setup.deck = deck;
+  setup.logFile = log.string();
+  setup.variables = {{"dt_dem", d.dt},           {"xmin", 0.0},
+                     {"xmax", config_.domain.width}, {"ymin", 0.0},
+                     {"ymax", config_.domain.height}, {"rho_p", d.density},
+                     {"young", d.young},         {"poisson", d.poisson},
+                     {"restitution", d.restitution}, {"friction", d.friction},
+                     {"gx", d.gravity[0]},       {"gy", d.gravity[1]}};
+  setup.variables.insert(setup.variables.end(), own.begin(), own.end());
+  return setup;
+}
+
 // Checks a bed against the domain and the lattice: inside, clear of the walls, seen by the
 // fluid as a disk of at least 2 cells. `source` names the file in messages.
 void Simulation::checkParticles(const std::vector<Particle>& particles, const std::string& source,
@@ -240,24 +257,21 @@ void Simulation::setUpParticles() {
   const bool dem = !config_.dem.deck.empty();
   const bool packing = !config_.packing.source.empty();
   if (config_.particles.file.empty() && !dem && !packing) return;
-  if (packing && config_.packing.source == "liggghts") {
+  auto checkDeck = [&](const std::string& deck, const char* key) {
     try {
-      LiggghtsEngine::checkDeck(config_.packing.deck);
+      LiggghtsEngine::checkDeck(deck);
     } catch (const std::invalid_argument& e) {
-      throw InputError(config_.sourceFile, "packing.deck", e.what());
+      throw InputError(config_.sourceFile, key, e.what());
     }
-  }
+  };
+  if (packing && config_.packing.source == "liggghts") checkDeck(config_.packing.deck, "packing.deck");
   if (packing && config_.packing.source == "file") checkParticles(readParticleFile(config_.packing.file), config_.packing.file);
   if (!config_.particles.file.empty()) {
     fileParticles_ = readParticleFile(config_.particles.file);
     checkParticles(fileParticles_, config_.particles.file);
   }
   if (dem) {
-    try {
-      LiggghtsEngine::checkDeck(config_.dem.deck);
-    } catch (const std::invalid_argument& e) {
-      throw InputError(config_.sourceFile, "dem.deck", e.what());
-    }
+    checkDeck(config_.dem.deck, "dem.deck");
     // N = dt_LBM / dt_DEM DEM steps per lattice step, a whole number.
     const double ratio = units_.dt() / config_.dem.dt;
     demSubSteps_ = int(std::lround(ratio));
@@ -289,14 +303,7 @@ void Simulation::preparePacking(const std::filesystem::path& outDir) {
   std::unique_ptr<LiggghtsEngine> pour;
   auto gather = [&]() { bed = gatherOwned(*pour, decomposition_->comm()); };
   if (pk.source == "liggghts") {
-    LiggghtsSetup setup;
-    setup.deck = pk.deck;
-    setup.logFile = (outDir / "liggghts_packing.log").string();
-    setup.variables = {{"dt_dem", config_.dem.dt}, {"xmin", 0.0}, {"xmax", w}, {"ymin", 0.0}, {"ymax", h},
-                       {"rho_p", config_.dem.density}, {"young", config_.dem.young}, {"poisson", config_.dem.poisson},
-                       {"restitution", config_.dem.restitution}, {"friction", config_.dem.friction},
-                       {"gx", config_.dem.gravity[0]}, {"gy", config_.dem.gravity[1]}};
-    for (const auto& v : pk.variables) setup.variables.push_back(v);
+    const LiggghtsSetup setup = demSetup(pk.deck, outDir / "liggghts_packing.log", pk.variables);
     if (root) fmt::print("packing: pouring with {} (log in {})\n", pk.deck, setup.logFile);
     pour = std::make_unique<LiggghtsEngine>(decomposition_->comm(), setup);
     gather();
@@ -325,19 +332,13 @@ void Simulation::preparePacking(const std::filesystem::path& outDir) {
       const double s = porosityScale(n, *pk.targetPorosity);
       packingReport_.scale *= s;
       ++packingReport_.iterations;
+      for (Particle& q : bed) q.radius *= s;
       if (pour && s > 1.0) {
         for (const Particle& q : bed) {
-          pour->command(fmt::format("set atom {} diameter {:.17g} density {:.17g}", q.id, 2.0 * s * q.radius, config_.dem.density));
+          pour->command(fmt::format("set atom {} diameter {:.17g} density {:.17g}", q.id, 2.0 * q.radius, config_.dem.density));
         }
         pour->advance(std::max(1, int(std::lround(pk.relaxTime / config_.dem.dt))));
         gather();
-      } else {
-        for (Particle& q : bed) q.radius *= s;
-        if (pour) {
-          for (const Particle& q : bed) {
-            pour->command(fmt::format("set atom {} diameter {:.17g} density {:.17g}", q.id, 2.0 * q.radius, config_.dem.density));
-          }
-        }
       }
     }
   }
@@ -367,23 +368,8 @@ void Simulation::preparePacking(const std::filesystem::path& outDir) {
 // Starts LIGGGHTS (collective): the case's parameters as deck variables, the deck, then the
 // disks of the particle file, if any, as atoms of type 1.
 void Simulation::startDem(const std::filesystem::path& outDir) {
-  LiggghtsSetup setup;
-  setup.deck = config_.dem.deck;
-  setup.logFile = (outDir / "liggghts.log").string();
-  setup.variables = {{"dt_dem", config_.dem.dt},
-                     {"xmin", 0.0},
-                     {"xmax", config_.domain.width},
-                     {"ymin", 0.0},
-                     {"ymax", config_.domain.height},
-                     {"rho_p", config_.dem.density},
-                     {"young", config_.dem.young},
-                     {"poisson", config_.dem.poisson},
-                     {"restitution", config_.dem.restitution},
-                     {"friction", config_.dem.friction},
-                     {"gx", config_.dem.gravity[0]},
-                     {"gy", config_.dem.gravity[1]}};
-  for (const auto& v : config_.dem.variables) setup.variables.push_back(v);
-  auto engine = std::make_unique<LiggghtsEngine>(decomposition_->comm(), setup);
+  auto engine = std::make_unique<LiggghtsEngine>(
+      decomposition_->comm(), demSetup(config_.dem.deck, outDir / "liggghts.log", config_.dem.variables));
   if (!fileParticles_.empty()) {
     long tag = 0;
     for (const Particle& q : engine->particles()) tag = std::max(tag, q.id);
@@ -541,8 +527,8 @@ void Simulation::prepareOutputDir(const RunOptions& o) const {
         for (const auto& entry : fs::directory_iterator(o.outDir)) {
           const std::string n = entry.path().filename().string();
           if (n.rfind("fields", 0) == 0 || n.rfind("particles", 0) == 0 || n == "summary.json") {
-        fs::remove_all(entry.path(), ec);
-      }
+            fs::remove_all(entry.path(), ec);
+          }
         }
       }
     }
@@ -818,7 +804,6 @@ RunResult Simulation::run(const RunOptions& options) {
 
 void Simulation::writeSummary(const RunOptions& options, const RunResult& r) const {
   using nlohmann::json;
-  static const char* sideKey[4] = {"left", "right", "bottom", "top"};
   json boundaries = json::object();
   double inlet = 0.0, outlet = 0.0;
   for (int s = 0; s < 4; ++s) {
@@ -831,7 +816,7 @@ void Simulation::writeSummary(const RunOptions& options, const RunResult& r) con
         if (r.outwardFlux[s] < 0) inlet -= r.outwardFlux[s]; else outlet += r.outwardFlux[s];
       }
     }
-    boundaries[sideKey[s]] = b;
+    boundaries[lbm::sideName(lbm::Side(s))] = b;
   }
   const auto grid = decomposition_->grid();
   json summary = {
@@ -873,14 +858,13 @@ void Simulation::writeSummary(const RunOptions& options, const RunResult& r) con
     summary["packing"] = packing;
   }
   if (inletSide_ >= 0) {
-    static const char* keys[4] = {"left", "right", "bottom", "top"};
     summary["irrigation"] = {
         {"rate_ml_per_s", *config_.irrigation.rate},
         {"mapping", config_.irrigation.mapping},
         {"column_diameter_m", config_.irrigation.columnDiameter},
         {"superficial_velocity_m_per_s", irrigationVelocity_},
         {"inlet", config_.irrigation.inlet},
-        {"inlet_side", keys[inletSide_]},
+        {"inlet_side", lbm::sideName(lbm::Side(inletSide_))},
         {"target_flux_m2_per_s", targetFlux()},
         {"outlet_flux_m2_per_s", r.outwardFlux[outletSide_]},
         {"relative_flux_error", r.outwardFlux[outletSide_] / targetFlux() - 1.0},

@@ -83,6 +83,8 @@ class Simulation {
   void checkParticles(const std::vector<Particle>& particles, const std::string& source,
                       double wallOverlap = 0.0) const;
   void startDem(const std::filesystem::path& outDir);
+  LiggghtsSetup demSetup(const std::string& deck, const std::filesystem::path& log,
+                         const std::vector<std::pair<std::string, double>>& own) const;
   // Makes the bed of [packing] (pour, file or image; then the porosity), writes packing.csv.
   void preparePacking(const std::filesystem::path& outDir);
   void gatherParticles();

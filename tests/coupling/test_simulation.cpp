@@ -98,7 +98,7 @@ TEST(Simulation, RefusesAnEarlierRunUnlessOverwriting) {
 }
 
 TEST(Simulation, RefusesALatticeSpeedAboveThreeTenths) {
-  // 1 m/s at dx = 1e-4 m, dt = 3e-3 s... C = dx/dt; here dt = 1e-3 s, C = 0.1 m/s: 0.04 m/s is 0.4.
+  // dx = 1e-4 m and dt = 1e-3 s make the lattice speed C = 0.1 m/s: an inlet at 0.04 m/s is 0.4.
   EXPECT_THROW(Simulation(parseCase(channel, "channel.toml",
                                     {"boundary.left.type=velocity", "boundary.left.velocity=[0.04, 0]"}),
                           MPI_COMM_SELF),
