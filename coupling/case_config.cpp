@@ -142,6 +142,16 @@ class TableReader {
     return out;
   }
 
+  // A file path; a relative one is taken from the case file's folder. Empty when absent.
+  std::string path(const std::string& k, const char* what) {
+    const toml::node* n = node(k);
+    if (!n) return {};
+    if (!n->is_string() || n->as_string()->get().empty()) fail(k, fmt::format("expected the path of {}", what));
+    std::filesystem::path p = n->as_string()->get();
+    if (p.is_relative()) p = std::filesystem::absolute(std::filesystem::path(file_).parent_path() / p);
+    return p.lexically_normal().string();
+  }
+
   TableReader sub(const std::string& k) {
     const toml::node* n = node(k);
     if (n && !n->is_table()) fail(k, fmt::format("expected a table [{}], got {}", key(k), typeName(*n)));
@@ -305,14 +315,7 @@ CaseConfig readCase(const toml::table& root, const std::string& file) {
   }
   {
     TableReader t = top.sub("particles");
-    if (const toml::node* n = t.node("file")) {
-      if (!n->is_string() || n->as_string()->get().empty()) t.fail("file", "expected the path of a particle file (CSV)");
-      c.particles.file = n->as_string()->get();
-      namespace fs = std::filesystem;
-      if (fs::path(c.particles.file).is_relative()) {
-        c.particles.file = fs::absolute(fs::path(file).parent_path() / c.particles.file).lexically_normal().string();
-      }
-    }
+    c.particles.file = t.path("file", "a particle file (CSV)");
     c.particles.motion = t.choice("motion", {"fixed", "prescribed"}).value_or(c.particles.motion);
     c.particles.hydraulicRadiusRatio = t.number("hydraulic_radius_ratio", c.particles.hydraulicRadiusRatio);
     if (!(c.particles.hydraulicRadiusRatio > 0.0 && c.particles.hydraulicRadiusRatio <= 1.0)) {
@@ -324,19 +327,10 @@ CaseConfig readCase(const toml::table& root, const std::string& file) {
   }
   {
     TableReader t = top.sub("packing");
-    namespace fs = std::filesystem;
-    auto path = [&](const char* k) {
-      const toml::node* n = t.node(k);
-      if (!n) return std::string();
-      if (!n->is_string() || n->as_string()->get().empty()) t.fail(k, "expected a file path");
-      fs::path p = n->as_string()->get();
-      if (p.is_relative()) p = fs::absolute(fs::path(file).parent_path() / p);
-      return p.lexically_normal().string();
-    };
     c.packing.source = t.choice("source", {"liggghts", "file", "image"}).value_or("");
-    c.packing.deck = path("deck");
-    c.packing.file = path("file");
-    c.packing.image = path("image");
+    c.packing.deck = t.path("deck", "a LIGGGHTS pour deck");
+    c.packing.file = t.path("file", "a particle file (CSV)");
+    c.packing.image = t.path("image", "an image (PNG, TIFF or PGM)");
     c.packing.pixelSize = t.number("pixel_size", 0.0);
     c.packing.threshold = t.number("threshold");
     c.packing.solidIsDark = t.boolean("solid_is_dark").value_or(false);
@@ -372,13 +366,7 @@ CaseConfig readCase(const toml::table& root, const std::string& file) {
   }
   {
     TableReader t = top.sub("dem");
-    if (const toml::node* n = t.node("deck")) {
-      if (!n->is_string() || n->as_string()->get().empty()) t.fail("deck", "expected the path of a LIGGGHTS input deck");
-      namespace fs = std::filesystem;
-      fs::path deck = n->as_string()->get();
-      if (deck.is_relative()) deck = fs::absolute(fs::path(file).parent_path() / deck);
-      c.dem.deck = deck.lexically_normal().string();
-    }
+    c.dem.deck = t.path("deck", "a LIGGGHTS input deck");
     auto positive = [&](const char* k, double fallback) {
       const double v = t.number(k, fallback);
       if (!(v > 0.0)) t.fail(k, fmt::format("{} must be positive", v));
