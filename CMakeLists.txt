@@ -9,10 +9,12 @@ endif()
 option(LBDEM_NATIVE "Compile for the host CPU (-march=native)" ON)
 option(LBDEM_BUILD_TESTS "Build the test suite" ON)
 option(LBDEM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(LBDEM_FUZZ "Build the libFuzzer targets of tests/fuzz (Clang only; ctest label fuzz)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 
 find_package(MPI REQUIRED COMPONENTS CXX C)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(Eigen3 REQUIRED NO_MODULE)
 set(HDF5_PREFER_PARALLEL ON)
 find_package(HDF5 REQUIRED COMPONENTS C)
@@ -36,6 +38,10 @@ endif()
 if(LBDEM_SANITIZE)
   target_compile_options(lbdem_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
   target_link_options(lbdem_options INTERFACE -fsanitize=address,undefined)
+endif()
+if(LBDEM_FUZZ AND NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "LBDEM_FUZZ=ON needs Clang's libFuzzer (-fsanitize=fuzzer): configure with "
+                      "-DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ (Debian: clang, libclang-rt-14-dev)")
 endif()
 
 add_subdirectory(lbm)

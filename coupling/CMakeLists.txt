@@ -1,6 +1,7 @@
 # The driver side: the case file, the run loop and the lbdem executable. Later: the DEM engine
 # interface and its LIGGGHTS implementation (the only code that includes LIGGGHTS headers).
 add_library(lbdem_coupling
+  bench.cpp
   case_config.cpp
   packing.cpp
   particle_file.cpp
@@ -9,6 +10,8 @@ add_library(lbdem_coupling
   sweep.cpp
 )
 target_include_directories(lbdem_coupling PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# `lbdem bench` finds the default column's packing and coupled case in the source tree.
+set_source_files_properties(bench.cpp PROPERTIES COMPILE_DEFINITIONS LBDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(lbdem_coupling
   PUBLIC lbdem_lbm lbdem_options
   PRIVATE lbdem_io fmt::fmt tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)

@@ -457,6 +457,12 @@ CaseConfig readCase(const toml::table& root, const std::string& file) {
     if (c.parallel.grid[0] < 0 || c.parallel.grid[1] < 0 || (c.parallel.grid[0] == 0) != (c.parallel.grid[1] == 0)) {
       t.fail("grid", "expected [px, py] with px, py >= 1, or [0, 0] for automatic");
     }
+    const long threads = t.integer("threads").value_or(c.parallel.threads);
+    if (threads < 0 || threads > 4096) {
+      t.fail("threads", fmt::format("{}: expected a number of threads per rank from 1 to 4096, or 0 for automatic",
+                                    threads));
+    }
+    c.parallel.threads = int(threads);
     t.finish();
   }
   top.finish();
@@ -549,7 +555,7 @@ std::string toToml(const CaseConfig& c) {
       {"irrigation", irrigation},
       {"run", run},
       {"output", output},
-      {"parallel", toml::table{{"grid", arr(c.parallel.grid)}}},
+      {"parallel", toml::table{{"grid", arr(c.parallel.grid)}, {"threads", c.parallel.threads}}},
   };
   std::ostringstream s;
   s << fmt::format("# resolved case from {} ({} x {} nodes)\n", c.sourceFile, c.domain.nx, c.domain.ny);

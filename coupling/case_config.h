@@ -125,6 +125,9 @@ struct CaseConfig {
 
   struct Parallel {
     std::array<int, 2> grid{0, 0};  // ranks along x, y; 0, 0 = automatic
+    // OpenMP threads per rank; 0 = automatic: OMP_NUM_THREADS if set, else the cores of the
+    // node shared among the ranks on it.
+    int threads = 0;
   } parallel;
 };
 

@@ -2,6 +2,7 @@
 //   lbdem run CASE.toml [--set section.key=value ...] [--out DIR] [--overwrite]
 //   lbdem check CASE.toml [--set ...] [--print]
 //   lbdem sweep SWEEP.toml [--out DIR] [--overwrite] [--jobs N]
+//   lbdem bench [--json FILE] [--threads 1,2] [--quick]
 //   lbdem image-packing IMAGE --pixel-size M [--out FILE] [--threshold L] [--solid-dark] [--method M]
 // Exit status: 0 success, 2 invalid input (the message names file, key and reason),
 // 1 failure during the run.
@@ -18,6 +19,7 @@
 #include <fmt/format.h>
 #include <mpi.h>
 
+#include "bench.h"
 #include "case_config.h"
 #include "image_packing.h"
 #include "particle_file.h"
@@ -74,6 +76,21 @@ int runMain(int argc, char** argv) {
   image->add_option("--method", method, "distance or hough")->check(CLI::IsMember({"distance", "hough"}));
   app.add_subcommand("sweep", "run a sweep file's cases (see lbdem sweep --help)");
 
+  CLI::App* bench = app.add_subcommand("bench", "measure memory bandwidth and MLUPS against its limit");
+  BenchOptions benchOptions;
+  bench->add_option("--json", benchOptions.jsonFile, "also write the figures as JSON");
+  bench->add_option("--threads", benchOptions.threads, "OpenMP threads per rank to measure (default 1 2)")
+      ->delimiter(',')
+      ->check(CLI::PositiveNumber);
+  bench->add_option("--seconds", benchOptions.secondsPerMeasurement, "seconds per kernel figure (default 1)")
+      ->check(CLI::PositiveNumber);
+  bench->add_option("--packing", benchOptions.packingFile, "particle file of the packed bed");
+  bench->add_option("--coupled-case", benchOptions.coupledCase, "case of the coupled step");
+  bench->add_option("--cases", benchOptions.cases, "fluid, packed_bed, coupled (default all)")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"fluid", "packed_bed", "coupled"}));
+  bench->add_flag("--quick", benchOptions.quick, "small arrays and short runs (checks that it works)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -98,6 +115,7 @@ int runMain(int argc, char** argv) {
       }
       return 0;
     }
+    if (bench->parsed()) return runBench(benchOptions, MPI_COMM_WORLD);
     const CaseConfig config = loadCase(casePath, overrides);
     Simulation simulation(config, MPI_COMM_WORLD);
     if (rank() == 0) {

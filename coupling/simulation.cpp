@@ -3,10 +3,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <limits>
+
+#include <omp.h>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -72,6 +75,19 @@ std::vector<Particle> gatherOwned(const DemEngine& engine, MPI_Comm comm) {
   return out;
 }
 
+// OpenMP threads per rank: the case's parallel.threads, else OMP_NUM_THREADS, else the cores
+// of the node shared among the ranks on it (so that ranks x threads fills the node, no more).
+int chooseThreads(int requested, MPI_Comm comm) {
+  if (requested > 0) return requested;
+  if (const char* env = std::getenv("OMP_NUM_THREADS"); env && *env) return omp_get_max_threads();
+  MPI_Comm node;
+  MPI_Comm_split_type(comm, MPI_COMM_TYPE_SHARED, 0, MPI_INFO_NULL, &node);
+  int local = 1;
+  MPI_Comm_size(node, &local);
+  MPI_Comm_free(&node);
+  return std::max(1, omp_get_num_procs() / local);
+}
+
 bool isRoot(MPI_Comm comm) {
   int rank = 0;
   MPI_Comm_rank(comm, &rank);
@@ -102,6 +118,8 @@ Simulation::Simulation(const CaseConfig& config, MPI_Comm comm)
       units_(lbm::Units::fromInput(
           {config.domain.dx, config.fluid.rho, config.fluid.nu, config.fluid.dt, config.fluid.tau})) {
   const std::string& file = config.sourceFile;
+  threads_ = chooseThreads(config.parallel.threads, comm);
+  omp_set_num_threads(threads_);
   const std::array<bool, 2> periodic = {config.sides[0].type == "periodic",
                                         config.sides[2].type == "periodic"};
   try {
@@ -505,9 +523,9 @@ std::string Simulation::describe() const {
   const auto grid = decomposition_->grid();
   return fmt::format(
       "{}\nlattice: {} x {} nodes ({:.6g} m x {:.6g} m, 2D per {:g} m of depth), {} rank(s) as "
-      "{} x {}, {} collision\nestimates: speed {:.4g} m/s, Mach {:.3g}, Reynolds {:.4g} (on {:.4g} m)",
+      "{} x {} with {} thread(s) each, {} collision\nestimates: speed {:.4g} m/s, Mach {:.3g}, Reynolds {:.4g} (on {:.4g} m)",
       units_.describe(), config_.domain.nx, config_.domain.ny, config_.domain.width,
-      config_.domain.height, config_.domain.depth, decomposition_->size(), grid[0], grid[1],
+      config_.domain.height, config_.domain.depth, decomposition_->size(), grid[0], grid[1], threads_,
       config_.fluid.collision == "trt" ? fmt::format("TRT (magic {:g})", config_.fluid.magic) : "BGK",
       u, units_.mach(u), units_.reynolds(u, l), l);
 }
@@ -727,6 +745,13 @@ RunResult Simulation::run(const RunOptions& options) {
   r.time = r.steps * dt;
   r.wallTime = std::chrono::duration<double>(Clock::now() - start).count();
   r.mlups = steppingSeconds > 0 ? nodes * r.steps / steppingSeconds / 1e6 : 0.0;
+  {
+    double parts[3] = {lbmSeconds_, mapSeconds_, demSeconds_};
+    MPI_Allreduce(MPI_IN_PLACE, parts, 3, MPI_DOUBLE, MPI_MAX, comm);
+    r.lbmSeconds = parts[0];
+    r.mapSeconds = parts[1];
+    r.demSeconds = parts[2];
+  }
   r.massChange = solver_->totalMass() / massStart - 1.0;
   if (outputEvery == 0 || r.steps % outputEvery != 0) writeFields(r.steps);
 
@@ -829,7 +854,7 @@ void Simulation::writeSummary(const RunOptions& options, const RunResult& r) con
       {"converged", r.converged},
       {"residual", std::isfinite(r.residual) ? json(r.residual) : json(nullptr)},
       {"lattice", {{"nx", config_.domain.nx}, {"ny", config_.domain.ny}}},
-      {"parallel", {{"ranks", decomposition_->size()}, {"grid", {grid[0], grid[1]}}}},
+      {"parallel", {{"ranks", decomposition_->size()}, {"grid", {grid[0], grid[1]}}, {"threads", threads_}}},
       {"units",
        {{"dx_m", units_.dx()}, {"dt_s", units_.dt()}, {"tau", units_.tau()}, {"nu_m2_per_s", units_.nu()},
         {"rho_kg_per_m3", units_.rho()}, {"derived", units_.derived()},

@@ -31,6 +31,9 @@ struct RunResult {
   double time = 0.0;      // simulated [s]
   double wallTime = 0.0;  // [s]
   double mlups = 0.0;
+  // Wall time spent in the LBM steps, the mapping of the particles and the DEM (reduced: the
+  // slowest rank's) [s].
+  double lbmSeconds = 0.0, mapSeconds = 0.0, demSeconds = 0.0;
   bool converged = false;
   double residual = 0.0;  // last relative change of u over the steady window
   double maxSpeed = 0.0, meanSpeed = 0.0;           // [m/s]
@@ -108,6 +111,7 @@ class Simulation {
   std::vector<Particle> fileParticles_;  // from the particle file
   std::vector<Particle> particles_;      // the bed on the lattice now, by id
   int demSubSteps_ = 1;                  // DEM steps per lattice step
+  int threads_ = 1;                      // OpenMP threads per rank
   // Irrigation: inlet and outlet sides, target outward flux at the outlet (lattice units).
   int inletSide_ = -1, outletSide_ = -1;
   double targetFlux_ = 0.0, irrigationVelocity_ = 0.0;

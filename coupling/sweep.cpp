@@ -5,9 +5,11 @@
 #include <sys/wait.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <thread>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -98,6 +100,11 @@ std::string number(const nlohmann::json& j, const char* key) {
 }  // namespace
 
 int runSweep(const Sweep& sweep, const std::string& self, const std::string& outDir, bool overwrite, int jobs) {
+  // The cases share the cores: each child runs cores / jobs OpenMP threads unless told otherwise.
+  if (!std::getenv("OMP_NUM_THREADS")) {
+    const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+    setenv("OMP_NUM_THREADS", std::to_string(std::max(1u, cores / unsigned(std::max(1, jobs)))).c_str(), 1);
+  }
   fs::create_directories(outDir);
   std::map<pid_t, std::size_t> running;
   std::vector<int> status(sweep.cases.size(), -1);

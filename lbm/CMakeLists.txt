@@ -8,6 +8,6 @@ add_library(lbdem_lbm
   solid_field.cpp
 )
 target_include_directories(lbdem_lbm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(lbdem_lbm PUBLIC lbdem_options MPI::MPI_CXX PRIVATE fmt::fmt)
+target_link_libraries(lbdem_lbm PUBLIC lbdem_options MPI::MPI_CXX OpenMP::OpenMP_CXX PRIVATE fmt::fmt)
 
 add_subdirectory(io)

@@ -39,6 +39,7 @@ struct Bgk {
     const double uu = m.ux * m.ux + m.uy * m.uy;
     const double uf = m.ux * fx + m.uy * fy;
     const double sourceScale = 1.0 - 0.5 * omega;
+#pragma GCC unroll 9
     for (int i = 0; i < d2q9::Q; ++i) {
       const double cu = d2q9::cx[i] * m.ux + d2q9::cy[i] * m.uy;
       const double feq = d2q9::w[i] * m.rho * (1.0 + 3.0 * cu + 4.5 * cu * cu - 1.5 * uu);
@@ -72,6 +73,7 @@ struct Trt {
     }
     // Pairs (i, opposite(i)) for i = 1, 2, 5, 6.
     constexpr int pairs[4] = {1, 2, 5, 6};
+#pragma GCC unroll 9
     for (int k = 0; k < 4; ++k) {
       const int i = pairs[k];
       const int o = opposite[i];

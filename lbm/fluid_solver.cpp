@@ -1,5 +1,9 @@
 #include "fluid_solver.h"
 
+#include <immintrin.h>
+#include <omp.h>
+
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -25,6 +29,7 @@ FluidSolver::FluidSolver(const Decomposition& decomposition, const FluidParamete
 }
 
 void FluidSolver::initialiseEquilibrium(double rho, double ux, double uy) {
+#pragma GCC unroll 9
   for (int i = 0; i < d2q9::Q; ++i) {
     const double feq = d2q9::equilibrium(i, rho, ux, uy);
     double* f = lattice_.src(i);
@@ -37,6 +42,7 @@ void FluidSolver::initialiseEquilibrium(const MacroscopicFields& m) {
   for (int y = 0; y < lattice_.ny(); ++y) {
     for (int x = 0; x < lattice_.nx(); ++x) {
       const std::size_t k = m.at(x, y);
+#pragma GCC unroll 9
       for (int i = 0; i < d2q9::Q; ++i) {
         lattice_.f(i, x, y) = d2q9::equilibrium(i, m.rho[k], m.ux[k], m.uy[k]);
       }
@@ -52,7 +58,8 @@ void FluidSolver::prepareHalo() {
   haloFresh_ = true;
 }
 
-void FluidSolver::setSolids(const SolidField* solids, const ImmersedBoundaryParameters& parameters) {
+void FluidSolver::setSolids(const SolidField* solids,
+                            const ImmersedBoundaryParameters& parameters) {
   solids_ = solids;
   ibParameters_ = parameters;
   spansVersion_ = -1;
@@ -64,9 +71,12 @@ void FluidSolver::updateSpans() {
   if (version == spansVersion_ && !spans_.empty()) return;
   spansVersion_ = version;
   spans_.clear();
-  const auto& cells = solids_ ? solids_->cells() : std::vector<SolidField::Cell>{};
+  rowSpans_.assign(std::size_t(lattice_.ny()) + 1, 0);
+  static const std::vector<SolidField::Cell> none;
+  const auto& cells = solids_ ? solids_->cells() : none;
   std::size_t c = 0;
   for (int y = 0; y < lattice_.ny(); ++y) {
+    rowSpans_[y] = spans_.size();
     std::ptrdiff_t begin = lattice_.index(0, y);
     const std::ptrdiff_t rowEnd = begin + lattice_.nx();
     for (; c < cells.size() && cells[c].index < rowEnd; ++c) {
@@ -75,106 +85,289 @@ void FluidSolver::updateSpans() {
     }
     if (begin < rowEnd) spans_.push_back({begin, rowEnd});
   }
+  rowSpans_[lattice_.ny()] = spans_.size();
+
+  interiorSpans_.clear();
+  boundaryCells_.clear();
+  rowInterior_.assign(std::size_t(lattice_.ny()) + 1, 0);
+  rowBoundary_.assign(std::size_t(lattice_.ny()) + 1, 0);
+  if (!solids_) return;
+  const bool fastInterior = ibParameters_.solidOperator == SolidOperator::NobleTorczynski &&
+                            solidWeight(ibParameters_.weighting, 1.0, parameters_.tau) == 1.0;
+  const auto& entries = solids_->entries();
+  for (std::size_t k = 0; k < cells.size(); ++k) {
+    const SolidField::Cell& cell = cells[k];
+    if (!(fastInterior && cell.count == 1 && cell.eps == 1.0)) {
+      boundaryCells_.push_back(int(k));
+      continue;
+    }
+    const int disk = entries[std::size_t(cell.first)].disk;
+    InteriorSpan* last = interiorSpans_.empty() ? nullptr : &interiorSpans_.back();
+    if (last && last->end == cell.index && last->y == cell.y && last->disk == disk) {
+      ++last->end;
+    } else {
+      interiorSpans_.push_back({cell.index, cell.index + 1, cell.x, cell.y, disk});
+    }
+  }
+  // Row y's interior spans and boundary cells: [row*_[y], row*_[y + 1]) (cells are in row order).
+  std::size_t a = 0, b = 0;
+  for (int y = 0; y < lattice_.ny(); ++y) {
+    rowInterior_[y] = a;
+    rowBoundary_[y] = b;
+    while (a < interiorSpans_.size() && interiorSpans_[a].y == y) ++a;
+    while (b < boundaryCells_.size() && cells[std::size_t(boundaryCells_[b])].y == y) ++b;
+  }
+  rowInterior_[lattice_.ny()] = a;
+  rowBoundary_[lattice_.ny()] = b;
 }
 
+// One run of fully covered cells of one disk (NT, B = 1), with its load.
+void FluidSolver::interiorSweep(const InteriorSpan& span, DiskLoad& load) {
+  using namespace d2q9;
+  const double* __restrict in[Q];
+  double* __restrict out[Q];
+#pragma GCC unroll 9
+  for (int i = 0; i < Q; ++i) {
+    in[i] = lattice_.src(i) - lattice_.offset(i);
+    out[i] = lattice_.dst(i);
+  }
+  const Disk& d = solids_->disks()[std::size_t(span.disk)];
+  const Box& box = decomposition_.local();
+  const auto periodic = decomposition_.periodic();
+  // Lever arm of the span's first cell, through the nearest periodic image of the centre.
+  double rx0 = box.x0 + span.x + 0.5 - d.x, ry = box.y0 + span.y + 0.5 - d.y;
+  const double px = decomposition_.globalNx(), py = decomposition_.globalNy();
+  if (periodic[0]) rx0 -= px * std::round(rx0 / px);
+  if (periodic[1]) ry -= py * std::round(ry / py);
+  const double usx = d.vx - d.omega * ry;  // the solid's u_x is constant along a row
+  double fx = 0.0, fy = 0.0, torque = 0.0;
+  const std::ptrdiff_t n = span.end - span.begin;
+#pragma omp simd reduction(+ : fx, fy, torque)
+  for (std::ptrdiff_t j = 0; j < n; ++j) {
+    const std::ptrdiff_t k = span.begin + j;
+    double f[Q];
+#pragma GCC unroll 9
+    for (int i = 0; i < Q; ++i) f[i] = in[i][k];
+    const Moments m = moments(f);
+    const double rx = rx0 + double(j);
+    const double usy = d.vy + d.omega * rx;
+    double jx = 0.0, jy = 0.0;
+#pragma GCC unroll 9
+    for (int i = 0; i < Q; ++i) {
+      const int o = opposite[i];
+      const double post =
+          f[o] - equilibrium(o, m.rho, m.ux, m.uy) + equilibrium(i, m.rho, usx, usy);
+      out[i][k] = post;
+      jx += (post - f[i]) * cx[i];
+      jy += (post - f[i]) * cy[i];
+    }
+    fx -= jx;
+    fy -= jy;
+    torque -= rx * jy - ry * jx;
+  }
+  load.fx += fx;
+  load.fy += fy;
+  load.torque += torque;
+}
+
+namespace {
+
+// Nodes per block of the fluid sweep: one 64-byte cache line of each direction's array.
+constexpr int kBlock = int(Lattice::kAlignment);
+
+// Writes kBlock doubles to 64-byte aligned memory with non-temporal stores: the line goes
+// straight to memory instead of being read into the cache first (which would add a third of
+// the traffic of a node update); the next step reads it from memory anyway.
+inline void streamLine(double* __restrict dst, const double* __restrict src) {
+#if defined(__AVX512F__)
+  _mm512_stream_pd(dst, _mm512_loadu_pd(src));
+#elif defined(__AVX__)
+  _mm256_stream_pd(dst, _mm256_loadu_pd(src));
+  _mm256_stream_pd(dst + 4, _mm256_loadu_pd(src + 4));
+#else
+  for (int l = 0; l < kBlock; l += 2) _mm_stream_pd(dst + l, _mm_loadu_pd(src + l));
+#endif
+}
+
+// Pull and relax one node: the populations arriving at k, collided in place.
 template <class Collision, bool Forced>
-void FluidSolver::sweep(const Collision& collision) {
+inline void pullAndRelax(const double* const __restrict* in, std::ptrdiff_t k,
+                         const Collision& collision, double fx, double fy, double (&f)[d2q9::Q]) {
+#pragma GCC unroll 9
+  for (int i = 0; i < d2q9::Q; ++i) f[i] = in[i][k];
+  const Moments m = moments(f, fx, fy);
+  collision.template relax<Forced>(f, m, fx, fy);
+}
+
+}  // namespace
+
+// Fluid nodes of [begin, end), a cache line (kBlock nodes) at a time: the line's nodes are
+// collided as one SIMD loop into a small tile, then written out, with streaming stores where
+// the whole line belongs to the range and with a masked store at its ends (the lanes outside
+// the range are computed and dropped: covered cells or other ranges own them). No branch
+// depends on the node's content.
+template <class Collision, bool Forced>
+void FluidSolver::sweepRange(const Collision& collision, std::ptrdiff_t begin, std::ptrdiff_t end) {
   constexpr int Q = d2q9::Q;
   const double fx = parameters_.force[0], fy = parameters_.force[1];
   // Pull: the population arriving at node k along c_i left node k - c_i.
   const double* __restrict in[Q];
   double* __restrict out[Q];
+#pragma GCC unroll 9
   for (int i = 0; i < Q; ++i) {
     in[i] = lattice_.src(i) - lattice_.offset(i);
     out[i] = lattice_.dst(i);
   }
-  for (const Span& span : spans_) {
-#pragma GCC ivdep
-    for (std::ptrdiff_t k = span.begin; k < span.end; ++k) {
+  for (std::ptrdiff_t line = begin / kBlock * kBlock; line < end; line += kBlock) {
+    alignas(64) double tile[Q][kBlock];
+#pragma omp simd
+    for (int l = 0; l < kBlock; ++l) {
       double f[Q];
-      for (int i = 0; i < Q; ++i) f[i] = in[i][k];
-      const Moments m = moments(f, fx, fy);
-      collision.template relax<Forced>(f, m, fx, fy);
-      for (int i = 0; i < Q; ++i) out[i][k] = f[i];
+      pullAndRelax<Collision, Forced>(in, line + l, collision, fx, fy, f);
+#pragma GCC unroll 9
+      for (int i = 0; i < Q; ++i) tile[i][l] = f[i];
+    }
+    if (line >= begin && line + kBlock <= end) {
+#pragma GCC unroll 9
+      for (int i = 0; i < Q; ++i) streamLine(out[i] + line, tile[i]);
+    } else {
+      const std::ptrdiff_t lo = std::max(begin - line, std::ptrdiff_t(0));
+      const std::ptrdiff_t hi = std::min(end - line, std::ptrdiff_t(kBlock));
+#pragma GCC unroll 9
+      for (int i = 0; i < Q; ++i) {
+#pragma omp simd
+        for (std::ptrdiff_t l = lo; l < hi; ++l) out[i][line + l] = tile[i][l];
+      }
     }
   }
 }
 
-// The covered cells (eq. 10), one at a time, with the loads on their disks.
+// One sweep over the rows; in each row the fluid spans, then the runs of fully covered cells,
+// then the other covered cells (eq. 10), so that the lines a row reads are still in cache when
+// its covered cells need them. Each thread sums the loads of its rows on the disks; the sums are
+// added in thread order (the same order at every step).
 template <class Collision, bool Forced, SolidOperator Op>
-void FluidSolver::solidSweep(const Collision& collision) {
+void FluidSolver::sweep(const Collision& collision) {
+  const int ny = lattice_.ny();
+  const std::size_t diskCount = solids_ ? solids_->disks().size() : 0;
+  threadLoads_.resize(std::size_t(omp_get_max_threads()));
+  int threads = 1;
+#pragma omp parallel
+  {
+#pragma omp master
+    threads = omp_get_num_threads();
+    std::vector<DiskLoad>& loads = threadLoads_[std::size_t(omp_get_thread_num())];
+    loads.assign(diskCount, DiskLoad{});
+#pragma omp for schedule(static) nowait
+    for (int y = 0; y < ny; ++y) {
+      for (std::size_t s = rowSpans_[y]; s < rowSpans_[y + 1]; ++s) {
+        sweepRange<Collision, Forced>(collision, spans_[s].begin, spans_[s].end);
+      }
+      if (!solids_) continue;
+      for (std::size_t s = rowInterior_[y]; s < rowInterior_[y + 1]; ++s) {
+        interiorSweep(interiorSpans_[s], loads[std::size_t(interiorSpans_[s].disk)]);
+      }
+      for (std::size_t c = rowBoundary_[y]; c < rowBoundary_[y + 1]; ++c) {
+        solidCell<Collision, Forced, Op>(collision,
+                                         solids_->cells()[std::size_t(boundaryCells_[c])], loads);
+      }
+    }
+    // Streaming stores are weakly ordered: each thread fences its own before the barrier.
+    _mm_sfence();
+  }
+  loads_.assign(diskCount, DiskLoad{});
+  for (int t = 0; t < threads; ++t) {
+    const std::vector<DiskLoad>& partial = threadLoads_[std::size_t(t)];
+    for (std::size_t d = 0; d < diskCount; ++d) {
+      loads_[d].fx += partial[d].fx;
+      loads_[d].fy += partial[d].fy;
+      loads_[d].torque += partial[d].torque;
+    }
+  }
+}
+
+// One partially covered cell (or one shared by several disks): eq. 10 with each disk's share,
+// and the loads on those disks.
+template <class Collision, bool Forced, SolidOperator Op>
+void FluidSolver::solidCell(const Collision& collision, const SolidField::Cell& cell,
+                            std::vector<DiskLoad>& loads) {
   using namespace d2q9;
   const double fx = parameters_.force[0], fy = parameters_.force[1];
   const auto& disks = solids_->disks();
-  loads_.assign(disks.size(), DiskLoad{});
   const auto& entries = solids_->entries();
   const Box& box = decomposition_.local();
   const double period[2] = {double(decomposition_.globalNx()), double(decomposition_.globalNy())};
   const auto periodic = decomposition_.periodic();
-  for (const SolidField::Cell& cell : solids_->cells()) {
-    const std::ptrdiff_t k = cell.index;
-    double f[Q];
-    for (int i = 0; i < Q; ++i) f[i] = lattice_.src(i)[k - lattice_.offset(i)];
-    // The fluid part carries the body force (Guo, with its half-force shift of u); the solid
-    // term uses the unforced velocity j / rho, so that a fully covered cell leaves with exactly
-    // the solid's momentum rho V_s and the body force acts on the fluid fraction (1 - B) only.
-    const Moments m = moments(f, fx, fy);
-    const Moments raw = Forced ? moments(f) : m;
-    double fluid[Q], fluidRaw[Q];
-    for (int i = 0; i < Q; ++i) fluid[i] = f[i];
-    collision.template relax<Forced>(fluid, m, fx, fy);  // f + Omega^fluid + S
-    if constexpr (Op == SolidOperator::Superposition) {
-      for (int i = 0; i < Q; ++i) fluidRaw[i] = f[i];
-      if constexpr (Forced) {
-        collision.template relax<false>(fluidRaw, raw, 0.0, 0.0);
-      } else {
-        for (int i = 0; i < Q; ++i) fluidRaw[i] = fluid[i];
-      }
+  const std::ptrdiff_t k = cell.index;
+  double f[Q];
+#pragma GCC unroll 9
+  for (int i = 0; i < Q; ++i) f[i] = lattice_.src(i)[k - lattice_.offset(i)];
+  // The fluid part carries the body force (Guo, with its half-force shift of u); the solid
+  // term uses the unforced velocity j / rho, so that a fully covered cell leaves with exactly
+  // the solid's momentum rho V_s and the body force acts on the fluid fraction (1 - B) only.
+  const Moments m = moments(f, fx, fy);
+  const Moments raw = Forced ? moments(f) : m;
+  const double b = solidWeight(ibParameters_.weighting, cell.eps, parameters_.tau);
+  double fluid[Q], fluidRaw[Q];
+#pragma GCC unroll 9
+  for (int i = 0; i < Q; ++i) fluid[i] = f[i];
+  // f + Omega^fluid + S, which a fully solid cell (B = 1) of the NT operator does not use.
+  if (Op == SolidOperator::Superposition || b < 1.0)
+    collision.template relax<Forced>(fluid, m, fx, fy);
+  if constexpr (Op == SolidOperator::Superposition) {
+#pragma GCC unroll 9
+    for (int i = 0; i < Q; ++i) fluidRaw[i] = f[i];
+    if constexpr (Forced) {
+      collision.template relax<false>(fluidRaw, raw, 0.0, 0.0);
+    } else {
+#pragma GCC unroll 9
+      for (int i = 0; i < Q; ++i) fluidRaw[i] = fluid[i];
     }
-    const double b = solidWeight(ibParameters_.weighting, cell.eps, parameters_.tau);
-    double eqFluid[Q];
-    for (int i = 0; i < Q; ++i) eqFluid[i] = equilibrium(i, raw.rho, raw.ux, raw.uy);
-    double post[Q];
-    for (int i = 0; i < Q; ++i) post[i] = f[i] + (1.0 - b) * (fluid[i] - f[i]);
-    const double xc = box.x0 + cell.x + 0.5, yc = box.y0 + cell.y + 0.5;
-    for (int e = cell.first; e < cell.first + cell.count; ++e) {
-      const SolidField::Entry& entry = entries[e];
-      const double bp = b * entry.eps / cell.eps;
-      double jx = 0.0, jy = 0.0;
-      for (int i = 0; i < Q; ++i) {
-        const double eqSolid = equilibrium(i, raw.rho, entry.ux, entry.uy);
-        double omega;
-        if constexpr (Op == SolidOperator::NobleTorczynski) {
-          const int o = opposite[i];
-          omega = (f[o] - eqFluid[o]) - (f[i] - eqSolid);
-        } else {
-          omega = (fluidRaw[i] - f[i]) + eqSolid - eqFluid[i];
-        }
-        post[i] += bp * omega;
-        jx += bp * omega * cx[i];
-        jy += bp * omega * cy[i];
-      }
-      // Lever arm to the disk centre, through the nearest periodic image.
-      double rx = xc - disks[entry.disk].x, ry = yc - disks[entry.disk].y;
-      if (periodic[0]) rx -= period[0] * std::round(rx / period[0]);
-      if (periodic[1]) ry -= period[1] * std::round(ry / period[1]);
-      DiskLoad& load = loads_[entry.disk];
-      load.fx -= jx;
-      load.fy -= jy;
-      load.torque -= rx * jy - ry * jx;
-    }
-    for (int i = 0; i < Q; ++i) lattice_.dst(i)[k] = post[i];
   }
+  double eqFluid[Q];
+#pragma GCC unroll 9
+  for (int i = 0; i < Q; ++i) eqFluid[i] = equilibrium(i, raw.rho, raw.ux, raw.uy);
+  double post[Q];
+#pragma GCC unroll 9
+  for (int i = 0; i < Q; ++i) post[i] = f[i] + (1.0 - b) * (fluid[i] - f[i]);
+  const double xc = box.x0 + cell.x + 0.5, yc = box.y0 + cell.y + 0.5;
+  for (int e = cell.first; e < cell.first + cell.count; ++e) {
+    const SolidField::Entry& entry = entries[e];
+    const double bp = b * entry.eps / cell.eps;
+    double jx = 0.0, jy = 0.0;
+#pragma GCC unroll 9
+    for (int i = 0; i < Q; ++i) {
+      const double eqSolid = equilibrium(i, raw.rho, entry.ux, entry.uy);
+      double omega;
+      if constexpr (Op == SolidOperator::NobleTorczynski) {
+        const int o = opposite[i];
+        omega = (f[o] - eqFluid[o]) - (f[i] - eqSolid);
+      } else {
+        omega = (fluidRaw[i] - f[i]) + eqSolid - eqFluid[i];
+      }
+      post[i] += bp * omega;
+      jx += bp * omega * cx[i];
+      jy += bp * omega * cy[i];
+    }
+    // Lever arm to the disk centre, through the nearest periodic image.
+    double rx = xc - disks[entry.disk].x, ry = yc - disks[entry.disk].y;
+    if (periodic[0]) rx -= period[0] * std::round(rx / period[0]);
+    if (periodic[1]) ry -= period[1] * std::round(ry / period[1]);
+    DiskLoad& load = loads[entry.disk];
+    load.fx -= jx;
+    load.fy -= jy;
+    load.torque -= rx * jy - ry * jx;
+  }
+#pragma GCC unroll 9
+  for (int i = 0; i < Q; ++i) lattice_.dst(i)[k] = post[i];
 }
 
 template <class Collision, bool Forced>
 void FluidSolver::collideAll(const Collision& collision) {
-  sweep<Collision, Forced>(collision);
-  if (!solids_) return;
-  if (ibParameters_.solidOperator == SolidOperator::NobleTorczynski) {
-    solidSweep<Collision, Forced, SolidOperator::NobleTorczynski>(collision);
+  if (solids_ && ibParameters_.solidOperator == SolidOperator::Superposition) {
+    sweep<Collision, Forced, SolidOperator::Superposition>(collision);
   } else {
-    solidSweep<Collision, Forced, SolidOperator::Superposition>(collision);
+    sweep<Collision, Forced, SolidOperator::NobleTorczynski>(collision);
   }
 }
 
@@ -203,6 +396,7 @@ void FluidSolver::computeMoments(MacroscopicFields& out) {
     for (int x = 0; x < nx; ++x) {
       const auto k = lattice_.index(x, y);
       double f[d2q9::Q];
+#pragma GCC unroll 9
       for (int i = 0; i < d2q9::Q; ++i) f[i] = lattice_.src(i)[k - lattice_.offset(i)];
       const Moments m = moments(f, fx, fy);
       const std::size_t o = out.at(x, y);
@@ -215,6 +409,7 @@ void FluidSolver::computeMoments(MacroscopicFields& out) {
 
 double FluidSolver::totalMass() const {
   double local = 0.0;
+#pragma GCC unroll 9
   for (int i = 0; i < d2q9::Q; ++i) {
     const double* f = lattice_.src(i);
     for (int y = 0; y < lattice_.ny(); ++y) {

@@ -19,8 +19,8 @@ namespace lbdem::lbm {
 struct FluidParameters {
   CollisionModel collision = CollisionModel::Bgk;
   double tau = 0.8;
-  double magic = 3.0 / 16.0;           // TRT magic parameter Lambda
-  std::array<double, 2> force{0, 0};   // body-force density (Guo), lattice units
+  double magic = 3.0 / 16.0;          // TRT magic parameter Lambda
+  std::array<double, 2> force{0, 0};  // body-force density (Guo), lattice units
   SideConditions sides{};
 };
 
@@ -74,10 +74,15 @@ class FluidSolver {
  private:
   // Exchange and boundaries: the halo then holds what the pull of the next step reads.
   void prepareHalo();
-  template <class Collision, bool Forced>
-  void sweep(const Collision& collision);
   template <class Collision, bool Forced, SolidOperator Op>
-  void solidSweep(const Collision& collision);
+  void sweep(const Collision& collision);
+  template <class Collision, bool Forced>
+  void sweepRange(const Collision& collision, std::ptrdiff_t begin, std::ptrdiff_t end);
+  template <class Collision, bool Forced, SolidOperator Op>
+  void solidCell(const Collision& collision, const SolidField::Cell& cell,
+                 std::vector<DiskLoad>& loads);
+  struct InteriorSpan;
+  void interiorSweep(const InteriorSpan& span, DiskLoad& load);
   template <class Collision, bool Forced>
   void collideAll(const Collision& collision);
   // Memory ranges [begin, end) of the fluid sweep: whole rows, or the gaps between covered cells.
@@ -98,7 +103,21 @@ class FluidSolver {
     std::ptrdiff_t begin, end;
   };
   std::vector<Span> spans_;
+  std::vector<std::size_t> rowSpans_;  // spans of row y: [rowSpans_[y], rowSpans_[y + 1])
+  // Runs of cells wholly inside one disk (eps = 1, one entry, so B = 1), which the NT operator
+  // updates without the fluid collision, in a vectorised loop: post_i = f_-i - feq_-i(rho, u)
+  // + feq_i(rho, u_s). The other covered cells (boundaryCells_, indices into cells()) take the
+  // general path.
+  struct InteriorSpan {
+    std::ptrdiff_t begin, end;  // memory indices, one row
+    int x, y;                   // local coordinates of begin
+    int disk;
+  };
+  std::vector<InteriorSpan> interiorSpans_;
+  std::vector<int> boundaryCells_;
+  std::vector<std::size_t> rowInterior_, rowBoundary_;  // per row, like rowSpans_
   std::vector<DiskLoad> loads_;
+  std::vector<std::vector<DiskLoad>> threadLoads_;  // per OpenMP thread, reused every step
 };
 
 }  // namespace lbdem::lbm

@@ -1,14 +1,33 @@
 #include "lattice.h"
 
+#include <algorithm>
 #include <array>
+#include <new>
 
 namespace lbdem::lbm {
 
+namespace {
+
+std::size_t roundUp(std::size_t n, std::size_t multiple) {
+  return (n + multiple - 1) / multiple * multiple;
+}
+
+}  // namespace
+
 Lattice::Lattice(int nx, int ny)
-    : nx_(nx), ny_(ny), stride_(nx + 2), cells_(std::size_t(nx + 2) * std::size_t(ny + 2)),
-      storage_(2 * d2q9::Q * cells_, 0.0) {
-  src_ = storage_.data();
-  dst_ = storage_.data() + d2q9::Q * cells_;
+    : nx_(nx),
+      ny_(ny),
+      stride_(nx + 2),
+      cells_(roundUp(std::size_t(nx + 2) * std::size_t(ny + 2), kAlignment)) {
+  // One guard line before and after the two copies: the sweep reads whole cache lines, and a
+  // line at the block's first or last node reaches up to a line beyond the arrays.
+  const std::size_t count = 2 * d2q9::Q * cells_ + 2 * kAlignment;
+  auto* p = static_cast<double*>(std::aligned_alloc(64, roundUp(count * sizeof(double), 64)));
+  if (!p) throw std::bad_alloc();
+  storage_.reset(p);
+  std::fill(p, p + count, 0.0);
+  src_ = p + kAlignment;
+  dst_ = src_ + d2q9::Q * cells_;
 }
 
 namespace {
@@ -66,10 +85,10 @@ void HaloExchange::exchangeAxis(Lattice& lattice, int axis) {
     }
   }
   const MPI_Comm comm = decomposition_.comm();
-  MPI_Sendrecv(sendHigh_.data(), 3 * count, MPI_DOUBLE, high, 10 + axis, recvLow_.data(),
-               3 * count, MPI_DOUBLE, low, 10 + axis, comm, MPI_STATUS_IGNORE);
-  MPI_Sendrecv(sendLow_.data(), 3 * count, MPI_DOUBLE, low, 20 + axis, recvHigh_.data(),
-               3 * count, MPI_DOUBLE, high, 20 + axis, comm, MPI_STATUS_IGNORE);
+  MPI_Sendrecv(sendHigh_.data(), 3 * count, MPI_DOUBLE, high, 10 + axis, recvLow_.data(), 3 * count,
+               MPI_DOUBLE, low, 10 + axis, comm, MPI_STATUS_IGNORE);
+  MPI_Sendrecv(sendLow_.data(), 3 * count, MPI_DOUBLE, low, 20 + axis, recvHigh_.data(), 3 * count,
+               MPI_DOUBLE, high, 20 + axis, comm, MPI_STATUS_IGNORE);
   for (int k = 0; k < 3; ++k) {
     double* fh = lattice.src(toHigh[k]);
     double* fl = lattice.src(toLow[k]);

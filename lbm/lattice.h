@@ -1,9 +1,13 @@
 #pragma once
 // Storage of the D2Q9 populations of one rank's block: structure of arrays (one contiguous
 // array per direction), one halo layer on every side, two copies for the two-lattice
-// pull scheme. The layout lives in index() and nowhere else.
+// pull scheme. The layout lives in index() and nowhere else. Every direction's array starts
+// on a 64-byte boundary (cellsWithHalo() is a multiple of 8), so that node k of every
+// direction shares its alignment: the sweep writes whole cache lines with streaming stores.
 
 #include <cstddef>
+#include <cstdlib>
+#include <memory>
 #include <vector>
 
 #include "d2q9.h"
@@ -19,7 +23,9 @@ class Lattice {
   int ny() const { return ny_; }
   // Distance in memory between (x, y) and (x, y + 1).
   std::ptrdiff_t stride() const { return stride_; }
+  // Nodes per direction array, halo and padding included (a multiple of kAlignment).
   std::size_t cellsWithHalo() const { return cells_; }
+  static constexpr std::size_t kAlignment = 8;  // doubles per 64-byte cache line
 
   // Memory index of local node (x, y), x in [-1, nx], y in [-1, ny] (halo included).
   std::ptrdiff_t index(int x, int y) const { return std::ptrdiff_t(y + 1) * stride_ + (x + 1); }
@@ -41,7 +47,10 @@ class Lattice {
   int nx_, ny_;
   std::ptrdiff_t stride_;
   std::size_t cells_;
-  std::vector<double> storage_;  // both copies, 2 * Q * cells_
+  struct Free {
+    void operator()(double* p) const { std::free(p); }
+  };
+  std::unique_ptr<double[], Free> storage_;  // both copies, 2 * Q * cells_, 64-byte aligned
   double* src_;
   double* dst_;
 };

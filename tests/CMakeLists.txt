@@ -6,7 +6,9 @@ add_library(lbdem_test_main STATIC mpi_main.cpp)
 target_link_libraries(lbdem_test_main PUBLIC GTest::gtest MPI::MPI_CXX lbdem_options)
 target_include_directories(lbdem_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
-set(LBDEM_MPI_ENV "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+# One OpenMP thread per test process: ctest runs tests side by side (tests of threading set
+# their own count).
+set(LBDEM_MPI_ENV "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1;OMP_NUM_THREADS=1")
 
 # lbdem_add_test(NAME SOURCES... LIBS ... LABELS ... [RANKS n ...])
 # Registers the test once per rank count (serial when RANKS is not given).
@@ -32,3 +34,5 @@ add_subdirectory(lbm)
 add_subdirectory(coupling)
 add_subdirectory(cli)
 add_subdirectory(io)
+add_subdirectory(postprocess)
+add_subdirectory(fuzz)

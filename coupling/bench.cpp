@@ -1,0 +1,384 @@
+#include "bench.h"
+
+#include <immintrin.h>
+#include <omp.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <new>
+#include <string>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "case_config.h"
+#include "decomposition.h"
+#include "fluid_solver.h"
+#include "particle_file.h"
+#include "simulation.h"
+#include "solid_field.h"
+
+#ifndef LBDEM_SOURCE_DIR
+#define LBDEM_SOURCE_DIR "."
+#endif
+
+namespace lbdem::coupling {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+namespace fs = std::filesystem;
+
+bool isRoot(MPI_Comm comm) {
+  int r = 0;
+  MPI_Comm_rank(comm, &r);
+  return r == 0;
+}
+
+// Wall time of fn() on the slowest rank, all ranks starting together.
+template <class Fn>
+double timed(MPI_Comm comm, Fn&& fn) {
+  MPI_Barrier(comm);
+  const auto t0 = Clock::now();
+  fn();
+  double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  MPI_Allreduce(MPI_IN_PLACE, &seconds, 1, MPI_DOUBLE, MPI_MAX, comm);
+  return seconds;
+}
+
+// Peak resident set of this process [bytes] since the last resetPeakRss().
+double peakRss() {
+  std::ifstream status("/proc/self/status");
+  std::string key;
+  while (status >> key) {
+    if (key == "VmHWM:") {
+      double kib = 0;
+      status >> kib;
+      return kib * 1024.0;
+    }
+    status.ignore(1 << 20, '\n');
+  }
+  return 0.0;
+}
+double currentRss() {
+  std::ifstream status("/proc/self/status");
+  std::string key;
+  while (status >> key) {
+    if (key == "VmRSS:") {
+      double kib = 0;
+      status >> kib;
+      return kib * 1024.0;
+    }
+    status.ignore(1 << 20, '\n');
+  }
+  return 0.0;
+}
+// Linux: writing 5 to clear_refs resets VmHWM to the current RSS.
+void resetPeakRss() { std::ofstream("/proc/self/clear_refs") << "5"; }
+
+struct AlignedArray {
+  struct Free {
+    void operator()(double* p) const { std::free(p); }
+  };
+  explicit AlignedArray(std::size_t n) : size(n) {
+    data.reset(static_cast<double*>(std::aligned_alloc(64, n * sizeof(double))));
+    if (!data) throw std::bad_alloc();
+  }
+  std::unique_ptr<double[], Free> data;
+  std::size_t size;
+};
+
+inline void stream8(double* dst, const double* src) {
+#if defined(__AVX512F__)
+  _mm512_stream_pd(dst, _mm512_loadu_pd(src));
+#elif defined(__AVX__)
+  _mm256_stream_pd(dst, _mm256_loadu_pd(src));
+  _mm256_stream_pd(dst + 4, _mm256_loadu_pd(src + 4));
+#else
+  for (int l = 0; l < 8; l += 2) _mm_stream_pd(dst + l, _mm_loadu_pd(src + l));
+#endif
+}
+
+struct Bandwidth {
+  int threads = 1;
+  double copy = 0, triad = 0;  // bytes per second, all ranks together
+  double best() const { return std::max(copy, triad); }
+};
+
+// Copy a = b and triad a = b + s c with non-temporal stores, each the best of 5, over arrays of
+// `n` doubles per rank (every rank at once: the figure is the machine's, for this many ranks).
+Bandwidth measureBandwidth(MPI_Comm comm, int threads, std::size_t n) {
+  omp_set_num_threads(threads);
+  AlignedArray a(n), b(n), c(n);
+  const std::ptrdiff_t lines = std::ptrdiff_t(n / 8);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t l = 0; l < lines; ++l) {
+    for (int j = 0; j < 8; ++j) {
+      a.data[8 * l + j] = 0.0;
+      b.data[8 * l + j] = 1.0 + j;
+      c.data[8 * l + j] = 2.0 - j;
+    }
+  }
+  int ranks = 1;
+  MPI_Comm_size(comm, &ranks);
+  double copyTime = 1e30, triadTime = 1e30;
+  for (int repeat = 0; repeat < 5; ++repeat) {
+    copyTime = std::min(copyTime, timed(comm, [&] {
+#pragma omp parallel
+      {
+#pragma omp for schedule(static) nowait
+        for (std::ptrdiff_t l = 0; l < lines; ++l) stream8(a.data.get() + 8 * l, b.data.get() + 8 * l);
+        _mm_sfence();
+      }
+    }));
+    triadTime = std::min(triadTime, timed(comm, [&] {
+#pragma omp parallel
+      {
+        const double s = 0.5;
+#pragma omp for schedule(static) nowait
+        for (std::ptrdiff_t l = 0; l < lines; ++l) {
+          alignas(64) double t[8];
+#pragma omp simd
+          for (int j = 0; j < 8; ++j) t[j] = b.data[8 * l + j] + s * c.data[8 * l + j];
+          stream8(a.data.get() + 8 * l, t);
+        }
+        _mm_sfence();
+      }
+    }));
+  }
+  if (a.data[n / 2] == 12345.678) std::fputs("", stdout);  // keep the stores
+  Bandwidth bw;
+  bw.threads = threads;
+  bw.copy = double(ranks) * 16.0 * double(lines * 8) / copyTime;
+  bw.triad = double(ranks) * 24.0 * double(lines * 8) / triadTime;
+  return bw;
+}
+
+// The default column's packing (written by `lbdem run cases/column.toml` as packing.csv) on an
+// nx x ny lattice: the column (0.06 m x 0.18 m) laid along the lattice's long axis and scaled to
+// it, disks of 0.8 times the contact radius (Table 1), as the fluid sees them.
+std::vector<lbm::Disk> columnDisks(const std::vector<Particle>& particles, int nx, int ny) {
+  constexpr double width = 0.06, height = 0.18, hydraulicRatio = 0.8;
+  const bool alongX = nx >= ny;
+  const double cellsPerMetre = double(std::max(nx, ny)) / height;
+  std::vector<lbm::Disk> disks;
+  for (const Particle& q : particles) {
+    lbm::Disk d;
+    const double across = q.x / width * std::min(nx, ny), along = q.y * cellsPerMetre;
+    d.x = alongX ? along : across;
+    d.y = alongX ? across : along;
+    d.r = hydraulicRatio * q.radius * cellsPerMetre;
+    disks.push_back(d);
+  }
+  return disks;
+}
+
+// MLUPS of the fluid kernel on a periodic nx x ny lattice (BGK, tau 0.55 as in the column),
+// with the packed bed when `disks` is not empty.
+BenchRow measureKernel(MPI_Comm comm, int nx, int ny, int threads, const std::vector<lbm::Disk>& disks,
+                       double seconds) {
+  omp_set_num_threads(threads);
+  resetPeakRss();
+  const double rssBefore = currentRss();
+  lbm::Decomposition decomposition(comm, nx, ny, {true, true});
+  lbm::FluidParameters p;
+  p.collision = lbm::CollisionModel::Bgk;
+  p.tau = 0.55;
+  for (auto& side : p.sides) side.type = lbm::BoundaryType::Periodic;
+  lbm::FluidSolver solver(decomposition, p);
+  solver.initialiseEquilibrium(1.0, 0.02, 0.01);
+  std::unique_ptr<lbm::SolidField> solids;
+  BenchRow row;
+  row.name = disks.empty() ? "fluid" : "packed_bed";
+  row.nx = nx;
+  row.ny = ny;
+  MPI_Comm_size(comm, &row.ranks);
+  row.threads = threads;
+  const double nodes = double(nx) * ny;
+  double solidBytes = 0.0;
+  if (!disks.empty()) {
+    solids = std::make_unique<lbm::SolidField>(decomposition, solver.lattice());
+    solids->build(disks);
+    solver.setSolids(solids.get());
+    double local[2] = {double(solids->cells().size()),
+                       double(solids->cells().size() * sizeof(lbm::SolidField::Cell) +
+                              solids->entries().size() * sizeof(lbm::SolidField::Entry))};
+    MPI_Allreduce(MPI_IN_PLACE, local, 2, MPI_DOUBLE, MPI_SUM, comm);
+    row.coveredFraction = local[0] / nodes;
+    solidBytes = local[1];
+  }
+  for (int k = 0; k < 5; ++k) solver.step();  // first touch, spans
+  const double probe = timed(comm, [&] {
+    for (int k = 0; k < 5; ++k) solver.step();
+  });
+  const long steps = std::max(5L, long(seconds / std::max(probe / 5.0, 1e-9)));
+  const double elapsed = timed(comm, [&] {
+    for (long k = 0; k < steps; ++k) solver.step();
+  });
+  row.seconds = elapsed / double(steps);
+  row.mlups = nodes / row.seconds / 1e6;
+  row.bytesPerUpdate = 144.0 + solidBytes / nodes;
+  double peak = peakRss(), grown = peakRss() - rssBefore;
+  MPI_Allreduce(MPI_IN_PLACE, &peak, 1, MPI_DOUBLE, MPI_SUM, comm);
+  MPI_Allreduce(MPI_IN_PLACE, &grown, 1, MPI_DOUBLE, MPI_SUM, comm);
+  row.peakRssBytesPerNode = peak / nodes;
+  row.solverBytesPerNode = grown / nodes;
+  return row;
+}
+
+// One coupled step of the poured column: the case run for `steps` lattice steps without
+// output, the LBM, mapping and DEM shares taken from the run's own timers.
+BenchRow measureCoupled(MPI_Comm comm, const std::string& casePath, int threads, long steps) {
+  omp_set_num_threads(threads);
+  const CaseConfig config =
+      loadCase(casePath, {fmt::format("run.max_steps={}", steps), "run.end_time=1e9", "run.steady_tolerance=0",
+                          "output.vtk=false", "output.hdf5=false", fmt::format("parallel.threads={}", threads)});
+  std::string dir;
+  if (isRoot(comm)) {
+    dir = (fs::temp_directory_path() / fmt::format("lbdem-bench-{}", ::getpid())).string();
+  }
+  int length = int(dir.size());
+  MPI_Bcast(&length, 1, MPI_INT, 0, comm);
+  dir.resize(std::size_t(length));
+  MPI_Bcast(dir.data(), length, MPI_CHAR, 0, comm);
+  Simulation simulation(config, comm);
+  RunOptions options;
+  options.outDir = dir;
+  options.overwrite = true;
+  options.quiet = true;
+  const RunResult r = simulation.run(options);
+  MPI_Barrier(comm);
+  if (isRoot(comm)) fs::remove_all(dir);
+  BenchRow row;
+  row.name = "coupled";
+  row.nx = config.domain.nx;
+  row.ny = config.domain.ny;
+  MPI_Comm_size(comm, &row.ranks);
+  row.threads = threads;
+  const double n = double(std::max(1L, r.steps));
+  row.lbmSeconds = r.lbmSeconds / n;
+  row.mapSeconds = r.mapSeconds / n;
+  row.demSeconds = r.demSeconds / n;
+  row.seconds = row.lbmSeconds + row.mapSeconds + row.demSeconds;
+  row.mlups = double(row.nx) * row.ny / row.seconds / 1e6;
+  row.bytesPerUpdate = 144.0;
+  return row;
+}
+
+}  // namespace
+
+int runBench(const BenchOptions& o, MPI_Comm comm) {
+  const bool root = isRoot(comm);
+  int ranks = 1;
+  MPI_Comm_size(comm, &ranks);
+  const std::string packingFile =
+      o.packingFile.empty() ? std::string(LBDEM_SOURCE_DIR) + "/cases/column_packing.csv" : o.packingFile;
+  const std::string coupledCase =
+      o.coupledCase.empty() ? std::string(LBDEM_SOURCE_DIR) + "/cases/pour_column.toml" : o.coupledCase;
+  const std::vector<Particle> packing = readParticleFile(packingFile);
+  const double seconds = o.quick ? 0.05 : o.secondsPerMeasurement;
+  auto say = [&](const std::string& text) {
+    if (!root) return;
+    fmt::print("{}", text);
+    std::fflush(stdout);
+  };
+
+  // 256 MiB per array and rank (3 arrays): far beyond any cache.
+  const std::size_t n = o.quick ? (std::size_t(1) << 22) : (std::size_t(1) << 25);
+  std::vector<Bandwidth> bandwidth;
+  say(fmt::format("lbdem bench: {} rank(s); memory bandwidth (non-temporal stores, {} MiB arrays):\n", ranks,
+                  n * 8 >> 20));
+  for (int t : o.threads) {
+    bandwidth.push_back(measureBandwidth(comm, t, n));
+    say(fmt::format("  {} thread(s)/rank: copy {:.1f} GB/s, triad {:.1f} GB/s\n", t, bandwidth.back().copy / 1e9,
+                    bandwidth.back().triad / 1e9));
+  }
+  auto limitBandwidth = [&](int threads) {
+    for (const Bandwidth& b : bandwidth) {
+      if (b.threads == threads) return b.best();
+    }
+    return bandwidth.back().best();
+  };
+
+  std::vector<BenchRow> rows;
+  auto finish = [&](BenchRow row) {
+    const double limit = limitBandwidth(row.threads) / row.bytesPerUpdate / 1e6;
+    row.fractionOfLimit = row.mlups / limit;
+    std::string extra;
+    if (row.name == "packed_bed") extra = fmt::format("  {:.0f} % of nodes covered", 100 * row.coveredFraction);
+    if (row.name != "coupled") {
+      extra += fmt::format("  peak RSS {:.0f} B/node (solver {:.0f})", row.peakRssBytesPerNode, row.solverBytesPerNode);
+    } else {
+      extra = fmt::format("  per step {:.3f} ms: LBM {:.3f}, mapping {:.3f}, DEM {:.3f} ms ({:.2f} x LBM)",
+                          1e3 * row.seconds, 1e3 * row.lbmSeconds, 1e3 * row.mapSeconds, 1e3 * row.demSeconds,
+                          row.seconds / row.lbmSeconds);
+    }
+    say(fmt::format("  {:<10} {:>5} x {:<4} {} x {}  {:7.1f} MLUPS  {:5.1f} B/update  {:5.1f} % of {:.0f} MLUPS{}\n",
+                    row.name, row.nx, row.ny, row.ranks, row.threads, row.mlups, row.bytesPerUpdate,
+                    100 * row.fractionOfLimit, limit, extra));
+    rows.push_back(row);
+  };
+
+  auto wanted = [&](const char* name) { return std::find(o.cases.begin(), o.cases.end(), name) != o.cases.end(); };
+  say("case        lattice     ranks x threads\n");
+  for (const auto& size : o.sizes) {
+    if (wanted("fluid")) {
+      for (int t : o.threads) finish(measureKernel(comm, size[0], size[1], t, {}, seconds));
+    }
+    if (wanted("packed_bed")) {
+      const auto disks = columnDisks(packing, size[0], size[1]);
+      for (int t : o.threads) finish(measureKernel(comm, size[0], size[1], t, disks, seconds));
+    }
+  }
+  if (wanted("coupled")) {
+    for (int t : o.threads) finish(measureCoupled(comm, coupledCase, t, o.quick ? 10 : 300));
+  }
+
+  if (root && !o.jsonFile.empty()) {
+    nlohmann::json j;
+    j["note"] = "lbdem bench: bandwidth in bytes/s (the larger of the non-temporal copy and triad, all ranks); "
+                "fraction_of_limit = mlups * bytes_per_update / bandwidth at the row's threads";
+    j["ranks"] = ranks;
+    j["bandwidth_bytes_per_s"] = 0.0;
+    for (const Bandwidth& b : bandwidth) {
+      j["bandwidth_by_threads"].push_back({{"threads", b.threads}, {"copy_bytes_per_s", b.copy},
+                                           {"triad_bytes_per_s", b.triad}});
+      j["bandwidth_bytes_per_s"] = std::max(j["bandwidth_bytes_per_s"].get<double>(), b.best());
+    }
+    for (const BenchRow& r : rows) {
+      nlohmann::json row = {{"case", r.name},
+                            {"nx", r.nx},
+                            {"ny", r.ny},
+                            {"ranks", r.ranks},
+                            {"threads", r.threads},
+                            {"mlups", r.mlups},
+                            {"bytes_per_update", r.bytesPerUpdate},
+                            {"fraction_of_limit", r.fractionOfLimit},
+                            {"seconds_per_step", r.seconds}};
+      if (r.name == "packed_bed") row["covered_fraction"] = r.coveredFraction;
+      if (r.name != "coupled") {
+        row["peak_rss_bytes_per_node"] = r.peakRssBytesPerNode;
+        row["solver_bytes_per_node"] = r.solverBytesPerNode;
+      }
+      if (r.name == "coupled") {
+        row["lbm_seconds_per_step"] = r.lbmSeconds;
+        row["mapping_seconds_per_step"] = r.mapSeconds;
+        row["dem_seconds_per_step"] = r.demSeconds;
+        row["coupled_over_lbm"] = r.seconds / r.lbmSeconds;
+      }
+      j["results"].push_back(row);
+    }
+    std::ofstream(o.jsonFile) << j.dump(2) << "\n";
+    fmt::print("wrote {}\n", o.jsonFile);
+  }
+  return 0;
+}
+
+}  // namespace lbdem::coupling

@@ -1,0 +1,48 @@
+#pragma once
+// `lbdem bench`: the machine's memory bandwidth and lbdem's speed against the limit it sets.
+//
+// A lattice Boltzmann update is bound by memory traffic: a D2Q9 node in double precision reads
+// 9 populations and writes 9 (144 bytes, the writes streamed past the cache), plus on a
+// covered cell what the solid field holds for it. The limit on a machine is its sustainable
+// bandwidth divided by those bytes. The benchmark measures, in one run, the bandwidth (a copy
+// and a STREAM triad with non-temporal stores over arrays far larger than the caches) and the
+// MLUPS of the fluid kernel (pure fluid, the default column's packed bed) and of one coupled
+// step of the poured column, on 1 and 2 threads per rank, and prints each against the limit.
+// A benchmark, never a test: nothing here asserts a timing.
+
+#include <mpi.h>
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace lbdem::coupling {
+
+struct BenchOptions {
+  std::vector<int> threads{1, 2};        // OpenMP threads per rank, each measured
+  std::vector<std::array<int, 2>> sizes{{600, 200}, {2400, 800}};
+  std::string packingFile;               // the packed bed (default: cases/column_packing.csv)
+  std::string coupledCase;               // the coupled step (default: cases/pour_column.toml)
+  double secondsPerMeasurement = 1.0;    // about this long per figure
+  bool quick = false;                    // small arrays and short runs (a smoke test)
+  std::string jsonFile;                  // also write the figures here
+  std::vector<std::string> cases{"fluid", "packed_bed", "coupled"};  // which to measure
+};
+
+struct BenchRow {
+  std::string name;  // "fluid", "packed_bed", "coupled"
+  int nx = 0, ny = 0, ranks = 1, threads = 1;
+  double mlups = 0, bytesPerUpdate = 0, fractionOfLimit = 0;
+  double seconds = 0;       // per lattice step
+  double lbmSeconds = 0;    // coupled: the LBM share of a step
+  double mapSeconds = 0;    // coupled: the mapping's share
+  double demSeconds = 0;    // coupled: LIGGGHTS' share
+  double coveredFraction = 0;  // packed bed: fraction of nodes in the solid pass
+  double peakRssBytesPerNode = 0;  // the process' peak resident set / nodes
+  double solverBytesPerNode = 0;   // what the solver's allocations added to it / nodes
+};
+
+// Runs the benchmark on the ranks of comm, prints the table on rank 0, returns 0.
+int runBench(const BenchOptions& options, MPI_Comm comm);
+
+}  // namespace lbdem::coupling
