@@ -19,7 +19,7 @@ packages=(
   # images of a section (particles identified as disks)
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
   # post-processing scripts (run with /usr/bin/python3)
-  python3 python3-numpy python3-h5py python3-matplotlib
+  python3 python3-numpy python3-h5py python3-matplotlib python3-scipy python3-pil python3-vtk9
 )
 
 missing=()

@@ -10,4 +10,5 @@ case_file=${LBDEM_CASE:-cases/column.toml}
 name=$(basename "$case_file" .toml)
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 ./build/lbdem run "$case_file" --out "runs/$name" "$@"
-/usr/bin/python3 postprocess/plot_fields.py "runs/$name"
+# The figures and numbers of the paper's section 5 (speed.png among them) and runs/$name/report.md.
+/usr/bin/python3 postprocess/report "runs/$name"

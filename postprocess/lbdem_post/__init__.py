@@ -1,0 +1,17 @@
+"""Post-processing of lbdem runs: the figures and numbers of section 5 of the paper.
+
+Modules: io (read a run or sweep folder), distribution (speed distribution of Figs. 10, 12),
+channel (main seepage channel, Figs. 6c and 8), zones (stagnant/transition/flow zones and pore
+throats, section 5.2), plots (pictures), report (Markdown reports and the command line of
+postprocess/report). Runs with Debian's python3 (numpy, scipy, matplotlib, h5py; vtk only for
+runs without HDF5 fields).
+"""
+
+
+class InputError(Exception):
+    """A bad or missing input: reported as `PATH: message` with exit status 2."""
+
+    def __init__(self, path, message):
+        super().__init__(f"{path}: {message}")
+        self.path = str(path)
+        self.message = message

@@ -1,0 +1,624 @@
+"""The report of a run or a sweep: every figure and number of section 5 of the paper, written
+into the run's (or sweep's) folder, next to the paper's numbers.
+
+    postprocess/report DIR [--measured CSV] [--image PNG] [--bins N] [zone options ...]
+
+A run folder holds summary.json (and fields_<step>.h5 or fields.pvd); a sweep folder holds
+sweep.csv and one run folder per case. See `postprocess/report --help` and the module
+docstrings of distribution, channel and zones for the methods.
+"""
+import argparse
+import json
+import math
+import os
+import sys
+
+import numpy as np
+
+from . import InputError
+from . import channel as chan
+from . import distribution as distmod
+from . import io
+from . import zones as zonemod
+
+# The paper's numbers (section 5; speeds in cm/s). Each row: irrigation rate Q [mL/s],
+# porosity n, peak (mode) of the speed distribution, maximum speed.
+PAPER_FIG10 = [  # section 5.3, Fig. 10 (n = 35 %)
+    {"rate": 0.3, "porosity": 0.35, "peak_cm": 0.142, "max_cm": 1.68},
+    {"rate": 0.4, "porosity": 0.35, "peak_cm": 0.284, "max_cm": 1.73},
+    {"rate": 0.5, "porosity": 0.35, "peak_cm": 0.336, "max_cm": 1.99},
+]
+PAPER_FIG12 = [  # section 5.4: peaks of Fig. 12, maxima at the pore throat of Fig. 11 (Q = 0.5 mL/s)
+    {"rate": 0.5, "porosity": 0.25, "peak_cm": 0.147, "max_cm": 1.70},
+    {"rate": 0.5, "porosity": 0.30, "peak_cm": 0.289, "max_cm": 1.85},
+    {"rate": 0.5, "porosity": 0.35, "peak_cm": 0.341, "max_cm": 2.00},
+]
+PAPER_QUOTES = [
+    ("section 5.2, Fig. 8 (n = 35 %, Q = 0.5 mL/s)",
+     "\"the fluid velocity increases when the fluid is close to the pore throat and the maximum fluid "
+     "velocity (v_max = 2 cm/s) is obtained at the centre of the pore throat\""),
+    ("section 5.3, Fig. 10 (n = 35 %)",
+     "at 0.3, 0.4 and 0.5 mL/s \"the corresponding velocity curves reach the maximum values of 0.142 cm/s, "
+     "0.284 cm/s and 0.336 cm/s respectively, and the maximum values are 1.68 cm/s, 1.73 cm/s and "
+     "1.99 cm/s\" (the first three are the peaks of the distributions)"),
+    ("section 5.4, Fig. 11 (Q = 0.5 mL/s)",
+     "at porosities of 25 %, 30 % and 35 % \"the corresponding maximum fluid velocities at the pore throat "
+     "are 1.70 cm/s, 1.85 cm/s, and 2.00 cm/s\""),
+    ("section 5.4, Fig. 12 (Q = 0.5 mL/s)",
+     "at 25 %, 30 % and 35 % \"the corresponding peaks of the curves are obtained at 0.147 cm/s, 0.289 cm/s "
+     "and 0.341 cm/s\""),
+    ("section 4",
+     "at 0.5 mL/s \"the maximum flow rates range from 1.70 cm/s to 2.0 cm/s\"; section 4 names the "
+     "porosities 20, 25 and 30 %, section 5.4 and Figs. 11-12 use 25, 30 and 35 %"),
+    ("section 5.2, Figs. 6c and 8",
+     "the main seepage channel of the simulation \"is in good agreement with the experimental result\" "
+     "(the red line of Fig. 6c); compared by eye, no distance given"),
+    ("section 5.2 and conclusions",
+     "the field \"is mainly composed of the fluid stagnant zone, the fluid transition zone and the fluid "
+     "flow zone\"; no thresholds or areas given; \"the fluid domain is still dominated by low-velocity flow\""),
+]
+
+CM = 100.0
+
+
+def paper_cases(rate, porosity):
+    """The paper's rows for a run of irrigation rate `rate` [mL/s] and porosity `porosity`:
+    [(source, row)]; a run without a known porosity matches Fig. 10's row of its rate (n = 35 %)."""
+    out = []
+    if rate is None:
+        return out
+    for source, table in (("section 5.3, Fig. 10", PAPER_FIG10), ("section 5.4, Figs. 11-12", PAPER_FIG12)):
+        for row in table:
+            if abs(row["rate"] - rate) > 1e-6:
+                continue
+            if porosity is None and not (source.endswith("10")):
+                continue
+            if porosity is not None and abs(row["porosity"] - porosity) > 5e-3:
+                continue
+            out.append((source, row))
+    return out
+
+
+def _fmt(v, digits=4):
+    if v is None or (isinstance(v, float) and not math.isfinite(v)):
+        return "-"
+    return f"{v:.{digits}g}"
+
+
+def _cm(v):
+    return "-" if v is None else f"{CM * v:.4g}"
+
+
+def _mm(v):
+    return "-" if v is None else f"{1e3 * v:.3g}"
+
+
+def _pct(v):
+    return "-" if v is None else f"{100 * v:.1f} %"
+
+
+def _write_json(path, data):
+    tmp = path + ".tmp"
+    with open(tmp, "w") as f:
+        json.dump(data, f, indent=1, default=_json_default)
+        f.write("\n")
+    os.replace(tmp, path)
+
+
+def _json_default(o):
+    if isinstance(o, np.ndarray):
+        return o.tolist()
+    if isinstance(o, (np.floating, np.integer)):
+        return o.item()
+    raise TypeError(f"{type(o)} is not JSON")
+
+
+def _write_text(path, text):
+    tmp = path + ".tmp"
+    with open(tmp, "w") as f:
+        f.write(text)
+    os.replace(tmp, path)
+
+
+# -- options ---------------------------------------------------------------------------------
+
+def parser():
+    p = argparse.ArgumentParser(
+        prog="report",
+        description="Figures and numbers of the paper's section 5 for an lbdem run folder or sweep folder, "
+                    "written into that folder: speed_distribution.csv/.png, speed.png, velocity_zoom.png, "
+                    "channel.png/.json, zones.png/.json, throats.json, report.md (a sweep: the same per case, "
+                    "and the overlaid distribution and a sweep report).")
+    p.add_argument("dir", help="run folder (summary.json) or sweep folder (sweep.csv)")
+    p.add_argument("--measured", metavar="CSV",
+                   help="measured speed distribution to draw on the same axes: columns speed, percent (or "
+                        "lower, upper, percent); a header whose speed column names cm (or mm) gives cm/s (mm/s), "
+                        "otherwise m/s")
+    p.add_argument("--image", metavar="PNG",
+                   help="binary image of the column section for the image channel (default: the case's "
+                        "[packing] image, else the run's own solid field)")
+    p.add_argument("--pixel-size", type=float, metavar="M",
+                   help="pixel size of --image in m (default: the domain width / the image width)")
+    p.add_argument("--threshold", type=float, metavar="L",
+                   help="grey level in [0, 1] splitting solid and pore in --image (default: Otsu; half-way "
+                        "for a two-level image)")
+    p.add_argument("--solid-dark", action="store_true",
+                   help="the particles are the dark phase of --image (as in the paper's Fig. 6c); default: "
+                        "bright, as lbdem's image packings")
+    p.add_argument("--bins", type=int, default=100, metavar="N",
+                   help="speed bins from 0 to the maximum (default 100, as summary.json's mode)")
+    p.add_argument("--zone-basis", choices=("max", "mean"), default="max",
+                   help="reference speed of the zone thresholds: the maximum (default) or the mean speed")
+    p.add_argument("--stagnant", type=float, default=0.05, metavar="A",
+                   help="stagnant zone: speed below A x reference (default 0.05)")
+    p.add_argument("--flow", type=float, default=0.5, metavar="B",
+                   help="flow zone: speed from B x reference (default 0.5); transition in between")
+    p.add_argument("--within", type=float, metavar="M",
+                   help="tolerance in m of the channel comparison (default: the mean contact radius of the "
+                        "particles, else 10 lattice spacings)")
+    p.add_argument("--image-power", type=float, default=2.0, metavar="P",
+                   help="the image channel takes d^P as its speed proxy, d the distance to the solid (default 2)")
+    p.add_argument("--inlet", choices=io.SIDES,
+                   help="inlet side for the channels (default: from summary.json's irrigation or open sides)")
+    return p
+
+
+def _check_options(o):
+    if o.bins < 1:
+        raise InputError("--bins", f"{o.bins}: at least 1 bin")
+    if not 0 <= o.stagnant <= o.flow:
+        raise InputError("--stagnant/--flow", f"{o.stagnant}, {o.flow}: 0 <= stagnant <= flow expected")
+    if o.pixel_size is not None and not o.pixel_size > 0:
+        raise InputError("--pixel-size", f"{o.pixel_size}: must be > 0")
+    if o.threshold is not None and not 0 <= o.threshold <= 1:
+        raise InputError("--threshold", f"{o.threshold}: a grey level in [0, 1]")
+    if o.within is not None and not o.within > 0:
+        raise InputError("--within", f"{o.within}: must be > 0")
+    if not o.image_power > 0:
+        raise InputError("--image-power", f"{o.image_power}: must be > 0")
+
+
+# -- one run ---------------------------------------------------------------------------------
+
+def _choose_image(run, o):
+    """(pore mask with row 0 at the bottom, pixel size, description)."""
+    f = run.fields
+    if o.image:
+        pore = io.read_pore_image(o.image, o.threshold, o.solid_dark)
+        pixel = o.pixel_size or f.nx * f.dx / pore.shape[1]
+        return pore[::-1], pixel, f"{o.image} (--image, pixel {pixel:.4g} m)", o.image
+    packing = (run.case or {}).get("packing") or {}
+    if packing.get("source") == "image" and packing.get("image"):
+        path = os.path.join(os.path.dirname(run.case_path), packing["image"])
+        if os.path.isfile(path):
+            pore = io.read_pore_image(path, packing.get("threshold"), bool(packing.get("solid_is_dark", False)))
+            pixel = float(packing.get("pixel_size") or f.nx * f.dx / pore.shape[1])
+            return pore[::-1], pixel, f"{path} (the case's [packing] image, pixel {pixel:.4g} m)", path
+        print(f"report: {path}: the case's [packing] image is missing; using the run's solid field",
+              file=sys.stderr)
+    return (f.solid_fraction < 0.5), f.dx, "the run's own solid field (cells with solid_fraction < 1/2 are pore)", None
+
+
+def run_report(run_dir, o, measured=None):
+    """Writes the report of one run into run_dir; returns its numbers (for a sweep)."""
+    from . import plots
+    run = io.load_run(run_dir)
+    f = run.fields
+    s = run.summary
+    fluid = f.fluid
+    if not fluid.sum() > 0:
+        raise InputError(f.source, "no fluid cell (solid_fraction is 1 everywhere)")
+    out = {"name": run.name, "path": run_dir, "rate": run.rate_ml_per_s, "porosity": run.porosity}
+
+    # Distribution (Figs. 10, 12).
+    d = distmod.distribution(f.speed, fluid, bins=o.bins)
+    distmod.write_csv(os.path.join(run_dir, "speed_distribution.csv"), d)
+    dist_json = {
+        "definition": distmod.__doc__.strip(),
+        "field_file": f.source, "step": f.step, "time_s": f.time,
+        "bins": o.bins, "bin_width_m_per_s": d["bin_width"],
+        "max_speed_m_per_s": d["max"], "mode_speed_m_per_s": d["mode"], "mean_speed_m_per_s": d["mean"],
+        "fluid_area_m2": d["fluid_cells"] * f.dx ** 2,
+        "summary_max_speed_m_per_s": s.get("max_speed_m_per_s"),
+        "summary_mode_speed_m_per_s": s.get("mode_speed_m_per_s"),
+        "summary_mean_speed_m_per_s": s.get("mean_speed_m_per_s"),
+    }
+    if measured is not None:
+        dist_json["measured"] = {"file": measured["path"], "peak_speed_m_per_s": measured["peak"],
+                                 "max_speed_m_per_s": measured["max"], "sum_percent": measured["sum_percent"]}
+    _write_json(os.path.join(run_dir, "speed_distribution.json"), dist_json)
+    out["dist"] = d
+
+    # Zones.
+    lo, hi, ref = zonemod.thresholds(f.speed, fluid, o.stagnant, o.flow, o.zone_basis)
+    fractions, labels = zonemod.zone_fractions(f.speed, fluid, lo, hi, f.dx)
+    zones_json = {
+        "definition": zonemod.ZONES_DEFINITION,
+        "basis": o.zone_basis, "reference_speed_m_per_s": ref,
+        "stagnant_below": o.stagnant, "flow_from": o.flow,
+        "stagnant_below_m_per_s": lo, "flow_from_m_per_s": hi,
+        "fluid_area_m2": float(fluid.sum()) * f.dx ** 2,
+        "zones": fractions,
+        "paper": "section 5.2 names the stagnant, transition and flow zones; it gives no thresholds or areas",
+    }
+    _write_json(os.path.join(run_dir, "zones.json"), zones_json)
+    out["zones"] = fractions
+
+    # Throats.
+    walls = [side for side in io.SIDES if ((s.get("boundaries") or {}).get(side) or {}).get("type") == "wall"]
+    th = zonemod.throats(run.particles, f, walls=walls)
+    open_t = [t for t in th if t["open"]]
+    masked = np.where(fluid > 0, f.speed, -np.inf)
+    jm, im = np.unravel_index(np.argmax(masked), masked.shape)
+    pmax = ((im + 0.5) * f.dx, (jm + 0.5) * f.dx)
+    throats_json = {
+        "definition": zonemod.THROATS_DEFINITION,
+        "walls": walls, "count_open": len(open_t), "count_closed": len(th) - len(open_t),
+        "max_speed_cell": {"position_m": list(pmax), "speed_m_per_s": float(f.speed[jm, im])},
+        "paper": "section 5.2 (Fig. 8): the maximum fluid velocity (2 cm/s) is obtained at the centre of the pore throat",
+        "throats": th,
+    }
+    fastest = None
+    if open_t:
+        fastest = max(open_t, key=lambda t: t["speed_m_per_s"])
+        c = np.array([t["centre_m"] for t in open_t])
+        dist = np.hypot(c[:, 0] - pmax[0], c[:, 1] - pmax[1])
+        k = int(np.argmin(dist))
+        throats_json["fastest"] = fastest
+        throats_json["max_speed_cell"].update({"nearest_throat": open_t[k]["particles"],
+                                               "distance_to_nearest_throat_centre_m": float(dist[k]),
+                                               "nearest_throat_gap_m": open_t[k]["gap_m"]})
+        gaps = np.array([t["gap_m"] for t in open_t])
+        speeds = np.array([t["speed_m_per_s"] for t in open_t])
+        offsets = np.array([abs(t["peak_offset_from_centre"]) for t in open_t])
+        throats_json["statistics"] = {
+            "gap_min_m": float(gaps.min()), "gap_median_m": float(np.median(gaps)), "gap_max_m": float(gaps.max()),
+            "centre_speed_median_m_per_s": float(np.median(speeds)),
+            "centre_speed_max_m_per_s": float(speeds.max()),
+            "median_peak_offset_from_centre": float(np.median(offsets)),
+        }
+    _write_json(os.path.join(run_dir, "throats.json"), throats_json)
+    out["throats"] = throats_json
+
+    # Channels.
+    inlet, outlet = (o.inlet, io.OPPOSITE[o.inlet]) if o.inlet else (run.inlet, run.outlet)
+    channel_json = {"definition": chan.__doc__.strip(), "inlet": inlet, "outlet": outlet}
+    fc = ic = None
+    pore_up, pixel, image_note, image_path = None, None, None, None
+    if inlet is None:
+        channel_json["note"] = ("no inlet/outlet pair (no irrigation and no facing pressure or velocity sides): "
+                                "no channel; give --inlet SIDE")
+    else:
+        fc = chan.field_channel(f.speed, fluid, inlet, outlet, f.dx)
+        pore_up, pixel, image_note, image_path = _choose_image(run, o)
+        ic = chan.image_channel(pore_up, pixel, inlet, outlet, walls=walls, power=o.image_power)
+        channel_json["image_source"] = image_note
+        channel_json["image_pixel_size_m"] = pixel
+        if (abs(pore_up.shape[1] * pixel - f.nx * f.dx) > 1.01 * max(pixel, f.dx)
+                or abs(pore_up.shape[0] * pixel - f.ny * f.dx) > 1.01 * max(pixel, f.dx)):
+            channel_json["image_extent_warning"] = (
+                f"the image spans {pore_up.shape[1] * pixel:.4g} m x {pore_up.shape[0] * pixel:.4g} m, "
+                f"the run {f.nx * f.dx:.4g} m x {f.ny * f.dx:.4g} m")
+        if fc is not None:
+            channel_json["field"] = {k: v for k, v in fc.items() if k not in ("cells",)}
+        else:
+            channel_json["field"] = None
+            channel_json["note"] = "no fluid path from the inlet to the outlet through the field"
+        if ic is not None:
+            channel_json["image"] = {k: v for k, v in ic.items() if k not in ("cells", "distance")}
+        else:
+            channel_json["image"] = None
+            channel_json.setdefault("note", "no pore path from the inlet to the outlet through the image")
+        if fc is not None and ic is not None:
+            within = o.within
+            if within is None:
+                within = (float(np.mean([p.radius for p in run.particles])) if run.particles else 10 * f.dx)
+            channel_json["comparison"] = chan.compare(fc["points_m"], ic["points_m"], 0.1 * min(f.dx, pixel), within)
+    _write_json(os.path.join(run_dir, "channel.json"), channel_json)
+    out["channel"] = channel_json
+
+    # Pictures.
+    title = f"{run.name}: t = {f.time:.4g} s, max {CM * d['max']:.3g} cm/s"
+    pics = {}
+    pics["speed"] = plots.speed_map(f, run.particles, os.path.join(run_dir, "speed.png"), title=title)
+    pics["distribution"] = plots.distribution_plot(
+        [(run.name, d)], os.path.join(run_dir, "speed_distribution.png"), measured=measured,
+        title=f"{run.name}: speed distribution, {o.bins} bins (dotted: mode, triangle: max)")
+    if fastest is not None:
+        zc = fastest["centre_m"]
+        zoom_note = f"the fastest pore throat (particles {fastest['particles'][0]} and {fastest['particles'][1]})"
+    else:
+        zc = list(pmax)
+        zoom_note = "the fastest cell (no pore throats: no particles)"
+    rh = [p.hydraulic_radius for p in run.particles]
+    half = max(2.5 * (float(np.mean(rh)) if rh else 0.0), 12 * f.dx)
+    half = min(half, 0.5 * max(f.nx, f.ny) * f.dx)
+    pics["zoom"] = plots.zoom_vectors(f, run.particles, zc, half, os.path.join(run_dir, "velocity_zoom.png"),
+                                      title=f"{run.name}: velocity vectors at {zoom_note}")
+    if inlet is not None:
+        pics["channel"] = plots.channel_plot(f, run.particles, fc, ic, pore_up, pixel,
+                                             os.path.join(run_dir, "channel.png"),
+                                             title=f"{run.name}: main seepage channel ({inlet} to {outlet})")
+    pics["zones"] = plots.zones_plot(f, run.particles, labels, th, os.path.join(run_dir, "zones.png"),
+                                     title=f"{run.name}: zones ({o.zone_basis} basis {o.stagnant:g}/{o.flow:g})"
+                                           " and throat centres")
+    out["pictures"] = pics
+
+    _write_text(os.path.join(run_dir, "report.md"),
+                _run_markdown(run, o, d, measured, zones_json, throats_json, channel_json, zoom_note, pics))
+    return out
+
+
+def _run_markdown(run, o, d, measured, zones_json, throats_json, channel_json, zoom_note, pics):
+    f, s = run.fields, run.summary
+    L = []
+    L.append(f"# Report of the run `{run.name}`\n")
+    L.append("Written by `postprocess/report` from what lbdem wrote; SI units in the files, speeds in cm/s "
+             "here as in the paper (Coupled DEM-LBM Simulation of Saturated Flow Velocity Characteristics in "
+             "Column Leaching, section 5).\n")
+    pk = s.get("packing") or {}
+    irr = s.get("irrigation") or {}
+    L.append("| | |\n| --- | --- |")
+    L.append(f"| run folder | `{os.path.abspath(run.path)}` |")
+    L.append(f"| case | `{s.get('case', '-')}` |")
+    L.append(f"| lattice | {f.nx} x {f.ny}, dx = {f.dx:.4g} m |")
+    L.append(f"| fields | `{os.path.basename(f.source)}` (step {f.step}, t = {f.time:.6g} s) |")
+    conv = {True: "yes", False: "no"}.get(s.get("converged"), "-")
+    L.append(f"| steady | {conv} (residual {_fmt(s.get('residual'), 3)}) |")
+    L.append(f"| inlet / outlet | {run.inlet or '-'} / {run.outlet or '-'} |")
+    if irr:
+        L.append(f"| irrigation | Q = {irr.get('rate_ml_per_s')} mL/s, superficial velocity "
+                 f"{_fmt(irr.get('superficial_velocity_m_per_s'))} m/s ({irr.get('mapping', '-')}) |")
+    if pk:
+        L.append(f"| porosity | contact {_fmt(pk.get('porosity_contact'))}, seen by the fluid "
+                 f"{_fmt(pk.get('porosity_hydraulic'))}, target {_fmt(pk.get('target_porosity'))} |")
+    L.append(f"| particles | {len(run.particles)} |")
+    L.append("")
+
+    L.append("## Speeds (Figs. 8-12)\n")
+    matches = paper_cases(run.rate_ml_per_s, run.porosity)
+    L.append("| quantity | lbdem [cm/s] | paper [cm/s] | lbdem / paper | paper's source |\n"
+             "| --- | --- | --- | --- | --- |")
+
+    def ratio(a, b):
+        return f"{CM * a / b:.3g}" if b else "-"
+
+    if matches:
+        for source, row in matches:
+            L.append(f"| maximum speed | {_cm(d['max'])} | {row['max_cm']:.3g} | {ratio(d['max'], row['max_cm'])} "
+                     f"| {source} (Q = {row['rate']} mL/s, n = {100 * row['porosity']:.0f} %) |")
+            L.append(f"| mode (peak of the distribution) | {_cm(d['mode'])} | {row['peak_cm']:.3g} "
+                     f"| {ratio(d['mode'], row['peak_cm'])} | {source} |")
+    else:
+        L.append(f"| maximum speed | {_cm(d['max'])} | - | - | - |")
+        L.append(f"| mode (peak of the distribution) | {_cm(d['mode'])} | - | - | - |")
+    L.append(f"| mean speed over the fluid | {_cm(d['mean'])} | - | - | not given |")
+    if fastest := throats_json.get("fastest"):
+        L.append(f"| speed at the centre of the fastest throat | {_cm(fastest['speed_m_per_s'])} | 2 "
+                 f"| {ratio(fastest['speed_m_per_s'], 2.0)} | section 5.2, Fig. 8 (n = 35 %, Q = 0.5 mL/s) |")
+    L.append("")
+    if matches and run.porosity is None:
+        L.append("The bed's porosity is not set by the case (no `packing.target_porosity`): compared with the "
+                 "paper's n = 35 % of Fig. 10.\n")
+    L.append(f"summary.json (lbdem's own statistics): max {_cm(s.get('max_speed_m_per_s'))}, mode "
+             f"{_cm(s.get('mode_speed_m_per_s'))}, mean {_cm(s.get('mean_speed_m_per_s'))} cm/s.")
+    if not matches:
+        L.append("\nThis run is not one of the paper's cases (irrigation rate and porosity); the paper's "
+                 "numbers, for reference (cm/s):\n")
+        L.append("| Q [mL/s] | n | peak | max | source |\n| --- | --- | --- | --- | --- |")
+        for source, table in (("section 5.3, Fig. 10", PAPER_FIG10), ("section 5.4, Figs. 11-12", PAPER_FIG12)):
+            for row in table:
+                L.append(f"| {row['rate']} | {100 * row['porosity']:.0f} % | {row['peak_cm']} | {row['max_cm']} | {source} |")
+    L.append(f"\n![speed field]({os.path.basename(pics['speed'])})\n")
+    L.append("Speed with the particles outlined (solid: the disk the fluid sees, R_h r; dashed: the contact "
+             "radius), as Figs. 8, 9 and 11; the cross marks the fastest cell.\n")
+
+    L.append("## Velocity distribution (Figs. 10 and 12)\n")
+    L.append(f"Percent of the fluid area (cells weighted by their fluid fraction) in each of {o.bins} speed bins "
+             f"of {_cm(d['bin_width'])} cm/s from 0 to the maximum: "
+             f"[speed_distribution.csv](speed_distribution.csv). Peak (mode) {_cm(d['mode'])} cm/s, maximum "
+             f"{_cm(d['max'])} cm/s, the distribution sums to {d['percent'].sum():.12g} %.\n")
+    if measured is not None:
+        L.append(f"Measured ({measured['path']}): peak {_cm(measured['peak'])} cm/s, largest speed with a non-zero "
+                 f"share {_cm(measured['max'])} cm/s, sum {measured['sum_percent']:.4g} %. The percentages per bin "
+                 "compare directly only for equal bin widths.\n")
+    L.append(f"![speed distribution]({os.path.basename(pics['distribution'])})\n")
+
+    L.append("## The fastest pore throat (Fig. 8, zoomed view)\n")
+    mc = throats_json["max_speed_cell"]
+    if fastest:
+        L.append(f"Vectors (length relative to the speed) around {zoom_note}: gap {_mm(fastest['gap_m'])} mm between "
+                 f"the surfaces the fluid sees ({_mm(fastest['contact_gap_m'])} mm between contact radii), speed at "
+                 f"its centre {_cm(fastest['speed_m_per_s'])} cm/s, peak along the gap "
+                 f"{_cm(fastest['peak_speed_m_per_s'])} cm/s at {abs(fastest['peak_offset_from_centre']):.2f} of "
+                 f"the gap from its centre. The fastest cell of the field ({_cm(mc['speed_m_per_s'])} cm/s) lies "
+                 f"{_mm(mc.get('distance_to_nearest_throat_centre_m'))} mm from the centre of the nearest throat "
+                 f"(particles {mc.get('nearest_throat')}). Paper (section 5.2): the maximum is obtained at the "
+                 "centre of the pore throat.\n")
+    else:
+        L.append(f"Vectors around {zoom_note}.\n")
+    L.append(f"![velocity vectors]({os.path.basename(pics['zoom'])})\n")
+
+    L.append("## Main seepage channel (Fig. 6c, Fig. 8)\n")
+    if channel_json.get("field") and channel_json.get("image"):
+        fc, ic, cmp_ = channel_json["field"], channel_json["image"], channel_json.get("comparison")
+        L.append(f"From the {channel_json['inlet']} (inlet) to the {channel_json['outlet']} (outlet). Through the "
+                 f"field: the path of least travel time (integral of ds / u): length {_mm(fc['length_m'])} mm, "
+                 f"travel time {_fmt(fc['travel_time_s'])} s (mean speed along it {_cm(fc['mean_speed_m_per_s'])} "
+                 f"cm/s, slowest cell {_cm(fc['min_speed_m_per_s'])} cm/s). Through the pore space of "
+                 f"{channel_json['image_source']}: the path through the widest pores (speed proxy d^{o.image_power:g}, "
+                 f"d the distance to the solid): length {_mm(ic['length_m'])} mm, narrowest half-width "
+                 f"{_mm(ic['narrowest_half_width_m'])} mm.\n")
+        if cmp_:
+            L.append("| distance between the two channels | mm |\n| --- | --- |")
+            L.append(f"| mean (average of both ways) | {_mm(cmp_['mean_distance_m'])} |")
+            L.append(f"| mean, field to image / image to field | {_mm(cmp_['mean_field_to_image_m'])} / "
+                     f"{_mm(cmp_['mean_image_to_field_m'])} |")
+            L.append(f"| Hausdorff | {_mm(cmp_['hausdorff_m'])} |")
+            L.append(f"| share of the field channel within {_mm(cmp_['within_m'])} mm of the image channel | "
+                     f"{_pct(cmp_['fraction_within'])} |")
+            L.append("")
+        if "image_extent_warning" in channel_json:
+            L.append(f"Note: {channel_json['image_extent_warning']}.\n")
+        L.append("The paper compares its simulated channel with the image's red line by eye (section 5.2).\n")
+    else:
+        L.append(f"{channel_json.get('note', 'no channel')}.\n")
+    if "channel" in pics:
+        L.append(f"![channels]({os.path.basename(pics['channel'])})\n")
+    L.append("Numbers and the paths' points: [channel.json](channel.json).\n")
+
+    L.append("## Flow zones and pore throats (section 5.2)\n")
+    z = zones_json
+    L.append(f"Thresholds (options; the paper gives none): stagnant below {z['stagnant_below']:g} x, flow from "
+             f"{z['flow_from']:g} x the {z['basis']} speed ({_cm(z['reference_speed_m_per_s'])} cm/s): below "
+             f"{_cm(z['stagnant_below_m_per_s'])} cm/s stagnant, from {_cm(z['flow_from_m_per_s'])} cm/s flow.\n")
+    L.append("| zone | share of the fluid area | area [m^2 per m depth] |\n| --- | --- | --- |")
+    for name in zonemod.ZONES:
+        L.append(f"| {name} | {_pct(z['zones'][name]['fraction'])} | {z['zones'][name]['area_m2']:.4g} |")
+    L.append("")
+    st = throats_json.get("statistics")
+    L.append(f"Pore throats (gaps between neighbouring disks and between disks and the walls "
+             f"{', '.join(throats_json['walls']) or '-'}): {throats_json['count_open']} open, "
+             f"{throats_json['count_closed']} closed.")
+    if st:
+        L.append(f" Gaps {_mm(st['gap_min_m'])} / {_mm(st['gap_median_m'])} / {_mm(st['gap_max_m'])} mm "
+                 f"(min / median / max); speed at the throat centres: median {_cm(st['centre_speed_median_m_per_s'])}, "
+                 f"max {_cm(st['centre_speed_max_m_per_s'])} cm/s; the speed along a gap peaks at a median "
+                 f"{st['median_peak_offset_from_centre']:.2f} of the gap from its centre.")
+    L.append("\n")
+    L.append(f"![zones]({os.path.basename(pics['zones'])})\n")
+    L.append("Per throat: [throats.json](throats.json); zones: [zones.json](zones.json).\n")
+
+    L.append("## The paper's statements used here\n")
+    for source, text in PAPER_QUOTES:
+        L.append(f"- {source}: {text}.")
+    L.append("")
+    return "\n".join(L)
+
+
+# -- a sweep ---------------------------------------------------------------------------------
+
+def _float(v):
+    try:
+        x = float(v)
+        return x if math.isfinite(x) else None
+    except (TypeError, ValueError):
+        return None
+
+
+def sweep_report(sweep_dir, o, measured=None):
+    from . import plots
+    rows = io.read_sweep_csv(os.path.join(sweep_dir, "sweep.csv"))
+    csv_path = os.path.join(sweep_dir, "sweep.csv")
+    done, skipped, todo = [], [], []
+    for row in rows:  # every case folder checked before any report is written
+        name = row.get("case", "")
+        status = (row.get("status") or "").strip()
+        case_dir = os.path.join(sweep_dir, name)
+        if status not in ("0", ""):
+            skipped.append((name, f"status {status} in sweep.csv"))
+            continue
+        if not name or not os.path.isdir(case_dir):
+            raise InputError(case_dir, f"missing: the case folder of {name!r} (listed in {csv_path})")
+        if not io.is_run(case_dir):
+            raise InputError(case_dir, f"not a run folder: no summary.json (case {name!r} of {csv_path})")
+        todo.append((row, name, case_dir))
+    for row, name, case_dir in todo:
+        res = run_report(case_dir, o)
+        res["rate"] = _float(row.get("rate_ml_per_s")) if res["rate"] is None else res["rate"]
+        tp = _float(row.get("target_porosity")) or _float(row.get("porosity_contact"))
+        res["porosity"] = tp if tp is not None else res["porosity"]
+        done.append(res)
+        print(f"report: wrote {os.path.join(case_dir, 'report.md')}")
+    if not done:
+        raise InputError(csv_path, "no case to report (every case failed or the table is empty)")
+
+    # Overlay on common bins: 0 to the largest maximum of all cases.
+    upper = max(r["dist"]["max"] for r in done)
+    common = []
+    for r in done:
+        f = io.read_fields(r["path"])
+        common.append(distmod.distribution(f.speed, f.fluid, bins=o.bins, upper=upper))
+    names = [r["name"] for r in done]
+    distmod.write_sweep_csv(os.path.join(sweep_dir, "speed_distribution.csv"), common[0]["edges"], names,
+                            [c["percent"] for c in common])
+    dist_png = plots.distribution_plot(list(zip(names, common)), os.path.join(sweep_dir, "speed_distribution.png"),
+                                       measured=measured,
+                                       title=f"speed distributions, {o.bins} common bins (dotted: modes, triangles: maxima)")
+    cases = [{"rate": r["rate"], "porosity": r["porosity"], "max": r["dist"]["max"], "mode": r["dist"]["mode"]}
+             for r in done]
+    maxima_png = plots.maxima_plot(cases, PAPER_FIG10 + PAPER_FIG12, os.path.join(sweep_dir, "speed_maxima.png"))
+
+    summary = {"cases": [], "skipped": [{"case": n, "reason": why} for n, why in skipped],
+               "common_bins": {"bins": o.bins, "upper_m_per_s": upper}}
+    for r, c in zip(done, common):
+        cmp_ = (r["channel"].get("comparison") or {})
+        summary["cases"].append({
+            "case": r["name"], "rate_ml_per_s": r["rate"], "porosity": r["porosity"],
+            "max_speed_m_per_s": r["dist"]["max"], "mode_speed_m_per_s": r["dist"]["mode"],
+            "mode_speed_common_bins_m_per_s": c["mode"], "mean_speed_m_per_s": r["dist"]["mean"],
+            "zones": {k: v["fraction"] for k, v in r["zones"].items()},
+            "channel_mean_distance_m": cmp_.get("mean_distance_m"), "channel_hausdorff_m": cmp_.get("hausdorff_m"),
+            "paper": [dict(source=src, **row) for src, row in paper_cases(r["rate"], r["porosity"])],
+        })
+    _write_json(os.path.join(sweep_dir, "sweep_summary.json"), summary)
+
+    L = [f"# Report of the sweep `{os.path.basename(os.path.normpath(sweep_dir))}`\n",
+         f"Folder `{os.path.abspath(sweep_dir)}`, {len(done)} case(s) reported"
+         + (f", {len(skipped)} skipped" if skipped else "") + ". Speeds in cm/s; the paper's numbers are "
+         "those of its case with the same irrigation rate and porosity (sections 5.3 and 5.4).\n",
+         "| case | Q [mL/s] | n | max (lbdem) | max (paper) | mode (lbdem) | peak (paper) | mean (lbdem) "
+         "| stagnant / transition / flow | channel distance mean / Hausdorff [mm] |",
+         "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+    for r in done:
+        pc = paper_cases(r["rate"], r["porosity"])
+        pmax = " / ".join(f"{row['max_cm']:.3g}" for _, row in pc) or "-"
+        ppeak = " / ".join(f"{row['peak_cm']:.3g}" for _, row in pc) or "-"
+        z = r["zones"]
+        cmp_ = r["channel"].get("comparison") or {}
+        n = "-" if r["porosity"] is None else f"{100 * r['porosity']:.0f} %"
+        L.append(f"| [{r['name']}]({r['name']}/report.md) | {_fmt(r['rate'])} | {n} | {_cm(r['dist']['max'])} | {pmax} "
+                 f"| {_cm(r['dist']['mode'])} | {ppeak} | {_cm(r['dist']['mean'])} "
+                 f"| {_pct(z['stagnant']['fraction'])} / {_pct(z['transition']['fraction'])} / {_pct(z['flow']['fraction'])} "
+                 f"| {_mm(cmp_.get('mean_distance_m'))} / {_mm(cmp_.get('hausdorff_m'))} |")
+    L.append("")
+    if skipped:
+        L.append("Skipped: " + "; ".join(f"`{n}` ({why})" for n, why in skipped) + ".\n")
+    L.append("Where the paper gives two numbers for a case (Q = 0.5 mL/s at n = 35 % appears in Figs. 10 and 12) "
+             "both are shown; a case without a porosity (no `packing.target_porosity`) is compared with Fig. 10's "
+             "row of its rate (n = 35 %).\n")
+    L.append("## Overlaid distributions (Figs. 10 and 12)\n")
+    L.append(f"All cases on the same {o.bins} bins from 0 to {_cm(upper)} cm/s (the largest maximum): "
+             "[speed_distribution.csv](speed_distribution.csv), one percent column per case.\n")
+    if measured is not None:
+        L.append(f"Measured: `{measured['path']}` (peak {_cm(measured['peak'])} cm/s).\n")
+    L.append(f"![distributions]({os.path.basename(dist_png)})\n")
+    L.append("## Maximum and mode against the irrigation rate and the porosity\n")
+    L.append(f"![maxima]({os.path.basename(maxima_png)})\n")
+    L.append("## The paper's statements used here\n")
+    for source, text in PAPER_QUOTES[:5]:
+        L.append(f"- {source}: {text}.")
+    L.append("")
+    _write_text(os.path.join(sweep_dir, "report.md"), "\n".join(L))
+    return summary
+
+
+def main(argv=None):
+    o = parser().parse_args(argv)
+    try:
+        _check_options(o)
+        measured = distmod.read_measured(o.measured) if o.measured else None
+        d = o.dir
+        if not os.path.isdir(d):
+            raise InputError(d, "no such folder")
+        if io.is_sweep(d):
+            sweep_report(d, o, measured)
+        elif io.is_run(d):
+            run_report(d, o, measured)
+        else:
+            raise InputError(d, "neither a run folder (no summary.json) nor a sweep folder (no sweep.csv)")
+    except InputError as e:
+        print(f"report: {e}", file=sys.stderr)
+        return 2
+    print(f"report: wrote {os.path.join(o.dir, 'report.md')}")
+    return 0

@@ -1,0 +1,86 @@
+# Post-processing scripts on a small run's output (label postprocess): the Python unit tests of
+# postprocess/lbdem_post on synthetic fields, packings and images, then lbdem's own runs (the
+# fixed bed on 1 and 2 ranks, a two-case sweep) read back with VTK's readers and reported on by
+# postprocess/report. Debian's python3 (numpy, scipy, matplotlib, h5py, vtk, PIL).
+find_program(LBDEM_POST_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT LBDEM_POST_PYTHON)
+  message(WARNING "tests/postprocess: /usr/bin/python3 not found; post-processing tests not registered")
+  return()
+endif()
+
+set(POST_DIR ${PROJECT_SOURCE_DIR}/postprocess)
+set(POST_SCRATCH ${CMAKE_CURRENT_BINARY_DIR}/scratch)
+# One OpenMP thread per lbdem process: the fixture runs share 2 cores with the other tests (and a
+# sweep runs two cases at once); more threads than cores make a 5 s run take a minute.
+set(POST_RUN_ENV ${LBDEM_MPI_ENV} "OMP_NUM_THREADS=1")
+file(MAKE_DIRECTORY ${POST_SCRATCH})
+set(POST_ENV "PYTHONPATH=${POST_DIR}:${CMAKE_CURRENT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1;MPLBACKEND=Agg"
+             "LBDEM_POST_REPORT=${POST_DIR}/report")
+
+# post_test(NAME MODULE [ENV ...]): /usr/bin/python3 -m unittest -v MODULE
+function(post_test name module)
+  add_test(NAME postprocess.${name} COMMAND ${LBDEM_POST_PYTHON} -m unittest -v ${module}
+           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  set(env ${POST_ENV} ${ARGN})
+  set_tests_properties(postprocess.${name} PROPERTIES LABELS postprocess ENVIRONMENT "${env}")
+endfunction()
+
+post_test(unit_distribution test_distribution)
+post_test(unit_channel test_channel)
+post_test(unit_zones test_zones)
+post_test(unit_io test_io)
+post_test(unit_report test_report_unit)
+
+# lbdem's runs the scripts work on.
+add_test(NAME postprocess.run_fixed_bed
+         COMMAND $<TARGET_FILE:lbdem> run ${PROJECT_SOURCE_DIR}/cases/fixed_bed.toml
+                 --out ${POST_SCRATCH}/fixed_bed --overwrite --quiet)
+set_tests_properties(postprocess.run_fixed_bed PROPERTIES LABELS postprocess ENVIRONMENT "${POST_RUN_ENV}"
+                     FIXTURES_SETUP post_fixed_bed)
+add_test(NAME postprocess.run_fixed_bed_mpi2
+         COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --oversubscribe ${MPIEXEC_PREFLAGS}
+                 $<TARGET_FILE:lbdem> ${MPIEXEC_POSTFLAGS} run ${PROJECT_SOURCE_DIR}/cases/fixed_bed.toml
+                 --out ${POST_SCRATCH}/fixed_bed_mpi2 --overwrite --quiet
+                 --set run.end_time=2.0 output.interval=1.0)
+set_tests_properties(postprocess.run_fixed_bed_mpi2 PROPERTIES LABELS "postprocess;mpi"
+                     ENVIRONMENT "${POST_RUN_ENV}" PROCESSORS 2 FIXTURES_SETUP post_fixed_bed_mpi2)
+file(WRITE ${POST_SCRATCH}/sweep.toml
+     "base = \"${PROJECT_SOURCE_DIR}/cases/fixed_bed.toml\"\n"
+     "[[case]]\nname = \"Q0.3\"\nset = [\"irrigation.rate = 0.3\", \"output.vtk = false\"]\n"
+     "[[case]]\nname = \"Q0.5\"\nset = [\"irrigation.rate = 0.5\", \"output.vtk = false\"]\n")
+add_test(NAME postprocess.run_sweep
+         COMMAND $<TARGET_FILE:lbdem> sweep ${POST_SCRATCH}/sweep.toml --out ${POST_SCRATCH}/sweep --overwrite
+                 --jobs 2)
+set_tests_properties(postprocess.run_sweep PROPERTIES LABELS postprocess ENVIRONMENT "${POST_RUN_ENV}"
+                     PROCESSORS 2 FIXTURES_SETUP post_sweep)
+
+# VTK files read back with VTK's readers against the HDF5 files and summary.json.
+post_test(vtk_readback test_vtk_readback "LBDEM_POST_RUN=${POST_SCRATCH}/fixed_bed")
+set_tests_properties(postprocess.vtk_readback PROPERTIES FIXTURES_REQUIRED post_fixed_bed)
+post_test(vtk_readback_mpi2 test_vtk_readback "LBDEM_POST_RUN=${POST_SCRATCH}/fixed_bed_mpi2")
+set_tests_properties(postprocess.vtk_readback_mpi2 PROPERTIES FIXTURES_REQUIRED post_fixed_bed_mpi2)
+
+# postprocess/report end to end (each test works on its own copies of the run).
+post_test(report_run test_report.RunReport "LBDEM_POST_RUN=${POST_SCRATCH}/fixed_bed")
+set_tests_properties(postprocess.report_run PROPERTIES FIXTURES_REQUIRED post_fixed_bed)
+post_test(report_bad_inputs test_report.BadInputs "LBDEM_POST_RUN=${POST_SCRATCH}/fixed_bed")
+set_tests_properties(postprocess.report_bad_inputs PROPERTIES FIXTURES_REQUIRED post_fixed_bed)
+post_test(report_sweep test_report.SweepReport "LBDEM_POST_SWEEP=${POST_SCRATCH}/sweep")
+set_tests_properties(postprocess.report_sweep PROPERTIES FIXTURES_REQUIRED post_sweep)
+
+# plot_fields.py keeps its command line (also run by cli.plot_fields).
+add_test(NAME postprocess.plot_fields
+         COMMAND ${LBDEM_POST_PYTHON} ${POST_DIR}/plot_fields.py ${POST_SCRATCH}/fixed_bed
+                 --out ${POST_SCRATCH}/plot_fields.png)
+set_tests_properties(postprocess.plot_fields PROPERTIES LABELS postprocess FIXTURES_REQUIRED post_fixed_bed
+                     ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1" PASS_REGULAR_EXPRESSION "plot_fields: wrote .*plot_fields.png")
+
+# The ParaView script, where ParaView is installed (it is not part of install_deps.sh).
+find_program(LBDEM_PVPYTHON NAMES pvpython)
+if(LBDEM_PVPYTHON)
+  add_test(NAME postprocess.paraview_speed
+           COMMAND ${LBDEM_PVPYTHON} --force-offscreen-rendering ${POST_DIR}/paraview_speed.py
+                   ${POST_SCRATCH}/fixed_bed --out ${POST_SCRATCH}/speed_paraview.png)
+  set_tests_properties(postprocess.paraview_speed PROPERTIES LABELS postprocess FIXTURES_REQUIRED post_fixed_bed
+                       PASS_REGULAR_EXPRESSION "paraview_speed: wrote .*speed_paraview.png")
+endif()

@@ -1,0 +1,113 @@
+"""The speed distribution (Figs. 10, 12) and the measured-distribution reader."""
+import os
+import tempfile
+import unittest
+
+import numpy as np
+
+from lbdem_post import InputError
+from lbdem_post import distribution as dm
+
+
+class Distribution(unittest.TestCase):
+    def test_sums_to_100_and_weights_by_fluid_fraction(self):
+        rng = np.random.default_rng(5)
+        speed = rng.random((60, 40)) * 3e-3
+        fluid = rng.random((60, 40))
+        fluid[fluid < 0.2] = 0.0
+        d = dm.distribution(speed, fluid, bins=37)
+        self.assertAlmostEqual(d["percent"].sum(), 100.0, delta=1e-9)
+        self.assertEqual(len(d["percent"]), 37)
+        self.assertEqual(len(d["edges"]), 38)
+        self.assertEqual(d["max"], speed[fluid > 0].max())
+        self.assertAlmostEqual(d["edges"][-1], d["max"], delta=1e-18)
+        self.assertAlmostEqual(d["mean"], (fluid * speed).sum() / fluid.sum(), delta=1e-15)
+        # every bin's share is the fluid area of its speeds, by brute force
+        for k in (0, 10, 36):
+            lo, hi = d["edges"][k], d["edges"][k + 1]
+            sel = (speed >= lo) & ((speed < hi) if k < 36 else (speed <= hi))
+            self.assertAlmostEqual(d["percent"][k], 100 * fluid[sel].sum() / fluid.sum(), delta=1e-9)
+
+    def test_known_mode_and_solid_cells_ignored(self):
+        # 10 bins up to 1.0: 6 cells at 0.35 (bin 3), 3 at 0.75, 1 at 1.0 (last bin);
+        # a solid cell at speed 5 must not set the maximum or count.
+        speed = np.array([0.35] * 6 + [0.75] * 3 + [1.0] + [5.0]).reshape(1, -1)
+        fluid = np.array([1.0] * 10 + [0.0]).reshape(1, -1)
+        d = dm.distribution(speed, fluid, bins=10)
+        self.assertEqual(d["max"], 1.0)
+        self.assertEqual(d["mode_bin"], 3)
+        self.assertAlmostEqual(d["mode"], 0.35, delta=1e-15)
+        self.assertAlmostEqual(d["percent"][3], 60.0, delta=1e-12)
+        self.assertAlmostEqual(d["percent"][7], 30.0, delta=1e-12)
+        self.assertAlmostEqual(d["percent"][9], 10.0, delta=1e-12)
+        # a partly solid cell counts with its fluid fraction
+        fluid2 = fluid.copy()
+        fluid2[0, 9] = 0.5
+        d2 = dm.distribution(speed, fluid2, bins=10)
+        self.assertAlmostEqual(d2["percent"][9], 100 * 0.5 / 9.5, delta=1e-12)
+
+    def test_common_upper_bound(self):
+        speed = np.full((2, 2), 0.5)
+        d = dm.distribution(speed, np.ones((2, 2)), bins=4, upper=2.0)
+        self.assertAlmostEqual(d["percent"][1], 100.0, delta=1e-12)  # 0.5 in [0.5, 1.0)
+        self.assertEqual(d["edges"][-1], 2.0)
+
+    def test_csv_round_trip(self):
+        d = dm.distribution(np.linspace(0, 1, 50).reshape(5, 10), np.ones((5, 10)), bins=7)
+        with tempfile.TemporaryDirectory() as t:
+            p = os.path.join(t, "d.csv")
+            dm.write_csv(p, d)
+            with open(p) as f:
+                self.assertEqual(f.readline().strip(), "bin_lower_m_per_s,bin_upper_m_per_s,percent_of_fluid_area")
+            edges, percent = dm.read_csv(p)
+        np.testing.assert_array_equal(edges, d["edges"])
+        np.testing.assert_array_equal(percent, d["percent"])
+
+
+class Measured(unittest.TestCase):
+    def write(self, text):
+        f = tempfile.NamedTemporaryFile("w", suffix=".csv", delete=False)
+        f.write(text)
+        f.close()
+        self.addCleanup(os.unlink, f.name)
+        return f.name
+
+    def test_two_columns_in_cm_per_s(self):
+        p = self.write("# digitised from a figure\nspeed_cm_per_s,percent\n0.1,5\n0.3,40\n0.5,30\n0.9,0\n")
+        m = dm.read_measured(p)
+        np.testing.assert_allclose(m["centres"], [1e-3, 3e-3, 5e-3, 9e-3], rtol=1e-15)
+        self.assertAlmostEqual(m["peak"], 3e-3, delta=1e-18)
+        self.assertAlmostEqual(m["max"], 5e-3, delta=1e-18)  # the last non-zero share
+        self.assertEqual(m["sum_percent"], 75.0)
+
+    def test_three_columns_without_header_in_m_per_s(self):
+        m = dm.read_measured(self.write("0,0.001,20\n0.001,0.002,80\n"))
+        np.testing.assert_allclose(m["edges"], [0, 0.001, 0.002])
+        self.assertAlmostEqual(m["peak"], 0.0015, delta=1e-18)
+
+    def test_malformed_files_name_the_line(self):
+        cases = {
+            "speed,percent\n0.1,5\n0.2,abc\n": "line 3",
+            "speed,percent\n0.1,5\n0.2\n": "line 3: 1 columns, 2 expected",
+            "a,b,c,d\n1,2,3,4\n": "line 1: 4 columns",
+            "# nothing\n": "no data",
+            "speed,percent\n": "no data lines",
+            "speed,percent\n0.2,5\n0.1,3\n": "increase",
+            "speed,percent\n0.1,-5\n": "line 2",
+            "lower,upper,percent\n0.2,0.1,5\n": "line 2: the upper speed",
+        }
+        for text, message in cases.items():
+            p = self.write(text)
+            with self.assertRaises(InputError) as e:
+                dm.read_measured(p)
+            self.assertIn(message, str(e.exception), text)
+            self.assertTrue(str(e.exception).startswith(p), str(e.exception))
+
+    def test_missing_file(self):
+        with self.assertRaises(InputError) as e:
+            dm.read_measured("/nonexistent/measured.csv")
+        self.assertIn("/nonexistent/measured.csv: cannot read", str(e.exception))
+
+
+if __name__ == "__main__":
+    unittest.main()

@@ -1,0 +1,303 @@
+"""postprocess/report end to end on lbdem's own output.
+
+Environment: LBDEM_POST_REPORT (the report executable), LBDEM_POST_RUN (a run folder of
+cases/fixed_bed.toml with HDF5 and VTK output), LBDEM_POST_SWEEP (a sweep folder of two
+fixed-bed cases). The run folder is copied before the report writes into it.
+"""
+import csv
+import glob
+import json
+import os
+import re
+import shutil
+import subprocess
+import tempfile
+import unittest
+
+import h5py
+import numpy as np
+from PIL import Image
+
+REPORT = os.environ.get("LBDEM_POST_REPORT", "")
+RUN = os.environ.get("LBDEM_POST_RUN", "")
+SWEEP = os.environ.get("LBDEM_POST_SWEEP", "")
+
+
+def report(*args):
+    return subprocess.run([REPORT, *map(str, args)], capture_output=True, text=True, timeout=300)
+
+
+def last_h5(run_dir):
+    return max(glob.glob(os.path.join(run_dir, "fields_*.h5")))
+
+
+def copy_run(dst, h5=True, vtk=False):
+    os.makedirs(dst, exist_ok=True)
+    shutil.copy(os.path.join(RUN, "summary.json"), dst)
+    if h5:
+        shutil.copy(last_h5(RUN), dst)
+    if vtk:
+        shutil.copy(os.path.join(RUN, "fields.pvd"), dst)
+        for f in glob.glob(os.path.join(RUN, "fields_*.vti")):
+            shutil.copy(f, dst)
+    return dst
+
+
+def read_distribution(path):
+    with open(path) as f:
+        rows = list(csv.reader(f))
+    return rows[0], np.array([[float(x) for x in r] for r in rows[1:]])
+
+
+def load(path):
+    with open(path) as f:
+        return json.load(f)
+
+
+@unittest.skipUnless(REPORT and RUN, "LBDEM_POST_REPORT and LBDEM_POST_RUN not set")
+class RunReport(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp(prefix="lbdem_report_")
+        cls.dir = copy_run(os.path.join(cls.tmp, "run"))
+        cls.measured = os.path.join(cls.tmp, "measured.csv")
+        with open(cls.measured, "w") as f:
+            f.write("# a made-up measurement\nspeed_cm_per_s,percent\n0.002,10\n0.006,50\n0.012,30\n0.02,10\n")
+        cls.result = report(cls.dir, "--measured", cls.measured)
+        cls.summary = load(os.path.join(cls.dir, "summary.json"))
+        with h5py.File(last_h5(cls.dir), "r") as f:
+            cls.speed = f["speed"][...]
+            cls.solid = f["solid_fraction"][...]
+            cls.dx = float(f.attrs["dx"])
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    def test_exit_status_and_files(self):
+        self.assertEqual(self.result.returncode, 0, self.result.stderr)
+        self.assertIn("report: wrote", self.result.stdout)
+        for name in ("speed_distribution.csv", "speed_distribution.json", "channel.json", "zones.json",
+                     "throats.json", "report.md"):
+            self.assertTrue(os.path.getsize(os.path.join(self.dir, name)) > 0, name)
+        for name in ("speed.png", "speed_distribution.png", "velocity_zoom.png", "channel.png", "zones.png"):
+            with open(os.path.join(self.dir, name), "rb") as f:
+                self.assertEqual(f.read(8), b"\x89PNG\r\n\x1a\n", name)
+        # every picture and file the report links exists
+        with open(os.path.join(self.dir, "report.md")) as f:
+            md = f.read()
+        links = re.findall(r"\]\(([^)]+)\)", md)
+        self.assertGreaterEqual(len(links), 8)
+        for link in links:
+            self.assertTrue(os.path.isfile(os.path.join(self.dir, link)), link)
+
+    def test_distribution_csv(self):
+        header, a = read_distribution(os.path.join(self.dir, "speed_distribution.csv"))
+        self.assertEqual(header, ["bin_lower_m_per_s", "bin_upper_m_per_s", "percent_of_fluid_area"])
+        self.assertEqual(len(a), 100)
+        self.assertAlmostEqual(a[:, 2].sum(), 100.0, delta=1e-9)
+        np.testing.assert_array_equal(a[1:, 0], a[:-1, 1])  # contiguous bins
+        vmax = self.summary["max_speed_m_per_s"]
+        width = a[0, 1] - a[0, 0]
+        # the last bin holds summary.json's maximum (and is not empty)
+        self.assertLessEqual(a[-1, 0], vmax)
+        self.assertAlmostEqual(a[-1, 1], vmax, delta=1e-12 * vmax)
+        self.assertGreater(a[-1, 2], 0.0)
+        # the fullest bin's centre agrees with summary.json's mode within one bin
+        k = int(np.argmax(a[:, 2]))
+        self.assertLessEqual(abs(0.5 * (a[k, 0] + a[k, 1]) - self.summary["mode_speed_m_per_s"]), width)
+        # and equals a brute-force histogram of the HDF5 field
+        w = 1 - self.solid
+        hist = np.array([w[(self.speed >= lo) & ((self.speed < hi) if j < 99 else (self.speed <= hi))].sum()
+                         for j, (lo, hi) in enumerate(a[:, :2])])
+        np.testing.assert_allclose(a[:, 2], 100 * hist / w.sum(), atol=1e-9)
+
+    def test_zones_json(self):
+        z = load(os.path.join(self.dir, "zones.json"))
+        w = 1 - self.solid
+        vmax = self.speed[w > 0].max()
+        self.assertEqual(z["basis"], "max")
+        self.assertAlmostEqual(z["stagnant_below_m_per_s"], 0.05 * vmax, delta=1e-15)
+        self.assertAlmostEqual(z["flow_from_m_per_s"], 0.5 * vmax, delta=1e-15)
+        f = {k: v["fraction"] for k, v in z["zones"].items()}
+        self.assertAlmostEqual(sum(f.values()), 1.0, delta=1e-12)
+        self.assertAlmostEqual(f["stagnant"], w[self.speed < 0.05 * vmax].sum() / w.sum(), delta=1e-12)
+        self.assertAlmostEqual(f["flow"], w[self.speed >= 0.5 * vmax].sum() / w.sum(), delta=1e-12)
+
+    def test_channel_json(self):
+        c = load(os.path.join(self.dir, "channel.json"))
+        self.assertEqual((c["inlet"], c["outlet"]), ("top", "bottom"))
+        ny, nx = self.speed.shape
+        for key in ("field", "image"):
+            p = np.array(c[key]["points_m"])
+            self.assertGreater(p[0, 1], (ny - 1) * self.dx, key)  # starts on the inlet row
+            self.assertLess(p[-1, 1], self.dx, key)               # ends on the outlet row
+            i = np.floor(p[:, 0] / self.dx).astype(int)
+            j = np.floor(p[:, 1] / self.dx).astype(int)
+            self.assertTrue(np.all(self.solid[j, i] < 0.5), key)  # through the pore space only
+            steps = np.hypot(*np.diff(p, axis=0).T)
+            self.assertLessEqual(steps.max(), np.sqrt(2) * self.dx * (1 + 1e-12), key)
+        # the field's channel: its travel time is the sum over its steps of length / speed
+        p = np.array(c["field"]["points_m"])
+        i = np.floor(p[:, 0] / self.dx).astype(int)
+        j = np.floor(p[:, 1] / self.dx).astype(int)
+        cost = 1 / (self.speed[j, i] + c["field"]["eps_m_per_s"])
+        t = (np.hypot(*np.diff(p, axis=0).T) * 0.5 * (cost[1:] + cost[:-1])).sum()
+        self.assertAlmostEqual(c["field"]["travel_time_s"], t, delta=1e-9 * t)
+        cmp_ = c["comparison"]
+        self.assertGreaterEqual(cmp_["hausdorff_m"], cmp_["mean_distance_m"])
+        self.assertGreater(cmp_["mean_distance_m"], 0.0)
+        self.assertTrue(0.0 <= cmp_["fraction_within"] <= 1.0)
+        radii = [q["radius_m"] for q in self.summary["particles"]]
+        self.assertAlmostEqual(cmp_["within_m"], np.mean(radii), delta=1e-15)
+
+    def test_throats_json(self):
+        t = load(os.path.join(self.dir, "throats.json"))
+        self.assertGreater(t["count_open"], 0)
+        parts = {q["id"]: q for q in self.summary["particles"]}
+        for th in t["throats"]:
+            if th["kind"] != "particles":
+                continue
+            a, b = parts[th["particles"][0]], parts[th["particles"][1]]
+            d = np.hypot(a["position_m"][0] - b["position_m"][0], a["position_m"][1] - b["position_m"][1])
+            self.assertAlmostEqual(th["gap_m"], d - a["hydraulic_radius_m"] - b["hydraulic_radius_m"], delta=1e-15)
+            self.assertAlmostEqual(th["contact_gap_m"], d - a["radius_m"] - b["radius_m"], delta=1e-15)
+        # section 5.2: the fastest cell lies at the centre of a pore throat (within its gap)
+        m = t["max_speed_cell"]
+        self.assertAlmostEqual(m["speed_m_per_s"], self.summary["max_speed_m_per_s"], delta=1e-15)
+        self.assertLess(m["distance_to_nearest_throat_centre_m"], 0.5 * m["nearest_throat_gap_m"])
+
+    def test_measured_in_report(self):
+        d = load(os.path.join(self.dir, "speed_distribution.json"))
+        self.assertAlmostEqual(d["measured"]["peak_speed_m_per_s"], 6e-5, delta=1e-18)
+        # lbdem's own mode (same 100 bins; its maximum may differ from the file's in the last digit)
+        self.assertAlmostEqual(d["mode_speed_m_per_s"], self.summary["mode_speed_m_per_s"],
+                               delta=1e-12 * self.summary["mode_speed_m_per_s"])
+        with open(os.path.join(self.dir, "report.md")) as f:
+            self.assertIn("Measured (", f.read())
+
+    def test_image_of_the_solid_field_gives_the_same_channel(self):
+        # the run's own solid field as a PNG (solid bright, rows top-down, one pixel per cell):
+        # the image channel must come out exactly as the default one, which uses that field
+        d = copy_run(os.path.join(self.tmp, "image"))
+        png = os.path.join(self.tmp, "section.png")
+        Image.fromarray(np.where(self.solid[::-1] >= 0.5, 255, 0).astype(np.uint8)).save(png)
+        r = report(d, "--image", png)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        a = load(os.path.join(d, "channel.json"))
+        b = load(os.path.join(self.dir, "channel.json"))
+        self.assertIn("--image", a["image_source"])
+        self.assertAlmostEqual(a["image_pixel_size_m"], self.dx, delta=1e-18)
+        np.testing.assert_allclose(a["image"]["points_m"], b["image"]["points_m"], rtol=0, atol=1e-15)
+        # (the dark-solid convention, --solid-dark, is checked by test_channel on the same reader)
+
+    def test_vtk_only_run(self):
+        # a run without HDF5 files is read from its VTK series: same numbers
+        d = copy_run(os.path.join(self.tmp, "vtk"), h5=False, vtk=True)
+        r = report(d)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        a = load(os.path.join(d, "speed_distribution.json"))
+        b = load(os.path.join(self.dir, "speed_distribution.json"))
+        self.assertTrue(a["field_file"].endswith(".vti"))
+        for k in ("max_speed_m_per_s", "mode_speed_m_per_s", "mean_speed_m_per_s"):
+            self.assertEqual(a[k], b[k], k)
+
+
+@unittest.skipUnless(REPORT and SWEEP, "LBDEM_POST_REPORT and LBDEM_POST_SWEEP not set")
+class SweepReport(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.result = report(SWEEP)
+        with open(os.path.join(SWEEP, "sweep.csv")) as f:
+            cls.rows = list(csv.DictReader(ln for ln in f if not ln.startswith("#")))
+
+    def test_per_case_and_overlay(self):
+        self.assertEqual(self.result.returncode, 0, self.result.stderr)
+        names = [r["case"] for r in self.rows]
+        self.assertGreaterEqual(len(names), 2)
+        for n in names:
+            for f in ("report.md", "speed_distribution.csv", "channel.json", "zones.json", "throats.json"):
+                self.assertTrue(os.path.isfile(os.path.join(SWEEP, n, f)), (n, f))
+        header, a = read_distribution(os.path.join(SWEEP, "speed_distribution.csv"))
+        self.assertEqual(header, ["bin_lower_m_per_s", "bin_upper_m_per_s"] + [f"percent_{n}" for n in names])
+        for k in range(len(names)):
+            self.assertAlmostEqual(a[:, 2 + k].sum(), 100.0, delta=1e-9)
+        # common bins up to the largest maximum of the cases
+        vmax = max(float(r["max_speed_m_per_s"]) for r in self.rows)
+        self.assertAlmostEqual(a[-1, 1], vmax, delta=1e-5 * vmax)  # sweep.csv has 6 digits
+        for f in ("speed_distribution.png", "speed_maxima.png", "report.md", "sweep_summary.json"):
+            self.assertTrue(os.path.isfile(os.path.join(SWEEP, f)), f)
+
+    def test_paper_numbers_matched_by_rate(self):
+        s = load(os.path.join(SWEEP, "sweep_summary.json"))
+        by_case = {c["case"]: c for c in s["cases"]}
+        for r in self.rows:
+            c = by_case[r["case"]]
+            self.assertAlmostEqual(c["rate_ml_per_s"], float(r["rate_ml_per_s"]))
+            self.assertAlmostEqual(c["max_speed_m_per_s"], float(r["max_speed_m_per_s"]),
+                                   delta=1e-5 * float(r["max_speed_m_per_s"]))
+            paper = {0.3: (0.142, 1.68), 0.4: (0.284, 1.73), 0.5: (0.336, 1.99)}.get(float(r["rate_ml_per_s"]))
+            if paper:  # no porosity in the fixed bed: Fig. 10's row (n = 35 %) of its rate
+                self.assertEqual((c["paper"][0]["peak_cm"], c["paper"][0]["max_cm"]), paper)
+        with open(os.path.join(SWEEP, "report.md")) as f:
+            md = f.read()
+        for r in self.rows:
+            self.assertIn(f"[{r['case']}]({r['case']}/report.md)", md)
+        self.assertIn("| 1.68 |", md)
+
+
+@unittest.skipUnless(REPORT and RUN, "LBDEM_POST_REPORT and LBDEM_POST_RUN not set")
+class BadInputs(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.mkdtemp(prefix="lbdem_report_bad_")
+        self.addCleanup(shutil.rmtree, self.tmp, True)
+
+    def refused(self, pattern, *args):
+        r = report(*args)
+        self.assertEqual(r.returncode, 2, r.stdout + r.stderr)
+        self.assertNotIn("Traceback", r.stderr)
+        lines = r.stderr.strip().splitlines()
+        self.assertEqual(len(lines), 1, r.stderr)
+        self.assertRegex(lines[0], pattern)
+        return lines[0]
+
+    def test_neither_run_nor_sweep(self):
+        self.refused(f"^report: {re.escape(self.tmp)}: neither a run folder .* nor a sweep folder", self.tmp)
+        self.refused("nope: no such folder", os.path.join(self.tmp, "nope"))
+
+    def test_missing_fields(self):
+        d = copy_run(os.path.join(self.tmp, "run"), h5=False)
+        self.refused("no fields: neither fields_<step>.h5 nor fields.pvd", d)
+        shutil.copy(os.path.join(RUN, "fields.pvd"), d)  # the collection without its files
+        self.refused(r"fields_\d+\.vti: missing", d)
+
+    def test_malformed_measured(self):
+        d = copy_run(os.path.join(self.tmp, "run"))
+        bad = os.path.join(self.tmp, "m.csv")
+        with open(bad, "w") as f:
+            f.write("speed,percent\n0.1,5\n0.2,five\n")
+        self.refused(f"{re.escape(bad)}: line 3: ", d, "--measured", bad)
+        self.refused("missing.csv: cannot read", d, "--measured", os.path.join(self.tmp, "missing.csv"))
+        self.refused("--bins: 0", d, "--bins", "0")
+        self.refused("cannot open the image", d, "--image", os.path.join(self.tmp, "none.png"))
+
+    def test_sweep_with_missing_and_failed_cases(self):
+        s = os.path.join(self.tmp, "sweep")
+        copy_run(os.path.join(s, "good"))
+        header = "case,status,rate_ml_per_s,target_porosity\n"
+        with open(os.path.join(s, "sweep.csv"), "w") as f:
+            f.write("# made up\n" + header + "good,0,,\ngone,0,,\n")
+        self.refused(r"sweep/gone: missing: the case folder of 'gone'", s)
+        with open(os.path.join(s, "sweep.csv"), "w") as f:
+            f.write("# made up\n" + header + "good,0,,\nfailed,1,,\n")
+        r = report(s)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(os.path.join(s, "report.md")) as f:
+            self.assertIn("Skipped: `failed` (status 1 in sweep.csv)", f.read())
+        with open(os.path.join(s, "sweep.csv"), "w") as f:
+            f.write("# made up\n" + header + "failed,1,,\n")
+        self.refused("sweep.csv: no case to report", s)
+
+
+if __name__ == "__main__":
+    unittest.main()
