@@ -323,6 +323,11 @@ CaseConfig readCase(const toml::table& root, const std::string& file) {
     }
     c.particles.solidOperator = t.choice("solid_operator", {"noble_torczynski", "superposition"}).value_or(c.particles.solidOperator);
     c.particles.weighting = t.choice("weighting", {"tau", "fraction"}).value_or(c.particles.weighting);
+    c.particles.remapDistance = t.number("remap_distance");
+    if (c.particles.remapDistance && !(*c.particles.remapDistance >= 0.0 && *c.particles.remapDistance <= 0.5 * c.domain.dx)) {
+      t.fail("remap_distance", fmt::format("{} m must be in [0, dx / 2] = [0, {}] m", *c.particles.remapDistance,
+                                           0.5 * c.domain.dx));
+    }
     t.finish();
   }
   {
@@ -408,6 +413,10 @@ CaseConfig readCase(const toml::table& root, const std::string& file) {
     if (!(c.run.steadyTolerance >= 0.0)) t.fail("steady_tolerance", "must be >= 0 (0 disables the steady-state stop)");
     c.run.steadyWindow = t.number("steady_window");
     if (c.run.steadyWindow && !(*c.run.steadyWindow > 0.0)) t.fail("steady_window", "must be positive (seconds)");
+    c.run.checkpointInterval = t.number("checkpoint_interval");
+    if (c.run.checkpointInterval && !(*c.run.checkpointInterval > 0.0)) {
+      t.fail("checkpoint_interval", fmt::format("{} must be positive (simulated seconds)", *c.run.checkpointInterval));
+    }
     c.run.progressInterval = t.number("progress_interval", c.run.progressInterval);
     if (!(c.run.progressInterval > 0.0)) t.fail("progress_interval", "must be positive (wall-clock seconds)");
     t.finish();
@@ -513,6 +522,7 @@ std::string toToml(const CaseConfig& c) {
                   {"progress_interval", c.run.progressInterval}};
   if (c.run.endTime) run.insert("end_time", *c.run.endTime);
   if (c.run.steadyWindow) run.insert("steady_window", *c.run.steadyWindow);
+  if (c.run.checkpointInterval) run.insert("checkpoint_interval", *c.run.checkpointInterval);
   toml::table output{{"vtk", c.output.vtk}, {"hdf5", c.output.hdf5}};
   if (c.output.interval) output.insert("interval", *c.output.interval);
   toml::table particles{{"motion", c.particles.motion},
@@ -520,6 +530,7 @@ std::string toToml(const CaseConfig& c) {
                         {"solid_operator", c.particles.solidOperator},
                         {"weighting", c.particles.weighting}};
   if (!c.particles.file.empty()) particles.insert("file", c.particles.file);
+  if (c.particles.remapDistance) particles.insert("remap_distance", *c.particles.remapDistance);
   toml::table dem{{"dt", c.dem.dt}, {"density", c.dem.density}, {"young", c.dem.young},
                   {"poisson", c.dem.poisson}, {"restitution", c.dem.restitution},
                   {"friction", c.dem.friction}, {"gravity", arr(c.dem.gravity)}};

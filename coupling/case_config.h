@@ -59,6 +59,9 @@ struct CaseConfig {
     double hydraulicRadiusRatio = 0.8; // R_h: the fluid sees a disk of R_h times the contact radius
     std::string solidOperator = "noble_torczynski";  // or "superposition" (Holdych et al. 2004)
     std::string weighting = "tau";     // "tau" (paper eq. 11) or "fraction" (B = eps)
+    // [m] a moving disk's covered cells are computed again once it has moved this far since
+    // they last were (its velocity is taken every step); none: 1e-3 dx.
+    std::optional<double> remapDistance;
   } particles;
 
   // Where the bed comes from, before the flow run: poured and settled by LIGGGHTS, a particle
@@ -99,6 +102,7 @@ struct CaseConfig {
     double steadyTolerance = 1e-6;       // relative change of u over a window; 0 disables
     std::optional<double> steadyWindow;  // [s]; default 200 time steps
     double progressInterval = 2.0;       // wall-clock seconds between progress lines
+    std::optional<double> checkpointInterval;  // [s] simulated; none: a checkpoint at the end only
   } run;
 
   // The irrigation rate of a leaching column (paper section 4): a volumetric rate Q through a

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdlib>
 #include <cstdio>
 #include <fstream>
@@ -14,6 +15,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "checkpoint.h"
 #include "field_output.h"
 #include "image_packing.h"
 #include "packing.h"
@@ -425,7 +427,8 @@ void Simulation::mapParticles() {
     disks_[k] = {q.x / dx, q.y / dx, rh * q.radius / dx, units_.velocityToLattice(q.vx),
                  units_.velocityToLattice(q.vy), q.omega * units_.dt()};
   }
-  solids_->build(disks_);
+  const double remap = config_.particles.remapDistance ? *config_.particles.remapDistance / dx : 1e-3;
+  solids_->build(disks_, remap);
 }
 
 // Hands the loads of the last lattice step to the DEM: each owned particle its total over all
@@ -535,7 +538,14 @@ void Simulation::prepareOutputDir(const RunOptions& o) const {
   std::string error;
   if (isRoot(comm)) {
     std::error_code ec;
-    if (fs::exists(o.outDir / "summary.json") && !o.overwrite) {
+    // Continuing a run in its own folder: its outputs stay and go on.
+    auto same = [](const fs::path& a, const fs::path& b) {
+      std::error_code ignore;
+      return fs::exists(a) && fs::exists(b) && fs::equivalent(a, b, ignore);
+    };
+    const bool continuing = !o.restart.empty() && (same(o.outDir, o.restart) || same(o.outDir, o.restart.parent_path()));
+    if (continuing) {
+    } else if (fs::exists(o.outDir / "summary.json") && !o.overwrite) {
       error = fmt::format("{}: holds an earlier run (summary.json); choose another --out or pass "
                           "--overwrite", o.outDir.string());
     } else {
@@ -544,7 +554,8 @@ void Simulation::prepareOutputDir(const RunOptions& o) const {
       if (error.empty() && o.overwrite) {
         for (const auto& entry : fs::directory_iterator(o.outDir)) {
           const std::string n = entry.path().filename().string();
-          if (n.rfind("fields", 0) == 0 || n.rfind("particles", 0) == 0 || n == "summary.json") {
+          if (n.rfind("fields", 0) == 0 || n.rfind("particles", 0) == 0 || n.rfind("checkpoint_", 0) == 0 ||
+              n == "summary.json") {
             fs::remove_all(entry.path(), ec);
           }
         }
@@ -562,9 +573,20 @@ RunResult Simulation::run(const RunOptions& options) {
   using Clock = std::chrono::steady_clock;
   const MPI_Comm comm = decomposition_->comm();
   const bool root = isRoot(comm);
+  const bool restart = !options.restart.empty();
+  const fs::path checkpoint = restart ? findCheckpoint(options.restart) : fs::path();
   prepareOutputDir(options);
-  if (!config_.packing.source.empty() && fileParticles_.empty()) preparePacking(options.outDir);
-  if (!config_.dem.deck.empty() && !engine_) startDem(options.outDir);
+  long restartStep = -1;
+  if (restart) {
+    restartStep = restoreCheckpoint(checkpoint);
+    if (root && !options.quiet) {
+      fmt::print("restart: restarted from step {} (t = {:.6g} s) of {}\n", restartStep, restartStep * units_.dt(),
+                 checkpoint.string());
+    }
+  } else {
+    if (!config_.packing.source.empty() && fileParticles_.empty()) preparePacking(options.outDir);
+    if (!config_.dem.deck.empty() && !engine_) startDem(options.outDir);
+  }
 
   const lbm::Box& box = decomposition_->local();
   const io::GridGeometry grid{config_.domain.nx, config_.domain.ny, config_.domain.dx};
@@ -579,13 +601,21 @@ RunResult Simulation::run(const RunOptions& options) {
   // At least 2 steps: the check averages the last two.
   const long window = config_.run.steadyWindow ? std::max(2L, long(std::lround(*config_.run.steadyWindow / dt))) : 200;
   const long outputEvery = config_.output.interval ? std::max(1L, long(std::lround(*config_.output.interval / dt))) : 0;
+  const long checkpointEvery =
+      config_.run.checkpointInterval ? std::max(1L, long(std::lround(*config_.run.checkpointInterval / dt))) : 0;
   const double nodes = double(config_.domain.nx) * config_.domain.ny;
 
-  lbm::MacroscopicFields m, previous;
+  lbm::MacroscopicFields m;
+  lbm::MacroscopicFields& previous = loop_.previous;
+  lbm::MacroscopicFields& half = loop_.half;
   std::vector<double> velocity, speed, pressure, density, solid;
   std::unique_ptr<io::ParticleSeries> particleSeries;
   if (root && engine_ && config_.output.vtk) {
     particleSeries = std::make_unique<io::ParticleSeries>(options.outDir, "particles");
+  }
+  if (restart) {  // the series go on listing what the run wrote before
+    if (vtk) vtk->resume(restartStep * dt);
+    if (particleSeries) particleSeries->resume(restartStep * dt);
   }
   auto writeFields = [&](long step) {
     solver_->computeMoments(m);
@@ -632,7 +662,6 @@ RunResult Simulation::run(const RunOptions& options) {
   // pressure sides conserve and solids keep exciting, carries no flow and would otherwise stall
   // the check at its amplitude.
   std::vector<double> fluidWeight;
-  lbm::MacroscopicFields half;
   auto residual = [&]() {
     solver_->computeMoments(m);
     if (solids_ && (fluidWeight.empty() || dynamicParticles())) {
@@ -662,8 +691,10 @@ RunResult Simulation::run(const RunOptions& options) {
                config_.run.steadyTolerance, options.outDir.string());
     std::fflush(stdout);
   }
-  const double massStart = solver_->totalMass();
-  if (outputEvery > 0) writeFields(0);
+  if (!restart) {
+    loop_.massStart = solver_->totalMass();
+    if (outputEvery > 0) writeFields(0);
+  }
 
   // The pressure inlet of an irrigation: every `controlEvery` steps the outlet flux is
   // measured and the inlet's gauge pressure scaled towards the target (Darcy: flux ~ pressure
@@ -676,8 +707,13 @@ RunResult Simulation::run(const RunOptions& options) {
                        ? std::max(2L, long(std::lround(*config_.irrigation.controlInterval / dt)))
                        : long(std::ceil(2.0 * length * std::sqrt(3.0)));
   }
-  double fluxError = controlled ? std::numeric_limits<double>::infinity() : 0.0;
-  int pressureUpdates = 0;
+  if (!restart) {
+    loop_.fluxError = controlled ? std::numeric_limits<double>::infinity() : 0.0;
+    loop_.pressureUpdates = 0;
+    loop_.residual = std::numeric_limits<double>::infinity();
+  }
+  double& fluxError = loop_.fluxError;
+  int& pressureUpdates = loop_.pressureUpdates;
   auto controlInlet = [&]() {
     solver_->computeMoments(m);
     const double flux = outwardFlux(lbm::Side(outletSide_), m);
@@ -696,8 +732,41 @@ RunResult Simulation::run(const RunOptions& options) {
     ++pressureUpdates;
   };
 
+  // Divergence: every `checkEvery` steps the moments are checked; the populations that passed
+  // last are kept (with the side conditions), so that a run that blows up writes the last
+  // good state, not the wreck.
+  constexpr long checkEvery = 100;
+  std::vector<double> lastGood;
+  solver_->populations(lastGood);
+  long lastGoodStep = solver_->stepCount();
+  lbm::SideConditions lastGoodSides = solver_->parameters().sides;
+  auto checkHealth = [&]() {
+    solver_->computeMoments(m);
+    const std::string problem = divergence(m);
+    if (problem.empty()) {
+      solver_->populations(lastGood);
+      lastGoodStep = solver_->stepCount();
+      lastGoodSides = solver_->parameters().sides;
+      return;
+    }
+    solver_->restorePopulations(lastGood, lastGoodStep);
+    for (lbm::Side side : lbm::allSides) solver_->setSide(side, lastGoodSides[int(side)]);
+    writeFields(lastGoodStep);
+    const bool exactState = !engine_ || engine_->replicated();
+    if (exactState) writeCheckpoint(options.outDir);
+    throw RunFailure(fmt::format("{}; the last good state (step {}, t = {:.6g} s) is in {} (fields_{:08d}.*{}); a "
+                                 "smaller time step (fluid.dt), a larger tau or a lower speed may help",
+                                 problem, lastGoodStep, lastGoodStep * dt, options.outDir.string(), lastGoodStep,
+                                 exactState ? fmt::format(", checkpoint_{:08d}", lastGoodStep) : ""));
+  };
+
+  // SIGINT and SIGTERM: the current step is finished, a checkpoint written, and the run ends
+  // with 128 + the signal's number.
+  const SignalGuard signals;
+
   RunResult r;
-  r.residual = std::numeric_limits<double>::infinity();
+  r.residual = loop_.residual;
+  r.restartedFrom = restartStep;
   const auto start = Clock::now();
   auto lastProgress = start;
   double steppingSeconds = 0.0;
@@ -716,17 +785,21 @@ RunResult Simulation::run(const RunOptions& options) {
     }
     steppingSeconds += std::chrono::duration<double>(Clock::now() - t0).count();
     const long step = solver_->stepCount();
+    if (step % checkEvery == 0) checkHealth();
     if ((step + 1) % window == 0) solver_->computeMoments(half);
     if (controlled && step % controlEvery == 0) controlInlet();
     if (step % window == 0 && step >= window) {
-      r.residual = residual();
+      r.residual = loop_.residual = residual();
       if (config_.run.steadyTolerance > 0.0 && r.residual < config_.run.steadyTolerance &&
           fluxError < config_.irrigation.tolerance) {
         r.converged = true;
       }
     }
     if (outputEvery > 0 && step % outputEvery == 0) writeFields(step);
+    if (checkpointEvery > 0 && step % checkpointEvery == 0) writeCheckpoint(options.outDir);
     if (r.converged) break;
+    r.signal = SignalGuard::received(comm);
+    if (r.signal) break;
     // Rank 0 decides when to print; the others do not need to know.
     if (root && !options.quiet) {
       const auto now = Clock::now();
@@ -752,8 +825,11 @@ RunResult Simulation::run(const RunOptions& options) {
     r.mapSeconds = parts[1];
     r.demSeconds = parts[2];
   }
-  r.massChange = solver_->totalMass() / massStart - 1.0;
+  r.massChange = solver_->totalMass() / loop_.massStart - 1.0;
+  loop_.residual = r.residual;
+  checkHealth();
   if (outputEvery == 0 || r.steps % outputEvery != 0) writeFields(r.steps);
+  if (checkpointEvery == 0 || r.steps % checkpointEvery != 0) writeCheckpoint(options.outDir);
 
   // Speeds over the fluid (each node weighted by its fluid fraction 1 - eps; the maximum over
   // nodes not wholly covered) and fluxes, from the final moments.
@@ -823,8 +899,80 @@ RunResult Simulation::run(const RunOptions& options) {
       fmt::print("per lattice step: LBM {:.3f} ms, mapping {:.3f} ms, DEM {:.3f} ms ({} DEM steps)\n",
                  1e3 * lbmSeconds_ / n, 1e3 * mapSeconds_ / n, 1e3 * demSeconds_ / n, demSubSteps_);
     }
+    fmt::print("checkpoint: {}{}\n", (options.outDir / fmt::format("checkpoint_{:08d}", r.steps)).string(),
+               r.signal ? fmt::format(" (stopped by signal {}; continue with --restart {})", r.signal,
+                                      options.outDir.string())
+                        : "");
   }
   return r;
+}
+
+namespace {
+
+volatile std::sig_atomic_t receivedSignal = 0;
+
+extern "C" void onSignal(int number) { receivedSignal = number; }
+
+}  // namespace
+
+SignalGuard::SignalGuard() {
+  receivedSignal = 0;
+  previousInt_ = std::signal(SIGINT, onSignal);
+  previousTerm_ = std::signal(SIGTERM, onSignal);
+}
+
+SignalGuard::~SignalGuard() {
+  std::signal(SIGINT, previousInt_);
+  std::signal(SIGTERM, previousTerm_);
+}
+
+int SignalGuard::received(MPI_Comm comm) {
+  int number = receivedSignal;
+  MPI_Allreduce(MPI_IN_PLACE, &number, 1, MPI_INT, MPI_MAX, comm);
+  return number;
+}
+
+std::string Simulation::divergence(const lbm::MacroscopicFields& m) const {
+  const lbm::Box& box = decomposition_->local();
+  // This rank's first bad node: (global index, rho, ux, uy), -1 when none.
+  double bad[4] = {-1.0, 0.0, 0.0, 0.0};
+  for (int y = 0; y < m.ny && bad[0] < 0; ++y) {
+    for (int x = 0; x < m.nx; ++x) {
+      const std::size_t k = m.at(x, y);
+      const double rho = m.rho[k], ux = m.ux[k], uy = m.uy[k];
+      if (!(std::isfinite(rho) && std::isfinite(ux) && std::isfinite(uy) && rho > 0.0 && ux * ux + uy * uy <= 0.09)) {
+        bad[0] = double(box.x0 + x) + double(config_.domain.nx) * double(box.y0 + y);
+        bad[1] = rho;
+        bad[2] = ux;
+        bad[3] = uy;
+        break;
+      }
+    }
+  }
+  int size = 1;
+  MPI_Comm_size(decomposition_->comm(), &size);
+  std::vector<double> all(4 * std::size_t(size));
+  MPI_Allgather(bad, 4, MPI_DOUBLE, all.data(), 4, MPI_DOUBLE, decomposition_->comm());
+  for (int r = 0; r < size; ++r) {
+    const double* b = &all[4 * std::size_t(r)];
+    if (b[0] < 0) continue;
+    const long node = long(b[0]);
+    const int gx = int(node % config_.domain.nx), gy = int(node / config_.domain.nx);
+    const double rho = b[1], speed = std::hypot(b[2], b[3]);
+    std::string what;
+    if (!std::isfinite(rho) || !std::isfinite(speed)) {
+      what = fmt::format("the {} is not a number ({})", std::isfinite(rho) ? "velocity" : "density",
+                         std::isfinite(rho) ? fmt::format("u = ({}, {})", b[2], b[3]) : fmt::format("rho = {}", rho));
+    } else if (!(rho > 0.0)) {
+      what = fmt::format("the density is {:.6g} (lattice units), not positive", rho);
+    } else {
+      what = fmt::format("the lattice speed is {:.4g} ({:.4g} m/s), above 0.3", speed, units_.velocityToSI(speed));
+    }
+    return fmt::format("the run diverged at step {} (t = {:.6g} s): {} at node ({}, {}) (x = {:.6g} m, y = {:.6g} m)",
+                       solver_->stepCount(), solver_->stepCount() * units_.dt(), what, gx, gy,
+                       (gx + 0.5) * config_.domain.dx, (gy + 0.5) * config_.domain.dx);
+  }
+  return {};
 }
 
 void Simulation::writeSummary(const RunOptions& options, const RunResult& r) const {
@@ -897,6 +1045,8 @@ void Simulation::writeSummary(const RunOptions& options, const RunResult& r) con
         {"pressure_updates", r.pressureUpdates}};
   }
   const long steps = std::max(1L, r.steps);
+  if (r.restartedFrom >= 0) summary["restarted_from_step"] = r.restartedFrom;
+  if (r.signal) summary["stopped_by_signal"] = r.signal;
   summary["timing_ms_per_step"] = {{"lbm", 1e3 * lbmSeconds_ / steps}, {"mapping", 1e3 * mapSeconds_ / steps},
                                    {"dem", 1e3 * demSeconds_ / steps}};
   if (!config_.dem.deck.empty()) {
@@ -921,6 +1071,280 @@ void Simulation::writeSummary(const RunOptions& options, const RunResult& r) con
                                     {"force_sign", "force and torque the fluid exerts on the particle"}};
   }
   writeAtomically(options.outDir / "summary.json", summary.dump(2) + "\n");
+}
+
+
+// ---- Checkpoints -------------------------------------------------------------------------
+
+namespace {
+
+constexpr int kCheckpointFormat = io::kCheckpointFormat;
+
+// Interleaves (ux, uy) of a field, for the checkpoint's 2-component arrays.
+std::vector<double> velocityPairs(const lbm::MacroscopicFields& m) {
+  std::vector<double> v(2 * m.ux.size());
+  for (std::size_t k = 0; k < m.ux.size(); ++k) {
+    v[2 * k] = m.ux[k];
+    v[2 * k + 1] = m.uy[k];
+  }
+  return v;
+}
+
+void setVelocityPairs(lbm::MacroscopicFields& m, int nx, int ny, const std::vector<double>& v) {
+  m.resize(nx, ny);
+  for (std::size_t k = 0; k < m.ux.size(); ++k) {
+    m.ux[k] = v[2 * k];
+    m.uy[k] = v[2 * k + 1];
+  }
+}
+
+// The text rank 0 has, on every rank.
+std::string broadcast(std::string text, MPI_Comm comm) {
+  int length = int(text.size());
+  MPI_Bcast(&length, 1, MPI_INT, 0, comm);
+  text.resize(std::size_t(length));
+  MPI_Bcast(text.data(), length, MPI_CHAR, 0, comm);
+  return text;
+}
+
+}  // namespace
+
+void Simulation::writeCheckpoint(const fs::path& outDir) const {
+  const MPI_Comm comm = decomposition_->comm();
+  const bool root = isRoot(comm);
+  const long step = solver_->stepCount();
+  const fs::path done = outDir / fmt::format("checkpoint_{:08d}", step);
+  const fs::path tmp = outDir / fmt::format("checkpoint_{:08d}.tmp", step);
+  std::string error;
+  if (root) {
+    std::error_code ec;
+    fs::remove_all(tmp, ec);
+    fs::create_directories(tmp, ec);
+    if (ec) error = fmt::format("cannot create {}: {}", tmp.string(), ec.message());
+  }
+  error = broadcast(error, comm);
+  if (!error.empty()) throw std::runtime_error(error);
+
+  std::vector<double> f;
+  solver_->populations(f);
+  const std::vector<double> previous = velocityPairs(loop_.previous), half = velocityPairs(loop_.half);
+  io::CheckpointContents c;
+  c.arrays.push_back({"populations", lbm::d2q9::Q, f.data(), "lattice units"});
+  if (!loop_.previous.ux.empty()) c.arrays.push_back({"previous_velocity", 2, previous.data(), "lattice units"});
+  if (!loop_.half.ux.empty()) c.arrays.push_back({"half_velocity", 2, half.data(), "lattice units"});
+  c.numbers = {{"step", double(step)},
+               {"time", step * units_.dt()},
+               {"dx", units_.dx()},
+               {"tau", units_.tau()},
+               {"nu", units_.nu()},
+               {"flux_error", loop_.fluxError},
+               {"pressure_updates", loop_.pressureUpdates},
+               {"residual", loop_.residual},
+               {"mass_start", loop_.massStart},
+               {"particles", double(particles_.size())},
+               {"packing_count", double(packingReport_.count)},
+               {"packing_porosity_contact", packingReport_.porosityContact},
+               {"packing_porosity_hydraulic", packingReport_.porosityHydraulic},
+               {"packing_scale", packingReport_.scale}};
+  for (lbm::Side side : lbm::allSides) {
+    const lbm::SideCondition& sc = solver_->parameters().sides[int(side)];
+    const std::string name = lbm::sideName(side);
+    c.numbers["side_" + name + "_density"] = sc.density;
+    c.numbers["side_" + name + "_velocity_x"] = sc.velocity[0];
+    c.numbers["side_" + name + "_velocity_y"] = sc.velocity[1];
+  }
+  c.texts = {{"case", toToml(config_)}, {"case_file", config_.sourceFile}};
+  const io::GridGeometry grid{config_.domain.nx, config_.domain.ny, config_.domain.dx};
+  io::writeCheckpointFile(comm, tmp / "lattice.h5", grid, decomposition_->local(), c);
+
+  if (root) {
+    try {
+      if (!particles_.empty()) writeParticleFile((tmp / "particles.csv").string(), particles_);
+      if (solids_) {
+        std::string text = "# lbdem: where each disk was when its cells were last computed (lattice units)\nx,y,r,container\n";
+        for (const lbm::Disk& d : solids_->mappedDisks()) {
+          text += fmt::format("{:.17g},{:.17g},{:.17g},{}\n", d.x, d.y, d.r, d.container ? 1 : 0);
+        }
+        writeAtomically(tmp / "solid_mapped.csv", text);
+      }
+      const nlohmann::json state = {{"format", kCheckpointFormat},
+                          {"step", step},
+                          {"time_s", step * units_.dt()},
+                          {"case", config_.sourceFile},
+                          {"ranks", decomposition_->size()},
+                          {"files", {"lattice.h5", "particles.csv", "solid_mapped.csv"}}};
+      writeAtomically(tmp / "state.json", state.dump(2) + "\n");
+      std::error_code ec;
+      fs::remove_all(done, ec);
+      fs::rename(tmp, done, ec);
+      if (ec) throw std::runtime_error(fmt::format("cannot rename {} to {}: {}", tmp.string(), done.string(), ec.message()));
+      // Keep the two newest complete checkpoints.
+      std::vector<fs::path> all;
+      for (const auto& entry : fs::directory_iterator(outDir)) {
+        const std::string n = entry.path().filename().string();
+        if (entry.is_directory() && n.rfind("checkpoint_", 0) == 0 && entry.path().extension() != ".tmp" &&
+            fs::is_regular_file(entry.path() / "state.json") && fs::is_regular_file(entry.path() / "lattice.h5")) {
+          all.push_back(entry.path());
+        }
+      }
+      std::sort(all.begin(), all.end());
+      for (std::size_t k = 0; k + 2 < all.size(); ++k) fs::remove_all(all[k], ec);
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+  }
+  error = broadcast(error, comm);
+  if (!error.empty()) throw std::runtime_error("checkpoint: " + error);
+}
+
+fs::path Simulation::findCheckpoint(const fs::path& from) const {
+  const MPI_Comm comm = decomposition_->comm();
+  std::string found, error;
+  if (isRoot(comm)) {
+    auto complete = [](const fs::path& p) {
+      return fs::is_regular_file(p / "state.json") && fs::is_regular_file(p / "lattice.h5");
+    };
+    if (!fs::is_directory(from)) {
+      error = "no such folder";
+    } else if (complete(from)) {
+      found = from.string();
+    } else if (fs::exists(from / "state.json") || fs::exists(from / "lattice.h5") ||
+               from.filename().string().rfind("checkpoint_", 0) == 0) {
+      error = fmt::format("an incomplete checkpoint: {} is missing (a run killed while writing it?)",
+                          fs::exists(from / "state.json") ? "lattice.h5" : "state.json");
+    } else {
+      std::vector<fs::path> all;
+      for (const auto& entry : fs::directory_iterator(from)) {
+        const std::string n = entry.path().filename().string();
+        if (entry.is_directory() && n.rfind("checkpoint_", 0) == 0 && entry.path().extension() != ".tmp") {
+          all.push_back(entry.path());
+        }
+      }
+      std::sort(all.rbegin(), all.rend());
+      for (const fs::path& p : all) {
+        if (complete(p)) {
+          found = p.string();
+          break;
+        }
+      }
+      if (found.empty()) {
+        error = all.empty() ? "holds no checkpoint (checkpoint_<step>/ folders; write them with run.checkpoint_interval, "
+                              "or they are written at the end of every run)"
+                            : fmt::format("holds no complete checkpoint ({} lacks state.json or lattice.h5)",
+                                          all.front().filename().string());
+      }
+    }
+    if (error.empty()) {
+      try {
+        std::ifstream in(fs::path(found) / "state.json");
+        const nlohmann::json state = nlohmann::json::parse(in);
+        const int format = state.at("format").get<int>();
+        if (format != kCheckpointFormat) {
+          error = fmt::format("{}: checkpoint format {}; this lbdem reads format {}", found, format, kCheckpointFormat);
+        }
+      } catch (const std::exception& e) {
+        error = fmt::format("{}/state.json: unreadable ({})", found, e.what());
+      }
+    }
+  }
+  error = broadcast(error, comm);
+  if (!error.empty()) throw InputError(from.string(), "--restart", error);
+  return broadcast(found, comm);
+}
+
+long Simulation::restoreCheckpoint(const fs::path& checkpoint) {
+  const MPI_Comm comm = decomposition_->comm();
+  const io::GridGeometry grid{config_.domain.nx, config_.domain.ny, config_.domain.dx};
+  const lbm::Box& box = decomposition_->local();
+  long step = 0;
+  try {
+    io::CheckpointReader reader(comm, checkpoint / "lattice.h5", grid, box);
+    for (const auto& [name, value] : {std::pair<const char*, double>{"dx", units_.dx()},
+                                      {"tau", units_.tau()},
+                                      {"nu", units_.nu()}}) {
+      const double stored = reader.number(name);
+      if (std::abs(stored - value) > 1e-12 * std::abs(value)) {
+        throw InputError(checkpoint.string(), "--restart",
+                         fmt::format("the checkpoint has {} = {:.10g} (lattice units for tau), the case {:.10g}: a "
+                                     "checkpoint of another case", name, stored, value));
+      }
+    }
+    if ((reader.number("particles") > 0) != bool(solids_)) {
+      throw InputError(checkpoint.string(), "--restart",
+                       solids_ ? "the case has particles, the checkpoint none" : "the checkpoint has particles, the case none");
+    }
+    step = long(reader.number("step"));
+    solver_->restorePopulations(reader.array("populations", lbm::d2q9::Q), step);
+    for (lbm::Side side : lbm::allSides) {
+      lbm::SideCondition sc = solver_->parameters().sides[int(side)];
+      const std::string name = lbm::sideName(side);
+      sc.density = reader.number("side_" + name + "_density");
+      sc.velocity = {reader.number("side_" + name + "_velocity_x"), reader.number("side_" + name + "_velocity_y")};
+      solver_->setSide(side, sc);
+    }
+    loop_.fluxError = reader.number("flux_error");
+    loop_.pressureUpdates = int(reader.number("pressure_updates"));
+    loop_.residual = reader.number("residual");
+    loop_.massStart = reader.number("mass_start");
+    loop_.previous = {};
+    loop_.half = {};
+    if (reader.hasArray("previous_velocity")) {
+      setVelocityPairs(loop_.previous, box.nx, box.ny, reader.array("previous_velocity", 2));
+    }
+    if (reader.hasArray("half_velocity")) setVelocityPairs(loop_.half, box.nx, box.ny, reader.array("half_velocity", 2));
+    packingReport_.count = std::size_t(reader.number("packing_count"));
+    packingReport_.porosityContact = reader.number("packing_porosity_contact");
+    packingReport_.porosityHydraulic = reader.number("packing_porosity_hydraulic");
+    packingReport_.scale = reader.number("packing_scale");
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw InputError(checkpoint.string(), "--restart", e.what());
+  }
+
+  // The particles: a packed bed from the checkpoint's particle file; a prescribed bed moved on
+  // by its formula; then the solid field as it was (the positions its cells were computed at).
+  if (!config_.dem.deck.empty()) {
+    throw InputError(checkpoint.string(), "--restart",
+                     "continuing a run coupled to LIGGGHTS (dem.deck) is not supported yet; fluid, fixed and "
+                     "prescribed-motion beds are");
+  }
+  if (!solids_) return step;
+  if (!config_.packing.source.empty()) {
+    fileParticles_ = readParticleFile((checkpoint / "particles.csv").string());
+    engine_ = std::make_unique<PrescribedEngine>(fileParticles_, units_.dt(), false);
+  } else if (engine_) {
+    engine_->advance(int(step) * demSubSteps_);
+  }
+  std::vector<lbm::Disk> mapped;
+  {
+    std::ifstream in(checkpoint / "solid_mapped.csv");
+    std::string line;
+    while (std::getline(in, line)) {
+      if (line.empty() || line[0] == '#' || line[0] == 'x') continue;
+      lbm::Disk d;
+      int container = 0;
+      if (std::sscanf(line.c_str(), "%lf,%lf,%lf,%d", &d.x, &d.y, &d.r, &container) != 4) {
+        throw InputError((checkpoint / "solid_mapped.csv").string(), "--restart", fmt::format("unreadable line \"{}\"", line));
+      }
+      d.container = container != 0;
+      mapped.push_back(d);
+    }
+  }
+  gatherParticles();
+  const double dx = config_.domain.dx, rh = config_.particles.hydraulicRadiusRatio;
+  disks_.resize(particles_.size());
+  for (std::size_t k = 0; k < particles_.size(); ++k) {
+    const Particle& q = particles_[k];
+    disks_[k] = {q.x / dx, q.y / dx, rh * q.radius / dx, units_.velocityToLattice(q.vx),
+                 units_.velocityToLattice(q.vy), q.omega * units_.dt()};
+  }
+  if (mapped.size() != disks_.size()) {
+    throw InputError(checkpoint.string(), "--restart",
+                     fmt::format("solid_mapped.csv has {} disks, the bed {}", mapped.size(), disks_.size()));
+  }
+  solids_->restore(mapped, disks_);
+  return step;
 }
 
 }  // namespace lbdem::coupling

@@ -5,6 +5,7 @@
 #include <array>
 #include <filesystem>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,16 @@ struct RunOptions {
   std::filesystem::path outDir;
   bool overwrite = false;  // replace an earlier run's outputs in outDir
   bool quiet = false;      // no progress lines
+  // Continue from the newest complete checkpoint in this folder (a run folder, or one
+  // checkpoint_<step> folder); the outputs go on in outDir.
+  std::filesystem::path restart;
+};
+
+// A run that cannot go on (divergence): the message names the step, the place and the
+// quantity; the last good state has been written. lbdem exits with status 1.
+class RunFailure : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
 };
 
 struct RunResult {
@@ -46,6 +57,23 @@ struct RunResult {
   double inletPressure = 0.0;                       // irrigation: the final inlet pressure [Pa]
   int pressureUpdates = 0;                          // irrigation: pressure inlet adjustments
   std::vector<HydrodynamicLoad> loads;              // on each particle, last step [N/m, N]
+  int signal = 0;                                   // SIGINT or SIGTERM that stopped the run
+  long restartedFrom = -1;                          // the checkpoint's step, or -1
+};
+
+// While alive, SIGINT and SIGTERM only set a flag that the run loop reads after each step.
+class SignalGuard {
+ public:
+  SignalGuard();
+  ~SignalGuard();
+  SignalGuard(const SignalGuard&) = delete;
+  SignalGuard& operator=(const SignalGuard&) = delete;
+  // The signal received on any rank since construction (0 if none). Collective.
+  static int received(MPI_Comm comm);
+
+ private:
+  void (*previousInt_)(int);
+  void (*previousTerm_)(int);
 };
 
 class Simulation {
@@ -100,6 +128,19 @@ class Simulation {
   }
   double characteristicSpeed() const;  // [m/s], for the Mach and Reynolds estimates
   void prepareOutputDir(const RunOptions& options) const;
+  // Checkpoints: OUT/checkpoint_<step>/ with lattice.h5 (populations, the steady check's
+  // fields, side conditions, the run loop's state, the case), particles.csv and
+  // solid_mapped.csv; written under a temporary name and renamed when complete, the two
+  // newest kept.
+  void writeCheckpoint(const std::filesystem::path& outDir) const;
+  // Finds the newest complete checkpoint under `from`; throws InputError when there is none
+  // or it is incomplete, of another format or of another case.
+  std::filesystem::path findCheckpoint(const std::filesystem::path& from) const;
+  // Restores the lattice, the loop state and the particles; returns the checkpoint's step.
+  long restoreCheckpoint(const std::filesystem::path& checkpoint);
+  // NaN, non-positive density or a lattice speed above 0.3 anywhere: a message naming the
+  // step, node, position and quantity (empty when all is well). Collective.
+  std::string divergence(const lbm::MacroscopicFields& m) const;
   void writeSummary(const RunOptions& options, const RunResult& result) const;
 
   CaseConfig config_;
@@ -124,6 +165,14 @@ class Simulation {
   } packingReport_;
   std::unique_ptr<lbm::SolidField> solids_;
   std::vector<lbm::Disk> disks_;
+  // The run loop's state besides the lattice and the particles (what a checkpoint carries).
+  struct LoopState {
+    double fluxError = 0.0;   // irrigation: |outlet flux / target - 1| at the last control
+    int pressureUpdates = 0;  // irrigation: adjustments of the inlet pressure so far
+    double residual = 0.0;    // the steady check's last value
+    double massStart = 0.0;   // total mass at step 0
+    lbm::MacroscopicFields previous, half;  // the steady check's last field; the field one step before a check
+  } loop_;
 };
 
 }  // namespace lbdem::coupling

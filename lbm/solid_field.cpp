@@ -120,22 +120,26 @@ SolidField::SolidField(const Decomposition& decomposition, const Lattice& lattic
   cellOf_.assign(std::size_t(box.nx) * std::size_t(box.ny), -1);
 }
 
-// Collects (node, entry) pairs over each disk's (and periodic image's) bounding box, groups them
-// by node with a counting sort (stable: disk order within a node, no allocation once sizes
-// settle), and caps each cell's total at 1 by scaling its entries by 1 / sum.
-void SolidField::build(const std::vector<Disk>& disks) {
+// The cells of one disk (and of its periodic images) in this block, with their fractions: over
+// each image's bounding box, or over the whole block for a container (the solid outside it).
+void SolidField::computeFootprint(int disk, const Disk& d) {
   const Box& box = decomposition_.local();
   const std::array<bool, 2> periodic = decomposition_.periodic();
   const int gnx = decomposition_.globalNx(), gny = decomposition_.globalNy();
   const int nx = box.nx, ny = box.ny;
-  raw_.clear();
-  cells_.clear();
-  entries_.clear();
-  disks_.assign(disks.begin(), disks.end());
-  ++version_;
-
-  // One disk image centred at (X, Y): its cells in this block, u = V + omega x (x_c - X).
-  auto addImage = [&](int disk, const Disk& d, double X, double Y) {
+  std::vector<Covered>& out = footprints_[std::size_t(disk)];
+  out.clear();
+  if (!(d.r > 0.0) || !std::isfinite(d.r) || !std::isfinite(d.x) || !std::isfinite(d.y)) return;
+  if (d.container) {
+    for (int gy = box.y0; gy < box.y0 + ny; ++gy) {
+      for (int gx = box.x0; gx < box.x0 + nx; ++gx) {
+        const double eps = 1.0 - diskRectangleOverlap(d.x, d.y, d.r, gx, gy, gx + 1.0, gy + 1.0);
+        if (eps > 1e-14) out.push_back({(gx - box.x0) + nx * (gy - box.y0), eps});
+      }
+    }
+    return;
+  }
+  auto addImage = [&](double X, double Y) {
     const double xlo = std::max(std::floor(X - d.r), double(box.x0));
     const double xhi = std::min(std::ceil(X + d.r), double(box.x0 + nx));
     const double ylo = std::max(std::floor(Y - d.r), double(box.y0));
@@ -144,47 +148,67 @@ void SolidField::build(const std::vector<Disk>& disks) {
     for (int gy = int(ylo); gy < int(yhi); ++gy) {
       for (int gx = int(xlo); gx < int(xhi); ++gx) {
         const double eps = diskRectangleOverlap(X, Y, d.r, gx, gy, gx + 1.0, gy + 1.0);
-        if (eps <= 1e-14) continue;
-        const double xc = gx + 0.5, yc = gy + 0.5;
-        const Entry e{disk, eps, d.vx - d.omega * (yc - Y), d.vy + d.omega * (xc - X)};
-        raw_.push_back({(gx - box.x0) + nx * (gy - box.y0), e});
+        if (eps > 1e-14) out.push_back({(gx - box.x0) + nx * (gy - box.y0), eps});
       }
     }
   };
-  // A container: every cell of the block, covered by what lies outside the circle (no images).
-  auto addContainer = [&](int disk, const Disk& d) {
-    for (int gy = box.y0; gy < box.y0 + ny; ++gy) {
-      for (int gx = box.x0; gx < box.x0 + nx; ++gx) {
-        const double eps = 1.0 - diskRectangleOverlap(d.x, d.y, d.r, gx, gy, gx + 1.0, gy + 1.0);
-        if (eps <= 1e-14) continue;
-        const double xc = gx + 0.5, yc = gy + 0.5;
-        const Entry e{disk, eps, d.vx - d.omega * (yc - d.y), d.vy + d.omega * (xc - d.x)};
-        raw_.push_back({(gx - box.x0) + nx * (gy - box.y0), e});
-      }
-    }
-  };
-  for (int i = 0; i < int(disks.size()); ++i) {
-    const Disk& d = disks[i];
-    if (!(d.r > 0.0) || !std::isfinite(d.r) || !std::isfinite(d.x) || !std::isfinite(d.y)) {
-      continue;
-    }
-    if (d.container) {
-      addContainer(i, d);
-      continue;
-    }
-    const double x = wrap(periodic[0], gnx, d.x), y = wrap(periodic[1], gny, d.y);
-    const auto [kx0, kx1] = imageRange(periodic[0], gnx, x, d.r, box.x0, box.x0 + nx);
-    const auto [ky0, ky1] = imageRange(periodic[1], gny, y, d.r, box.y0, box.y0 + ny);
-    for (int ky = ky0; ky <= ky1; ++ky) {
-      for (int kx = kx0; kx <= kx1; ++kx) {
-        addImage(i, d, x + double(kx) * gnx, y + double(ky) * gny);
-      }
-    }
+  const double x = wrap(periodic[0], gnx, d.x), y = wrap(periodic[1], gny, d.y);
+  const auto [kx0, kx1] = imageRange(periodic[0], gnx, x, d.r, box.x0, box.x0 + nx);
+  const auto [ky0, ky1] = imageRange(periodic[1], gny, y, d.r, box.y0, box.y0 + ny);
+  for (int ky = ky0; ky <= ky1; ++ky) {
+    for (int kx = kx0; kx <= kx1; ++kx) addImage(x + double(kx) * gnx, y + double(ky) * gny);
   }
+}
 
-  // Counting sort by node: count, lay the cells out in node (= memory index) order, fill.
+// Recomputes the footprints of the disks that moved by more than the tolerance (all of them
+// when the set of disks changed), lays the cells out again if any did, and sets every entry's
+// solid velocity from the disks' current motion.
+void SolidField::build(const std::vector<Disk>& disks, double tolerance) {
+  const bool sameSet = disks.size() == mapped_.size();
+  bool changed = !sameSet || version_ == 0;
+  footprints_.resize(disks.size());
+  mapped_.resize(disks.size());
+  for (std::size_t i = 0; i < disks.size(); ++i) {
+    const Disk& d = disks[i];
+    const Disk& m = mapped_[i];
+    const bool moved = !sameSet || d.container != m.container || d.r != m.r || !(std::abs(d.x - m.x) <= tolerance) ||
+                       !(std::abs(d.y - m.y) <= tolerance);
+    if (!moved) continue;
+    computeFootprint(int(i), d);
+    mapped_[i] = d;
+    changed = true;
+  }
+  disks_.assign(disks.begin(), disks.end());
+  if (changed) {
+    layOutCells();
+    ++version_;
+  }
+  setSolidVelocities();
+}
+
+void SolidField::restore(const std::vector<Disk>& mapped, const std::vector<Disk>& disks) {
+  if (mapped.size() != disks.size()) throw std::invalid_argument("SolidField::restore: mapped and disks differ in number");
+  footprints_.resize(disks.size());
+  mapped_ = mapped;
+  for (std::size_t i = 0; i < mapped.size(); ++i) computeFootprint(int(i), mapped[i]);
+  disks_ = disks;
+  layOutCells();
+  ++version_;
+  setSolidVelocities();
+}
+
+// Groups the footprints by node with a counting sort (stable: disk order within a node, no
+// allocation once sizes settle), and caps each cell's total at 1 by scaling its entries by
+// 1 / sum.
+void SolidField::layOutCells() {
+  const int nx = decomposition_.local().nx, ny = decomposition_.local().ny;
+  cells_.clear();
   std::fill(cellOf_.begin(), cellOf_.end(), 0);
-  for (const Raw& w : raw_) ++cellOf_[w.node];
+  std::size_t total = 0;
+  for (const auto& footprint : footprints_) {
+    for (const Covered& c : footprint) ++cellOf_[std::size_t(c.node)];
+    total += footprint.size();
+  }
   int first = 0;
   for (int y = 0; y < ny; ++y) {
     for (int x = 0; x < nx; ++x) {
@@ -198,28 +222,51 @@ void SolidField::build(const std::vector<Disk>& disks) {
       c = int(cells_.size()) - 1;
     }
   }
-  entries_.resize(raw_.size());
-  for (const Raw& w : raw_) {
-    Cell& cell = cells_[cellOf_[w.node]];
-    entries_[cell.first + cell.count++] = w.entry;
+  entries_.resize(total);
+  for (std::size_t disk = 0; disk < footprints_.size(); ++disk) {
+    for (const Covered& c : footprints_[disk]) {
+      Cell& cell = cells_[std::size_t(cellOf_[std::size_t(c.node)])];
+      entries_[std::size_t(cell.first + cell.count++)] = {int(disk), c.eps, 0.0, 0.0};
+    }
   }
-
   // Totals; an over-full cell is scaled to exactly 1, the last entry taking the remainder so
   // that its entries, added in order, give exactly 1.
   for (Cell& cell : cells_) {
     Entry* e = entries_.data() + cell.first;
-    double total = 0.0;
-    for (int k = 0; k < cell.count; ++k) total += e[k].eps;
-    if (total > 1.0) {
+    double sum = 0.0;
+    for (int k = 0; k < cell.count; ++k) sum += e[k].eps;
+    if (sum > 1.0) {
       double partial = 0.0;
       for (int k = 0; k + 1 < cell.count; ++k) {
-        e[k].eps /= total;
+        e[k].eps /= sum;
         partial += e[k].eps;
       }
       e[cell.count - 1].eps = std::max(0.0, 1.0 - partial);
-      total = 1.0;
+      sum = 1.0;
     }
-    cell.eps = total;
+    cell.eps = sum;
+  }
+}
+
+// u = V + omega x (x_c - X) at each cell centre, the lever arm through the nearest periodic
+// image of the centre (a container is not repeated).
+void SolidField::setSolidVelocities() {
+  const Box& box = decomposition_.local();
+  const std::array<bool, 2> periodic = decomposition_.periodic();
+  const double px = decomposition_.globalNx(), py = decomposition_.globalNy();
+  for (const Cell& cell : cells_) {
+    const double xc = box.x0 + cell.x + 0.5, yc = box.y0 + cell.y + 0.5;
+    for (int k = cell.first; k < cell.first + cell.count; ++k) {
+      Entry& e = entries_[std::size_t(k)];
+      const Disk& d = disks_[std::size_t(e.disk)];
+      double rx = xc - d.x, ry = yc - d.y;
+      if (!d.container) {
+        if (periodic[0]) rx -= px * std::round(rx / px);
+        if (periodic[1]) ry -= py * std::round(ry / py);
+      }
+      e.ux = d.vx - d.omega * ry;
+      e.uy = d.vy + d.omega * rx;
+    }
   }
 }
 

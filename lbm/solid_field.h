@@ -57,16 +57,23 @@ class SolidField {
   SolidField(const Decomposition& decomposition, const Lattice& lattice);
 
   // Rebuilds the field from the disks (any disk may be given; those that do not touch this
-  // block are skipped cheaply).
-  void build(const std::vector<Disk>& disks);
+  // block are skipped cheaply). Incremental: a disk's covered cells and fractions are computed
+  // again only when it has moved by more than `tolerance` (lattice units) since they last were,
+  // or its radius changed, or the number of disks did; the solid velocities always follow the
+  // disks given. tolerance 0 recomputes every disk that moved at all.
+  void build(const std::vector<Disk>& disks, double tolerance = 0.0);
 
   // Covered cells in increasing memory index.
   const std::vector<Cell>& cells() const { return cells_; }
   const std::vector<Entry>& entries() const { return entries_; }
 
-  // The disks of the last build(), and a counter that build() increments (so that users of
-  // the field know when it changed).
+  // The disks of the last build(), and a counter that build() increments when the cells or
+  // fractions changed (so that users of the field know when to update what they derive).
   const std::vector<Disk>& disks() const { return disks_; }
+  // Where each disk was when its cells were last computed (checkpoints), and a build from
+  // those positions with the current disks' motion: the field as it was.
+  const std::vector<Disk>& mappedDisks() const { return mapped_; }
+  void restore(const std::vector<Disk>& mapped, const std::vector<Disk>& disks);
   long version() const { return version_; }
 
   // Total solid fraction of local node (x, y), 0 where no disk covers it.
@@ -80,14 +87,18 @@ class SolidField {
   std::vector<Cell> cells_;
   std::vector<Entry> entries_;
   std::vector<int> cellOf_;  // per local node: index into cells_, or -1
-  // Scratch reused across builds (no allocation once sizes settle).
-  struct Raw {
+  void computeFootprint(int disk, const Disk& d);
+  void layOutCells();
+  void setSolidVelocities();
+  // What each disk covers in this block, as of the position it had then (mapped_).
+  struct Covered {
     int node;  // x + nx * y
-    Entry entry;
+    double eps;
   };
-  std::vector<Raw> raw_;
+  std::vector<std::vector<Covered>> footprints_;
+  std::vector<Disk> mapped_;
   std::vector<Disk> disks_;  // set by build()
-  long version_ = 0;         // incremented by build()
+  long version_ = 0;         // incremented by build() when the cells changed
 };
 
 }  // namespace lbdem::lbm

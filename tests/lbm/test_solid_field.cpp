@@ -671,3 +671,43 @@ TEST(SolidFieldMpi, RanksTogetherGiveTheSingleRankField) {
     }
   }
 }
+
+// The incremental rebuild: a disk that moved less than the tolerance keeps its cells and
+// fractions (the version does not change) while its solid velocity follows it; one that moved
+// more is mapped again, to exactly what a fresh field gives.
+TEST(SolidField, IncrementalBuildRemapsOnlyDisksThatMoved) {
+  SerialField s({true, false});
+  std::vector<Disk> disks = {{10.3, 14.6, 5.2, 0.01, 0.0, 0.002}, {28.7, 12.1, 4.1, 0.0, -0.01, 0.0}};
+  s.field.build(disks, 1e-3);
+  const long version = s.field.version();
+  const std::vector<double> before = s.field.fractionField();
+
+  disks[0].x += 5e-4;   // under the tolerance
+  disks[0].vx = 0.03;   // and a new velocity
+  s.field.build(disks, 1e-3);
+  EXPECT_EQ(s.field.version(), version);
+  EXPECT_EQ(s.field.fractionField(), before);
+  for (const auto& cell : s.field.cells()) {
+    for (int k = cell.first; k < cell.first + cell.count; ++k) {
+      const auto& e = s.field.entries()[std::size_t(k)];
+      if (e.disk != 0) continue;
+      EXPECT_DOUBLE_EQ(e.ux, 0.03 - 0.002 * (cell.y + 0.5 - disks[0].y));
+      EXPECT_DOUBLE_EQ(e.uy, 0.002 * (cell.x + 0.5 - disks[0].x));
+    }
+  }
+
+  disks[1].y += 0.3;  // beyond it: remapped, the other disk kept
+  s.field.build(disks, 1e-3);
+  EXPECT_GT(s.field.version(), version);
+  SerialField fresh({true, false});
+  std::vector<Disk> mapped = disks;
+  mapped[0].x -= 5e-4;  // where disk 0 was last mapped
+  fresh.field.build(mapped);
+  EXPECT_EQ(s.field.fractionField(), fresh.field.fractionField());
+  // Tolerance 0: any motion remaps.
+  disks[0].x += 1e-9;
+  s.field.build(disks);
+  SerialField exact({true, false});
+  exact.field.build(disks);
+  EXPECT_EQ(s.field.fractionField(), exact.field.fractionField());
+}
