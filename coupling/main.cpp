@@ -1,11 +1,12 @@
 // lbdem: the command-line driver.
-//   lbdem run CASE.toml [--set section.key=value ...] [--out DIR] [--overwrite]
+//   lbdem run CASE.toml [--set section.key=value ...] [--out DIR] [--overwrite] [--restart DIR]
 //   lbdem check CASE.toml [--set ...] [--print]
 //   lbdem sweep SWEEP.toml [--out DIR] [--overwrite] [--jobs N]
 //   lbdem bench [--json FILE] [--threads 1,2] [--quick]
 //   lbdem image-packing IMAGE --pixel-size M [--out FILE] [--threshold L] [--solid-dark] [--method M]
 // Exit status: 0 success, 2 invalid input (the message names file, key and reason),
-// 1 failure during the run.
+// 1 failure during the run (divergence: the last good state is written), 130 / 143 after
+// SIGINT / SIGTERM (the run stopped after its current step and wrote a checkpoint).
 
 #include <cstdio>
 #include <exception>
@@ -56,6 +57,9 @@ int runMain(int argc, char** argv) {
   run->add_option("--out", outDir, "output folder (default: runs/<case name>)");
   run->add_flag("--overwrite", overwrite, "replace an earlier run in the output folder");
   run->add_flag("--quiet", quiet, "no progress lines");
+  std::string restartDir;
+  run->add_option("--restart", restartDir,
+                  "continue from the newest complete checkpoint in this run folder (or this checkpoint_<step> folder)");
 
   CLI::App* check = app.add_subcommand("check", "validate a case and print its derived units");
   check->add_option("case", casePath, "case file (TOML)")->required();
@@ -129,16 +133,24 @@ int runMain(int argc, char** argv) {
       return 0;
     }
     RunOptions options;
-    options.outDir = outDir.empty()
-                         ? std::filesystem::path("runs") / std::filesystem::path(casePath).stem()
-                         : std::filesystem::path(outDir);
+    options.restart = restartDir;
+    std::filesystem::path defaultOut = std::filesystem::path("runs") / std::filesystem::path(casePath).stem();
+    if (!restartDir.empty()) {  // the run folder being continued
+      const std::filesystem::path r(restartDir);
+      defaultOut = std::filesystem::exists(r / "state.json") ? r.parent_path() : r;
+    }
+    options.outDir = outDir.empty() ? defaultOut : std::filesystem::path(outDir);
     options.overwrite = overwrite;
     options.quiet = quiet;
-    simulation.run(options);
-    return 0;
+    const RunResult result = simulation.run(options);
+    // Interrupted by SIGINT or SIGTERM: the checkpoint is written; the shell's convention.
+    return result.signal ? 128 + result.signal : 0;
   } catch (const InputError& e) {
     printError(e.what());
     return 2;
+  } catch (const RunFailure& e) {
+    printError(e.what());
+    return 1;
   }
 }
 

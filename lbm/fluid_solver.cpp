@@ -407,6 +407,30 @@ void FluidSolver::computeMoments(MacroscopicFields& out) {
   }
 }
 
+void FluidSolver::populations(std::vector<double>& f) const {
+  const int nx = lattice_.nx(), ny = lattice_.ny();
+  f.resize(std::size_t(d2q9::Q) * std::size_t(nx) * std::size_t(ny));
+  for (int y = 0; y < ny; ++y) {
+    for (int x = 0; x < nx; ++x) {
+      for (int i = 0; i < d2q9::Q; ++i) f[std::size_t(i + d2q9::Q * (x + nx * y))] = lattice_.f(i, x, y);
+    }
+  }
+}
+
+void FluidSolver::restorePopulations(const std::vector<double>& f, long stepCount) {
+  const int nx = lattice_.nx(), ny = lattice_.ny();
+  if (f.size() != std::size_t(d2q9::Q) * std::size_t(nx) * std::size_t(ny)) {
+    throw std::invalid_argument("restorePopulations: not the size of the block");
+  }
+  for (int y = 0; y < ny; ++y) {
+    for (int x = 0; x < nx; ++x) {
+      for (int i = 0; i < d2q9::Q; ++i) lattice_.f(i, x, y) = f[std::size_t(i + d2q9::Q * (x + nx * y))];
+    }
+  }
+  steps_ = stepCount;
+  haloFresh_ = false;
+}
+
 double FluidSolver::totalMass() const {
   double local = 0.0;
 #pragma GCC unroll 9

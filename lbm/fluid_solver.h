@@ -58,6 +58,11 @@ class FluidSolver {
   // Total mass of the domain (sum of rho over the nodes), reduced over ranks.
   double totalMass() const;
 
+  // The populations of the local block, f[i + Q (x + nx y)] (checkpoints), and their
+  // restoration with the step count they belong to.
+  void populations(std::vector<double>& f) const;
+  void restorePopulations(const std::vector<double>& f, long stepCount);
+
   long stepCount() const { return steps_; }
   const Decomposition& decomposition() const { return decomposition_; }
   const FluidParameters& parameters() const { return parameters_; }

@@ -4,6 +4,7 @@ add_library(lbdem_io
   vtk_series.cpp
   particle_output.cpp
   hdf5_fields.cpp
+  checkpoint.cpp
 )
 target_include_directories(lbdem_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lbdem_io

@@ -45,6 +45,9 @@ class VtkSeries {
   // Collective. Writes one time step; time in seconds.
   void write(long step, double time, const std::vector<CellField>& fields);
   std::filesystem::path pvdPath() const;
+  // A restarted run: keeps the entries of the existing .pvd up to `time` [s], so that the
+  // index goes on listing the steps written before the restart.
+  void resume(double time);
 
  private:
   MPI_Comm comm_;

@@ -9,71 +9,18 @@
 #include <hdf5.h>
 
 #include "field_output.h"
+#include "hdf5_util.h"
 
 namespace lbdem::io {
 
 namespace fs = std::filesystem;
+using detail::agree;
+using detail::check;
+using detail::Handle;
+using detail::scalarAttribute;
+using detail::stringAttribute;
 
 namespace {
-
-// Owns one HDF5 identifier and closes it with the matching H5?close function.
-class Handle {
- public:
-  Handle(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
-  ~Handle() {
-    if (id_ >= 0) close_(id_);
-  }
-  Handle(const Handle&) = delete;
-  Handle& operator=(const Handle&) = delete;
-  hid_t get() const { return id_; }
-  // Closes now (reporting failure), so that errors of H5Fclose are not lost in a destructor.
-  herr_t close() { return id_ >= 0 ? close_(std::exchange(id_, -1)) : 0; }
-
- private:
-  hid_t id_;
-  herr_t (*close_)(hid_t);
-};
-
-// Throws, naming the file, when an HDF5 call returned a negative id or status.
-template <typename T>
-T check(T result, const fs::path& file, const char* what) {
-  if (result < 0) {
-    throw std::runtime_error(fmt::format("Hdf5Fields: {} failed for {}", what, file.string()));
-  }
-  return result;
-}
-
-// Throws on every rank when any rank reports failure (keeps collective calls in step).
-void agree(MPI_Comm comm, const std::string& localError) {
-  int ok = localError.empty() ? 1 : 0;
-  int allOk = 0;
-  MPI_Allreduce(&ok, &allOk, 1, MPI_INT, MPI_LAND, comm);
-  if (!allOk) {
-    throw std::runtime_error(localError.empty() ? "Hdf5Fields: output failed on another rank"
-                                                : localError);
-  }
-}
-
-// Writes a scalar attribute of the given file and memory types on an object.
-void scalarAttribute(hid_t object, const std::string& name, hid_t fileType, hid_t memType,
-                     const void* value, const fs::path& file) {
-  Handle space(check(H5Screate(H5S_SCALAR), file, "H5Screate"), H5Sclose);
-  Handle attr(check(H5Acreate2(object, name.c_str(), fileType, space.get(), H5P_DEFAULT,
-                               H5P_DEFAULT),
-                    file, ("H5Acreate2 " + name).c_str()),
-              H5Aclose);
-  check(H5Awrite(attr.get(), memType, value), file, ("H5Awrite " + name).c_str());
-  check(attr.close(), file, "H5Aclose");
-}
-
-// Writes a fixed-length, null-terminated string attribute on an object.
-void stringAttribute(hid_t object, const std::string& name, const std::string& value,
-                     const fs::path& file) {
-  Handle type(check(H5Tcopy(H5T_C_S1), file, "H5Tcopy"), H5Tclose);
-  check(H5Tset_size(type.get(), value.size() + 1), file, "H5Tset_size");
-  check(H5Tset_strpad(type.get(), H5T_STR_NULLTERM), file, "H5Tset_strpad");
-  scalarAttribute(object, name, type.get(), type.get(), value.c_str(), file);
-}
 
 // Creates one [ny][nx]([components]) dataset and writes this rank's block collectively.
 void writeField(hid_t fileId, const CellField& f, const GridGeometry& grid, const lbm::Box& box,

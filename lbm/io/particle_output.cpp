@@ -93,4 +93,11 @@ void ParticleSeries::write(long step, double time, const std::vector<ParticleRow
   if (!error.empty()) throw std::runtime_error(error);
 }
 
+void ParticleSeries::resume(double time) {
+  entries_.clear();
+  for (const auto& entry : detail::readPvd(pvdPath())) {
+    if (entry.first <= time * (1.0 + 1e-12)) entries_.push_back(entry);
+  }
+}
+
 }  // namespace lbdem::io

@@ -29,6 +29,9 @@ class ParticleSeries {
   ParticleSeries(std::filesystem::path dir, std::string name);
   void write(long step, double time, const std::vector<ParticleRow>& particles);
   std::filesystem::path pvdPath() const;
+  // A restarted run: keeps the entries of the existing .pvd up to `time` [s], so that the
+  // index goes on listing the steps written before the restart.
+  void resume(double time);
 
  private:
   std::filesystem::path dir_;

@@ -3,6 +3,7 @@
 
 #include <cstring>
 #include <fstream>
+#include <optional>
 #include <system_error>
 
 #include <fmt/format.h>
@@ -66,6 +67,30 @@ std::string pvdText(const std::vector<std::pair<double, std::string>>& entries) 
   }
   s += "  </Collection>\n</VTKFile>\n";
   return s;
+}
+
+std::vector<std::pair<double, std::string>> readPvd(const std::filesystem::path& path) {
+  std::vector<std::pair<double, std::string>> entries;
+  std::ifstream in(path);
+  std::string line;
+  auto attribute = [](const std::string& text, const std::string& name) -> std::optional<std::string> {
+    const std::string key = name + "=\"";
+    const auto at = text.find(key);
+    if (at == std::string::npos) return std::nullopt;
+    const auto end = text.find('"', at + key.size());
+    if (end == std::string::npos) return std::nullopt;
+    return text.substr(at + key.size(), end - at - key.size());
+  };
+  while (std::getline(in, line)) {
+    if (line.find("<DataSet") == std::string::npos) continue;
+    const auto time = attribute(line, "timestep"), file = attribute(line, "file");
+    if (!time || !file) continue;
+    try {
+      entries.emplace_back(std::stod(*time), *file);
+    } catch (const std::exception&) {
+    }
+  }
+  return entries;
 }
 
 }  // namespace lbdem::io::detail

@@ -17,5 +17,7 @@ std::string writeTextAtomic(const std::filesystem::path& path, const std::string
 bool littleEndian();
 // The text of the .pvd collection listing (time, file) entries.
 std::string pvdText(const std::vector<std::pair<double, std::string>>& entries);
+// The (time, file) entries of a .pvd written by pvdText (none if the file does not exist).
+std::vector<std::pair<double, std::string>> readPvd(const std::filesystem::path& path);
 
 }  // namespace lbdem::io::detail

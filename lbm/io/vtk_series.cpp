@@ -184,4 +184,11 @@ void VtkSeries::write(long step, double time, const std::vector<CellField>& fiel
   agree(comm_, error);
 }
 
+void VtkSeries::resume(double time) {
+  entries_.clear();
+  for (const auto& entry : detail::readPvd(pvdPath())) {
+    if (entry.first <= time * (1.0 + 1e-12)) entries_.push_back(entry);
+  }
+}
+
 }  // namespace lbdem::io
