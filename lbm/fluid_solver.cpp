@@ -68,24 +68,30 @@ void FluidSolver::setSolids(const SolidField* solids,
 
 void FluidSolver::updateSpans() {
   const long version = solids_ ? solids_->version() : 0;
-  if (version == spansVersion_ && !spans_.empty()) return;
+  if (version == spansVersion_ && !lines_.empty()) return;
   spansVersion_ = version;
-  spans_.clear();
-  rowSpans_.assign(std::size_t(lattice_.ny()) + 1, 0);
+  lines_.clear();
+  rowLines_.assign(std::size_t(lattice_.ny()) + 1, 0);
+  constexpr int kBlock = int(Lattice::kAlignment);
   static const std::vector<SolidField::Cell> none;
   const auto& cells = solids_ ? solids_->cells() : none;
   std::size_t c = 0;
   for (int y = 0; y < lattice_.ny(); ++y) {
-    rowSpans_[y] = spans_.size();
-    std::ptrdiff_t begin = lattice_.index(0, y);
-    const std::ptrdiff_t rowEnd = begin + lattice_.nx();
-    for (; c < cells.size() && cells[c].index < rowEnd; ++c) {
-      if (cells[c].index > begin) spans_.push_back({begin, cells[c].index});
-      begin = cells[c].index + 1;
+    rowLines_[y] = lines_.size();
+    const std::ptrdiff_t rowBegin = lattice_.index(0, y), rowEnd = rowBegin + lattice_.nx();
+    for (std::ptrdiff_t line = rowBegin / kBlock * kBlock; line < rowEnd; line += kBlock) {
+      unsigned mask = 0;
+      for (int l = 0; l < kBlock; ++l) {
+        const std::ptrdiff_t k = line + l;
+        if (k < rowBegin || k >= rowEnd) continue;
+        while (c < cells.size() && cells[c].index < k) ++c;
+        if (c < cells.size() && cells[c].index == k) continue;  // covered
+        mask |= 1u << l;
+      }
+      if (mask) lines_.push_back({line, mask});
     }
-    if (begin < rowEnd) spans_.push_back({begin, rowEnd});
   }
-  rowSpans_[lattice_.ny()] = spans_.size();
+  rowLines_[lattice_.ny()] = lines_.size();
 
   interiorSpans_.clear();
   boundaryCells_.clear();
@@ -189,6 +195,17 @@ inline void streamLine(double* __restrict dst, const double* __restrict src) {
 #endif
 }
 
+// Writes the lanes of `mask` of a tile row to a cache line (the others keep their values).
+inline void maskedLine(double* __restrict dst, const double* __restrict src, unsigned mask) {
+#if defined(__AVX512F__)
+  _mm512_mask_storeu_pd(dst, __mmask8(mask), _mm512_loadu_pd(src));
+#else
+  for (int l = 0; l < kBlock; ++l) {
+    if (mask >> l & 1u) dst[l] = src[l];
+  }
+#endif
+}
+
 // Pull and relax one node: the populations arriving at k, collided in place.
 template <class Collision, bool Forced>
 inline void pullAndRelax(const double* const __restrict* in, std::ptrdiff_t k,
@@ -201,13 +218,12 @@ inline void pullAndRelax(const double* const __restrict* in, std::ptrdiff_t k,
 
 }  // namespace
 
-// Fluid nodes of [begin, end), a cache line (kBlock nodes) at a time: the line's nodes are
-// collided as one SIMD loop into a small tile, then written out, with streaming stores where
-// the whole line belongs to the range and with a masked store at its ends (the lanes outside
-// the range are computed and dropped: covered cells or other ranges own them). No branch
-// depends on the node's content.
+// The fluid nodes of one cache line: the line's nodes collided as one SIMD loop into a small
+// tile, then written out, with streaming stores where every node is fluid and a masked store
+// otherwise (the other lanes are computed and dropped: covered cells or the neighbouring row
+// own them). No branch depends on the node's content.
 template <class Collision, bool Forced>
-void FluidSolver::sweepRange(const Collision& collision, std::ptrdiff_t begin, std::ptrdiff_t end) {
+void FluidSolver::sweepLine(const Collision& collision, std::ptrdiff_t line, unsigned mask) {
   constexpr int Q = d2q9::Q;
   const double fx = parameters_.force[0], fy = parameters_.force[1];
   // Pull: the population arriving at node k along c_i left node k - c_i.
@@ -218,27 +234,20 @@ void FluidSolver::sweepRange(const Collision& collision, std::ptrdiff_t begin, s
     in[i] = lattice_.src(i) - lattice_.offset(i);
     out[i] = lattice_.dst(i);
   }
-  for (std::ptrdiff_t line = begin / kBlock * kBlock; line < end; line += kBlock) {
-    alignas(64) double tile[Q][kBlock];
+  alignas(64) double tile[Q][kBlock];
 #pragma omp simd
-    for (int l = 0; l < kBlock; ++l) {
-      double f[Q];
-      pullAndRelax<Collision, Forced>(in, line + l, collision, fx, fy, f);
+  for (int l = 0; l < kBlock; ++l) {
+    double f[Q];
+    pullAndRelax<Collision, Forced>(in, line + l, collision, fx, fy, f);
 #pragma GCC unroll 9
-      for (int i = 0; i < Q; ++i) tile[i][l] = f[i];
-    }
-    if (line >= begin && line + kBlock <= end) {
+    for (int i = 0; i < Q; ++i) tile[i][l] = f[i];
+  }
+  if (mask == (1u << kBlock) - 1) {
 #pragma GCC unroll 9
-      for (int i = 0; i < Q; ++i) streamLine(out[i] + line, tile[i]);
-    } else {
-      const std::ptrdiff_t lo = std::max(begin - line, std::ptrdiff_t(0));
-      const std::ptrdiff_t hi = std::min(end - line, std::ptrdiff_t(kBlock));
+    for (int i = 0; i < Q; ++i) streamLine(out[i] + line, tile[i]);
+  } else {
 #pragma GCC unroll 9
-      for (int i = 0; i < Q; ++i) {
-#pragma omp simd
-        for (std::ptrdiff_t l = lo; l < hi; ++l) out[i][line + l] = tile[i][l];
-      }
-    }
+    for (int i = 0; i < Q; ++i) maskedLine(out[i] + line, tile[i], mask);
   }
 }
 
@@ -260,8 +269,8 @@ void FluidSolver::sweep(const Collision& collision) {
     loads.assign(diskCount, DiskLoad{});
 #pragma omp for schedule(static) nowait
     for (int y = 0; y < ny; ++y) {
-      for (std::size_t s = rowSpans_[y]; s < rowSpans_[y + 1]; ++s) {
-        sweepRange<Collision, Forced>(collision, spans_[s].begin, spans_[s].end);
+      for (std::size_t l = rowLines_[y]; l < rowLines_[y + 1]; ++l) {
+        sweepLine<Collision, Forced>(collision, lines_[l].start, lines_[l].mask);
       }
       if (!solids_) continue;
       for (std::size_t s = rowInterior_[y]; s < rowInterior_[y + 1]; ++s) {
@@ -412,7 +421,8 @@ void FluidSolver::populations(std::vector<double>& f) const {
   f.resize(std::size_t(d2q9::Q) * std::size_t(nx) * std::size_t(ny));
   for (int y = 0; y < ny; ++y) {
     for (int x = 0; x < nx; ++x) {
-      for (int i = 0; i < d2q9::Q; ++i) f[std::size_t(i + d2q9::Q * (x + nx * y))] = lattice_.f(i, x, y);
+      for (int i = 0; i < d2q9::Q; ++i)
+        f[std::size_t(i + d2q9::Q * (x + nx * y))] = lattice_.f(i, x, y);
     }
   }
 }
@@ -424,7 +434,8 @@ void FluidSolver::restorePopulations(const std::vector<double>& f, long stepCoun
   }
   for (int y = 0; y < ny; ++y) {
     for (int x = 0; x < nx; ++x) {
-      for (int i = 0; i < d2q9::Q; ++i) lattice_.f(i, x, y) = f[std::size_t(i + d2q9::Q * (x + nx * y))];
+      for (int i = 0; i < d2q9::Q; ++i)
+        lattice_.f(i, x, y) = f[std::size_t(i + d2q9::Q * (x + nx * y))];
     }
   }
   steps_ = stepCount;

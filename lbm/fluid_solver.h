@@ -82,7 +82,7 @@ class FluidSolver {
   template <class Collision, bool Forced, SolidOperator Op>
   void sweep(const Collision& collision);
   template <class Collision, bool Forced>
-  void sweepRange(const Collision& collision, std::ptrdiff_t begin, std::ptrdiff_t end);
+  void sweepLine(const Collision& collision, std::ptrdiff_t line, unsigned mask);
   template <class Collision, bool Forced, SolidOperator Op>
   void solidCell(const Collision& collision, const SolidField::Cell& cell,
                  std::vector<DiskLoad>& loads);
@@ -104,11 +104,15 @@ class FluidSolver {
   const SolidField* solids_ = nullptr;
   ImmersedBoundaryParameters ibParameters_;
   long spansVersion_ = -1;
-  struct Span {
-    std::ptrdiff_t begin, end;
+  // The fluid sweep's cache lines (kAlignment nodes from a multiple of kAlignment) that hold
+  // fluid nodes of a row, with a bit per node set where it is one; row y's lines are
+  // [rowLines_[y], rowLines_[y + 1]).
+  struct Line {
+    std::ptrdiff_t start;
+    unsigned mask;
   };
-  std::vector<Span> spans_;
-  std::vector<std::size_t> rowSpans_;  // spans of row y: [rowSpans_[y], rowSpans_[y + 1])
+  std::vector<Line> lines_;
+  std::vector<std::size_t> rowLines_;
   // Runs of cells wholly inside one disk (eps = 1, one entry, so B = 1), which the NT operator
   // updates without the fluid collision, in a vectorised loop: post_i = f_-i - feq_-i(rho, u)
   // + feq_i(rho, u_s). The other covered cells (boundaryCells_, indices into cells()) take the
@@ -120,7 +124,7 @@ class FluidSolver {
   };
   std::vector<InteriorSpan> interiorSpans_;
   std::vector<int> boundaryCells_;
-  std::vector<std::size_t> rowInterior_, rowBoundary_;  // per row, like rowSpans_
+  std::vector<std::size_t> rowInterior_, rowBoundary_;  // per row, like rowLines_
   std::vector<DiskLoad> loads_;
   std::vector<std::vector<DiskLoad>> threadLoads_;  // per OpenMP thread, reused every step
 };
