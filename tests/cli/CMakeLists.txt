@@ -87,3 +87,8 @@ set_tests_properties(cli.restart_ranks PROPERTIES LABELS "cli;mpi" PROCESSORS 2)
 lbdem_cli_test(diverges 1 "the run diverged at step 100 .*density is .*not positive at node .*the last good state \\(step 0"
                $<TARGET_FILE:lbdem> run ${CASES}/cavity.toml --out ${SCRATCH}/diverges --overwrite --quiet
                --set fluid.collision=bgk fluid.nu=1e-9 boundary.top.velocity=[0.029,0.0])
+
+# lbdem bench in its quick form: it runs and writes the JSON it promises (no timing is checked).
+add_test(NAME cli.bench_quick
+         COMMAND bash -c "$<TARGET_FILE:lbdem> bench --quick --threads 1 --json ${SCRATCH}/bench.json && /usr/bin/python3 -c \"import json; j = json.load(open('${SCRATCH}/bench.json')); rows = j['results']; assert j['bandwidth_bytes_per_s'] > 0; assert sorted(set(r['case'] for r in rows)) == ['coupled', 'fluid', 'packed_bed'], rows; assert all(r[k] > 0 for r in rows for k in ('nx', 'ny', 'ranks', 'threads', 'mlups', 'bytes_per_update', 'fraction_of_limit')); bw = {b['threads']: max(b['copy_bytes_per_s'], b['triad_bytes_per_s']) for b in j['bandwidth_by_threads']}; assert all(abs(r['fraction_of_limit'] - r['mlups'] * 1e6 * r['bytes_per_update'] / bw[r['threads']]) < 1e-9 * r['fraction_of_limit'] for r in rows); print('bench.json: %d rows' % len(rows))\"")
+set_tests_properties(cli.bench_quick PROPERTIES LABELS cli ENVIRONMENT "${LBDEM_MPI_ENV}")
