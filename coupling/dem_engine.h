@@ -45,6 +45,15 @@ class DemEngine {
   // Whether every rank holds every particle (a prescribed bed), rather than LIGGGHTS' owned
   // particles and ghost copies.
   virtual bool replicated() const { return false; }
+
+  // Writes the engine's own restart file to `path` for a checkpoint (collective) and returns
+  // true; false, writing nothing, where the engine has no state of its own to save (a
+  // prescribed bed is a formula of the time). The run goes on as if nothing had happened: an
+  // engine that must re-initialise after writing does so before returning.
+  virtual bool writeRestart(const std::string& path) {
+    (void)path;
+    return false;
+  }
 };
 
 }  // namespace lbdem::coupling

@@ -69,6 +69,50 @@ std::string formatValue(double v) {
   return buf;
 }
 
+// The variables lbdem itself sets for every deck (liggghts_inputs/README.md).
+constexpr const char* kRestartingVariable = "restarting";
+constexpr const char* kRestartFileVariable = "restart_file";
+
+// What LIGGGHTS takes as one file-name word in a command: no blanks (word separators), quotes,
+// '#' (comment), '$' (substitution), '&' (continuation), '*' and '%' (write_restart and
+// read_restart replace them by the step and the processor); empty is not a name.
+std::string badFileWord(const std::string& path) {
+  if (path.empty()) return "an empty path";
+  for (char c : path) {
+    if (std::isspace(static_cast<unsigned char>(c)) || std::strchr("'\"#$&*%", c))
+      return std::string("the character '") + c + "' in it, which LIGGGHTS cannot take in a file name";
+  }
+  return "";
+}
+
+// LIGGGHTS 3.8.0's read_restart prints "version 3 8" with printf on stdout, lbdem's own
+// output. While it lives, stdout goes to fd instead (the log on rank 0, /dev/null elsewhere).
+class StdoutTo {
+ public:
+  explicit StdoutTo(int fd) {
+    std::fflush(stdout);
+    if (fd < 0) fd = devNull_ = ::open("/dev/null", O_WRONLY | O_CLOEXEC);
+    if (fd >= 0) saved_ = ::dup(STDOUT_FILENO);
+    if (saved_ >= 0 && ::dup2(fd, STDOUT_FILENO) < 0) {
+      ::close(saved_);
+      saved_ = -1;
+    }
+  }
+  ~StdoutTo() {
+    std::fflush(stdout);
+    if (saved_ >= 0) {
+      ::dup2(saved_, STDOUT_FILENO);
+      ::close(saved_);
+    }
+    if (devNull_ >= 0) ::close(devNull_);
+  }
+  StdoutTo(const StdoutTo&) = delete;
+  StdoutTo& operator=(const StdoutTo&) = delete;
+
+ private:
+  int saved_ = -1, devNull_ = -1;
+};
+
 bool validVariableName(const std::string& name) {
   if (name.empty()) return false;
   for (char c : name)
@@ -250,9 +294,20 @@ LiggghtsEngine::LiggghtsEngine(MPI_Comm comm, const LiggghtsSetup& setup)
         if (!validVariableName(name))
           throw std::invalid_argument("LIGGGHTS variable '" + name +
                                       "': a name is letters, digits and '_'");
+        if (name == kRestartingVariable || name == kRestartFileVariable)
+          throw std::invalid_argument("LIGGGHTS variable '" + name +
+                                      "': lbdem sets it itself (restarting and restart_file "
+                                      "say whether the deck continues from a restart file)");
         if (!std::isfinite(value))
           throw std::invalid_argument("LIGGGHTS variable " + name + " = " +
                                       formatValue(value) + ": not a finite number");
+      }
+      if (!setup.restartFile.empty()) {
+        checkRestartPath(setup.restartFile);
+        std::ifstream restart(setup.restartFile, std::ios::binary);
+        if (!restart || std::filesystem::is_directory(setup.restartFile))
+          throw std::invalid_argument(setup.restartFile +
+                                      ": cannot read the LIGGGHTS restart file");
       }
     } catch (const std::invalid_argument& e) {
       problem = e.what();
@@ -296,7 +351,17 @@ LiggghtsEngine::LiggghtsEngine(MPI_Comm comm, const LiggghtsSetup& setup)
 
     for (const auto& [name, value] : setup.variables)
       lmp_->input->one(("variable " + name + " equal " + formatValue(value)).c_str());
-    lmp_->input->file(setup.deck.c_str());
+    const bool restarting = !setup.restartFile.empty();
+    lmp_->input->one((std::string("variable ") + kRestartingVariable + " equal " +
+                      (restarting ? "1" : "0")).c_str());
+    lmp_->input->one((std::string("variable ") + kRestartFileVariable + " string " +
+                      (restarting ? setup.restartFile : std::string("none"))).c_str());
+    if (restarting) {
+      const StdoutTo quiet(sink_->fd);
+      lmp_->input->file(setup.deck.c_str());
+    } else {
+      lmp_->input->file(setup.deck.c_str());
+    }
 
     // What checkDeck saw in the text, checked again on what LIGGGHTS made of it (the deck
     // may define fixes through if/include).
@@ -460,6 +525,27 @@ void LiggghtsEngine::advance(int steps) {
 }
 
 double LiggghtsEngine::timestep() const { return lmp_->update->dt; }
+
+long long LiggghtsEngine::step() const { return static_cast<long long>(lmp_->update->ntimestep); }
+
+void LiggghtsEngine::checkRestartPath(const std::string& path) {
+  const std::string bad = badFileWord(path);
+  if (!bad.empty()) throw std::invalid_argument(path + ": LIGGGHTS restart file: " + bad);
+}
+
+bool LiggghtsEngine::writeRestart(const std::string& path) {
+  checkRestartPath(path);
+  // write_restart runs lmp->init() and the fixes' pre_exchange (the pair's contact history
+  // goes from the neighbour list into the per-atom arrays that are written), then
+  // exchange/borders: atoms may change rank and order, ghosts are rebuilt, atom->f is stale.
+  sink_->quiet = quietRuns_;
+  lmp_->input->one(("write_restart " + path).c_str());
+  sink_->quiet = false;
+  ++epoch_;
+  // Forces and neighbour lists anew, as a run started from the file does (see the header).
+  setupRun();
+  return true;
+}
 
 void LiggghtsEngine::command(const std::string& line) {
   lmp_->input->one(line.c_str());

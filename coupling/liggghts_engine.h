@@ -9,6 +9,9 @@
 // ends the whole process on an error in a deck): `dimension 2`, and one
 // `fix ID all couple/lb/onetoone` defined before `fix ID all enforce2d` (enforce2d then zeroes
 // the z components after the coupling fix has added its loads). See liggghts_inputs/.
+// To continue from a checkpoint (LiggghtsSetup::restartFile) a deck must also honour
+// `restarting` / `restart_file`: read_restart in place of create_box, no atoms made, no steps
+// run (liggghts_inputs/README.md, "Restarts"); lbdem checks the result, the engine does not.
 //
 // Output and errors: everything LIGGGHTS writes to its screen (the echoed commands, thermo,
 // warnings, errors) goes to setup.logFile, one line at a time as written. Every line that starts
@@ -43,6 +46,13 @@ struct LiggghtsSetup {
   // reads them as ${NAME}. Names: letters, digits and '_'.
   std::vector<std::pair<std::string, double>> variables;
   std::string logFile;  // LIGGGHTS' screen output (rank 0) goes here; the file is replaced
+  // Restart: LIGGGHTS' restart file (write_restart) to continue from, or empty for a fresh
+  // start. lbdem always sets two more variables before the deck: `restarting` (equal: 1 with a
+  // restart file, 0 without) and `restart_file` (string: the path, or "none"). A deck then
+  // reads the file with `read_restart ${restart_file}` instead of creating its box, and makes
+  // no atoms and runs no steps (liggghts_inputs/README.md). The path may not contain blanks,
+  // quotes or any of # $ & * % (LIGGGHTS' parser and its file-name wildcards).
+  std::string restartFile;
   // advance() keeps LIGGGHTS' chatter of every `run` (thermo header, thermo lines, "Loop time")
   // out of the log, which would otherwise grow by a few lines per coupling step. ERROR and
   // WARNING lines always pass. The deck and the first setup run are always logged in full.
@@ -52,10 +62,12 @@ struct LiggghtsSetup {
 class LiggghtsEngine : public DemEngine {
  public:
   // Checks the deck (checkDeck) and the variable names, starts LIGGGHTS on comm (collective),
-  // sets the variables, runs the deck, finds the couple/lb/onetoone fix and runs the setup
-  // (`run 0`), so that particles() is valid at once. Throws std::invalid_argument for a deck
-  // checkDeck refuses or a bad variable name, std::runtime_error when the log cannot be opened
-  // or the deck, once run, is not 2D or has no coupling fix before enforce2d.
+  // sets the variables (restarting and restart_file too), runs the deck, finds the
+  // couple/lb/onetoone fix and runs the setup (`run 0`), so that particles() is valid at once.
+  // Throws std::invalid_argument for a deck checkDeck refuses, a bad variable name, one of the
+  // names lbdem sets itself (restarting, restart_file), or a restart file that cannot be read
+  // or named to LIGGGHTS; std::runtime_error when the log cannot be opened or the deck, once
+  // run, is not 2D or has no coupling fix before enforce2d.
   LiggghtsEngine(MPI_Comm comm, const LiggghtsSetup& setup);
   ~LiggghtsEngine() override;
   LiggghtsEngine(const LiggghtsEngine&) = delete;
@@ -82,6 +94,25 @@ class LiggghtsEngine : public DemEngine {
   // Runs one LIGGGHTS command on every rank (collective), e.g. "set atom 1 vx 0.1". The next
   // advance() starts with a setup run. A LIGGGHTS error in it ends the process (see above).
   void command(const std::string& line);
+
+  // `write_restart PATH` (collective): box, atoms (positions, velocities, angular velocities,
+  // radii, masses as doubles), the contact history of the pair style and of the walls, and the
+  // loads held in the coupling fix (its per-atom arrays, fix property/atom dragforce and
+  // hdtorque, are stored with restart yes). write_restart re-initialises LIGGGHTS and migrates
+  // the atoms, which invalidates the forces of the last step and the neighbour lists, so the
+  // setup run (`run 0`, plus the held loads) follows at once: the forces then are exactly what
+  // a run started from the file computes in its constructor, which is what makes a restarted
+  // run repeat the run that wrote the file. Throws std::invalid_argument for a path LIGGGHTS
+  // cannot take (see LiggghtsSetup::restartFile). Returns true.
+  bool writeRestart(const std::string& path) override;
+
+  // Throws std::invalid_argument "PATH: LIGGGHTS restart file: what is wrong" for a path
+  // LIGGGHTS cannot take as a file name in a command (see LiggghtsSetup::restartFile).
+  static void checkRestartPath(const std::string& path);
+
+  // LIGGGHTS' step counter (update->ntimestep): the deck's own steps plus those of advance();
+  // read_restart restores it.
+  long long step() const;
 
   const std::string& logFile() const { return logFile_; }
 

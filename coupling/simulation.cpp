@@ -569,6 +569,14 @@ void Simulation::prepareOutputDir(const RunOptions& o) const {
   if (!error.empty()) throw InputError(config_.sourceFile, "--out", error);
 }
 
+namespace {
+// Restart helpers, defined with the checkpoints below.
+void restoreSolidField(const fs::path& checkpoint, const std::vector<Particle>& particles, const CaseConfig& config,
+                       const lbm::Units& units, std::vector<lbm::Disk>& disks, lbm::SolidField& solids);
+void checkRestoredDem(const fs::path& checkpoint, const std::vector<Particle>& bed, long long demStep,
+                      const std::string& deck, MPI_Comm comm);
+}  // namespace
+
 RunResult Simulation::run(const RunOptions& options) {
   using Clock = std::chrono::steady_clock;
   const MPI_Comm comm = decomposition_->comm();
@@ -576,9 +584,37 @@ RunResult Simulation::run(const RunOptions& options) {
   const bool restart = !options.restart.empty();
   const fs::path checkpoint = restart ? findCheckpoint(options.restart) : fs::path();
   prepareOutputDir(options);
+  if (!config_.dem.deck.empty()) {
+    // Checkpoints hold LIGGGHTS' restart file, which LIGGGHTS must be able to name.
+    try {
+      LiggghtsEngine::checkRestartPath((options.outDir / "checkpoint_00000000.tmp" / "liggghts.restart").string());
+    } catch (const std::invalid_argument& e) {
+      throw InputError(config_.sourceFile, "--out", fmt::format("{} (the checkpoints of a run coupled to LIGGGHTS "
+                                                                "go there): choose another output folder", e.what()));
+    }
+  }
   long restartStep = -1;
   if (restart) {
     restartStep = restoreCheckpoint(checkpoint);
+    if (!config_.dem.deck.empty()) {
+      // Coupled to LIGGGHTS: the deck runs with restarting = 1 and reads the checkpoint's
+      // liggghts.restart instead of making its bed (liggghts_inputs/README.md); no atoms come
+      // from a particle file or a packing. Then lbdem's copy of the bed, checked against the
+      // checkpoint's, and the solid field as it was.
+      LiggghtsSetup setup = demSetup(config_.dem.deck, options.outDir / "liggghts.log", config_.dem.variables);
+      setup.restartFile = fs::absolute(checkpoint / "liggghts.restart").lexically_normal().string();
+      std::unique_ptr<LiggghtsEngine> engine;
+      try {
+        engine = std::make_unique<LiggghtsEngine>(comm, setup);
+      } catch (const std::invalid_argument& e) {
+        throw InputError(checkpoint.string(), "--restart", e.what());
+      }
+      const long long demStep = engine->step();
+      engine_ = std::move(engine);
+      gatherParticles();
+      checkRestoredDem(checkpoint, particles_, demStep, config_.dem.deck, comm);
+      restoreSolidField(checkpoint, particles_, config_, units_, disks_, *solids_);
+    }
     if (root && !options.quiet) {
       fmt::print("restart: restarted from step {} (t = {:.6g} s) of {}\n", restartStep, restartStep * units_.dt(),
                  checkpoint.string());
@@ -1107,6 +1143,90 @@ std::string broadcast(std::string text, MPI_Comm comm) {
   return text;
 }
 
+// solid_mapped.csv: where each disk was when its cells were last computed (lattice units).
+std::vector<lbm::Disk> readMappedDisks(const fs::path& checkpoint) {
+  std::vector<lbm::Disk> mapped;
+  std::ifstream in(checkpoint / "solid_mapped.csv");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#' || line[0] == 'x') continue;
+    lbm::Disk d;
+    int container = 0;
+    if (std::sscanf(line.c_str(), "%lf,%lf,%lf,%d", &d.x, &d.y, &d.r, &container) != 4) {
+      throw InputError((checkpoint / "solid_mapped.csv").string(), "--restart", fmt::format("unreadable line \"{}\"", line));
+    }
+    d.container = container != 0;
+    mapped.push_back(d);
+  }
+  return mapped;
+}
+
+// The tail of every restart with particles: the disks lbdem puts on the lattice, from the bed
+// as restored (SI, sorted by id), and the solid field as it was at the checkpoint, its cells
+// those computed where solid_mapped.csv says (not where the disks are now).
+void restoreSolidField(const fs::path& checkpoint, const std::vector<Particle>& particles, const CaseConfig& config,
+                       const lbm::Units& units, std::vector<lbm::Disk>& disks, lbm::SolidField& solids) {
+  const std::vector<lbm::Disk> mapped = readMappedDisks(checkpoint);
+  const double dx = config.domain.dx, rh = config.particles.hydraulicRadiusRatio;
+  disks.resize(particles.size());
+  for (std::size_t k = 0; k < particles.size(); ++k) {
+    const Particle& q = particles[k];
+    disks[k] = {q.x / dx, q.y / dx, rh * q.radius / dx, units.velocityToLattice(q.vx),
+                units.velocityToLattice(q.vy), q.omega * units.dt()};
+  }
+  if (mapped.size() != disks.size()) {
+    throw InputError(checkpoint.string(), "--restart",
+                     fmt::format("solid_mapped.csv has {} disks, the bed {}", mapped.size(), disks.size()));
+  }
+  solids.restore(mapped, disks);
+}
+
+// A coupled restart: LIGGGHTS after the deck must be where it was when it wrote the file: at
+// the same DEM step (state.json's dem_step), with the bed of particles.csv (written with 17
+// digits, so equality is exact). Anything else means the deck did not read ${restart_file},
+// or changed the bed after it. Collective; throws InputError.
+void checkRestoredDem(const fs::path& checkpoint, const std::vector<Particle>& bed, long long demStep,
+                      const std::string& deck, MPI_Comm comm) {
+  std::string error;
+  long long saved = -1;
+  if (isRoot(comm)) {
+    try {
+      std::ifstream in(checkpoint / "state.json");
+      saved = nlohmann::json::parse(in).at("dem_step").get<long long>();
+    } catch (const std::exception& e) {
+      error = fmt::format("state.json: no dem_step, LIGGGHTS' step at the checkpoint ({})", e.what());
+    }
+  }
+  error = broadcast(error, comm);
+  if (!error.empty()) throw InputError(checkpoint.string(), "--restart", error);
+  MPI_Bcast(&saved, 1, MPI_LONG_LONG, 0, comm);
+  const std::string hint = fmt::format(
+      "with restarting = 1 the deck ({}) must read the checkpoint's state with `read_restart ${{restart_file}}` "
+      "instead of creating its box and atoms, and then run no DEM steps and change no atom (liggghts_inputs/README.md)",
+      deck);
+  if (demStep != saved) {
+    throw InputError(checkpoint.string(), "--restart",
+                     fmt::format("LIGGGHTS is at DEM step {} after the deck, the checkpoint's LIGGGHTS was at step {}: {}",
+                                 demStep, saved, hint));
+  }
+  std::vector<Particle> kept;
+  if (fs::exists(checkpoint / "particles.csv")) kept = readParticleFile((checkpoint / "particles.csv").string());
+  if (kept.size() != bed.size()) {
+    throw InputError(checkpoint.string(), "--restart",
+                     fmt::format("LIGGGHTS holds {} particles after the deck, particles.csv {}: {}", bed.size(), kept.size(), hint));
+  }
+  for (std::size_t k = 0; k < bed.size(); ++k) {
+    const Particle &a = bed[k], &b = kept[k];
+    if (a.id != b.id || a.x != b.x || a.y != b.y || a.radius != b.radius || a.vx != b.vx || a.vy != b.vy ||
+        a.omega != b.omega) {
+      throw InputError(checkpoint.string(), "--restart", fmt::format(
+          "particle {} after the deck: id {}, centre ({:.17g}, {:.17g}) m, r {:.17g} m, v ({:.17g}, {:.17g}) m/s, "
+          "omega {:.17g} rad/s; particles.csv: id {}, ({:.17g}, {:.17g}), {:.17g}, ({:.17g}, {:.17g}), {:.17g}: {}",
+          k + 1, a.id, a.x, a.y, a.radius, a.vx, a.vy, a.omega, b.id, b.x, b.y, b.radius, b.vx, b.vy, b.omega, hint));
+    }
+  }
+}
+
 }  // namespace
 
 void Simulation::writeCheckpoint(const fs::path& outDir) const {
@@ -1157,6 +1277,12 @@ void Simulation::writeCheckpoint(const fs::path& outDir) const {
   const io::GridGeometry grid{config_.domain.nx, config_.domain.ny, config_.domain.dx};
   io::writeCheckpointFile(comm, tmp / "lattice.h5", grid, decomposition_->local(), c);
 
+  // The DEM's own state: LIGGGHTS writes its restart file (collective; a prescribed bed has
+  // none). It re-initialises LIGGGHTS, which then goes on as a run started from the file
+  // would (LiggghtsEngine::writeRestart).
+  const auto* liggghts = dynamic_cast<const LiggghtsEngine*>(engine_.get());
+  const bool demRestart = engine_ && engine_->writeRestart((tmp / "liggghts.restart").string());
+
   if (root) {
     try {
       if (!particles_.empty()) writeParticleFile((tmp / "particles.csv").string(), particles_);
@@ -1167,12 +1293,17 @@ void Simulation::writeCheckpoint(const fs::path& outDir) const {
         }
         writeAtomically(tmp / "solid_mapped.csv", text);
       }
-      const nlohmann::json state = {{"format", kCheckpointFormat},
+      nlohmann::json state = {{"format", kCheckpointFormat},
                           {"step", step},
                           {"time_s", step * units_.dt()},
                           {"case", config_.sourceFile},
                           {"ranks", decomposition_->size()},
                           {"files", {"lattice.h5", "particles.csv", "solid_mapped.csv"}}};
+      if (demRestart) {
+        state["files"].push_back("liggghts.restart");
+        state["dem_substeps"] = demSubSteps_;
+        if (liggghts) state["dem_step"] = liggghts->step();  // LIGGGHTS' step counter
+      }
       writeAtomically(tmp / "state.json", state.dump(2) + "\n");
       std::error_code ec;
       fs::remove_all(done, ec);
@@ -1304,46 +1435,25 @@ long Simulation::restoreCheckpoint(const fs::path& checkpoint) {
 
   // The particles: a packed bed from the checkpoint's particle file; a prescribed bed moved on
   // by its formula; then the solid field as it was (the positions its cells were computed at).
-  if (!config_.dem.deck.empty()) {
-    throw InputError(checkpoint.string(), "--restart",
-                     "continuing a run coupled to LIGGGHTS (dem.deck) is not supported yet; fluid, fixed and "
-                     "prescribed-motion beds are");
-  }
+  // A run coupled to LIGGGHTS goes on in run(), which starts LIGGGHTS from the checkpoint's
+  // liggghts.restart (its log belongs in the output folder) and then does the same.
   if (!solids_) return step;
+  if (!config_.dem.deck.empty()) {
+    if (!fs::is_regular_file(checkpoint / "liggghts.restart")) {
+      throw InputError(checkpoint.string(), "--restart",
+                       "no liggghts.restart: the checkpoint holds no state of LIGGGHTS (written by an lbdem "
+                       "that did not save it), so a run coupled to LIGGGHTS (dem.deck) cannot continue from it");
+    }
+    return step;
+  }
   if (!config_.packing.source.empty()) {
     fileParticles_ = readParticleFile((checkpoint / "particles.csv").string());
     engine_ = std::make_unique<PrescribedEngine>(fileParticles_, units_.dt(), false);
   } else if (engine_) {
     engine_->advance(int(step) * demSubSteps_);
   }
-  std::vector<lbm::Disk> mapped;
-  {
-    std::ifstream in(checkpoint / "solid_mapped.csv");
-    std::string line;
-    while (std::getline(in, line)) {
-      if (line.empty() || line[0] == '#' || line[0] == 'x') continue;
-      lbm::Disk d;
-      int container = 0;
-      if (std::sscanf(line.c_str(), "%lf,%lf,%lf,%d", &d.x, &d.y, &d.r, &container) != 4) {
-        throw InputError((checkpoint / "solid_mapped.csv").string(), "--restart", fmt::format("unreadable line \"{}\"", line));
-      }
-      d.container = container != 0;
-      mapped.push_back(d);
-    }
-  }
   gatherParticles();
-  const double dx = config_.domain.dx, rh = config_.particles.hydraulicRadiusRatio;
-  disks_.resize(particles_.size());
-  for (std::size_t k = 0; k < particles_.size(); ++k) {
-    const Particle& q = particles_[k];
-    disks_[k] = {q.x / dx, q.y / dx, rh * q.radius / dx, units_.velocityToLattice(q.vx),
-                 units_.velocityToLattice(q.vy), q.omega * units_.dt()};
-  }
-  if (mapped.size() != disks_.size()) {
-    throw InputError(checkpoint.string(), "--restart",
-                     fmt::format("solid_mapped.csv has {} disks, the bed {}", mapped.size(), disks_.size()));
-  }
-  solids_->restore(mapped, disks_);
+  restoreSolidField(checkpoint, particles_, config_, units_, disks_, *solids_);
   return step;
 }
 

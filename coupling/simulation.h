@@ -136,7 +136,8 @@ class Simulation {
   // Finds the newest complete checkpoint under `from`; throws InputError when there is none
   // or it is incomplete, of another format or of another case.
   std::filesystem::path findCheckpoint(const std::filesystem::path& from) const;
-  // Restores the lattice, the loop state and the particles; returns the checkpoint's step.
+  // Restores the lattice, the loop state and (beds without LIGGGHTS) the particles and solid
+  // field; returns the checkpoint's step. A coupled run restarts LIGGGHTS in run().
   long restoreCheckpoint(const std::filesystem::path& checkpoint);
   // NaN, non-positive density or a lattice speed above 0.3 anywhere: a message naming the
   // step, node, position and quantity (empty when all is well). Collective.

@@ -92,3 +92,8 @@ lbdem_cli_test(diverges 1 "the run diverged at step 100 .*density is .*not posit
 add_test(NAME cli.bench_quick
          COMMAND bash -c "$<TARGET_FILE:lbdem> bench --quick --threads 1 --json ${SCRATCH}/bench.json && /usr/bin/python3 -c \"import json; j = json.load(open('${SCRATCH}/bench.json')); rows = j['results']; assert j['bandwidth_bytes_per_s'] > 0; assert sorted(set(r['case'] for r in rows)) == ['coupled', 'fluid', 'packed_bed'], rows; assert all(r[k] > 0 for r in rows for k in ('nx', 'ny', 'ranks', 'threads', 'mlups', 'bytes_per_update', 'fraction_of_limit')); bw = {b['threads']: max(b['copy_bytes_per_s'], b['triad_bytes_per_s']) for b in j['bandwidth_by_threads']}; assert all(abs(r['fraction_of_limit'] - r['mlups'] * 1e6 * r['bytes_per_update'] / bw[r['threads']]) < 1e-9 * r['fraction_of_limit'] for r in rows); print('bench.json: %d rows' % len(rows))\"")
 set_tests_properties(cli.bench_quick PROPERTIES LABELS cli ENVIRONMENT "${LBDEM_MPI_ENV}")
+
+# Checkpoints and restarts of runs coupled to LIGGGHTS (tests/cli/restart_coupled.sh).
+add_test(NAME cli.restart_coupled
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/restart_coupled.sh $<TARGET_FILE:lbdem> ${MPIEXEC_EXECUTABLE} ${CASES} ${SCRATCH})
+set_tests_properties(cli.restart_coupled PROPERTIES LABELS "cli;mpi" ENVIRONMENT "${LBDEM_MPI_ENV}" PROCESSORS 2 TIMEOUT 300)
