@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <set>
 #include <sstream>
 
@@ -52,16 +53,32 @@ std::string typeName(const toml::node& n) {
   }
 }
 
+// A value as the user typed it (near enough), cut to 80 characters.
 std::string show(const toml::node& n) {
   std::ostringstream s;
   if (auto v = n.as_string()) {
     s << '"' << v->get() << '"';
-  } else if (n.is_table()) {
-    s << "{...}";
+  } else if (auto t = n.as_table()) {
+    s << '{';
+    bool first = true;
+    for (auto&& [k, v] : *t) {
+      s << (first ? " " : ", ") << k.str() << " = " << show(v);
+      first = false;
+      if (s.tellp() > 80) break;
+    }
+    s << (first ? "}" : " }");
+  } else if (auto a = n.as_array()) {
+    s << '[';
+    for (std::size_t i = 0; i < a->size() && s.tellp() <= 80; ++i) s << (i ? ", " : "") << show(*a->get(i));
+    s << ']';
+  } else if (auto f = n.as_floating_point()) {
+    s << fmt::format("{}", f->get());  // the shortest form that reads back the same
   } else {
     n.visit([&](auto&& x) { s << x; });
   }
-  return s.str();
+  std::string out = s.str();
+  if (out.size() > 80) out = out.substr(0, 77) + "...";
+  return out;
 }
 
 // Reads the keys of one table, remembering which were asked for, so that whatever is left
@@ -136,8 +153,16 @@ class TableReader {
       const toml::node& e = *a->get(i);
       const bool ok = std::is_integral_v<T> ? e.is_integer() : (e.is_integer() || e.is_floating_point());
       if (!ok) fail(k, fmt::format("expected an array of {} {}, got {}", N, what, show(*n)));
-      out[i] = T(*e.value<double>());
-      if (!std::isfinite(double(out[i]))) fail(k, fmt::format("{} is not finite", show(*n)));
+      if constexpr (std::is_integral_v<T>) {
+        const auto v = e.as_integer()->get();
+        if (v < std::numeric_limits<T>::min() || v > std::numeric_limits<T>::max()) {
+          fail(k, fmt::format("{} is out of range (at most {})", show(*n), std::numeric_limits<T>::max()));
+        }
+        out[i] = T(v);
+      } else {
+        out[i] = T(*e.value<double>());
+        if (!std::isfinite(double(out[i]))) fail(k, fmt::format("{} is not finite", show(*n)));
+      }
     }
     return out;
   }
@@ -146,7 +171,9 @@ class TableReader {
   std::string path(const std::string& k, const char* what) {
     const toml::node* n = node(k);
     if (!n) return {};
-    if (!n->is_string() || n->as_string()->get().empty()) fail(k, fmt::format("expected the path of {}", what));
+    if (!n->is_string() || n->as_string()->get().empty()) {
+      fail(k, fmt::format("expected the path of {} (a non-empty string), got {} {}", what, typeName(*n), show(*n)));
+    }
     std::filesystem::path p = n->as_string()->get();
     if (p.is_relative()) p = std::filesystem::absolute(std::filesystem::path(file_).parent_path() / p);
     return p.lexically_normal().string();
@@ -154,7 +181,7 @@ class TableReader {
 
   TableReader sub(const std::string& k) {
     const toml::node* n = node(k);
-    if (n && !n->is_table()) fail(k, fmt::format("expected a table [{}], got {}", key(k), typeName(*n)));
+    if (n && !n->is_table()) fail(k, fmt::format("expected a table [{}], got {} {}", key(k), typeName(*n), show(*n)));
     return TableReader(n ? n->as_table() : nullptr, key(k), file_);
   }
 
@@ -194,13 +221,16 @@ void applyOverride(toml::table& root, const std::string& text, const std::string
   }
   std::string path = text.substr(0, eq);
   const std::string value = text.substr(eq + 1);
-  path.erase(std::remove_if(path.begin(), path.end(), ::isspace), path.end());
+  path.erase(std::remove_if(path.begin(), path.end(), [](unsigned char ch) { return std::isspace(ch) != 0; }),
+             path.end());
+  if (path.empty()) throw InputError(file, text, "--set expects section.key=value; the key is empty");
   std::vector<std::string> parts;
   std::stringstream ss(path);
   for (std::string p; std::getline(ss, p, '.');) {
     if (p.empty()) throw InputError(file, path, "--set has an empty key component");
     parts.push_back(p);
   }
+  if (path.back() == '.') throw InputError(file, path, "--set has an empty key component");
   toml::table* t = &root;
   for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
     toml::node* n = t->get(parts[i]);
@@ -226,20 +256,21 @@ CaseConfig readCase(const toml::table& root, const std::string& file) {
   CaseConfig c;
   c.sourceFile = file;
   TableReader top(&root, "", file);
+  lbm::Units units;
 
   {
     TableReader t = top.sub("domain");
     auto need = [&](const char* k) {
       auto v = t.number(k);
       if (!v) t.fail(k, "is required (in metres)");
-      if (!(*v > 0.0)) t.fail(k, fmt::format("{} must be positive", *v));
+      if (!(*v > 0.0)) t.fail(k, fmt::format("{} must be positive (in metres)", *v));
       return *v;
     };
     c.domain.dx = need("dx");
     c.domain.width = need("width");
     c.domain.height = need("height");
     c.domain.depth = t.number("depth", 1.0);
-    if (!(c.domain.depth > 0.0)) t.fail("depth", "must be positive");
+    if (!(c.domain.depth > 0.0)) t.fail("depth", fmt::format("{} must be positive (in metres)", c.domain.depth));
     auto nodes = [&](const char* k, double length) {
       const double n = length / c.domain.dx;
       const double r = std::round(n);
@@ -252,7 +283,9 @@ CaseConfig readCase(const toml::table& root, const std::string& file) {
     };
     c.domain.nx = nodes("width", c.domain.width);
     c.domain.ny = nodes("height", c.domain.height);
-    if (double(c.domain.nx) * c.domain.ny > 2e9) t.fail("width", "the lattice exceeds 2e9 nodes");
+    if (double(c.domain.nx) * c.domain.ny > 2e9) {
+      t.fail("width", fmt::format("{} x {} nodes: the lattice exceeds 2e9 nodes", c.domain.nx, c.domain.ny));
+    }
     t.finish();
   }
   {
@@ -268,7 +301,7 @@ CaseConfig readCase(const toml::table& root, const std::string& file) {
     c.fluid.initialVelocity = t.array<2, double>("initial_velocity").value_or(c.fluid.initialVelocity);
     t.finish();
     try {
-      lbm::Units::fromInput({c.domain.dx, c.fluid.rho, c.fluid.nu, c.fluid.dt, c.fluid.tau});
+      units = lbm::Units::fromInput({c.domain.dx, c.fluid.rho, c.fluid.nu, c.fluid.dt, c.fluid.tau});
     } catch (const lbm::UnitsError& e) {
       throw InputError(file, "", e.what());
     }
@@ -298,7 +331,8 @@ CaseConfig readCase(const toml::table& root, const std::string& file) {
       side.profile = profile.value_or("uniform");
       const bool vertical = s < 2;  // left, right
       if (side.type == "wall" && side.velocity[vertical ? 0 : 1] != 0.0) {
-        t.fail("velocity", "a wall moves along itself only: its normal velocity component must be 0");
+        t.fail("velocity", fmt::format("[{}, {}]: a wall moves along itself only: its normal velocity component "
+                                       "({}) must be 0", side.velocity[0], side.velocity[1], vertical ? "x" : "y"));
       }
       t.finish();
     }
@@ -359,12 +393,24 @@ CaseConfig readCase(const toml::table& root, const std::string& file) {
     if (pk.source == "liggghts" && pk.deck.empty()) t.fail("deck", "a LIGGGHTS packing needs the pour deck");
     if (pk.source == "file" && pk.file.empty()) t.fail("file", "a file packing needs the particle file");
     if (pk.source == "image" && pk.image.empty()) t.fail("image", "an image packing needs the image");
-    if (pk.source == "image" && !(pk.pixelSize > 0.0)) t.fail("pixel_size", "an image packing needs the pixel size in metres");
+    if (pk.source == "image") {
+      // Whether it reads as an image is seen when the packing is made (image_packing.h).
+      std::error_code ec;
+      const auto status = std::filesystem::status(pk.image, ec);
+      if (!std::filesystem::exists(status)) {
+        t.fail("image", fmt::format("{}: no such file (the image of the section: PNG, TIFF or PGM)", pk.image));
+      }
+      if (std::filesystem::is_directory(status)) t.fail("image", fmt::format("{}: a directory, not an image", pk.image));
+    }
+    if (pk.source == "image" && !(pk.pixelSize > 0.0)) {
+      t.fail("pixel_size", pk.pixelSize == 0.0 ? std::string("an image packing needs the pixel size (positive, in metres)")
+                                               : fmt::format("{} must be positive (in metres)", pk.pixelSize));
+    }
     if (pk.threshold && !(*pk.threshold >= 0.0 && *pk.threshold <= 1.0)) t.fail("threshold", fmt::format("{} must lie in [0, 1]", *pk.threshold));
     if (pk.targetPorosity && !(*pk.targetPorosity > 0.0 && *pk.targetPorosity < 1.0)) {
       t.fail("target_porosity", fmt::format("{} must lie in (0, 1) (a fraction, e.g. 0.35)", *pk.targetPorosity));
     }
-    if (!(pk.relaxTime >= 0.0)) t.fail("relax_time", "must be >= 0 (s)");
+    if (!(pk.relaxTime >= 0.0)) t.fail("relax_time", fmt::format("{} must be >= 0 (seconds)", pk.relaxTime));
     if (!pk.source.empty() && !c.particles.file.empty()) {
       throw InputError(file, "particles.file", "the bed comes from [packing]; leave particles.file out");
     }
@@ -406,19 +452,25 @@ CaseConfig readCase(const toml::table& root, const std::string& file) {
   {
     TableReader t = top.sub("run");
     c.run.endTime = t.number("end_time");
-    if (c.run.endTime && !(*c.run.endTime > 0.0)) t.fail("end_time", "must be positive (seconds)");
+    if (c.run.endTime && !(*c.run.endTime > 0.0)) t.fail("end_time", fmt::format("{} must be positive (seconds)", *c.run.endTime));
     c.run.maxSteps = t.integer("max_steps").value_or(c.run.maxSteps);
     if (c.run.maxSteps <= 0) t.fail("max_steps", fmt::format("{} must be positive", c.run.maxSteps));
     c.run.steadyTolerance = t.number("steady_tolerance", c.run.steadyTolerance);
-    if (!(c.run.steadyTolerance >= 0.0)) t.fail("steady_tolerance", "must be >= 0 (0 disables the steady-state stop)");
+    if (!(c.run.steadyTolerance >= 0.0)) {
+      t.fail("steady_tolerance", fmt::format("{} must be >= 0 (0 disables the steady-state stop)", c.run.steadyTolerance));
+    }
     c.run.steadyWindow = t.number("steady_window");
-    if (c.run.steadyWindow && !(*c.run.steadyWindow > 0.0)) t.fail("steady_window", "must be positive (seconds)");
+    if (c.run.steadyWindow && !(*c.run.steadyWindow > 0.0)) {
+      t.fail("steady_window", fmt::format("{} must be positive (seconds)", *c.run.steadyWindow));
+    }
     c.run.checkpointInterval = t.number("checkpoint_interval");
     if (c.run.checkpointInterval && !(*c.run.checkpointInterval > 0.0)) {
       t.fail("checkpoint_interval", fmt::format("{} must be positive (simulated seconds)", *c.run.checkpointInterval));
     }
     c.run.progressInterval = t.number("progress_interval", c.run.progressInterval);
-    if (!(c.run.progressInterval > 0.0)) t.fail("progress_interval", "must be positive (wall-clock seconds)");
+    if (!(c.run.progressInterval > 0.0)) {
+      t.fail("progress_interval", fmt::format("{} must be positive (wall-clock seconds)", c.run.progressInterval));
+    }
     t.finish();
   }
   {
@@ -426,18 +478,36 @@ CaseConfig readCase(const toml::table& root, const std::string& file) {
     c.irrigation.rate = t.number("rate");
     if (c.irrigation.rate && !(*c.irrigation.rate > 0.0)) t.fail("rate", fmt::format("{} mL/s must be positive", *c.irrigation.rate));
     c.irrigation.columnDiameter = t.number("column_diameter", c.irrigation.columnDiameter);
-    if (!(c.irrigation.columnDiameter > 0.0)) t.fail("column_diameter", "must be positive (m)");
+    if (!(c.irrigation.columnDiameter > 0.0)) {
+      t.fail("column_diameter", fmt::format("{} must be positive (in metres)", c.irrigation.columnDiameter));
+    }
     c.irrigation.mapping = t.choice("mapping", {"superficial", "slab"}).value_or(c.irrigation.mapping);
     c.irrigation.inlet = t.choice("inlet", {"pressure", "velocity"}).value_or(c.irrigation.inlet);
     c.irrigation.side = t.choice("side", sideKeys).value_or(c.irrigation.side);
     c.irrigation.tolerance = t.number("tolerance", c.irrigation.tolerance);
-    if (!(c.irrigation.tolerance > 0.0 && c.irrigation.tolerance < 0.5)) t.fail("tolerance", "must lie in (0, 0.5)");
+    if (!(c.irrigation.tolerance > 0.0 && c.irrigation.tolerance < 0.5)) {
+      t.fail("tolerance", fmt::format("{} must lie in (0, 0.5) (a relative flux error)", c.irrigation.tolerance));
+    }
     c.irrigation.controlInterval = t.number("control_interval");
-    if (c.irrigation.controlInterval && !(*c.irrigation.controlInterval > 0.0)) t.fail("control_interval", "must be positive (s)");
+    if (c.irrigation.controlInterval && !(*c.irrigation.controlInterval > 0.0)) {
+      t.fail("control_interval", fmt::format("{} must be positive (seconds)", *c.irrigation.controlInterval));
+    }
     t.finish();
     if (c.irrigation.rate) {
       // The inlet and the outlet (the opposite side) are set by the irrigation.
       const int in = int(std::find(sideKeys.begin(), sideKeys.end(), c.irrigation.side) - sideKeys.begin());
+      // The mean inflow speed (as Simulation::setUpIrrigation maps the rate) in lattice units.
+      const double q = *c.irrigation.rate * 1e-6;  // m^3/s
+      const double across = in < 2 ? c.domain.height : c.domain.width;
+      const double speed = c.irrigation.mapping == "superficial"
+                               ? q / (M_PI * c.irrigation.columnDiameter * c.irrigation.columnDiameter / 4.0)
+                               : q / (across * c.domain.depth);
+      const double lu = units.velocityToLattice(speed);
+      if (!(lu <= 0.3)) {
+        t.fail("rate", fmt::format("{} mL/s is a mean inflow of {:.3g} m/s ({} mapping), {:.3g} in lattice units, "
+                                   "above the 0.3 the scheme tolerates; lower the rate, or reduce fluid.dt (or tau) "
+                                   "or domain.dx", *c.irrigation.rate, speed, c.irrigation.mapping, lu));
+      }
       const int out = in ^ 1;
       for (int sIdx : {in, out}) {
         if (c.sides[sIdx].type == "periodic") {
@@ -455,7 +525,10 @@ CaseConfig readCase(const toml::table& root, const std::string& file) {
   {
     TableReader t = top.sub("output");
     c.output.interval = t.number("interval");
-    if (c.output.interval && !(*c.output.interval > 0.0)) t.fail("interval", "must be positive (seconds)");
+    if (c.output.interval && !(*c.output.interval > 0.0)) {
+      t.fail("interval", fmt::format("{} must be positive (simulated seconds; leave it out for the final fields only)",
+                                     *c.output.interval));
+    }
     c.output.vtk = t.boolean("vtk").value_or(c.output.vtk);
     c.output.hdf5 = t.boolean("hdf5").value_or(c.output.hdf5);
     t.finish();
@@ -464,7 +537,8 @@ CaseConfig readCase(const toml::table& root, const std::string& file) {
     TableReader t = top.sub("parallel");
     c.parallel.grid = t.array<2, int>("grid").value_or(c.parallel.grid);
     if (c.parallel.grid[0] < 0 || c.parallel.grid[1] < 0 || (c.parallel.grid[0] == 0) != (c.parallel.grid[1] == 0)) {
-      t.fail("grid", "expected [px, py] with px, py >= 1, or [0, 0] for automatic");
+      t.fail("grid", fmt::format("[{}, {}]: expected [px, py] with px, py >= 1, or [0, 0] for automatic",
+                                 c.parallel.grid[0], c.parallel.grid[1]));
     }
     const long threads = t.integer("threads").value_or(c.parallel.threads);
     if (threads < 0 || threads > 4096) {
@@ -487,13 +561,23 @@ CaseConfig parseCase(const std::string& text, const std::string& name,
     root = toml::parse(text, name);
   } catch (const toml::parse_error& e) {
     const auto& where = e.source().begin;
-    throw InputError(name, "", fmt::format("line {}, column {}: {}", where.line, where.column, e.description()));
+    // The line as typed, for the message.
+    std::string line;
+    std::istringstream lines(text);
+    for (std::size_t n = 0; n < where.line && std::getline(lines, line);) ++n;
+    line.erase(std::remove_if(line.begin(), line.end(), [](unsigned char ch) { return ch < 0x20 || ch == 0x7f; }),
+               line.end());
+    if (line.size() > 80) line = line.substr(0, 77) + "...";
+    throw InputError(name, "", fmt::format("line {}, column {}: {} (the line reads \"{}\")", where.line, where.column,
+                                           e.description(), line));
   }
   for (const auto& o : overrides) applyOverride(root, o, name);
   return readCase(root, name);
 }
 
 CaseConfig loadCase(const std::string& path, const std::vector<std::string>& overrides) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw InputError(path, "", "cannot open the case file: it is a directory");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "", "cannot open the case file (does it exist and is it readable?)");
   std::stringstream buffer;

@@ -37,10 +37,13 @@
 
 #include <algorithm>
 #include <array>
+#include <climits>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 #include <numeric>
+#include <sstream>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -71,15 +74,26 @@ struct EdgePoint {
   throw InputError(file, key, message);
 }
 
-// Grey image in [0, 1] of the full scale (CV_32F).
-cv::Mat readGrey(const std::string& path) {
+// The bytes of an image file.
+std::string readImageFile(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) refuse(path, "image", "cannot be read: no such file");
   if (std::filesystem::is_directory(path, ec)) refuse(path, "image", "cannot be read: it is a directory");
-  if (std::filesystem::file_size(path, ec) == 0 && !ec) refuse(path, "image", "cannot be read: the file is empty");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) refuse(path, "image", "cannot be read: the file cannot be opened (is it readable?)");
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  return bytes.str();
+}
+
+// Grey image in [0, 1] of the full scale (CV_32F), decoded from the bytes of the file `path`.
+cv::Mat decodeGrey(const std::string& bytes, const std::string& path) {
+  if (bytes.empty()) refuse(path, "image", "cannot be read: the file is empty");
   cv::Mat img;
   try {
-    img = cv::imread(path, cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR);
+    const cv::Mat buffer(1, static_cast<int>(std::min<std::size_t>(bytes.size(), INT_MAX)), CV_8U,
+                         const_cast<char*>(bytes.data()));
+    img = cv::imdecode(buffer, cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR);
   } catch (const cv::Exception& e) {
     refuse(path, "image", fmt::format("cannot be read as an image: {}", e.what()));
   }
@@ -100,6 +114,7 @@ cv::Mat readGrey(const std::string& path) {
     case CV_16U: scale = 1.0 / 65535; break;
     case CV_32F:
     case CV_64F: {
+      if (!cv::checkRange(img)) refuse(path, "image", "a floating-point image with NaN or infinite grey levels");
       double lo = 0, hi = 0;
       cv::minMaxLoc(img, &lo, &hi);
       if (!(lo >= 0 && hi <= 1)) {
@@ -474,9 +489,8 @@ std::vector<Disk> houghCandidates(const cv::Mat& s, double lo, double hi, const 
 
 std::string show(double v) { return fmt::format("{:.6g}", v); }
 
-}  // namespace
-
-ImagePacking packingFromImage(const ImagePackingOptions& o) {
+// Refuses bad options before the image is read.
+void checkOptions(const ImagePackingOptions& o) {
   const std::string& file = o.image;
   if (!(o.pixelSize > 0) || !std::isfinite(o.pixelSize))
     refuse(file, "pixel_size", fmt::format("the pixel size must be > 0 [m], got {}", show(o.pixelSize)));
@@ -487,8 +501,19 @@ ImagePacking packingFromImage(const ImagePackingOptions& o) {
     refuse(file, "min_radius", fmt::format("the minimum radius must be >= 0 [m], got {}", show(o.minRadius)));
   if (o.method != "distance" && o.method != "hough")
     refuse(file, "method", fmt::format("\"{}\" is not a method: \"distance\" or \"hough\"", o.method));
+}
 
-  const cv::Mat grey = readGrey(file);
+}  // namespace
+
+ImagePacking packingFromImage(const ImagePackingOptions& o) {
+  checkOptions(o);
+  return packingFromImageData(readImageFile(o.image), o);
+}
+
+ImagePacking packingFromImageData(const std::string& bytes, const ImagePackingOptions& o) {
+  checkOptions(o);
+  const std::string& file = o.image;
+  const cv::Mat grey = decodeGrey(bytes, file);
   ImagePacking out;
   out.width = grey.cols;
   out.height = grey.rows;
@@ -549,6 +574,11 @@ ImagePacking packingFromImage(const ImagePackingOptions& o) {
     disks = refine(disks, boundaryPoints(s, level, twoLevel), out.width, out.height);
     for (auto& d : disks) d.score = d.r;
     disks = suppress(disks, minRadius, out.width, out.height);
+    // A disk cut by the image's edge may be fitted with its centre just outside: less than half
+    // of it is in the section, and a centre outside would lie outside the domain. Dropped.
+    disks.erase(std::remove_if(disks.begin(), disks.end(), [&](const Disk& d) {
+                  return !(d.u >= 0 && d.u <= out.width && d.v >= 0 && d.v <= out.height);
+                }), disks.end());
   }
   if (disks.empty())
     refuse(file, "image", fmt::format("no disks found (method \"{}\", smallest radius {} px)", o.method,

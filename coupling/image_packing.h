@@ -31,7 +31,8 @@ struct ImagePackingOptions {
 };
 
 struct ImagePacking {
-  std::vector<Particle> particles;  // SI, ids 1..N, at rest, largest first
+  std::vector<Particle> particles;  // SI, ids 1..N, at rest, largest first; centres in the image
+                                    // (a disk fitted with its centre outside is dropped)
   double threshold = 0;             // the grey level used, in [0, 1] of the full scale
   double solidFraction = 0;         // solid pixels / all pixels of the binarised image
   int width = 0, height = 0;        // [pixels]
@@ -41,6 +42,9 @@ struct ImagePacking {
 // threshold, minimum radius, method), a file that cannot be read, an empty image, an image that
 // is empty after thresholding (no solid, or all solid), no disks found.
 ImagePacking packingFromImage(const ImagePackingOptions& options);
+// The same from the bytes of an image file (decoded in memory; tests, fuzzing): options.image
+// only names the image in messages. packingFromImage reads the file and calls this.
+ImagePacking packingFromImageData(const std::string& bytes, const ImagePackingOptions& options);
 
 // Renders disks (SI, the convention above) into a grey image width x height: solid 255 (0 if
 // solidIsDark), background the other. antialias: a boundary pixel gets the grey level of its

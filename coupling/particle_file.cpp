@@ -34,8 +34,19 @@ std::vector<std::string> split(const std::string& line) {
 }  // namespace
 
 std::vector<Particle> readParticleFile(const std::string& path) {
-  std::ifstream in(path);
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw InputError(path, "", "cannot open the particle file: it is a directory");
+  }
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "", "cannot open the particle file (does it exist and is it readable?)");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return parseParticleFile(buffer.str(), path);
+}
+
+std::vector<Particle> parseParticleFile(const std::string& text, const std::string& path) {
+  std::istringstream in(text);
   const std::vector<std::string> required = {"id", "x", "y", "r"};
   const std::vector<std::string> optional = {"vx", "vy", "omega"};
   std::vector<int> column;  // for each of id, x, y, r, vx, vy, omega: its column, or -1
@@ -65,7 +76,11 @@ std::vector<Particle> readParticleFile(const std::string& path) {
         auto it = std::find(cells.begin(), cells.end(), name);
         column.push_back(it == cells.end() ? -1 : int(it - cells.begin()));
       }
-      for (const auto& c : cells) {
+      for (std::size_t i = 0; i < cells.size(); ++i) {
+        const std::string& c = cells[i];
+        if (std::find(cells.begin(), cells.begin() + i, c) != cells.begin() + i) {
+          throw InputError(path, where, fmt::format("column \"{}\" appears twice in \"{}\"", c, t));
+        }
         if (std::find(required.begin(), required.end(), c) == required.end() &&
             std::find(optional.begin(), optional.end(), c) == optional.end()) {
           throw InputError(path, where, fmt::format("unknown column \"{}\" (allowed: id, x, y, r, vx, vy, omega)", c));

@@ -14,6 +14,9 @@ namespace lbdem::coupling {
 
 // Throws InputError naming the file, the line and what is wrong.
 std::vector<Particle> readParticleFile(const std::string& path);
+// The same from the text of a particle file (tests, fuzzing); `name` stands for the file in
+// messages. readParticleFile reads the file and calls this.
+std::vector<Particle> parseParticleFile(const std::string& text, const std::string& name);
 void writeParticleFile(const std::string& path, const std::vector<Particle>& particles);
 
 }  // namespace lbdem::coupling
