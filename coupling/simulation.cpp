@@ -286,6 +286,18 @@ void Simulation::setUpParticles() {
   };
   if (packing && config_.packing.source == "liggghts") checkDeck(config_.packing.deck, "packing.deck");
   if (packing && config_.packing.source == "file") checkParticles(readParticleFile(config_.packing.file), config_.packing.file);
+  if (packing && config_.packing.source == "image") {
+    // Identify the disks now, so that `lbdem check` refuses an unreadable or empty image too.
+    ImagePackingOptions o;
+    o.image = config_.packing.image;
+    o.pixelSize = config_.packing.pixelSize;
+    o.threshold = config_.packing.threshold;
+    o.solidIsDark = config_.packing.solidIsDark;
+    o.method = config_.packing.method;
+    if (packingFromImage(o).particles.empty()) {
+      throw InputError(config_.sourceFile, "packing.image", fmt::format("{}: no particle found in the image", o.image));
+    }
+  }
   if (!config_.particles.file.empty()) {
     fileParticles_ = readParticleFile(config_.particles.file);
     checkParticles(fileParticles_, config_.particles.file);

@@ -30,7 +30,7 @@ void requireTau(double tau) {
 double Units::nuLattice() const { return d2q9::cs2 * (tau_ - 0.5); }
 
 Units Units::fromInput(const UnitsInput& in) {
-  requirePositive("lattice.dx", in.dx);
+  requirePositive("domain.dx", in.dx);
   requirePositive("fluid.rho", in.rho);
   const int given = int(in.nu.has_value()) + int(in.dt.has_value()) + int(in.tau.has_value());
   if (given < 2) {
@@ -55,7 +55,7 @@ Units Units::fromInput(const UnitsInput& in) {
     if (std::abs(tauImplied - *in.tau) > 1e-6 * *in.tau) {
       throw UnitsError(fmt::format(
           "fluid.nu = {:g} m^2/s, fluid.dt = {:g} s and fluid.tau = {:g} conflict at "
-          "lattice.dx = {:g} m (nu = (tau - 1/2) dx^2 / (3 dt)): nu and dt imply tau = {:.6g}; "
+          "domain.dx = {:g} m (nu = (tau - 1/2) dx^2 / (3 dt)): nu and dt imply tau = {:.6g}; "
           "nu and tau imply dt = {:.6g} s; dt and tau imply nu = {:.6g} m^2/s. Give only two "
           "of them.",
           *in.nu, *in.dt, *in.tau, in.dx, tauImplied, dtFrom(*in.nu, *in.tau),
