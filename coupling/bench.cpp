@@ -12,13 +12,14 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
-#include <new>
 #include <string>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "cache_lines.h"
 #include "case_config.h"
+#include "mpi_text.h"
 #include "decomposition.h"
 #include "fluid_solver.h"
 #include "particle_file.h"
@@ -36,12 +37,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 namespace fs = std::filesystem;
 
-bool isRoot(MPI_Comm comm) {
-  int r = 0;
-  MPI_Comm_rank(comm, &r);
-  return r == 0;
-}
-
 // Wall time of fn() on the slowest rank, all ranks starting together.
 template <class Fn>
 double timed(MPI_Comm comm, Fn&& fn) {
@@ -53,12 +48,13 @@ double timed(MPI_Comm comm, Fn&& fn) {
   return seconds;
 }
 
-// Peak resident set of this process [bytes] since the last resetPeakRss().
-double peakRss() {
+// A size line of /proc/self/status ("VmHWM:" the peak resident set since the last
+// resetPeakRss(), "VmRSS:" the current one) [bytes].
+double statusBytes(const std::string& field) {
   std::ifstream status("/proc/self/status");
   std::string key;
   while (status >> key) {
-    if (key == "VmHWM:") {
+    if (key == field) {
       double kib = 0;
       status >> kib;
       return kib * 1024.0;
@@ -67,44 +63,10 @@ double peakRss() {
   }
   return 0.0;
 }
-double currentRss() {
-  std::ifstream status("/proc/self/status");
-  std::string key;
-  while (status >> key) {
-    if (key == "VmRSS:") {
-      double kib = 0;
-      status >> kib;
-      return kib * 1024.0;
-    }
-    status.ignore(1 << 20, '\n');
-  }
-  return 0.0;
-}
+double peakRss() { return statusBytes("VmHWM:"); }
+double currentRss() { return statusBytes("VmRSS:"); }
 // Linux: writing 5 to clear_refs resets VmHWM to the current RSS.
 void resetPeakRss() { std::ofstream("/proc/self/clear_refs") << "5"; }
-
-struct AlignedArray {
-  struct Free {
-    void operator()(double* p) const { std::free(p); }
-  };
-  explicit AlignedArray(std::size_t n) : size(n) {
-    data.reset(static_cast<double*>(std::aligned_alloc(64, n * sizeof(double))));
-    if (!data) throw std::bad_alloc();
-  }
-  std::unique_ptr<double[], Free> data;
-  std::size_t size;
-};
-
-inline void stream8(double* dst, const double* src) {
-#if defined(__AVX512F__)
-  _mm512_stream_pd(dst, _mm512_loadu_pd(src));
-#elif defined(__AVX__)
-  _mm256_stream_pd(dst, _mm256_loadu_pd(src));
-  _mm256_stream_pd(dst + 4, _mm256_loadu_pd(src + 4));
-#else
-  for (int l = 0; l < 8; l += 2) _mm_stream_pd(dst + l, _mm_loadu_pd(src + l));
-#endif
-}
 
 struct Bandwidth {
   int threads = 1;
@@ -116,14 +78,13 @@ struct Bandwidth {
 // `n` doubles per rank (every rank at once: the figure is the machine's, for this many ranks).
 Bandwidth measureBandwidth(MPI_Comm comm, int threads, std::size_t n) {
   omp_set_num_threads(threads);
-  AlignedArray a(n), b(n), c(n);
+  lbm::AlignedDoubles a(n), b(n), c(n);
   const std::ptrdiff_t lines = std::ptrdiff_t(n / 8);
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t l = 0; l < lines; ++l) {
     for (int j = 0; j < 8; ++j) {
-      a.data[8 * l + j] = 0.0;
-      b.data[8 * l + j] = 1.0 + j;
-      c.data[8 * l + j] = 2.0 - j;
+      b.data()[8 * l + j] = 1.0 + j;
+      c.data()[8 * l + j] = 2.0 - j;
     }
   }
   int ranks = 1;
@@ -134,7 +95,7 @@ Bandwidth measureBandwidth(MPI_Comm comm, int threads, std::size_t n) {
 #pragma omp parallel
       {
 #pragma omp for schedule(static) nowait
-        for (std::ptrdiff_t l = 0; l < lines; ++l) stream8(a.data.get() + 8 * l, b.data.get() + 8 * l);
+        for (std::ptrdiff_t l = 0; l < lines; ++l) lbm::streamLine(a.data() + 8 * l, b.data() + 8 * l);
         _mm_sfence();
       }
     }));
@@ -146,14 +107,14 @@ Bandwidth measureBandwidth(MPI_Comm comm, int threads, std::size_t n) {
         for (std::ptrdiff_t l = 0; l < lines; ++l) {
           alignas(64) double t[8];
 #pragma omp simd
-          for (int j = 0; j < 8; ++j) t[j] = b.data[8 * l + j] + s * c.data[8 * l + j];
-          stream8(a.data.get() + 8 * l, t);
+          for (int j = 0; j < 8; ++j) t[j] = b.data()[8 * l + j] + s * c.data()[8 * l + j];
+          lbm::streamLine(a.data() + 8 * l, t);
         }
         _mm_sfence();
       }
     }));
   }
-  if (a.data[n / 2] == 12345.678) std::fputs("", stdout);  // keep the stores
+  if (a.data()[n / 2] == 12345.678) std::fputs("", stdout);  // keep the stores
   Bandwidth bw;
   bw.threads = threads;
   bw.copy = double(ranks) * 16.0 * double(lines * 8) / copyTime;
@@ -244,10 +205,7 @@ BenchRow measureCoupled(MPI_Comm comm, const std::string& casePath, int threads,
   if (isRoot(comm)) {
     dir = (fs::temp_directory_path() / fmt::format("lbdem-bench-{}", ::getpid())).string();
   }
-  int length = int(dir.size());
-  MPI_Bcast(&length, 1, MPI_INT, 0, comm);
-  dir.resize(std::size_t(length));
-  MPI_Bcast(dir.data(), length, MPI_CHAR, 0, comm);
+  dir = broadcast(dir, comm);
   Simulation simulation(config, comm);
   RunOptions options;
   options.outDir = dir;

@@ -12,6 +12,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "mpi_text.h"
+
 // LIGGGHTS 3.8.0 (Debian's libliggghts-dev). Only this file includes these.
 #include "atom.h"
 #include "comm.h"
@@ -118,17 +120,6 @@ bool validVariableName(const std::string& name) {
   for (char c : name)
     if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_')) return false;
   return true;
-}
-
-// Broadcasts rank 0's message (empty: nothing wrong) so that every rank throws the same.
-std::string broadcastMessage(MPI_Comm comm, const std::string& message) {
-  int rank = 0;
-  MPI_Comm_rank(comm, &rank);
-  int n = rank == 0 ? int(message.size()) : 0;
-  MPI_Bcast(&n, 1, MPI_INT, 0, comm);
-  std::string out = rank == 0 ? message : std::string(std::size_t(n), '\0');
-  if (n > 0) MPI_Bcast(out.data(), n, MPI_CHAR, 0, comm);
-  return out;
 }
 
 }  // namespace
@@ -313,7 +304,7 @@ LiggghtsEngine::LiggghtsEngine(MPI_Comm comm, const LiggghtsSetup& setup)
       problem = e.what();
     }
   }
-  problem = broadcastMessage(comm, problem);
+  problem = broadcast(problem, comm);  // every rank throws the same
   if (!problem.empty()) throw std::invalid_argument(problem);
 
   sink_ = std::make_unique<LogSink>();
@@ -322,7 +313,7 @@ LiggghtsEngine::LiggghtsEngine(MPI_Comm comm, const LiggghtsSetup& setup)
     sink_->fd = ::open(logFile_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
     if (sink_->fd < 0) problem = logFile_ + ": cannot open the LIGGGHTS log: " + std::strerror(errno);
   }
-  problem = broadcastMessage(comm, problem);
+  problem = broadcast(problem, comm);  // every rank throws the same
   if (!problem.empty()) throw std::runtime_error(problem);
 
   cookie_io_functions_t io{};

@@ -18,6 +18,7 @@
 #include "checkpoint.h"
 #include "field_output.h"
 #include "image_packing.h"
+#include "mpi_text.h"
 #include "packing.h"
 #include "particle_file.h"
 #include "particle_output.h"
@@ -88,12 +89,6 @@ int chooseThreads(int requested, MPI_Comm comm) {
   MPI_Comm_size(node, &local);
   MPI_Comm_free(&node);
   return std::max(1, omp_get_num_procs() / local);
-}
-
-bool isRoot(MPI_Comm comm) {
-  int rank = 0;
-  MPI_Comm_rank(comm, &rank);
-  return rank == 0;
 }
 
 std::string formatDuration(double seconds) {
@@ -430,8 +425,7 @@ void Simulation::gatherParticles() {
   particles_ = gatherOwned(*engine_, decomposition_->comm());
 }
 
-void Simulation::mapParticles() {
-  gatherParticles();
+void Simulation::setDisksFromParticles() {
   const double dx = config_.domain.dx, rh = config_.particles.hydraulicRadiusRatio;
   disks_.resize(particles_.size());
   for (std::size_t k = 0; k < particles_.size(); ++k) {
@@ -439,7 +433,12 @@ void Simulation::mapParticles() {
     disks_[k] = {q.x / dx, q.y / dx, rh * q.radius / dx, units_.velocityToLattice(q.vx),
                  units_.velocityToLattice(q.vy), q.omega * units_.dt()};
   }
-  const double remap = config_.particles.remapDistance ? *config_.particles.remapDistance / dx : 1e-3;
+}
+
+void Simulation::mapParticles() {
+  gatherParticles();
+  setDisksFromParticles();
+  const double remap = config_.particles.remapDistance ? *config_.particles.remapDistance / config_.domain.dx : 1e-3;
   solids_->build(disks_, remap);
 }
 
@@ -556,11 +555,10 @@ void Simulation::prepareOutputDir(const RunOptions& o) const {
       return fs::exists(a) && fs::exists(b) && fs::equivalent(a, b, ignore);
     };
     const bool continuing = !o.restart.empty() && (same(o.outDir, o.restart) || same(o.outDir, o.restart.parent_path()));
-    if (continuing) {
-    } else if (fs::exists(o.outDir / "summary.json") && !o.overwrite) {
+    if (!continuing && fs::exists(o.outDir / "summary.json") && !o.overwrite) {
       error = fmt::format("{}: holds an earlier run (summary.json); choose another --out or pass "
                           "--overwrite", o.outDir.string());
-    } else {
+    } else if (!continuing) {
       fs::create_directories(o.outDir, ec);
       if (ec) error = fmt::format("{}: cannot create the output folder: {}", o.outDir.string(), ec.message());
       if (error.empty() && o.overwrite) {
@@ -574,17 +572,13 @@ void Simulation::prepareOutputDir(const RunOptions& o) const {
       }
     }
   }
-  int length = int(error.size());
-  MPI_Bcast(&length, 1, MPI_INT, 0, comm);
-  error.resize(length);
-  MPI_Bcast(error.data(), length, MPI_CHAR, 0, comm);
+  error = broadcast(error, comm);
   if (!error.empty()) throw InputError(config_.sourceFile, "--out", error);
 }
 
 namespace {
 // Restart helpers, defined with the checkpoints below.
-void restoreSolidField(const fs::path& checkpoint, const std::vector<Particle>& particles, const CaseConfig& config,
-                       const lbm::Units& units, std::vector<lbm::Disk>& disks, lbm::SolidField& solids);
+void restoreSolidField(const fs::path& checkpoint, const std::vector<lbm::Disk>& disks, lbm::SolidField& solids);
 void checkRestoredDem(const fs::path& checkpoint, const std::vector<Particle>& bed, long long demStep,
                       const std::string& deck, MPI_Comm comm);
 }  // namespace
@@ -625,7 +619,8 @@ RunResult Simulation::run(const RunOptions& options) {
       engine_ = std::move(engine);
       gatherParticles();
       checkRestoredDem(checkpoint, particles_, demStep, config_.dem.deck, comm);
-      restoreSolidField(checkpoint, particles_, config_, units_, disks_, *solids_);
+      setDisksFromParticles();
+      restoreSolidField(checkpoint, disks_, *solids_);
     }
     if (root && !options.quiet) {
       fmt::print("restart: restarted from step {} (t = {:.6g} s) of {}\n", restartStep, restartStep * units_.dt(),
@@ -1147,14 +1142,6 @@ void setVelocityPairs(lbm::MacroscopicFields& m, int nx, int ny, const std::vect
 }
 
 // The text rank 0 has, on every rank.
-std::string broadcast(std::string text, MPI_Comm comm) {
-  int length = int(text.size());
-  MPI_Bcast(&length, 1, MPI_INT, 0, comm);
-  text.resize(std::size_t(length));
-  MPI_Bcast(text.data(), length, MPI_CHAR, 0, comm);
-  return text;
-}
-
 // solid_mapped.csv: where each disk was when its cells were last computed (lattice units).
 std::vector<lbm::Disk> readMappedDisks(const fs::path& checkpoint) {
   std::vector<lbm::Disk> mapped;
@@ -1173,19 +1160,11 @@ std::vector<lbm::Disk> readMappedDisks(const fs::path& checkpoint) {
   return mapped;
 }
 
-// The tail of every restart with particles: the disks lbdem puts on the lattice, from the bed
-// as restored (SI, sorted by id), and the solid field as it was at the checkpoint, its cells
-// those computed where solid_mapped.csv says (not where the disks are now).
-void restoreSolidField(const fs::path& checkpoint, const std::vector<Particle>& particles, const CaseConfig& config,
-                       const lbm::Units& units, std::vector<lbm::Disk>& disks, lbm::SolidField& solids) {
+// The tail of every restart with particles: the solid field as it was at the checkpoint, for
+// the disks of the bed as restored, its cells those computed where solid_mapped.csv says (not
+// where the disks are now).
+void restoreSolidField(const fs::path& checkpoint, const std::vector<lbm::Disk>& disks, lbm::SolidField& solids) {
   const std::vector<lbm::Disk> mapped = readMappedDisks(checkpoint);
-  const double dx = config.domain.dx, rh = config.particles.hydraulicRadiusRatio;
-  disks.resize(particles.size());
-  for (std::size_t k = 0; k < particles.size(); ++k) {
-    const Particle& q = particles[k];
-    disks[k] = {q.x / dx, q.y / dx, rh * q.radius / dx, units.velocityToLattice(q.vx),
-                units.velocityToLattice(q.vy), q.omega * units.dt()};
-  }
   if (mapped.size() != disks.size()) {
     throw InputError(checkpoint.string(), "--restart",
                      fmt::format("solid_mapped.csv has {} disks, the bed {}", mapped.size(), disks.size()));
@@ -1465,7 +1444,8 @@ long Simulation::restoreCheckpoint(const fs::path& checkpoint) {
     engine_->advance(int(step) * demSubSteps_);
   }
   gatherParticles();
-  restoreSolidField(checkpoint, particles_, config_, units_, disks_, *solids_);
+  setDisksFromParticles();
+  restoreSolidField(checkpoint, disks_, *solids_);
   return step;
 }
 

@@ -121,6 +121,8 @@ class Simulation {
   void gatherParticles();
   // Puts the particles on the lattice (disks of R_h times the contact radius).
   void mapParticles();
+  // disks_ from particles_: lattice units, radius R_h times the contact radius.
+  void setDisksFromParticles();
   void passLoadsToDem(const std::vector<HydrodynamicLoad>& loads);
   // Whether the particles move during the run (LIGGGHTS, or a prescribed moving bed).
   bool dynamicParticles() const {

@@ -72,7 +72,7 @@ void FluidSolver::updateSpans() {
   spansVersion_ = version;
   lines_.clear();
   rowLines_.assign(std::size_t(lattice_.ny()) + 1, 0);
-  constexpr int kBlock = int(Lattice::kAlignment);
+  constexpr int kBlock = int(kLineDoubles);
   static const std::vector<SolidField::Cell> none;
   const auto& cells = solids_ ? solids_->cells() : none;
   std::size_t c = 0;
@@ -127,16 +127,22 @@ void FluidSolver::updateSpans() {
   rowBoundary_[lattice_.ny()] = b;
 }
 
-// One run of fully covered cells of one disk (NT, B = 1), with its load.
-void FluidSolver::interiorSweep(const InteriorSpan& span, DiskLoad& load) {
-  using namespace d2q9;
-  const double* __restrict in[Q];
-  double* __restrict out[Q];
-#pragma GCC unroll 9
-  for (int i = 0; i < Q; ++i) {
+// Pull: the population arriving at node k along c_i left node k - c_i, so node k reads
+// in[i][k] and writes out[i][k]. Local restrict arrays let the compiler vectorise the loops.
+void FluidSolver::pullPointers(const double* __restrict (&in)[d2q9::Q],
+                               double* __restrict (&out)[d2q9::Q]) {
+  for (int i = 0; i < d2q9::Q; ++i) {
     in[i] = lattice_.src(i) - lattice_.offset(i);
     out[i] = lattice_.dst(i);
   }
+}
+
+// One run of fully covered cells of one disk (NT, B = 1), with its load.
+void FluidSolver::interiorSweep(const InteriorSpan& span, DiskLoad& load) {
+  using namespace d2q9;
+  const double* __restrict in[d2q9::Q];
+  double* __restrict out[d2q9::Q];
+  pullPointers(in, out);
   const Disk& d = solids_->disks()[std::size_t(span.disk)];
   const Box& box = decomposition_.local();
   const auto periodic = decomposition_.periodic();
@@ -179,21 +185,7 @@ void FluidSolver::interiorSweep(const InteriorSpan& span, DiskLoad& load) {
 namespace {
 
 // Nodes per block of the fluid sweep: one 64-byte cache line of each direction's array.
-constexpr int kBlock = int(Lattice::kAlignment);
-
-// Writes kBlock doubles to 64-byte aligned memory with non-temporal stores: the line goes
-// straight to memory instead of being read into the cache first (which would add a third of
-// the traffic of a node update); the next step reads it from memory anyway.
-inline void streamLine(double* __restrict dst, const double* __restrict src) {
-#if defined(__AVX512F__)
-  _mm512_stream_pd(dst, _mm512_loadu_pd(src));
-#elif defined(__AVX__)
-  _mm256_stream_pd(dst, _mm256_loadu_pd(src));
-  _mm256_stream_pd(dst + 4, _mm256_loadu_pd(src + 4));
-#else
-  for (int l = 0; l < kBlock; l += 2) _mm_stream_pd(dst + l, _mm_loadu_pd(src + l));
-#endif
-}
+constexpr int kBlock = int(kLineDoubles);
 
 // Writes the lanes of `mask` of a tile row to a cache line (the others keep their values).
 inline void maskedLine(double* __restrict dst, const double* __restrict src, unsigned mask) {
@@ -226,14 +218,9 @@ template <class Collision, bool Forced>
 void FluidSolver::sweepLine(const Collision& collision, std::ptrdiff_t line, unsigned mask) {
   constexpr int Q = d2q9::Q;
   const double fx = parameters_.force[0], fy = parameters_.force[1];
-  // Pull: the population arriving at node k along c_i left node k - c_i.
-  const double* __restrict in[Q];
-  double* __restrict out[Q];
-#pragma GCC unroll 9
-  for (int i = 0; i < Q; ++i) {
-    in[i] = lattice_.src(i) - lattice_.offset(i);
-    out[i] = lattice_.dst(i);
-  }
+  const double* __restrict in[d2q9::Q];
+  double* __restrict out[d2q9::Q];
+  pullPointers(in, out);
   alignas(64) double tile[Q][kBlock];
 #pragma omp simd
   for (int l = 0; l < kBlock; ++l) {

@@ -81,6 +81,7 @@ class FluidSolver {
   void prepareHalo();
   template <class Collision, bool Forced, SolidOperator Op>
   void sweep(const Collision& collision);
+  void pullPointers(const double* __restrict (&in)[d2q9::Q], double* __restrict (&out)[d2q9::Q]);
   template <class Collision, bool Forced>
   void sweepLine(const Collision& collision, std::ptrdiff_t line, unsigned mask);
   template <class Collision, bool Forced, SolidOperator Op>
@@ -90,7 +91,8 @@ class FluidSolver {
   void interiorSweep(const InteriorSpan& span, DiskLoad& load);
   template <class Collision, bool Forced>
   void collideAll(const Collision& collision);
-  // Memory ranges [begin, end) of the fluid sweep: whole rows, or the gaps between covered cells.
+  // Per row: the fluid lines with their masks, the runs of fully covered cells and the other
+  // covered cells; rebuilt when the solid field changes.
   void updateSpans();
 
   const Decomposition& decomposition_;

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <array>
-#include <new>
 
 namespace lbdem::lbm {
 
@@ -14,21 +13,16 @@ std::size_t roundUp(std::size_t n, std::size_t multiple) {
 
 }  // namespace
 
+// One guard line before and after the two copies: the sweep reads whole cache lines, and a
+// line at the block's first or last node reaches up to a line beyond the arrays.
 Lattice::Lattice(int nx, int ny)
     : nx_(nx),
       ny_(ny),
       stride_(nx + 2),
-      cells_(roundUp(std::size_t(nx + 2) * std::size_t(ny + 2), kAlignment)) {
-  // One guard line before and after the two copies: the sweep reads whole cache lines, and a
-  // line at the block's first or last node reaches up to a line beyond the arrays.
-  const std::size_t count = 2 * d2q9::Q * cells_ + 2 * kAlignment;
-  auto* p = static_cast<double*>(std::aligned_alloc(64, roundUp(count * sizeof(double), 64)));
-  if (!p) throw std::bad_alloc();
-  storage_.reset(p);
-  std::fill(p, p + count, 0.0);
-  src_ = p + kAlignment;
-  dst_ = src_ + d2q9::Q * cells_;
-}
+      cells_(roundUp(std::size_t(nx + 2) * std::size_t(ny + 2), kAlignment)),
+      storage_(2 * d2q9::Q * cells_ + 2 * kAlignment),
+      src_(storage_.data() + kAlignment),
+      dst_(src_ + d2q9::Q * cells_) {}
 
 namespace {
 

@@ -6,10 +6,9 @@
 // direction shares its alignment: the sweep writes whole cache lines with streaming stores.
 
 #include <cstddef>
-#include <cstdlib>
-#include <memory>
 #include <vector>
 
+#include "cache_lines.h"
 #include "d2q9.h"
 #include "decomposition.h"
 
@@ -25,7 +24,7 @@ class Lattice {
   std::ptrdiff_t stride() const { return stride_; }
   // Nodes per direction array, halo and padding included (a multiple of kAlignment).
   std::size_t cellsWithHalo() const { return cells_; }
-  static constexpr std::size_t kAlignment = 8;  // doubles per 64-byte cache line
+  static constexpr std::size_t kAlignment = kLineDoubles;
 
   // Memory index of local node (x, y), x in [-1, nx], y in [-1, ny] (halo included).
   std::ptrdiff_t index(int x, int y) const { return std::ptrdiff_t(y + 1) * stride_ + (x + 1); }
@@ -47,10 +46,7 @@ class Lattice {
   int nx_, ny_;
   std::ptrdiff_t stride_;
   std::size_t cells_;
-  struct Free {
-    void operator()(double* p) const { std::free(p); }
-  };
-  std::unique_ptr<double[], Free> storage_;  // both copies, 2 * Q * cells_, 64-byte aligned
+  AlignedDoubles storage_;  // both copies, 2 * Q * cells_, and a guard line at each end
   double* src_;
   double* dst_;
 };

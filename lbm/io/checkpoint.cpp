@@ -1,12 +1,12 @@
 // Checkpoint files: parallel HDF5, one global dataset per array.
 #include "checkpoint.h"
 
+#include <fmt/format.h>
+#include <hdf5.h>
+
 #include <cstdint>
 #include <stdexcept>
 #include <system_error>
-
-#include <fmt/format.h>
-#include <hdf5.h>
 
 #include "hdf5_util.h"
 
@@ -22,9 +22,11 @@ using detail::stringAttribute;
 namespace {
 
 std::string readStringAttribute(hid_t object, const std::string& name, const fs::path& file) {
-  Handle attr(check(H5Aopen(object, name.c_str(), H5P_DEFAULT), file, ("H5Aopen " + name).c_str()), H5Aclose);
+  Handle attr(check(H5Aopen(object, name.c_str(), H5P_DEFAULT), file, ("H5Aopen " + name).c_str()),
+              H5Aclose);
   Handle type(check(H5Aget_type(attr.get()), file, "H5Aget_type"), H5Tclose);
-  if (H5Tget_class(type.get()) != H5T_STRING) throw std::runtime_error(fmt::format("{}: {} is not a text", file.string(), name));
+  if (H5Tget_class(type.get()) != H5T_STRING)
+    throw std::runtime_error(fmt::format("{}: {} is not a text", file.string(), name));
   std::string value(H5Tget_size(type.get()), '\0');
   check(H5Aread(attr.get(), type.get(), value.data()), file, ("H5Aread " + name).c_str());
   while (!value.empty() && value.back() == '\0') value.pop_back();
@@ -33,8 +35,8 @@ std::string readStringAttribute(hid_t object, const std::string& name, const fs:
 
 }  // namespace
 
-void writeCheckpointFile(MPI_Comm comm, const fs::path& path, const GridGeometry& grid, const lbm::Box& box,
-                         const CheckpointContents& contents) {
+void writeCheckpointFile(MPI_Comm comm, const fs::path& path, const GridGeometry& grid,
+                         const lbm::Box& box, const CheckpointContents& contents) {
   int rank = 0;
   MPI_Comm_rank(comm, &rank);
   const fs::path tmp = fs::path(path.string() + ".tmp");
@@ -42,25 +44,11 @@ void writeCheckpointFile(MPI_Comm comm, const fs::path& path, const GridGeometry
   try {
     Handle fapl(check(H5Pcreate(H5P_FILE_ACCESS), tmp, "H5Pcreate"), H5Pclose);
     check(H5Pset_fapl_mpio(fapl.get(), comm, MPI_INFO_NULL), tmp, "H5Pset_fapl_mpio");
-    Handle file(check(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), tmp, "H5Fcreate"), H5Fclose);
-    for (const CellField& f : contents.arrays) {
-      const hsize_t dims[3] = {hsize_t(grid.ny), hsize_t(grid.nx), hsize_t(f.components)};
-      const hsize_t start[3] = {hsize_t(box.y0), hsize_t(box.x0), 0};
-      const hsize_t count[3] = {hsize_t(box.ny), hsize_t(box.nx), hsize_t(f.components)};
-      Handle fileSpace(check(H5Screate_simple(3, dims, nullptr), tmp, "H5Screate_simple"), H5Sclose);
-      Handle dset(check(H5Dcreate2(file.get(), f.name.c_str(), H5T_IEEE_F64LE, fileSpace.get(), H5P_DEFAULT,
-                                   H5P_DEFAULT, H5P_DEFAULT),
-                        tmp, ("H5Dcreate2 " + f.name).c_str()),
-                  H5Dclose);
-      check(H5Sselect_hyperslab(fileSpace.get(), H5S_SELECT_SET, start, nullptr, count, nullptr), tmp,
-            "H5Sselect_hyperslab");
-      Handle memSpace(check(H5Screate_simple(3, count, nullptr), tmp, "H5Screate_simple"), H5Sclose);
-      Handle dxpl(check(H5Pcreate(H5P_DATASET_XFER), tmp, "H5Pcreate"), H5Pclose);
-      check(H5Pset_dxpl_mpio(dxpl.get(), H5FD_MPIO_COLLECTIVE), tmp, "H5Pset_dxpl_mpio");
-      check(H5Dwrite(dset.get(), H5T_NATIVE_DOUBLE, memSpace.get(), fileSpace.get(), dxpl.get(), f.data), tmp,
-            ("H5Dwrite " + f.name).c_str());
-      check(dset.close(), tmp, "H5Dclose");
-    }
+    Handle file(
+        check(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), tmp, "H5Fcreate"),
+        H5Fclose);
+    for (const CellField& f : contents.arrays)
+      detail::writeField(file.get(), f, grid, box, tmp, true);
     const int format = kCheckpointFormat, nx = grid.nx, ny = grid.ny;
     scalarAttribute(file.get(), "format", H5T_STD_I32LE, H5T_NATIVE_INT, &format, tmp);
     scalarAttribute(file.get(), "nx", H5T_STD_I32LE, H5T_NATIVE_INT, &nx, tmp);
@@ -78,7 +66,8 @@ void writeCheckpointFile(MPI_Comm comm, const fs::path& path, const GridGeometry
   if (allOk && rank == 0) {
     std::error_code ec;
     fs::rename(tmp, path, ec);
-    if (ec) error = fmt::format("cannot rename {} to {}: {}", tmp.string(), path.string(), ec.message());
+    if (ec)
+      error = fmt::format("cannot rename {} to {}: {}", tmp.string(), path.string(), ec.message());
   }
   if (!allOk && rank == 0) {
     std::error_code ignore;
@@ -102,7 +91,9 @@ CheckpointReader::CheckpointReader(MPI_Comm comm, const fs::path& path, const Gr
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   file_ = H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl.get());
   H5Eset_auto2(H5E_DEFAULT, handler, data);
-  if (file_ < 0) error = fmt::format("{}: not an HDF5 file (an incomplete or damaged checkpoint)", path.string());
+  if (file_ < 0)
+    error =
+        fmt::format("{}: not an HDF5 file (an incomplete or damaged checkpoint)", path.string());
   agree(comm, error);
   if (H5Aexists(hid_t(file_), "format") <= 0) {
     error = fmt::format("{}: no format attribute: not an lbdem checkpoint", path.string());
@@ -114,11 +105,11 @@ CheckpointReader::CheckpointReader(MPI_Comm comm, const fs::path& path, const Gr
       return a.get() >= 0 && H5Aread(a.get(), H5T_NATIVE_INT, &out) >= 0;
     };
     if (!readInt("format", format) || format != kCheckpointFormat) {
-      error = fmt::format("{}: checkpoint format {}, this lbdem reads format {}", path.string(), format,
-                          kCheckpointFormat);
+      error = fmt::format("{}: checkpoint format {}, this lbdem reads format {}", path.string(),
+                          format, kCheckpointFormat);
     } else if (!readInt("nx", nx) || !readInt("ny", ny) || nx != grid.nx || ny != grid.ny) {
-      error = fmt::format("{}: a checkpoint of a {} x {} lattice, the case has {} x {}", path.string(), nx, ny,
-                          grid.nx, grid.ny);
+      error = fmt::format("{}: a checkpoint of a {} x {} lattice, the case has {} x {}",
+                          path.string(), nx, ny, grid.nx, grid.ny);
     }
   }
   agree(comm, error);
@@ -133,7 +124,8 @@ bool CheckpointReader::has(const std::string& name) const {
 }
 
 double CheckpointReader::number(const std::string& name) const {
-  if (!has(name)) throw std::runtime_error(fmt::format("{}: the checkpoint has no {}", path_.string(), name));
+  if (!has(name))
+    throw std::runtime_error(fmt::format("{}: the checkpoint has no {}", path_.string(), name));
   Handle a(check(H5Aopen(hid_t(file_), name.c_str(), H5P_DEFAULT), path_, "H5Aopen"), H5Aclose);
   double value = 0.0;
   check(H5Aread(a.get(), H5T_NATIVE_DOUBLE, &value), path_, ("H5Aread " + name).c_str());
@@ -141,7 +133,8 @@ double CheckpointReader::number(const std::string& name) const {
 }
 
 std::string CheckpointReader::text(const std::string& name) const {
-  if (!has(name)) throw std::runtime_error(fmt::format("{}: the checkpoint has no {}", path_.string(), name));
+  if (!has(name))
+    throw std::runtime_error(fmt::format("{}: the checkpoint has no {}", path_.string(), name));
   return readStringAttribute(hid_t(file_), name, path_);
 }
 
@@ -155,14 +148,17 @@ std::vector<double> CheckpointReader::array(const std::string& name, int compone
     error = fmt::format("{}: the checkpoint has no array {}", path_.string(), name);
   }
   agree(comm_, error);
-  Handle dset(check(H5Dopen2(hid_t(file_), name.c_str(), H5P_DEFAULT), path_, ("H5Dopen2 " + name).c_str()),
-              H5Dclose);
+  Handle dset(
+      check(H5Dopen2(hid_t(file_), name.c_str(), H5P_DEFAULT), path_, ("H5Dopen2 " + name).c_str()),
+      H5Dclose);
   Handle fileSpace(check(H5Dget_space(dset.get()), path_, "H5Dget_space"), H5Sclose);
   hsize_t dims[3] = {0, 0, 0};
   if (H5Sget_simple_extent_ndims(fileSpace.get()) != 3 ||
-      H5Sget_simple_extent_dims(fileSpace.get(), dims, nullptr) != 3 || dims[0] != hsize_t(grid_.ny) ||
-      dims[1] != hsize_t(grid_.nx) || dims[2] != hsize_t(components)) {
-    error = fmt::format("{}: array {} is not {} x {} x {}", path_.string(), name, grid_.ny, grid_.nx, components);
+      H5Sget_simple_extent_dims(fileSpace.get(), dims, nullptr) != 3 ||
+      dims[0] != hsize_t(grid_.ny) || dims[1] != hsize_t(grid_.nx) ||
+      dims[2] != hsize_t(components)) {
+    error = fmt::format("{}: array {} is not {} x {} x {}", path_.string(), name, grid_.ny,
+                        grid_.nx, components);
   }
   agree(comm_, error);
   const hsize_t start[3] = {hsize_t(local_.y0), hsize_t(local_.x0), 0};
@@ -172,9 +168,11 @@ std::vector<double> CheckpointReader::array(const std::string& name, int compone
   Handle memSpace(check(H5Screate_simple(3, count, nullptr), path_, "H5Screate_simple"), H5Sclose);
   Handle dxpl(check(H5Pcreate(H5P_DATASET_XFER), path_, "H5Pcreate"), H5Pclose);
   check(H5Pset_dxpl_mpio(dxpl.get(), H5FD_MPIO_COLLECTIVE), path_, "H5Pset_dxpl_mpio");
-  std::vector<double> out(std::size_t(local_.nx) * std::size_t(local_.ny) * std::size_t(components));
-  check(H5Dread(dset.get(), H5T_NATIVE_DOUBLE, memSpace.get(), fileSpace.get(), dxpl.get(), out.data()), path_,
-        ("H5Dread " + name).c_str());
+  std::vector<double> out(std::size_t(local_.nx) * std::size_t(local_.ny) *
+                          std::size_t(components));
+  check(H5Dread(dset.get(), H5T_NATIVE_DOUBLE, memSpace.get(), fileSpace.get(), dxpl.get(),
+                out.data()),
+        path_, ("H5Dread " + name).c_str());
   return out;
 }
 

@@ -1,12 +1,12 @@
 // Hdf5Fields: one HDF5 file per step, written collectively with parallel HDF5 (MPI-IO).
 
+#include <fmt/format.h>
+#include <hdf5.h>
+
 #include <cstdint>
 #include <stdexcept>
 #include <system_error>
 #include <utility>
-
-#include <fmt/format.h>
-#include <hdf5.h>
 
 #include "field_output.h"
 #include "hdf5_util.h"
@@ -19,37 +19,7 @@ using detail::check;
 using detail::Handle;
 using detail::scalarAttribute;
 using detail::stringAttribute;
-
-namespace {
-
-// Creates one [ny][nx]([components]) dataset and writes this rank's block collectively.
-void writeField(hid_t fileId, const CellField& f, const GridGeometry& grid, const lbm::Box& box,
-                const fs::path& file) {
-  const int rank = f.components == 1 ? 2 : 3;
-  const hsize_t dims[3] = {hsize_t(grid.ny), hsize_t(grid.nx), hsize_t(f.components)};
-  const hsize_t start[3] = {hsize_t(box.y0), hsize_t(box.x0), 0};
-  const hsize_t count[3] = {hsize_t(box.ny), hsize_t(box.nx), hsize_t(f.components)};
-
-  Handle fileSpace(check(H5Screate_simple(rank, dims, nullptr), file, "H5Screate_simple"),
-                   H5Sclose);
-  Handle dset(check(H5Dcreate2(fileId, f.name.c_str(), H5T_IEEE_F64LE, fileSpace.get(),
-                               H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-                    file, ("H5Dcreate2 " + f.name).c_str()),
-              H5Dclose);
-  check(H5Sselect_hyperslab(fileSpace.get(), H5S_SELECT_SET, start, nullptr, count, nullptr),
-        file, "H5Sselect_hyperslab");
-  Handle memSpace(check(H5Screate_simple(rank, count, nullptr), file, "H5Screate_simple"),
-                  H5Sclose);
-  Handle dxpl(check(H5Pcreate(H5P_DATASET_XFER), file, "H5Pcreate"), H5Pclose);
-  check(H5Pset_dxpl_mpio(dxpl.get(), H5FD_MPIO_COLLECTIVE), file, "H5Pset_dxpl_mpio");
-  check(H5Dwrite(dset.get(), H5T_NATIVE_DOUBLE, memSpace.get(), fileSpace.get(), dxpl.get(),
-                 f.data),
-        file, ("H5Dwrite " + f.name).c_str());
-  stringAttribute(dset.get(), "units", f.units, file);
-  check(dset.close(), file, "H5Dclose");
-}
-
-}  // namespace
+using detail::writeField;
 
 Hdf5Fields::Hdf5Fields(MPI_Comm comm, std::filesystem::path dir, std::string name,
                        GridGeometry grid, lbm::Box local)
@@ -57,8 +27,8 @@ Hdf5Fields::Hdf5Fields(MPI_Comm comm, std::filesystem::path dir, std::string nam
   if (local_.nx < 1 || local_.ny < 1 || local_.x0 < 0 || local_.y0 < 0 ||
       local_.x0 + local_.nx > grid_.nx || local_.y0 + local_.ny > grid_.ny) {
     throw std::invalid_argument(fmt::format(
-        "Hdf5Fields: block [{}, {}) x [{}, {}) is empty or outside the {} x {} lattice",
-        local_.x0, local_.x0 + local_.nx, local_.y0, local_.y0 + local_.ny, grid_.nx, grid_.ny));
+        "Hdf5Fields: block [{}, {}) x [{}, {}) is empty or outside the {} x {} lattice", local_.x0,
+        local_.x0 + local_.nx, local_.y0, local_.y0 + local_.ny, grid_.nx, grid_.ny));
   }
 }
 
@@ -87,9 +57,9 @@ std::filesystem::path Hdf5Fields::write(long step, double time,
   try {
     Handle fapl(check(H5Pcreate(H5P_FILE_ACCESS), tmp, "H5Pcreate"), H5Pclose);
     check(H5Pset_fapl_mpio(fapl.get(), comm_, MPI_INFO_NULL), tmp, "H5Pset_fapl_mpio");
-    Handle fileId(check(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), tmp,
-                        "H5Fcreate"),
-                  H5Fclose);
+    Handle fileId(
+        check(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), tmp, "H5Fcreate"),
+        H5Fclose);
     for (const CellField& f : fields) writeField(fileId.get(), f, grid_, local_, tmp);
 
     const std::int64_t step64 = step;
@@ -121,8 +91,9 @@ std::filesystem::path Hdf5Fields::write(long step, double time,
   if (rank == 0) {
     std::error_code ec;
     fs::rename(tmp, path, ec);
-    if (ec) error = fmt::format("Hdf5Fields: cannot rename {} to {}: {}", tmp.string(),
-                                path.string(), ec.message());
+    if (ec)
+      error = fmt::format("Hdf5Fields: cannot rename {} to {}: {}", tmp.string(), path.string(),
+                          ec.message());
   }
   agree(comm_, error);
   return path;

@@ -1,14 +1,17 @@
 #pragma once
 // HDF5 helpers shared by the writers of lbdem_io (internal): an owning handle, error checks
-// that name the file, agreement among ranks, scalar and string attributes.
+// that name the file, agreement among ranks, scalar and string attributes, a block of a
+// global dataset written collectively.
+#include <fmt/format.h>
+#include <hdf5.h>
+#include <mpi.h>
+
 #include <filesystem>
 #include <stdexcept>
 #include <string>
 #include <utility>
 
-#include <fmt/format.h>
-#include <hdf5.h>
-#include <mpi.h>
+#include "field_output.h"
 
 namespace lbdem::io::detail {
 namespace fs = std::filesystem;
@@ -53,23 +56,51 @@ inline void agree(MPI_Comm comm, const std::string& localError) {
 
 // Writes a scalar attribute of the given file and memory types on an object.
 inline void scalarAttribute(hid_t object, const std::string& name, hid_t fileType, hid_t memType,
-                     const void* value, const fs::path& file) {
+                            const void* value, const fs::path& file) {
   Handle space(check(H5Screate(H5S_SCALAR), file, "H5Screate"), H5Sclose);
-  Handle attr(check(H5Acreate2(object, name.c_str(), fileType, space.get(), H5P_DEFAULT,
-                               H5P_DEFAULT),
-                    file, ("H5Acreate2 " + name).c_str()),
-              H5Aclose);
+  Handle attr(
+      check(H5Acreate2(object, name.c_str(), fileType, space.get(), H5P_DEFAULT, H5P_DEFAULT), file,
+            ("H5Acreate2 " + name).c_str()),
+      H5Aclose);
   check(H5Awrite(attr.get(), memType, value), file, ("H5Awrite " + name).c_str());
   check(attr.close(), file, "H5Aclose");
 }
 
 // Writes a fixed-length, null-terminated string attribute on an object.
 inline void stringAttribute(hid_t object, const std::string& name, const std::string& value,
-                     const fs::path& file) {
+                            const fs::path& file) {
   Handle type(check(H5Tcopy(H5T_C_S1), file, "H5Tcopy"), H5Tclose);
   check(H5Tset_size(type.get(), value.size() + 1), file, "H5Tset_size");
   check(H5Tset_strpad(type.get(), H5T_STR_NULLTERM), file, "H5Tset_strpad");
   scalarAttribute(object, name, type.get(), type.get(), value.c_str(), file);
+}
+
+// Creates one [ny][nx][components] dataset ([ny][nx] for a scalar unless componentAxis) with a
+// "units" attribute and writes this rank's block of it collectively.
+inline void writeField(hid_t fileId, const CellField& f, const GridGeometry& grid,
+                       const lbm::Box& box, const fs::path& file, bool componentAxis = false) {
+  const int rank = f.components == 1 && !componentAxis ? 2 : 3;
+  const hsize_t dims[3] = {hsize_t(grid.ny), hsize_t(grid.nx), hsize_t(f.components)};
+  const hsize_t start[3] = {hsize_t(box.y0), hsize_t(box.x0), 0};
+  const hsize_t count[3] = {hsize_t(box.ny), hsize_t(box.nx), hsize_t(f.components)};
+
+  Handle fileSpace(check(H5Screate_simple(rank, dims, nullptr), file, "H5Screate_simple"),
+                   H5Sclose);
+  Handle dset(check(H5Dcreate2(fileId, f.name.c_str(), H5T_IEEE_F64LE, fileSpace.get(), H5P_DEFAULT,
+                               H5P_DEFAULT, H5P_DEFAULT),
+                    file, ("H5Dcreate2 " + f.name).c_str()),
+              H5Dclose);
+  check(H5Sselect_hyperslab(fileSpace.get(), H5S_SELECT_SET, start, nullptr, count, nullptr), file,
+        "H5Sselect_hyperslab");
+  Handle memSpace(check(H5Screate_simple(rank, count, nullptr), file, "H5Screate_simple"),
+                  H5Sclose);
+  Handle dxpl(check(H5Pcreate(H5P_DATASET_XFER), file, "H5Pcreate"), H5Pclose);
+  check(H5Pset_dxpl_mpio(dxpl.get(), H5FD_MPIO_COLLECTIVE), file, "H5Pset_dxpl_mpio");
+  check(
+      H5Dwrite(dset.get(), H5T_NATIVE_DOUBLE, memSpace.get(), fileSpace.get(), dxpl.get(), f.data),
+      file, ("H5Dwrite " + f.name).c_str());
+  stringAttribute(dset.get(), "units", f.units, file);
+  check(dset.close(), file, "H5Dclose");
 }
 
 }  // namespace lbdem::io::detail
