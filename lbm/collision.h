@@ -34,19 +34,34 @@ struct Bgk {
 
   explicit Bgk(double tau) : omega(1.0 / tau) {}
 
+  // In pairs (i, opposite(i)): c_-i . u = -c_i . u, so each pair's equilibrium is a shared
+  // even part plus and minus an odd part (half the arithmetic of one direction at a time).
   template <bool Forced>
   void relax(double (&f)[d2q9::Q], const Moments& m, double fx, double fy) const {
+    using namespace d2q9;
     const double uu = m.ux * m.ux + m.uy * m.uy;
     const double uf = m.ux * fx + m.uy * fy;
     const double sourceScale = 1.0 - 0.5 * omega;
-#pragma GCC unroll 9
-    for (int i = 0; i < d2q9::Q; ++i) {
-      const double cu = d2q9::cx[i] * m.ux + d2q9::cy[i] * m.uy;
-      const double feq = d2q9::w[i] * m.rho * (1.0 + 3.0 * cu + 4.5 * cu * cu - 1.5 * uu);
-      f[i] += omega * (feq - f[i]);
+    const double base = 1.0 - 1.5 * uu;
+    f[0] += omega * (w[0] * m.rho * base - f[0]);
+    if constexpr (Forced) f[0] += sourceScale * w[0] * (-3.0 * uf);
+    constexpr int pairs[4] = {1, 2, 5, 6};
+#pragma GCC unroll 4
+    for (int k = 0; k < 4; ++k) {
+      const int i = pairs[k];
+      const int o = opposite[i];
+      const double cu = cx[i] * m.ux + cy[i] * m.uy;
+      const double wr = w[i] * m.rho;
+      const double even = wr * (base + 4.5 * cu * cu);
+      const double odd = wr * 3.0 * cu;
+      f[i] += omega * (even + odd - f[i]);
+      f[o] += omega * (even - odd - f[o]);
       if constexpr (Forced) {
-        const double cf = d2q9::cx[i] * fx + d2q9::cy[i] * fy;
-        f[i] += sourceScale * d2q9::w[i] * (3.0 * (cf - uf) + 9.0 * cu * cf);
+        const double cf = cx[i] * fx + cy[i] * fy;
+        const double sEven = sourceScale * w[i] * (9.0 * cu * cf - 3.0 * uf);
+        const double sOdd = sourceScale * w[i] * 3.0 * cf;
+        f[i] += sEven + sOdd;
+        f[o] += sEven - sOdd;
       }
     }
   }
