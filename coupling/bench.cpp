@@ -70,12 +70,14 @@ void resetPeakRss() { std::ofstream("/proc/self/clear_refs") << "5"; }
 
 struct Bandwidth {
   int threads = 1;
-  double copy = 0, triad = 0;  // bytes per second, all ranks together
-  double best() const { return std::max(copy, triad); }
+  double copy = 0, triad = 0, update = 0;  // bytes per second, all ranks together
+  double best() const { return std::max({copy, triad, update}); }
 };
 
-// Copy a = b and triad a = b + s c with non-temporal stores, each the best of 5, over arrays of
-// `n` doubles per rank (every rank at once: the figure is the machine's, for this many ranks).
+// Copy a = b and triad a = b + s c with non-temporal stores, and an in-place update
+// a = s a + t with ordinary stores (the access of the in-place lattice update: each line read,
+// then written back), each the best of 5, over arrays of `n` doubles per rank (every rank at
+// once: the figure is the machine's, for this many ranks).
 Bandwidth measureBandwidth(MPI_Comm comm, int threads, std::size_t n) {
   omp_set_num_threads(threads);
   lbm::AlignedDoubles a(n), b(n), c(n);
@@ -89,7 +91,7 @@ Bandwidth measureBandwidth(MPI_Comm comm, int threads, std::size_t n) {
   }
   int ranks = 1;
   MPI_Comm_size(comm, &ranks);
-  double copyTime = 1e30, triadTime = 1e30;
+  double copyTime = 1e30, triadTime = 1e30, updateTime = 1e30;
   for (int repeat = 0; repeat < 5; ++repeat) {
     copyTime = std::min(copyTime, timed(comm, [&] {
 #pragma omp parallel
@@ -113,12 +115,18 @@ Bandwidth measureBandwidth(MPI_Comm comm, int threads, std::size_t n) {
         _mm_sfence();
       }
     }));
+    updateTime = std::min(updateTime, timed(comm, [&] {
+      double* __restrict x = c.data();
+#pragma omp parallel for simd schedule(static)
+      for (std::ptrdiff_t k = 0; k < lines * 8; ++k) x[k] = 0.5 * x[k] + 1.0;
+    }));
   }
-  if (a.data()[n / 2] == 12345.678) std::fputs("", stdout);  // keep the stores
+  if (a.data()[n / 2] == 12345.678 || c.data()[n / 3] == 12345.678) std::fputs("", stdout);  // keep the stores
   Bandwidth bw;
   bw.threads = threads;
   bw.copy = double(ranks) * 16.0 * double(lines * 8) / copyTime;
   bw.triad = double(ranks) * 24.0 * double(lines * 8) / triadTime;
+  bw.update = double(ranks) * 16.0 * double(lines * 8) / updateTime;
   return bw;
 }
 
@@ -251,12 +259,12 @@ int runBench(const BenchOptions& o, MPI_Comm comm) {
   // 256 MiB per array and rank (3 arrays): far beyond any cache.
   const std::size_t n = o.quick ? (std::size_t(1) << 22) : (std::size_t(1) << 25);
   std::vector<Bandwidth> bandwidth;
-  say(fmt::format("lbdem bench: {} rank(s); memory bandwidth (non-temporal stores, {} MiB arrays):\n", ranks,
+  say(fmt::format("lbdem bench: {} rank(s); memory bandwidth ({} MiB arrays; the limit is the best of the three):\n", ranks,
                   n * 8 >> 20));
   for (int t : o.threads) {
     bandwidth.push_back(measureBandwidth(comm, t, n));
-    say(fmt::format("  {} thread(s)/rank: copy {:.1f} GB/s, triad {:.1f} GB/s\n", t, bandwidth.back().copy / 1e9,
-                    bandwidth.back().triad / 1e9));
+    say(fmt::format("  {} thread(s)/rank: copy {:.1f} GB/s, triad {:.1f} GB/s, in-place update {:.1f} GB/s\n", t,
+                    bandwidth.back().copy / 1e9, bandwidth.back().triad / 1e9, bandwidth.back().update / 1e9));
   }
   auto limitBandwidth = [&](int threads) {
     for (const Bandwidth& b : bandwidth) {
@@ -301,13 +309,14 @@ int runBench(const BenchOptions& o, MPI_Comm comm) {
 
   if (root && !o.jsonFile.empty()) {
     nlohmann::json j;
-    j["note"] = "lbdem bench: bandwidth in bytes/s (the larger of the non-temporal copy and triad, all ranks); "
+    j["note"] = "lbdem bench: bandwidth in bytes/s (the largest of the non-temporal copy and triad and the in-place "
+                "update, all ranks); "
                 "fraction_of_limit = mlups * bytes_per_update / bandwidth at the row's threads";
     j["ranks"] = ranks;
     j["bandwidth_bytes_per_s"] = 0.0;
     for (const Bandwidth& b : bandwidth) {
       j["bandwidth_by_threads"].push_back({{"threads", b.threads}, {"copy_bytes_per_s", b.copy},
-                                           {"triad_bytes_per_s", b.triad}});
+                                           {"triad_bytes_per_s", b.triad}, {"update_bytes_per_s", b.update}});
       j["bandwidth_bytes_per_s"] = std::max(j["bandwidth_bytes_per_s"].get<double>(), b.best());
     }
     for (const BenchRow& r : rows) {

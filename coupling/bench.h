@@ -2,10 +2,11 @@
 // `lbdem bench`: the machine's memory bandwidth and lbdem's speed against the limit it sets.
 //
 // A lattice Boltzmann update is bound by memory traffic: a D2Q9 node in double precision reads
-// 9 populations and writes 9 (144 bytes, the writes streamed past the cache), plus on a
-// covered cell what the solid field holds for it. The limit on a machine is its sustainable
-// bandwidth divided by those bytes. The benchmark measures, in one run, the bandwidth (a copy
-// and a STREAM triad with non-temporal stores over arrays far larger than the caches) and the
+// 9 populations and writes 9 (144 bytes; in place, each line is read and written back), plus
+// on a covered cell what the solid field holds for it. The limit on a machine is its
+// sustainable bandwidth divided by those bytes. The benchmark measures, in one run, the
+// bandwidth (a copy and a STREAM triad with non-temporal stores, and an in-place update with
+// ordinary ones, over arrays far larger than the caches; the limit takes the best) and the
 // MLUPS of the fluid kernel (pure fluid, the default column's packed bed) and of one coupled
 // step of the poured column, on 1 and 2 threads per rank, and prints each against the limit.
 // A benchmark, never a test: nothing here asserts a timing.

@@ -86,15 +86,9 @@ void Boundaries::applyWall(Lattice& lattice, Side s) const {
     const int o = d2q9::opposite[i];
     const double correction =
         6.0 * d2q9::w[i] * (d2q9::cx[i] * c.velocity[0] + d2q9::cy[i] * c.velocity[1]);
-    double* fi = lattice.src(i);
-    const double* fo = lattice.src(o);
-    const int ti = tangentDot(fr, i);
-    for (int a = -1; a <= fr.along; ++a) {
-      const int dest = a + ti;  // along-side position of the node this halo link feeds
-      if (dest < 0 || dest >= fr.along) continue;
-      const auto h = lattice.index(fr.x(a, -1), fr.y(a, -1));
-      const auto d = lattice.index(fr.x(dest, 0), fr.y(dest, 0));
-      fi[h] = fo[d] + correction;
+    for (int a = 0; a < fr.along; ++a) {
+      const auto d = lattice.index(fr.x(a, 0), fr.y(a, 0));
+      lattice.incoming(i, d) = lattice.outgoing(o, d) + correction;
     }
   }
 }
@@ -117,7 +111,7 @@ void Boundaries::applyZouHe(Lattice& lattice, Side s) const {
     double f[Q];
     double s0 = 0.0, sOut = 0.0;
     for (int i = 0; i < Q; ++i) {
-      f[i] = lattice.src(i)[b - lattice.offset(i)];
+      f[i] = lattice.incoming(i, b);
       const int cn = normalDot(fr, i);
       if (cn == 0) s0 += f[i];
       if (cn == -1) sOut += f[i];
@@ -137,7 +131,7 @@ void Boundaries::applyZouHe(Lattice& lattice, Side s) const {
     for (int i = 1; i < Q; ++i) {
       if (normalDot(fr, i) != 1) continue;
       const double value = f[opposite[i]] + 6.0 * w[i] * rho * un + tangentDot(fr, i) * tangential;
-      lattice.src(i)[b - lattice.offset(i)] = value;
+      lattice.incoming(i, b) = value;
     }
   }
 }

@@ -1,8 +1,9 @@
 #pragma once
 // Conditions on the four sides of the rectangular domain. Every condition is applied the same
-// way: before the pull sweep it writes the populations that the sweep will read from the halo,
-// so the sweep itself has no branch for boundaries.
-//   Periodic:  the halo holds the opposite side (done by the halo exchange).
+// way: before the sweep it writes the incoming populations (Lattice::incoming) that the nodes
+// of the first layer will read from beyond the block, so the sweep has no branch for
+// boundaries.
+//   Periodic:  the opposite side's outgoing populations (done by the halo exchange).
 //   Wall:      half-way bounce-back, f_i(x) = f*_-i(x) + 6 w_i rho_0 (c_i . u_w) for the
 //              links that cross the wall (Ladd 1994); u_w = 0 for a resting wall.
 //   Pressure,

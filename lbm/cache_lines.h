@@ -1,7 +1,7 @@
 #pragma once
-// Memory in whole cache lines: 64-byte aligned arrays of doubles, and the non-temporal store
-// of one line (used by the fluid sweep and by `lbdem bench`'s bandwidth measurement, so that
-// both move memory the same way).
+// Memory in whole cache lines: 64-byte aligned arrays of doubles (the lattice, `lbdem bench`),
+// and the non-temporal store of one line (`lbdem bench`'s copy and triad; the in-place lattice
+// update writes back the lines it has just read, with ordinary stores).
 
 #include <immintrin.h>
 

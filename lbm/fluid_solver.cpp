@@ -29,10 +29,12 @@ FluidSolver::FluidSolver(const Decomposition& decomposition, const FluidParamete
 }
 
 void FluidSolver::initialiseEquilibrium(double rho, double ux, double uy) {
+  // Every slot of every node, halo included: slot j holds f*_j, or f*_-j after an even step.
 #pragma GCC unroll 9
-  for (int i = 0; i < d2q9::Q; ++i) {
+  for (int j = 0; j < d2q9::Q; ++j) {
+    const int i = lattice_.oddNext() ? d2q9::opposite[j] : j;
     const double feq = d2q9::equilibrium(i, rho, ux, uy);
-    double* f = lattice_.src(i);
+    double* f = lattice_.slot(j);
     for (std::size_t k = 0; k < lattice_.cellsWithHalo(); ++k) f[k] = feq;
   }
   haloFresh_ = false;
@@ -71,115 +73,70 @@ void FluidSolver::updateSpans() {
   if (version == spansVersion_ && !lines_.empty()) return;
   spansVersion_ = version;
   lines_.clear();
-  rowLines_.assign(std::size_t(lattice_.ny()) + 1, 0);
+  solidLines_.clear();
+  boundaryCells_.clear();
+  const std::size_t rows = std::size_t(lattice_.ny()) + 1;
+  rowLines_.assign(rows, 0);
+  rowSolidLines_.assign(rows, 0);
+  rowBoundary_.assign(rows, 0);
   constexpr int kBlock = int(kLineDoubles);
   static const std::vector<SolidField::Cell> none;
   const auto& cells = solids_ ? solids_->cells() : none;
+  const bool nobleTorczynski = ibParameters_.solidOperator == SolidOperator::NobleTorczynski;
   std::size_t c = 0;
   for (int y = 0; y < lattice_.ny(); ++y) {
     rowLines_[y] = lines_.size();
+    rowSolidLines_[y] = solidLines_.size();
+    rowBoundary_[y] = boundaryCells_.size();
     const std::ptrdiff_t rowBegin = lattice_.index(0, y), rowEnd = rowBegin + lattice_.nx();
-    for (std::ptrdiff_t line = rowBegin / kBlock * kBlock; line < rowEnd; line += kBlock) {
-      unsigned mask = 0;
+    for (std::ptrdiff_t start = rowBegin / kBlock * kBlock; start < rowEnd; start += kBlock) {
+      SolidLine line{start, int(start - rowBegin), y, 0u, nobleTorczynski, {}, {}};
+      bool covered = false;
       for (int l = 0; l < kBlock; ++l) {
-        const std::ptrdiff_t k = line + l;
+        line.entry[l] = -1;
+        line.b[l] = 0.0;
+        const std::ptrdiff_t k = start + l;
         if (k < rowBegin || k >= rowEnd) continue;
         while (c < cells.size() && cells[c].index < k) ++c;
-        if (c < cells.size() && cells[c].index == k) continue;  // covered
-        mask |= 1u << l;
+        if (c < cells.size() && cells[c].index == k) {
+          const SolidField::Cell& cell = cells[c];
+          if (cell.count > 1) {
+            boundaryCells_.push_back(int(c));
+            continue;
+          }
+          line.entry[l] = cell.first;
+          line.b[l] = solidWeight(ibParameters_.weighting, cell.eps, parameters_.tau);
+          covered = true;
+        }
+        line.mask |= 1u << l;
+        line.allSolid = line.allSolid && line.b[l] == 1.0;
       }
-      if (mask) lines_.push_back({line, mask});
+      constexpr unsigned full = (1u << kBlock) - 1;
+      if (covered) {
+        solidLines_.push_back(line);
+      } else if (line.mask == full && rowLines_[y] < lines_.size() && lines_.back().mask == full &&
+                 lines_.back().start + kBlock * lines_.back().count == start) {
+        ++lines_.back().count;  // a run of whole fluid lines
+      } else if (line.mask) {
+        lines_.push_back({start, 1, line.mask});
+      }
     }
   }
   rowLines_[lattice_.ny()] = lines_.size();
-
-  interiorSpans_.clear();
-  boundaryCells_.clear();
-  rowInterior_.assign(std::size_t(lattice_.ny()) + 1, 0);
-  rowBoundary_.assign(std::size_t(lattice_.ny()) + 1, 0);
-  if (!solids_) return;
-  const bool fastInterior = ibParameters_.solidOperator == SolidOperator::NobleTorczynski &&
-                            solidWeight(ibParameters_.weighting, 1.0, parameters_.tau) == 1.0;
-  const auto& entries = solids_->entries();
-  for (std::size_t k = 0; k < cells.size(); ++k) {
-    const SolidField::Cell& cell = cells[k];
-    if (!(fastInterior && cell.count == 1 && cell.eps == 1.0)) {
-      boundaryCells_.push_back(int(k));
-      continue;
-    }
-    const int disk = entries[std::size_t(cell.first)].disk;
-    InteriorSpan* last = interiorSpans_.empty() ? nullptr : &interiorSpans_.back();
-    if (last && last->end == cell.index && last->y == cell.y && last->disk == disk) {
-      ++last->end;
-    } else {
-      interiorSpans_.push_back({cell.index, cell.index + 1, cell.x, cell.y, disk});
-    }
-  }
-  // Row y's interior spans and boundary cells: [row*_[y], row*_[y + 1]) (cells are in row order).
-  std::size_t a = 0, b = 0;
-  for (int y = 0; y < lattice_.ny(); ++y) {
-    rowInterior_[y] = a;
-    rowBoundary_[y] = b;
-    while (a < interiorSpans_.size() && interiorSpans_[a].y == y) ++a;
-    while (b < boundaryCells_.size() && cells[std::size_t(boundaryCells_[b])].y == y) ++b;
-  }
-  rowInterior_[lattice_.ny()] = a;
-  rowBoundary_[lattice_.ny()] = b;
+  rowSolidLines_[lattice_.ny()] = solidLines_.size();
+  rowBoundary_[lattice_.ny()] = boundaryCells_.size();
 }
 
-// Pull: the population arriving at node k along c_i left node k - c_i, so node k reads
-// in[i][k] and writes out[i][k]. Local restrict arrays let the compiler vectorise the loops.
-void FluidSolver::pullPointers(const double* __restrict (&in)[d2q9::Q],
+// Node k reads the population arriving along c_i at in[i][k] and writes its post-collision
+// f*_i to out[i][k] (where the AA pattern puts them in this step: see Lattice). Each location
+// is read and written by one node only, so the restrict promise holds between nodes. Local
+// restrict arrays let the compiler vectorise the loops.
+[[gnu::always_inline]] inline void FluidSolver::pullPointers(const double* __restrict (&in)[d2q9::Q],
                                double* __restrict (&out)[d2q9::Q]) {
   for (int i = 0; i < d2q9::Q; ++i) {
-    in[i] = lattice_.src(i) - lattice_.offset(i);
-    out[i] = lattice_.dst(i);
+    in[i] = lattice_.incomingBase(i);
+    out[i] = lattice_.nextOutgoingBase(i);
   }
-}
-
-// One run of fully covered cells of one disk (NT, B = 1), with its load.
-void FluidSolver::interiorSweep(const InteriorSpan& span, DiskLoad& load) {
-  using namespace d2q9;
-  const double* __restrict in[d2q9::Q];
-  double* __restrict out[d2q9::Q];
-  pullPointers(in, out);
-  const Disk& d = solids_->disks()[std::size_t(span.disk)];
-  const Box& box = decomposition_.local();
-  const auto periodic = decomposition_.periodic();
-  // Lever arm of the span's first cell, through the nearest periodic image of the centre.
-  double rx0 = box.x0 + span.x + 0.5 - d.x, ry = box.y0 + span.y + 0.5 - d.y;
-  const double px = decomposition_.globalNx(), py = decomposition_.globalNy();
-  if (periodic[0]) rx0 -= px * std::round(rx0 / px);
-  if (periodic[1]) ry -= py * std::round(ry / py);
-  const double usx = d.vx - d.omega * ry;  // the solid's u_x is constant along a row
-  double fx = 0.0, fy = 0.0, torque = 0.0;
-  const std::ptrdiff_t n = span.end - span.begin;
-#pragma omp simd reduction(+ : fx, fy, torque)
-  for (std::ptrdiff_t j = 0; j < n; ++j) {
-    const std::ptrdiff_t k = span.begin + j;
-    double f[Q];
-#pragma GCC unroll 9
-    for (int i = 0; i < Q; ++i) f[i] = in[i][k];
-    const Moments m = moments(f);
-    const double rx = rx0 + double(j);
-    const double usy = d.vy + d.omega * rx;
-    double jx = 0.0, jy = 0.0;
-#pragma GCC unroll 9
-    for (int i = 0; i < Q; ++i) {
-      const int o = opposite[i];
-      const double post =
-          f[o] - equilibrium(o, m.rho, m.ux, m.uy) + equilibrium(i, m.rho, usx, usy);
-      out[i][k] = post;
-      jx += (post - f[i]) * cx[i];
-      jy += (post - f[i]) * cy[i];
-    }
-    fx -= jx;
-    fy -= jy;
-    torque -= rx * jy - ry * jx;
-  }
-  load.fx += fx;
-  load.fy += fy;
-  load.torque += torque;
 }
 
 namespace {
@@ -208,39 +165,212 @@ inline void pullAndRelax(const double* const __restrict* in, std::ptrdiff_t k,
   collision.template relax<Forced>(f, m, fx, fy);
 }
 
+// Eq. 10 on the 8 lanes of a line, B per lane (0: a fluid node, which then leaves exactly as
+// from the fluid collision), and the momentum each lane's solid term gives the fluid.
+// WithFluid false: every lane has B = 1 under the NT operator, which drops the fluid collision.
+// The NT operator in pairs (i, -i): Omega_i = (f_-i - f_i) + (even_s - even_f) + (odd_s + odd_f),
+// Omega_-i = -(f_-i - f_i) + (even_s - even_f) - (odd_s + odd_f), with the even and odd parts of
+// the equilibria at the solid velocity (s) and the fluid's (f).
+// Direct: the lanes are written straight to the lattice (every lane stored), else to the tile.
+template <class Collision, bool Forced, SolidOperator Op, bool WithFluid, bool Direct>
+[[gnu::always_inline]] inline void collideSolidLanes(
+    const double* const __restrict* in, double* const __restrict* out, std::ptrdiff_t start,
+    const Collision& collision, double fx, double fy, const double* __restrict b,
+    const double* __restrict usx, const double* __restrict usy, double (*__restrict tile)[kBlock],
+    double* __restrict jxOut, double* __restrict jyOut) {
+  using namespace d2q9;
+#pragma omp simd
+  for (int l = 0; l < kBlock; ++l) {
+    double f[Q];
+#pragma GCC unroll 9
+    for (int i = 0; i < Q; ++i) f[i] = in[i][start + l];
+    const Moments m = moments(f, fx, fy);
+    const Moments raw = Forced ? moments(f) : m;
+    double fluid[Q];
+#pragma GCC unroll 9
+    for (int i = 0; i < Q; ++i) fluid[i] = f[i];
+    if constexpr (WithFluid || Op == SolidOperator::Superposition) {
+      collision.template relax<Forced>(fluid, m, fx, fy);
+    }
+    const double bl = b[l], sx = usx[l], sy = usy[l];
+    double omega[Q];
+    // Momentum of the solid term, sum_i c_i Omega_i, before the factor B.
+    double jx = 0.0, jy = 0.0;
+    if constexpr (Op == SolidOperator::NobleTorczynski) {
+      const double baseF = 1.0 - 1.5 * (raw.ux * raw.ux + raw.uy * raw.uy);
+      const double baseS = 1.0 - 1.5 * (sx * sx + sy * sy);
+      omega[0] = w[0] * raw.rho * (baseS - baseF);
+      constexpr int pairs[4] = {1, 2, 5, 6};
+#pragma GCC unroll 4
+      for (int p = 0; p < 4; ++p) {
+        const int i = pairs[p], o = opposite[i];
+        const double wr = w[i] * raw.rho;
+        const double cuF = cx[i] * raw.ux + cy[i] * raw.uy, cuS = cx[i] * sx + cy[i] * sy;
+        const double even = wr * ((baseS + 4.5 * cuS * cuS) - (baseF + 4.5 * cuF * cuF));
+        const double odd = wr * 3.0 * (cuS + cuF);
+        const double d = f[o] - f[i];
+        omega[i] = d + even + odd;
+        omega[o] = -d + even - odd;
+        jx += 2.0 * cx[i] * (d + odd);  // (Omega_i - Omega_-i) c_i
+        jy += 2.0 * cy[i] * (d + odd);
+      }
+    } else {
+      double fluidRaw[Q];
+#pragma GCC unroll 9
+      for (int i = 0; i < Q; ++i) fluidRaw[i] = f[i];
+      if constexpr (Forced) {
+        collision.template relax<false>(fluidRaw, raw, 0.0, 0.0);
+      } else {
+#pragma GCC unroll 9
+        for (int i = 0; i < Q; ++i) fluidRaw[i] = fluid[i];
+      }
+#pragma GCC unroll 9
+      for (int i = 0; i < Q; ++i) {
+        omega[i] = (fluidRaw[i] - f[i]) + equilibrium(i, raw.rho, sx, sy) -
+                   equilibrium(i, raw.rho, raw.ux, raw.uy);
+        jx += omega[i] * cx[i];
+        jy += omega[i] * cy[i];
+      }
+    }
+#pragma GCC unroll 9
+    for (int i = 0; i < Q; ++i) {
+      const double solid = bl * omega[i];
+      double post;
+      if constexpr (WithFluid || Op == SolidOperator::Superposition) {
+        post = fluid[i] + bl * (f[i] - fluid[i]) + solid;
+      } else {
+        post = f[i] + solid;
+      }
+      if constexpr (Direct) {
+        out[i][start + l] = post;
+      } else {
+        tile[i][l] = post;
+      }
+    }
+    jxOut[l] = bl * jx;
+    jyOut[l] = bl * jy;
+  }
+}
+
 }  // namespace
 
-// The fluid nodes of one cache line: the line's nodes collided as one SIMD loop into a small
-// tile, then written out, with streaming stores where every node is fluid and a masked store
-// otherwise (the other lanes are computed and dropped: covered cells or the neighbouring row
-// own them). No branch depends on the node's content.
-template <class Collision, bool Forced>
-void FluidSolver::sweepLine(const Collision& collision, std::ptrdiff_t line, unsigned mask) {
+// A line with covered cells: the lanes' solid velocities gathered from the solid field, eq. 10
+// as one SIMD loop, a masked store, and each covered lane's momentum taken from its disk.
+template <class Collision, bool Forced, SolidOperator Op>
+void FluidSolver::solidLines(const Collision& collision, std::size_t first, std::size_t last,
+                             std::vector<DiskLoad>& loads) {
+  const double* __restrict in[d2q9::Q];
+  double* __restrict out[d2q9::Q];
+  pullPointers(in, out);
+  for (std::size_t s = first; s < last; ++s) solidLine<Collision, Forced, Op>(collision, solidLines_[s], in, out, loads);
+}
+
+template <class Collision, bool Forced, SolidOperator Op>
+inline void FluidSolver::solidLine(const Collision& collision, const SolidLine& line,
+                                   const double* const __restrict* in, double* const __restrict* out,
+                                   std::vector<DiskLoad>& loads) {
   constexpr int Q = d2q9::Q;
+  const double fx = parameters_.force[0], fy = parameters_.force[1];
+  const auto& entries = solids_->entries();
+  alignas(64) double usx[kBlock], usy[kBlock], jx[kBlock], jy[kBlock];
+  for (int l = 0; l < kBlock; ++l) {
+    const int e = line.entry[l];
+    usx[l] = e >= 0 ? entries[std::size_t(e)].ux : 0.0;
+    usy[l] = e >= 0 ? entries[std::size_t(e)].uy : 0.0;
+  }
+  alignas(64) double tile[Q][kBlock];
+  const bool whole = line.mask == (1u << kBlock) - 1;
+  if (line.allSolid && whole) {
+    collideSolidLanes<Collision, Forced, Op, false, true>(in, out, line.start, collision, fx, fy,
+                                                         line.b, usx, usy, tile, jx, jy);
+  } else if (whole) {
+    collideSolidLanes<Collision, Forced, Op, true, true>(in, out, line.start, collision, fx, fy,
+                                                        line.b, usx, usy, tile, jx, jy);
+  } else {
+    // Part of a line: computed into the tile, the row's lanes stored under the mask.
+    collideSolidLanes<Collision, Forced, Op, true, false>(in, out, line.start, collision, fx, fy,
+                                                         line.b, usx, usy, tile, jx, jy);
+#pragma GCC unroll 9
+    for (int i = 0; i < Q; ++i) maskedLine(out[i] + line.start, tile[i], line.mask);
+  }
+  // Loads, summed in registers over each run of lanes of one disk (a line rarely holds two):
+  // lever arm to the disk centre through its nearest periodic image, the same for the run.
+  const auto& disks = solids_->disks();
+  const Box& box = decomposition_.local();
+  const auto periodic = decomposition_.periodic();
+  const double px = decomposition_.globalNx(), py = decomposition_.globalNy();
+  int disk = -1;
+  double rx0 = 0.0, ry = 0.0, sfx = 0.0, sfy = 0.0, storque = 0.0;
+  auto flush = [&] {
+    if (disk < 0) return;
+    DiskLoad& load = loads[std::size_t(disk)];
+    load.fx += sfx;
+    load.fy += sfy;
+    load.torque += storque;
+    sfx = sfy = storque = 0.0;
+  };
+  for (int l = 0; l < kBlock; ++l) {
+    const int e = line.entry[l];
+    if (e < 0) continue;
+    if (entries[std::size_t(e)].disk != disk) {
+      flush();
+      disk = entries[std::size_t(e)].disk;
+      const Disk& d = disks[std::size_t(disk)];
+      rx0 = box.x0 + line.x + 0.5 - d.x;  // lane 0's
+      ry = box.y0 + line.y + 0.5 - d.y;
+      if (periodic[0]) rx0 -= px * std::nearbyint((rx0 + l) / px);
+      if (periodic[1]) ry -= py * std::nearbyint(ry / py);
+    }
+    const double rx = rx0 + l;
+    sfx -= jx[l];
+    sfy -= jy[l];
+    storque -= rx * jy[l] - ry * jx[l];
+  }
+  flush();
+}
+
+// A row's fluid lines (8 nodes from a multiple of 8): a run of whole fluid lines as one SIMD
+// loop, written straight out; a line with other nodes collided into a small tile and written
+// with a masked store (the other lanes are computed and dropped: covered cells or the
+// neighbouring row own them). No branch depends on a node's content. The stores are ordinary
+// ones: in place, each line written was just read.
+template <class Collision, bool Forced>
+void FluidSolver::fluidLines(const Collision& collision, std::size_t first, std::size_t last) {
+  constexpr int Q = d2q9::Q;
+  constexpr unsigned full = (1u << kBlock) - 1;
   const double fx = parameters_.force[0], fy = parameters_.force[1];
   const double* __restrict in[d2q9::Q];
   double* __restrict out[d2q9::Q];
   pullPointers(in, out);
-  alignas(64) double tile[Q][kBlock];
+  for (std::size_t n = first; n < last; ++n) {
+    const Line& line = lines_[n];
+    if (line.mask == full) {
+      const std::ptrdiff_t begin = line.start, end = line.start + kBlock * line.count;
 #pragma omp simd
-  for (int l = 0; l < kBlock; ++l) {
-    double f[Q];
-    pullAndRelax<Collision, Forced>(in, line + l, collision, fx, fy, f);
+      for (std::ptrdiff_t k = begin; k < end; ++k) {
+        double f[Q];
+        pullAndRelax<Collision, Forced>(in, k, collision, fx, fy, f);
 #pragma GCC unroll 9
-    for (int i = 0; i < Q; ++i) tile[i][l] = f[i];
-  }
-  if (mask == (1u << kBlock) - 1) {
+        for (int i = 0; i < Q; ++i) out[i][k] = f[i];
+      }
+      continue;
+    }
+    alignas(64) double tile[Q][kBlock];
+#pragma omp simd
+    for (int l = 0; l < kBlock; ++l) {
+      double f[Q];
+      pullAndRelax<Collision, Forced>(in, line.start + l, collision, fx, fy, f);
 #pragma GCC unroll 9
-    for (int i = 0; i < Q; ++i) streamLine(out[i] + line, tile[i]);
-  } else {
+      for (int i = 0; i < Q; ++i) tile[i][l] = f[i];
+    }
 #pragma GCC unroll 9
-    for (int i = 0; i < Q; ++i) maskedLine(out[i] + line, tile[i], mask);
+    for (int i = 0; i < Q; ++i) maskedLine(out[i] + line.start, tile[i], line.mask);
   }
 }
 
-// One sweep over the rows; in each row the fluid spans, then the runs of fully covered cells,
-// then the other covered cells (eq. 10), so that the lines a row reads are still in cache when
-// its covered cells need them. Each thread sums the loads of its rows on the disks; the sums are
+// One sweep over the rows; in each row the fluid lines, then the lines with covered cells,
+// then the cells shared by several disks (eq. 10), so that the lines a row reads are still in
+// cache when its covered cells need them. Each thread sums the loads of its rows on the disks; the sums are
 // added in thread order (the same order at every step).
 template <class Collision, bool Forced, SolidOperator Op>
 void FluidSolver::sweep(const Collision& collision) {
@@ -256,20 +386,14 @@ void FluidSolver::sweep(const Collision& collision) {
     loads.assign(diskCount, DiskLoad{});
 #pragma omp for schedule(static) nowait
     for (int y = 0; y < ny; ++y) {
-      for (std::size_t l = rowLines_[y]; l < rowLines_[y + 1]; ++l) {
-        sweepLine<Collision, Forced>(collision, lines_[l].start, lines_[l].mask);
-      }
+      fluidLines<Collision, Forced>(collision, rowLines_[y], rowLines_[y + 1]);
       if (!solids_) continue;
-      for (std::size_t s = rowInterior_[y]; s < rowInterior_[y + 1]; ++s) {
-        interiorSweep(interiorSpans_[s], loads[std::size_t(interiorSpans_[s].disk)]);
-      }
+      solidLines<Collision, Forced, Op>(collision, rowSolidLines_[y], rowSolidLines_[y + 1], loads);
       for (std::size_t c = rowBoundary_[y]; c < rowBoundary_[y + 1]; ++c) {
         solidCell<Collision, Forced, Op>(collision,
                                          solids_->cells()[std::size_t(boundaryCells_[c])], loads);
       }
     }
-    // Streaming stores are weakly ordered: each thread fences its own before the barrier.
-    _mm_sfence();
   }
   loads_.assign(diskCount, DiskLoad{});
   for (int t = 0; t < threads; ++t) {
@@ -282,8 +406,7 @@ void FluidSolver::sweep(const Collision& collision) {
   }
 }
 
-// One partially covered cell (or one shared by several disks): eq. 10 with each disk's share,
-// and the loads on those disks.
+// One cell shared by several disks: eq. 10 with each disk's share, and the loads on those disks.
 template <class Collision, bool Forced, SolidOperator Op>
 void FluidSolver::solidCell(const Collision& collision, const SolidField::Cell& cell,
                             std::vector<DiskLoad>& loads) {
@@ -295,9 +418,12 @@ void FluidSolver::solidCell(const Collision& collision, const SolidField::Cell& 
   const double period[2] = {double(decomposition_.globalNx()), double(decomposition_.globalNy())};
   const auto periodic = decomposition_.periodic();
   const std::ptrdiff_t k = cell.index;
+  const double* __restrict in[d2q9::Q];
+  double* __restrict out[d2q9::Q];
+  pullPointers(in, out);
   double f[Q];
 #pragma GCC unroll 9
-  for (int i = 0; i < Q; ++i) f[i] = lattice_.src(i)[k - lattice_.offset(i)];
+  for (int i = 0; i < Q; ++i) f[i] = in[i][k];
   // The fluid part carries the body force (Guo, with its half-force shift of u); the solid
   // term uses the unforced velocity j / rho, so that a fully covered cell leaves with exactly
   // the solid's momentum rho V_s and the body force acts on the fluid fraction (1 - B) only.
@@ -355,7 +481,7 @@ void FluidSolver::solidCell(const Collision& collision, const SolidField::Cell& 
     load.torque -= rx * jy - ry * jx;
   }
 #pragma GCC unroll 9
-  for (int i = 0; i < Q; ++i) lattice_.dst(i)[k] = post[i];
+  for (int i = 0; i < Q; ++i) out[i][k] = post[i];
 }
 
 template <class Collision, bool Forced>
@@ -378,7 +504,7 @@ void FluidSolver::step() {
     const Trt c(parameters_.tau, parameters_.magic);
     forced ? collideAll<Trt, true>(c) : collideAll<Trt, false>(c);
   }
-  lattice_.swap();
+  lattice_.flip();
   haloFresh_ = false;
   ++steps_;
 }
@@ -393,7 +519,7 @@ void FluidSolver::computeMoments(MacroscopicFields& out) {
       const auto k = lattice_.index(x, y);
       double f[d2q9::Q];
 #pragma GCC unroll 9
-      for (int i = 0; i < d2q9::Q; ++i) f[i] = lattice_.src(i)[k - lattice_.offset(i)];
+      for (int i = 0; i < d2q9::Q; ++i) f[i] = lattice_.incoming(i, k);
       const Moments m = moments(f, fx, fy);
       const std::size_t o = out.at(x, y);
       out.rho[o] = m.rho;
@@ -433,7 +559,7 @@ double FluidSolver::totalMass() const {
   double local = 0.0;
 #pragma GCC unroll 9
   for (int i = 0; i < d2q9::Q; ++i) {
-    const double* f = lattice_.src(i);
+    const double* f = lattice_.outgoingBase(i);
     for (int y = 0; y < lattice_.ny(); ++y) {
       for (int x = 0; x < lattice_.nx(); ++x) local += f[lattice_.index(x, y)];
     }

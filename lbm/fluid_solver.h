@@ -1,6 +1,7 @@
 #pragma once
-// The D2Q9 fluid solver on one rank's block: fused pull stream-collide on two lattices,
-// boundaries written into the halo beforehand, collision operator chosen once per sweep.
+// The D2Q9 fluid solver on one rank's block: fused stream-collide in place (the AA pattern,
+// see Lattice), side conditions and exchange written beforehand, collision operator chosen
+// once per sweep.
 // Everything here is in lattice units; Units converts at the edges.
 
 #include <array>
@@ -77,22 +78,28 @@ class FluidSolver {
   const Lattice& lattice() const { return lattice_; }
 
  private:
-  // Exchange and boundaries: the halo then holds what the pull of the next step reads.
+  // Exchange and side conditions: every population the next step reads is then in place.
   void prepareHalo();
   template <class Collision, bool Forced, SolidOperator Op>
   void sweep(const Collision& collision);
   void pullPointers(const double* __restrict (&in)[d2q9::Q], double* __restrict (&out)[d2q9::Q]);
   template <class Collision, bool Forced>
-  void sweepLine(const Collision& collision, std::ptrdiff_t line, unsigned mask);
+  void fluidLines(const Collision& collision, std::size_t first, std::size_t last);
+  struct SolidLine;
+  template <class Collision, bool Forced, SolidOperator Op>
+  void solidLines(const Collision& collision, std::size_t first, std::size_t last,
+                  std::vector<DiskLoad>& loads);
+  template <class Collision, bool Forced, SolidOperator Op>
+  void solidLine(const Collision& collision, const SolidLine& line,
+                 const double* const __restrict* in, double* const __restrict* out,
+                 std::vector<DiskLoad>& loads);
   template <class Collision, bool Forced, SolidOperator Op>
   void solidCell(const Collision& collision, const SolidField::Cell& cell,
                  std::vector<DiskLoad>& loads);
-  struct InteriorSpan;
-  void interiorSweep(const InteriorSpan& span, DiskLoad& load);
   template <class Collision, bool Forced>
   void collideAll(const Collision& collision);
-  // Per row: the fluid lines with their masks, the runs of fully covered cells and the other
-  // covered cells; rebuilt when the solid field changes.
+  // Per row: the fluid lines with their masks, the lines with covered cells and the cells
+  // shared by several disks; rebuilt when the solid field changes.
   void updateSpans();
 
   const Decomposition& decomposition_;
@@ -107,26 +114,33 @@ class FluidSolver {
   ImmersedBoundaryParameters ibParameters_;
   long spansVersion_ = -1;
   // The fluid sweep's cache lines (kAlignment nodes from a multiple of kAlignment) that hold
-  // fluid nodes of a row, with a bit per node set where it is one; row y's lines are
+  // only fluid nodes of a row, with a bit per node set where it is one; `count` consecutive
+  // lines of fluid nodes only (mask all ones) are one entry. Row y's entries are
   // [rowLines_[y], rowLines_[y + 1]).
   struct Line {
     std::ptrdiff_t start;
+    int count;
     unsigned mask;
   };
   std::vector<Line> lines_;
   std::vector<std::size_t> rowLines_;
-  // Runs of cells wholly inside one disk (eps = 1, one entry, so B = 1), which the NT operator
-  // updates without the fluid collision, in a vectorised loop: post_i = f_-i - feq_-i(rho, u)
-  // + feq_i(rho, u_s). The other covered cells (boundaryCells_, indices into cells()) take the
-  // general path.
-  struct InteriorSpan {
-    std::ptrdiff_t begin, end;  // memory indices, one row
-    int x, y;                   // local coordinates of begin
-    int disk;
+  // The cache lines of a row that hold cells covered by one disk (eq. 10, any eps), with the
+  // row's fluid nodes in them: one SIMD loop with B per lane (0 on fluid lanes, which then
+  // collide exactly as in a fluid line). Each lane's entry (index into the solid field's
+  // entries(), -1 where none) gives its solid velocity at every step. allSolid: every stored
+  // lane has B = 1 under the NT operator, which then needs no fluid collision.
+  struct SolidLine {
+    std::ptrdiff_t start;
+    int x, y;  // local coordinates of lane 0
+    unsigned mask;
+    bool allSolid;
+    int entry[kLineDoubles];
+    double b[kLineDoubles];
   };
-  std::vector<InteriorSpan> interiorSpans_;
+  std::vector<SolidLine> solidLines_;
+  // Cells covered by several disks (indices into cells()): the general path, one by one.
   std::vector<int> boundaryCells_;
-  std::vector<std::size_t> rowInterior_, rowBoundary_;  // per row, like rowLines_
+  std::vector<std::size_t> rowSolidLines_, rowBoundary_;  // per row, like rowLines_
   std::vector<DiskLoad> loads_;
   std::vector<std::vector<DiskLoad>> threadLoads_;  // per OpenMP thread, reused every step
 };

@@ -13,16 +13,15 @@ std::size_t roundUp(std::size_t n, std::size_t multiple) {
 
 }  // namespace
 
-// One guard line before and after the two copies: the sweep reads whole cache lines, and a
-// line at the block's first or last node reaches up to a line beyond the arrays.
+// One guard line before and after the arrays: the sweep reads whole cache lines, and a line at
+// the block's first or last node reaches up to a line beyond them.
 Lattice::Lattice(int nx, int ny)
     : nx_(nx),
       ny_(ny),
       stride_(nx + 2),
       cells_(roundUp(std::size_t(nx + 2) * std::size_t(ny + 2), kAlignment)),
-      storage_(2 * d2q9::Q * cells_ + 2 * kAlignment),
-      src_(storage_.data() + kAlignment),
-      dst_(src_ + d2q9::Q * cells_) {}
+      storage_(d2q9::Q * cells_ + 2 * kAlignment),
+      data_(storage_.data() + kAlignment) {}
 
 namespace {
 
@@ -45,10 +44,16 @@ HaloExchange::HaloExchange(const Decomposition& decomposition, const Lattice& la
 }
 
 void HaloExchange::exchange(Lattice& lattice) {
-  // x first over the interior rows, then y over whole rows including the x halo: the
-  // second pass carries the corners.
-  exchangeAxis(lattice, 0);
-  exchangeAxis(lattice, 1);
+  // Before an odd step: x over the interior rows, then y over whole rows including the x halo,
+  // so that the second pass carries the corners on. Before an even step the populations
+  // travel the other way round (halo to first layer), so y goes first and x carries them on.
+  if (lattice.oddNext()) {
+    exchangeAxis(lattice, 0);
+    exchangeAxis(lattice, 1);
+  } else {
+    exchangeAxis(lattice, 1);
+    exchangeAxis(lattice, 0);
+  }
 }
 
 void HaloExchange::exchangeAxis(Lattice& lattice, int axis) {
@@ -69,13 +74,19 @@ void HaloExchange::exchangeAxis(Lattice& lattice, int axis) {
     return axis == 0 ? lattice.index(layer, s) : lattice.index(s, layer);
   };
   const int n = axis == 0 ? nx : ny;
+  // Layers and slots (see Lattice): before an odd step the last node layer's slot -i goes to
+  // the neighbour's halo, before an even step the halo's slot i goes to its first node layer.
+  const bool odd = lattice.oddNext();
+  const int sendHighLayer = odd ? n - 1 : n, recvLowLayer = odd ? -1 : 0;
+  const int sendLowLayer = odd ? 0 : -1, recvHighLayer = odd ? n : n - 1;
+  auto slotOf = [&](int i) { return odd ? d2q9::opposite[i] : i; };
 
   for (int k = 0; k < 3; ++k) {
-    const double* fh = lattice.src(toHigh[k]);
-    const double* fl = lattice.src(toLow[k]);
+    const double* fh = lattice.slot(slotOf(toHigh[k]));
+    const double* fl = lattice.slot(slotOf(toLow[k]));
     for (int s = first; s <= last; ++s) {
-      sendHigh_[k * count + (s - first)] = fh[node(n - 1, s)];
-      sendLow_[k * count + (s - first)] = fl[node(0, s)];
+      sendHigh_[k * count + (s - first)] = fh[node(sendHighLayer, s)];
+      sendLow_[k * count + (s - first)] = fl[node(sendLowLayer, s)];
     }
   }
   const MPI_Comm comm = decomposition_.comm();
@@ -84,11 +95,11 @@ void HaloExchange::exchangeAxis(Lattice& lattice, int axis) {
   MPI_Sendrecv(sendLow_.data(), 3 * count, MPI_DOUBLE, low, 20 + axis, recvHigh_.data(), 3 * count,
                MPI_DOUBLE, high, 20 + axis, comm, MPI_STATUS_IGNORE);
   for (int k = 0; k < 3; ++k) {
-    double* fh = lattice.src(toHigh[k]);
-    double* fl = lattice.src(toLow[k]);
+    double* fh = lattice.slot(slotOf(toHigh[k]));
+    double* fl = lattice.slot(slotOf(toLow[k]));
     for (int s = first; s <= last; ++s) {
-      if (low != MPI_PROC_NULL) fh[node(-1, s)] = recvLow_[k * count + (s - first)];
-      if (high != MPI_PROC_NULL) fl[node(n, s)] = recvHigh_[k * count + (s - first)];
+      if (low != MPI_PROC_NULL) fh[node(recvLowLayer, s)] = recvLow_[k * count + (s - first)];
+      if (high != MPI_PROC_NULL) fl[node(recvHighLayer, s)] = recvHigh_[k * count + (s - first)];
     }
   }
 }

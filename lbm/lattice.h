@@ -1,9 +1,22 @@
 #pragma once
 // Storage of the D2Q9 populations of one rank's block: structure of arrays (one contiguous
-// array per direction), one halo layer on every side, two copies for the two-lattice
-// pull scheme. The layout lives in index() and nowhere else. Every direction's array starts
-// on a 64-byte boundary (cellsWithHalo() is a multiple of 8), so that node k of every
-// direction shares its alignment: the sweep writes whole cache lines with streaming stores.
+// array per direction), one halo layer on every side, one copy updated in place by the AA
+// pattern (Bailey et al. 2009), which needs half the memory of two lattices and moves the
+// same 144 bytes per node update:
+//   even step: node k reads its nine populations from its own slots and writes each
+//              post-collision f*_i into the opposite slot -i of the same node;
+//   odd step:  node k reads f_i from slot -i of node k - c_i and writes f*_i into slot i of
+//              node k + c_i.
+// Every memory location is read and then written by one node only, so a sweep may visit the
+// nodes in any order and on any number of threads. Between steps the lattice is in one of two
+// layouts (oddNext()), and everything outside the sweep reaches the populations through
+// outgoing() and incoming(), which hide it:
+//   outgoing(i, k): the post-collision f*_i of node k, leaving it along c_i (checkpoints,
+//                   output, bounce-back reads);
+//   incoming(i, k): the population the next collision of node k reads along c_i; at a node
+//                   beside the halo, the side conditions and the exchange write it.
+// Every direction's array starts on a 64-byte boundary (cellsWithHalo() is a multiple of 8),
+// so that node k of every direction shares its alignment.
 
 #include <cstddef>
 #include <vector>
@@ -31,28 +44,56 @@ class Lattice {
   // Offset that takes a node to its neighbour along c_i: index(x + cx_i, y + cy_i) - index(x, y).
   std::ptrdiff_t offset(int i) const { return d2q9::cx[i] + d2q9::cy[i] * stride_; }
 
-  // Populations of direction i of the current state (src) and of the next one (dst).
-  double* src(int i) { return src_ + std::size_t(i) * cells_; }
-  const double* src(int i) const { return src_ + std::size_t(i) * cells_; }
-  double* dst(int i) { return dst_ + std::size_t(i) * cells_; }
+  // The array of slot i (the raw storage; its meaning depends on oddNext()).
+  double* slot(int i) { return data_ + std::size_t(i) * cells_; }
+  const double* slot(int i) const { return data_ + std::size_t(i) * cells_; }
 
-  double& f(int i, int x, int y) { return src(i)[index(x, y)]; }
-  double f(int i, int x, int y) const { return src(i)[index(x, y)]; }
+  // True when the next step is an odd one (the last one was even).
+  bool oddNext() const { return oddNext_; }
 
-  // After a sweep has written dst: dst becomes the current state.
-  void swap() { std::swap(src_, dst_); }
+  // Base pointers: outgoingBase(i)[k] is outgoing(i, k) and incomingBase(i)[k] is
+  // incoming(i, k) in the current layout; nextOutgoingBase(i)[k] is where a sweep writes the
+  // post-collision f*_i of node k, which is outgoing(i, k) once flip() has been called.
+  double* outgoingBase(int i) { return layoutOutgoing(i, oddNext_); }
+  const double* outgoingBase(int i) const {
+    return const_cast<Lattice*>(this)->layoutOutgoing(i, oddNext_);
+  }
+  double* incomingBase(int i) {
+    return oddNext_ ? slot(d2q9::opposite[i]) - offset(i) : slot(i);
+  }
+  double* nextOutgoingBase(int i) { return layoutOutgoing(i, !oddNext_); }
+
+  double& outgoing(int i, std::ptrdiff_t k) { return outgoingBase(i)[k]; }
+  double outgoing(int i, std::ptrdiff_t k) const { return outgoingBase(i)[k]; }
+  double& incoming(int i, std::ptrdiff_t k) { return incomingBase(i)[k]; }
+
+  // The post-collision population f*_i of local node (x, y).
+  double& f(int i, int x, int y) { return outgoing(i, index(x, y)); }
+  double f(int i, int x, int y) const { return outgoing(i, index(x, y)); }
+
+  // After a sweep has written every node: its output becomes the current state.
+  void flip() { oddNext_ = !oddNext_; }
 
  private:
+  // Where f*_i of node k lies in the layout after an odd step (odd = false: slot i of node
+  // k + c_i) or after an even one (odd = true: slot -i of node k).
+  double* layoutOutgoing(int i, bool odd) {
+    return odd ? slot(d2q9::opposite[i]) : slot(i) + offset(i);
+  }
+
   int nx_, ny_;
   std::ptrdiff_t stride_;
   std::size_t cells_;
-  AlignedDoubles storage_;  // both copies, 2 * Q * cells_, and a guard line at each end
-  double* src_;
-  double* dst_;
+  AlignedDoubles storage_;  // Q * cells_, and a guard line at each end
+  double* data_;
+  bool oddNext_ = false;
 };
 
-// Fills the halo of the current state from the neighbouring ranks (and across periodic axes):
-// only the three directions that the pull of the next step reads from each side are sent.
+// Fills, from the neighbouring ranks (and across periodic axes), the incoming populations
+// that the next step reads from beyond the block: only the three directions that cross each
+// side are sent. Before an odd step the senders' outgoing populations sit on their last node
+// layer and the receivers read them from their halo; before an even step the senders' odd
+// step has pushed them into their own halo and the receivers read them on their first layer.
 class HaloExchange {
  public:
   HaloExchange(const Decomposition& decomposition, const Lattice& lattice);

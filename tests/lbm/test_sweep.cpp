@@ -1,8 +1,10 @@
-// The organisation of the sweep (fluid spans a cache line at a time with streaming and masked
-// stores, runs of fully covered cells in their own vectorised loop, the other covered cells one
-// by one, rows shared among OpenMP threads) against a plain node-by-node step written here from
-// the equations: BGK with Guo forcing on fluid nodes, eq. 10 (Noble & Torczynski) on covered
-// ones. They must agree to round-off on every population and on the loads, for any thread count.
+// The organisation of the sweep (in place by the AA pattern, fluid spans a cache line at a time
+// with plain and masked stores, runs of fully covered cells in their own vectorised loop, the
+// other covered cells one by one, rows shared among OpenMP threads) against a plain node-by-node
+// step written here from the equations: BGK with Guo forcing on fluid nodes, eq. 10 (Noble &
+// Torczynski) on covered ones. They must agree to round-off on every population and on the
+// loads, for an even step and an odd one (the two layouts of the AA pattern) and any thread
+// count.
 #include <omp.h>
 
 #include <cmath>
@@ -122,10 +124,11 @@ std::vector<double> referenceStep(const Lattice& lattice, const SolidField& soli
   return next;
 }
 
-void expectStepMatchesReference(SolidOperator op, int threads) {
+void expectStepMatchesReference(SolidOperator op, int threads, int before) {
+  SCOPED_TRACE(before % 2 ? "odd step" : "even step");
   omp_set_num_threads(threads);
   Bed s(op);
-  for (int k = 0; k < 3; ++k) s.solver->step();  // populations off equilibrium
+  for (int k = 0; k < before; ++k) s.solver->step();  // populations off equilibrium
   std::vector<DiskLoad> expectedLoads;
   const std::vector<double> expected = referenceStep(s.solver->lattice(), *s.solids, op, expectedLoads);
   s.solver->step();
@@ -149,6 +152,10 @@ void expectStepMatchesReference(SolidOperator op, int threads) {
     EXPECT_NEAR(loads[d].torque, expectedLoads[d].torque, 1e-10 * scale) << "disk " << d;
   }
   omp_set_num_threads(1);
+}
+
+void expectStepMatchesReference(SolidOperator op, int threads) {
+  for (int before : {3, 4}) expectStepMatchesReference(op, threads, before);
 }
 
 }  // namespace
