@@ -90,7 +90,8 @@ void FluidSolver::updateSpans() {
     rowBoundary_[y] = boundaryCells_.size();
     const std::ptrdiff_t rowBegin = lattice_.index(0, y), rowEnd = rowBegin + lattice_.nx();
     for (std::ptrdiff_t start = rowBegin / kBlock * kBlock; start < rowEnd; start += kBlock) {
-      SolidLine line{start, int(start - rowBegin), y, 0u, nobleTorczynski, {}, {}};
+      SolidLine line{start, int(start - rowBegin), y, 0u, nobleTorczynski, -1, {}, {}};
+      bool severalDisks = false;
       bool covered = false;
       for (int l = 0; l < kBlock; ++l) {
         line.entry[l] = -1;
@@ -106,6 +107,9 @@ void FluidSolver::updateSpans() {
           }
           line.entry[l] = cell.first;
           line.b[l] = solidWeight(ibParameters_.weighting, cell.eps, parameters_.tau);
+          const int disk = solids_->entries()[std::size_t(cell.first)].disk;
+          severalDisks = severalDisks || (covered && disk != line.disk);
+          line.disk = disk;
           covered = true;
         }
         line.mask |= 1u << l;
@@ -113,6 +117,7 @@ void FluidSolver::updateSpans() {
       }
       constexpr unsigned full = (1u << kBlock) - 1;
       if (covered) {
+        if (severalDisks) line.disk = -1;
         solidLines_.push_back(line);
       } else if (line.mask == full && rowLines_[y] < lines_.size() && lines_.back().mask == full &&
                  lines_.back().start + kBlock * lines_.back().count == start) {
@@ -155,6 +160,35 @@ inline void maskedLine(double* __restrict dst, const double* __restrict src, uns
 #endif
 }
 
+// Sum of a line's 8 lanes, and sum of l times lane l (horizontal adds in registers: read back
+// as scalars, the lanes just stored as a vector would wait on the store).
+#if defined(__AVX__)
+inline double horizontalSum(__m256d lo, __m256d hi) {
+  const __m256d quad = _mm256_add_pd(lo, hi);
+  const __m128d pair = _mm_add_pd(_mm256_castpd256_pd128(quad), _mm256_extractf128_pd(quad, 1));
+  return _mm_cvtsd_f64(_mm_add_sd(pair, _mm_unpackhi_pd(pair, pair)));
+}
+#endif
+inline double laneSum(const double* __restrict v) {
+#if defined(__AVX__)
+  return horizontalSum(_mm256_load_pd(v), _mm256_load_pd(v + 4));
+#else
+  double s = 0.0;
+  for (int l = 0; l < kBlock; ++l) s += v[l];
+  return s;
+#endif
+}
+inline double laneMoment(const double* __restrict v) {
+#if defined(__AVX__)
+  return horizontalSum(_mm256_mul_pd(_mm256_set_pd(3.0, 2.0, 1.0, 0.0), _mm256_load_pd(v)),
+                       _mm256_mul_pd(_mm256_set_pd(7.0, 6.0, 5.0, 4.0), _mm256_load_pd(v + 4)));
+#else
+  double s = 0.0;
+  for (int l = 0; l < kBlock; ++l) s += l * v[l];
+  return s;
+#endif
+}
+
 // Pull and relax one node: the populations arriving at k, collided in place.
 template <class Collision, bool Forced>
 inline void pullAndRelax(const double* const __restrict* in, std::ptrdiff_t k,
@@ -172,7 +206,9 @@ inline void pullAndRelax(const double* const __restrict* in, std::ptrdiff_t k,
 // Omega_-i = -(f_-i - f_i) + (even_s - even_f) - (odd_s + odd_f), with the even and odd parts of
 // the equilibria at the solid velocity (s) and the fluid's (f).
 // Direct: the lanes are written straight to the lattice (every lane stored), else to the tile.
-template <class Collision, bool Forced, SolidOperator Op, bool WithFluid, bool Direct>
+// Resting: the solid is at rest (a fixed bed), so u_s = 0 on every lane.
+template <class Collision, bool Forced, SolidOperator Op, bool WithFluid, bool Direct,
+          bool Resting = false>
 [[gnu::always_inline]] inline void collideSolidLanes(
     const double* const __restrict* in, double* const __restrict* out, std::ptrdiff_t start,
     const Collision& collision, double fx, double fy, const double* __restrict b,
@@ -192,7 +228,8 @@ template <class Collision, bool Forced, SolidOperator Op, bool WithFluid, bool D
     if constexpr (WithFluid || Op == SolidOperator::Superposition) {
       collision.template relax<Forced>(fluid, m, fx, fy);
     }
-    const double bl = b[l], sx = usx[l], sy = usy[l];
+    const double bl = WithFluid ? b[l] : 1.0;
+    const double sx = Resting ? 0.0 : usx[l], sy = Resting ? 0.0 : usy[l];
     double omega[Q];
     // Momentum of the solid term, sum_i c_i Omega_i, before the factor B.
     double jx = 0.0, jy = 0.0;
@@ -272,17 +309,51 @@ inline void FluidSolver::solidLine(const Collision& collision, const SolidLine& 
   constexpr int Q = d2q9::Q;
   const double fx = parameters_.force[0], fy = parameters_.force[1];
   const auto& entries = solids_->entries();
+  const auto& disks = solids_->disks();
+  const Box& box = decomposition_.local();
+  const auto periodic = decomposition_.periodic();
+  const double px = decomposition_.globalNx(), py = decomposition_.globalNy();
+  // Lever arm of lane 0 to the centre of d through its nearest periodic image (none for a
+  // container), as the solid field takes it; lane l's x arm is rx0 + l.
+  auto leverArms = [&](const Disk& d, double& rx0, double& ry) {
+    rx0 = box.x0 + line.x + 0.5 - d.x;
+    ry = box.y0 + line.y + 0.5 - d.y;
+    if (d.container) return;
+    if (periodic[0]) rx0 -= px * std::nearbyint((rx0 + 0.5 * (kBlock - 1)) / px);
+    if (periodic[1]) ry -= py * std::nearbyint(ry / py);
+  };
   alignas(64) double usx[kBlock], usy[kBlock], jx[kBlock], jy[kBlock];
-  for (int l = 0; l < kBlock; ++l) {
-    const int e = line.entry[l];
-    usx[l] = e >= 0 ? entries[std::size_t(e)].ux : 0.0;
-    usy[l] = e >= 0 ? entries[std::size_t(e)].uy : 0.0;
+  double rx0 = 0.0, ry = 0.0;
+  if (line.disk >= 0) {
+    // One disk: its rigid motion V + omega x r on every lane (fluid lanes have B = 0).
+    const Disk& d = disks[std::size_t(line.disk)];
+    leverArms(d, rx0, ry);
+#pragma omp simd
+    for (int l = 0; l < kBlock; ++l) {
+      usx[l] = d.vx - d.omega * ry;
+      usy[l] = d.vy + d.omega * (rx0 + l);
+    }
+  } else {
+    for (int l = 0; l < kBlock; ++l) {
+      const int e = line.entry[l];
+      usx[l] = e >= 0 ? entries[std::size_t(e)].ux : 0.0;
+      usy[l] = e >= 0 ? entries[std::size_t(e)].uy : 0.0;
+    }
   }
   alignas(64) double tile[Q][kBlock];
   const bool whole = line.mask == (1u << kBlock) - 1;
-  if (line.allSolid && whole) {
+  const bool resting = line.disk >= 0 && disks[std::size_t(line.disk)].vx == 0.0 &&
+                       disks[std::size_t(line.disk)].vy == 0.0 &&
+                       disks[std::size_t(line.disk)].omega == 0.0;
+  if (line.allSolid && whole && resting) {
+    collideSolidLanes<Collision, Forced, Op, false, true, true>(in, out, line.start, collision, fx,
+                                                               fy, line.b, usx, usy, tile, jx, jy);
+  } else if (line.allSolid && whole) {
     collideSolidLanes<Collision, Forced, Op, false, true>(in, out, line.start, collision, fx, fy,
                                                          line.b, usx, usy, tile, jx, jy);
+  } else if (whole && resting) {
+    collideSolidLanes<Collision, Forced, Op, true, true, true>(in, out, line.start, collision, fx,
+                                                              fy, line.b, usx, usy, tile, jx, jy);
   } else if (whole) {
     collideSolidLanes<Collision, Forced, Op, true, true>(in, out, line.start, collision, fx, fy,
                                                         line.b, usx, usy, tile, jx, jy);
@@ -293,14 +364,19 @@ inline void FluidSolver::solidLine(const Collision& collision, const SolidLine& 
 #pragma GCC unroll 9
     for (int i = 0; i < Q; ++i) maskedLine(out[i] + line.start, tile[i], line.mask);
   }
-  // Loads, summed in registers over each run of lanes of one disk (a line rarely holds two):
-  // lever arm to the disk centre through its nearest periodic image, the same for the run.
-  const auto& disks = solids_->disks();
-  const Box& box = decomposition_.local();
-  const auto periodic = decomposition_.periodic();
-  const double px = decomposition_.globalNx(), py = decomposition_.globalNy();
+  // Loads: the lanes' momenta (0 on fluid lanes) taken from the disk, with their torque.
+  if (line.disk >= 0) {
+    // Torque sum_l (rx0 + l) jy_l - ry jx_l = rx0 Jy + sum_l l jy_l - ry Jx.
+    const double sfx = laneSum(jx), sfy = laneSum(jy), moment = laneMoment(jy);
+    DiskLoad& load = loads[std::size_t(line.disk)];
+    load.fx -= sfx;
+    load.fy -= sfy;
+    load.torque -= rx0 * sfy + moment - ry * sfx;
+    return;
+  }
+  // Several disks: summed in registers over each run of lanes of one disk.
   int disk = -1;
-  double rx0 = 0.0, ry = 0.0, sfx = 0.0, sfy = 0.0, storque = 0.0;
+  double sfx = 0.0, sfy = 0.0, storque = 0.0;
   auto flush = [&] {
     if (disk < 0) return;
     DiskLoad& load = loads[std::size_t(disk)];
@@ -315,11 +391,7 @@ inline void FluidSolver::solidLine(const Collision& collision, const SolidLine& 
     if (entries[std::size_t(e)].disk != disk) {
       flush();
       disk = entries[std::size_t(e)].disk;
-      const Disk& d = disks[std::size_t(disk)];
-      rx0 = box.x0 + line.x + 0.5 - d.x;  // lane 0's
-      ry = box.y0 + line.y + 0.5 - d.y;
-      if (periodic[0]) rx0 -= px * std::nearbyint((rx0 + l) / px);
-      if (periodic[1]) ry -= py * std::nearbyint(ry / py);
+      leverArms(disks[std::size_t(disk)], rx0, ry);
     }
     const double rx = rx0 + l;
     sfx -= jx[l];

@@ -128,12 +128,14 @@ class FluidSolver {
   // row's fluid nodes in them: one SIMD loop with B per lane (0 on fluid lanes, which then
   // collide exactly as in a fluid line). Each lane's entry (index into the solid field's
   // entries(), -1 where none) gives its solid velocity at every step. allSolid: every stored
-  // lane has B = 1 under the NT operator, which then needs no fluid collision.
+  // lane has B = 1 under the NT operator, which then needs no fluid collision. disk: the one
+  // disk of all the covered lanes (its rigid motion gives their solid velocities), or -1.
   struct SolidLine {
     std::ptrdiff_t start;
     int x, y;  // local coordinates of lane 0
     unsigned mask;
     bool allSolid;
+    int disk;
     int entry[kLineDoubles];
     double b[kLineDoubles];
   };

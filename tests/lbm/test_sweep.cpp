@@ -29,12 +29,16 @@ SideConditions periodicBox() {
 }
 
 // Moving, turning disks: one wholly inside, two overlapping, one across the periodic edge.
-std::vector<Disk> bed() {
+// At rest (a fixed bed) they take the sweep's path for resting solids.
+std::vector<Disk> bed(bool resting) {
   std::vector<Disk> disks(4);
   disks[0] = {20.3, 15.7, 9.2, 0.01, -0.004, 0.002};
   disks[1] = {42.0, 30.1, 6.4, -0.003, 0.0, -0.001};
   disks[2] = {48.5, 38.0, 5.1, 0.0, 0.002, 0.0};
   disks[3] = {2.0, 40.5, 7.3, 0.005, 0.005, 0.003};
+  if (resting) {
+    for (Disk& d : disks) d.vx = d.vy = d.omega = 0.0;
+  }
   return disks;
 }
 
@@ -43,7 +47,7 @@ struct Bed {
   FluidParameters parameters;
   std::unique_ptr<FluidSolver> solver;
   std::unique_ptr<SolidField> solids;
-  explicit Bed(SolidOperator op) {
+  explicit Bed(SolidOperator op, bool resting = false) {
     parameters.collision = CollisionModel::Bgk;
     parameters.tau = tau;
     parameters.force = {fx, fy};
@@ -60,7 +64,7 @@ struct Bed {
     }
     solver->initialiseEquilibrium(m);
     solids = std::make_unique<SolidField>(decomposition, solver->lattice());
-    solids->build(bed());
+    solids->build(bed(resting));
     solver->setSolids(solids.get(), {op, SolidWeighting::TauDependent});
   }
 };
@@ -124,10 +128,11 @@ std::vector<double> referenceStep(const Lattice& lattice, const SolidField& soli
   return next;
 }
 
-void expectStepMatchesReference(SolidOperator op, int threads, int before) {
+void expectStepMatchesReference(SolidOperator op, int threads, int before, bool resting) {
   SCOPED_TRACE(before % 2 ? "odd step" : "even step");
+  SCOPED_TRACE(resting ? "resting disks" : "moving disks");
   omp_set_num_threads(threads);
-  Bed s(op);
+  Bed s(op, resting);
   for (int k = 0; k < before; ++k) s.solver->step();  // populations off equilibrium
   std::vector<DiskLoad> expectedLoads;
   const std::vector<double> expected = referenceStep(s.solver->lattice(), *s.solids, op, expectedLoads);
@@ -155,7 +160,9 @@ void expectStepMatchesReference(SolidOperator op, int threads, int before) {
 }
 
 void expectStepMatchesReference(SolidOperator op, int threads) {
-  for (int before : {3, 4}) expectStepMatchesReference(op, threads, before);
+  for (bool resting : {false, true}) {
+    for (int before : {3, 4}) expectStepMatchesReference(op, threads, before, resting);
+  }
 }
 
 }  // namespace
