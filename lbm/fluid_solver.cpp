@@ -417,13 +417,15 @@ void FluidSolver::fluidLines(const Collision& collision, std::size_t first, std:
   for (std::size_t n = first; n < last; ++n) {
     const Line& line = lines_[n];
     if (line.mask == full) {
-      const std::ptrdiff_t begin = line.start, end = line.start + kBlock * line.count;
+      for (std::ptrdiff_t start = line.start; start < line.start + kBlock * line.count;
+           start += kBlock) {
 #pragma omp simd
-      for (std::ptrdiff_t k = begin; k < end; ++k) {
-        double f[Q];
-        pullAndRelax<Collision, Forced>(in, k, collision, fx, fy, f);
+        for (int l = 0; l < kBlock; ++l) {
+          double f[Q];
+          pullAndRelax<Collision, Forced>(in, start + l, collision, fx, fy, f);
 #pragma GCC unroll 9
-        for (int i = 0; i < Q; ++i) out[i][k] = f[i];
+          for (int i = 0; i < Q; ++i) out[i][start + l] = f[i];
+        }
       }
       continue;
     }
