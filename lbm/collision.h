@@ -21,7 +21,7 @@ struct Moments {
   double rho, ux, uy;
 };
 
-inline Moments moments(const double (&f)[d2q9::Q], double fx = 0.0, double fy = 0.0) {
+[[gnu::always_inline]] inline Moments moments(const double (&f)[d2q9::Q], double fx = 0.0, double fy = 0.0) {
   const double rho = f[0] + f[1] + f[2] + f[3] + f[4] + f[5] + f[6] + f[7] + f[8];
   const double jx = f[1] - f[3] + f[5] - f[6] - f[7] + f[8] + 0.5 * fx;
   const double jy = f[2] - f[4] + f[5] + f[6] - f[7] - f[8] + 0.5 * fy;
@@ -37,7 +37,7 @@ struct Bgk {
   // In pairs (i, opposite(i)): c_-i . u = -c_i . u, so each pair's equilibrium is a shared
   // even part plus and minus an odd part (half the arithmetic of one direction at a time).
   template <bool Forced>
-  void relax(double (&f)[d2q9::Q], const Moments& m, double fx, double fy) const {
+  [[gnu::always_inline]] void relax(double (&f)[d2q9::Q], const Moments& m, double fx, double fy) const {
     using namespace d2q9;
     const double uu = m.ux * m.ux + m.uy * m.uy;
     const double uf = m.ux * fx + m.uy * fy;
@@ -75,7 +75,7 @@ struct Trt {
       : omegaPlus(1.0 / tau), omegaMinus(1.0 / (0.5 + magic / (tau - 0.5))) {}
 
   template <bool Forced>
-  void relax(double (&f)[d2q9::Q], const Moments& m, double fx, double fy) const {
+  [[gnu::always_inline]] void relax(double (&f)[d2q9::Q], const Moments& m, double fx, double fy) const {
     using namespace d2q9;
     const double uu = m.ux * m.ux + m.uy * m.uy;
     const double uf = m.ux * fx + m.uy * fy;
