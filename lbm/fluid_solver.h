@@ -126,10 +126,11 @@ class FluidSolver {
   std::vector<std::size_t> rowLines_;
   // The cache lines of a row that hold cells covered by one disk (eq. 10, any eps), with the
   // row's fluid nodes in them: one SIMD loop with B per lane (0 on fluid lanes, which then
-  // collide exactly as in a fluid line). Each lane's entry (index into the solid field's
-  // entries(), -1 where none) gives its solid velocity at every step. allSolid: every stored
-  // lane has B = 1 under the NT operator, which then needs no fluid collision. disk: the one
-  // disk of all the covered lanes (its rigid motion gives their solid velocities), or -1.
+  // collide as in a fluid line). disk: the one disk of all the covered lanes, whose rigid
+  // motion gives their solid velocities, or -1 where the line holds several; then each lane's
+  // entry (index into the solid field's entries(), -1 where none) gives its solid velocity.
+  // allSolid: every stored lane has B = 1 under the NT operator, which then needs no fluid
+  // collision.
   struct SolidLine {
     std::ptrdiff_t start;
     int x, y;  // local coordinates of lane 0
