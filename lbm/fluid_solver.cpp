@@ -199,6 +199,23 @@ inline void pullAndRelax(const double* const __restrict* in, std::ptrdiff_t k,
   collision.template relax<Forced>(f, m, fx, fy);
 }
 
+// The fluid collision without the body force, which the superposition operator's solid term
+// takes: f relaxed at the unforced moments, or without a force the forced result itself.
+template <class Collision, bool Forced>
+[[gnu::always_inline]] inline void relaxUnforced(const Collision& collision,
+                                                 const double (&f)[d2q9::Q], const Moments& raw,
+                                                 const double (&fluid)[d2q9::Q],
+                                                 double (&out)[d2q9::Q]) {
+  if constexpr (Forced) {
+#pragma GCC unroll 9
+    for (int i = 0; i < d2q9::Q; ++i) out[i] = f[i];
+    collision.template relax<false>(out, raw, 0.0, 0.0);
+  } else {
+#pragma GCC unroll 9
+    for (int i = 0; i < d2q9::Q; ++i) out[i] = fluid[i];
+  }
+}
+
 // Eq. 10 on the 8 lanes of a line, B per lane (0: a fluid node, which then leaves exactly as
 // from the fluid collision), and the momentum each lane's solid term gives the fluid.
 // WithFluid false: every lane has B = 1 under the NT operator, which drops the fluid collision.
@@ -253,14 +270,7 @@ template <class Collision, bool Forced, SolidOperator Op, bool WithFluid, bool D
       }
     } else {
       double fluidRaw[Q];
-#pragma GCC unroll 9
-      for (int i = 0; i < Q; ++i) fluidRaw[i] = f[i];
-      if constexpr (Forced) {
-        collision.template relax<false>(fluidRaw, raw, 0.0, 0.0);
-      } else {
-#pragma GCC unroll 9
-        for (int i = 0; i < Q; ++i) fluidRaw[i] = fluid[i];
-      }
+      relaxUnforced<Collision, Forced>(collision, f, raw, fluid, fluidRaw);
 #pragma GCC unroll 9
       for (int i = 0; i < Q; ++i) {
         omega[i] = (fluidRaw[i] - f[i]) + equilibrium(i, raw.rho, sx, sy) -
@@ -310,24 +320,16 @@ inline void FluidSolver::solidLine(const Collision& collision, const SolidLine& 
   const double fx = parameters_.force[0], fy = parameters_.force[1];
   const auto& entries = solids_->entries();
   const auto& disks = solids_->disks();
-  const Box& box = decomposition_.local();
-  const auto periodic = decomposition_.periodic();
-  const double px = decomposition_.globalNx(), py = decomposition_.globalNy();
-  // Lever arm of lane 0 to the centre of d through its nearest periodic image (none for a
-  // container), as the solid field takes it; lane l's x arm is rx0 + l.
-  auto leverArms = [&](const Disk& d, double& rx0, double& ry) {
-    rx0 = box.x0 + line.x + 0.5 - d.x;
-    ry = box.y0 + line.y + 0.5 - d.y;
-    if (d.container) return;
-    if (periodic[0]) rx0 -= px * std::nearbyint((rx0 + 0.5 * (kBlock - 1)) / px);
-    if (periodic[1]) ry -= py * std::nearbyint(ry / py);
-  };
   alignas(64) double usx[kBlock], usy[kBlock], jx[kBlock], jy[kBlock];
+  // Lever arm of lane 0 to the disk (lane l's x arm is rx0 + l: a disk is far smaller than a
+  // period, so the lanes of a line share its nearest image).
   double rx0 = 0.0, ry = 0.0;
   if (line.disk >= 0) {
     // One disk: its rigid motion V + omega x r on every lane (fluid lanes have B = 0).
     const Disk& d = disks[std::size_t(line.disk)];
-    leverArms(d, rx0, ry);
+    const auto arm = solids_->leverArm(d, line.x, line.y);
+    rx0 = arm[0];
+    ry = arm[1];
 #pragma omp simd
     for (int l = 0; l < kBlock; ++l) {
       usx[l] = d.vx - d.omega * ry;
@@ -391,7 +393,9 @@ inline void FluidSolver::solidLine(const Collision& collision, const SolidLine& 
     if (entries[std::size_t(e)].disk != disk) {
       flush();
       disk = entries[std::size_t(e)].disk;
-      leverArms(disks[std::size_t(disk)], rx0, ry);
+      const auto arm = solids_->leverArm(disks[std::size_t(disk)], line.x, line.y);
+      rx0 = arm[0];
+      ry = arm[1];
     }
     const double rx = rx0 + l;
     sfx -= jx[l];
@@ -488,9 +492,6 @@ void FluidSolver::solidCell(const Collision& collision, const SolidField::Cell& 
   const double fx = parameters_.force[0], fy = parameters_.force[1];
   const auto& disks = solids_->disks();
   const auto& entries = solids_->entries();
-  const Box& box = decomposition_.local();
-  const double period[2] = {double(decomposition_.globalNx()), double(decomposition_.globalNy())};
-  const auto periodic = decomposition_.periodic();
   const std::ptrdiff_t k = cell.index;
   const double* __restrict in[d2q9::Q];
   double* __restrict out[d2q9::Q];
@@ -511,14 +512,7 @@ void FluidSolver::solidCell(const Collision& collision, const SolidField::Cell& 
   if (Op == SolidOperator::Superposition || b < 1.0)
     collision.template relax<Forced>(fluid, m, fx, fy);
   if constexpr (Op == SolidOperator::Superposition) {
-#pragma GCC unroll 9
-    for (int i = 0; i < Q; ++i) fluidRaw[i] = f[i];
-    if constexpr (Forced) {
-      collision.template relax<false>(fluidRaw, raw, 0.0, 0.0);
-    } else {
-#pragma GCC unroll 9
-      for (int i = 0; i < Q; ++i) fluidRaw[i] = fluid[i];
-    }
+    relaxUnforced<Collision, Forced>(collision, f, raw, fluid, fluidRaw);
   }
   double eqFluid[Q];
 #pragma GCC unroll 9
@@ -526,7 +520,6 @@ void FluidSolver::solidCell(const Collision& collision, const SolidField::Cell& 
   double post[Q];
 #pragma GCC unroll 9
   for (int i = 0; i < Q; ++i) post[i] = f[i] + (1.0 - b) * (fluid[i] - f[i]);
-  const double xc = box.x0 + cell.x + 0.5, yc = box.y0 + cell.y + 0.5;
   for (int e = cell.first; e < cell.first + cell.count; ++e) {
     const SolidField::Entry& entry = entries[e];
     const double bp = b * entry.eps / cell.eps;
@@ -545,10 +538,7 @@ void FluidSolver::solidCell(const Collision& collision, const SolidField::Cell& 
       jx += bp * omega * cx[i];
       jy += bp * omega * cy[i];
     }
-    // Lever arm to the disk centre, through the nearest periodic image.
-    double rx = xc - disks[entry.disk].x, ry = yc - disks[entry.disk].y;
-    if (periodic[0]) rx -= period[0] * std::round(rx / period[0]);
-    if (periodic[1]) ry -= period[1] * std::round(ry / period[1]);
+    const auto [rx, ry] = solids_->leverArm(disks[entry.disk], cell.x, cell.y);
     DiskLoad& load = loads[entry.disk];
     load.fx -= jx;
     load.fy -= jy;

@@ -54,14 +54,16 @@ class Lattice {
   // Base pointers: outgoingBase(i)[k] is outgoing(i, k) and incomingBase(i)[k] is
   // incoming(i, k) in the current layout; nextOutgoingBase(i)[k] is where a sweep writes the
   // post-collision f*_i of node k, which is outgoing(i, k) once flip() has been called.
-  double* outgoingBase(int i) { return layoutOutgoing(i, oddNext_); }
+  double* outgoingBase(int i) { return slot(outgoingSlot(i, oddNext_)) + outgoingShift(i, oddNext_); }
   const double* outgoingBase(int i) const {
-    return const_cast<Lattice*>(this)->layoutOutgoing(i, oddNext_);
+    return slot(outgoingSlot(i, oddNext_)) + outgoingShift(i, oddNext_);
   }
   double* incomingBase(int i) {
     return oddNext_ ? slot(d2q9::opposite[i]) - offset(i) : slot(i);
   }
-  double* nextOutgoingBase(int i) { return layoutOutgoing(i, !oddNext_); }
+  double* nextOutgoingBase(int i) {
+    return slot(outgoingSlot(i, !oddNext_)) + outgoingShift(i, !oddNext_);
+  }
 
   double& outgoing(int i, std::ptrdiff_t k) { return outgoingBase(i)[k]; }
   double outgoing(int i, std::ptrdiff_t k) const { return outgoingBase(i)[k]; }
@@ -77,9 +79,8 @@ class Lattice {
  private:
   // Where f*_i of node k lies in the layout after an odd step (odd = false: slot i of node
   // k + c_i) or after an even one (odd = true: slot -i of node k).
-  double* layoutOutgoing(int i, bool odd) {
-    return odd ? slot(d2q9::opposite[i]) : slot(i) + offset(i);
-  }
+  static int outgoingSlot(int i, bool odd) { return odd ? d2q9::opposite[i] : i; }
+  std::ptrdiff_t outgoingShift(int i, bool odd) const { return odd ? 0 : offset(i); }
 
   int nx_, ny_;
   std::ptrdiff_t stride_;

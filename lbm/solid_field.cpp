@@ -248,22 +248,13 @@ void SolidField::layOutCells() {
   }
 }
 
-// u = V + omega x (x_c - X) at each cell centre, the lever arm through the nearest periodic
-// image of the centre (a container is not repeated).
+// u = V + omega x (x_c - X) at each cell centre (leverArm).
 void SolidField::setSolidVelocities() {
-  const Box& box = decomposition_.local();
-  const std::array<bool, 2> periodic = decomposition_.periodic();
-  const double px = decomposition_.globalNx(), py = decomposition_.globalNy();
   for (const Cell& cell : cells_) {
-    const double xc = box.x0 + cell.x + 0.5, yc = box.y0 + cell.y + 0.5;
     for (int k = cell.first; k < cell.first + cell.count; ++k) {
       Entry& e = entries_[std::size_t(k)];
       const Disk& d = disks_[std::size_t(e.disk)];
-      double rx = xc - d.x, ry = yc - d.y;
-      if (!d.container) {
-        if (periodic[0]) rx -= px * std::round(rx / px);
-        if (periodic[1]) ry -= py * std::round(ry / py);
-      }
+      const auto [rx, ry] = leverArm(d, cell.x, cell.y);
       e.ux = d.vx - d.omega * ry;
       e.uy = d.vy + d.omega * rx;
     }

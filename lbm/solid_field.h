@@ -11,6 +11,7 @@
 // periodic axis a disk also covers the cells of its periodic image.
 
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <vector>
 
@@ -75,6 +76,20 @@ class SolidField {
   const std::vector<Disk>& mappedDisks() const { return mapped_; }
   void restore(const std::vector<Disk>& mapped, const std::vector<Disk>& disks);
   long version() const { return version_; }
+
+  // From the centre of disk d to the centre of local cell (x, y), through the disk's nearest
+  // periodic image (a container is not repeated): the lever arm of the solid velocity
+  // V + omega x r there and of the torque the cell's load puts on the disk.
+  std::array<double, 2> leverArm(const Disk& d, int x, int y) const {
+    const Box& box = decomposition_.local();
+    double rx = box.x0 + x + 0.5 - d.x, ry = box.y0 + y + 0.5 - d.y;
+    if (d.container) return {rx, ry};
+    const std::array<bool, 2> periodic = decomposition_.periodic();
+    const double px = decomposition_.globalNx(), py = decomposition_.globalNy();
+    if (periodic[0]) rx -= px * std::nearbyint(rx / px);
+    if (periodic[1]) ry -= py * std::nearbyint(ry / py);
+    return {rx, ry};
+  }
 
   // Total solid fraction of local node (x, y), 0 where no disk covers it.
   double fraction(int x, int y) const;

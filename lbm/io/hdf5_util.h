@@ -11,6 +11,7 @@
 #include <string>
 #include <utility>
 
+#include "collective.h"
 #include "field_output.h"
 
 namespace lbdem::io::detail {
@@ -45,13 +46,7 @@ T check(T result, const fs::path& file, const char* what) {
 
 // Throws on every rank when any rank reports failure (keeps collective calls in step).
 inline void agree(MPI_Comm comm, const std::string& localError) {
-  int ok = localError.empty() ? 1 : 0;
-  int allOk = 0;
-  MPI_Allreduce(&ok, &allOk, 1, MPI_INT, MPI_LAND, comm);
-  if (!allOk) {
-    throw std::runtime_error(localError.empty() ? "HDF5 output failed on another rank"
-                                                : localError);
-  }
+  detail::agree(comm, localError, "HDF5");
 }
 
 // Writes a scalar attribute of the given file and memory types on an object.

@@ -20,6 +20,7 @@
 #include <vtkStringArray.h>
 #include <vtkXMLImageDataWriter.h>
 
+#include "collective.h"
 #include "field_output.h"
 #include "vtk_files.h"
 
@@ -104,15 +105,8 @@ std::string pvtiText(const GridGeometry& grid, const std::vector<CellField>& fie
 }
 
 
-// Throws on every rank when any rank reports failure (keeps collective calls in step).
 void agree(MPI_Comm comm, const std::string& localError) {
-  int ok = localError.empty() ? 1 : 0;
-  int allOk = 0;
-  MPI_Allreduce(&ok, &allOk, 1, MPI_INT, MPI_LAND, comm);
-  if (!allOk) {
-    throw std::runtime_error(localError.empty() ? "VtkSeries: output failed on another rank"
-                                                : localError);
-  }
+  detail::agree(comm, localError, "VtkSeries");
 }
 
 // Checks the fields passed by the caller; returns an error or "".
