@@ -37,8 +37,8 @@ TEST(CaseConfig, MinimalCaseGetsDefaults) {
   EXPECT_EQ(c.domain.nx, 20);
   EXPECT_EQ(c.domain.ny, 10);
   EXPECT_DOUBLE_EQ(c.fluid.rho, 1000.0);
-  EXPECT_EQ(c.fluid.collision, "bgk");
-  for (const auto& s : c.sides) EXPECT_EQ(s.type, "wall");
+  EXPECT_EQ(c.fluid.collision, lbdem::lbm::CollisionModel::Bgk);
+  for (const auto& s : c.sides) EXPECT_EQ(s.type, lbdem::lbm::BoundaryType::Wall);
   EXPECT_TRUE(c.output.vtk);
 }
 
@@ -47,17 +47,19 @@ TEST(CaseConfig, OverridesReplaceAndAddKeys) {
                                  {"fluid.tau=0.9", "fluid.collision=trt", "boundary.top.velocity=[0.001, 0]",
                                   "run.end_time = 2.5"});
   EXPECT_DOUBLE_EQ(*c.fluid.tau, 0.9);
-  EXPECT_EQ(c.fluid.collision, "trt");
+  EXPECT_EQ(c.fluid.collision, lbdem::lbm::CollisionModel::Trt);
   EXPECT_DOUBLE_EQ(c.sides[3].velocity[0], 0.001);
   EXPECT_DOUBLE_EQ(*c.run.endTime, 2.5);
 }
 
 TEST(CaseConfig, PrintedCaseParsesBackToTheSameCase) {
-  const CaseConfig a = parseCase(minimal, "case.toml", {"boundary.left.type=pressure", "boundary.left.pressure=0.5"});
+  // 0.005 Pa: a lattice density of 1.15 on this lattice (validate() refuses one far from 1).
+  const CaseConfig a =
+      parseCase(minimal, "case.toml", {"boundary.left.type=pressure", "boundary.left.pressure=0.005"});
   const CaseConfig b = parseCase(toToml(a), "printed.toml");
   EXPECT_EQ(b.domain.nx, a.domain.nx);
-  EXPECT_EQ(b.sides[0].type, "pressure");
-  EXPECT_DOUBLE_EQ(b.sides[0].pressure, 0.5);
+  EXPECT_EQ(b.sides[0].type, lbdem::lbm::BoundaryType::Pressure);
+  EXPECT_DOUBLE_EQ(b.sides[0].pressure, 0.005);
   EXPECT_DOUBLE_EQ(*b.fluid.tau, *a.fluid.tau);
 }
 

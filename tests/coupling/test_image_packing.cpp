@@ -365,7 +365,7 @@ TEST(ImagePacking, HoughOnTheCleanImage) {
   const std::string png = dir.file("packing.png");
   renderPacking(k.disks, kPixel, kWidth, kHeight, false, png);
   auto o = optionsFor(png);
-  o.method = "hough";
+  o.method = ImageMethod::Hough;
   o.minRadius = 5 * kPixel;
   const ImagePacking found = packingFromImage(o);
   const Errors e = compare(k.disks, found, "clean PNG, Hough");
@@ -430,9 +430,9 @@ TEST(ImagePacking, Refusals) {
     o.pixelSize = px;
     expectRefusal(o, "pixel size must be > 0");
   }
-  o = optionsFor(good);
-  o.method = "watershed";
-  expectRefusal(o, "not a method");
+  // A method is one of choices.h's: the case key refuses any other text.
+  EXPECT_FALSE(parseChoice<ImageMethod>("watershed"));
+  EXPECT_EQ(parseChoice<ImageMethod>("hough"), ImageMethod::Hough);
 }
 
 

@@ -32,8 +32,8 @@ TEST(Irrigation, RateMapsToTheSuperficialVelocity) {
   const CaseConfig slab = loadCase(bed, {"irrigation.rate=0.5", "irrigation.mapping=slab", "domain.depth=0.01"});
   EXPECT_NEAR(Simulation(slab, MPI_COMM_SELF).irrigationVelocity() / (0.5e-6 / (0.02 * 0.01)), 1.0, 1e-12);
   // The inlet (top) and outlet (bottom) are set by the irrigation.
-  EXPECT_EQ(c.sides[3].type, "pressure");
-  EXPECT_EQ(c.sides[2].type, "pressure");
+  EXPECT_EQ(c.sides[3].type, lbdem::lbm::BoundaryType::Pressure);
+  EXPECT_EQ(c.sides[2].type, lbdem::lbm::BoundaryType::Pressure);
 }
 
 TEST(Irrigation, PressureInletSettlesOnTheTargetFlux) {

@@ -41,7 +41,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   o.image = "/fuzz/image.png";
   o.pixelSize = 1e-4;
   o.solidIsDark = data[0] & 1;
-  o.method = (data[0] & 2) ? "hough" : "distance";
+  o.method = (data[0] & 2) ? ImageMethod::Hough : ImageMethod::Distance;
   if (data[0] & 4) o.threshold = data[1] / 255.0;
   const std::string bytes(reinterpret_cast<const char*>(data) + 2, size - 2);
   lbdem::fuzz::expectRefusalOnly("fuzz_image", [&] {

@@ -499,8 +499,6 @@ void checkOptions(const ImagePackingOptions& o) {
                                           show(*o.threshold)));
   if (!(o.minRadius >= 0) || !std::isfinite(o.minRadius))
     refuse(file, "min_radius", fmt::format("the minimum radius must be >= 0 [m], got {}", show(o.minRadius)));
-  if (o.method != "distance" && o.method != "hough")
-    refuse(file, "method", fmt::format("\"{}\" is not a method: \"distance\" or \"hough\"", o.method));
 }
 
 }  // namespace
@@ -553,7 +551,7 @@ ImagePacking packingFromImageData(const std::string& bytes, const ImagePackingOp
 
   const double minRadius = o.minRadius > 0 ? o.minRadius / o.pixelSize : 2.0;  // [px]
   std::vector<Disk> candidates;
-  if (o.method == "distance") {
+  if (o.method == ImageMethod::Distance) {
     candidates = distancePeaks(dist, minRadius);
   } else {
     // The radius range: from the smallest disk the distance map shows (no smaller than the
@@ -581,7 +579,7 @@ ImagePacking packingFromImageData(const std::string& bytes, const ImagePackingOp
                 }), disks.end());
   }
   if (disks.empty())
-    refuse(file, "image", fmt::format("no disks found (method \"{}\", smallest radius {} px)", o.method,
+    refuse(file, "image", fmt::format("no disks found (method \"{}\", smallest radius {} px)", choiceName(o.method),
                                       show(minRadius)));
 
   out.particles.reserve(disks.size());

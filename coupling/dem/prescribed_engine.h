@@ -20,8 +20,9 @@ class PrescribedEngine : public DemEngine {
   void advance(int steps) override;
   double timestep() const override { return dt_; }
   bool replicated() const override { return true; }
+  bool moves() const override { return moving_; }
+  long long stepCount() const override { return steps_; }
   const std::vector<HydrodynamicLoad>& loads() const { return loads_; }
-  bool moving() const { return moving_; }
 
  private:
   std::vector<Particle> initial_, particles_;

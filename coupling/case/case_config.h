@@ -1,6 +1,9 @@
 #pragma once
-// The case file: a plain struct, parsed and validated in one place (case_config.cpp). The rest
-// of lbdem never sees text. Every value is SI; 2D quantities are per unit depth.
+// The case file as a typed struct: read from TOML in case_reader.cpp (each key's type and range),
+// checked as a whole in case_validate.cpp (every check that involves several keys, and the
+// derived values: node counts, units, the irrigation's inflow, DEM sub-steps), written back as
+// TOML in case_toml.cpp. The rest of lbdem never sees text: every choice is an enum
+// (choices.h). Every value is SI; 2D quantities are per unit depth.
 
 #include <array>
 #include <optional>
@@ -8,6 +11,9 @@
 #include <string>
 #include <utility>
 #include <vector>
+
+#include "choices.h"
+#include "units.h"
 
 namespace lbdem::coupling {
 
@@ -23,10 +29,10 @@ class InputError : public std::runtime_error {
 };
 
 struct SideConfig {
-  std::string type = "wall";                 // "wall", "periodic", "pressure", "velocity"
+  lbm::BoundaryType type = lbm::BoundaryType::Wall;
   std::array<double, 2> velocity{0.0, 0.0};  // wall: tangential wall speed; velocity: inlet [m/s]
   double pressure = 0.0;                     // pressure: gauge pressure [Pa]
-  std::string profile = "uniform";           // velocity: "uniform" or "parabolic" (peak value)
+  lbm::Profile profile = lbm::Profile::Uniform;  // velocity: uniform, or parabolic (peak value)
 };
 
 struct CaseConfig {
@@ -45,7 +51,7 @@ struct CaseConfig {
     std::optional<double> nu;             // [m^2/s]
     std::optional<double> dt;             // [s]
     std::optional<double> tau;            // [-]
-    std::string collision = "bgk";        // "bgk" or "trt"
+    lbm::CollisionModel collision = lbm::CollisionModel::Bgk;
     double magic = 3.0 / 16.0;            // TRT magic parameter
     std::array<double, 2> bodyAcceleration{0.0, 0.0};  // body force per unit mass [m/s^2]
     std::array<double, 2> initialVelocity{0.0, 0.0};   // [m/s]
@@ -55,10 +61,12 @@ struct CaseConfig {
 
   struct Particles {
     std::string file;                  // particle file (CSV); relative to the case file's folder
-    std::string motion = "fixed";      // "fixed" or "prescribed" (moving with their velocities)
+    ParticleMotion motion = ParticleMotion::Fixed;  // or moving with their velocities
     double hydraulicRadiusRatio = 0.8; // R_h: the fluid sees a disk of R_h times the contact radius
-    std::string solidOperator = "noble_torczynski";  // or "superposition" (Holdych et al. 2004)
-    std::string weighting = "tau";     // "tau" (paper eq. 11) or "fraction" (B = eps)
+    // Noble-Torczynski, or the superposition operator of Holdych et al. (2004)
+    lbm::SolidOperator solidOperator = lbm::SolidOperator::NobleTorczynski;
+    // B of paper eq. 11 ("tau"), or B = eps ("fraction")
+    lbm::SolidWeighting weighting = lbm::SolidWeighting::TauDependent;
     // [m] a moving disk's covered cells are computed again once it has moved this far since
     // they last were (its velocity is taken every step); none: 1e-3 dx.
     std::optional<double> remapDistance;
@@ -68,7 +76,7 @@ struct CaseConfig {
   // file, or an image of the section; optionally brought to a target porosity. The result is
   // written to the run folder as packing.csv and used as the run's particle file.
   struct Packing {
-    std::string source;                 // "", "liggghts", "file" or "image"
+    PackingSource source = PackingSource::None;
     std::string deck;                   // liggghts: the pour deck (relative to the case file)
     std::vector<std::pair<std::string, double>> variables;  // liggghts: its deck variables
     std::string file;                   // file: a particle file
@@ -76,9 +84,9 @@ struct CaseConfig {
     double pixelSize = 0.0;             // image: [m] per pixel
     std::optional<double> threshold;    // image: grey level in [0, 1]; none: Otsu
     bool solidIsDark = false;           // image: the particles are the dark phase
-    std::string method = "distance";    // image: "distance" or "hough"
+    ImageMethod method = ImageMethod::Distance;  // image: how the disks are found
     std::optional<double> targetPorosity;  // bring the bed to this porosity (0-1)
-    std::string porosityOf = "contact"; // "contact": of the contact radii; "hydraulic": of R_h r
+    PorosityOf porosityOf = PorosityOf::Contact;  // of the contact radii, or of R_h r
     double relaxTime = 0.2;             // [s] of DEM after radii grew, to remove overlaps
   } packing;
 
@@ -94,6 +102,7 @@ struct CaseConfig {
     double friction = 0.3;                   // friction coefficient (Table 1)
     std::array<double, 2> gravity{0.0, -9.81};  // acting on the particles [m/s^2]
     std::vector<std::pair<std::string, double>> variables;  // further deck variables
+    int subSteps = 1;  // derived: dt_LBM / dt, DEM steps per lattice step (1 without a deck)
   } dem;
 
   struct Run {
@@ -111,14 +120,16 @@ struct CaseConfig {
   struct Irrigation {
     std::optional<double> rate;          // Q [mL/s]
     double columnDiameter = 0.06;        // [m] (the paper's column: 60 mm)
-    std::string mapping = "superficial"; // "superficial": U = Q / (pi D^2 / 4);
-                                         // "slab": U = Q / (width * domain.depth)
-    std::string inlet = "pressure";      // "pressure": a pressure inlet adjusted until the outlet
-                                         // flux is U * width; "velocity": a uniform velocity inlet
-    std::string side = "top";            // the inlet side; the opposite side is the outlet (p = 0)
+    // superficial: U = Q / (pi D^2 / 4); slab: U = Q / (width * domain.depth)
+    IrrigationMapping mapping = IrrigationMapping::Superficial;
+    // pressure: a pressure inlet adjusted until the outlet flux is U * width; velocity: a
+    // uniform velocity inlet
+    IrrigationInlet inlet = IrrigationInlet::Pressure;
+    lbm::Side side = lbm::Side::Top;     // the inlet side; the opposite side is the outlet (p = 0)
     double tolerance = 1e-3;             // relative flux error the pressure inlet settles to
     std::optional<double> controlInterval;  // [s] between pressure updates (default: 4 sound
                                             // crossings of the domain along the flow)
+    double velocity = 0.0;  // derived: the superficial velocity U [m/s] (0 without a rate)
   } irrigation;
 
   struct Output {
@@ -133,7 +144,25 @@ struct CaseConfig {
     // node shared among the ranks on it.
     int threads = 0;
   } parallel;
+
+  // Derived by validate(): the units of the lattice (built once, here), and what the case asks
+  // for that works but deserves a word (a lattice speed above 0.1, ...), one line each.
+  lbm::Units units;
+  std::vector<std::string> warnings;
+
+  bool hasParticles() const {
+    return !particles.file.empty() || !dem.deck.empty() || packing.source != PackingSource::None;
+  }
 };
+
+// Checks the case as a whole and derives its node counts, units, irrigation inflow and DEM
+// sub-steps; throws InputError naming the key a user can change. loadCase and parseCase call it.
+void validate(CaseConfig& config);
+
+// The flow speed the case is expected to reach [m/s], for the Mach and Reynolds estimates: the
+// largest prescribed speed, the superficial velocity, or a plane Poiseuille peak of the driving
+// force between the walls (no bed).
+double speedEstimate(const CaseConfig& config);
 
 // Reads and validates a case file; overrides are "section.key=value" (value in TOML syntax,
 // bare words taken as strings), applied before validation. Throws InputError.

@@ -46,6 +46,14 @@ class DemEngine {
   // particles and ghost copies.
   virtual bool replicated() const { return false; }
 
+  // Whether the particles move during the run (then they are mapped and given their loads at
+  // every lattice step); a fixed bed does not.
+  virtual bool moves() const = 0;
+
+  // The engine's own step counter (DEM steps since its start, or since the state it restarted
+  // from was first made), recorded in checkpoints.
+  virtual long long stepCount() const = 0;
+
   // Writes the engine's own restart file to `path` for a checkpoint (collective) and returns
   // true; false, writing nothing, where the engine has no state of its own to save (a
   // prescribed bed is a formula of the time). The run goes on as if nothing had happened: an

@@ -143,7 +143,7 @@ int runSweep(const Sweep& sweep, const std::string& self, const std::string& out
   std::ofstream out(table.string() + ".tmp");
   out << "# lbdem sweep " << sweep.file << "; SI units, 2D per unit depth\n";
   out << "case,status,rate_ml_per_s,target_porosity,porosity_contact,porosity_hydraulic,steps,converged,"
-         "max_speed_m_per_s,mode_speed_m_per_s,mean_speed_m_per_s,outlet_flux_m2_per_s,wall_time_s\n";
+         "max_speed_m_per_s,mean_speed_m_per_s,outlet_flux_m2_per_s,wall_time_s\n";
   int failed = 0;
   for (std::size_t k = 0; k < sweep.cases.size(); ++k) {
     const SweepCase& c = sweep.cases[k];
@@ -162,7 +162,7 @@ int runSweep(const Sweep& sweep, const std::string& self, const std::string& out
         << number(packing, "target_porosity") << ',' << number(packing, "porosity_contact") << ','
         << number(packing, "porosity_hydraulic") << ',' << number(s, "steps") << ','
         << (s.contains("converged") ? (s["converged"].get<bool>() ? "true" : "false") : "") << ','
-        << number(s, "max_speed_m_per_s") << ',' << number(s, "mode_speed_m_per_s") << ','
+        << number(s, "max_speed_m_per_s") << ','
         << number(s, "mean_speed_m_per_s") << ',' << number(irrigation, "outlet_flux_m2_per_s") << ','
         << number(s, "wall_time_s") << '\n';
   }

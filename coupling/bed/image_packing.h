@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "choices.h"
 #include "dem_engine.h"
 
 namespace lbdem::coupling {
@@ -25,9 +26,9 @@ struct ImagePackingOptions {
   bool solidIsDark = false;         // false: the particles are brighter than the threshold; true:
                                     // darker (the paper's Fig. 6c, solid in black)
   double minRadius = 0;             // [m]: disks smaller than this are dropped; 0: 2 pixels
-  std::string method = "distance";  // "distance": distance transform, peaks and suppression;
-                                    // "hough": Hough circles. Both refine each disk by a circle
-                                    // fit to its sub-pixel boundary.
+  // Distance: distance transform, peaks and suppression; Hough: Hough circles. Both refine
+  // each disk by a circle fit to its sub-pixel boundary.
+  ImageMethod method = ImageMethod::Distance;
 };
 
 struct ImagePacking {
@@ -39,7 +40,7 @@ struct ImagePacking {
 };
 
 // Throws InputError naming the image file and what is wrong: bad options (pixel size,
-// threshold, minimum radius, method), a file that cannot be read, an empty image, an image that
+// threshold, minimum radius), a file that cannot be read, an empty image, an image that
 // is empty after thresholding (no solid, or all solid), no disks found.
 ImagePacking packingFromImage(const ImagePackingOptions& options);
 // The same from the bytes of an image file (decoded in memory; tests, fuzzing): options.image

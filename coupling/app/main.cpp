@@ -109,7 +109,7 @@ int runMain(int argc, char** argv) {
       o.pixelSize = pixelSize;
       o.threshold = threshold;
       o.solidIsDark = solidDark;
-      o.method = method;
+      o.method = *parseChoice<ImageMethod>(method);
       const ImagePacking packing = packingFromImage(o);
       if (particleOut.empty()) particleOut = std::filesystem::path(imagePath).replace_extension(".csv").string();
       if (rank() == 0) {

@@ -112,7 +112,9 @@ class LiggghtsEngine : public DemEngine {
 
   // LIGGGHTS' step counter (update->ntimestep): the deck's own steps plus those of advance();
   // read_restart restores it.
-  long long step() const;
+  long long stepCount() const override;
+
+  bool moves() const override { return true; }
 
   const std::string& logFile() const { return logFile_; }
 

@@ -517,7 +517,7 @@ void LiggghtsEngine::advance(int steps) {
 
 double LiggghtsEngine::timestep() const { return lmp_->update->dt; }
 
-long long LiggghtsEngine::step() const { return static_cast<long long>(lmp_->update->ntimestep); }
+long long LiggghtsEngine::stepCount() const { return static_cast<long long>(lmp_->update->ntimestep); }
 
 void LiggghtsEngine::checkRestartPath(const std::string& path) {
   const std::string bad = badFileWord(path);

@@ -132,9 +132,11 @@ Bandwidth measureBandwidth(MPI_Comm comm, int threads, std::size_t n) {
 
 // The default column's packing (written by `lbdem run cases/column.toml` as packing.csv) on an
 // nx x ny lattice: the column (0.06 m x 0.18 m) laid along the lattice's long axis and scaled to
-// it, disks of 0.8 times the contact radius (Table 1), as the fluid sees them.
+// it, disks of R_h = 0.8 times the contact radius (Table 1, the case default), as the fluid
+// sees them.
 std::vector<lbm::Disk> columnDisks(const std::vector<Particle>& particles, int nx, int ny) {
-  constexpr double width = 0.06, height = 0.18, hydraulicRatio = 0.8;
+  constexpr double width = 0.06, height = 0.18;
+  const double hydraulicRatio = CaseConfig::Particles{}.hydraulicRadiusRatio;  // Table 1
   const bool alongX = nx >= ny;
   const double cellsPerMetre = double(std::max(nx, ny)) / height;
   std::vector<lbm::Disk> disks;

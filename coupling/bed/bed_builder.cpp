@@ -1,0 +1,145 @@
+#include "bed_builder.h"
+
+#include <chrono>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "engine_factory.h"
+#include "image_packing.h"
+#include "mpi_text.h"
+#include "packing.h"
+#include "particle_exchange.h"
+#include "particle_file.h"
+
+namespace lbdem::coupling {
+
+namespace {
+
+ImagePackingOptions imageOptions(const CaseConfig::Packing& pk) {
+  ImagePackingOptions o;
+  o.image = pk.image;
+  o.pixelSize = pk.pixelSize;
+  o.threshold = pk.threshold;
+  o.solidIsDark = pk.solidIsDark;
+  o.method = pk.method;
+  return o;
+}
+
+}  // namespace
+
+void checkBed(const CaseConfig& config, const std::vector<Particle>& bed, const std::string& source,
+              double wallOverlap) {
+  const double w = config.domain.width, h = config.domain.height, dx = config.domain.dx;
+  const bool periodicX = config.sides[0].type == lbm::BoundaryType::Periodic;
+  const bool periodicY = config.sides[2].type == lbm::BoundaryType::Periodic;
+  const double rh = config.particles.hydraulicRadiusRatio;
+  for (const Particle& q : bed) {
+    const std::string where = fmt::format("particle {}", q.id);
+    if (q.x < 0 || q.x > w || q.y < 0 || q.y > h) {
+      throw InputError(source, where,
+                       fmt::format("centre ({}, {}) m lies outside the domain [0, {}] x [0, {}] m",
+                                   q.x, q.y, w, h));
+    }
+    const double r = (1.0 - wallOverlap) * q.radius;
+    if ((!periodicX && (q.x - r < 0 || q.x + r > w)) ||
+        (!periodicY && (q.y - r < 0 || q.y + r > h))) {
+      throw InputError(source, where,
+                       fmt::format("the disk at ({}, {}) m of radius {} m overlaps a wall of the "
+                                   "domain",
+                                   q.x, q.y, q.radius));
+    }
+    if (2.0 * rh * q.radius < 2.0 * dx) {
+      throw InputError(source, where,
+                       fmt::format("the fluid sees a disk of diameter {:.4g} m (R_h = {} times "
+                                   "the radius {} m), under 2 lattice cells of {} m; refine "
+                                   "domain.dx",
+                                   2.0 * rh * q.radius, rh, q.radius, dx));
+    }
+    const double lu = config.units.velocityToLattice(std::hypot(q.vx, q.vy) +
+                                                     std::abs(q.omega) * q.radius);
+    if (lu > 0.3) {
+      throw InputError(source, where,
+                       fmt::format("its surface speed is {:.3g} in lattice units, above 0.3", lu));
+    }
+  }
+}
+
+std::vector<Particle> readBed(const CaseConfig& config) {
+  const auto& pk = config.packing;
+  if (pk.source == PackingSource::Liggghts) checkDeck(config, pk.deck, "packing.deck");
+  if (pk.source == PackingSource::File) checkBed(config, readParticleFile(pk.file), pk.file);
+  if (pk.source == PackingSource::Image && packingFromImage(imageOptions(pk)).particles.empty()) {
+    throw InputError(config.sourceFile, "packing.image",
+                     fmt::format("{}: no particle found in the image", pk.image));
+  }
+  if (!config.dem.deck.empty()) checkDeck(config, config.dem.deck, "dem.deck");
+  if (config.particles.file.empty()) return {};
+  std::vector<Particle> bed = readParticleFile(config.particles.file);
+  checkBed(config, bed, config.particles.file);
+  return bed;
+}
+
+std::vector<Particle> makePacking(const CaseConfig& config, MPI_Comm comm,
+                                  const std::filesystem::path& outDir, PackingReport& report) {
+  using Clock = std::chrono::steady_clock;
+  const auto start = Clock::now();
+  const auto& pk = config.packing;
+  const double w = config.domain.width, h = config.domain.height;
+  const double rh = config.particles.hydraulicRadiusRatio;
+  std::vector<Particle> bed;
+  std::unique_ptr<LiggghtsEngine> pour;
+  if (pk.source == PackingSource::Liggghts) {
+    pour = makePourEngine(config, comm, outDir);
+    bed = gatherBed(*pour, comm);
+  } else if (pk.source == PackingSource::File) {
+    bed = readParticleFile(pk.file);
+  } else {
+    bed = packingFromImage(imageOptions(pk)).particles;
+  }
+  if (bed.empty()) throw InputError(config.sourceFile, "packing", "the packing has no particles");
+
+  report = {};
+  const double factor = pk.porosityOf == PorosityOf::Hydraulic ? rh : 1.0;
+  if (pk.targetPorosity) {
+    // Growing radii make the bed swell as the DEM pushes the disks apart, so a few rounds
+    // are needed; each round closes most of the gap.
+    for (int it = 0; it < 20; ++it) {
+      const double n = bedPorosity(bed, factor, w, h);
+      if (std::abs(n - *pk.targetPorosity) < 1e-3) break;
+      const double s = porosityScale(n, *pk.targetPorosity);
+      report.scale *= s;
+      ++report.iterations;
+      for (Particle& q : bed) q.radius *= s;
+      if (pour && s > 1.0) {
+        for (const Particle& q : bed) {
+          pour->command(fmt::format("set atom {} diameter {:.17g} density {:.17g}", q.id,
+                                    2.0 * q.radius, config.dem.density));
+        }
+        pour->advance(std::max(1, int(std::lround(pk.relaxTime / config.dem.dt))));
+        bed = gatherBed(*pour, comm);
+      }
+    }
+  }
+  pour.reset();
+  for (Particle& q : bed) q.vx = q.vy = q.omega = 0.0;
+  report.count = bed.size();
+  report.porosityContact = bedPorosity(bed, 1.0, w, h);
+  report.porosityHydraulic = bedPorosity(bed, rh, w, h);
+  if (isRoot(comm)) {
+    writeParticleFile((outDir / "packing.csv").string(), bed);
+    fmt::print("packing: {} disks, porosity {:.4f} of the contact radii, {:.4f} seen by the fluid "
+               "(R_h = {}){}\n",
+               bed.size(), report.porosityContact, report.porosityHydraulic, rh,
+               pk.targetPorosity
+                   ? fmt::format(", target {:.4f} ({}), radii scaled by {:.4f}",
+                                 *pk.targetPorosity, choiceName(pk.porosityOf), report.scale)
+                   : std::string());
+  }
+  // A settled bed presses into the walls by its contact deformation (a few % of a radius).
+  checkBed(config, bed, (outDir / "packing.csv").string(), 0.05);
+  report.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  return bed;
+}
+
+}  // namespace lbdem::coupling

@@ -1,0 +1,46 @@
+#pragma once
+// The particle bed of a case, before the flow run: checked against the domain and the lattice,
+// read from a particle file, or made from [packing] (poured and settled by LIGGGHTS, a
+// particle file, or an image of the section) and brought to a target porosity.
+
+#include <cstddef>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <mpi.h>
+
+#include "case_config.h"
+#include "dem_engine.h"
+
+namespace lbdem::coupling {
+
+// What the packing made (summary.json's "packing", kept in checkpoints).
+struct PackingReport {
+  std::size_t count = 0;
+  double porosityContact = 1, porosityHydraulic = 1;  // of the contact radii and of R_h r
+  double scale = 1;                                   // the radii's scale factor
+  int iterations = 0;
+  double seconds = 0;  // wall time
+};
+
+// Checks a bed against the domain and the lattice: centres inside, disks clear of the walls
+// (or pressing into them by at most wallOverlap of a radius: DEM contact), seen by the fluid as
+// a disk of at least 2 cells, surface speeds below 0.3 in lattice units. `source` names the file
+// in messages. Throws InputError.
+void checkBed(const CaseConfig& config, const std::vector<Particle>& bed, const std::string& source,
+              double wallOverlap = 0.0);
+
+// Reads and checks what the bed will be made of, so that `lbdem check` refuses what a run
+// would: the decks, the packing's particle file or image (its disks identified), the particle
+// file. Returns the bed of particles.file (empty without one).
+std::vector<Particle> readBed(const CaseConfig& config);
+
+// Makes the bed of [packing] (collective): the pour, file or image, then the target porosity
+// (radii scaled about the fixed centres; where they grew, LIGGGHTS pushes overlapping disks
+// apart for packing.relax_time, and the porosity is measured again). Rank 0 writes it to
+// outDir/packing.csv. The particles are at rest.
+std::vector<Particle> makePacking(const CaseConfig& config, MPI_Comm comm,
+                                  const std::filesystem::path& outDir, PackingReport& report);
+
+}  // namespace lbdem::coupling

@@ -1,0 +1,11 @@
+# The case file: TOML read into a typed struct (case_reader), checked as a whole
+# (case_validate), written back as TOML (case_toml).
+add_library(lbdem_case
+  case_reader.cpp
+  case_toml.cpp
+  case_validate.cpp
+)
+target_include_directories(lbdem_case PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(lbdem_case
+  PUBLIC lbdem_lbm lbdem_options MPI::MPI_CXX
+  PRIVATE fmt::fmt tomlplusplus::tomlplusplus)

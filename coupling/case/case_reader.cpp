@@ -1,0 +1,529 @@
+#include "case_config.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <set>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
+
+namespace lbdem::coupling {
+
+InputError::InputError(const std::string& file, const std::string& key, const std::string& message)
+    : std::runtime_error(key.empty() ? fmt::format("{}: {}", file, message)
+                                     : fmt::format("{}: {}: {}", file, key, message)),
+      file_(file),
+      key_(key) {}
+
+namespace {
+
+// Edit distance with adjacent transpositions counted as one edit (optimal string alignment),
+// so that "tua" is nearer to "tau" than to "nu".
+std::size_t editDistance(const std::string& a, const std::string& b) {
+  std::vector<std::vector<std::size_t>> d(a.size() + 1, std::vector<std::size_t>(b.size() + 1));
+  for (std::size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
+  for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] != b[j - 1])});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) {
+        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+      }
+    }
+  }
+  return d[a.size()][b.size()];
+}
+
+std::string typeName(const toml::node& n) {
+  switch (n.type()) {
+    case toml::node_type::string: return "a string";
+    case toml::node_type::integer: return "an integer";
+    case toml::node_type::floating_point: return "a number";
+    case toml::node_type::boolean: return "a boolean";
+    case toml::node_type::array: return "an array";
+    case toml::node_type::table: return "a table";
+    default: return "a date or time";
+  }
+}
+
+// A value as the user typed it (near enough), cut to 80 characters.
+std::string show(const toml::node& n) {
+  std::ostringstream s;
+  if (auto v = n.as_string()) {
+    s << '"' << v->get() << '"';
+  } else if (auto t = n.as_table()) {
+    s << '{';
+    bool first = true;
+    for (auto&& [k, v] : *t) {
+      s << (first ? " " : ", ") << k.str() << " = " << show(v);
+      first = false;
+      if (s.tellp() > 80) break;
+    }
+    s << (first ? "}" : " }");
+  } else if (auto a = n.as_array()) {
+    s << '[';
+    for (std::size_t i = 0; i < a->size() && s.tellp() <= 80; ++i) s << (i ? ", " : "") << show(*a->get(i));
+    s << ']';
+  } else if (auto f = n.as_floating_point()) {
+    s << fmt::format("{}", f->get());  // the shortest form that reads back the same
+  } else {
+    n.visit([&](auto&& x) { s << x; });
+  }
+  std::string out = s.str();
+  if (out.size() > 80) out = out.substr(0, 77) + "...";
+  return out;
+}
+
+// Reads the keys of one table, remembering which were asked for, so that whatever is left
+// is an unknown key (with the nearest known one suggested).
+class TableReader {
+ public:
+  TableReader(const toml::table* table, std::string path, std::string file)
+      : table_(table), path_(std::move(path)), file_(std::move(file)) {}
+
+  std::string key(const std::string& k) const { return path_.empty() ? k : path_ + "." + k; }
+  [[noreturn]] void fail(const std::string& k, const std::string& message) const {
+    throw InputError(file_, key(k), message);
+  }
+
+  const toml::node* node(const std::string& k) {
+    known_.insert(k);
+    return table_ ? table_->get(k) : nullptr;
+  }
+
+  std::optional<double> number(const std::string& k) {
+    const toml::node* n = node(k);
+    if (!n) return std::nullopt;
+    if (auto v = n->value<double>(); v && (n->is_floating_point() || n->is_integer())) {
+      if (!std::isfinite(*v)) fail(k, fmt::format("{} is not a finite number", show(*n)));
+      return *v;
+    }
+    fail(k, fmt::format("expected a number, got {} {}", typeName(*n), show(*n)));
+  }
+  double number(const std::string& k, double fallback) { return number(k).value_or(fallback); }
+
+  std::optional<long> integer(const std::string& k) {
+    const toml::node* n = node(k);
+    if (!n) return std::nullopt;
+    if (auto v = n->as_integer()) return long(v->get());
+    if (auto v = n->as_floating_point(); v && std::floor(v->get()) == v->get() &&
+                                         std::abs(v->get()) < 9e15) {
+      return long(v->get());
+    }
+    fail(k, fmt::format("expected an integer, got {} {}", typeName(*n), show(*n)));
+  }
+
+  std::optional<bool> boolean(const std::string& k) {
+    const toml::node* n = node(k);
+    if (!n) return std::nullopt;
+    if (auto v = n->as_boolean()) return v->get();
+    fail(k, fmt::format("expected true or false, got {} {}", typeName(*n), show(*n)));
+  }
+
+  // One of the texts of choices.h, as its enum.
+  template <class E>
+  std::optional<E> choice(const std::string& k) {
+    const toml::node* n = node(k);
+    if (!n) return std::nullopt;
+    const auto v = n->as_string();
+    const std::string list = fmt::format("\"{}\"", fmt::join(choiceNames<E>(), "\", \""));
+    if (!v) fail(k, fmt::format("expected one of {}, got {} {}", list, typeName(*n), show(*n)));
+    const std::optional<E> value = parseChoice<E>(v->get());
+    if (!value) fail(k, fmt::format("\"{}\" is not one of {}", v->get(), list));
+    return value;
+  }
+
+  template <std::size_t N, class T>
+  std::optional<std::array<T, N>> array(const std::string& k) {
+    const toml::node* n = node(k);
+    if (!n) return std::nullopt;
+    const auto a = n->as_array();
+    const char* what = std::is_integral_v<T> ? "integers" : "numbers";
+    if (!a || a->size() != N) {
+      fail(k, fmt::format("expected an array of {} {}, got {} {}", N, what, typeName(*n), show(*n)));
+    }
+    std::array<T, N> out{};
+    for (std::size_t i = 0; i < N; ++i) {
+      const toml::node& e = *a->get(i);
+      const bool ok = std::is_integral_v<T> ? e.is_integer() : (e.is_integer() || e.is_floating_point());
+      if (!ok) fail(k, fmt::format("expected an array of {} {}, got {}", N, what, show(*n)));
+      if constexpr (std::is_integral_v<T>) {
+        const auto v = e.as_integer()->get();
+        if (v < std::numeric_limits<T>::min() || v > std::numeric_limits<T>::max()) {
+          fail(k, fmt::format("{} is out of range (at most {})", show(*n), std::numeric_limits<T>::max()));
+        }
+        out[i] = T(v);
+      } else {
+        out[i] = T(*e.value<double>());
+        if (!std::isfinite(double(out[i]))) fail(k, fmt::format("{} is not finite", show(*n)));
+      }
+    }
+    return out;
+  }
+
+  // A file path; a relative one is taken from the case file's folder. Empty when absent.
+  std::string path(const std::string& k, const char* what) {
+    const toml::node* n = node(k);
+    if (!n) return {};
+    if (!n->is_string() || n->as_string()->get().empty()) {
+      fail(k, fmt::format("expected the path of {} (a non-empty string), got {} {}", what, typeName(*n), show(*n)));
+    }
+    std::filesystem::path p = n->as_string()->get();
+    if (p.is_relative()) p = std::filesystem::absolute(std::filesystem::path(file_).parent_path() / p);
+    return p.lexically_normal().string();
+  }
+
+  // A table of LIGGGHTS deck variables, name = number, in the file's order.
+  std::vector<std::pair<std::string, double>> variables(const std::string& k) {
+    TableReader v = sub(k);
+    std::vector<std::pair<std::string, double>> out;
+    if (const toml::node* n = node(k)) {
+      for (auto&& [key, value] : *n->as_table()) {
+        const std::string name(key.str());
+        const bool ok = !name.empty() && std::all_of(name.begin(), name.end(), [](char ch) {
+          return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_';
+        });
+        if (!ok) v.fail(name, "a LIGGGHTS variable name has letters, digits and '_' only");
+        out.emplace_back(name, *v.number(name));
+      }
+    }
+    v.finish();
+    return out;
+  }
+
+  TableReader sub(const std::string& k) {
+    const toml::node* n = node(k);
+    if (n && !n->is_table()) fail(k, fmt::format("expected a table [{}], got {} {}", key(k), typeName(*n), show(*n)));
+    return TableReader(n ? n->as_table() : nullptr, key(k), file_);
+  }
+
+  // Refuses every key that was not asked for.
+  void finish() const {
+    if (!table_) return;
+    for (auto&& [k, v] : *table_) {
+      const std::string name(k.str());
+      if (known_.count(name)) continue;
+      std::string best;
+      std::size_t bestDistance = 1000;
+      for (const auto& candidate : known_) {
+        const std::size_t d = editDistance(name, candidate);
+        if (d < bestDistance) bestDistance = d, best = candidate;
+      }
+      std::string hint;
+      if (!best.empty() && bestDistance <= std::max<std::size_t>(2, name.size() / 3)) {
+        hint = fmt::format("; did you mean \"{}\"?", key(best));
+      } else {
+        hint = fmt::format("; known keys here: {}", fmt::join(known_, ", "));
+      }
+      throw InputError(file_, key(name), fmt::format("unknown key{}", hint));
+    }
+  }
+
+ private:
+  const toml::table* table_;
+  std::string path_, file_;
+  std::set<std::string> known_;
+};
+
+// Applies "a.b.c=value" to the table.
+void applyOverride(toml::table& root, const std::string& text, const std::string& file) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    throw InputError(file, text, "--set expects section.key=value");
+  }
+  std::string path = text.substr(0, eq);
+  const std::string value = text.substr(eq + 1);
+  path.erase(std::remove_if(path.begin(), path.end(), [](unsigned char ch) { return std::isspace(ch) != 0; }),
+             path.end());
+  if (path.empty()) throw InputError(file, text, "--set expects section.key=value; the key is empty");
+  std::vector<std::string> parts;
+  std::stringstream ss(path);
+  for (std::string p; std::getline(ss, p, '.');) {
+    if (p.empty()) throw InputError(file, path, "--set has an empty key component");
+    parts.push_back(p);
+  }
+  if (path.back() == '.') throw InputError(file, path, "--set has an empty key component");
+  toml::table* t = &root;
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    toml::node* n = t->get(parts[i]);
+    if (!n) {
+      t->insert(parts[i], toml::table{});
+      n = t->get(parts[i]);
+    }
+    if (!n->is_table()) throw InputError(file, path, "--set: " + parts[i] + " is not a table");
+    t = n->as_table();
+  }
+  toml::table parsed;
+  try {
+    parsed = toml::parse("v = " + value);
+  } catch (const toml::parse_error&) {
+    parsed = toml::table{{"v", value}};  // a bare word: take it as a string
+  }
+  t->insert_or_assign(parts.back(), *parsed.get("v"));
+}
+
+// Reads every key into the struct, refusing what is wrong in itself (its type, its range);
+// whatever involves several keys is validate()'s.
+CaseConfig readCase(const toml::table& root, const std::string& file) {
+  using lbm::BoundaryType;
+  CaseConfig c;
+  c.sourceFile = file;
+  TableReader top(&root, "", file);
+  auto positive = [](TableReader& t, const char* k, double value, const char* unit) {
+    if (!(value > 0.0)) t.fail(k, fmt::format("{} must be positive{}", value, unit));
+    return value;
+  };
+
+  {
+    TableReader t = top.sub("domain");
+    auto need = [&](const char* k) {
+      auto v = t.number(k);
+      if (!v) t.fail(k, "is required (in metres)");
+      return positive(t, k, *v, " (in metres)");
+    };
+    c.domain.dx = need("dx");
+    c.domain.width = need("width");
+    c.domain.height = need("height");
+    c.domain.depth = positive(t, "depth", t.number("depth", 1.0), " (in metres)");
+    t.finish();
+  }
+  {
+    TableReader t = top.sub("fluid");
+    c.fluid.rho = t.number("rho", c.fluid.rho);
+    c.fluid.nu = t.number("nu");
+    c.fluid.dt = t.number("dt");
+    c.fluid.tau = t.number("tau");
+    c.fluid.collision = t.choice<lbm::CollisionModel>("collision").value_or(c.fluid.collision);
+    c.fluid.magic = positive(t, "magic", t.number("magic", c.fluid.magic), "");
+    c.fluid.bodyAcceleration =
+        t.array<2, double>("body_acceleration").value_or(c.fluid.bodyAcceleration);
+    c.fluid.initialVelocity =
+        t.array<2, double>("initial_velocity").value_or(c.fluid.initialVelocity);
+    t.finish();
+  }
+  {
+    TableReader b = top.sub("boundary");
+    for (lbm::Side s : lbm::allSides) {
+      TableReader t = b.sub(lbm::sideName(s));
+      SideConfig& side = c.sides[int(s)];
+      side.type = t.choice<BoundaryType>("type").value_or(BoundaryType::Wall);
+      const std::string type = choiceName(side.type);
+      const auto velocity = t.array<2, double>("velocity");
+      const auto pressure = t.number("pressure");
+      const auto profile = t.choice<lbm::Profile>("profile");
+      if (velocity && side.type != BoundaryType::Wall && side.type != BoundaryType::Velocity) {
+        t.fail("velocity", fmt::format("only a wall or a velocity side takes a velocity (this side "
+                                       "is \"{}\")",
+                                       type));
+      }
+      if (pressure && side.type != BoundaryType::Pressure) {
+        t.fail("pressure",
+               fmt::format("only a pressure side takes a pressure (this side is \"{}\")", type));
+      }
+      if (profile && side.type != BoundaryType::Velocity) {
+        t.fail("profile",
+               fmt::format("only a velocity side takes a profile (this side is \"{}\")", type));
+      }
+      if (side.type == BoundaryType::Velocity && !velocity) {
+        t.fail("velocity", "a velocity side needs velocity = [ux, uy] in m/s");
+      }
+      if (side.type == BoundaryType::Pressure && !pressure) {
+        t.fail("pressure", "a pressure side needs pressure = p in Pa (gauge)");
+      }
+      side.velocity = velocity.value_or(side.velocity);
+      side.pressure = pressure.value_or(0.0);
+      side.profile = profile.value_or(lbm::Profile::Uniform);
+      const bool vertical = int(s) < 2;  // left, right
+      if (side.type == BoundaryType::Wall && side.velocity[vertical ? 0 : 1] != 0.0) {
+        t.fail("velocity",
+               fmt::format("[{}, {}]: a wall moves along itself only: its normal velocity "
+                           "component ({}) must be 0",
+                           side.velocity[0], side.velocity[1], vertical ? "x" : "y"));
+      }
+      t.finish();
+    }
+    b.finish();
+  }
+  {
+    TableReader t = top.sub("particles");
+    c.particles.file = t.path("file", "a particle file (CSV)");
+    c.particles.motion = t.choice<ParticleMotion>("motion").value_or(c.particles.motion);
+    c.particles.hydraulicRadiusRatio =
+        t.number("hydraulic_radius_ratio", c.particles.hydraulicRadiusRatio);
+    if (!(c.particles.hydraulicRadiusRatio > 0.0 && c.particles.hydraulicRadiusRatio <= 1.0)) {
+      t.fail("hydraulic_radius_ratio", fmt::format("{} must be in (0, 1] (Table 1: 0.8)",
+                                                   c.particles.hydraulicRadiusRatio));
+    }
+    c.particles.solidOperator =
+        t.choice<lbm::SolidOperator>("solid_operator").value_or(c.particles.solidOperator);
+    c.particles.weighting =
+        t.choice<lbm::SolidWeighting>("weighting").value_or(c.particles.weighting);
+    c.particles.remapDistance = t.number("remap_distance");
+    t.finish();
+  }
+  {
+    TableReader t = top.sub("packing");
+    c.packing.source = t.choice<PackingSource>("source").value_or(PackingSource::None);
+    c.packing.deck = t.path("deck", "a LIGGGHTS pour deck");
+    c.packing.file = t.path("file", "a particle file (CSV)");
+    c.packing.image = t.path("image", "an image (PNG, TIFF or PGM)");
+    c.packing.pixelSize = t.number("pixel_size", 0.0);
+    c.packing.threshold = t.number("threshold");
+    c.packing.solidIsDark = t.boolean("solid_is_dark").value_or(false);
+    c.packing.method = t.choice<ImageMethod>("method").value_or(c.packing.method);
+    c.packing.targetPorosity = t.number("target_porosity");
+    c.packing.porosityOf = t.choice<PorosityOf>("porosity_of").value_or(c.packing.porosityOf);
+    c.packing.relaxTime = t.number("relax_time", c.packing.relaxTime);
+    c.packing.variables = t.variables("variables");
+    t.finish();
+    const auto& pk = c.packing;
+    if (pk.threshold && !(*pk.threshold >= 0.0 && *pk.threshold <= 1.0)) {
+      t.fail("threshold", fmt::format("{} must lie in [0, 1]", *pk.threshold));
+    }
+    if (pk.targetPorosity && !(*pk.targetPorosity > 0.0 && *pk.targetPorosity < 1.0)) {
+      t.fail("target_porosity",
+             fmt::format("{} must lie in (0, 1) (a fraction, e.g. 0.35)", *pk.targetPorosity));
+    }
+    if (!(pk.relaxTime >= 0.0)) {
+      t.fail("relax_time", fmt::format("{} must be >= 0 (seconds)", pk.relaxTime));
+    }
+  }
+  {
+    TableReader t = top.sub("dem");
+    c.dem.deck = t.path("deck", "a LIGGGHTS input deck");
+    c.dem.dt = positive(t, "dt", t.number("dt", c.dem.dt), "");
+    c.dem.density = positive(t, "density", t.number("density", c.dem.density), "");
+    c.dem.young = positive(t, "young", t.number("young", c.dem.young), "");
+    c.dem.poisson = t.number("poisson", c.dem.poisson);
+    if (!(c.dem.poisson > -1.0 && c.dem.poisson < 0.5)) {
+      t.fail("poisson", fmt::format("{} must lie in (-1, 0.5)", c.dem.poisson));
+    }
+    c.dem.restitution = t.number("restitution", c.dem.restitution);
+    if (!(c.dem.restitution > 0.0 && c.dem.restitution <= 1.0)) {
+      t.fail("restitution", fmt::format("{} must lie in (0, 1]", c.dem.restitution));
+    }
+    c.dem.friction = t.number("friction", c.dem.friction);
+    if (!(c.dem.friction >= 0.0)) {
+      t.fail("friction", fmt::format("{} must be >= 0", c.dem.friction));
+    }
+    c.dem.gravity = t.array<2, double>("gravity").value_or(c.dem.gravity);
+    c.dem.variables = t.variables("variables");
+    t.finish();
+  }
+  {
+    TableReader t = top.sub("run");
+    c.run.endTime = t.number("end_time");
+    if (c.run.endTime) positive(t, "end_time", *c.run.endTime, " (seconds)");
+    c.run.maxSteps = t.integer("max_steps").value_or(c.run.maxSteps);
+    if (c.run.maxSteps <= 0) t.fail("max_steps", fmt::format("{} must be positive", c.run.maxSteps));
+    c.run.steadyTolerance = t.number("steady_tolerance", c.run.steadyTolerance);
+    if (!(c.run.steadyTolerance >= 0.0)) {
+      t.fail("steady_tolerance", fmt::format("{} must be >= 0 (0 disables the steady-state stop)",
+                                             c.run.steadyTolerance));
+    }
+    c.run.steadyWindow = t.number("steady_window");
+    if (c.run.steadyWindow) positive(t, "steady_window", *c.run.steadyWindow, " (seconds)");
+    c.run.checkpointInterval = t.number("checkpoint_interval");
+    if (c.run.checkpointInterval) {
+      positive(t, "checkpoint_interval", *c.run.checkpointInterval, " (simulated seconds)");
+    }
+    c.run.progressInterval = t.number("progress_interval", c.run.progressInterval);
+    positive(t, "progress_interval", c.run.progressInterval, " (wall-clock seconds)");
+    t.finish();
+  }
+  {
+    TableReader t = top.sub("irrigation");
+    c.irrigation.rate = t.number("rate");
+    if (c.irrigation.rate) positive(t, "rate", *c.irrigation.rate, " (mL/s)");
+    c.irrigation.columnDiameter =
+        positive(t, "column_diameter", t.number("column_diameter", c.irrigation.columnDiameter),
+                 " (in metres)");
+    c.irrigation.mapping = t.choice<IrrigationMapping>("mapping").value_or(c.irrigation.mapping);
+    c.irrigation.inlet = t.choice<IrrigationInlet>("inlet").value_or(c.irrigation.inlet);
+    c.irrigation.side = t.choice<lbm::Side>("side").value_or(c.irrigation.side);
+    c.irrigation.tolerance = t.number("tolerance", c.irrigation.tolerance);
+    if (!(c.irrigation.tolerance > 0.0 && c.irrigation.tolerance < 0.5)) {
+      t.fail("tolerance", fmt::format("{} must lie in (0, 0.5) (a relative flux error)",
+                                      c.irrigation.tolerance));
+    }
+    c.irrigation.controlInterval = t.number("control_interval");
+    if (c.irrigation.controlInterval) {
+      positive(t, "control_interval", *c.irrigation.controlInterval, " (seconds)");
+    }
+    t.finish();
+  }
+  {
+    TableReader t = top.sub("output");
+    c.output.interval = t.number("interval");
+    if (c.output.interval) {
+      positive(t, "interval", *c.output.interval,
+               " (simulated seconds; leave it out for the final fields only)");
+    }
+    c.output.vtk = t.boolean("vtk").value_or(c.output.vtk);
+    c.output.hdf5 = t.boolean("hdf5").value_or(c.output.hdf5);
+    t.finish();
+  }
+  {
+    TableReader t = top.sub("parallel");
+    c.parallel.grid = t.array<2, int>("grid").value_or(c.parallel.grid);
+    if (c.parallel.grid[0] < 0 || c.parallel.grid[1] < 0 ||
+        (c.parallel.grid[0] == 0) != (c.parallel.grid[1] == 0)) {
+      t.fail("grid", fmt::format("[{}, {}]: expected [px, py] with px, py >= 1, or [0, 0] for "
+                                 "automatic",
+                                 c.parallel.grid[0], c.parallel.grid[1]));
+    }
+    const long threads = t.integer("threads").value_or(c.parallel.threads);
+    if (threads < 0 || threads > 4096) {
+      t.fail("threads", fmt::format("{}: expected a number of threads per rank from 1 to 4096, "
+                                    "or 0 for automatic",
+                                    threads));
+    }
+    c.parallel.threads = int(threads);
+    t.finish();
+  }
+  top.finish();
+  return c;
+}
+
+}  // namespace
+
+CaseConfig parseCase(const std::string& text, const std::string& name,
+                     const std::vector<std::string>& overrides) {
+  toml::table root;
+  try {
+    root = toml::parse(text, name);
+  } catch (const toml::parse_error& e) {
+    const auto& where = e.source().begin;
+    // The line as typed, for the message.
+    std::string line;
+    std::istringstream lines(text);
+    for (std::size_t n = 0; n < where.line && std::getline(lines, line);) ++n;
+    line.erase(std::remove_if(line.begin(), line.end(), [](unsigned char ch) { return ch < 0x20 || ch == 0x7f; }),
+               line.end());
+    if (line.size() > 80) line = line.substr(0, 77) + "...";
+    throw InputError(name, "", fmt::format("line {}, column {}: {} (the line reads \"{}\")", where.line, where.column,
+                                           e.description(), line));
+  }
+  for (const auto& o : overrides) applyOverride(root, o, name);
+  CaseConfig c = readCase(root, name);
+  validate(c);
+  return c;
+}
+
+CaseConfig loadCase(const std::string& path, const std::vector<std::string>& overrides) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw InputError(path, "", "cannot open the case file: it is a directory");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "", "cannot open the case file (does it exist and is it readable?)");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return parseCase(buffer.str(), path, overrides);
+}
+
+}  // namespace lbdem::coupling

@@ -1,0 +1,235 @@
+// validate(): every check of a case that involves more than one key, and the values derived
+// from several keys (node counts, units, the irrigation's inflow, DEM sub-steps). Each refusal
+// names the key a user can change.
+#include <cmath>
+#include <filesystem>
+
+#include <fmt/format.h>
+
+#include "case_config.h"
+
+namespace lbdem::coupling {
+
+namespace {
+
+using lbm::BoundaryType;
+
+std::string sideKey(lbm::Side s, const char* key) {
+  return fmt::format("boundary.{}.{}", lbm::sideName(s), key);
+}
+
+// Nodes along one length: a whole number (at least 3) of dx.
+int nodesAlong(const CaseConfig& c, const char* key, double length) {
+  const double n = length / c.domain.dx;
+  const double r = std::round(n);
+  if (std::abs(n - r) > 1e-6 * std::max(1.0, r) || r < 3) {
+    throw InputError(c.sourceFile, fmt::format("domain.{}", key),
+                     fmt::format("{} m is not a whole number (at least 3) of domain.dx = {} m "
+                                 "({:.6g} nodes)",
+                                 length, c.domain.dx, n));
+  }
+  if (r > 1e8) {
+    throw InputError(c.sourceFile, fmt::format("domain.{}", key),
+                     fmt::format("{} m gives {:.3g} nodes, more than lbdem handles", length, r));
+  }
+  return int(r);
+}
+
+void validateDomain(CaseConfig& c) {
+  c.domain.nx = nodesAlong(c, "width", c.domain.width);
+  c.domain.ny = nodesAlong(c, "height", c.domain.height);
+  if (double(c.domain.nx) * c.domain.ny > 2e9) {
+    throw InputError(c.sourceFile, "domain.width",
+                     fmt::format("{} x {} nodes: the lattice exceeds 2e9 nodes", c.domain.nx,
+                                 c.domain.ny));
+  }
+  try {
+    c.units = lbm::Units::fromInput({c.domain.dx, c.fluid.rho, c.fluid.nu, c.fluid.dt, c.fluid.tau});
+  } catch (const lbm::UnitsError& e) {
+    throw InputError(c.sourceFile, "", e.what());
+  }
+}
+
+void validatePeriodicPairs(const CaseConfig& c) {
+  for (int axis = 0; axis < 2; ++axis) {
+    const lbm::Side lowSide = lbm::Side(2 * axis), highSide = lbm::Side(2 * axis + 1);
+    const bool low = c.sides[2 * axis].type == BoundaryType::Periodic;
+    const bool high = c.sides[2 * axis + 1].type == BoundaryType::Periodic;
+    if (low != high) {
+      const lbm::Side periodic = low ? lowSide : highSide, other = low ? highSide : lowSide;
+      throw InputError(c.sourceFile, sideKey(other, "type"),
+                       fmt::format("boundary.{} is periodic, so boundary.{} must be periodic too",
+                                   lbm::sideName(periodic), lbm::sideName(other)));
+    }
+  }
+}
+
+void validateBed(CaseConfig& c) {
+  const std::string& file = c.sourceFile;
+  if (c.particles.remapDistance &&
+      !(*c.particles.remapDistance >= 0.0 && *c.particles.remapDistance <= 0.5 * c.domain.dx)) {
+    throw InputError(file, "particles.remap_distance",
+                     fmt::format("{} m must be in [0, dx / 2] = [0, {}] m",
+                                 *c.particles.remapDistance, 0.5 * c.domain.dx));
+  }
+  const auto& pk = c.packing;
+  if (pk.source == PackingSource::None &&
+      (!pk.deck.empty() || !pk.file.empty() || !pk.image.empty() || pk.targetPorosity)) {
+    throw InputError(file, "packing.source",
+                     "say where the bed comes from: \"liggghts\", \"file\" or \"image\"");
+  }
+  if (pk.source == PackingSource::Liggghts && pk.deck.empty()) {
+    throw InputError(file, "packing.deck", "a LIGGGHTS packing needs the pour deck");
+  }
+  if (pk.source == PackingSource::File && pk.file.empty()) {
+    throw InputError(file, "packing.file", "a file packing needs the particle file");
+  }
+  if (pk.source == PackingSource::Image) {
+    if (pk.image.empty()) throw InputError(file, "packing.image", "an image packing needs the image");
+    // Whether it reads as an image is seen when the disks are identified (bed_builder.h).
+    std::error_code ec;
+    const auto status = std::filesystem::status(pk.image, ec);
+    if (!std::filesystem::exists(status)) {
+      throw InputError(file, "packing.image",
+                       fmt::format("{}: no such file (the image of the section: PNG, TIFF or PGM)",
+                                   pk.image));
+    }
+    if (std::filesystem::is_directory(status)) {
+      throw InputError(file, "packing.image",
+                       fmt::format("{}: a directory, not an image", pk.image));
+    }
+    if (!(pk.pixelSize > 0.0)) {
+      throw InputError(file, "packing.pixel_size",
+                       pk.pixelSize == 0.0
+                           ? std::string("an image packing needs the pixel size (positive, in metres)")
+                           : fmt::format("{} must be positive (in metres)", pk.pixelSize));
+    }
+  }
+  if (pk.source != PackingSource::None && !c.particles.file.empty()) {
+    throw InputError(file, "particles.file", "the bed comes from [packing]; leave particles.file out");
+  }
+  if (c.dem.deck.empty()) return;
+  if (c.particles.motion != ParticleMotion::Fixed) {
+    throw InputError(file, "particles.motion",
+                     "with a [dem] deck the particles move as LIGGGHTS integrates them; leave "
+                     "motion out");
+  }
+  // N = dt_LBM / dt_DEM DEM steps per lattice step, a whole number.
+  const double ratio = c.units.dt() / c.dem.dt;
+  c.dem.subSteps = int(std::lround(ratio));
+  if (c.dem.subSteps < 1 || std::abs(ratio - c.dem.subSteps) > 1e-6 * ratio) {
+    throw InputError(
+        file, "dem.dt",
+        fmt::format("the lattice time step {:.6g} s is {:.6g} DEM time steps of {:.6g} s; it must "
+                    "be a whole number (e.g. dem.dt = {:.6g} s)",
+                    c.units.dt(), ratio, c.dem.dt,
+                    c.units.dt() / std::max(1L, std::lround(std::ceil(ratio)))));
+  }
+}
+
+// The irrigation rate Q [mL/s] as the section's inflow: the superficial velocity over the
+// column's circular cross-section, U = Q / (pi D^2 / 4), or over the slab the 2D model stands
+// for, U = Q / (width depth). The inlet and the outlet (the opposite side, p = 0) are set.
+void validateIrrigation(CaseConfig& c) {
+  auto& ir = c.irrigation;
+  if (!ir.rate) return;
+  const lbm::Side in = ir.side, out = lbm::Side(int(in) ^ 1);
+  const double q = *ir.rate * 1e-6;  // m^3/s
+  const double across = int(in) < 2 ? c.domain.height : c.domain.width;
+  ir.velocity = ir.mapping == IrrigationMapping::Superficial
+                    ? q / (M_PI * ir.columnDiameter * ir.columnDiameter / 4.0)
+                    : q / (across * c.domain.depth);
+  const double lu = c.units.velocityToLattice(ir.velocity);
+  if (!(lu <= 0.3)) {
+    throw InputError(c.sourceFile, "irrigation.rate",
+                     fmt::format("{} mL/s is a mean inflow of {:.3g} m/s ({} mapping), {:.3g} in "
+                                 "lattice units, above the 0.3 the scheme tolerates; lower the "
+                                 "rate, or reduce fluid.dt (or tau) or domain.dx",
+                                 *ir.rate, ir.velocity, choiceName(ir.mapping), lu));
+  }
+  for (lbm::Side s : {in, out}) {
+    if (c.sides[int(s)].type == BoundaryType::Periodic) {
+      throw InputError(c.sourceFile, "irrigation.side",
+                       fmt::format("the {} side is periodic; irrigation needs an inlet and an outlet",
+                                   lbm::sideName(s)));
+    }
+  }
+  c.sides[int(in)] = {ir.inlet == IrrigationInlet::Velocity ? BoundaryType::Velocity
+                                                              : BoundaryType::Pressure,
+                      {0.0, 0.0}, 0.0, lbm::Profile::Uniform};
+  c.sides[int(out)] = {BoundaryType::Pressure, {0.0, 0.0}, 0.0, lbm::Profile::Uniform};
+}
+
+// Lattice speeds: refused above 0.3, warned about above 0.1 (compressibility errors of order
+// Ma^2); a pressure side's lattice density near 1.
+void validateSpeeds(CaseConfig& c) {
+  const lbm::Units& u = c.units;
+  auto checkSpeed = [&](const std::string& key, std::array<double, 2> v) {
+    const double lu = u.velocityToLattice(std::hypot(v[0], v[1]));
+    if (lu > 0.3) {
+      throw InputError(c.sourceFile, key,
+                       fmt::format("[{}, {}] m/s is {:.3g} in lattice units, above the 0.3 the "
+                                   "scheme tolerates; reduce fluid.dt (or tau) or domain.dx",
+                                   v[0], v[1], lu));
+    }
+    if (lu > 0.1) {
+      c.warnings.push_back(fmt::format("{}: {} = [{}, {}] m/s is {:.3g} in lattice units (above "
+                                       "0.1: compressibility errors of order Ma^2 = {:.2g})",
+                                       c.sourceFile, key, v[0], v[1], lu, lu * lu * 3.0));
+    }
+  };
+  checkSpeed("fluid.initial_velocity", c.fluid.initialVelocity);
+  for (lbm::Side s : lbm::allSides) {
+    const SideConfig& side = c.sides[int(s)];
+    if (side.type == BoundaryType::Wall || side.type == BoundaryType::Velocity) {
+      checkSpeed(sideKey(s, "velocity"), side.velocity);
+    }
+    const double density = u.pressureToLatticeDensity(side.pressure);
+    if (side.type == BoundaryType::Pressure && !(density > 0.1 && density < 1.9)) {
+      throw InputError(c.sourceFile, sideKey(s, "pressure"),
+                       fmt::format("{} Pa is a lattice density of {:.4g}; the weakly compressible "
+                                   "scheme needs it close to 1 (pressure differences well below "
+                                   "rho c_s^2 = {:.4g} Pa)",
+                                   side.pressure, density, u.pressureToSI(2.0)));
+    }
+  }
+  const double speed = speedEstimate(c);
+  if (u.velocityToLattice(speed) > 0.1) {
+    c.warnings.push_back(fmt::format(
+        "{}: the estimated flow speed {:.3g} m/s is {:.3g} in lattice units (above 0.1)",
+        c.sourceFile, speed, u.velocityToLattice(speed)));
+  }
+}
+
+}  // namespace
+
+void validate(CaseConfig& c) {
+  c.warnings.clear();
+  validateDomain(c);
+  validatePeriodicPairs(c);
+  validateBed(c);
+  validateIrrigation(c);
+  validateSpeeds(c);
+}
+
+double speedEstimate(const CaseConfig& c) {
+  double u = std::hypot(c.fluid.initialVelocity[0], c.fluid.initialVelocity[1]);
+  for (const auto& side : c.sides) u = std::max(u, std::hypot(side.velocity[0], side.velocity[1]));
+  u = std::max(u, c.irrigation.velocity);  // the superficial velocity; pores run faster
+  // Plane Poiseuille peak between walls a distance h apart: G h^2 / (8 rho nu), G the driving
+  // force density (body force, or pressure drop per length). A bed resists far more: no
+  // estimate then.
+  if (!c.particles.file.empty()) return u;
+  const double h = std::min(c.domain.width, c.domain.height);
+  const double g = std::hypot(c.fluid.bodyAcceleration[0], c.fluid.bodyAcceleration[1]);
+  u = std::max(u, g * h * h / (8.0 * c.units.nu()));
+  for (int axis = 0; axis < 2; ++axis) {
+    const double dp = std::abs(c.sides[2 * axis].pressure - c.sides[2 * axis + 1].pressure);
+    const double length = axis == 0 ? c.domain.width : c.domain.height;
+    const double across = axis == 0 ? c.domain.height : c.domain.width;
+    u = std::max(u, dp / length * across * across / (8.0 * c.units.rho() * c.units.nu()));
+  }
+  return u;
+}
+
+}  // namespace lbdem::coupling

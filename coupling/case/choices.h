@@ -1,0 +1,125 @@
+#pragma once
+// The text of each choice a case file makes, in one table per enum: the reader turns the text
+// into the enum once, and the resolved case, the summary and the messages turn it back.
+
+#include <array>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "boundary.h"
+#include "collision.h"
+#include "decomposition.h"
+#include "immersed_boundary.h"
+
+namespace lbdem::coupling {
+
+enum class ParticleMotion { Fixed, Prescribed };
+enum class PackingSource { None, Liggghts, File, Image };
+enum class PorosityOf { Contact, Hydraulic };
+enum class ImageMethod { Distance, Hough };
+enum class IrrigationMapping { Superficial, Slab };
+enum class IrrigationInlet { Pressure, Velocity };
+
+template <class E>
+struct Choices;
+
+template <class E, std::size_t N>
+using ChoiceTable = std::array<std::pair<E, std::string_view>, N>;
+
+template <>
+struct Choices<lbm::CollisionModel> {
+  static constexpr ChoiceTable<lbm::CollisionModel, 2> table{
+      {{lbm::CollisionModel::Bgk, "bgk"}, {lbm::CollisionModel::Trt, "trt"}}};
+};
+template <>
+struct Choices<lbm::BoundaryType> {
+  static constexpr ChoiceTable<lbm::BoundaryType, 4> table{{{lbm::BoundaryType::Wall, "wall"},
+                                                            {lbm::BoundaryType::Periodic, "periodic"},
+                                                            {lbm::BoundaryType::Pressure, "pressure"},
+                                                            {lbm::BoundaryType::Velocity, "velocity"}}};
+};
+template <>
+struct Choices<lbm::Profile> {
+  static constexpr ChoiceTable<lbm::Profile, 2> table{
+      {{lbm::Profile::Uniform, "uniform"}, {lbm::Profile::Parabolic, "parabolic"}}};
+};
+template <>
+struct Choices<lbm::Side> {
+  static constexpr ChoiceTable<lbm::Side, 4> table{{{lbm::Side::Left, "left"},
+                                                    {lbm::Side::Right, "right"},
+                                                    {lbm::Side::Bottom, "bottom"},
+                                                    {lbm::Side::Top, "top"}}};
+};
+template <>
+struct Choices<lbm::SolidOperator> {
+  static constexpr ChoiceTable<lbm::SolidOperator, 2> table{
+      {{lbm::SolidOperator::NobleTorczynski, "noble_torczynski"},
+       {lbm::SolidOperator::Superposition, "superposition"}}};
+};
+template <>
+struct Choices<lbm::SolidWeighting> {
+  static constexpr ChoiceTable<lbm::SolidWeighting, 2> table{
+      {{lbm::SolidWeighting::TauDependent, "tau"}, {lbm::SolidWeighting::Fraction, "fraction"}}};
+};
+template <>
+struct Choices<ParticleMotion> {
+  static constexpr ChoiceTable<ParticleMotion, 2> table{
+      {{ParticleMotion::Fixed, "fixed"}, {ParticleMotion::Prescribed, "prescribed"}}};
+};
+// PackingSource::None has no text: the key is absent.
+template <>
+struct Choices<PackingSource> {
+  static constexpr ChoiceTable<PackingSource, 3> table{{{PackingSource::Liggghts, "liggghts"},
+                                                        {PackingSource::File, "file"},
+                                                        {PackingSource::Image, "image"}}};
+};
+template <>
+struct Choices<PorosityOf> {
+  static constexpr ChoiceTable<PorosityOf, 2> table{
+      {{PorosityOf::Contact, "contact"}, {PorosityOf::Hydraulic, "hydraulic"}}};
+};
+template <>
+struct Choices<ImageMethod> {
+  static constexpr ChoiceTable<ImageMethod, 2> table{
+      {{ImageMethod::Distance, "distance"}, {ImageMethod::Hough, "hough"}}};
+};
+template <>
+struct Choices<IrrigationMapping> {
+  static constexpr ChoiceTable<IrrigationMapping, 2> table{
+      {{IrrigationMapping::Superficial, "superficial"}, {IrrigationMapping::Slab, "slab"}}};
+};
+template <>
+struct Choices<IrrigationInlet> {
+  static constexpr ChoiceTable<IrrigationInlet, 2> table{
+      {{IrrigationInlet::Pressure, "pressure"}, {IrrigationInlet::Velocity, "velocity"}}};
+};
+
+// The text of a choice ("" for one without, such as PackingSource::None).
+template <class E>
+std::string choiceName(E value) {
+  for (const auto& [v, text] : Choices<E>::table) {
+    if (v == value) return std::string(text);
+  }
+  return {};
+}
+
+// Every text a key of this choice accepts, in the table's order.
+template <class E>
+std::vector<std::string> choiceNames() {
+  std::vector<std::string> out;
+  for (const auto& entry : Choices<E>::table) out.emplace_back(entry.second);
+  return out;
+}
+
+template <class E>
+std::optional<E> parseChoice(std::string_view text) {
+  for (const auto& [v, name] : Choices<E>::table) {
+    if (name == text) return v;
+  }
+  return std::nullopt;
+}
+
+}  // namespace lbdem::coupling

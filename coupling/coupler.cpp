@@ -1,0 +1,98 @@
+#include "coupler.h"
+
+#include <chrono>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "particle_exchange.h"
+
+namespace lbdem::coupling {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+}  // namespace
+
+Coupler::Coupler(const CaseConfig& config, lbm::FluidSolver& solver)
+    : config_(config), solver_(solver) {
+  if (!config.hasParticles()) return;
+  solids_ = std::make_unique<lbm::SolidField>(solver.decomposition(), solver.lattice());
+  solver_.setSolids(solids_.get(), {config.particles.solidOperator, config.particles.weighting});
+}
+
+void Coupler::attach(std::unique_ptr<DemEngine> engine) {
+  engine_ = std::move(engine);
+  map();
+}
+
+void Coupler::attachRestored(std::unique_ptr<DemEngine> engine,
+                             const std::vector<lbm::Disk>& mapped) {
+  engine_ = std::move(engine);
+  gather();
+  if (mapped.size() != particles_.size()) {
+    throw std::invalid_argument(fmt::format("solid_mapped.csv has {} disks, the bed {}",
+                                            mapped.size(), particles_.size()));
+  }
+  solids_->restore(mapped, disks());
+}
+
+// The bed every rank puts on its lattice: a prescribed bed as it is; LIGGGHTS' owned particles
+// gathered from all ranks and sorted by id, so that every rank maps every disk that may cover
+// its block and the loads can be summed over ranks by position in the list.
+void Coupler::gather() { particles_ = gatherBed(*engine_, solver_.decomposition().comm()); }
+
+std::vector<lbm::Disk> Coupler::disks() const {
+  const double dx = config_.domain.dx, rh = config_.particles.hydraulicRadiusRatio;
+  const lbm::Units& u = config_.units;
+  std::vector<lbm::Disk> out(particles_.size());
+  for (std::size_t k = 0; k < particles_.size(); ++k) {
+    const Particle& q = particles_[k];
+    out[k] = {q.x / dx, q.y / dx, rh * q.radius / dx, u.velocityToLattice(q.vx),
+              u.velocityToLattice(q.vy), q.omega * u.dt()};
+  }
+  return out;
+}
+
+void Coupler::map() {
+  gather();
+  const double remap = config_.particles.remapDistance
+                           ? *config_.particles.remapDistance / config_.domain.dx
+                           : 1e-3;
+  solids_->build(disks(), remap);
+}
+
+void Coupler::step() {
+  const auto t0 = Clock::now();
+  solver_.step();
+  lbmSeconds_ += since(t0);
+  if (!moves()) return;
+  const auto t1 = Clock::now();
+  engine_->setHydrodynamicLoads(loadsForEngine(*engine_, particles_, loads()));
+  engine_->advance(config_.dem.subSteps);
+  demSeconds_ += since(t1);
+  const auto t2 = Clock::now();
+  map();
+  mapSeconds_ += since(t2);
+}
+
+std::vector<HydrodynamicLoad> Coupler::loads() const {
+  const auto& local = solver_.diskLoads();
+  std::vector<double> sums(3 * particles_.size(), 0.0);
+  for (std::size_t k = 0; k < local.size() && k < particles_.size(); ++k) {
+    sums[3 * k] = local[k].fx;
+    sums[3 * k + 1] = local[k].fy;
+    sums[3 * k + 2] = local[k].torque;
+  }
+  MPI_Allreduce(MPI_IN_PLACE, sums.data(), int(sums.size()), MPI_DOUBLE, MPI_SUM,
+                solver_.decomposition().comm());
+  const lbm::Units& u = config_.units;
+  std::vector<HydrodynamicLoad> out(particles_.size());
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    out[k] = {u.forcePerDepthToSI(sums[3 * k]), u.forcePerDepthToSI(sums[3 * k + 1]),
+              u.torquePerDepthToSI(sums[3 * k + 2])};
+  }
+  return out;
+}
+
+}  // namespace lbdem::coupling

@@ -1,0 +1,111 @@
+#include "engine_factory.h"
+
+#include <algorithm>
+
+#include <fmt/format.h>
+
+#include "mpi_text.h"
+#include "prescribed_engine.h"
+
+namespace lbdem::coupling {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// What lbdem sets for every deck (liggghts_inputs/README.md), then the deck's own variables.
+LiggghtsSetup deckSetup(const CaseConfig& config, const std::string& deck, const fs::path& log,
+                        const std::vector<std::pair<std::string, double>>& own) {
+  const auto& d = config.dem;
+  LiggghtsSetup setup;
+  setup.deck = deck;
+  setup.logFile = log.string();
+  setup.variables = {{"dt_dem", d.dt},
+                     {"xmin", 0.0},
+                     {"xmax", config.domain.width},
+                     {"ymin", 0.0},
+                     {"ymax", config.domain.height},
+                     {"rho_p", d.density},
+                     {"young", d.young},
+                     {"poisson", d.poisson},
+                     {"restitution", d.restitution},
+                     {"friction", d.friction},
+                     {"gx", d.gravity[0]},
+                     {"gy", d.gravity[1]}};
+  setup.variables.insert(setup.variables.end(), own.begin(), own.end());
+  return setup;
+}
+
+}  // namespace
+
+void checkDeck(const CaseConfig& config, const std::string& deck, const char* key) {
+  try {
+    LiggghtsEngine::checkDeck(deck);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(config.sourceFile, key, e.what());
+  }
+}
+
+void checkDemOutput(const CaseConfig& config, const fs::path& outDir) {
+  if (config.dem.deck.empty()) return;
+  // Checkpoints hold LIGGGHTS' restart file, which LIGGGHTS must be able to name.
+  try {
+    LiggghtsEngine::checkRestartPath(
+        (outDir / "checkpoint_00000000.tmp" / "liggghts.restart").string());
+  } catch (const std::invalid_argument& e) {
+    throw InputError(config.sourceFile, "--out",
+                     fmt::format("{} (the checkpoints of a run coupled to LIGGGHTS go there): "
+                                 "choose another output folder",
+                                 e.what()));
+  }
+}
+
+std::unique_ptr<DemEngine> makeEngine(const CaseConfig& config, MPI_Comm comm,
+                                      const std::vector<Particle>& bed, const fs::path& outDir) {
+  if (config.dem.deck.empty()) {
+    const bool moving = config.particles.motion == ParticleMotion::Prescribed &&
+                        config.packing.source == PackingSource::None;
+    return std::make_unique<PrescribedEngine>(bed, config.units.dt(), moving);
+  }
+  auto engine = std::make_unique<LiggghtsEngine>(
+      comm, deckSetup(config, config.dem.deck, outDir / "liggghts.log", config.dem.variables));
+  if (!bed.empty()) {
+    long tag = 0;
+    for (const Particle& q : engine->particles()) tag = std::max(tag, q.id);
+    MPI_Allreduce(MPI_IN_PLACE, &tag, 1, MPI_LONG, MPI_MAX, comm);
+    for (const Particle& q : bed) {
+      ++tag;
+      engine->command(
+          fmt::format("create_atoms 1 single {:.17g} {:.17g} 0 units box", q.x, q.y));
+      engine->command(fmt::format(
+          "set atom {} diameter {:.17g} density {:.17g} vx {:.17g} vy {:.17g} omegaz {:.17g}", tag,
+          2.0 * q.radius, config.dem.density, q.vx, q.vy, q.omega));
+    }
+    engine->advance(0);
+  }
+  return engine;
+}
+
+std::unique_ptr<DemEngine> restartEngine(const CaseConfig& config, MPI_Comm comm,
+                                         const fs::path& checkpoint, const fs::path& outDir) {
+  LiggghtsSetup setup =
+      deckSetup(config, config.dem.deck, outDir / "liggghts.log", config.dem.variables);
+  setup.restartFile = fs::absolute(checkpoint / "liggghts.restart").lexically_normal().string();
+  try {
+    return std::make_unique<LiggghtsEngine>(comm, setup);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(checkpoint.string(), "--restart", e.what());
+  }
+}
+
+std::unique_ptr<LiggghtsEngine> makePourEngine(const CaseConfig& config, MPI_Comm comm,
+                                               const fs::path& outDir) {
+  const LiggghtsSetup setup = deckSetup(config, config.packing.deck,
+                                        outDir / "liggghts_packing.log", config.packing.variables);
+  if (isRoot(comm)) {
+    fmt::print("packing: pouring with {} (log in {})\n", config.packing.deck, setup.logFile);
+  }
+  return std::make_unique<LiggghtsEngine>(comm, setup);
+}
+
+}  // namespace lbdem::coupling

@@ -1,0 +1,46 @@
+#pragma once
+// The DEM engine a case asks for, chosen in one place: LIGGGHTS on the case's deck (started,
+// restarted from a checkpoint, or pouring a packing), or a prescribed bed without a deck. The
+// rest of the driver sees DemEngine only (the pour also runs LIGGGHTS commands).
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <mpi.h>
+
+#include "case_config.h"
+#include "dem_engine.h"
+#include "liggghts_engine.h"
+
+namespace lbdem::coupling {
+
+// Static checks of a deck (LiggghtsEngine::checkDeck) as a refusal of the case key `key`.
+void checkDeck(const CaseConfig& config, const std::string& deck, const char* key);
+
+// Whether LIGGGHTS can write its restart files into the checkpoints under outDir (runs coupled
+// to LIGGGHTS only); throws InputError for --out.
+void checkDemOutput(const CaseConfig& config, const std::filesystem::path& outDir);
+
+// The engine of a run (collective). With dem.deck: LIGGGHTS runs the deck, then the particles
+// of `bed` are created as atoms of type 1 (log in outDir/liggghts.log). Without: `bed` as a
+// prescribed bed, moving with its velocities where particles.motion says so.
+std::unique_ptr<DemEngine> makeEngine(const CaseConfig& config, MPI_Comm comm,
+                                      const std::vector<Particle>& bed,
+                                      const std::filesystem::path& outDir);
+
+// LIGGGHTS on dem.deck continuing from a checkpoint's LIGGGHTS restart file (collective): the
+// deck runs with restarting = 1 and reads it (liggghts_inputs/README.md). Throws InputError
+// naming the checkpoint.
+std::unique_ptr<DemEngine> restartEngine(const CaseConfig& config, MPI_Comm comm,
+                                         const std::filesystem::path& checkpoint,
+                                         const std::filesystem::path& outDir);
+
+// LIGGGHTS on packing.deck, which pours and settles a bed (collective; log in
+// outDir/liggghts_packing.log).
+std::unique_ptr<LiggghtsEngine> makePourEngine(const CaseConfig& config, MPI_Comm comm,
+                                               const std::filesystem::path& outDir);
+
+}  // namespace lbdem::coupling

@@ -1,0 +1,33 @@
+#pragma once
+// What a run reports of its flow (summary.json, the irrigation control): speeds over the fluid
+// and the volume and mass fluxes through each side. The speed distribution itself (Figs. 10
+// and 12) is the report's (postprocess/lbdem_post/distribution.py), computed from the fields.
+
+#include <array>
+
+#include "case_config.h"
+#include "decomposition.h"
+#include "fluid_solver.h"
+#include "solid_field.h"
+
+namespace lbdem::coupling {
+
+struct FlowStatistics {
+  // Over the fluid: each node weighted by its fluid fraction 1 - eps; the maximum over nodes
+  // not wholly covered [m/s].
+  double maxSpeed = 0.0, meanSpeed = 0.0;
+  std::array<double, 4> outwardFlux{0, 0, 0, 0};      // per side [m^2/s per unit depth]
+  std::array<double, 4> outwardMassFlux{0, 0, 0, 0};  // per side, divided by rho_0 [m^2/s]
+  std::array<double, 4> sidePressure{0, 0, 0, 0};     // mean gauge pressure along a side [Pa]
+};
+
+// Collective; m: the moments of the local block, solids: none without particles.
+FlowStatistics flowStatistics(const CaseConfig& config, const lbm::Decomposition& decomposition,
+                              const lbm::MacroscopicFields& m, const lbm::SolidField* solids);
+
+// Outward volume flux through one side in lattice units (nodes x lattice velocity), summed over
+// the first layer of nodes along it and over ranks (collective).
+double outwardLatticeFlux(const lbm::Decomposition& decomposition, lbm::Side side,
+                          const lbm::MacroscopicFields& m);
+
+}  // namespace lbdem::coupling

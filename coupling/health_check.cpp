@@ -1,0 +1,87 @@
+#include "health_check.h"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+namespace lbdem::coupling {
+
+HealthCheck::HealthCheck(const CaseConfig& config, lbm::FluidSolver& solver,
+                         std::function<std::string(long)> onFailure)
+    : config_(config),
+      solver_(solver),
+      onFailure_(std::move(onFailure)),
+      lastGoodStep_(solver.stepCount()),
+      lastGoodSides_(solver.parameters().sides) {
+  solver_.populations(lastGood_);
+}
+
+void HealthCheck::check() {
+  solver_.computeMoments(m_);
+  const std::string problem = divergence();
+  if (problem.empty()) {
+    solver_.populations(lastGood_);
+    lastGoodStep_ = solver_.stepCount();
+    lastGoodSides_ = solver_.parameters().sides;
+    return;
+  }
+  solver_.restorePopulations(lastGood_, lastGoodStep_);
+  for (lbm::Side side : lbm::allSides) solver_.setSide(side, lastGoodSides_[int(side)]);
+  const std::string where = onFailure_(lastGoodStep_);
+  throw RunFailure(fmt::format("{}; the last good state (step {}, t = {:.6g} s) is in {}; a "
+                               "smaller time step (fluid.dt), a larger tau or a lower speed may "
+                               "help",
+                               problem, lastGoodStep_, lastGoodStep_ * config_.units.dt(), where));
+}
+
+std::string HealthCheck::divergence() const {
+  const lbm::Decomposition& d = solver_.decomposition();
+  const lbm::Box& box = d.local();
+  const int nx = config_.domain.nx;
+  // This rank's first bad node: (global index, rho, ux, uy), -1 when none.
+  double bad[4] = {-1.0, 0.0, 0.0, 0.0};
+  for (int y = 0; y < m_.ny && bad[0] < 0; ++y) {
+    for (int x = 0; x < m_.nx; ++x) {
+      const std::size_t k = m_.at(x, y);
+      const double rho = m_.rho[k], ux = m_.ux[k], uy = m_.uy[k];
+      if (!(std::isfinite(rho) && std::isfinite(ux) && std::isfinite(uy) && rho > 0.0 &&
+            ux * ux + uy * uy <= 0.09)) {
+        bad[0] = double(box.x0 + x) + double(nx) * double(box.y0 + y);
+        bad[1] = rho;
+        bad[2] = ux;
+        bad[3] = uy;
+        break;
+      }
+    }
+  }
+  const int size = d.size();
+  std::vector<double> all(4 * std::size_t(size));
+  MPI_Allgather(bad, 4, MPI_DOUBLE, all.data(), 4, MPI_DOUBLE, d.comm());
+  for (int r = 0; r < size; ++r) {
+    const double* b = &all[4 * std::size_t(r)];
+    if (b[0] < 0) continue;
+    const long node = long(b[0]);
+    const int gx = int(node % nx), gy = int(node / nx);
+    const double rho = b[1], speed = std::hypot(b[2], b[3]);
+    std::string what;
+    if (!std::isfinite(rho) || !std::isfinite(speed)) {
+      what = fmt::format("the {} is not a number ({})",
+                         std::isfinite(rho) ? "velocity" : "density",
+                         std::isfinite(rho) ? fmt::format("u = ({}, {})", b[2], b[3])
+                                            : fmt::format("rho = {}", rho));
+    } else if (!(rho > 0.0)) {
+      what = fmt::format("the density is {:.6g} (lattice units), not positive", rho);
+    } else {
+      what = fmt::format("the lattice speed is {:.4g} ({:.4g} m/s), above 0.3", speed,
+                         config_.units.velocityToSI(speed));
+    }
+    const long step = solver_.stepCount();
+    return fmt::format("the run diverged at step {} (t = {:.6g} s): {} at node ({}, {}) (x = "
+                       "{:.6g} m, y = {:.6g} m)",
+                       step, step * config_.units.dt(), what, gx, gy,
+                       (gx + 0.5) * config_.domain.dx, (gy + 0.5) * config_.domain.dx);
+  }
+  return {};
+}
+
+}  // namespace lbdem::coupling

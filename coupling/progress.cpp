@@ -1,0 +1,45 @@
+#include "progress.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include <fmt/format.h>
+
+namespace lbdem::coupling {
+
+std::string formatDuration(double seconds) {
+  if (!std::isfinite(seconds) || seconds < 0) return "?";
+  const long s = long(seconds + 0.5);
+  return fmt::format("{}:{:02d}:{:02d}", s / 3600, (s / 60) % 60, s % 60);
+}
+
+Progress::Progress(double nodes, long totalSteps, double dt, double interval, bool print)
+    : nodes_(nodes),
+      totalSteps_(totalSteps),
+      dt_(dt),
+      interval_(interval),
+      print_(print),
+      start_(Clock::now()),
+      last_(start_) {}
+
+double Progress::wallSeconds() const {
+  return std::chrono::duration<double>(Clock::now() - start_).count();
+}
+
+double Progress::mlups(long steps) const {
+  return steppingSeconds_ > 0 ? nodes_ * steps / steppingSeconds_ / 1e6 : 0.0;
+}
+
+void Progress::afterStep(long step, double residual) {
+  if (!print_) return;
+  const auto now = Clock::now();
+  if (std::chrono::duration<double>(now - last_).count() < interval_) return;
+  last_ = now;
+  const double elapsed = std::chrono::duration<double>(now - start_).count();
+  fmt::print("step {:>9}/{}  t = {:.6g} s  {:.1f} MLUPS  residual {:.3g}  ETA {}\n", step,
+             totalSteps_, step * dt_, mlups(step), residual,
+             formatDuration(elapsed / step * (totalSteps_ - step)));
+  std::fflush(stdout);
+}
+
+}  // namespace lbdem::coupling

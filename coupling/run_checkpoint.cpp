@@ -1,0 +1,361 @@
+#include "run_checkpoint.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "checkpoint.h"
+#include "engine_factory.h"
+#include "mpi_text.h"
+#include "output_folder.h"
+#include "particle_exchange.h"
+#include "particle_file.h"
+
+namespace lbdem::coupling {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr int kCheckpointFormat = io::kCheckpointFormat;
+
+io::GridGeometry gridOf(const CaseConfig& config) {
+  return {config.domain.nx, config.domain.ny, config.domain.dx};
+}
+
+bool complete(const fs::path& p) {
+  return fs::is_regular_file(p / "state.json") && fs::is_regular_file(p / "lattice.h5");
+}
+
+// solid_mapped.csv: where each disk was when its cells were last computed (lattice units).
+std::vector<lbm::Disk> readMappedDisks(const fs::path& checkpoint) {
+  std::vector<lbm::Disk> mapped;
+  std::ifstream in(checkpoint / "solid_mapped.csv");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#' || line[0] == 'x') continue;
+    lbm::Disk d;
+    int container = 0;
+    if (std::sscanf(line.c_str(), "%lf,%lf,%lf,%d", &d.x, &d.y, &d.r, &container) != 4) {
+      throw InputError((checkpoint / "solid_mapped.csv").string(), "--restart",
+                       fmt::format("unreadable line \"{}\"", line));
+    }
+    d.container = container != 0;
+    mapped.push_back(d);
+  }
+  return mapped;
+}
+
+// A coupled restart: LIGGGHTS after the deck must be where it was when it wrote the file: at
+// the same DEM step (state.json's dem_step), with the bed of particles.csv (written with 17
+// digits, so equality is exact). Anything else means the deck did not read ${restart_file},
+// or changed the bed after it. Collective; throws InputError.
+void checkRestoredDem(const fs::path& checkpoint, const std::vector<Particle>& bed,
+                      long long demStep, const std::string& deck, MPI_Comm comm) {
+  std::string error;
+  long long saved = -1;
+  if (isRoot(comm)) {
+    try {
+      std::ifstream in(checkpoint / "state.json");
+      saved = nlohmann::json::parse(in).at("dem_step").get<long long>();
+    } catch (const std::exception& e) {
+      error = fmt::format("state.json: no dem_step, LIGGGHTS' step at the checkpoint ({})", e.what());
+    }
+  }
+  error = broadcast(error, comm);
+  if (!error.empty()) throw InputError(checkpoint.string(), "--restart", error);
+  MPI_Bcast(&saved, 1, MPI_LONG_LONG, 0, comm);
+  const std::string hint = fmt::format(
+      "with restarting = 1 the deck ({}) must read the checkpoint's state with `read_restart "
+      "${{restart_file}}` instead of creating its box and atoms, and then run no DEM steps and "
+      "change no atom (liggghts_inputs/README.md)",
+      deck);
+  if (demStep != saved) {
+    throw InputError(checkpoint.string(), "--restart",
+                     fmt::format("LIGGGHTS is at DEM step {} after the deck, the checkpoint's "
+                                 "LIGGGHTS was at step {}: {}",
+                                 demStep, saved, hint));
+  }
+  std::vector<Particle> kept;
+  if (fs::exists(checkpoint / "particles.csv")) {
+    kept = readParticleFile((checkpoint / "particles.csv").string());
+  }
+  if (kept.size() != bed.size()) {
+    throw InputError(checkpoint.string(), "--restart",
+                     fmt::format("LIGGGHTS holds {} particles after the deck, particles.csv {}: {}",
+                                 bed.size(), kept.size(), hint));
+  }
+  for (std::size_t k = 0; k < bed.size(); ++k) {
+    const Particle &a = bed[k], &b = kept[k];
+    if (a.id != b.id || a.x != b.x || a.y != b.y || a.radius != b.radius || a.vx != b.vx ||
+        a.vy != b.vy || a.omega != b.omega) {
+      throw InputError(
+          checkpoint.string(), "--restart",
+          fmt::format("particle {} after the deck: id {}, centre ({:.17g}, {:.17g}) m, r {:.17g} "
+                      "m, v ({:.17g}, {:.17g}) m/s, omega {:.17g} rad/s; particles.csv: id {}, "
+                      "({:.17g}, {:.17g}), {:.17g}, ({:.17g}, {:.17g}), {:.17g}: {}",
+                      k + 1, a.id, a.x, a.y, a.radius, a.vx, a.vy, a.omega, b.id, b.x, b.y,
+                      b.radius, b.vx, b.vy, b.omega, hint));
+    }
+  }
+}
+
+// The lattice part: the populations, the side conditions and the loop's state; returns the
+// checkpoint's step.
+long restoreLattice(const CaseConfig& config, const fs::path& checkpoint, RunState s) {
+  const MPI_Comm comm = s.solver.decomposition().comm();
+  const lbm::Box& box = s.solver.decomposition().local();
+  const lbm::Units& u = config.units;
+  io::CheckpointReader reader(comm, checkpoint / "lattice.h5", gridOf(config), box);
+  for (const auto& [name, value] : {std::pair<const char*, double>{"dx", u.dx()},
+                                    {"tau", u.tau()},
+                                    {"nu", u.nu()}}) {
+    const double stored = reader.number(name);
+    if (std::abs(stored - value) > 1e-12 * std::abs(value)) {
+      throw InputError(checkpoint.string(), "--restart",
+                       fmt::format("the checkpoint has {} = {:.10g} (lattice units for tau), the "
+                                   "case {:.10g}: a checkpoint of another case",
+                                   name, stored, value));
+    }
+  }
+  if ((reader.number("particles") > 0) != s.coupler.hasParticles()) {
+    throw InputError(checkpoint.string(), "--restart",
+                     s.coupler.hasParticles() ? "the case has particles, the checkpoint none"
+                                              : "the checkpoint has particles, the case none");
+  }
+  const long step = long(reader.number("step"));
+  s.solver.restorePopulations(reader.array("populations", lbm::d2q9::Q), step);
+  for (lbm::Side side : lbm::allSides) {
+    lbm::SideCondition sc = s.solver.parameters().sides[int(side)];
+    const std::string name = lbm::sideName(side);
+    sc.density = reader.number("side_" + name + "_density");
+    sc.velocity = {reader.number("side_" + name + "_velocity_x"),
+                   reader.number("side_" + name + "_velocity_y")};
+    s.solver.setSide(side, sc);
+  }
+  s.irrigation.restore(reader);
+  s.steady.restore(reader, box.nx, box.ny);
+  s.massStart = reader.number("mass_start");
+  s.packing.count = std::size_t(reader.number("packing_count"));
+  s.packing.porosityContact = reader.number("packing_porosity_contact");
+  s.packing.porosityHydraulic = reader.number("packing_porosity_hydraulic");
+  s.packing.scale = reader.number("packing_scale");
+  return step;
+}
+
+}  // namespace
+
+RunCheckpoints::RunCheckpoints(const CaseConfig& config, RunState state, fs::path outDir)
+    : config_(config), state_(state), outDir_(std::move(outDir)) {
+  if (config.run.checkpointInterval) {
+    every_ = std::max(1L, long(std::lround(*config.run.checkpointInterval / config.units.dt())));
+  }
+}
+
+void RunCheckpoints::write() const {
+  const lbm::FluidSolver& solver = state_.solver;
+  const Coupler& coupler = state_.coupler;
+  const MPI_Comm comm = solver.decomposition().comm();
+  const bool root = isRoot(comm);
+  const lbm::Units& u = config_.units;
+  const long step = solver.stepCount();
+  const fs::path done = outDir_ / fmt::format("checkpoint_{:08d}", step);
+  const fs::path tmp = outDir_ / fmt::format("checkpoint_{:08d}.tmp", step);
+  std::string error;
+  if (root) {
+    std::error_code ec;
+    fs::remove_all(tmp, ec);
+    fs::create_directories(tmp, ec);
+    if (ec) error = fmt::format("cannot create {}: {}", tmp.string(), ec.message());
+  }
+  error = broadcast(error, comm);
+  if (!error.empty()) throw std::runtime_error(error);
+
+  std::vector<double> f;
+  solver.populations(f);
+  io::CheckpointContents c;
+  c.arrays.push_back({"populations", lbm::d2q9::Q, f.data(), "lattice units"});
+  state_.steady.save(c);
+  state_.irrigation.save(c);
+  c.numbers["step"] = double(step);
+  c.numbers["time"] = step * u.dt();
+  c.numbers["dx"] = u.dx();
+  c.numbers["tau"] = u.tau();
+  c.numbers["nu"] = u.nu();
+  c.numbers["mass_start"] = state_.massStart;
+  c.numbers["particles"] = double(coupler.particles().size());
+  c.numbers["packing_count"] = double(state_.packing.count);
+  c.numbers["packing_porosity_contact"] = state_.packing.porosityContact;
+  c.numbers["packing_porosity_hydraulic"] = state_.packing.porosityHydraulic;
+  c.numbers["packing_scale"] = state_.packing.scale;
+  for (lbm::Side side : lbm::allSides) {
+    const lbm::SideCondition& sc = solver.parameters().sides[int(side)];
+    const std::string name = lbm::sideName(side);
+    c.numbers["side_" + name + "_density"] = sc.density;
+    c.numbers["side_" + name + "_velocity_x"] = sc.velocity[0];
+    c.numbers["side_" + name + "_velocity_y"] = sc.velocity[1];
+  }
+  c.texts = {{"case", toToml(config_)}, {"case_file", config_.sourceFile}};
+  io::writeCheckpointFile(comm, tmp / "lattice.h5", gridOf(config_), solver.decomposition().local(),
+                          c);
+
+  // The DEM's own state: LIGGGHTS writes its restart file (collective; a prescribed bed has
+  // none). It re-initialises LIGGGHTS, which then goes on as a run started from the file
+  // would (LiggghtsEngine::writeRestart).
+  DemEngine* engine = state_.coupler.engine();
+  const bool demRestart = engine && engine->writeRestart((tmp / "liggghts.restart").string());
+
+  if (root) {
+    try {
+      if (!coupler.particles().empty()) {
+        writeParticleFile((tmp / "particles.csv").string(), coupler.particles());
+      }
+      if (coupler.solids()) {
+        std::string text =
+            "# lbdem: where each disk was when its cells were last computed (lattice "
+            "units)\nx,y,r,container\n";
+        for (const lbm::Disk& d : coupler.solids()->mappedDisks()) {
+          text += fmt::format("{:.17g},{:.17g},{:.17g},{}\n", d.x, d.y, d.r, d.container ? 1 : 0);
+        }
+        writeAtomically(tmp / "solid_mapped.csv", text);
+      }
+      nlohmann::json state = {{"format", kCheckpointFormat},
+                              {"step", step},
+                              {"time_s", step * u.dt()},
+                              {"case", config_.sourceFile},
+                              {"ranks", solver.decomposition().size()},
+                              {"files", {"lattice.h5", "particles.csv", "solid_mapped.csv"}}};
+      if (demRestart) {
+        state["files"].push_back("liggghts.restart");
+        state["dem_substeps"] = config_.dem.subSteps;
+        state["dem_step"] = engine->stepCount();
+      }
+      writeAtomically(tmp / "state.json", state.dump(2) + "\n");
+      std::error_code ec;
+      fs::remove_all(done, ec);
+      fs::rename(tmp, done, ec);
+      if (ec) {
+        throw std::runtime_error(fmt::format("cannot rename {} to {}: {}", tmp.string(),
+                                             done.string(), ec.message()));
+      }
+      // Keep the two newest complete checkpoints.
+      std::vector<fs::path> all;
+      for (const auto& entry : fs::directory_iterator(outDir_)) {
+        const std::string n = entry.path().filename().string();
+        if (entry.is_directory() && n.rfind("checkpoint_", 0) == 0 &&
+            entry.path().extension() != ".tmp" && complete(entry.path())) {
+          all.push_back(entry.path());
+        }
+      }
+      std::sort(all.begin(), all.end());
+      for (std::size_t k = 0; k + 2 < all.size(); ++k) fs::remove_all(all[k], ec);
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+  }
+  error = broadcast(error, comm);
+  if (!error.empty()) throw std::runtime_error("checkpoint: " + error);
+}
+
+fs::path findCheckpoint(const fs::path& from, MPI_Comm comm) {
+  std::string found, error;
+  if (isRoot(comm)) {
+    if (!fs::is_directory(from)) {
+      error = "no such folder";
+    } else if (complete(from)) {
+      found = from.string();
+    } else if (fs::exists(from / "state.json") || fs::exists(from / "lattice.h5") ||
+               from.filename().string().rfind("checkpoint_", 0) == 0) {
+      error = fmt::format("an incomplete checkpoint: {} is missing (a run killed while writing it?)",
+                          fs::exists(from / "state.json") ? "lattice.h5" : "state.json");
+    } else {
+      std::vector<fs::path> all;
+      for (const auto& entry : fs::directory_iterator(from)) {
+        const std::string n = entry.path().filename().string();
+        if (entry.is_directory() && n.rfind("checkpoint_", 0) == 0 &&
+            entry.path().extension() != ".tmp") {
+          all.push_back(entry.path());
+        }
+      }
+      std::sort(all.rbegin(), all.rend());
+      for (const fs::path& p : all) {
+        if (complete(p)) {
+          found = p.string();
+          break;
+        }
+      }
+      if (found.empty()) {
+        error = all.empty()
+                    ? "holds no checkpoint (checkpoint_<step>/ folders; write them with "
+                      "run.checkpoint_interval, or they are written at the end of every run)"
+                    : fmt::format("holds no complete checkpoint ({} lacks state.json or lattice.h5)",
+                                  all.front().filename().string());
+      }
+    }
+    if (error.empty()) {
+      try {
+        std::ifstream in(fs::path(found) / "state.json");
+        const nlohmann::json state = nlohmann::json::parse(in);
+        const int format = state.at("format").get<int>();
+        if (format != kCheckpointFormat) {
+          error = fmt::format("{}: checkpoint format {}; this lbdem reads format {}", found, format,
+                              kCheckpointFormat);
+        }
+      } catch (const std::exception& e) {
+        error = fmt::format("{}/state.json: unreadable ({})", found, e.what());
+      }
+    }
+  }
+  error = broadcast(error, comm);
+  if (!error.empty()) throw InputError(from.string(), "--restart", error);
+  return broadcast(found, comm);
+}
+
+long restoreCheckpoint(const CaseConfig& config, const fs::path& checkpoint, RunState state,
+                       const std::vector<Particle>& fileBed, const fs::path& outDir) {
+  long step = 0;
+  try {
+    step = restoreLattice(config, checkpoint, state);
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw InputError(checkpoint.string(), "--restart", e.what());
+  }
+  if (!state.coupler.hasParticles()) return step;
+
+  // The bed, then the solid field as it was (the positions its cells were computed at, not
+  // where the disks are now).
+  const MPI_Comm comm = state.solver.decomposition().comm();
+  std::unique_ptr<DemEngine> engine;
+  if (!config.dem.deck.empty()) {
+    if (!fs::is_regular_file(checkpoint / "liggghts.restart")) {
+      throw InputError(checkpoint.string(), "--restart",
+                       "no liggghts.restart: the checkpoint holds no state of LIGGGHTS (written "
+                       "by an lbdem that did not save it), so a run coupled to LIGGGHTS "
+                       "(dem.deck) cannot continue from it");
+    }
+    engine = restartEngine(config, comm, checkpoint, outDir);
+  } else if (config.packing.source != PackingSource::None) {
+    engine = makeEngine(config, comm, readParticleFile((checkpoint / "particles.csv").string()),
+                        outDir);
+  } else {
+    engine = makeEngine(config, comm, fileBed, outDir);
+    engine->advance(int(step) * config.dem.subSteps);
+  }
+  if (!config.dem.deck.empty()) {
+    checkRestoredDem(checkpoint, gatherBed(*engine, comm), engine->stepCount(), config.dem.deck,
+                     comm);
+  }
+  try {
+    state.coupler.attachRestored(std::move(engine), readMappedDisks(checkpoint));
+  } catch (const std::invalid_argument& e) {
+    throw InputError(checkpoint.string(), "--restart", e.what());
+  }
+  return step;
+}
+
+}  // namespace lbdem::coupling

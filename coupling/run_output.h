@@ -1,0 +1,45 @@
+#pragma once
+// The fields and particles a run writes, in SI: VTK series (fields.pvd, particles.pvd) for
+// ParaView and HDF5 snapshots, every output.interval of simulated time and at the end.
+
+#include <filesystem>
+#include <memory>
+#include <vector>
+
+#include <mpi.h>
+
+#include "case_config.h"
+#include "coupler.h"
+#include "field_output.h"
+#include "fluid_solver.h"
+#include "particle_output.h"
+
+namespace lbdem::coupling {
+
+class RunOutput {
+ public:
+  // Collective. A restarted run (restartStep >= 0) keeps the series' entries written before.
+  RunOutput(const CaseConfig& config, lbm::FluidSolver& solver, const Coupler& coupler,
+            const std::filesystem::path& outDir, long restartStep);
+  ~RunOutput();
+
+  long every() const { return every_; }  // [steps], 0: the final fields only
+  void afterStep(long step) {
+    if (every_ > 0 && step % every_ == 0) write(step);
+  }
+  // The fields (and particles) of the current state, as step `step` (collective).
+  void write(long step);
+
+ private:
+  const CaseConfig& config_;
+  lbm::FluidSolver& solver_;
+  const Coupler& coupler_;
+  long every_ = 0;
+  std::unique_ptr<io::VtkSeries> vtk_;
+  std::unique_ptr<io::Hdf5Fields> hdf5_;
+  std::unique_ptr<io::ParticleSeries> particles_;
+  lbm::MacroscopicFields m_;
+  std::vector<double> velocity_, speed_, pressure_, density_, solid_;
+};
+
+}  // namespace lbdem::coupling

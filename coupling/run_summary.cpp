@@ -1,0 +1,136 @@
+#include "run_summary.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <nlohmann/json.hpp>
+
+#include "output_folder.h"
+#include "simulation.h"
+
+namespace lbdem::coupling {
+
+void writeSummary(const std::filesystem::path& outDir, const SummaryInputs& in, const RunResult& r) {
+  using nlohmann::json;
+  const CaseConfig& c = in.config;
+  const lbm::Units& u = c.units;
+  json boundaries = json::object();
+  double inlet = 0.0, outlet = 0.0;
+  for (int s = 0; s < 4; ++s) {
+    const lbm::BoundaryType type = c.sides[s].type;
+    json b = {{"type", choiceName(type)}};
+    if (type != lbm::BoundaryType::Periodic) {
+      b["outward_flux_m2_per_s"] = r.outwardFlux[s];
+      b["outward_mass_flux_kg_per_m_s"] = r.outwardMassFlux[s] * u.rho();
+      b["mean_pressure_pa"] = r.sidePressure[s];
+      if (type == lbm::BoundaryType::Pressure || type == lbm::BoundaryType::Velocity) {
+        if (r.outwardFlux[s] < 0) inlet -= r.outwardFlux[s];
+        else outlet += r.outwardFlux[s];
+      }
+    }
+    boundaries[lbm::sideName(lbm::Side(s))] = b;
+  }
+  const auto grid = in.decomposition.grid();
+  json summary = {
+      {"case", c.sourceFile},
+      {"note", "SI units; 2D quantities are per unit depth (fluxes m^2/s, forces N/m)"},
+      {"steps", r.steps},
+      {"physical_time_s", r.time},
+      {"wall_time_s", r.wallTime},
+      {"mlups", r.mlups},
+      {"converged", r.converged},
+      {"residual", std::isfinite(r.residual) ? json(r.residual) : json(nullptr)},
+      {"lattice", {{"nx", c.domain.nx}, {"ny", c.domain.ny}}},
+      {"parallel",
+       {{"ranks", in.decomposition.size()}, {"grid", {grid[0], grid[1]}}, {"threads", in.threads}}},
+      {"units",
+       {{"dx_m", u.dx()},
+        {"dt_s", u.dt()},
+        {"tau", u.tau()},
+        {"nu_m2_per_s", u.nu()},
+        {"rho_kg_per_m3", u.rho()},
+        {"derived", u.derived()},
+        {"lattice_speed_m_per_s", u.latticeSpeed()},
+        {"depth_m", c.domain.depth}}},
+      {"collision", choiceName(c.fluid.collision)},
+      {"max_speed_m_per_s", r.maxSpeed},
+      {"mean_speed_m_per_s", r.meanSpeed},
+      {"speed_statistics",
+       "over the fluid: nodes weighted by their fluid fraction; the distribution and its mode "
+       "are postprocess/report's"},
+      {"boundaries", boundaries},
+      {"inlet_flux_m2_per_s", inlet},
+      {"outlet_flux_m2_per_s", outlet},
+      {"relative_mass_change", r.massChange},
+  };
+  if (c.packing.source != PackingSource::None) {
+    json packing = {{"source", choiceName(c.packing.source)},
+                    {"particles", in.packing.count},
+                    {"porosity_contact", in.packing.porosityContact},
+                    {"porosity_hydraulic", in.packing.porosityHydraulic},
+                    {"porosity_definition",
+                     "1 - disk area / area of the band from the bottom to the top of the highest "
+                     "disk"},
+                    {"radius_scale", in.packing.scale},
+                    {"wall_time_s", in.packing.seconds},
+                    {"file", (outDir / "packing.csv").string()}};
+    if (c.packing.targetPorosity) {
+      packing["target_porosity"] = *c.packing.targetPorosity;
+      packing["porosity_of"] = choiceName(c.packing.porosityOf);
+    }
+    summary["packing"] = packing;
+  }
+  if (in.irrigation.active()) {
+    const int outletSide = int(in.irrigation.outlet());
+    const double target = in.irrigation.targetFluxSI();
+    summary["irrigation"] = {{"rate_ml_per_s", *c.irrigation.rate},
+                             {"mapping", choiceName(c.irrigation.mapping)},
+                             {"column_diameter_m", c.irrigation.columnDiameter},
+                             {"superficial_velocity_m_per_s", c.irrigation.velocity},
+                             {"inlet", choiceName(c.irrigation.inlet)},
+                             {"inlet_side", lbm::sideName(in.irrigation.inlet())},
+                             {"target_flux_m2_per_s", target},
+                             {"outlet_flux_m2_per_s", r.outwardFlux[outletSide]},
+                             {"relative_flux_error", r.outwardFlux[outletSide] / target - 1.0},
+                             {"inlet_pressure_pa", r.inletPressure},
+                             {"pressure_updates", r.pressureUpdates}};
+  }
+  const double steps = double(std::max(1L, r.steps));
+  if (r.restartedFrom >= 0) summary["restarted_from_step"] = r.restartedFrom;
+  if (r.signal) summary["stopped_by_signal"] = r.signal;
+  const Coupler& coupler = in.coupler;
+  summary["timing_ms_per_step"] = {{"lbm", 1e3 * coupler.lbmSeconds() / steps},
+                                   {"mapping", 1e3 * coupler.mapSeconds() / steps},
+                                   {"dem", 1e3 * coupler.demSeconds() / steps}};
+  if (!c.dem.deck.empty()) {
+    summary["dem"] = {{"deck", c.dem.deck},
+                      {"dt_s", c.dem.dt},
+                      {"substeps_per_lattice_step", c.dem.subSteps},
+                      {"log", (outDir / "liggghts.log").string()}};
+  }
+  if (coupler.engine()) {
+    const double rh = c.particles.hydraulicRadiusRatio;
+    json particles = json::array();
+    for (std::size_t k = 0; k < r.particles.size(); ++k) {
+      const Particle& q = r.particles[k];
+      particles.push_back({{"id", q.id},
+                           {"position_m", {q.x, q.y}},
+                           {"radius_m", q.radius},
+                           {"hydraulic_radius_m", q.radius * rh},
+                           {"velocity_m_per_s", {q.vx, q.vy}},
+                           {"omega_rad_per_s", q.omega},
+                           {"force_N_per_m", {r.loads[k].fx, r.loads[k].fy}},
+                           {"torque_N", r.loads[k].torque}});
+    }
+    summary["particles"] = particles;
+    if (!c.particles.file.empty()) summary["particle_file"] = c.particles.file;
+    summary["immersed_boundary"] = {
+        {"solid_operator", choiceName(c.particles.solidOperator)},
+        {"weighting", choiceName(c.particles.weighting)},
+        {"hydraulic_radius_ratio", rh},
+        {"force_sign", "force and torque the fluid exerts on the particle"}};
+  }
+  writeAtomically(outDir / "summary.json", summary.dump(2) + "\n");
+}
+
+}  // namespace lbdem::coupling
