@@ -220,7 +220,6 @@ def run_report(run_dir, o, measured=None):
         "max_speed_m_per_s": d["max"], "mode_speed_m_per_s": d["mode"], "mean_speed_m_per_s": d["mean"],
         "fluid_area_m2": d["fluid_cells"] * f.dx ** 2,
         "summary_max_speed_m_per_s": s.get("max_speed_m_per_s"),
-        "summary_mode_speed_m_per_s": s.get("mode_speed_m_per_s"),
         "summary_mean_speed_m_per_s": s.get("mean_speed_m_per_s"),
     }
     if measured is not None:
@@ -400,8 +399,8 @@ def _run_markdown(run, o, d, measured, zones_json, throats_json, channel_json, z
     if matches and run.porosity is None:
         L.append("The bed's porosity is not set by the case (no `packing.target_porosity`): compared with the "
                  "paper's n = 35 % of Fig. 10.\n")
-    L.append(f"summary.json (lbdem's own statistics): max {_cm(s.get('max_speed_m_per_s'))}, mode "
-             f"{_cm(s.get('mode_speed_m_per_s'))}, mean {_cm(s.get('mean_speed_m_per_s'))} cm/s.")
+    L.append(f"summary.json (lbdem's own statistics): max {_cm(s.get('max_speed_m_per_s'))}, mean "
+             f"{_cm(s.get('mean_speed_m_per_s'))} cm/s.")
     if not matches:
         L.append("\nThis run is not one of the paper's cases (irrigation rate and porosity); the paper's "
                  "numbers, for reference (cm/s):\n")

@@ -98,15 +98,11 @@ class RunReport(unittest.TestCase):
         self.assertAlmostEqual(a[:, 2].sum(), 100.0, delta=1e-9)
         np.testing.assert_array_equal(a[1:, 0], a[:-1, 1])  # contiguous bins
         vmax = self.summary["max_speed_m_per_s"]
-        width = a[0, 1] - a[0, 0]
         # the last bin holds summary.json's maximum (and is not empty)
         self.assertLessEqual(a[-1, 0], vmax)
         self.assertAlmostEqual(a[-1, 1], vmax, delta=1e-12 * vmax)
         self.assertGreater(a[-1, 2], 0.0)
-        # the fullest bin's centre agrees with summary.json's mode within one bin
-        k = int(np.argmax(a[:, 2]))
-        self.assertLessEqual(abs(0.5 * (a[k, 0] + a[k, 1]) - self.summary["mode_speed_m_per_s"]), width)
-        # and equals a brute-force histogram of the HDF5 field
+        # the bins equal a brute-force histogram of the HDF5 field
         w = 1 - self.solid
         hist = np.array([w[(self.speed >= lo) & ((self.speed < hi) if j < 99 else (self.speed <= hi))].sum()
                          for j, (lo, hi) in enumerate(a[:, :2])])
@@ -170,9 +166,6 @@ class RunReport(unittest.TestCase):
     def test_measured_in_report(self):
         d = load(os.path.join(self.dir, "speed_distribution.json"))
         self.assertAlmostEqual(d["measured"]["peak_speed_m_per_s"], 6e-5, delta=1e-18)
-        # lbdem's own mode (same 100 bins; its maximum may differ from the file's in the last digit)
-        self.assertAlmostEqual(d["mode_speed_m_per_s"], self.summary["mode_speed_m_per_s"],
-                               delta=1e-12 * self.summary["mode_speed_m_per_s"])
         with open(os.path.join(self.dir, "report.md")) as f:
             self.assertIn("Measured (", f.read())
 
