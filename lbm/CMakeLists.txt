@@ -5,6 +5,7 @@ add_library(lbdem_lbm
   lattice.cpp
   boundary.cpp
   fluid_solver.cpp
+  immersed_boundary.cpp
   solid_field.cpp
 )
 target_include_directories(lbdem_lbm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

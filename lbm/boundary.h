@@ -1,7 +1,7 @@
 #pragma once
 // Conditions on the four sides of the rectangular domain. Every condition is applied the same
-// way: before the sweep it writes the incoming populations (Lattice::incoming) that the nodes
-// of the first layer will read from beyond the block, so the sweep has no branch for
+// way: before the update it writes the incoming populations (Lattice::incoming) that the nodes
+// of the first layer will read from beyond the block, so the update has no branch for
 // boundaries.
 //   Periodic:  the opposite side's outgoing populations (done by the halo exchange).
 //   Wall:      half-way bounce-back, f_i(x) = f*_-i(x) + 6 w_i rho_0 (c_i . u_w) for the

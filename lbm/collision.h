@@ -1,5 +1,5 @@
 #pragma once
-// Collision operators, chosen once per sweep (the sweep is a template on the operator) and
+// Collision operators, chosen once per update (the update is a template on the operator) and
 // applied to the nine post-streaming populations of one node.
 //   BGK: single relaxation time tau (paper eq. 7).
 //   TRT: two relaxation times (Ginzburg, Verhaeghe & d'Humieres 2008), omega+ = 1/tau sets the
@@ -21,7 +21,8 @@ struct Moments {
   double rho, ux, uy;
 };
 
-[[gnu::always_inline]] inline Moments moments(const double (&f)[d2q9::Q], double fx = 0.0, double fy = 0.0) {
+[[gnu::always_inline]] inline Moments moments(const double (&f)[d2q9::Q], double fx = 0.0,
+                                              double fy = 0.0) {
   const double rho = f[0] + f[1] + f[2] + f[3] + f[4] + f[5] + f[6] + f[7] + f[8];
   const double jx = f[1] - f[3] + f[5] - f[6] - f[7] + f[8] + 0.5 * fx;
   const double jy = f[2] - f[4] + f[5] + f[6] - f[7] - f[8] + 0.5 * fy;
@@ -37,7 +38,8 @@ struct Bgk {
   // In pairs (i, opposite(i)): c_-i . u = -c_i . u, so each pair's equilibrium is a shared
   // even part plus and minus an odd part (half the arithmetic of one direction at a time).
   template <bool Forced>
-  [[gnu::always_inline]] void relax(double (&f)[d2q9::Q], const Moments& m, double fx, double fy) const {
+  [[gnu::always_inline]] void relax(double (&f)[d2q9::Q], const Moments& m, double fx,
+                                    double fy) const {
     using namespace d2q9;
     const double uu = m.ux * m.ux + m.uy * m.uy;
     const double uf = m.ux * fx + m.uy * fy;
@@ -75,7 +77,8 @@ struct Trt {
       : omegaPlus(1.0 / tau), omegaMinus(1.0 / (0.5 + magic / (tau - 0.5))) {}
 
   template <bool Forced>
-  [[gnu::always_inline]] void relax(double (&f)[d2q9::Q], const Moments& m, double fx, double fy) const {
+  [[gnu::always_inline]] void relax(double (&f)[d2q9::Q], const Moments& m, double fx,
+                                    double fy) const {
     using namespace d2q9;
     const double uu = m.ux * m.ux + m.uy * m.uy;
     const double uf = m.ux * fx + m.uy * fy;

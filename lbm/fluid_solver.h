@@ -1,7 +1,7 @@
 #pragma once
 // The D2Q9 fluid solver on one rank's block: fused stream-collide in place (the AA pattern,
 // see Lattice), side conditions and exchange written beforehand, collision operator chosen
-// once per sweep.
+// once per update; covered cells collide in ImmersedBoundary.
 // Everything here is in lattice units; Units converts at the edges.
 
 #include <array>
@@ -47,7 +47,7 @@ class FluidSolver {
   void setSolids(const SolidField* solids, const ImmersedBoundaryParameters& parameters = {});
   // Hydrodynamic load of the last step on each disk of the solid field (the disks given to its
   // last build()), from this rank's cells only: sum over ranks for a disk that spans several.
-  const std::vector<DiskLoad>& diskLoads() const { return loads_; }
+  const std::vector<DiskLoad>& diskLoads() const { return immersed_.loads(); }
 
   // Advances one time step.
   void step();
@@ -81,25 +81,13 @@ class FluidSolver {
   // Exchange and side conditions: every population the next step reads is then in place.
   void prepareHalo();
   template <class Collision, bool Forced, SolidOperator Op>
-  void sweep(const Collision& collision);
-  void pullPointers(const double* __restrict (&in)[d2q9::Q], double* __restrict (&out)[d2q9::Q]);
+  void streamCollide(const Collision& collision);
   template <class Collision, bool Forced>
   void fluidLines(const Collision& collision, std::size_t first, std::size_t last);
-  struct SolidLine;
-  template <class Collision, bool Forced, SolidOperator Op>
-  void solidLines(const Collision& collision, std::size_t first, std::size_t last,
-                  std::vector<DiskLoad>& loads);
-  template <class Collision, bool Forced, SolidOperator Op>
-  void solidLine(const Collision& collision, const SolidLine& line,
-                 const double* const __restrict* in, double* const __restrict* out,
-                 std::vector<DiskLoad>& loads);
-  template <class Collision, bool Forced, SolidOperator Op>
-  void solidCell(const Collision& collision, const SolidField::Cell& cell,
-                 std::vector<DiskLoad>& loads);
   template <class Collision, bool Forced>
   void collideAll(const Collision& collision);
-  // Per row: the fluid lines with their masks, the lines with covered cells and the cells
-  // shared by several disks; rebuilt when the solid field changes.
+  // Per row: the fluid lines with their masks, and the immersed boundary's lists; rebuilt when
+  // the solid field changes.
   void updateSpans();
 
   const Decomposition& decomposition_;
@@ -110,12 +98,11 @@ class FluidSolver {
   bool haloFresh_ = false;
   long steps_ = 0;
 
-  const SolidField* solids_ = nullptr;
-  ImmersedBoundaryParameters ibParameters_;
+  ImmersedBoundary immersed_;
   long spansVersion_ = -1;
-  // The fluid sweep's cache lines (kAlignment nodes from a multiple of kAlignment) that hold
-  // only fluid nodes of a row, with a bit per node set where it is one; `count` consecutive
-  // lines of fluid nodes only (mask all ones) are one entry. Row y's entries are
+  // The update's cache lines (kAlignment nodes from a multiple of kAlignment) that hold only
+  // fluid nodes of a row, with a bit per node set where it is one; `count` consecutive lines of
+  // fluid nodes only (mask all ones) are one entry. Row y's entries are
   // [rowLines_[y], rowLines_[y + 1]).
   struct Line {
     std::ptrdiff_t start;
@@ -124,28 +111,6 @@ class FluidSolver {
   };
   std::vector<Line> lines_;
   std::vector<std::size_t> rowLines_;
-  // The cache lines of a row that hold cells covered by one disk (eq. 10, any eps), with the
-  // row's fluid nodes in them: one SIMD loop with B per lane (0 on fluid lanes, which then
-  // collide as in a fluid line). disk: the one disk of all the covered lanes, whose rigid
-  // motion gives their solid velocities, or -1 where the line holds several; then each lane's
-  // entry (index into the solid field's entries(), -1 where none) gives its solid velocity.
-  // allSolid: every stored lane has B = 1 under the NT operator, which then needs no fluid
-  // collision.
-  struct SolidLine {
-    std::ptrdiff_t start;
-    int x, y;  // local coordinates of lane 0
-    unsigned mask;
-    bool allSolid;
-    int disk;
-    int entry[kLineDoubles];
-    double b[kLineDoubles];
-  };
-  std::vector<SolidLine> solidLines_;
-  // Cells covered by several disks (indices into cells()): the general path, one by one.
-  std::vector<int> boundaryCells_;
-  std::vector<std::size_t> rowSolidLines_, rowBoundary_;  // per row, like rowLines_
-  std::vector<DiskLoad> loads_;
-  std::vector<std::vector<DiskLoad>> threadLoads_;  // per OpenMP thread, reused every step
 };
 
 }  // namespace lbdem::lbm

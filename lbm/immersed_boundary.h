@@ -13,6 +13,14 @@
 // term gives the fluid, sum_i c_i B_p Omega_i^s, is taken from disk p: its hydrodynamic force
 // per time step is F_p = -sum over its cells of that sum, and its torque (x - X_p) x F.
 
+#include <cstddef>
+#include <vector>
+
+#include "cache_lines.h"
+#include "collision.h"
+#include "lattice.h"
+#include "solid_field.h"
+
 namespace lbdem::lbm {
 
 enum class SolidOperator { NobleTorczynski, Superposition };
@@ -34,5 +42,115 @@ inline double solidWeight(SolidWeighting w, double eps, double tau) {
 struct DiskLoad {
   double fx = 0, fy = 0, torque = 0;
 };
+
+// Eq. 10 on the covered cells of a solid field, row by row, and the loads they put on the
+// disks. The row lists are built from the field by build(); the fluid lines of the update take
+// the lanes that rowClaims() leaves.
+class ImmersedBoundary {
+ public:
+  // The solid field (nullptr: none) and the operator; build() lists its cells.
+  void set(const SolidField* solids, const ImmersedBoundaryParameters& parameters);
+  bool active() const { return solids_ != nullptr; }
+  const ImmersedBoundaryParameters& parameters() const { return parameters_; }
+  // The field's version (0 without a field): the lists are stale when it changes.
+  long version() const { return solids_ ? solids_->version() : 0; }
+
+  // Per row of the lattice: the cache lines with cells covered by one disk (B of eq. 11 per
+  // lane) and the cells shared by several disks, from the field as it is now.
+  void build(const Lattice& lattice, double tau);
+
+  class RowClaims;
+  // The lanes of row y's cache lines that collideRow() writes.
+  RowClaims rowClaims(int y) const;
+
+  // Eq. 10 on row y's lines with covered cells, then on its cells shared by several disks; the
+  // momentum of each covered cell's solid term taken from its disks into `loads`. Instantiated
+  // in immersed_boundary.cpp for Bgk and Trt, forced or not, and both operators.
+  template <class Collision, bool Forced, SolidOperator Op>
+  void collideRow(const Collision& collision, Lattice& lattice, int y, double fx, double fy,
+                  std::vector<DiskLoad>& loads) const;
+
+  // The loads of one update: each thread sums its rows into threadLoads(t) (zeroed there), and
+  // sumLoads adds those in thread order (the same order at every step) into loads().
+  void prepareLoads(int maxThreads) { threadLoads_.resize(std::size_t(maxThreads)); }
+  std::vector<DiskLoad>& threadLoads(int thread);
+  void sumLoads(int threads);
+  // Load of the last update on each disk of the field (the disks given to its last build()),
+  // from this rank's cells only.
+  const std::vector<DiskLoad>& loads() const { return loads_; }
+
+ private:
+  // A cache line of a row that holds cells covered by one disk (eq. 10, any eps), with the
+  // row's fluid nodes in them: one SIMD loop with B per lane (0 on fluid lanes, which then
+  // collide as in a fluid line). disk: the one disk of all the covered lanes, whose rigid
+  // motion gives their solid velocities, or -1 where the line holds several; then each lane's
+  // entry (index into the solid field's entries(), -1 where none) gives its solid velocity.
+  // allSolid: every stored lane has B = 1 under the NT operator, which then needs no fluid
+  // collision.
+  struct SolidLine {
+    std::ptrdiff_t start;
+    int x, y;  // local coordinates of lane 0
+    unsigned mask;
+    bool allSolid;
+    int disk;
+    int entry[kLineDoubles];
+    double b[kLineDoubles];
+  };
+  template <class Collision, bool Forced, SolidOperator Op>
+  void collideLine(const Collision& collision, const SolidLine& line,
+                   const double* const __restrict* in, double* const __restrict* out, double fx,
+                   double fy, std::vector<DiskLoad>& loads) const;
+  template <class Collision, bool Forced, SolidOperator Op>
+  void collideSharedCell(const Collision& collision, const SolidField::Cell& cell,
+                         const double* const __restrict* in, double* const __restrict* out,
+                         double fx, double fy, std::vector<DiskLoad>& loads) const;
+
+  const SolidField* solids_ = nullptr;
+  ImmersedBoundaryParameters parameters_;
+  double tau_ = 1.0;
+  std::vector<SolidLine> solidLines_;
+  // Cells covered by several disks (indices into cells()): the general path, one by one.
+  std::vector<int> boundaryCells_;
+  // Row y's entries of solidLines_ and boundaryCells_ are [row...[y], row...[y + 1]).
+  std::vector<std::size_t> rowSolidLines_, rowBoundary_;
+  std::vector<DiskLoad> loads_;
+  std::vector<std::vector<DiskLoad>> threadLoads_;  // per OpenMP thread, reused every step
+};
+
+// Walks one row's cache lines in increasing start: lanes(start) is the mask of the lanes of the
+// line from `start` that collideRow() writes (all of a line with cells covered by one disk, the
+// cells shared by several disks in another).
+class ImmersedBoundary::RowClaims {
+ public:
+  unsigned lanes(std::ptrdiff_t start) {
+    constexpr std::ptrdiff_t width = std::ptrdiff_t(kLineDoubles);
+    while (line_ != lineEnd_ && line_->start < start) ++line_;
+    while (shared_ != sharedEnd_ && cells_[std::size_t(*shared_)].index < start) ++shared_;
+    if (line_ != lineEnd_ && line_->start == start) return (1u << kLineDoubles) - 1;
+    unsigned mask = 0;
+    for (; shared_ != sharedEnd_ && cells_[std::size_t(*shared_)].index < start + width;
+         ++shared_) {
+      mask |= 1u << (cells_[std::size_t(*shared_)].index - start);
+    }
+    return mask;
+  }
+
+ private:
+  friend class ImmersedBoundary;
+  const SolidLine *line_ = nullptr, *lineEnd_ = nullptr;
+  const int *shared_ = nullptr, *sharedEnd_ = nullptr;
+  const SolidField::Cell* cells_ = nullptr;
+};
+
+inline ImmersedBoundary::RowClaims ImmersedBoundary::rowClaims(int y) const {
+  RowClaims claims;
+  if (!solids_) return claims;
+  claims.line_ = solidLines_.data() + rowSolidLines_[std::size_t(y)];
+  claims.lineEnd_ = solidLines_.data() + rowSolidLines_[std::size_t(y) + 1];
+  claims.shared_ = boundaryCells_.data() + rowBoundary_[std::size_t(y)];
+  claims.sharedEnd_ = boundaryCells_.data() + rowBoundary_[std::size_t(y) + 1];
+  claims.cells_ = solids_->cells().data();
+  return claims;
+}
 
 }  // namespace lbdem::lbm

@@ -13,7 +13,7 @@ std::size_t roundUp(std::size_t n, std::size_t multiple) {
 
 }  // namespace
 
-// One guard line before and after the arrays: the sweep reads whole cache lines, and a line at
+// One guard line before and after the arrays: the update reads whole cache lines, and a line at
 // the block's first or last node reaches up to a line beyond them.
 Lattice::Lattice(int nx, int ny)
     : nx_(nx),

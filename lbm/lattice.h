@@ -7,9 +7,9 @@
 //              post-collision f*_i into the opposite slot -i of the same node;
 //   odd step:  node k reads f_i from slot -i of node k - c_i and writes f*_i into slot i of
 //              node k + c_i.
-// Every memory location is read and then written by one node only, so a sweep may visit the
+// Every memory location is read and then written by one node only, so an update may visit the
 // nodes in any order and on any number of threads. Between steps the lattice is in one of two
-// layouts (oddNext()), and everything outside the sweep reaches the populations through
+// layouts (oddNext()), and everything outside the update reaches the populations through
 // outgoing() and incoming(), which hide it:
 //   outgoing(i, k): the post-collision f*_i of node k, leaving it along c_i (checkpoints,
 //                   output, bounce-back reads);
@@ -52,15 +52,15 @@ class Lattice {
   bool oddNext() const { return oddNext_; }
 
   // Base pointers: outgoingBase(i)[k] is outgoing(i, k) and incomingBase(i)[k] is
-  // incoming(i, k) in the current layout; nextOutgoingBase(i)[k] is where a sweep writes the
+  // incoming(i, k) in the current layout; nextOutgoingBase(i)[k] is where an update writes the
   // post-collision f*_i of node k, which is outgoing(i, k) once flip() has been called.
-  double* outgoingBase(int i) { return slot(outgoingSlot(i, oddNext_)) + outgoingShift(i, oddNext_); }
+  double* outgoingBase(int i) {
+    return slot(outgoingSlot(i, oddNext_)) + outgoingShift(i, oddNext_);
+  }
   const double* outgoingBase(int i) const {
     return slot(outgoingSlot(i, oddNext_)) + outgoingShift(i, oddNext_);
   }
-  double* incomingBase(int i) {
-    return oddNext_ ? slot(d2q9::opposite[i]) - offset(i) : slot(i);
-  }
+  double* incomingBase(int i) { return oddNext_ ? slot(d2q9::opposite[i]) - offset(i) : slot(i); }
   double* nextOutgoingBase(int i) {
     return slot(outgoingSlot(i, !oddNext_)) + outgoingShift(i, !oddNext_);
   }
@@ -73,7 +73,7 @@ class Lattice {
   double& f(int i, int x, int y) { return outgoing(i, index(x, y)); }
   double f(int i, int x, int y) const { return outgoing(i, index(x, y)); }
 
-  // After a sweep has written every node: its output becomes the current state.
+  // After an update has written every node: its output becomes the current state.
   void flip() { oddNext_ = !oddNext_; }
 
  private:

@@ -1,5 +1,6 @@
 # Field output: VTK XML ImageData series (.vti/.pvti/.pvd) and parallel HDF5 snapshots.
 add_library(lbdem_io
+  field_output.cpp
   vtk_files.cpp
   vtk_series.cpp
   particle_output.cpp

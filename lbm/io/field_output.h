@@ -8,12 +8,12 @@
 // points run over [0, nx] x [0, ny] with spacing dx and origin (0, 0), and every field is
 // CellData. Blocks of different ranks then tile the domain without overlap.
 
+#include <mpi.h>
+
 #include <filesystem>
 #include <map>
 #include <string>
 #include <vector>
-
-#include <mpi.h>
 
 #include "decomposition.h"
 
@@ -23,22 +23,41 @@ namespace lbdem::io {
 // node (x, y). Units are written into the file (VTK: a one-value string array "<name>_units"
 // in the FieldData; HDF5: a "units" attribute on the dataset).
 struct CellField {
-  std::string name;        // e.g. "velocity", "speed", "pressure", "density"
-  int components = 1;      // 1 (scalar) or 3 (vector; 2D vectors are padded with z = 0 by the caller)
+  std::string name;    // e.g. "velocity", "speed", "pressure", "density"
+  int components = 1;  // 1 (scalar) or 3 (vector; 2D vectors are padded with z = 0 by the caller)
   const double* data = nullptr;
-  std::string units;       // e.g. "m/s"
+  std::string units;  // e.g. "m/s"
 };
 
 struct GridGeometry {
-  int nx = 0, ny = 0;      // global lattice size
-  double dx = 1.0;         // lattice spacing [m]
+  int nx = 0, ny = 0;  // global lattice size
+  double dx = 1.0;     // lattice spacing [m]
 };
+
+namespace detail {
+
+// What both field writers hold: the communicator, the directory and file stem, the global grid
+// and this rank's block of it, which must be non-empty and inside the grid
+// (std::invalid_argument naming `writer` otherwise).
+class BlockWriter {
+ protected:
+  BlockWriter(const char* writer, MPI_Comm comm, std::filesystem::path dir, std::string name,
+              GridGeometry grid, lbm::Box local);
+
+  MPI_Comm comm_;
+  std::filesystem::path dir_;
+  std::string name_;
+  GridGeometry grid_;
+  lbm::Box local_;
+};
+
+}  // namespace detail
 
 // A time series of VTK ImageData files and the .pvd index that ParaView opens.
 // Serial: DIR/NAME_<step>.vti. Under MPI (more than one rank): DIR/NAME_<step>.pvti with its
 // pieces DIR/NAME_<step>/piece_<rank>.vti. DIR/NAME.pvd lists every step written so far and is
 // rewritten (atomically) after each write.
-class VtkSeries {
+class VtkSeries : private detail::BlockWriter {
  public:
   VtkSeries(MPI_Comm comm, std::filesystem::path dir, std::string name, GridGeometry grid,
             lbm::Box local);
@@ -50,11 +69,6 @@ class VtkSeries {
   void resume(double time);
 
  private:
-  MPI_Comm comm_;
-  std::filesystem::path dir_;
-  std::string name_;
-  GridGeometry grid_;
-  lbm::Box local_;
   std::vector<std::pair<double, std::string>> entries_;  // (time, file relative to dir)
 };
 
@@ -62,20 +76,13 @@ class VtkSeries {
 // [ny][nx][components], collectively with parallel HDF5 (each rank its hyperslab), and
 // attributes: on each dataset "units"; on the root "step", "time" [s], "dx" [m], and the
 // given extra scalar attributes.
-class Hdf5Fields {
+class Hdf5Fields : private detail::BlockWriter {
  public:
   Hdf5Fields(MPI_Comm comm, std::filesystem::path dir, std::string name, GridGeometry grid,
              lbm::Box local);
   // Collective. Returns the path written.
   std::filesystem::path write(long step, double time, const std::vector<CellField>& fields,
                               const std::map<std::string, double>& attributes = {});
-
- private:
-  MPI_Comm comm_;
-  std::filesystem::path dir_;
-  std::string name_;
-  GridGeometry grid_;
-  lbm::Box local_;
 };
 
 }  // namespace lbdem::io

@@ -23,14 +23,7 @@ using detail::writeField;
 
 Hdf5Fields::Hdf5Fields(MPI_Comm comm, std::filesystem::path dir, std::string name,
                        GridGeometry grid, lbm::Box local)
-    : comm_(comm), dir_(std::move(dir)), name_(std::move(name)), grid_(grid), local_(local) {
-  if (local_.nx < 1 || local_.ny < 1 || local_.x0 < 0 || local_.y0 < 0 ||
-      local_.x0 + local_.nx > grid_.nx || local_.y0 + local_.ny > grid_.ny) {
-    throw std::invalid_argument(fmt::format(
-        "Hdf5Fields: block [{}, {}) x [{}, {}) is empty or outside the {} x {} lattice", local_.x0,
-        local_.x0 + local_.nx, local_.y0, local_.y0 + local_.ny, grid_.nx, grid_.ny));
-  }
-}
+    : BlockWriter("Hdf5Fields", comm, std::move(dir), std::move(name), grid, local) {}
 
 std::filesystem::path Hdf5Fields::write(long step, double time,
                                         const std::vector<CellField>& fields,

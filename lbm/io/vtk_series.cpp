@@ -4,14 +4,7 @@
 // Units: every field "<f>" is accompanied by a one-value vtkStringArray named "<f>_units" in
 // the FieldData of each .vti piece (vtkXMLPImageDataReader passes it on from the pieces).
 
-#include <algorithm>
-#include <cstring>
-#include <fstream>
-#include <stdexcept>
-#include <system_error>
-
 #include <fmt/format.h>
-
 #include <vtkCellData.h>
 #include <vtkDoubleArray.h>
 #include <vtkFieldData.h>
@@ -19,6 +12,12 @@
 #include <vtkNew.h>
 #include <vtkStringArray.h>
 #include <vtkXMLImageDataWriter.h>
+
+#include <algorithm>
+#include <cstring>
+#include <fstream>
+#include <stdexcept>
+#include <system_error>
 
 #include "collective.h"
 #include "field_output.h"
@@ -73,8 +72,8 @@ std::string writePiece(const fs::path& path, const GridGeometry& grid, const lbm
   }
   std::error_code ec;
   fs::rename(tmp, path, ec);
-  if (ec) return fmt::format("cannot rename {} to {}: {}", tmp.string(), path.string(),
-                             ec.message());
+  if (ec)
+    return fmt::format("cannot rename {} to {}: {}", tmp.string(), path.string(), ec.message());
   return {};
 }
 
@@ -90,9 +89,8 @@ std::string pvtiText(const GridGeometry& grid, const std::vector<CellField>& fie
       "    <PCellData>\n",
       littleEndian() ? "LittleEndian" : "BigEndian", grid.nx, grid.ny, dx, dx, dx);
   for (const CellField& f : fields) {
-    s += fmt::format(
-        "      <PDataArray type=\"Float64\" Name=\"{}\" NumberOfComponents=\"{}\"/>\n",
-        xmlEscape(f.name), f.components);
+    s += fmt::format("      <PDataArray type=\"Float64\" Name=\"{}\" NumberOfComponents=\"{}\"/>\n",
+                     xmlEscape(f.name), f.components);
   }
   s += "    </PCellData>\n";
   for (std::size_t r = 0; r < sources.size(); ++r) {
@@ -103,7 +101,6 @@ std::string pvtiText(const GridGeometry& grid, const std::vector<CellField>& fie
   s += "  </PImageData>\n</VTKFile>\n";
   return s;
 }
-
 
 void agree(MPI_Comm comm, const std::string& localError) {
   detail::agree(comm, localError, "VtkSeries");
@@ -121,16 +118,9 @@ std::string checkFields(const std::vector<CellField>& fields) {
 
 }  // namespace
 
-VtkSeries::VtkSeries(MPI_Comm comm, std::filesystem::path dir, std::string name,
-                     GridGeometry grid, lbm::Box local)
-    : comm_(comm), dir_(std::move(dir)), name_(std::move(name)), grid_(grid), local_(local) {
-  if (local_.nx < 1 || local_.ny < 1 || local_.x0 < 0 || local_.y0 < 0 ||
-      local_.x0 + local_.nx > grid_.nx || local_.y0 + local_.ny > grid_.ny) {
-    throw std::invalid_argument(fmt::format(
-        "VtkSeries: block [{}, {}) x [{}, {}) is empty or outside the {} x {} lattice", local_.x0,
-        local_.x0 + local_.nx, local_.y0, local_.y0 + local_.ny, grid_.nx, grid_.ny));
-  }
-}
+VtkSeries::VtkSeries(MPI_Comm comm, std::filesystem::path dir, std::string name, GridGeometry grid,
+                     lbm::Box local)
+    : BlockWriter("VtkSeries", comm, std::move(dir), std::move(name), grid, local) {}
 
 std::filesystem::path VtkSeries::pvdPath() const { return dir_ / (name_ + ".pvd"); }
 
@@ -145,13 +135,12 @@ void VtkSeries::write(long step, double time, const std::vector<CellField>& fiel
   if (error.empty() && rank == 0) {
     std::error_code ec;
     fs::create_directories(size == 1 ? dir_ : dir_ / stem, ec);
-    if (ec) error = fmt::format("VtkSeries: cannot create {}: {}", (dir_ / stem).string(),
-                                ec.message());
+    if (ec)
+      error = fmt::format("VtkSeries: cannot create {}: {}", (dir_ / stem).string(), ec.message());
   }
   agree(comm_, error);
 
-  const std::string pieceFile =
-      size == 1 ? file : fmt::format("{}/piece_{}.vti", stem, rank);
+  const std::string pieceFile = size == 1 ? file : fmt::format("{}/piece_{}.vti", stem, rank);
   agree(comm_, writePiece(dir_ / pieceFile, grid_, local_, fields));
 
   // Every piece exists now (agree() is a barrier); rank 0 writes the index files.

@@ -11,4 +11,4 @@ lbdem_add_test(test_immersed_boundary SOURCES test_immersed_boundary.cpp LIBS lb
 add_test(NAME test_immersed_boundary_long COMMAND test_immersed_boundary --gtest_filter=SchaferTurek.*)
 set_tests_properties(test_immersed_boundary_long PROPERTIES LABELS "verification;long"
                      ENVIRONMENT "LBDEM_LONG=1;${LBDEM_MPI_ENV}")
-lbdem_add_test(test_sweep SOURCES test_sweep.cpp LIBS lbdem_lbm LABELS unit)
+lbdem_add_test(test_stream_collide SOURCES test_stream_collide.cpp LIBS lbdem_lbm LABELS unit)

@@ -1,16 +1,15 @@
-// The organisation of the sweep (in place by the AA pattern, fluid spans a cache line at a time
-// with plain and masked stores, runs of fully covered cells in their own vectorised loop, the
-// other covered cells one by one, rows shared among OpenMP threads) against a plain node-by-node
-// step written here from the equations: BGK with Guo forcing on fluid nodes, eq. 10 (Noble &
-// Torczynski) on covered ones. They must agree to round-off on every population and on the
-// loads, for an even step and an odd one (the two layouts of the AA pattern) and any thread
-// count.
+// The organisation of the lattice update, FluidSolver::streamCollide (in place by the AA
+// pattern, fluid spans a cache line at a time with plain and masked stores, lines with covered
+// cells in ImmersedBoundary's vectorised loops, cells shared by several disks one by one, rows
+// shared among OpenMP threads) against a plain node-by-node step written here from the
+// equations: BGK with Guo forcing on fluid nodes, eq. 10 (Noble & Torczynski) on covered ones.
+// They must agree to round-off on every population and on the loads, for an even step and an
+// odd one (the two layouts of the AA pattern) and any thread count.
+#include <gtest/gtest.h>
 #include <omp.h>
 
 #include <cmath>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "fluid_solver.h"
 #include "solid_field.h"
@@ -29,7 +28,7 @@ SideConditions periodicBox() {
 }
 
 // Moving, turning disks: one wholly inside, two overlapping, one across the periodic edge.
-// At rest (a fixed bed) they take the sweep's path for resting solids.
+// At rest (a fixed bed) they take the update's path for resting solids.
 std::vector<Disk> bed(bool resting) {
   std::vector<Disk> disks(4);
   disks[0] = {20.3, 15.7, 9.2, 0.01, -0.004, 0.002};
@@ -70,8 +69,8 @@ struct Bed {
 };
 
 // One step, node by node, from the populations now on the lattice: what the next state must be.
-std::vector<double> referenceStep(const Lattice& lattice, const SolidField& solids, SolidOperator op,
-                                  std::vector<DiskLoad>& loads) {
+std::vector<double> referenceStep(const Lattice& lattice, const SolidField& solids,
+                                  SolidOperator op, std::vector<DiskLoad>& loads) {
   using namespace d2q9;
   const Bgk bgk(tau);
   std::vector<double> next(std::size_t(Q) * nx * ny);
@@ -104,11 +103,12 @@ std::vector<double> referenceStep(const Lattice& lattice, const SolidField& soli
           double jx = 0, jy = 0;
           for (int i = 0; i < Q; ++i) {
             const int o = opposite[i];
-            const double omega =
-                op == SolidOperator::NobleTorczynski
-                    ? (f[o] - equilibrium(o, raw.rho, raw.ux, raw.uy)) - (f[i] - equilibrium(i, raw.rho, entry.ux, entry.uy))
-                    : (fluidRaw[i] - f[i]) + equilibrium(i, raw.rho, entry.ux, entry.uy) -
-                          equilibrium(i, raw.rho, raw.ux, raw.uy);
+            const double omega = op == SolidOperator::NobleTorczynski
+                                     ? (f[o] - equilibrium(o, raw.rho, raw.ux, raw.uy)) -
+                                           (f[i] - equilibrium(i, raw.rho, entry.ux, entry.uy))
+                                     : (fluidRaw[i] - f[i]) +
+                                           equilibrium(i, raw.rho, entry.ux, entry.uy) -
+                                           equilibrium(i, raw.rho, raw.ux, raw.uy);
             post[i] += share * omega;
             jx += share * omega * cx[i];
             jy += share * omega * cy[i];
@@ -135,13 +135,15 @@ void expectStepMatchesReference(SolidOperator op, int threads, int before, bool 
   Bed s(op, resting);
   for (int k = 0; k < before; ++k) s.solver->step();  // populations off equilibrium
   std::vector<DiskLoad> expectedLoads;
-  const std::vector<double> expected = referenceStep(s.solver->lattice(), *s.solids, op, expectedLoads);
+  const std::vector<double> expected =
+      referenceStep(s.solver->lattice(), *s.solids, op, expectedLoads);
   s.solver->step();
   double worst = 0.0;
   for (int y = 0; y < ny; ++y) {
     for (int x = 0; x < nx; ++x) {
       for (int i = 0; i < d2q9::Q; ++i) {
-        worst = std::max(worst, std::abs(s.solver->lattice().f(i, x, y) - expected[std::size_t(i + 9 * (x + nx * y))]));
+        worst = std::max(worst, std::abs(s.solver->lattice().f(i, x, y) -
+                                         expected[std::size_t(i + 9 * (x + nx * y))]));
       }
     }
   }
@@ -167,13 +169,19 @@ void expectStepMatchesReference(SolidOperator op, int threads) {
 
 }  // namespace
 
-TEST(Sweep, NobleTorczynskiStepIsTheNodeByNodeStep) { expectStepMatchesReference(SolidOperator::NobleTorczynski, 1); }
-TEST(Sweep, SuperpositionStepIsTheNodeByNodeStep) { expectStepMatchesReference(SolidOperator::Superposition, 1); }
-TEST(Sweep, TwoThreadsGiveTheNodeByNodeStep) { expectStepMatchesReference(SolidOperator::NobleTorczynski, 2); }
+TEST(StreamCollide, NobleTorczynskiStepIsTheNodeByNodeStep) {
+  expectStepMatchesReference(SolidOperator::NobleTorczynski, 1);
+}
+TEST(StreamCollide, SuperpositionStepIsTheNodeByNodeStep) {
+  expectStepMatchesReference(SolidOperator::Superposition, 1);
+}
+TEST(StreamCollide, TwoThreadsGiveTheNodeByNodeStep) {
+  expectStepMatchesReference(SolidOperator::NobleTorczynski, 2);
+}
 
 // Rows shared among threads: each node's update is the same arithmetic whatever thread does it,
 // so the populations are bitwise those of one thread; the loads are summed in another order.
-TEST(Sweep, ThreadsChangeNoPopulation) {
+TEST(StreamCollide, ThreadsChangeNoPopulation) {
   std::vector<std::vector<double>> state;
   std::vector<std::vector<DiskLoad>> loads;
   for (int threads : {1, 2, 3}) {

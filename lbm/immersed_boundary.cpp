@@ -1,0 +1,410 @@
+#include "immersed_boundary.h"
+
+#include <immintrin.h>
+
+#include "line_kernel.h"
+
+namespace lbdem::lbm {
+
+using detail::kBlock;
+
+void ImmersedBoundary::set(const SolidField* solids, const ImmersedBoundaryParameters& parameters) {
+  solids_ = solids;
+  parameters_ = parameters;
+  loads_.clear();
+}
+
+void ImmersedBoundary::build(const Lattice& lattice, double tau) {
+  tau_ = tau;
+  solidLines_.clear();
+  boundaryCells_.clear();
+  const std::size_t rows = std::size_t(lattice.ny()) + 1;
+  rowSolidLines_.assign(rows, 0);
+  rowBoundary_.assign(rows, 0);
+  if (!solids_) return;
+  const auto& cells = solids_->cells();
+  const bool nobleTorczynski = parameters_.solidOperator == SolidOperator::NobleTorczynski;
+  std::size_t c = 0;
+  for (int y = 0; y < lattice.ny(); ++y) {
+    rowSolidLines_[y] = solidLines_.size();
+    rowBoundary_[y] = boundaryCells_.size();
+    const std::ptrdiff_t rowBegin = lattice.index(0, y), rowEnd = rowBegin + lattice.nx();
+    for (std::ptrdiff_t start = rowBegin / kBlock * kBlock; start < rowEnd; start += kBlock) {
+      SolidLine line{start, int(start - rowBegin), y, 0u, nobleTorczynski, -1, {}, {}};
+      bool severalDisks = false;
+      bool covered = false;
+      for (int l = 0; l < kBlock; ++l) {
+        line.entry[l] = -1;
+        line.b[l] = 0.0;
+        const std::ptrdiff_t k = start + l;
+        if (k < rowBegin || k >= rowEnd) continue;
+        while (c < cells.size() && cells[c].index < k) ++c;
+        if (c < cells.size() && cells[c].index == k) {
+          const SolidField::Cell& cell = cells[c];
+          if (cell.count > 1) {
+            boundaryCells_.push_back(int(c));
+            continue;
+          }
+          line.entry[l] = cell.first;
+          line.b[l] = solidWeight(parameters_.weighting, cell.eps, tau);
+          const int disk = solids_->entries()[std::size_t(cell.first)].disk;
+          severalDisks = severalDisks || (covered && disk != line.disk);
+          line.disk = disk;
+          covered = true;
+        }
+        line.mask |= 1u << l;
+        line.allSolid = line.allSolid && line.b[l] == 1.0;
+      }
+      if (covered) {
+        if (severalDisks) line.disk = -1;
+        solidLines_.push_back(line);
+      }
+    }
+  }
+  rowSolidLines_[lattice.ny()] = solidLines_.size();
+  rowBoundary_[lattice.ny()] = boundaryCells_.size();
+}
+
+std::vector<DiskLoad>& ImmersedBoundary::threadLoads(int thread) {
+  std::vector<DiskLoad>& loads = threadLoads_[std::size_t(thread)];
+  loads.assign(solids_ ? solids_->disks().size() : 0, DiskLoad{});
+  return loads;
+}
+
+void ImmersedBoundary::sumLoads(int threads) {
+  const std::size_t diskCount = solids_ ? solids_->disks().size() : 0;
+  loads_.assign(diskCount, DiskLoad{});
+  for (int t = 0; t < threads; ++t) {
+    const std::vector<DiskLoad>& partial = threadLoads_[std::size_t(t)];
+    for (std::size_t d = 0; d < diskCount; ++d) {
+      loads_[d].fx += partial[d].fx;
+      loads_[d].fy += partial[d].fy;
+      loads_[d].torque += partial[d].torque;
+    }
+  }
+}
+
+namespace {
+
+// Sum of a line's 8 lanes, and sum of l times lane l (horizontal adds in registers: read back
+// as scalars, the lanes just stored as a vector would wait on the store).
+#if defined(__AVX__)
+inline double horizontalSum(__m256d lo, __m256d hi) {
+  const __m256d quad = _mm256_add_pd(lo, hi);
+  const __m128d pair = _mm_add_pd(_mm256_castpd256_pd128(quad), _mm256_extractf128_pd(quad, 1));
+  return _mm_cvtsd_f64(_mm_add_sd(pair, _mm_unpackhi_pd(pair, pair)));
+}
+#endif
+inline double laneSum(const double* __restrict v) {
+#if defined(__AVX__)
+  return horizontalSum(_mm256_load_pd(v), _mm256_load_pd(v + 4));
+#else
+  double s = 0.0;
+  for (int l = 0; l < kBlock; ++l) s += v[l];
+  return s;
+#endif
+}
+inline double laneMoment(const double* __restrict v) {
+#if defined(__AVX__)
+  return horizontalSum(_mm256_mul_pd(_mm256_set_pd(3.0, 2.0, 1.0, 0.0), _mm256_load_pd(v)),
+                       _mm256_mul_pd(_mm256_set_pd(7.0, 6.0, 5.0, 4.0), _mm256_load_pd(v + 4)));
+#else
+  double s = 0.0;
+  for (int l = 0; l < kBlock; ++l) s += l * v[l];
+  return s;
+#endif
+}
+
+// The fluid collision without the body force, which the superposition operator's solid term
+// takes: f relaxed at the unforced moments, or without a force the forced result itself.
+template <class Collision, bool Forced>
+[[gnu::always_inline]] inline void relaxUnforced(const Collision& collision,
+                                                 const double (&f)[d2q9::Q], const Moments& raw,
+                                                 const double (&fluid)[d2q9::Q],
+                                                 double (&out)[d2q9::Q]) {
+  if constexpr (Forced) {
+#pragma GCC unroll 9
+    for (int i = 0; i < d2q9::Q; ++i) out[i] = f[i];
+    collision.template relax<false>(out, raw, 0.0, 0.0);
+  } else {
+#pragma GCC unroll 9
+    for (int i = 0; i < d2q9::Q; ++i) out[i] = fluid[i];
+  }
+}
+
+// Eq. 10 on the 8 lanes of a line, B per lane (0: a fluid node, which then leaves exactly as
+// from the fluid collision), and the momentum each lane's solid term gives the fluid.
+// WithFluid false: every lane has B = 1 under the NT operator, which drops the fluid collision.
+// The NT operator in pairs (i, -i): Omega_i = (f_-i - f_i) + (even_s - even_f) + (odd_s + odd_f),
+// Omega_-i = -(f_-i - f_i) + (even_s - even_f) - (odd_s + odd_f), with the even and odd parts of
+// the equilibria at the solid velocity (s) and the fluid's (f).
+// Direct: the lanes are written straight to the lattice (every lane stored), else to the tile.
+// Resting: the solid is at rest (a fixed bed), so u_s = 0 on every lane.
+template <class Collision, bool Forced, SolidOperator Op, bool WithFluid, bool Direct,
+          bool Resting = false>
+[[gnu::always_inline]] inline void collideSolidLanes(
+    const double* const __restrict* in, double* const __restrict* out, std::ptrdiff_t start,
+    const Collision& collision, double fx, double fy, const double* __restrict b,
+    const double* __restrict usx, const double* __restrict usy, double (*__restrict tile)[kBlock],
+    double* __restrict jxOut, double* __restrict jyOut) {
+  using namespace d2q9;
+#pragma omp simd
+  for (int l = 0; l < kBlock; ++l) {
+    double f[Q];
+#pragma GCC unroll 9
+    for (int i = 0; i < Q; ++i) f[i] = in[i][start + l];
+    const Moments m = moments(f, fx, fy);
+    const Moments raw = Forced ? moments(f) : m;
+    double fluid[Q];
+#pragma GCC unroll 9
+    for (int i = 0; i < Q; ++i) fluid[i] = f[i];
+    if constexpr (WithFluid || Op == SolidOperator::Superposition) {
+      collision.template relax<Forced>(fluid, m, fx, fy);
+    }
+    const double bl = WithFluid ? b[l] : 1.0;
+    const double sx = Resting ? 0.0 : usx[l], sy = Resting ? 0.0 : usy[l];
+    double omega[Q];
+    // Momentum of the solid term, sum_i c_i Omega_i, before the factor B.
+    double jx = 0.0, jy = 0.0;
+    if constexpr (Op == SolidOperator::NobleTorczynski) {
+      const double baseF = 1.0 - 1.5 * (raw.ux * raw.ux + raw.uy * raw.uy);
+      const double baseS = 1.0 - 1.5 * (sx * sx + sy * sy);
+      omega[0] = w[0] * raw.rho * (baseS - baseF);
+      constexpr int pairs[4] = {1, 2, 5, 6};
+#pragma GCC unroll 4
+      for (int p = 0; p < 4; ++p) {
+        const int i = pairs[p], o = opposite[i];
+        const double wr = w[i] * raw.rho;
+        const double cuF = cx[i] * raw.ux + cy[i] * raw.uy, cuS = cx[i] * sx + cy[i] * sy;
+        const double even = wr * ((baseS + 4.5 * cuS * cuS) - (baseF + 4.5 * cuF * cuF));
+        const double odd = wr * 3.0 * (cuS + cuF);
+        const double d = f[o] - f[i];
+        omega[i] = d + even + odd;
+        omega[o] = -d + even - odd;
+        jx += 2.0 * cx[i] * (d + odd);  // (Omega_i - Omega_-i) c_i
+        jy += 2.0 * cy[i] * (d + odd);
+      }
+    } else {
+      double fluidRaw[Q];
+      relaxUnforced<Collision, Forced>(collision, f, raw, fluid, fluidRaw);
+#pragma GCC unroll 9
+      for (int i = 0; i < Q; ++i) {
+        omega[i] = (fluidRaw[i] - f[i]) + equilibrium(i, raw.rho, sx, sy) -
+                   equilibrium(i, raw.rho, raw.ux, raw.uy);
+        jx += omega[i] * cx[i];
+        jy += omega[i] * cy[i];
+      }
+    }
+#pragma GCC unroll 9
+    for (int i = 0; i < Q; ++i) {
+      const double solid = bl * omega[i];
+      double post;
+      if constexpr (WithFluid || Op == SolidOperator::Superposition) {
+        post = fluid[i] + bl * (f[i] - fluid[i]) + solid;
+      } else {
+        post = f[i] + solid;
+      }
+      if constexpr (Direct) {
+        out[i][start + l] = post;
+      } else {
+        tile[i][l] = post;
+      }
+    }
+    jxOut[l] = bl * jx;
+    jyOut[l] = bl * jy;
+  }
+}
+
+}  // namespace
+
+template <class Collision, bool Forced, SolidOperator Op>
+void ImmersedBoundary::collideRow(const Collision& collision, Lattice& lattice, int y, double fx,
+                                  double fy, std::vector<DiskLoad>& loads) const {
+  const double* __restrict in[d2q9::Q];
+  double* __restrict out[d2q9::Q];
+  detail::pullPointers(lattice, in, out);
+  for (std::size_t s = rowSolidLines_[y]; s < rowSolidLines_[y + 1]; ++s) {
+    collideLine<Collision, Forced, Op>(collision, solidLines_[s], in, out, fx, fy, loads);
+  }
+  for (std::size_t c = rowBoundary_[y]; c < rowBoundary_[y + 1]; ++c) {
+    collideSharedCell<Collision, Forced, Op>(
+        collision, solids_->cells()[std::size_t(boundaryCells_[c])], in, out, fx, fy, loads);
+  }
+}
+
+// A line with covered cells: the lanes' solid velocities gathered from the solid field, eq. 10
+// as one SIMD loop, a masked store, and each covered lane's momentum taken from its disk.
+template <class Collision, bool Forced, SolidOperator Op>
+inline void ImmersedBoundary::collideLine(const Collision& collision, const SolidLine& line,
+                                          const double* const __restrict* in,
+                                          double* const __restrict* out, double fx, double fy,
+                                          std::vector<DiskLoad>& loads) const {
+  constexpr int Q = d2q9::Q;
+  const auto& entries = solids_->entries();
+  const auto& disks = solids_->disks();
+  alignas(64) double usx[kBlock], usy[kBlock], jx[kBlock], jy[kBlock];
+  // Lever arm of lane 0 to the disk (lane l's x arm is rx0 + l: a disk is far smaller than a
+  // period, so the lanes of a line share its nearest image).
+  double rx0 = 0.0, ry = 0.0;
+  if (line.disk >= 0) {
+    // One disk: its rigid motion V + omega x r on every lane (fluid lanes have B = 0).
+    const Disk& d = disks[std::size_t(line.disk)];
+    const auto arm = solids_->leverArm(d, line.x, line.y);
+    rx0 = arm[0];
+    ry = arm[1];
+#pragma omp simd
+    for (int l = 0; l < kBlock; ++l) {
+      usx[l] = d.vx - d.omega * ry;
+      usy[l] = d.vy + d.omega * (rx0 + l);
+    }
+  } else {
+    for (int l = 0; l < kBlock; ++l) {
+      const int e = line.entry[l];
+      usx[l] = e >= 0 ? entries[std::size_t(e)].ux : 0.0;
+      usy[l] = e >= 0 ? entries[std::size_t(e)].uy : 0.0;
+    }
+  }
+  alignas(64) double tile[Q][kBlock];
+  const bool whole = line.mask == detail::kFullLine;
+  const bool resting = line.disk >= 0 && disks[std::size_t(line.disk)].vx == 0.0 &&
+                       disks[std::size_t(line.disk)].vy == 0.0 &&
+                       disks[std::size_t(line.disk)].omega == 0.0;
+  if (line.allSolid && whole && resting) {
+    collideSolidLanes<Collision, Forced, Op, false, true, true>(in, out, line.start, collision, fx,
+                                                                fy, line.b, usx, usy, tile, jx, jy);
+  } else if (line.allSolid && whole) {
+    collideSolidLanes<Collision, Forced, Op, false, true>(in, out, line.start, collision, fx, fy,
+                                                          line.b, usx, usy, tile, jx, jy);
+  } else if (whole && resting) {
+    collideSolidLanes<Collision, Forced, Op, true, true, true>(in, out, line.start, collision, fx,
+                                                               fy, line.b, usx, usy, tile, jx, jy);
+  } else if (whole) {
+    collideSolidLanes<Collision, Forced, Op, true, true>(in, out, line.start, collision, fx, fy,
+                                                         line.b, usx, usy, tile, jx, jy);
+  } else {
+    // Part of a line: computed into the tile, the row's lanes stored under the mask.
+    collideSolidLanes<Collision, Forced, Op, true, false>(in, out, line.start, collision, fx, fy,
+                                                          line.b, usx, usy, tile, jx, jy);
+#pragma GCC unroll 9
+    for (int i = 0; i < Q; ++i) detail::maskedLine(out[i] + line.start, tile[i], line.mask);
+  }
+  // Loads: the lanes' momenta (0 on fluid lanes) taken from the disk, with their torque.
+  if (line.disk >= 0) {
+    // Torque sum_l (rx0 + l) jy_l - ry jx_l = rx0 Jy + sum_l l jy_l - ry Jx.
+    const double sfx = laneSum(jx), sfy = laneSum(jy), moment = laneMoment(jy);
+    DiskLoad& load = loads[std::size_t(line.disk)];
+    load.fx -= sfx;
+    load.fy -= sfy;
+    load.torque -= rx0 * sfy + moment - ry * sfx;
+    return;
+  }
+  // Several disks: summed in registers over each run of lanes of one disk.
+  int disk = -1;
+  double sfx = 0.0, sfy = 0.0, storque = 0.0;
+  auto flush = [&] {
+    if (disk < 0) return;
+    DiskLoad& load = loads[std::size_t(disk)];
+    load.fx += sfx;
+    load.fy += sfy;
+    load.torque += storque;
+    sfx = sfy = storque = 0.0;
+  };
+  for (int l = 0; l < kBlock; ++l) {
+    const int e = line.entry[l];
+    if (e < 0) continue;
+    if (entries[std::size_t(e)].disk != disk) {
+      flush();
+      disk = entries[std::size_t(e)].disk;
+      const auto arm = solids_->leverArm(disks[std::size_t(disk)], line.x, line.y);
+      rx0 = arm[0];
+      ry = arm[1];
+    }
+    const double rx = rx0 + l;
+    sfx -= jx[l];
+    sfy -= jy[l];
+    storque -= rx * jy[l] - ry * jx[l];
+  }
+  flush();
+}
+
+// One cell shared by several disks: eq. 10 with each disk's share, and the loads on those disks.
+template <class Collision, bool Forced, SolidOperator Op>
+inline void ImmersedBoundary::collideSharedCell(const Collision& collision,
+                                                const SolidField::Cell& cell,
+                                                const double* const __restrict* in,
+                                                double* const __restrict* out, double fx, double fy,
+                                                std::vector<DiskLoad>& loads) const {
+  using namespace d2q9;
+  const auto& disks = solids_->disks();
+  const auto& entries = solids_->entries();
+  const std::ptrdiff_t k = cell.index;
+  double f[Q];
+#pragma GCC unroll 9
+  for (int i = 0; i < Q; ++i) f[i] = in[i][k];
+  // The fluid part carries the body force (Guo, with its half-force shift of u); the solid
+  // term uses the unforced velocity j / rho, so that a fully covered cell leaves with exactly
+  // the solid's momentum rho V_s and the body force acts on the fluid fraction (1 - B) only.
+  const Moments m = moments(f, fx, fy);
+  const Moments raw = Forced ? moments(f) : m;
+  const double b = solidWeight(parameters_.weighting, cell.eps, tau_);
+  double fluid[Q], fluidRaw[Q];
+#pragma GCC unroll 9
+  for (int i = 0; i < Q; ++i) fluid[i] = f[i];
+  // f + Omega^fluid + S, which a fully solid cell (B = 1) of the NT operator does not use.
+  if (Op == SolidOperator::Superposition || b < 1.0)
+    collision.template relax<Forced>(fluid, m, fx, fy);
+  if constexpr (Op == SolidOperator::Superposition) {
+    relaxUnforced<Collision, Forced>(collision, f, raw, fluid, fluidRaw);
+  }
+  double eqFluid[Q];
+#pragma GCC unroll 9
+  for (int i = 0; i < Q; ++i) eqFluid[i] = equilibrium(i, raw.rho, raw.ux, raw.uy);
+  double post[Q];
+#pragma GCC unroll 9
+  for (int i = 0; i < Q; ++i) post[i] = f[i] + (1.0 - b) * (fluid[i] - f[i]);
+  for (int e = cell.first; e < cell.first + cell.count; ++e) {
+    const SolidField::Entry& entry = entries[e];
+    const double bp = b * entry.eps / cell.eps;
+    double jx = 0.0, jy = 0.0;
+#pragma GCC unroll 9
+    for (int i = 0; i < Q; ++i) {
+      const double eqSolid = equilibrium(i, raw.rho, entry.ux, entry.uy);
+      double omega;
+      if constexpr (Op == SolidOperator::NobleTorczynski) {
+        const int o = opposite[i];
+        omega = (f[o] - eqFluid[o]) - (f[i] - eqSolid);
+      } else {
+        omega = (fluidRaw[i] - f[i]) + eqSolid - eqFluid[i];
+      }
+      post[i] += bp * omega;
+      jx += bp * omega * cx[i];
+      jy += bp * omega * cy[i];
+    }
+    const auto [rx, ry] = solids_->leverArm(disks[entry.disk], cell.x, cell.y);
+    DiskLoad& load = loads[entry.disk];
+    load.fx -= jx;
+    load.fy -= jy;
+    load.torque -= rx * jy - ry * jx;
+  }
+#pragma GCC unroll 9
+  for (int i = 0; i < Q; ++i) out[i][k] = post[i];
+}
+
+template void ImmersedBoundary::collideRow<Bgk, false, SolidOperator::NobleTorczynski>(
+    const Bgk&, Lattice&, int, double, double, std::vector<DiskLoad>&) const;
+template void ImmersedBoundary::collideRow<Bgk, true, SolidOperator::NobleTorczynski>(
+    const Bgk&, Lattice&, int, double, double, std::vector<DiskLoad>&) const;
+template void ImmersedBoundary::collideRow<Bgk, false, SolidOperator::Superposition>(
+    const Bgk&, Lattice&, int, double, double, std::vector<DiskLoad>&) const;
+template void ImmersedBoundary::collideRow<Bgk, true, SolidOperator::Superposition>(
+    const Bgk&, Lattice&, int, double, double, std::vector<DiskLoad>&) const;
+template void ImmersedBoundary::collideRow<Trt, false, SolidOperator::NobleTorczynski>(
+    const Trt&, Lattice&, int, double, double, std::vector<DiskLoad>&) const;
+template void ImmersedBoundary::collideRow<Trt, true, SolidOperator::NobleTorczynski>(
+    const Trt&, Lattice&, int, double, double, std::vector<DiskLoad>&) const;
+template void ImmersedBoundary::collideRow<Trt, false, SolidOperator::Superposition>(
+    const Trt&, Lattice&, int, double, double, std::vector<DiskLoad>&) const;
+template void ImmersedBoundary::collideRow<Trt, true, SolidOperator::Superposition>(
+    const Trt&, Lattice&, int, double, double, std::vector<DiskLoad>&) const;
+
+}  // namespace lbdem::lbm
