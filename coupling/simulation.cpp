@@ -155,6 +155,29 @@ std::string Simulation::describe() const {
       u, units.mach(u), units.reynolds(u, l), l);
 }
 
+// The last step of the run: run.end_time's, at most run.max_steps.
+long Simulation::lastStep() const {
+  long steps = config_.run.maxSteps;
+  if (config_.run.endTime) {
+    steps = std::min(steps, long(std::ceil(*config_.run.endTime / config_.units.dt() - 1e-9)));
+  }
+  return steps;
+}
+
+void Simulation::printStart(const RunOptions& o, const fs::path& checkpoint, long restartStep,
+                            long totalSteps, long window) const {
+  const double dt = config_.units.dt();
+  if (restartStep >= 0) {
+    fmt::print("restart: restarted from step {} (t = {:.6g} s) of {}\n", restartStep,
+               restartStep * dt, checkpoint.string());
+  }
+  fmt::print("{}\nrunning up to {} steps ({:.6g} s), steady when the relative change of u over "
+             "{} steps < {:g}; output in {}\n",
+             describe(), totalSteps, totalSteps * dt, window, config_.run.steadyTolerance,
+             o.outDir.string());
+  std::fflush(stdout);
+}
+
 // The schedule: each lattice step is the coupler's (particles on the lattice, collide and
 // stream, loads to the DEM, its sub-steps); then the observers act, each when its interval
 // says: the health check, the irrigation's control, the steady check, output, checkpoints.
@@ -181,25 +204,11 @@ RunResult Simulation::run(const RunOptions& o) {
     return fmt::format("{} (fields_{:08d}.*{})", o.outDir.string(), step,
                        exactState ? fmt::format(", checkpoint_{:08d}", step) : "");
   });
-  const double dt = config_.units.dt();
-  long totalSteps = config_.run.maxSteps;
-  if (config_.run.endTime) {
-    totalSteps = std::min(totalSteps, long(std::ceil(*config_.run.endTime / dt - 1e-9)));
-  }
+  const long totalSteps = lastStep();
   const bool print = isRoot(comm) && !o.quiet;
-  Progress progress(double(config_.domain.nx) * config_.domain.ny, totalSteps, dt,
+  Progress progress(double(config_.domain.nx) * config_.domain.ny, totalSteps, config_.units.dt(),
                     config_.run.progressInterval, print);
-  if (print) {
-    if (restart) {
-      fmt::print("restart: restarted from step {} (t = {:.6g} s) of {}\n", r.restartedFrom,
-                 r.restartedFrom * dt, checkpoint.string());
-    }
-    fmt::print("{}\nrunning up to {} steps ({:.6g} s), steady when the relative change of u over "
-               "{} steps < {:g}; output in {}\n",
-               describe(), totalSteps, totalSteps * dt, steady.window(),
-               config_.run.steadyTolerance, o.outDir.string());
-    std::fflush(stdout);
-  }
+  if (print) printStart(o, checkpoint, r.restartedFrom, totalSteps, steady.window());
   if (!restart) {
     massStart_ = solver_->totalMass();
     if (output.every() > 0) output.write(0);
@@ -226,12 +235,9 @@ RunResult Simulation::run(const RunOptions& o) {
   r.wallTime = progress.wallSeconds();
   r.mlups = progress.mlups(solver_->stepCount());
   health.check();
-  if (output.every() == 0 || solver_->stepCount() % output.every() != 0) {
-    output.write(solver_->stepCount());
-  }
-  if (checkpoints.every() == 0 || solver_->stepCount() % checkpoints.every() != 0) {
-    checkpoints.write();
-  }
+  const long last = solver_->stepCount();
+  if (output.every() == 0 || last % output.every() != 0) output.write(last);
+  if (checkpoints.every() == 0 || last % checkpoints.every() != 0) checkpoints.write();
   return finish(o, r);
 }
 

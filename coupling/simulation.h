@@ -62,6 +62,8 @@ class Simulation {
   // fit the ranks).
   Simulation(const CaseConfig& config, MPI_Comm comm);
   ~Simulation();
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
 
   // Warnings found in the case (printed by the caller), e.g. lattice speed above 0.1.
   const std::vector<std::string>& warnings() const { return config_.warnings; }
@@ -91,6 +93,9 @@ class Simulation {
   void initialiseFluid();
   // Makes the bed and starts the DEM of a new run.
   void startBed(const std::filesystem::path& outDir);
+  long lastStep() const;
+  void printStart(const RunOptions& options, const std::filesystem::path& checkpoint,
+                  long restartStep, long totalSteps, long window) const;
   RunResult finish(const RunOptions& options, RunResult r);
 
   CaseConfig config_;

@@ -167,6 +167,7 @@ BenchRow measureKernel(MPI_Comm comm, int nx, int ny, int threads, const std::ve
   solver.initialiseEquilibrium(1.0, 0.02, 0.01);
   std::unique_ptr<lbm::SolidField> solids;
   BenchRow row;
+  row.kind = disks.empty() ? BenchRow::Case::Fluid : BenchRow::Case::PackedBed;
   row.name = disks.empty() ? "fluid" : "packed_bed";
   row.nx = nx;
   row.ny = ny;
@@ -225,6 +226,7 @@ BenchRow measureCoupled(MPI_Comm comm, const std::string& casePath, int threads,
   MPI_Barrier(comm);
   if (isRoot(comm)) fs::remove_all(dir);
   BenchRow row;
+  row.kind = BenchRow::Case::Coupled;
   row.name = "coupled";
   row.nx = config.domain.nx;
   row.ny = config.domain.ny;
@@ -280,8 +282,8 @@ int runBench(const BenchOptions& o, MPI_Comm comm) {
     const double limit = limitBandwidth(row.threads) / row.bytesPerUpdate / 1e6;
     row.fractionOfLimit = row.mlups / limit;
     std::string extra;
-    if (row.name == "packed_bed") extra = fmt::format("  {:.0f} % of nodes covered", 100 * row.coveredFraction);
-    if (row.name != "coupled") {
+    if (row.kind == BenchRow::Case::PackedBed) extra = fmt::format("  {:.0f} % of nodes covered", 100 * row.coveredFraction);
+    if (row.kind != BenchRow::Case::Coupled) {
       extra += fmt::format("  peak RSS {:.0f} B/node (solver {:.0f})", row.peakRssBytesPerNode, row.solverBytesPerNode);
     } else {
       extra = fmt::format("  per step {:.3f} ms: LBM {:.3f}, mapping {:.3f}, DEM {:.3f} ms ({:.2f} x LBM)",
@@ -331,12 +333,12 @@ int runBench(const BenchOptions& o, MPI_Comm comm) {
                             {"bytes_per_update", r.bytesPerUpdate},
                             {"fraction_of_limit", r.fractionOfLimit},
                             {"seconds_per_step", r.seconds}};
-      if (r.name == "packed_bed") row["covered_fraction"] = r.coveredFraction;
-      if (r.name != "coupled") {
+      if (r.kind == BenchRow::Case::PackedBed) row["covered_fraction"] = r.coveredFraction;
+      if (r.kind != BenchRow::Case::Coupled) {
         row["peak_rss_bytes_per_node"] = r.peakRssBytesPerNode;
         row["solver_bytes_per_node"] = r.solverBytesPerNode;
       }
-      if (r.name == "coupled") {
+      if (r.kind == BenchRow::Case::Coupled) {
         row["lbm_seconds_per_step"] = r.lbmSeconds;
         row["mapping_seconds_per_step"] = r.mapSeconds;
         row["dem_seconds_per_step"] = r.demSeconds;

@@ -31,7 +31,8 @@ struct BenchOptions {
 };
 
 struct BenchRow {
-  std::string name;  // "fluid", "packed_bed", "coupled"
+  enum class Case { Fluid, PackedBed, Coupled } kind = Case::Fluid;
+  std::string name;  // the case's name in tables and JSON: "fluid", "packed_bed", "coupled"
   int nx = 0, ny = 0, ranks = 1, threads = 1;
   double mlups = 0, bytesPerUpdate = 0, fractionOfLimit = 0;
   double seconds = 0;       // per lattice step

@@ -1,4 +1,5 @@
 // The case parser: every refusal names the file and the key, and says what is allowed.
+#include <algorithm>
 #include <gtest/gtest.h>
 
 #include "case_config.h"
@@ -109,4 +110,33 @@ TEST(CaseConfig, BoundaryCombinationsAreChecked) {
   expectRefusal(minimal, {"boundary.top.velocity", "needs"}, {"boundary.top.type=velocity"});
   expectRefusal(minimal, {"boundary.top.velocity", "normal velocity"}, {"boundary.top.velocity=[0, 1e-3]"});
   expectRefusal(minimal, {"boundary.left.pressure", "only a pressure side"}, {"boundary.left.pressure=1"});
+}
+
+// Each choice's text reads back to its enum, and no two values of one choice share a text.
+template <class E>
+void expectChoicesRoundTrip() {
+  const auto names = choiceNames<E>();
+  for (const auto& [value, text] : Choices<E>::table) {
+    EXPECT_EQ(parseChoice<E>(text), value) << text;
+    EXPECT_EQ(choiceName(value), std::string(text));
+    EXPECT_EQ(std::count(names.begin(), names.end(), std::string(text)), 1) << text;
+  }
+  EXPECT_FALSE(parseChoice<E>("no such choice"));
+}
+
+TEST(CaseConfig, EveryChoiceReadsBackFromItsText) {
+  expectChoicesRoundTrip<lbdem::lbm::CollisionModel>();
+  expectChoicesRoundTrip<lbdem::lbm::BoundaryType>();
+  expectChoicesRoundTrip<lbdem::lbm::Profile>();
+  expectChoicesRoundTrip<lbdem::lbm::Side>();
+  expectChoicesRoundTrip<lbdem::lbm::SolidOperator>();
+  expectChoicesRoundTrip<lbdem::lbm::SolidWeighting>();
+  expectChoicesRoundTrip<ParticleMotion>();
+  expectChoicesRoundTrip<PackingSource>();
+  expectChoicesRoundTrip<PorosityOf>();
+  expectChoicesRoundTrip<ImageMethod>();
+  expectChoicesRoundTrip<IrrigationMapping>();
+  expectChoicesRoundTrip<IrrigationInlet>();
+  // A side's text is the lattice's own name for it.
+  for (auto side : lbdem::lbm::allSides) EXPECT_EQ(choiceName(side), lbdem::lbm::sideName(side));
 }
