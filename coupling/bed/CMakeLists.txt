@@ -1,4 +1,4 @@
-# Disks from an image of a section (image_packing.cpp): OpenCV's core, imgproc and imgcodecs.
+# Disks from an image of a section (image_packing, image_reader, render_packing): OpenCV's core, imgproc and imgcodecs.
 # Debian's libopencv-{core,imgproc,imgcodecs}-dev ship neither OpenCVConfig.cmake nor a .pc file
 # (those come with the whole libopencv-dev), so the headers and the three libraries are found
 # directly. lbdem_opencv is usable by the tests too; OpenCV stays out of image_packing.h.
@@ -21,12 +21,15 @@ target_link_libraries(lbdem_opencv INTERFACE ${LBDEM_OPENCV_IMGCODECS_LIBRARY} $
 # bed builder (pour, file, image, target porosity).
 add_library(lbdem_bed
   bed_builder.cpp
+  circle_fit.cpp
   image_packing.cpp
+  image_reader.cpp
   packing.cpp
   particle_file.cpp
+  render_packing.cpp
 )
 target_include_directories(lbdem_bed PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lbdem_bed
   PUBLIC lbdem_dem lbdem_case lbdem_lbm lbdem_options
-  PRIVATE fmt::fmt lbdem_opencv)
+  PRIVATE fmt::fmt lbdem_opencv Eigen3::Eigen)
 

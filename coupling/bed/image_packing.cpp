@@ -19,6 +19,8 @@
 //     algebraic fit, then Gauss-Newton on the geometric distances, with outliers such as the
 //     necks between touching disks trimmed). The fit is kept when it has enough points around
 //     enough of the circle and stays near its start; then a last suppression pass.
+// Elsewhere: the reading, decoding and Otsu's level of steps 1-2 in image_reader.cpp, the
+// circle fit of step 6 in circle_fit.cpp, renderPacking in render_packing.cpp.
 //
 // Bias of the distance-map radius. cv::distanceTransform gives, at a solid pixel, the distance
 // from its centre to the nearest background pixel centre. A disk of radius R (in pixels) is
@@ -35,260 +37,35 @@
 
 #include "image_packing.h"
 
-#include <algorithm>
-#include <array>
-#include <climits>
-#include <cmath>
-#include <filesystem>
-#include <fstream>
-#include <limits>
-#include <numeric>
-#include <sstream>
-#include <stdexcept>
-
 #include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "case_config.h"
+#include "circle_fit.h"
+#include "image_reader.h"
 
 namespace lbdem::coupling {
 
 namespace {
 
-constexpr double kDistanceBias = 0.29;  // R = distance value + bias [px], see above
+constexpr double kDistanceBias = 0.29;     // R = distance value + bias [px], see above
 constexpr double kPlateauTolerance = 0.1;  // [px]: maxima within this of the 3x3 maximum
 
-struct Disk {
-  double u = 0, v = 0, r = 0;  // centre (image coordinates) and radius [px]
-  double score = 0;            // ordering for the suppression: radius (distance) or votes (Hough)
+using detail::EdgePoint;
+
+// A candidate or fitted disk: centre (image coordinates) and radius [px], with a score.
+struct Disk : detail::Circle {
+  double score = 0;  // ordering for the suppression: radius (distance) or votes (Hough)
 };
 
-struct EdgePoint {
-  double u, v;    // sub-pixel boundary point
-  double nu, nv;  // outward direction (solid to background), an axis unit vector
-};
-
-[[noreturn]] void refuse(const std::string& file, const std::string& key, const std::string& message) {
+[[noreturn]] void refuse(const std::string& file, const std::string& key,
+                         const std::string& message) {
   throw InputError(file, key, message);
-}
-
-// The bytes of an image file.
-std::string readImageFile(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) refuse(path, "image", "cannot be read: no such file");
-  if (std::filesystem::is_directory(path, ec)) refuse(path, "image", "cannot be read: it is a directory");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) refuse(path, "image", "cannot be read: the file cannot be opened (is it readable?)");
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
-  return bytes.str();
-}
-
-// Grey image in [0, 1] of the full scale (CV_32F), decoded from the bytes of the file `path`.
-cv::Mat decodeGrey(const std::string& bytes, const std::string& path) {
-  if (bytes.empty()) refuse(path, "image", "cannot be read: the file is empty");
-  cv::Mat img;
-  try {
-    const cv::Mat buffer(1, static_cast<int>(std::min<std::size_t>(bytes.size(), INT_MAX)), CV_8U,
-                         const_cast<char*>(bytes.data()));
-    img = cv::imdecode(buffer, cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR);
-  } catch (const cv::Exception& e) {
-    refuse(path, "image", fmt::format("cannot be read as an image: {}", e.what()));
-  }
-  if (img.data == nullptr) {
-    refuse(path, "image", "cannot be read as an image (PNG, TIFF or PGM expected; is the file complete?)");
-  }
-  if (img.rows == 0 || img.cols == 0) refuse(path, "image", "empty image (no pixels)");
-  if (img.channels() == 3) {
-    cv::cvtColor(img, img, cv::COLOR_BGR2GRAY);
-  } else if (img.channels() == 4) {
-    cv::cvtColor(img, img, cv::COLOR_BGRA2GRAY);
-  } else if (img.channels() != 1) {
-    cv::extractChannel(img, img, 0);
-  }
-  double scale = 1;
-  switch (img.depth()) {
-    case CV_8U: scale = 1.0 / 255; break;
-    case CV_16U: scale = 1.0 / 65535; break;
-    case CV_32F:
-    case CV_64F: {
-      if (!cv::checkRange(img)) refuse(path, "image", "a floating-point image with NaN or infinite grey levels");
-      double lo = 0, hi = 0;
-      cv::minMaxLoc(img, &lo, &hi);
-      if (!(lo >= 0 && hi <= 1)) {
-        refuse(path, "image", fmt::format("a floating-point image must have its grey levels in [0, 1]; "
-                                          "this one spans [{}, {}]", lo, hi));
-      }
-      break;
-    }
-    default:
-      refuse(path, "image", "unsupported pixel type: 8 or 16 bit unsigned (or float in [0, 1]) expected");
-  }
-  cv::Mat grey;
-  img.convertTo(grey, CV_32F, scale);
-  return grey;
-}
-
-// Otsu's level for the solid-bright image s (CV_32F): the middle of the stretch of grey levels
-// between Otsu's two classes (on the image stretched to 8 bits).
-double otsuLevel(const cv::Mat& s, double lo, double hi) {
-  cv::Mat u8, tmp;
-  s.convertTo(u8, CV_8U, 255.0 / (hi - lo), -lo * 255.0 / (hi - lo));
-  const double t = cv::threshold(u8, tmp, 0, 255, cv::THRESH_BINARY | cv::THRESH_OTSU);
-  int below = -1, above = 256;  // the largest level of the lower class, the smallest of the upper
-  for (int j = 0; j < u8.rows; ++j) {
-    const uchar* row = u8.ptr<uchar>(j);
-    for (int i = 0; i < u8.cols; ++i) {
-      const int g = row[i];
-      if (g <= t) below = std::max(below, g);
-      else above = std::min(above, g);
-    }
-  }
-  if (below < 0) below = static_cast<int>(t);
-  if (above > 255) above = static_cast<int>(t) + 1;
-  return lo + 0.5 * (below + above) / 255.0 * (hi - lo);
-}
-
-// Solves the 3x3 system a x = b by Gaussian elimination with partial pivoting.
-bool solve3(std::array<std::array<double, 3>, 3> a, std::array<double, 3> b, std::array<double, 3>& x) {
-  for (int c = 0; c < 3; ++c) {
-    int p = c;
-    for (int r = c + 1; r < 3; ++r) if (std::abs(a[r][c]) > std::abs(a[p][c])) p = r;
-    if (std::abs(a[p][c]) < 1e-300) return false;
-    std::swap(a[p], a[c]);
-    std::swap(b[p], b[c]);
-    for (int r = c + 1; r < 3; ++r) {
-      const double f = a[r][c] / a[c][c];
-      for (int k = c; k < 3; ++k) a[r][k] -= f * a[c][k];
-      b[r] -= f * b[c];
-    }
-  }
-  for (int c = 2; c >= 0; --c) {
-    double v = b[c];
-    for (int k = c + 1; k < 3; ++k) v -= a[c][k] * x[k];
-    x[c] = v / a[c][c];
-  }
-  return std::isfinite(x[0]) && std::isfinite(x[1]) && std::isfinite(x[2]);
-}
-
-// Kasa's algebraic fit: least squares of (x^2 + y^2 + D x + E y + F), about the points' mean.
-bool kasaFit(const std::vector<EdgePoint>& pts, const std::vector<int>& idx, Disk& d) {
-  if (idx.size() < 3) return false;
-  double mu = 0, mv = 0;
-  for (int i : idx) { mu += pts[i].u; mv += pts[i].v; }
-  mu /= idx.size();
-  mv /= idx.size();
-  std::array<std::array<double, 3>, 3> a{};
-  std::array<double, 3> b{};
-  for (int i : idx) {
-    const double x = pts[i].u - mu, y = pts[i].v - mv, z = x * x + y * y;
-    const double row[3] = {x, y, 1};
-    for (int r = 0; r < 3; ++r) {
-      for (int c = 0; c < 3; ++c) a[r][c] += row[r] * row[c];
-      b[r] -= row[r] * z;
-    }
-  }
-  std::array<double, 3> s{};
-  if (!solve3(a, b, s)) return false;
-  const double r2 = 0.25 * (s[0] * s[0] + s[1] * s[1]) - s[2];
-  if (!(r2 > 0)) return false;
-  d.u = mu - 0.5 * s[0];
-  d.v = mv - 0.5 * s[1];
-  d.r = std::sqrt(r2);
-  return true;
-}
-
-// Geometric fit (Gauss-Newton on |p - c| - r), from d.
-bool geometricFit(const std::vector<EdgePoint>& pts, const std::vector<int>& idx, Disk& d) {
-  Disk c = d;
-  for (int it = 0; it < 30; ++it) {
-    std::array<std::array<double, 3>, 3> a{};
-    std::array<double, 3> b{};
-    for (int i : idx) {
-      const double du = pts[i].u - c.u, dv = pts[i].v - c.v;
-      const double dist = std::hypot(du, dv);
-      if (dist < 1e-12) continue;
-      const double j[3] = {-du / dist, -dv / dist, -1};
-      const double res = dist - c.r;
-      for (int r = 0; r < 3; ++r) {
-        for (int k = 0; k < 3; ++k) a[r][k] += j[r] * j[k];
-        b[r] -= j[r] * res;
-      }
-    }
-    std::array<double, 3> s{};
-    if (!solve3(a, b, s)) return false;
-    c.u += s[0];
-    c.v += s[1];
-    c.r += s[2];
-    if (!(c.r > 0)) return false;
-    if (std::abs(s[0]) + std::abs(s[1]) + std::abs(s[2]) < 1e-10) break;
-  }
-  d.u = c.u;
-  d.v = c.v;
-  d.r = c.r;
-  return true;
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  const auto mid = v.begin() + v.size() / 2;
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
-}
-
-// Angle [rad] of the circle covered by the points: 2 pi less the largest gap between them.
-double coverage(const std::vector<EdgePoint>& pts, const std::vector<int>& idx, const Disk& d) {
-  if (idx.size() < 2) return 0;
-  std::vector<double> ang;
-  ang.reserve(idx.size());
-  for (int i : idx) ang.push_back(std::atan2(pts[i].v - d.v, pts[i].u - d.u));
-  std::sort(ang.begin(), ang.end());
-  double gap = ang.front() + 2 * M_PI - ang.back();
-  for (std::size_t k = 1; k < ang.size(); ++k) gap = std::max(gap, ang[k] - ang[k - 1]);
-  return 2 * M_PI - gap;
-}
-
-struct FitResult {
-  Disk disk;
-  double sigma = 0;  // robust spread of the residuals [px]
-  bool ok = false;
-};
-
-// Circle through the points, trimming outliers (|residual| > max(3 sigma, 0.3 px)).
-FitResult robustFit(const std::vector<EdgePoint>& pts, const Disk& start) {
-  FitResult out;
-  out.disk = start;
-  std::vector<int> idx(pts.size());
-  std::iota(idx.begin(), idx.end(), 0);
-  Disk c = start;
-  for (int round = 0; round < 6; ++round) {
-    if (idx.size() < 8) return out;
-    Disk k = c;
-    if (!kasaFit(pts, idx, k)) k = c;
-    if (!geometricFit(pts, idx, k)) return out;
-    std::vector<double> res(pts.size()), absIn;
-    for (std::size_t i = 0; i < pts.size(); ++i) res[i] = std::hypot(pts[i].u - k.u, pts[i].v - k.v) - k.r;
-    for (int i : idx) absIn.push_back(std::abs(res[i]));
-    const double sigma = 1.4826 * median(absIn);
-    const double cut = std::max(3 * sigma, 0.3);
-    std::vector<int> next;
-    for (std::size_t i = 0; i < pts.size(); ++i) if (std::abs(res[i]) < cut) next.push_back(static_cast<int>(i));
-    c = k;
-    out.sigma = sigma;
-    if (next == idx) break;
-    idx = std::move(next);
-  }
-  if (idx.size() < 8) return out;
-  // Enough of the circle seen, and near where it started.
-  if (coverage(pts, idx, c) < M_PI / 2) return out;
-  if (std::hypot(c.u - start.u, c.v - start.v) > 0.5 * start.r + 1) return out;
-  if (std::abs(c.r - start.r) > 0.5 * start.r + 1) return out;
-  out.disk = c;
-  out.disk.score = start.score;
-  out.ok = true;
-  return out;
 }
 
 // Buckets of disks by the cells their (grown) bounding boxes touch.
@@ -308,7 +85,8 @@ class DiskGrid {
       const int j0 = clampY(static_cast<int>(std::floor((d.v - d.r - grow) / cell_)));
       const int j1 = clampY(static_cast<int>(std::floor((d.v + d.r + grow) / cell_)));
       for (int j = j0; j <= j1; ++j)
-        for (int i = i0; i <= i1; ++i) cells_[static_cast<std::size_t>(j) * nx_ + i].push_back(static_cast<int>(k));
+        for (int i = i0; i <= i1; ++i)
+          cells_[static_cast<std::size_t>(j) * nx_ + i].push_back(static_cast<int>(k));
     }
   }
   const std::vector<int>& near(double u, double v) const {
@@ -329,9 +107,11 @@ class DiskGrid {
 // radius outside it (deep in it: a spurious peak in a filled pore at a contact of three disks,
 // or a second Hough circle on the same disk), is dropped.
 std::vector<Disk> suppress(std::vector<Disk> disks, double minRadius, int width, int height) {
-  disks.erase(std::remove_if(disks.begin(), disks.end(), [&](const Disk& d) { return d.r < minRadius; }),
-              disks.end());
-  std::stable_sort(disks.begin(), disks.end(), [](const Disk& a, const Disk& b) { return a.score > b.score; });
+  disks.erase(
+      std::remove_if(disks.begin(), disks.end(), [&](const Disk& d) { return d.r < minRadius; }),
+      disks.end());
+  std::stable_sort(disks.begin(), disks.end(),
+                   [](const Disk& a, const Disk& b) { return a.score > b.score; });
   std::vector<Disk> kept;
   // Accepted disks are few per neighbourhood: bucket them as they come.
   double rmax = 1;
@@ -351,7 +131,10 @@ std::vector<Disk> suppress(std::vector<Disk> disks, double minRadius, int width,
     for (int j = std::max(0, cj - 1); j <= std::min(ny - 1, cj + 1) && !inside; ++j)
       for (int i = std::max(0, ci - 1); i <= std::min(nx - 1, ci + 1) && !inside; ++i)
         for (int k : cells[static_cast<std::size_t>(j) * nx + i])
-          if (std::hypot(d.u - kept[k].u, d.v - kept[k].v) < kept[k].r + 0.5 * d.r) { inside = true; break; }
+          if (std::hypot(d.u - kept[k].u, d.v - kept[k].v) < kept[k].r + 0.5 * d.r) {
+            inside = true;
+            break;
+          }
     if (inside) continue;
     cells[static_cast<std::size_t>(cj) * nx + ci].push_back(static_cast<int>(kept.size()));
     kept.push_back(d);
@@ -368,7 +151,10 @@ std::vector<EdgePoint> boundaryPoints(const cv::Mat& s, double level, bool twoLe
     const double sp = s.at<float>(jp, ip), sq = s.at<float>(jq, iq);
     const bool solidP = sp > level, solidQ = sq > level;
     if (solidP == solidQ) return;
-    if (!solidP) { std::swap(ip, iq); std::swap(jp, jq); }
+    if (!solidP) {
+      std::swap(ip, iq);
+      std::swap(jp, jq);
+    }
     const double a = solidP ? sp : sq, b = solidP ? sq : sp;  // solid, background values
     double t = twoLevel ? 0.5 : (a - level) / (a - b);
     t = std::clamp(t, 0.0, 1.0);
@@ -385,7 +171,8 @@ std::vector<EdgePoint> boundaryPoints(const cv::Mat& s, double level, bool twoLe
 }
 
 // Shares out the boundary points among the disks and refits each one.
-std::vector<Disk> refine(const std::vector<Disk>& disks, const std::vector<EdgePoint>& pts, int width, int height) {
+std::vector<Disk> refine(const std::vector<Disk>& disks, const std::vector<EdgePoint>& pts,
+                         int width, int height) {
   std::vector<Disk> current = disks;
   std::vector<double> gate(disks.size());
   for (std::size_t k = 0; k < disks.size(); ++k) gate[k] = std::max(2.0, 0.25 * disks[k].r);
@@ -402,15 +189,18 @@ std::vector<Disk> refine(const std::vector<Disk>& disks, const std::vector<EdgeP
         const double du = p.u - d.u, dv = p.v - d.v, dist = std::hypot(du, dv);
         const double res = std::abs(dist - d.r);
         if (res >= gate[k] || du * p.nu + dv * p.nv <= 0.2 * dist) continue;  // near, facing out
-        if (res < bestRes) { bestRes = res; best = k; }
+        if (res < bestRes) {
+          bestRes = res;
+          best = k;
+        }
       }
       if (best >= 0) own[best].push_back(p);
     }
     for (std::size_t k = 0; k < current.size(); ++k) {
       // A failed fit keeps what there was: the candidate, or the first pass's fit.
-      const FitResult f = robustFit(own[k], current[k]);
+      const detail::FitResult f = detail::robustFit(own[k], current[k]);
       if (f.ok) {
-        current[k] = f.disk;
+        static_cast<detail::Circle&>(current[k]) = f.circle;  // the score stays
         gate[k] = std::max(0.75, 4 * f.sigma);
       }
     }
@@ -422,7 +212,8 @@ std::vector<Disk> refine(const std::vector<Disk>& disks, const std::vector<EdgeP
 std::vector<Disk> distancePeaks(const cv::Mat& dist, double minRadius) {
   cv::Mat dil;
   cv::dilate(dist, dil, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3)));
-  cv::Mat isMax = (dist >= dil - kPlateauTolerance) & (dist > 0) & (dist + kDistanceBias >= minRadius);
+  cv::Mat isMax =
+      (dist >= dil - kPlateauTolerance) & (dist > 0) & (dist + kDistanceBias >= minRadius);
   cv::Mat labels, stats, centroids;
   const int n = cv::connectedComponentsWithStats(isMax, labels, stats, centroids, 8, CV_32S);
   std::vector<Disk> peaks;
@@ -454,8 +245,8 @@ std::vector<Disk> distancePeaks(const cv::Mat& dist, double minRadius) {
 
 // cv::HoughCircles on the grey image (slightly blurred), radii in [rLow, rHigh] [px], the
 // smallest disk expected of radius rSmall.
-std::vector<Disk> houghCandidates(const cv::Mat& s, double lo, double hi, const cv::Mat& dist, double rLow,
-                                  double rHigh, double rSmall) {
+std::vector<Disk> houghCandidates(const cv::Mat& s, double lo, double hi, const cv::Mat& dist,
+                                  double rLow, double rHigh, double rSmall) {
   cv::Mat u8, blurred;
   s.convertTo(u8, CV_8U, 255.0 / (hi - lo), -lo * 255.0 / (hi - lo));
   // More blur merges the edges of touching disks.
@@ -493,25 +284,28 @@ std::string show(double v) { return fmt::format("{:.6g}", v); }
 void checkOptions(const ImagePackingOptions& o) {
   const std::string& file = o.image;
   if (!(o.pixelSize > 0) || !std::isfinite(o.pixelSize))
-    refuse(file, "pixel_size", fmt::format("the pixel size must be > 0 [m], got {}", show(o.pixelSize)));
+    refuse(file, "pixel_size",
+           fmt::format("the pixel size must be > 0 [m], got {}", show(o.pixelSize)));
   if (o.threshold && !(*o.threshold >= 0 && *o.threshold <= 1))
-    refuse(file, "threshold", fmt::format("the threshold is a grey level in [0, 1] of the full scale, got {}",
-                                          show(*o.threshold)));
+    refuse(file, "threshold",
+           fmt::format("the threshold is a grey level in [0, 1] of the full scale, got {}",
+                       show(*o.threshold)));
   if (!(o.minRadius >= 0) || !std::isfinite(o.minRadius))
-    refuse(file, "min_radius", fmt::format("the minimum radius must be >= 0 [m], got {}", show(o.minRadius)));
+    refuse(file, "min_radius",
+           fmt::format("the minimum radius must be >= 0 [m], got {}", show(o.minRadius)));
 }
 
 }  // namespace
 
 ImagePacking packingFromImage(const ImagePackingOptions& o) {
   checkOptions(o);
-  return packingFromImageData(readImageFile(o.image), o);
+  return packingFromImageData(detail::readImageFile(o.image), o);
 }
 
 ImagePacking packingFromImageData(const std::string& bytes, const ImagePackingOptions& o) {
   checkOptions(o);
   const std::string& file = o.image;
-  const cv::Mat grey = decodeGrey(bytes, file);
+  const cv::Mat grey = detail::decodeGrey(bytes, file);
   ImagePacking out;
   out.width = grey.cols;
   out.height = grey.rows;
@@ -525,10 +319,12 @@ ImagePacking packingFromImageData(const std::string& bytes, const ImagePackingOp
   if (o.threshold) {
     level = o.solidIsDark ? 1 - *o.threshold : *o.threshold;
   } else if (hi - lo <= 1e-9) {
-    refuse(file, "image", fmt::format("empty after thresholding: the image is uniform (grey level {}), "
-                                      "no solid to find", show(grey.at<float>(0, 0))));
+    refuse(file, "image",
+           fmt::format("empty after thresholding: the image is uniform (grey level {}), "
+                       "no solid to find",
+                       show(grey.at<float>(0, 0))));
   } else {
-    level = otsuLevel(s, lo, hi);
+    level = detail::otsuLevel(s, lo, hi);
   }
   out.threshold = o.solidIsDark ? 1 - level : level;
 
@@ -538,14 +334,18 @@ ImagePacking packingFromImageData(const std::string& bytes, const ImagePackingOp
   out.solidFraction = solid / total;
   const std::string side = o.solidIsDark ? "darker" : "brighter";
   if (solid == 0)
-    refuse(file, "image", fmt::format("empty after thresholding: no pixel is {} than the threshold {} (no solid)",
-                                      side, show(out.threshold)));
+    refuse(file, "image",
+           fmt::format("empty after thresholding: no pixel is {} than the threshold {} (no solid)",
+                       side, show(out.threshold)));
   if (solid == static_cast<int>(total))
-    refuse(file, "image", fmt::format("empty after thresholding: every pixel is {} than the threshold {} "
-                                      "(all solid, no pore)", side, show(out.threshold)));
+    refuse(file, "image",
+           fmt::format("empty after thresholding: every pixel is {} than the threshold {} "
+                       "(all solid, no pore)",
+                       side, show(out.threshold)));
 
   cv::Mat clean;
-  cv::morphologyEx(mask, clean, cv::MORPH_OPEN, cv::getStructuringElement(cv::MORPH_CROSS, cv::Size(3, 3)));
+  cv::morphologyEx(mask, clean, cv::MORPH_OPEN,
+                   cv::getStructuringElement(cv::MORPH_CROSS, cv::Size(3, 3)));
   cv::Mat dist;
   cv::distanceTransform(clean, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
 
@@ -556,15 +356,16 @@ ImagePacking packingFromImageData(const std::string& bytes, const ImagePackingOp
   } else {
     // The radius range: from the smallest disk the distance map shows (no smaller than the
     // minimum radius), less a quarter, to its largest distance value, plus a fifth.
-    const std::vector<Disk> peaks = suppress(distancePeaks(dist, minRadius), minRadius, out.width, out.height);
+    const std::vector<Disk> peaks =
+        suppress(distancePeaks(dist, minRadius), minRadius, out.width, out.height);
     double rLow = std::numeric_limits<double>::infinity(), rHigh = 0;
     for (const auto& p : peaks) {
       rLow = std::min(rLow, p.r);
       rHigh = std::max(rHigh, p.r);
     }
     if (!peaks.empty()) {
-      candidates = houghCandidates(s, lo, hi, dist, std::max(minRadius, 0.75 * rLow), 1.2 * rHigh + 1,
-                                   std::max(minRadius, rLow));
+      candidates = houghCandidates(s, lo, hi, dist, std::max(minRadius, 0.75 * rLow),
+                                   1.2 * rHigh + 1, std::max(minRadius, rLow));
     }
   }
   std::vector<Disk> disks = suppress(candidates, minRadius, out.width, out.height);
@@ -574,13 +375,17 @@ ImagePacking packingFromImageData(const std::string& bytes, const ImagePackingOp
     disks = suppress(disks, minRadius, out.width, out.height);
     // A disk cut by the image's edge may be fitted with its centre just outside: less than half
     // of it is in the section, and a centre outside would lie outside the domain. Dropped.
-    disks.erase(std::remove_if(disks.begin(), disks.end(), [&](const Disk& d) {
-                  return !(d.u >= 0 && d.u <= out.width && d.v >= 0 && d.v <= out.height);
-                }), disks.end());
+    disks.erase(
+        std::remove_if(disks.begin(), disks.end(),
+                       [&](const Disk& d) {
+                         return !(d.u >= 0 && d.u <= out.width && d.v >= 0 && d.v <= out.height);
+                       }),
+        disks.end());
   }
   if (disks.empty())
-    refuse(file, "image", fmt::format("no disks found (method \"{}\", smallest radius {} px)", choiceName(o.method),
-                                      show(minRadius)));
+    refuse(file, "image",
+           fmt::format("no disks found (method \"{}\", smallest radius {} px)",
+                       choiceName(o.method), show(minRadius)));
 
   out.particles.reserve(disks.size());
   long id = 0;
@@ -593,58 +398,6 @@ ImagePacking packingFromImageData(const std::string& bytes, const ImagePackingOp
     out.particles.push_back(p);
   }
   return out;
-}
-
-void renderPacking(const std::vector<Particle>& disks, double pixelSize, int width, int height, bool solidIsDark,
-                   const std::string& path, bool antialias) {
-  if (!(pixelSize > 0) || width <= 0 || height <= 0)
-    throw std::runtime_error(fmt::format("{}: cannot render: pixel size and image size must be > 0", path));
-  cv::Mat cover(height, width, CV_32F, cv::Scalar(0));
-  constexpr int kColumns = 64;  // sub-columns of the area integration
-  const double halfDiagonal = std::sqrt(0.5);
-  for (const auto& p : disks) {
-    const double u = p.x / pixelSize, v = height - p.y / pixelSize, r = p.radius / pixelSize;
-    if (!(r > 0)) continue;
-    const int i0 = std::max(0, static_cast<int>(std::floor(u - r - 1)));
-    const int i1 = std::min(width - 1, static_cast<int>(std::ceil(u + r + 1)));
-    const int j0 = std::max(0, static_cast<int>(std::floor(v - r - 1)));
-    const int j1 = std::min(height - 1, static_cast<int>(std::ceil(v + r + 1)));
-    for (int j = j0; j <= j1; ++j) {
-      for (int i = i0; i <= i1; ++i) {
-        const double d = std::hypot(i + 0.5 - u, j + 0.5 - v);
-        double c = 0;
-        if (!antialias) {
-          c = d < r ? 1 : 0;
-        } else if (d <= r - halfDiagonal) {
-          c = 1;
-        } else if (d < r + halfDiagonal) {
-          // Area of the pixel [i, i+1] x [j, j+1] inside the circle: midpoint rule over columns
-          // of the vertical overlap of the chord with the pixel.
-          for (int k = 0; k < kColumns; ++k) {
-            const double x = i + (k + 0.5) / kColumns - u;
-            if (std::abs(x) >= r) continue;
-            const double h = std::sqrt(r * r - x * x);
-            c += std::max(0.0, std::min(j + 1.0, v + h) - std::max(static_cast<double>(j), v - h));
-          }
-          c /= kColumns;
-        }
-        cover.at<float>(j, i) += static_cast<float>(c);
-      }
-    }
-  }
-  cv::Mat img(height, width, CV_8U);
-  for (int j = 0; j < height; ++j)
-    for (int i = 0; i < width; ++i) {
-      const double c = std::min(1.0f, cover.at<float>(j, i));
-      img.at<uchar>(j, i) = cv::saturate_cast<uchar>(255.0 * (solidIsDark ? 1 - c : c));
-    }
-  bool written = false;
-  try {
-    written = cv::imwrite(path, img);
-  } catch (const cv::Exception& e) {
-    throw std::runtime_error(fmt::format("{}: cannot write the image: {}", path, e.what()));
-  }
-  if (!written) throw std::runtime_error(fmt::format("{}: cannot write the image", path));
 }
 
 }  // namespace lbdem::coupling

@@ -3,6 +3,7 @@
 # liggghts_engine.cpp.
 add_library(lbdem_dem
   engine_factory.cpp
+  liggghts_deck.cpp
   liggghts_engine.cpp
   particle_exchange.cpp
   prescribed_engine.cpp

@@ -9,9 +9,9 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <stdexcept>
 
+#include "liggghts_deck.h"
 #include "mpi_text.h"
 
 // LIGGGHTS 3.8.0 (Debian's libliggghts-dev). Only this file includes these.
@@ -46,8 +46,8 @@ namespace lbdem::coupling {
 
 namespace {
 
-constexpr const char* kCouplingStyle = "couple/lb/onetoone";
-constexpr const char* kEnforce2dStyle = "enforce2d";
+using detail::kCouplingStyle;
+using detail::kEnforce2dStyle;
 
 bool startsWith(const std::string& s, const char* prefix) {
   return s.compare(0, std::strlen(prefix), prefix) == 0;
@@ -74,18 +74,6 @@ std::string formatValue(double v) {
 // The variables lbdem itself sets for every deck (liggghts_inputs/README.md).
 constexpr const char* kRestartingVariable = "restarting";
 constexpr const char* kRestartFileVariable = "restart_file";
-
-// What LIGGGHTS takes as one file-name word in a command: no blanks (word separators), quotes,
-// '#' (comment), '$' (substitution), '&' (continuation), '*' and '%' (write_restart and
-// read_restart replace them by the step and the processor); empty is not a name.
-std::string badFileWord(const std::string& path) {
-  if (path.empty()) return "an empty path";
-  for (char c : path) {
-    if (std::isspace(static_cast<unsigned char>(c)) || std::strchr("'\"#$&*%", c))
-      return std::string("the character '") + c + "' in it, which LIGGGHTS cannot take in a file name";
-  }
-  return "";
-}
 
 // LIGGGHTS 3.8.0's read_restart prints "version 3 8" with printf on stdout, lbdem's own
 // output. While it lives, stdout goes to fd instead (the log on rank 0, /dev/null elsewhere).
@@ -128,10 +116,10 @@ bool validVariableName(const std::string& name) {
 // The screen sink.
 
 struct LiggghtsEngine::LogSink {
-  int fd = -1;            // the log file (rank 0 only), -1 elsewhere
+  int fd = -1;  // the log file (rank 0 only), -1 elsewhere
   std::string errorPrefix;
-  std::string partial;    // a line not yet ended
-  bool quiet = false;     // drop lines other than ERROR and WARNING from the log
+  std::string partial;  // a line not yet ended
+  bool quiet = false;   // drop lines other than ERROR and WARNING from the log
 
   void emit(const std::string& line) {  // line ends with '\n'
     const bool error = startsWith(line, "ERROR");
@@ -164,109 +152,6 @@ struct LiggghtsEngine::LogSink {
     return 0;
   }
 };
-
-// ---------------------------------------------------------------------------------------------
-// checkDeck
-
-void LiggghtsEngine::checkDeck(const std::string& path) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (!fs::exists(path, ec))
-    throw std::invalid_argument(path + ": cannot open the LIGGGHTS deck: no such file");
-  if (fs::is_directory(path, ec))
-    throw std::invalid_argument(path + ": cannot open the LIGGGHTS deck: it is a directory");
-  std::ifstream in(path);
-  if (!in)
-    throw std::invalid_argument(path + ": cannot open the LIGGGHTS deck: " +
-                                std::strerror(errno));
-
-  int lineNo = 0;
-  int dim2Line = 0, otherDimLine = 0, couplingLine = 0, enforceLine = 0;
-  std::string otherDim, couplingId;
-  std::string raw;
-  while (std::getline(in, raw)) {
-    ++lineNo;
-    const int start = lineNo;
-    // '&' as the last non-blank character continues the command on the next line.
-    std::string cmd = raw;
-    for (;;) {
-      const auto last = cmd.find_last_not_of(" \t\r");
-      if (last == std::string::npos || cmd[last] != '&') break;
-      cmd.erase(last);
-      std::string next;
-      if (!std::getline(in, next)) break;
-      ++lineNo;
-      cmd += " " + next;
-    }
-    // '#' outside quotes starts a comment.
-    char quote = 0;
-    for (std::size_t k = 0; k < cmd.size(); ++k) {
-      const char c = cmd[k];
-      if (quote) {
-        if (c == quote) quote = 0;
-      } else if (c == '"' || c == '\'') {
-        quote = c;
-      } else if (c == '#') {
-        cmd.erase(k);
-        break;
-      }
-    }
-    std::istringstream words(cmd);
-    std::vector<std::string> w;
-    for (std::string t; words >> t;) w.push_back(t);
-    if (w.empty()) continue;
-
-    const std::string where = path + ":" + std::to_string(start) + ": ";
-    if (w[0] == "dimension" && w.size() >= 2) {
-      if (w[1] == "2") {
-        if (!dim2Line) dim2Line = start;
-      } else if (!otherDimLine) {
-        otherDimLine = start;
-        otherDim = w[1];
-      }
-    } else if (w[0] == "fix" && w.size() >= 4 && w[3] == kCouplingStyle) {
-      if (couplingLine)
-        throw std::invalid_argument(
-            where + "a second fix couple/lb/onetoone (the first is on line " +
-            std::to_string(couplingLine) + "): LIGGGHTS allows only one");
-      couplingLine = start;
-      couplingId = w[1];
-      if (enforceLine)
-        throw std::invalid_argument(
-            path + ":" + std::to_string(enforceLine) +
-            ": fix enforce2d comes before fix couple/lb/onetoone (line " +
-            std::to_string(couplingLine) +
-            "): define the coupling fix first, so that enforce2d zeroes the z components of "
-            "the hydrodynamic loads after the coupling fix has added them");
-    } else if (w[0] == "fix" && w.size() >= 4 && w[3] == kEnforce2dStyle) {
-      if (!enforceLine) enforceLine = start;
-    } else if (w[0] == "unfix" && w.size() >= 2 && couplingLine && w[1] == couplingId) {
-      throw std::invalid_argument(where + "unfix " + couplingId +
-                                  " removes the fix couple/lb/onetoone lbdem couples through");
-    }
-  }
-  if (in.bad())
-    throw std::invalid_argument(path + ":" + std::to_string(lineNo) +
-                                ": read error in the LIGGGHTS deck");
-
-  if (otherDimLine)
-    throw std::invalid_argument(path + ":" + std::to_string(otherDimLine) + ": dimension " +
-                                otherDim + ": lbdem couples in 2D, the deck needs `dimension 2`");
-  if (!dim2Line)
-    throw std::invalid_argument(
-        path + ":" + std::to_string(lineNo) +
-        ": no `dimension 2` line in the deck (lbdem couples in 2D; put it before create_box)");
-  if (!couplingLine) {
-    std::string hint = enforceLine ? "before line " + std::to_string(enforceLine) +
-                                         " (fix enforce2d)"
-                                   : "before fix enforce2d";
-    throw std::invalid_argument(
-        path + ":" + std::to_string(enforceLine ? enforceLine : lineNo) +
-        ": no `fix ID all couple/lb/onetoone` in the deck (lbdem hands the hydrodynamic loads "
-        "to LIGGGHTS through it): add one " + hint);
-  }
-}
-
 // ---------------------------------------------------------------------------------------------
 // The engine.
 
@@ -290,8 +175,8 @@ LiggghtsEngine::LiggghtsEngine(MPI_Comm comm, const LiggghtsSetup& setup)
                                       "': lbdem sets it itself (restarting and restart_file "
                                       "say whether the deck continues from a restart file)");
         if (!std::isfinite(value))
-          throw std::invalid_argument("LIGGGHTS variable " + name + " = " +
-                                      formatValue(value) + ": not a finite number");
+          throw std::invalid_argument("LIGGGHTS variable " + name + " = " + formatValue(value) +
+                                      ": not a finite number");
       }
       if (!setup.restartFile.empty()) {
         checkRestartPath(setup.restartFile);
@@ -311,7 +196,8 @@ LiggghtsEngine::LiggghtsEngine(MPI_Comm comm, const LiggghtsSetup& setup)
   sink_->errorPrefix = "lbdem: LIGGGHTS error (see " + logFile_ + "): ";
   if (rank == 0) {
     sink_->fd = ::open(logFile_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    if (sink_->fd < 0) problem = logFile_ + ": cannot open the LIGGGHTS log: " + std::strerror(errno);
+    if (sink_->fd < 0)
+      problem = logFile_ + ": cannot open the LIGGGHTS log: " + std::strerror(errno);
   }
   problem = broadcast(problem, comm);  // every rank throws the same
   if (!problem.empty()) throw std::runtime_error(problem);
@@ -329,8 +215,8 @@ LiggghtsEngine::LiggghtsEngine(MPI_Comm comm, const LiggghtsSetup& setup)
   // -screen none and -log none: nothing is opened by LIGGGHTS; its screen is set to screen_
   // below, on every rank (LIGGGHTS writes all regular output on rank 0 only, but an
   // error->one message on whichever rank finds it).
-  std::vector<std::string> args = {"lbdem-liggghts", "-screen", "none", "-log", "none",
-                                   "-echo", "screen", "-nocite"};
+  std::vector<std::string> args = {"lbdem-liggghts", "-screen", "none",   "-log",
+                                   "none",           "-echo",   "screen", "-nocite"};
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -343,10 +229,12 @@ LiggghtsEngine::LiggghtsEngine(MPI_Comm comm, const LiggghtsSetup& setup)
     for (const auto& [name, value] : setup.variables)
       lmp_->input->one(("variable " + name + " equal " + formatValue(value)).c_str());
     const bool restarting = !setup.restartFile.empty();
-    lmp_->input->one((std::string("variable ") + kRestartingVariable + " equal " +
-                      (restarting ? "1" : "0")).c_str());
+    lmp_->input->one(
+        (std::string("variable ") + kRestartingVariable + " equal " + (restarting ? "1" : "0"))
+            .c_str());
     lmp_->input->one((std::string("variable ") + kRestartFileVariable + " string " +
-                      (restarting ? setup.restartFile : std::string("none"))).c_str());
+                      (restarting ? setup.restartFile : std::string("none")))
+                         .c_str());
     if (restarting) {
       const StdoutTo quiet(sink_->fd);
       lmp_->input->file(setup.deck.c_str());
@@ -357,11 +245,13 @@ LiggghtsEngine::LiggghtsEngine(MPI_Comm comm, const LiggghtsSetup& setup)
     // What checkDeck saw in the text, checked again on what LIGGGHTS made of it (the deck
     // may define fixes through if/include).
     if (lmp_->domain->dimension != 2)
-      throw std::runtime_error(setup.deck + ": LIGGGHTS runs in 3D after the deck; lbdem "
+      throw std::runtime_error(setup.deck +
+                               ": LIGGGHTS runs in 3D after the deck; lbdem "
                                "couples in 2D (`dimension 2`)");
     const LAMMPS_NS::Atom* atom = lmp_->atom;
     if (!(atom->radius_flag && atom->rmass_flag && atom->omega_flag && atom->torque_flag))
-      throw std::runtime_error(setup.deck + ": the atoms have no radius, mass, angular velocity "
+      throw std::runtime_error(setup.deck +
+                               ": the atoms have no radius, mass, angular velocity "
                                "or torque: use `atom_style granular`");
     int couplingIndex = -1, enforceIndex = -1, nCoupling = 0;
     for (int i = 0; i < lmp_->modify->nfix; ++i) {
@@ -377,7 +267,8 @@ LiggghtsEngine::LiggghtsEngine(MPI_Comm comm, const LiggghtsSetup& setup)
       throw std::runtime_error(setup.deck + ": " + std::to_string(nCoupling) +
                                " fixes couple/lb/onetoone after the deck, lbdem needs one");
     if (enforceIndex >= 0 && enforceIndex < couplingIndex)
-      throw std::runtime_error(setup.deck + ": fix enforce2d is defined before fix "
+      throw std::runtime_error(setup.deck +
+                               ": fix enforce2d is defined before fix "
                                "couple/lb/onetoone after the deck; define the coupling fix first");
     fix_ = static_cast<LAMMPS_NS::FixLbCouplingOnetoone*>(lmp_->modify->fix[couplingIndex]);
 
@@ -435,8 +326,8 @@ std::vector<Particle> LiggghtsEngine::particles() const {
   const LAMMPS_NS::Atom* atom = lmp_->atom;
   const int nlocal = atom->nlocal;
   const int n = nlocal + atom->nghost;
-  const double* r = (atom->contact_radius_flag && atom->contact_radius) ? atom->contact_radius
-                                                                        : atom->radius;
+  const double* r =
+      (atom->contact_radius_flag && atom->contact_radius) ? atom->contact_radius : atom->radius;
   std::vector<Particle> out(std::size_t(n > 0 ? n : 0));
   for (int i = 0; i < n; ++i) {
     Particle& p = out[std::size_t(i)];
@@ -456,15 +347,16 @@ std::vector<Particle> LiggghtsEngine::particles() const {
 
 void LiggghtsEngine::setHydrodynamicLoads(const std::vector<HydrodynamicLoad>& loads) {
   if (listedEpoch_ != epoch_)
-    throw std::logic_error("LiggghtsEngine::setHydrodynamicLoads: the atoms may have been "
-                           "reordered since the last particles(); call particles() first");
+    throw std::logic_error(
+        "LiggghtsEngine::setHydrodynamicLoads: the atoms may have been "
+        "reordered since the last particles(); call particles() first");
   LAMMPS_NS::Atom* atom = lmp_->atom;
   const int nlocal = atom->nlocal;
   const std::size_t n = std::size_t(nlocal + atom->nghost);
   if (loads.size() != listedCount_ || n != listedCount_)
-    throw std::invalid_argument("LiggghtsEngine::setHydrodynamicLoads: " +
-                                std::to_string(loads.size()) + " loads for " +
-                                std::to_string(listedCount_) + " particles");
+    throw std::invalid_argument(
+        "LiggghtsEngine::setHydrodynamicLoads: " + std::to_string(loads.size()) + " loads for " +
+        std::to_string(listedCount_) + " particles");
 
   double** fd = fix_->get_force_ptr();
   double** td = fix_->get_torque_ptr();
@@ -517,11 +409,8 @@ void LiggghtsEngine::advance(int steps) {
 
 double LiggghtsEngine::timestep() const { return lmp_->update->dt; }
 
-long long LiggghtsEngine::stepCount() const { return static_cast<long long>(lmp_->update->ntimestep); }
-
-void LiggghtsEngine::checkRestartPath(const std::string& path) {
-  const std::string bad = badFileWord(path);
-  if (!bad.empty()) throw std::invalid_argument(path + ": LIGGGHTS restart file: " + bad);
+long long LiggghtsEngine::stepCount() const {
+  return static_cast<long long>(lmp_->update->ntimestep);
 }
 
 bool LiggghtsEngine::writeRestart(const std::string& path) {

@@ -22,14 +22,14 @@
 // kills the process at once (exit status 1 with one rank, no atexit handlers, stdio buffers
 // lost). Both end the process with status 1; the message is on the terminal either way.
 
+#include <mpi.h>
+
 #include <cstddef>
 #include <cstdio>
 #include <memory>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <mpi.h>
 
 #include "dem_engine.h"
 
@@ -107,7 +107,8 @@ class LiggghtsEngine : public DemEngine {
   bool writeRestart(const std::string& path) override;
 
   // Throws std::invalid_argument "PATH: LIGGGHTS restart file: what is wrong" for a path
-  // LIGGGHTS cannot take as a file name in a command (see LiggghtsSetup::restartFile).
+  // LIGGGHTS cannot take as a file name in a command (see LiggghtsSetup::restartFile). Defined
+  // in liggghts_deck.cpp, with checkDeck.
   static void checkRestartPath(const std::string& path);
 
   // LIGGGHTS' step counter (update->ntimestep): the deck's own steps plus those of advance();
@@ -123,6 +124,7 @@ class LiggghtsEngine : public DemEngine {
   // `fix ... couple/lb/onetoone`, and no `fix ... enforce2d` before it. Comments and '&'
   // continuation lines are understood; include files and if/then commands are not followed.
   // Throws std::invalid_argument "PATH:LINE: what is wrong" (PATH alone where no line is).
+  // Defined in liggghts_deck.cpp, which parses text only and needs no LIGGGHTS header.
   static void checkDeck(const std::string& path);
 
  private:
@@ -138,8 +140,8 @@ class LiggghtsEngine : public DemEngine {
   LAMMPS_NS::FixLbCouplingOnetoone* fix_ = nullptr;
   bool quietRuns_ = true;
   bool needSetup_ = true;
-  long epoch_ = 0;                  // advanced whenever LIGGGHTS may have reordered its atoms
-  mutable long listedEpoch_ = -1;   // epoch_ at the last particles()
+  long epoch_ = 0;                 // advanced whenever LIGGGHTS may have reordered its atoms
+  mutable long listedEpoch_ = -1;  // epoch_ at the last particles()
   mutable std::size_t listedCount_ = 0;
 };
 

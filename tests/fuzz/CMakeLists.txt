@@ -1,4 +1,4 @@
-# Fuzz targets of the input readers (see README_section.md): the case file (case_config), the
+# Fuzz targets of the input readers (see docs/building.md#fuzzing): the case file (case_config), the
 # particle file (particle_file) and the image of a section (image). Each target's
 # LLVMFuzzerTestOneInput is built in two ways:
 #  - LBDEM_FUZZ=ON (Clang): fuzz_TARGET, a libFuzzer binary with ASan and UBSan, on a copy of
@@ -15,19 +15,20 @@ if(LBDEM_FUZZ)
                  -fsanitize-ignorelist=${FUZZ_SRC}/ubsan_ignorelist.txt)
 
   # The readers, instrumented for libFuzzer's coverage (the rest of lbdem is not needed).
+  set(C ${PROJECT_SOURCE_DIR}/coupling)
   add_library(lbdem_fuzz_readers STATIC
-    ${PROJECT_SOURCE_DIR}/coupling/case_config.cpp
-    ${PROJECT_SOURCE_DIR}/coupling/particle_file.cpp
-    ${PROJECT_SOURCE_DIR}/coupling/image_packing.cpp
-    ${PROJECT_SOURCE_DIR}/lbm/units.cpp)
-  target_include_directories(lbdem_fuzz_readers PUBLIC ${PROJECT_SOURCE_DIR}/coupling ${PROJECT_SOURCE_DIR}/lbm)
+    ${C}/case/case_reader.cpp ${C}/case/case_validate.cpp ${C}/case/case_toml.cpp
+    ${C}/bed/particle_file.cpp ${C}/bed/image_packing.cpp ${C}/bed/image_reader.cpp
+    ${C}/bed/circle_fit.cpp ${C}/bed/render_packing.cpp
+    ${PROJECT_SOURCE_DIR}/lbm/units.cpp ${PROJECT_SOURCE_DIR}/lbm/decomposition.cpp)
+  target_include_directories(lbdem_fuzz_readers PUBLIC ${C}/case ${C}/bed ${C}/dem ${PROJECT_SOURCE_DIR}/lbm)
   # toml++ as headers (TOML_HEADER_ONLY=1), so that its parser is instrumented too.
   get_target_property(FUZZ_TOML_INCLUDE tomlplusplus::tomlplusplus INTERFACE_INCLUDE_DIRECTORIES)
   target_include_directories(lbdem_fuzz_readers SYSTEM PRIVATE ${FUZZ_TOML_INCLUDE})
   target_compile_definitions(lbdem_fuzz_readers PRIVATE TOML_HEADER_ONLY=1)
   target_compile_features(lbdem_fuzz_readers PUBLIC cxx_std_17)
   target_compile_options(lbdem_fuzz_readers PRIVATE -fsanitize=fuzzer-no-link ${FUZZ_FLAGS})
-  target_link_libraries(lbdem_fuzz_readers PUBLIC fmt::fmt lbdem_opencv)
+  target_link_libraries(lbdem_fuzz_readers PUBLIC fmt::fmt lbdem_opencv MPI::MPI_CXX PRIVATE Eigen3::Eigen)
 
   add_custom_target(lbdem_fuzz_targets)
   foreach(t ${FUZZ_TARGETS})
