@@ -1,9 +1,9 @@
 #include "coupler.h"
 
+#include <fmt/format.h>
+
 #include <chrono>
 #include <stdexcept>
-
-#include <fmt/format.h>
 
 #include "particle_exchange.h"
 
@@ -11,7 +11,9 @@ namespace lbdem::coupling {
 
 namespace {
 using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+double since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
 }  // namespace
 
 Coupler::Coupler(const CaseConfig& config, lbm::FluidSolver& solver)
@@ -31,8 +33,8 @@ void Coupler::attachRestored(std::unique_ptr<DemEngine> engine,
   engine_ = std::move(engine);
   gather();
   if (mapped.size() != particles_.size()) {
-    throw std::invalid_argument(fmt::format("solid_mapped.csv has {} disks, the bed {}",
-                                            mapped.size(), particles_.size()));
+    throw std::invalid_argument(
+        fmt::format("solid_mapped.csv has {} disks, the bed {}", mapped.size(), particles_.size()));
   }
   solids_->restore(mapped, disks());
 }
@@ -48,17 +50,20 @@ std::vector<lbm::Disk> Coupler::disks() const {
   std::vector<lbm::Disk> out(particles_.size());
   for (std::size_t k = 0; k < particles_.size(); ++k) {
     const Particle& q = particles_[k];
-    out[k] = {q.x / dx, q.y / dx, rh * q.radius / dx, u.velocityToLattice(q.vx),
-              u.velocityToLattice(q.vy), q.omega * u.dt()};
+    out[k] = {q.x / dx,
+              q.y / dx,
+              rh * q.radius / dx,
+              u.velocityToLattice(q.vx),
+              u.velocityToLattice(q.vy),
+              q.omega * u.dt()};
   }
   return out;
 }
 
 void Coupler::map() {
   gather();
-  const double remap = config_.particles.remapDistance
-                           ? *config_.particles.remapDistance / config_.domain.dx
-                           : 1e-3;
+  const double remap =
+      config_.particles.remapDistance ? *config_.particles.remapDistance / config_.domain.dx : 1e-3;
   solids_->build(disks(), remap);
 }
 

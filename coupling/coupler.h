@@ -4,10 +4,10 @@
 // with the immersed boundary (eq. 10), the hydrodynamic loads summed over ranks, handed to the
 // DEM, and its sub-steps run. A bed that does not move is mapped once and given no loads.
 
+#include <mpi.h>
+
 #include <memory>
 #include <vector>
-
-#include <mpi.h>
 
 #include "case_config.h"
 #include "dem_engine.h"

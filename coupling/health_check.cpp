@@ -1,8 +1,8 @@
 #include "health_check.h"
 
-#include <cmath>
-
 #include <fmt/format.h>
+
+#include <cmath>
 
 namespace lbdem::coupling {
 
@@ -28,10 +28,11 @@ void HealthCheck::check() {
   solver_.restorePopulations(lastGood_, lastGoodStep_);
   for (lbm::Side side : lbm::allSides) solver_.setSide(side, lastGoodSides_[int(side)]);
   const std::string where = onFailure_(lastGoodStep_);
-  throw RunFailure(fmt::format("{}; the last good state (step {}, t = {:.6g} s) is in {}; a "
-                               "smaller time step (fluid.dt), a larger tau or a lower speed may "
-                               "help",
-                               problem, lastGoodStep_, lastGoodStep_ * config_.units.dt(), where));
+  throw RunFailure(
+      fmt::format("{}; the last good state (step {}, t = {:.6g} s) is in {}; a "
+                  "smaller time step (fluid.dt), a larger tau or a lower speed may "
+                  "help",
+                  problem, lastGoodStep_, lastGoodStep_ * config_.units.dt(), where));
 }
 
 std::string HealthCheck::divergence() const {
@@ -65,8 +66,7 @@ std::string HealthCheck::divergence() const {
     const double rho = b[1], speed = std::hypot(b[2], b[3]);
     std::string what;
     if (!std::isfinite(rho) || !std::isfinite(speed)) {
-      what = fmt::format("the {} is not a number ({})",
-                         std::isfinite(rho) ? "velocity" : "density",
+      what = fmt::format("the {} is not a number ({})", std::isfinite(rho) ? "velocity" : "density",
                          std::isfinite(rho) ? fmt::format("u = ({}, {})", b[2], b[3])
                                             : fmt::format("rho = {}", rho));
     } else if (!(rho > 0.0)) {
@@ -76,10 +76,11 @@ std::string HealthCheck::divergence() const {
                          config_.units.velocityToSI(speed));
     }
     const long step = solver_.stepCount();
-    return fmt::format("the run diverged at step {} (t = {:.6g} s): {} at node ({}, {}) (x = "
-                       "{:.6g} m, y = {:.6g} m)",
-                       step, step * config_.units.dt(), what, gx, gy,
-                       (gx + 0.5) * config_.domain.dx, (gy + 0.5) * config_.domain.dx);
+    return fmt::format(
+        "the run diverged at step {} (t = {:.6g} s): {} at node ({}, {}) (x = "
+        "{:.6g} m, y = {:.6g} m)",
+        step, step * config_.units.dt(), what, gx, gy, (gx + 0.5) * config_.domain.dx,
+        (gy + 0.5) * config_.domain.dx);
   }
   return {};
 }

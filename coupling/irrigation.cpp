@@ -1,11 +1,11 @@
 #include "irrigation.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
-
-#include <fmt/format.h>
 
 #include "d2q9.h"
 #include "flow_statistics.h"
@@ -29,10 +29,9 @@ Irrigation::Irrigation(const CaseConfig& config) : config_(config) {
   fluxError_ = controlled_ ? std::numeric_limits<double>::infinity() : 0.0;
   if (controlled_) {
     const double length = int(outlet()) < 2 ? config.domain.nx : config.domain.ny;
-    controlEvery_ =
-        ir.controlInterval
-            ? std::max(2L, long(std::lround(*ir.controlInterval / config.units.dt())))
-            : long(std::ceil(2.0 * length * std::sqrt(3.0)));
+    controlEvery_ = ir.controlInterval
+                        ? std::max(2L, long(std::lround(*ir.controlInterval / config.units.dt())))
+                        : long(std::ceil(2.0 * length * std::sqrt(3.0)));
   }
 }
 

@@ -1,9 +1,9 @@
 #include "output_folder.h"
 
+#include <fmt/format.h>
+
 #include <fstream>
 #include <stdexcept>
-
-#include <fmt/format.h>
 
 #include "mpi_text.h"
 
@@ -24,13 +24,15 @@ void prepareOutputFolder(const CaseConfig& config, const fs::path& outDir, bool 
     const bool continuing =
         !restart.empty() && (same(outDir, restart) || same(outDir, restart.parent_path()));
     if (!continuing && fs::exists(outDir / "summary.json") && !overwrite) {
-      error = fmt::format("{}: holds an earlier run (summary.json); choose another --out or pass "
-                          "--overwrite",
-                          outDir.string());
+      error = fmt::format(
+          "{}: holds an earlier run (summary.json); choose another --out or pass "
+          "--overwrite",
+          outDir.string());
     } else if (!continuing) {
       fs::create_directories(outDir, ec);
       if (ec) {
-        error = fmt::format("{}: cannot create the output folder: {}", outDir.string(), ec.message());
+        error =
+            fmt::format("{}: cannot create the output folder: {}", outDir.string(), ec.message());
       }
       if (error.empty() && overwrite) {
         for (const auto& entry : fs::directory_iterator(outDir)) {

@@ -1,10 +1,10 @@
 #pragma once
 // The run folder: made or checked before a run starts, and files written into it whole.
 
+#include <mpi.h>
+
 #include <filesystem>
 #include <string>
-
-#include <mpi.h>
 
 #include "case_config.h"
 

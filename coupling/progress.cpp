@@ -1,9 +1,9 @@
 #include "progress.h"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <cstdio>
-
-#include <fmt/format.h>
 
 namespace lbdem::coupling {
 

@@ -1,11 +1,11 @@
 #include "run_checkpoint.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-
-#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "checkpoint.h"
@@ -63,7 +63,8 @@ void checkRestoredDem(const fs::path& checkpoint, const std::vector<Particle>& b
       std::ifstream in(checkpoint / "state.json");
       saved = nlohmann::json::parse(in).at("dem_step").get<long long>();
     } catch (const std::exception& e) {
-      error = fmt::format("state.json: no dem_step, LIGGGHTS' step at the checkpoint ({})", e.what());
+      error =
+          fmt::format("state.json: no dem_step, LIGGGHTS' step at the checkpoint ({})", e.what());
     }
   }
   error = broadcast(error, comm);
@@ -111,9 +112,8 @@ long restoreLattice(const CaseConfig& config, const fs::path& checkpoint, RunSta
   const lbm::Box& box = s.solver.decomposition().local();
   const lbm::Units& u = config.units;
   io::CheckpointReader reader(comm, checkpoint / "lattice.h5", gridOf(config), box);
-  for (const auto& [name, value] : {std::pair<const char*, double>{"dx", u.dx()},
-                                    {"tau", u.tau()},
-                                    {"nu", u.nu()}}) {
+  for (const auto& [name, value] :
+       {std::pair<const char*, double>{"dx", u.dx()}, {"tau", u.tau()}, {"nu", u.nu()}}) {
     const double stored = reader.number(name);
     if (std::abs(stored - value) > 1e-12 * std::abs(value)) {
       throw InputError(checkpoint.string(), "--restart",
@@ -239,8 +239,8 @@ void RunCheckpoints::write() const {
       fs::remove_all(done, ec);
       fs::rename(tmp, done, ec);
       if (ec) {
-        throw std::runtime_error(fmt::format("cannot rename {} to {}: {}", tmp.string(),
-                                             done.string(), ec.message()));
+        throw std::runtime_error(
+            fmt::format("cannot rename {} to {}: {}", tmp.string(), done.string(), ec.message()));
       }
       // Keep the two newest complete checkpoints.
       std::vector<fs::path> all;
@@ -270,8 +270,9 @@ fs::path findCheckpoint(const fs::path& from, MPI_Comm comm) {
       found = from.string();
     } else if (fs::exists(from / "state.json") || fs::exists(from / "lattice.h5") ||
                from.filename().string().rfind("checkpoint_", 0) == 0) {
-      error = fmt::format("an incomplete checkpoint: {} is missing (a run killed while writing it?)",
-                          fs::exists(from / "state.json") ? "lattice.h5" : "state.json");
+      error =
+          fmt::format("an incomplete checkpoint: {} is missing (a run killed while writing it?)",
+                      fs::exists(from / "state.json") ? "lattice.h5" : "state.json");
     } else {
       std::vector<fs::path> all;
       for (const auto& entry : fs::directory_iterator(from)) {
@@ -289,11 +290,12 @@ fs::path findCheckpoint(const fs::path& from, MPI_Comm comm) {
         }
       }
       if (found.empty()) {
-        error = all.empty()
-                    ? "holds no checkpoint (checkpoint_<step>/ folders; write them with "
-                      "run.checkpoint_interval, or they are written at the end of every run)"
-                    : fmt::format("holds no complete checkpoint ({} lacks state.json or lattice.h5)",
-                                  all.front().filename().string());
+        error =
+            all.empty()
+                ? "holds no checkpoint (checkpoint_<step>/ folders; write them with "
+                  "run.checkpoint_interval, or they are written at the end of every run)"
+                : fmt::format("holds no complete checkpoint ({} lacks state.json or lattice.h5)",
+                              all.front().filename().string());
       }
     }
     if (error.empty()) {
@@ -340,8 +342,8 @@ long restoreCheckpoint(const CaseConfig& config, const fs::path& checkpoint, Run
     }
     engine = restartEngine(config, comm, checkpoint, outDir);
   } else if (config.packing.source != PackingSource::None) {
-    engine = makeEngine(config, comm, readParticleFile((checkpoint / "particles.csv").string()),
-                        outDir);
+    engine =
+        makeEngine(config, comm, readParticleFile((checkpoint / "particles.csv").string()), outDir);
   } else {
     engine = makeEngine(config, comm, fileBed, outDir);
     engine->advance(int(step) * config.dem.subSteps);

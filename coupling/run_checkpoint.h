@@ -5,10 +5,10 @@
 // liggghts.restart for a coupled run, and state.json; written under a temporary name and
 // renamed when complete, the two newest kept. A restart repeats the uninterrupted run bitwise.
 
+#include <mpi.h>
+
 #include <filesystem>
 #include <vector>
-
-#include <mpi.h>
 
 #include "bed_builder.h"
 #include "case_config.h"

@@ -2,11 +2,11 @@
 // The fields and particles a run writes, in SI: VTK series (fields.pvd, particles.pvd) for
 // ParaView and HDF5 snapshots, every output.interval of simulated time and at the end.
 
+#include <mpi.h>
+
 #include <filesystem>
 #include <memory>
 #include <vector>
-
-#include <mpi.h>
 
 #include "case_config.h"
 #include "coupler.h"

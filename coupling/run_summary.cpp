@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-
 #include <nlohmann/json.hpp>
 
 #include "output_folder.h"
@@ -10,7 +9,8 @@
 
 namespace lbdem::coupling {
 
-void writeSummary(const std::filesystem::path& outDir, const SummaryInputs& in, const RunResult& r) {
+void writeSummary(const std::filesystem::path& outDir, const SummaryInputs& in,
+                  const RunResult& r) {
   using nlohmann::json;
   const CaseConfig& c = in.config;
   const lbm::Units& u = c.units;
@@ -24,8 +24,10 @@ void writeSummary(const std::filesystem::path& outDir, const SummaryInputs& in, 
       b["outward_mass_flux_kg_per_m_s"] = r.outwardMassFlux[s] * u.rho();
       b["mean_pressure_pa"] = r.sidePressure[s];
       if (type == lbm::BoundaryType::Pressure || type == lbm::BoundaryType::Velocity) {
-        if (r.outwardFlux[s] < 0) inlet -= r.outwardFlux[s];
-        else outlet += r.outwardFlux[s];
+        if (r.outwardFlux[s] < 0)
+          inlet -= r.outwardFlux[s];
+        else
+          outlet += r.outwardFlux[s];
       }
     }
     boundaries[lbm::sideName(lbm::Side(s))] = b;

@@ -1,13 +1,12 @@
 #include "simulation.h"
 
+#include <fmt/format.h>
+#include <omp.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-
-#include <omp.h>
-
-#include <fmt/format.h>
 
 #include "engine_factory.h"
 #include "flow_statistics.h"
@@ -68,8 +67,8 @@ Simulation::Simulation(const CaseConfig& config, MPI_Comm comm)
   const std::array<bool, 2> periodic = {config_.sides[0].type == lbm::BoundaryType::Periodic,
                                         config_.sides[2].type == lbm::BoundaryType::Periodic};
   try {
-    decomposition_ = std::make_unique<lbm::Decomposition>(comm, config_.domain.nx, config_.domain.ny,
-                                                          periodic, config_.parallel.grid);
+    decomposition_ = std::make_unique<lbm::Decomposition>(
+        comm, config_.domain.nx, config_.domain.ny, periodic, config_.parallel.grid);
   } catch (const std::invalid_argument& e) {
     throw InputError(config_.sourceFile, "parallel.grid", e.what());
   }
@@ -124,7 +123,8 @@ void Simulation::initialiseFluid() {
 void Simulation::startBed(const fs::path& outDir) {
   const MPI_Comm comm = decomposition_->comm();
   std::vector<Particle> bed = fileBed_;
-  if (config_.packing.source != PackingSource::None) bed = makePacking(config_, comm, outDir, packing_);
+  if (config_.packing.source != PackingSource::None)
+    bed = makePacking(config_, comm, outDir, packing_);
   if (!config_.dem.deck.empty()) {
     coupler_->attach(makeEngine(config_, comm, bed, outDir));
     checkBed(config_, coupler_->particles(), config_.dem.deck, 0.05);
@@ -171,10 +171,11 @@ void Simulation::printStart(const RunOptions& o, const fs::path& checkpoint, lon
     fmt::print("restart: restarted from step {} (t = {:.6g} s) of {}\n", restartStep,
                restartStep * dt, checkpoint.string());
   }
-  fmt::print("{}\nrunning up to {} steps ({:.6g} s), steady when the relative change of u over "
-             "{} steps < {:g}; output in {}\n",
-             describe(), totalSteps, totalSteps * dt, window, config_.run.steadyTolerance,
-             o.outDir.string());
+  fmt::print(
+      "{}\nrunning up to {} steps ({:.6g} s), steady when the relative change of u over "
+      "{} steps < {:g}; output in {}\n",
+      describe(), totalSteps, totalSteps * dt, window, config_.run.steadyTolerance,
+      o.outDir.string());
   std::fflush(stdout);
 }
 
@@ -269,13 +270,15 @@ RunResult Simulation::finish(const RunOptions& o, RunResult r) {
   if (coupler_->engine()) r.loads = coupler_->loads();
   const bool root = isRoot(comm);
   if (root) {
-    writeSummary(o.outDir, {config_, *decomposition_, threads_, *coupler_, irrigation_, packing_}, r);
+    writeSummary(o.outDir, {config_, *decomposition_, threads_, *coupler_, irrigation_, packing_},
+                 r);
   }
   if (!root || o.quiet) return r;
-  fmt::print("done: {} steps, {:.6g} s simulated, {} wall, {:.1f} MLUPS, {} (residual {:.3g}); "
-             "max speed {:.4g} m/s, mean {:.4g} m/s\n",
-             r.steps, r.time, formatDuration(r.wallTime), r.mlups,
-             r.converged ? "steady" : "not steady", r.residual, r.maxSpeed, r.meanSpeed);
+  fmt::print(
+      "done: {} steps, {:.6g} s simulated, {} wall, {:.1f} MLUPS, {} (residual {:.3g}); "
+      "max speed {:.4g} m/s, mean {:.4g} m/s\n",
+      r.steps, r.time, formatDuration(r.wallTime), r.mlups, r.converged ? "steady" : "not steady",
+      r.residual, r.maxSpeed, r.meanSpeed);
   if (coupler_->moves()) {
     const double n = double(std::max(1L, r.steps));
     fmt::print("per lattice step: LBM {:.3f} ms, mapping {:.3f} ms, DEM {:.3f} ms ({} DEM steps)\n",

@@ -3,13 +3,13 @@
 // case, then runs the coupling schedule (coupler.h) with its observers (irrigation control,
 // steady and health checks, output, checkpoints, progress) to the end time or steady state.
 
+#include <mpi.h>
+
 #include <array>
 #include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
-
-#include <mpi.h>
 
 #include "bed_builder.h"
 #include "case_config.h"
@@ -41,18 +41,18 @@ struct RunResult {
   // slowest rank's) [s].
   double lbmSeconds = 0.0, mapSeconds = 0.0, demSeconds = 0.0;
   bool converged = false;
-  double residual = 0.0;                            // last relative change of u over the window
-  double maxSpeed = 0.0, meanSpeed = 0.0;           // [m/s]
-  std::array<double, 4> outwardFlux{0, 0, 0, 0};    // per side [m^2/s per unit depth]
+  double residual = 0.0;                              // last relative change of u over the window
+  double maxSpeed = 0.0, meanSpeed = 0.0;             // [m/s]
+  std::array<double, 4> outwardFlux{0, 0, 0, 0};      // per side [m^2/s per unit depth]
   std::array<double, 4> outwardMassFlux{0, 0, 0, 0};  // per side, divided by rho [m^2/s]
-  std::array<double, 4> sidePressure{0, 0, 0, 0};   // mean gauge pressure along each side [Pa]
-  double massChange = 0.0;                          // relative change of total mass
-  std::vector<Particle> particles;                  // final state
-  double inletPressure = 0.0;                       // irrigation: the final inlet pressure [Pa]
-  int pressureUpdates = 0;                          // irrigation: pressure inlet adjustments
-  std::vector<HydrodynamicLoad> loads;              // on each particle, last step [N/m, N]
-  int signal = 0;                                   // SIGINT or SIGTERM that stopped the run
-  long restartedFrom = -1;                          // the checkpoint's step, or -1
+  std::array<double, 4> sidePressure{0, 0, 0, 0};     // mean gauge pressure along each side [Pa]
+  double massChange = 0.0;                            // relative change of total mass
+  std::vector<Particle> particles;                    // final state
+  double inletPressure = 0.0;                         // irrigation: the final inlet pressure [Pa]
+  int pressureUpdates = 0;                            // irrigation: pressure inlet adjustments
+  std::vector<HydrodynamicLoad> loads;                // on each particle, last step [N/m, N]
+  int signal = 0;                                     // SIGINT or SIGTERM that stopped the run
+  long restartedFrom = -1;                            // the checkpoint's step, or -1
 };
 
 class Simulation {

@@ -27,8 +27,8 @@ void setVelocityPairs(lbm::MacroscopicFields& m, int nx, int ny, const std::vect
 
 }  // namespace
 
-SteadyCheck::SteadyCheck(const CaseConfig& config, lbm::FluidSolver& solver,
-                         const Coupler& coupler, const Irrigation& irrigation)
+SteadyCheck::SteadyCheck(const CaseConfig& config, lbm::FluidSolver& solver, const Coupler& coupler,
+                         const Irrigation& irrigation)
     : config_(config),
       solver_(solver),
       coupler_(coupler),
@@ -78,7 +78,8 @@ void SteadyCheck::save(io::CheckpointContents& c) const {
   if (!previous_.ux.empty()) {
     c.arrays.push_back({"previous_velocity", 2, savedPrevious_.data(), "lattice units"});
   }
-  if (!half_.ux.empty()) c.arrays.push_back({"half_velocity", 2, savedHalf_.data(), "lattice units"});
+  if (!half_.ux.empty())
+    c.arrays.push_back({"half_velocity", 2, savedHalf_.data(), "lattice units"});
   c.numbers["residual"] = residual_;
 }
 

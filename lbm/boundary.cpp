@@ -11,7 +11,7 @@ namespace {
 struct SideFrame {
   int normalX, normalY;    // inward normal
   int tangentX, tangentY;  // tangent (along the side)
-  int along;    // number of local nodes along the side
+  int along;               // number of local nodes along the side
   // Local node at along-side position s on layer `depth` (0 = first node layer, -1 = halo).
   int x(int s, int depth) const;
   int y(int s, int depth) const;
@@ -21,31 +21,45 @@ struct SideFrame {
 
 int SideFrame::x(int s, int depth) const {
   switch (side) {
-    case Side::Left: return depth;
-    case Side::Right: return lnx - 1 - depth;
-    default: return s;
+    case Side::Left:
+      return depth;
+    case Side::Right:
+      return lnx - 1 - depth;
+    default:
+      return s;
   }
 }
 int SideFrame::y(int s, int depth) const {
   switch (side) {
-    case Side::Bottom: return depth;
-    case Side::Top: return lny - 1 - depth;
-    default: return s;
+    case Side::Bottom:
+      return depth;
+    case Side::Top:
+      return lny - 1 - depth;
+    default:
+      return s;
   }
 }
 
 SideFrame frameOf(Side s, const Lattice& l) {
   switch (s) {
-    case Side::Left: return {1, 0, 0, 1, l.ny(), s, l.nx(), l.ny()};
-    case Side::Right: return {-1, 0, 0, 1, l.ny(), s, l.nx(), l.ny()};
-    case Side::Bottom: return {0, 1, 1, 0, l.nx(), s, l.nx(), l.ny()};
-    case Side::Top: return {0, -1, 1, 0, l.nx(), s, l.nx(), l.ny()};
+    case Side::Left:
+      return {1, 0, 0, 1, l.ny(), s, l.nx(), l.ny()};
+    case Side::Right:
+      return {-1, 0, 0, 1, l.ny(), s, l.nx(), l.ny()};
+    case Side::Bottom:
+      return {0, 1, 1, 0, l.nx(), s, l.nx(), l.ny()};
+    case Side::Top:
+      return {0, -1, 1, 0, l.nx(), s, l.nx(), l.ny()};
   }
   return {};
 }
 
-int normalDot(const SideFrame& fr, int i) { return d2q9::cx[i] * fr.normalX + d2q9::cy[i] * fr.normalY; }
-int tangentDot(const SideFrame& fr, int i) { return d2q9::cx[i] * fr.tangentX + d2q9::cy[i] * fr.tangentY; }
+int normalDot(const SideFrame& fr, int i) {
+  return d2q9::cx[i] * fr.normalX + d2q9::cy[i] * fr.normalY;
+}
+int tangentDot(const SideFrame& fr, int i) {
+  return d2q9::cx[i] * fr.tangentX + d2q9::cy[i] * fr.tangentY;
+}
 
 }  // namespace
 

@@ -1,18 +1,22 @@
 #include "decomposition.h"
 
+#include <fmt/format.h>
+
 #include <limits>
 #include <stdexcept>
-
-#include <fmt/format.h>
 
 namespace lbdem::lbm {
 
 const char* sideName(Side s) {
   switch (s) {
-    case Side::Left: return "left";
-    case Side::Right: return "right";
-    case Side::Bottom: return "bottom";
-    case Side::Top: return "top";
+    case Side::Left:
+      return "left";
+    case Side::Right:
+      return "right";
+    case Side::Bottom:
+      return "bottom";
+    case Side::Top:
+      return "top";
   }
   return "?";
 }
@@ -35,9 +39,8 @@ std::array<int, 2> chooseGrid(int size, int nx, int ny) {
     }
   }
   if (best[0] == 0) {
-    throw std::invalid_argument(
-        fmt::format("cannot split a {} x {} lattice over {} ranks (blocks need 2 nodes)", nx, ny,
-                    size));
+    throw std::invalid_argument(fmt::format(
+        "cannot split a {} x {} lattice over {} ranks (blocks need 2 nodes)", nx, ny, size));
   }
   return best;
 }
@@ -52,14 +55,14 @@ Decomposition::Decomposition(MPI_Comm comm, int nx, int ny, std::array<bool, 2> 
     dims_ = chooseGrid(size_, nx, ny);
   } else {
     if (grid[0] * grid[1] != size_) {
-      throw std::invalid_argument(fmt::format(
-          "parallel.grid = [{}, {}] needs {} ranks but {} were started", grid[0], grid[1],
-          grid[0] * grid[1], size_));
+      throw std::invalid_argument(
+          fmt::format("parallel.grid = [{}, {}] needs {} ranks but {} were started", grid[0],
+                      grid[1], grid[0] * grid[1], size_));
     }
     if (nx / grid[0] < 2 || ny / grid[1] < 2) {
-      throw std::invalid_argument(fmt::format(
-          "parallel.grid = [{}, {}] leaves blocks under 2 nodes on a {} x {} lattice", grid[0],
-          grid[1], nx, ny));
+      throw std::invalid_argument(
+          fmt::format("parallel.grid = [{}, {}] leaves blocks under 2 nodes on a {} x {} lattice",
+                      grid[0], grid[1], nx, ny));
     }
     dims_ = grid;
   }
@@ -91,10 +94,14 @@ Decomposition::~Decomposition() {
 
 bool Decomposition::touches(Side s) const {
   switch (s) {
-    case Side::Left: return coords_[0] == 0;
-    case Side::Right: return coords_[0] == dims_[0] - 1;
-    case Side::Bottom: return coords_[1] == 0;
-    case Side::Top: return coords_[1] == dims_[1] - 1;
+    case Side::Left:
+      return coords_[0] == 0;
+    case Side::Right:
+      return coords_[0] == dims_[0] - 1;
+    case Side::Bottom:
+      return coords_[1] == 0;
+    case Side::Top:
+      return coords_[1] == dims_[1] - 1;
   }
   return false;
 }
@@ -118,7 +125,8 @@ std::vector<double> Decomposition::gather(const std::vector<double>& local) cons
   if (rank_ != 0) return {};
   std::vector<double> global(std::size_t(nx_) * ny_);
   for (int r = 0; r < size_; ++r) {
-    const int x0 = boxes[4 * r], y0 = boxes[4 * r + 1], bx = boxes[4 * r + 2], by = boxes[4 * r + 3];
+    const int x0 = boxes[4 * r], y0 = boxes[4 * r + 1], bx = boxes[4 * r + 2],
+              by = boxes[4 * r + 3];
     for (int y = 0; y < by; ++y) {
       for (int x = 0; x < bx; ++x) {
         global[std::size_t(x0 + x) + std::size_t(y0 + y) * nx_] =

@@ -3,10 +3,10 @@
 // Each rank owns a rectangular block of nodes; node (i, j) of the global lattice sits at the
 // cell centre ((i + 1/2) dx, (j + 1/2) dx). Periodic axes wrap through the communicator.
 
+#include <mpi.h>
+
 #include <array>
 #include <vector>
-
-#include <mpi.h>
 
 namespace lbdem::lbm {
 

@@ -171,8 +171,8 @@ void SolidField::build(const std::vector<Disk>& disks, double tolerance) {
   for (std::size_t i = 0; i < disks.size(); ++i) {
     const Disk& d = disks[i];
     const Disk& m = mapped_[i];
-    const bool moved = !sameSet || d.container != m.container || d.r != m.r || !(std::abs(d.x - m.x) <= tolerance) ||
-                       !(std::abs(d.y - m.y) <= tolerance);
+    const bool moved = !sameSet || d.container != m.container || d.r != m.r ||
+                       !(std::abs(d.x - m.x) <= tolerance) || !(std::abs(d.y - m.y) <= tolerance);
     if (!moved) continue;
     computeFootprint(int(i), d);
     mapped_[i] = d;
@@ -187,7 +187,8 @@ void SolidField::build(const std::vector<Disk>& disks, double tolerance) {
 }
 
 void SolidField::restore(const std::vector<Disk>& mapped, const std::vector<Disk>& disks) {
-  if (mapped.size() != disks.size()) throw std::invalid_argument("SolidField::restore: mapped and disks differ in number");
+  if (mapped.size() != disks.size())
+    throw std::invalid_argument("SolidField::restore: mapped and disks differ in number");
   footprints_.resize(disks.size());
   mapped_ = mapped;
   for (std::size_t i = 0; i < mapped.size(); ++i) computeFootprint(int(i), mapped[i]);

@@ -1,8 +1,8 @@
 #include "units.h"
 
-#include <cmath>
-
 #include <fmt/format.h>
+
+#include <cmath>
 
 #include "d2q9.h"
 

@@ -11,8 +11,8 @@
 namespace lbdem::lbm {
 
 struct UnitsInput {
-  double dx = 0.0;    // lattice spacing [m]
-  double rho = 0.0;   // fluid density [kg/m^3]
+  double dx = 0.0;            // lattice spacing [m]
+  double rho = 0.0;           // fluid density [kg/m^3]
   std::optional<double> nu;   // kinematic viscosity [m^2/s]
   std::optional<double> dt;   // time step [s]
   std::optional<double> tau;  // BGK relaxation time (symmetric relaxation time for TRT) [-]

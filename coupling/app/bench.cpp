@@ -1,5 +1,6 @@
 #include "bench.h"
 
+#include <fmt/format.h>
 #include <immintrin.h>
 #include <omp.h>
 #include <unistd.h>
@@ -12,16 +13,14 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
-#include <string>
-
-#include <fmt/format.h>
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "cache_lines.h"
 #include "case_config.h"
-#include "mpi_text.h"
 #include "decomposition.h"
 #include "fluid_solver.h"
+#include "mpi_text.h"
 #include "particle_file.h"
 #include "simulation.h"
 #include "solid_field.h"
@@ -95,33 +94,36 @@ Bandwidth measureBandwidth(MPI_Comm comm, int threads, std::size_t n) {
   for (int repeat = 0; repeat < 5; ++repeat) {
     copyTime = std::min(copyTime, timed(comm, [&] {
 #pragma omp parallel
-      {
+                          {
 #pragma omp for schedule(static) nowait
-        for (std::ptrdiff_t l = 0; l < lines; ++l) lbm::streamLine(a.data() + 8 * l, b.data() + 8 * l);
-        _mm_sfence();
-      }
-    }));
+                            for (std::ptrdiff_t l = 0; l < lines; ++l)
+                              lbm::streamLine(a.data() + 8 * l, b.data() + 8 * l);
+                            _mm_sfence();
+                          }
+                        }));
     triadTime = std::min(triadTime, timed(comm, [&] {
 #pragma omp parallel
-      {
-        const double s = 0.5;
+                           {
+                             const double s = 0.5;
 #pragma omp for schedule(static) nowait
-        for (std::ptrdiff_t l = 0; l < lines; ++l) {
-          alignas(64) double t[8];
+                             for (std::ptrdiff_t l = 0; l < lines; ++l) {
+                               alignas(64) double t[8];
 #pragma omp simd
-          for (int j = 0; j < 8; ++j) t[j] = b.data()[8 * l + j] + s * c.data()[8 * l + j];
-          lbm::streamLine(a.data() + 8 * l, t);
-        }
-        _mm_sfence();
-      }
-    }));
+                               for (int j = 0; j < 8; ++j)
+                                 t[j] = b.data()[8 * l + j] + s * c.data()[8 * l + j];
+                               lbm::streamLine(a.data() + 8 * l, t);
+                             }
+                             _mm_sfence();
+                           }
+                         }));
     updateTime = std::min(updateTime, timed(comm, [&] {
-      double* __restrict x = c.data();
+                            double* __restrict x = c.data();
 #pragma omp parallel for simd schedule(static)
-      for (std::ptrdiff_t k = 0; k < lines * 8; ++k) x[k] = 0.5 * x[k] + 1.0;
-    }));
+                            for (std::ptrdiff_t k = 0; k < lines * 8; ++k) x[k] = 0.5 * x[k] + 1.0;
+                          }));
   }
-  if (a.data()[n / 2] == 12345.678 || c.data()[n / 3] == 12345.678) std::fputs("", stdout);  // keep the stores
+  if (a.data()[n / 2] == 12345.678 || c.data()[n / 3] == 12345.678)
+    std::fputs("", stdout);  // keep the stores
   Bandwidth bw;
   bw.threads = threads;
   bw.copy = double(ranks) * 16.0 * double(lines * 8) / copyTime;
@@ -153,8 +155,8 @@ std::vector<lbm::Disk> columnDisks(const std::vector<Particle>& particles, int n
 
 // MLUPS of the fluid kernel on a periodic nx x ny lattice (BGK, tau 0.55 as in the column),
 // with the packed bed when `disks` is not empty.
-BenchRow measureKernel(MPI_Comm comm, int nx, int ny, int threads, const std::vector<lbm::Disk>& disks,
-                       double seconds) {
+BenchRow measureKernel(MPI_Comm comm, int nx, int ny, int threads,
+                       const std::vector<lbm::Disk>& disks, double seconds) {
   omp_set_num_threads(threads);
   resetPeakRss();
   const double rssBefore = currentRss();
@@ -210,8 +212,9 @@ BenchRow measureKernel(MPI_Comm comm, int nx, int ny, int threads, const std::ve
 BenchRow measureCoupled(MPI_Comm comm, const std::string& casePath, int threads, long steps) {
   omp_set_num_threads(threads);
   const CaseConfig config =
-      loadCase(casePath, {fmt::format("run.max_steps={}", steps), "run.end_time=1e9", "run.steady_tolerance=0",
-                          "output.vtk=false", "output.hdf5=false", fmt::format("parallel.threads={}", threads)});
+      loadCase(casePath, {fmt::format("run.max_steps={}", steps), "run.end_time=1e9",
+                          "run.steady_tolerance=0", "output.vtk=false", "output.hdf5=false",
+                          fmt::format("parallel.threads={}", threads)});
   std::string dir;
   if (isRoot(comm)) {
     dir = (fs::temp_directory_path() / fmt::format("lbdem-bench-{}", ::getpid())).string();
@@ -248,10 +251,12 @@ int runBench(const BenchOptions& o, MPI_Comm comm) {
   const bool root = isRoot(comm);
   int ranks = 1;
   MPI_Comm_size(comm, &ranks);
-  const std::string packingFile =
-      o.packingFile.empty() ? std::string(LBDEM_SOURCE_DIR) + "/cases/column_packing.csv" : o.packingFile;
-  const std::string coupledCase =
-      o.coupledCase.empty() ? std::string(LBDEM_SOURCE_DIR) + "/cases/pour_column.toml" : o.coupledCase;
+  const std::string packingFile = o.packingFile.empty()
+                                      ? std::string(LBDEM_SOURCE_DIR) + "/cases/column_packing.csv"
+                                      : o.packingFile;
+  const std::string coupledCase = o.coupledCase.empty()
+                                      ? std::string(LBDEM_SOURCE_DIR) + "/cases/pour_column.toml"
+                                      : o.coupledCase;
   const std::vector<Particle> packing = readParticleFile(packingFile);
   const double seconds = o.quick ? 0.05 : o.secondsPerMeasurement;
   auto say = [&](const std::string& text) {
@@ -263,12 +268,16 @@ int runBench(const BenchOptions& o, MPI_Comm comm) {
   // 256 MiB per array and rank (3 arrays): far beyond any cache.
   const std::size_t n = o.quick ? (std::size_t(1) << 22) : (std::size_t(1) << 25);
   std::vector<Bandwidth> bandwidth;
-  say(fmt::format("lbdem bench: {} rank(s); memory bandwidth ({} MiB arrays; the limit is the best of the three):\n", ranks,
-                  n * 8 >> 20));
+  say(
+      fmt::format("lbdem bench: {} rank(s); memory bandwidth ({} MiB arrays; the limit is the best "
+                  "of the three):\n",
+                  ranks, n * 8 >> 20));
   for (int t : o.threads) {
     bandwidth.push_back(measureBandwidth(comm, t, n));
-    say(fmt::format("  {} thread(s)/rank: copy {:.1f} GB/s, triad {:.1f} GB/s, in-place update {:.1f} GB/s\n", t,
-                    bandwidth.back().copy / 1e9, bandwidth.back().triad / 1e9, bandwidth.back().update / 1e9));
+    say(fmt::format(
+        "  {} thread(s)/rank: copy {:.1f} GB/s, triad {:.1f} GB/s, in-place update {:.1f} GB/s\n",
+        t, bandwidth.back().copy / 1e9, bandwidth.back().triad / 1e9,
+        bandwidth.back().update / 1e9));
   }
   auto limitBandwidth = [&](int threads) {
     for (const Bandwidth& b : bandwidth) {
@@ -282,21 +291,28 @@ int runBench(const BenchOptions& o, MPI_Comm comm) {
     const double limit = limitBandwidth(row.threads) / row.bytesPerUpdate / 1e6;
     row.fractionOfLimit = row.mlups / limit;
     std::string extra;
-    if (row.kind == BenchRow::Case::PackedBed) extra = fmt::format("  {:.0f} % of nodes covered", 100 * row.coveredFraction);
+    if (row.kind == BenchRow::Case::PackedBed)
+      extra = fmt::format("  {:.0f} % of nodes covered", 100 * row.coveredFraction);
     if (row.kind != BenchRow::Case::Coupled) {
-      extra += fmt::format("  peak RSS {:.0f} B/node (solver {:.0f})", row.peakRssBytesPerNode, row.solverBytesPerNode);
+      extra += fmt::format("  peak RSS {:.0f} B/node (solver {:.0f})", row.peakRssBytesPerNode,
+                           row.solverBytesPerNode);
     } else {
-      extra = fmt::format("  per step {:.3f} ms: LBM {:.3f}, mapping {:.3f}, DEM {:.3f} ms ({:.2f} x LBM)",
-                          1e3 * row.seconds, 1e3 * row.lbmSeconds, 1e3 * row.mapSeconds, 1e3 * row.demSeconds,
-                          row.seconds / row.lbmSeconds);
+      extra = fmt::format(
+          "  per step {:.3f} ms: LBM {:.3f}, mapping {:.3f}, DEM {:.3f} ms ({:.2f} x LBM)",
+          1e3 * row.seconds, 1e3 * row.lbmSeconds, 1e3 * row.mapSeconds, 1e3 * row.demSeconds,
+          row.seconds / row.lbmSeconds);
     }
-    say(fmt::format("  {:<10} {:>5} x {:<4} {} x {}  {:7.1f} MLUPS  {:5.1f} B/update  {:5.1f} % of {:.0f} MLUPS{}\n",
+    say(
+        fmt::format("  {:<10} {:>5} x {:<4} {} x {}  {:7.1f} MLUPS  {:5.1f} B/update  {:5.1f} % of "
+                    "{:.0f} MLUPS{}\n",
                     row.name, row.nx, row.ny, row.ranks, row.threads, row.mlups, row.bytesPerUpdate,
                     100 * row.fractionOfLimit, limit, extra));
     rows.push_back(row);
   };
 
-  auto wanted = [&](const char* name) { return std::find(o.cases.begin(), o.cases.end(), name) != o.cases.end(); };
+  auto wanted = [&](const char* name) {
+    return std::find(o.cases.begin(), o.cases.end(), name) != o.cases.end();
+  };
   say("case        lattice     ranks x threads\n");
   for (const auto& size : o.sizes) {
     if (wanted("fluid")) {
@@ -313,14 +329,18 @@ int runBench(const BenchOptions& o, MPI_Comm comm) {
 
   if (root && !o.jsonFile.empty()) {
     nlohmann::json j;
-    j["note"] = "lbdem bench: bandwidth in bytes/s (the largest of the non-temporal copy and triad and the in-place "
-                "update, all ranks); "
-                "fraction_of_limit = mlups * bytes_per_update / bandwidth at the row's threads";
+    j["note"] =
+        "lbdem bench: bandwidth in bytes/s (the largest of the non-temporal copy and triad and the "
+        "in-place "
+        "update, all ranks); "
+        "fraction_of_limit = mlups * bytes_per_update / bandwidth at the row's threads";
     j["ranks"] = ranks;
     j["bandwidth_bytes_per_s"] = 0.0;
     for (const Bandwidth& b : bandwidth) {
-      j["bandwidth_by_threads"].push_back({{"threads", b.threads}, {"copy_bytes_per_s", b.copy},
-                                           {"triad_bytes_per_s", b.triad}, {"update_bytes_per_s", b.update}});
+      j["bandwidth_by_threads"].push_back({{"threads", b.threads},
+                                           {"copy_bytes_per_s", b.copy},
+                                           {"triad_bytes_per_s", b.triad},
+                                           {"update_bytes_per_s", b.update}});
       j["bandwidth_bytes_per_s"] = std::max(j["bandwidth_bytes_per_s"].get<double>(), b.best());
     }
     for (const BenchRow& r : rows) {

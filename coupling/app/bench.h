@@ -20,13 +20,13 @@
 namespace lbdem::coupling {
 
 struct BenchOptions {
-  std::vector<int> threads{1, 2};        // OpenMP threads per rank, each measured
+  std::vector<int> threads{1, 2};  // OpenMP threads per rank, each measured
   std::vector<std::array<int, 2>> sizes{{600, 200}, {2400, 800}};
-  std::string packingFile;               // the packed bed (default: cases/column_packing.csv)
-  std::string coupledCase;               // the coupled step (default: cases/pour_column.toml)
-  double secondsPerMeasurement = 1.0;    // about this long per figure
-  bool quick = false;                    // small arrays and short runs (a smoke test)
-  std::string jsonFile;                  // also write the figures here
+  std::string packingFile;             // the packed bed (default: cases/column_packing.csv)
+  std::string coupledCase;             // the coupled step (default: cases/pour_column.toml)
+  double secondsPerMeasurement = 1.0;  // about this long per figure
+  bool quick = false;                  // small arrays and short runs (a smoke test)
+  std::string jsonFile;                // also write the figures here
   std::vector<std::string> cases{"fluid", "packed_bed", "coupled"};  // which to measure
 };
 
@@ -35,11 +35,11 @@ struct BenchRow {
   std::string name;  // the case's name in tables and JSON: "fluid", "packed_bed", "coupled"
   int nx = 0, ny = 0, ranks = 1, threads = 1;
   double mlups = 0, bytesPerUpdate = 0, fractionOfLimit = 0;
-  double seconds = 0;       // per lattice step
-  double lbmSeconds = 0;    // coupled: the LBM share of a step
-  double mapSeconds = 0;    // coupled: the mapping's share
-  double demSeconds = 0;    // coupled: LIGGGHTS' share
-  double coveredFraction = 0;  // packed bed: fraction of nodes in the solid pass
+  double seconds = 0;              // per lattice step
+  double lbmSeconds = 0;           // coupled: the LBM share of a step
+  double mapSeconds = 0;           // coupled: the mapping's share
+  double demSeconds = 0;           // coupled: LIGGGHTS' share
+  double coveredFraction = 0;      // packed bed: fraction of nodes in the solid pass
   double peakRssBytesPerNode = 0;  // the process' peak resident set / nodes
   double solverBytesPerNode = 0;   // what the solver's allocations added to it / nodes
 };

@@ -3,11 +3,16 @@
 //   lbdem check CASE.toml [--set ...] [--print]
 //   lbdem sweep SWEEP.toml [--out DIR] [--overwrite] [--jobs N]
 //   lbdem bench [--json FILE] [--threads 1,2] [--quick]
-//   lbdem image-packing IMAGE --pixel-size M [--out FILE] [--threshold L] [--solid-dark] [--method M]
+//   lbdem image-packing IMAGE --pixel-size M [--out FILE] [--threshold L] [--solid-dark] [--method
+//   M]
 // Exit status: 0 success, 2 invalid input (the message names file, key and reason),
 // 1 failure during the run (divergence: the last good state is written), 130 / 143 after
 // SIGINT / SIGTERM (the run stopped after its current step and wrote a checkpoint).
 
+#include <fmt/format.h>
+#include <mpi.h>
+
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -15,10 +20,6 @@
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <CLI/CLI.hpp>
-#include <fmt/format.h>
-#include <mpi.h>
 
 #include "bench.h"
 #include "case_config.h"
@@ -59,14 +60,16 @@ int runMain(int argc, char** argv) {
   run->add_flag("--quiet", quiet, "no progress lines");
   std::string restartDir;
   run->add_option("--restart", restartDir,
-                  "continue from the newest complete checkpoint in this run folder (or this checkpoint_<step> folder)");
+                  "continue from the newest complete checkpoint in this run folder (or this "
+                  "checkpoint_<step> folder)");
 
   CLI::App* check = app.add_subcommand("check", "validate a case and print its derived units");
   check->add_option("case", casePath, "case file (TOML)")->required();
   check->add_option("--set", overrides, "override a case key: section.key=value")->take_all();
   check->add_flag("--print", print, "print the whole resolved case, defaults included, as TOML");
 
-  CLI::App* image = app.add_subcommand("image-packing", "identify the disks of an image of a section and write a particle file");
+  CLI::App* image = app.add_subcommand(
+      "image-packing", "identify the disks of an image of a section and write a particle file");
   std::string imagePath, particleOut;
   double pixelSize = 0.0;
   std::optional<double> threshold;
@@ -77,23 +80,30 @@ int runMain(int argc, char** argv) {
   image->add_option("--out", particleOut, "particle file to write (default: IMAGE with .csv)");
   image->add_option("--threshold", threshold, "grey level in [0, 1] (default: Otsu)");
   image->add_flag("--solid-dark", solidDark, "the particles are the dark phase");
-  image->add_option("--method", method, "distance or hough")->check(CLI::IsMember({"distance", "hough"}));
+  image->add_option("--method", method, "distance or hough")
+      ->check(CLI::IsMember({"distance", "hough"}));
   app.add_subcommand("sweep", "run a sweep file's cases (see lbdem sweep --help)");
 
-  CLI::App* bench = app.add_subcommand("bench", "measure memory bandwidth and MLUPS against its limit");
+  CLI::App* bench =
+      app.add_subcommand("bench", "measure memory bandwidth and MLUPS against its limit");
   BenchOptions benchOptions;
   bench->add_option("--json", benchOptions.jsonFile, "also write the figures as JSON");
-  bench->add_option("--threads", benchOptions.threads, "OpenMP threads per rank to measure (default 1 2)")
+  bench
+      ->add_option("--threads", benchOptions.threads,
+                   "OpenMP threads per rank to measure (default 1 2)")
       ->delimiter(',')
       ->check(CLI::PositiveNumber);
-  bench->add_option("--seconds", benchOptions.secondsPerMeasurement, "seconds per kernel figure (default 1)")
+  bench
+      ->add_option("--seconds", benchOptions.secondsPerMeasurement,
+                   "seconds per kernel figure (default 1)")
       ->check(CLI::PositiveNumber);
   bench->add_option("--packing", benchOptions.packingFile, "particle file of the packed bed");
   bench->add_option("--coupled-case", benchOptions.coupledCase, "case of the coupled step");
   bench->add_option("--cases", benchOptions.cases, "fluid, packed_bed, coupled (default all)")
       ->delimiter(',')
       ->check(CLI::IsMember({"fluid", "packed_bed", "coupled"}));
-  bench->add_flag("--quick", benchOptions.quick, "small arrays and short runs (checks that it works)");
+  bench->add_flag("--quick", benchOptions.quick,
+                  "small arrays and short runs (checks that it works)");
 
   try {
     app.parse(argc, argv);
@@ -111,11 +121,13 @@ int runMain(int argc, char** argv) {
       o.solidIsDark = solidDark;
       o.method = *parseChoice<ImageMethod>(method);
       const ImagePacking packing = packingFromImage(o);
-      if (particleOut.empty()) particleOut = std::filesystem::path(imagePath).replace_extension(".csv").string();
+      if (particleOut.empty())
+        particleOut = std::filesystem::path(imagePath).replace_extension(".csv").string();
       if (rank() == 0) {
         writeParticleFile(particleOut, packing.particles);
-        fmt::print("{}: {} disks (threshold {:.4f}, solid fraction {:.4f}) written to {}\n", imagePath,
-                   packing.particles.size(), packing.threshold, packing.solidFraction, particleOut);
+        fmt::print("{}: {} disks (threshold {:.4f}, solid fraction {:.4f}) written to {}\n",
+                   imagePath, packing.particles.size(), packing.threshold, packing.solidFraction,
+                   particleOut);
       }
       return 0;
     }
@@ -127,14 +139,17 @@ int runMain(int argc, char** argv) {
     }
     if (check->parsed()) {
       if (rank() == 0) {
-        if (print) fmt::print("{}", toToml(config));
-        else fmt::print("{}: valid\n{}\n", casePath, simulation.describe());
+        if (print)
+          fmt::print("{}", toToml(config));
+        else
+          fmt::print("{}: valid\n{}\n", casePath, simulation.describe());
       }
       return 0;
     }
     RunOptions options;
     options.restart = restartDir;
-    std::filesystem::path defaultOut = std::filesystem::path("runs") / std::filesystem::path(casePath).stem();
+    std::filesystem::path defaultOut =
+        std::filesystem::path("runs") / std::filesystem::path(casePath).stem();
     if (!restartDir.empty()) {  // the run folder being continued
       const std::filesystem::path r(restartDir);
       defaultOut = std::filesystem::exists(r / "state.json") ? r.parent_path() : r;
@@ -159,7 +174,8 @@ int runMain(int argc, char** argv) {
 // A sweep runs its cases as separate lbdem processes and needs no MPI itself.
 int sweepMain(int argc, char** argv) {
   using namespace lbdem::coupling;
-  CLI::App app{"lbdem sweep: run the cases of a sweep file, each in its own folder, and tabulate them"};
+  CLI::App app{
+      "lbdem sweep: run the cases of a sweep file, each in its own folder, and tabulate them"};
   std::string file, outDir;
   bool overwrite = false;
   int jobs = 1;
@@ -175,7 +191,8 @@ int sweepMain(int argc, char** argv) {
   }
   try {
     const Sweep sweep = loadSweep(file);
-    if (outDir.empty()) outDir = (std::filesystem::path("runs") / std::filesystem::path(file).stem()).string();
+    if (outDir.empty())
+      outDir = (std::filesystem::path("runs") / std::filesystem::path(file).stem()).string();
     const std::string self = std::filesystem::canonical("/proc/self/exe").string();
     return runSweep(sweep, self, outDir, overwrite, jobs) == 0 ? 0 : 1;
   } catch (const InputError& e) {

@@ -1,19 +1,18 @@
 #include "sweep.h"
 
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <spawn.h>
 #include <sys/wait.h>
+#include <toml++/toml.h>
 
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <thread>
-
-#include <fmt/format.h>
 #include <nlohmann/json.hpp>
-#include <toml++/toml.h>
+#include <thread>
 
 #include "case_config.h"
 
@@ -31,11 +30,13 @@ Sweep loadSweep(const std::string& path) {
     root = toml::parse_file(path);
   } catch (const toml::parse_error& e) {
     const auto& where = e.source().begin;
-    throw InputError(path, "", fmt::format("line {}, column {}: {}", where.line, where.column, e.description()));
+    throw InputError(
+        path, "", fmt::format("line {}, column {}: {}", where.line, where.column, e.description()));
   }
   for (auto&& [k, v] : root) {
     const std::string key(k.str());
-    if (key != "base" && key != "case") throw InputError(path, key, "unknown key (a sweep has base and [[case]] tables)");
+    if (key != "base" && key != "case")
+      throw InputError(path, key, "unknown key (a sweep has base and [[case]] tables)");
   }
   const auto base = root["base"].value<std::string>();
   if (!base) throw InputError(path, "base", "the base case file is required");
@@ -52,20 +53,24 @@ Sweep loadSweep(const std::string& path) {
     SweepCase c;
     const auto name = (*t)["name"].value<std::string>();
     if (!name || name->empty() || name->find_first_of("/\\ ") != std::string::npos) {
-      throw InputError(path, where + ".name", "every case needs a name usable as a folder name (no spaces or slashes)");
+      throw InputError(path, where + ".name",
+                       "every case needs a name usable as a folder name (no spaces or slashes)");
     }
     c.name = *name;
-    if (seen[c.name]++) throw InputError(path, where + ".name", fmt::format("\"{}\" is used twice", c.name));
+    if (seen[c.name]++)
+      throw InputError(path, where + ".name", fmt::format("\"{}\" is used twice", c.name));
     if (const toml::array* set = (*t)["set"].as_array()) {
       for (const auto& o : *set) {
         const auto text = o.value<std::string>();
-        if (!text) throw InputError(path, where + ".set", "expected strings \"section.key = value\"");
+        if (!text)
+          throw InputError(path, where + ".set", "expected strings \"section.key = value\"");
         c.overrides.push_back(*text);
       }
     }
     for (auto&& [k, v] : *t) {
       const std::string key(k.str());
-      if (key != "name" && key != "set") throw InputError(path, where + "." + key, "unknown key (name, set)");
+      if (key != "name" && key != "set")
+        throw InputError(path, where + "." + key, "unknown key (name, set)");
     }
     // Validate now, so that a typo stops the sweep before anything runs.
     loadCase(s.base, c.overrides);
@@ -99,11 +104,13 @@ std::string number(const nlohmann::json& j, const char* key) {
 
 }  // namespace
 
-int runSweep(const Sweep& sweep, const std::string& self, const std::string& outDir, bool overwrite, int jobs) {
+int runSweep(const Sweep& sweep, const std::string& self, const std::string& outDir, bool overwrite,
+             int jobs) {
   // The cases share the cores: each child runs cores / jobs OpenMP threads unless told otherwise.
   if (!std::getenv("OMP_NUM_THREADS")) {
     const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-    setenv("OMP_NUM_THREADS", std::to_string(std::max(1u, cores / unsigned(std::max(1, jobs)))).c_str(), 1);
+    setenv("OMP_NUM_THREADS",
+           std::to_string(std::max(1u, cores / unsigned(std::max(1, jobs)))).c_str(), 1);
   }
   fs::create_directories(outDir);
   std::map<pid_t, std::size_t> running;
@@ -142,7 +149,8 @@ int runSweep(const Sweep& sweep, const std::string& self, const std::string& out
   const fs::path table = fs::path(outDir) / "sweep.csv";
   std::ofstream out(table.string() + ".tmp");
   out << "# lbdem sweep " << sweep.file << "; SI units, 2D per unit depth\n";
-  out << "case,status,rate_ml_per_s,target_porosity,porosity_contact,porosity_hydraulic,steps,converged,"
+  out << "case,status,rate_ml_per_s,target_porosity,porosity_contact,porosity_hydraulic,steps,"
+         "converged,"
          "max_speed_m_per_s,mean_speed_m_per_s,outlet_flux_m2_per_s,wall_time_s\n";
   int failed = 0;
   for (std::size_t k = 0; k < sweep.cases.size(); ++k) {
@@ -162,9 +170,8 @@ int runSweep(const Sweep& sweep, const std::string& self, const std::string& out
         << number(packing, "target_porosity") << ',' << number(packing, "porosity_contact") << ','
         << number(packing, "porosity_hydraulic") << ',' << number(s, "steps") << ','
         << (s.contains("converged") ? (s["converged"].get<bool>() ? "true" : "false") : "") << ','
-        << number(s, "max_speed_m_per_s") << ','
-        << number(s, "mean_speed_m_per_s") << ',' << number(irrigation, "outlet_flux_m2_per_s") << ','
-        << number(s, "wall_time_s") << '\n';
+        << number(s, "max_speed_m_per_s") << ',' << number(s, "mean_speed_m_per_s") << ','
+        << number(irrigation, "outlet_flux_m2_per_s") << ',' << number(s, "wall_time_s") << '\n';
   }
   out.close();
   fs::rename(table.string() + ".tmp", table);

@@ -29,6 +29,7 @@ Sweep loadSweep(const std::string& path);
 
 // Runs every case (at most `jobs` at once) with the lbdem executable at `self`, into
 // outDir/<name>, then writes outDir/sweep.csv. Returns the number of cases that failed.
-int runSweep(const Sweep& sweep, const std::string& self, const std::string& outDir, bool overwrite, int jobs);
+int runSweep(const Sweep& sweep, const std::string& self, const std::string& outDir, bool overwrite,
+             int jobs);
 
 }  // namespace lbdem::coupling

@@ -1,9 +1,9 @@
 #include "bed_builder.h"
 
+#include <fmt/format.h>
+
 #include <chrono>
 #include <cmath>
-
-#include <fmt/format.h>
 
 #include "engine_factory.h"
 #include "image_packing.h"
@@ -56,8 +56,8 @@ void checkBed(const CaseConfig& config, const std::vector<Particle>& bed, const 
                                    "domain.dx",
                                    2.0 * rh * q.radius, rh, q.radius, dx));
     }
-    const double lu = config.units.velocityToLattice(std::hypot(q.vx, q.vy) +
-                                                     std::abs(q.omega) * q.radius);
+    const double lu =
+        config.units.velocityToLattice(std::hypot(q.vx, q.vy) + std::abs(q.omega) * q.radius);
     if (lu > 0.3) {
       throw InputError(source, where,
                        fmt::format("its surface speed is {:.3g} in lattice units, above 0.3", lu));
@@ -128,13 +128,13 @@ std::vector<Particle> makePacking(const CaseConfig& config, MPI_Comm comm,
   report.porosityHydraulic = bedPorosity(bed, rh, w, h);
   if (isRoot(comm)) {
     writeParticleFile((outDir / "packing.csv").string(), bed);
-    fmt::print("packing: {} disks, porosity {:.4f} of the contact radii, {:.4f} seen by the fluid "
-               "(R_h = {}){}\n",
-               bed.size(), report.porosityContact, report.porosityHydraulic, rh,
-               pk.targetPorosity
-                   ? fmt::format(", target {:.4f} ({}), radii scaled by {:.4f}",
-                                 *pk.targetPorosity, choiceName(pk.porosityOf), report.scale)
-                   : std::string());
+    fmt::print(
+        "packing: {} disks, porosity {:.4f} of the contact radii, {:.4f} seen by the fluid "
+        "(R_h = {}){}\n",
+        bed.size(), report.porosityContact, report.porosityHydraulic, rh,
+        pk.targetPorosity ? fmt::format(", target {:.4f} ({}), radii scaled by {:.4f}",
+                                        *pk.targetPorosity, choiceName(pk.porosityOf), report.scale)
+                          : std::string());
   }
   // A settled bed presses into the walls by its contact deformation (a few % of a radius).
   checkBed(config, bed, (outDir / "packing.csv").string(), 0.05);

@@ -3,12 +3,12 @@
 // read from a particle file, or made from [packing] (poured and settled by LIGGGHTS, a
 // particle file, or an image of the section) and brought to a target porosity.
 
+#include <mpi.h>
+
 #include <cstddef>
 #include <filesystem>
 #include <string>
 #include <vector>
-
-#include <mpi.h>
 
 #include "case_config.h"
 #include "dem_engine.h"

@@ -7,7 +7,8 @@
 
 namespace lbdem::coupling {
 
-double bedPorosity(const std::vector<Particle>& bed, double radiusFactor, double width, double height) {
+double bedPorosity(const std::vector<Particle>& bed, double radiusFactor, double width,
+                   double height) {
   if (bed.empty()) return 1.0;
   double top = 0.0;
   for (const Particle& p : bed) top = std::max(top, p.y + p.radius);
@@ -19,6 +20,8 @@ double bedPorosity(const std::vector<Particle>& bed, double radiusFactor, double
   return 1.0 - solid / (width * top);
 }
 
-double porosityScale(double porosity, double target) { return std::sqrt((1.0 - target) / (1.0 - porosity)); }
+double porosityScale(double porosity, double target) {
+  return std::sqrt((1.0 - target) / (1.0 - porosity));
+}
 
 }  // namespace lbdem::coupling

@@ -1,5 +1,7 @@
 #include "particle_file.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -8,8 +10,6 @@
 #include <fstream>
 #include <set>
 #include <sstream>
-
-#include <fmt/format.h>
 
 #include "case_config.h"
 
@@ -39,7 +39,8 @@ std::vector<Particle> readParticleFile(const std::string& path) {
     throw InputError(path, "", "cannot open the particle file: it is a directory");
   }
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "", "cannot open the particle file (does it exist and is it readable?)");
+  if (!in)
+    throw InputError(path, "", "cannot open the particle file (does it exist and is it readable?)");
   std::stringstream buffer;
   buffer << in.rdbuf();
   return parseParticleFile(buffer.str(), path);
@@ -66,9 +67,12 @@ std::vector<Particle> parseParticleFile(const std::string& text, const std::stri
       for (const auto& name : required) {
         auto it = std::find(cells.begin(), cells.end(), name);
         if (it == cells.end()) {
-          throw InputError(path, where, fmt::format(
-              "the header must name the columns id, x, y, r (and optionally vx, vy, omega); "
-              "\"{}\" is missing from \"{}\"", name, t));
+          throw InputError(
+              path, where,
+              fmt::format(
+                  "the header must name the columns id, x, y, r (and optionally vx, vy, omega); "
+                  "\"{}\" is missing from \"{}\"",
+                  name, t));
         }
         column.push_back(int(it - cells.begin()));
       }
@@ -83,13 +87,17 @@ std::vector<Particle> parseParticleFile(const std::string& text, const std::stri
         }
         if (std::find(required.begin(), required.end(), c) == required.end() &&
             std::find(optional.begin(), optional.end(), c) == optional.end()) {
-          throw InputError(path, where, fmt::format("unknown column \"{}\" (allowed: id, x, y, r, vx, vy, omega)", c));
+          throw InputError(
+              path, where,
+              fmt::format("unknown column \"{}\" (allowed: id, x, y, r, vx, vy, omega)", c));
         }
       }
       continue;
     }
     if (cells.size() != columns) {
-      throw InputError(path, where, fmt::format("{} values, but the header has {} columns", cells.size(), columns));
+      throw InputError(
+          path, where,
+          fmt::format("{} values, but the header has {} columns", cells.size(), columns));
     }
     double v[7] = {0, 0, 0, 0, 0, 0, 0};
     static const char* names[7] = {"id", "x", "y", "r", "vx", "vy", "omega"};
@@ -100,7 +108,8 @@ std::vector<Particle> parseParticleFile(const std::string& text, const std::stri
       errno = 0;
       v[k] = std::strtod(cell.c_str(), &end);
       if (cell.empty() || *end != '\0' || errno == ERANGE || !std::isfinite(v[k])) {
-        throw InputError(path, where, fmt::format("{} = \"{}\" is not a finite number", names[k], cell));
+        throw InputError(path, where,
+                         fmt::format("{} = \"{}\" is not a finite number", names[k], cell));
       }
     }
     if (v[0] != std::floor(v[0]) || std::abs(v[0]) > 9e15) {
@@ -109,7 +118,8 @@ std::vector<Particle> parseParticleFile(const std::string& text, const std::stri
     if (!(v[3] > 0.0)) throw InputError(path, where, fmt::format("r = {} must be positive", v[3]));
     Particle p;
     p.id = long(v[0]);
-    if (!ids.insert(p.id).second) throw InputError(path, where, fmt::format("id {} appears twice", p.id));
+    if (!ids.insert(p.id).second)
+      throw InputError(path, where, fmt::format("id {} appears twice", p.id));
     p.x = v[1];
     p.y = v[2];
     p.radius = v[3];

@@ -47,12 +47,12 @@ struct CaseConfig {
   } domain;
 
   struct Fluid {
-    double rho = 1000.0;                  // [kg/m^3]
-    std::optional<double> nu;             // [m^2/s]
-    std::optional<double> dt;             // [s]
-    std::optional<double> tau;            // [-]
+    double rho = 1000.0;        // [kg/m^3]
+    std::optional<double> nu;   // [m^2/s]
+    std::optional<double> dt;   // [s]
+    std::optional<double> tau;  // [-]
     lbm::CollisionModel collision = lbm::CollisionModel::Bgk;
-    double magic = 3.0 / 16.0;            // TRT magic parameter
+    double magic = 3.0 / 16.0;                         // TRT magic parameter
     std::array<double, 2> bodyAcceleration{0.0, 0.0};  // body force per unit mass [m/s^2]
     std::array<double, 2> initialVelocity{0.0, 0.0};   // [m/s]
   } fluid;
@@ -60,9 +60,10 @@ struct CaseConfig {
   std::array<SideConfig, 4> sides;  // left, right, bottom, top
 
   struct Particles {
-    std::string file;                  // particle file (CSV); relative to the case file's folder
+    std::string file;  // particle file (CSV); relative to the case file's folder
     ParticleMotion motion = ParticleMotion::Fixed;  // or moving with their velocities
-    double hydraulicRadiusRatio = 0.8; // R_h: the fluid sees a disk of R_h times the contact radius
+    double hydraulicRadiusRatio =
+        0.8;  // R_h: the fluid sees a disk of R_h times the contact radius
     // Noble-Torczynski, or the superposition operator of Holdych et al. (2004)
     lbm::SolidOperator solidOperator = lbm::SolidOperator::NobleTorczynski;
     // B of paper eq. 11 ("tau"), or B = eps ("fraction")
@@ -77,40 +78,40 @@ struct CaseConfig {
   // written to the run folder as packing.csv and used as the run's particle file.
   struct Packing {
     PackingSource source = PackingSource::None;
-    std::string deck;                   // liggghts: the pour deck (relative to the case file)
+    std::string deck;  // liggghts: the pour deck (relative to the case file)
     std::vector<std::pair<std::string, double>> variables;  // liggghts: its deck variables
-    std::string file;                   // file: a particle file
-    std::string image;                  // image: PNG, TIFF or PGM of the section
-    double pixelSize = 0.0;             // image: [m] per pixel
-    std::optional<double> threshold;    // image: grey level in [0, 1]; none: Otsu
-    bool solidIsDark = false;           // image: the particles are the dark phase
-    ImageMethod method = ImageMethod::Distance;  // image: how the disks are found
-    std::optional<double> targetPorosity;  // bring the bed to this porosity (0-1)
+    std::string file;                                       // file: a particle file
+    std::string image;                            // image: PNG, TIFF or PGM of the section
+    double pixelSize = 0.0;                       // image: [m] per pixel
+    std::optional<double> threshold;              // image: grey level in [0, 1]; none: Otsu
+    bool solidIsDark = false;                     // image: the particles are the dark phase
+    ImageMethod method = ImageMethod::Distance;   // image: how the disks are found
+    std::optional<double> targetPorosity;         // bring the bed to this porosity (0-1)
     PorosityOf porosityOf = PorosityOf::Contact;  // of the contact radii, or of R_h r
-    double relaxTime = 0.2;             // [s] of DEM after radii grew, to remove overlaps
+    double relaxTime = 0.2;                       // [s] of DEM after radii grew, to remove overlaps
   } packing;
 
   // The DEM side: LIGGGHTS runs this deck (liggghts_inputs/), driven by lbdem. Absent deck:
   // no DEM (the particles of [particles] stay fixed or move as prescribed).
   struct Dem {
-    std::string deck;                        // relative to the case file's folder
-    double dt = 2.5e-5;                      // DEM time step [s] (Table 1); dt_LBM / dt whole
-    double density = 2500.0;                 // particle density [kg/m^3] (Table 1)
-    double young = 5e6;                      // Young's modulus [Pa]
-    double poisson = 0.45;                   // Poisson's ratio
-    double restitution = 0.3;                // coefficient of restitution
-    double friction = 0.3;                   // friction coefficient (Table 1)
+    std::string deck;                           // relative to the case file's folder
+    double dt = 2.5e-5;                         // DEM time step [s] (Table 1); dt_LBM / dt whole
+    double density = 2500.0;                    // particle density [kg/m^3] (Table 1)
+    double young = 5e6;                         // Young's modulus [Pa]
+    double poisson = 0.45;                      // Poisson's ratio
+    double restitution = 0.3;                   // coefficient of restitution
+    double friction = 0.3;                      // friction coefficient (Table 1)
     std::array<double, 2> gravity{0.0, -9.81};  // acting on the particles [m/s^2]
     std::vector<std::pair<std::string, double>> variables;  // further deck variables
     int subSteps = 1;  // derived: dt_LBM / dt, DEM steps per lattice step (1 without a deck)
   } dem;
 
   struct Run {
-    std::optional<double> endTime;       // [s]
-    long maxSteps = 1000000;             // hard cap on time steps
-    double steadyTolerance = 1e-6;       // relative change of u over a window; 0 disables
-    std::optional<double> steadyWindow;  // [s]; default 200 time steps
-    double progressInterval = 2.0;       // wall-clock seconds between progress lines
+    std::optional<double> endTime;             // [s]
+    long maxSteps = 1000000;                   // hard cap on time steps
+    double steadyTolerance = 1e-6;             // relative change of u over a window; 0 disables
+    std::optional<double> steadyWindow;        // [s]; default 200 time steps
+    double progressInterval = 2.0;             // wall-clock seconds between progress lines
     std::optional<double> checkpointInterval;  // [s] simulated; none: a checkpoint at the end only
   } run;
 
@@ -118,15 +119,15 @@ struct CaseConfig {
   // column of circular cross-section, mapped to the 2D section's inflow. Absent rate: the
   // boundary sides are as given.
   struct Irrigation {
-    std::optional<double> rate;          // Q [mL/s]
-    double columnDiameter = 0.06;        // [m] (the paper's column: 60 mm)
+    std::optional<double> rate;    // Q [mL/s]
+    double columnDiameter = 0.06;  // [m] (the paper's column: 60 mm)
     // superficial: U = Q / (pi D^2 / 4); slab: U = Q / (width * domain.depth)
     IrrigationMapping mapping = IrrigationMapping::Superficial;
     // pressure: a pressure inlet adjusted until the outlet flux is U * width; velocity: a
     // uniform velocity inlet
     IrrigationInlet inlet = IrrigationInlet::Pressure;
-    lbm::Side side = lbm::Side::Top;     // the inlet side; the opposite side is the outlet (p = 0)
-    double tolerance = 1e-3;             // relative flux error the pressure inlet settles to
+    lbm::Side side = lbm::Side::Top;  // the inlet side; the opposite side is the outlet (p = 0)
+    double tolerance = 1e-3;          // relative flux error the pressure inlet settles to
     std::optional<double> controlInterval;  // [s] between pressure updates (default: 4 sound
                                             // crossings of the domain along the flow)
     double velocity = 0.0;  // derived: the superficial velocity U [m/s] (0 without a rate)

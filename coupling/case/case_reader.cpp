@@ -1,4 +1,5 @@
-#include "case_config.h"
+#include <fmt/format.h>
+#include <toml++/toml.h>
 
 #include <algorithm>
 #include <cctype>
@@ -9,11 +10,8 @@
 #include <set>
 #include <sstream>
 
-#include <fmt/format.h>
-#include <toml++/toml.h>
-
+#include "case_config.h"
 #include "table_reader.h"
-
 
 namespace lbdem::coupling {
 
@@ -35,9 +33,11 @@ void applyOverride(toml::table& root, const std::string& text, const std::string
   }
   std::string path = text.substr(0, eq);
   const std::string value = text.substr(eq + 1);
-  path.erase(std::remove_if(path.begin(), path.end(), [](unsigned char ch) { return std::isspace(ch) != 0; }),
+  path.erase(std::remove_if(path.begin(), path.end(),
+                            [](unsigned char ch) { return std::isspace(ch) != 0; }),
              path.end());
-  if (path.empty()) throw InputError(file, text, "--set expects section.key=value; the key is empty");
+  if (path.empty())
+    throw InputError(file, text, "--set expects section.key=value; the key is empty");
   std::vector<std::string> parts;
   std::stringstream ss(path);
   for (std::string p; std::getline(ss, p, '.');) {
@@ -153,8 +153,8 @@ CaseConfig readCase(const toml::table& root, const std::string& file) {
     c.particles.hydraulicRadiusRatio =
         t.number("hydraulic_radius_ratio", c.particles.hydraulicRadiusRatio);
     if (!(c.particles.hydraulicRadiusRatio > 0.0 && c.particles.hydraulicRadiusRatio <= 1.0)) {
-      t.fail("hydraulic_radius_ratio", fmt::format("{} must be in (0, 1] (Table 1: 0.8)",
-                                                   c.particles.hydraulicRadiusRatio));
+      t.fail("hydraulic_radius_ratio",
+             fmt::format("{} must be in (0, 1] (Table 1: 0.8)", c.particles.hydraulicRadiusRatio));
     }
     c.particles.solidOperator =
         t.choice<lbm::SolidOperator>("solid_operator").value_or(c.particles.solidOperator);
@@ -217,7 +217,8 @@ CaseConfig readCase(const toml::table& root, const std::string& file) {
     c.run.endTime = t.number("end_time");
     if (c.run.endTime) positive(t, "end_time", *c.run.endTime, " (seconds)");
     c.run.maxSteps = t.integer("max_steps").value_or(c.run.maxSteps);
-    if (c.run.maxSteps <= 0) t.fail("max_steps", fmt::format("{} must be positive", c.run.maxSteps));
+    if (c.run.maxSteps <= 0)
+      t.fail("max_steps", fmt::format("{} must be positive", c.run.maxSteps));
     c.run.steadyTolerance = t.number("steady_tolerance", c.run.steadyTolerance);
     if (!(c.run.steadyTolerance >= 0.0)) {
       t.fail("steady_tolerance", fmt::format("{} must be >= 0 (0 disables the steady-state stop)",
@@ -300,11 +301,13 @@ CaseConfig parseCase(const std::string& text, const std::string& name,
     std::string line;
     std::istringstream lines(text);
     for (std::size_t n = 0; n < where.line && std::getline(lines, line);) ++n;
-    line.erase(std::remove_if(line.begin(), line.end(), [](unsigned char ch) { return ch < 0x20 || ch == 0x7f; }),
+    line.erase(std::remove_if(line.begin(), line.end(),
+                              [](unsigned char ch) { return ch < 0x20 || ch == 0x7f; }),
                line.end());
     if (line.size() > 80) line = line.substr(0, 77) + "...";
-    throw InputError(name, "", fmt::format("line {}, column {}: {} (the line reads \"{}\")", where.line, where.column,
-                                           e.description(), line));
+    throw InputError(name, "",
+                     fmt::format("line {}, column {}: {} (the line reads \"{}\")", where.line,
+                                 where.column, e.description(), line));
   }
   for (const auto& o : overrides) applyOverride(root, o, name);
   CaseConfig c = readCase(root, name);
@@ -314,9 +317,11 @@ CaseConfig parseCase(const std::string& text, const std::string& name,
 
 CaseConfig loadCase(const std::string& path, const std::vector<std::string>& overrides) {
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw InputError(path, "", "cannot open the case file: it is a directory");
+  if (std::filesystem::is_directory(path, ec))
+    throw InputError(path, "", "cannot open the case file: it is a directory");
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "", "cannot open the case file (does it exist and is it readable?)");
+  if (!in)
+    throw InputError(path, "", "cannot open the case file (does it exist and is it readable?)");
   std::stringstream buffer;
   buffer << in.rdbuf();
   return parseCase(buffer.str(), path, overrides);

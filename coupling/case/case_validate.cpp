@@ -1,10 +1,10 @@
 // validate(): every check of a case that involves more than one key, and the values derived
 // from several keys (node counts, units, the irrigation's inflow, DEM sub-steps). Each refusal
 // names the key a user can change.
+#include <fmt/format.h>
+
 #include <cmath>
 #include <filesystem>
-
-#include <fmt/format.h>
 
 #include "case_config.h"
 
@@ -39,12 +39,13 @@ void validateDomain(CaseConfig& c) {
   c.domain.nx = nodesAlong(c, "width", c.domain.width);
   c.domain.ny = nodesAlong(c, "height", c.domain.height);
   if (double(c.domain.nx) * c.domain.ny > 2e9) {
-    throw InputError(c.sourceFile, "domain.width",
-                     fmt::format("{} x {} nodes: the lattice exceeds 2e9 nodes", c.domain.nx,
-                                 c.domain.ny));
+    throw InputError(
+        c.sourceFile, "domain.width",
+        fmt::format("{} x {} nodes: the lattice exceeds 2e9 nodes", c.domain.nx, c.domain.ny));
   }
   try {
-    c.units = lbm::Units::fromInput({c.domain.dx, c.fluid.rho, c.fluid.nu, c.fluid.dt, c.fluid.tau});
+    c.units =
+        lbm::Units::fromInput({c.domain.dx, c.fluid.rho, c.fluid.nu, c.fluid.dt, c.fluid.tau});
   } catch (const lbm::UnitsError& e) {
     throw InputError(c.sourceFile, "", e.what());
   }
@@ -85,28 +86,31 @@ void validateBed(CaseConfig& c) {
     throw InputError(file, "packing.file", "a file packing needs the particle file");
   }
   if (pk.source == PackingSource::Image) {
-    if (pk.image.empty()) throw InputError(file, "packing.image", "an image packing needs the image");
+    if (pk.image.empty())
+      throw InputError(file, "packing.image", "an image packing needs the image");
     // Whether it reads as an image is seen when the disks are identified (bed_builder.h).
     std::error_code ec;
     const auto status = std::filesystem::status(pk.image, ec);
     if (!std::filesystem::exists(status)) {
-      throw InputError(file, "packing.image",
-                       fmt::format("{}: no such file (the image of the section: PNG, TIFF or PGM)",
-                                   pk.image));
+      throw InputError(
+          file, "packing.image",
+          fmt::format("{}: no such file (the image of the section: PNG, TIFF or PGM)", pk.image));
     }
     if (std::filesystem::is_directory(status)) {
       throw InputError(file, "packing.image",
                        fmt::format("{}: a directory, not an image", pk.image));
     }
     if (!(pk.pixelSize > 0.0)) {
-      throw InputError(file, "packing.pixel_size",
-                       pk.pixelSize == 0.0
-                           ? std::string("an image packing needs the pixel size (positive, in metres)")
-                           : fmt::format("{} must be positive (in metres)", pk.pixelSize));
+      throw InputError(
+          file, "packing.pixel_size",
+          pk.pixelSize == 0.0
+              ? std::string("an image packing needs the pixel size (positive, in metres)")
+              : fmt::format("{} must be positive (in metres)", pk.pixelSize));
     }
   }
   if (pk.source != PackingSource::None && !c.particles.file.empty()) {
-    throw InputError(file, "particles.file", "the bed comes from [packing]; leave particles.file out");
+    throw InputError(file, "particles.file",
+                     "the bed comes from [packing]; leave particles.file out");
   }
   if (c.dem.deck.empty()) return;
   if (c.particles.motion != ParticleMotion::Fixed) {
@@ -149,14 +153,17 @@ void validateIrrigation(CaseConfig& c) {
   }
   for (lbm::Side s : {in, out}) {
     if (c.sides[int(s)].type == BoundaryType::Periodic) {
-      throw InputError(c.sourceFile, "irrigation.side",
-                       fmt::format("the {} side is periodic; irrigation needs an inlet and an outlet",
-                                   lbm::sideName(s)));
+      throw InputError(
+          c.sourceFile, "irrigation.side",
+          fmt::format("the {} side is periodic; irrigation needs an inlet and an outlet",
+                      lbm::sideName(s)));
     }
   }
-  c.sides[int(in)] = {ir.inlet == IrrigationInlet::Velocity ? BoundaryType::Velocity
-                                                              : BoundaryType::Pressure,
-                      {0.0, 0.0}, 0.0, lbm::Profile::Uniform};
+  c.sides[int(in)] = {
+      ir.inlet == IrrigationInlet::Velocity ? BoundaryType::Velocity : BoundaryType::Pressure,
+      {0.0, 0.0},
+      0.0,
+      lbm::Profile::Uniform};
   c.sides[int(out)] = {BoundaryType::Pressure, {0.0, 0.0}, 0.0, lbm::Profile::Uniform};
 }
 
@@ -173,9 +180,10 @@ void validateSpeeds(CaseConfig& c) {
                                    v[0], v[1], lu));
     }
     if (lu > 0.1) {
-      c.warnings.push_back(fmt::format("{}: {} = [{}, {}] m/s is {:.3g} in lattice units (above "
-                                       "0.1: compressibility errors of order Ma^2 = {:.2g})",
-                                       c.sourceFile, key, v[0], v[1], lu, lu * lu * 3.0));
+      c.warnings.push_back(
+          fmt::format("{}: {} = [{}, {}] m/s is {:.3g} in lattice units (above "
+                      "0.1: compressibility errors of order Ma^2 = {:.2g})",
+                      c.sourceFile, key, v[0], v[1], lu, lu * lu * 3.0));
     }
   };
   checkSpeed("fluid.initial_velocity", c.fluid.initialVelocity);

@@ -36,10 +36,11 @@ struct Choices<lbm::CollisionModel> {
 };
 template <>
 struct Choices<lbm::BoundaryType> {
-  static constexpr ChoiceTable<lbm::BoundaryType, 4> table{{{lbm::BoundaryType::Wall, "wall"},
-                                                            {lbm::BoundaryType::Periodic, "periodic"},
-                                                            {lbm::BoundaryType::Pressure, "pressure"},
-                                                            {lbm::BoundaryType::Velocity, "velocity"}}};
+  static constexpr ChoiceTable<lbm::BoundaryType, 4> table{
+      {{lbm::BoundaryType::Wall, "wall"},
+       {lbm::BoundaryType::Periodic, "periodic"},
+       {lbm::BoundaryType::Pressure, "pressure"},
+       {lbm::BoundaryType::Velocity, "velocity"}}};
 };
 template <>
 struct Choices<lbm::Profile> {

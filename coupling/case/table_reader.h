@@ -3,6 +3,9 @@
 // remembered, so that whatever is left is an unknown key, refused with the nearest known one
 // suggested; every refusal names the file, the dotted key and the value as typed.
 
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
 #include <algorithm>
 #include <array>
 #include <cctype>
@@ -17,9 +20,6 @@
 #include <utility>
 #include <vector>
 
-#include <fmt/format.h>
-#include <toml++/toml.h>
-
 #include "case_config.h"
 
 namespace lbdem::coupling::detail {
@@ -32,7 +32,8 @@ inline std::size_t editDistance(const std::string& a, const std::string& b) {
   for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
   for (std::size_t i = 1; i <= a.size(); ++i) {
     for (std::size_t j = 1; j <= b.size(); ++j) {
-      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] != b[j - 1])});
+      d[i][j] =
+          std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] != b[j - 1])});
       if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) {
         d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
       }
@@ -43,13 +44,20 @@ inline std::size_t editDistance(const std::string& a, const std::string& b) {
 
 inline std::string typeName(const toml::node& n) {
   switch (n.type()) {
-    case toml::node_type::string: return "a string";
-    case toml::node_type::integer: return "an integer";
-    case toml::node_type::floating_point: return "a number";
-    case toml::node_type::boolean: return "a boolean";
-    case toml::node_type::array: return "an array";
-    case toml::node_type::table: return "a table";
-    default: return "a date or time";
+    case toml::node_type::string:
+      return "a string";
+    case toml::node_type::integer:
+      return "an integer";
+    case toml::node_type::floating_point:
+      return "a number";
+    case toml::node_type::boolean:
+      return "a boolean";
+    case toml::node_type::array:
+      return "an array";
+    case toml::node_type::table:
+      return "a table";
+    default:
+      return "a date or time";
   }
 }
 
@@ -69,7 +77,8 @@ inline std::string show(const toml::node& n) {
     s << (first ? "}" : " }");
   } else if (auto a = n.as_array()) {
     s << '[';
-    for (std::size_t i = 0; i < a->size() && s.tellp() <= 80; ++i) s << (i ? ", " : "") << show(*a->get(i));
+    for (std::size_t i = 0; i < a->size() && s.tellp() <= 80; ++i)
+      s << (i ? ", " : "") << show(*a->get(i));
     s << ']';
   } else if (auto f = n.as_floating_point()) {
     s << fmt::format("{}", f->get());  // the shortest form that reads back the same
@@ -113,8 +122,8 @@ class TableReader {
     const toml::node* n = node(k);
     if (!n) return std::nullopt;
     if (auto v = n->as_integer()) return long(v->get());
-    if (auto v = n->as_floating_point(); v && std::floor(v->get()) == v->get() &&
-                                         std::abs(v->get()) < 9e15) {
+    if (auto v = n->as_floating_point();
+        v && std::floor(v->get()) == v->get() && std::abs(v->get()) < 9e15) {
       return long(v->get());
     }
     fail(k, fmt::format("expected an integer, got {} {}", typeName(*n), show(*n)));
@@ -147,17 +156,20 @@ class TableReader {
     const auto a = n->as_array();
     const char* what = std::is_integral_v<T> ? "integers" : "numbers";
     if (!a || a->size() != N) {
-      fail(k, fmt::format("expected an array of {} {}, got {} {}", N, what, typeName(*n), show(*n)));
+      fail(k,
+           fmt::format("expected an array of {} {}, got {} {}", N, what, typeName(*n), show(*n)));
     }
     std::array<T, N> out{};
     for (std::size_t i = 0; i < N; ++i) {
       const toml::node& e = *a->get(i);
-      const bool ok = std::is_integral_v<T> ? e.is_integer() : (e.is_integer() || e.is_floating_point());
+      const bool ok =
+          std::is_integral_v<T> ? e.is_integer() : (e.is_integer() || e.is_floating_point());
       if (!ok) fail(k, fmt::format("expected an array of {} {}, got {}", N, what, show(*n)));
       if constexpr (std::is_integral_v<T>) {
         const auto v = e.as_integer()->get();
         if (v < std::numeric_limits<T>::min() || v > std::numeric_limits<T>::max()) {
-          fail(k, fmt::format("{} is out of range (at most {})", show(*n), std::numeric_limits<T>::max()));
+          fail(k, fmt::format("{} is out of range (at most {})", show(*n),
+                              std::numeric_limits<T>::max()));
         }
         out[i] = T(v);
       } else {
@@ -173,10 +185,12 @@ class TableReader {
     const toml::node* n = node(k);
     if (!n) return {};
     if (!n->is_string() || n->as_string()->get().empty()) {
-      fail(k, fmt::format("expected the path of {} (a non-empty string), got {} {}", what, typeName(*n), show(*n)));
+      fail(k, fmt::format("expected the path of {} (a non-empty string), got {} {}", what,
+                          typeName(*n), show(*n)));
     }
     std::filesystem::path p = n->as_string()->get();
-    if (p.is_relative()) p = std::filesystem::absolute(std::filesystem::path(file_).parent_path() / p);
+    if (p.is_relative())
+      p = std::filesystem::absolute(std::filesystem::path(file_).parent_path() / p);
     return p.lexically_normal().string();
   }
 
@@ -200,7 +214,8 @@ class TableReader {
 
   TableReader sub(const std::string& k) {
     const toml::node* n = node(k);
-    if (n && !n->is_table()) fail(k, fmt::format("expected a table [{}], got {} {}", key(k), typeName(*n), show(*n)));
+    if (n && !n->is_table())
+      fail(k, fmt::format("expected a table [{}], got {} {}", key(k), typeName(*n), show(*n)));
     return TableReader(n ? n->as_table() : nullptr, key(k), file_);
   }
 

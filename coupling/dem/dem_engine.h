@@ -11,17 +11,17 @@
 namespace lbdem::coupling {
 
 struct Particle {
-  long id = 0;             // stable across steps and ranks
-  double x = 0, y = 0;     // centre [m]
-  double radius = 0;       // contact radius [m]
-  double vx = 0, vy = 0;   // [m/s]
-  double omega = 0;        // angular velocity about z [rad/s], counter-clockwise positive
-  bool ghost = false;      // a copy of a particle owned by another rank
+  long id = 0;            // stable across steps and ranks
+  double x = 0, y = 0;    // centre [m]
+  double radius = 0;      // contact radius [m]
+  double vx = 0, vy = 0;  // [m/s]
+  double omega = 0;       // angular velocity about z [rad/s], counter-clockwise positive
+  bool ghost = false;     // a copy of a particle owned by another rank
 };
 
 struct HydrodynamicLoad {
-  double fx = 0, fy = 0;   // [N/m]
-  double torque = 0;       // [N] (N m per m of depth)
+  double fx = 0, fy = 0;  // [N/m]
+  double torque = 0;      // [N] (N m per m of depth)
 };
 
 class DemEngine {

@@ -1,8 +1,8 @@
 #include "engine_factory.h"
 
-#include <algorithm>
-
 #include <fmt/format.h>
+
+#include <algorithm>
 
 #include "mpi_text.h"
 #include "prescribed_engine.h"
@@ -75,8 +75,7 @@ std::unique_ptr<DemEngine> makeEngine(const CaseConfig& config, MPI_Comm comm,
     MPI_Allreduce(MPI_IN_PLACE, &tag, 1, MPI_LONG, MPI_MAX, comm);
     for (const Particle& q : bed) {
       ++tag;
-      engine->command(
-          fmt::format("create_atoms 1 single {:.17g} {:.17g} 0 units box", q.x, q.y));
+      engine->command(fmt::format("create_atoms 1 single {:.17g} {:.17g} 0 units box", q.x, q.y));
       engine->command(fmt::format(
           "set atom {} diameter {:.17g} density {:.17g} vx {:.17g} vy {:.17g} omegaz {:.17g}", tag,
           2.0 * q.radius, config.dem.density, q.vx, q.vy, q.omega));

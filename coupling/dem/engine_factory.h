@@ -3,13 +3,13 @@
 // restarted from a checkpoint, or pouring a packing), or a prescribed bed without a deck. The
 // rest of the driver sees DemEngine only (the pour also runs LIGGGHTS commands).
 
+#include <mpi.h>
+
 #include <filesystem>
 #include <memory>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <mpi.h>
 
 #include "case_config.h"
 #include "dem_engine.h"

@@ -3,9 +3,9 @@
 // rank (with ghost copies on others), while each rank's lattice needs every disk that may
 // cover its block, in one order shared by all ranks.
 
-#include <vector>
-
 #include <mpi.h>
+
+#include <vector>
 
 #include "dem_engine.h"
 

@@ -3,7 +3,10 @@
 namespace lbdem::coupling {
 
 PrescribedEngine::PrescribedEngine(std::vector<Particle> particles, double dt, bool moving)
-    : initial_(std::move(particles)), particles_(initial_), loads_(initial_.size()), dt_(dt),
+    : initial_(std::move(particles)),
+      particles_(initial_),
+      loads_(initial_.size()),
+      dt_(dt),
       moving_(moving) {}
 
 void PrescribedEngine::advance(int steps) {

@@ -5,12 +5,12 @@
 // attributes. The file carries a format version; a reader refuses another version or a
 // missing array with a message naming the file.
 
+#include <mpi.h>
+
 #include <filesystem>
 #include <map>
 #include <string>
 #include <vector>
-
-#include <mpi.h>
 
 #include "decomposition.h"
 #include "field_output.h"
@@ -20,7 +20,7 @@ namespace lbdem::io {
 inline constexpr int kCheckpointFormat = 1;
 
 struct CheckpointContents {
-  std::vector<CellField> arrays;                // local block, as for Hdf5Fields
+  std::vector<CellField> arrays;  // local block, as for Hdf5Fields
   std::map<std::string, double> numbers;
   std::map<std::string, std::string> texts;
 };

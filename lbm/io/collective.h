@@ -16,9 +16,8 @@ inline void agree(MPI_Comm comm, const std::string& localError, const char* writ
   int allOk = 0;
   MPI_Allreduce(&ok, &allOk, 1, MPI_INT, MPI_LAND, comm);
   if (!allOk) {
-    throw std::runtime_error(localError.empty()
-                                 ? std::string(writer) + ": output failed on another rank"
-                                 : localError);
+    throw std::runtime_error(
+        localError.empty() ? std::string(writer) + ": output failed on another rank" : localError);
   }
 }
 

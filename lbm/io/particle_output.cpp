@@ -1,10 +1,6 @@
 #include "particle_output.h"
 
-#include <algorithm>
-#include <stdexcept>
-
 #include <fmt/format.h>
-
 #include <vtkCellArray.h>
 #include <vtkDoubleArray.h>
 #include <vtkFieldData.h>
@@ -15,6 +11,9 @@
 #include <vtkPolyData.h>
 #include <vtkStringArray.h>
 #include <vtkXMLPolyDataWriter.h>
+
+#include <algorithm>
+#include <stdexcept>
 
 #include "vtk_files.h"
 
@@ -86,9 +85,12 @@ void ParticleSeries::write(long step, double time, const std::vector<ParticleRow
   fs::rename(tmp, path, ec);
   if (ec) throw std::runtime_error(fmt::format("cannot rename {}: {}", tmp.string(), ec.message()));
 
-  auto entry = std::find_if(entries_.begin(), entries_.end(), [&](const auto& e) { return e.second == file; });
-  if (entry != entries_.end()) entry->first = time;
-  else entries_.emplace_back(time, file);
+  auto entry = std::find_if(entries_.begin(), entries_.end(),
+                            [&](const auto& e) { return e.second == file; });
+  if (entry != entries_.end())
+    entry->first = time;
+  else
+    entries_.emplace_back(time, file);
   const std::string error = detail::writeTextAtomic(pvdPath(), detail::pvdText(entries_));
   if (!error.empty()) throw std::runtime_error(error);
 }

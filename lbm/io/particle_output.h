@@ -17,8 +17,8 @@ struct ParticleRow {
   double radius = 0;           // contact radius [m]
   double hydraulicRadius = 0;  // radius the fluid sees [m]
   double vx = 0, vy = 0, omega = 0;
-  double fx = 0, fy = 0;       // hydrodynamic force [N/m]
-  double torque = 0;           // hydrodynamic torque [N]
+  double fx = 0, fy = 0;  // hydrodynamic force [N/m]
+  double torque = 0;      // hydrodynamic torque [N]
 };
 
 // DIR/NAME_<step>.vtp and DIR/NAME.pvd. Point data: id, radius [m], hydraulic_radius [m],

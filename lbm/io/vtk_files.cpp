@@ -1,12 +1,12 @@
 // Files shared by the VTK series writers: atomic text files and the .pvd collection.
 #include "vtk_files.h"
 
+#include <fmt/format.h>
+
 #include <cstring>
 #include <fstream>
 #include <optional>
 #include <system_error>
-
-#include <fmt/format.h>
 
 namespace lbdem::io::detail {
 
@@ -17,11 +17,20 @@ std::string xmlEscape(const std::string& s) {
   std::string out;
   for (char c : s) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -41,8 +50,8 @@ std::string writeTextAtomic(const fs::path& path, const std::string& text) {
   }
   std::error_code ec;
   fs::rename(tmp, path, ec);
-  if (ec) return fmt::format("cannot rename {} to {}: {}", tmp.string(), path.string(),
-                             ec.message());
+  if (ec)
+    return fmt::format("cannot rename {} to {}: {}", tmp.string(), path.string(), ec.message());
   return {};
 }
 
@@ -62,8 +71,8 @@ std::string pvdText(const std::vector<std::pair<double, std::string>>& entries) 
       "  <Collection>\n",
       littleEndian() ? "LittleEndian" : "BigEndian");
   for (const auto& [time, file] : entries) {
-    s += fmt::format("    <DataSet timestep=\"{}\" group=\"\" part=\"0\" file=\"{}\"/>\n",
-                     time, xmlEscape(file));
+    s += fmt::format("    <DataSet timestep=\"{}\" group=\"\" part=\"0\" file=\"{}\"/>\n", time,
+                     xmlEscape(file));
   }
   s += "  </Collection>\n</VTKFile>\n";
   return s;
@@ -73,7 +82,8 @@ std::vector<std::pair<double, std::string>> readPvd(const std::filesystem::path&
   std::vector<std::pair<double, std::string>> entries;
   std::ifstream in(path);
   std::string line;
-  auto attribute = [](const std::string& text, const std::string& name) -> std::optional<std::string> {
+  auto attribute = [](const std::string& text,
+                      const std::string& name) -> std::optional<std::string> {
     const std::string key = name + "=\"";
     const auto at = text.find(key);
     if (at == std::string::npos) return std::nullopt;

@@ -1,6 +1,7 @@
 // The case parser: every refusal names the file and the key, and says what is allowed.
-#include <algorithm>
 #include <gtest/gtest.h>
+
+#include <algorithm>
 
 #include "case_config.h"
 
@@ -27,7 +28,8 @@ void expectRefusal(const std::string& text, std::vector<std::string> fragments,
   } catch (const InputError& e) {
     const std::string m = e.what();
     EXPECT_EQ(m.rfind("case.toml: ", 0), 0u) << m;
-    for (const auto& f : fragments) EXPECT_NE(m.find(f), std::string::npos) << "'" << f << "' not in: " << m;
+    for (const auto& f : fragments)
+      EXPECT_NE(m.find(f), std::string::npos) << "'" << f << "' not in: " << m;
   }
 }
 
@@ -45,8 +47,8 @@ TEST(CaseConfig, MinimalCaseGetsDefaults) {
 
 TEST(CaseConfig, OverridesReplaceAndAddKeys) {
   const CaseConfig c = parseCase(minimal, "case.toml",
-                                 {"fluid.tau=0.9", "fluid.collision=trt", "boundary.top.velocity=[0.001, 0]",
-                                  "run.end_time = 2.5"});
+                                 {"fluid.tau=0.9", "fluid.collision=trt",
+                                  "boundary.top.velocity=[0.001, 0]", "run.end_time = 2.5"});
   EXPECT_DOUBLE_EQ(*c.fluid.tau, 0.9);
   EXPECT_EQ(c.fluid.collision, lbdem::lbm::CollisionModel::Trt);
   EXPECT_DOUBLE_EQ(c.sides[3].velocity[0], 0.001);
@@ -55,8 +57,8 @@ TEST(CaseConfig, OverridesReplaceAndAddKeys) {
 
 TEST(CaseConfig, PrintedCaseParsesBackToTheSameCase) {
   // 0.005 Pa: a lattice density of 1.15 on this lattice (validate() refuses one far from 1).
-  const CaseConfig a =
-      parseCase(minimal, "case.toml", {"boundary.left.type=pressure", "boundary.left.pressure=0.005"});
+  const CaseConfig a = parseCase(minimal, "case.toml",
+                                 {"boundary.left.type=pressure", "boundary.left.pressure=0.005"});
   const CaseConfig b = parseCase(toToml(a), "printed.toml");
   EXPECT_EQ(b.domain.nx, a.domain.nx);
   EXPECT_EQ(b.sides[0].type, lbdem::lbm::BoundaryType::Pressure);
@@ -65,7 +67,8 @@ TEST(CaseConfig, PrintedCaseParsesBackToTheSameCase) {
 }
 
 TEST(CaseConfig, UnknownKeySuggestsTheNearestOne) {
-  expectRefusal(std::string(minimal) + "[run]\nmax_step = 10\n", {"run.max_step", "unknown key", "run.max_steps"});
+  expectRefusal(std::string(minimal) + "[run]\nmax_step = 10\n",
+                {"run.max_step", "unknown key", "run.max_steps"});
   expectRefusal(std::string(minimal) + "[outptu]\n", {"outptu", "did you mean \"output\""});
 }
 
@@ -73,13 +76,13 @@ TEST(CaseConfig, WrongTypesAreNamed) {
   expectRefusal(minimal, {"fluid.tau", "expected a number", "\"fast\""}, {"fluid.tau=\"fast\""});
   expectRefusal(minimal, {"run.max_steps", "expected an integer"}, {"run.max_steps=1.5"});
   expectRefusal(minimal, {"output.vtk", "true or false"}, {"output.vtk=3"});
-  expectRefusal(minimal, {"fluid.body_acceleration", "array of 2 numbers"}, {"fluid.body_acceleration=[1,2,3]"});
-  expectRefusal(minimal, {"boundary.top.type", "\"slip\" is not one of", "\"wall\""}, {"boundary.top.type=slip"});
+  expectRefusal(minimal, {"fluid.body_acceleration", "array of 2 numbers"},
+                {"fluid.body_acceleration=[1,2,3]"});
+  expectRefusal(minimal, {"boundary.top.type", "\"slip\" is not one of", "\"wall\""},
+                {"boundary.top.type=slip"});
 }
 
-TEST(CaseConfig, SyntaxErrorsGiveTheLine) {
-  expectRefusal("[domain]\ndx = = 3\n", {"line 2"});
-}
+TEST(CaseConfig, SyntaxErrorsGiveTheLine) { expectRefusal("[domain]\ndx = = 3\n", {"line 2"}); }
 
 TEST(CaseConfig, MissingFileIsNamed) {
   try {
@@ -108,8 +111,10 @@ TEST(CaseConfig, BoundaryCombinationsAreChecked) {
   expectRefusal(minimal, {"boundary.right.type", "periodic too"}, {"boundary.left.type=periodic"});
   expectRefusal(minimal, {"boundary.top.pressure", "needs"}, {"boundary.top.type=pressure"});
   expectRefusal(minimal, {"boundary.top.velocity", "needs"}, {"boundary.top.type=velocity"});
-  expectRefusal(minimal, {"boundary.top.velocity", "normal velocity"}, {"boundary.top.velocity=[0, 1e-3]"});
-  expectRefusal(minimal, {"boundary.left.pressure", "only a pressure side"}, {"boundary.left.pressure=1"});
+  expectRefusal(minimal, {"boundary.top.velocity", "normal velocity"},
+                {"boundary.top.velocity=[0, 1e-3]"});
+  expectRefusal(minimal, {"boundary.left.pressure", "only a pressure side"},
+                {"boundary.left.pressure=1"});
 }
 
 // Each choice's text reads back to its enum, and no two values of one choice share a text.

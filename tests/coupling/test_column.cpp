@@ -4,10 +4,10 @@
 // (within 1 %), the porosity on target (within 0.5 points), and a mean fluid speed at least the
 // superficial velocity (on every horizontal line the fluid carries the flux U W through at most
 // the width W, so the fluid-averaged speed cannot be below U).
+#include <gtest/gtest.h>
+
 #include <filesystem>
 #include <fstream>
-
-#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "case_config.h"
@@ -28,9 +28,11 @@ TEST(Column, CoarseDefaultCaseReachesSteadyStateOnTarget) {
   const RunResult r = sim.run(o);
   std::ifstream in(dir / "summary.json");
   const auto s = nlohmann::json::parse(in);
-  std::printf("coarse column: %ld steps, converged %d, flux error %.2e, porosity %.4f, max %.4e mean %.4e m/s\n",
-              r.steps, int(r.converged), s["irrigation"]["relative_flux_error"].get<double>(),
-              s["packing"]["porosity_contact"].get<double>(), r.maxSpeed, r.meanSpeed);
+  std::printf(
+      "coarse column: %ld steps, converged %d, flux error %.2e, porosity %.4f, max %.4e mean %.4e "
+      "m/s\n",
+      r.steps, int(r.converged), s["irrigation"]["relative_flux_error"].get<double>(),
+      s["packing"]["porosity_contact"].get<double>(), r.maxSpeed, r.meanSpeed);
   EXPECT_TRUE(r.converged);
   EXPECT_LT(std::abs(s["irrigation"]["relative_flux_error"].get<double>()), 0.01);
   EXPECT_NEAR(s["packing"]["porosity_contact"].get<double>(), 0.35, 0.005);

@@ -6,11 +6,11 @@
 //     and the prescribed-motion mode, moving the same disk at that velocity, computes that drag;
 //   - a free disk in the middle of a Couette flow turns at half the vorticity, -gamma/2;
 //   - 1 and 2 ranks give the same trajectory (to round-off of the sums over ranks).
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-
-#include <gtest/gtest.h>
 
 #include "case_config.h"
 #include "scratch_dir.h"
@@ -26,7 +26,6 @@ int rank() {
   MPI_Comm_rank(MPI_COMM_WORLD, &r);
   return r;
 }
-
 
 const std::string deck = std::string(LBDEM_SOURCE_DIR) + "/liggghts_inputs/single_disk.lmp";
 
@@ -56,10 +55,12 @@ tau = 0.8
 collision = "trt"
 [particles]
 hydraulic_radius_ratio = 1.0
-)" + (withDem ? dem : std::string()) + R"(
+)" + (withDem ? dem : std::string()) +
+         R"(
 [run]
 steady_tolerance = 0.0
-end_time = )" + std::to_string(endTime) + R"(
+end_time = )" +
+         std::to_string(endTime) + R"(
 [output]
 vtk = false
 hdf5 = false
@@ -70,7 +71,8 @@ constexpr double netWeight = 1100.0 * M_PI * 0.002 * 0.002 * 0.891818181818;  //
 
 double faxenVelocity() {
   const double k = 0.2, mu = 0.1;  // d / W, rho nu
-  return netWeight * (std::log(1.0 / k) - 0.9157 + 1.7244 * k * k - 1.7302 * std::pow(k, 4)) / (4.0 * M_PI * mu);
+  return netWeight * (std::log(1.0 / k) - 0.9157 + 1.7244 * k * k - 1.7302 * std::pow(k, 4)) /
+         (4.0 * M_PI * mu);
 }
 
 }  // namespace
@@ -88,8 +90,10 @@ TEST(Coupled, SettlingDiskReachesFaxensTerminalVelocity) {
   const RunResult r = sim.run(o);
   ASSERT_EQ(r.particles.size(), 1u);
   const double u = -r.particles[0].vy;
-  std::printf("settling disk: U_t = %.5e m/s (Faxen %.5e), drag %.5e N/m (net weight %.5e), at y = %.4f m\n", u,
-              faxenVelocity(), r.loads[0].fy, netWeight, r.particles[0].y);
+  std::printf(
+      "settling disk: U_t = %.5e m/s (Faxen %.5e), drag %.5e N/m (net weight %.5e), at y = %.4f "
+      "m\n",
+      u, faxenVelocity(), r.loads[0].fy, netWeight, r.particles[0].y);
   // Terminal: the drag balances the net weight (what is left is the deceleration ~ exp(-t/T)).
   EXPECT_NEAR(r.loads[0].fy / netWeight, 1.0, 2e-3);
   // Faxen's Stokes drag; Re = 0.3 adds an Oseen correction of order a percent, and the PSM disk
@@ -102,8 +106,9 @@ TEST(Coupled, SettlingDiskReachesFaxensTerminalVelocity) {
   // The prescribed-motion mode moves the same disk at that velocity from the same start.
   fs::create_directories(dir);
   std::ofstream(dir / "disk.csv") << "id,x,y,r,vx,vy,omega\n1,0.01,0.045,0.002,0," << -u << ",0\n";
-  const CaseConfig prescribed = parseCase(settlingCase(1.0, false), (dir / "prescribed.toml").string(),
-                                          {"particles.motion=prescribed", "particles.file=\"disk.csv\""});
+  const CaseConfig prescribed =
+      parseCase(settlingCase(1.0, false), (dir / "prescribed.toml").string(),
+                {"particles.motion=prescribed", "particles.file=\"disk.csv\""});
   Simulation moving(prescribed, MPI_COMM_SELF);
   o.outDir = dir / "prescribed";
   const RunResult p = moving.run(o);
@@ -123,17 +128,19 @@ TEST(Coupled, FreeDiskInShearTurnsAtHalfTheVorticity) {
   const fs::path dir = scratchDir("shear");
   const double uWall = 1e-3, h = 0.02, gamma = 2 * uWall / h;
   std::string text = settlingCase(0.8);
-  CaseConfig config = parseCase(text, "shear.toml",
-                                {"domain.height=0.02", "domain.width=0.04", "boundary.left.type=periodic",
-                                 "boundary.right.type=periodic", "boundary.bottom.velocity=[-1e-3, 0]",
-                                 "boundary.top.velocity=[1e-3, 0]", "dem.gravity=[0, 0]", "dem.variables.x0=0.02",
-                                 "dem.variables.y0=0.01"});
+  CaseConfig config =
+      parseCase(text, "shear.toml",
+                {"domain.height=0.02", "domain.width=0.04", "boundary.left.type=periodic",
+                 "boundary.right.type=periodic", "boundary.bottom.velocity=[-1e-3, 0]",
+                 "boundary.top.velocity=[1e-3, 0]", "dem.gravity=[0, 0]", "dem.variables.x0=0.02",
+                 "dem.variables.y0=0.01"});
   Simulation sim(config, MPI_COMM_SELF);
   RunOptions o;
   o.outDir = dir;
   o.quiet = true;
   const RunResult r = sim.run(o);
-  std::printf("free disk in shear: omega = %.5e rad/s, -gamma/2 = %.5e\n", r.particles[0].omega, -gamma / 2);
+  std::printf("free disk in shear: omega = %.5e rad/s, -gamma/2 = %.5e\n", r.particles[0].omega,
+              -gamma / 2);
   EXPECT_NEAR(r.particles[0].omega / (-gamma / 2), 1.0, 0.05);
   EXPECT_NEAR(r.particles[0].y, 0.01, 1e-6);  // stays on the midline
   fs::remove_all(dir);

@@ -4,11 +4,11 @@
 // the disks take, so sum_p F_p = rho g dx^2 sum_nodes (1 - B) [N/m per unit depth].
 // Under MPI a disk cut by the rank boundaries gets the sum of all its cells once: the loads on
 // 2 ranks equal those on 1 rank to round-off.
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-
-#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "case_config.h"
@@ -20,18 +20,17 @@ namespace fs = std::filesystem;
 
 namespace {
 
-
 std::string bedCase(const fs::path& dir) {
   // Rank 0 writes the files; every rank reads them (collective over MPI_COMM_WORLD).
   int rank = 0;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   if (rank == 0) {
-  {
-    std::ofstream bed(dir / "bed.csv");
-    bed << "# three disks, one across the periodic corner\nid,x,y,r\n"
-        << "1,0.0031,0.0042,0.0012\n2,0.0072,0.0061,0.0015\n3,0.0098,0.0005,0.0010\n";
-  }
-  const std::string text = R"(
+    {
+      std::ofstream bed(dir / "bed.csv");
+      bed << "# three disks, one across the periodic corner\nid,x,y,r\n"
+          << "1,0.0031,0.0042,0.0012\n2,0.0072,0.0061,0.0015\n3,0.0098,0.0005,0.0010\n";
+    }
+    const std::string text = R"(
 [domain]
 dx = 1e-4
 width = 0.01
@@ -89,7 +88,8 @@ TEST(FixedBed, DisksTakeTheBodyForceOfThePeriodicBed) {
   const lbdem::lbm::SolidField& solids = *sim.solids();
   for (int y = 0; y < config.domain.ny; ++y) {
     for (int x = 0; x < config.domain.nx; ++x) {
-      fluidNodes += 1.0 - lbdem::lbm::solidWeight(lbdem::lbm::SolidWeighting::TauDependent, solids.fraction(x, y), 0.7);
+      fluidNodes += 1.0 - lbdem::lbm::solidWeight(lbdem::lbm::SolidWeighting::TauDependent,
+                                                  solids.fraction(x, y), 0.7);
     }
   }
   const double dx = 1e-4, rho = 1000.0;
@@ -126,7 +126,8 @@ TEST(FixedBed, RanksAgreeOnTheLoads) {
     const RunResult b = self.run(o);
     for (std::size_t k = 0; k < a.loads.size(); ++k) {
       const double scale = std::hypot(b.loads[k].fx, b.loads[k].fy);
-      EXPECT_NEAR(a.loads[k].fx, b.loads[k].fx, 1e-12 * scale) << "disk " << k << " on " << size << " ranks";
+      EXPECT_NEAR(a.loads[k].fx, b.loads[k].fx, 1e-12 * scale)
+          << "disk " << k << " on " << size << " ranks";
       EXPECT_NEAR(a.loads[k].fy, b.loads[k].fy, 1e-12 * scale);
       EXPECT_NEAR(a.loads[k].torque, b.loads[k].torque, 1e-12 * scale * 1e-3);
     }

@@ -2,7 +2,6 @@
 // noisy, dark solid, 16 bit, binary) come back disk for disk; bad input is refused with the
 // image's path in the message. Each check prints its measured errors in pixels.
 #include <gtest/gtest.h>
-
 #include <unistd.h>
 
 #include <algorithm>
@@ -10,13 +9,12 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <random>
-#include <string>
-#include <vector>
-
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <random>
+#include <string>
+#include <vector>
 
 #include "case_config.h"
 #include "image_packing.h"
@@ -59,8 +57,11 @@ struct Known {
 // px from its edges): one attempt in freeEvery is placed anywhere, the others touch an earlier
 // disk, alternately across a 1 px gap and in contact (gap 0); every disk keeps spacing px or
 // more from all the others.
-Known generate(unsigned seed, std::size_t maxDisks, int attempts, int freeEvery, double spacing, double margin) {
-  struct D { double u, v, r; };
+Known generate(unsigned seed, std::size_t maxDisks, int attempts, int freeEvery, double spacing,
+               double margin) {
+  struct D {
+    double u, v, r;
+  };
   std::vector<D> d;
   Known k;
   std::mt19937 rng(seed);
@@ -72,17 +73,21 @@ Known generate(unsigned seed, std::size_t maxDisks, int attempts, int freeEvery,
     D c{};
     int parent = -1;
     if (free) {
-      c = {margin + r + uni(rng) * (kWidth - 2 * (r + margin)), margin + r + uni(rng) * (kHeight - 2 * (r + margin)), r};
+      c = {margin + r + uni(rng) * (kWidth - 2 * (r + margin)),
+           margin + r + uni(rng) * (kHeight - 2 * (r + margin)), r};
     } else {
       parent = static_cast<int>(uni(rng) * d.size());
       const double gap = contact ? 0.0 : 1.0, a = 2 * M_PI * uni(rng);
       const double dist = d[parent].r + r + gap;
       c = {d[parent].u + dist * std::cos(a), d[parent].v + dist * std::sin(a), r};
     }
-    if (c.u - r < margin || c.u + r > kWidth - margin || c.v - r < margin || c.v + r > kHeight - margin) continue;
+    if (c.u - r < margin || c.u + r > kWidth - margin || c.v - r < margin ||
+        c.v + r > kHeight - margin)
+      continue;
     bool ok = true;
     for (int j = 0; j < static_cast<int>(d.size()) && ok; ++j)
-      if (j != parent && std::hypot(c.u - d[j].u, c.v - d[j].v) - c.r - d[j].r < spacing) ok = false;
+      if (j != parent && std::hypot(c.u - d[j].u, c.v - d[j].v) - c.r - d[j].r < spacing)
+        ok = false;
     if (!ok) continue;
     d.push_back(c);
     if (!free) ++(contact ? k.contacts : k.gaps);
@@ -119,7 +124,8 @@ struct Errors {
 
 // Matches every known disk to its nearest found one (by centre), expects the matching to be
 // one to one, and gives the errors in pixels.
-Errors compare(const std::vector<Particle>& truth, const ImagePacking& found, const std::string& what) {
+Errors compare(const std::vector<Particle>& truth, const ImagePacking& found,
+               const std::string& what) {
   Errors e;
   EXPECT_EQ(found.particles.size(), truth.size()) << what;
   std::vector<int> used(found.particles.size(), 0);
@@ -128,23 +134,32 @@ Errors compare(const std::vector<Particle>& truth, const ImagePacking& found, co
     double bestDist = 1e300;
     for (std::size_t k = 0; k < found.particles.size(); ++k) {
       const double dist = std::hypot(found.particles[k].x - t.x, found.particles[k].y - t.y);
-      if (dist < bestDist) { bestDist = dist; best = static_cast<int>(k); }
+      if (dist < bestDist) {
+        bestDist = dist;
+        best = static_cast<int>(k);
+      }
     }
-    if (best < 0) { ADD_FAILURE() << what << ": nothing found"; return e; }
+    if (best < 0) {
+      ADD_FAILURE() << what << ": nothing found";
+      return e;
+    }
     ++used[best];
-    const double ec = bestDist / kPixel, er = std::abs(found.particles[best].radius - t.radius) / kPixel;
+    const double ec = bestDist / kPixel,
+                 er = std::abs(found.particles[best].radius - t.radius) / kPixel;
     e.meanCentre += ec / truth.size();
     e.meanRadius += er / truth.size();
     e.maxCentre = std::max(e.maxCentre, ec);
     e.maxRadius = std::max(e.maxRadius, er);
   }
   for (std::size_t k = 0; k < used.size(); ++k)
-    EXPECT_EQ(used[k], 1) << what << ": found disk " << found.particles[k].id << " matches " << used[k]
-                          << " known disks";
-  std::printf("[%s] %zu of %zu disks, threshold %.4f, solid fraction %.4f; centre error mean %.3f max %.3f px, "
-              "radius error mean %.3f max %.3f px\n",
-              what.c_str(), found.particles.size(), truth.size(), found.threshold, found.solidFraction,
-              e.meanCentre, e.maxCentre, e.meanRadius, e.maxRadius);
+    EXPECT_EQ(used[k], 1) << what << ": found disk " << found.particles[k].id << " matches "
+                          << used[k] << " known disks";
+  std::printf(
+      "[%s] %zu of %zu disks, threshold %.4f, solid fraction %.4f; centre error mean %.3f max %.3f "
+      "px, "
+      "radius error mean %.3f max %.3f px\n",
+      what.c_str(), found.particles.size(), truth.size(), found.threshold, found.solidFraction,
+      e.meanCentre, e.maxCentre, e.meanRadius, e.maxRadius);
   return e;
 }
 
@@ -230,13 +245,13 @@ TEST(ImagePacking, CleanRenderedPackingComesBack) {
     EXPECT_EQ(found.particles[i].vx, 0.0);
   }
   // y up: the known disk nearest the top of the image comes back with a large y.
-  const auto top = *std::max_element(k.disks.begin(), k.disks.end(),
-                                     [](const Particle& a, const Particle& b) { return a.y < b.y; });
-  const auto near = *std::min_element(found.particles.begin(), found.particles.end(),
-                                      [&](const Particle& a, const Particle& b) {
-                                        return std::hypot(a.x - top.x, a.y - top.y) <
-                                               std::hypot(b.x - top.x, b.y - top.y);
-                                      });
+  const auto top =
+      *std::max_element(k.disks.begin(), k.disks.end(),
+                        [](const Particle& a, const Particle& b) { return a.y < b.y; });
+  const auto near = *std::min_element(
+      found.particles.begin(), found.particles.end(), [&](const Particle& a, const Particle& b) {
+        return std::hypot(a.x - top.x, a.y - top.y) < std::hypot(b.x - top.x, b.y - top.y);
+      });
   std::printf("topmost disk: y = %.5f m, found y = %.5f m (image height %.5f m)\n", top.y, near.y,
               kHeight * kPixel);
   EXPECT_GT(near.y, 0.6 * kHeight * kPixel);
@@ -295,7 +310,8 @@ TEST(ImagePacking, DarkSolid) {
 TEST(ImagePacking, SixteenBitPgmAndTiff) {
   TempDir dir;
   const Known& k = knownPacking();
-  const std::string png = dir.file("packing.png"), pgm = dir.file("packing.pgm"), tif = dir.file("dark.tif");
+  const std::string png = dir.file("packing.png"), pgm = dir.file("packing.pgm"),
+                    tif = dir.file("dark.tif");
   renderPacking(k.disks, kPixel, kWidth, kHeight, false, png);
   const cv::Mat f = readUnit(png);
   cv::Mat narrow, full;
@@ -435,7 +451,6 @@ TEST(ImagePacking, Refusals) {
   EXPECT_EQ(parseChoice<ImageMethod>("hough"), ImageMethod::Hough);
 }
 
-
 // The dense bed, clean and blurred + noisy as above: separating the many touching disks.
 TEST(ImagePacking, DensePackingComesBack) {
   TempDir dir;
@@ -446,7 +461,8 @@ TEST(ImagePacking, DensePackingComesBack) {
   EXPECT_LT(a.maxCentre, 0.5);
   EXPECT_LT(a.maxRadius, 0.5);
   blurAndNoise(clean, noisy);
-  const Errors b = compare(k.disks, packingFromImage(optionsFor(noisy)), "dense blurred + noisy PNG, Otsu");
+  const Errors b =
+      compare(k.disks, packingFromImage(optionsFor(noisy)), "dense blurred + noisy PNG, Otsu");
   EXPECT_LT(b.maxCentre, 1.0);
   EXPECT_LT(b.maxRadius, 1.0);
 }

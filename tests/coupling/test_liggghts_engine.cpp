@@ -22,10 +22,10 @@ using lbdem::coupling::Particle;
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kDt = 1e-5;      // [s]
-constexpr double kD = 0.01;       // diameter [m]
+constexpr double kDt = 1e-5;  // [s]
+constexpr double kD = 0.01;   // diameter [m]
 constexpr double kR = kD / 2;
-constexpr double kRho = 2500.0;   // [kg/m^3]
+constexpr double kRho = 2500.0;  // [kg/m^3]
 constexpr double kX0 = 0.05, kY0 = 0.05;
 
 int rank() {
@@ -51,10 +51,10 @@ LiggghtsSetup diskSetup(const std::string& name, double gx, double gy) {
   LiggghtsSetup s;
   s.deck = std::string(LBDEM_SOURCE_DIR) + "/liggghts_inputs/single_disk.lmp";
   s.logFile = scratch(name) + ".log";
-  s.variables = {{"dt_dem", kDt},   {"rho_p", kRho},     {"xmin", 0.0},        {"xmax", 0.1},
-                 {"ymin", 0.0},     {"ymax", 0.1},       {"young", 1e7},       {"poisson", 0.3},
-                 {"restitution", 0.9}, {"friction", 0.5}, {"x0", kX0},          {"y0", kY0},
-                 {"d", kD},         {"gx", gx},          {"gy", gy}};
+  s.variables = {
+      {"dt_dem", kDt}, {"rho_p", kRho}, {"xmin", 0.0},    {"xmax", 0.1},        {"ymin", 0.0},
+      {"ymax", 0.1},   {"young", 1e7},  {"poisson", 0.3}, {"restitution", 0.9}, {"friction", 0.5},
+      {"x0", kX0},     {"y0", kY0},     {"d", kD},        {"gx", gx},           {"gy", gy}};
   return s;
 }
 
@@ -100,9 +100,7 @@ void setLoad(LiggghtsEngine& e, long id, double fx, double fy, double torque) {
 
 double rel(double got, double want) { return std::abs(got - want) / std::abs(want); }
 
-void writeFile(const std::string& path, const std::string& text) {
-  std::ofstream(path) << text;
-}
+void writeFile(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
 
 }  // namespace
 
@@ -114,8 +112,8 @@ void writeFile(const std::string& path, const std::string& text) {
 TEST(LiggghtsEngine, TwoDConventionsAndHeldLoad) {
   LiggghtsEngine e(MPI_COMM_WORLD, diskSetup("conventions", 0.0, 0.0));
   EXPECT_DOUBLE_EQ(e.timestep(), kDt);
-  const double F = 1e-3;   // [N/m]
-  const double T = 1e-3;   // [N]
+  const double F = 1e-3;  // [N/m]
+  const double T = 1e-3;  // [N]
   const int N = 1000;
   const double m = kRho * kPi * kR * kR;
   const double I = 0.5 * m * kR * kR;
@@ -127,11 +125,12 @@ TEST(LiggghtsEngine, TwoDConventionsAndHeldLoad) {
   ASSERT_EQ(g.owners, 1);
   const double dv = F * t / m, dw = T * t / I, dx = 0.5 * F * t * t / m;
   if (rank() == 0)
-    std::printf("  2D conventions after %d steps (t = %g s): vx = %.17g (F t/m = %.17g, rel %.2e)"
-                "\n  omega = %.17g (T t/I = %.17g, rel %.2e)\n  x - x0 = %.17g (F t^2/2m = "
-                "%.17g, rel %.2e)\n",
-                N, t, g.p.vx, dv, rel(g.p.vx, dv), g.p.omega, dw, rel(g.p.omega, dw),
-                g.p.x - kX0, dx, rel(g.p.x - kX0, dx));
+    std::printf(
+        "  2D conventions after %d steps (t = %g s): vx = %.17g (F t/m = %.17g, rel %.2e)"
+        "\n  omega = %.17g (T t/I = %.17g, rel %.2e)\n  x - x0 = %.17g (F t^2/2m = "
+        "%.17g, rel %.2e)\n",
+        N, t, g.p.vx, dv, rel(g.p.vx, dv), g.p.omega, dw, rel(g.p.omega, dw), g.p.x - kX0, dx,
+        rel(g.p.x - kX0, dx));
   EXPECT_LT(rel(g.p.vx, dv), 1e-9);
   EXPECT_LT(rel(g.p.omega, dw), 1e-9);
   EXPECT_LT(rel(g.p.x - kX0, dx), 1e-6);  // a 2.5e-7 m shift of a 0.05 m coordinate
@@ -142,9 +141,10 @@ TEST(LiggghtsEngine, TwoDConventionsAndHeldLoad) {
   e.advance(N);
   g = globalState(e.particles(), 1);
   if (rank() == 0)
-    std::printf("  after 2 x %d steps: vx = %.17g (2 F t/m = %.17g, rel %.2e), omega = %.17g "
-                "(rel %.2e)\n",
-                N, g.p.vx, 2 * dv, rel(g.p.vx, 2 * dv), g.p.omega, rel(g.p.omega, 2 * dw));
+    std::printf(
+        "  after 2 x %d steps: vx = %.17g (2 F t/m = %.17g, rel %.2e), omega = %.17g "
+        "(rel %.2e)\n",
+        N, g.p.vx, 2 * dv, rel(g.p.vx, 2 * dv), g.p.omega, rel(g.p.omega, 2 * dw));
   EXPECT_LT(rel(g.p.vx, 2 * dv), 1e-9);
   EXPECT_LT(rel(g.p.omega, 2 * dw), 1e-9);
 
@@ -246,9 +246,10 @@ TEST(LiggghtsEngine, RefusesAtomsWithoutRotation) {
   s.deck = scratch("atomic") + ".lmp";
   s.logFile = scratch("atomic") + ".log";
   if (rank() == 0)
-    writeFile(s.deck, "units si\ndimension 2\natom_style atomic\nboundary f f p\n"
-                      "region box block 0 1 0 1 -0.5 0.5 units box\ncreate_box 1 box\n"
-                      "fix lb all couple/lb/onetoone\nfix e2d all enforce2d\n");
+    writeFile(s.deck,
+              "units si\ndimension 2\natom_style atomic\nboundary f f p\n"
+              "region box block 0 1 0 1 -0.5 0.5 units box\ncreate_box 1 box\n"
+              "fix lb all couple/lb/onetoone\nfix e2d all enforce2d\n");
   MPI_Barrier(MPI_COMM_WORLD);
   try {
     LiggghtsEngine e(MPI_COMM_WORLD, s);
@@ -273,20 +274,20 @@ std::string checkMessage(const std::string& name, const std::string& text) {
 }
 
 const char* kDeckHead =
-    "units si\n"                      // 1
-    "dimension 2\n"                   // 2
-    "atom_style granular\n";          // 3
+    "units si\n"              // 1
+    "dimension 2\n"           // 2
+    "atom_style granular\n";  // 3
 
 }  // namespace
 
 TEST(LiggghtsEngineCheckDeck, AcceptsTheShippedDeck) {
-  EXPECT_NO_THROW(
-      LiggghtsEngine::checkDeck(std::string(LBDEM_SOURCE_DIR) + "/liggghts_inputs/single_disk.lmp"));
-  EXPECT_EQ(checkMessage("ok", std::string(kDeckHead) +
-                                   "fix lb all couple/lb/onetoone # the loads\n"
-                                   "fix e2d all enforce2d\n"
-                                   "# fix e2d all enforce2d is a comment\n"),
-            "");
+  EXPECT_NO_THROW(LiggghtsEngine::checkDeck(std::string(LBDEM_SOURCE_DIR) +
+                                            "/liggghts_inputs/single_disk.lmp"));
+  EXPECT_EQ(
+      checkMessage("ok", std::string(kDeckHead) + "fix lb all couple/lb/onetoone # the loads\n"
+                                                  "fix e2d all enforce2d\n"
+                                                  "# fix e2d all enforce2d is a comment\n"),
+      "");
 }
 
 TEST(LiggghtsEngineCheckDeck, RefusesMissingFile) {
@@ -320,8 +321,9 @@ TEST(LiggghtsEngineCheckDeck, RefusesEnforce2dBeforeCouplingFix) {
 }
 
 TEST(LiggghtsEngineCheckDeck, RefusesThreeDimensionsAndTwoCouplingFixes) {
-  std::string msg = checkMessage("three_d", "units si\ndimension 3\n"
-                                            "fix lb all couple/lb/onetoone\n");
+  std::string msg = checkMessage("three_d",
+                                 "units si\ndimension 3\n"
+                                 "fix lb all couple/lb/onetoone\n");
   EXPECT_NE(msg.find(".lmp:2: dimension 3"), std::string::npos) << msg;
   msg = checkMessage("no_dimension", "units si\nfix lb all couple/lb/onetoone\n");
   EXPECT_NE(msg.find("no `dimension 2`"), std::string::npos) << msg;
@@ -337,8 +339,9 @@ TEST(LiggghtsEngineCheckDeck, ConstructorRefusesBeforeLiggghtsStarts) {
   LiggghtsSetup s = diskSetup("refused", 0.0, 0.0);
   s.deck = scratch("refused_deck") + ".lmp";
   if (rank() == 0)
-    writeFile(s.deck, std::string(kDeckHead) + "fix e2d all enforce2d\n"
-                                               "fix lb all couple/lb/onetoone\n");
+    writeFile(s.deck, std::string(kDeckHead) +
+                          "fix e2d all enforce2d\n"
+                          "fix lb all couple/lb/onetoone\n");
   MPI_Barrier(MPI_COMM_WORLD);
   EXPECT_THROW(LiggghtsEngine(MPI_COMM_WORLD, s), std::invalid_argument);
   s = diskSetup("refused_variable", 0.0, 0.0);

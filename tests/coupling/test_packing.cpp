@@ -3,18 +3,18 @@
 // s^2. Targets are reached within 0.5 porosity points (the requirement; the control
 // stops at 1e-3), for a file bed (shrinking) and a LIGGGHTS bed (shrinking, and growing with a
 // DEM relaxation that pushes the overlapping disks apart).
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
-
 #include "case_config.h"
-#include "scratch_dir.h"
 #include "packing.h"
 #include "particle_file.h"
+#include "scratch_dir.h"
 #include "simulation.h"
 
 using namespace lbdem::coupling;
@@ -22,8 +22,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-
-nlohmann::json runPacking(const fs::path& dir, const std::string& text, const std::vector<std::string>& set) {
+nlohmann::json runPacking(const fs::path& dir, const std::string& text,
+                          const std::vector<std::string>& set) {
   std::ofstream(dir / "case.toml") << text;
   Simulation sim(loadCase((dir / "case.toml").string(), set), MPI_COMM_SELF);
   RunOptions o;
@@ -58,12 +58,14 @@ TEST(Packing, FileBedIsBroughtToTheTargetPorosity) {
   }
   // The fixed bed, taken as a packing instead of a particle file.
   const std::string csv = source + "/cases/fixed_bed_particles.csv";
-  text.replace(text.find("file = \"fixed_bed_particles.csv\""), std::string("file = \"fixed_bed_particles.csv\"").size(), "");
+  text.replace(text.find("file = \"fixed_bed_particles.csv\""),
+               std::string("file = \"fixed_bed_particles.csv\"").size(), "");
   text += "\n[packing]\nsource = \"file\"\nfile = \"" + csv + "\"\n";
   const auto before = bedPorosity(readParticleFile(csv), 1.0, 0.02, 0.04);
   for (double target : {0.65, 0.8}) {
-    const auto p = runPacking(dir, text, {"packing.target_porosity=" + std::to_string(target), "run.max_steps=2",
-                                          "output.vtk=false", "output.hdf5=false"});
+    const auto p = runPacking(dir, text,
+                              {"packing.target_porosity=" + std::to_string(target),
+                               "run.max_steps=2", "output.vtk=false", "output.hdf5=false"});
     std::printf("file bed: porosity %.4f -> %.4f (target %.2f), radii x %.4f\n", before,
                 p["porosity_contact"].get<double>(), target, p["radius_scale"].get<double>());
     EXPECT_NEAR(p["porosity_contact"].get<double>(), target, 0.005);
@@ -116,8 +118,8 @@ hdf5 = false
   fs::remove_all(dir / "out");
   for (double target : {n0 + 0.1, n0 - 0.04}) {
     const auto p = runPacking(dir, text, {"packing.target_porosity=" + std::to_string(target)});
-    std::printf("poured bed: target %.4f -> %.4f, radii x %.4f\n", target, p["porosity_contact"].get<double>(),
-                p["radius_scale"].get<double>());
+    std::printf("poured bed: target %.4f -> %.4f, radii x %.4f\n", target,
+                p["porosity_contact"].get<double>(), p["radius_scale"].get<double>());
     EXPECT_NEAR(p["porosity_contact"].get<double>(), target, 0.005);
     fs::remove_all(dir / "out");
   }

@@ -2,10 +2,10 @@
 // summary, and gives the analytic plane Poiseuille flow between walls a distance H apart,
 // driven by a pressure drop dp over the length L between the Zou-He nodes:
 //   u_max = dp / L * H^2 / (8 rho nu),  flux per unit depth q = (2/3) u_max H.
+#include <gtest/gtest.h>
+
 #include <filesystem>
 #include <fstream>
-
-#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "case_config.h"
@@ -40,7 +40,6 @@ steady_tolerance = 1e-10
 vtk = false
 hdf5 = false
 )";
-
 
 }  // namespace
 
@@ -99,8 +98,9 @@ TEST(Simulation, RefusesAnEarlierRunUnlessOverwriting) {
 
 TEST(Simulation, RefusesALatticeSpeedAboveThreeTenths) {
   // dx = 1e-4 m and dt = 1e-3 s make the lattice speed C = 0.1 m/s: an inlet at 0.04 m/s is 0.4.
-  EXPECT_THROW(Simulation(parseCase(channel, "channel.toml",
-                                    {"boundary.left.type=velocity", "boundary.left.velocity=[0.04, 0]"}),
-                          MPI_COMM_SELF),
-               InputError);
+  EXPECT_THROW(
+      Simulation(parseCase(channel, "channel.toml",
+                           {"boundary.left.type=velocity", "boundary.left.velocity=[0.04, 0]"}),
+                 MPI_COMM_SELF),
+      InputError);
 }

@@ -23,7 +23,8 @@ void expectRefusalOnly(const char* target, F&& f) {
     // The refusal must say where: a message naming the file.
     const std::string m = e.what();
     if (e.file().empty() || m.rfind(e.file(), 0) != 0) {
-      std::fprintf(stderr, "%s: an InputError that does not start with its file: %s\n", target, m.c_str());
+      std::fprintf(stderr, "%s: an InputError that does not start with its file: %s\n", target,
+                   m.c_str());
       std::abort();
     }
   } catch (const std::exception& e) {

@@ -14,9 +14,8 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
-#include <string>
-
 #include <opencv2/core.hpp>
+#include <string>
 
 #include "fuzz_common.h"
 #include "image_packing.h"
@@ -49,15 +48,18 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     lbdem::fuzz::require(!p.particles.empty(), "fuzz_image", "accepted an image with no disks");
     const double w = p.width * o.pixelSize, h = p.height * o.pixelSize;
     for (const Particle& q : p.particles) {
-      lbdem::fuzz::require(std::isfinite(q.x) && std::isfinite(q.y) && q.radius > 0 && std::isfinite(q.radius),
-                           "fuzz_image", "a disk with a non-finite centre or a bad radius");
+      lbdem::fuzz::require(
+          std::isfinite(q.x) && std::isfinite(q.y) && q.radius > 0 && std::isfinite(q.radius),
+          "fuzz_image", "a disk with a non-finite centre or a bad radius");
       lbdem::fuzz::require(q.x >= 0 && q.x <= w && q.y >= 0 && q.y <= h, "fuzz_image",
-                           "a disk centred outside the image: disk " + std::to_string(q.id) + " at (" +
-                               std::to_string(q.x / o.pixelSize) + ", " + std::to_string(q.y / o.pixelSize) +
-                               ") px, radius " + std::to_string(q.radius / o.pixelSize) + " px, image " +
+                           "a disk centred outside the image: disk " + std::to_string(q.id) +
+                               " at (" + std::to_string(q.x / o.pixelSize) + ", " +
+                               std::to_string(q.y / o.pixelSize) + ") px, radius " +
+                               std::to_string(q.radius / o.pixelSize) + " px, image " +
                                std::to_string(p.width) + " x " + std::to_string(p.height));
     }
-    lbdem::fuzz::require(p.solidFraction > 0 && p.solidFraction < 1, "fuzz_image", "solid fraction not in (0, 1)");
+    lbdem::fuzz::require(p.solidFraction > 0 && p.solidFraction < 1, "fuzz_image",
+                         "solid fraction not in (0, 1)");
   });
   return 0;
 }

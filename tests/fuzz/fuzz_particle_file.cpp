@@ -19,10 +19,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const auto particles = parseParticleFile(text, "/fuzz/particles.csv");
     std::set<long> ids;
     for (const Particle& p : particles) {
-      lbdem::fuzz::require(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.vx) && std::isfinite(p.vy) &&
-                               std::isfinite(p.omega),
+      lbdem::fuzz::require(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.vx) &&
+                               std::isfinite(p.vy) && std::isfinite(p.omega),
                            "fuzz_particle_file", "accepted a non-finite value");
-      lbdem::fuzz::require(p.radius > 0 && std::isfinite(p.radius), "fuzz_particle_file", "accepted a bad radius");
+      lbdem::fuzz::require(p.radius > 0 && std::isfinite(p.radius), "fuzz_particle_file",
+                           "accepted a bad radius");
       lbdem::fuzz::require(ids.insert(p.id).second, "fuzz_particle_file", "accepted a repeated id");
     }
   });

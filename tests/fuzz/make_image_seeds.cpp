@@ -1,22 +1,22 @@
 // Writes the seed corpus of fuzz_image (corpus/image/): small images of a few disks in the
 // formats lbdem reads, each preceded by the two option bytes of fuzz_image.cpp. Not built by
 // CMake; to remake the seeds:
-//   g++ -std=c++17 -I/usr/include/opencv4 make_image_seeds.cpp -lopencv_imgcodecs -lopencv_imgproc \
+//   g++ -std=c++17 -I/usr/include/opencv4 make_image_seeds.cpp -lopencv_imgcodecs -lopencv_imgproc
+//   \
 //       -lopencv_core -o /tmp/make_image_seeds && /tmp/make_image_seeds corpus/image
 
 #include <cstdio>
 #include <fstream>
-#include <string>
-#include <vector>
-
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <string>
+#include <vector>
 
 namespace {
 
-void write(const std::string& dir, const std::string& name, unsigned char flags, unsigned char threshold,
-           const cv::Mat& img, const std::string& ext) {
+void write(const std::string& dir, const std::string& name, unsigned char flags,
+           unsigned char threshold, const cv::Mat& img, const std::string& ext) {
   std::vector<unsigned char> bytes;
   if (!cv::imencode(ext, img, bytes)) {
     std::fprintf(stderr, "cannot encode %s\n", name.c_str());
@@ -25,7 +25,8 @@ void write(const std::string& dir, const std::string& name, unsigned char flags,
   std::ofstream out(dir + "/" + name, std::ios::binary);
   out.put(static_cast<char>(flags));
   out.put(static_cast<char>(threshold));
-  out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  out.write(reinterpret_cast<const char*>(bytes.data()),
+            static_cast<std::streamsize>(bytes.size()));
   std::printf("%s: %zu bytes\n", name.c_str(), bytes.size() + 2);
 }
 

@@ -1,19 +1,10 @@
 // Tests of VtkSeries and Hdf5Fields: files are read back with VTK's XML readers and with the
 // HDF5 C API, on 1 rank and (through mpiexec) on 2 ranks with the rows split between them.
 
-#include <chrono>
-#include <fstream>
-#include <regex>
-#include <sstream>
-#include <string>
-#include <vector>
-
-#include <unistd.h>
-
 #include <gtest/gtest.h>
 #include <hdf5.h>
 #include <mpi.h>
-
+#include <unistd.h>
 #include <vtkCellData.h>
 #include <vtkDataArray.h>
 #include <vtkFieldData.h>
@@ -23,6 +14,13 @@
 #include <vtkStringArray.h>
 #include <vtkXMLImageDataReader.h>
 #include <vtkXMLPImageDataReader.h>
+
+#include <chrono>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "field_output.h"
 
@@ -389,9 +387,9 @@ TEST(Hdf5Fields, FailureThrowsNamingTheFileOnEveryRank) {
 
 TEST(FieldOutput, RejectsBlockOutsideTheLattice) {
   const Box outside{kNx - 2, 0, 4, kNy};
-  EXPECT_THROW(lbdem::io::VtkSeries(MPI_COMM_WORLD, "unused", "x", GridGeometry{kNx, kNy, kDx},
-                                    outside),
-               std::invalid_argument);
+  EXPECT_THROW(
+      lbdem::io::VtkSeries(MPI_COMM_WORLD, "unused", "x", GridGeometry{kNx, kNy, kDx}, outside),
+      std::invalid_argument);
   EXPECT_THROW(lbdem::io::Hdf5Fields(MPI_COMM_WORLD, "unused", "x", GridGeometry{kNx, kNy, kDx},
                                      Box{0, 0, 0, kNy}),
                std::invalid_argument);

@@ -1,9 +1,5 @@
 // The particle series: .vtp files read back with VTK's own reader hold every disk's values,
 // and the .pvd lists the steps.
-#include <filesystem>
-#include <fstream>
-#include <sstream>
-
 #include <gtest/gtest.h>
 #include <mpi.h>
 #include <vtkDataArray.h>
@@ -14,6 +10,10 @@
 #include <vtkStringArray.h>
 #include <vtkXMLPolyDataReader.h>
 
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
 #include "particle_output.h"
 
 namespace fs = std::filesystem;
@@ -21,13 +21,14 @@ using lbdem::io::ParticleRow;
 using lbdem::io::ParticleSeries;
 
 TEST(ParticleSeries, WritesWhatVtkReadsBack) {
-  const fs::path dir = fs::temp_directory_path() / ("lbdem_particles_" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("lbdem_particles_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   ParticleSeries series(dir, "particles");
   std::vector<ParticleRow> rows;
   for (int k = 0; k < 5; ++k) {
-    rows.push_back({100 + k, 0.01 * k, 0.02 + k * 1e-3, 0.004 + 1e-4 * k, 0.0032 + 8e-5 * k, 1e-3 * k, -2e-3 * k,
-                    0.1 * k, 1e-5 * k, -3e-5 * k, 7e-9 * k});
+    rows.push_back({100 + k, 0.01 * k, 0.02 + k * 1e-3, 0.004 + 1e-4 * k, 0.0032 + 8e-5 * k,
+                    1e-3 * k, -2e-3 * k, 0.1 * k, 1e-5 * k, -3e-5 * k, 7e-9 * k});
   }
   series.write(0, 0.0, rows);
   series.write(10, 0.25, rows);
@@ -60,9 +61,12 @@ TEST(ParticleSeries, WritesWhatVtkReadsBack) {
   std::ifstream pvd(dir / "particles.pvd");
   std::stringstream text;
   text << pvd.rdbuf();
-  EXPECT_NE(text.str().find("timestep=\"0.25\" group=\"\" part=\"0\" file=\"particles_00000010.vtp\""), std::string::npos)
+  EXPECT_NE(
+      text.str().find("timestep=\"0.25\" group=\"\" part=\"0\" file=\"particles_00000010.vtp\""),
+      std::string::npos)
       << text.str();
-  for (const auto& e : fs::directory_iterator(dir)) EXPECT_NE(e.path().extension(), ".tmp") << e.path();
+  for (const auto& e : fs::directory_iterator(dir))
+    EXPECT_NE(e.path().extension(), ".tmp") << e.path();
   fs::remove_all(dir);
 }
 

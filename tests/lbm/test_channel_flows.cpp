@@ -9,10 +9,10 @@
 // (tau fixed, the physical problem fixed), where BGK's bounce-back error is O(dx^2) (He, Zou,
 // Luo & Dembo 1997); and by TRT with Lambda = 3/16, for which bounce-back Poiseuille is exact
 // (Ginzburg & d'Humieres 2003).
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "fluid_solver.h"
 
@@ -144,8 +144,9 @@ TEST(PoiseuillePressure, ZouHeBgkConvergesAtSecondOrder) {
   const double e8 = pressurePoiseuilleError(8, tau);
   const double e16 = pressurePoiseuilleError(16, tau);
   const double e32 = pressurePoiseuilleError(32, tau);
-  std::printf("BGK Zou-He pressure Poiseuille, tau = %.2f: L2 errors %.3e %.3e %.3e, orders %.3f %.3f\n",
-              tau, e8, e16, e32, order(e8, e16), order(e16, e32));
+  std::printf(
+      "BGK Zou-He pressure Poiseuille, tau = %.2f: L2 errors %.3e %.3e %.3e, orders %.3f %.3f\n",
+      tau, e8, e16, e32, order(e8, e16), order(e16, e32));
   EXPECT_GT(order(e8, e16), 1.8);
   EXPECT_GT(order(e16, e32), 1.8);
   // At 32 nodes: BGK's bounce-back slip (7e-4, the body-force test's error at 32 nodes) plus

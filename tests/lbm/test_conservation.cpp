@@ -2,9 +2,9 @@
 // bounce-back walls move it without loss, so the total mass stays constant to round-off
 // (each of the N node sums carries ~1e-16 relative error: 1e-12 bounds it for these sizes).
 // And the decay of a shear wave, the viscosity the units promise: u = U sin(k y) exp(-nu k^2 t).
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "fluid_solver.h"
 

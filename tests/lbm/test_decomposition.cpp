@@ -2,10 +2,10 @@
 // node whatever the decomposition, so the gathered fields must agree to the last bit (the test
 // allows 1e-15 relative, i.e. round-off, should a compiler reorder a sum). Run under mpirun
 // with 2 and 4 ranks; every split the rank count allows is tried, so halos cross x, y and corners.
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "fluid_solver.h"
 

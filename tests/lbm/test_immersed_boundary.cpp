@@ -9,12 +9,12 @@
 //     T = 4 pi mu Omega a^2 b^2 / (b^2 - a^2) per unit depth.
 // The PSM drag depends on tau almost as much as on resolution, so each study fixes tau and
 // refines in diffusive scaling.
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "fluid_solver.h"
 #include "solid_field.h"
@@ -119,7 +119,8 @@ TEST(ImmersedBoundary, MomentumLostByTheFluidIsWhatTheDisksReceive) {
     solver.initialiseEquilibrium(init);
     const double m0 = mass(solver.lattice());
     SolidField solids(d, solver.lattice());
-    std::vector<Disk> disks = {{15.0, 20.0, 7.2, 0.01, 0.0, 0.0}, {28.5, 24.0, 6.5, 0.0, 0.0, 0.004}};
+    std::vector<Disk> disks = {{15.0, 20.0, 7.2, 0.01, 0.0, 0.0},
+                               {28.5, 24.0, 6.5, 0.0, 0.0, 0.004}};
     solids.build(disks);
     solver.setSolids(&solids, {op, weighting});
     double worst = 0;
@@ -129,7 +130,8 @@ TEST(ImmersedBoundary, MomentumLostByTheFluidIsWhatTheDisksReceive) {
       const auto after = fluidMomentum(solver.lattice());
       double fx = 0, fy = 0;
       for (const DiskLoad& l : solver.diskLoads()) fx += l.fx, fy += l.fy;
-      worst = std::max({worst, std::abs(after[0] - before[0] + fx), std::abs(after[1] - before[1] + fy)});
+      worst = std::max(
+          {worst, std::abs(after[0] - before[0] + fx), std::abs(after[1] - before[1] + fy)});
       disks[0].x += disks[0].vx;
       solids.build(disks);
     }
@@ -208,14 +210,17 @@ TEST(SchaferTurek, DragConvergesToTheBenchmark) {
     for (int dnodes : diameters) {
       const Coefficients c = schaferTurek(dnodes, tau, op, SolidWeighting::TauDependent);
       errors.push_back(std::abs(c.drag / referenceDrag - 1.0));
-      std::printf("Schafer-Turek 2D-1, %s, tau = %.2f, D = %d nodes: c_D = %.5f (error %.2f %%), c_L = %.5f\n", name,
-                  tau, dnodes, c.drag, 100 * errors.back(), c.lift);
+      std::printf(
+          "Schafer-Turek 2D-1, %s, tau = %.2f, D = %d nodes: c_D = %.5f (error %.2f %%), c_L = "
+          "%.5f\n",
+          name, tau, dnodes, c.drag, 100 * errors.back(), c.lift);
     }
     // Noble-Torczynski's drag falls monotonically onto the reference (6.5, 1.9, 0.65 % at 10,
     // 20, 40 nodes); the superposition operator's crosses it between 20 and 40 nodes (+0.27 %,
     // -0.27 %), so for it only the bound is checked.
     if (op == SolidOperator::NobleTorczynski) {
-      for (std::size_t k = 1; k < errors.size(); ++k) EXPECT_LT(errors[k], errors[k - 1]) << name << ", D = " << diameters[k];
+      for (std::size_t k = 1; k < errors.size(); ++k)
+        EXPECT_LT(errors[k], errors[k - 1]) << name << ", D = " << diameters[k];
     }
     // Published PSM studies report drag within a few % at 20 nodes per diameter, 1 % at 40.
     EXPECT_LT(errors[1], 0.05) << name;
@@ -234,7 +239,8 @@ TEST(TaylorCouette, TorqueOnATurningDiskConverges) {
   // fluid surrounds (every particle of a bed) keep all of it.
   // Also known and left alone: inside a turning disk the rigid rotation's second-order streaming
   // term, (1/2) div div (rho V V) = -rho Omega^2 per step, drains mass from the interior (here
-  // Omega^2 = 2.5e-7 per step at a = 10); the surface speed is kept at 0.005 so that it stays small.
+  // Omega^2 = 2.5e-7 per step at a = 10); the surface speed is kept at 0.005 so that it stays
+  // small.
   const double tau = 0.8, nu = (tau - 0.5) / 3.0;
   std::vector<double> errors;
   for (int a : {5, 10, 20}) {
@@ -264,8 +270,9 @@ TEST(TaylorCouette, TorqueOnATurningDiskConverges) {
     const double exact = -4.0 * M_PI * nu * omega * a * a * b * b / double(b * b - a * a);
     const double torque = solver.diskLoads()[0].torque;
     errors.push_back(std::abs(torque / exact - 1.0));
-    std::printf("Taylor-Couette, tau = %.2f, a = %d nodes: torque %.6e, exact %.6e (error %.2f %%)\n", tau, a,
-                torque, exact, 100 * errors.back());
+    std::printf(
+        "Taylor-Couette, tau = %.2f, a = %d nodes: torque %.6e, exact %.6e (error %.2f %%)\n", tau,
+        a, torque, exact, 100 * errors.back());
   }
   EXPECT_LT(errors[1], errors[0]);
   EXPECT_LT(errors[2], errors[1]);

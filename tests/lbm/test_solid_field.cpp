@@ -677,13 +677,14 @@ TEST(SolidFieldMpi, RanksTogetherGiveTheSingleRankField) {
 // more is mapped again, to exactly what a fresh field gives.
 TEST(SolidField, IncrementalBuildRemapsOnlyDisksThatMoved) {
   SerialField s({true, false});
-  std::vector<Disk> disks = {{10.3, 14.6, 5.2, 0.01, 0.0, 0.002}, {28.7, 12.1, 4.1, 0.0, -0.01, 0.0}};
+  std::vector<Disk> disks = {{10.3, 14.6, 5.2, 0.01, 0.0, 0.002},
+                             {28.7, 12.1, 4.1, 0.0, -0.01, 0.0}};
   s.field.build(disks, 1e-3);
   const long version = s.field.version();
   const std::vector<double> before = s.field.fractionField();
 
-  disks[0].x += 5e-4;   // under the tolerance
-  disks[0].vx = 0.03;   // and a new velocity
+  disks[0].x += 5e-4;  // under the tolerance
+  disks[0].vx = 0.03;  // and a new velocity
   s.field.build(disks, 1e-3);
   EXPECT_EQ(s.field.version(), version);
   EXPECT_EQ(s.field.fractionField(), before);

@@ -73,7 +73,8 @@ TEST(Collision, ConservesMassAndMomentumAndAddsTheForce) {
   // Post-collision momentum is rho u + F/2 with Guo forcing, i.e. the pre-collision momentum
   // plus F; mass is unchanged. For both operators.
   double f0[d2q9::Q];
-  for (int i = 0; i < d2q9::Q; ++i) f0[i] = d2q9::equilibrium(i, 1.0, 0.02, 0.01) * (1.0 + 0.01 * i);
+  for (int i = 0; i < d2q9::Q; ++i)
+    f0[i] = d2q9::equilibrium(i, 1.0, 0.02, 0.01) * (1.0 + 0.01 * i);
   const double fx = 1e-4, fy = -2e-4;
   auto check = [&](auto collision) {
     double f[d2q9::Q];

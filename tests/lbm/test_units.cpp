@@ -1,9 +1,9 @@
 // The unit converter: nu = c_s^2 (tau - 1/2) dx^2 / dt, its derivations, conversions and
 // refusals (Table 1 of the paper over-specifies: dx = 3e-4 m, dt = 1e-4 s, tau = 0.55 and
 // nu = 1e-5 m^2/s cannot all hold).
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "units.h"
 
