@@ -5,7 +5,7 @@ set -euo pipefail
 
 packages=(
   # toolchain
-  build-essential cmake pkg-config
+  build-essential cmake pkg-config clang-format
   # DEM engine, used as a library
   liggghts libliggghts-dev
   # parallelism and numerics
