@@ -1,15 +1,74 @@
 #include "output_folder.h"
 
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <fstream>
+#include <set>
 #include <stdexcept>
+#include <vector>
 
+#include "checked_write.h"
 #include "mpi_text.h"
 
 namespace lbdem::coupling {
 
 namespace fs = std::filesystem;
+
+namespace {
+
+// The manifest of the run folder this process writes (root only).
+struct Manifest {
+  fs::path dir;
+  std::vector<std::string> entries;
+  std::set<std::string> seen;
+} manifest;
+
+void writeManifest() {
+  std::string text =
+      "# lbdem: what runs in this folder wrote (relative paths, one a line); lbdem run "
+      "--overwrite removes exactly these\n";
+  for (const std::string& e : manifest.entries) text += e + "\n";
+  io::writeFileAtomic(manifest.dir / kManifest, text);
+}
+
+void add(const std::string& entry) {
+  if (entry.empty() || !manifest.seen.insert(entry).second) return;
+  manifest.entries.push_back(entry);
+}
+
+// io::writtenHook: the first component of a path written under the folder joins the list.
+void noteOutput(const fs::path& path) {
+  if (manifest.dir.empty()) return;
+  const fs::path rel = path.lexically_normal().lexically_relative(manifest.dir.lexically_normal());
+  if (rel.empty() || *rel.begin() == "..") return;
+  const std::string first = rel.begin()->string();
+  if (first == "." || (first.size() > 4 && first.compare(first.size() - 4, 4, ".tmp") == 0)) {
+    return;
+  }
+  if (manifest.seen.count(first)) return;
+  add(first);
+  writeManifest();
+}
+
+}  // namespace
+
+std::vector<std::string> readManifest(const fs::path& outDir) {
+  std::vector<std::string> entries;
+  std::ifstream in(outDir / kManifest);
+  std::string line;
+  while (std::getline(in, line)) {
+    while (!line.empty() && (line.back() == '\r' || line.back() == ' ')) line.pop_back();
+    if (line.empty() || line[0] == '#') continue;
+    const fs::path p(line);
+    bool safe = p.is_relative();
+    for (const auto& part : p) safe = safe && part != ".." && part != ".";
+    if (safe) entries.push_back(line);
+  }
+  return entries;
+}
+
+void recordOutput(const fs::path& path) { noteOutput(path); }
 
 void prepareOutputFolder(const CaseConfig& config, const fs::path& outDir, bool overwrite,
                          const fs::path& restart, MPI_Comm comm) {
@@ -35,13 +94,52 @@ void prepareOutputFolder(const CaseConfig& config, const fs::path& outDir, bool 
             fmt::format("{}: cannot create the output folder: {}", outDir.string(), ec.message());
       }
       if (error.empty() && overwrite) {
-        for (const auto& entry : fs::directory_iterator(outDir)) {
-          const std::string n = entry.path().filename().string();
-          if (n.rfind("fields", 0) == 0 || n.rfind("particles", 0) == 0 ||
-              n.rfind("checkpoint_", 0) == 0 || n == "summary.json") {
-            fs::remove_all(entry.path(), ec);
+        if (fs::exists(outDir / kManifest)) {
+          // Exactly what the earlier runs (and their reports) listed; nothing else.
+          for (const std::string& entry : readManifest(outDir)) fs::remove_all(outDir / entry, ec);
+          fs::remove(outDir / kManifest, ec);
+        } else if (fs::exists(outDir / "summary.json")) {
+          fmt::print(stderr,
+                     "lbdem: warning: {}: no {} (an earlier run by an older lbdem): --overwrite "
+                     "removes what it would have written (fields*, particles*, checkpoint_*, "
+                     "summary.json)\n",
+                     outDir.string(), kManifest);
+          for (const auto& entry : fs::directory_iterator(outDir)) {
+            const std::string n = entry.path().filename().string();
+            if (n.rfind("fields", 0) == 0 || n.rfind("particles", 0) == 0 ||
+                n.rfind("checkpoint_", 0) == 0 || n == "summary.json") {
+              fs::remove_all(entry.path(), ec);
+            }
           }
         }
+      }
+    }
+    // The folder must take files: a probe made and removed before anything runs.
+    if (error.empty()) {
+      const fs::path probe = outDir / fmt::format(".lbdem_probe_{}", ::getpid());
+      try {
+        io::writeFileAtomic(probe, "probe\n");
+        fs::remove(probe, ec);
+      } catch (const io::WriteError& e) {
+        const std::string what = e.what();  // "PROBE: reason"
+        error = fmt::format("{}: cannot write in the output folder: {}", outDir.string(),
+                            what.substr(what.rfind(": ") + 2));
+      }
+    }
+    if (error.empty()) {
+      // The manifest: what this folder held of lbdem's before (continuing), MANIFEST itself,
+      // the logs LIGGGHTS will write, then every output as it is written.
+      manifest = Manifest{};
+      manifest.dir = outDir;
+      for (const std::string& e : readManifest(outDir)) add(e);
+      add(kManifest);
+      if (!config.dem.deck.empty()) add("liggghts.log");
+      if (!config.packing.deck.empty()) add("liggghts_packing.log");
+      try {
+        writeManifest();
+        io::writtenHook() = &noteOutput;
+      } catch (const io::WriteError& e) {
+        error = fmt::format("cannot write in the output folder: {}", e.what());
       }
     }
   }
@@ -50,13 +148,7 @@ void prepareOutputFolder(const CaseConfig& config, const fs::path& outDir, bool 
 }
 
 void writeAtomically(const fs::path& path, const std::string& text) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << text;
-    if (!out) throw std::runtime_error("cannot write " + tmp.string());
-  }
-  fs::rename(tmp, path);
+  io::writeFileAtomic(path, text);
 }
 
 }  // namespace lbdem::coupling

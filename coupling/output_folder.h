@@ -5,18 +5,34 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "case_config.h"
 
 namespace lbdem::coupling {
 
+// The run folder's list of what lbdem wrote there (OUT/MANIFEST): one path a line, relative
+// to OUT, '#' comments allowed; postprocess/report appends its own files to it.
+inline constexpr const char* kManifest = "MANIFEST";
+
 // Makes outDir (collective). Refuses (InputError for --out) a folder that holds an earlier run
-// (summary.json) unless overwriting, when the earlier run's outputs are removed; a restart that
-// continues in its own run folder keeps them.
+// (summary.json) unless overwriting, when exactly the entries of its MANIFEST are removed (a
+// folder of an older lbdem without one: fields*, particles*, checkpoint_*, summary.json, with
+// a warning); a restart that continues in its own run folder keeps them. Refuses a folder it
+// cannot write in (a probe file made and removed). Then keeps OUT/MANIFEST (root): every
+// output written through io::writeFileAtomic / io::commitFile under outDir joins it.
 void prepareOutputFolder(const CaseConfig& config, const std::filesystem::path& outDir,
                          bool overwrite, const std::filesystem::path& restart, MPI_Comm comm);
 
-// Writes text to path through a temporary file renamed into place; throws std::runtime_error.
+// The entries of outDir/MANIFEST (safe relative paths only; none if there is no manifest).
+std::vector<std::string> readManifest(const std::filesystem::path& outDir);
+
+// Adds a path under the run folder written by other means (a checkpoint folder renamed into
+// place) to its MANIFEST.
+void recordOutput(const std::filesystem::path& path);
+
+// Writes text to path through a temporary file, flushed to the disk and renamed into place
+// (io::writeFileAtomic); throws io::WriteError "PATH: the system's reason".
 void writeAtomically(const std::filesystem::path& path, const std::string& text);
 
 }  // namespace lbdem::coupling

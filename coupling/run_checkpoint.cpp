@@ -1,13 +1,16 @@
 #include "run_checkpoint.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
+#include "checked_write.h"
 #include "checkpoint.h"
 #include "engine_factory.h"
 #include "mpi_text.h"
@@ -29,6 +32,103 @@ io::GridGeometry gridOf(const CaseConfig& config) {
 
 bool complete(const fs::path& p) {
   return fs::is_regular_file(p / "state.json") && fs::is_regular_file(p / "lattice.h5");
+}
+
+// The keys of the case that may change on a restart (docs/checkpoints.md); every other key,
+// and every input file, defines the state a checkpoint holds.
+bool changeableOnRestart(const std::string& key) {
+  static const char* const keys[] = {"run.end_time", "run.max_steps", "run.steady_tolerance",
+                                     "run.progress_interval", "run.checkpoint_interval"};
+  for (const char* k : keys) {
+    if (key == k) return true;
+  }
+  return key.rfind("output.", 0) == 0 || key.rfind("parallel.", 0) == 0;
+}
+
+// section.key -> value text of the resolved case (toToml's lines), less the changeable keys.
+nlohmann::json caseKeys(const std::string& toml) {
+  nlohmann::json keys = nlohmann::json::object();
+  std::istringstream in(toml);
+  std::string line, section;
+  while (std::getline(in, line)) {
+    const auto first = line.find_first_not_of(" \t");
+    if (first == std::string::npos || line[first] == '#') continue;
+    line = line.substr(first);
+    if (line[0] == '[') {
+      section = line.substr(1, line.find(']') - 1);
+      continue;
+    }
+    const auto eq = line.find(" = ");
+    if (eq == std::string::npos) continue;
+    const std::string key = (section.empty() ? "" : section + ".") + line.substr(0, eq);
+    if (!changeableOnRestart(key)) keys[key] = line.substr(eq + 3);
+  }
+  return keys;
+}
+
+// The input files of the case that define its state (the bed, the image, the decks).
+std::vector<std::pair<std::string, std::string>> inputFiles(const CaseConfig& c) {
+  std::vector<std::pair<std::string, std::string>> files;
+  auto add = [&](const char* key, const std::string& path) {
+    if (!path.empty()) files.emplace_back(key, path);
+  };
+  add("particles.file", c.particles.file);
+  add("packing.file", c.packing.file);
+  add("packing.image", c.packing.image);
+  add("packing.deck", c.packing.deck);
+  add("dem.deck", c.dem.deck);
+  return files;
+}
+
+nlohmann::json digestJson(const io::FileDigest& d) {
+  return {{"bytes", d.bytes}, {"fnv1a64", io::hex64(d.fnv1a)}};
+}
+
+// What the checkpoint records of the inputs (state.json "inputs").
+nlohmann::json inputsOf(const CaseConfig& config) {
+  nlohmann::json files = nlohmann::json::object();
+  for (const auto& [key, path] : inputFiles(config)) {
+    nlohmann::json f = {{"path", path}};
+    try {
+      f.update(digestJson(io::digestFile(path)));
+    } catch (const std::exception&) {
+      f["bytes"] = nullptr;  // unreadable now: a restart compares it as such
+    }
+    files[key] = f;
+  }
+  return {{"case", caseKeys(toToml(config))}, {"files", files}};
+}
+
+// A damaged checkpoint: "" when every file state.json lists has its recorded size and
+// checksum (a checkpoint without checksums, of an older lbdem, passes), else what is wrong.
+std::string damage(const fs::path& checkpoint) {
+  nlohmann::json state;
+  try {
+    std::ifstream in(checkpoint / "state.json");
+    state = nlohmann::json::parse(in);
+  } catch (const std::exception&) {
+    return fmt::format("{}: unreadable or empty", (checkpoint / "state.json").string());
+  }
+  if (!state.is_object() || !state.contains("checksums")) return {};
+  for (const auto& [name, want] : state["checksums"].items()) {
+    const fs::path file = checkpoint / name;
+    io::FileDigest got;
+    try {
+      got = io::digestFile(file);
+    } catch (const std::exception& e) {
+      return e.what();
+    }
+    const auto bytes = want.value("bytes", std::uintmax_t(0));
+    if (got.bytes != bytes) {
+      return fmt::format("{}: {} bytes, state.json records {} (truncated or damaged)",
+                         file.string(), got.bytes, bytes);
+    }
+    if (io::hex64(got.fnv1a) != want.value("fnv1a64", std::string())) {
+      return fmt::format("{}: its checksum differs from the one state.json records (damaged)",
+                         file.string());
+    }
+  }
+  return {};
 }
 
 // solid_mapped.csv: where each disk was when its cells were last computed (lattice units).
@@ -151,6 +251,7 @@ long restoreLattice(const CaseConfig& config, const fs::path& checkpoint, RunSta
 
 RunCheckpoints::RunCheckpoints(const CaseConfig& config, RunState state, fs::path outDir)
     : config_(config), state_(state), outDir_(std::move(outDir)) {
+  if (isRoot(state.solver.decomposition().comm())) inputs_ = inputsOf(config);
   if (config.run.checkpointInterval) {
     every_ = std::max(1L, long(std::lround(*config.run.checkpointInterval / config.units.dt())));
   }
@@ -170,10 +271,10 @@ void RunCheckpoints::write() const {
     std::error_code ec;
     fs::remove_all(tmp, ec);
     fs::create_directories(tmp, ec);
-    if (ec) error = fmt::format("cannot create {}: {}", tmp.string(), ec.message());
+    if (ec) error = fmt::format("{}: {}", tmp.string(), ec.message());
   }
   error = broadcast(error, comm);
-  if (!error.empty()) throw std::runtime_error(error);
+  if (!error.empty()) throw io::WriteError(error);
 
   std::vector<double> f;
   solver.populations(f);
@@ -200,8 +301,21 @@ void RunCheckpoints::write() const {
     c.numbers["side_" + name + "_velocity_y"] = sc.velocity[1];
   }
   c.texts = {{"case", toToml(config_)}, {"case_file", config_.sourceFile}};
-  io::writeCheckpointFile(comm, tmp / "lattice.h5", gridOf(config_), solver.decomposition().local(),
-                          c);
+  // On any failure the partial folder goes (the previous checkpoint stays as it was) and
+  // every rank throws io::WriteError with the one line "PATH: reason".
+  auto discard = [&]() {
+    if (root) {
+      std::error_code ignore;
+      fs::remove_all(tmp, ignore);
+    }
+  };
+  try {
+    io::writeCheckpointFile(comm, tmp / "lattice.h5", gridOf(config_),
+                            solver.decomposition().local(), c);
+  } catch (const std::exception&) {
+    discard();
+    throw;
+  }
 
   // The DEM's own state: LIGGGHTS writes its restart file (collective; a prescribed bed has
   // none). It re-initialises LIGGGHTS, which then goes on as a run started from the file
@@ -211,8 +325,10 @@ void RunCheckpoints::write() const {
 
   if (root) {
     try {
+      std::vector<std::string> files = {"lattice.h5"};
       if (!coupler.particles().empty()) {
         writeParticleFile((tmp / "particles.csv").string(), coupler.particles());
+        files.push_back("particles.csv");
       }
       if (coupler.solids()) {
         std::string text =
@@ -222,26 +338,37 @@ void RunCheckpoints::write() const {
           text += fmt::format("{:.17g},{:.17g},{:.17g},{}\n", d.x, d.y, d.r, d.container ? 1 : 0);
         }
         writeAtomically(tmp / "solid_mapped.csv", text);
+        files.push_back("solid_mapped.csv");
+      }
+      if (demRestart) {
+        io::syncPath(tmp / "liggghts.restart");  // LIGGGHTS wrote it; now on the disk
+        files.push_back("liggghts.restart");
+      }
+      // state.json last: the size and checksum of every file, read back from the disk.
+      nlohmann::json checksums = nlohmann::json::object();
+      for (const std::string& name : files) {
+        checksums[name] = digestJson(io::digestFile(tmp / name));
       }
       nlohmann::json state = {{"format", kCheckpointFormat},
                               {"step", step},
                               {"time_s", step * u.dt()},
                               {"case", config_.sourceFile},
                               {"ranks", solver.decomposition().size()},
-                              {"files", {"lattice.h5", "particles.csv", "solid_mapped.csv"}}};
+                              {"files", files},
+                              {"checksums", checksums},
+                              {"inputs", inputs_}};
       if (demRestart) {
-        state["files"].push_back("liggghts.restart");
         state["dem_substeps"] = config_.dem.subSteps;
         state["dem_step"] = engine->stepCount();
       }
       writeAtomically(tmp / "state.json", state.dump(2) + "\n");
+      io::syncPath(tmp);
       std::error_code ec;
       fs::remove_all(done, ec);
       fs::rename(tmp, done, ec);
-      if (ec) {
-        throw std::runtime_error(
-            fmt::format("cannot rename {} to {}: {}", tmp.string(), done.string(), ec.message()));
-      }
+      if (ec) throw io::WriteError(fmt::format("{}: {}", done.string(), ec.message()));
+      io::syncPath(outDir_);
+      recordOutput(done);
       // Keep the two newest complete checkpoints.
       std::vector<fs::path> all;
       for (const auto& entry : fs::directory_iterator(outDir_)) {
@@ -255,19 +382,43 @@ void RunCheckpoints::write() const {
       for (std::size_t k = 0; k + 2 < all.size(); ++k) fs::remove_all(all[k], ec);
     } catch (const std::exception& e) {
       error = e.what();
+      discard();
     }
   }
   error = broadcast(error, comm);
-  if (!error.empty()) throw std::runtime_error("checkpoint: " + error);
+  if (!error.empty()) throw io::WriteError(error);
 }
 
 fs::path findCheckpoint(const fs::path& from, MPI_Comm comm) {
   std::string found, error;
+  // What keeps a complete checkpoint from being used: damage, or another format ("" if none).
+  auto problem = [](const fs::path& p) -> std::string {
+    std::string d = damage(p);
+    if (!d.empty()) return d;
+    try {
+      std::ifstream in(p / "state.json");
+      const int format = nlohmann::json::parse(in).at("format").get<int>();
+      if (format != kCheckpointFormat) {
+        return fmt::format("{}: checkpoint format {}; this lbdem reads format {}", p.string(),
+                           format, kCheckpointFormat);
+      }
+    } catch (const std::exception& e) {
+      return fmt::format("{}/state.json: unreadable ({})", p.string(), e.what());
+    }
+    return {};
+  };
   if (isRoot(comm)) {
     if (!fs::is_directory(from)) {
       error = "no such folder";
     } else if (complete(from)) {
-      found = from.string();
+      const std::string d = problem(from);
+      if (d.empty()) {
+        found = from.string();
+      } else if (d.find("checkpoint format") != std::string::npos) {
+        error = d;
+      } else {
+        error = fmt::format("a damaged checkpoint: {}", d);
+      }
     } else if (fs::exists(from / "state.json") || fs::exists(from / "lattice.h5") ||
                from.filename().string().rfind("checkpoint_", 0) == 0) {
       error =
@@ -283,38 +434,86 @@ fs::path findCheckpoint(const fs::path& from, MPI_Comm comm) {
         }
       }
       std::sort(all.rbegin(), all.rend());
+      std::vector<std::string> passed;  // the newer ones passed over, and why
       for (const fs::path& p : all) {
-        if (complete(p)) {
+        const std::string why = complete(p) ? problem(p) : "lacks state.json or lattice.h5";
+        if (why.empty()) {
           found = p.string();
           break;
         }
+        passed.push_back(fmt::format("{} ({})", p.filename().string(), why));
       }
       if (found.empty()) {
-        error =
-            all.empty()
-                ? "holds no checkpoint (checkpoint_<step>/ folders; write them with "
-                  "run.checkpoint_interval, or they are written at the end of every run)"
-                : fmt::format("holds no complete checkpoint ({} lacks state.json or lattice.h5)",
-                              all.front().filename().string());
-      }
-    }
-    if (error.empty()) {
-      try {
-        std::ifstream in(fs::path(found) / "state.json");
-        const nlohmann::json state = nlohmann::json::parse(in);
-        const int format = state.at("format").get<int>();
-        if (format != kCheckpointFormat) {
-          error = fmt::format("{}: checkpoint format {}; this lbdem reads format {}", found, format,
-                              kCheckpointFormat);
-        }
-      } catch (const std::exception& e) {
-        error = fmt::format("{}/state.json: unreadable ({})", found, e.what());
+        error = all.empty()
+                    ? "holds no checkpoint (checkpoint_<step>/ folders; write them with "
+                      "run.checkpoint_interval, or they are written at the end of every run)"
+                    : fmt::format("holds no intact checkpoint: {}", fmt::join(passed, "; "));
+      } else if (!passed.empty()) {
+        fmt::print(stderr,
+                   "lbdem: warning: --restart: continuing from {}, the newest intact checkpoint; "
+                   "passed over {}\n",
+                   fs::path(found).filename().string(), fmt::join(passed, "; "));
+        std::fflush(stderr);
       }
     }
   }
   error = broadcast(error, comm);
   if (!error.empty()) throw InputError(from.string(), "--restart", error);
   return broadcast(found, comm);
+}
+
+// The inputs that define the state must be those the checkpoint recorded (collective); throws
+// InputError naming the file or key that changed. Checkpoints without the record pass.
+void checkInputs(const CaseConfig& config, const fs::path& checkpoint, MPI_Comm comm) {
+  std::string error, file, key;
+  if (isRoot(comm)) {
+    nlohmann::json saved;
+    try {
+      std::ifstream in(checkpoint / "state.json");
+      saved = nlohmann::json::parse(in).value("inputs", nlohmann::json());
+    } catch (const std::exception&) {
+    }
+    const nlohmann::json now = inputsOf(config);
+    const std::string allowed =
+        "a restart continues the state the checkpoint holds, so only run.end_time, "
+        "run.max_steps, run.steady_tolerance, run.progress_interval, run.checkpoint_interval, "
+        "output.* and parallel.* may change (docs/checkpoints.md)";
+    if (saved.is_object() && saved.contains("files") && saved.contains("case")) {
+      for (const auto& [k, f] : now["files"].items()) {
+        const nlohmann::json was = saved["files"].value(k, nlohmann::json());
+        if (was.is_null() || was.value("path", "") != f.value("path", "")) continue;  // a key
+        if (was.value("bytes", nlohmann::json()) != f.value("bytes", nlohmann::json()) ||
+            was.value("fnv1a64", "") != f.value("fnv1a64", "")) {
+          file = f.value("path", "");
+          key = k;
+          error = fmt::format(
+              "changed since {} was written ({} bytes then, {} now; its contents differ): {}",
+              checkpoint.filename().string(), was.value("bytes", nlohmann::json()).dump(),
+              f.value("bytes", nlohmann::json()).dump(), allowed);
+          break;
+        }
+      }
+      if (error.empty()) {
+        nlohmann::json keys = saved["case"];
+        for (const auto& [k, v] : now["case"].items()) {
+          if (!keys.contains(k)) keys[k] = nullptr;
+        }
+        for (const auto& [k, was] : keys.items()) {
+          const nlohmann::json is = now["case"].value(k, nlohmann::json());
+          if (was == is) continue;
+          file = config.sourceFile;
+          key = k;
+          error = fmt::format("{} then, {} now: changed since {} was written; {}",
+                              was.is_null() ? "(absent)" : was.get<std::string>(),
+                              is.is_null() ? "(absent)" : is.get<std::string>(),
+                              checkpoint.filename().string(), allowed);
+          break;
+        }
+      }
+    }
+  }
+  error = broadcast(error, comm);
+  if (!error.empty()) throw InputError(broadcast(file, comm), broadcast(key, comm), error);
 }
 
 long restoreCheckpoint(const CaseConfig& config, const fs::path& checkpoint, RunState state,
@@ -327,7 +526,10 @@ long restoreCheckpoint(const CaseConfig& config, const fs::path& checkpoint, Run
   } catch (const std::exception& e) {
     throw InputError(checkpoint.string(), "--restart", e.what());
   }
-  if (!state.coupler.hasParticles()) return step;
+  if (!state.coupler.hasParticles()) {
+    checkInputs(config, checkpoint, state.solver.decomposition().comm());
+    return step;
+  }
 
   // The bed, then the solid field as it was (the positions its cells were computed at, not
   // where the disks are now).
@@ -357,6 +559,7 @@ long restoreCheckpoint(const CaseConfig& config, const fs::path& checkpoint, Run
   } catch (const std::invalid_argument& e) {
     throw InputError(checkpoint.string(), "--restart", e.what());
   }
+  checkInputs(config, checkpoint, comm);
   return step;
 }
 

@@ -2,12 +2,17 @@
 // Checkpoints of a run: OUT/checkpoint_<step>/ with lattice.h5 (populations, the steady
 // check's fields, side conditions, the loop's state, the resolved case), particles.csv,
 // solid_mapped.csv (where each disk was when its cells were last computed), LIGGGHTS' own
-// liggghts.restart for a coupled run, and state.json; written under a temporary name and
-// renamed when complete, the two newest kept. A restart repeats the uninterrupted run bitwise.
+// liggghts.restart for a coupled run, and state.json, written last, with the size and
+// checksum (64-bit FNV-1a) of every other file and a digest of the inputs that define the
+// state (the resolved case less the keys that may change, the bed, image and deck files).
+// Written under a temporary name, flushed to the disk (fsync of every file and the folder)
+// and renamed when complete, the two newest kept. A restart repeats the uninterrupted run
+// bitwise.
 
 #include <mpi.h>
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <vector>
 
 #include "bed_builder.h"
@@ -45,6 +50,7 @@ class RunCheckpoints {
   RunState state_;
   std::filesystem::path outDir_;
   long every_ = 0;
+  nlohmann::json inputs_;  // root: the inputs that define the state (state.json "inputs")
 };
 
 // The newest complete checkpoint under `from` (a run folder or a checkpoint folder), on every

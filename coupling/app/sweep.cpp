@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "case_config.h"
+#include "checked_write.h"
 
 extern char** environ;
 
@@ -98,8 +99,41 @@ pid_t launch(const std::string& self, const std::vector<std::string>& args, cons
   return pid;
 }
 
+// A number of a summary's object, or "" when the summary, the key or its value is missing or
+// null (a case that failed before writing it).
 std::string number(const nlohmann::json& j, const char* key) {
-  return j.contains(key) && j[key].is_number() ? fmt::format("{:.6g}", j[key].get<double>()) : "";
+  return j.is_object() && j.contains(key) && j[key].is_number()
+             ? fmt::format("{:.6g}", j[key].get<double>())
+             : "";
+}
+
+nlohmann::json object(const nlohmann::json& j, const char* key) {
+  return j.is_object() && j.contains(key) && j[key].is_object() ? j[key] : nlohmann::json::object();
+}
+
+// The first line of a failed case's error in its log ("lbdem: error: ..." without the prefix),
+// else its last line; "" if the log says nothing.
+std::string firstError(const fs::path& log) {
+  std::ifstream in(log);
+  std::string line, last;
+  const std::string prefix = "lbdem: error: ";
+  while (std::getline(in, line)) {
+    const auto at = line.find(prefix);
+    if (at != std::string::npos) return line.substr(at + prefix.size());
+    if (!line.empty()) last = line;
+  }
+  return last;
+}
+
+// A CSV field: quoted when it holds a comma, a quote or a line break.
+std::string csvField(const std::string& text) {
+  if (text.find_first_of(",\"\n\r") == std::string::npos) return text;
+  std::string out = "\"";
+  for (char c : text) {
+    if (c == '"') out += '"';
+    out += c == '\n' || c == '\r' ? ' ' : c;
+  }
+  return out + "\"";
 }
 
 }  // namespace
@@ -122,7 +156,7 @@ int runSweep(const Sweep& sweep, const std::string& self, const std::string& out
     if (pid <= 0) return;
     const std::size_t k = running[pid];
     running.erase(pid);
-    status[k] = WIFEXITED(st) ? WEXITSTATUS(st) : 1;
+    status[k] = WIFEXITED(st) ? WEXITSTATUS(st) : WIFSIGNALED(st) ? 128 + WTERMSIG(st) : 1;
     fmt::print("sweep: {} finished with status {}\n", sweep.cases[k].name, status[k]);
     std::fflush(stdout);
   };
@@ -131,7 +165,8 @@ int runSweep(const Sweep& sweep, const std::string& self, const std::string& out
       const SweepCase& c = sweep.cases[next];
       const fs::path dir = fs::path(outDir) / c.name;
       fs::create_directories(dir);
-      std::vector<std::string> args = {"run", sweep.base, "--out", dir.string(), "--quiet"};
+      // Not --quiet: the case's log holds its whole output (units, progress, the last line).
+      std::vector<std::string> args = {"run", sweep.base, "--out", dir.string()};
       if (overwrite) args.push_back("--overwrite");
       if (!c.overrides.empty()) {
         args.push_back("--set");
@@ -145,37 +180,52 @@ int runSweep(const Sweep& sweep, const std::string& self, const std::string& out
     reap();
   }
 
-  // The table: one row per case, from its summary.
+  // The table: one row per case, from its summary; a failed case with its status and the
+  // first line of its error.
   const fs::path table = fs::path(outDir) / "sweep.csv";
-  std::ofstream out(table.string() + ".tmp");
-  out << "# lbdem sweep " << sweep.file << "; SI units, 2D per unit depth\n";
-  out << "case,status,rate_ml_per_s,target_porosity,porosity_contact,porosity_hydraulic,steps,"
-         "converged,"
-         "max_speed_m_per_s,mean_speed_m_per_s,outlet_flux_m2_per_s,wall_time_s\n";
+  std::string out = fmt::format("# lbdem sweep {}; SI units, 2D per unit depth\n", sweep.file);
+  out +=
+      "case,status,rate_ml_per_s,target_porosity,porosity_contact,porosity_hydraulic,steps,"
+      "converged,max_speed_m_per_s,mean_speed_m_per_s,outlet_flux_m2_per_s,wall_time_s,error\n";
   int failed = 0;
   for (std::size_t k = 0; k < sweep.cases.size(); ++k) {
     const SweepCase& c = sweep.cases[k];
+    const fs::path dir = fs::path(outDir) / c.name;
     nlohmann::json s;
-    std::ifstream in(fs::path(outDir) / c.name / "summary.json");
-    if (in) {
-      try {
-        s = nlohmann::json::parse(in);
-      } catch (const std::exception&) {
+    if (status[k] == 0) {
+      std::ifstream in(dir / "summary.json");
+      if (in) {
+        try {
+          s = nlohmann::json::parse(in);
+        } catch (const std::exception&) {
+        }
       }
     }
-    if (status[k] != 0) ++failed;
-    const nlohmann::json irrigation = s.value("irrigation", nlohmann::json::object());
-    const nlohmann::json packing = s.value("packing", nlohmann::json::object());
-    out << c.name << ',' << status[k] << ',' << number(irrigation, "rate_ml_per_s") << ','
-        << number(packing, "target_porosity") << ',' << number(packing, "porosity_contact") << ','
-        << number(packing, "porosity_hydraulic") << ',' << number(s, "steps") << ','
-        << (s.contains("converged") ? (s["converged"].get<bool>() ? "true" : "false") : "") << ','
-        << number(s, "max_speed_m_per_s") << ',' << number(s, "mean_speed_m_per_s") << ','
-        << number(irrigation, "outlet_flux_m2_per_s") << ',' << number(s, "wall_time_s") << '\n';
+    std::string error;
+    if (status[k] != 0) {
+      ++failed;
+      error = firstError(dir / "lbdem.log");
+      if (error.empty()) error = fmt::format("exit status {}", status[k]);
+    }
+    const nlohmann::json irrigation = object(s, "irrigation");
+    const nlohmann::json packing = object(s, "packing");
+    const bool converged = s.is_object() && s.contains("converged") && s["converged"].is_boolean();
+    out += fmt::format(
+        "{},{},{},{},{},{},{},{},{},{},{},{},{}\n", csvField(c.name), status[k],
+        number(irrigation, "rate_ml_per_s"), number(packing, "target_porosity"),
+        number(packing, "porosity_contact"), number(packing, "porosity_hydraulic"),
+        number(s, "steps"), converged ? (s["converged"].get<bool>() ? "true" : "false") : "",
+        number(s, "max_speed_m_per_s"), number(s, "mean_speed_m_per_s"),
+        number(irrigation, "outlet_flux_m2_per_s"), number(s, "wall_time_s"), csvField(error));
   }
-  out.close();
-  fs::rename(table.string() + ".tmp", table);
+  io::writeFileAtomic(table, out);
   fmt::print("sweep: {} cases, {} failed; table {}\n", sweep.cases.size(), failed, table.string());
+  for (std::size_t k = 0; k < sweep.cases.size(); ++k) {
+    if (status[k] != 0) {
+      fmt::print("sweep: {} failed (status {}); its log: {}\n", sweep.cases[k].name, status[k],
+                 (fs::path(outDir) / sweep.cases[k].name / "lbdem.log").string());
+    }
+  }
   return failed;
 }
 

@@ -28,7 +28,9 @@ struct Sweep {
 Sweep loadSweep(const std::string& path);
 
 // Runs every case (at most `jobs` at once) with the lbdem executable at `self`, into
-// outDir/<name>, then writes outDir/sweep.csv. Returns the number of cases that failed.
+// outDir/<name> (its whole output in outDir/<name>/lbdem.log), then writes outDir/sweep.csv: a
+// case that failed does not stop the others and has its exit status and the first line of its
+// error (column `error`) in its row. Returns the number of cases that failed.
 int runSweep(const Sweep& sweep, const std::string& self, const std::string& outDir, bool overwrite,
              int jobs);
 

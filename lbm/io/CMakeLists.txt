@@ -6,6 +6,7 @@ add_library(lbdem_io
   particle_output.cpp
   hdf5_fields.cpp
   checkpoint.cpp
+  checked_write.cpp
 )
 target_include_directories(lbdem_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lbdem_io

@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <system_error>
 
+#include "checked_write.h"
 #include "hdf5_util.h"
 
 namespace lbdem::io {
@@ -41,6 +42,7 @@ void writeCheckpointFile(MPI_Comm comm, const fs::path& path, const GridGeometry
   MPI_Comm_rank(comm, &rank);
   const fs::path tmp = fs::path(path.string() + ".tmp");
   std::string error;
+  silenceLibraryErrors();
   try {
     Handle fapl(check(H5Pcreate(H5P_FILE_ACCESS), tmp, "H5Pcreate"), H5Pclose);
     check(H5Pset_fapl_mpio(fapl.get(), comm, MPI_INFO_NULL), tmp, "H5Pset_fapl_mpio");
@@ -64,10 +66,11 @@ void writeCheckpointFile(MPI_Comm comm, const fs::path& path, const GridGeometry
   int ok = error.empty() ? 1 : 0, allOk = 0;
   MPI_Allreduce(&ok, &allOk, 1, MPI_INT, MPI_LAND, comm);
   if (allOk && rank == 0) {
-    std::error_code ec;
-    fs::rename(tmp, path, ec);
-    if (ec)
-      error = fmt::format("cannot rename {} to {}: {}", tmp.string(), path.string(), ec.message());
+    try {
+      commitFile(tmp, path);
+    } catch (const WriteError& e) {
+      error = e.what();
+    }
   }
   if (!allOk && rank == 0) {
     std::error_code ignore;

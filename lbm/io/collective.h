@@ -4,21 +4,28 @@
 // leaving the others waiting in the next collective call.
 #include <mpi.h>
 
-#include <stdexcept>
 #include <string>
+
+#include "checked_write.h"
 
 namespace lbdem::io::detail {
 
-// Throws on every rank when any rank reports failure: this rank's message where it failed,
-// "<writer>: output failed on another rank" elsewhere.
+// Throws WriteError on every rank when any rank reports failure, with the message of the
+// lowest failing rank on all of them (so that rank 0 can print it as the run's one line).
 inline void agree(MPI_Comm comm, const std::string& localError, const char* writer) {
-  int ok = localError.empty() ? 1 : 0;
-  int allOk = 0;
-  MPI_Allreduce(&ok, &allOk, 1, MPI_INT, MPI_LAND, comm);
-  if (!allOk) {
-    throw std::runtime_error(
-        localError.empty() ? std::string(writer) + ": output failed on another rank" : localError);
-  }
+  int rank = 0, size = 1;
+  MPI_Comm_rank(comm, &rank);
+  MPI_Comm_size(comm, &size);
+  int failing = localError.empty() ? size : rank;
+  MPI_Allreduce(MPI_IN_PLACE, &failing, 1, MPI_INT, MPI_MIN, comm);
+  if (failing == size) return;
+  std::string message = localError;
+  int length = int(message.size());
+  MPI_Bcast(&length, 1, MPI_INT, failing, comm);
+  message.resize(std::size_t(length));
+  MPI_Bcast(message.data(), length, MPI_CHAR, failing, comm);
+  if (message.empty()) message = std::string(writer) + ": output failed";
+  throw WriteError(message);
 }
 
 }  // namespace lbdem::io::detail

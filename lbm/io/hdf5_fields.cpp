@@ -8,6 +8,7 @@
 #include <system_error>
 #include <utility>
 
+#include "checked_write.h"
 #include "field_output.h"
 #include "hdf5_util.h"
 
@@ -47,6 +48,7 @@ std::filesystem::path Hdf5Fields::write(long step, double time,
   }
   agree(comm_, error);
 
+  silenceLibraryErrors();
   try {
     Handle fapl(check(H5Pcreate(H5P_FILE_ACCESS), tmp, "H5Pcreate"), H5Pclose);
     check(H5Pset_fapl_mpio(fapl.get(), comm_, MPI_INFO_NULL), tmp, "H5Pset_fapl_mpio");
@@ -82,11 +84,11 @@ std::filesystem::path Hdf5Fields::write(long step, double time,
   }
 
   if (rank == 0) {
-    std::error_code ec;
-    fs::rename(tmp, path, ec);
-    if (ec)
-      error = fmt::format("Hdf5Fields: cannot rename {} to {}: {}", tmp.string(), path.string(),
-                          ec.message());
+    try {
+      commitFile(tmp, path);
+    } catch (const WriteError& e) {
+      error = e.what();
+    }
   }
   agree(comm_, error);
   return path;

@@ -6,11 +6,13 @@
 #include <hdf5.h>
 #include <mpi.h>
 
+#include <cerrno>
 #include <filesystem>
 #include <stdexcept>
 #include <string>
 #include <utility>
 
+#include "checked_write.h"
 #include "collective.h"
 #include "field_output.h"
 
@@ -36,10 +38,13 @@ class Handle {
 };
 
 // Throws, naming the file, when an HDF5 call returned a negative id or status.
+// On a full file system the reason is the system's ("No space left on device"); HDF5 (over
+// MPI-IO) does not keep errno, so otherwise the failed call is named.
 template <typename T>
 T check(T result, const fs::path& file, const char* what) {
   if (result < 0) {
-    throw std::runtime_error(fmt::format("HDF5: {} failed for {}", what, file.string()));
+    if (fileSystemFull(file)) throw WriteError(writeFailure(file, ENOSPC));
+    throw WriteError(fmt::format("{}: HDF5 {} failed", file.string(), what));
   }
   return result;
 }

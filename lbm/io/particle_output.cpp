@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <vtkCellArray.h>
 #include <vtkDoubleArray.h>
+#include <vtkErrorCode.h>
 #include <vtkFieldData.h>
 #include <vtkIdTypeArray.h>
 #include <vtkNew.h>
@@ -13,8 +14,10 @@
 #include <vtkXMLPolyDataWriter.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <stdexcept>
 
+#include "checked_write.h"
 #include "vtk_files.h"
 
 namespace lbdem::io {
@@ -74,16 +77,22 @@ void ParticleSeries::write(long step, double time, const std::vector<ParticleRow
 
   std::error_code ec;
   fs::create_directories(dir_, ec);
+  if (ec) throw WriteError(fmt::format("{}: {}", dir_.string(), ec.message()));
   const fs::path path = dir_ / file;
   const fs::path tmp = detail::tmpName(path);
+  silenceLibraryErrors();
   vtkNew<vtkXMLPolyDataWriter> writer;
   writer->SetFileName(tmp.string().c_str());
   writer->SetInputData(poly);
   writer->SetDataModeToAppended();
   writer->SetCompressorTypeToZLib();
-  if (writer->Write() != 1) throw std::runtime_error("cannot write " + tmp.string());
-  fs::rename(tmp, path, ec);
-  if (ec) throw std::runtime_error(fmt::format("cannot rename {}: {}", tmp.string(), ec.message()));
+  errno = 0;
+  if (writer->Write() != 1 || writer->GetErrorCode() != 0) {
+    const int err = writer->GetErrorCode() == vtkErrorCode::OutOfDiskSpaceError ? ENOSPC : errno;
+    fs::remove(tmp, ec);
+    throw WriteError(writeFailure(path, err));
+  }
+  commitFile(tmp, path);
 
   auto entry = std::find_if(entries_.begin(), entries_.end(),
                             [&](const auto& e) { return e.second == file; });
@@ -92,7 +101,7 @@ void ParticleSeries::write(long step, double time, const std::vector<ParticleRow
   else
     entries_.emplace_back(time, file);
   const std::string error = detail::writeTextAtomic(pvdPath(), detail::pvdText(entries_));
-  if (!error.empty()) throw std::runtime_error(error);
+  if (!error.empty()) throw WriteError(error);
 }
 
 void ParticleSeries::resume(double time) {

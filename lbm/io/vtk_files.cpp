@@ -8,6 +8,8 @@
 #include <optional>
 #include <system_error>
 
+#include "checked_write.h"
+
 namespace lbdem::io::detail {
 
 namespace fs = std::filesystem;
@@ -39,19 +41,13 @@ std::string xmlEscape(const std::string& s) {
 // The temporary name a file is written under before it is renamed into place.
 fs::path tmpName(const fs::path& p) { return fs::path(p.string() + ".tmp"); }
 
-// Writes text to path atomically (temporary file, then rename); returns an error or "".
+// Writes text to path atomically (checked_write.h); returns an error or "".
 std::string writeTextAtomic(const fs::path& path, const std::string& text) {
-  const fs::path tmp = tmpName(path);
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << text;
-    out.close();
-    if (!out) return fmt::format("cannot write {}", tmp.string());
+  try {
+    writeFileAtomic(path, text);
+  } catch (const WriteError& e) {
+    return e.what();
   }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec)
-    return fmt::format("cannot rename {} to {}: {}", tmp.string(), path.string(), ec.message());
   return {};
 }
 

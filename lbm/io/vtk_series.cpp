@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 #include <vtkCellData.h>
 #include <vtkDoubleArray.h>
+#include <vtkErrorCode.h>
 #include <vtkFieldData.h>
 #include <vtkImageData.h>
 #include <vtkNew.h>
@@ -14,11 +15,13 @@
 #include <vtkXMLImageDataWriter.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cstring>
 #include <fstream>
 #include <stdexcept>
 #include <system_error>
 
+#include "checked_write.h"
 #include "collective.h"
 #include "field_output.h"
 #include "vtk_files.h"
@@ -58,6 +61,7 @@ std::string writePiece(const fs::path& path, const GridGeometry& grid, const lbm
   }
 
   const fs::path tmp = tmpName(path);
+  silenceLibraryErrors();
   vtkNew<vtkXMLImageDataWriter> writer;
   writer->SetFileName(tmp.c_str());
   writer->SetInputData(image);
@@ -65,15 +69,18 @@ std::string writePiece(const fs::path& path, const GridGeometry& grid, const lbm
   writer->EncodeAppendedDataOff();
   writer->SetCompressorTypeToZLib();
   writer->SetHeaderTypeToUInt64();
+  errno = 0;
   if (writer->Write() != 1 || writer->GetErrorCode() != 0) {
+    const int err = writer->GetErrorCode() == vtkErrorCode::OutOfDiskSpaceError ? ENOSPC : errno;
     std::error_code ignore;
     fs::remove(tmp, ignore);
-    return fmt::format("VtkSeries: vtkXMLImageDataWriter failed on {}", tmp.string());
+    return writeFailure(path, err);
   }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec)
-    return fmt::format("cannot rename {} to {}: {}", tmp.string(), path.string(), ec.message());
+  try {
+    commitFile(tmp, path);
+  } catch (const WriteError& e) {
+    return e.what();
+  }
   return {};
 }
 

@@ -97,3 +97,12 @@ set_tests_properties(cli.bench_quick PROPERTIES LABELS cli ENVIRONMENT "${LBDEM_
 add_test(NAME cli.restart_coupled
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/restart_coupled.sh $<TARGET_FILE:lbdem> ${MPIEXEC_EXECUTABLE} ${CASES} ${SCRATCH})
 set_tests_properties(cli.restart_coupled PROPERTIES LABELS "cli;mpi" ENVIRONMENT "${LBDEM_MPI_ENV}" PROCESSORS 2 TIMEOUT 300)
+
+# Data safety, batches and I/O errors (tests/cli/hardening.sh): a full disk, damaged
+# checkpoints, changed inputs on restart, --overwrite and its MANIFEST, a failed sweep case,
+# output folders that cannot be written. The checks that mount a tmpfs skip without root.
+foreach(check full_disk damaged inputs overwrite sweep out_folder)
+  add_test(NAME cli.hardening_${check}
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hardening.sh ${check} $<TARGET_FILE:lbdem> ${CASES} ${SCRATCH})
+  set_tests_properties(cli.hardening_${check} PROPERTIES LABELS cli ENVIRONMENT "${LBDEM_MPI_ENV}" SKIP_RETURN_CODE 77)
+endforeach()

@@ -64,7 +64,7 @@ refusals)
   "$expect" 2 "checkpoint format 99; this lbdem reads format 1" "$lbdem" run "$cases/fixed_bed.toml" --restart "$dir/a/checkpoint_00000300" --out "$dir/d" || fail "format"
   sed -i 's/"format": 99/"format": 1/' "$dir/a/checkpoint_00000300/state.json"
   head -c 1000 "$dir/a/checkpoint_00000300/lattice.h5" > "$dir/truncated.h5" && mv "$dir/truncated.h5" "$dir/a/checkpoint_00000300/lattice.h5"
-  "$expect" 2 "lattice.h5: not an HDF5 file|lattice.h5.*failed" "$lbdem" run "$cases/fixed_bed.toml" --restart "$dir/a/checkpoint_00000300" --out "$dir/e" || fail "damaged file"
+  "$expect" 2 "a damaged checkpoint: .*lattice.h5: 1000 bytes, state.json records" "$lbdem" run "$cases/fixed_bed.toml" --restart "$dir/a/checkpoint_00000300" --out "$dir/e" || fail "damaged file"
   "$expect" 2 "tau = 0.8.*a checkpoint of another case" "$lbdem" run "$cases/fixed_bed.toml" --restart "$dir/a/checkpoint_00000100" --out "$dir/f" --set fluid.tau=0.9 || fail "another case"
   ;;
 signal)

@@ -83,6 +83,12 @@ echo "column: continued run bitwise the checkpointing run (${SECONDS} s so far)"
 # ---- refusals -----------------------------------------------------------------------------
 cp -r "$dir/disk_b/checkpoint_00000500" "$dir/no_dem_state"
 rm "$dir/no_dem_state/liggghts.restart"
+# state.json lists liggghts.restart with its checksum: a damaged checkpoint.
+"$expect" 2 "no_dem_state: --restart: a damaged checkpoint: .*no_dem_state/liggghts.restart: No such file or directory" \
+  "$lbdem" run "$cases/settling_disk.toml" --restart "$dir/no_dem_state" --out "$dir/r1" || fail "checkpoint that lost liggghts.restart"
+# A checkpoint of an lbdem that wrote no liggghts.restart (and no checksums).
+$py -c "import json, sys; p = sys.argv[1]; s = json.load(open(p)); s.pop('checksums'); s['files'].remove('liggghts.restart'); json.dump(s, open(p, 'w'))" \
+  "$dir/no_dem_state/state.json" || fail "editing state.json"
 "$expect" 2 "no_dem_state: --restart: no liggghts.restart" \
   "$lbdem" run "$cases/settling_disk.toml" --restart "$dir/no_dem_state" --out "$dir/r1" || fail "checkpoint without liggghts.restart"
 # single_disk.lmp as a deck written before restarts: box and disk made anew every time.

@@ -24,3 +24,15 @@ target_link_libraries(test_particle_output PRIVATE lbdem_io GTest::gtest ${VTK_L
 vtk_module_autoinit(TARGETS test_particle_output MODULES ${VTK_LIBRARIES})
 add_test(NAME io.particle_output COMMAND test_particle_output)
 set_tests_properties(io.particle_output PROPERTIES LABELS unit ENVIRONMENT "${_lbdem_io_mpi_env}")
+
+# The checked write of every output and the ranks' agreement on a failure, on 1 and 2 ranks.
+add_executable(test_checked_write test_checked_write.cpp)
+target_link_libraries(test_checked_write PRIVATE lbdem_io GTest::gtest fmt::fmt MPI::MPI_CXX)
+add_test(NAME io.checked_write COMMAND test_checked_write)
+add_test(NAME io.checked_write_mpi2
+  COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --oversubscribe ${MPIEXEC_PREFLAGS}
+          $<TARGET_FILE:test_checked_write> ${MPIEXEC_POSTFLAGS})
+set_tests_properties(io.checked_write io.checked_write_mpi2 PROPERTIES
+  LABELS unit
+  ENVIRONMENT "${_lbdem_io_mpi_env}")
+set_tests_properties(io.checked_write_mpi2 PROPERTIES LABELS "unit;mpi" PROCESSORS 2)
