@@ -13,6 +13,7 @@ add_library(lbdem_coupling
   flow_statistics.cpp
   health_check.cpp
   irrigation.cpp
+  memory_estimate.cpp
   output_folder.cpp
   progress.cpp
   run_checkpoint.cpp

@@ -7,11 +7,13 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <new>
 
 #include "engine_factory.h"
 #include "flow_statistics.h"
 #include "mpi_text.h"
 #include "output_folder.h"
+#include "particle_file.h"
 #include "progress.h"
 #include "run_checkpoint.h"
 #include "run_output.h"
@@ -58,28 +60,94 @@ lbm::FluidParameters fluidParameters(const CaseConfig& c) {
   return p;
 }
 
+// The rank grid of the case; a grid that does not fit the ranks is the case's parallel.grid.
+std::unique_ptr<lbm::Decomposition> makeDecomposition(const CaseConfig& c, MPI_Comm comm) {
+  const std::array<bool, 2> periodic = {c.sides[0].type == lbm::BoundaryType::Periodic,
+                                        c.sides[2].type == lbm::BoundaryType::Periodic};
+  try {
+    return std::make_unique<lbm::Decomposition>(comm, c.domain.nx, c.domain.ny, periodic,
+                                                c.parallel.grid);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(c.sourceFile, "parallel.grid", e.what());
+  }
+}
+
+// Units, lattice size, ranks, Mach and Reynolds estimates, memory.
+std::string describeCase(const CaseConfig& config, const lbm::Decomposition& decomposition,
+                         int threads, const MemoryEstimate& memory,
+                         const std::vector<Particle>& bed) {
+  const lbm::Units& units = config.units;
+  const BedShape shape = bedShape(config, bed);
+  const double u = speedEstimate(config, bed.empty() ? nullptr : &shape);
+  const double l = std::min(config.domain.width, config.domain.height);
+  const auto grid = decomposition.grid();
+  return fmt::format(
+      "{}\nlattice: {} x {} nodes ({:.6g} m x {:.6g} m, 2D per {:g} m of depth), {} rank(s) as "
+      "{} x {} with {} thread(s) each, {} collision\nestimates{}: speed {:.4g} m/s, Mach {:.3g}, "
+      "Reynolds {:.4g} (on {:.4g} m)\n{}",
+      units.describe(), config.domain.nx, config.domain.ny, config.domain.width,
+      config.domain.height, config.domain.depth, decomposition.size(), grid[0], grid[1], threads,
+      config.fluid.collision == lbm::CollisionModel::Trt
+          ? fmt::format("TRT (magic {:g})", config.fluid.magic)
+          : "BGK",
+      config.hasParticles() && bed.empty()
+          ? " (the bed is made by the run: from the prescribed and superficial speeds only)"
+          : "",
+      u, units.mach(u), units.reynolds(u, l), l, describeMemory(memory));
+}
+
 }  // namespace
 
 Simulation::Simulation(const CaseConfig& config, MPI_Comm comm)
     : config_(config), irrigation_(config_) {
   threads_ = chooseThreads(config_.parallel.threads, comm);
   omp_set_num_threads(threads_);
-  const std::array<bool, 2> periodic = {config_.sides[0].type == lbm::BoundaryType::Periodic,
-                                        config_.sides[2].type == lbm::BoundaryType::Periodic};
-  try {
-    decomposition_ = std::make_unique<lbm::Decomposition>(
-        comm, config_.domain.nx, config_.domain.ny, periodic, config_.parallel.grid);
-  } catch (const std::invalid_argument& e) {
-    throw InputError(config_.sourceFile, "parallel.grid", e.what());
+  decomposition_ = makeDecomposition(config_, comm);
+  fileBed_ = readBed(config_, &config_.warnings);
+  memory_ = estimateMemory(config_, *decomposition_, fileBed_.size());
+  checkMemory(config_, memory_);
+  if (!fileBed_.empty()) {
+    const BedShape shape = bedShape(config_, fileBed_);
+    const std::string w = speedWarning(config_, speedEstimate(config_, &shape));
+    if (!w.empty()) config_.warnings.push_back(w);
   }
-  fileBed_ = readBed(config_);
   lbm::FluidParameters p = fluidParameters(config_);
   if (irrigation_.active()) p.sides[int(irrigation_.inlet())] = irrigation_.startingInlet(fileBed_);
-  solver_ = std::make_unique<lbm::FluidSolver>(*decomposition_, p);
+  // The lattice: where it cannot be allocated anyway, every rank says so alike (one line,
+  // exit 1), none is left waiting in a collective.
+  int failed = 0;
+  try {
+    solver_ = std::make_unique<lbm::FluidSolver>(*decomposition_, p);
+  } catch (const std::bad_alloc&) {
+    failed = 1;
+  }
+  MPI_Allreduce(MPI_IN_PLACE, &failed, 1, MPI_INT, MPI_MAX, comm);
+  if (failed) {
+    throw RunFailure(fmt::format(
+        "{}: cannot allocate the lattice of {} x {} nodes (out of memory; {}); increase domain.dx",
+        config_.sourceFile, config_.domain.nx, config_.domain.ny, describeMemory(memory_)));
+  }
   initialiseFluid();
   coupler_ = std::make_unique<Coupler>(config_, *solver_);
   const bool prescribed = config_.dem.deck.empty() && config_.packing.source == PackingSource::None;
   if (prescribed && !fileBed_.empty()) coupler_->attach(makeEngine(config_, comm, fileBed_, {}));
+}
+
+std::string checkCase(const CaseConfig& config, MPI_Comm comm, std::vector<std::string>& warnings) {
+  warnings = config.warnings;
+  const int threads = chooseThreads(config.parallel.threads, comm);
+  const auto decomposition = makeDecomposition(config, comm);
+  std::vector<Particle> bed = readBed(config, &warnings);
+  const MemoryEstimate memory = estimateMemory(config, *decomposition, bed.size());
+  checkMemory(config, memory);
+  if (bed.empty() && config.packing.source == PackingSource::File)
+    bed = readParticleFile(config.packing.file);  // the bed before any porosity target
+  if (!bed.empty()) {
+    const BedShape shape = bedShape(config, bed);
+    const std::string w = speedWarning(config, speedEstimate(config, &shape));
+    if (!w.empty()) warnings.push_back(w);
+  }
+  return describeCase(config, *decomposition, threads, memory, bed);
 }
 
 Simulation::~Simulation() = default;
@@ -138,21 +206,8 @@ void Simulation::startBed(const fs::path& outDir) {
 }
 
 std::string Simulation::describe() const {
-  const lbm::Units& units = config_.units;
-  const double u = speedEstimate(config_);
-  const double l = std::min(config_.domain.width, config_.domain.height);
-  const auto grid = decomposition_->grid();
-  return fmt::format(
-      "{}\nlattice: {} x {} nodes ({:.6g} m x {:.6g} m, 2D per {:g} m of depth), {} rank(s) as "
-      "{} x {} with {} thread(s) each, {} collision\nestimates: speed {:.4g} m/s, Mach {:.3g}, "
-      "Reynolds {:.4g} (on {:.4g} m)",
-      units.describe(), config_.domain.nx, config_.domain.ny, config_.domain.width,
-      config_.domain.height, config_.domain.depth, decomposition_->size(), grid[0], grid[1],
-      threads_,
-      config_.fluid.collision == lbm::CollisionModel::Trt
-          ? fmt::format("TRT (magic {:g})", config_.fluid.magic)
-          : "BGK",
-      u, units.mach(u), units.reynolds(u, l), l);
+  return describeCase(config_, *decomposition_, threads_, memory_,
+                      coupler_->particles().empty() ? fileBed_ : coupler_->particles());
 }
 
 // The last step of the run: run.end_time's, at most run.max_steps.

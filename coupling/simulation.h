@@ -18,6 +18,7 @@
 #include "fluid_solver.h"
 #include "health_check.h"
 #include "irrigation.h"
+#include "memory_estimate.h"
 #include "solid_field.h"
 #include "units.h"
 
@@ -55,11 +56,19 @@ struct RunResult {
   long restartedFrom = -1;                            // the checkpoint's step, or -1
 };
 
+// What `lbdem check` does: the case's bed, decks and rank grid checked as a run would check
+// them, and the run's memory estimated and refused when it exceeds what is available, all
+// without allocating the lattice (collective). Returns the description a run prints (units,
+// lattice, ranks, estimates, memory); `warnings` gets the case's and the bed's (overlapping
+// disks). Throws InputError.
+std::string checkCase(const CaseConfig& config, MPI_Comm comm, std::vector<std::string>& warnings);
+
 class Simulation {
  public:
   // A case as loadCase() returns it (validated). Throws InputError for what the case's files
   // cannot give (an unreadable particle file, a deck lbdem refuses, a rank grid that does not
-  // fit the ranks).
+  // fit the ranks, a run whose memory estimate exceeds the memory available: checkCase's
+  // checks, before anything large is allocated); RunFailure when an allocation fails anyway.
   Simulation(const CaseConfig& config, MPI_Comm comm);
   ~Simulation();
   Simulation(const Simulation&) = delete;
@@ -67,7 +76,7 @@ class Simulation {
 
   // Warnings found in the case (printed by the caller), e.g. lattice speed above 0.1.
   const std::vector<std::string>& warnings() const { return config_.warnings; }
-  // Units, lattice size, ranks, Mach and Reynolds estimates.
+  // Units, lattice size, ranks, Mach and Reynolds estimates, memory.
   std::string describe() const;
 
   RunResult run(const RunOptions& options);
@@ -106,6 +115,7 @@ class Simulation {
   std::unique_ptr<Coupler> coupler_;
   std::vector<Particle> fileBed_;  // particles.file's bed (empty without one)
   PackingReport packing_;
+  MemoryEstimate memory_;
   double massStart_ = 0.0;  // total mass at step 0
 };
 

@@ -82,6 +82,20 @@ Units Units::fromInput(const UnitsInput& in) {
     u.nu_ = nuFrom(u.dt_, u.tau_);
     u.derived_ = "nu";
   }
+  // Values that are each positive but together leave no usable scale: the lattice speed
+  // dx / dt and the pressure scale rho (dx / dt)^2 must be normal numbers. Named by the key
+  // that sets the time scale: tau when given, else dt.
+  const double c = u.latticeSpeed();
+  if (!std::isnormal(u.dt_) || !std::isnormal(u.nu_) || !std::isnormal(c) ||
+      !std::isnormal(d2q9::cs2 * u.rho_ * c * c) || !std::isfinite(u.tau_)) {
+    const std::string key = in.tau ? "fluid.tau" : "fluid.dt";
+    const double value = in.tau ? *in.tau : *in.dt;
+    throw UnitsError(fmt::format(
+        "{} = {} gives dt = {:.3g} s, nu = {:.3g} m^2/s and a lattice speed dx/dt = {:.3g} m/s "
+        "at domain.dx = {:g} m: the conversion to lattice units under- or overflows; choose {} "
+        "so that tau lies between 0.5 and a few (tau - 1/2 = 3 nu dt / dx^2)",
+        key, value, u.dt_, u.nu_, c, in.dx, key));
+  }
   return u;
 }
 
@@ -99,15 +113,23 @@ double Units::mach(double speedSI) const {
   return velocityToLattice(speedSI) / std::sqrt(d2q9::cs2);
 }
 
+std::string Units::tauText() const {
+  // A given tau as typed (the shortest text that reads back to it); a derived one to 6 digits,
+  // unless that would hide how close to 1/2 it is.
+  if (derived_ != "tau" || tau_ - 0.5 < kTauMargin) return fmt::format("{}", tau_);
+  return fmt::format("{:.6g}", tau_);
+}
+
 std::string Units::describe() const {
   return fmt::format(
-      "units: dx = {:.6g} m, dt = {:.6g} s, tau = {:.6g}, nu = {:.6g} m^2/s, rho = {:.6g} kg/m^3 "
+      "units: dx = {:.6g} m, dt = {:.6g} s, tau = {}, nu = {:.6g} m^2/s, rho = {:.6g} kg/m^3 "
       "({} derived)\n"
       "       lattice speed C = dx/dt = {:.6g} m/s, c_s = {:.6g} m/s, nu_lattice = {:.6g}\n"
       "       1 lattice velocity = {:.6g} m/s, 1 lattice force = {:.6g} N/m per unit depth, "
       "lattice density 1 + 1e-3 = {:.6g} Pa gauge",
-      dx_, dt_, tau_, nu_, rho_, derived_, latticeSpeed(), latticeSpeed() * std::sqrt(d2q9::cs2),
-      nuLattice(), velocityToSI(1.0), forcePerDepthToSI(1.0), pressureToSI(1.001));
+      dx_, dt_, tauText(), nu_, rho_, derived_, latticeSpeed(),
+      latticeSpeed() * std::sqrt(d2q9::cs2), nuLattice(), velocityToSI(1.0), forcePerDepthToSI(1.0),
+      pressureToSI(1.001));
 }
 
 }  // namespace lbdem::lbm

@@ -62,6 +62,11 @@ class Units {
 
   // A multi-line human-readable description (printed at start-up).
   std::string describe() const;
+  // tau as describe() prints it: as given (the shortest text that reads back to the same
+  // number), or to 6 digits when derived and not within 0.01 of 1/2.
+  std::string tauText() const;
+  // Below this tau - 1/2, validate() warns: BGK is unstable so close to 1/2 at any useful speed.
+  static constexpr double kTauMargin = 0.01;
 
  private:
   double dx_ = 0, dt_ = 0, rho_ = 0, nu_ = 0, tau_ = 0;

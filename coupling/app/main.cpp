@@ -23,6 +23,7 @@
 
 #include "bench.h"
 #include "case_config.h"
+#include "checked_write.h"
 #include "image_packing.h"
 #include "particle_file.h"
 #include "simulation.h"
@@ -125,26 +126,52 @@ int runMain(int argc, char** argv) {
         particleOut = std::filesystem::path(imagePath).replace_extension(".csv").string();
       if (rank() == 0) {
         writeParticleFile(particleOut, packing.particles);
-        fmt::print("{}: {} disks (threshold {:.4f}, solid fraction {:.4f}) written to {}\n",
-                   imagePath, packing.particles.size(), packing.threshold, packing.solidFraction,
-                   particleOut);
+        for (const auto& w : packing.warnings) fmt::print(stderr, "lbdem: warning: {}\n", w);
+        // The particle file has no column for the fit residuals: they are listed here.
+        std::size_t poor = 0, worst = 0;
+        for (std::size_t k = 0; k < packing.fits.size(); ++k) {
+          poor += packing.fits[k].poor ? 1 : 0;
+          if (packing.fits[k].residualPx > packing.fits[worst].residualPx) worst = k;
+        }
+        std::string verdict;
+        if (packing.inverted) verdict += "; the polarity looks inverted";
+        if (poor > 0) verdict += fmt::format("; {} of the disks fit poorly", poor);
+        if (!verdict.empty()) verdict += " (see the warnings)";
+        fmt::print(
+            "{}: {} disks (threshold {:.4f}, solid fraction {:.4f}, {} holes filled, {:.1f} % of "
+            "the solid in disks, largest fit residual {:.2f} px) written to {}{}\n",
+            imagePath, packing.particles.size(), packing.threshold, packing.solidFraction,
+            packing.holesFilled, 100 * packing.diskCoverage,
+            packing.fits.empty() ? 0.0 : packing.fits[worst].residualPx, particleOut, verdict);
+        fmt::print("{:>6} {:>12} {:>12} {:>12} {:>14} {:>14}\n", "id", "x [m]", "y [m]", "r [m]",
+                   "residual [px]", "residual [m]");
+        for (std::size_t k = 0; k < packing.particles.size(); ++k) {
+          const Particle& p = packing.particles[k];
+          fmt::print("{:>6} {:>12.6g} {:>12.6g} {:>12.6g} {:>14.3f} {:>14.4g}{}\n", p.id, p.x, p.y,
+                     p.radius, packing.fits[k].residualPx, packing.fits[k].residual,
+                     packing.fits[k].poor ? "  poor fit" : "");
+        }
       }
       return 0;
     }
     if (bench->parsed()) return runBench(benchOptions, MPI_COMM_WORLD);
     const CaseConfig config = loadCase(casePath, overrides);
-    Simulation simulation(config, MPI_COMM_WORLD);
-    if (rank() == 0) {
-      for (const auto& w : simulation.warnings()) fmt::print(stderr, "lbdem: warning: {}\n", w);
-    }
     if (check->parsed()) {
+      // Validated as a run would be, without allocating the lattice (checkCase).
+      std::vector<std::string> warnings;
+      const std::string description = checkCase(config, MPI_COMM_WORLD, warnings);
       if (rank() == 0) {
+        for (const auto& w : warnings) fmt::print(stderr, "lbdem: warning: {}\n", w);
         if (print)
           fmt::print("{}", toToml(config));
         else
-          fmt::print("{}: valid\n{}\n", casePath, simulation.describe());
+          fmt::print("{}: valid\n{}\n", casePath, description);
       }
       return 0;
+    }
+    Simulation simulation(config, MPI_COMM_WORLD);
+    if (rank() == 0) {
+      for (const auto& w : simulation.warnings()) fmt::print(stderr, "lbdem: warning: {}\n", w);
     }
     RunOptions options;
     options.restart = restartDir;
@@ -164,6 +191,11 @@ int runMain(int argc, char** argv) {
     printError(e.what());
     return 2;
   } catch (const RunFailure& e) {
+    printError(e.what());
+    return 1;
+  } catch (const lbdem::io::WriteError& e) {
+    // An output that could not be written ("PATH: No space left on device"): the collective
+    // writers agree, so every rank is here with the same message.
     printError(e.what());
     return 1;
   }

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -65,10 +66,80 @@ void checkBed(const CaseConfig& config, const std::vector<Particle>& bed, const 
   }
 }
 
-std::vector<Particle> readBed(const CaseConfig& config) {
+BedShape bedShape(const CaseConfig& config, const std::vector<Particle>& bed) {
+  BedShape s;
+  if (bed.empty()) return s;
+  const double rh = config.particles.hydraulicRadiusRatio;
+  s.low = {bed[0].x, bed[0].y};
+  s.high = s.low;
+  for (const Particle& q : bed) {
+    const double r = rh * q.radius;
+    s.solidArea += M_PI * r * r;
+    s.meanRadius += r / double(bed.size());
+    s.low = {std::min(s.low[0], q.x - r), std::min(s.low[1], q.y - r)};
+    s.high = {std::max(s.high[0], q.x + r), std::max(s.high[1], q.y + r)};
+  }
+  return s;
+}
+
+std::vector<std::string> checkOverlaps(const CaseConfig& config, const std::vector<Particle>& bed,
+                                       const std::string& source) {
+  // Sweep along x: a pair can overlap only within r_i + r_max.
+  std::vector<std::size_t> order(bed.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::sort(order.begin(), order.end(), [&](auto a, auto b) { return bed[a].x < bed[b].x; });
+  double rMax = 0;
+  for (const Particle& q : bed) rMax = std::max(rMax, q.radius);
+  std::size_t pairs = 0;
+  double worst = 0;
+  const Particle *worstA = nullptr, *worstB = nullptr;
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    const Particle& a = bed[order[i]];
+    for (std::size_t j = i + 1; j < order.size(); ++j) {
+      const Particle& b = bed[order[j]];
+      if (b.x - a.x >= a.radius + rMax) break;
+      const double gap = a.radius + b.radius - std::hypot(b.x - a.x, b.y - a.y);
+      if (!(gap > 0)) continue;
+      ++pairs;
+      const double fraction = gap / std::min(a.radius, b.radius);
+      if (fraction > worst) {
+        worst = fraction;
+        worstA = &a;
+        worstB = &b;
+      }
+    }
+  }
+  if (pairs == 0) return {};
+  const bool dem = !config.dem.deck.empty();
+  const std::string ids = fmt::format("particles {} and {}", std::min(worstA->id, worstB->id),
+                                      std::max(worstA->id, worstB->id));
+  if (!dem && worst > kMaxOverlap) {
+    throw InputError(
+        source, ids,
+        fmt::format("the disks overlap by {:.3g} of the smaller radius ({} pair(s) of disks "
+                    "overlap); without a dem.deck nothing pushes them apart, and at most {} of "
+                    "the smaller radius is accepted",
+                    worst, pairs, kMaxOverlap));
+  }
+  return {
+      fmt::format("{}: {} pair(s) of disks overlap, the most by {:.3g} of the smaller radius "
+                  "({}){}",
+                  source, pairs, worst, ids,
+                  dem ? "; the DEM will push them apart"
+                      : "; without a dem.deck they stay so (the fluid sees their union)")};
+}
+
+std::vector<Particle> readBed(const CaseConfig& config, std::vector<std::string>* warnings) {
+  const auto add = [&](std::vector<std::string> w) {
+    if (warnings) warnings->insert(warnings->end(), w.begin(), w.end());
+  };
   const auto& pk = config.packing;
   if (pk.source == PackingSource::Liggghts) checkDeck(config, pk.deck, "packing.deck");
-  if (pk.source == PackingSource::File) checkBed(config, readParticleFile(pk.file), pk.file);
+  if (pk.source == PackingSource::File) {
+    const std::vector<Particle> packed = readParticleFile(pk.file);
+    checkBed(config, packed, pk.file);
+    add(checkOverlaps(config, packed, pk.file));
+  }
   if (pk.source == PackingSource::Image && packingFromImage(imageOptions(pk)).particles.empty()) {
     throw InputError(config.sourceFile, "packing.image",
                      fmt::format("{}: no particle found in the image", pk.image));
@@ -77,6 +148,7 @@ std::vector<Particle> readBed(const CaseConfig& config) {
   if (config.particles.file.empty()) return {};
   std::vector<Particle> bed = readParticleFile(config.particles.file);
   checkBed(config, bed, config.particles.file);
+  add(checkOverlaps(config, bed, config.particles.file));
   return bed;
 }
 
@@ -95,7 +167,10 @@ std::vector<Particle> makePacking(const CaseConfig& config, MPI_Comm comm,
   } else if (pk.source == PackingSource::File) {
     bed = readParticleFile(pk.file);
   } else {
-    bed = packingFromImage(imageOptions(pk)).particles;
+    const ImagePacking image = packingFromImage(imageOptions(pk));
+    for (const auto& w : image.warnings)
+      if (isRoot(comm)) fmt::print(stderr, "lbdem: warning: {}\n", w);
+    bed = image.particles;
   }
   if (bed.empty()) throw InputError(config.sourceFile, "packing", "the packing has no particles");
 

@@ -31,10 +31,23 @@ struct PackingReport {
 void checkBed(const CaseConfig& config, const std::vector<Particle>& bed, const std::string& source,
               double wallOverlap = 0.0);
 
+// Overlapping disks of a particle file: refused (InputError naming the file and the two
+// particle ids) when a pair overlaps by more than kMaxOverlap of the smaller radius and no
+// dem.deck will push them apart; otherwise one warning line saying how many pairs overlap and
+// by how much (none when no pair does). Periodic images are not compared.
+inline constexpr double kMaxOverlap = 0.5;
+std::vector<std::string> checkOverlaps(const CaseConfig& config, const std::vector<Particle>& bed,
+                                       const std::string& source);
+
+// The bed as the fluid sees it (disks of R_h r) for speedEstimate: area, mean radius, extent.
+BedShape bedShape(const CaseConfig& config, const std::vector<Particle>& bed);
+
 // Reads and checks what the bed will be made of, so that `lbdem check` refuses what a run
 // would: the decks, the packing's particle file or image (its disks identified), the particle
-// file. Returns the bed of particles.file (empty without one).
-std::vector<Particle> readBed(const CaseConfig& config);
+// file. Returns the bed of particles.file (empty without one); what deserves a word (overlapping
+// disks) is added to `warnings` when given.
+std::vector<Particle> readBed(const CaseConfig& config,
+                              std::vector<std::string>* warnings = nullptr);
 
 // Makes the bed of [packing] (collective): the pour, file or image, then the target porosity
 // (radii scaled about the fixed centres; where they grew, LIGGGHTS pushes overlapping disks

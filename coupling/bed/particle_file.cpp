@@ -11,7 +11,9 @@
 #include <set>
 #include <sstream>
 
+#include "capped_read.h"
 #include "case_config.h"
+#include "io/checked_write.h"
 
 namespace lbdem::coupling {
 
@@ -41,13 +43,13 @@ std::vector<Particle> readParticleFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in)
     throw InputError(path, "", "cannot open the particle file (does it exist and is it readable?)");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return parseParticleFile(buffer.str(), path);
+  return parseParticleFile(readCapped(in, path, "particle file", kParticleFileCap), path);
 }
 
 std::vector<Particle> parseParticleFile(const std::string& text, const std::string& path) {
-  std::istringstream in(text);
+  // A UTF-8 byte-order mark (spreadsheets write one) is not part of the header.
+  const bool bom = text.rfind("\xEF\xBB\xBF", 0) == 0;
+  std::istringstream in(bom ? text.substr(3) : text);
   const std::vector<std::string> required = {"id", "x", "y", "r"};
   const std::vector<std::string> optional = {"vx", "vy", "omega"};
   std::vector<int> column;  // for each of id, x, y, r, vx, vy, omega: its column, or -1
@@ -133,18 +135,21 @@ std::vector<Particle> parseParticleFile(const std::string& text, const std::stri
 }
 
 void writeParticleFile(const std::string& path, const std::vector<Particle>& particles) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    out << "# lbdem particle file: SI units (m, m/s, rad/s); r is the contact radius\n";
-    out << "id,x,y,r,vx,vy,omega\n";
-    for (const Particle& p : particles) {
-      out << fmt::format("{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}\n", p.id, p.x, p.y,
-                         p.radius, p.vx, p.vy, p.omega);
-    }
-    if (!out) throw std::runtime_error("cannot write " + tmp);
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw InputError(path, "--out",
+                     fmt::format("is a folder; name the particle file to write (e.g. "
+                                 "{}/particles.csv)",
+                                 path));
   }
-  std::filesystem::rename(tmp, path);
+  std::string text =
+      "# lbdem particle file: SI units (m, m/s, rad/s); r is the contact radius\n"
+      "id,x,y,r,vx,vy,omega\n";
+  for (const Particle& p : particles) {
+    text += fmt::format("{},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}\n", p.id, p.x, p.y,
+                        p.radius, p.vx, p.vy, p.omega);
+  }
+  io::writeFileAtomic(path, text);  // PATH.tmp, flushed, renamed; throws io::WriteError
 }
 
 }  // namespace lbdem::coupling

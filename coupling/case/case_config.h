@@ -80,7 +80,8 @@ struct CaseConfig {
     PackingSource source = PackingSource::None;
     std::string deck;  // liggghts: the pour deck (relative to the case file)
     std::vector<std::pair<std::string, double>> variables;  // liggghts: its deck variables
-    std::string file;                                       // file: a particle file
+    std::vector<std::string> integerVariables;    // those given as integers (printed as such)
+    std::string file;                             // file: a particle file
     std::string image;                            // image: PNG, TIFF or PGM of the section
     double pixelSize = 0.0;                       // image: [m] per pixel
     std::optional<double> threshold;              // image: grey level in [0, 1]; none: Otsu
@@ -103,12 +104,14 @@ struct CaseConfig {
     double friction = 0.3;                      // friction coefficient (Table 1)
     std::array<double, 2> gravity{0.0, -9.81};  // acting on the particles [m/s^2]
     std::vector<std::pair<std::string, double>> variables;  // further deck variables
+    std::vector<std::string> integerVariables;  // those given as integers (printed as such)
     int subSteps = 1;  // derived: dt_LBM / dt, DEM steps per lattice step (1 without a deck)
   } dem;
 
   struct Run {
     std::optional<double> endTime;             // [s]
     long maxSteps = 1000000;                   // hard cap on time steps
+    bool maxStepsGiven = false;                // max_steps was in the case (not the default)
     double steadyTolerance = 1e-6;             // relative change of u over a window; 0 disables
     std::optional<double> steadyWindow;        // [s]; default 200 time steps
     double progressInterval = 2.0;             // wall-clock seconds between progress lines
@@ -160,10 +163,28 @@ struct CaseConfig {
 // sub-steps; throws InputError naming the key a user can change. loadCase and parseCase call it.
 void validate(CaseConfig& config);
 
+// The bed as the fluid sees it (disks of R_h r), for the speed estimate: the disks' total area
+// [m^2], their mean radius [m], and the box they span [m].
+struct BedShape {
+  double solidArea = 0.0;
+  double meanRadius = 0.0;
+  std::array<double, 2> low{0.0, 0.0}, high{0.0, 0.0};
+};
+
+// The peak pore speed of a bed as a multiple of its mean pore speed U / n (docs/case_keys.md).
+inline constexpr double kPorePeakFactor = 3.0;
+
 // The flow speed the case is expected to reach [m/s], for the Mach and Reynolds estimates: the
-// largest prescribed speed, the superficial velocity, or a plane Poiseuille peak of the driving
-// force between the walls (no bed).
-double speedEstimate(const CaseConfig& config);
+// largest prescribed speed; without a bed, a plane Poiseuille peak of the driving force between
+// the walls; with a known bed, kPorePeakFactor times the pore speed U / n, U the superficial
+// velocity (the irrigation's, or Kozeny-Carman's U = G n^3 d^2 / (180 mu (1 - n)^2) for a
+// pressure difference across the bed, G = dp / bed length, n the porosity of the band the bed
+// spans, d the mean diameter the fluid sees). A bed not known yet (a pour, an image): the
+// prescribed speeds only.
+double speedEstimate(const CaseConfig& config, const BedShape* bed = nullptr);
+
+// The warning for an estimated speed above 0.1 in lattice units (empty below it).
+std::string speedWarning(const CaseConfig& config, double speed);
 
 // Reads and validates a case file; overrides are "section.key=value" (value in TOML syntax,
 // bare words taken as strings), applied before validation. Throws InputError.

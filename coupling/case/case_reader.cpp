@@ -10,6 +10,7 @@
 #include <set>
 #include <sstream>
 
+#include "capped_read.h"
 #include "case_config.h"
 #include "table_reader.h"
 
@@ -176,7 +177,7 @@ CaseConfig readCase(const toml::table& root, const std::string& file) {
     c.packing.targetPorosity = t.number("target_porosity");
     c.packing.porosityOf = t.choice<PorosityOf>("porosity_of").value_or(c.packing.porosityOf);
     c.packing.relaxTime = t.number("relax_time", c.packing.relaxTime);
-    c.packing.variables = t.variables("variables");
+    c.packing.variables = t.variables("variables", &c.packing.integerVariables);
     t.finish();
     const auto& pk = c.packing;
     if (pk.threshold && !(*pk.threshold >= 0.0 && *pk.threshold <= 1.0)) {
@@ -209,14 +210,16 @@ CaseConfig readCase(const toml::table& root, const std::string& file) {
       t.fail("friction", fmt::format("{} must be >= 0", c.dem.friction));
     }
     c.dem.gravity = t.array<2, double>("gravity").value_or(c.dem.gravity);
-    c.dem.variables = t.variables("variables");
+    c.dem.variables = t.variables("variables", &c.dem.integerVariables);
     t.finish();
   }
   {
     TableReader t = top.sub("run");
     c.run.endTime = t.number("end_time");
     if (c.run.endTime) positive(t, "end_time", *c.run.endTime, " (seconds)");
-    c.run.maxSteps = t.integer("max_steps").value_or(c.run.maxSteps);
+    const auto maxSteps = t.integer("max_steps");
+    c.run.maxStepsGiven = maxSteps.has_value();
+    c.run.maxSteps = maxSteps.value_or(c.run.maxSteps);
     if (c.run.maxSteps <= 0)
       t.fail("max_steps", fmt::format("{} must be positive", c.run.maxSteps));
     c.run.steadyTolerance = t.number("steady_tolerance", c.run.steadyTolerance);
@@ -322,9 +325,7 @@ CaseConfig loadCase(const std::string& path, const std::vector<std::string>& ove
   std::ifstream in(path, std::ios::binary);
   if (!in)
     throw InputError(path, "", "cannot open the case file (does it exist and is it readable?)");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return parseCase(buffer.str(), path, overrides);
+  return parseCase(readCapped(in, path, "case file", kCaseFileCap), path, overrides);
 }
 
 }  // namespace lbdem::coupling

@@ -3,11 +3,100 @@
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdlib>
 #include <sstream>
 
 #include "case_config.h"
 
 namespace lbdem::coupling {
+
+namespace {
+
+// A deck variable as it was given: an integer stays an integer.
+void insertVariable(toml::table& t, const std::string& name, double value,
+                    const std::vector<std::string>& integers) {
+  if (std::find(integers.begin(), integers.end(), name) != integers.end() &&
+      std::abs(value) < 9e15 && value == std::floor(value)) {
+    t.insert(name, int64_t(value));
+  } else {
+    t.insert(name, value);
+  }
+}
+
+bool numberChar(char ch) {
+  return std::isdigit(static_cast<unsigned char>(ch)) || ch == '.' || ch == 'e' || ch == 'E' ||
+         ch == '+' || ch == '-';
+}
+
+// toml++ prints a float with 17 digits (0.00029999999999999997): each float of the values is
+// printed again as the shortest text that reads back to the same number (0.0003), keeping the
+// ".0" that makes it a float. Strings, keys, comments and integers are left as they are.
+std::string shortestNumbers(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line);) {
+    const auto eq = line.find('=');
+    const auto trimmed = line.find_first_not_of(" \t");
+    if (eq == std::string::npos || (trimmed != std::string::npos && line[trimmed] == '#')) {
+      out += line + "\n";
+      continue;
+    }
+    out.append(line, 0, eq + 1);
+    char quote = 0;
+    for (std::size_t i = eq + 1; i < line.size();) {
+      const char ch = line[i];
+      if (quote) {
+        out += ch;
+        if (ch == '\\' && quote == '"' && i + 1 < line.size()) {
+          out += line[i + 1];
+          i += 2;
+          continue;
+        }
+        if (ch == quote) quote = 0;
+        ++i;
+        continue;
+      }
+      if (ch == '"' || ch == '\'') {
+        quote = ch;
+        out += ch;
+        ++i;
+        continue;
+      }
+      const bool start = std::isdigit(static_cast<unsigned char>(ch)) ||
+                         ((ch == '-' || ch == '+') && i + 1 < line.size() &&
+                          std::isdigit(static_cast<unsigned char>(line[i + 1])));
+      if (!start) {
+        out += ch;
+        ++i;
+        continue;
+      }
+      std::size_t j = i;
+      while (j < line.size() && numberChar(line[j])) ++j;
+      const std::string token = line.substr(i, j - i);
+      if (token.find_first_of(".eE") != std::string::npos) {
+        char* end = nullptr;
+        const double v = std::strtod(token.c_str(), &end);
+        if (end == token.c_str() + token.size() && std::isfinite(v)) {
+          std::string shortest = fmt::format("{}", v);
+          if (shortest.find_first_of(".e") == std::string::npos) shortest += ".0";
+          out += shortest;
+          i = j;
+          continue;
+        }
+      }
+      out += token;
+      i = j;
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+}  // namespace
 
 std::string toToml(const CaseConfig& c) {
   using lbm::BoundaryType;
@@ -54,7 +143,8 @@ std::string toToml(const CaseConfig& c) {
                   {"gravity", arr(c.dem.gravity)}};
   if (!c.dem.deck.empty()) dem.insert("deck", c.dem.deck);
   toml::table variables;
-  for (const auto& [k, v] : c.dem.variables) variables.insert(k, v);
+  for (const auto& [k, v] : c.dem.variables)
+    insertVariable(variables, k, v, c.dem.integerVariables);
   dem.insert("variables", variables);
   toml::table irrigation{{"column_diameter", c.irrigation.columnDiameter},
                          {"mapping", choiceName(c.irrigation.mapping)},
@@ -78,7 +168,8 @@ std::string toToml(const CaseConfig& c) {
   if (c.packing.threshold) packing.insert("threshold", *c.packing.threshold);
   if (c.packing.targetPorosity) packing.insert("target_porosity", *c.packing.targetPorosity);
   toml::table packingVariables;
-  for (const auto& [k, v] : c.packing.variables) packingVariables.insert(k, v);
+  for (const auto& [k, v] : c.packing.variables)
+    insertVariable(packingVariables, k, v, c.packing.integerVariables);
   packing.insert("variables", packingVariables);
   toml::table root{
       {"domain", toml::table{{"dx", c.domain.dx},
@@ -98,7 +189,9 @@ std::string toToml(const CaseConfig& c) {
   std::ostringstream s;
   s << fmt::format("# resolved case from {} ({} x {} nodes)\n", c.sourceFile, c.domain.nx,
                    c.domain.ny);
-  s << root << "\n";
+  std::ostringstream body;
+  body << root << "\n";
+  s << shortestNumbers(body.str());
   return s.str();
 }
 

@@ -3,6 +3,7 @@
 // names the key a user can change.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -48,6 +49,40 @@ void validateDomain(CaseConfig& c) {
         lbm::Units::fromInput({c.domain.dx, c.fluid.rho, c.fluid.nu, c.fluid.dt, c.fluid.tau});
   } catch (const lbm::UnitsError& e) {
     throw InputError(c.sourceFile, "", e.what());
+  }
+  const double margin = c.units.tau() - 0.5;
+  if (margin < lbm::Units::kTauMargin) {
+    c.warnings.push_back(fmt::format(
+        "{}: fluid.tau = {}{} is within {} of 1/2 (tau - 1/2 = {:.3g}, dt = {:.3g} s): BGK is "
+        "unstable so close to 1/2 at any useful lattice speed; keep tau >= {} (a larger fluid.dt "
+        "or a smaller domain.dx)",
+        c.sourceFile, c.units.tauText(), c.fluid.tau ? "" : " (derived from nu and dt)",
+        lbm::Units::kTauMargin, margin, c.units.dt(), 0.5 + lbm::Units::kTauMargin));
+  }
+}
+
+// What works but is unlikely to be meant: an output interval shorter than a time step, a step
+// cap the end time never reaches, or one that stops the run before the end time.
+void validateSchedule(CaseConfig& c) {
+  const double dt = c.units.dt();
+  if (c.output.interval && *c.output.interval < dt) {
+    c.warnings.push_back(fmt::format(
+        "{}: output.interval = {} s is shorter than the time step dt = {:.6g} s: the fields are "
+        "written every step",
+        c.sourceFile, *c.output.interval, dt));
+  }
+  if (!c.run.endTime) return;
+  const double steps = std::ceil(*c.run.endTime / dt - 1e-9);
+  if (c.run.maxStepsGiven && double(c.run.maxSteps) > steps) {
+    c.warnings.push_back(fmt::format(
+        "{}: run.max_steps = {} is more than the {:.0f} steps of run.end_time = {} s (dt = "
+        "{:.6g} s): the run ends at the end time, max_steps has no effect",
+        c.sourceFile, c.run.maxSteps, steps, *c.run.endTime, dt));
+  } else if (double(c.run.maxSteps) < steps) {
+    c.warnings.push_back(fmt::format(
+        "{}: run.end_time = {} s is {:.0f} steps of dt = {:.6g} s, more than run.max_steps = {}: "
+        "the run stops at t = {:.6g} s",
+        c.sourceFile, *c.run.endTime, steps, dt, c.run.maxSteps, double(c.run.maxSteps) * dt));
   }
 }
 
@@ -201,11 +236,10 @@ void validateSpeeds(CaseConfig& c) {
                                    side.pressure, density, u.pressureToSI(2.0)));
     }
   }
-  const double speed = speedEstimate(c);
-  if (u.velocityToLattice(speed) > 0.1) {
-    c.warnings.push_back(fmt::format(
-        "{}: the estimated flow speed {:.3g} m/s is {:.3g} in lattice units (above 0.1)",
-        c.sourceFile, speed, u.velocityToLattice(speed)));
+  // With a bed, the estimate needs the bed (checkCase and the run give it).
+  if (!c.hasParticles()) {
+    const std::string w = speedWarning(c, speedEstimate(c));
+    if (!w.empty()) c.warnings.push_back(w);
   }
 }
 
@@ -218,24 +252,59 @@ void validate(CaseConfig& c) {
   validateBed(c);
   validateIrrigation(c);
   validateSpeeds(c);
+  validateSchedule(c);
 }
 
-double speedEstimate(const CaseConfig& c) {
+std::string speedWarning(const CaseConfig& c, double speed) {
+  const double lu = c.units.velocityToLattice(speed);
+  if (!(lu > 0.1)) return {};
+  return fmt::format(
+      "{}: the estimated flow speed {:.3g} m/s is {:.3g} in lattice units (above 0.1)",
+      c.sourceFile, speed, lu);
+}
+
+double speedEstimate(const CaseConfig& c, const BedShape* bed) {
   double u = std::hypot(c.fluid.initialVelocity[0], c.fluid.initialVelocity[1]);
   for (const auto& side : c.sides) u = std::max(u, std::hypot(side.velocity[0], side.velocity[1]));
-  u = std::max(u, c.irrigation.velocity);  // the superficial velocity; pores run faster
+  const double mu = c.units.rho() * c.units.nu();
+  if (c.hasParticles()) {
+    // The superficial velocity; pores run faster, by 1 / n and the peak factor where the bed
+    // is known.
+    if (!bed || !(bed->meanRadius > 0.0)) return std::max(u, c.irrigation.velocity);
+    const double d = 2.0 * bed->meanRadius;
+    for (int axis = 0; axis < 2; ++axis) {
+      const double length = axis == 0 ? c.domain.width : c.domain.height;
+      const double across = axis == 0 ? c.domain.height : c.domain.width;
+      const double band =
+          std::clamp(bed->high[axis] - bed->low[axis], c.domain.dx, length);  // the bed's length
+      const double n = 1.0 - bed->solidArea / (band * across);
+      if (!(n > 0.0 && n < 1.0)) continue;
+      // The pressure drop falls across the bed (the clear fluid around it resists far less).
+      const double dp = std::abs(c.sides[2 * axis].pressure - c.sides[2 * axis + 1].pressure);
+      double superficial = dp / band * n * n * n * d * d / (180.0 * mu * (1.0 - n) * (1.0 - n));
+      if (c.irrigation.rate && (int(c.irrigation.side) / 2 == axis))
+        superficial = c.irrigation.velocity;
+      // A sparse bed (n near 1, where Kozeny-Carman fails) is no faster than the empty channel.
+      const double channel = dp / length * across * across / (8.0 * mu);
+      const double peak = kPorePeakFactor * superficial / n;
+      u = std::max(u, c.irrigation.rate ? peak : std::min(peak, channel));
+    }
+    if (c.fluid.bodyAcceleration[0] == 0.0 && c.fluid.bodyAcceleration[1] == 0.0) return u;
+  } else {
+    u = std::max(u, c.irrigation.velocity);
+  }
   // Plane Poiseuille peak between walls a distance h apart: G h^2 / (8 rho nu), G the driving
-  // force density (body force, or pressure drop per length). A bed resists far more: no
-  // estimate then.
-  if (!c.particles.file.empty()) return u;
+  // force density (body force, or pressure drop per length). A body force drives the clear
+  // fluid around a bed as hard: the same estimate then.
   const double h = std::min(c.domain.width, c.domain.height);
   const double g = std::hypot(c.fluid.bodyAcceleration[0], c.fluid.bodyAcceleration[1]);
   u = std::max(u, g * h * h / (8.0 * c.units.nu()));
+  if (c.hasParticles()) return u;
   for (int axis = 0; axis < 2; ++axis) {
     const double dp = std::abs(c.sides[2 * axis].pressure - c.sides[2 * axis + 1].pressure);
     const double length = axis == 0 ? c.domain.width : c.domain.height;
     const double across = axis == 0 ? c.domain.height : c.domain.width;
-    u = std::max(u, dp / length * across * across / (8.0 * c.units.rho() * c.units.nu()));
+    u = std::max(u, dp / length * across * across / (8.0 * mu));
   }
   return u;
 }

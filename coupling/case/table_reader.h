@@ -194,8 +194,10 @@ class TableReader {
     return p.lexically_normal().string();
   }
 
-  // A table of LIGGGHTS deck variables, name = number, in the file's order.
-  std::vector<std::pair<std::string, double>> variables(const std::string& k) {
+  // A table of LIGGGHTS deck variables, name = number, in the file's order; the names of those
+  // given as integers are added to `integers` when given.
+  std::vector<std::pair<std::string, double>> variables(
+      const std::string& k, std::vector<std::string>* integers = nullptr) {
     TableReader v = sub(k);
     std::vector<std::pair<std::string, double>> out;
     if (const toml::node* n = node(k)) {
@@ -206,6 +208,7 @@ class TableReader {
         });
         if (!ok) v.fail(name, "a LIGGGHTS variable name has letters, digits and '_' only");
         out.emplace_back(name, *v.number(name));
+        if (integers && value.is_integer()) integers->push_back(name);
       }
     }
     v.finish();

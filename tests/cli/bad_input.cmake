@@ -132,3 +132,95 @@ bad_input(image_pixel_size_zero "black.png: pixel_size: the pixel size must be >
 bad_input(run_image_unreadable "not_an_image.png: image: cannot be read as an image"
           ${LBDEM} run ${CASES}/column.toml --out ${SCRATCH}/image_unreadable --overwrite --quiet
           --set packing.source=image packing.image=${BAD_INPUT}/not_an_image.png packing.pixel_size=1e-4)
+
+# Memory (issue 13): `check` validates without allocating the lattice and prints the run's memory
+# estimate; check and run refuse a case whose estimate exceeds the memory available. A 10000 x
+# 10000 lattice checked within 1 GB of address space: valid (exit 0) where the machine has the
+# estimated 30 GB, else refused naming the estimate and the limit (exit 2); never a crash.
+file(WRITE ${BAD_INPUT}/huge.toml
+     "[domain]\ndx = 1e-5\nwidth = 0.1\nheight = 0.1\n\n[fluid]\nnu = 1e-6\ntau = 0.8\n")
+file(WRITE ${BAD_INPUT}/check_huge.sh [=[
+ulimit -v 1000000
+out=$("$1" check "$2" 2>&1); s=$?
+printf '%s\n' "$out"
+if [ $s -eq 0 ]; then
+  printf '%s\n' "$out" | grep -Eq '^memory: an estimated 30.5 GB' && echo "check_huge: ok (valid)"
+elif [ $s -eq 2 ]; then
+  printf '%s\n' "$out" | grep -Eq '^lbdem: error: .*huge.toml: domain.dx: 1e-05 m gives 10000 x 10000 nodes; the run needs an estimated 30.5 GB .* more than the .* of memory available' &&
+    [ "$(printf '%s\n' "$out" | wc -l)" -eq 1 ] && echo "check_huge: ok (refused)"
+fi
+]=])
+lbdem_cli_test(input_check_huge_no_allocation 0 "check_huge: ok"
+               bash ${BAD_INPUT}/check_huge.sh ${LBDEM} ${BAD_INPUT}/huge.toml)
+# An allocation that fails anyway (here under a 1 GB address-space limit, which the estimate does
+# not see) is one line and exit status 1, no C++ exception text.
+file(WRITE ${BAD_INPUT}/large.toml
+     "[domain]\ndx = 1e-5\nwidth = 0.05\nheight = 0.05\n\n[fluid]\nnu = 1e-6\ntau = 0.8\n")
+file(WRITE ${BAD_INPUT}/out_of_memory.sh [=[
+ulimit -v 1000000
+out=$("$1" run "$2" --out "$3" --overwrite --quiet 2>&1); s=$?
+printf '%s\n' "$out"
+[ $s -eq 1 ] && [ "$(printf '%s\n' "$out" | wc -l)" -eq 1 ] &&
+  printf '%s\n' "$out" | grep -Eq '^lbdem: error: .*large.toml: cannot allocate the lattice of 5000 x 5000 nodes \(out of memory. memory: an estimated' &&
+  echo "out_of_memory: ok"
+]=])
+lbdem_cli_test(input_run_out_of_memory 0 "out_of_memory: ok"
+               bash ${BAD_INPUT}/out_of_memory.sh ${LBDEM} ${BAD_INPUT}/large.toml ${SCRATCH}/out_of_memory)
+bad_input(memory_refused "cavity.toml: domain.dx: 2.5e-07 m gives 40000 x 40000 nodes. the run needs an estimated 487 GB .*more than the [0-9.]+ [GMk]B of memory available to the process .*. increase domain.dx .domain.dx >= .* m would fit. or run on more nodes"
+          ${LBDEM} check ${CASES}/cavity.toml --set domain.dx=2.5e-7 fluid.dt=1e-9)
+bad_input(run_memory_refused "cavity.toml: domain.dx: 2.5e-07 m gives 40000 x 40000 nodes. the run needs an estimated 487 GB"
+          ${LBDEM} run ${CASES}/cavity.toml --out ${SCRATCH}/memory_refused --overwrite --quiet --set domain.dx=2.5e-7 fluid.dt=1e-9)
+
+# Size caps on the readers (issue 13), checked while reading: /dev/zero never ends.
+bad_input(case_size_cap "/dev/zero: the case file is larger than the 16 MiB a case file may have"
+          ${LBDEM} check /dev/zero)
+bad_input(particles_size_cap "/dev/zero: the particle file is larger than the 256 MiB a particle file may have"
+          ${LBDEM} check ${CASES}/fixed_bed.toml --set particles.file=/dev/zero)
+
+# Refusals that name the key to change, and warnings of what is unlikely to be meant (issue 13).
+bad_input(tau_huge "poiseuille.toml: fluid.tau = 1e\\+300 gives dt = .* the conversion to lattice units under- or overflows. choose fluid.tau"
+          ${LBDEM} check ${CASES}/poiseuille.toml --set fluid.tau=1e300)
+lbdem_cli_test(input_tau_near_half 0 "warning: .*poiseuille.toml: fluid.tau = 0.5000000001 is within 0.01 of 1/2 .tau - 1/2 = 1e-10"
+               ${LBDEM} check ${CASES}/poiseuille.toml --set fluid.tau=0.5000000001)
+lbdem_cli_test(input_tau_printed_as_given 0 "^units: dx = 0.0001 m, dt = 3.33333e-13 s, tau = 0.5000000001, nu"
+               ${LBDEM} check ${CASES}/poiseuille.toml --set fluid.tau=0.5000000001)
+lbdem_cli_test(input_output_interval_below_dt 0 "warning: .*cavity.toml: output.interval = 0.0001 s is shorter than the time step dt = 0.001 s"
+               ${LBDEM} check ${CASES}/cavity.toml --set output.interval=1e-4)
+lbdem_cli_test(input_max_steps_beyond_end_time 0 "warning: .*cavity.toml: run.max_steps = 200000 is more than the 100000 steps of run.end_time = 100 s"
+               ${LBDEM} check ${CASES}/cavity.toml --set run.max_steps=200000)
+lbdem_cli_test(input_end_time_beyond_max_steps 0 "warning: .*cavity.toml: run.end_time = 100 s is 100000 steps of dt = 0.001 s, more than run.max_steps = 10: the run stops at t = 0.01 s"
+               ${LBDEM} check ${CASES}/cavity.toml --set run.max_steps=10)
+
+# Overlapping disks in a particle file (issue 13): refused beyond half the smaller radius without a
+# DEM (naming the file and the two ids), warned about below it; a UTF-8 byte-order mark accepted.
+file(WRITE ${BAD_INPUT}/coincident.csv "id,x,y,r\n1,0.01,0.01,0.002\n2,0.01,0.02,0.002\n3,0.01,0.02,0.002\n")
+file(WRITE ${BAD_INPUT}/touching.csv "id,x,y,r\n1,0.01,0.015,0.002\n2,0.01,0.0185,0.002\n3,0.01,0.03,0.002\n")
+bad_input(particles_coincident "coincident.csv: particles 2 and 3: the disks overlap by 2 of the smaller radius .1 pair.s. of disks overlap.. without a dem.deck nothing pushes them apart, and at most 0.5"
+          ${LBDEM} check ${CASES}/fixed_bed.toml --set particles.file=${BAD_INPUT}/coincident.csv)
+lbdem_cli_test(input_particles_overlap_warning 0 "warning: .*touching.csv: 1 pair.s. of disks overlap, the most by 0.25 of the smaller radius .particles 1 and 2."
+               ${LBDEM} check ${CASES}/fixed_bed.toml --set particles.file=${BAD_INPUT}/touching.csv)
+lbdem_cli_test(input_particles_bom 0 "fixed_bed.toml: valid"
+               bash -c "printf '\\357\\273\\277id,x,y,r\\n1,0.01,0.02,0.002\\n' > ${BAD_INPUT}/bom.csv && ${LBDEM} check ${CASES}/fixed_bed.toml --set particles.file=${BAD_INPUT}/bom.csv")
+
+# The speed estimate of a pressure-driven bed (issue 13) is taken from the bed (Kozeny-Carman):
+# within a factor 3 of the maximum speed the fixed bed's run reaches (its summary.json).
+file(WRITE ${BAD_INPUT}/speed_estimate.sh [=[
+estimate=$("$1" check "$2" | sed -n 's/^estimates: speed \([^ ]*\) m\/s.*/\1/p')
+python3 -c "import json, sys
+run = json.load(open(sys.argv[1]))['max_speed_m_per_s']; est = float(sys.argv[2])
+print(f'estimate {est:.4g} m/s, the run reached {run:.4g} m/s, ratio {est / run:.3g}')
+print('speed_estimate: ok' if 1 / 3 < est / run < 3 else 'speed_estimate: off by more than 3')" "$3" "$estimate"
+]=])
+lbdem_cli_test(input_speed_estimate_of_a_bed 0 "speed_estimate: ok"
+               bash ${BAD_INPUT}/speed_estimate.sh ${LBDEM} ${CASES}/fixed_bed.toml ${SCRATCH}/fixed_bed/summary.json)
+set_tests_properties(cli.input_speed_estimate_of_a_bed PROPERTIES FIXTURES_REQUIRED fixed_bed_run)
+
+# check --print (issue 13): each number as the shortest text that reads back to it, integers as
+# integers, and the printed case is a valid case again.
+file(WRITE ${BAD_INPUT}/print_column.sh [=[
+"$1" check "$2" --print > "$3" || exit 1
+grep -Eq '^dx = 0.0003$' "$3" && grep -Eq '^ *n_particles = 90$' "$3" &&
+  ! grep -Eq '[0-9]\.[0-9]{15,}' "$3" && "$1" check "$3" > /dev/null && echo "print_column: ok"
+]=])
+lbdem_cli_test(input_print_shortest_numbers 0 "print_column: ok"
+               bash ${BAD_INPUT}/print_column.sh ${LBDEM} ${CASES}/column.toml ${BAD_INPUT}/printed_column.toml)

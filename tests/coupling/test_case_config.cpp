@@ -3,7 +3,9 @@
 
 #include <algorithm>
 
+#include "bed_builder.h"
 #include "case_config.h"
+#include "particle_file.h"
 
 using namespace lbdem::coupling;
 
@@ -144,4 +146,138 @@ TEST(CaseConfig, EveryChoiceReadsBackFromItsText) {
   expectChoicesRoundTrip<IrrigationInlet>();
   // A side's text is the lattice's own name for it.
   for (auto side : lbdem::lbm::allSides) EXPECT_EQ(choiceName(side), lbdem::lbm::sideName(side));
+}
+
+namespace {
+
+// Whether one of the case's warnings contains every fragment.
+bool warns(const CaseConfig& c, std::vector<std::string> fragments) {
+  for (const auto& w : c.warnings) {
+    if (std::all_of(fragments.begin(), fragments.end(),
+                    [&](const std::string& f) { return w.find(f) != std::string::npos; }))
+      return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+// issue 13: an absurd tau is blamed on fluid.tau, not on a pressure side it makes meaningless.
+TEST(CaseConfig, AbsurdTauIsBlamedOnTau) {
+  try {
+    parseCase(minimal, "case.toml",
+              {"fluid.tau=1e300", "boundary.left.type=pressure", "boundary.left.pressure=0.005"});
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("fluid.tau = 1e+300"), std::string::npos) << m;
+    EXPECT_EQ(m.find("boundary.left"), std::string::npos) << m;
+  }
+}
+
+// tau within 0.01 of 1/2 is warned about, and printed with every digit it was given.
+TEST(CaseConfig, TauCloseToHalfIsWarnedAbout) {
+  const CaseConfig c = parseCase(minimal, "case.toml", {"fluid.tau=0.5000000001"});
+  EXPECT_TRUE(warns(c, {"fluid.tau = 0.5000000001", "within 0.01 of 1/2"}));
+  EXPECT_NE(c.units.describe().find("tau = 0.5000000001,"), std::string::npos);
+  EXPECT_FALSE(warns(parseCase(minimal, "case.toml"), {"fluid.tau"}));
+}
+
+// dt of the minimal case: (0.8 - 1/2) (1e-3)^2 / (3e-6) = 0.1 s.
+TEST(CaseConfig, ScheduleMismatchesAreWarnedAbout) {
+  EXPECT_TRUE(warns(parseCase(minimal, "case.toml", {"output.interval=0.01"}),
+                    {"output.interval = 0.01 s is shorter than the time step dt = 0.1 s"}));
+  EXPECT_TRUE(warns(parseCase(minimal, "case.toml", {"run.end_time=10", "run.max_steps=500"}),
+                    {"run.max_steps = 500 is more than the 100 steps of run.end_time = 10 s"}));
+  EXPECT_TRUE(warns(parseCase(minimal, "case.toml", {"run.end_time=10", "run.max_steps=50"}),
+                    {"more than run.max_steps = 50", "stops at t = 5 s"}));
+  // The default cap and an end time it exceeds: nothing to say.
+  EXPECT_TRUE(parseCase(minimal, "case.toml", {"run.end_time=10"}).warnings.empty());
+}
+
+// issue 13: the printed case has the shortest text of each number, and integers stay integers.
+TEST(CaseConfig, PrintedNumbersAreShortestAndIntegersStayIntegers) {
+  const CaseConfig a = parseCase(
+      minimal, "case.toml",
+      {"domain.dx=0.0003", "domain.width=0.0201", "domain.height=0.0102",
+       "dem.variables.n_particles=90", "dem.variables.scale=1.5", "packing.source=liggghts",
+       "packing.deck=pour.lmp", "packing.variables.seed=12345"});
+  const std::string text = toToml(a);
+  EXPECT_NE(text.find("dx = 0.0003\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("width = 0.0201\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("n_particles = 90\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("seed = 12345\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("scale = 1.5\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("rho = 1000.0\n"), std::string::npos) << text;  // still a float
+  const CaseConfig b = parseCase(text, "printed.toml");
+  EXPECT_EQ(b.domain.dx, a.domain.dx);
+  EXPECT_EQ(b.domain.width, a.domain.width);
+  EXPECT_EQ(b.dem.variables, a.dem.variables);
+  EXPECT_EQ(b.dem.integerVariables, a.dem.integerVariables);
+  EXPECT_EQ(b.packing.integerVariables, std::vector<std::string>{"seed"});
+  EXPECT_EQ(toToml(b).substr(toToml(b).find('\n')), text.substr(text.find('\n')));
+}
+
+// issue 13: overlapping disks are counted and measured; beyond half the smaller radius without a
+// DEM they are refused, naming the two particles; a UTF-8 byte-order mark is not a column name.
+TEST(CaseConfig, OverlappingDisksAreMeasuredAndRefusedBeyondHalfARadius) {
+  const CaseConfig c = parseCase(minimal, "case.toml");
+  const std::vector<Particle> apart =
+      parseParticleFile("id,x,y,r\n1,0.004,0.005,0.002\n2,0.012,0.005,0.002\n", "bed.csv");
+  EXPECT_TRUE(checkOverlaps(c, apart, "bed.csv").empty());
+  // Centres 3 mm apart, radii 2 and 1.5 mm: 0.5 mm of overlap, 1/3 of the smaller radius.
+  const std::vector<Particle> touching = parseParticleFile(
+      "id,x,y,r\n1,0.004,0.005,0.002\n2,0.007,0.005,0.0015\n3,0.015,0.005,0.002\n", "bed.csv");
+  const auto w = checkOverlaps(c, touching, "bed.csv");
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_NE(w[0].find("1 pair(s) of disks overlap, the most by 0.333 of the smaller radius "
+                      "(particles 1 and 2)"),
+            std::string::npos)
+      << w[0];
+  const std::vector<Particle> coincident =
+      parseParticleFile("id,x,y,r\n7,0.01,0.005,0.002\n3,0.01,0.005,0.002\n", "bed.csv");
+  try {
+    checkOverlaps(c, coincident, "bed.csv");
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(
+                  "bed.csv: particles 3 and 7: the disks overlap by 2 of the smaller radius"),
+              std::string::npos)
+        << e.what();
+  }
+  // With a DEM deck they are pushed apart: a warning only.
+  CaseConfig withDem = c;
+  withDem.dem.deck = "deck.lmp";
+  EXPECT_EQ(checkOverlaps(withDem, coincident, "bed.csv").size(), 1u);
+}
+
+TEST(CaseConfig, ByteOrderMarkIsAccepted) {
+  const auto bed = parseParticleFile("\xEF\xBB\xBFid,x,y,r\n1,0.01,0.005,0.002\n", "bom.csv");
+  ASSERT_EQ(bed.size(), 1u);
+  EXPECT_EQ(bed[0].id, 1);
+}
+
+// issue 13: a pressure-driven bed's speed estimate comes from the bed (Kozeny-Carman); without
+// particles it stays the channel's Poiseuille peak.
+TEST(CaseConfig, SpeedEstimateOfAPressureDrivenBedUsesTheBed) {
+  const std::vector<std::string> driven = {
+      "boundary.top.type=pressure", "boundary.top.pressure=0.001", "boundary.bottom.type=pressure",
+      "boundary.bottom.pressure=0"};
+  const CaseConfig channel = parseCase(minimal, "case.toml", driven);
+  // G h^2 / (8 mu): 0.001 Pa over 0.01 m, between walls 0.02 m apart, mu = 1e-3 Pa s.
+  EXPECT_NEAR(speedEstimate(channel), 0.1 * 0.02 * 0.02 / 8e-3, 1e-12);
+  std::vector<std::string> withBed = driven;
+  withBed.push_back("particles.file=bed.csv");
+  const CaseConfig bed = parseCase(minimal, "case.toml", withBed);
+  EXPECT_EQ(speedEstimate(bed), 0.0);  // the bed not known yet: prescribed speeds only
+  // A bed spanning the whole height at porosity 0.4, mean diameter 2 mm (as the fluid sees it).
+  BedShape shape;
+  shape.solidArea = 0.6 * 0.02 * 0.01;
+  shape.meanRadius = 1e-3;
+  shape.low = {0.0, 0.0};
+  shape.high = {0.02, 0.01};
+  const double n = 0.4, d = 2e-3;
+  const double u = 0.1 * n * n * n * d * d / (180.0 * 1e-3 * (1 - n) * (1 - n));
+  EXPECT_NEAR(speedEstimate(bed, &shape), kPorePeakFactor * u / n, 1e-9 * u);
+  EXPECT_LT(speedEstimate(bed, &shape), speedEstimate(channel));
 }

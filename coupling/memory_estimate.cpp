@@ -1,0 +1,121 @@
+#include "memory_estimate.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace lbdem::coupling {
+
+namespace {
+
+constexpr double kLatticeBytes = 72.0;     // 9 populations, double
+constexpr double kHealthBytes = 72.0;      // the divergence check's copy of the populations
+constexpr double kMomentBytes = 24.0;      // rho, ux, uy
+constexpr double kSteadyBytes = 56.0;      // two moment fields and the fluid weights
+constexpr double kOutputBytes = 80.0;      // moments, velocity, speed, pressure, density, solid
+constexpr double kBedBytes = 48.0;         // the solid field and the sweep's line lists
+constexpr double kParticleBytes = 1024.0;  // a particle, its load, DEM and exchange copies
+constexpr double kLibraryBytes = 100.0 * 1024 * 1024;  // MPI, HDF5, VTK, LIGGGHTS
+
+// The first number of a file ("max" or unreadable: none).
+std::optional<double> readNumber(const char* path) {
+  std::ifstream in(path);
+  std::string word;
+  if (!(in >> word)) return std::nullopt;
+  try {
+    std::size_t used = 0;
+    const double v = std::stod(word, &used);
+    if (used != word.size() || !(v > 0)) return std::nullopt;
+    return v;
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
+
+}  // namespace
+
+MemoryEstimate estimateMemory(const CaseConfig& c, const lbm::Decomposition& d,
+                              std::size_t particles) {
+  MemoryEstimate e;
+  e.bytesPerNode = kLatticeBytes + kHealthBytes + kMomentBytes + kSteadyBytes + kOutputBytes +
+                   (c.hasParticles() ? kBedBytes : 0.0);
+  const lbm::Box& box = d.local();
+  double nodes = double(box.nx + 2) * double(box.ny + 2);
+  double mine = e.bytesPerNode * nodes + kParticleBytes * double(particles) + kLibraryBytes;
+  MPI_Comm node;
+  MPI_Comm_split_type(d.comm(), MPI_COMM_TYPE_SHARED, 0, MPI_INFO_NULL, &node);
+  MPI_Comm_size(node, &e.ranks);
+  double sum = 0;
+  MPI_Allreduce(&mine, &sum, 1, MPI_DOUBLE, MPI_SUM, node);
+  MPI_Comm_free(&node);
+  const std::optional<double> here = availableMemory();
+  // The largest over the ranks (the smallest available memory): every rank decides alike.
+  double largest[4] = {nodes, mine, sum, here ? -*here : 1.0};
+  MPI_Allreduce(MPI_IN_PLACE, largest, 4, MPI_DOUBLE, MPI_MAX, d.comm());
+  e.nodesPerRank = largest[0];
+  e.perRank = largest[1];
+  e.total = largest[2];
+  if (largest[3] < 0) e.available = -largest[3];
+  return e;
+}
+
+std::optional<double> availableMemory() {
+  std::optional<double> limit = readNumber("/sys/fs/cgroup/memory.max");
+  if (!limit) {
+    limit = readNumber("/sys/fs/cgroup/memory/memory.limit_in_bytes");
+    if (limit && *limit > 1e18) limit.reset();  // cgroup v1's "no limit"
+  }
+  std::ifstream meminfo("/proc/meminfo");
+  for (std::string line; std::getline(meminfo, line);) {
+    std::istringstream s(line);
+    std::string key;
+    double kb = 0;
+    if (s >> key >> kb && key == "MemAvailable:" && kb > 0) {
+      limit = limit ? std::min(*limit, kb * 1024.0) : kb * 1024.0;
+      break;
+    }
+  }
+  return limit;
+}
+
+void checkMemory(const CaseConfig& c, const MemoryEstimate& e) {
+  const std::optional<double>& available = e.available;
+  if (!available || e.total <= *available) return;
+  // The lattice scales as 1 / dx^2: the spacing that would fit.
+  const double fixed = e.total - e.bytesPerNode * e.nodesPerRank * e.ranks;
+  const double room = *available - std::max(0.0, fixed);
+  const std::string hint =
+      room > 0 ? fmt::format(" (domain.dx >= {:.3g} m would fit)",
+                             c.domain.dx *
+                                 std::sqrt(e.bytesPerNode * e.nodesPerRank * e.ranks / room) * 1.01)
+               : std::string();
+  throw InputError(
+      c.sourceFile, "domain.dx",
+      fmt::format("{} m gives {} x {} nodes; the run needs an estimated {} ({:.0f} bytes per "
+                  "node x {:.4g} nodes per rank x {} rank(s) on this node, plus particles and "
+                  "libraries), more than the {} of memory available to the process (the cgroup "
+                  "limit or MemAvailable); increase domain.dx{} or run on more nodes",
+                  c.domain.dx, c.domain.nx, c.domain.ny, formatBytes(e.total), e.bytesPerNode,
+                  e.nodesPerRank, e.ranks, formatBytes(*available), hint));
+}
+
+std::string describeMemory(const MemoryEstimate& e) {
+  return fmt::format(
+      "memory: an estimated {} ({:.0f} bytes per node x {:.4g} nodes per rank x {} rank(s) on "
+      "this node, plus particles and libraries); {}",
+      formatBytes(e.total), e.bytesPerNode, e.nodesPerRank, e.ranks,
+      e.available ? fmt::format("{} available", formatBytes(*e.available))
+                  : std::string("the memory available is unknown"));
+}
+
+std::string formatBytes(double bytes) {
+  if (bytes >= 1e9) return fmt::format("{:.3g} GB", bytes / 1e9);
+  if (bytes >= 1e6) return fmt::format("{:.3g} MB", bytes / 1e6);
+  return fmt::format("{:.3g} kB", bytes / 1e3);
+}
+
+}  // namespace lbdem::coupling
