@@ -3,7 +3,8 @@
 //  1. read, convert to grey in [0, 1] of the full scale, flip so that the solid is bright;
 //  2. binarise at the given level or at Otsu's (the middle of the empty stretch of grey levels
 //     that separates Otsu's two classes, so a binary image splits half-way);
-//  3. clean specks (opening with a 3x3 cross), Euclidean distance transform of the solid;
+//  3. fill the holes of the solid (enclosed background components of at most kMaxHoleArea
+//     pixels), clean specks (opening with a 3x3 cross), Euclidean distance transform;
 //  4. candidates: the "distance" method takes the local maxima of the distance map (a 3x3
 //     maximum filter with a plateau tolerance; a plateau counts once, at its centroid), radius
 //     = distance value + bias (below); the "hough" method takes cv::HoughCircles (gradient
@@ -55,6 +56,11 @@ namespace {
 
 constexpr double kDistanceBias = 0.29;     // R = distance value + bias [px], see above
 constexpr double kPlateauTolerance = 0.1;  // [px]: maxima within this of the 3x3 maximum
+constexpr double kResidualCutMin = 1.0;    // [px]: boundary points nearer count in a residual
+// [px]: background components enclosed by solid up to this area are holes, filled (step 3).
+// Noise makes holes of a pixel or two; the pore between three touching disks of radius r has
+// (sqrt(3) - pi / 2) r^2 = 0.16 r^2 pixels, over 9 for r of 8 px or more.
+constexpr int kMaxHoleArea = 9;
 
 using detail::EdgePoint;
 
@@ -142,14 +148,15 @@ std::vector<Disk> suppress(std::vector<Disk> disks, double minRadius, int width,
   return kept;
 }
 
-// The boundary of {s > level} at sub-pixel precision: one point on each pixel edge between a
-// solid and a background pixel (4-neighbours), where the linear interpolation of s crosses the
-// level (half-way for a two-level image).
-std::vector<EdgePoint> boundaryPoints(const cv::Mat& s, double level, bool twoLevel) {
+// The boundary of the solid (the mask of s > level, holes filled) at sub-pixel precision: one
+// point on each pixel edge between a solid and a background pixel (4-neighbours), where the
+// linear interpolation of s crosses the level (half-way for a two-level image).
+std::vector<EdgePoint> boundaryPoints(const cv::Mat& s, const cv::Mat& solid, double level,
+                                      bool twoLevel) {
   std::vector<EdgePoint> pts;
   auto add = [&](int ip, int jp, int iq, int jq) {
     const double sp = s.at<float>(jp, ip), sq = s.at<float>(jq, iq);
-    const bool solidP = sp > level, solidQ = sq > level;
+    const bool solidP = solid.at<uchar>(jp, ip) != 0, solidQ = solid.at<uchar>(jq, iq) != 0;
     if (solidP == solidQ) return;
     if (!solidP) {
       std::swap(ip, iq);
@@ -206,6 +213,35 @@ std::vector<Disk> refine(const std::vector<Disk>& disks, const std::vector<EdgeP
     }
   }
   return current;
+}
+
+// Fills the holes of the solid in mask (CV_8U, 0 or 255): the background components
+// (8-connected) that do not touch the image's edge and have at most kMaxHoleArea pixels, such as
+// a noisy pixel inside a disk, which would pull the distance map's peak away from its centre.
+// The pores enclosed by touching disks are larger. Returns the number of holes filled.
+int fillHoles(cv::Mat& mask) {
+  const cv::Mat background = mask == 0;
+  cv::Mat labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(background, labels, stats, centroids, 8, CV_32S);
+  std::vector<uchar> fill(static_cast<std::size_t>(std::max(n, 1)), 0);
+  int holes = 0;
+  for (int l = 1; l < n; ++l) {
+    const int x = stats.at<int>(l, cv::CC_STAT_LEFT), y = stats.at<int>(l, cv::CC_STAT_TOP);
+    const int w = stats.at<int>(l, cv::CC_STAT_WIDTH), h = stats.at<int>(l, cv::CC_STAT_HEIGHT);
+    const bool edge = x == 0 || y == 0 || x + w == mask.cols || y + h == mask.rows;
+    if (!edge && stats.at<int>(l, cv::CC_STAT_AREA) <= kMaxHoleArea) {
+      fill[l] = 1;
+      ++holes;
+    }
+  }
+  if (holes == 0) return 0;
+  for (int j = 0; j < mask.rows; ++j) {
+    const int* lab = labels.ptr<int>(j);
+    uchar* m = mask.ptr<uchar>(j);
+    for (int i = 0; i < mask.cols; ++i)
+      if (fill[lab[i]]) m[i] = 255;
+  }
+  return holes;
 }
 
 // Local maxima of the distance map (plateaus once, at their centroid): candidate disks.
@@ -278,6 +314,70 @@ std::vector<Disk> houghCandidates(const cv::Mat& s, double lo, double hi, const 
   return out;
 }
 
+// The fit of each disk: RMS distance from its circle of the boundary points nearest to it
+// (|distance - r| < r / 2, on the side facing out), leaving out those farther than 3 robust
+// standard deviations (1.4826 x the median distance) and kResidualCutMin: the necks at the
+// contacts with its neighbours and points of the neighbours themselves.
+std::vector<DiskFit> fitQuality(const std::vector<Disk>& disks, const std::vector<EdgePoint>& pts,
+                                double pixelSize, int width, int height) {
+  double grow = 0;
+  for (const auto& d : disks) grow = std::max(grow, 0.5 * d.r);
+  const DiskGrid grid(disks, grow, width, height);
+  std::vector<std::vector<double>> res(disks.size());  // |distance - r| of each disk's points
+  std::vector<DiskFit> fits(disks.size());
+  for (const auto& p : pts) {
+    int best = -1;
+    double bestRes = std::numeric_limits<double>::infinity();
+    for (int k : grid.near(p.u, p.v)) {
+      const auto& d = disks[k];
+      const double du = p.u - d.u, dv = p.v - d.v, dist = std::hypot(du, dv);
+      const double res = std::abs(dist - d.r);
+      if (res >= 0.5 * d.r || du * p.nu + dv * p.nv <= 0.2 * dist) continue;
+      if (res < bestRes) {
+        bestRes = res;
+        best = k;
+      }
+    }
+    if (best >= 0) res[best].push_back(bestRes);
+  }
+  for (std::size_t k = 0; k < disks.size(); ++k) {
+    DiskFit& f = fits[k];
+    std::vector<double>& r = res[k];
+    double cut = kResidualCutMin;
+    if (!r.empty()) {
+      std::vector<double> sorted = r;
+      std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+      cut = std::max(cut, 3 * 1.4826 * sorted[sorted.size() / 2]);
+    }
+    double sum = 0;
+    for (double x : r)
+      if (x <= cut) {
+        sum += x * x;
+        ++f.points;
+      }
+    f.residualPx = f.points > 0 ? std::sqrt(sum / f.points) : 0.0;
+    f.residual = f.residualPx * pixelSize;
+    f.poor = f.residualPx > kPoorFitFraction * disks[k].r && f.residualPx > kPoorFitFloor;
+  }
+  return fits;
+}
+
+// Solid pixels whose centre lies in a disk, over all solid pixels of mask.
+double coverage(const std::vector<Disk>& disks, const cv::Mat& mask) {
+  cv::Mat in(mask.size(), CV_8U, cv::Scalar(0));
+  for (const auto& d : disks) {
+    const int i0 = std::max(0, static_cast<int>(std::floor(d.u - d.r)));
+    const int i1 = std::min(mask.cols - 1, static_cast<int>(std::ceil(d.u + d.r)));
+    const int j0 = std::max(0, static_cast<int>(std::floor(d.v - d.r)));
+    const int j1 = std::min(mask.rows - 1, static_cast<int>(std::ceil(d.v + d.r)));
+    for (int j = j0; j <= j1; ++j)
+      for (int i = i0; i <= i1; ++i)
+        if (std::hypot(i + 0.5 - d.u, j + 0.5 - d.v) < d.r) in.at<uchar>(j, i) = 255;
+  }
+  const int solid = cv::countNonZero(mask);
+  return solid > 0 ? cv::countNonZero(in & mask) / static_cast<double>(solid) : 0.0;
+}
+
 std::string show(double v) { return fmt::format("{:.6g}", v); }
 
 // Refuses bad options before the image is read.
@@ -328,7 +428,7 @@ ImagePacking packingFromImageData(const std::string& bytes, const ImagePackingOp
   }
   out.threshold = o.solidIsDark ? 1 - level : level;
 
-  const cv::Mat mask = s > level;
+  cv::Mat mask = s > level;
   const int solid = cv::countNonZero(mask);
   const double total = static_cast<double>(mask.rows) * mask.cols;
   out.solidFraction = solid / total;
@@ -343,6 +443,7 @@ ImagePacking packingFromImageData(const std::string& bytes, const ImagePackingOp
                        "(all solid, no pore)",
                        side, show(out.threshold)));
 
+  out.holesFilled = fillHoles(mask);
   cv::Mat clean;
   cv::morphologyEx(mask, clean, cv::MORPH_OPEN,
                    cv::getStructuringElement(cv::MORPH_CROSS, cv::Size(3, 3)));
@@ -369,8 +470,9 @@ ImagePacking packingFromImageData(const std::string& bytes, const ImagePackingOp
     }
   }
   std::vector<Disk> disks = suppress(candidates, minRadius, out.width, out.height);
+  const std::vector<EdgePoint> boundary = boundaryPoints(s, mask, level, twoLevel);
   if (!disks.empty()) {
-    disks = refine(disks, boundaryPoints(s, level, twoLevel), out.width, out.height);
+    disks = refine(disks, boundary, out.width, out.height);
     for (auto& d : disks) d.score = d.r;
     disks = suppress(disks, minRadius, out.width, out.height);
     // A disk cut by the image's edge may be fitted with its centre just outside: less than half
@@ -397,6 +499,39 @@ ImagePacking packingFromImageData(const std::string& bytes, const ImagePackingOp
     p.radius = d.r * o.pixelSize;
     out.particles.push_back(p);
   }
+
+  // Quality: each disk's fit, and how much of the solid the disks account for.
+  out.fits = fitQuality(disks, boundary, o.pixelSize, out.width, out.height);
+  out.diskCoverage = coverage(disks, mask);
+  const auto poorFits = static_cast<std::size_t>(
+      std::count_if(out.fits.begin(), out.fits.end(), [](const DiskFit& f) { return f.poor; }));
+  out.inverted = out.diskCoverage < kPolarityCoverage ||
+                 (out.solidFraction > kPolaritySolidFraction && 2 * poorFits >= disks.size());
+  if (out.inverted) {
+    out.warnings.push_back(fmt::format(
+        "{}: image: the polarity looks inverted: the {} disks cover {:.0f} % of the {} phase "
+        "taken for solid (solid fraction {:.2f}), {} of them fit poorly; if the particles are "
+        "the {} phase, {}",
+        file, disks.size(), 100 * out.diskCoverage, side.substr(0, side.size() - 2),
+        out.solidFraction, poorFits, o.solidIsDark ? "bright" : "dark",
+        o.solidIsDark ? "leave out --solid-dark (packing.solid_is_dark = false)"
+                      : "give --solid-dark (packing.solid_is_dark = true)"));
+  }
+  int poor = 0;
+  for (std::size_t k = 0; k < disks.size(); ++k) {
+    const DiskFit& f = out.fits[k];
+    if (!f.poor) continue;
+    if (++poor > 10) continue;
+    out.warnings.push_back(fmt::format(
+        "{}: image: disk {} at ({:.1f}, {:.1f}) px of radius {:.1f} px fits its boundary poorly: "
+        "RMS residual {:.2f} px ({:.3g} m, {:.0f} % of the radius; above {:.0f} % and {} px is "
+        "poor)",
+        file, k + 1, disks[k].u, disks[k].v, disks[k].r, f.residualPx, f.residual,
+        100 * f.residualPx / disks[k].r, 100 * kPoorFitFraction, kPoorFitFloor));
+  }
+  if (poor > 10)
+    out.warnings.push_back(
+        fmt::format("{}: image: {} more disks fit their boundary poorly", file, poor - 10));
   return out;
 }
 

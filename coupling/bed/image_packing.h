@@ -31,12 +31,42 @@ struct ImagePackingOptions {
   ImageMethod method = ImageMethod::Distance;
 };
 
+// How well a circle fits its disk: the boundary points of the binarised image nearest to it
+// (within half its radius of the circle, on the side facing out) and their RMS distance from it.
+struct DiskFit {
+  double residualPx = 0;  // [px] RMS distance of the boundary points from the circle
+  double residual = 0;    // [m] the same
+  int points = 0;         // boundary points counted
+  bool poor = false;      // residual above kPoorFitFraction of the radius and above kPoorFitFloor
+};
+
+// A fit is poor when its residual exceeds both (docs/column.md, Packings). Measured: the disks
+// of a clean render stay under 0.2 px, those of a render blurred by 1.5 px with 10 % noise under
+// 0.75 px (up to 9 % of the radius of an 8 px disk: hence the floor); a square's circle is 11 %
+// of its radius off.
+constexpr double kPoorFitFraction = 0.05;  // of the radius
+constexpr double kPoorFitFloor = 1.0;      // [px]
+// The polarity looks inverted when the disks cover less than this fraction of the solid pixels:
+// the pore space of a bed taken for solid is no set of disks (its "disks" cover 42 % of it for
+// the tests' sparse bed, 67 % for their dense one; the disks of the right polarity over 96 %).
+constexpr double kPolarityCoverage = 0.8;
+// It looks inverted too when the solid fraction is above this and half the disks or more fit
+// poorly (a dark disk on a bright background read as bright: the four corners are "disks").
+constexpr double kPolaritySolidFraction = 0.6;
+
 struct ImagePacking {
   std::vector<Particle> particles;  // SI, ids 1..N, at rest, largest first; centres in the image
                                     // (a disk fitted with its centre outside is dropped)
+  std::vector<DiskFit> fits;        // the fit of each particle, in the same order
   double threshold = 0;             // the grey level used, in [0, 1] of the full scale
   double solidFraction = 0;         // solid pixels / all pixels of the binarised image
+  double diskCoverage = 0;          // solid pixels whose centre lies in a disk / solid pixels
+  int holesFilled = 0;              // holes in the solid filled (kMaxHoleArea)
+  bool inverted = false;            // the polarity looks inverted (kPolarityCoverage, above)
   int width = 0, height = 0;        // [pixels]
+  // One line each (without a "warning:" prefix), for the caller to print: the polarity looks
+  // inverted, a fit is poor (one line per disk, the first 10, then a count of the others).
+  std::vector<std::string> warnings;
 };
 
 // Throws InputError naming the image file and what is wrong: bad options (pixel size,

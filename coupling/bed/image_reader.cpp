@@ -3,15 +3,23 @@
 
 #include "image_reader.h"
 
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
+#include <cerrno>
 #include <climits>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
 #include <filesystem>
-#include <fstream>
+#include <memory>
+#include <new>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-#include <sstream>
+#include <vector>
 
 #include "case_config.h"
 
@@ -24,37 +32,187 @@ namespace {
   throw InputError(file, key, message);
 }
 
+// Big- or little-endian unsigned integers of n bytes at p.
+std::uint64_t readUnsigned(const std::string& b, std::size_t p, int n, bool big) {
+  std::uint64_t v = 0;
+  for (int k = 0; k < n; ++k) {
+    const std::uint64_t byte = static_cast<unsigned char>(b[p + (big ? k : n - 1 - k)]);
+    v = (v << 8) | byte;
+  }
+  return v;
+}
+
+std::optional<ImageSize> pngSize(const std::string& b) {
+  static const std::string signature("\x89PNG\r\n\x1a\n", 8);
+  if (b.size() < 24 || b.compare(0, 8, signature) != 0 || b.compare(12, 4, "IHDR") != 0)
+    return std::nullopt;
+  return ImageSize{readUnsigned(b, 16, 4, true), readUnsigned(b, 20, 4, true)};
+}
+
+// P1-P6: the magic number, then width and height as decimal text, with comments (# to the end
+// of the line) and whitespace between.
+std::optional<ImageSize> pnmSize(const std::string& b) {
+  if (b.size() < 3 || b[0] != 'P' || b[1] < '1' || b[1] > '6') return std::nullopt;
+  std::size_t p = 2;
+  std::uint64_t v[2] = {0, 0};
+  for (auto& x : v) {
+    while (p < b.size() && (std::isspace(static_cast<unsigned char>(b[p])) || b[p] == '#')) {
+      if (b[p] == '#') {
+        while (p < b.size() && b[p] != '\n' && b[p] != '\r') ++p;
+      } else {
+        ++p;
+      }
+    }
+    const std::size_t start = p;
+    while (p < b.size() && std::isdigit(static_cast<unsigned char>(b[p]))) {
+      x = std::min<std::uint64_t>(x * 10 + (b[p] - '0'), std::uint64_t{1} << 40);  // saturates
+      ++p;
+    }
+    if (p == start || p == b.size()) return std::nullopt;  // no number, or perhaps cut short
+  }
+  return ImageSize{v[0], v[1]};
+}
+
+// TIFF: the first image file directory's ImageWidth (256) and ImageLength (257), SHORT or LONG.
+std::optional<ImageSize> tiffSize(const std::string& b) {
+  if (b.size() < 8) return std::nullopt;
+  bool big = false;
+  if (b.compare(0, 4, std::string("II*\0", 4)) == 0)
+    big = false;
+  else if (b.compare(0, 4, std::string("MM\0*", 4)) == 0)
+    big = true;
+  else
+    return std::nullopt;
+  const std::uint64_t ifd = readUnsigned(b, 4, 4, big);
+  if (ifd + 2 > b.size()) return std::nullopt;
+  const std::uint64_t n = readUnsigned(b, ifd, 2, big);
+  std::optional<std::uint64_t> w, h;
+  for (std::uint64_t k = 0; k < n; ++k) {
+    const std::uint64_t e = ifd + 2 + 12 * k;
+    if (e + 12 > b.size()) break;
+    const std::uint64_t tag = readUnsigned(b, e, 2, big), type = readUnsigned(b, e + 2, 2, big);
+    std::optional<std::uint64_t> value;
+    if (type == 3) value = readUnsigned(b, e + 8, 2, big);  // SHORT, left-justified
+    if (type == 4) value = readUnsigned(b, e + 8, 4, big);  // LONG
+    if (tag == 256) w = value;
+    if (tag == 257) h = value;
+  }
+  if (!w || !h) return std::nullopt;
+  return ImageSize{*w, *h};
+}
+
+// Refuses an image whose header claims more than kMaxImagePixels.
+void checkHeader(const std::string& bytes, const std::string& path) {
+  const auto size = headerSize(bytes);
+  if (!size) return;
+  const std::uint64_t w = size->width, h = size->height;
+  if (w > 0 && h > kMaxImagePixels / w) {  // w h > the cap, without overflow
+    const double pixels = static_cast<double>(w) * static_cast<double>(h);
+    refuse(path, "image",
+           fmt::format("the header claims {} x {} pixels ({:.6g} megapixels), above the cap of "
+                       "{} megapixels",
+                       w, h, pixels / 1e6, kMaxImagePixels / 1000000));
+  }
+}
+
+// Sends the process's standard error to /dev/null while it lives: libpng prints its errors
+// ("libpng error: ...") there before OpenCV turns them into an empty image.
+class QuietStderr {
+ public:
+  QuietStderr() {
+    std::fflush(stderr);
+    saved_ = ::dup(STDERR_FILENO);
+    const int null = ::open("/dev/null", O_WRONLY | O_CLOEXEC);
+    if (saved_ >= 0 && null >= 0) ::dup2(null, STDERR_FILENO);
+    if (null >= 0) ::close(null);
+  }
+  ~QuietStderr() {
+    std::fflush(stderr);
+    if (saved_ >= 0) {
+      ::dup2(saved_, STDERR_FILENO);
+      ::close(saved_);
+    }
+  }
+  QuietStderr(const QuietStderr&) = delete;
+  QuietStderr& operator=(const QuietStderr&) = delete;
+
+ private:
+  int saved_ = -1;
+};
+
+std::string mebibytes(std::uintmax_t n) { return fmt::format("{:.4g} MiB", n / 1048576.0); }
+
 }  // namespace
 
-// The bytes of an image file.
-std::string readImageFile(const std::string& path) {
+std::optional<ImageSize> headerSize(const std::string& bytes) {
+  if (auto s = pngSize(bytes)) return s;
+  if (auto s = pnmSize(bytes)) return s;
+  return tiffSize(bytes);
+}
+
+// The bytes of an image file, read in chunks up to the cap; the header is checked once the
+// first chunk is in, before the rest is read.
+std::string readImageFile(const std::string& path, std::size_t maxBytes) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) refuse(path, "image", "cannot be read: no such file");
   if (std::filesystem::is_directory(path, ec))
     refuse(path, "image", "cannot be read: it is a directory");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) refuse(path, "image", "cannot be read: the file cannot be opened (is it readable?)");
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
-  return bytes.str();
+  const std::string cap = fmt::format("the cap for an image file is {}",
+                                      mebibytes(static_cast<std::uintmax_t>(maxBytes)));
+  if (std::filesystem::is_regular_file(path, ec)) {
+    const std::uintmax_t size = std::filesystem::file_size(path, ec);
+    if (!ec && size > maxBytes)
+      refuse(path, "image", fmt::format("the file has {}; {}", mebibytes(size), cap));
+  }
+  std::FILE* in = std::fopen(path.c_str(), "rb");
+  if (in == nullptr) refuse(path, "image", fmt::format("cannot be read: {}", std::strerror(errno)));
+  const std::unique_ptr<std::FILE, int (*)(std::FILE*)> closer(in, std::fclose);
+  std::string bytes;
+  std::vector<char> chunk(std::size_t{4} << 20);
+  bool headerChecked = false;
+  for (;;) {
+    const std::size_t got = std::fread(chunk.data(), 1, chunk.size(), in);
+    if (got > maxBytes - bytes.size())
+      refuse(path, "image",
+             fmt::format("more than {} read and no end yet; {}",
+                         mebibytes(static_cast<std::uintmax_t>(maxBytes)), cap));
+    bytes.append(chunk.data(), got);
+    if (!headerChecked && got > 0) {
+      checkHeader(bytes, path);
+      headerChecked = true;
+    }
+    if (got < chunk.size()) break;
+  }
+  if (std::ferror(in))
+    refuse(path, "image", fmt::format("cannot be read: {}", std::strerror(errno)));
+  return bytes;
 }
 
 // Grey image in [0, 1] of the full scale (CV_32F), decoded from the bytes of the file `path`.
 cv::Mat decodeGrey(const std::string& bytes, const std::string& path) {
   if (bytes.empty()) refuse(path, "image", "cannot be read: the file is empty");
+  checkHeader(bytes, path);
+  const std::string unreadable =
+      "cannot be read as an image (PNG, TIFF or PGM expected; is the file complete?)";
   cv::Mat img;
   try {
     const cv::Mat buffer(1, static_cast<int>(std::min<std::size_t>(bytes.size(), INT_MAX)), CV_8U,
                          const_cast<char*>(bytes.data()));
+    const QuietStderr quiet;
     img = cv::imdecode(buffer, cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR);
-  } catch (const cv::Exception& e) {
-    refuse(path, "image", fmt::format("cannot be read as an image: {}", e.what()));
+  } catch (const cv::Exception&) {
+    // OpenCV's own text (its assertions, its limits) is no message for a user.
+    refuse(path, "image", unreadable);
+  } catch (const std::bad_alloc&) {
+    refuse(path, "image", "cannot be decoded: out of memory");
   }
-  if (img.data == nullptr) {
-    refuse(path, "image",
-           "cannot be read as an image (PNG, TIFF or PGM expected; is the file complete?)");
-  }
+  if (img.data == nullptr) refuse(path, "image", unreadable);
   if (img.rows == 0 || img.cols == 0) refuse(path, "image", "empty image (no pixels)");
+  if (img.total() > kMaxImagePixels) {
+    refuse(path, "image",
+           fmt::format("{} x {} pixels ({:.6g} megapixels), above the cap of {} megapixels",
+                       img.cols, img.rows, img.total() / 1e6, kMaxImagePixels / 1000000));
+  }
   if (img.channels() == 3) {
     cv::cvtColor(img, img, cv::COLOR_BGR2GRAY);
   } else if (img.channels() == 4) {

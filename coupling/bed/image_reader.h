@@ -3,17 +3,38 @@
 // to lbdem_bed: OpenCV stays out of image_packing.h. Errors are InputError (case_config.h)
 // naming the image and the key "image".
 
+#include <cstddef>
+#include <cstdint>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <string>
 
 namespace lbdem::coupling::detail {
 
-// The bytes of the image file path; refuses a missing file, a directory, an unreadable file.
-std::string readImageFile(const std::string& path);
+// Caps (docs/column.md, Packings): the bytes read from an image file, checked while reading (a
+// device such as /dev/zero has no size), and the pixels of the image, checked from the file's
+// header before decoding (the disk finder needs some 40 bytes per pixel).
+constexpr std::size_t kMaxImageBytes = std::size_t{512} << 20;  // 512 MiB
+constexpr std::uint64_t kMaxImagePixels = 100'000'000;          // 100 megapixels
+
+struct ImageSize {
+  std::uint64_t width = 0, height = 0;  // [pixels]
+};
+
+// The width and height that the header of a PNG (IHDR chunk), PGM/PPM/PBM (P1-P6 text header)
+// or TIFF (the first IFD's ImageWidth and ImageLength, either byte order) file claims; none for
+// another format or a header too short to say.
+std::optional<ImageSize> headerSize(const std::string& bytes);
+
+// The bytes of the image file path; refuses a missing file, a directory, an unreadable file, a
+// file of more than maxBytes (kMaxImageBytes) and, as soon as its header is read, an image of
+// more than kMaxImagePixels.
+std::string readImageFile(const std::string& path, std::size_t maxBytes = kMaxImageBytes);
 
 // Grey image in [0, 1] of the full scale (CV_32F), decoded from the bytes of the file path
 // (which only names it in messages): 8 or 16 bit unsigned, or floating point in [0, 1]; colour
-// is converted to grey. Refuses empty bytes, what OpenCV cannot decode, an image without
+// is converted to grey. Refuses empty bytes, a header claiming more than kMaxImagePixels (before
+// decoding), what OpenCV cannot decode (one line, without OpenCV's text), an image without
 // pixels, an unsupported pixel type, a floating-point image with levels outside [0, 1] (or NaN
 // or infinite ones).
 cv::Mat decodeGrey(const std::string& bytes, const std::string& path);
