@@ -59,9 +59,16 @@ FlowStatistics flowStatistics(const CaseConfig& config, const lbm::Decomposition
       continue;
     }
     const double nodes = s < 2 ? config.domain.ny : config.domain.nx;
+    // A bounce-back wall carries no flux by construction: every population leaving through a wall
+    // link comes back on the opposite link, so the link flux is exactly zero. The first layer of
+    // nodes, half a cell inside, has a small u_n (2.7e-4 of the throughflow in the default
+    // column) that is not a flux through the wall: walls report zero, open sides the node sum.
+    const bool wall = config.sides[s].type == lbm::BoundaryType::Wall;
     forEachSideNode(side, m, [&](std::size_t k, double un) {
-      sums[2 + s] += u.velocityToSI(un) * config.domain.dx;
-      sums[6 + s] += u.velocityToSI(un) * config.domain.dx * m.rho[k];  // mass flux / rho_0
+      if (!wall) {
+        sums[2 + s] += u.velocityToSI(un) * config.domain.dx;
+        sums[6 + s] += u.velocityToSI(un) * config.domain.dx * m.rho[k];  // mass flux / rho_0
+      }
       sums[10 + s] += m.rho[k] / nodes;
     });
   }

@@ -16,6 +16,8 @@ struct FlowStatistics {
   // Over the fluid: each node weighted by its fluid fraction 1 - eps; the maximum over nodes
   // not wholly covered [m/s].
   double maxSpeed = 0.0, meanSpeed = 0.0;
+  // Per side, from the first layer of nodes along it; exactly 0 for a wall (bounce-back: no link
+  // flux by construction) and for a periodic side.
   std::array<double, 4> outwardFlux{0, 0, 0, 0};      // per side [m^2/s per unit depth]
   std::array<double, 4> outwardMassFlux{0, 0, 0, 0};  // per side, divided by rho_0 [m^2/s]
   std::array<double, 4> sidePressure{0, 0, 0, 0};     // mean gauge pressure along a side [Pa]

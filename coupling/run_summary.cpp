@@ -15,7 +15,7 @@ void writeSummary(const std::filesystem::path& outDir, const SummaryInputs& in,
   const CaseConfig& c = in.config;
   const lbm::Units& u = c.units;
   json boundaries = json::object();
-  double inlet = 0.0, outlet = 0.0;
+  double inlet = 0.0, outlet = 0.0, inletMass = 0.0, outletMass = 0.0;
   for (int s = 0; s < 4; ++s) {
     const lbm::BoundaryType type = c.sides[s].type;
     json b = {{"type", choiceName(type)}};
@@ -24,10 +24,13 @@ void writeSummary(const std::filesystem::path& outDir, const SummaryInputs& in,
       b["outward_mass_flux_kg_per_m_s"] = r.outwardMassFlux[s] * u.rho();
       b["mean_pressure_pa"] = r.sidePressure[s];
       if (type == lbm::BoundaryType::Pressure || type == lbm::BoundaryType::Velocity) {
-        if (r.outwardFlux[s] < 0)
+        if (r.outwardFlux[s] < 0) {
           inlet -= r.outwardFlux[s];
-        else
+          inletMass -= r.outwardMassFlux[s] * u.rho();
+        } else {
           outlet += r.outwardFlux[s];
+          outletMass += r.outwardMassFlux[s] * u.rho();
+        }
       }
     }
     boundaries[lbm::sideName(lbm::Side(s))] = b;
@@ -35,7 +38,12 @@ void writeSummary(const std::filesystem::path& outDir, const SummaryInputs& in,
   const auto grid = in.decomposition.grid();
   json summary = {
       {"case", c.sourceFile},
-      {"note", "SI units; 2D quantities are per unit depth (fluxes m^2/s, forces N/m)"},
+      {"note",
+       "SI units; 2D quantities are per unit depth (fluxes m^2/s, forces N/m). Fluxes: summed "
+       "over the first layer of nodes of each open side; a wall's is 0 by construction "
+       "(bounce-back has no link flux). The balance is mass_balance: at steady state the inlet "
+       "and outlet volume fluxes differ by their density ratio (the inlet's pressure is higher), "
+       "which is not a leak"},
       {"steps", r.steps},
       {"physical_time_s", r.time},
       {"wall_time_s", r.wallTime},
@@ -63,6 +71,14 @@ void writeSummary(const std::filesystem::path& outDir, const SummaryInputs& in,
       {"boundaries", boundaries},
       {"inlet_flux_m2_per_s", inlet},
       {"outlet_flux_m2_per_s", outlet},
+      {"mass_balance",
+       {{"inlet_mass_flux_kg_per_m_s", inletMass},
+        {"outlet_mass_flux_kg_per_m_s", outletMass},
+        {"relative_difference",
+         inletMass > 0 ? json((outletMass - inletMass) / inletMass) : json(nullptr)},
+        {"definition",
+         "(outlet - inlet) / inlet mass flux through the pressure and velocity sides; "
+         "inlet_flux_m2_per_s and outlet_flux_m2_per_s are the volume fluxes"}}},
       {"relative_mass_change", r.massChange},
   };
   if (c.packing.source != PackingSource::None) {

@@ -6,6 +6,12 @@ fraction; mode of 100 bins up to the maximum"). Bins are equal, from 0 to the ma
 over cells with some fluid (or to a common upper speed for a sweep); a speed equal to the upper
 end falls in the last bin. The mode is the centre of the fullest bin (the peak of the curve),
 the maximum is the largest speed of a cell with fluid in it.
+
+Two regions are reported: the whole fluid, and the bed: the band of rows from the bottom of the
+domain to the top of the highest particle (max of y + r, contact radii), or a band YMIN..YMAX
+[m] the user gives (`--band`). A row counts when its cell centre (j + 1/2) dx lies in the band. The
+bed's distribution leaves out the clear layer above the bed, whose nearly uniform flow would
+otherwise make the peak; it is the one compared with the paper.
 """
 import csv
 import math
@@ -14,6 +20,7 @@ import os
 import numpy as np
 
 from . import InputError
+from . import manifest
 
 
 def distribution(speed, fluid, bins=100, upper=None):
@@ -45,6 +52,24 @@ def distribution(speed, fluid, bins=100, upper=None):
     }
 
 
+def bed_band(particles, height, band=None):
+    """(ymin, ymax, how) of the bed in metres: `band` as given, else from 0 to the top of the highest
+    particle (y + contact radius, capped at the domain's height); None without particles or band."""
+    if band is not None:
+        lo, hi = float(band[0]), float(band[1])
+        return lo, hi, f"the band {lo:.6g}-{hi:.6g} m given with --band"
+    if not particles:
+        return None
+    top = min(max(p.y + p.radius for p in particles), float(height))
+    return 0.0, top, f"from the bottom to the top of the highest particle, {top:.6g} m"
+
+
+def band_weights(ny, dx, ymin, ymax):
+    """(ny, 1) array: 1 for the rows whose cell centre (j + 1/2) dx is in [ymin, ymax], else 0."""
+    y = (np.arange(ny) + 0.5) * dx
+    return ((y >= ymin) & (y <= ymax)).astype(float)[:, None]
+
+
 def write_csv(path, dist):
     tmp = path + ".tmp"
     with open(tmp, "w", newline="") as f:
@@ -54,6 +79,7 @@ def write_csv(path, dist):
         for k in range(len(p)):
             out.writerow([repr(float(e[k])), repr(float(e[k + 1])), repr(float(p[k]))])
     os.replace(tmp, path)
+    manifest.record(path)
 
 
 def write_sweep_csv(path, edges, names, percents):
@@ -66,6 +92,7 @@ def write_sweep_csv(path, edges, names, percents):
             out.writerow([repr(float(edges[k])), repr(float(edges[k + 1]))]
                          + [repr(float(p[k])) for p in percents])
     os.replace(tmp, path)
+    manifest.record(path)
 
 
 def read_csv(path):

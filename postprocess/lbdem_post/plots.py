@@ -13,6 +13,8 @@ import numpy as np  # noqa: E402
 from matplotlib.colors import ListedColormap  # noqa: E402
 from matplotlib.patches import Circle  # noqa: E402
 
+from . import manifest  # noqa: E402
+
 CM = 100.0  # m/s -> cm/s
 
 
@@ -21,6 +23,7 @@ def _save(fig, path):
     fig.savefig(tmp)
     plt.close(fig)
     os.replace(tmp, path)
+    manifest.record(path)
     return path
 
 

@@ -19,6 +19,7 @@ from . import InputError
 from . import channel as chan
 from . import distribution as distmod
 from . import io
+from . import manifest
 from . import zones as zonemod
 
 # The paper's numbers (section 5; speeds in cm/s). Each row: irrigation rate Q [mL/s],
@@ -103,6 +104,7 @@ def _write_json(path, data):
         json.dump(data, f, indent=1, default=_json_default)
         f.write("\n")
     os.replace(tmp, path)
+    manifest.record(path)
 
 
 def _json_default(o):
@@ -118,6 +120,7 @@ def _write_text(path, text):
     with open(tmp, "w") as f:
         f.write(text)
     os.replace(tmp, path)
+    manifest.record(path)
 
 
 # -- options ---------------------------------------------------------------------------------
@@ -158,6 +161,9 @@ def parser():
                         "particles, else 10 lattice spacings)")
     p.add_argument("--image-power", type=float, default=2.0, metavar="P",
                    help="the image channel takes d^P as its speed proxy, d the distance to the solid (default 2)")
+    p.add_argument("--band", type=float, nargs=2, metavar=("YMIN", "YMAX"),
+                   help="the bed's band [m] for the bed-only distribution (default: from the bottom of the "
+                        "domain to the top of the highest particle)")
     p.add_argument("--inlet", choices=io.SIDES,
                    help="inlet side for the channels (default: from summary.json's irrigation or open sides)")
     return p
@@ -176,6 +182,9 @@ def _check_options(o):
         raise InputError("--within", f"{o.within}: must be > 0")
     if not o.image_power > 0:
         raise InputError("--image-power", f"{o.image_power}: must be > 0")
+    band = getattr(o, "band", None)
+    if band is not None and not (all(math.isfinite(v) for v in band) and 0 <= band[0] < band[1]):
+        raise InputError("--band", f"{band[0]} {band[1]}: 0 <= YMIN < YMAX expected (metres)")
 
 
 # -- one run ---------------------------------------------------------------------------------
@@ -202,6 +211,7 @@ def _choose_image(run, o):
 def run_report(run_dir, o, measured=None):
     """Writes the report of one run into run_dir; returns its numbers (for a sweep)."""
     from . import plots
+    start = manifest.mark()
     run = io.load_run(run_dir)
     f = run.fields
     s = run.summary
@@ -225,8 +235,30 @@ def run_report(run_dir, o, measured=None):
     if measured is not None:
         dist_json["measured"] = {"file": measured["path"], "peak_speed_m_per_s": measured["peak"],
                                  "max_speed_m_per_s": measured["max"], "sum_percent": measured["sum_percent"]}
+    # The bed alone (distribution.bed_band): the one compared with the paper.
+    d_bed, band = None, distmod.bed_band(run.particles, f.ny * f.dx, getattr(o, "band", None))
+    if band is not None:
+        w_bed = fluid * distmod.band_weights(f.ny, f.dx, band[0], band[1])
+        if not w_bed.sum() > 0:
+            raise InputError("--band" if getattr(o, "band", None) else f.source,
+                             f"no fluid in the bed's band {band[0]:.6g}-{band[1]:.6g} m "
+                             f"(the domain is 0-{f.ny * f.dx:.6g} m high)")
+        d_bed = distmod.distribution(f.speed, w_bed, bins=o.bins)
+        d_bed["band"] = band
+        distmod.write_csv(os.path.join(run_dir, "speed_distribution_bed.csv"), d_bed)
+        dist_json["bed"] = {
+            "band_m": [band[0], band[1]], "band": band[2], "csv": "speed_distribution_bed.csv",
+            "bin_width_m_per_s": d_bed["bin_width"], "max_speed_m_per_s": d_bed["max"],
+            "mode_speed_m_per_s": d_bed["mode"], "mean_speed_m_per_s": d_bed["mean"],
+            "fluid_area_m2": d_bed["fluid_cells"] * f.dx ** 2,
+            "share_of_the_fluid_area": d_bed["fluid_cells"] / d["fluid_cells"],
+        }
+    dist_json["region"] = "the keys at the top level are over the whole fluid; 'bed' over the bed alone"
+    dist_json["compared_with_the_paper"] = "bed" if d_bed is not None else "whole fluid"
     _write_json(os.path.join(run_dir, "speed_distribution.json"), dist_json)
     out["dist"] = d
+    out["bed"] = d_bed
+    out["compared"] = d_bed if d_bed is not None else d
 
     # Zones.
     lo, hi, ref = zonemod.thresholds(f.speed, fluid, o.stagnant, o.flow, o.zone_basis)
@@ -320,8 +352,11 @@ def run_report(run_dir, o, measured=None):
     title = f"{run.name}: t = {f.time:.4g} s, max {CM * d['max']:.3g} cm/s"
     pics = {}
     pics["speed"] = plots.speed_map(f, run.particles, os.path.join(run_dir, "speed.png"), title=title)
+    curves = [(f"{run.name}: whole fluid", d)]
+    if d_bed is not None:
+        curves.insert(0, (f"{run.name}: bed (0-{band[1]:.3g} m)", d_bed))
     pics["distribution"] = plots.distribution_plot(
-        [(run.name, d)], os.path.join(run_dir, "speed_distribution.png"), measured=measured,
+        curves, os.path.join(run_dir, "speed_distribution.png"), measured=measured,
         title=f"{run.name}: speed distribution, {o.bins} bins (dotted: mode, triangle: max)")
     if fastest is not None:
         zc = fastest["centre_m"]
@@ -344,12 +379,17 @@ def run_report(run_dir, o, measured=None):
     out["pictures"] = pics
 
     _write_text(os.path.join(run_dir, "report.md"),
-                _run_markdown(run, o, d, measured, zones_json, throats_json, channel_json, zoom_note, pics))
+                _run_markdown(run, o, d, measured, zones_json, throats_json, channel_json, zoom_note, pics,
+                              d_bed=d_bed))
+    out["manifest_added"] = manifest.append(run_dir, manifest.written_since(start, run_dir))
     return out
 
 
-def _run_markdown(run, o, d, measured, zones_json, throats_json, channel_json, zoom_note, pics):
+def _run_markdown(run, o, d, measured, zones_json, throats_json, channel_json, zoom_note, pics, d_bed=None):
     f, s = run.fields, run.summary
+    whole = d
+    if d_bed is not None:  # the bed is the one compared with the paper
+        d = d_bed
     L = []
     L.append(f"# Report of the run `{run.name}`\n")
     L.append("Written by `postprocess/report` from what lbdem wrote; SI units in the files, speeds in cm/s "
@@ -375,6 +415,12 @@ def _run_markdown(run, o, d, measured, zones_json, throats_json, channel_json, z
     L.append("")
 
     L.append("## Speeds (Figs. 8-12)\n")
+    if d_bed is not None:
+        L.append(f"Compared with the paper: the bed alone ({d_bed['band'][2]}; "
+                 f"{100 * d_bed['fluid_cells'] / whole['fluid_cells']:.3g} % of the fluid area), which leaves out the "
+                 "clear layer above the bed. The whole fluid's numbers follow the table.\n")
+    else:
+        L.append("Compared with the paper: the whole fluid (no particles and no --band: no bed).\n")
     matches = paper_cases(run.rate_ml_per_s, run.porosity)
     L.append("| quantity | lbdem [cm/s] | paper [cm/s] | lbdem / paper | paper's source |\n"
              "| --- | --- | --- | --- | --- |")
@@ -391,7 +437,8 @@ def _run_markdown(run, o, d, measured, zones_json, throats_json, channel_json, z
     else:
         L.append(f"| maximum speed | {_cm(d['max'])} | - | - | - |")
         L.append(f"| mode (peak of the distribution) | {_cm(d['mode'])} | - | - | - |")
-    L.append(f"| mean speed over the fluid | {_cm(d['mean'])} | - | - | not given |")
+    L.append(f"| mean speed over the {'bed' if d_bed is not None else 'fluid'} | {_cm(d['mean'])} | - | - "
+             "| not given |")
     if fastest := throats_json.get("fastest"):
         L.append(f"| speed at the centre of the fastest throat | {_cm(fastest['speed_m_per_s'])} | 2 "
                  f"| {ratio(fastest['speed_m_per_s'], 2.0)} | section 5.2, Fig. 8 (n = 35 %, Q = 0.5 mL/s) |")
@@ -399,7 +446,10 @@ def _run_markdown(run, o, d, measured, zones_json, throats_json, channel_json, z
     if matches and run.porosity is None:
         L.append("The bed's porosity is not set by the case (no `packing.target_porosity`): compared with the "
                  "paper's n = 35 % of Fig. 10.\n")
-    L.append(f"summary.json (lbdem's own statistics): max {_cm(s.get('max_speed_m_per_s'))}, mean "
+    if d_bed is not None:
+        L.append(f"Over the whole fluid (bed and clear layer): maximum {_cm(whole['max'])}, mode {_cm(whole['mode'])}, "
+                 f"mean {_cm(whole['mean'])} cm/s.\n")
+    L.append(f"summary.json (lbdem's own statistics, whole fluid): max {_cm(s.get('max_speed_m_per_s'))}, mean "
              f"{_cm(s.get('mean_speed_m_per_s'))} cm/s.")
     if not matches:
         L.append("\nThis run is not one of the paper's cases (irrigation rate and porosity); the paper's "
@@ -414,9 +464,15 @@ def _run_markdown(run, o, d, measured, zones_json, throats_json, channel_json, z
 
     L.append("## Velocity distribution (Figs. 10 and 12)\n")
     L.append(f"Percent of the fluid area (cells weighted by their fluid fraction) in each of {o.bins} speed bins "
-             f"of {_cm(d['bin_width'])} cm/s from 0 to the maximum: "
-             f"[speed_distribution.csv](speed_distribution.csv). Peak (mode) {_cm(d['mode'])} cm/s, maximum "
-             f"{_cm(d['max'])} cm/s, the distribution sums to {d['percent'].sum():.12g} %.\n")
+             f"from 0 to the maximum. Whole fluid: bins of {_cm(whole['bin_width'])} cm/s, "
+             f"[speed_distribution.csv](speed_distribution.csv), peak (mode) {_cm(whole['mode'])} cm/s, maximum "
+             f"{_cm(whole['max'])} cm/s, the distribution sums to {whole['percent'].sum():.12g} %.")
+    if d_bed is not None:
+        L.append(f"Bed alone ({d_bed['band'][2]}; the one compared with the paper): bins of "
+                 f"{_cm(d_bed['bin_width'])} cm/s, [speed_distribution_bed.csv](speed_distribution_bed.csv), peak "
+                 f"(mode) {_cm(d_bed['mode'])} cm/s, maximum {_cm(d_bed['max'])} cm/s, the distribution sums to "
+                 f"{d_bed['percent'].sum():.12g} % of the bed's fluid area.")
+    L.append("")
     if measured is not None:
         L.append(f"Measured ({measured['path']}): peak {_cm(measured['peak'])} cm/s, largest speed with a non-zero "
                  f"share {_cm(measured['max'])} cm/s, sum {measured['sum_percent']:.4g} %. The percentages per bin "
@@ -507,6 +563,7 @@ def _float(v):
 
 def sweep_report(sweep_dir, o, measured=None):
     from . import plots
+    start = manifest.mark()
     rows = io.read_sweep_csv(os.path.join(sweep_dir, "sweep.csv"))
     csv_path = os.path.join(sweep_dir, "sweep.csv")
     done, skipped, todo = [], [], []
@@ -532,20 +589,24 @@ def sweep_report(sweep_dir, o, measured=None):
     if not done:
         raise InputError(csv_path, "no case to report (every case failed or the table is empty)")
 
-    # Overlay on common bins: 0 to the largest maximum of all cases.
-    upper = max(r["dist"]["max"] for r in done)
+    # Overlay on common bins: 0 to the largest maximum of all cases; over each case's bed where it
+    # has one (the distributions compared with the paper), else over its whole fluid.
+    upper = max(r["compared"]["max"] for r in done)
     common = []
     for r in done:
         f = io.read_fields(r["path"])
-        common.append(distmod.distribution(f.speed, f.fluid, bins=o.bins, upper=upper))
+        w = f.fluid
+        if r.get("bed") is not None:
+            w = w * distmod.band_weights(f.ny, f.dx, r["bed"]["band"][0], r["bed"]["band"][1])
+        common.append(distmod.distribution(f.speed, w, bins=o.bins, upper=upper))
     names = [r["name"] for r in done]
     distmod.write_sweep_csv(os.path.join(sweep_dir, "speed_distribution.csv"), common[0]["edges"], names,
                             [c["percent"] for c in common])
     dist_png = plots.distribution_plot(list(zip(names, common)), os.path.join(sweep_dir, "speed_distribution.png"),
                                        measured=measured,
                                        title=f"speed distributions, {o.bins} common bins (dotted: modes, triangles: maxima)")
-    cases = [{"rate": r["rate"], "porosity": r["porosity"], "max": r["dist"]["max"], "mode": r["dist"]["mode"]}
-             for r in done]
+    cases = [{"rate": r["rate"], "porosity": r["porosity"], "max": r["compared"]["max"],
+              "mode": r["compared"]["mode"]} for r in done]
     maxima_png = plots.maxima_plot(cases, PAPER_FIG10 + PAPER_FIG12, os.path.join(sweep_dir, "speed_maxima.png"))
 
     summary = {"cases": [], "skipped": [{"case": n, "reason": why} for n, why in skipped],
@@ -556,6 +617,10 @@ def sweep_report(sweep_dir, o, measured=None):
             "case": r["name"], "rate_ml_per_s": r["rate"], "porosity": r["porosity"],
             "max_speed_m_per_s": r["dist"]["max"], "mode_speed_m_per_s": r["dist"]["mode"],
             "mode_speed_common_bins_m_per_s": c["mode"], "mean_speed_m_per_s": r["dist"]["mean"],
+            "region_compared_with_the_paper": "bed" if r.get("bed") is not None else "whole fluid",
+            "bed": None if r.get("bed") is None else {
+                "band_m": list(r["bed"]["band"][:2]), "max_speed_m_per_s": r["bed"]["max"],
+                "mode_speed_m_per_s": r["bed"]["mode"], "mean_speed_m_per_s": r["bed"]["mean"]},
             "zones": {k: v["fraction"] for k, v in r["zones"].items()},
             "channel_mean_distance_m": cmp_.get("mean_distance_m"), "channel_hausdorff_m": cmp_.get("hausdorff_m"),
             "paper": [dict(source=src, **row) for src, row in paper_cases(r["rate"], r["porosity"])],
@@ -565,10 +630,14 @@ def sweep_report(sweep_dir, o, measured=None):
     L = [f"# Report of the sweep `{os.path.basename(os.path.normpath(sweep_dir))}`\n",
          f"Folder `{os.path.abspath(sweep_dir)}`, {len(done)} case(s) reported"
          + (f", {len(skipped)} skipped" if skipped else "") + ". Speeds in cm/s; the paper's numbers are "
-         "those of its case with the same irrigation rate and porosity (sections 5.3 and 5.4).\n",
-         "| case | Q [mL/s] | n | max (lbdem) | max (paper) | mode (lbdem) | peak (paper) | mean (lbdem) "
+         "those of its case with the same irrigation rate and porosity (sections 5.3 and 5.4). lbdem's max, mode "
+         "and mean are over the bed (from the bottom to the top of the highest particle, or --band), the region "
+         "compared with the paper; the whole fluid's (with the clear layer above the bed) are in the last "
+         "columns.\n",
+         "| case | Q [mL/s] | n | max (lbdem, bed) | max (paper) | mode (lbdem, bed) | peak (paper) "
+         "| mean (lbdem, bed) | max / mode (whole fluid) "
          "| stagnant / transition / flow | channel distance mean / Hausdorff [mm] |",
-         "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+         "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     for r in done:
         pc = paper_cases(r["rate"], r["porosity"])
         pmax = " / ".join(f"{row['max_cm']:.3g}" for _, row in pc) or "-"
@@ -576,8 +645,10 @@ def sweep_report(sweep_dir, o, measured=None):
         z = r["zones"]
         cmp_ = r["channel"].get("comparison") or {}
         n = "-" if r["porosity"] is None else f"{100 * r['porosity']:.0f} %"
-        L.append(f"| [{r['name']}]({r['name']}/report.md) | {_fmt(r['rate'])} | {n} | {_cm(r['dist']['max'])} | {pmax} "
-                 f"| {_cm(r['dist']['mode'])} | {ppeak} | {_cm(r['dist']['mean'])} "
+        cd = r["compared"]
+        L.append(f"| [{r['name']}]({r['name']}/report.md) | {_fmt(r['rate'])} | {n} | {_cm(cd['max'])} | {pmax} "
+                 f"| {_cm(cd['mode'])} | {ppeak} | {_cm(cd['mean'])} "
+                 f"| {_cm(r['dist']['max'])} / {_cm(r['dist']['mode'])} "
                  f"| {_pct(z['stagnant']['fraction'])} / {_pct(z['transition']['fraction'])} / {_pct(z['flow']['fraction'])} "
                  f"| {_mm(cmp_.get('mean_distance_m'))} / {_mm(cmp_.get('hausdorff_m'))} |")
     L.append("")
@@ -587,7 +658,7 @@ def sweep_report(sweep_dir, o, measured=None):
              "both are shown; a case without a porosity (no `packing.target_porosity`) is compared with Fig. 10's "
              "row of its rate (n = 35 %).\n")
     L.append("## Overlaid distributions (Figs. 10 and 12)\n")
-    L.append(f"All cases on the same {o.bins} bins from 0 to {_cm(upper)} cm/s (the largest maximum): "
+    L.append(f"All cases over their beds on the same {o.bins} bins from 0 to {_cm(upper)} cm/s (the largest maximum): "
              "[speed_distribution.csv](speed_distribution.csv), one percent column per case.\n")
     if measured is not None:
         L.append(f"Measured: `{measured['path']}` (peak {_cm(measured['peak'])} cm/s).\n")
@@ -599,6 +670,7 @@ def sweep_report(sweep_dir, o, measured=None):
         L.append(f"- {source}: {text}.")
     L.append("")
     _write_text(os.path.join(sweep_dir, "report.md"), "\n".join(L))
+    manifest.append(sweep_dir, manifest.written_since(start, sweep_dir))
     return summary
 
 
@@ -619,5 +691,8 @@ def main(argv=None):
     except InputError as e:
         print(f"report: {e}", file=sys.stderr)
         return 2
+    except OSError as e:  # a write failed: the path and the system's reason
+        print(f"report: {e.filename or o.dir}: {e.strerror or e}", file=sys.stderr)
+        return 1
     print(f"report: wrote {os.path.join(o.dir, 'report.md')}")
     return 0

@@ -1,6 +1,9 @@
 lbdem_add_test(test_case_config SOURCES test_case_config.cpp LIBS lbdem_coupling LABELS unit)
 lbdem_add_test(test_simulation SOURCES test_simulation.cpp
                LIBS lbdem_coupling nlohmann_json::nlohmann_json LABELS verification)
+# summary.json's fluxes: walls carry exactly none, the mass flux balances (engineer h4)
+lbdem_add_test(test_flow_balance SOURCES test_flow_balance.cpp
+               LIBS lbdem_coupling nlohmann_json::nlohmann_json LABELS verification)
 
 # LiggghtsEngine (LIGGGHTS as a library) on liggghts_inputs/single_disk.lmp, 1 and 2 ranks.
 set(LIGGGHTS_SCRATCH ${CMAKE_CURRENT_BINARY_DIR}/liggghts_scratch)
@@ -73,8 +76,10 @@ endforeach()
 lbdem_add_test(test_irrigation SOURCES test_irrigation.cpp LIBS lbdem_coupling LABELS verification)
 target_compile_definitions(test_irrigation PRIVATE LBDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-# Disks from images of known packings (rendered, blurred, noisy, dark, 16 bit), and refusals.
+# Disks from images of known packings (rendered, blurred, noisy, dark, 16 bit), and refusals;
+# the default bed (cases/column_packing.csv) at several noise levels.
 lbdem_add_test(test_image_packing SOURCES test_image_packing.cpp LIBS lbdem_coupling lbdem_opencv LABELS unit)
+target_compile_definitions(test_image_packing PRIVATE LBDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 lbdem_add_test(test_packing SOURCES test_packing.cpp LIBS lbdem_coupling nlohmann_json::nlohmann_json LABELS verification)
 target_compile_definitions(test_packing PRIVATE LBDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

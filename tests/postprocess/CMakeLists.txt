@@ -30,6 +30,14 @@ post_test(unit_channel test_channel)
 post_test(unit_zones test_zones)
 post_test(unit_io test_io)
 post_test(unit_report test_report_unit)
+post_test(cases_fixed_dp test_cases_fixed_dp)
+
+# The fixed-pressure sweep's base case validates (cases/column_sweep_fixed_dp.toml, docs/column.md).
+add_test(NAME postprocess.check_column_fixed_dp
+         COMMAND $<TARGET_FILE:lbdem> check ${PROJECT_SOURCE_DIR}/cases/column_fixed_dp.toml
+                 --set packing.target_porosity=0.25)
+set_tests_properties(postprocess.check_column_fixed_dp PROPERTIES LABELS postprocess ENVIRONMENT "${POST_RUN_ENV}"
+                     PASS_REGULAR_EXPRESSION "column_fixed_dp.toml: valid")
 
 # lbdem's runs the scripts work on.
 add_test(NAME postprocess.run_fixed_bed
@@ -75,12 +83,21 @@ add_test(NAME postprocess.plot_fields
 set_tests_properties(postprocess.plot_fields PROPERTIES LABELS postprocess FIXTURES_REQUIRED post_fixed_bed
                      ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1" PASS_REGULAR_EXPRESSION "plot_fields: wrote .*plot_fields.png")
 
-# The ParaView script, where ParaView is installed (it is not part of install_deps.sh).
-find_program(LBDEM_PVPYTHON NAMES pvpython)
-if(LBDEM_PVPYTHON)
-  add_test(NAME postprocess.paraview_speed
-           COMMAND ${LBDEM_PVPYTHON} --force-offscreen-rendering ${POST_DIR}/paraview_speed.py
-                   ${POST_SCRATCH}/fixed_bed --out ${POST_SCRATCH}/speed_paraview.png)
-  set_tests_properties(postprocess.paraview_speed PROPERTIES LABELS postprocess FIXTURES_REQUIRED post_fixed_bed
-                       PASS_REGULAR_EXPRESSION "paraview_speed: wrote .*speed_paraview.png")
+# ParaView, the real client (scripts/install_deps.sh installs paraview and xvfb, and unpacks python3-paraview):
+# postprocess/paraview_speed.py rendered headless under xvfb-run, its picture checked (the domain
+# framed, the speed field in the Jet map, the disks as smooth circles), and fields.pvd and
+# particles.pvd opened with ParaView's reader (the documented arrays and units), on 1 and 2 ranks.
+# Registered where postprocess/pvpython finds a pvpython: ParaView's modules unpacked in
+# /opt/lbdem-paraview, or a system-wide pvpython; and xvfb-run for the virtual display.
+find_program(LBDEM_PVPYTHON NAMES pvpython PATHS /opt/lbdem-paraview/usr/bin)
+find_program(LBDEM_XVFB_RUN NAMES xvfb-run)
+if(LBDEM_PVPYTHON AND LBDEM_XVFB_RUN)
+  post_test(paraview test_paraview "LBDEM_POST_RUN=${POST_SCRATCH}/fixed_bed")
+  set_tests_properties(postprocess.paraview PROPERTIES FIXTURES_REQUIRED post_fixed_bed)
+  post_test(paraview_mpi2 test_paraview "LBDEM_POST_RUN=${POST_SCRATCH}/fixed_bed_mpi2")
+  set_tests_properties(postprocess.paraview_mpi2 PROPERTIES LABELS "postprocess;mpi" FIXTURES_REQUIRED
+                                                           post_fixed_bed_mpi2)
+else()
+  message(WARNING "tests/postprocess: pvpython or xvfb-run not found (scripts/install_deps.sh installs them); "
+                  "postprocess.paraview not registered")
 endif()

@@ -8,6 +8,8 @@ import numpy as np
 from lbdem_post import InputError
 from lbdem_post import distribution as dm
 
+import synthetic
+
 
 class Distribution(unittest.TestCase):
     def test_sums_to_100_and_weights_by_fluid_fraction(self):
@@ -111,3 +113,47 @@ class Measured(unittest.TestCase):
 
 if __name__ == "__main__":
     unittest.main()
+
+
+class BedBand(unittest.TestCase):
+    """The bed-only distribution: rows from the bottom to the top of the highest particle."""
+
+    def column(self):
+        # 20 x 100 cells of dx = 1 mm: a bed in rows 0-59 whose fluid flows at 1.0 m/s (720 cells)
+        # and 0.3 m/s (480 cells), and a clear layer in rows 60-99 flowing uniformly at 2.5 m/s
+        # (800 cells, the most of any speed). Over the whole fluid the mode is therefore 2.5; over
+        # the bed, 1.0.
+        dx = 1e-3
+        speed = np.full((100, 20), 2.5)
+        speed[:60] = 1.0
+        speed[:60, :8] = 0.3
+        particles = [synthetic.disk(1, 0.005, 0.030, 0.010), synthetic.disk(2, 0.015, 0.050, 0.0100)]
+        return synthetic.fields(speed, dx=dx), particles
+
+    def test_band_reaches_the_top_of_the_highest_particle(self):
+        f, particles = self.column()
+        lo, hi, how = dm.bed_band(particles, f.ny * f.dx)
+        self.assertEqual(lo, 0.0)
+        self.assertAlmostEqual(hi, 0.060, places=15)  # 0.050 + 0.010
+        self.assertIn("highest particle", how)
+        self.assertEqual(dm.bed_band(particles, f.ny * f.dx, band=(0.01, 0.02))[:2], (0.01, 0.02))
+        self.assertIsNone(dm.bed_band([], f.ny * f.dx))
+        # capped at the domain's height
+        self.assertEqual(dm.bed_band([synthetic.disk(1, 0.01, 0.099, 0.01)], 0.1)[1], 0.1)
+
+    def test_bed_excludes_the_clear_layer_and_the_modes_come_out_as_constructed(self):
+        f, particles = self.column()
+        lo, hi, _ = dm.bed_band(particles, f.ny * f.dx)
+        w = dm.band_weights(f.ny, f.dx, lo, hi)
+        self.assertEqual(w[:60].sum(), 60)  # cell centres 0.5 ... 59.5 mm are in the band
+        self.assertEqual(w[60:].sum(), 0)  # the clear layer is not
+        whole = dm.distribution(f.speed, f.fluid, bins=100)
+        bed = dm.distribution(f.speed, f.fluid * w, bins=100)
+        self.assertEqual(bed["fluid_cells"], 1200.0)
+        self.assertAlmostEqual(bed["max"], 1.0)  # no 2.5 m/s cell in the bed
+        # modes: the centres of the bins holding 1.0 (bins of 0.01 m/s) and 2.5 (bins of 0.025 m/s)
+        self.assertAlmostEqual(bed["mode"], 0.995, places=12)  # 1.0 is the maximum: the last bin
+        self.assertAlmostEqual(whole["mode"], 2.4875, places=12)
+        self.assertAlmostEqual(bed["percent"][bed["mode_bin"]], 60.0, places=9)
+        self.assertAlmostEqual(bed["percent"].sum(), 100.0, places=9)
+        self.assertAlmostEqual(bed["mean"], 0.72, places=12)

@@ -108,6 +108,72 @@ class RunReport(unittest.TestCase):
                          for j, (lo, hi) in enumerate(a[:, :2])])
         np.testing.assert_allclose(a[:, 2], 100 * hist / w.sum(), atol=1e-9)
 
+    def test_bed_distribution_leaves_out_the_clear_layer(self):
+        # the bed: from the bottom to the top of the highest particle (contact radii), the one compared
+        # with the paper; the whole fluid's numbers stay at the top level of the json
+        j = load(os.path.join(self.dir, "speed_distribution.json"))
+        top = max(p["position_m"][1] + p["radius_m"] for p in self.summary["particles"])
+        self.assertEqual(j["bed"]["band_m"], [0.0, top])
+        self.assertEqual(j["compared_with_the_paper"], "bed")
+        ny = self.speed.shape[0]
+        rows = (np.arange(ny) + 0.5) * self.dx <= top
+        w = (1 - self.solid) * rows[:, None]
+        self.assertAlmostEqual(j["bed"]["fluid_area_m2"], w.sum() * self.dx ** 2, delta=1e-12)
+        self.assertLess(j["bed"]["share_of_the_fluid_area"], 0.9)  # fixed_bed: a clear layer above the bed
+        self.assertAlmostEqual(j["bed"]["mean_speed_m_per_s"], (w * self.speed).sum() / w.sum(), delta=1e-15)
+        self.assertAlmostEqual(j["bed"]["max_speed_m_per_s"], self.speed[rows][w[rows] > 0].max(), delta=0)
+        header, a = read_distribution(os.path.join(self.dir, "speed_distribution_bed.csv"))
+        self.assertAlmostEqual(a[:, 2].sum(), 100.0, delta=1e-9)
+        k = int(np.argmax(a[:, 2]))
+        self.assertAlmostEqual(j["bed"]["mode_speed_m_per_s"], 0.5 * (a[k, 0] + a[k, 1]), delta=1e-15)
+        with open(os.path.join(self.dir, "report.md")) as f:
+            md = f.read()
+        self.assertIn("Compared with the paper: the bed alone", md)
+        self.assertIn("Over the whole fluid (bed and clear layer)", md)
+
+    def test_band_option(self):
+        d = copy_run(os.path.join(self.tmp, "band"))
+        r = report(d, "--band", "0.01", "0.02")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        j = load(os.path.join(d, "speed_distribution.json"))
+        self.assertEqual(j["bed"]["band_m"], [0.01, 0.02])
+        self.assertIn("--band", j["bed"]["band"])
+        ny = self.speed.shape[0]
+        y = (np.arange(ny) + 0.5) * self.dx
+        w = (1 - self.solid) * ((y >= 0.01) & (y <= 0.02))[:, None]
+        self.assertAlmostEqual(j["bed"]["fluid_area_m2"], w.sum() * self.dx ** 2, delta=1e-12)
+        r = report(d, "--band", "0.02", "0.01")
+        self.assertEqual(r.returncode, 2)
+        self.assertRegex(r.stderr.strip(), r"^report: --band: 0.02 0.01: 0 <= YMIN < YMAX expected")
+
+    def test_manifest_lists_every_file_the_report_wrote(self):
+        d = copy_run(os.path.join(self.tmp, "manifest"))
+        with open(os.path.join(d, "MANIFEST"), "w") as f:  # as lbdem writes it
+            f.write("# lbdem run\nsummary.json\n" + os.path.basename(last_h5(RUN)) + "\n")
+        before = set(os.listdir(d))
+        r = report(d)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        wrote = set(os.listdir(d)) - before
+        self.assertGreaterEqual(len(wrote), 12)  # report.md, 5 pictures, csv and json files
+        for name in ("report.md", "speed.png", "speed_distribution_bed.csv", "throats.json"):
+            self.assertIn(name, wrote)
+
+        def entries():
+            with open(os.path.join(d, "MANIFEST")) as f:
+                return [ln.strip() for ln in f if ln.strip() and not ln.startswith("#")]
+
+        listed = entries()
+        self.assertEqual(listed[:2], ["summary.json", os.path.basename(last_h5(RUN))])  # lbdem's lines kept
+        self.assertEqual(set(listed[2:]), wrote)
+        self.assertEqual(len(listed), len(set(listed)))
+        self.assertFalse([n for n in os.listdir(d) if n.endswith(".tmp")])
+        # a second report adds nothing twice; a folder without MANIFEST gets one
+        self.assertEqual(report(d).returncode, 0)
+        self.assertEqual(entries(), listed)
+        os.remove(os.path.join(d, "MANIFEST"))
+        self.assertEqual(report(d).returncode, 0)
+        self.assertEqual(set(entries()), wrote)
+
     def test_zones_json(self):
         z = load(os.path.join(self.dir, "zones.json"))
         w = 1 - self.solid
@@ -220,6 +286,18 @@ class SweepReport(unittest.TestCase):
         self.assertAlmostEqual(a[-1, 1], vmax, delta=1e-5 * vmax)  # sweep.csv has 6 digits
         for f in ("speed_distribution.png", "speed_maxima.png", "report.md", "sweep_summary.json"):
             self.assertTrue(os.path.isfile(os.path.join(SWEEP, f)), f)
+        # the sweep folder's and every case folder's MANIFEST list what the report wrote there
+        with open(os.path.join(SWEEP, "MANIFEST")) as f:
+            listed = [ln.strip() for ln in f if ln.strip() and not ln.startswith("#")]
+        for f in ("speed_distribution.csv", "speed_distribution.png", "speed_maxima.png", "report.md",
+                  "sweep_summary.json"):
+            self.assertIn(f, listed)
+        self.assertEqual(len(listed), len(set(listed)))
+        for n in names:
+            with open(os.path.join(SWEEP, n, "MANIFEST")) as f:
+                listed = [ln.strip() for ln in f if ln.strip() and not ln.startswith("#")]
+            for f in ("report.md", "speed.png", "speed_distribution.json", "zones.png"):
+                self.assertIn(f, listed)
 
     def test_paper_numbers_matched_by_rate(self):
         s = load(os.path.join(SWEEP, "sweep_summary.json"))
