@@ -226,11 +226,13 @@ void Simulation::printStart(const RunOptions& o, const fs::path& checkpoint, lon
     fmt::print("restart: restarted from step {} (t = {:.6g} s) of {}\n", restartStep,
                restartStep * dt, checkpoint.string());
   }
-  fmt::print(
-      "{}\nrunning up to {} steps ({:.6g} s), steady when the relative change of u over "
-      "{} steps < {:g}; output in {}\n",
-      describe(), totalSteps, totalSteps * dt, window, config_.run.steadyTolerance,
-      o.outDir.string());
+  const std::string stop =
+      config_.run.steadyTolerance > 0.0
+          ? fmt::format("steady when the relative change of u over {} steps < {:g}", window,
+                        config_.run.steadyTolerance)
+          : std::string("no steady-state stop (run.steady_tolerance = 0)");
+  fmt::print("{}\nrunning up to {} steps ({:.6g} s), {}; output in {}\n", describe(), totalSteps,
+             totalSteps * dt, stop, o.outDir.string());
   std::fflush(stdout);
 }
 
@@ -330,9 +332,10 @@ RunResult Simulation::finish(const RunOptions& o, RunResult r) {
   }
   if (!root || o.quiet) return r;
   fmt::print(
-      "done: {} steps, {:.6g} s simulated, {} wall, {:.1f} MLUPS, {} (residual {:.3g}); "
+      "{}: {} steps, {:.6g} s simulated, {} wall, {:.1f} MLUPS, {} (residual {:.3g}); "
       "max speed {:.4g} m/s, mean {:.4g} m/s\n",
-      r.steps, r.time, formatDuration(r.wallTime), r.mlups, r.converged ? "steady" : "not steady",
+      r.signal ? fmt::format("stopped by signal {}", r.signal) : std::string("done"), r.steps,
+      r.time, formatDuration(r.wallTime), r.mlups, r.converged ? "steady" : "not steady",
       r.residual, r.maxSpeed, r.meanSpeed);
   if (coupler_->moves()) {
     const double n = double(std::max(1L, r.steps));

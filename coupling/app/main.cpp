@@ -13,6 +13,7 @@
 #include <mpi.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -207,14 +208,23 @@ int runMain(int argc, char** argv) {
 int sweepMain(int argc, char** argv) {
   using namespace lbdem::coupling;
   CLI::App app{
-      "lbdem sweep: run the cases of a sweep file, each in its own folder, and tabulate them"};
+      "lbdem sweep: run the cases of a sweep file, each in its own folder, and tabulate them",
+      "lbdem sweep"};
   std::string file, outDir;
   bool overwrite = false;
   int jobs = 1;
   app.add_option("sweep", file, "sweep file (TOML)")->required();
   app.add_option("--out", outDir, "output folder (default: runs/<sweep name>)");
   app.add_flag("--overwrite", overwrite, "replace earlier runs of the cases");
-  app.add_option("--jobs", jobs, "cases run at once (default 1)")->check(CLI::PositiveNumber);
+  app.add_option("--jobs", jobs, "cases run at once (1 to 64, default 1)")
+      ->check(CLI::Validator(
+          [](std::string& text) {
+            return text.find_first_not_of("0123456789") == std::string::npos && text.size() <= 2 &&
+                           std::stoi(text) >= 1 && std::stoi(text) <= 64
+                       ? std::string()
+                       : "--jobs " + text + ": expected a whole number of cases from 1 to 64";
+          },
+          "1-64"));
   try {
     app.parse(argc - 1, argv + 1);
   } catch (const CLI::ParseError& e) {
@@ -236,8 +246,19 @@ int sweepMain(int argc, char** argv) {
   }
 }
 
+// The commands lbdem knows (main.cpp's subcommands and sweep).
+constexpr const char* kCommands[] = {"run", "check", "sweep", "bench", "image-packing"};
+
 int main(int argc, char** argv) {
   if (argc > 1 && std::string(argv[1]) == "sweep") return sweepMain(argc, argv);
+  if (argc > 1 && argv[1][0] != '-' &&
+      std::none_of(std::begin(kCommands), std::end(kCommands),
+                   [&](const char* c) { return std::string(argv[1]) == c; })) {
+    fmt::print(stderr,
+               "lbdem: error: \"{}\" is not a command; the commands are {} (lbdem --help)\n",
+               argv[1], fmt::join(kCommands, ", "));
+    return 2;
+  }
   MPI_Init(&argc, &argv);
   int status = 0;
   try {

@@ -44,6 +44,13 @@ Sweep loadSweep(const std::string& path) {
   fs::path b = *base;
   if (b.is_relative()) b = fs::path(path).parent_path() / b;
   s.base = b.lexically_normal().string();
+  std::error_code ec;
+  if (fs::equivalent(s.base, path, ec)) {
+    throw InputError(path, "base",
+                     fmt::format("\"{}\" is this sweep file itself; base names the case file "
+                                 "(TOML with [domain], [fluid], ...) that every case starts from",
+                                 *base));
+  }
   const toml::array* cases = root["case"].as_array();
   if (!cases || cases->empty()) throw InputError(path, "case", "no [[case]] tables");
   std::map<std::string, int> seen;

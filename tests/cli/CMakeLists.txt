@@ -66,6 +66,14 @@ set_tests_properties(cli.sweep_two_cases PROPERTIES FIXTURES_SETUP sweep_run PRO
 lbdem_cli_test(sweep_table 0 "^Q0.5,0,0.5,.*,true," bash -c "grep -q '^Q0.3,0,0.3,.*,true,' ${SCRATCH}/sweep/sweep.csv && test -f ${SCRATCH}/sweep/Q0.3/summary.json && test -f ${SCRATCH}/sweep/Q0.5/summary.json && grep -v '^#' ${SCRATCH}/sweep/sweep.csv")
 set_tests_properties(cli.sweep_table PROPERTIES FIXTURES_REQUIRED sweep_run)
 lbdem_cli_test(sweep_bad_case 2 "irrigation.rat: unknown key. did you mean .irrigation.rate." $<TARGET_FILE:lbdem> sweep ${SCRATCH}/bad_sweep.toml --out ${SCRATCH}/bad_sweep)
+# What a mistyped command line is told: the command, the sweep's own name and --jobs range, a
+# sweep whose base is itself, the start line of a run without the steady-state stop.
+file(WRITE ${SCRATCH}/self_sweep.toml "base = \"self_sweep.toml\"\n[[case]]\nname = \"a\"\nset = []\n")
+lbdem_cli_test(unknown_command 2 "\"frobnicate\" is not a command. the commands are run, check, sweep, bench, image-packing" $<TARGET_FILE:lbdem> frobnicate)
+lbdem_cli_test(sweep_help 0 "Usage: lbdem sweep" $<TARGET_FILE:lbdem> sweep --help)
+lbdem_cli_test(sweep_jobs_zero 2 "--jobs 0: expected a whole number of cases from 1 to 64" $<TARGET_FILE:lbdem> sweep ${SCRATCH}/small_sweep.toml --jobs 0)
+lbdem_cli_test(sweep_base_self 2 "self_sweep.toml: base: .self_sweep.toml. is this sweep file itself" $<TARGET_FILE:lbdem> sweep ${SCRATCH}/self_sweep.toml --out ${SCRATCH}/self_sweep)
+lbdem_cli_test(no_steady_stop 0 "no steady-state stop .run.steady_tolerance = 0." $<TARGET_FILE:lbdem> run ${CASES}/cavity.toml --out ${SCRATCH}/cavity_unsteady --overwrite --set run.end_time=0.1 run.steady_tolerance=0 output.vtk=false output.hdf5=false)
 lbdem_cli_test(check_column 0 "dt = 0.0015 s" $<TARGET_FILE:lbdem> check ${CASES}/column.toml)
 lbdem_cli_test(check_pour_column 0 "valid" $<TARGET_FILE:lbdem> check ${CASES}/pour_column.toml)
 lbdem_cli_test(check_pour_column_hooke 0 "valid" $<TARGET_FILE:lbdem> check ${CASES}/pour_column_hooke.toml)
