@@ -9,6 +9,7 @@
 
 #include "d2q9.h"
 #include "flow_statistics.h"
+#include "health_check.h"
 #include "packing.h"
 
 namespace lbdem::coupling {
@@ -79,7 +80,7 @@ void Irrigation::afterStep(long step, lbm::FluidSolver& solver) {
   const double gauge = in.density - 1.0;
   in.density = 1.0 + (ratio > 0.05 ? gauge * (1.0 + 0.7 * (1.0 / ratio - 1.0)) : 2.0 * gauge);
   if (!(in.density < 1.5)) {
-    throw std::runtime_error(fmt::format(
+    throw RunFailure(fmt::format(
         "the irrigation's pressure inlet needs more than {:.4g} Pa to reach {:.4g} m^2/s; the bed "
         "is too tight for this rate at this lattice (reduce irrigation.rate or fluid.dt)",
         config_.units.pressureToSI(1.5), targetFluxSI()));

@@ -18,6 +18,7 @@
 #include <exception>
 #include <filesystem>
 #include <iostream>
+#include <new>
 #include <optional>
 #include <string>
 #include <vector>
@@ -264,8 +265,21 @@ int main(int argc, char** argv) {
   try {
     status = runMain(argc, argv);
   } catch (const std::exception& e) {
-    // A failure on one rank during the run: the others may be waiting in a collective.
-    fmt::print(stderr, "lbdem: error on rank {}: {}\n", rank(), e.what());
+    // A failure of one rank alone (the collective ones are caught in runMain): with others they
+    // may be waiting in a collective, so the job is aborted; alone, it ends with one line.
+    const bool outOfMemory = dynamic_cast<const std::bad_alloc*>(&e) != nullptr;
+    const std::string what =
+        outOfMemory
+            ? std::string("out of memory (a coarser domain.dx, or more ranks on more nodes)")
+            : std::string(e.what());
+    int size = 1;
+    MPI_Comm_size(MPI_COMM_WORLD, &size);
+    if (size == 1) {
+      fmt::print(stderr, "lbdem: error: {}\n", what);
+      MPI_Finalize();
+      return 1;
+    }
+    fmt::print(stderr, "lbdem: error on rank {}: {}\n", rank(), what);
     std::fflush(stderr);
     MPI_Abort(MPI_COMM_WORLD, 1);
   }

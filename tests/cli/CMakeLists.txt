@@ -74,6 +74,8 @@ lbdem_cli_test(sweep_help 0 "Usage: lbdem sweep" $<TARGET_FILE:lbdem> sweep --he
 lbdem_cli_test(sweep_jobs_zero 2 "--jobs 0: expected a whole number of cases from 1 to 64" $<TARGET_FILE:lbdem> sweep ${SCRATCH}/small_sweep.toml --jobs 0)
 lbdem_cli_test(sweep_base_self 2 "self_sweep.toml: base: .self_sweep.toml. is this sweep file itself" $<TARGET_FILE:lbdem> sweep ${SCRATCH}/self_sweep.toml --out ${SCRATCH}/self_sweep)
 lbdem_cli_test(no_steady_stop 0 "no steady-state stop .run.steady_tolerance = 0." $<TARGET_FILE:lbdem> run ${CASES}/cavity.toml --out ${SCRATCH}/cavity_unsteady --overwrite --set run.end_time=0.1 run.steady_tolerance=0 output.vtk=false output.hdf5=false)
+# A rate the bed cannot take at this lattice: one line, exit 1 (not the MPI_Abort banner).
+lbdem_cli_test(irrigation_too_tight 1 "^lbdem: error: the irrigation's pressure inlet needs more than .* the bed is too tight" $<TARGET_FILE:lbdem> run ${CASES}/fixed_bed.toml --out ${SCRATCH}/too_tight --overwrite --quiet --set irrigation.rate=20 output.vtk=false output.hdf5=false)
 lbdem_cli_test(check_column 0 "dt = 0.0015 s" $<TARGET_FILE:lbdem> check ${CASES}/column.toml)
 lbdem_cli_test(check_pour_column 0 "valid" $<TARGET_FILE:lbdem> check ${CASES}/pour_column.toml)
 lbdem_cli_test(check_pour_column_hooke 0 "valid" $<TARGET_FILE:lbdem> check ${CASES}/pour_column_hooke.toml)
