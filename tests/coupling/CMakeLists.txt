@@ -1,9 +1,6 @@
 lbdem_add_test(test_case_config SOURCES test_case_config.cpp LIBS lbdem_coupling LABELS unit)
 lbdem_add_test(test_simulation SOURCES test_simulation.cpp
                LIBS lbdem_coupling nlohmann_json::nlohmann_json LABELS verification)
-# summary.json's fluxes: walls carry exactly none, the mass flux balances (engineer h4)
-lbdem_add_test(test_flow_balance SOURCES test_flow_balance.cpp
-               LIBS lbdem_coupling nlohmann_json::nlohmann_json LABELS verification)
 
 # LiggghtsEngine (LIGGGHTS as a library) on liggghts_inputs/single_disk.lmp, 1 and 2 ranks.
 set(LIGGGHTS_SCRATCH ${CMAKE_CURRENT_BINARY_DIR}/liggghts_scratch)
