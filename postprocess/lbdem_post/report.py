@@ -357,6 +357,7 @@ def run_report(run_dir, o, measured=None):
         curves.insert(0, (f"{run.name}: bed (0-{band[1]:.3g} m)", d_bed))
     pics["distribution"] = plots.distribution_plot(
         curves, os.path.join(run_dir, "speed_distribution.png"), measured=measured,
+        paper=paper_cases(run.rate_ml_per_s, run.porosity),
         title=f"{run.name}: speed distribution, {o.bins} bins (dotted: mode, triangle: max)")
     if fastest is not None:
         zc = fastest["centre_m"]
@@ -370,12 +371,20 @@ def run_report(run_dir, o, measured=None):
     pics["zoom"] = plots.zoom_vectors(f, run.particles, zc, half, os.path.join(run_dir, "velocity_zoom.png"),
                                       title=f"{run.name}: velocity vectors at {zoom_note}")
     if inlet is not None:
+        if image_path is None:
+            image_label = "channel of the run's solid field (no image)"
+            pore_label = "pore space of the run's solid field"
+        else:
+            image_label = f"channel of the image {os.path.basename(image_path)}"
+            pore_label = "pore space of the image"
         pics["channel"] = plots.channel_plot(f, run.particles, fc, ic, pore_up, pixel,
                                              os.path.join(run_dir, "channel.png"),
-                                             title=f"{run.name}: main seepage channel ({inlet} to {outlet})")
+                                             title=f"{run.name}: main seepage channel ({inlet} to {outlet})",
+                                             image_label=image_label, pore_label=pore_label)
     pics["zones"] = plots.zones_plot(f, run.particles, labels, th, os.path.join(run_dir, "zones.png"),
                                      title=f"{run.name}: zones ({o.zone_basis} basis {o.stagnant:g}/{o.flow:g})"
                                            " and throat centres")
+    pics = {k: str(v) for k, v in pics.items()}  # the paths (the figures are not kept)
     out["pictures"] = pics
 
     _write_text(os.path.join(run_dir, "report.md"),
@@ -478,6 +487,10 @@ def _run_markdown(run, o, d, measured, zones_json, throats_json, channel_json, z
                  f"share {_cm(measured['max'])} cm/s, sum {measured['sum_percent']:.4g} %. The percentages per bin "
                  "compare directly only for equal bin widths.\n")
     L.append(f"![speed distribution]({os.path.basename(pics['distribution'])})\n")
+    if matches:
+        L.append("Dotted: lbdem's modes, triangles: its maxima; dashed: the paper's peak, dash-dotted: its maximum "
+                 "for this run's case (grey: its second source), on a narrow second speed axis at the right where "
+                 "they lie far beyond lbdem's speeds.\n")
 
     L.append("## The fastest pore throat (Fig. 8, zoomed view)\n")
     mc = throats_json["max_speed_cell"]
@@ -493,6 +506,7 @@ def _run_markdown(run, o, d, measured, zones_json, throats_json, channel_json, z
     else:
         L.append(f"Vectors around {zoom_note}.\n")
     L.append(f"![velocity vectors]({os.path.basename(pics['zoom'])})\n")
+    L.append("The arrow key above the plot gives the speed of an arrow of its length in cm/s.\n")
 
     L.append("## Main seepage channel (Fig. 6c, Fig. 8)\n")
     if channel_json.get("field") and channel_json.get("image"):
@@ -520,6 +534,10 @@ def _run_markdown(run, o, d, measured, zones_json, throats_json, channel_json, z
         L.append(f"{channel_json.get('note', 'no channel')}.\n")
     if "channel" in pics:
         L.append(f"![channels]({os.path.basename(pics['channel'])})\n")
+        own = channel_json.get("image_source", "").startswith("the run's own")
+        L.append("Magenta: the field's channel; white, dashed: the channel of "
+                 + ("the run's own solid field's pore space (no image was given)" if own else "the image's pore space")
+                 + ".\n")
     L.append("Numbers and the paths' points: [channel.json](channel.json).\n")
 
     L.append("## Flow zones and pore throats (section 5.2)\n")
@@ -606,7 +624,7 @@ def sweep_report(sweep_dir, o, measured=None):
                                        measured=measured,
                                        title=f"speed distributions, {o.bins} common bins (dotted: modes, triangles: maxima)")
     cases = [{"rate": r["rate"], "porosity": r["porosity"], "max": r["compared"]["max"],
-              "mode": r["compared"]["mode"]} for r in done]
+              "mode": r["compared"]["mode"], "name": r["name"]} for r in done]
     maxima_png = plots.maxima_plot(cases, PAPER_FIG10 + PAPER_FIG12, os.path.join(sweep_dir, "speed_maxima.png"))
 
     summary = {"cases": [], "skipped": [{"case": n, "reason": why} for n, why in skipped],

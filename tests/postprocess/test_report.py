@@ -235,6 +235,13 @@ class RunReport(unittest.TestCase):
         with open(os.path.join(self.dir, "report.md")) as f:
             self.assertIn("Measured (", f.read())
 
+    def test_channel_caption_names_the_pore_space_without_an_image(self):
+        # no --image and no [packing] image: the channel of the pore space is the run's own solid field's
+        with open(os.path.join(self.dir, "report.md")) as f:
+            md = f.read()
+        self.assertIn("white, dashed: the channel of the run's own solid field's pore space (no image was given)", md)
+        self.assertIn("The arrow key above the plot", md)
+
     def test_image_of_the_solid_field_gives_the_same_channel(self):
         # the run's own solid field as a PNG (solid bright, rows top-down, one pixel per cell):
         # the image channel must come out exactly as the default one, which uses that field

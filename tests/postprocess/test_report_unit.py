@@ -1,6 +1,7 @@
 """Pieces of the report: matching a run to the paper's cases, choosing the image."""
 import argparse
 import os
+import shutil
 import tempfile
 import unittest
 
@@ -8,7 +9,7 @@ import numpy as np
 from PIL import Image
 
 from lbdem_post import io, report
-from synthetic import fields
+from synthetic import disk, fields
 
 
 class PaperCases(unittest.TestCase):
@@ -62,6 +63,101 @@ class ChooseImage(unittest.TestCase):
             self.assertIsNone(path)
             self.assertEqual(pixel, 0.01)
             np.testing.assert_array_equal(pore, sf < 0.5)
+
+
+class Pictures(unittest.TestCase):
+    """What the pictures show, read from the matplotlib objects the plots functions return."""
+
+    def setUp(self):
+        self.tmp = tempfile.mkdtemp(prefix="lbdem_plots_")
+        self.addCleanup(shutil.rmtree, self.tmp, True)
+        y = (np.arange(20) + 0.5)[:, None] * np.ones((1, 10))
+        self.f = fields(1e-4 * y / 20, dx=1e-3)  # 0 to 0.01 cm/s, straight down
+        self.disks = [disk(0, 0.005, 0.01, 0.002)]
+
+    def path(self, name):
+        return os.path.join(self.tmp, name)
+
+    @staticmethod
+    def legend_texts(ax):
+        leg = ax.get_legend()
+        return [t.get_text() for t in leg.get_texts()] if leg is not None else []
+
+    def test_distribution_draws_the_papers_peak_and_maximum(self):
+        from lbdem_post import distribution, plots
+        d = distribution.distribution(self.f.speed, self.f.fluid, bins=10)
+        rows = report.paper_cases(0.5, 0.35)  # Fig. 10: 0.336 / 1.99; Fig. 12: 0.341 / 2.00 cm/s
+        pic = plots.distribution_plot([("run", d)], self.path("d.png"), paper=rows)
+        self.assertTrue(os.path.isfile(pic))
+        lines = {a.get_label(): a for ax in pic.figure.axes for a in ax.get_lines()}
+        xs = sorted(float(a.get_xdata()[0]) for k, a in lines.items() if k.startswith("paper's peak"))
+        self.assertEqual(xs, [0.336, 0.341])
+        xs = sorted(float(a.get_xdata()[0]) for k, a in lines.items() if k.startswith("paper's maximum"))
+        self.assertEqual(xs, [1.99, 2.00])
+        for k, a in lines.items():  # every line of the paper lies inside the axes that draws it
+            if k.startswith("paper's"):
+                lo, hi = a.axes.get_xlim()
+                self.assertTrue(lo < a.get_xdata()[0] < hi, (k, lo, hi))
+        texts = [t for ax in pic.figure.axes for t in self.legend_texts(ax)]
+        self.assertIn("paper's peak 0.336 cm/s (section 5.3, Fig. 10)", texts)
+        self.assertIn("paper's maximum 2 cm/s (section 5.4, Figs. 11-12)", texts)
+        # no paper case: no paper line
+        pic = plots.distribution_plot([("run", d)], self.path("d2.png"))
+        self.assertFalse([a for ax in pic.figure.axes for a in ax.get_lines() if a.get_label().startswith("paper")])
+
+    def test_channel_legend_names_the_pore_space_it_came_from(self):
+        from lbdem_post import plots
+        pts = {"points_m": np.array([[0.005, 0.02], [0.005, 0.0]])}
+        pore = self.f.solid_fraction < 0.5
+        pic = plots.channel_plot(self.f, self.disks, pts, pts, pore, self.f.dx, self.path("c.png"),
+                                 image_label="channel of the run's solid field")
+        texts = [t.get_text() for leg in pic.figure.legends for t in leg.get_texts()]  # one legend, both panels
+        self.assertEqual(texts, ["channel of the run's solid field", "channel of the field"])
+        for ax in pic.figure.axes[:2]:
+            self.assertEqual([a.get_label() for a in ax.get_lines()],
+                             ["channel of the run's solid field", "channel of the field"])
+        # on the jet map, neither channel is red (the fast throats are)
+        jet = pic.figure.axes[1]
+        for a in jet.get_lines():
+            self.assertNotIn(a.get_color(), ("red", "r", "#ff0000", "C3"), a.get_label())
+        pic = plots.channel_plot(self.f, self.disks, pts, pts, pore, self.f.dx, self.path("c2.png"),
+                                 image_label="channel of the image section.png")
+        self.assertIn("channel of the image section.png", [t.get_text() for t in pic.figure.legends[0].get_texts()])
+
+    def test_zoom_has_an_arrow_key_in_cm_per_s(self):
+        from matplotlib.quiver import QuiverKey
+        from lbdem_post import plots
+        pic = plots.zoom_vectors(self.f, self.disks, (0.005, 0.01), 0.005, self.path("z.png"))
+        keys = [a for a in pic.figure.axes[0].get_children() if isinstance(a, QuiverKey)]
+        self.assertEqual(len(keys), 1)
+        k = keys[0]
+        self.assertTrue(k.label.endswith(" cm/s"), k.label)
+        self.assertAlmostEqual(float(k.label.split()[0]) / 100, k.U, places=12)  # the label is the key's speed
+        self.assertLessEqual(k.U, float(self.f.speed.max()) * (1 + 1e-12))
+        self.assertGreater(k.U, 0.1 * float(self.f.speed.max()))
+
+    def test_maxima_log_axis_ticks_and_cases_without_a_porosity(self):
+        from lbdem_post import plots
+        cases = [{"rate": 0.3, "porosity": None, "max": 4.7e-4, "mode": 1.3e-4},
+                 {"rate": 0.5, "porosity": None, "max": 7.9e-4, "mode": 2.2e-4},
+                 {"rate": 0.3, "porosity": 0.3, "max": 7.9e-4, "mode": 2.2e-4, "name": "Q0.3n30"}]
+        pic = plots.maxima_plot(cases, report.PAPER_FIG10 + report.PAPER_FIG12, self.path("m.png"))
+        for ax in pic.figure.axes:
+            lo, hi = ax.get_ylim()
+            labelled = [t for t, lab in zip(ax.get_yticks(), ax.get_yticklabels())
+                        if lab.get_text() and lo <= t <= hi]
+            self.assertGreaterEqual(len(labelled), 3, [lab.get_text() for lab in ax.get_yticklabels()])
+        notes = " ".join(t.get_text() for ax in pic.figure.axes for t in ax.texts) + " ".join(
+            t.get_text() for t in pic.figure.texts)
+        self.assertIn("no lbdem case with a porosity", notes)  # the porosity panel holds only the paper's
+        self.assertIn("Q0.3n30", notes)  # the case in neither panel is named as left out
+        # a case without a Q (driven by a pressure difference) is drawn against its porosity, and said so
+        cases = [{"rate": None, "porosity": p, "max": 1e-3 * p, "mode": 3e-4 * p} for p in (0.25, 0.3, 0.35)]
+        pic = plots.maxima_plot(cases, report.PAPER_FIG10 + report.PAPER_FIG12, self.path("m2.png"))
+        rate_ax, por_ax = pic.figure.axes
+        self.assertIn("max (lbdem)", self.legend_texts(por_ax))
+        self.assertIn("without a Q", por_ax.get_title())
+        self.assertIn("no lbdem case with an irrigation rate", " ".join(t.get_text() for t in rate_ax.texts))
 
 
 if __name__ == "__main__":
