@@ -1,0 +1,133 @@
+"""The report of a sweep folder (sweep.csv and one run folder per case): each case's run report,
+then the sweep's table against the paper's cases, the overlaid distributions over the beds and the
+maxima against Q and porosity. `postprocess/report SWEEP_DIR` calls it (report.main)."""
+import math
+import os
+
+from . import InputError
+from . import distribution as distmod
+from . import io
+from . import manifest
+from .report import (PAPER_FIG10, PAPER_FIG12, PAPER_QUOTES, _cm, _fmt, _mm, _pct, _write_json,
+                     _write_text, paper_cases, run_report)
+
+
+def _float(v):
+    try:
+        x = float(v)
+        return x if math.isfinite(x) else None
+    except (TypeError, ValueError):
+        return None
+
+
+def sweep_report(sweep_dir, o, measured=None):
+    from . import plots
+    start = manifest.mark()
+    rows = io.read_sweep_csv(os.path.join(sweep_dir, "sweep.csv"))
+    csv_path = os.path.join(sweep_dir, "sweep.csv")
+    done, skipped, todo = [], [], []
+    for row in rows:  # every case folder checked before any report is written
+        name = row.get("case", "")
+        status = (row.get("status") or "").strip()
+        case_dir = os.path.join(sweep_dir, name)
+        if status not in ("0", ""):
+            skipped.append((name, f"status {status} in sweep.csv"))
+            continue
+        if not name or not os.path.isdir(case_dir):
+            raise InputError(case_dir, f"missing: the case folder of {name!r} (listed in {csv_path})")
+        if not io.is_run(case_dir):
+            raise InputError(case_dir, f"not a run folder: no summary.json (case {name!r} of {csv_path})")
+        todo.append((row, name, case_dir))
+    for row, name, case_dir in todo:
+        res = run_report(case_dir, o)
+        res["rate"] = _float(row.get("rate_ml_per_s")) if res["rate"] is None else res["rate"]
+        tp = _float(row.get("target_porosity")) or _float(row.get("porosity_contact"))
+        res["porosity"] = tp if tp is not None else res["porosity"]
+        done.append(res)
+        print(f"report: wrote {os.path.join(case_dir, 'report.md')}")
+    if not done:
+        raise InputError(csv_path, "no case to report (every case failed or the table is empty)")
+
+    # Overlay on common bins: 0 to the largest maximum of all cases; over each case's bed where it
+    # has one (the distributions compared with the paper), else over its whole fluid.
+    upper = max(r["compared"]["max"] for r in done)
+    common = []
+    for r in done:
+        f = io.read_fields(r["path"])
+        w = f.fluid
+        if r.get("bed") is not None:
+            w = w * distmod.band_weights(f.ny, f.dx, r["bed"]["band"][0], r["bed"]["band"][1])
+        common.append(distmod.distribution(f.speed, w, bins=o.bins, upper=upper))
+    names = [r["name"] for r in done]
+    distmod.write_sweep_csv(os.path.join(sweep_dir, "speed_distribution.csv"), common[0]["edges"], names,
+                            [c["percent"] for c in common])
+    dist_png = plots.distribution_plot(list(zip(names, common)), os.path.join(sweep_dir, "speed_distribution.png"),
+                                       measured=measured,
+                                       title=f"speed distributions, {o.bins} common bins (dotted: modes, triangles: maxima)")
+    cases = [{"rate": r["rate"], "porosity": r["porosity"], "max": r["compared"]["max"],
+              "mode": r["compared"]["mode"], "name": r["name"]} for r in done]
+    maxima_png = plots.maxima_plot(cases, PAPER_FIG10 + PAPER_FIG12, os.path.join(sweep_dir, "speed_maxima.png"))
+
+    summary = {"cases": [], "skipped": [{"case": n, "reason": why} for n, why in skipped],
+               "common_bins": {"bins": o.bins, "upper_m_per_s": upper}}
+    for r, c in zip(done, common):
+        cmp_ = (r["channel"].get("comparison") or {})
+        summary["cases"].append({
+            "case": r["name"], "rate_ml_per_s": r["rate"], "porosity": r["porosity"],
+            "max_speed_m_per_s": r["dist"]["max"], "mode_speed_m_per_s": r["dist"]["mode"],
+            "mode_speed_common_bins_m_per_s": c["mode"], "mean_speed_m_per_s": r["dist"]["mean"],
+            "region_compared_with_the_paper": "bed" if r.get("bed") is not None else "whole fluid",
+            "bed": None if r.get("bed") is None else {
+                "band_m": list(r["bed"]["band"][:2]), "max_speed_m_per_s": r["bed"]["max"],
+                "mode_speed_m_per_s": r["bed"]["mode"], "mean_speed_m_per_s": r["bed"]["mean"]},
+            "zones": {k: v["fraction"] for k, v in r["zones"].items()},
+            "channel_mean_distance_m": cmp_.get("mean_distance_m"), "channel_hausdorff_m": cmp_.get("hausdorff_m"),
+            "paper": [dict(source=src, **row) for src, row in paper_cases(r["rate"], r["porosity"])],
+        })
+    _write_json(os.path.join(sweep_dir, "sweep_summary.json"), summary)
+
+    L = [f"# Report of the sweep `{os.path.basename(os.path.normpath(sweep_dir))}`\n",
+         f"Folder `{os.path.abspath(sweep_dir)}`, {len(done)} case(s) reported"
+         + (f", {len(skipped)} skipped" if skipped else "") + ". Speeds in cm/s; the paper's numbers are "
+         "those of its case with the same irrigation rate and porosity (sections 5.3 and 5.4). lbdem's max, mode "
+         "and mean are over the bed (from the bottom to the top of the highest particle, or --band), the region "
+         "compared with the paper; the whole fluid's (with the clear layer above the bed) are in the last "
+         "columns.\n",
+         "| case | Q [mL/s] | n | max (lbdem, bed) | max (paper) | mode (lbdem, bed) | peak (paper) "
+         "| mean (lbdem, bed) | max / mode (whole fluid) "
+         "| stagnant / transition / flow | channel distance mean / Hausdorff [mm] |",
+         "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+    for r in done:
+        pc = paper_cases(r["rate"], r["porosity"])
+        pmax = " / ".join(f"{row['max_cm']:.3g}" for _, row in pc) or "-"
+        ppeak = " / ".join(f"{row['peak_cm']:.3g}" for _, row in pc) or "-"
+        z = r["zones"]
+        cmp_ = r["channel"].get("comparison") or {}
+        n = "-" if r["porosity"] is None else f"{100 * r['porosity']:.0f} %"
+        cd = r["compared"]
+        L.append(f"| [{r['name']}]({r['name']}/report.md) | {_fmt(r['rate'])} | {n} | {_cm(cd['max'])} | {pmax} "
+                 f"| {_cm(cd['mode'])} | {ppeak} | {_cm(cd['mean'])} "
+                 f"| {_cm(r['dist']['max'])} / {_cm(r['dist']['mode'])} "
+                 f"| {_pct(z['stagnant']['fraction'])} / {_pct(z['transition']['fraction'])} / {_pct(z['flow']['fraction'])} "
+                 f"| {_mm(cmp_.get('mean_distance_m'))} / {_mm(cmp_.get('hausdorff_m'))} |")
+    L.append("")
+    if skipped:
+        L.append("Skipped: " + "; ".join(f"`{n}` ({why})" for n, why in skipped) + ".\n")
+    L.append("Where the paper gives two numbers for a case (Q = 0.5 mL/s at n = 35 % appears in Figs. 10 and 12) "
+             "both are shown; a case without a porosity (no `packing.target_porosity`) is compared with Fig. 10's "
+             "row of its rate (n = 35 %).\n")
+    L.append("## Overlaid distributions (Figs. 10 and 12)\n")
+    L.append(f"All cases over their beds on the same {o.bins} bins from 0 to {_cm(upper)} cm/s (the largest maximum): "
+             "[speed_distribution.csv](speed_distribution.csv), one percent column per case.\n")
+    if measured is not None:
+        L.append(f"Measured: `{measured['path']}` (peak {_cm(measured['peak'])} cm/s).\n")
+    L.append(f"![distributions]({os.path.basename(dist_png)})\n")
+    L.append("## Maximum and mode against the irrigation rate and the porosity\n")
+    L.append(f"![maxima]({os.path.basename(maxima_png)})\n")
+    L.append("## The paper's statements used here\n")
+    for source, text in PAPER_QUOTES[:5]:
+        L.append(f"- {source}: {text}.")
+    L.append("")
+    _write_text(os.path.join(sweep_dir, "report.md"), "\n".join(L))
+    manifest.append(sweep_dir, manifest.written_since(start, sweep_dir))
+    return summary
