@@ -177,6 +177,27 @@ std::vector<EdgePoint> boundaryPoints(const cv::Mat& s, const cv::Mat& solid, do
   return pts;
 }
 
+// The disk a boundary point belongs to: the one whose circle is nearest to it, within that disk's
+// gate (|distance - r| < gate(k)), seen from the side facing out; -1 for none. residual:
+// |distance - r| to that disk.
+template <class Gate>
+int nearestDisk(const EdgePoint& p, const std::vector<Disk>& disks, const DiskGrid& grid, Gate gate,
+                double& residual) {
+  int best = -1;
+  residual = std::numeric_limits<double>::infinity();
+  for (int k : grid.near(p.u, p.v)) {
+    const auto& d = disks[k];
+    const double du = p.u - d.u, dv = p.v - d.v, dist = std::hypot(du, dv);
+    const double res = std::abs(dist - d.r);
+    if (res >= gate(k) || du * p.nu + dv * p.nv <= 0.2 * dist) continue;
+    if (res < residual) {
+      residual = res;
+      best = k;
+    }
+  }
+  return best;
+}
+
 // Shares out the boundary points among the disks and refits each one.
 std::vector<Disk> refine(const std::vector<Disk>& disks, const std::vector<EdgePoint>& pts,
                          int width, int height) {
@@ -189,18 +210,9 @@ std::vector<Disk> refine(const std::vector<Disk>& disks, const std::vector<EdgeP
     const DiskGrid grid(current, grow, width, height);
     std::vector<std::vector<EdgePoint>> own(current.size());
     for (const auto& p : pts) {
-      int best = -1;
-      double bestRes = std::numeric_limits<double>::infinity();
-      for (int k : grid.near(p.u, p.v)) {
-        const auto& d = current[k];
-        const double du = p.u - d.u, dv = p.v - d.v, dist = std::hypot(du, dv);
-        const double res = std::abs(dist - d.r);
-        if (res >= gate[k] || du * p.nu + dv * p.nv <= 0.2 * dist) continue;  // near, facing out
-        if (res < bestRes) {
-          bestRes = res;
-          best = k;
-        }
-      }
+      double res = 0;
+      const int best = nearestDisk(
+          p, current, grid, [&](int k) { return gate[k]; }, res);
       if (best >= 0) own[best].push_back(p);
     }
     for (std::size_t k = 0; k < current.size(); ++k) {
@@ -326,19 +338,10 @@ std::vector<DiskFit> fitQuality(const std::vector<Disk>& disks, const std::vecto
   std::vector<std::vector<double>> res(disks.size());  // |distance - r| of each disk's points
   std::vector<DiskFit> fits(disks.size());
   for (const auto& p : pts) {
-    int best = -1;
-    double bestRes = std::numeric_limits<double>::infinity();
-    for (int k : grid.near(p.u, p.v)) {
-      const auto& d = disks[k];
-      const double du = p.u - d.u, dv = p.v - d.v, dist = std::hypot(du, dv);
-      const double res = std::abs(dist - d.r);
-      if (res >= 0.5 * d.r || du * p.nu + dv * p.nv <= 0.2 * dist) continue;
-      if (res < bestRes) {
-        bestRes = res;
-        best = k;
-      }
-    }
-    if (best >= 0) res[best].push_back(bestRes);
+    double residual = 0;
+    const int best = nearestDisk(
+        p, disks, grid, [&](int k) { return 0.5 * disks[k].r; }, residual);
+    if (best >= 0) res[best].push_back(residual);
   }
   for (std::size_t k = 0; k < disks.size(); ++k) {
     DiskFit& f = fits[k];

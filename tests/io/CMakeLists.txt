@@ -1,6 +1,7 @@
-# Tests of the field output (VTK series and parallel HDF5), on 1 and on 2 ranks.
+# Tests of the field output (VTK series and parallel HDF5), on 1 and on 2 ranks; the MPI tests
+# use the suite's GoogleTest main (tests/mpi_main.cpp).
 add_executable(test_field_output test_field_output.cpp)
-target_link_libraries(test_field_output PRIVATE lbdem_io GTest::gtest ${VTK_LIBRARIES})
+target_link_libraries(test_field_output PRIVATE lbdem_io lbdem_test_main ${VTK_LIBRARIES})
 if(TARGET HDF5::HDF5)
   target_link_libraries(test_field_output PRIVATE HDF5::HDF5)
 else()
@@ -27,7 +28,7 @@ set_tests_properties(io.particle_output PROPERTIES LABELS unit ENVIRONMENT "${_l
 
 # The checked write of every output and the ranks' agreement on a failure, on 1 and 2 ranks.
 add_executable(test_checked_write test_checked_write.cpp)
-target_link_libraries(test_checked_write PRIVATE lbdem_io GTest::gtest fmt::fmt MPI::MPI_CXX)
+target_link_libraries(test_checked_write PRIVATE lbdem_io lbdem_test_main fmt::fmt)
 add_test(NAME io.checked_write COMMAND test_checked_write)
 add_test(NAME io.checked_write_mpi2
   COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --oversubscribe ${MPIEXEC_PREFLAGS}

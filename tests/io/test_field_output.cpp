@@ -396,18 +396,3 @@ TEST(FieldOutput, RejectsBlockOutsideTheLattice) {
 }
 
 }  // namespace
-
-// GoogleTest under MPI: every rank runs every test; only rank 0 prints results.
-int main(int argc, char** argv) {
-  MPI_Init(&argc, &argv);
-  ::testing::InitGoogleTest(&argc, argv);
-  if (worldRank() != 0) {
-    auto& listeners = ::testing::UnitTest::GetInstance()->listeners();
-    delete listeners.Release(listeners.default_result_printer());
-  }
-  const int failed = RUN_ALL_TESTS();
-  int anyFailed = 0;
-  MPI_Allreduce(&failed, &anyFailed, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
-  MPI_Finalize();
-  return anyFailed ? 1 : 0;
-}
