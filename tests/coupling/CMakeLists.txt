@@ -75,7 +75,7 @@ target_compile_definitions(test_irrigation PRIVATE LBDEM_SOURCE_DIR="${PROJECT_S
 
 # Disks from images of known packings (rendered, blurred, noisy, dark, 16 bit), and refusals;
 # the default bed (cases/column_packing.csv) at several noise levels.
-lbdem_add_test(test_image_packing SOURCES test_image_packing.cpp LIBS lbdem_coupling lbdem_opencv LABELS unit)
+lbdem_add_test(test_image_packing SOURCES test_image_packing.cpp test_image_checks.cpp LIBS lbdem_coupling lbdem_opencv LABELS unit)
 target_compile_definitions(test_image_packing PRIVATE LBDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 lbdem_add_test(test_packing SOURCES test_packing.cpp LIBS lbdem_coupling nlohmann_json::nlohmann_json LABELS verification)
