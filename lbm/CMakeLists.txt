@@ -1,9 +1,10 @@
-# The fluid solver: D2Q9 lattice Boltzmann, knows nothing of LIGGGHTS.
+# The fluid solver: D2Q9 and D3Q19 lattice Boltzmann, knows nothing of LIGGGHTS.
 add_library(lbdem_lbm
   units.cpp
   decomposition.cpp
   lattice.cpp
   boundary.cpp
+  lattice_solver.cpp
   fluid_solver.cpp
   immersed_boundary.cpp
   solid_field.cpp

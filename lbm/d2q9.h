@@ -1,25 +1,35 @@
 #pragma once
-// The D2Q9 velocity set (paper eq. 6 and 9): direction 0 at rest, 1-4 along the axes
-// (E, N, W, S), 5-8 along the diagonals (NE, NW, SW, SE).
+// The D2Q9 velocity set (paper eq. 6 and 9) as the 2D-only code reads it (the immersed boundary
+// of disks, the 2D tests): components and weights taken from the D2Q9 descriptor.
 // Invariant relied on throughout: opposite[i] reverses c[i], and opposite[opposite[i]] == i.
 
 #include <array>
 
+#include "descriptor.h"
+
 namespace lbdem::lbm::d2q9 {
 
-inline constexpr int Q = 9;
+inline constexpr int Q = D2Q9::Q;
 
-inline constexpr std::array<int, Q> cx = {0, 1, 0, -1, 0, 1, -1, -1, 1};
-inline constexpr std::array<int, Q> cy = {0, 0, 1, 0, -1, 1, 1, -1, -1};
-inline constexpr std::array<int, Q> opposite = {0, 3, 4, 1, 2, 7, 8, 5, 6};
+namespace detail {
+constexpr std::array<int, Q> component(int d) {
+  std::array<int, Q> out{};
+  for (int i = 0; i < Q; ++i) out[i] = D2Q9::c[i][d];
+  return out;
+}
+}  // namespace detail
 
-inline constexpr double w0 = 4.0 / 9.0;
-inline constexpr double w1 = 1.0 / 9.0;
-inline constexpr double w2 = 1.0 / 36.0;
-inline constexpr std::array<double, Q> w = {w0, w1, w1, w1, w1, w2, w2, w2, w2};
+inline constexpr std::array<int, Q> cx = detail::component(0);
+inline constexpr std::array<int, Q> cy = detail::component(1);
+inline constexpr std::array<int, Q> opposite = D2Q9::opposite;
+
+inline constexpr double w0 = D2Q9::w[0];
+inline constexpr double w1 = D2Q9::w[1];
+inline constexpr double w2 = D2Q9::w[5];
+inline constexpr std::array<double, Q> w = D2Q9::w;
 
 // Lattice speed of sound squared, c_s^2 = 1/3 in lattice units.
-inline constexpr double cs2 = 1.0 / 3.0;
+inline constexpr double cs2 = kCs2;
 
 // Second-order equilibrium (paper eq. 8) in lattice units.
 inline constexpr double equilibrium(int i, double rho, double ux, double uy) {

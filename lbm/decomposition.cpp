@@ -4,6 +4,7 @@
 
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 namespace lbdem::lbm {
 
@@ -17,71 +18,113 @@ const char* sideName(Side s) {
       return "bottom";
     case Side::Top:
       return "top";
+    case Side::Back:
+      return "back";
+    case Side::Front:
+      return "front";
   }
   return "?";
 }
 
 namespace {
 
-// The px x py = size split with the least halo per rank (px * ny + py * nx), blocks at least
-// 2 nodes wide.
-std::array<int, 2> chooseGrid(int size, int nx, int ny) {
-  std::array<int, 2> best{0, 0};
+// The px x py (x pz) = size split with the least halo per rank (the sum over the axes of the
+// ranks along it times the face it cuts), blocks at least 2 nodes wide.
+std::array<int, 3> chooseGrid(int size, std::array<int, 3> n, int dimension) {
+  std::array<int, 3> best{0, 0, 0};
   double bestCost = std::numeric_limits<double>::max();
   for (int px = 1; px <= size; ++px) {
     if (size % px) continue;
-    const int py = size / px;
-    if (nx / px < 2 || ny / py < 2) continue;
-    const double cost = double(px) * ny + double(py) * nx;
-    if (cost < bestCost) {
-      bestCost = cost;
-      best = {px, py};
+    for (int py = 1; py <= size / px; ++py) {
+      if ((size / px) % py) continue;
+      const int pz = size / px / py;
+      if (dimension == 2 && pz != 1) continue;
+      if (n[0] / px < 2 || n[1] / py < 2 || (dimension == 3 && n[2] / pz < 2)) continue;
+      const double cost = double(px) * n[1] * n[2] + double(py) * n[0] * n[2] +
+                          (dimension == 3 ? double(pz) * n[0] * n[1] : 0.0);
+      if (cost < bestCost) {
+        bestCost = cost;
+        best = {px, py, pz};
+      }
     }
   }
   if (best[0] == 0) {
-    throw std::invalid_argument(fmt::format(
-        "cannot split a {} x {} lattice over {} ranks (blocks need 2 nodes)", nx, ny, size));
+    throw std::invalid_argument(
+        dimension == 2
+            ? fmt::format("cannot split a {} x {} lattice over {} ranks (blocks need 2 nodes)",
+                          n[0], n[1], size)
+            : fmt::format("cannot split a {} x {} x {} lattice over {} ranks (blocks need 2 nodes)",
+                          n[0], n[1], n[2], size));
   }
   return best;
+}
+
+std::string gridText(const std::array<int, 3>& g, int dimension) {
+  return dimension == 2 ? fmt::format("[{}, {}]", g[0], g[1])
+                        : fmt::format("[{}, {}, {}]", g[0], g[1], g[2]);
 }
 
 }  // namespace
 
 Decomposition::Decomposition(MPI_Comm comm, int nx, int ny, std::array<bool, 2> periodic,
                              std::array<int, 2> grid)
-    : nx_(nx), ny_(ny), periodic_(periodic) {
+    : dimension_(2), n_{nx, ny, 1}, periodic_{periodic[0], periodic[1], false} {
   MPI_Comm_size(comm, &size_);
-  if (grid[0] <= 0 || grid[1] <= 0) {
-    dims_ = chooseGrid(size_, nx, ny);
+  dims_ = {grid[0], grid[1], 1};
+  create(comm);
+}
+
+Decomposition::Decomposition(MPI_Comm comm, std::array<int, 3> n, std::array<bool, 3> periodic,
+                             std::array<int, 3> grid)
+    : dimension_(3), n_(n), periodic_(periodic) {
+  MPI_Comm_size(comm, &size_);
+  dims_ = grid;
+  create(comm);
+}
+
+void Decomposition::create(MPI_Comm comm) {
+  const int d = dimension_;
+  bool chosen = true;
+  for (int a = 0; a < d; ++a) chosen = chosen && dims_[a] > 0;
+  if (!chosen) {
+    dims_ = chooseGrid(size_, n_, d);
   } else {
-    if (grid[0] * grid[1] != size_) {
+    const int ranks = dims_[0] * dims_[1] * dims_[2];
+    if (ranks != size_) {
       throw std::invalid_argument(
-          fmt::format("parallel.grid = [{}, {}] needs {} ranks but {} were started", grid[0],
-                      grid[1], grid[0] * grid[1], size_));
+          fmt::format("parallel.grid = {} needs {} ranks but {} were started", gridText(dims_, d),
+                      ranks, size_));
     }
-    if (nx / grid[0] < 2 || ny / grid[1] < 2) {
-      throw std::invalid_argument(
-          fmt::format("parallel.grid = [{}, {}] leaves blocks under 2 nodes on a {} x {} lattice",
-                      grid[0], grid[1], nx, ny));
+    for (int a = 0; a < d; ++a) {
+      if (n_[a] / dims_[a] < 2) {
+        throw std::invalid_argument(
+            d == 2
+                ? fmt::format("parallel.grid = {} leaves blocks under 2 nodes on a {} x {} lattice",
+                              gridText(dims_, d), n_[0], n_[1])
+                : fmt::format(
+                      "parallel.grid = {} leaves blocks under 2 nodes on a {} x {} x {} lattice",
+                      gridText(dims_, d), n_[0], n_[1], n_[2]));
+      }
     }
-    dims_ = grid;
   }
   // Column-major rank order would also do; MPI_Cart_create with reorder = 0 keeps ranks
   // as started so that rank 0 of the world is rank 0 here.
-  int dims[2] = {dims_[0], dims_[1]};
-  int periods[2] = {periodic_[0], periodic_[1]};
-  MPI_Cart_create(comm, 2, dims, periods, 0, &cart_);
+  int dims[3] = {dims_[0], dims_[1], dims_[2]};
+  int periods[3] = {periodic_[0], periodic_[1], periodic_[2]};
+  MPI_Cart_create(comm, d, dims, periods, 0, &cart_);
   MPI_Comm_rank(cart_, &rank_);
-  int coords[2];
-  MPI_Cart_coords(cart_, rank_, 2, coords);
-  coords_ = {coords[0], coords[1]};
-  MPI_Cart_shift(cart_, 0, 1, &neighbour_[0], &neighbour_[1]);
-  MPI_Cart_shift(cart_, 1, 1, &neighbour_[2], &neighbour_[3]);
+  int coords[3] = {0, 0, 0};
+  MPI_Cart_coords(cart_, rank_, d, coords);
+  coords_ = {coords[0], coords[1], coords[2]};
+  for (int a = 0; a < d; ++a)
+    MPI_Cart_shift(cart_, a, 1, &neighbour_[2 * a], &neighbour_[2 * a + 1]);
 
-  local_.x0 = splitStart(nx, dims_[0], coords_[0]);
-  local_.nx = splitStart(nx, dims_[0], coords_[0] + 1) - local_.x0;
-  local_.y0 = splitStart(ny, dims_[1], coords_[1]);
-  local_.ny = splitStart(ny, dims_[1], coords_[1] + 1) - local_.y0;
+  local_.x0 = splitStart(n_[0], dims_[0], coords_[0]);
+  local_.nx = splitStart(n_[0], dims_[0], coords_[0] + 1) - local_.x0;
+  local_.y0 = splitStart(n_[1], dims_[1], coords_[1]);
+  local_.ny = splitStart(n_[1], dims_[1], coords_[1] + 1) - local_.y0;
+  local_.z0 = splitStart(n_[2], dims_[2], coords_[2]);
+  local_.nz = splitStart(n_[2], dims_[2], coords_[2] + 1) - local_.z0;
 }
 
 Decomposition::~Decomposition() {
@@ -93,44 +136,39 @@ Decomposition::~Decomposition() {
 }
 
 bool Decomposition::touches(Side s) const {
-  switch (s) {
-    case Side::Left:
-      return coords_[0] == 0;
-    case Side::Right:
-      return coords_[0] == dims_[0] - 1;
-    case Side::Bottom:
-      return coords_[1] == 0;
-    case Side::Top:
-      return coords_[1] == dims_[1] - 1;
-  }
-  return false;
+  const int a = axisOf(s);
+  if (a >= dimension_) return false;
+  return endOf(s) < 0 ? coords_[a] == 0 : coords_[a] == dims_[a] - 1;
 }
 
 std::vector<double> Decomposition::gather(const std::vector<double>& local) const {
-  const int box[4] = {local_.x0, local_.y0, local_.nx, local_.ny};
-  std::vector<int> boxes(rank_ == 0 ? 4 * size_ : 0);
-  MPI_Gather(box, 4, MPI_INT, boxes.data(), 4, MPI_INT, 0, cart_);
+  const int box[6] = {local_.x0, local_.y0, local_.z0, local_.nx, local_.ny, local_.nz};
+  std::vector<int> boxes(rank_ == 0 ? 6 * size_ : 0);
+  MPI_Gather(box, 6, MPI_INT, boxes.data(), 6, MPI_INT, 0, cart_);
   std::vector<int> counts(size_), displs(size_);
   if (rank_ == 0) {
     int offset = 0;
     for (int r = 0; r < size_; ++r) {
-      counts[r] = boxes[4 * r + 2] * boxes[4 * r + 3];
+      counts[r] = boxes[6 * r + 3] * boxes[6 * r + 4] * boxes[6 * r + 5];
       displs[r] = offset;
       offset += counts[r];
     }
   }
-  std::vector<double> packed(rank_ == 0 ? std::size_t(nx_) * ny_ : 0);
+  const std::size_t nx = n_[0], ny = n_[1];
+  std::vector<double> packed(rank_ == 0 ? std::size_t(globalCells()) : 0);
   MPI_Gatherv(local.data(), int(local.size()), MPI_DOUBLE, packed.data(), counts.data(),
               displs.data(), MPI_DOUBLE, 0, cart_);
   if (rank_ != 0) return {};
-  std::vector<double> global(std::size_t(nx_) * ny_);
+  std::vector<double> global(static_cast<std::size_t>(globalCells()));
   for (int r = 0; r < size_; ++r) {
-    const int x0 = boxes[4 * r], y0 = boxes[4 * r + 1], bx = boxes[4 * r + 2],
-              by = boxes[4 * r + 3];
-    for (int y = 0; y < by; ++y) {
-      for (int x = 0; x < bx; ++x) {
-        global[std::size_t(x0 + x) + std::size_t(y0 + y) * nx_] =
-            packed[std::size_t(displs[r]) + std::size_t(x) + std::size_t(y) * bx];
+    const int* b = &boxes[6 * r];
+    std::size_t k = std::size_t(displs[r]);
+    for (int z = 0; z < b[5]; ++z) {
+      for (int y = 0; y < b[4]; ++y) {
+        for (int x = 0; x < b[3]; ++x, ++k) {
+          global[std::size_t(b[0] + x) +
+                 (std::size_t(b[1] + y) + std::size_t(b[2] + z) * ny) * nx] = packed[k];
+        }
       }
     }
   }

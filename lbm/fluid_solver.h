@@ -1,116 +1,118 @@
 #pragma once
-// The D2Q9 fluid solver on one rank's block: fused stream-collide in place (the AA pattern,
-// see Lattice), side conditions and exchange written beforehand, collision operator chosen
-// once per update; covered cells collide in ImmersedBoundary.
-// Everything here is in lattice units; Units converts at the edges.
+// The fluid of one run on one rank's block: the lattice update of the descriptor the run uses
+// (D2Q9 for a 2D decomposition, D3Q19 for a 3D one), chosen once when the solver is made;
+// every call forwards to that one LatticeSolver<L> (no choice per node). The rest of lbdem
+// talks to the fluid through this class and MacroscopicFields, in lattice units.
 
 #include <array>
 #include <memory>
+#include <stdexcept>
+#include <utility>
 #include <vector>
 
-#include "boundary.h"
-#include "collision.h"
-#include "decomposition.h"
-#include "immersed_boundary.h"
-#include "lattice.h"
-#include "solid_field.h"
+#include "lattice_solver.h"
 
 namespace lbdem::lbm {
 
-struct FluidParameters {
-  CollisionModel collision = CollisionModel::Bgk;
-  double tau = 0.8;
-  double magic = 3.0 / 16.0;          // TRT magic parameter Lambda
-  std::array<double, 2> force{0, 0};  // body-force density (Guo), lattice units
-  SideConditions sides{};
-};
-
-// Density and velocity of the local block (no halo), node (x, y) at x + y * nx.
-struct MacroscopicFields {
-  int nx = 0, ny = 0;
-  std::vector<double> rho, ux, uy;
-  void resize(int nxLocal, int nyLocal);
-  std::size_t at(int x, int y) const { return std::size_t(x) + std::size_t(y) * std::size_t(nx); }
-};
-
 class FluidSolver {
+  // Calls f with the run's LatticeSolver (both branches return the same type).
+  template <class F>
+  decltype(auto) visit(F&& f) {
+    if (d3_) return f(*d3_);
+    return f(*d2_);
+  }
+  template <class F>
+  decltype(auto) visit(F&& f) const {
+    if (d3_) return f(std::as_const(*d3_));
+    return f(std::as_const(*d2_));
+  }
+
  public:
   FluidSolver(const Decomposition& decomposition, const FluidParameters& parameters);
+  ~FluidSolver();
+  FluidSolver(const FluidSolver&) = delete;
+  FluidSolver& operator=(const FluidSolver&) = delete;
 
-  // Sets every node to the equilibrium of (rho, ux, uy).
-  void initialiseEquilibrium(double rho, double ux, double uy);
+  int dimension() const { return d3_ ? 3 : 2; }
+  // The descriptor's name and number of velocities (D2Q9, 9 or D3Q19, 19).
+  const char* latticeName() const { return d3_ ? D3Q19::name : D2Q9::name; }
+  int velocities() const { return d3_ ? D3Q19::Q : D2Q9::Q; }
+
+  // Sets every node to the equilibrium of (rho, u).
+  void initialiseEquilibrium(double rho, double ux, double uy, double uz = 0.0) {
+    visit([&](auto& s) { s.initialiseEquilibrium(rho, {ux, uy, uz}); });
+  }
   // Sets each node to the equilibrium of the given fields (local block).
-  void initialiseEquilibrium(const MacroscopicFields& fields);
+  void initialiseEquilibrium(const MacroscopicFields& fields) {
+    visit([&](auto& s) { s.initialiseEquilibrium(fields); });
+  }
 
-  // Puts a solid field on the lattice (nullptr removes it). The field is read at every step;
-  // rebuild it in place when the particles move. Covered cells collide by eq. 10.
-  void setSolids(const SolidField* solids, const ImmersedBoundaryParameters& parameters = {});
+  // Puts a solid field of disks on a 2D lattice (nullptr removes it). The field is read at
+  // every step; rebuild it in place when the particles move. Covered cells collide by eq. 10.
+  void setSolids(const SolidField* solids, const ImmersedBoundaryParameters& parameters = {}) {
+    visit([&](auto& s) { s.setSolids(solids, parameters); });
+  }
   // Hydrodynamic load of the last step on each disk of the solid field (the disks given to its
   // last build()), from this rank's cells only: sum over ranks for a disk that spans several.
-  const std::vector<DiskLoad>& diskLoads() const { return immersed_.loads(); }
+  const std::vector<DiskLoad>& diskLoads() const {
+    return visit([](auto& s) -> const std::vector<DiskLoad>& { return s.diskLoads(); });
+  }
 
   // Advances one time step.
-  void step();
-
+  void step() {
+    visit([](auto& s) { s.step(); });
+  }
   // Density and velocity at the current time (the moments the next collision will use,
   // boundary nodes included).
-  void computeMoments(MacroscopicFields& out);
-
+  void computeMoments(MacroscopicFields& out) {
+    visit([&](auto& s) { s.computeMoments(out); });
+  }
   // Total mass of the domain (sum of rho over the nodes), reduced over ranks.
-  double totalMass() const;
-
-  // The populations of the local block, f[i + Q (x + nx y)] (checkpoints), and their
+  double totalMass() const {
+    return visit([](auto& s) { return s.totalMass(); });
+  }
+  // The populations of the local block, f[i + Q (x + nx (y + ny z))] (checkpoints), and their
   // restoration with the step count they belong to.
-  void populations(std::vector<double>& f) const;
-  void restorePopulations(const std::vector<double>& f, long stepCount);
+  void populations(std::vector<double>& f) const {
+    visit([&](auto& s) { s.populations(f); });
+  }
+  void restorePopulations(const std::vector<double>& f, long stepCount) {
+    visit([&](auto& s) { s.restorePopulations(f, stepCount); });
+  }
 
-  long stepCount() const { return steps_; }
+  long stepCount() const {
+    return visit([](auto& s) { return s.stepCount(); });
+  }
   const Decomposition& decomposition() const { return decomposition_; }
-  const FluidParameters& parameters() const { return parameters_; }
-  const Boundaries& boundaries() const { return boundaries_; }
+  const FluidParameters& parameters() const {
+    return visit([](auto& s) -> const FluidParameters& { return s.parameters(); });
+  }
+  const Boundaries& boundaries() const {
+    return visit([](auto& s) -> const Boundaries& { return s.boundaries(); });
+  }
   // Changes one side's condition from the next step on (same type of condition or another).
   void setSide(Side s, const SideCondition& condition) {
-    boundaries_.set(s, condition);
-    parameters_.sides[int(s)] = condition;
-    haloFresh_ = false;
+    visit([&](auto& solver) { solver.setSide(s, condition); });
   }
-  Lattice& lattice() { return lattice_; }
-  const Lattice& lattice() const { return lattice_; }
+  // The 2D lattice (throws std::logic_error for a 3D solver).
+  Lattice& lattice();
+  const Lattice& lattice() const;
+  // The update of descriptor L (throws std::logic_error when the run uses the other one).
+  template <class L>
+  LatticeSolver<L>& solver() {
+    if constexpr (L::D == 3) {
+      if (!d3_) throw std::logic_error("FluidSolver: the run's lattice is D2Q9, not D3Q19");
+      return *d3_;
+    } else {
+      if (!d2_) throw std::logic_error("FluidSolver: the run's lattice is D3Q19, not D2Q9");
+      return *d2_;
+    }
+  }
 
  private:
-  // Exchange and side conditions: every population the next step reads is then in place.
-  void prepareHalo();
-  template <class Collision, bool Forced, SolidOperator Op>
-  void streamCollide(const Collision& collision);
-  template <class Collision, bool Forced>
-  void fluidLines(const Collision& collision, std::size_t first, std::size_t last);
-  template <class Collision, bool Forced>
-  void collideAll(const Collision& collision);
-  // Per row: the fluid lines with their masks, and the immersed boundary's lists; rebuilt when
-  // the solid field changes.
-  void updateSpans();
-
   const Decomposition& decomposition_;
-  FluidParameters parameters_;
-  Lattice lattice_;
-  HaloExchange halo_;
-  Boundaries boundaries_;
-  bool haloFresh_ = false;
-  long steps_ = 0;
-
-  ImmersedBoundary immersed_;
-  long spansVersion_ = -1;
-  // The update's cache lines (kAlignment nodes from a multiple of kAlignment) that hold only
-  // fluid nodes of a row, with a bit per node set where it is one; `count` consecutive lines of
-  // fluid nodes only (mask all ones) are one entry. Row y's entries are
-  // [rowLines_[y], rowLines_[y + 1]).
-  struct Line {
-    std::ptrdiff_t start;
-    int count;
-    unsigned mask;
-  };
-  std::vector<Line> lines_;
-  std::vector<std::size_t> rowLines_;
+  std::unique_ptr<LatticeSolver<D2Q9>> d2_;
+  std::unique_ptr<LatticeSolver<D3Q19>> d3_;
 };
 
 }  // namespace lbdem::lbm

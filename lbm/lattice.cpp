@@ -15,93 +15,117 @@ std::size_t roundUp(std::size_t n, std::size_t multiple) {
 
 // One guard line before and after the arrays: the update reads whole cache lines, and a line at
 // the block's first or last node reaches up to a line beyond them.
-Lattice::Lattice(int nx, int ny)
+template <class L>
+BasicLattice<L>::BasicLattice(int nx, int ny, int nz)
     : nx_(nx),
       ny_(ny),
+      nz_(nz),
       stride_(nx + 2),
-      cells_(roundUp(std::size_t(nx + 2) * std::size_t(ny + 2), kAlignment)),
-      storage_(d2q9::Q * cells_ + 2 * kAlignment),
+      strideZ_(std::ptrdiff_t(nx + 2) * (ny + 2)),
+      cells_(roundUp(std::size_t(nx + 2) * std::size_t(ny + 2) * std::size_t(nz + 2 * kHaloZ),
+                     kAlignment)),
+      storage_(L::Q * cells_ + 2 * kAlignment),
       data_(storage_.data() + kAlignment) {}
 
-namespace {
-
-// Directions that cross from a block into its neighbour on the high side of an axis
-// (c > 0) and on the low side (c < 0); each list is what the receiving halo must hold.
-constexpr std::array<int, 3> highX = {1, 5, 8};
-constexpr std::array<int, 3> lowX = {3, 6, 7};
-constexpr std::array<int, 3> highY = {2, 5, 6};
-constexpr std::array<int, 3> lowY = {4, 7, 8};
-
-}  // namespace
-
-HaloExchange::HaloExchange(const Decomposition& decomposition, const Lattice& lattice)
+template <class L>
+BasicHaloExchange<L>::BasicHaloExchange(const Decomposition& decomposition,
+                                        const BasicLattice<L>& lattice)
     : decomposition_(decomposition) {
-  const std::size_t n = 3 * std::size_t(std::max(lattice.nx(), lattice.ny()) + 2);
+  // The largest face, halo included, times the directions that cross it.
+  const std::size_t x = lattice.nx() + 2, y = lattice.ny() + 2,
+                    z = L::D == 3 ? lattice.nz() + 2 : 1;
+  const std::size_t n = std::size_t(L::Q) * std::max({x * y, y * z, x * z});
   sendLow_.resize(n);
   sendHigh_.resize(n);
   recvLow_.resize(n);
   recvHigh_.resize(n);
 }
 
-void HaloExchange::exchange(Lattice& lattice) {
-  // Before an odd step: x over the interior rows, then y over whole rows including the x halo,
-  // so that the second pass carries the corners on. Before an even step the populations
-  // travel the other way round (halo to first layer), so y goes first and x carries them on.
+template <class L>
+void BasicHaloExchange<L>::exchange(BasicLattice<L>& lattice) {
+  // Before an odd step the populations leave the last node layers for the neighbours' halo:
+  // x over the interior, then y over whole rows including the x halo (and z over whole
+  // planes), so that the later axes carry the edges and corners on. Before an even step they
+  // travel the other way (halo to first layer), so the order is reversed.
   if (lattice.oddNext()) {
-    exchangeAxis(lattice, 0);
-    exchangeAxis(lattice, 1);
+    for (int a = 0; a < L::D; ++a) exchangeAxis(lattice, a);
   } else {
-    exchangeAxis(lattice, 1);
-    exchangeAxis(lattice, 0);
+    for (int a = L::D - 1; a >= 0; --a) exchangeAxis(lattice, a);
   }
 }
 
-void HaloExchange::exchangeAxis(Lattice& lattice, int axis) {
-  const Side lowSide = axis == 0 ? Side::Left : Side::Bottom;
-  const Side highSide = axis == 0 ? Side::Right : Side::Top;
+template <class L>
+void BasicHaloExchange<L>::exchangeAxis(BasicLattice<L>& lattice, int axis) {
+  const Side lowSide = sideOf(axis, false), highSide = sideOf(axis, true);
   const int low = decomposition_.neighbour(lowSide);
   const int high = decomposition_.neighbour(highSide);
   if (low == MPI_PROC_NULL && high == MPI_PROC_NULL) return;
 
-  const auto& toHigh = axis == 0 ? highX : highY;  // sent to the high neighbour
-  const auto& toLow = axis == 0 ? lowX : lowY;     // sent to the low neighbour
-  const int nx = lattice.nx(), ny = lattice.ny();
-  // Positions along the face: interior rows for x, whole rows (halo columns too) for y.
-  const int first = axis == 0 ? 0 : -1;
-  const int last = axis == 0 ? ny - 1 : nx;
-  const int count = last - first + 1;
-  auto node = [&](int layer, int s) {
-    return axis == 0 ? lattice.index(layer, s) : lattice.index(s, layer);
+  // Directions that cross from a block into its neighbour on the high side of the axis
+  // (c > 0) and on the low side (c < 0).
+  std::array<int, L::Q> toHigh{}, toLow{};
+  int crossing = 0;
+  for (int i = 0, h = 0, l = 0; i < L::Q; ++i) {
+    if (L::c[i][axis] > 0) toHigh[h++] = i;
+    if (L::c[i][axis] < 0) toLow[l++] = i;
+    crossing = h;
+  }
+  const std::array<int, 3> n = {lattice.nx(), lattice.ny(), lattice.nz()};
+  // The face's two other axes: with the halo below `axis`, interior above it (in 2D the z
+  // "axis" is the single plane z = 0).
+  const int u = axis == 0 ? 1 : 0, v = axis == 2 ? 1 : 2;
+  const int uFirst = u < axis ? -1 : 0, uLast = u < axis ? n[u] : n[u] - 1;
+  const int vFirst = (L::D == 3 && v < axis) ? -1 : 0;
+  const int vLast = L::D == 3 ? (v < axis ? n[v] : n[v] - 1) : 0;
+  const std::size_t count = std::size_t(uLast - uFirst + 1) * std::size_t(vLast - vFirst + 1);
+  auto node = [&](int layer, int a, int b) {
+    std::array<int, 3> p{};
+    p[axis] = layer;
+    p[u] = a;
+    p[v] = b;
+    return lattice.index(p[0], p[1], p[2]);
   };
-  const int n = axis == 0 ? nx : ny;
-  // Layers and slots (see Lattice): before an odd step the last node layer's slot -i goes to
-  // the neighbour's halo, before an even step the halo's slot i goes to its first node layer.
+  // Layers and slots (see BasicLattice): before an odd step the last node layer's slot -i goes
+  // to the neighbour's halo, before an even step the halo's slot i goes to its first layer.
   const bool odd = lattice.oddNext();
-  const int sendHighLayer = odd ? n - 1 : n, recvLowLayer = odd ? -1 : 0;
-  const int sendLowLayer = odd ? 0 : -1, recvHighLayer = odd ? n : n - 1;
-  auto slotOf = [&](int i) { return odd ? d2q9::opposite[i] : i; };
+  const int last = n[axis];
+  const int sendHighLayer = odd ? last - 1 : last, recvLowLayer = odd ? -1 : 0;
+  const int sendLowLayer = odd ? 0 : -1, recvHighLayer = odd ? last : last - 1;
+  auto slotOf = [&](int i) { return odd ? L::opposite[i] : i; };
 
-  for (int k = 0; k < 3; ++k) {
+  for (int k = 0; k < crossing; ++k) {
     const double* fh = lattice.slot(slotOf(toHigh[k]));
     const double* fl = lattice.slot(slotOf(toLow[k]));
-    for (int s = first; s <= last; ++s) {
-      sendHigh_[k * count + (s - first)] = fh[node(sendHighLayer, s)];
-      sendLow_[k * count + (s - first)] = fl[node(sendLowLayer, s)];
+    std::size_t m = std::size_t(k) * count;
+    for (int b = vFirst; b <= vLast; ++b) {
+      for (int a = uFirst; a <= uLast; ++a, ++m) {
+        sendHigh_[m] = fh[node(sendHighLayer, a, b)];
+        sendLow_[m] = fl[node(sendLowLayer, a, b)];
+      }
     }
   }
   const MPI_Comm comm = decomposition_.comm();
-  MPI_Sendrecv(sendHigh_.data(), 3 * count, MPI_DOUBLE, high, 10 + axis, recvLow_.data(), 3 * count,
+  const int size = int(std::size_t(crossing) * count);
+  MPI_Sendrecv(sendHigh_.data(), size, MPI_DOUBLE, high, 10 + axis, recvLow_.data(), size,
                MPI_DOUBLE, low, 10 + axis, comm, MPI_STATUS_IGNORE);
-  MPI_Sendrecv(sendLow_.data(), 3 * count, MPI_DOUBLE, low, 20 + axis, recvHigh_.data(), 3 * count,
+  MPI_Sendrecv(sendLow_.data(), size, MPI_DOUBLE, low, 20 + axis, recvHigh_.data(), size,
                MPI_DOUBLE, high, 20 + axis, comm, MPI_STATUS_IGNORE);
-  for (int k = 0; k < 3; ++k) {
+  for (int k = 0; k < crossing; ++k) {
     double* fh = lattice.slot(slotOf(toHigh[k]));
     double* fl = lattice.slot(slotOf(toLow[k]));
-    for (int s = first; s <= last; ++s) {
-      if (low != MPI_PROC_NULL) fh[node(recvLowLayer, s)] = recvLow_[k * count + (s - first)];
-      if (high != MPI_PROC_NULL) fl[node(recvHighLayer, s)] = recvHigh_[k * count + (s - first)];
+    std::size_t m = std::size_t(k) * count;
+    for (int b = vFirst; b <= vLast; ++b) {
+      for (int a = uFirst; a <= uLast; ++a, ++m) {
+        if (low != MPI_PROC_NULL) fh[node(recvLowLayer, a, b)] = recvLow_[m];
+        if (high != MPI_PROC_NULL) fl[node(recvHighLayer, a, b)] = recvHigh_[m];
+      }
     }
   }
 }
+
+template class BasicLattice<D2Q9>;
+template class BasicLattice<D3Q19>;
+template class BasicHaloExchange<D2Q9>;
+template class BasicHaloExchange<D3Q19>;
 
 }  // namespace lbdem::lbm

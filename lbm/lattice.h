@@ -1,8 +1,9 @@
 #pragma once
-// Storage of the D2Q9 populations of one rank's block: structure of arrays (one contiguous
-// array per direction), one halo layer on every side, one copy updated in place by the AA
-// pattern (Bailey et al. 2009), which needs half the memory of two lattices and moves the
-// same 144 bytes per node update:
+// Storage of the populations of one rank's block, for any descriptor L (descriptor.h):
+// structure of arrays (one contiguous array per direction), one halo layer on every side (in
+// 2D none along z), one copy updated in place by the AA pattern (Bailey et al. 2009), which
+// needs half the memory of two lattices and moves the same 2 x 8 Q bytes per node update (144
+// for D2Q9, 304 for D3Q19):
 //   even step: node k reads its nine populations from its own slots and writes each
 //              post-collision f*_i into the opposite slot -i of the same node;
 //   odd step:  node k reads f_i from slot -i of node k - c_i and writes f*_i into slot i of
@@ -16,33 +17,50 @@
 //   incoming(i, k): the population the next collision of node k reads along c_i; at a node
 //                   beside the halo, the side conditions and the exchange write it.
 // Every direction's array starts on a 64-byte boundary (cellsWithHalo() is a multiple of 8),
-// so that node k of every direction shares its alignment.
+// so that node k of every direction shares its alignment. Nodes are stored x fastest, then y,
+// then z; a row is the nx nodes of one (y, z).
 
 #include <cstddef>
 #include <vector>
 
 #include "cache_lines.h"
-#include "d2q9.h"
 #include "decomposition.h"
+#include "descriptor.h"
 
 namespace lbdem::lbm {
 
-class Lattice {
+template <class L>
+class BasicLattice {
  public:
-  Lattice(int nx, int ny);
+  using Descriptor = L;
+  static constexpr int Q = L::Q;
+  // nz is 1 in 2D (no halo along z).
+  BasicLattice(int nx, int ny, int nz = 1);
 
   int nx() const { return nx_; }
   int ny() const { return ny_; }
-  // Distance in memory between (x, y) and (x, y + 1).
+  int nz() const { return nz_; }
+  // Rows of the block (nodes (0..nx-1, y, z)), row r at y = r % ny, z = r / ny.
+  int rows() const { return ny_ * nz_; }
+  // Distance in memory between (x, y) and (x, y + 1), and between (x, y, z) and (x, y, z + 1).
   std::ptrdiff_t stride() const { return stride_; }
+  std::ptrdiff_t strideZ() const { return strideZ_; }
   // Nodes per direction array, halo and padding included (a multiple of kAlignment).
   std::size_t cellsWithHalo() const { return cells_; }
   static constexpr std::size_t kAlignment = kLineDoubles;
 
-  // Memory index of local node (x, y), x in [-1, nx], y in [-1, ny] (halo included).
-  std::ptrdiff_t index(int x, int y) const { return std::ptrdiff_t(y + 1) * stride_ + (x + 1); }
-  // Offset that takes a node to its neighbour along c_i: index(x + cx_i, y + cy_i) - index(x, y).
-  std::ptrdiff_t offset(int i) const { return d2q9::cx[i] + d2q9::cy[i] * stride_; }
+  // Memory index of local node (x, y, z), x in [-1, nx], y in [-1, ny], z in [-1, nz] (halo
+  // included; z = 0 in 2D).
+  std::ptrdiff_t index(int x, int y, int z) const {
+    return std::ptrdiff_t(z + kHaloZ) * strideZ_ + std::ptrdiff_t(y + 1) * stride_ + (x + 1);
+  }
+  std::ptrdiff_t index(int x, int y) const { return index(x, y, 0); }
+  // Index of the first node of row r.
+  std::ptrdiff_t rowStart(int r) const { return index(0, r % ny_, r / ny_); }
+  // Offset that takes a node to its neighbour along c_i: index(x + c_i) - index(x).
+  std::ptrdiff_t offset(int i) const {
+    return L::c[i][0] + L::c[i][1] * stride_ + L::c[i][2] * strideZ_;
+  }
 
   // The array of slot i (the raw storage; its meaning depends on oddNext()).
   double* slot(int i) { return data_ + std::size_t(i) * cells_; }
@@ -60,7 +78,7 @@ class Lattice {
   const double* outgoingBase(int i) const {
     return slot(outgoingSlot(i, oddNext_)) + outgoingShift(i, oddNext_);
   }
-  double* incomingBase(int i) { return oddNext_ ? slot(d2q9::opposite[i]) - offset(i) : slot(i); }
+  double* incomingBase(int i) { return oddNext_ ? slot(L::opposite[i]) - offset(i) : slot(i); }
   double* nextOutgoingBase(int i) {
     return slot(outgoingSlot(i, !oddNext_)) + outgoingShift(i, !oddNext_);
   }
@@ -69,9 +87,11 @@ class Lattice {
   double outgoing(int i, std::ptrdiff_t k) const { return outgoingBase(i)[k]; }
   double& incoming(int i, std::ptrdiff_t k) { return incomingBase(i)[k]; }
 
-  // The post-collision population f*_i of local node (x, y).
+  // The post-collision population f*_i of local node (x, y) or (x, y, z).
   double& f(int i, int x, int y) { return outgoing(i, index(x, y)); }
   double f(int i, int x, int y) const { return outgoing(i, index(x, y)); }
+  double& f(int i, int x, int y, int z) { return outgoing(i, index(x, y, z)); }
+  double f(int i, int x, int y, int z) const { return outgoing(i, index(x, y, z)); }
 
   // After an update has written every node: its output becomes the current state.
   void flip() { oddNext_ = !oddNext_; }
@@ -79,31 +99,40 @@ class Lattice {
  private:
   // Where f*_i of node k lies in the layout after an odd step (odd = false: slot i of node
   // k + c_i) or after an even one (odd = true: slot -i of node k).
-  static int outgoingSlot(int i, bool odd) { return odd ? d2q9::opposite[i] : i; }
+  static int outgoingSlot(int i, bool odd) { return odd ? L::opposite[i] : i; }
   std::ptrdiff_t outgoingShift(int i, bool odd) const { return odd ? 0 : offset(i); }
+  static constexpr int kHaloZ = L::D == 3 ? 1 : 0;
 
-  int nx_, ny_;
-  std::ptrdiff_t stride_;
+  int nx_, ny_, nz_;
+  std::ptrdiff_t stride_, strideZ_;
   std::size_t cells_;
   AlignedDoubles storage_;  // Q * cells_, and a guard line at each end
   double* data_;
   bool oddNext_ = false;
 };
 
+using Lattice = BasicLattice<D2Q9>;
+
 // Fills, from the neighbouring ranks (and across periodic axes), the incoming populations
-// that the next step reads from beyond the block: only the three directions that cross each
-// side are sent. Before an odd step the senders' outgoing populations sit on their last node
-// layer and the receivers read them from their halo; before an even step the senders' odd
-// step has pushed them into their own halo and the receivers read them on their first layer.
-class HaloExchange {
+// that the next step reads from beyond the block: only the directions that cross each face
+// are sent (3 of D2Q9, 5 of D3Q19). Before an odd step the senders' outgoing populations sit on
+// their last node layer and the receivers read them from their halo; before an even step the
+// senders' odd step has pushed them into their own halo and the receivers read them on their first
+// layer. Axes go x, y, z before an odd step and z, y, x before an even one; the face of axis a
+// covers the halo of the axes below a and the interior of those above, so that corners and
+// edges are carried on by the later axes.
+template <class L>
+class BasicHaloExchange {
  public:
-  HaloExchange(const Decomposition& decomposition, const Lattice& lattice);
-  void exchange(Lattice& lattice);
+  BasicHaloExchange(const Decomposition& decomposition, const BasicLattice<L>& lattice);
+  void exchange(BasicLattice<L>& lattice);
 
  private:
-  void exchangeAxis(Lattice& lattice, int axis);
+  void exchangeAxis(BasicLattice<L>& lattice, int axis);
   const Decomposition& decomposition_;
   std::vector<double> sendLow_, sendHigh_, recvLow_, recvHigh_;
 };
+
+using HaloExchange = BasicHaloExchange<D2Q9>;
 
 }  // namespace lbdem::lbm

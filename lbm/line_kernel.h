@@ -8,7 +8,6 @@
 #include <cstddef>
 
 #include "cache_lines.h"
-#include "d2q9.h"
 #include "lattice.h"
 
 namespace lbdem::lbm::detail {
@@ -22,10 +21,11 @@ inline constexpr unsigned kFullLine = (1u << kBlock) - 1;
 // f*_i to out[i][k] (where the AA pattern puts them in this step: see Lattice). Each location
 // is read and written by one node only, so the restrict promise holds between nodes. Local
 // restrict arrays let the compiler vectorise the loops.
-[[gnu::always_inline]] inline void pullPointers(Lattice& lattice,
-                                                const double* __restrict (&in)[d2q9::Q],
-                                                double* __restrict (&out)[d2q9::Q]) {
-  for (int i = 0; i < d2q9::Q; ++i) {
+template <class L>
+[[gnu::always_inline]] inline void pullPointers(BasicLattice<L>& lattice,
+                                                const double* __restrict (&in)[L::Q],
+                                                double* __restrict (&out)[L::Q]) {
+  for (int i = 0; i < L::Q; ++i) {
     in[i] = lattice.incomingBase(i);
     out[i] = lattice.nextOutgoingBase(i);
   }

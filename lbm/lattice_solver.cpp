@@ -1,0 +1,300 @@
+#include "lattice_solver.h"
+
+#include <omp.h>
+
+#include <stdexcept>
+
+#include "line_kernel.h"
+
+namespace lbdem::lbm {
+
+using detail::kBlock;
+using detail::kFullLine;
+
+template <class L>
+LatticeSolver<L>::LatticeSolver(const Decomposition& decomposition,
+                                const FluidParameters& parameters)
+    : decomposition_(decomposition),
+      parameters_(parameters),
+      lattice_(decomposition.local().nx, decomposition.local().ny, decomposition.local().nz),
+      halo_(decomposition, lattice_),
+      boundaries_(decomposition, parameters.sides) {
+  if (!(parameters.tau > 0.5)) throw std::invalid_argument("tau must exceed 1/2");
+  initialiseEquilibrium(1.0, {0.0, 0.0, 0.0});
+}
+
+template <class L>
+std::array<double, L::D> LatticeSolver<L>::force() const {
+  std::array<double, L::D> f{};
+  for (int d = 0; d < L::D; ++d) f[d] = parameters_.force[d];
+  return f;
+}
+
+template <class L>
+void LatticeSolver<L>::initialiseEquilibrium(double rho, const std::array<double, 3>& u) {
+  // Every slot of every node, halo included: slot j holds f*_j, or f*_-j after an even step.
+#pragma GCC unroll 19
+  for (int j = 0; j < Q; ++j) {
+    const int i = lattice_.oddNext() ? L::opposite[j] : j;
+    const double feq = equilibrium<L>(i, rho, u);
+    double* f = lattice_.slot(j);
+    for (std::size_t k = 0; k < lattice_.cellsWithHalo(); ++k) f[k] = feq;
+  }
+  haloFresh_ = false;
+}
+
+template <class L>
+void LatticeSolver<L>::initialiseEquilibrium(const MacroscopicFields& m) {
+  for (int z = 0; z < lattice_.nz(); ++z) {
+    for (int y = 0; y < lattice_.ny(); ++y) {
+      for (int x = 0; x < lattice_.nx(); ++x) {
+        const std::size_t k = m.at(x, y, z);
+        const std::array<double, 3> u = {m.ux[k], m.uy[k], L::D == 3 ? m.uz[k] : 0.0};
+#pragma GCC unroll 19
+        for (int i = 0; i < Q; ++i) lattice_.f(i, x, y, z) = equilibrium<L>(i, m.rho[k], u);
+      }
+    }
+  }
+  haloFresh_ = false;
+}
+
+template <class L>
+void LatticeSolver<L>::prepareHalo() {
+  if (haloFresh_) return;
+  halo_.exchange(lattice_);
+  boundaries_.apply(lattice_);
+  haloFresh_ = true;
+}
+
+template <class L>
+void LatticeSolver<L>::setSolids(const SolidField* solids,
+                                 const ImmersedBoundaryParameters& parameters) {
+  if constexpr (L::D == 2) {
+    immersed_.set(solids, parameters);
+    spansVersion_ = -1;
+  } else if (solids) {
+    throw std::logic_error("a 3D lattice takes no solid field of disks");
+  }
+}
+
+// The fluid lines of each row: its cache lines less the lanes the immersed boundary collides.
+template <class L>
+void LatticeSolver<L>::updateSpans() {
+  const long version = immersed_.version();
+  if (version == spansVersion_ && !lines_.empty()) return;
+  spansVersion_ = version;
+  if constexpr (L::D == 2) immersed_.build(lattice_, parameters_.tau);
+  lines_.clear();
+  const int rows = lattice_.rows();
+  rowLines_.assign(std::size_t(rows) + 1, 0);
+  for (int r = 0; r < rows; ++r) {
+    rowLines_[r] = lines_.size();
+    const std::ptrdiff_t rowBegin = lattice_.rowStart(r), rowEnd = rowBegin + lattice_.nx();
+    for (std::ptrdiff_t start = rowBegin / kBlock * kBlock; start < rowEnd; start += kBlock) {
+      unsigned mask = 0;
+      for (int l = 0; l < kBlock; ++l) {
+        if (start + l >= rowBegin && start + l < rowEnd) mask |= 1u << l;
+      }
+      if constexpr (L::D == 2) mask &= ~immersed_.rowClaims(r).lanes(start);
+      if (mask == kFullLine && rowLines_[r] < lines_.size() && lines_.back().mask == kFullLine &&
+          lines_.back().start + kBlock * lines_.back().count == start) {
+        ++lines_.back().count;  // a run of whole fluid lines
+      } else if (mask) {
+        lines_.push_back({start, 1, mask});
+      }
+    }
+  }
+  rowLines_[rows] = lines_.size();
+}
+
+namespace {
+
+// Pull and relax one node: the populations arriving at k, collided in place.
+template <class L, class Collision, bool Forced>
+inline void pullAndRelax(const double* const __restrict* in, std::ptrdiff_t k,
+                         const Collision& collision, const std::array<double, L::D>& force,
+                         double (&f)[L::Q]) {
+#pragma GCC unroll 19
+  for (int i = 0; i < L::Q; ++i) f[i] = in[i][k];
+  const LatticeMoments<L> m = moments<L>(f, force);
+  collision.template relax<Forced, L>(f, m, force);
+}
+
+}  // namespace
+
+// A row's fluid lines (8 nodes from a multiple of 8): a run of whole fluid lines as one SIMD
+// loop, written straight out; a line with other nodes collided into a small tile and written
+// with a masked store (the other lanes are computed and dropped: covered cells or the
+// neighbouring row own them). No branch depends on a node's content. The stores are ordinary
+// ones: in place, each line written was just read.
+template <class L>
+template <class Collision, bool Forced>
+void LatticeSolver<L>::fluidLines(const Collision& collision, std::size_t first, std::size_t last) {
+  const std::array<double, L::D> force = this->force();
+  const double* __restrict in[Q];
+  double* __restrict out[Q];
+  detail::pullPointers(lattice_, in, out);
+  for (std::size_t n = first; n < last; ++n) {
+    const Line& line = lines_[n];
+    if (line.mask == kFullLine) {
+      for (std::ptrdiff_t start = line.start; start < line.start + kBlock * line.count;
+           start += kBlock) {
+#pragma omp simd
+        for (int l = 0; l < kBlock; ++l) {
+          double f[Q];
+          pullAndRelax<L, Collision, Forced>(in, start + l, collision, force, f);
+#pragma GCC unroll 19
+          for (int i = 0; i < Q; ++i) out[i][start + l] = f[i];
+        }
+      }
+      continue;
+    }
+    alignas(64) double tile[Q][kBlock];
+#pragma omp simd
+    for (int l = 0; l < kBlock; ++l) {
+      double f[Q];
+      pullAndRelax<L, Collision, Forced>(in, line.start + l, collision, force, f);
+#pragma GCC unroll 19
+      for (int i = 0; i < Q; ++i) tile[i][l] = f[i];
+    }
+#pragma GCC unroll 19
+    for (int i = 0; i < Q; ++i) detail::maskedLine(out[i] + line.start, tile[i], line.mask);
+  }
+}
+
+// One pass over the rows; in each row the fluid lines, then (2D) the immersed boundary's lines
+// and cells (eq. 10), so that the lines a row reads are still in cache when its covered cells
+// need them. Each thread sums the loads of its rows on the disks; the sums are added in thread
+// order (the same order at every step).
+template <class L>
+template <class Collision, bool Forced, SolidOperator Op>
+void LatticeSolver<L>::streamCollide(const Collision& collision) {
+  const int rows = lattice_.rows();
+  const double fx = parameters_.force[0], fy = parameters_.force[1];
+  const bool solids = immersed_.active();
+  immersed_.prepareLoads(omp_get_max_threads());
+  int threads = 1;
+#pragma omp parallel
+  {
+#pragma omp master
+    threads = omp_get_num_threads();
+    std::vector<DiskLoad>& loads = immersed_.threadLoads(omp_get_thread_num());
+#pragma omp for schedule(static) nowait
+    for (int r = 0; r < rows; ++r) {
+      fluidLines<Collision, Forced>(collision, rowLines_[r], rowLines_[r + 1]);
+      if constexpr (L::D == 2) {
+        if (solids)
+          immersed_.collideRow<Collision, Forced, Op>(collision, lattice_, r, fx, fy, loads);
+      }
+    }
+  }
+  immersed_.sumLoads(threads);
+}
+
+template <class L>
+template <class Collision, bool Forced>
+void LatticeSolver<L>::collideAll(const Collision& collision) {
+  if (immersed_.active() && immersed_.parameters().solidOperator == SolidOperator::Superposition) {
+    streamCollide<Collision, Forced, SolidOperator::Superposition>(collision);
+  } else {
+    streamCollide<Collision, Forced, SolidOperator::NobleTorczynski>(collision);
+  }
+}
+
+template <class L>
+void LatticeSolver<L>::step() {
+  prepareHalo();
+  updateSpans();
+  bool forced = false;
+  for (int d = 0; d < L::D; ++d) forced = forced || parameters_.force[d] != 0.0;
+  if (parameters_.collision == CollisionModel::Bgk) {
+    const Bgk c(parameters_.tau);
+    forced ? collideAll<Bgk, true>(c) : collideAll<Bgk, false>(c);
+  } else {
+    const Trt c(parameters_.tau, parameters_.magic);
+    forced ? collideAll<Trt, true>(c) : collideAll<Trt, false>(c);
+  }
+  lattice_.flip();
+  haloFresh_ = false;
+  ++steps_;
+}
+
+template <class L>
+void LatticeSolver<L>::computeMoments(MacroscopicFields& out) {
+  prepareHalo();
+  const int nx = lattice_.nx(), ny = lattice_.ny(), nz = lattice_.nz();
+  if (out.nx != nx || out.ny != ny || out.nz != nz || out.rho.size() != out.size()) {
+    out.resize(nx, ny, nz);
+  }
+  const std::array<double, L::D> force = this->force();
+  for (int z = 0; z < nz; ++z) {
+    for (int y = 0; y < ny; ++y) {
+      for (int x = 0; x < nx; ++x) {
+        const auto k = lattice_.index(x, y, z);
+        double f[Q];
+#pragma GCC unroll 19
+        for (int i = 0; i < Q; ++i) f[i] = lattice_.incoming(i, k);
+        const LatticeMoments<L> m = moments<L>(f, force);
+        const std::size_t o = out.at(x, y, z);
+        out.rho[o] = m.rho;
+        out.ux[o] = m.u[0];
+        out.uy[o] = m.u[1];
+        if constexpr (L::D == 3) out.uz[o] = m.u[2];
+      }
+    }
+  }
+}
+
+template <class L>
+void LatticeSolver<L>::populations(std::vector<double>& f) const {
+  const int nx = lattice_.nx(), ny = lattice_.ny(), nz = lattice_.nz();
+  f.resize(std::size_t(Q) * std::size_t(nx) * std::size_t(ny) * std::size_t(nz));
+  std::size_t n = 0;
+  for (int z = 0; z < nz; ++z) {
+    for (int y = 0; y < ny; ++y) {
+      for (int x = 0; x < nx; ++x) {
+        for (int i = 0; i < Q; ++i) f[n++] = lattice_.f(i, x, y, z);
+      }
+    }
+  }
+}
+
+template <class L>
+void LatticeSolver<L>::restorePopulations(const std::vector<double>& f, long stepCount) {
+  const int nx = lattice_.nx(), ny = lattice_.ny(), nz = lattice_.nz();
+  if (f.size() != std::size_t(Q) * std::size_t(nx) * std::size_t(ny) * std::size_t(nz)) {
+    throw std::invalid_argument("restorePopulations: not the size of the block");
+  }
+  std::size_t n = 0;
+  for (int z = 0; z < nz; ++z) {
+    for (int y = 0; y < ny; ++y) {
+      for (int x = 0; x < nx; ++x) {
+        for (int i = 0; i < Q; ++i) lattice_.f(i, x, y, z) = f[n++];
+      }
+    }
+  }
+  steps_ = stepCount;
+  haloFresh_ = false;
+}
+
+template <class L>
+double LatticeSolver<L>::totalMass() const {
+  double local = 0.0;
+#pragma GCC unroll 19
+  for (int i = 0; i < Q; ++i) {
+    const double* f = lattice_.outgoingBase(i);
+    for (int z = 0; z < lattice_.nz(); ++z) {
+      for (int y = 0; y < lattice_.ny(); ++y) {
+        for (int x = 0; x < lattice_.nx(); ++x) local += f[lattice_.index(x, y, z)];
+      }
+    }
+  }
+  double global = 0.0;
+  MPI_Allreduce(&local, &global, 1, MPI_DOUBLE, MPI_SUM, decomposition_.comm());
+  return global;
+}
+
+template class LatticeSolver<D2Q9>;
+template class LatticeSolver<D3Q19>;
+
+}  // namespace lbdem::lbm

@@ -1,0 +1,103 @@
+#pragma once
+// The lattice Boltzmann update of one rank's block for one descriptor L (D2Q9 or D3Q19):
+// fused stream-collide in place (the AA pattern, see BasicLattice), side conditions and
+// exchange written beforehand, collision operator chosen once per update. In 2D the cells
+// covered by disks collide in ImmersedBoundary (spheres in 3D are to come; a 3D solver has no
+// solid field). FluidSolver (fluid_solver.h) chooses L once per run.
+// Everything here is in lattice units; Units converts at the edges.
+
+#include <array>
+#include <vector>
+
+#include "boundary.h"
+#include "collision.h"
+#include "decomposition.h"
+#include "immersed_boundary.h"
+#include "lattice.h"
+#include "macroscopic_fields.h"
+#include "solid_field.h"
+
+namespace lbdem::lbm {
+
+struct FluidParameters {
+  CollisionModel collision = CollisionModel::Bgk;
+  double tau = 0.8;
+  double magic = 3.0 / 16.0;             // TRT magic parameter Lambda
+  std::array<double, 3> force{0, 0, 0};  // body-force density (Guo), lattice units
+  SideConditions sides{};
+};
+
+template <class L>
+class LatticeSolver {
+ public:
+  LatticeSolver(const Decomposition& decomposition, const FluidParameters& parameters);
+
+  // Sets every node to the equilibrium of (rho, u).
+  void initialiseEquilibrium(double rho, const std::array<double, 3>& u);
+  // Sets each node to the equilibrium of the given fields (local block).
+  void initialiseEquilibrium(const MacroscopicFields& fields);
+
+  // 2D: puts a solid field on the lattice (nullptr removes it); see FluidSolver.
+  void setSolids(const SolidField* solids, const ImmersedBoundaryParameters& parameters);
+  const std::vector<DiskLoad>& diskLoads() const { return immersed_.loads(); }
+
+  void step();
+  void computeMoments(MacroscopicFields& out);
+  double totalMass() const;
+  void populations(std::vector<double>& f) const;
+  void restorePopulations(const std::vector<double>& f, long stepCount);
+
+  long stepCount() const { return steps_; }
+  const Decomposition& decomposition() const { return decomposition_; }
+  const FluidParameters& parameters() const { return parameters_; }
+  const Boundaries& boundaries() const { return boundaries_; }
+  void setSide(Side s, const SideCondition& condition) {
+    boundaries_.set(s, condition);
+    parameters_.sides[int(s)] = condition;
+    haloFresh_ = false;
+  }
+  BasicLattice<L>& lattice() { return lattice_; }
+  const BasicLattice<L>& lattice() const { return lattice_; }
+
+ private:
+  static constexpr int Q = L::Q;
+  // Exchange and side conditions: every population the next step reads is then in place.
+  void prepareHalo();
+  template <class Collision, bool Forced, SolidOperator Op>
+  void streamCollide(const Collision& collision);
+  template <class Collision, bool Forced>
+  void fluidLines(const Collision& collision, std::size_t first, std::size_t last);
+  template <class Collision, bool Forced>
+  void collideAll(const Collision& collision);
+  // Per row: the fluid lines with their masks, and the immersed boundary's lists; rebuilt when
+  // the solid field changes.
+  void updateSpans();
+  std::array<double, L::D> force() const;
+
+  const Decomposition& decomposition_;
+  FluidParameters parameters_;
+  BasicLattice<L> lattice_;
+  BasicHaloExchange<L> halo_;
+  Boundaries boundaries_;
+  bool haloFresh_ = false;
+  long steps_ = 0;
+
+  ImmersedBoundary immersed_;  // 2D only
+  long spansVersion_ = -1;
+  // The update's cache lines (kAlignment nodes from a multiple of kAlignment) that hold only
+  // fluid nodes of a row, with a bit per node set where it is one; `count` consecutive lines of
+  // fluid nodes only (mask all ones) are one entry. Row r's entries are
+  // [rowLines_[r], rowLines_[r + 1]).
+  struct Line {
+    std::ptrdiff_t start;
+    int count;
+    unsigned mask;
+  };
+  std::vector<Line> lines_;
+  std::vector<std::size_t> rowLines_;
+};
+
+extern template class LatticeSolver<D2Q9>;
+extern template class LatticeSolver<D3Q19>;
+
+}  // namespace lbdem::lbm
