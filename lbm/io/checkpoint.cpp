@@ -34,6 +34,11 @@ std::string readStringAttribute(hid_t object, const std::string& name, const fs:
   return value;
 }
 
+// "nx x ny" (2D) or "nx x ny x nz" (3D), as the messages name a lattice.
+std::string latticeText(int nx, int ny, int nz) {
+  return nz > 1 ? fmt::format("{} x {} x {}", nx, ny, nz) : fmt::format("{} x {}", nx, ny);
+}
+
 }  // namespace
 
 void writeCheckpointFile(MPI_Comm comm, const fs::path& path, const GridGeometry& grid,
@@ -55,6 +60,8 @@ void writeCheckpointFile(MPI_Comm comm, const fs::path& path, const GridGeometry
     scalarAttribute(file.get(), "format", H5T_STD_I32LE, H5T_NATIVE_INT, &format, tmp);
     scalarAttribute(file.get(), "nx", H5T_STD_I32LE, H5T_NATIVE_INT, &nx, tmp);
     scalarAttribute(file.get(), "ny", H5T_STD_I32LE, H5T_NATIVE_INT, &ny, tmp);
+    if (grid.is3d())
+      scalarAttribute(file.get(), "nz", H5T_STD_I32LE, H5T_NATIVE_INT, &grid.nz, tmp);
     for (const auto& [name, value] : contents.numbers) {
       scalarAttribute(file.get(), name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &value, tmp);
     }
@@ -98,10 +105,25 @@ CheckpointReader::CheckpointReader(MPI_Comm comm, const fs::path& path, const Gr
     error =
         fmt::format("{}: not an HDF5 file (an incomplete or damaged checkpoint)", path.string());
   agree(comm, error);
+  try {
+    checkHeader(grid);
+  } catch (...) {
+    // The destructor does not run for a constructor that throws; every rank closes here
+    // (collectively: agree() throws on all of them).
+    H5Fclose(hid_t(file_));
+    file_ = -1;
+    throw;
+  }
+}
+
+// Checks the format and lattice size attributes against the case's grid (collective).
+void CheckpointReader::checkHeader(const GridGeometry& grid) {
+  const fs::path& path = path_;
+  std::string error;
   if (H5Aexists(hid_t(file_), "format") <= 0) {
     error = fmt::format("{}: no format attribute: not an lbdem checkpoint", path.string());
   } else {
-    int format = 0, nx = 0, ny = 0;
+    int format = 0, nx = 0, ny = 0, nz = 1;
     auto readInt = [&](const char* name, int& out) {
       if (H5Aexists(hid_t(file_), name) <= 0) return false;
       Handle a(H5Aopen(hid_t(file_), name, H5P_DEFAULT), H5Aclose);
@@ -110,12 +132,20 @@ CheckpointReader::CheckpointReader(MPI_Comm comm, const fs::path& path, const Gr
     if (!readInt("format", format) || format != kCheckpointFormat) {
       error = fmt::format("{}: checkpoint format {}, this lbdem reads format {}", path.string(),
                           format, kCheckpointFormat);
-    } else if (!readInt("nx", nx) || !readInt("ny", ny) || nx != grid.nx || ny != grid.ny) {
-      error = fmt::format("{}: a checkpoint of a {} x {} lattice, the case has {} x {}",
-                          path.string(), nx, ny, grid.nx, grid.ny);
+    } else if (!readInt("nx", nx) || !readInt("ny", ny) ||
+               (H5Aexists(hid_t(file_), "nz") > 0 && !readInt("nz", nz))) {
+      error =
+          fmt::format("{}: the checkpoint's lattice size is missing or unreadable", path.string());
+    } else if ((nz > 1) != grid.is3d()) {
+      error = fmt::format("{}: a {} checkpoint ({}), the case is {} ({})", path.string(),
+                          nz > 1 ? "3D" : "2D", latticeText(nx, ny, nz), grid.is3d() ? "3D" : "2D",
+                          latticeText(grid.nx, grid.ny, grid.nz));
+    } else if (nx != grid.nx || ny != grid.ny || nz != grid.nz) {
+      error = fmt::format("{}: a checkpoint of a {} lattice, the case has {}", path.string(),
+                          latticeText(nx, ny, nz), latticeText(grid.nx, grid.ny, grid.nz));
     }
   }
-  agree(comm, error);
+  agree(comm_, error);
 }
 
 CheckpointReader::~CheckpointReader() {
@@ -155,24 +185,30 @@ std::vector<double> CheckpointReader::array(const std::string& name, int compone
       check(H5Dopen2(hid_t(file_), name.c_str(), H5P_DEFAULT), path_, ("H5Dopen2 " + name).c_str()),
       H5Dclose);
   Handle fileSpace(check(H5Dget_space(dset.get()), path_, "H5Dget_space"), H5Sclose);
-  hsize_t dims[3] = {0, 0, 0};
-  if (H5Sget_simple_extent_ndims(fileSpace.get()) != 3 ||
-      H5Sget_simple_extent_dims(fileSpace.get(), dims, nullptr) != 3 ||
-      dims[0] != hsize_t(grid_.ny) || dims[1] != hsize_t(grid_.nx) ||
-      dims[2] != hsize_t(components)) {
-    error = fmt::format("{}: array {} is not {} x {} x {}", path_.string(), name, grid_.ny,
-                        grid_.nx, components);
+  const detail::BlockShape shape = detail::blockShape(grid_, local_, components, true);
+  hsize_t dims[4] = {0, 0, 0, 0};
+  const int ndims = H5Sget_simple_extent_ndims(fileSpace.get());
+  bool match = ndims == shape.rank &&
+               H5Sget_simple_extent_dims(fileSpace.get(), dims, nullptr) == shape.rank;
+  for (int k = 0; match && k < shape.rank; ++k) match = dims[k] == shape.dims[k];
+  if (!match) {
+    error = fmt::format("{}: array {} is not {} x {}", path_.string(), name,
+                        grid_.is3d() ? fmt::format("{} x {} x {}", grid_.nz, grid_.ny, grid_.nx)
+                                     : fmt::format("{} x {}", grid_.ny, grid_.nx),
+                        components);
   }
   agree(comm_, error);
-  const hsize_t start[3] = {hsize_t(local_.y0), hsize_t(local_.x0), 0};
-  const hsize_t count[3] = {hsize_t(local_.ny), hsize_t(local_.nx), hsize_t(components)};
-  check(H5Sselect_hyperslab(fileSpace.get(), H5S_SELECT_SET, start, nullptr, count, nullptr), path_,
-        "H5Sselect_hyperslab");
-  Handle memSpace(check(H5Screate_simple(3, count, nullptr), path_, "H5Screate_simple"), H5Sclose);
+  check(H5Sselect_hyperslab(fileSpace.get(), H5S_SELECT_SET, shape.start, nullptr, shape.count,
+                            nullptr),
+        path_, "H5Sselect_hyperslab");
+  Handle memSpace(
+      check(H5Screate_simple(shape.rank, shape.count, nullptr), path_, "H5Screate_simple"),
+      H5Sclose);
   Handle dxpl(check(H5Pcreate(H5P_DATASET_XFER), path_, "H5Pcreate"), H5Pclose);
   check(H5Pset_dxpl_mpio(dxpl.get(), H5FD_MPIO_COLLECTIVE), path_, "H5Pset_dxpl_mpio");
-  std::vector<double> out(std::size_t(local_.nx) * std::size_t(local_.ny) *
-                          std::size_t(components));
+  std::size_t values = 1;
+  for (int k = 0; k < shape.rank; ++k) values *= std::size_t(shape.count[k]);
+  std::vector<double> out(values);
   check(H5Dread(dset.get(), H5T_NATIVE_DOUBLE, memSpace.get(), fileSpace.get(), dxpl.get(),
                 out.data()),
         path_, ("H5Dread " + name).c_str());

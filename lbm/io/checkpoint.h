@@ -1,9 +1,13 @@
 #pragma once
 // The lattice part of a checkpoint: one HDF5 file written collectively with parallel HDF5,
-// each array as a global [ny][nx][components] dataset (so that a run restarts on any number
-// of ranks: each reads its new block's hyperslab), plus named numbers and texts as root
-// attributes. The file carries a format version; a reader refuses another version or a
-// missing array with a message naming the file.
+// each array as a global [ny][nx][components] dataset in 2D, [nz][ny][nx][components] in 3D
+// (GridGeometry::nz > 1), so that a run restarts on any number of ranks: each reads its new
+// block's hyperslab (including a split along z). Named numbers and texts are root attributes.
+// The file carries a format version ("format" = kCheckpointFormat) and its lattice size ("nx",
+// "ny", and in 3D only "nz": a 2D file is exactly what it was before 3D existed, and the
+// presence of "nz" marks a 3D file). A reader refuses another version, a 2D file for a 3D case
+// or a 3D file for a 2D case, another lattice size, or a missing array, with a message naming
+// the file. The names "format", "nx", "ny" and "nz" are reserved for these attributes.
 
 #include <mpi.h>
 
@@ -47,6 +51,8 @@ class CheckpointReader {
   std::vector<double> array(const std::string& name, int components) const;
 
  private:
+  void checkHeader(const GridGeometry& grid);
+
   MPI_Comm comm_;
   std::filesystem::path path_;
   GridGeometry grid_;

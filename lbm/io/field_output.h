@@ -7,6 +7,12 @@
 // Geometry: node (i, j) is the VTK *cell* [i dx, (i+1) dx] x [j dx, (j+1) dx], so the image's
 // points run over [0, nx] x [0, ny] with spacing dx and origin (0, 0), and every field is
 // CellData. Blocks of different ranks then tile the domain without overlap.
+//
+// 3D (GridGeometry::nz > 1): node (i, j, k) is the cell [i dx, (i+1) dx] x [j dx, (j+1) dx] x
+// [k dx, (k+1) dx]; the image's points run over [0, nx] x [0, ny] x [0, nz], blocks may be split
+// along z as well (Box::z0, Box::nz), and the HDF5 datasets gain a leading z axis:
+// [nz][ny][nx] (scalars) or [nz][ny][nx][components]. A 2D grid (nz = 1) writes exactly the
+// files it wrote before 3D existed.
 
 #include <mpi.h>
 
@@ -19,9 +25,10 @@
 
 namespace lbdem::io {
 
-// One field of the local block: data[c + components * (x + nx * y)] for component c of local
-// node (x, y). Units are written into the file (VTK: a one-value string array "<name>_units"
-// in the FieldData; HDF5: a "units" attribute on the dataset).
+// One field of the local block: data[c + components * (x + nx * (y + ny * z))] for component c
+// of local node (x, y, z) (z = 0 in 2D), nx, ny the block's sizes. Units are written into the file
+// (VTK: a one-value string array "<name>_units" in the FieldData; HDF5: a "units" attribute on the
+// dataset).
 struct CellField {
   std::string name;    // e.g. "velocity", "speed", "pressure", "density"
   int components = 1;  // 1 (scalar) or 3 (vector; 2D vectors are padded with z = 0 by the caller)
@@ -32,6 +39,8 @@ struct CellField {
 struct GridGeometry {
   int nx = 0, ny = 0;  // global lattice size
   double dx = 1.0;     // lattice spacing [m]
+  int nz = 1;          // global lattice size along z; 1 means a 2D lattice
+  bool is3d() const { return nz > 1; }
 };
 
 namespace detail {
@@ -73,9 +82,10 @@ class VtkSeries : private detail::BlockWriter {
 };
 
 // Writes DIR/NAME_<step>.h5 with one dataset per field of shape [ny][nx] (scalars) or
-// [ny][nx][components], collectively with parallel HDF5 (each rank its hyperslab), and
-// attributes: on each dataset "units"; on the root "step", "time" [s], "dx" [m], and the
-// given extra scalar attributes.
+// [ny][nx][components] in 2D, [nz][ny][nx] or [nz][ny][nx][components] in 3D, collectively
+// with parallel HDF5 (each rank its hyperslab), and attributes: on each dataset "units"; on
+// the root "step", "time" [s], "dx" [m], "nx", "ny", in 3D also "nz", and the given extra
+// scalar attributes.
 class Hdf5Fields : private detail::BlockWriter {
  public:
   Hdf5Fields(MPI_Comm comm, std::filesystem::path dir, std::string name, GridGeometry grid,

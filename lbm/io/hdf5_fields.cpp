@@ -65,6 +65,7 @@ std::filesystem::path Hdf5Fields::write(long step, double time,
     scalarAttribute(root, "dx", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &grid_.dx, tmp);
     scalarAttribute(root, "nx", H5T_STD_I32LE, H5T_NATIVE_INT, &nx, tmp);
     scalarAttribute(root, "ny", H5T_STD_I32LE, H5T_NATIVE_INT, &ny, tmp);
+    if (grid_.is3d()) scalarAttribute(root, "nz", H5T_STD_I32LE, H5T_NATIVE_INT, &grid_.nz, tmp);
     for (const auto& [key, value] : attributes) {
       scalarAttribute(root, key, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &value, tmp);
     }

@@ -1,7 +1,7 @@
 #pragma once
 // HDF5 helpers shared by the writers of lbdem_io (internal): an owning handle, error checks
 // that name the file, agreement among ranks, scalar and string attributes, a block of a
-// global dataset written collectively.
+// global dataset (2D or 3D) written collectively.
 #include <fmt/format.h>
 #include <hdf5.h>
 #include <mpi.h>
@@ -75,25 +75,48 @@ inline void stringAttribute(hid_t object, const std::string& name, const std::st
   scalarAttribute(object, name, type.get(), type.get(), value.c_str(), file);
 }
 
-// Creates one [ny][nx][components] dataset ([ny][nx] for a scalar unless componentAxis) with a
-// "units" attribute and writes this rank's block of it collectively.
+// The shape of a global field dataset and of one block's hyperslab in it: [ny][nx][components]
+// in 2D, [nz][ny][nx][components] in 3D (grid.nz > 1), the component axis dropped for a scalar
+// unless componentAxis.
+struct BlockShape {
+  int rank = 0;
+  hsize_t dims[4] = {0, 0, 0, 0}, start[4] = {0, 0, 0, 0}, count[4] = {0, 0, 0, 0};
+};
+
+inline BlockShape blockShape(const GridGeometry& grid, const lbm::Box& box, int components,
+                             bool componentAxis) {
+  BlockShape s;
+  auto axis = [&s](int global, int first, int size) {
+    s.dims[s.rank] = hsize_t(global);
+    s.start[s.rank] = hsize_t(first);
+    s.count[s.rank] = hsize_t(size);
+    ++s.rank;
+  };
+  if (grid.is3d()) axis(grid.nz, box.z0, box.nz);
+  axis(grid.ny, box.y0, box.ny);
+  axis(grid.nx, box.x0, box.nx);
+  if (components != 1 || componentAxis) axis(components, 0, components);
+  return s;
+}
+
+// Creates one field dataset (blockShape) with a "units" attribute and writes this rank's block
+// of it collectively.
 inline void writeField(hid_t fileId, const CellField& f, const GridGeometry& grid,
                        const lbm::Box& box, const fs::path& file, bool componentAxis = false) {
-  const int rank = f.components == 1 && !componentAxis ? 2 : 3;
-  const hsize_t dims[3] = {hsize_t(grid.ny), hsize_t(grid.nx), hsize_t(f.components)};
-  const hsize_t start[3] = {hsize_t(box.y0), hsize_t(box.x0), 0};
-  const hsize_t count[3] = {hsize_t(box.ny), hsize_t(box.nx), hsize_t(f.components)};
+  const BlockShape shape = blockShape(grid, box, f.components, componentAxis);
 
-  Handle fileSpace(check(H5Screate_simple(rank, dims, nullptr), file, "H5Screate_simple"),
-                   H5Sclose);
+  Handle fileSpace(
+      check(H5Screate_simple(shape.rank, shape.dims, nullptr), file, "H5Screate_simple"), H5Sclose);
   Handle dset(check(H5Dcreate2(fileId, f.name.c_str(), H5T_IEEE_F64LE, fileSpace.get(), H5P_DEFAULT,
                                H5P_DEFAULT, H5P_DEFAULT),
                     file, ("H5Dcreate2 " + f.name).c_str()),
               H5Dclose);
-  check(H5Sselect_hyperslab(fileSpace.get(), H5S_SELECT_SET, start, nullptr, count, nullptr), file,
-        "H5Sselect_hyperslab");
-  Handle memSpace(check(H5Screate_simple(rank, count, nullptr), file, "H5Screate_simple"),
-                  H5Sclose);
+  check(H5Sselect_hyperslab(fileSpace.get(), H5S_SELECT_SET, shape.start, nullptr, shape.count,
+                            nullptr),
+        file, "H5Sselect_hyperslab");
+  Handle memSpace(
+      check(H5Screate_simple(shape.rank, shape.count, nullptr), file, "H5Screate_simple"),
+      H5Sclose);
   Handle dxpl(check(H5Pcreate(H5P_DATASET_XFER), file, "H5Pcreate"), H5Pclose);
   check(H5Pset_dxpl_mpio(dxpl.get(), H5FD_MPIO_COLLECTIVE), file, "H5Pset_dxpl_mpio");
   check(

@@ -1,6 +1,8 @@
 // VtkSeries: VTK XML ImageData pieces (vtkXMLImageDataWriter), a hand-written .pvti index of
 // the pieces under MPI, and the .pvd collection that ParaView opens.
 //
+// 3D: the same files with a z extent; a 2D grid (nz = 1) keeps the z extent 0 0.
+//
 // Units: every field "<f>" is accompanied by a one-value vtkStringArray named "<f>_units" in
 // the FieldData of each .vti piece (vtkXMLPImageDataReader passes it on from the pieces).
 
@@ -42,7 +44,8 @@ namespace {
 std::string writePiece(const fs::path& path, const GridGeometry& grid, const lbm::Box& box,
                        const std::vector<CellField>& fields) {
   vtkNew<vtkImageData> image;
-  image->SetExtent(box.x0, box.x0 + box.nx, box.y0, box.y0 + box.ny, 0, 0);
+  const int z0 = grid.is3d() ? box.z0 : 0, z1 = grid.is3d() ? box.z0 + box.nz : 0;
+  image->SetExtent(box.x0, box.x0 + box.nx, box.y0, box.y0 + box.ny, z0, z1);
   image->SetSpacing(grid.dx, grid.dx, grid.dx);
   image->SetOrigin(0.0, 0.0, 0.0);
   const vtkIdType cells = box.cells();
@@ -84,26 +87,28 @@ std::string writePiece(const fs::path& path, const GridGeometry& grid, const lbm
   return {};
 }
 
-// The text of a .pvti file that lists the pieces (extents as x0 x1 y0 y1, sources relative).
+// The text of a .pvti file that lists the pieces (extents as x0 x1 y0 y1 z0 z1, sources
+// relative).
 std::string pvtiText(const GridGeometry& grid, const std::vector<CellField>& fields,
                      const std::vector<int>& extents, const std::vector<std::string>& sources) {
   const std::string dx = fmt::format("{}", grid.dx);  // shortest exact decimal
   std::string s = fmt::format(
       "<?xml version=\"1.0\"?>\n"
       "<VTKFile type=\"PImageData\" version=\"1.0\" byte_order=\"{}\" header_type=\"UInt64\">\n"
-      "  <PImageData WholeExtent=\"0 {} 0 {} 0 0\" GhostLevel=\"0\" Origin=\"0 0 0\" "
+      "  <PImageData WholeExtent=\"0 {} 0 {} 0 {}\" GhostLevel=\"0\" Origin=\"0 0 0\" "
       "Spacing=\"{} {} {}\" Direction=\"1 0 0 0 1 0 0 0 1\">\n"
       "    <PCellData>\n",
-      littleEndian() ? "LittleEndian" : "BigEndian", grid.nx, grid.ny, dx, dx, dx);
+      littleEndian() ? "LittleEndian" : "BigEndian", grid.nx, grid.ny, grid.is3d() ? grid.nz : 0,
+      dx, dx, dx);
   for (const CellField& f : fields) {
     s += fmt::format("      <PDataArray type=\"Float64\" Name=\"{}\" NumberOfComponents=\"{}\"/>\n",
                      xmlEscape(f.name), f.components);
   }
   s += "    </PCellData>\n";
   for (std::size_t r = 0; r < sources.size(); ++r) {
-    const int* e = &extents[4 * r];
-    s += fmt::format("    <Piece Extent=\"{} {} {} {} 0 0\" Source=\"{}\"/>\n", e[0], e[1], e[2],
-                     e[3], xmlEscape(sources[r]));
+    const int* e = &extents[6 * r];
+    s += fmt::format("    <Piece Extent=\"{} {} {} {} {} {}\" Source=\"{}\"/>\n", e[0], e[1], e[2],
+                     e[3], e[4], e[5], xmlEscape(sources[r]));
   }
   s += "  </PImageData>\n</VTKFile>\n";
   return s;
@@ -151,9 +156,12 @@ void VtkSeries::write(long step, double time, const std::vector<CellField>& fiel
   agree(comm_, writePiece(dir_ / pieceFile, grid_, local_, fields));
 
   // Every piece exists now (agree() is a barrier); rank 0 writes the index files.
-  const int extent[4] = {local_.x0, local_.x0 + local_.nx, local_.y0, local_.y0 + local_.ny};
-  std::vector<int> extents(rank == 0 ? 4 * size : 0);
-  MPI_Gather(extent, 4, MPI_INT, extents.data(), 4, MPI_INT, 0, comm_);
+  const bool d3 = grid_.is3d();
+  const int extent[6] = {local_.x0,          local_.x0 + local_.nx,
+                         local_.y0,          local_.y0 + local_.ny,
+                         d3 ? local_.z0 : 0, d3 ? local_.z0 + local_.nz : 0};
+  std::vector<int> extents(rank == 0 ? 6 * size : 0);
+  MPI_Gather(extent, 6, MPI_INT, extents.data(), 6, MPI_INT, 0, comm_);
 
   auto entry = std::find_if(entries_.begin(), entries_.end(),
                             [&](const auto& e) { return e.second == file; });

@@ -37,3 +37,17 @@ set_tests_properties(io.checked_write io.checked_write_mpi2 PROPERTIES
   LABELS unit
   ENVIRONMENT "${_lbdem_io_mpi_env}")
 set_tests_properties(io.checked_write_mpi2 PROPERTIES LABELS "unit;mpi" PROCESSORS 2)
+
+# 3D output and checkpoints (VTK, HDF5 C API and h5py read-back, restart on other rank counts)
+# on 1, 2 and 4 ranks.
+lbdem_add_test(test_field_output_3d SOURCES test_field_output_3d.cpp
+               LIBS lbdem_io ${VTK_LIBRARIES} LABELS unit RANKS 1 2 4)
+target_compile_definitions(test_field_output_3d PRIVATE
+  LBDEM_IO_H5PY_CHECK="${CMAKE_CURRENT_SOURCE_DIR}/check_fields_3d.py")
+if(TARGET HDF5::HDF5)
+  target_link_libraries(test_field_output_3d PRIVATE HDF5::HDF5)
+else()
+  target_include_directories(test_field_output_3d PRIVATE ${HDF5_C_INCLUDE_DIRS})
+  target_link_libraries(test_field_output_3d PRIVATE ${HDF5_C_LIBRARIES})
+endif()
+vtk_module_autoinit(TARGETS test_field_output_3d MODULES ${VTK_LIBRARIES})
