@@ -12,3 +12,10 @@ add_test(NAME test_immersed_boundary_long COMMAND test_immersed_boundary --gtest
 set_tests_properties(test_immersed_boundary_long PROPERTIES LABELS "verification;long"
                      ENVIRONMENT "LBDEM_LONG=1;${LBDEM_MPI_ENV}")
 lbdem_add_test(test_stream_collide SOURCES test_stream_collide.cpp LIBS lbdem_lbm LABELS unit)
+lbdem_add_test(test_lattice3d SOURCES test_lattice3d.cpp LIBS lbdem_lbm LABELS verification
+               RANKS 1 2 4)
+lbdem_add_test(test_duct_flows SOURCES test_duct_flows.cpp LIBS lbdem_lbm LABELS verification)
+# The 64-nodes-across duct (a few minutes): `ctest -L long`.
+add_test(NAME test_duct_flows_long COMMAND test_duct_flows --gtest_filter=*Long*)
+set_tests_properties(test_duct_flows_long PROPERTIES LABELS "verification;long"
+                     ENVIRONMENT "LBDEM_LONG=1;${LBDEM_MPI_ENV}")
