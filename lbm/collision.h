@@ -35,7 +35,7 @@ namespace detail {
 // sum_i c_i,d f_i over the directions with c_i,d != 0, from the first of them on (no zero
 // terms: the 2D sums f1 - f3 + f5 - f6 - f7 + f8 keep their form).
 template <class L, int d, int i = 0, bool started = false>
-[[gnu::always_inline]] inline double signedSum(const double* f, double acc = 0.0) {
+[[gnu::always_inline]] inline double signedSum(const double (&f)[L::Q], double acc = 0.0) {
   if constexpr (i == L::Q) {
     return acc;
   } else if constexpr (L::c[i][d] == 0) {

@@ -31,10 +31,15 @@ template <class L>
 BasicHaloExchange<L>::BasicHaloExchange(const Decomposition& decomposition,
                                         const BasicLattice<L>& lattice)
     : decomposition_(decomposition) {
-  // The largest face, halo included, times the directions that cross it.
+  // The largest face, halo included (axis 0: y z, axis 1: x z, axis 2 in 3D: x y), times the
+  // directions that cross it.
   const std::size_t x = lattice.nx() + 2, y = lattice.ny() + 2,
                     z = L::D == 3 ? lattice.nz() + 2 : 1;
-  const std::size_t n = std::size_t(L::Q) * std::max({x * y, y * z, x * z});
+  std::size_t face = std::max(y * z, x * z);
+  if (L::D == 3) face = std::max(face, x * y);
+  int crossing = 0;
+  for (int i = 0; i < L::Q; ++i) crossing += L::c[i][0] > 0 ? 1 : 0;
+  const std::size_t n = std::size_t(crossing) * face;
   sendLow_.resize(n);
   sendHigh_.resize(n);
   recvLow_.resize(n);
@@ -78,13 +83,12 @@ void BasicHaloExchange<L>::exchangeAxis(BasicLattice<L>& lattice, int axis) {
   const int vFirst = (L::D == 3 && v < axis) ? -1 : 0;
   const int vLast = L::D == 3 ? (v < axis ? n[v] : n[v] - 1) : 0;
   const std::size_t count = std::size_t(uLast - uFirst + 1) * std::size_t(vLast - vFirst + 1);
-  auto node = [&](int layer, int a, int b) {
-    std::array<int, 3> p{};
-    p[axis] = layer;
-    p[u] = a;
-    p[v] = b;
-    return lattice.index(p[0], p[1], p[2]);
-  };
+  // Memory strides along x, y, z: the face's nodes are origin + layer s_axis + a s_u + b s_v,
+  // contiguous along a for the y and z faces.
+  const std::ptrdiff_t step[3] = {1, lattice.stride(), lattice.strideZ()};
+  const std::ptrdiff_t origin = lattice.index(0, 0, 0);
+  const std::ptrdiff_t su = step[u], sv = step[v];
+  auto row = [&](int layer, int b) { return origin + layer * step[axis] + b * sv; };
   // Layers and slots (see BasicLattice): before an odd step the last node layer's slot -i goes
   // to the neighbour's halo, before an even step the halo's slot i goes to its first layer.
   const bool odd = lattice.oddNext();
@@ -98,9 +102,11 @@ void BasicHaloExchange<L>::exchangeAxis(BasicLattice<L>& lattice, int axis) {
     const double* fl = lattice.slot(slotOf(toLow[k]));
     std::size_t m = std::size_t(k) * count;
     for (int b = vFirst; b <= vLast; ++b) {
+      const double* h = fh + row(sendHighLayer, b);
+      const double* l = fl + row(sendLowLayer, b);
       for (int a = uFirst; a <= uLast; ++a, ++m) {
-        sendHigh_[m] = fh[node(sendHighLayer, a, b)];
-        sendLow_[m] = fl[node(sendLowLayer, a, b)];
+        sendHigh_[m] = h[a * su];
+        sendLow_[m] = l[a * su];
       }
     }
   }
@@ -114,10 +120,14 @@ void BasicHaloExchange<L>::exchangeAxis(BasicLattice<L>& lattice, int axis) {
     double* fh = lattice.slot(slotOf(toHigh[k]));
     double* fl = lattice.slot(slotOf(toLow[k]));
     std::size_t m = std::size_t(k) * count;
-    for (int b = vFirst; b <= vLast; ++b) {
-      for (int a = uFirst; a <= uLast; ++a, ++m) {
-        if (low != MPI_PROC_NULL) fh[node(recvLowLayer, a, b)] = recvLow_[m];
-        if (high != MPI_PROC_NULL) fl[node(recvHighLayer, a, b)] = recvHigh_[m];
+    for (int b = vFirst; b <= vLast; ++b, m += std::size_t(uLast - uFirst + 1)) {
+      double* h = fh + row(recvLowLayer, b);
+      double* l = fl + row(recvHighLayer, b);
+      if (low != MPI_PROC_NULL) {
+        for (int a = uFirst; a <= uLast; ++a) h[a * su] = recvLow_[m + std::size_t(a - uFirst)];
+      }
+      if (high != MPI_PROC_NULL) {
+        for (int a = uFirst; a <= uLast; ++a) l[a * su] = recvHigh_[m + std::size_t(a - uFirst)];
       }
     }
   }
