@@ -7,21 +7,29 @@ namespace lbdem::coupling {
 
 namespace {
 
-// Inward unit normal of each side, as (x, y).
-constexpr std::array<std::array<int, 2>, 4> inwardNormal = {{{1, 0}, {-1, 0}, {0, 1}, {0, -1}}};
+// Inward unit normal of each side, as (x, y, z).
+constexpr std::array<std::array<int, 3>, lbm::kSides> inwardNormal = {
+    {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}}};
 
 // Calls fn(k, u_n) for the local nodes of the first layer along a side of the domain (this
 // rank must touch it), with k the node in m and u_n its outward normal velocity.
 template <class Fn>
 void forEachSideNode(lbm::Side side, const lbm::MacroscopicFields& m, Fn&& fn) {
-  const int s = int(side);
-  const bool vertical = s < 2;
-  const int along = vertical ? m.ny : m.nx;
-  for (int a = 0; a < along; ++a) {
-    const int x = vertical ? (s == 0 ? 0 : m.nx - 1) : a;
-    const int y = vertical ? a : (s == 2 ? 0 : m.ny - 1);
-    const std::size_t k = m.at(x, y);
-    fn(k, -(m.ux[k] * inwardNormal[s][0] + m.uy[k] * inwardNormal[s][1]));
+  const int s = int(side), axis = lbm::axisOf(side);
+  const int n[3] = {m.nx, m.ny, m.nz};
+  const auto& normal = inwardNormal[s];
+  int first[3] = {0, 0, 0}, last[3] = {m.nx - 1, m.ny - 1, m.nz - 1};
+  first[axis] = last[axis] = lbm::endOf(side) < 0 ? 0 : n[axis] - 1;
+  for (int z = first[2]; z <= last[2]; ++z) {
+    for (int y = first[1]; y <= last[1]; ++y) {
+      for (int x = first[0]; x <= last[0]; ++x) {
+        const std::size_t k = m.at(x, y, z);
+        const double un = m.threeD()
+                              ? m.ux[k] * normal[0] + m.uy[k] * normal[1] + m.uz[k] * normal[2]
+                              : m.ux[k] * normal[0] + m.uy[k] * normal[1];
+        fn(k, -un);
+      }
+    }
   }
 }
 
@@ -41,24 +49,35 @@ FlowStatistics flowStatistics(const CaseConfig& config, const lbm::Decomposition
                               const lbm::MacroscopicFields& m, const lbm::SolidField* solids) {
   const lbm::Units& u = config.units;
   // weighted speed, fluid area; per side: outward volume flux, mass flux / rho_0, mean density
-  double sums[14] = {};
+  constexpr int kS = lbm::kSides;
+  double sums[2 + 3 * kS] = {};
   double maxSpeed = 0.0;
-  for (int y = 0; y < m.ny; ++y) {
-    for (int x = 0; x < m.nx; ++x) {
-      const std::size_t k = m.at(x, y);
-      const double fluid = solids ? 1.0 - solids->fraction(x, y) : 1.0;
-      const double s = u.velocityToSI(std::hypot(m.ux[k], m.uy[k]));
-      sums[0] += fluid * s;
-      sums[1] += fluid;
-      if (fluid > 0.0) maxSpeed = std::max(maxSpeed, s);
+  for (int z = 0; z < m.nz; ++z) {
+    for (int y = 0; y < m.ny; ++y) {
+      for (int x = 0; x < m.nx; ++x) {
+        const std::size_t k = m.at(x, y, z);
+        const double fluid = solids ? 1.0 - solids->fraction(x, y) : 1.0;
+        const double s = u.velocityToSI(m.threeD() ? std::hypot(m.ux[k], m.uy[k], m.uz[k])
+                                                   : std::hypot(m.ux[k], m.uy[k]));
+        sums[0] += fluid * s;
+        sums[1] += fluid;
+        if (fluid > 0.0) maxSpeed = std::max(maxSpeed, s);
+      }
     }
   }
-  for (lbm::Side side : lbm::allSides) {
-    const int s = int(side);
+  const auto& d = config.domain;
+  // The area of a node's face: dx^2 in 3D, dx per unit depth in 2D.
+  const double face = d.threeD() ? d.dx * d.dx : d.dx;
+  const int n[3] = {d.nx, d.ny, d.nz};
+  for (int s = 0; s < 2 * d.dimension; ++s) {
+    const lbm::Side side = lbm::Side(s);
     if (!decomposition.touches(side) || config.sides[s].type == lbm::BoundaryType::Periodic) {
       continue;
     }
-    const double nodes = s < 2 ? config.domain.ny : config.domain.nx;
+    double nodes = 1.0;
+    for (int a = 0; a < d.dimension; ++a) {
+      if (a != lbm::axisOf(side)) nodes *= n[a];
+    }
     // A bounce-back wall carries no flux by construction: every population leaving through a wall
     // link comes back on the opposite link, so the link flux is exactly zero. The first layer of
     // nodes, half a cell inside, has a small u_n (2.7e-4 of the throughflow in the default
@@ -66,22 +85,22 @@ FlowStatistics flowStatistics(const CaseConfig& config, const lbm::Decomposition
     const bool wall = config.sides[s].type == lbm::BoundaryType::Wall;
     forEachSideNode(side, m, [&](std::size_t k, double un) {
       if (!wall) {
-        sums[2 + s] += u.velocityToSI(un) * config.domain.dx;
-        sums[6 + s] += u.velocityToSI(un) * config.domain.dx * m.rho[k];  // mass flux / rho_0
+        sums[2 + s] += u.velocityToSI(un) * face;
+        sums[2 + kS + s] += u.velocityToSI(un) * face * m.rho[k];  // mass flux / rho_0
       }
-      sums[10 + s] += m.rho[k] / nodes;
+      sums[2 + 2 * kS + s] += m.rho[k] / nodes;
     });
   }
   const MPI_Comm comm = decomposition.comm();
-  MPI_Allreduce(MPI_IN_PLACE, sums, 14, MPI_DOUBLE, MPI_SUM, comm);
+  MPI_Allreduce(MPI_IN_PLACE, sums, 2 + 3 * kS, MPI_DOUBLE, MPI_SUM, comm);
   MPI_Allreduce(MPI_IN_PLACE, &maxSpeed, 1, MPI_DOUBLE, MPI_MAX, comm);
   FlowStatistics f;
   f.meanSpeed = sums[1] > 0 ? sums[0] / sums[1] : 0.0;
   f.maxSpeed = maxSpeed;
-  for (int s = 0; s < 4; ++s) {
+  for (int s = 0; s < kS; ++s) {
     f.outwardFlux[s] = sums[2 + s];
-    f.outwardMassFlux[s] = sums[6 + s];
-    f.sidePressure[s] = u.pressureToSI(sums[10 + s]);
+    f.outwardMassFlux[s] = sums[2 + kS + s];
+    f.sidePressure[s] = u.pressureToSI(sums[2 + 2 * kS + s]);
   }
   return f;
 }

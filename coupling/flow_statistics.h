@@ -18,9 +18,9 @@ struct FlowStatistics {
   double maxSpeed = 0.0, meanSpeed = 0.0;
   // Per side, from the first layer of nodes along it; exactly 0 for a wall (bounce-back: no link
   // flux by construction) and for a periodic side.
-  std::array<double, 4> outwardFlux{0, 0, 0, 0};      // per side [m^2/s per unit depth]
-  std::array<double, 4> outwardMassFlux{0, 0, 0, 0};  // per side, divided by rho_0 [m^2/s]
-  std::array<double, 4> sidePressure{0, 0, 0, 0};     // mean gauge pressure along a side [Pa]
+  std::array<double, lbm::kSides> outwardFlux{};      // per side [m^2/s per unit depth; 3D m^3/s]
+  std::array<double, lbm::kSides> outwardMassFlux{};  // per side, divided by rho_0 [m^2/s]
+  std::array<double, lbm::kSides> sidePressure{};     // mean gauge pressure along a side [Pa]
 };
 
 // Collective; m: the moments of the local block, solids: none without particles.

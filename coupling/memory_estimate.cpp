@@ -12,11 +12,17 @@ namespace lbdem::coupling {
 
 namespace {
 
+// Per node in 2D (D2Q9); a 3D node (D3Q19) holds 19 populations and one more velocity
+// component per moment field.
 constexpr double kLatticeBytes = 72.0;     // 9 populations, double
 constexpr double kHealthBytes = 72.0;      // the divergence check's copy of the populations
 constexpr double kMomentBytes = 24.0;      // rho, ux, uy
 constexpr double kSteadyBytes = 56.0;      // two moment fields and the fluid weights
 constexpr double kOutputBytes = 80.0;      // moments, velocity, speed, pressure, density, solid
+constexpr double kLattice3DBytes = 152.0;  // 19 populations
+constexpr double kMoment3DBytes = 32.0;    // rho, ux, uy, uz
+constexpr double kSteady3DBytes = 72.0;    // two 3-component velocity fields and the weights
+constexpr double kOutput3DBytes = 88.0;
 constexpr double kBedBytes = 48.0;         // the solid field and the sweep's line lists
 constexpr double kParticleBytes = 1024.0;  // a particle, its load, DEM and exchange copies
 constexpr double kLibraryBytes = 100.0 * 1024 * 1024;  // MPI, HDF5, VTK, LIGGGHTS
@@ -41,10 +47,12 @@ std::optional<double> readNumber(const char* path) {
 MemoryEstimate estimateMemory(const CaseConfig& c, const lbm::Decomposition& d,
                               std::size_t particles) {
   MemoryEstimate e;
-  e.bytesPerNode = kLatticeBytes + kHealthBytes + kMomentBytes + kSteadyBytes + kOutputBytes +
-                   (c.hasParticles() ? kBedBytes : 0.0);
+  e.bytesPerNode = c.domain.threeD()
+                       ? 2.0 * kLattice3DBytes + kMoment3DBytes + kSteady3DBytes + kOutput3DBytes
+                       : kLatticeBytes + kHealthBytes + kMomentBytes + kSteadyBytes + kOutputBytes +
+                             (c.hasParticles() ? kBedBytes : 0.0);
   const lbm::Box& box = d.local();
-  double nodes = double(box.nx + 2) * double(box.ny + 2);
+  double nodes = double(box.nx + 2) * double(box.ny + 2) * (c.domain.threeD() ? box.nz + 2 : 1);
   double mine = e.bytesPerNode * nodes + kParticleBytes * double(particles) + kLibraryBytes;
   MPI_Comm node;
   MPI_Comm_split_type(d.comm(), MPI_COMM_TYPE_SHARED, 0, MPI_INFO_NULL, &node);
@@ -85,22 +93,26 @@ std::optional<double> availableMemory() {
 void checkMemory(const CaseConfig& c, const MemoryEstimate& e) {
   const std::optional<double>& available = e.available;
   if (!available || e.total <= *available) return;
-  // The lattice scales as 1 / dx^2: the spacing that would fit.
+  // The lattice scales as 1 / dx^2 (1 / dx^3 in 3D): the spacing that would fit.
   const double fixed = e.total - e.bytesPerNode * e.nodesPerRank * e.ranks;
   const double room = *available - std::max(0.0, fixed);
+  const double ratio = e.bytesPerNode * e.nodesPerRank * e.ranks / room;
   const std::string hint =
-      room > 0 ? fmt::format(" (domain.dx >= {:.3g} m would fit)",
-                             c.domain.dx *
-                                 std::sqrt(e.bytesPerNode * e.nodesPerRank * e.ranks / room) * 1.01)
+      room > 0 ? fmt::format(
+                     " (domain.dx >= {:.3g} m would fit)",
+                     c.domain.dx * (c.domain.threeD() ? std::cbrt(ratio) : std::sqrt(ratio)) * 1.01)
                : std::string();
+  const std::string nodes = c.domain.threeD()
+                                ? fmt::format("{} x {} x {}", c.domain.nx, c.domain.ny, c.domain.nz)
+                                : fmt::format("{} x {}", c.domain.nx, c.domain.ny);
   throw InputError(
       c.sourceFile, "domain.dx",
-      fmt::format("{} m gives {} x {} nodes; the run needs an estimated {} ({:.0f} bytes per "
+      fmt::format("{} m gives {} nodes; the run needs an estimated {} ({:.0f} bytes per "
                   "node x {:.4g} nodes per rank x {} rank(s) on this node, plus particles and "
                   "libraries), more than the {} of memory available to the process (the cgroup "
                   "limit or MemAvailable); increase domain.dx{} or run on more nodes",
-                  c.domain.dx, c.domain.nx, c.domain.ny, formatBytes(e.total), e.bytesPerNode,
-                  e.nodesPerRank, e.ranks, formatBytes(*available), hint));
+                  c.domain.dx, nodes, formatBytes(e.total), e.bytesPerNode, e.nodesPerRank, e.ranks,
+                  formatBytes(*available), hint));
 }
 
 std::string describeMemory(const MemoryEstimate& e) {

@@ -27,7 +27,9 @@ namespace {
 constexpr int kCheckpointFormat = io::kCheckpointFormat;
 
 io::GridGeometry gridOf(const CaseConfig& config) {
-  return {config.domain.nx, config.domain.ny, config.domain.dx};
+  io::GridGeometry g{config.domain.nx, config.domain.ny, config.domain.dx};
+  g.nz = config.domain.nz;
+  return g;
 }
 
 bool complete(const fs::path& p) {
@@ -228,17 +230,20 @@ long restoreLattice(const CaseConfig& config, const fs::path& checkpoint, RunSta
                                               : "the checkpoint has particles, the case none");
   }
   const long step = long(reader.number("step"));
-  s.solver.restorePopulations(reader.array("populations", lbm::d2q9::Q), step);
-  for (lbm::Side side : lbm::allSides) {
-    lbm::SideCondition sc = s.solver.parameters().sides[int(side)];
+  s.solver.restorePopulations(reader.array("populations", s.solver.velocities()), step);
+  const bool threeD = config.domain.threeD();
+  for (int index = 0; index < 2 * config.domain.dimension; ++index) {
+    const lbm::Side side = lbm::Side(index);
+    lbm::SideCondition sc = s.solver.parameters().sides[index];
     const std::string name = lbm::sideName(side);
     sc.density = reader.number("side_" + name + "_density");
     sc.velocity = {reader.number("side_" + name + "_velocity_x"),
-                   reader.number("side_" + name + "_velocity_y")};
+                   reader.number("side_" + name + "_velocity_y"),
+                   threeD ? reader.number("side_" + name + "_velocity_z") : 0.0};
     s.solver.setSide(side, sc);
   }
   s.irrigation.restore(reader);
-  s.steady.restore(reader, box.nx, box.ny);
+  s.steady.restore(reader, box.nx, box.ny, box.nz);
   s.massStart = reader.number("mass_start");
   s.packing.count = std::size_t(reader.number("packing_count"));
   s.packing.porosityContact = reader.number("packing_porosity_contact");
@@ -279,7 +284,7 @@ void RunCheckpoints::write() const {
   std::vector<double> f;
   solver.populations(f);
   io::CheckpointContents c;
-  c.arrays.push_back({"populations", lbm::d2q9::Q, f.data(), "lattice units"});
+  c.arrays.push_back({"populations", solver.velocities(), f.data(), "lattice units"});
   state_.steady.save(c);
   state_.irrigation.save(c);
   c.numbers["step"] = double(step);
@@ -293,12 +298,13 @@ void RunCheckpoints::write() const {
   c.numbers["packing_porosity_contact"] = state_.packing.porosityContact;
   c.numbers["packing_porosity_hydraulic"] = state_.packing.porosityHydraulic;
   c.numbers["packing_scale"] = state_.packing.scale;
-  for (lbm::Side side : lbm::allSides) {
-    const lbm::SideCondition& sc = solver.parameters().sides[int(side)];
-    const std::string name = lbm::sideName(side);
+  for (int index = 0; index < 2 * config_.domain.dimension; ++index) {
+    const lbm::SideCondition& sc = solver.parameters().sides[index];
+    const std::string name = lbm::sideName(lbm::Side(index));
     c.numbers["side_" + name + "_density"] = sc.density;
     c.numbers["side_" + name + "_velocity_x"] = sc.velocity[0];
     c.numbers["side_" + name + "_velocity_y"] = sc.velocity[1];
+    if (config_.domain.threeD()) c.numbers["side_" + name + "_velocity_z"] = sc.velocity[2];
   }
   c.texts = {{"case", toToml(config_)}, {"case_file", config_.sourceFile}};
   // On any failure the partial folder goes (the previous checkpoint stays as it was) and

@@ -11,7 +11,8 @@ RunOutput::RunOutput(const CaseConfig& config, lbm::FluidSolver& solver, const C
     : config_(config), solver_(solver), coupler_(coupler) {
   const MPI_Comm comm = solver.decomposition().comm();
   const lbm::Box& box = solver.decomposition().local();
-  const io::GridGeometry grid{config.domain.nx, config.domain.ny, config.domain.dx};
+  io::GridGeometry grid{config.domain.nx, config.domain.ny, config.domain.dx};
+  grid.nz = config.domain.nz;
   if (config.output.vtk) vtk_ = std::make_unique<io::VtkSeries>(comm, outDir, "fields", grid, box);
   if (config.output.hdf5) {
     hdf5_ = std::make_unique<io::Hdf5Fields>(comm, outDir, "fields", grid, box);
@@ -41,12 +42,14 @@ void RunOutput::write(long step) {
   speed_.resize(n);
   pressure_.resize(n);
   density_.resize(n);
+  const bool threeD = m_.threeD();
   for (std::size_t k = 0; k < n; ++k) {
     const double ux = u.velocityToSI(m_.ux[k]), uy = u.velocityToSI(m_.uy[k]);
+    const double uz = threeD ? u.velocityToSI(m_.uz[k]) : 0.0;
     velocity_[3 * k] = ux;
     velocity_[3 * k + 1] = uy;
-    velocity_[3 * k + 2] = 0.0;
-    speed_[k] = std::hypot(ux, uy);
+    velocity_[3 * k + 2] = uz;
+    speed_[k] = threeD ? std::hypot(ux, uy, uz) : std::hypot(ux, uy);
     pressure_[k] = u.pressureToSI(m_.rho[k]);
     density_[k] = u.densityToSI(m_.rho[k]);
   }

@@ -14,14 +14,18 @@ void writeSummary(const std::filesystem::path& outDir, const SummaryInputs& in,
   using nlohmann::json;
   const CaseConfig& c = in.config;
   const lbm::Units& u = c.units;
+  // 2D fluxes are per unit depth (m^2/s, kg/(m s)); 3D ones absolute (m^3/s, kg/s).
+  const bool threeD = c.domain.threeD();
+  const std::string flux = threeD ? "flux_m3_per_s" : "flux_m2_per_s";
+  const std::string massFlux = threeD ? "mass_flux_kg_per_s" : "mass_flux_kg_per_m_s";
   json boundaries = json::object();
   double inlet = 0.0, outlet = 0.0, inletMass = 0.0, outletMass = 0.0;
-  for (int s = 0; s < 4; ++s) {
+  for (int s = 0; s < 2 * c.domain.dimension; ++s) {
     const lbm::BoundaryType type = c.sides[s].type;
     json b = {{"type", choiceName(type)}};
     if (type != lbm::BoundaryType::Periodic) {
-      b["outward_flux_m2_per_s"] = r.outwardFlux[s];
-      b["outward_mass_flux_kg_per_m_s"] = r.outwardMassFlux[s] * u.rho();
+      b["outward_" + flux] = r.outwardFlux[s];
+      b["outward_" + massFlux] = r.outwardMassFlux[s] * u.rho();
       b["mean_pressure_pa"] = r.sidePressure[s];
       if (type == lbm::BoundaryType::Pressure || type == lbm::BoundaryType::Velocity) {
         if (r.outwardFlux[s] < 0) {
@@ -35,24 +39,34 @@ void writeSummary(const std::filesystem::path& outDir, const SummaryInputs& in,
     }
     boundaries[lbm::sideName(lbm::Side(s))] = b;
   }
-  const auto grid = in.decomposition.grid();
+  const auto grid = in.decomposition.grid3();
   json summary = {
       {"case", c.sourceFile},
       {"note",
-       "SI units; 2D quantities are per unit depth (fluxes m^2/s, forces N/m). Fluxes: summed "
-       "over the first layer of nodes of each open side; a wall's is 0 by construction "
-       "(bounce-back has no link flux). The balance is mass_balance: at steady state the inlet "
-       "and outlet volume fluxes differ by their density ratio (the inlet's pressure is higher), "
-       "which is not a leak"},
+       std::string(threeD ? "SI units; a 3D case: fluxes m^3/s, forces N. "
+                          : "SI units; 2D quantities are per unit depth (fluxes m^2/s, forces "
+                            "N/m). ") +
+           "Fluxes: summed "
+           "over the first layer of nodes of each open side; a wall's is 0 by construction "
+           "(bounce-back has no link flux). The balance is mass_balance: at steady state the inlet "
+           "and outlet volume fluxes differ by their density ratio (the inlet's pressure is "
+           "higher), "
+           "which is not a leak"},
       {"steps", r.steps},
       {"physical_time_s", r.time},
       {"wall_time_s", r.wallTime},
       {"mlups", r.mlups},
       {"converged", r.converged},
       {"residual", std::isfinite(r.residual) ? json(r.residual) : json(nullptr)},
-      {"lattice", {{"nx", c.domain.nx}, {"ny", c.domain.ny}}},
+      {"lattice", threeD ? json{{"nx", c.domain.nx},
+                                {"ny", c.domain.ny},
+                                {"nz", c.domain.nz},
+                                {"descriptor", "D3Q19"}}
+                         : json{{"nx", c.domain.nx}, {"ny", c.domain.ny}}},
       {"parallel",
-       {{"ranks", in.decomposition.size()}, {"grid", {grid[0], grid[1]}}, {"threads", in.threads}}},
+       {{"ranks", in.decomposition.size()},
+        {"grid", threeD ? json{grid[0], grid[1], grid[2]} : json{grid[0], grid[1]}},
+        {"threads", in.threads}}},
       {"units",
        {{"dx_m", u.dx()},
         {"dt_s", u.dt()},
@@ -69,16 +83,16 @@ void writeSummary(const std::filesystem::path& outDir, const SummaryInputs& in,
        "over the fluid: nodes weighted by their fluid fraction; the distribution and its mode "
        "are postprocess/report's"},
       {"boundaries", boundaries},
-      {"inlet_flux_m2_per_s", inlet},
-      {"outlet_flux_m2_per_s", outlet},
+      {"inlet_" + flux, inlet},
+      {"outlet_" + flux, outlet},
       {"mass_balance",
-       {{"inlet_mass_flux_kg_per_m_s", inletMass},
-        {"outlet_mass_flux_kg_per_m_s", outletMass},
+       {{"inlet_" + massFlux, inletMass},
+        {"outlet_" + massFlux, outletMass},
         {"relative_difference",
          inletMass > 0 ? json((outletMass - inletMass) / inletMass) : json(nullptr)},
         {"definition",
-         "(outlet - inlet) / inlet mass flux through the pressure and velocity sides; "
-         "inlet_flux_m2_per_s and outlet_flux_m2_per_s are the volume fluxes"}}},
+         "(outlet - inlet) / inlet mass flux through the pressure and velocity sides; inlet_" +
+             flux + " and outlet_" + flux + " are the volume fluxes"}}},
       {"relative_mass_change", r.massChange},
   };
   if (c.packing.source != PackingSource::None) {

@@ -49,11 +49,13 @@ lbm::FluidParameters fluidParameters(const CaseConfig& c) {
   p.tau = u.tau();
   p.magic = c.fluid.magic;
   p.force = {u.accelerationToLattice(c.fluid.bodyAcceleration[0]),
-             u.accelerationToLattice(c.fluid.bodyAcceleration[1])};
-  for (int s = 0; s < 4; ++s) {
+             u.accelerationToLattice(c.fluid.bodyAcceleration[1]),
+             u.accelerationToLattice(c.fluid.bodyAcceleration[2])};
+  for (int s = 0; s < 2 * c.domain.dimension; ++s) {
     const SideConfig& side = c.sides[s];
     p.sides[s] = {side.type,
-                  {u.velocityToLattice(side.velocity[0]), u.velocityToLattice(side.velocity[1])},
+                  {u.velocityToLattice(side.velocity[0]), u.velocityToLattice(side.velocity[1]),
+                   u.velocityToLattice(side.velocity[2])},
                   u.pressureToLatticeDensity(side.pressure),
                   side.profile};
   }
@@ -62,14 +64,26 @@ lbm::FluidParameters fluidParameters(const CaseConfig& c) {
 
 // The rank grid of the case; a grid that does not fit the ranks is the case's parallel.grid.
 std::unique_ptr<lbm::Decomposition> makeDecomposition(const CaseConfig& c, MPI_Comm comm) {
-  const std::array<bool, 2> periodic = {c.sides[0].type == lbm::BoundaryType::Periodic,
-                                        c.sides[2].type == lbm::BoundaryType::Periodic};
+  auto periodic = [&](int axis) { return c.sides[2 * axis].type == lbm::BoundaryType::Periodic; };
+  const auto& g = c.parallel.grid;
   try {
-    return std::make_unique<lbm::Decomposition>(comm, c.domain.nx, c.domain.ny, periodic,
-                                                c.parallel.grid);
+    if (c.domain.threeD()) {
+      return std::make_unique<lbm::Decomposition>(
+          comm, std::array<int, 3>{c.domain.nx, c.domain.ny, c.domain.nz},
+          std::array<bool, 3>{periodic(0), periodic(1), periodic(2)}, g);
+    }
+    return std::make_unique<lbm::Decomposition>(comm, c.domain.nx, c.domain.ny,
+                                                std::array<bool, 2>{periodic(0), periodic(1)},
+                                                std::array<int, 2>{g[0], g[1]});
   } catch (const std::invalid_argument& e) {
     throw InputError(c.sourceFile, "parallel.grid", e.what());
   }
+}
+
+// "nx x ny" or "nx x ny x nz".
+std::string latticeSize(const CaseConfig& c) {
+  return c.domain.threeD() ? fmt::format("{} x {} x {}", c.domain.nx, c.domain.ny, c.domain.nz)
+                           : fmt::format("{} x {}", c.domain.nx, c.domain.ny);
 }
 
 // Units, lattice size, ranks, Mach and Reynolds estimates, memory.
@@ -79,14 +93,25 @@ std::string describeCase(const CaseConfig& config, const lbm::Decomposition& dec
   const lbm::Units& units = config.units;
   const BedShape shape = bedShape(config, bed);
   const double u = speedEstimate(config, bed.empty() ? nullptr : &shape);
-  const double l = std::min(config.domain.width, config.domain.height);
-  const auto grid = decomposition.grid();
+  const auto& d = config.domain;
+  const double l =
+      d.threeD() ? std::min({d.width, d.height, d.depth}) : std::min(d.width, d.height);
+  const auto grid = decomposition.grid3();
+  const std::string lattice =
+      d.threeD()
+          ? fmt::format(
+                "lattice: D3Q19, {} x {} x {} nodes ({:.6g} m x {:.6g} m x {:.6g} m), {} "
+                "rank(s) as {} x {} x {}",
+                d.nx, d.ny, d.nz, d.width, d.height, d.depth, decomposition.size(), grid[0],
+                grid[1], grid[2])
+          : fmt::format(
+                "lattice: {} x {} nodes ({:.6g} m x {:.6g} m, 2D per {:g} m of depth), {} "
+                "rank(s) as {} x {}",
+                d.nx, d.ny, d.width, d.height, d.depth, decomposition.size(), grid[0], grid[1]);
   return fmt::format(
-      "{}\nlattice: {} x {} nodes ({:.6g} m x {:.6g} m, 2D per {:g} m of depth), {} rank(s) as "
-      "{} x {} with {} thread(s) each, {} collision\nestimates{}: speed {:.4g} m/s, Mach {:.3g}, "
+      "{}\n{} with {} thread(s) each, {} collision\nestimates{}: speed {:.4g} m/s, Mach {:.3g}, "
       "Reynolds {:.4g} (on {:.4g} m)\n{}",
-      units.describe(), config.domain.nx, config.domain.ny, config.domain.width,
-      config.domain.height, config.domain.depth, decomposition.size(), grid[0], grid[1], threads,
+      units.describe(d.dimension), lattice, threads,
       config.fluid.collision == lbm::CollisionModel::Trt
           ? fmt::format("TRT (magic {:g})", config.fluid.magic)
           : "BGK",
@@ -124,8 +149,8 @@ Simulation::Simulation(const CaseConfig& config, MPI_Comm comm)
   MPI_Allreduce(MPI_IN_PLACE, &failed, 1, MPI_INT, MPI_MAX, comm);
   if (failed) {
     throw RunFailure(fmt::format(
-        "{}: cannot allocate the lattice of {} x {} nodes (out of memory; {}); increase domain.dx",
-        config_.sourceFile, config_.domain.nx, config_.domain.ny, describeMemory(memory_)));
+        "{}: cannot allocate the lattice of {} nodes (out of memory; {}); increase domain.dx",
+        config_.sourceFile, latticeSize(config_), describeMemory(memory_)));
   }
   initialiseFluid();
   coupler_ = std::make_unique<Coupler>(config_, *solver_);
@@ -161,26 +186,32 @@ void Simulation::initialiseFluid() {
   const lbm::Box& box = decomposition_->local();
   const auto& sides = solver_->parameters().sides;
   lbm::MacroscopicFields m;
-  m.resize(box.nx, box.ny);
-  const double ux = config_.units.velocityToLattice(config_.fluid.initialVelocity[0]);
-  const double uy = config_.units.velocityToLattice(config_.fluid.initialVelocity[1]);
-  const int n[2] = {config_.domain.nx, config_.domain.ny};
-  for (int y = 0; y < box.ny; ++y) {
-    for (int x = 0; x < box.nx; ++x) {
-      double rho = 1.0;
-      const int global[2] = {box.x0 + x, box.y0 + y};
-      for (int axis = 0; axis < 2; ++axis) {
-        const auto& low = sides[2 * axis];
-        const auto& high = sides[2 * axis + 1];
-        if (low.type == lbm::BoundaryType::Pressure && high.type == lbm::BoundaryType::Pressure) {
-          const double s = double(global[axis]) / (n[axis] - 1);
-          rho += (1.0 - s) * (low.density - 1.0) + s * (high.density - 1.0);
+  m.resize(box.nx, box.ny, box.nz);
+  const auto& v = config_.fluid.initialVelocity;
+  const lbm::Units& u = config_.units;
+  const double ux = u.velocityToLattice(v[0]), uy = u.velocityToLattice(v[1]);
+  const double uz = u.velocityToLattice(v[2]);
+  const int n[3] = {config_.domain.nx, config_.domain.ny, config_.domain.nz};
+  const int axes = config_.domain.dimension;
+  for (int z = 0; z < box.nz; ++z) {
+    for (int y = 0; y < box.ny; ++y) {
+      for (int x = 0; x < box.nx; ++x) {
+        double rho = 1.0;
+        const int global[3] = {box.x0 + x, box.y0 + y, box.z0 + z};
+        for (int axis = 0; axis < axes; ++axis) {
+          const auto& low = sides[2 * axis];
+          const auto& high = sides[2 * axis + 1];
+          if (low.type == lbm::BoundaryType::Pressure && high.type == lbm::BoundaryType::Pressure) {
+            const double s = double(global[axis]) / (n[axis] - 1);
+            rho += (1.0 - s) * (low.density - 1.0) + s * (high.density - 1.0);
+          }
         }
+        const std::size_t k = m.at(x, y, z);
+        m.rho[k] = rho;
+        m.ux[k] = ux;
+        m.uy[k] = uy;
+        if (m.threeD()) m.uz[k] = uz;
       }
-      const std::size_t k = m.at(x, y);
-      m.rho[k] = rho;
-      m.ux[k] = ux;
-      m.uy[k] = uy;
     }
   }
   solver_->initialiseEquilibrium(m);
@@ -264,7 +295,7 @@ RunResult Simulation::run(const RunOptions& o) {
   });
   const long totalSteps = lastStep();
   const bool print = isRoot(comm) && !o.quiet;
-  Progress progress(double(config_.domain.nx) * config_.domain.ny, totalSteps, config_.units.dt(),
+  Progress progress(double(config_.domain.cells()), totalSteps, config_.units.dt(),
                     config_.run.progressInterval, print);
   if (print) printStart(o, checkpoint, r.restartedFrom, totalSteps, steady.window());
   if (!restart) {

@@ -44,9 +44,9 @@ struct RunResult {
   bool converged = false;
   double residual = 0.0;                              // last relative change of u over the window
   double maxSpeed = 0.0, meanSpeed = 0.0;             // [m/s]
-  std::array<double, 4> outwardFlux{0, 0, 0, 0};      // per side [m^2/s per unit depth]
-  std::array<double, 4> outwardMassFlux{0, 0, 0, 0};  // per side, divided by rho [m^2/s]
-  std::array<double, 4> sidePressure{0, 0, 0, 0};     // mean gauge pressure along each side [Pa]
+  std::array<double, lbm::kSides> outwardFlux{};      // per side [m^2/s per unit depth; 3D m^3/s]
+  std::array<double, lbm::kSides> outwardMassFlux{};  // per side, divided by rho [m^2/s]
+  std::array<double, lbm::kSides> sidePressure{};     // mean gauge pressure along each side [Pa]
   double massChange = 0.0;                            // relative change of total mass
   std::vector<Particle> particles;                    // final state
   double inletPressure = 0.0;                         // irrigation: the final inlet pressure [Pa]

@@ -7,21 +7,26 @@ namespace lbdem::coupling {
 
 namespace {
 
-// Interleaves (ux, uy) of a field, for the checkpoint's 2-component arrays.
-std::vector<double> velocityPairs(const lbm::MacroscopicFields& m) {
-  std::vector<double> v(2 * m.ux.size());
+// Interleaves (ux, uy) or (ux, uy, uz) of a field, for the checkpoint's arrays.
+std::vector<double> velocityComponents(const lbm::MacroscopicFields& m) {
+  const std::size_t c = m.threeD() ? 3 : 2;
+  std::vector<double> v(c * m.ux.size());
   for (std::size_t k = 0; k < m.ux.size(); ++k) {
-    v[2 * k] = m.ux[k];
-    v[2 * k + 1] = m.uy[k];
+    v[c * k] = m.ux[k];
+    v[c * k + 1] = m.uy[k];
+    if (c == 3) v[c * k + 2] = m.uz[k];
   }
   return v;
 }
 
-void setVelocityPairs(lbm::MacroscopicFields& m, int nx, int ny, const std::vector<double>& v) {
-  m.resize(nx, ny);
+void setVelocityComponents(lbm::MacroscopicFields& m, int nx, int ny, int nz,
+                           const std::vector<double>& v) {
+  m.resize(nx, ny, nz);
+  const std::size_t c = m.threeD() ? 3 : 2;
   for (std::size_t k = 0; k < m.ux.size(); ++k) {
-    m.ux[k] = v[2 * k];
-    m.uy[k] = v[2 * k + 1];
+    m.ux[k] = v[c * k];
+    m.uy[k] = v[c * k + 1];
+    if (c == 3) m.uz[k] = v[c * k + 2];
   }
 }
 
@@ -55,17 +60,26 @@ double SteadyCheck::change() {
     fluidWeight_ = solids->fractionField();
     for (double& w : fluidWeight_) w = 1.0 - w;
   }
+  const bool threeD = m_.threeD();
   for (std::size_t k = 0; k < m_.ux.size(); ++k) {
     m_.ux[k] = 0.5 * (m_.ux[k] + half_.ux[k]);
     m_.uy[k] = 0.5 * (m_.uy[k] + half_.uy[k]);
+    if (threeD) m_.uz[k] = 0.5 * (m_.uz[k] + half_.uz[k]);
   }
   double sums[2] = {0.0, 0.0};
   const bool first = previous_.rho.empty();
   for (std::size_t k = 0; k < m_.ux.size(); ++k) {
     const double px = first ? 0.0 : previous_.ux[k], py = first ? 0.0 : previous_.uy[k];
     const double w = fluidWeight_.empty() ? 1.0 : fluidWeight_[k];
-    sums[0] += w * ((m_.ux[k] - px) * (m_.ux[k] - px) + (m_.uy[k] - py) * (m_.uy[k] - py));
-    sums[1] += w * (m_.ux[k] * m_.ux[k] + m_.uy[k] * m_.uy[k]);
+    double change = (m_.ux[k] - px) * (m_.ux[k] - px) + (m_.uy[k] - py) * (m_.uy[k] - py);
+    double size = m_.ux[k] * m_.ux[k] + m_.uy[k] * m_.uy[k];
+    if (threeD) {
+      const double pz = first ? 0.0 : previous_.uz[k];
+      change += (m_.uz[k] - pz) * (m_.uz[k] - pz);
+      size += m_.uz[k] * m_.uz[k];
+    }
+    sums[0] += w * change;
+    sums[1] += w * size;
   }
   MPI_Allreduce(MPI_IN_PLACE, sums, 2, MPI_DOUBLE, MPI_SUM, solver_.decomposition().comm());
   previous_ = m_;
@@ -73,25 +87,27 @@ double SteadyCheck::change() {
 }
 
 void SteadyCheck::save(io::CheckpointContents& c) const {
-  savedPrevious_ = velocityPairs(previous_);
-  savedHalf_ = velocityPairs(half_);
+  savedPrevious_ = velocityComponents(previous_);
+  savedHalf_ = velocityComponents(half_);
+  const int components = config_.domain.threeD() ? 3 : 2;
   if (!previous_.ux.empty()) {
-    c.arrays.push_back({"previous_velocity", 2, savedPrevious_.data(), "lattice units"});
+    c.arrays.push_back({"previous_velocity", components, savedPrevious_.data(), "lattice units"});
   }
   if (!half_.ux.empty())
-    c.arrays.push_back({"half_velocity", 2, savedHalf_.data(), "lattice units"});
+    c.arrays.push_back({"half_velocity", components, savedHalf_.data(), "lattice units"});
   c.numbers["residual"] = residual_;
 }
 
-void SteadyCheck::restore(const io::CheckpointReader& reader, int nx, int ny) {
+void SteadyCheck::restore(const io::CheckpointReader& reader, int nx, int ny, int nz) {
   residual_ = reader.number("residual");
   previous_ = {};
   half_ = {};
+  const int components = nz > 1 ? 3 : 2;
   if (reader.hasArray("previous_velocity")) {
-    setVelocityPairs(previous_, nx, ny, reader.array("previous_velocity", 2));
+    setVelocityComponents(previous_, nx, ny, nz, reader.array("previous_velocity", components));
   }
   if (reader.hasArray("half_velocity")) {
-    setVelocityPairs(half_, nx, ny, reader.array("half_velocity", 2));
+    setVelocityComponents(half_, nx, ny, nz, reader.array("half_velocity", components));
   }
 }
 

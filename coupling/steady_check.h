@@ -29,7 +29,7 @@ class SteadyCheck {
   double residual() const { return residual_; }  // the last check's value (infinite before)
 
   void save(io::CheckpointContents& c) const;
-  void restore(const io::CheckpointReader& reader, int nx, int ny);
+  void restore(const io::CheckpointReader& reader, int nx, int ny, int nz = 1);
 
  private:
   double change();
@@ -43,7 +43,7 @@ class SteadyCheck {
   bool converged_ = false;
   lbm::MacroscopicFields m_, previous_, half_;
   std::vector<double> fluidWeight_;
-  // The checkpoint's 2-component arrays of previous_ and half_ (kept alive while written).
+  // The checkpoint's 2- or 3-component arrays of previous_ and half_ (kept alive while written).
   mutable std::vector<double> savedPrevious_, savedHalf_;
 };
 

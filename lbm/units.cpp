@@ -120,16 +120,17 @@ std::string Units::tauText() const {
   return fmt::format("{:.6g}", tau_);
 }
 
-std::string Units::describe() const {
+std::string Units::describe(int dimension) const {
   return fmt::format(
       "units: dx = {:.6g} m, dt = {:.6g} s, tau = {}, nu = {:.6g} m^2/s, rho = {:.6g} kg/m^3 "
       "({} derived)\n"
       "       lattice speed C = dx/dt = {:.6g} m/s, c_s = {:.6g} m/s, nu_lattice = {:.6g}\n"
-      "       1 lattice velocity = {:.6g} m/s, 1 lattice force = {:.6g} N/m per unit depth, "
+      "       1 lattice velocity = {:.6g} m/s, 1 lattice force = {:.6g} {}, "
       "lattice density 1 + 1e-3 = {:.6g} Pa gauge",
       dx_, dt_, tauText(), nu_, rho_, derived_, latticeSpeed(),
-      latticeSpeed() * std::sqrt(d2q9::cs2), nuLattice(), velocityToSI(1.0), forcePerDepthToSI(1.0),
-      pressureToSI(1.001));
+      latticeSpeed() * std::sqrt(d2q9::cs2), nuLattice(), velocityToSI(1.0),
+      dimension == 3 ? forceToSI(1.0) : forcePerDepthToSI(1.0),
+      dimension == 3 ? "N" : "N/m per unit depth", pressureToSI(1.001));
 }
 
 }  // namespace lbdem::lbm

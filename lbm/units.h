@@ -55,13 +55,18 @@ class Units {
   double forcePerDepthToSI(double lu) const { return lu * rho_ * dx_ * dx_ * dx_ / (dt_ * dt_); }
   double torquePerDepthToSI(double lu) const { return forcePerDepthToSI(lu) * dx_; }
   double fluxPerDepthToSI(double lu) const { return lu * dx_ * dx_ / dt_; }
+  // 3D: force [N], torque [N m], volume flux [m^3/s].
+  double forceToSI(double lu) const { return forcePerDepthToSI(lu) * dx_; }
+  double torqueToSI(double lu) const { return torquePerDepthToSI(lu) * dx_; }
+  double fluxToSI(double lu) const { return fluxPerDepthToSI(lu) * dx_; }
 
   // Lattice Mach number u / c_s of a physical speed, and the Reynolds number U L / nu.
   double mach(double speedSI) const;
   double reynolds(double speedSI, double lengthSI) const { return speedSI * lengthSI / nu_; }
 
-  // A multi-line human-readable description (printed at start-up).
-  std::string describe() const;
+  // A multi-line human-readable description (printed at start-up); a lattice force is quoted
+  // per unit depth for a 2D run and in newtons for a 3D one.
+  std::string describe(int dimension = 2) const;
   // tau as describe() prints it: as given (the shortest text that reads back to the same
   // number), or to 6 digits when derived and not within 0.01 of 1/2.
   std::string tauText() const;

@@ -30,8 +30,9 @@ class InputError : public std::runtime_error {
 
 struct SideConfig {
   lbm::BoundaryType type = lbm::BoundaryType::Wall;
-  std::array<double, 2> velocity{0.0, 0.0};  // wall: tangential wall speed; velocity: inlet [m/s]
-  double pressure = 0.0;                     // pressure: gauge pressure [Pa]
+  // wall: tangential wall speed; velocity: inlet [m/s] (z = 0 in 2D)
+  std::array<double, 3> velocity{0.0, 0.0, 0.0};
+  double pressure = 0.0;                         // pressure: gauge pressure [Pa]
   lbm::Profile profile = lbm::Profile::Uniform;  // velocity: uniform, or parabolic (peak value)
 };
 
@@ -39,11 +40,15 @@ struct CaseConfig {
   std::string sourceFile;  // where it was read from (for messages)
 
   struct Domain {
+    int dimension = 2;    // 2: the D2Q9 section; 3: the D3Q19 box
     double dx = 0.0;      // lattice spacing [m]
     double width = 0.0;   // along x [m]
     double height = 0.0;  // along y [m]
-    double depth = 1.0;   // out-of-plane depth the 2D results are quoted for [m]
-    int nx = 0, ny = 0;   // derived: width / dx, height / dx
+    // 2D: the out-of-plane depth the 2D results are quoted for; 3D: the extent along z [m]
+    double depth = 1.0;
+    int nx = 0, ny = 0, nz = 1;  // derived: width / dx, height / dx, depth / dx (3D; 1 in 2D)
+    bool threeD() const { return dimension == 3; }
+    long cells() const { return long(nx) * long(ny) * long(nz); }
   } domain;
 
   struct Fluid {
@@ -52,12 +57,13 @@ struct CaseConfig {
     std::optional<double> dt;   // [s]
     std::optional<double> tau;  // [-]
     lbm::CollisionModel collision = lbm::CollisionModel::Bgk;
-    double magic = 3.0 / 16.0;                         // TRT magic parameter
-    std::array<double, 2> bodyAcceleration{0.0, 0.0};  // body force per unit mass [m/s^2]
-    std::array<double, 2> initialVelocity{0.0, 0.0};   // [m/s]
+    double magic = 3.0 / 16.0;                              // TRT magic parameter
+    std::array<double, 3> bodyAcceleration{0.0, 0.0, 0.0};  // body force per unit mass [m/s^2]
+    std::array<double, 3> initialVelocity{0.0, 0.0, 0.0};   // [m/s]
   } fluid;
 
-  std::array<SideConfig, 4> sides;  // left, right, bottom, top
+  // left, right, bottom, top, and in 3D back (z = 0) and front (z = depth)
+  std::array<SideConfig, lbm::kSides> sides;
 
   struct Particles {
     std::string file;  // particle file (CSV); relative to the case file's folder
@@ -143,7 +149,7 @@ struct CaseConfig {
   } output;
 
   struct Parallel {
-    std::array<int, 2> grid{0, 0};  // ranks along x, y; 0, 0 = automatic
+    std::array<int, 3> grid{0, 0, 0};  // ranks along x, y (z); all 0 = automatic
     // OpenMP threads per rank; 0 = automatic: OMP_NUM_THREADS if set, else the cores of the
     // node shared among the ranks on it.
     int threads = 0;

@@ -84,12 +84,23 @@ CaseConfig readCase(const toml::table& root, const std::string& file) {
       if (!v) t.fail(k, "is required (in metres)");
       return positive(t, k, *v, " (in metres)");
     };
+    const long dimension = t.integer("dimension").value_or(2);
+    if (dimension != 2 && dimension != 3) {
+      t.fail("dimension",
+             fmt::format("{}: expected 2 (the D2Q9 section) or 3 (a D3Q19 box)", dimension));
+    }
+    c.domain.dimension = int(dimension);
     c.domain.dx = need("dx");
     c.domain.width = need("width");
     c.domain.height = need("height");
-    c.domain.depth = positive(t, "depth", t.number("depth", 1.0), " (in metres)");
+    if (c.domain.threeD()) {
+      c.domain.depth = need("depth");
+    } else {
+      c.domain.depth = positive(t, "depth", t.number("depth", 1.0), " (in metres)");
+    }
     t.finish();
   }
+  const int dimension = c.domain.dimension;
   {
     TableReader t = top.sub("fluid");
     c.fluid.rho = t.number("rho", c.fluid.rho);
@@ -99,19 +110,20 @@ CaseConfig readCase(const toml::table& root, const std::string& file) {
     c.fluid.collision = t.choice<lbm::CollisionModel>("collision").value_or(c.fluid.collision);
     c.fluid.magic = positive(t, "magic", t.number("magic", c.fluid.magic), "");
     c.fluid.bodyAcceleration =
-        t.array<2, double>("body_acceleration").value_or(c.fluid.bodyAcceleration);
+        t.array<3, double>("body_acceleration", dimension).value_or(c.fluid.bodyAcceleration);
     c.fluid.initialVelocity =
-        t.array<2, double>("initial_velocity").value_or(c.fluid.initialVelocity);
+        t.array<3, double>("initial_velocity", dimension).value_or(c.fluid.initialVelocity);
     t.finish();
   }
   {
     TableReader b = top.sub("boundary");
-    for (lbm::Side s : lbm::allSides) {
+    for (int index = 0; index < 2 * dimension; ++index) {
+      const lbm::Side s = lbm::Side(index);
       TableReader t = b.sub(lbm::sideName(s));
       SideConfig& side = c.sides[int(s)];
       side.type = t.choice<BoundaryType>("type").value_or(BoundaryType::Wall);
       const std::string type = choiceName(side.type);
-      const auto velocity = t.array<2, double>("velocity");
+      const auto velocity = t.array<3, double>("velocity", dimension);
       const auto pressure = t.number("pressure");
       const auto profile = t.choice<lbm::Profile>("profile");
       if (velocity && side.type != BoundaryType::Wall && side.type != BoundaryType::Velocity) {
@@ -128,7 +140,8 @@ CaseConfig readCase(const toml::table& root, const std::string& file) {
                fmt::format("only a velocity side takes a profile (this side is \"{}\")", type));
       }
       if (side.type == BoundaryType::Velocity && !velocity) {
-        t.fail("velocity", "a velocity side needs velocity = [ux, uy] in m/s");
+        t.fail("velocity", dimension == 3 ? "a velocity side needs velocity = [ux, uy, uz] in m/s"
+                                          : "a velocity side needs velocity = [ux, uy] in m/s");
       }
       if (side.type == BoundaryType::Pressure && !pressure) {
         t.fail("pressure", "a pressure side needs pressure = p in Pa (gauge)");
@@ -136,12 +149,15 @@ CaseConfig readCase(const toml::table& root, const std::string& file) {
       side.velocity = velocity.value_or(side.velocity);
       side.pressure = pressure.value_or(0.0);
       side.profile = profile.value_or(lbm::Profile::Uniform);
-      const bool vertical = int(s) < 2;  // left, right
-      if (side.type == BoundaryType::Wall && side.velocity[vertical ? 0 : 1] != 0.0) {
-        t.fail("velocity",
-               fmt::format("[{}, {}]: a wall moves along itself only: its normal velocity "
-                           "component ({}) must be 0",
-                           side.velocity[0], side.velocity[1], vertical ? "x" : "y"));
+      const int axis = lbm::axisOf(s);
+      if (side.type == BoundaryType::Wall && side.velocity[axis] != 0.0) {
+        const std::string shown =
+            dimension == 3
+                ? fmt::format("[{}, {}, {}]", side.velocity[0], side.velocity[1], side.velocity[2])
+                : fmt::format("[{}, {}]", side.velocity[0], side.velocity[1]);
+        t.fail("velocity", fmt::format("{}: a wall moves along itself only: its normal velocity "
+                                       "component ({}) must be 0",
+                                       shown, "xyz"[axis]));
       }
       t.finish();
     }
@@ -271,12 +287,22 @@ CaseConfig readCase(const toml::table& root, const std::string& file) {
   }
   {
     TableReader t = top.sub("parallel");
-    c.parallel.grid = t.array<2, int>("grid").value_or(c.parallel.grid);
-    if (c.parallel.grid[0] < 0 || c.parallel.grid[1] < 0 ||
-        (c.parallel.grid[0] == 0) != (c.parallel.grid[1] == 0)) {
-      t.fail("grid", fmt::format("[{}, {}]: expected [px, py] with px, py >= 1, or [0, 0] for "
-                                 "automatic",
-                                 c.parallel.grid[0], c.parallel.grid[1]));
+    c.parallel.grid = t.array<3, int>("grid", dimension).value_or(c.parallel.grid);
+    const auto& g = c.parallel.grid;
+    bool negative = false, someZero = false, allZero = true;
+    for (int a = 0; a < dimension; ++a) {
+      negative = negative || g[a] < 0;
+      someZero = someZero || g[a] == 0;
+      allZero = allZero && g[a] == 0;
+    }
+    if (negative || (someZero && !allZero)) {
+      t.fail("grid", dimension == 3
+                         ? fmt::format("[{}, {}, {}]: expected [px, py, pz] with px, py, pz >= 1, "
+                                       "or [0, 0, 0] for automatic",
+                                       g[0], g[1], g[2])
+                         : fmt::format("[{}, {}]: expected [px, py] with px, py >= 1, or [0, 0] "
+                                       "for automatic",
+                                       g[0], g[1]));
     }
     const long threads = t.integer("threads").value_or(c.parallel.threads);
     if (threads < 0 || threads > 4096) {

@@ -100,21 +100,26 @@ std::string shortestNumbers(const std::string& text) {
 
 std::string toToml(const CaseConfig& c) {
   using lbm::BoundaryType;
+  const bool threeD = c.domain.threeD();
   auto arr = [](auto a) { return toml::array{a[0], a[1]}; };
+  // A vector of the case: two components in 2D, three in 3D.
+  auto vec = [threeD](auto a) {
+    return threeD ? toml::array{a[0], a[1], a[2]} : toml::array{a[0], a[1]};
+  };
   toml::table fluid{{"rho", c.fluid.rho},
                     {"collision", choiceName(c.fluid.collision)},
                     {"magic", c.fluid.magic},
-                    {"body_acceleration", arr(c.fluid.bodyAcceleration)},
-                    {"initial_velocity", arr(c.fluid.initialVelocity)}};
+                    {"body_acceleration", vec(c.fluid.bodyAcceleration)},
+                    {"initial_velocity", vec(c.fluid.initialVelocity)}};
   if (c.fluid.nu) fluid.insert("nu", *c.fluid.nu);
   if (c.fluid.dt) fluid.insert("dt", *c.fluid.dt);
   if (c.fluid.tau) fluid.insert("tau", *c.fluid.tau);
   toml::table boundary;
-  for (int s = 0; s < 4; ++s) {
+  for (int s = 0; s < 2 * c.domain.dimension; ++s) {
     const SideConfig& side = c.sides[s];
     toml::table t{{"type", choiceName(side.type)}};
     if (side.type == BoundaryType::Wall || side.type == BoundaryType::Velocity) {
-      t.insert("velocity", arr(side.velocity));
+      t.insert("velocity", vec(side.velocity));
     }
     if (side.type == BoundaryType::Pressure) t.insert("pressure", side.pressure);
     if (side.type == BoundaryType::Velocity) t.insert("profile", choiceName(side.profile));
@@ -184,11 +189,14 @@ std::string toToml(const CaseConfig& c) {
       {"irrigation", irrigation},
       {"run", run},
       {"output", output},
-      {"parallel", toml::table{{"grid", arr(c.parallel.grid)}, {"threads", c.parallel.threads}}},
+      {"parallel", toml::table{{"grid", vec(c.parallel.grid)}, {"threads", c.parallel.threads}}},
   };
+  if (threeD) root["domain"].as_table()->insert("dimension", 3);
   std::ostringstream s;
-  s << fmt::format("# resolved case from {} ({} x {} nodes)\n", c.sourceFile, c.domain.nx,
-                   c.domain.ny);
+  s << (threeD ? fmt::format("# resolved case from {} ({} x {} x {} nodes)\n", c.sourceFile,
+                             c.domain.nx, c.domain.ny, c.domain.nz)
+               : fmt::format("# resolved case from {} ({} x {} nodes)\n", c.sourceFile, c.domain.nx,
+                             c.domain.ny));
   std::ostringstream body;
   body << root << "\n";
   s << shortestNumbers(body.str());

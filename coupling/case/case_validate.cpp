@@ -36,13 +36,27 @@ int nodesAlong(const CaseConfig& c, const char* key, double length) {
   return int(r);
 }
 
+// The length of a vector of the case (2 or 3 components; z = 0 in 2D).
+double norm(const std::array<double, 3>& v) {
+  return v[2] == 0.0 ? std::hypot(v[0], v[1]) : std::hypot(v[0], v[1], v[2]);
+}
+
+std::string vectorText(const CaseConfig& c, const std::array<double, 3>& v) {
+  return c.domain.threeD() ? fmt::format("[{}, {}, {}]", v[0], v[1], v[2])
+                           : fmt::format("[{}, {}]", v[0], v[1]);
+}
+
 void validateDomain(CaseConfig& c) {
   c.domain.nx = nodesAlong(c, "width", c.domain.width);
   c.domain.ny = nodesAlong(c, "height", c.domain.height);
-  if (double(c.domain.nx) * c.domain.ny > 2e9) {
-    throw InputError(
-        c.sourceFile, "domain.width",
-        fmt::format("{} x {} nodes: the lattice exceeds 2e9 nodes", c.domain.nx, c.domain.ny));
+  c.domain.nz = c.domain.threeD() ? nodesAlong(c, "depth", c.domain.depth) : 1;
+  if (double(c.domain.nx) * c.domain.ny * c.domain.nz > 2e9) {
+    throw InputError(c.sourceFile, "domain.width",
+                     c.domain.threeD()
+                         ? fmt::format("{} x {} x {} nodes: the lattice exceeds 2e9 nodes",
+                                       c.domain.nx, c.domain.ny, c.domain.nz)
+                         : fmt::format("{} x {} nodes: the lattice exceeds 2e9 nodes", c.domain.nx,
+                                       c.domain.ny));
   }
   try {
     c.units =
@@ -87,7 +101,7 @@ void validateSchedule(CaseConfig& c) {
 }
 
 void validatePeriodicPairs(const CaseConfig& c) {
-  for (int axis = 0; axis < 2; ++axis) {
+  for (int axis = 0; axis < c.domain.dimension; ++axis) {
     const lbm::Side lowSide = lbm::Side(2 * axis), highSide = lbm::Side(2 * axis + 1);
     const bool low = c.sides[2 * axis].type == BoundaryType::Periodic;
     const bool high = c.sides[2 * axis + 1].type == BoundaryType::Periodic;
@@ -98,6 +112,22 @@ void validatePeriodicPairs(const CaseConfig& c) {
                                    lbm::sideName(periodic), lbm::sideName(other)));
     }
   }
+}
+
+// A 3D case is the fluid alone for now: spheres, 3D pours and the 3D column come with the
+// lattice's next steps.
+void validateThreeD(const CaseConfig& c) {
+  if (!c.domain.threeD()) return;
+  auto refuse = [&](const char* key, const char* what) {
+    throw InputError(c.sourceFile, key,
+                     fmt::format("a 3D case (domain.dimension = 3) takes no {} yet: lbdem's 3D "
+                                 "lattice has no particles so far; use domain.dimension = 2",
+                                 what));
+  };
+  if (!c.particles.file.empty()) refuse("particles.file", "particle file");
+  if (c.packing.source != PackingSource::None) refuse("packing.source", "packing");
+  if (!c.dem.deck.empty()) refuse("dem.deck", "DEM deck");
+  if (c.irrigation.rate) refuse("irrigation.rate", "irrigation (the column's inflow)");
 }
 
 void validateBed(CaseConfig& c) {
@@ -206,23 +236,24 @@ void validateIrrigation(CaseConfig& c) {
 // Ma^2); a pressure side's lattice density near 1.
 void validateSpeeds(CaseConfig& c) {
   const lbm::Units& u = c.units;
-  auto checkSpeed = [&](const std::string& key, std::array<double, 2> v) {
-    const double lu = u.velocityToLattice(std::hypot(v[0], v[1]));
+  auto checkSpeed = [&](const std::string& key, const std::array<double, 3>& v) {
+    const double lu = u.velocityToLattice(norm(v));
     if (lu > 0.3) {
       throw InputError(c.sourceFile, key,
-                       fmt::format("[{}, {}] m/s is {:.3g} in lattice units, above the 0.3 the "
+                       fmt::format("{} m/s is {:.3g} in lattice units, above the 0.3 the "
                                    "scheme tolerates; reduce fluid.dt (or tau) or domain.dx",
-                                   v[0], v[1], lu));
+                                   vectorText(c, v), lu));
     }
     if (lu > 0.1) {
       c.warnings.push_back(
-          fmt::format("{}: {} = [{}, {}] m/s is {:.3g} in lattice units (above "
+          fmt::format("{}: {} = {} m/s is {:.3g} in lattice units (above "
                       "0.1: compressibility errors of order Ma^2 = {:.2g})",
-                      c.sourceFile, key, v[0], v[1], lu, lu * lu * 3.0));
+                      c.sourceFile, key, vectorText(c, v), lu, lu * lu * 3.0));
     }
   };
   checkSpeed("fluid.initial_velocity", c.fluid.initialVelocity);
-  for (lbm::Side s : lbm::allSides) {
+  for (int index = 0; index < 2 * c.domain.dimension; ++index) {
+    const lbm::Side s = lbm::Side(index);
     const SideConfig& side = c.sides[int(s)];
     if (side.type == BoundaryType::Wall || side.type == BoundaryType::Velocity) {
       checkSpeed(sideKey(s, "velocity"), side.velocity);
@@ -249,6 +280,7 @@ void validate(CaseConfig& c) {
   c.warnings.clear();
   validateDomain(c);
   validatePeriodicPairs(c);
+  validateThreeD(c);
   validateBed(c);
   validateIrrigation(c);
   validateSpeeds(c);
@@ -264,8 +296,8 @@ std::string speedWarning(const CaseConfig& c, double speed) {
 }
 
 double speedEstimate(const CaseConfig& c, const BedShape* bed) {
-  double u = std::hypot(c.fluid.initialVelocity[0], c.fluid.initialVelocity[1]);
-  for (const auto& side : c.sides) u = std::max(u, std::hypot(side.velocity[0], side.velocity[1]));
+  double u = norm(c.fluid.initialVelocity);
+  for (const auto& side : c.sides) u = std::max(u, norm(side.velocity));
   const double mu = c.units.rho() * c.units.nu();
   if (c.hasParticles()) {
     // The superficial velocity; pores run faster, by 1 / n and the peak factor where the bed
@@ -296,14 +328,20 @@ double speedEstimate(const CaseConfig& c, const BedShape* bed) {
   // Plane Poiseuille peak between walls a distance h apart: G h^2 / (8 rho nu), G the driving
   // force density (body force, or pressure drop per length). A body force drives the clear
   // fluid around a bed as hard: the same estimate then.
-  const double h = std::min(c.domain.width, c.domain.height);
-  const double g = std::hypot(c.fluid.bodyAcceleration[0], c.fluid.bodyAcceleration[1]);
+  // In 3D the plane estimate across the narrowest extent bounds a duct's peak from above.
+  const std::array<double, 3> extent = {c.domain.width, c.domain.height,
+                                        c.domain.threeD() ? c.domain.depth : c.domain.height};
+  const double h = std::min({extent[0], extent[1], extent[2]});
+  const double g = norm(c.fluid.bodyAcceleration);
   u = std::max(u, g * h * h / (8.0 * c.units.nu()));
   if (c.hasParticles()) return u;
-  for (int axis = 0; axis < 2; ++axis) {
+  for (int axis = 0; axis < c.domain.dimension; ++axis) {
     const double dp = std::abs(c.sides[2 * axis].pressure - c.sides[2 * axis + 1].pressure);
-    const double length = axis == 0 ? c.domain.width : c.domain.height;
-    const double across = axis == 0 ? c.domain.height : c.domain.width;
+    const double length = extent[axis];
+    double across = 0.0;
+    for (int b = 0; b < c.domain.dimension; ++b) {
+      if (b != axis) across = across == 0.0 ? extent[b] : std::min(across, extent[b]);
+    }
     u = std::max(u, dp / length * across * across / (8.0 * mu));
   }
   return u;

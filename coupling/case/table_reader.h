@@ -149,22 +149,24 @@ class TableReader {
     return value;
   }
 
+  // An array of `count` entries (N by default; fewer leaves the rest of the N zero, as the z
+  // component of a 2D case's vectors).
   template <std::size_t N, class T>
-  std::optional<std::array<T, N>> array(const std::string& k) {
+  std::optional<std::array<T, N>> array(const std::string& k, std::size_t count = N) {
     const toml::node* n = node(k);
     if (!n) return std::nullopt;
     const auto a = n->as_array();
     const char* what = std::is_integral_v<T> ? "integers" : "numbers";
-    if (!a || a->size() != N) {
-      fail(k,
-           fmt::format("expected an array of {} {}, got {} {}", N, what, typeName(*n), show(*n)));
+    if (!a || a->size() != count) {
+      fail(k, fmt::format("expected an array of {} {}, got {} {}", count, what, typeName(*n),
+                          show(*n)));
     }
     std::array<T, N> out{};
-    for (std::size_t i = 0; i < N; ++i) {
+    for (std::size_t i = 0; i < count; ++i) {
       const toml::node& e = *a->get(i);
       const bool ok =
           std::is_integral_v<T> ? e.is_integer() : (e.is_integer() || e.is_floating_point());
-      if (!ok) fail(k, fmt::format("expected an array of {} {}, got {}", N, what, show(*n)));
+      if (!ok) fail(k, fmt::format("expected an array of {} {}, got {}", count, what, show(*n)));
       if constexpr (std::is_integral_v<T>) {
         const auto v = e.as_integer()->get();
         if (v < std::numeric_limits<T>::min() || v > std::numeric_limits<T>::max()) {

@@ -88,12 +88,12 @@ set_tests_properties(cli.plot_fields PROPERTIES FIXTURES_REQUIRED fixed_bed_run)
 include(bad_input.cmake)
 
 # Checkpoints, restarts, signals and divergence (tests/cli/restart.sh).
-foreach(check fluid prescribed ranks refusals signal)
+foreach(check fluid prescribed ranks duct3d refusals signal)
   add_test(NAME cli.restart_${check}
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/restart.sh ${check} $<TARGET_FILE:lbdem> ${MPIEXEC_EXECUTABLE} ${CASES} ${SCRATCH})
   set_tests_properties(cli.restart_${check} PROPERTIES LABELS cli ENVIRONMENT "${LBDEM_MPI_ENV}")
 endforeach()
-set_tests_properties(cli.restart_ranks PROPERTIES LABELS "cli;mpi" PROCESSORS 2)
+set_tests_properties(cli.restart_ranks cli.restart_duct3d PROPERTIES LABELS "cli;mpi" PROCESSORS 2)
 lbdem_cli_test(diverges 1 "the run diverged at step 100 .*density is .*not positive at node .*the last good state \\(step 0"
                $<TARGET_FILE:lbdem> run ${CASES}/cavity.toml --out ${SCRATCH}/diverges --overwrite --quiet
                --set fluid.collision=bgk fluid.nu=1e-9 boundary.top.velocity=[0.029,0.0])

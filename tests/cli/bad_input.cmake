@@ -224,3 +224,28 @@ grep -Eq '^dx = 0.0003$' "$3" && grep -Eq '^ *n_particles = 90$' "$3" &&
 ]=])
 lbdem_cli_test(input_print_shortest_numbers 0 "print_column: ok"
                bash ${BAD_INPUT}/print_column.sh ${LBDEM} ${CASES}/column.toml ${BAD_INPUT}/printed_column.toml)
+
+# 3D cases (domain.dimension = 3): the dimension, the vectors' and the rank grid's lengths, the
+# z sides, and what a 3D case does not take yet.
+bad_input(dimension_4 "duct3d.toml: domain.dimension: 4: expected 2 .the D2Q9 section. or 3 .a D3Q19 box."
+          ${LBDEM} check ${CASES}/duct3d.toml --set domain.dimension=4)
+bad_input(depth_not_whole "duct3d.toml: domain.depth: 0.00501 m is not a whole number .at least 3. of domain.dx"
+          ${LBDEM} check ${CASES}/duct3d.toml --set domain.depth=0.00501)
+bad_input(vector_2_in_3d "duct3d.toml: fluid.body_acceleration: expected an array of 3 numbers, got an array \\[1, 0\\]"
+          ${LBDEM} check ${CASES}/duct3d.toml --set "fluid.body_acceleration=[1, 0]")
+bad_input(grid_2_in_3d "duct3d.toml: parallel.grid: expected an array of 3 integers, got an array \\[1, 2\\]"
+          ${LBDEM} check ${CASES}/duct3d.toml --set "parallel.grid=[1, 2]")
+bad_input(grid_partly_zero_3d "duct3d.toml: parallel.grid: \\[1, 0, 2\\]: expected \\[px, py, pz\\] with px, py, pz >= 1, or \\[0, 0, 0\\]"
+          ${LBDEM} check ${CASES}/duct3d.toml --set "parallel.grid=[1, 0, 2]")
+bad_input(front_wall_normal_speed "duct3d.toml: boundary.front.velocity: \\[0, 0, 0.001\\]: a wall moves along itself only: its normal velocity component .z. must be 0"
+          ${LBDEM} check ${CASES}/duct3d.toml --set "boundary.front.velocity=[0, 0, 0.001]")
+bad_input(back_periodic_alone "duct3d.toml: boundary.front.type: boundary.back is periodic, so boundary.front must be periodic too"
+          ${LBDEM} check ${CASES}/duct3d.toml --set boundary.back.type=periodic)
+bad_input(back_side_in_2d "cavity.toml: boundary.back: unknown key"
+          ${LBDEM} check ${CASES}/cavity.toml --set boundary.back.type=wall)
+bad_input(particles_in_3d "duct3d.toml: particles.file: a 3D case .domain.dimension = 3. takes no particle file yet"
+          ${LBDEM} check ${CASES}/duct3d.toml --set particles.file=${CASES}/fixed_bed_particles.csv)
+bad_input(irrigation_in_3d "duct3d.toml: irrigation.rate: a 3D case .domain.dimension = 3. takes no irrigation"
+          ${LBDEM} check ${CASES}/duct3d.toml --set irrigation.rate=0.4)
+bad_input(grid_too_fine_3d "duct3d.toml: parallel.grid: parallel.grid = \\[1, 1, 20\\] needs 20 ranks but 1 were started"
+          ${LBDEM} check ${CASES}/duct3d.toml --set "parallel.grid=[1, 1, 20]")

@@ -5,6 +5,8 @@
 #   prescribed  the same for a bed moving with prescribed velocities (positions and loads too)
 #   ranks       N steps on 2 ranks, continued on 1: the same as 2N on 1 rank (the lattice
 #               update does not depend on the split, so bitwise here as well)
+#   duct3d      the 3D duct (D3Q19): N steps on 2 ranks split along z, continued on 1 rank, the
+#               same populations, steady-check fields and output fields as 2N steps on 1 rank
 #   refusals    an incomplete checkpoint is skipped for the newest complete one; a folder
 #               without one, another format, a damaged file, another case: exit 2, a message
 #   signal      SIGTERM during a run: exit 143 after a checkpoint; continuing it gives the
@@ -49,6 +51,14 @@ ranks)
   "$mpiexec" -np 2 --oversubscribe "$lbdem" run "$cases/fixed_bed.toml" --out "$dir/b" "${common[@]}" run.max_steps=500 || fail "run b on 2 ranks"
   "$lbdem" run "$cases/fixed_bed.toml" --restart "$dir/b" "${common[@]}" run.max_steps=1000 || fail "restart b on 1 rank"
   $compare "$dir/a/checkpoint_00001000/lattice.h5" "$dir/b/checkpoint_00001000/lattice.h5" || fail "checkpoints differ"
+  ;;
+duct3d)
+  short=(domain.width=0.01 run.max_steps=400)
+  "$lbdem" run "$cases/duct3d.toml" --out "$dir/a" "${common[@]}" "${short[@]}" || fail "run a"
+  "$mpiexec" -np 2 --oversubscribe "$lbdem" run "$cases/duct3d.toml" --out "$dir/b" "${common[@]}" "${short[@]}" run.max_steps=200 "parallel.grid=[1, 1, 2]" || fail "run b on 2 ranks"
+  "$lbdem" run "$cases/duct3d.toml" --restart "$dir/b" "${common[@]}" "${short[@]}" || fail "restart b on 1 rank"
+  $compare "$dir/a/checkpoint_00000400/lattice.h5" "$dir/b/checkpoint_00000400/lattice.h5" || fail "checkpoints differ"
+  $compare "$dir/a/fields_00000400.h5" "$dir/b/fields_00000400.h5" || fail "fields differ"
   ;;
 refusals)
   expect="$here/expect.sh"

@@ -52,6 +52,13 @@ add_test(NAME postprocess.run_fixed_bed_mpi2
                  --set run.end_time=2.0 output.interval=1.0)
 set_tests_properties(postprocess.run_fixed_bed_mpi2 PROPERTIES LABELS "postprocess;mpi"
                      ENVIRONMENT "${POST_RUN_ENV}" PROCESSORS 2 FIXTURES_SETUP post_fixed_bed_mpi2)
+# The 3D duct on 2 ranks split along z (a .pvti of two pieces).
+add_test(NAME postprocess.run_duct3d_mpi2
+         COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --oversubscribe ${MPIEXEC_PREFLAGS}
+                 $<TARGET_FILE:lbdem> ${MPIEXEC_POSTFLAGS} run ${PROJECT_SOURCE_DIR}/cases/duct3d.toml
+                 --out ${POST_SCRATCH}/duct3d_mpi2 --overwrite --quiet --set "parallel.grid=[1, 1, 2]")
+set_tests_properties(postprocess.run_duct3d_mpi2 PROPERTIES LABELS "postprocess;mpi"
+                     ENVIRONMENT "${POST_RUN_ENV}" PROCESSORS 2 FIXTURES_SETUP post_duct3d)
 file(WRITE ${POST_SCRATCH}/sweep.toml
      "base = \"${PROJECT_SOURCE_DIR}/cases/fixed_bed.toml\"\n"
      "[[case]]\nname = \"Q0.3\"\nset = [\"irrigation.rate = 0.3\", \"output.vtk = false\"]\n"
@@ -94,6 +101,9 @@ find_program(LBDEM_XVFB_RUN NAMES xvfb-run)
 if(LBDEM_PVPYTHON AND LBDEM_XVFB_RUN)
   post_test(paraview test_paraview "LBDEM_POST_RUN=${POST_SCRATCH}/fixed_bed")
   set_tests_properties(postprocess.paraview PROPERTIES FIXTURES_REQUIRED post_fixed_bed)
+  post_test(paraview_3d test_paraview_3d "LBDEM_POST_RUN=${POST_SCRATCH}/duct3d_mpi2")
+  set_tests_properties(postprocess.paraview_3d PROPERTIES LABELS "postprocess;mpi" FIXTURES_REQUIRED
+                                                          post_duct3d)
   post_test(paraview_mpi2 test_paraview "LBDEM_POST_RUN=${POST_SCRATCH}/fixed_bed_mpi2")
   set_tests_properties(postprocess.paraview_mpi2 PROPERTIES LABELS "postprocess;mpi" FIXTURES_REQUIRED
                                                            post_fixed_bed_mpi2)
