@@ -207,6 +207,72 @@ BenchRow measureKernel(MPI_Comm comm, int nx, int ny, int threads,
   return row;
 }
 
+// MLUPS of the D3Q19 kernel on a periodic nx x ny x nz box (BGK, tau 0.55).
+BenchRow measureKernel3D(MPI_Comm comm, std::array<int, 3> n, int threads, double seconds) {
+  omp_set_num_threads(threads);
+  resetPeakRss();
+  const double rssBefore = currentRss();
+  lbm::Decomposition decomposition(comm, n, {true, true, true});
+  lbm::FluidParameters p;
+  p.collision = lbm::CollisionModel::Bgk;
+  p.tau = 0.55;
+  for (auto& side : p.sides) side.type = lbm::BoundaryType::Periodic;
+  lbm::FluidSolver solver(decomposition, p);
+  solver.initialiseEquilibrium(1.0, 0.02, 0.01, 0.005);
+  BenchRow row;
+  row.kind = BenchRow::Case::Fluid3D;
+  row.name = "fluid3d";
+  row.nx = n[0];
+  row.ny = n[1];
+  row.nz = n[2];
+  MPI_Comm_size(comm, &row.ranks);
+  row.threads = threads;
+  const double nodes = double(n[0]) * n[1] * n[2];
+  for (int k = 0; k < 2; ++k) solver.step();  // first touch
+  const double probe = timed(comm, [&] {
+    for (int k = 0; k < 2; ++k) solver.step();
+  });
+  const long steps = std::max(3L, long(seconds / std::max(probe / 2.0, 1e-9)));
+  const double elapsed = timed(comm, [&] {
+    for (long k = 0; k < steps; ++k) solver.step();
+  });
+  row.seconds = elapsed / double(steps);
+  row.mlups = nodes / row.seconds / 1e6;
+  row.bytesPerUpdate = 2.0 * 8.0 * lbm::D3Q19::Q;
+  double peak = peakRss(), grown = peakRss() - rssBefore;
+  MPI_Allreduce(MPI_IN_PLACE, &peak, 1, MPI_DOUBLE, MPI_SUM, comm);
+  MPI_Allreduce(MPI_IN_PLACE, &grown, 1, MPI_DOUBLE, MPI_SUM, comm);
+  row.peakRssBytesPerNode = peak / nodes;
+  row.solverBytesPerNode = grown / nodes;
+  return row;
+}
+
+// The CPU model (/proc/cpuinfo's "model name") and the widest vector instruction set this
+// build was compiled for, so that figures from two machines are never compared blind.
+std::string cpuModel() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("model name", 0) == 0) {
+      const auto colon = line.find(':');
+      if (colon != std::string::npos) return line.substr(line.find_first_not_of(" \t", colon + 1));
+    }
+  }
+  return "unknown CPU";
+}
+
+const char* builtFor() {
+#if defined(__AVX512F__)
+  return "AVX-512";
+#elif defined(__AVX2__)
+  return "AVX2";
+#elif defined(__AVX__)
+  return "AVX";
+#else
+  return "SSE2";
+#endif
+}
+
 // One coupled step of the poured column: the case run for `steps` lattice steps without
 // output, the LBM, mapping and DEM shares taken from the run's own timers.
 BenchRow measureCoupled(MPI_Comm comm, const std::string& casePath, int threads, long steps) {
@@ -268,6 +334,8 @@ int runBench(const BenchOptions& o, MPI_Comm comm) {
   // 256 MiB per array and rank (3 arrays): far beyond any cache.
   const std::size_t n = o.quick ? (std::size_t(1) << 22) : (std::size_t(1) << 25);
   std::vector<Bandwidth> bandwidth;
+  say(fmt::format("lbdem bench on {} ({} cores), built for {}\n", cpuModel(), omp_get_num_procs(),
+                  builtFor()));
   say(
       fmt::format("lbdem bench: {} rank(s); memory bandwidth ({} MiB arrays; the limit is the best "
                   "of the three):\n",
@@ -293,9 +361,12 @@ int runBench(const BenchOptions& o, MPI_Comm comm) {
     std::string extra;
     if (row.kind == BenchRow::Case::PackedBed)
       extra = fmt::format("  {:.0f} % of nodes covered", 100 * row.coveredFraction);
-    if (row.kind != BenchRow::Case::Coupled) {
+    if (row.kind != BenchRow::Case::Coupled && row.kind != BenchRow::Case::Fluid3D) {
       extra += fmt::format("  peak RSS {:.0f} B/node (solver {:.0f})", row.peakRssBytesPerNode,
                            row.solverBytesPerNode);
+    } else if (row.kind == BenchRow::Case::Fluid3D) {
+      extra = fmt::format("  {} x {} x {}  peak RSS {:.0f} B/node (solver {:.0f})", row.nx, row.ny,
+                          row.nz, row.peakRssBytesPerNode, row.solverBytesPerNode);
     } else {
       extra = fmt::format(
           "  per step {:.3f} ms: LBM {:.3f}, mapping {:.3f}, DEM {:.3f} ms ({:.2f} x LBM)",
@@ -323,6 +394,13 @@ int runBench(const BenchOptions& o, MPI_Comm comm) {
       for (int t : o.threads) finish(measureKernel(comm, size[0], size[1], t, disks, seconds));
     }
   }
+  if (wanted("fluid3d")) {
+    const std::vector<std::array<int, 3>> sizes3d =
+        o.quick ? std::vector<std::array<int, 3>>{{32, 32, 32}} : o.sizes3d;
+    for (const auto& size : sizes3d) {
+      for (int t : o.threads) finish(measureKernel3D(comm, size, t, seconds));
+    }
+  }
   if (wanted("coupled")) {
     for (int t : o.threads) finish(measureCoupled(comm, coupledCase, t, o.quick ? 10 : 300));
   }
@@ -335,6 +413,9 @@ int runBench(const BenchOptions& o, MPI_Comm comm) {
         "update, all ranks); "
         "fraction_of_limit = mlups * bytes_per_update / bandwidth at the row's threads";
     j["ranks"] = ranks;
+    j["cpu"] = cpuModel();
+    j["built_for"] = builtFor();
+    j["cores"] = omp_get_num_procs();
     j["bandwidth_bytes_per_s"] = 0.0;
     for (const Bandwidth& b : bandwidth) {
       j["bandwidth_by_threads"].push_back({{"threads", b.threads},
@@ -347,6 +428,7 @@ int runBench(const BenchOptions& o, MPI_Comm comm) {
       nlohmann::json row = {{"case", r.name},
                             {"nx", r.nx},
                             {"ny", r.ny},
+                            {"nz", r.nz},
                             {"ranks", r.ranks},
                             {"threads", r.threads},
                             {"mlups", r.mlups},

@@ -3,12 +3,13 @@
 //
 // A lattice Boltzmann update is bound by memory traffic: a D2Q9 node in double precision reads
 // 9 populations and writes 9 (144 bytes; in place, each line is read and written back), plus
-// on a covered cell what the solid field holds for it. The limit on a machine is its
-// sustainable bandwidth divided by those bytes. The benchmark measures, in one run, the
-// bandwidth (a copy and a STREAM triad with non-temporal stores, and an in-place update with
-// ordinary ones, over arrays far larger than the caches; the limit takes the best) and the
-// MLUPS of the fluid kernel (pure fluid, the default column's packed bed) and of one coupled
-// step of the poured column, on 1 and 2 threads per rank, and prints each against the limit.
+// on a covered cell what the solid field holds for it; a D3Q19 node 19 and 19 (304 bytes). The
+// limit on a machine is its sustainable bandwidth divided by those bytes. The benchmark measures,
+// in one run, the bandwidth (a copy and a STREAM triad with non-temporal stores, and an in-place
+// update with ordinary ones, over arrays far larger than the caches; the limit takes the best) and
+// the MLUPS of the fluid kernel (pure fluid, the default column's packed bed, the 3D pure fluid)
+// and of one coupled step of the poured column, on 1 and 2 threads per rank, and prints each
+// against the limit, with the CPU model and the instruction set lbdem was built for.
 // A benchmark, never a test: nothing here asserts a timing.
 
 #include <mpi.h>
@@ -22,18 +23,20 @@ namespace lbdem::coupling {
 struct BenchOptions {
   std::vector<int> threads{1, 2};  // OpenMP threads per rank, each measured
   std::vector<std::array<int, 2>> sizes{{600, 200}, {2400, 800}};
+  std::vector<std::array<int, 3>> sizes3d{{128, 128, 128}, {256, 256, 128}};  // fluid3d (D3Q19)
   std::string packingFile;             // the packed bed (default: cases/column_packing.csv)
   std::string coupledCase;             // the coupled step (default: cases/pour_column.toml)
   double secondsPerMeasurement = 1.0;  // about this long per figure
   bool quick = false;                  // small arrays and short runs (a smoke test)
   std::string jsonFile;                // also write the figures here
-  std::vector<std::string> cases{"fluid", "packed_bed", "coupled"};  // which to measure
+  std::vector<std::string> cases{"fluid", "packed_bed", "fluid3d", "coupled"};  // which to measure
 };
 
 struct BenchRow {
-  enum class Case { Fluid, PackedBed, Coupled } kind = Case::Fluid;
-  std::string name;  // the case's name in tables and JSON: "fluid", "packed_bed", "coupled"
-  int nx = 0, ny = 0, ranks = 1, threads = 1;
+  enum class Case { Fluid, PackedBed, Fluid3D, Coupled } kind = Case::Fluid;
+  // the case's name in tables and JSON: "fluid", "packed_bed", "fluid3d", "coupled"
+  std::string name;
+  int nx = 0, ny = 0, nz = 1, ranks = 1, threads = 1;
   double mlups = 0, bytesPerUpdate = 0, fractionOfLimit = 0;
   double seconds = 0;              // per lattice step
   double lbmSeconds = 0;           // coupled: the LBM share of a step

@@ -102,9 +102,11 @@ int runMain(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   bench->add_option("--packing", benchOptions.packingFile, "particle file of the packed bed");
   bench->add_option("--coupled-case", benchOptions.coupledCase, "case of the coupled step");
-  bench->add_option("--cases", benchOptions.cases, "fluid, packed_bed, coupled (default all)")
+  bench
+      ->add_option("--cases", benchOptions.cases,
+                   "fluid, packed_bed, fluid3d, coupled (default all)")
       ->delimiter(',')
-      ->check(CLI::IsMember({"fluid", "packed_bed", "coupled"}));
+      ->check(CLI::IsMember({"fluid", "packed_bed", "fluid3d", "coupled"}));
   bench->add_flag("--quick", benchOptions.quick,
                   "small arrays and short runs (checks that it works)");
 
