@@ -11,7 +11,9 @@
 //   symmetric and antisymmetric parts are scaled by (1 - omega+/2) and (1 - omega-/2).
 // Both work on the pairs (i, -i): c_-i . u = -c_i . u, so each pair's equilibrium is a shared
 // even part plus and minus an odd part (half the arithmetic of one direction at a time).
-// The 2D overloads (Moments, fx, fy) are what the immersed boundary of disks calls.
+// The 2D overloads (Moments, fx, fy) are what the immersed boundary of disks calls. The value
+// type T is a double (one node) or a NodeVector (several nodes of a line at once, the 3D
+// update: line_kernel.h).
 
 #include <array>
 #include <utility>
@@ -24,46 +26,52 @@ namespace lbdem::lbm {
 enum class CollisionModel { Bgk, Trt };
 
 // Zeroth and first moments of the populations, with Guo's half-force shift.
-template <class L>
+template <class L, class T = double>
 struct LatticeMoments {
-  double rho;
-  std::array<double, L::D> u;
+  T rho;
+  std::array<T, L::D> u;
 };
 
 namespace detail {
 
 // sum_i c_i,d f_i over the directions with c_i,d != 0, from the first of them on (no zero
 // terms: the 2D sums f1 - f3 + f5 - f6 - f7 + f8 keep their form).
-template <class L, int d, int i = 0, bool started = false>
-[[gnu::always_inline]] inline double signedSum(const double (&f)[L::Q], double acc = 0.0) {
+template <class L, int d, int i = 0, bool started = false, class T>
+[[gnu::always_inline]] inline T signedSum(const T (&f)[L::Q], T acc = T{}) {
   if constexpr (i == L::Q) {
     return acc;
   } else if constexpr (L::c[i][d] == 0) {
     return signedSum<L, d, i + 1, started>(f, acc);
   } else if constexpr (!started) {
-    return signedSum<L, d, i + 1, true>(f, L::c[i][d] > 0 ? f[i] : -f[i]);
+    if constexpr (L::c[i][d] > 0)
+      return signedSum<L, d, i + 1, true>(f, f[i]);
+    else
+      return signedSum<L, d, i + 1, true>(f, -f[i]);
   } else {
-    return signedSum<L, d, i + 1, true>(f, L::c[i][d] > 0 ? acc + f[i] : acc - f[i]);
+    if constexpr (L::c[i][d] > 0)
+      return signedSum<L, d, i + 1, true>(f, acc + f[i]);
+    else
+      return signedSum<L, d, i + 1, true>(f, acc - f[i]);
   }
 }
 
-template <class L, std::size_t... d>
-[[gnu::always_inline]] inline LatticeMoments<L> momentsOf(const double (&f)[L::Q],
-                                                          const std::array<double, L::D>& force,
-                                                          std::index_sequence<d...>) {
-  double rho = f[0];
+template <class L, class T, std::size_t... d>
+[[gnu::always_inline]] inline LatticeMoments<L, T> momentsOf(const T (&f)[L::Q],
+                                                             const std::array<double, L::D>& force,
+                                                             std::index_sequence<d...>) {
+  T rho = f[0];
 #pragma GCC unroll 19
   for (int i = 1; i < L::Q; ++i) rho += f[i];
-  const double inv = 1.0 / rho;
+  const T inv = 1.0 / rho;
   return {rho, {(signedSum<L, int(d)>(f) + 0.5 * force[d]) * inv...}};
 }
 
 }  // namespace detail
 
-template <class L>
-[[gnu::always_inline]] inline LatticeMoments<L> moments(const double (&f)[L::Q],
-                                                        const std::array<double, L::D>& force) {
-  return detail::momentsOf<L>(f, force, std::make_index_sequence<L::D>{});
+template <class L, class T>
+[[gnu::always_inline]] inline LatticeMoments<L, T> moments(const T (&f)[L::Q],
+                                                           const std::array<double, L::D>& force) {
+  return detail::momentsOf<L, T>(f, force, std::make_index_sequence<L::D>{});
 }
 
 // The 2D moments as the disks' code reads them.
@@ -73,7 +81,7 @@ struct Moments {
 
 [[gnu::always_inline]] inline Moments moments(const double (&f)[d2q9::Q], double fx = 0.0,
                                               double fy = 0.0) {
-  const LatticeMoments<D2Q9> m = moments<D2Q9>(f, {fx, fy});
+  const LatticeMoments<D2Q9> m = moments<D2Q9, double>(f, {fx, fy});
   return {m.rho, m.u[0], m.u[1]};
 }
 
@@ -82,28 +90,28 @@ struct Bgk {
 
   explicit Bgk(double tau) : omega(1.0 / tau) {}
 
-  template <bool Forced, class L>
-  [[gnu::always_inline]] void relax(double (&f)[L::Q], const LatticeMoments<L>& m,
+  template <bool Forced, class L, class T>
+  [[gnu::always_inline]] void relax(T (&f)[L::Q], const LatticeMoments<L, T>& m,
                                     const std::array<double, L::D>& force) const {
-    const double uu = dot<L>(m.u, m.u);
-    const double uf = dot<L>(m.u, force);
+    const T uu = dot<L>(m.u, m.u);
+    const T uf = dot<L>(m.u, force);
     const double sourceScale = 1.0 - 0.5 * omega;
-    const double base = 1.0 - 1.5 * uu;
+    const T base = 1.0 - 1.5 * uu;
     f[0] += omega * (L::w[0] * m.rho * base - f[0]);
     if constexpr (Forced) f[0] += sourceScale * L::w[0] * (-3.0 * uf);
 #pragma GCC unroll 9
     for (int k = 0; k < int(L::pairs.size()); ++k) {
       const int i = L::pairs[k];
       const int o = L::opposite[i];
-      const double cu = dot<L>(L::c[i], m.u);
-      const double wr = L::w[i] * m.rho;
-      const double even = wr * (base + 4.5 * cu * cu);
-      const double odd = wr * 3.0 * cu;
+      const T cu = dot<L>(L::c[i], m.u);
+      const T wr = L::w[i] * m.rho;
+      const T even = wr * (base + 4.5 * cu * cu);
+      const T odd = wr * 3.0 * cu;
       f[i] += omega * (even + odd - f[i]);
       f[o] += omega * (even - odd - f[o]);
       if constexpr (Forced) {
         const double cf = dot<L>(L::c[i], force);
-        const double sEven = sourceScale * L::w[i] * (9.0 * cu * cf - 3.0 * uf);
+        const T sEven = sourceScale * L::w[i] * (9.0 * cu * cf - 3.0 * uf);
         const double sOdd = sourceScale * L::w[i] * 3.0 * cf;
         f[i] += sEven + sOdd;
         f[o] += sEven - sOdd;
@@ -114,7 +122,7 @@ struct Bgk {
   template <bool Forced>
   [[gnu::always_inline]] void relax(double (&f)[d2q9::Q], const Moments& m, double fx,
                                     double fy) const {
-    relax<Forced, D2Q9>(f, LatticeMoments<D2Q9>{m.rho, {m.ux, m.uy}}, {fx, fy});
+    relax<Forced, D2Q9, double>(f, LatticeMoments<D2Q9>{m.rho, {m.ux, m.uy}}, {fx, fy});
   }
 };
 
@@ -125,15 +133,15 @@ struct Trt {
   Trt(double tau, double magic)
       : omegaPlus(1.0 / tau), omegaMinus(1.0 / (0.5 + magic / (tau - 0.5))) {}
 
-  template <bool Forced, class L>
-  [[gnu::always_inline]] void relax(double (&f)[L::Q], const LatticeMoments<L>& m,
+  template <bool Forced, class L, class T>
+  [[gnu::always_inline]] void relax(T (&f)[L::Q], const LatticeMoments<L, T>& m,
                                     const std::array<double, L::D>& force) const {
-    const double uu = dot<L>(m.u, m.u);
-    const double uf = dot<L>(m.u, force);
+    const T uu = dot<L>(m.u, m.u);
+    const T uf = dot<L>(m.u, force);
     const double sp = 1.0 - 0.5 * omegaPlus;
     const double sm = 1.0 - 0.5 * omegaMinus;
     {
-      const double feq = L::w[0] * m.rho * (1.0 - 1.5 * uu);
+      const T feq = L::w[0] * m.rho * (1.0 - 1.5 * uu);
       f[0] += omegaPlus * (feq - f[0]);
       if constexpr (Forced) f[0] += sp * L::w[0] * (-3.0 * uf);
     }
@@ -141,13 +149,13 @@ struct Trt {
     for (int k = 0; k < int(L::pairs.size()); ++k) {
       const int i = L::pairs[k];
       const int o = L::opposite[i];
-      const double cu = dot<L>(L::c[i], m.u);
-      const double eqPlus = L::w[i] * m.rho * (1.0 + 4.5 * cu * cu - 1.5 * uu);
-      const double eqMinus = L::w[i] * m.rho * 3.0 * cu;
-      const double fPlus = 0.5 * (f[i] + f[o]);
-      const double fMinus = 0.5 * (f[i] - f[o]);
-      double dPlus = omegaPlus * (eqPlus - fPlus);
-      double dMinus = omegaMinus * (eqMinus - fMinus);
+      const T cu = dot<L>(L::c[i], m.u);
+      const T eqPlus = L::w[i] * m.rho * (1.0 + 4.5 * cu * cu - 1.5 * uu);
+      const T eqMinus = L::w[i] * m.rho * 3.0 * cu;
+      const T fPlus = 0.5 * (f[i] + f[o]);
+      const T fMinus = 0.5 * (f[i] - f[o]);
+      T dPlus = omegaPlus * (eqPlus - fPlus);
+      T dMinus = omegaMinus * (eqMinus - fMinus);
       if constexpr (Forced) {
         const double cf = dot<L>(L::c[i], force);
         dPlus += sp * L::w[i] * (9.0 * cu * cf - 3.0 * uf);
@@ -161,7 +169,7 @@ struct Trt {
   template <bool Forced>
   [[gnu::always_inline]] void relax(double (&f)[d2q9::Q], const Moments& m, double fx,
                                     double fy) const {
-    relax<Forced, D2Q9>(f, LatticeMoments<D2Q9>{m.rho, {m.ux, m.uy}}, {fx, fy});
+    relax<Forced, D2Q9, double>(f, LatticeMoments<D2Q9>{m.rho, {m.ux, m.uy}}, {fx, fy});
   }
 };
 

@@ -75,8 +75,8 @@ inline constexpr double kCs2 = 1.0 / 3.0;
 // a . b over the descriptor's dimensions, summed from the first component on (the same
 // expression a hand-written a_x b_x + a_y b_y is, so 2D results do not depend on the form).
 template <class L, class A, class B>
-[[gnu::always_inline]] constexpr double dot(const A& a, const B& b) {
-  double s = a[0] * b[0];
+[[gnu::always_inline]] constexpr auto dot(const A& a, const B& b) {
+  auto s = a[0] * b[0];
   for (int d = 1; d < L::D; ++d) s += a[d] * b[d];
   return s;
 }

@@ -134,6 +134,33 @@ void LatticeSolver<L>::fluidLines(const Collision& collision, std::size_t first,
   const double* __restrict in[Q];
   double* __restrict out[Q];
   detail::pullPointers(lattice_, in, out);
+  if constexpr (kNodeVectors) {
+    using detail::kVectorDoubles;
+    using detail::NodeVector;
+    for (std::size_t n = first; n < last; ++n) {
+      const Line& line = lines_[n];
+      const bool full = line.mask == kFullLine;
+      for (std::ptrdiff_t start = line.start; start < line.start + kBlock * line.count;
+           start += kBlock) {
+        alignas(64) double tile[Q][kBlock];
+        for (int h = 0; h < kBlock; h += kVectorDoubles) {
+          NodeVector f[Q];
+#pragma GCC unroll 19
+          for (int i = 0; i < Q; ++i) f[i] = detail::loadNodes(in[i] + start + h);
+          const LatticeMoments<L, NodeVector> m = moments<L>(f, force);
+          collision.template relax<Forced, L>(f, m, force);
+#pragma GCC unroll 19
+          for (int i = 0; i < Q; ++i)
+            detail::storeNodes(full ? out[i] + start + h : tile[i] + h, f[i]);
+        }
+        if (!full) {
+#pragma GCC unroll 19
+          for (int i = 0; i < Q; ++i) detail::maskedLine(out[i] + start, tile[i], line.mask);
+        }
+      }
+    }
+    return;
+  }
   for (std::size_t n = first; n < last; ++n) {
     const Line& line = lines_[n];
     if (line.mask == kFullLine) {

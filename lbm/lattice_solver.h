@@ -61,6 +61,9 @@ class LatticeSolver {
 
  private:
   static constexpr int Q = L::Q;
+  // 3D relaxes the nodes of a line as vector values (line_kernel.h); 2D keeps its per-lane simd
+  // loop, whose results the 2D suite was verified with (bitwise since).
+  static constexpr bool kNodeVectors = L::D == 3;
   // Exchange and side conditions: every population the next step reads is then in place.
   void prepareHalo();
   template <class Collision, bool Forced, SolidOperator Op>

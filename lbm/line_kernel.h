@@ -6,6 +6,7 @@
 #include <immintrin.h>
 
 #include <cstddef>
+#include <cstring>
 
 #include "cache_lines.h"
 #include "lattice.h"
@@ -29,6 +30,27 @@ template <class L>
     in[i] = lattice.incomingBase(i);
     out[i] = lattice.nextOutgoingBase(i);
   }
+}
+
+// Consecutive nodes of a line as one vector value of the machine's width (GCC's vector
+// extension: 8 doubles with AVX-512, 4 otherwise, two of them per line). The 3D update relaxes
+// a line this way, which keeps the 19 populations of each node in registers: the per-lane simd
+// loop of the 2D update spilled them, at a third of the speed on AVX2.
+#if defined(__AVX512F__)
+inline constexpr int kVectorDoubles = 8;
+#else
+inline constexpr int kVectorDoubles = 4;
+#endif
+using NodeVector = double __attribute__((vector_size(kVectorDoubles * sizeof(double))));
+static_assert(kBlock % kVectorDoubles == 0);
+
+[[gnu::always_inline]] inline NodeVector loadNodes(const double* p) {
+  NodeVector v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+[[gnu::always_inline]] inline void storeNodes(double* p, const NodeVector& v) {
+  std::memcpy(p, &v, sizeof v);
 }
 
 // Writes the lanes of `mask` of a tile row to a cache line (the others keep their values).
