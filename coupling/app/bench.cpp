@@ -21,6 +21,7 @@
 #include "decomposition.h"
 #include "fluid_solver.h"
 #include "mpi_text.h"
+#include "output_folder.h"
 #include "particle_file.h"
 #include "simulation.h"
 #include "solid_field.h"
@@ -153,6 +154,28 @@ std::vector<lbm::Disk> columnDisks(const std::vector<Particle>& particles, int n
   return disks;
 }
 
+// Times the solver's steps for about `seconds` after `warmup` steps (first touch, line lists)
+// and as many to probe the step time: the row's seconds per step, MLUPS and resident memory
+// per node (the peak, and what grew since rssBefore).
+void timeSteps(MPI_Comm comm, lbm::FluidSolver& solver, double nodes, double seconds, int warmup,
+               double rssBefore, BenchRow& row) {
+  for (int k = 0; k < warmup; ++k) solver.step();
+  const double probe = timed(comm, [&] {
+    for (int k = 0; k < warmup; ++k) solver.step();
+  });
+  const long steps = std::max(long(warmup), long(seconds / std::max(probe / warmup, 1e-9)));
+  const double elapsed = timed(comm, [&] {
+    for (long k = 0; k < steps; ++k) solver.step();
+  });
+  row.seconds = elapsed / double(steps);
+  row.mlups = nodes / row.seconds / 1e6;
+  double peak = peakRss(), grown = peakRss() - rssBefore;
+  MPI_Allreduce(MPI_IN_PLACE, &peak, 1, MPI_DOUBLE, MPI_SUM, comm);
+  MPI_Allreduce(MPI_IN_PLACE, &grown, 1, MPI_DOUBLE, MPI_SUM, comm);
+  row.peakRssBytesPerNode = peak / nodes;
+  row.solverBytesPerNode = grown / nodes;
+}
+
 // MLUPS of the fluid kernel on a periodic nx x ny lattice (BGK, tau 0.55 as in the column),
 // with the packed bed when `disks` is not empty.
 BenchRow measureKernel(MPI_Comm comm, int nx, int ny, int threads,
@@ -188,22 +211,8 @@ BenchRow measureKernel(MPI_Comm comm, int nx, int ny, int threads,
     row.coveredFraction = local[0] / nodes;
     solidBytes = local[1];
   }
-  for (int k = 0; k < 5; ++k) solver.step();  // first touch, spans
-  const double probe = timed(comm, [&] {
-    for (int k = 0; k < 5; ++k) solver.step();
-  });
-  const long steps = std::max(5L, long(seconds / std::max(probe / 5.0, 1e-9)));
-  const double elapsed = timed(comm, [&] {
-    for (long k = 0; k < steps; ++k) solver.step();
-  });
-  row.seconds = elapsed / double(steps);
-  row.mlups = nodes / row.seconds / 1e6;
+  timeSteps(comm, solver, nodes, seconds, 5, rssBefore, row);
   row.bytesPerUpdate = 144.0 + solidBytes / nodes;
-  double peak = peakRss(), grown = peakRss() - rssBefore;
-  MPI_Allreduce(MPI_IN_PLACE, &peak, 1, MPI_DOUBLE, MPI_SUM, comm);
-  MPI_Allreduce(MPI_IN_PLACE, &grown, 1, MPI_DOUBLE, MPI_SUM, comm);
-  row.peakRssBytesPerNode = peak / nodes;
-  row.solverBytesPerNode = grown / nodes;
   return row;
 }
 
@@ -228,22 +237,8 @@ BenchRow measureKernel3D(MPI_Comm comm, std::array<int, 3> n, int threads, doubl
   MPI_Comm_size(comm, &row.ranks);
   row.threads = threads;
   const double nodes = double(n[0]) * n[1] * n[2];
-  for (int k = 0; k < 2; ++k) solver.step();  // first touch
-  const double probe = timed(comm, [&] {
-    for (int k = 0; k < 2; ++k) solver.step();
-  });
-  const long steps = std::max(3L, long(seconds / std::max(probe / 2.0, 1e-9)));
-  const double elapsed = timed(comm, [&] {
-    for (long k = 0; k < steps; ++k) solver.step();
-  });
-  row.seconds = elapsed / double(steps);
-  row.mlups = nodes / row.seconds / 1e6;
+  timeSteps(comm, solver, nodes, seconds, 2, rssBefore, row);
   row.bytesPerUpdate = 2.0 * 8.0 * lbm::D3Q19::Q;
-  double peak = peakRss(), grown = peakRss() - rssBefore;
-  MPI_Allreduce(MPI_IN_PLACE, &peak, 1, MPI_DOUBLE, MPI_SUM, comm);
-  MPI_Allreduce(MPI_IN_PLACE, &grown, 1, MPI_DOUBLE, MPI_SUM, comm);
-  row.peakRssBytesPerNode = peak / nodes;
-  row.solverBytesPerNode = grown / nodes;
   return row;
 }
 
@@ -448,7 +443,7 @@ int runBench(const BenchOptions& o, MPI_Comm comm) {
       }
       j["results"].push_back(row);
     }
-    std::ofstream(o.jsonFile) << j.dump(2) << "\n";
+    writeAtomically(o.jsonFile, j.dump(2) + "\n");  // io::WriteError: one line, exit 1
     fmt::print("wrote {}\n", o.jsonFile);
   }
   return 0;
