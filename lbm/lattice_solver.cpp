@@ -11,6 +11,10 @@ namespace lbdem::lbm {
 using detail::kBlock;
 using detail::kFullLine;
 
+// How far ahead the 3D update prefetches, in lines of kBlock nodes: of 2, 4, 6 and 8 (128^3,
+// 1 and 2 threads), 4 to 8 did equally well within the noise of this machine, 2 less.
+constexpr int kPrefetchLines = 4;
+
 template <class L>
 LatticeSolver<L>::LatticeSolver(const Decomposition& decomposition,
                                 const FluidParameters& parameters)
@@ -142,6 +146,14 @@ void LatticeSolver<L>::fluidLines(const Collision& collision, std::size_t first,
       const bool full = line.mask == kFullLine;
       for (std::ptrdiff_t start = line.start; start < line.start + kBlock * line.count;
            start += kBlock) {
+        // Software prefetch kPrefetchLines ahead on every stream: the hardware's stream
+        // prefetchers do not follow 2 x 19 streams (+20-70 % measured; the addresses stay
+        // inside the lattice's storage: a 3D block ends with its halo plane).
+#pragma GCC unroll 19
+        for (int i = 0; i < Q; ++i) {
+          __builtin_prefetch(in[i] + start + kPrefetchLines * kBlock, 0, 0);
+          __builtin_prefetch(out[i] + start + kPrefetchLines * kBlock, 1, 0);
+        }
         alignas(64) double tile[Q][kBlock];
         for (int h = 0; h < kBlock; h += kVectorDoubles) {
           NodeVector f[Q];
