@@ -4,6 +4,7 @@ lbdem_add_test(test_channel_flows SOURCES test_channel_flows.cpp LIBS lbdem_lbm 
 lbdem_add_test(test_conservation SOURCES test_conservation.cpp LIBS lbdem_lbm LABELS verification)
 lbdem_add_test(test_decomposition SOURCES test_decomposition.cpp LIBS lbdem_lbm LABELS verification
                RANKS 2 4)
+lbdem_add_test(test_disk_overlap SOURCES test_disk_overlap.cpp LIBS lbdem_lbm LABELS unit)
 lbdem_add_test(test_solid_field SOURCES test_solid_field.cpp LIBS lbdem_lbm LABELS unit)
 lbdem_add_test(test_solid_field_mpi SOURCES test_solid_field.cpp LIBS lbdem_lbm LABELS unit RANKS 2)
 lbdem_add_test(test_immersed_boundary SOURCES test_immersed_boundary.cpp LIBS lbdem_lbm LABELS verification)
