@@ -102,17 +102,14 @@ void checkMemory(const CaseConfig& c, const MemoryEstimate& e) {
                      " (domain.dx >= {:.3g} m would fit)",
                      c.domain.dx * (c.domain.threeD() ? std::cbrt(ratio) : std::sqrt(ratio)) * 1.01)
                : std::string();
-  const std::string nodes = c.domain.threeD()
-                                ? fmt::format("{} x {} x {}", c.domain.nx, c.domain.ny, c.domain.nz)
-                                : fmt::format("{} x {}", c.domain.nx, c.domain.ny);
   throw InputError(
       c.sourceFile, "domain.dx",
       fmt::format("{} m gives {} nodes; the run needs an estimated {} ({:.0f} bytes per "
                   "node x {:.4g} nodes per rank x {} rank(s) on this node, plus particles and "
                   "libraries), more than the {} of memory available to the process (the cgroup "
                   "limit or MemAvailable); increase domain.dx{} or run on more nodes",
-                  c.domain.dx, nodes, formatBytes(e.total), e.bytesPerNode, e.nodesPerRank, e.ranks,
-                  formatBytes(*available), hint));
+                  c.domain.dx, c.domain.sizeText(), formatBytes(e.total), e.bytesPerNode,
+                  e.nodesPerRank, e.ranks, formatBytes(*available), hint));
 }
 
 std::string describeMemory(const MemoryEstimate& e) {

@@ -80,12 +80,6 @@ std::unique_ptr<lbm::Decomposition> makeDecomposition(const CaseConfig& c, MPI_C
   }
 }
 
-// "nx x ny" or "nx x ny x nz".
-std::string latticeSize(const CaseConfig& c) {
-  return c.domain.threeD() ? fmt::format("{} x {} x {}", c.domain.nx, c.domain.ny, c.domain.nz)
-                           : fmt::format("{} x {}", c.domain.nx, c.domain.ny);
-}
-
 // Units, lattice size, ranks, Mach and Reynolds estimates, memory.
 std::string describeCase(const CaseConfig& config, const lbm::Decomposition& decomposition,
                          int threads, const MemoryEstimate& memory,
@@ -150,7 +144,7 @@ Simulation::Simulation(const CaseConfig& config, MPI_Comm comm)
   if (failed) {
     throw RunFailure(fmt::format(
         "{}: cannot allocate the lattice of {} nodes (out of memory; {}); increase domain.dx",
-        config_.sourceFile, latticeSize(config_), describeMemory(memory_)));
+        config_.sourceFile, config_.domain.sizeText(), describeMemory(memory_)));
   }
   initialiseFluid();
   coupler_ = std::make_unique<Coupler>(config_, *solver_);

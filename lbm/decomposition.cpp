@@ -28,6 +28,12 @@ const char* sideName(Side s) {
 
 namespace {
 
+// "nx x ny" or "nx x ny x nz".
+std::string sizeText(const std::array<int, 3>& n, int dimension) {
+  return dimension == 2 ? fmt::format("{} x {}", n[0], n[1])
+                        : fmt::format("{} x {} x {}", n[0], n[1], n[2]);
+}
+
 // The px x py (x pz) = size split with the least halo per rank (the sum over the axes of the
 // ranks along it times the face it cuts), blocks at least 2 nodes wide.
 std::array<int, 3> chooseGrid(int size, std::array<int, 3> n, int dimension) {
@@ -50,11 +56,8 @@ std::array<int, 3> chooseGrid(int size, std::array<int, 3> n, int dimension) {
   }
   if (best[0] == 0) {
     throw std::invalid_argument(
-        dimension == 2
-            ? fmt::format("cannot split a {} x {} lattice over {} ranks (blocks need 2 nodes)",
-                          n[0], n[1], size)
-            : fmt::format("cannot split a {} x {} x {} lattice over {} ranks (blocks need 2 nodes)",
-                          n[0], n[1], n[2], size));
+        fmt::format("cannot split a {} lattice over {} ranks (blocks need 2 nodes)",
+                    sizeText(n, dimension), size));
   }
   return best;
 }
@@ -98,12 +101,8 @@ void Decomposition::create(MPI_Comm comm) {
     for (int a = 0; a < d; ++a) {
       if (n_[a] / dims_[a] < 2) {
         throw std::invalid_argument(
-            d == 2
-                ? fmt::format("parallel.grid = {} leaves blocks under 2 nodes on a {} x {} lattice",
-                              gridText(dims_, d), n_[0], n_[1])
-                : fmt::format(
-                      "parallel.grid = {} leaves blocks under 2 nodes on a {} x {} x {} lattice",
-                      gridText(dims_, d), n_[0], n_[1], n_[2]));
+            fmt::format("parallel.grid = {} leaves blocks under 2 nodes on a {} lattice",
+                        gridText(dims_, d), sizeText(n_, d)));
       }
     }
   }

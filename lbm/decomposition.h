@@ -16,6 +16,9 @@ struct Box {
   int x0 = 0, y0 = 0, nx = 0, ny = 0;
   int z0 = 0, nz = 1;
   long cells() const { return long(nx) * long(ny) * long(nz); }
+  // The first node and the node count along an axis (0 x, 1 y, 2 z).
+  int start(int axis) const { return axis == 0 ? x0 : axis == 1 ? y0 : z0; }
+  int size(int axis) const { return axis == 0 ? nx : axis == 1 ? ny : nz; }
 };
 
 // Sides of the domain, in the order used by every per-side array: the four of the 2D domain,
@@ -23,14 +26,17 @@ struct Box {
 enum class Side { Left = 0, Right = 1, Bottom = 2, Top = 3, Back = 4, Front = 5 };
 inline constexpr int kSides = 6;
 inline constexpr std::array<Side, 4> allSides = {Side::Left, Side::Right, Side::Bottom, Side::Top};
-inline constexpr std::array<Side, 6> allSides3D = {Side::Left, Side::Right, Side::Bottom,
-                                                   Side::Top,  Side::Back,  Side::Front};
 const char* sideName(Side s);
 // The side of the domain normal to `axis` (0 x, 1 y, 2 z) on its low or high end.
 constexpr Side sideOf(int axis, bool high) { return Side(2 * axis + (high ? 1 : 0)); }
 // The axis a side is normal to, and +1 on its high end, -1 on its low end.
 constexpr int axisOf(Side s) { return int(s) / 2; }
 constexpr int endOf(Side s) { return int(s) % 2 ? 1 : -1; }
+// The two axes along a face normal to `axis`, in x, y, z order (in 2D the second is z, which
+// has a single plane of nodes).
+constexpr std::array<int, 2> tangentialAxes(int axis) {
+  return {axis == 0 ? 1 : 0, axis == 2 ? 1 : 2};
+}
 
 class Decomposition {
  public:
@@ -51,12 +57,12 @@ class Decomposition {
   int globalNx() const { return n_[0]; }
   int globalNy() const { return n_[1]; }
   int globalNz() const { return n_[2]; }
+  int globalSize(int axis) const { return n_[axis]; }
   long globalCells() const { return long(n_[0]) * n_[1] * n_[2]; }
   const Box& local() const { return local_; }
   std::array<int, 2> grid() const { return {dims_[0], dims_[1]}; }
   std::array<int, 3> grid3() const { return dims_; }
   std::array<bool, 2> periodic() const { return {periodic_[0], periodic_[1]}; }
-  std::array<bool, 3> periodic3() const { return periodic_; }
 
   // Rank across a side (MPI_PROC_NULL at a non-periodic domain edge, and across z in 2D).
   int neighbour(Side s) const { return neighbour_[static_cast<int>(s)]; }

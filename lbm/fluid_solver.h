@@ -34,8 +34,7 @@ class FluidSolver {
   FluidSolver& operator=(const FluidSolver&) = delete;
 
   int dimension() const { return d3_ ? 3 : 2; }
-  // The descriptor's name and number of velocities (D2Q9, 9 or D3Q19, 19).
-  const char* latticeName() const { return d3_ ? D3Q19::name : D2Q9::name; }
+  // The number of velocities of the run's descriptor (9 or 19).
   int velocities() const { return d3_ ? D3Q19::Q : D2Q9::Q; }
 
   // Sets every node to the equilibrium of (rho, u).

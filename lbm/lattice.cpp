@@ -11,6 +11,17 @@ std::size_t roundUp(std::size_t n, std::size_t multiple) {
   return (n + multiple - 1) / multiple * multiple;
 }
 
+// How many directions of L cross a face normal to `axis` towards its high side.
+template <class L>
+constexpr int crossingCount(int axis) {
+  int n = 0;
+  for (int i = 0; i < L::Q; ++i) n += L::c[i][axis] > 0 ? 1 : 0;
+  return n;
+}
+static_assert(crossingCount<D2Q9>(0) == 3 && crossingCount<D2Q9>(1) == 3);
+static_assert(crossingCount<D3Q19>(0) == 5 && crossingCount<D3Q19>(1) == 5 &&
+              crossingCount<D3Q19>(2) == 5);
+
 }  // namespace
 
 // One guard line before and after the arrays: the update reads whole cache lines, and a line at
@@ -37,9 +48,14 @@ BasicHaloExchange<L>::BasicHaloExchange(const Decomposition& decomposition,
                     z = L::D == 3 ? lattice.nz() + 2 : 1;
   std::size_t face = std::max(y * z, x * z);
   if (L::D == 3) face = std::max(face, x * y);
-  int crossing = 0;
-  for (int i = 0; i < L::Q; ++i) crossing += L::c[i][0] > 0 ? 1 : 0;
-  const std::size_t n = std::size_t(crossing) * face;
+  const std::size_t n = std::size_t(kCrossing) * face;
+  for (int axis = 0; axis < L::D; ++axis) {
+    int h = 0, l = 0;
+    for (int i = 0; i < L::Q; ++i) {
+      if (L::c[i][axis] > 0) toHigh_[axis][h++] = i;
+      if (L::c[i][axis] < 0) toLow_[axis][l++] = i;
+    }
+  }
   sendLow_.resize(n);
   sendHigh_.resize(n);
   recvLow_.resize(n);
@@ -66,19 +82,13 @@ void BasicHaloExchange<L>::exchangeAxis(BasicLattice<L>& lattice, int axis) {
   const int high = decomposition_.neighbour(highSide);
   if (low == MPI_PROC_NULL && high == MPI_PROC_NULL) return;
 
-  // Directions that cross from a block into its neighbour on the high side of the axis
-  // (c > 0) and on the low side (c < 0).
-  std::array<int, L::Q> toHigh{}, toLow{};
-  int crossing = 0;
-  for (int i = 0, h = 0, l = 0; i < L::Q; ++i) {
-    if (L::c[i][axis] > 0) toHigh[h++] = i;
-    if (L::c[i][axis] < 0) toLow[l++] = i;
-    crossing = h;
-  }
+  const auto& toHigh = toHigh_[axis];
+  const auto& toLow = toLow_[axis];
+  constexpr int crossing = kCrossing;
   const std::array<int, 3> n = {lattice.nx(), lattice.ny(), lattice.nz()};
   // The face's two other axes: with the halo below `axis`, interior above it (in 2D the z
   // "axis" is the single plane z = 0).
-  const int u = axis == 0 ? 1 : 0, v = axis == 2 ? 1 : 2;
+  const auto [u, v] = tangentialAxes(axis);
   const int uFirst = u < axis ? -1 : 0, uLast = u < axis ? n[u] : n[u] - 1;
   const int vFirst = (L::D == 3 && v < axis) ? -1 : 0;
   const int vLast = L::D == 3 ? (v < axis ? n[v] : n[v] - 1) : 0;

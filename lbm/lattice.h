@@ -20,6 +20,7 @@
 // so that node k of every direction shares its alignment. Nodes are stored x fastest, then y,
 // then z; a row is the nx nodes of one (y, z).
 
+#include <array>
 #include <cstddef>
 #include <vector>
 
@@ -129,6 +130,10 @@ class BasicHaloExchange {
 
  private:
   void exchangeAxis(BasicLattice<L>& lattice, int axis);
+  // Per axis, the directions that cross a face towards the high neighbour (c > 0) and towards
+  // the low one (c < 0): kCrossing of each, the same number on every axis.
+  static constexpr int kCrossing = L::D == 3 ? 5 : 3;
+  std::array<std::array<int, kCrossing>, L::D> toHigh_{}, toLow_{};
   const Decomposition& decomposition_;
   std::vector<double> sendLow_, sendHigh_, recvLow_, recvHigh_;
 };

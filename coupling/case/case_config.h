@@ -28,6 +28,9 @@ class InputError : public std::runtime_error {
   std::string file_, key_;
 };
 
+// A vector of the case as typed: "[x, y]" in 2D, "[x, y, z]" in 3D (messages).
+std::string vectorText(int dimension, const std::array<double, 3>& v);
+
 struct SideConfig {
   lbm::BoundaryType type = lbm::BoundaryType::Wall;
   // wall: tangential wall speed; velocity: inlet [m/s] (z = 0 in 2D)
@@ -49,6 +52,7 @@ struct CaseConfig {
     int nx = 0, ny = 0, nz = 1;  // derived: width / dx, height / dx, depth / dx (3D; 1 in 2D)
     bool threeD() const { return dimension == 3; }
     long cells() const { return long(nx) * long(ny) * long(nz); }
+    std::string sizeText() const;  // "nx x ny", or "nx x ny x nz" in 3D
   } domain;
 
   struct Fluid {

@@ -151,13 +151,9 @@ CaseConfig readCase(const toml::table& root, const std::string& file) {
       side.profile = profile.value_or(lbm::Profile::Uniform);
       const int axis = lbm::axisOf(s);
       if (side.type == BoundaryType::Wall && side.velocity[axis] != 0.0) {
-        const std::string shown =
-            dimension == 3
-                ? fmt::format("[{}, {}, {}]", side.velocity[0], side.velocity[1], side.velocity[2])
-                : fmt::format("[{}, {}]", side.velocity[0], side.velocity[1]);
         t.fail("velocity", fmt::format("{}: a wall moves along itself only: its normal velocity "
                                        "component ({}) must be 0",
-                                       shown, "xyz"[axis]));
+                                       vectorText(dimension, side.velocity), "xyz"[axis]));
       }
       t.finish();
     }

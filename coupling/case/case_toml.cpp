@@ -193,10 +193,7 @@ std::string toToml(const CaseConfig& c) {
   };
   if (threeD) root["domain"].as_table()->insert("dimension", 3);
   std::ostringstream s;
-  s << (threeD ? fmt::format("# resolved case from {} ({} x {} x {} nodes)\n", c.sourceFile,
-                             c.domain.nx, c.domain.ny, c.domain.nz)
-               : fmt::format("# resolved case from {} ({} x {} nodes)\n", c.sourceFile, c.domain.nx,
-                             c.domain.ny));
+  s << fmt::format("# resolved case from {} ({} nodes)\n", c.sourceFile, c.domain.sizeText());
   std::ostringstream body;
   body << root << "\n";
   s << shortestNumbers(body.str());

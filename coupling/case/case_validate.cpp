@@ -41,22 +41,13 @@ double norm(const std::array<double, 3>& v) {
   return v[2] == 0.0 ? std::hypot(v[0], v[1]) : std::hypot(v[0], v[1], v[2]);
 }
 
-std::string vectorText(const CaseConfig& c, const std::array<double, 3>& v) {
-  return c.domain.threeD() ? fmt::format("[{}, {}, {}]", v[0], v[1], v[2])
-                           : fmt::format("[{}, {}]", v[0], v[1]);
-}
-
 void validateDomain(CaseConfig& c) {
   c.domain.nx = nodesAlong(c, "width", c.domain.width);
   c.domain.ny = nodesAlong(c, "height", c.domain.height);
   c.domain.nz = c.domain.threeD() ? nodesAlong(c, "depth", c.domain.depth) : 1;
   if (double(c.domain.nx) * c.domain.ny * c.domain.nz > 2e9) {
     throw InputError(c.sourceFile, "domain.width",
-                     c.domain.threeD()
-                         ? fmt::format("{} x {} x {} nodes: the lattice exceeds 2e9 nodes",
-                                       c.domain.nx, c.domain.ny, c.domain.nz)
-                         : fmt::format("{} x {} nodes: the lattice exceeds 2e9 nodes", c.domain.nx,
-                                       c.domain.ny));
+                     fmt::format("{} nodes: the lattice exceeds 2e9 nodes", c.domain.sizeText()));
   }
   try {
     c.units =
@@ -242,13 +233,13 @@ void validateSpeeds(CaseConfig& c) {
       throw InputError(c.sourceFile, key,
                        fmt::format("{} m/s is {:.3g} in lattice units, above the 0.3 the "
                                    "scheme tolerates; reduce fluid.dt (or tau) or domain.dx",
-                                   vectorText(c, v), lu));
+                                   vectorText(c.domain.dimension, v), lu));
     }
     if (lu > 0.1) {
       c.warnings.push_back(
           fmt::format("{}: {} = {} m/s is {:.3g} in lattice units (above "
                       "0.1: compressibility errors of order Ma^2 = {:.2g})",
-                      c.sourceFile, key, vectorText(c, v), lu, lu * lu * 3.0));
+                      c.sourceFile, key, vectorText(c.domain.dimension, v), lu, lu * lu * 3.0));
     }
   };
   checkSpeed("fluid.initial_velocity", c.fluid.initialVelocity);
@@ -275,6 +266,15 @@ void validateSpeeds(CaseConfig& c) {
 }
 
 }  // namespace
+
+std::string CaseConfig::Domain::sizeText() const {
+  return threeD() ? fmt::format("{} x {} x {}", nx, ny, nz) : fmt::format("{} x {}", nx, ny);
+}
+
+std::string vectorText(int dimension, const std::array<double, 3>& v) {
+  return dimension == 3 ? fmt::format("[{}, {}, {}]", v[0], v[1], v[2])
+                        : fmt::format("[{}, {}]", v[0], v[1]);
+}
 
 void validate(CaseConfig& c) {
   c.warnings.clear();

@@ -12,22 +12,13 @@
 #include <random>
 #include <vector>
 
+#include "measured_note.h"
 #include "solid_field.h"
 
 using namespace lbdem::lbm;
 
-namespace {
-
-constexpr double pi = 3.14159265358979323846;
-
-// Prints a measured figure once (world rank 0), for the record of worst errors.
-void note(const char* what, double value) {
-  int rank = 0;
-  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-  if (rank == 0) std::printf("    [measured] %s: %.3e\n", what, value);
-}
-
-}  // namespace
+using lbdem::test::note;
+using lbdem::test::pi;
 
 // ------------------------------------------------------------------------------------------
 // SolidField on one rank
