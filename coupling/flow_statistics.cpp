@@ -69,6 +69,7 @@ FlowStatistics flowStatistics(const CaseConfig& config, const lbm::Decomposition
   // The area of a node's face: dx^2 in 3D, dx per unit depth in 2D.
   const double face = d.threeD() ? d.dx * d.dx : d.dx;
   const int n[3] = {d.nx, d.ny, d.nz};
+  const bool incompressible = config.fluid.equilibrium == lbm::EquilibriumModel::Incompressible;
   for (int s = 0; s < 2 * d.dimension; ++s) {
     const lbm::Side side = lbm::Side(s);
     if (!decomposition.touches(side) || config.sides[s].type == lbm::BoundaryType::Periodic) {
@@ -86,7 +87,9 @@ FlowStatistics flowStatistics(const CaseConfig& config, const lbm::Decomposition
     forEachSideNode(side, m, [&](std::size_t k, double un) {
       if (!wall) {
         sums[2 + s] += u.velocityToSI(un) * face;
-        sums[2 + kS + s] += u.velocityToSI(un) * face * m.rho[k];  // mass flux / rho_0
+        // Mass flux / rho_0: j = rho u, or rho_0 u with the incompressible equilibrium.
+        const double rhoJ = incompressible ? 1.0 : m.rho[k];
+        sums[2 + kS + s] += u.velocityToSI(un) * face * rhoJ;
       }
       sums[2 + 2 * kS + s] += m.rho[k] / nodes;
     });

@@ -47,6 +47,13 @@ bool changeableOnRestart(const std::string& key) {
   return key.rfind("output.", 0) == 0 || key.rfind("parallel.", 0) == 0;
 }
 
+// A key that checkpoints of earlier lbdem versions do not record, with the value those runs
+// had (null for any other key: then its absence is a change).
+nlohmann::json addedLater(const std::string& key) {
+  if (key == "fluid.equilibrium") return "'compressible'";  // as toToml writes it
+  return nullptr;
+}
+
 // section.key -> value text of the resolved case (toToml's lines), less the changeable keys.
 nlohmann::json caseKeys(const std::string& toml) {
   nlohmann::json keys = nlohmann::json::object();
@@ -515,7 +522,7 @@ void checkInputs(const CaseConfig& config, const fs::path& checkpoint, MPI_Comm 
       if (error.empty()) {
         nlohmann::json keys = saved["case"];
         for (const auto& [k, v] : now["case"].items()) {
-          if (!keys.contains(k)) keys[k] = nullptr;
+          if (!keys.contains(k)) keys[k] = addedLater(k);
         }
         for (const auto& [k, was] : keys.items()) {
           const nlohmann::json is = now["case"].value(k, nlohmann::json());

@@ -46,6 +46,7 @@ lbm::FluidParameters fluidParameters(const CaseConfig& c) {
   const lbm::Units& u = c.units;
   lbm::FluidParameters p;
   p.collision = c.fluid.collision;
+  p.equilibrium = c.fluid.equilibrium;
   p.tau = u.tau();
   p.magic = c.fluid.magic;
   p.force = {u.accelerationToLattice(c.fluid.bodyAcceleration[0]),
@@ -103,12 +104,15 @@ std::string describeCase(const CaseConfig& config, const lbm::Decomposition& dec
                 "rank(s) as {} x {}",
                 d.nx, d.ny, d.width, d.height, d.depth, decomposition.size(), grid[0], grid[1]);
   return fmt::format(
-      "{}\n{} with {} thread(s) each, {} collision\nestimates{}: speed {:.4g} m/s, Mach {:.3g}, "
+      "{}\n{} with {} thread(s) each, {} collision{}\nestimates{}: speed {:.4g} m/s, Mach {:.3g}, "
       "Reynolds {:.4g} (on {:.4g} m)\n{}",
       units.describe(d.dimension), lattice, threads,
       config.fluid.collision == lbm::CollisionModel::Trt
           ? fmt::format("TRT (magic {:g})", config.fluid.magic)
           : "BGK",
+      config.fluid.equilibrium == lbm::EquilibriumModel::Incompressible
+          ? " with the incompressible equilibrium"
+          : "",
       config.hasParticles() && bed.empty()
           ? " (the bed is made by the run: from the prescribed and superficial speeds only)"
           : "",

@@ -54,8 +54,9 @@ struct Face {
 
 }  // namespace
 
-Boundaries::Boundaries(const Decomposition& decomposition, const SideConditions& sides)
-    : decomposition_(decomposition), sides_(sides) {}
+Boundaries::Boundaries(const Decomposition& decomposition, const SideConditions& sides,
+                       EquilibriumModel equilibrium)
+    : decomposition_(decomposition), sides_(sides), equilibrium_(equilibrium) {}
 
 template <class L>
 void Boundaries::apply(BasicLattice<L>& lattice) const {
@@ -111,6 +112,7 @@ void Boundaries::applyZouHe(BasicLattice<L>& lattice, Side s) const {
   const SideCondition& c = sides_[int(s)];
   const Box& box = decomposition_.local();
   const bool pressure = c.type == BoundaryType::Pressure;
+  const bool incompressible = equilibrium_ == EquilibriumModel::Incompressible;
   constexpr int tangents = L::D - 1;  // tangential axes carrying momentum (t[1] in 3D only)
   for (int b = 0; b < face.n[face.t[1]]; ++b) {
     for (int a = 0; a < face.n[face.t[0]]; ++a) {
@@ -122,15 +124,18 @@ void Boundaries::applyZouHe(BasicLattice<L>& lattice, Side s) const {
       for (int j = 0; j < face.leaving.count; ++j) sOut += f[face.leaving.i[j]];
       double rho, un;
       std::array<double, 3> u{0.0, 0.0, 0.0};
+      // rho = S_0 + 2 S_out + j_n with the momentum j = rho u (compressible) or rho0 u.
       if (pressure) {
         rho = c.density;
-        un = 1.0 - (s0 + 2.0 * sOut) / rho;
+        un = incompressible ? rho - (s0 + 2.0 * sOut) : 1.0 - (s0 + 2.0 * sOut) / rho;
       } else {
         u = inletVelocity(s, a + box.start(face.t[0]), b + box.start(face.t[1]));
         un = dot<L>(u, face.normal);
-        rho = (s0 + 2.0 * sOut) / (1.0 - un);
+        rho = incompressible ? s0 + 2.0 * sOut + un : (s0 + 2.0 * sOut) / (1.0 - un);
       }
-      // Per tangential axis: (rho u_t - S_t) / 2, S_t summed from its first term on.
+      // The density of the momentum j = rho_j u.
+      const double rhoJ = incompressible ? 1.0 : rho;
+      // Per tangential axis: (j_t - S_t) / 2, S_t summed from its first term on.
       double tangential[2] = {0.0, 0.0};
       for (int m = 0; m < tangents; ++m) {
         const Directions<L>& along = face.alongT[m];
@@ -141,11 +146,11 @@ void Boundaries::applyZouHe(BasicLattice<L>& lattice, Side s) const {
           const double term = L::c[d][axis] > 0 ? f[d] : -f[d];
           st = j == 0 ? term : st + term;
         }
-        tangential[m] = 0.5 * (rho * (pressure ? 0.0 : u[axis]) - st);
+        tangential[m] = 0.5 * (rhoJ * (pressure ? 0.0 : u[axis]) - st);
       }
       for (int e = 0; e < face.entering.count; ++e) {
         const int i = face.entering.i[e];
-        double value = f[L::opposite[i]] + 6.0 * L::w[i] * rho * un;
+        double value = f[L::opposite[i]] + 6.0 * L::w[i] * rhoJ * un;
         for (int m = 0; m < tangents; ++m) {
           const int ct = L::c[i][face.t[m]];
           if (ct != 0) value += ct * tangential[m];

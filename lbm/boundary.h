@@ -14,7 +14,9 @@
 //              summed over the tangential axes t, with S_t = sum of (c_j . t) f_j over the
 //              directions in the face (c_j . n = 0), rho from the prescribed density and
 //              u_n = 1 - (S_0 + 2 S_out) / rho, or rho = (S_0 + 2 S_out) / (1 - u_n) from the
-//              prescribed velocity (S_0: the populations in the face, S_out: those leaving).
+//              prescribed velocity (S_0: the populations in the face, S_out: those leaving);
+//              with the incompressible equilibrium rho u becomes rho0 u (descriptor.h):
+//              u_n = rho - (S_0 + 2 S_out), rho = S_0 + 2 S_out + u_n.
 //              The tangential term is Hecht-Harting's N_t correction for the D2Q9 and D3Q19
 //              weights (edge directions, w = 1/36); a pressure face has u_t = 0.
 // Edges and corners: walls after the exchange, Zou-He last, so that a Zou-He node beside a
@@ -46,7 +48,9 @@ using SideConditions = std::array<SideCondition, kSides>;  // indexed by Side
 
 class Boundaries {
  public:
-  Boundaries(const Decomposition& decomposition, const SideConditions& sides);
+  // The Zou-He closures follow the run's equilibrium (its momentum j = rho u or rho0 u).
+  Boundaries(const Decomposition& decomposition, const SideConditions& sides,
+             EquilibriumModel equilibrium = EquilibriumModel::Compressible);
   template <class L>
   void apply(BasicLattice<L>& lattice) const;
   const SideConditions& sides() const { return sides_; }
@@ -64,6 +68,7 @@ class Boundaries {
   void applyZouHe(BasicLattice<L>& lattice, Side s) const;
   const Decomposition& decomposition_;
   SideConditions sides_;
+  EquilibriumModel equilibrium_;
 };
 
 }  // namespace lbdem::lbm

@@ -272,7 +272,7 @@ class CellBoundary {
       const double bp = b * entry.eps / cell.eps;
       double omega[Q];
       std::array<double, L::D> j{};
-      solidTerm<L, Op>(f, s, solidVelocity(entry), bp, omega, j);
+      solidTerm<L, Collision::kEquilibrium, Op>(f, s, solidVelocity(entry), bp, omega, j);
 #pragma GCC unroll 19
       for (int i = 0; i < Q; ++i) post[i] += bp * omega[i];
       const Disk& particle = particles[std::size_t(entry.disk)];

@@ -11,6 +11,8 @@
 //   symmetric and antisymmetric parts are scaled by (1 - omega+/2) and (1 - omega-/2).
 // Both work on the pairs (i, -i): c_-i . u = -c_i . u, so each pair's equilibrium is a shared
 // even part plus and minus an odd part (half the arithmetic of one direction at a time).
+// The equilibrium (paper eq. 8, or He & Luo's incompressible one: descriptor.h) is a template
+// parameter of the operator, and the moments follow it (u = j / rho or j / rho0).
 // The 2D overloads (Moments, fx, fy) are what the immersed boundary of disks calls. The value
 // type T is a double (one node) or a NodeVector (several nodes of a line at once, the 3D
 // update: line_kernel.h).
@@ -55,23 +57,27 @@ template <class L, int d, int i = 0, bool started = false, class T>
   }
 }
 
-template <class L, class T, std::size_t... d>
+template <class L, EquilibriumModel E, class T, std::size_t... d>
 [[gnu::always_inline]] inline LatticeMoments<L, T> momentsOf(const T (&f)[L::Q],
                                                              const std::array<double, L::D>& force,
                                                              std::index_sequence<d...>) {
   T rho = f[0];
 #pragma GCC unroll 19
   for (int i = 1; i < L::Q; ++i) rho += f[i];
-  const T inv = 1.0 / rho;
-  return {rho, {(signedSum<L, int(d)>(f) + 0.5 * force[d]) * inv...}};
+  if constexpr (E == EquilibriumModel::Compressible) {
+    const T inv = 1.0 / rho;
+    return {rho, {(signedSum<L, int(d)>(f) + 0.5 * force[d]) * inv...}};
+  } else {
+    return {rho, {signedSum<L, int(d)>(f) + 0.5 * force[d]...}};
+  }
 }
 
 }  // namespace detail
 
-template <class L, class T>
+template <class L, EquilibriumModel E = EquilibriumModel::Compressible, class T>
 [[gnu::always_inline]] inline LatticeMoments<L, T> moments(const T (&f)[L::Q],
                                                            const std::array<double, L::D>& force) {
-  return detail::momentsOf<L, T>(f, force, std::make_index_sequence<L::D>{});
+  return detail::momentsOf<L, E, T>(f, force, std::make_index_sequence<L::D>{});
 }
 
 // The 2D moments as the disks' code reads them.
@@ -79,13 +85,16 @@ struct Moments {
   double rho, ux, uy;
 };
 
+template <EquilibriumModel E = EquilibriumModel::Compressible>
 [[gnu::always_inline]] inline Moments moments(const double (&f)[d2q9::Q], double fx = 0.0,
                                               double fy = 0.0) {
-  const LatticeMoments<D2Q9> m = moments<D2Q9, double>(f, {fx, fy});
+  const LatticeMoments<D2Q9> m = moments<D2Q9, E, double>(f, {fx, fy});
   return {m.rho, m.u[0], m.u[1]};
 }
 
+template <EquilibriumModel E = EquilibriumModel::Compressible>
 struct Bgk {
+  static constexpr EquilibriumModel kEquilibrium = E;
   double omega;  // 1 / tau
 
   explicit Bgk(double tau) : omega(1.0 / tau) {}
@@ -96,17 +105,28 @@ struct Bgk {
     const T uu = dot<L>(m.u, m.u);
     const T uf = dot<L>(m.u, force);
     const double sourceScale = 1.0 - 0.5 * omega;
+    constexpr bool compressible = E == EquilibriumModel::Compressible;
     const T base = 1.0 - 1.5 * uu;
-    f[0] += omega * (L::w[0] * m.rho * base - f[0]);
+    if constexpr (compressible) {
+      f[0] += omega * (L::w[0] * m.rho * base - f[0]);
+    } else {
+      f[0] += omega * (L::w[0] * (m.rho - 1.5 * uu) - f[0]);
+    }
     if constexpr (Forced) f[0] += sourceScale * L::w[0] * (-3.0 * uf);
 #pragma GCC unroll 9
     for (int k = 0; k < int(L::pairs.size()); ++k) {
       const int i = L::pairs[k];
       const int o = L::opposite[i];
       const T cu = dot<L>(L::c[i], m.u);
-      const T wr = L::w[i] * m.rho;
-      const T even = wr * (base + 4.5 * cu * cu);
-      const T odd = wr * 3.0 * cu;
+      T even, odd;
+      if constexpr (compressible) {
+        const T wr = L::w[i] * m.rho;
+        even = wr * (base + 4.5 * cu * cu);
+        odd = wr * 3.0 * cu;
+      } else {
+        even = L::w[i] * (m.rho + (4.5 * cu * cu - 1.5 * uu));
+        odd = L::w[i] * 3.0 * cu;
+      }
       f[i] += omega * (even + odd - f[i]);
       f[o] += omega * (even - odd - f[o]);
       if constexpr (Forced) {
@@ -126,7 +146,9 @@ struct Bgk {
   }
 };
 
+template <EquilibriumModel E = EquilibriumModel::Compressible>
 struct Trt {
+  static constexpr EquilibriumModel kEquilibrium = E;
   double omegaPlus;   // 1 / tau, sets the viscosity
   double omegaMinus;  // from the magic parameter
 
@@ -140,8 +162,14 @@ struct Trt {
     const T uf = dot<L>(m.u, force);
     const double sp = 1.0 - 0.5 * omegaPlus;
     const double sm = 1.0 - 0.5 * omegaMinus;
+    constexpr bool compressible = E == EquilibriumModel::Compressible;
     {
-      const T feq = L::w[0] * m.rho * (1.0 - 1.5 * uu);
+      T feq;
+      if constexpr (compressible) {
+        feq = L::w[0] * m.rho * (1.0 - 1.5 * uu);
+      } else {
+        feq = L::w[0] * (m.rho - 1.5 * uu);
+      }
       f[0] += omegaPlus * (feq - f[0]);
       if constexpr (Forced) f[0] += sp * L::w[0] * (-3.0 * uf);
     }
@@ -150,8 +178,14 @@ struct Trt {
       const int i = L::pairs[k];
       const int o = L::opposite[i];
       const T cu = dot<L>(L::c[i], m.u);
-      const T eqPlus = L::w[i] * m.rho * (1.0 + 4.5 * cu * cu - 1.5 * uu);
-      const T eqMinus = L::w[i] * m.rho * 3.0 * cu;
+      T eqPlus, eqMinus;
+      if constexpr (compressible) {
+        eqPlus = L::w[i] * m.rho * (1.0 + 4.5 * cu * cu - 1.5 * uu);
+        eqMinus = L::w[i] * m.rho * 3.0 * cu;
+      } else {
+        eqPlus = L::w[i] * (m.rho + (4.5 * cu * cu - 1.5 * uu));
+        eqMinus = L::w[i] * 3.0 * cu;
+      }
       const T fPlus = 0.5 * (f[i] + f[o]);
       const T fMinus = 0.5 * (f[i] - f[o]);
       T dPlus = omegaPlus * (eqPlus - fPlus);

@@ -31,11 +31,16 @@ inline constexpr std::array<double, Q> w = D2Q9::w;
 // Lattice speed of sound squared, c_s^2 = 1/3 in lattice units.
 inline constexpr double cs2 = kCs2;
 
-// Second-order equilibrium (paper eq. 8) in lattice units.
-inline constexpr double equilibrium(int i, double rho, double ux, double uy) {
+// Second-order equilibrium (paper eq. 8, or He & Luo's: descriptor.h) in lattice units.
+template <EquilibriumModel E = EquilibriumModel::Compressible>
+constexpr double equilibrium(int i, double rho, double ux, double uy) {
   const double cu = cx[i] * ux + cy[i] * uy;
   const double uu = ux * ux + uy * uy;
-  return w[i] * rho * (1.0 + 3.0 * cu + 4.5 * cu * cu - 1.5 * uu);
+  if constexpr (E == EquilibriumModel::Compressible) {
+    return w[i] * rho * (1.0 + 3.0 * cu + 4.5 * cu * cu - 1.5 * uu);
+  } else {
+    return w[i] * (rho + (3.0 * cu + 4.5 * cu * cu - 1.5 * uu));
+  }
 }
 
 }  // namespace lbdem::lbm::d2q9

@@ -81,12 +81,43 @@ template <class L, class A, class B>
   return s;
 }
 
-// Second-order equilibrium (paper eq. 8) of direction i, lattice units.
-template <class L>
+// The equilibrium a run uses, chosen once per run (the update is a template on it):
+//   Compressible:   paper eq. 8, f_i^eq = w_i rho (1 + 3 c_i.u + 9/2 (c_i.u)^2 - 3/2 u.u), with
+//                   u = j / rho;
+//   Incompressible: He & Luo (1997), f_i^eq = w_i [rho + rho0 (3 c_i.u + 9/2 (c_i.u)^2 - 3/2 u.u)],
+//                   with u = j / rho0 and rho0 = 1: the density carries only the pressure, which
+//                   removes the O(Ma^2) density error of the steady momentum balance.
+enum class EquilibriumModel { Compressible, Incompressible };
+
+// The density that multiplies the velocity terms of the equilibrium and divides the momentum:
+// rho itself, or rho0 = 1.
+template <EquilibriumModel E, class T>
+[[gnu::always_inline]] constexpr T momentumDensity(const T& rho) {
+  if constexpr (E == EquilibriumModel::Compressible) {
+    return rho;
+  } else {
+    return T{} + 1.0;
+  }
+}
+
+// Second-order equilibrium of direction i, lattice units.
+template <class L, EquilibriumModel E = EquilibriumModel::Compressible>
 constexpr double equilibrium(int i, double rho, const std::array<double, 3>& u) {
   const double cu = dot<L>(L::c[i], u);
   const double uu = dot<L>(u, u);
-  return L::w[i] * rho * (1.0 + 3.0 * cu + 4.5 * cu * cu - 1.5 * uu);
+  if constexpr (E == EquilibriumModel::Compressible) {
+    return L::w[i] * rho * (1.0 + 3.0 * cu + 4.5 * cu * cu - 1.5 * uu);
+  } else {
+    return L::w[i] * (rho + (3.0 * cu + 4.5 * cu * cu - 1.5 * uu));
+  }
+}
+
+// The same with the model chosen at run time (initial states, not the update).
+template <class L>
+double equilibrium(EquilibriumModel e, int i, double rho, const std::array<double, 3>& u) {
+  return e == EquilibriumModel::Compressible
+             ? equilibrium<L, EquilibriumModel::Compressible>(i, rho, u)
+             : equilibrium<L, EquilibriumModel::Incompressible>(i, rho, u);
 }
 
 }  // namespace lbdem::lbm

@@ -134,8 +134,9 @@ template <class Collision, bool Forced, SolidOperator Op, bool WithFluid, bool D
     double f[Q];
 #pragma GCC unroll 9
     for (int i = 0; i < Q; ++i) f[i] = in[i][start + l];
-    const Moments m = moments(f, fx, fy);
-    const Moments raw = Forced ? moments(f) : m;
+    constexpr EquilibriumModel E = Collision::kEquilibrium;
+    const Moments m = moments<E>(f, fx, fy);
+    const Moments raw = Forced ? moments<E>(f) : m;
     double fluid[Q];
 #pragma GCC unroll 9
     for (int i = 0; i < Q; ++i) fluid[i] = f[i];
@@ -150,12 +151,13 @@ template <class Collision, bool Forced, SolidOperator Op, bool WithFluid, bool D
     if constexpr (Op == SolidOperator::NobleTorczynski) {
       const double baseF = 1.0 - 1.5 * (raw.ux * raw.ux + raw.uy * raw.uy);
       const double baseS = 1.0 - 1.5 * (sx * sx + sy * sy);
-      omega[0] = w[0] * raw.rho * (baseS - baseF);
+      const double rho = momentumDensity<E>(raw.rho);
+      omega[0] = w[0] * rho * (baseS - baseF);
       constexpr int pairs[4] = {1, 2, 5, 6};
 #pragma GCC unroll 4
       for (int p = 0; p < 4; ++p) {
         const int i = pairs[p], o = opposite[i];
-        const double wr = w[i] * raw.rho;
+        const double wr = w[i] * rho;
         const double cuF = cx[i] * raw.ux + cy[i] * raw.uy, cuS = cx[i] * sx + cy[i] * sy;
         const double even = wr * ((baseS + 4.5 * cuS * cuS) - (baseF + 4.5 * cuF * cuF));
         const double odd = wr * 3.0 * (cuS + cuF);
@@ -170,8 +172,8 @@ template <class Collision, bool Forced, SolidOperator Op, bool WithFluid, bool D
       relaxUnforced<Collision, Forced>(collision, f, raw, fluid, fluidRaw);
 #pragma GCC unroll 9
       for (int i = 0; i < Q; ++i) {
-        omega[i] = (fluidRaw[i] - f[i]) + equilibrium(i, raw.rho, sx, sy) -
-                   equilibrium(i, raw.rho, raw.ux, raw.uy);
+        omega[i] = (fluidRaw[i] - f[i]) + equilibrium<E>(i, raw.rho, sx, sy) -
+                   equilibrium<E>(i, raw.rho, raw.ux, raw.uy);
         jx += omega[i] * cx[i];
         jy += omega[i] * cy[i];
       }
@@ -325,8 +327,9 @@ inline void ImmersedBoundary::collideSharedCell(const Collision& collision,
   // The fluid part carries the body force (Guo, with its half-force shift of u); the solid
   // term uses the unforced velocity j / rho, so that a fully covered cell leaves with exactly
   // the solid's momentum rho V_s and the body force acts on the fluid fraction (1 - B) only.
-  const Moments m = moments(f, fx, fy);
-  const Moments raw = Forced ? moments(f) : m;
+  constexpr EquilibriumModel E = Collision::kEquilibrium;
+  const Moments m = moments<E>(f, fx, fy);
+  const Moments raw = Forced ? moments<E>(f) : m;
   const double b = solidWeight(parameters_.weighting, cell.eps, tau_);
   double fluid[Q], fluidRaw[Q];
 #pragma GCC unroll 9
@@ -339,7 +342,7 @@ inline void ImmersedBoundary::collideSharedCell(const Collision& collision,
   }
   double eqFluid[Q];
 #pragma GCC unroll 9
-  for (int i = 0; i < Q; ++i) eqFluid[i] = equilibrium(i, raw.rho, raw.ux, raw.uy);
+  for (int i = 0; i < Q; ++i) eqFluid[i] = equilibrium<E>(i, raw.rho, raw.ux, raw.uy);
   double post[Q];
 #pragma GCC unroll 9
   for (int i = 0; i < Q; ++i) post[i] = f[i] + (1.0 - b) * (fluid[i] - f[i]);
@@ -349,7 +352,7 @@ inline void ImmersedBoundary::collideSharedCell(const Collision& collision,
     double jx = 0.0, jy = 0.0;
 #pragma GCC unroll 9
     for (int i = 0; i < Q; ++i) {
-      const double eqSolid = equilibrium(i, raw.rho, entry.ux, entry.uy);
+      const double eqSolid = equilibrium<E>(i, raw.rho, entry.ux, entry.uy);
       double omega;
       if constexpr (Op == SolidOperator::NobleTorczynski) {
         const int o = opposite[i];
@@ -372,21 +375,20 @@ inline void ImmersedBoundary::collideSharedCell(const Collision& collision,
   for (int i = 0; i < Q; ++i) out[i][k] = post[i];
 }
 
-template void ImmersedBoundary::collideRow<Bgk, false, SolidOperator::NobleTorczynski>(
-    const Bgk&, Lattice&, int, double, double, std::vector<DiskLoad>&) const;
-template void ImmersedBoundary::collideRow<Bgk, true, SolidOperator::NobleTorczynski>(
-    const Bgk&, Lattice&, int, double, double, std::vector<DiskLoad>&) const;
-template void ImmersedBoundary::collideRow<Bgk, false, SolidOperator::Superposition>(
-    const Bgk&, Lattice&, int, double, double, std::vector<DiskLoad>&) const;
-template void ImmersedBoundary::collideRow<Bgk, true, SolidOperator::Superposition>(
-    const Bgk&, Lattice&, int, double, double, std::vector<DiskLoad>&) const;
-template void ImmersedBoundary::collideRow<Trt, false, SolidOperator::NobleTorczynski>(
-    const Trt&, Lattice&, int, double, double, std::vector<DiskLoad>&) const;
-template void ImmersedBoundary::collideRow<Trt, true, SolidOperator::NobleTorczynski>(
-    const Trt&, Lattice&, int, double, double, std::vector<DiskLoad>&) const;
-template void ImmersedBoundary::collideRow<Trt, false, SolidOperator::Superposition>(
-    const Trt&, Lattice&, int, double, double, std::vector<DiskLoad>&) const;
-template void ImmersedBoundary::collideRow<Trt, true, SolidOperator::Superposition>(
-    const Trt&, Lattice&, int, double, double, std::vector<DiskLoad>&) const;
+// Every collision operator and equilibrium, forced or not, with both solid operators.
+#define LBDEM_COLLIDE_ROW(C, FORCED, OP)                                    \
+  template void ImmersedBoundary::collideRow<C, FORCED, SolidOperator::OP>( \
+      const C&, Lattice&, int, double, double, std::vector<DiskLoad>&) const;
+#define LBDEM_COLLIDE_ROWS(C)                  \
+  LBDEM_COLLIDE_ROW(C, false, NobleTorczynski) \
+  LBDEM_COLLIDE_ROW(C, true, NobleTorczynski)  \
+  LBDEM_COLLIDE_ROW(C, false, Superposition)   \
+  LBDEM_COLLIDE_ROW(C, true, Superposition)
+LBDEM_COLLIDE_ROWS(Bgk<EquilibriumModel::Compressible>)
+LBDEM_COLLIDE_ROWS(Bgk<EquilibriumModel::Incompressible>)
+LBDEM_COLLIDE_ROWS(Trt<EquilibriumModel::Compressible>)
+LBDEM_COLLIDE_ROWS(Trt<EquilibriumModel::Incompressible>)
+#undef LBDEM_COLLIDE_ROWS
+#undef LBDEM_COLLIDE_ROW
 
 }  // namespace lbdem::lbm

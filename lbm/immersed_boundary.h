@@ -61,7 +61,8 @@ class ImmersedBoundary {
 
   // Eq. 10 on row y's lines with covered cells, then on its cells shared by several disks; the
   // momentum of each covered cell's solid term taken from its disks into `loads`. Instantiated
-  // in immersed_boundary.cpp for Bgk and Trt, forced or not, and both operators.
+  // in immersed_boundary.cpp for Bgk and Trt with either equilibrium, forced or not, and both
+  // operators.
   template <class Collision, bool Forced, SolidOperator Op>
   void collideRow(const Collision& collision, Lattice& lattice, int y, double fx, double fy,
                   std::vector<DiskLoad>& loads) const;

@@ -22,7 +22,7 @@ LatticeSolver<L>::LatticeSolver(const Decomposition& decomposition,
       parameters_(parameters),
       lattice_(decomposition.local().nx, decomposition.local().ny, decomposition.local().nz),
       halo_(decomposition, lattice_),
-      boundaries_(decomposition, parameters.sides) {
+      boundaries_(decomposition, parameters.sides, parameters.equilibrium) {
   if (!(parameters.tau > 0.5)) throw std::invalid_argument("tau must exceed 1/2");
   initialiseEquilibrium(1.0, {0.0, 0.0, 0.0});
 }
@@ -40,7 +40,7 @@ void LatticeSolver<L>::initialiseEquilibrium(double rho, const std::array<double
 #pragma GCC unroll 19
   for (int j = 0; j < Q; ++j) {
     const int i = lattice_.oddNext() ? L::opposite[j] : j;
-    const double feq = equilibrium<L>(i, rho, u);
+    const double feq = equilibrium<L>(parameters_.equilibrium, i, rho, u);
     double* f = lattice_.slot(j);
     for (std::size_t k = 0; k < lattice_.cellsWithHalo(); ++k) f[k] = feq;
   }
@@ -55,7 +55,8 @@ void LatticeSolver<L>::initialiseEquilibrium(const MacroscopicFields& m) {
         const std::size_t k = m.at(x, y, z);
         const std::array<double, 3> u = {m.ux[k], m.uy[k], L::D == 3 ? m.uz[k] : 0.0};
 #pragma GCC unroll 19
-        for (int i = 0; i < Q; ++i) lattice_.f(i, x, y, z) = equilibrium<L>(i, m.rho[k], u);
+        for (int i = 0; i < Q; ++i)
+          lattice_.f(i, x, y, z) = equilibrium<L>(parameters_.equilibrium, i, m.rho[k], u);
       }
     }
   }
@@ -119,7 +120,7 @@ inline void pullAndRelax(const double* const __restrict* in, std::ptrdiff_t k,
                          double (&f)[L::Q]) {
 #pragma GCC unroll 19
   for (int i = 0; i < L::Q; ++i) f[i] = in[i][k];
-  const LatticeMoments<L> m = moments<L>(f, force);
+  const LatticeMoments<L> m = moments<L, Collision::kEquilibrium>(f, force);
   collision.template relax<Forced, L>(f, m, force);
 }
 
@@ -158,7 +159,7 @@ void LatticeSolver<L>::fluidLines(const Collision& collision, std::size_t first,
           NodeVector f[Q];
 #pragma GCC unroll 19
           for (int i = 0; i < Q; ++i) f[i] = detail::loadNodes(in[i] + start + h);
-          const LatticeMoments<L, NodeVector> m = moments<L>(f, force);
+          const LatticeMoments<L, NodeVector> m = moments<L, Collision::kEquilibrium>(f, force);
           collision.template relax<Forced, L>(f, m, force);
 #pragma GCC unroll 19
           for (int i = 0; i < Q; ++i)
@@ -250,12 +251,19 @@ void LatticeSolver<L>::step() {
   updateSpans();
   bool forced = false;
   for (int d = 0; d < L::D; ++d) forced = forced || parameters_.force[d] != 0.0;
+  const auto update = [&](const auto& c) {
+    using Collision = std::decay_t<decltype(c)>;
+    forced ? collideAll<Collision, true>(c) : collideAll<Collision, false>(c);
+  };
+  constexpr auto compressible = EquilibriumModel::Compressible;
+  constexpr auto incompressible = EquilibriumModel::Incompressible;
+  const bool standard = parameters_.equilibrium == compressible;
+  const double tau = parameters_.tau;
   if (parameters_.collision == CollisionModel::Bgk) {
-    const Bgk c(parameters_.tau);
-    forced ? collideAll<Bgk, true>(c) : collideAll<Bgk, false>(c);
+    standard ? update(Bgk<compressible>(tau)) : update(Bgk<incompressible>(tau));
   } else {
-    const Trt c(parameters_.tau, parameters_.magic);
-    forced ? collideAll<Trt, true>(c) : collideAll<Trt, false>(c);
+    standard ? update(Trt<compressible>(tau, parameters_.magic))
+             : update(Trt<incompressible>(tau, parameters_.magic));
   }
   lattice_.flip();
   haloFresh_ = false;
@@ -277,7 +285,9 @@ void LatticeSolver<L>::computeMoments(MacroscopicFields& out) {
         double f[Q];
 #pragma GCC unroll 19
         for (int i = 0; i < Q; ++i) f[i] = lattice_.incoming(i, k);
-        const LatticeMoments<L> m = moments<L>(f, force);
+        const LatticeMoments<L> m = parameters_.equilibrium == EquilibriumModel::Compressible
+                                        ? moments<L, EquilibriumModel::Compressible>(f, force)
+                                        : moments<L, EquilibriumModel::Incompressible>(f, force);
         const std::size_t o = out.at(x, y, z);
         out.rho[o] = m.rho;
         out.ux[o] = m.u[0];

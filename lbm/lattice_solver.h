@@ -24,6 +24,8 @@ namespace lbdem::lbm {
 
 struct FluidParameters {
   CollisionModel collision = CollisionModel::Bgk;
+  // Paper eq. 8, or He & Luo's incompressible equilibrium (descriptor.h), for every node.
+  EquilibriumModel equilibrium = EquilibriumModel::Compressible;
   double tau = 0.8;
   double magic = 3.0 / 16.0;             // TRT magic parameter Lambda
   std::array<double, 3> force{0, 0, 0};  // body-force density (Guo), lattice units

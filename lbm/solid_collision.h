@@ -39,8 +39,9 @@ template <class L, class Collision, bool Forced, SolidOperator Op, class T>
                                              const std::array<double, L::D>& force, bool withFluid,
                                              FluidSide<L, T>& s) {
   using Force = std::array<double, L::D>;
-  const LatticeMoments<L, T> m = moments<L>(f, force);
-  s.raw = Forced ? moments<L>(f, Force{}) : m;
+  constexpr EquilibriumModel E = Collision::kEquilibrium;
+  const LatticeMoments<L, T> m = moments<L, E>(f, force);
+  s.raw = Forced ? moments<L, E>(f, Force{}) : m;
   s.base = 1.0 - 1.5 * dot<L>(s.raw.u, s.raw.u);
 #pragma GCC unroll 19
   for (int i = 0; i < L::Q; ++i) s.fluid[i] = f[i];
@@ -54,17 +55,19 @@ template <class L, class Collision, bool Forced, SolidOperator Op, class T>
 }
 
 // One particle's solid term Omega^s at the solid velocity uSolid, and j += b sum_i c_i Omega_i.
-template <class L, SolidOperator Op, class T>
+// The equilibria differ only in their velocity terms, which rho (or rho0, E) multiplies.
+template <class L, EquilibriumModel E, SolidOperator Op, class T>
 [[gnu::always_inline]] inline void solidTerm(const T (&f)[L::Q], const FluidSide<L, T>& s,
                                              const std::array<T, L::D>& uSolid, const T& b,
                                              T (&omega)[L::Q], std::array<T, L::D>& j) {
   const T baseS = 1.0 - 1.5 * dot<L>(uSolid, uSolid);
-  omega[0] = L::w[0] * s.raw.rho * (baseS - s.base);
+  const T rho = momentumDensity<E>(s.raw.rho);
+  omega[0] = L::w[0] * rho * (baseS - s.base);
   if constexpr (Op == SolidOperator::Superposition) omega[0] += s.fluidRaw[0] - f[0];
 #pragma GCC unroll 9
   for (int q = 0; q < int(L::pairs.size()); ++q) {
     const int i = L::pairs[q], o = L::opposite[i];
-    const T wr = L::w[i] * s.raw.rho;
+    const T wr = L::w[i] * rho;
     const T cuF = dot<L>(L::c[i], s.raw.u), cuS = dot<L>(L::c[i], uSolid);
     const T even = wr * ((baseS + 4.5 * cuS * cuS) - (s.base + 4.5 * cuF * cuF));
     if constexpr (Op == SolidOperator::NobleTorczynski) {
@@ -97,7 +100,7 @@ template <class L, class Collision, bool Forced, SolidOperator Op, bool WithFlui
   fluidSide<L, Collision, Forced, Op>(collision, f, force, WithFluid, s);
   T omega[Q];
   for (int d = 0; d < L::D; ++d) j[d] = T{};
-  solidTerm<L, Op>(f, s, uSolid, b, omega, j);
+  solidTerm<L, Collision::kEquilibrium, Op>(f, s, uSolid, b, omega, j);
   constexpr bool needsFluid = WithFluid || Op == SolidOperator::Superposition;
 #pragma GCC unroll 19
   for (int i = 0; i < Q; ++i) {

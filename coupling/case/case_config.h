@@ -61,6 +61,8 @@ struct CaseConfig {
     std::optional<double> dt;   // [s]
     std::optional<double> tau;  // [-]
     lbm::CollisionModel collision = lbm::CollisionModel::Bgk;
+    // Paper eq. 8, or He & Luo's incompressible equilibrium (lbm/descriptor.h).
+    lbm::EquilibriumModel equilibrium = lbm::EquilibriumModel::Compressible;
     double magic = 3.0 / 16.0;                              // TRT magic parameter
     std::array<double, 3> bodyAcceleration{0.0, 0.0, 0.0};  // body force per unit mass [m/s^2]
     std::array<double, 3> initialVelocity{0.0, 0.0, 0.0};   // [m/s]

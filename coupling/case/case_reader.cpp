@@ -108,6 +108,8 @@ CaseConfig readCase(const toml::table& root, const std::string& file) {
     c.fluid.dt = t.number("dt");
     c.fluid.tau = t.number("tau");
     c.fluid.collision = t.choice<lbm::CollisionModel>("collision").value_or(c.fluid.collision);
+    c.fluid.equilibrium =
+        t.choice<lbm::EquilibriumModel>("equilibrium").value_or(c.fluid.equilibrium);
     c.fluid.magic = positive(t, "magic", t.number("magic", c.fluid.magic), "");
     c.fluid.bodyAcceleration =
         t.array<3, double>("body_acceleration", dimension).value_or(c.fluid.bodyAcceleration);

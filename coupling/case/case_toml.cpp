@@ -107,6 +107,7 @@ std::string toToml(const CaseConfig& c) {
   };
   toml::table fluid{{"rho", c.fluid.rho},
                     {"collision", choiceName(c.fluid.collision)},
+                    {"equilibrium", choiceName(c.fluid.equilibrium)},
                     {"magic", c.fluid.magic},
                     {"body_acceleration", vec(c.fluid.bodyAcceleration)},
                     {"initial_velocity", vec(c.fluid.initialVelocity)}};

@@ -35,6 +35,12 @@ struct Choices<lbm::CollisionModel> {
       {{lbm::CollisionModel::Bgk, "bgk"}, {lbm::CollisionModel::Trt, "trt"}}};
 };
 template <>
+struct Choices<lbm::EquilibriumModel> {
+  static constexpr ChoiceTable<lbm::EquilibriumModel, 2> table{
+      {{lbm::EquilibriumModel::Compressible, "compressible"},
+       {lbm::EquilibriumModel::Incompressible, "incompressible"}}};
+};
+template <>
 struct Choices<lbm::BoundaryType> {
   static constexpr ChoiceTable<lbm::BoundaryType, 4> table{
       {{lbm::BoundaryType::Wall, "wall"},

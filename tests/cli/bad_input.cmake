@@ -40,6 +40,9 @@ bad_input(number_for_choice "cavity.toml: fluid.collision: expected one of \"bgk
           ${LBDEM} check ${CASES}/cavity.toml --set fluid.collision=3)
 bad_input(bad_choice "cavity.toml: fluid.collision: \"mrt\" is not one of \"bgk\", \"trt\""
           ${LBDEM} check ${CASES}/cavity.toml --set fluid.collision=mrt)
+bad_input(bad_equilibrium
+          "cavity.toml: fluid.equilibrium: \"linear\" is not one of \"compressible\", \"incompressible\""
+          ${LBDEM} check ${CASES}/cavity.toml --set fluid.equilibrium=linear)
 bad_input(number_for_path "fixed_bed.toml: particles.file: expected the path of a particle file .CSV. .a non-empty string., got an integer 3"
           ${LBDEM} check ${CASES}/fixed_bed.toml --set particles.file=3)
 

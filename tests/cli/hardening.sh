@@ -89,6 +89,18 @@ inputs)
     --set run.steady_tolerance=1e-9 run.max_steps=200 output.hdf5=true run.progress_interval=5 "${bed[@]}" || fail "changeable keys refused"
   "$expect" 2 "fixed_bed.toml: fluid.magic: 0.1875 then, 0.25 now: changed since checkpoint_00000100 was written" \
     "$lbdem" run "$cases/fixed_bed.toml" --restart "$dir/a" --out "$dir/c" "${fixed[@]}" run.max_steps=200 fluid.magic=0.25 "${bed[@]}" || fail "a changed key"
+  # A checkpoint of an earlier lbdem records no fluid.equilibrium: it was a compressible run.
+  cp -r "$dir/a" "$dir/old"
+  /usr/bin/python3 - "$dir/old/checkpoint_00000100/state.json" <<'PY' || fail "editing state.json"
+import json, sys
+state = json.load(open(sys.argv[1]))
+del state["inputs"]["case"]["fluid.equilibrium"]
+json.dump(state, open(sys.argv[1], "w"))
+PY
+  "$expect" 0 "restarted from step 100" "$lbdem" run "$cases/fixed_bed.toml" --restart "$dir/old" --out "$dir/old_b" \
+    --set run.max_steps=200 "${bed[@]}" || fail "a checkpoint without fluid.equilibrium refused"
+  "$expect" 2 "fixed_bed.toml: fluid.equilibrium: 'compressible' then, 'incompressible' now: changed since" \
+    "$lbdem" run "$cases/fixed_bed.toml" --restart "$dir/old" --out "$dir/old_c" "${fixed[@]}" run.max_steps=200 fluid.equilibrium=incompressible "${bed[@]}" || fail "equilibrium changed on restart"
   # One disk moved by 0.1 mm (its x in the second data line of the file).
   /usr/bin/python3 - "$dir/bed.csv" <<'PY' || fail "editing the bed"
 import sys

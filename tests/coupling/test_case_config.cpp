@@ -43,16 +43,19 @@ TEST(CaseConfig, MinimalCaseGetsDefaults) {
   EXPECT_EQ(c.domain.ny, 10);
   EXPECT_DOUBLE_EQ(c.fluid.rho, 1000.0);
   EXPECT_EQ(c.fluid.collision, lbdem::lbm::CollisionModel::Bgk);
+  EXPECT_EQ(c.fluid.equilibrium, lbdem::lbm::EquilibriumModel::Compressible);
   for (const auto& s : c.sides) EXPECT_EQ(s.type, lbdem::lbm::BoundaryType::Wall);
   EXPECT_TRUE(c.output.vtk);
 }
 
 TEST(CaseConfig, OverridesReplaceAndAddKeys) {
-  const CaseConfig c = parseCase(minimal, "case.toml",
-                                 {"fluid.tau=0.9", "fluid.collision=trt",
-                                  "boundary.top.velocity=[0.001, 0]", "run.end_time = 2.5"});
+  const CaseConfig c =
+      parseCase(minimal, "case.toml",
+                {"fluid.tau=0.9", "fluid.collision=trt", "fluid.equilibrium=incompressible",
+                 "boundary.top.velocity=[0.001, 0]", "run.end_time = 2.5"});
   EXPECT_DOUBLE_EQ(*c.fluid.tau, 0.9);
   EXPECT_EQ(c.fluid.collision, lbdem::lbm::CollisionModel::Trt);
+  EXPECT_EQ(c.fluid.equilibrium, lbdem::lbm::EquilibriumModel::Incompressible);
   EXPECT_DOUBLE_EQ(c.sides[3].velocity[0], 0.001);
   EXPECT_DOUBLE_EQ(*c.run.endTime, 2.5);
 }
@@ -133,6 +136,7 @@ void expectChoicesRoundTrip() {
 
 TEST(CaseConfig, EveryChoiceReadsBackFromItsText) {
   expectChoicesRoundTrip<lbdem::lbm::CollisionModel>();
+  expectChoicesRoundTrip<lbdem::lbm::EquilibriumModel>();
   expectChoicesRoundTrip<lbdem::lbm::BoundaryType>();
   expectChoicesRoundTrip<lbdem::lbm::Profile>();
   expectChoicesRoundTrip<lbdem::lbm::Side>();

@@ -23,13 +23,15 @@ struct Coefficients {
 // tau). Starts from the developed channel flow; returns c_D and c_L once c_D changes by less than
 // 1e-7 relatively over 20 D steps (or stops being finite).
 inline Coefficients schaferTurek(int diameter, double tau, CollisionModel model, SolidOperator op,
-                                 SolidWeighting weighting) {
+                                 SolidWeighting weighting,
+                                 EquilibriumModel equilibrium = EquilibriumModel::Compressible) {
   const int nx = 22 * diameter;
   const int ny = int(std::lround(4.1 * diameter));
   const double nu = (tau - 0.5) / 3.0;
   const double uMean = 20.0 * nu / diameter;
   FluidParameters p;
   p.collision = model;
+  p.equilibrium = equilibrium;
   p.tau = tau;
   p.sides[int(Side::Left)].type = BoundaryType::Velocity;
   p.sides[int(Side::Left)].velocity = {1.5 * uMean, 0.0};
@@ -82,7 +84,8 @@ struct CubicArray {
 // exp(-nu (2 pi / n)^2 t): the steady state is taken when K changes by less than 1e-6 per tenth of
 // its time (the change falls by ~0.9 per check, so K is then within ~1e-5 of its limit).
 inline CubicArray cubicArrayDrag(int n, double c, double tau, CollisionModel model,
-                                 SolidOperator op, SolidWeighting weighting) {
+                                 SolidOperator op, SolidWeighting weighting,
+                                 EquilibriumModel equilibrium = EquilibriumModel::Compressible) {
   constexpr double pi = 3.14159265358979323846;
   const double a = n * std::cbrt(3.0 * c / (4.0 * pi));
   const double nu = (tau - 0.5) / 3.0;
@@ -90,6 +93,7 @@ inline CubicArray cubicArrayDrag(int n, double c, double tau, CollisionModel mod
   FluidParameters p;
   p.tau = tau;
   p.collision = model;
+  p.equilibrium = equilibrium;
   for (auto& side : p.sides) side.type = BoundaryType::Periodic;
   p.force = {g, 0.0, 0.0};
   Decomposition d(MPI_COMM_SELF, {n, n, n}, {true, true, true});

@@ -96,11 +96,18 @@ void compare(const Collision& collision, double tau, SolidWeighting weighting) {
 
 TEST(CellBoundary, AgreesWithTheTwoDimensionalLinesOnD2Q9) {
   for (SolidWeighting w : {SolidWeighting::TauDependent, SolidWeighting::Fraction}) {
-    compare<Bgk, false, SolidOperator::NobleTorczynski>(Bgk(0.7), 0.7, w);
-    compare<Bgk, true, SolidOperator::NobleTorczynski>(Bgk(0.7), 0.7, w);
-    compare<Bgk, false, SolidOperator::Superposition>(Bgk(0.7), 0.7, w);
-    compare<Bgk, true, SolidOperator::Superposition>(Bgk(0.7), 0.7, w);
-    compare<Trt, true, SolidOperator::NobleTorczynski>(Trt(0.9, 3.0 / 16), 0.9, w);
-    compare<Trt, true, SolidOperator::Superposition>(Trt(0.9, 3.0 / 16), 0.9, w);
+    compare<Bgk<>, false, SolidOperator::NobleTorczynski>(Bgk(0.7), 0.7, w);
+    compare<Bgk<>, true, SolidOperator::NobleTorczynski>(Bgk(0.7), 0.7, w);
+    compare<Bgk<>, false, SolidOperator::Superposition>(Bgk(0.7), 0.7, w);
+    compare<Bgk<>, true, SolidOperator::Superposition>(Bgk(0.7), 0.7, w);
+    compare<Trt<>, true, SolidOperator::NobleTorczynski>(Trt(0.9, 3.0 / 16), 0.9, w);
+    compare<Trt<>, true, SolidOperator::Superposition>(Trt(0.9, 3.0 / 16), 0.9, w);
+    // He & Luo's incompressible equilibrium (rho0 in the velocity terms of both sides).
+    using BgkI = Bgk<EquilibriumModel::Incompressible>;
+    using TrtI = Trt<EquilibriumModel::Incompressible>;
+    compare<BgkI, false, SolidOperator::NobleTorczynski>(BgkI(0.7), 0.7, w);
+    compare<BgkI, true, SolidOperator::Superposition>(BgkI(0.7), 0.7, w);
+    compare<TrtI, true, SolidOperator::NobleTorczynski>(TrtI(0.9, 3.0 / 16), 0.9, w);
+    compare<TrtI, false, SolidOperator::Superposition>(TrtI(0.9, 3.0 / 16), 0.9, w);
   }
 }

@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include "fluid_solver.h"
@@ -152,6 +153,59 @@ TEST(PoiseuillePressure, ZouHeBgkConvergesAtSecondOrder) {
   // At 32 nodes: BGK's bounce-back slip (7e-4, the body-force test's error at 32 nodes) plus
   // the compressibility error 3 u_max^2 ~ 2e-4.
   EXPECT_LT(e32, 1.5e-3);
+}
+
+// Pressure-driven Poiseuille with a large density drop (4 %, so the weakly compressible error
+// is plain): TRT with Lambda = 3/16 (bounce-back exact for the parabola), ny = 16, nx = 2 ny.
+// Steady mass balance makes j = sum c f the same at every column. With the standard
+// equilibrium j = rho u, so u grows along the channel as 1/rho (by the drop, 4 %); with He &
+// Luo's incompressible one j = rho0 u, so u is the same parabola at every column, the one of
+// the pressure gradient c_s^2 drop / (nx - 1).
+TEST(PoiseuillePressure, IncompressibleEquilibriumKeepsTheParabolaAlongTheChannel) {
+  const int ny = 16, nx = 2 * ny;
+  const double tau = 0.8, nu = (tau - 0.5) / 3.0, drop = 0.04;
+  const double peak = (1.0 / 3.0) * drop / (nx - 1) * double(ny) * ny / (8.0 * nu);
+  const std::vector<double> exact = parabola(ny, peak);
+  for (EquilibriumModel e : {EquilibriumModel::Compressible, EquilibriumModel::Incompressible}) {
+    const bool incompressible = e == EquilibriumModel::Incompressible;
+    FluidParameters p;
+    p.collision = CollisionModel::Trt;
+    p.equilibrium = e;
+    p.tau = tau;
+    p.sides = channel(BoundaryType::Pressure);
+    p.sides[int(Side::Left)].density = 1.0 + 0.5 * drop;
+    p.sides[int(Side::Right)].density = 1.0 - 0.5 * drop;
+    Decomposition d(MPI_COMM_SELF, nx, ny, {false, false});
+    FluidSolver solver(d, p);
+    runToSteady(solver, nx / 2, 400L * nx * nx);
+    MacroscopicFields m;
+    solver.computeMoments(m);
+    std::vector<double> first(ny), last(ny), middle(ny);
+    for (int y = 0; y < ny; ++y) {
+      first[y] = m.ux[m.at(nx / 4, y)];
+      middle[y] = m.ux[m.at(nx / 2, y)];
+      last[y] = m.ux[m.at(3 * nx / 4, y)];
+    }
+    const double growth = last[ny / 2] / first[ny / 2] - 1.0;
+    const double rhoRatio = m.rho[m.at(nx / 4, ny / 2)] / m.rho[m.at(3 * nx / 4, ny / 2)];
+    const double errors[3] = {relativeL2(first, exact), relativeL2(middle, exact),
+                              relativeL2(last, exact)};
+    std::printf(
+        "TRT pressure Poiseuille, drop %.2f, %s equilibrium: u_max grows by %.3e from "
+        "x = nx/4 to 3 nx/4 (rho ratio %.4f); L2 error at nx/4, nx/2, 3 nx/4: %.3e %.3e "
+        "%.3e\n",
+        drop, incompressible ? "incompressible" : "standard", growth, rhoRatio, errors[0],
+        errors[1], errors[2]);
+    if (incompressible) {
+      // Measured 2.8e-6 and 6.3-6.5e-5; any j / rho left in the update would give ~1e-2.
+      EXPECT_LT(std::abs(growth), 1e-4);
+      for (double e : errors) EXPECT_LT(e, 3e-4);
+    } else {
+      // u ~ 1 / rho: measured 2.078e-2 against rho ratio - 1 = 2.09e-2; errors 2.6-4.6e-2.
+      EXPECT_NEAR(growth, rhoRatio - 1.0, 0.05 * (rhoRatio - 1.0));
+      EXPECT_GT(errors[1], 0.01);
+    }
+  }
 }
 
 TEST(Couette, MovingTopWallGivesTheLinearProfile) {

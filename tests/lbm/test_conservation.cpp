@@ -26,10 +26,14 @@ MacroscopicFields perturbedState(int nx, int ny) {
   return m;
 }
 
+constexpr EquilibriumModel kEquilibria[] = {EquilibriumModel::Compressible,
+                                            EquilibriumModel::Incompressible};
+
 double massAfter(const SideConditions& sides, std::array<bool, 2> periodic, CollisionModel model,
-                 int steps, double* initial) {
+                 EquilibriumModel equilibrium, int steps, double* initial) {
   FluidParameters p;
   p.collision = model;
+  p.equilibrium = equilibrium;
   p.tau = 0.7;
   p.sides = sides;
   Decomposition d(MPI_COMM_SELF, 40, 30, periodic);
@@ -46,18 +50,22 @@ TEST(MassConservation, PeriodicBox) {
   SideConditions sides;
   for (auto& s : sides) s.type = BoundaryType::Periodic;
   for (CollisionModel model : {CollisionModel::Bgk, CollisionModel::Trt}) {
-    double m0 = 0;
-    const double m1 = massAfter(sides, {true, true}, model, 2000, &m0);
-    EXPECT_NEAR(m1 / m0, 1.0, 1e-12);
+    for (EquilibriumModel e : kEquilibria) {
+      double m0 = 0;
+      const double m1 = massAfter(sides, {true, true}, model, e, 2000, &m0);
+      EXPECT_NEAR(m1 / m0, 1.0, 1e-12);
+    }
   }
 }
 
 TEST(MassConservation, ClosedBoxOfRestingWalls) {
   SideConditions sides;  // all resting walls
   for (CollisionModel model : {CollisionModel::Bgk, CollisionModel::Trt}) {
-    double m0 = 0;
-    const double m1 = massAfter(sides, {false, false}, model, 2000, &m0);
-    EXPECT_NEAR(m1 / m0, 1.0, 1e-12);
+    for (EquilibriumModel e : kEquilibria) {
+      double m0 = 0;
+      const double m1 = massAfter(sides, {false, false}, model, e, 2000, &m0);
+      EXPECT_NEAR(m1 / m0, 1.0, 1e-12);
+    }
   }
 }
 
@@ -68,33 +76,36 @@ TEST(ShearWave, DecaysAtTheViscosityOfTau) {
   const int nx = 4, ny = 64;
   const double tau = 0.8, nu = (tau - 0.5) / 3.0, k = 2 * M_PI / ny, u0 = 1e-3;
   for (CollisionModel model : {CollisionModel::Bgk, CollisionModel::Trt}) {
-    FluidParameters p;
-    p.collision = model;
-    p.tau = tau;
-    for (auto& s : p.sides) s.type = BoundaryType::Periodic;
-    Decomposition d(MPI_COMM_SELF, nx, ny, {true, true});
-    FluidSolver solver(d, p);
-    MacroscopicFields m;
-    m.resize(nx, ny);
-    for (int y = 0; y < ny; ++y) {
-      for (int x = 0; x < nx; ++x) {
-        m.rho[m.at(x, y)] = 1.0;
-        m.ux[m.at(x, y)] = u0 * std::sin(k * y);
+    for (EquilibriumModel e : kEquilibria) {
+      FluidParameters p;
+      p.collision = model;
+      p.equilibrium = e;
+      p.tau = tau;
+      for (auto& s : p.sides) s.type = BoundaryType::Periodic;
+      Decomposition d(MPI_COMM_SELF, nx, ny, {true, true});
+      FluidSolver solver(d, p);
+      MacroscopicFields m;
+      m.resize(nx, ny);
+      for (int y = 0; y < ny; ++y) {
+        for (int x = 0; x < nx; ++x) {
+          m.rho[m.at(x, y)] = 1.0;
+          m.ux[m.at(x, y)] = u0 * std::sin(k * y);
+        }
       }
+      solver.initialiseEquilibrium(m);
+      auto amplitude = [&]() {
+        solver.computeMoments(m);
+        double a = 0;
+        for (int y = 0; y < ny; ++y) a += m.ux[m.at(0, y)] * std::sin(k * y);
+        return a * 2.0 / ny;
+      };
+      // Skip the initial transient of the non-equilibrium part, then measure over 2000 steps.
+      for (int s = 0; s < 200; ++s) solver.step();
+      const double a0 = amplitude();
+      for (int s = 0; s < 2000; ++s) solver.step();
+      const double a1 = amplitude();
+      const double rate = -std::log(a1 / a0) / 2000.0;
+      EXPECT_NEAR(rate / (nu * k * k), 1.0, 2e-3);
     }
-    solver.initialiseEquilibrium(m);
-    auto amplitude = [&]() {
-      solver.computeMoments(m);
-      double a = 0;
-      for (int y = 0; y < ny; ++y) a += m.ux[m.at(0, y)] * std::sin(k * y);
-      return a * 2.0 / ny;
-    };
-    // Skip the initial transient of the non-equilibrium part, then measure over 2000 steps.
-    for (int s = 0; s < 200; ++s) solver.step();
-    const double a0 = amplitude();
-    for (int s = 0; s < 2000; ++s) solver.step();
-    const double a1 = amplitude();
-    const double rate = -std::log(a1 / a0) / 2000.0;
-    EXPECT_NEAR(rate / (nu * k * k), 1.0, 2e-3);
   }
 }

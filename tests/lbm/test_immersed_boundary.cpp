@@ -182,6 +182,21 @@ TEST(SchaferTurek, DragConvergesToTheBenchmark) {
   }
 }
 
+TEST(SchaferTurek, TrtWithTheIncompressibleEquilibriumHoldsAtLargeTau) {
+  // At tau = 1 and 20 nodes the peak lattice speed is 0.25 (Ma 0.43): TRT with the standard
+  // equilibrium is +33.7 % off, with He & Luo's incompressible one -0.19 % (measured; the
+  // sweep over tau is test_tau_dependence's, label long). Asserted 0.5 %.
+  const lbdem::test::Coefficients c =
+      lbdem::test::schaferTurek(20, 1.0, CollisionModel::Trt, SolidOperator::NobleTorczynski,
+                                SolidWeighting::TauDependent, EquilibriumModel::Incompressible);
+  const double error = c.drag / referenceDrag - 1.0;
+  std::printf(
+      "Schafer-Turek 2D-1, TRT, incompressible equilibrium, tau = 1, D = 20: c_D = %.5f "
+      "(error %+.2f %%)\n",
+      c.drag, 100 * error);
+  EXPECT_LT(std::abs(error), 0.005);
+}
+
 TEST(TaylorCouette, TorqueOnATurningDiskConverges) {
   // Inner disk of radius a turning at Omega inside a resting container of radius b = 2 a:
   // T = 4 pi mu Omega a^2 b^2 / (b^2 - a^2) per unit depth (rho = 1, mu = nu).

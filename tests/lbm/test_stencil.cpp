@@ -248,6 +248,32 @@ TYPED_TEST(Descriptor, EquilibriumReproducesDensityMomentumAndStress) {
   for (int a = 0; a < L::D; ++a) EXPECT_NEAR(lm.u[a], u[a], 1e-15);
 }
 
+TYPED_TEST(Descriptor, IncompressibleEquilibriumReproducesDensityMomentumAndStress) {
+  // He & Luo (1997), rho0 = 1: sum f_eq = rho, sum f_eq c = rho0 u,
+  // sum f_eq c_a c_b = rho c_s^2 delta_ab + rho0 u_a u_b; the moments give back u = j / rho0.
+  using L = TypeParam;
+  constexpr auto E = EquilibriumModel::Incompressible;
+  const double rho = 1.03;
+  const std::array<double, 3> u = {0.04, -0.07, L::D == 3 ? 0.025 : 0.0};
+  double f[L::Q];
+  for (int i = 0; i < L::Q; ++i) f[i] = equilibrium<L, E>(i, rho, u);
+  const auto m = rawMoments<L>(f);
+  EXPECT_NEAR(m[0], rho, 1e-15);
+  for (int a = 0; a < 3; ++a) EXPECT_NEAR(m[1 + a], u[a], 1e-15);
+  for (int a = 0; a < L::D; ++a) {
+    for (int b = 0; b < L::D; ++b) {
+      double pi = 0;
+      for (int i = 0; i < L::Q; ++i) pi += f[i] * L::c[i][a] * L::c[i][b];
+      EXPECT_NEAR(pi, rho * (a == b ? kCs2 : 0.0) + u[a] * u[b], 1e-15) << a << b;
+    }
+  }
+  const LatticeMoments<L> lm = moments<L, E>(f, std::array<double, L::D>{});
+  EXPECT_NEAR(lm.rho, rho, 1e-15);
+  for (int a = 0; a < L::D; ++a) EXPECT_NEAR(lm.u[a], u[a], 1e-15);
+  // The run-time choice gives the same populations (to an ulp: FMA contraction may differ).
+  for (int i = 0; i < L::Q; ++i) EXPECT_DOUBLE_EQ(equilibrium<L>(E, i, rho, u), f[i]);
+}
+
 TYPED_TEST(Descriptor, CollisionConservesMassAndAddsTheForce) {
   // Guo forcing: the post-collision momentum is the pre-collision one plus F (rho u + F/2 on
   // either side of the collision), mass unchanged; for both operators, off equilibrium.
@@ -262,7 +288,8 @@ TYPED_TEST(Descriptor, CollisionConservesMassAndAddsTheForce) {
     double f[L::Q];
     std::copy(f0, f0 + L::Q, f);
     const auto before = rawMoments<L>(f);
-    const LatticeMoments<L> m = moments<L>(f, force);
+    constexpr EquilibriumModel E = decltype(collision)::kEquilibrium;
+    const LatticeMoments<L> m = moments<L, E>(f, force);
     collision.template relax<true, L>(f, m, force);
     const auto after = rawMoments<L>(f);
     EXPECT_NEAR(after[0], before[0], 1e-15) << name;
@@ -272,13 +299,16 @@ TYPED_TEST(Descriptor, CollisionConservesMassAndAddsTheForce) {
     }
     // Unforced, momentum is conserved as it is.
     std::copy(f0, f0 + L::Q, f);
-    collision.template relax<false, L>(f, moments<L>(f, std::array<double, L::D>{}),
+    collision.template relax<false, L>(f, moments<L, E>(f, std::array<double, L::D>{}),
                                        std::array<double, L::D>{});
     const auto free = rawMoments<L>(f);
     for (int a = 0; a < 4; ++a) EXPECT_NEAR(free[a], before[a], 1e-15) << name << " " << a;
   };
   check(Bgk(0.7), "BGK");
   check(Trt(0.7, 3.0 / 16.0), "TRT");
+  constexpr auto incompressible = EquilibriumModel::Incompressible;
+  check(Bgk<incompressible>(0.7), "BGK, incompressible equilibrium");
+  check(Trt<incompressible>(0.7, 3.0 / 16.0), "TRT, incompressible equilibrium");
 }
 
 TYPED_TEST(Descriptor, TrtWithMagicOneQuarterAndTauOneIsBgk) {
@@ -287,7 +317,7 @@ TYPED_TEST(Descriptor, TrtWithMagicOneQuarterAndTauOneIsBgk) {
   for (int i = 0; i < L::Q; ++i)
     a[i] = b[i] = equilibrium<L>(i, 1.0, {0.03, -0.02, 0.01}) + 1e-3 * i;
   const LatticeMoments<L> m = moments<L>(a, std::array<double, L::D>{});
-  Bgk(1.0).relax<false, L>(a, m, {});
-  Trt(1.0, 0.25).relax<false, L>(b, m, {});
+  Bgk<>(1.0).relax<false, L>(a, m, {});
+  Trt<>(1.0, 0.25).relax<false, L>(b, m, {});
   for (int i = 0; i < L::Q; ++i) EXPECT_NEAR(a[i], b[i], 1e-15);
 }

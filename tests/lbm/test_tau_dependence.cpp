@@ -137,6 +137,28 @@ TEST(TauDependence, CylinderDragErrorGrowsWithTauAndFallsWithResolution) {
   EXPECT_LT(fine[2], 0.066);
 }
 
+TEST(TauDependence, CylinderDragOfTrtWithTheIncompressibleEquilibriumIsWithinOnePercent) {
+  // The variant to use where tau is large: TRT (Lambda = 3/16) with He & Luo's incompressible
+  // equilibrium, which removes the Mach-number part of the error above. Measured at D = 20:
+  //   tau   0.55   0.6    0.7    0.8    0.9    1.0
+  //   %    +0.24  +0.19  +0.08  -0.01  -0.11  -0.19
+  // against +0.46 ... +33.7 % for TRT with the standard equilibrium (docs/verification.md).
+  // Asserted: within 0.5 % at every tau (the target is 1 %).
+  for (double tau : {0.55, 0.6, 0.7, 0.8, 0.9, 1.0}) {
+    const int diameter = 20;
+    const double cd = lbdem::test::schaferTurek(
+                          diameter, tau, CollisionModel::Trt, SolidOperator::NobleTorczynski,
+                          SolidWeighting::TauDependent, EquilibriumModel::Incompressible)
+                          .drag;
+    const double error = cd / referenceDrag - 1.0;
+    std::printf(
+        "Schafer-Turek 2D-1, NT + eq. 11, TRT, incompressible equilibrium, tau = %.2f, D = %d: "
+        "c_D = %.5f (error %+.2f %%)\n",
+        tau, diameter, cd, 100 * error);
+    EXPECT_LT(std::abs(error), 0.005) << "tau = " << tau;
+  }
+}
+
 TEST(TauDependence, SquareArrayDragFallsWithTau) {
   // c = 0.1, where the series is accurate to ~0.1 % (its next term ~ c^4 against a
   // denominator of 0.51). Measured errors (D = 10 / 20 nodes), NT + eq. 11, BGK:
