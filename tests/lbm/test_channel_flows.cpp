@@ -121,21 +121,30 @@ namespace {
 // Diffusive scaling: the density drop falls as 1/ny^2 and the peak lattice speed as 1/ny
 // (0.017 at ny = 16), so the compressibility error, of order Ma^2 = 3 u_max^2, is O(dx^2) as
 // well. Compared at the middle column.
+// The channel's densities on the left and right: rho = 1 +- drop / 2.
+SideConditions pressureChannel(double drop) {
+  SideConditions sides = channel(BoundaryType::Pressure);
+  sides[int(Side::Left)].density = 1.0 + 0.5 * drop;
+  sides[int(Side::Right)].density = 1.0 - 0.5 * drop;
+  return sides;
+}
+
+// The peak of the parabola of the pressure gradient c_s^2 drop / (nx - 1).
+double pressurePeak(int nx, int ny, double tau, double drop) {
+  const double nu = (tau - 0.5) / 3.0;
+  return (1.0 / 3.0) * drop / (nx - 1) * double(ny) * ny / (8.0 * nu);
+}
+
 double pressurePoiseuilleError(int ny, double tau) {
   const int nx = 2 * ny;
-  const double nu = (tau - 0.5) / 3.0;
   const double drop = 0.005 * (16.0 / ny) * (16.0 / ny);
   FluidParameters p;
   p.tau = tau;
-  p.sides = channel(BoundaryType::Pressure);
-  p.sides[int(Side::Left)].density = 1.0 + 0.5 * drop;
-  p.sides[int(Side::Right)].density = 1.0 - 0.5 * drop;
+  p.sides = pressureChannel(drop);
   Decomposition d(MPI_COMM_SELF, nx, ny, {false, false});
   FluidSolver solver(d, p);
   const ColumnProfile u = runToSteady(solver, nx / 2, 400L * nx * nx);
-  const double gradient = (1.0 / 3.0) * drop / (nx - 1);
-  const double peak = gradient * double(ny) * ny / (8.0 * nu);
-  return relativeL2(u.u, parabola(ny, peak));
+  return relativeL2(u.u, parabola(ny, pressurePeak(nx, ny, tau, drop)));
 }
 
 }  // namespace
@@ -163,18 +172,15 @@ TEST(PoiseuillePressure, ZouHeBgkConvergesAtSecondOrder) {
 // the pressure gradient c_s^2 drop / (nx - 1).
 TEST(PoiseuillePressure, IncompressibleEquilibriumKeepsTheParabolaAlongTheChannel) {
   const int ny = 16, nx = 2 * ny;
-  const double tau = 0.8, nu = (tau - 0.5) / 3.0, drop = 0.04;
-  const double peak = (1.0 / 3.0) * drop / (nx - 1) * double(ny) * ny / (8.0 * nu);
-  const std::vector<double> exact = parabola(ny, peak);
+  const double tau = 0.8, drop = 0.04;
+  const std::vector<double> exact = parabola(ny, pressurePeak(nx, ny, tau, drop));
   for (EquilibriumModel e : {EquilibriumModel::Compressible, EquilibriumModel::Incompressible}) {
     const bool incompressible = e == EquilibriumModel::Incompressible;
     FluidParameters p;
     p.collision = CollisionModel::Trt;
     p.equilibrium = e;
     p.tau = tau;
-    p.sides = channel(BoundaryType::Pressure);
-    p.sides[int(Side::Left)].density = 1.0 + 0.5 * drop;
-    p.sides[int(Side::Right)].density = 1.0 - 0.5 * drop;
+    p.sides = pressureChannel(drop);
     Decomposition d(MPI_COMM_SELF, nx, ny, {false, false});
     FluidSolver solver(d, p);
     runToSteady(solver, nx / 2, 400L * nx * nx);
