@@ -7,10 +7,12 @@
 // Structure as in 2D: per row, the cache lines (kBlock nodes) that hold cells covered by one
 // particle each are claimed whole from the fluid lines and collide here as vector values
 // (solid_collision.h with B per lane: 0 on the line's fluid lanes, which then leave exactly as
-// from the fluid collision), after the row's fluid lines; the cells shared by several particles
-// are claimed one by one and collide cell by cell, eq. 10 with each particle's share
-// B_p = B eps_p / eps. The momentum of each solid term is taken from its particle with the
-// torque r x j.
+// from the fluid collision), interleaved with the row's fluid lines in address order; the
+// solid velocities of a line's particles are computed as vectors from their rigid motion and
+// their loads summed over the line's lanes, so no lane is visited on its own. The cells shared
+// by several particles are claimed one by one and collide cell by cell, eq. 10 with each
+// particle's share B_p = B eps_p / eps. The momentum of each solid term is taken from its
+// particle with the torque r x j.
 
 #include <array>
 #include <cstddef>
@@ -66,9 +68,9 @@ class CellBoundary {
         line.y = y;
         line.z = z;
         line.allSolid = nobleTorczynski;
-        line.particle = -2;  // none yet
+        line.count = 0;
         for (int l = 0; l < kBlock; ++l) {
-          line.entry[l] = -1;
+          line.slot[l] = -1.0;
           line.b[l] = 0.0;
           const std::ptrdiff_t k = start + l;
           if (k < rowBegin || k >= rowEnd) continue;
@@ -79,16 +81,18 @@ class CellBoundary {
               ++c;
               continue;
             }
-            line.entry[l] = cell.first;
             line.b[l] = solidWeight(parameters_.weighting, cell.eps, tau);
             const int particle = solids_->entries()[std::size_t(cell.first)].disk;
-            line.particle = line.particle == -2 || line.particle == particle ? particle : -1;
+            int slot = 0;
+            while (slot < line.count && line.particle[slot] != particle) ++slot;
+            if (slot == line.count) line.particle[line.count++] = particle;
+            line.slot[l] = slot;
             ++c;
           }
           line.mask |= 1u << l;
           line.allSolid = line.allSolid && line.b[l] == 1.0;
         }
-        if (line.particle != -2) lines_.push_back(line);
+        if (line.count > 0) lines_.push_back(line);
       }
     }
     rowLines_[std::size_t(rows)] = lines_.size();
@@ -127,34 +131,47 @@ class CellBoundary {
     return claims;
   }
 
-  // Eq. 10 on row r's lines with covered cells, then on its shared cells, their solid terms'
-  // momentum taken from the particles into `loads`.
-  template <class Collision, bool Forced, SolidOperator Op>
+  // Eq. 10 on row r in address order: its lines with covered cells here, and before each of
+  // them fluid(start), which collides the row's fluid lines that begin before `start`
+  // (fluid(end of the row) after the last); then the row's shared cells. Their solid terms'
+  // momentum is taken from the particles into `loads`. Every line here prefetches the line
+  // kAheadNodes further on, as the fluid lines do, so that the row is one stream.
+  template <class Collision, bool Forced, SolidOperator Op, class Fluid>
   void collideRow(const Collision& collision, BasicLattice<L>& lattice, int r, const Force& force,
-                  std::vector<DiskLoad>& loads) const {
+                  std::vector<DiskLoad>& loads, Fluid&& fluid) const {
     const double* __restrict in[Q];
     double* __restrict out[Q];
     detail::pullPointers(lattice, in, out);
     const std::size_t first = rowLines_[std::size_t(r)], last = rowLines_[std::size_t(r) + 1];
     for (std::size_t n = first; n < last; ++n) {
-      // A line of covered cells only is no fluid line, so it is not in cache: prefetch
-      // kAhead lines ahead.
-      if (n + kAhead < last) {
-#pragma GCC unroll 19
-        for (int i = 0; i < Q; ++i) {
-          __builtin_prefetch(in[i] + lines_[n + kAhead].start, 0, 0);
-          __builtin_prefetch(out[i] + lines_[n + kAhead].start, 1, 0);
-        }
-      }
       const SolidLine& line = lines_[n];
+      if (n + kAheadLines < last) {
+        const char* ahead = reinterpret_cast<const char*>(&lines_[n + kAheadLines]);
+        for (std::size_t byte = 0; byte < sizeof(SolidLine); byte += 64)
+          __builtin_prefetch(ahead + byte, 0, 3);
+      }
+      fluid(line.start);
+#pragma GCC unroll 19
+      for (int i = 0; i < Q; ++i) {
+        __builtin_prefetch(in[i] + line.start + kAheadNodes, 0, 0);
+        __builtin_prefetch(out[i] + line.start + kAheadNodes, 1, 0);
+      }
       if (line.allSolid) {
         collideLine<Collision, Forced, Op, false>(collision, line, in, out, force, loads);
       } else {
         collideLine<Collision, Forced, Op, true>(collision, line, in, out, force, loads);
       }
     }
+    fluid(lattice.rowStart(r) + lattice.nx());
     for (std::size_t c = rowShared_[std::size_t(r)]; c < rowShared_[std::size_t(r) + 1]; ++c)
       collideCell<Collision, Forced, Op>(collision, shared_[c], in, out, force, loads);
+  }
+
+  // The same without fluid lines (the tests' use).
+  template <class Collision, bool Forced, SolidOperator Op>
+  void collideRow(const Collision& collision, BasicLattice<L>& lattice, int r, const Force& force,
+                  std::vector<DiskLoad>& loads) const {
+    collideRow<Collision, Forced, Op>(collision, lattice, r, force, loads, [](std::ptrdiff_t) {});
   }
 
   void prepareLoads(int maxThreads) { loads_.prepare(maxThreads); }
@@ -164,21 +181,24 @@ class CellBoundary {
 
  private:
   static constexpr int kBlock = detail::kBlock;
-  static constexpr std::size_t kAhead = 2;
+  using NodeVector = detail::NodeVector;
+  // How far ahead a line prefetches the lattice (as the fluid lines do) and the line list.
+  static constexpr std::ptrdiff_t kAheadNodes = 4 * detail::kBlock;
+  static constexpr std::size_t kAheadLines = 2;
   std::size_t count() const { return solids_ ? solids_->disks().size() : 0; }
 
   // A cache line of a row with cells covered by one particle each, and the row's fluid nodes in
-  // it (B = 0). particle: the one particle of all its covered lanes, or -1 where there are
-  // several; entry: each lane's entry in the solid field (its solid velocity), -1 where none.
-  // mask: the lanes written (the row's, less its shared cells). allSolid: every written lane
-  // has B = 1 under the NT operator.
+  // it (B = 0): the particles of its covered lanes (count of them) and each lane's slot in that
+  // list (-1 on a fluid lane). mask: the lanes written (the row's, less its shared cells).
+  // allSolid: every written lane has B = 1 under the NT operator.
   struct SolidLine {
     std::ptrdiff_t start;
     int x, y, z;  // local coordinates of lane 0
     unsigned mask;
     bool allSolid;
-    int particle;
-    int entry[kBlock];
+    int count;
+    int particle[kBlock];
+    alignas(64) double slot[kBlock];
     alignas(64) double b[kBlock];
   };
   // A cell shared by several particles (index into the field's cells) and its B.
@@ -187,64 +207,119 @@ class CellBoundary {
     double b;
   };
 
+  // Eq. 10 on a line, with its particles' rigid velocities V + omega x r (r = r_0 + l x along
+  // the line, r_0 lane 0's arm to the particle's nearest image) computed as vectors and put on
+  // their lanes, and each particle's load from the line's sums over its lanes,
+  // F = -sum_l j_l and T = -(r_0 x sum_l j_l + x x sum_l l j_l) (fluid lanes have B = 0 and give
+  // j = 0). No lane is visited one by one.
   template <class Collision, bool Forced, SolidOperator Op, bool WithFluid>
   void collideLine(const Collision& collision, const SolidLine& line,
                    const double* const __restrict* in, double* const __restrict* out,
                    const Force& force, std::vector<DiskLoad>& loads) const {
-    using detail::kVectorDoubles;
-    using detail::NodeVector;
-    const auto& entries = solids_->entries();
-    alignas(64) double us[L::D][kBlock];
-    for (int l = 0; l < kBlock; ++l) {
-      const int e = line.entry[l];
-      const SolidField::Entry* entry = e >= 0 ? &entries[std::size_t(e)] : nullptr;
-      us[0][l] = entry ? entry->ux : 0.0;
-      us[1][l] = entry ? entry->uy : 0.0;
-      if constexpr (L::D == 3) us[2][l] = entry ? entry->uz : 0.0;
+    const auto& particles = solids_->disks();
+    const int count = line.count;
+    std::array<double, 3> arm[kBlock];
+    bool resting = true;
+    for (int k = 0; k < count; ++k) {
+      const Disk& p = particles[std::size_t(line.particle[k])];
+      arm[k] = solids_->leverArm(p, line.x, line.y, line.z);
+      resting = resting && p.vx == 0.0 && p.vy == 0.0 && p.vz == 0.0 && p.omega == 0.0 &&
+                p.omegaX == 0.0 && p.omegaY == 0.0;
     }
+    NodeVector lane;
+    for (int l = 0; l < detail::kVectorDoubles; ++l) lane[l] = l;
+    std::array<NodeVector, L::D> sum[kBlock], moment[kBlock];
+    for (int k = 0; k < count; ++k) {
+      for (int d = 0; d < L::D; ++d) sum[k][d] = moment[k][d] = NodeVector{};
+    }
+    const auto momentum = [&](int h, const std::array<NodeVector, L::D>& jv) {
+      const NodeVector slot = detail::loadNodes(line.slot + h);
+      for (int k = 0; k < count; ++k) {
+        for (int d = 0; d < L::D; ++d) {
+          const NodeVector jk = count == 1 ? jv[d] : (slot == double(k) ? jv[d] : NodeVector{});
+          sum[k][d] += jk;
+          moment[k][d] += (lane + h) * jk;
+        }
+      }
+    };
+    if (resting) {
+      // Particles at rest (a fixed bed): u_s = 0, and the solid equilibria's velocity terms
+      // drop out at compile time.
+      collideLanes<Collision, Forced, Op, WithFluid>(
+          collision, line, in, out, force,
+          [](int, std::array<NodeVector, L::D>& u) {
+            for (int d = 0; d < L::D; ++d) u[d] = NodeVector{};
+          },
+          momentum);
+    } else {
+      const auto solid = [&](int h, std::array<NodeVector, L::D>& u) {
+        const NodeVector slot = detail::loadNodes(line.slot + h);
+        for (int k = 0; k < count; ++k) {
+          const Disk& p = particles[std::size_t(line.particle[k])];
+          const NodeVector rx = (arm[k][0] + h) + lane;
+          const double ry = arm[k][1], rz = arm[k][2];
+          std::array<NodeVector, L::D> uk;
+          if constexpr (L::D == 3) {
+            uk[0] = NodeVector{} + (p.vx + (p.omegaY * rz - p.omega * ry));
+            uk[1] = p.vy + (p.omega * rx - p.omegaX * rz);
+            uk[2] = p.vz + (p.omegaX * ry - p.omegaY * rx);
+          } else {
+            uk[0] = NodeVector{} + (p.vx - p.omega * ry);
+            uk[1] = p.vy + p.omega * rx;
+          }
+          for (int d = 0; d < L::D; ++d) u[d] = k == 0 ? uk[d] : (slot == double(k) ? uk[d] : u[d]);
+        }
+      };
+      collideLanes<Collision, Forced, Op, WithFluid>(collision, line, in, out, force, solid,
+                                                     momentum);
+    }
+    for (int k = 0; k < count; ++k) {
+      std::array<double, 3> j{0.0, 0.0, 0.0}, lj{0.0, 0.0, 0.0};
+      for (int d = 0; d < L::D; ++d) {
+        for (int l = 0; l < detail::kVectorDoubles; ++l) {
+          j[d] += sum[k][d][l];
+          lj[d] += moment[k][d][l];
+        }
+      }
+      const std::array<double, 3>& r = arm[k];
+      DiskLoad& load = loads[std::size_t(line.particle[k])];
+      load.fx -= j[0];
+      load.fy -= j[1];
+      load.torque -= (r[0] * j[1] + lj[1]) - r[1] * j[0];
+      if constexpr (L::D == 3) {
+        load.fz -= j[2];
+        load.torqueX -= r[1] * j[2] - r[2] * j[1];
+        load.torqueY -= r[2] * j[0] - (r[0] * j[2] + lj[2]);
+      }
+    }
+  }
+
+  // Eq. 10 on the line's lanes as vector values: solid(h, u) gives the solid velocity of the
+  // lanes from h, momentum(h, j) takes their solid terms' momentum.
+  template <class Collision, bool Forced, SolidOperator Op, bool WithFluid, class Solid,
+            class Momentum>
+  [[gnu::always_inline]] inline void collideLanes(const Collision& collision, const SolidLine& line,
+                                                  const double* const __restrict* in,
+                                                  double* const __restrict* out, const Force& force,
+                                                  Solid&& solid, Momentum&& momentum) const {
     const bool whole = line.mask == detail::kFullLine;
     alignas(64) double tile[Q][kBlock];
-    alignas(64) double j[L::D][kBlock];
-    for (int h = 0; h < kBlock; h += kVectorDoubles) {
+    for (int h = 0; h < kBlock; h += detail::kVectorDoubles) {
       NodeVector f[Q];
 #pragma GCC unroll 19
       for (int i = 0; i < Q; ++i) f[i] = detail::loadNodes(in[i] + line.start + h);
       std::array<NodeVector, L::D> uSolid, jv;
-      for (int d = 0; d < L::D; ++d) uSolid[d] = detail::loadNodes(us[d] + h);
+      solid(h, uSolid);
       const NodeVector b = detail::loadNodes(line.b + h);
       collideSolid<L, Collision, Forced, Op, WithFluid>(collision, f, b, uSolid, force, jv);
 #pragma GCC unroll 19
       for (int i = 0; i < Q; ++i)
         detail::storeNodes(whole ? out[i] + line.start + h : tile[i] + h, f[i]);
-      for (int d = 0; d < L::D; ++d) detail::storeNodes(j[d] + h, jv[d]);
+      momentum(h, jv);
     }
     if (!whole) {
 #pragma GCC unroll 19
       for (int i = 0; i < Q; ++i) detail::maskedLine(out[i] + line.start, tile[i], line.mask);
-    }
-    // Loads: each covered lane's momentum taken from its particle, with the torque r x j (the
-    // lanes of a line share their particle's nearest image: lane l's arm is lane 0's + l x).
-    const auto& particles = solids_->disks();
-    int current = -1;
-    std::array<double, 3> arm0{};
-    for (int l = 0; l < kBlock; ++l) {
-      const int e = line.entry[l];
-      if (e < 0) continue;
-      const int p = line.particle >= 0 ? line.particle : entries[std::size_t(e)].disk;
-      if (p != current) {
-        current = p;
-        arm0 = solids_->leverArm(particles[std::size_t(p)], line.x, line.y, line.z);
-      }
-      const double rx = arm0[0] + l, ry = arm0[1], rz = arm0[2];
-      DiskLoad& load = loads[std::size_t(p)];
-      load.fx -= j[0][l];
-      load.fy -= j[1][l];
-      load.torque -= rx * j[1][l] - ry * j[0][l];
-      if constexpr (L::D == 3) {
-        load.fz -= j[2][l];
-        load.torqueX -= ry * j[2][l] - rz * j[1][l];
-        load.torqueY -= rz * j[0][l] - rx * j[2][l];
-      }
     }
   }
 

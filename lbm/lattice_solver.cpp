@@ -220,15 +220,25 @@ void LatticeSolver<L>::streamCollide(const Collision& collision) {
     std::vector<DiskLoad>& loads = immersed_.threadLoads(omp_get_thread_num());
 #pragma omp for schedule(static) nowait
     for (int r = 0; r < rows; ++r) {
-      fluidLines<Collision, Forced>(collision, rowLines_[r], rowLines_[r + 1]);
-      if (solids) {
-        if constexpr (L::D == 2) {
-          immersed_.template collideRow<Collision, Forced, Op>(collision, lattice_, r, bodyForce[0],
-                                                               bodyForce[1], loads);
-        } else {
-          immersed_.template collideRow<Collision, Forced, Op>(collision, lattice_, r, bodyForce,
-                                                               loads);
-        }
+      if (!solids) {
+        fluidLines<Collision, Forced>(collision, rowLines_[r], rowLines_[r + 1]);
+      } else if constexpr (L::D == 2) {
+        fluidLines<Collision, Forced>(collision, rowLines_[r], rowLines_[r + 1]);
+        immersed_.template collideRow<Collision, Forced, Op>(collision, lattice_, r, bodyForce[0],
+                                                             bodyForce[1], loads);
+      } else {
+        // In address order, so that the row's lines are one prefetched stream (the fluid lines
+        // of a bed come in short runs between lines with covered cells: +15 % on the random bed).
+        std::size_t next = rowLines_[r];
+        const std::size_t end = rowLines_[r + 1];
+        const auto fluid = [&](std::ptrdiff_t limit) {
+          std::size_t stop = next;
+          while (stop < end && lines_[stop].start < limit) ++stop;
+          if (stop > next) fluidLines<Collision, Forced>(collision, next, stop);
+          next = stop;
+        };
+        immersed_.template collideRow<Collision, Forced, Op>(collision, lattice_, r, bodyForce,
+                                                             loads, fluid);
       }
     }
   }

@@ -54,61 +54,85 @@ template <class L, class Collision, bool Forced, SolidOperator Op, class T>
   }
 }
 
-// One particle's solid term Omega^s at the solid velocity uSolid, and j += b sum_i c_i Omega_i.
-// The equilibria differ only in their velocity terms, which rho (or rho0, E) multiplies.
-template <class L, EquilibriumModel E, SolidOperator Op, class T>
-[[gnu::always_inline]] inline void solidTerm(const T (&f)[L::Q], const FluidSide<L, T>& s,
-                                             const std::array<T, L::D>& uSolid, const T& b,
-                                             T (&omega)[L::Q], std::array<T, L::D>& j) {
+// The parts of one particle's solid term at the solid velocity uSolid that come from the
+// equilibria, pair by pair: pair(i, -i, even, odd) with even = even_s - even_f and odd =
+// odd_s + odd_f (NT) or odd_s - odd_f (superposition); returns direction 0's part. The
+// equilibria differ only in their velocity terms, which rho (or rho0, E) multiplies.
+template <class L, EquilibriumModel E, SolidOperator Op, class T, class Pair>
+[[gnu::always_inline]] inline T equilibriumParts(const FluidSide<L, T>& s,
+                                                 const std::array<T, L::D>& uSolid, Pair&& pair) {
   const T baseS = 1.0 - 1.5 * dot<L>(uSolid, uSolid);
   const T rho = momentumDensity<E>(s.raw.rho);
-  omega[0] = L::w[0] * rho * (baseS - s.base);
-  if constexpr (Op == SolidOperator::Superposition) omega[0] += s.fluidRaw[0] - f[0];
 #pragma GCC unroll 9
   for (int q = 0; q < int(L::pairs.size()); ++q) {
     const int i = L::pairs[q], o = L::opposite[i];
     const T wr = L::w[i] * rho;
     const T cuF = dot<L>(L::c[i], s.raw.u), cuS = dot<L>(L::c[i], uSolid);
     const T even = wr * ((baseS + 4.5 * cuS * cuS) - (s.base + 4.5 * cuF * cuF));
+    constexpr double sign = Op == SolidOperator::NobleTorczynski ? 1.0 : -1.0;
+    const T odd = wr * 3.0 * (cuS + sign * cuF);
+    pair(i, o, even, odd);
+  }
+  return L::w[0] * rho * (baseS - s.base);
+}
+
+// j += b (Omega_i - Omega_-i) c_i: the pair's momentum.
+template <class L, class T>
+[[gnu::always_inline]] inline void addPairMomentum(int i, const T& pair, std::array<T, L::D>& j) {
+  for (int d = 0; d < L::D; ++d) {
+    if (L::c[i][d] > 0) j[d] += pair;
+    if (L::c[i][d] < 0) j[d] -= pair;
+  }
+}
+
+// One particle's solid term Omega^s at the solid velocity uSolid, and j += b sum_i c_i Omega_i.
+template <class L, EquilibriumModel E, SolidOperator Op, class T>
+[[gnu::always_inline]] inline void solidTerm(const T (&f)[L::Q], const FluidSide<L, T>& s,
+                                             const std::array<T, L::D>& uSolid, const T& b,
+                                             T (&omega)[L::Q], std::array<T, L::D>& j) {
+  omega[0] = equilibriumParts<L, E, Op>(s, uSolid, [&](int i, int o, const T& even, const T& odd) {
     if constexpr (Op == SolidOperator::NobleTorczynski) {
-      const T odd = wr * 3.0 * (cuS + cuF);
       const T d = f[o] - f[i];
       omega[i] = d + even + odd;
       omega[o] = -d + even - odd;
     } else {
-      const T odd = wr * 3.0 * (cuS - cuF);
       omega[i] = (s.fluidRaw[i] - f[i]) + even + odd;
       omega[o] = (s.fluidRaw[o] - f[o]) + even - odd;
     }
-    // (Omega_i - Omega_-i) c_i: the pair's momentum.
-    const T pair = b * (omega[i] - omega[o]);
-    for (int d = 0; d < L::D; ++d) {
-      if (L::c[i][d] > 0) j[d] += pair;
-      if (L::c[i][d] < 0) j[d] -= pair;
-    }
-  }
+    addPairMomentum<L>(i, T(b * (omega[i] - omega[o])), j);
+  });
+  if constexpr (Op == SolidOperator::Superposition) omega[0] += s.fluidRaw[0] - f[0];
 }
 
-// Eq. 10 for nodes covered by one particle each (B and the solid velocity per node).
+// Eq. 10 for nodes covered by one particle each (B and the solid velocity per node). Under the
+// NT operator the pair's terms combine: post_i = fluid_i + B (f_-i - fluid_i + even + odd),
+// post_-i = fluid_-i + B (f_i - fluid_-i + even - odd) (with fluid = f where WithFluid is
+// false), and the pair's momentum is 2 B (f_-i - f_i + odd).
 template <class L, class Collision, bool Forced, SolidOperator Op, bool WithFluid, class T>
 [[gnu::always_inline]] inline void collideSolid(const Collision& collision, T (&f)[L::Q],
                                                 const T& b, const std::array<T, L::D>& uSolid,
                                                 const std::array<double, L::D>& force,
                                                 std::array<T, L::D>& j) {
   constexpr int Q = L::Q;
+  constexpr EquilibriumModel E = Collision::kEquilibrium;
   FluidSide<L, T> s;
   fluidSide<L, Collision, Forced, Op>(collision, f, force, WithFluid, s);
-  T omega[Q];
   for (int d = 0; d < L::D; ++d) j[d] = T{};
-  solidTerm<L, Collision::kEquilibrium, Op>(f, s, uSolid, b, omega, j);
-  constexpr bool needsFluid = WithFluid || Op == SolidOperator::Superposition;
+  if constexpr (Op == SolidOperator::NobleTorczynski) {
+    const T* fluid = WithFluid ? s.fluid : f;
+    const T omega0 =
+        equilibriumParts<L, E, Op>(s, uSolid, [&](int i, int o, const T& even, const T& odd) {
+          const T fi = f[i], fo = f[o];
+          addPairMomentum<L>(i, T(2.0 * b * ((fo - fi) + odd)), j);
+          f[i] = fluid[i] + b * ((fo - fluid[i]) + even + odd);
+          f[o] = fluid[o] + b * ((fi - fluid[o]) + even - odd);
+        });
+    f[0] = fluid[0] + b * ((f[0] - fluid[0]) + omega0);
+  } else {
+    T omega[Q];
+    solidTerm<L, E, Op>(f, s, uSolid, b, omega, j);
 #pragma GCC unroll 19
-  for (int i = 0; i < Q; ++i) {
-    if constexpr (needsFluid) {
-      f[i] = s.fluid[i] + b * (f[i] - s.fluid[i]) + b * omega[i];
-    } else {
-      f[i] = f[i] + b * omega[i];
-    }
+    for (int i = 0; i < Q; ++i) f[i] = s.fluid[i] + b * (f[i] - s.fluid[i]) + b * omega[i];
   }
 }
 
