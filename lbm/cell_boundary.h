@@ -308,7 +308,7 @@ class CellBoundary {
       NodeVector f[Q];
 #pragma GCC unroll 19
       for (int i = 0; i < Q; ++i) f[i] = detail::loadNodes(in[i] + line.start + h);
-      std::array<NodeVector, L::D> uSolid, jv;
+      std::array<NodeVector, L::D> uSolid{}, jv;
       solid(h, uSolid);
       const NodeVector b = detail::loadNodes(line.b + h);
       collideSolid<L, Collision, Forced, Op, WithFluid>(collision, f, b, uSolid, force, jv);

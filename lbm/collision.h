@@ -99,20 +99,24 @@ struct Bgk {
 
   explicit Bgk(double tau) : omega(1.0 / tau) {}
 
-  template <bool Forced, class L, class T>
-  [[gnu::always_inline]] void relax(T (&f)[L::Q], const LatticeMoments<L, T>& m,
-                                    const std::array<double, L::D>& force) const {
+  // The relaxation pair by pair: pair(i, -i, post_i, post_-i) for each pair, computed from f
+  // as it was; returns post_0. relax() writes them to f; eq. 10 (solid_collision.h) takes them
+  // as they come.
+  template <bool Forced, class L, class T, class Pair>
+  [[gnu::always_inline]] T relaxPairs(const T (&f)[L::Q], const LatticeMoments<L, T>& m,
+                                      const std::array<double, L::D>& force, Pair&& pair) const {
     const T uu = dot<L>(m.u, m.u);
     const T uf = dot<L>(m.u, force);
     const double sourceScale = 1.0 - 0.5 * omega;
     constexpr bool compressible = E == EquilibriumModel::Compressible;
     const T base = 1.0 - 1.5 * uu;
+    T f0 = f[0];
     if constexpr (compressible) {
-      f[0] += omega * (L::w[0] * m.rho * base - f[0]);
+      f0 += omega * (L::w[0] * m.rho * base - f0);
     } else {
-      f[0] += omega * (L::w[0] * (m.rho - 1.5 * uu) - f[0]);
+      f0 += omega * (L::w[0] * (m.rho - 1.5 * uu) - f0);
     }
-    if constexpr (Forced) f[0] += sourceScale * L::w[0] * (-3.0 * uf);
+    if constexpr (Forced) f0 += sourceScale * L::w[0] * (-3.0 * uf);
 #pragma GCC unroll 9
     for (int k = 0; k < int(L::pairs.size()); ++k) {
       const int i = L::pairs[k];
@@ -127,16 +131,28 @@ struct Bgk {
         even = L::w[i] * (m.rho + (4.5 * cu * cu - 1.5 * uu));
         odd = L::w[i] * 3.0 * cu;
       }
-      f[i] += omega * (even + odd - f[i]);
-      f[o] += omega * (even - odd - f[o]);
+      T fi = f[i], fo = f[o];
+      fi += omega * (even + odd - fi);
+      fo += omega * (even - odd - fo);
       if constexpr (Forced) {
         const double cf = dot<L>(L::c[i], force);
         const T sEven = sourceScale * L::w[i] * (9.0 * cu * cf - 3.0 * uf);
         const double sOdd = sourceScale * L::w[i] * 3.0 * cf;
-        f[i] += sEven + sOdd;
-        f[o] += sEven - sOdd;
+        fi += sEven + sOdd;
+        fo += sEven - sOdd;
       }
+      pair(i, o, fi, fo);
     }
+    return f0;
+  }
+
+  template <bool Forced, class L, class T>
+  [[gnu::always_inline]] void relax(T (&f)[L::Q], const LatticeMoments<L, T>& m,
+                                    const std::array<double, L::D>& force) const {
+    f[0] = relaxPairs<Forced, L>(f, m, force, [&f](int i, int o, const T& fi, const T& fo) {
+      f[i] = fi;
+      f[o] = fo;
+    });
   }
 
   template <bool Forced>
@@ -155,14 +171,16 @@ struct Trt {
   Trt(double tau, double magic)
       : omegaPlus(1.0 / tau), omegaMinus(1.0 / (0.5 + magic / (tau - 0.5))) {}
 
-  template <bool Forced, class L, class T>
-  [[gnu::always_inline]] void relax(T (&f)[L::Q], const LatticeMoments<L, T>& m,
-                                    const std::array<double, L::D>& force) const {
+  // As Bgk::relaxPairs.
+  template <bool Forced, class L, class T, class Pair>
+  [[gnu::always_inline]] T relaxPairs(const T (&f)[L::Q], const LatticeMoments<L, T>& m,
+                                      const std::array<double, L::D>& force, Pair&& pair) const {
     const T uu = dot<L>(m.u, m.u);
     const T uf = dot<L>(m.u, force);
     const double sp = 1.0 - 0.5 * omegaPlus;
     const double sm = 1.0 - 0.5 * omegaMinus;
     constexpr bool compressible = E == EquilibriumModel::Compressible;
+    T f0 = f[0];
     {
       T feq;
       if constexpr (compressible) {
@@ -170,8 +188,8 @@ struct Trt {
       } else {
         feq = L::w[0] * (m.rho - 1.5 * uu);
       }
-      f[0] += omegaPlus * (feq - f[0]);
-      if constexpr (Forced) f[0] += sp * L::w[0] * (-3.0 * uf);
+      f0 += omegaPlus * (feq - f0);
+      if constexpr (Forced) f0 += sp * L::w[0] * (-3.0 * uf);
     }
 #pragma GCC unroll 9
     for (int k = 0; k < int(L::pairs.size()); ++k) {
@@ -195,9 +213,18 @@ struct Trt {
         dPlus += sp * L::w[i] * (9.0 * cu * cf - 3.0 * uf);
         dMinus += sm * L::w[i] * 3.0 * cf;
       }
-      f[i] += dPlus + dMinus;
-      f[o] += dPlus - dMinus;
+      pair(i, o, T(f[i] + (dPlus + dMinus)), T(f[o] + (dPlus - dMinus)));
     }
+    return f0;
+  }
+
+  template <bool Forced, class L, class T>
+  [[gnu::always_inline]] void relax(T (&f)[L::Q], const LatticeMoments<L, T>& m,
+                                    const std::array<double, L::D>& force) const {
+    f[0] = relaxPairs<Forced, L>(f, m, force, [&f](int i, int o, const T& fi, const T& fo) {
+      f[i] = fi;
+      f[o] = fo;
+    });
   }
 
   template <bool Forced>

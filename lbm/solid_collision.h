@@ -34,15 +34,22 @@ struct FluidSide {
   T fluid[L::Q], fluidRaw[L::Q];
 };
 
+// The forced moments (returned) and the unforced ones with their base (s.raw, s.base).
+template <class L, EquilibriumModel E, bool Forced, class T>
+[[gnu::always_inline]] inline LatticeMoments<L, T> sideMoments(
+    const T (&f)[L::Q], const std::array<double, L::D>& force, FluidSide<L, T>& s) {
+  const LatticeMoments<L, T> m = moments<L, E>(f, force);
+  s.raw = Forced ? moments<L, E>(f, std::array<double, L::D>{}) : m;
+  s.base = 1.0 - 1.5 * dot<L>(s.raw.u, s.raw.u);
+  return m;
+}
+
 template <class L, class Collision, bool Forced, SolidOperator Op, class T>
 [[gnu::always_inline]] inline void fluidSide(const Collision& collision, const T (&f)[L::Q],
                                              const std::array<double, L::D>& force, bool withFluid,
                                              FluidSide<L, T>& s) {
   using Force = std::array<double, L::D>;
-  constexpr EquilibriumModel E = Collision::kEquilibrium;
-  const LatticeMoments<L, T> m = moments<L, E>(f, force);
-  s.raw = Forced ? moments<L, E>(f, Force{}) : m;
-  s.base = 1.0 - 1.5 * dot<L>(s.raw.u, s.raw.u);
+  const LatticeMoments<L, T> m = sideMoments<L, Collision::kEquilibrium, Forced>(f, force, s);
 #pragma GCC unroll 19
   for (int i = 0; i < L::Q; ++i) s.fluid[i] = f[i];
   if (withFluid || Op == SolidOperator::Superposition)
@@ -58,22 +65,38 @@ template <class L, class Collision, bool Forced, SolidOperator Op, class T>
 // equilibria, pair by pair: pair(i, -i, even, odd) with even = even_s - even_f and odd =
 // odd_s + odd_f (NT) or odd_s - odd_f (superposition); returns direction 0's part. The
 // equilibria differ only in their velocity terms, which rho (or rho0, E) multiplies.
+template <class L, EquilibriumModel E, class T>
+struct SolidParts {
+  const FluidSide<L, T>& s;
+  const std::array<T, L::D>& uSolid;
+  T baseS = 1.0 - 1.5 * dot<L>(uSolid, uSolid);
+  T rho = momentumDensity<E>(s.raw.rho);
+
+  // Direction 0's part.
+  [[gnu::always_inline]] T rest() const { return L::w[0] * rho * (baseS - s.base); }
+  // The pair (i, -i)'s even and odd parts.
+  template <SolidOperator Op>
+  [[gnu::always_inline]] void pair(int i, T& even, T& odd) const {
+    const T wr = L::w[i] * rho;
+    const T cuF = dot<L>(L::c[i], s.raw.u), cuS = dot<L>(L::c[i], uSolid);
+    even = wr * ((baseS + 4.5 * cuS * cuS) - (s.base + 4.5 * cuF * cuF));
+    constexpr double sign = Op == SolidOperator::NobleTorczynski ? 1.0 : -1.0;
+    odd = wr * 3.0 * (cuS + sign * cuF);
+  }
+};
+
 template <class L, EquilibriumModel E, SolidOperator Op, class T, class Pair>
 [[gnu::always_inline]] inline T equilibriumParts(const FluidSide<L, T>& s,
                                                  const std::array<T, L::D>& uSolid, Pair&& pair) {
-  const T baseS = 1.0 - 1.5 * dot<L>(uSolid, uSolid);
-  const T rho = momentumDensity<E>(s.raw.rho);
+  const SolidParts<L, E, T> parts{s, uSolid};
 #pragma GCC unroll 9
   for (int q = 0; q < int(L::pairs.size()); ++q) {
     const int i = L::pairs[q], o = L::opposite[i];
-    const T wr = L::w[i] * rho;
-    const T cuF = dot<L>(L::c[i], s.raw.u), cuS = dot<L>(L::c[i], uSolid);
-    const T even = wr * ((baseS + 4.5 * cuS * cuS) - (s.base + 4.5 * cuF * cuF));
-    constexpr double sign = Op == SolidOperator::NobleTorczynski ? 1.0 : -1.0;
-    const T odd = wr * 3.0 * (cuS + sign * cuF);
+    T even, odd;
+    parts.template pair<Op>(i, even, odd);
     pair(i, o, even, odd);
   }
-  return L::w[0] * rho * (baseS - s.base);
+  return parts.rest();
 }
 
 // j += b (Omega_i - Omega_-i) c_i: the pair's momentum.
@@ -115,20 +138,34 @@ template <class L, class Collision, bool Forced, SolidOperator Op, bool WithFlui
                                                 std::array<T, L::D>& j) {
   constexpr int Q = L::Q;
   constexpr EquilibriumModel E = Collision::kEquilibrium;
-  FluidSide<L, T> s;
-  fluidSide<L, Collision, Forced, Op>(collision, f, force, WithFluid, s);
   for (int d = 0; d < L::D; ++d) j[d] = T{};
   if constexpr (Op == SolidOperator::NobleTorczynski) {
-    const T* fluid = WithFluid ? s.fluid : f;
-    const T omega0 =
-        equilibriumParts<L, E, Op>(s, uSolid, [&](int i, int o, const T& even, const T& odd) {
-          const T fi = f[i], fo = f[o];
-          addPairMomentum<L>(i, T(2.0 * b * ((fo - fi) + odd)), j);
-          f[i] = fluid[i] + b * ((fo - fluid[i]) + even + odd);
-          f[o] = fluid[o] + b * ((fi - fluid[o]) + even - odd);
-        });
-    f[0] = fluid[0] + b * ((f[0] - fluid[0]) + omega0);
+    // Each pair's fluid collision as it comes (nothing of it kept for all directions at once).
+    FluidSide<L, T> s;
+    const LatticeMoments<L, T> m = sideMoments<L, E, Forced>(f, force, s);
+    const SolidParts<L, E, T> parts{s, uSolid};
+    const auto post = [&](int i, int o, const T& fluidI, const T& fluidO) {
+      T even, odd;
+      parts.template pair<Op>(i, even, odd);
+      const T fi = f[i], fo = f[o];
+      addPairMomentum<L>(i, T(2.0 * b * ((fo - fi) + odd)), j);
+      f[i] = fluidI + b * ((fo - fluidI) + even + odd);
+      f[o] = fluidO + b * ((fi - fluidO) + even - odd);
+    };
+    if constexpr (WithFluid) {
+      const T fluid0 = collision.template relaxPairs<Forced, L>(f, m, force, post);
+      f[0] = fluid0 + b * ((f[0] - fluid0) + parts.rest());
+    } else {
+#pragma GCC unroll 9
+      for (int q = 0; q < int(L::pairs.size()); ++q) {
+        const int i = L::pairs[q], o = L::opposite[i];
+        post(i, o, T(f[i]), T(f[o]));  // fluid = f (copies: post writes f)
+      }
+      f[0] = f[0] + b * parts.rest();
+    }
   } else {
+    FluidSide<L, T> s;
+    fluidSide<L, Collision, Forced, Op>(collision, f, force, WithFluid, s);
     T omega[Q];
     solidTerm<L, E, Op>(f, s, uSolid, b, omega, j);
 #pragma GCC unroll 19
