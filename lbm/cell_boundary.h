@@ -77,7 +77,7 @@ class CellBoundary {
           if (c < cells.size() && cells[c].index == k) {
             const SolidField::Cell& cell = cells[c];
             if (cell.count > 1) {
-              shared_.push_back({c, solidWeight(parameters_.weighting, cell.eps, tau)});
+              shared_.push_back({cell, solidWeight(parameters_.weighting, cell.eps, tau)});
               ++c;
               continue;
             }
@@ -106,11 +106,11 @@ class CellBoundary {
    public:
     unsigned lanes(std::ptrdiff_t start) {
       while (line_ != lineEnd_ && line_->start < start) ++line_;
-      while (shared_ != sharedEnd_ && cells_[shared_->cell].index < start) ++shared_;
+      while (shared_ != sharedEnd_ && shared_->cell.index < start) ++shared_;
       if (line_ != lineEnd_ && line_->start == start) return detail::kFullLine;
       unsigned mask = 0;
-      for (; shared_ != sharedEnd_ && cells_[shared_->cell].index < start + kBlock; ++shared_)
-        mask |= 1u << (cells_[shared_->cell].index - start);
+      for (; shared_ != sharedEnd_ && shared_->cell.index < start + kBlock; ++shared_)
+        mask |= 1u << (shared_->cell.index - start);
       return mask;
     }
 
@@ -118,7 +118,6 @@ class CellBoundary {
     friend class CellBoundary;
     const typename CellBoundary::SolidLine *line_ = nullptr, *lineEnd_ = nullptr;
     const typename CellBoundary::SharedCell *shared_ = nullptr, *sharedEnd_ = nullptr;
-    const SolidField::Cell* cells_ = nullptr;
   };
   RowClaims rowClaims(int r) const {
     RowClaims claims;
@@ -127,7 +126,6 @@ class CellBoundary {
     claims.lineEnd_ = lines_.data() + rowLines_[std::size_t(r) + 1];
     claims.shared_ = shared_.data() + rowShared_[std::size_t(r)];
     claims.sharedEnd_ = shared_.data() + rowShared_[std::size_t(r) + 1];
-    claims.cells_ = solids_->cells().data();
     return claims;
   }
 
@@ -163,8 +161,13 @@ class CellBoundary {
       }
     }
     fluid(lattice.rowStart(r) + lattice.nx());
-    for (std::size_t c = rowShared_[std::size_t(r)]; c < rowShared_[std::size_t(r) + 1]; ++c)
+    const std::size_t sharedEnd = rowShared_[std::size_t(r) + 1];
+    for (std::size_t c = rowShared_[std::size_t(r)]; c < sharedEnd; ++c) {
+      // The next shared cell's entries (few and scattered: not in cache).
+      if (c + 1 < sharedEnd)
+        __builtin_prefetch(&solids_->entries()[std::size_t(shared_[c + 1].cell.first)], 0, 3);
       collideCell<Collision, Forced, Op>(collision, shared_[c], in, out, force, loads);
+    }
   }
 
   // The same without fluid lines (the tests' use).
@@ -201,9 +204,10 @@ class CellBoundary {
     alignas(64) double slot[kBlock];
     alignas(64) double b[kBlock];
   };
-  // A cell shared by several particles (index into the field's cells) and its B.
+  // A cell shared by several particles (a copy of the field's cell, read with the row, not
+  // from the field's list) and its B.
   struct SharedCell {
-    std::size_t cell;
+    SolidField::Cell cell;
     double b;
   };
 
@@ -327,7 +331,7 @@ class CellBoundary {
   void collideCell(const Collision& collision, const SharedCell& shared,
                    const double* const __restrict* in, double* const __restrict* out,
                    const Force& force, std::vector<DiskLoad>& loads) const {
-    const SolidField::Cell& cell = solids_->cells()[shared.cell];
+    const SolidField::Cell& cell = shared.cell;
     const auto& entries = solids_->entries();
     const auto& particles = solids_->disks();
     const std::ptrdiff_t k = cell.index;
