@@ -170,6 +170,12 @@ class CellBoundary {
     }
   }
 
+  // The memory of the lists the update walks (built by build()), in bytes.
+  std::size_t listBytes() const {
+    return lines_.capacity() * sizeof(SolidLine) + shared_.capacity() * sizeof(SharedCell) +
+           (rowLines_.capacity() + rowShared_.capacity()) * sizeof(std::size_t);
+  }
+
   // The same without fluid lines (the tests' use).
   template <class Collision, bool Forced, SolidOperator Op>
   void collideRow(const Collision& collision, BasicLattice<L>& lattice, int r, const Force& force,

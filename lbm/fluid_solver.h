@@ -58,6 +58,11 @@ class FluidSolver {
     return visit([](auto& s) -> const std::vector<DiskLoad>& { return s.diskLoads(); });
   }
 
+  // The memory of the update's lists of covered cells and fluid lines, bytes (this rank's).
+  std::size_t solidPassBytes() const {
+    return visit([](auto& s) { return s.solidPassBytes(); });
+  }
+
   // Advances one time step.
   void step() {
     visit([](auto& s) { s.step(); });

@@ -112,6 +112,13 @@ class ImmersedBoundary {
   std::vector<std::size_t> rowSolidLines_, rowBoundary_;
   std::size_t diskCount() const { return solids_ ? solids_->disks().size() : 0; }
   LoadSums loads_;
+
+ public:
+  // The memory of the lists the update walks (built by build()), in bytes.
+  std::size_t listBytes() const {
+    return solidLines_.capacity() * sizeof(SolidLine) + boundaryCells_.capacity() * sizeof(int) +
+           (rowSolidLines_.capacity() + rowBoundary_.capacity()) * sizeof(std::size_t);
+  }
 };
 
 // Walks one row's cache lines in increasing start: lanes(start) is the mask of the lanes of the

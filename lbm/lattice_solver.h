@@ -46,6 +46,12 @@ class LatticeSolver {
   // FluidSolver.
   void setSolids(const SolidField* solids, const ImmersedBoundaryParameters& parameters);
   const std::vector<DiskLoad>& diskLoads() const { return immersed_.loads(); }
+  // The memory of the covered cells' lists and of the fluid lines (bytes; built at the first
+  // step after setSolids).
+  std::size_t solidPassBytes() const {
+    return immersed_.listBytes() + lines_.capacity() * sizeof(Line) +
+           rowLines_.capacity() * sizeof(std::size_t);
+  }
 
   void step();
   void computeMoments(MacroscopicFields& out);

@@ -287,6 +287,11 @@ BenchRow measureKernel3D(MPI_Comm comm, std::array<int, 3> n, int threads, doubl
   }
   timeSteps(comm, solver, nodes, seconds, 2, rssBefore, row);
   row.bytesPerUpdate = 2.0 * 8.0 * lbm::D3Q19::Q + solidBytes / nodes;
+  if (!spheres.empty()) {
+    double pass = double(solver.solidPassBytes());
+    MPI_Allreduce(MPI_IN_PLACE, &pass, 1, MPI_DOUBLE, MPI_SUM, comm);
+    row.passBytesPerNode = pass / nodes;
+  }
   return row;
 }
 
@@ -417,7 +422,8 @@ int runBench(const BenchOptions& o, MPI_Comm comm) {
     if (row.kind == Case::PackedBed || row.kind == Case::PackedBed3D)
       extra += fmt::format("  {:.0f} % of nodes covered", 100 * row.coveredFraction);
     if (row.kind == Case::PackedBed3D)
-      extra += fmt::format(" (solid field {:.1f} B/node)", row.solidBytesPerNode);
+      extra += fmt::format(" (solid field {:.1f} B/node, the update's lists {:.1f} B/node)",
+                           row.solidBytesPerNode, row.passBytesPerNode);
     if (!coupled) {
       extra += fmt::format("  peak RSS {:.0f} B/node (solver {:.0f})", row.peakRssBytesPerNode,
                            row.solverBytesPerNode);
@@ -510,6 +516,8 @@ int runBench(const BenchOptions& o, MPI_Comm comm) {
         row["covered_fraction"] = r.coveredFraction;
       if (r.kind == BenchRow::Case::PackedBed3D)
         row["solid_field_bytes_per_node"] = r.solidBytesPerNode;
+      if (r.kind == BenchRow::Case::PackedBed3D)
+        row["update_list_bytes_per_node"] = r.passBytesPerNode;
       if (!coupled) {
         row["peak_rss_bytes_per_node"] = r.peakRssBytesPerNode;
         row["solver_bytes_per_node"] = r.solverBytesPerNode;

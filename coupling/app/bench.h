@@ -49,6 +49,7 @@ struct BenchRow {
   double demSeconds = 0;           // coupled: LIGGGHTS' share
   double coveredFraction = 0;      // packed bed: fraction of nodes in the solid pass
   double solidBytesPerNode = 0;    // packed bed 3D: the solid field's cells and entries / nodes
+  double passBytesPerNode = 0;     // packed bed 3D: the update's lists (solid lines, fluid lines)
   long particles = 0;              // coupled: the bed's particles
   double peakRssBytesPerNode = 0;  // the process' peak resident set / nodes
   double solverBytesPerNode = 0;   // what the solver's allocations added to it / nodes
