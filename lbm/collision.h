@@ -92,6 +92,18 @@ template <EquilibriumModel E = EquilibriumModel::Compressible>
   return {m.rho, m.u[0], m.u[1]};
 }
 
+// A collision's relaxPairs written back into f (each operator's relax()).
+template <bool Forced, class L, class Collision, class T>
+[[gnu::always_inline]] inline void relaxInPlace(const Collision& collision, T (&f)[L::Q],
+                                                const LatticeMoments<L, T>& m,
+                                                const std::array<double, L::D>& force) {
+  f[0] = collision.template relaxPairs<Forced, L>(f, m, force,
+                                                  [&f](int i, int o, const T& fi, const T& fo) {
+                                                    f[i] = fi;
+                                                    f[o] = fo;
+                                                  });
+}
+
 template <EquilibriumModel E = EquilibriumModel::Compressible>
 struct Bgk {
   static constexpr EquilibriumModel kEquilibrium = E;
@@ -149,10 +161,7 @@ struct Bgk {
   template <bool Forced, class L, class T>
   [[gnu::always_inline]] void relax(T (&f)[L::Q], const LatticeMoments<L, T>& m,
                                     const std::array<double, L::D>& force) const {
-    f[0] = relaxPairs<Forced, L>(f, m, force, [&f](int i, int o, const T& fi, const T& fo) {
-      f[i] = fi;
-      f[o] = fo;
-    });
+    relaxInPlace<Forced, L>(*this, f, m, force);
   }
 
   template <bool Forced>
@@ -221,10 +230,7 @@ struct Trt {
   template <bool Forced, class L, class T>
   [[gnu::always_inline]] void relax(T (&f)[L::Q], const LatticeMoments<L, T>& m,
                                     const std::array<double, L::D>& force) const {
-    f[0] = relaxPairs<Forced, L>(f, m, force, [&f](int i, int o, const T& fi, const T& fo) {
-      f[i] = fi;
-      f[o] = fo;
-    });
+    relaxInPlace<Forced, L>(*this, f, m, force);
   }
 
   template <bool Forced>
