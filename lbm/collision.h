@@ -92,16 +92,24 @@ template <EquilibriumModel E = EquilibriumModel::Compressible>
   return {m.rho, m.u[0], m.u[1]};
 }
 
-// A collision's relaxPairs written back into f (each operator's relax()).
-template <bool Forced, class L, class Collision, class T>
-[[gnu::always_inline]] inline void relaxInPlace(const Collision& collision, T (&f)[L::Q],
-                                                const LatticeMoments<L, T>& m,
-                                                const std::array<double, L::D>& force) {
-  f[0] = collision.template relaxPairs<Forced, L>(f, m, force,
-                                                  [&f](int i, int o, const T& fi, const T& fo) {
-                                                    f[i] = fi;
-                                                    f[o] = fo;
-                                                  });
+// A collision's result handed over pair by pair: pair(i, -i, post_i, post_-i) for each pair
+// (i, -i) of the descriptor; returns post_0 (eq. 10's NT lines fuse it with their solid term,
+// solid_collision.h). relax() itself stays a plain loop over f: the 2D update's per-lane simd
+// loops vectorise it as it is (a callback holding f there made them scalar, 4 times slower).
+template <bool Forced, class L, class Collision, class T, class Pair>
+[[gnu::always_inline]] inline T relaxPairs(const Collision& collision, const T (&f)[L::Q],
+                                           const LatticeMoments<L, T>& m,
+                                           const std::array<double, L::D>& force, Pair&& pair) {
+  T post[L::Q];
+#pragma GCC unroll 19
+  for (int i = 0; i < L::Q; ++i) post[i] = f[i];
+  collision.template relax<Forced, L>(post, m, force);
+#pragma GCC unroll 9
+  for (int k = 0; k < int(L::pairs.size()); ++k) {
+    const int i = L::pairs[k];
+    pair(i, L::opposite[i], post[i], post[L::opposite[i]]);
+  }
+  return post[0];
 }
 
 template <EquilibriumModel E = EquilibriumModel::Compressible>
@@ -111,24 +119,20 @@ struct Bgk {
 
   explicit Bgk(double tau) : omega(1.0 / tau) {}
 
-  // The relaxation pair by pair: pair(i, -i, post_i, post_-i) for each pair, computed from f
-  // as it was; returns post_0. relax() writes them to f; eq. 10 (solid_collision.h) takes them
-  // as they come.
-  template <bool Forced, class L, class T, class Pair>
-  [[gnu::always_inline]] T relaxPairs(const T (&f)[L::Q], const LatticeMoments<L, T>& m,
-                                      const std::array<double, L::D>& force, Pair&& pair) const {
+  template <bool Forced, class L, class T>
+  [[gnu::always_inline]] void relax(T (&f)[L::Q], const LatticeMoments<L, T>& m,
+                                    const std::array<double, L::D>& force) const {
     const T uu = dot<L>(m.u, m.u);
     const T uf = dot<L>(m.u, force);
     const double sourceScale = 1.0 - 0.5 * omega;
     constexpr bool compressible = E == EquilibriumModel::Compressible;
     const T base = 1.0 - 1.5 * uu;
-    T f0 = f[0];
     if constexpr (compressible) {
-      f0 += omega * (L::w[0] * m.rho * base - f0);
+      f[0] += omega * (L::w[0] * m.rho * base - f[0]);
     } else {
-      f0 += omega * (L::w[0] * (m.rho - 1.5 * uu) - f0);
+      f[0] += omega * (L::w[0] * (m.rho - 1.5 * uu) - f[0]);
     }
-    if constexpr (Forced) f0 += sourceScale * L::w[0] * (-3.0 * uf);
+    if constexpr (Forced) f[0] += sourceScale * L::w[0] * (-3.0 * uf);
 #pragma GCC unroll 9
     for (int k = 0; k < int(L::pairs.size()); ++k) {
       const int i = L::pairs[k];
@@ -143,25 +147,16 @@ struct Bgk {
         even = L::w[i] * (m.rho + (4.5 * cu * cu - 1.5 * uu));
         odd = L::w[i] * 3.0 * cu;
       }
-      T fi = f[i], fo = f[o];
-      fi += omega * (even + odd - fi);
-      fo += omega * (even - odd - fo);
+      f[i] += omega * (even + odd - f[i]);
+      f[o] += omega * (even - odd - f[o]);
       if constexpr (Forced) {
         const double cf = dot<L>(L::c[i], force);
         const T sEven = sourceScale * L::w[i] * (9.0 * cu * cf - 3.0 * uf);
         const double sOdd = sourceScale * L::w[i] * 3.0 * cf;
-        fi += sEven + sOdd;
-        fo += sEven - sOdd;
+        f[i] += sEven + sOdd;
+        f[o] += sEven - sOdd;
       }
-      pair(i, o, fi, fo);
     }
-    return f0;
-  }
-
-  template <bool Forced, class L, class T>
-  [[gnu::always_inline]] void relax(T (&f)[L::Q], const LatticeMoments<L, T>& m,
-                                    const std::array<double, L::D>& force) const {
-    relaxInPlace<Forced, L>(*this, f, m, force);
   }
 
   template <bool Forced>
@@ -180,16 +175,14 @@ struct Trt {
   Trt(double tau, double magic)
       : omegaPlus(1.0 / tau), omegaMinus(1.0 / (0.5 + magic / (tau - 0.5))) {}
 
-  // As Bgk::relaxPairs.
-  template <bool Forced, class L, class T, class Pair>
-  [[gnu::always_inline]] T relaxPairs(const T (&f)[L::Q], const LatticeMoments<L, T>& m,
-                                      const std::array<double, L::D>& force, Pair&& pair) const {
+  template <bool Forced, class L, class T>
+  [[gnu::always_inline]] void relax(T (&f)[L::Q], const LatticeMoments<L, T>& m,
+                                    const std::array<double, L::D>& force) const {
     const T uu = dot<L>(m.u, m.u);
     const T uf = dot<L>(m.u, force);
     const double sp = 1.0 - 0.5 * omegaPlus;
     const double sm = 1.0 - 0.5 * omegaMinus;
     constexpr bool compressible = E == EquilibriumModel::Compressible;
-    T f0 = f[0];
     {
       T feq;
       if constexpr (compressible) {
@@ -197,8 +190,8 @@ struct Trt {
       } else {
         feq = L::w[0] * (m.rho - 1.5 * uu);
       }
-      f0 += omegaPlus * (feq - f0);
-      if constexpr (Forced) f0 += sp * L::w[0] * (-3.0 * uf);
+      f[0] += omegaPlus * (feq - f[0]);
+      if constexpr (Forced) f[0] += sp * L::w[0] * (-3.0 * uf);
     }
 #pragma GCC unroll 9
     for (int k = 0; k < int(L::pairs.size()); ++k) {
@@ -222,15 +215,9 @@ struct Trt {
         dPlus += sp * L::w[i] * (9.0 * cu * cf - 3.0 * uf);
         dMinus += sm * L::w[i] * 3.0 * cf;
       }
-      pair(i, o, T(f[i] + (dPlus + dMinus)), T(f[o] + (dPlus - dMinus)));
+      f[i] += dPlus + dMinus;
+      f[o] += dPlus - dMinus;
     }
-    return f0;
-  }
-
-  template <bool Forced, class L, class T>
-  [[gnu::always_inline]] void relax(T (&f)[L::Q], const LatticeMoments<L, T>& m,
-                                    const std::array<double, L::D>& force) const {
-    relaxInPlace<Forced, L>(*this, f, m, force);
   }
 
   template <bool Forced>

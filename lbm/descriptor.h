@@ -92,7 +92,7 @@ enum class EquilibriumModel { Compressible, Incompressible };
 // The density that multiplies the velocity terms of the equilibrium and divides the momentum:
 // rho itself, or rho0 = 1.
 template <EquilibriumModel E, class T>
-[[gnu::always_inline]] constexpr T momentumDensity(const T& rho) {
+[[gnu::always_inline]] constexpr T momentumDensity(T rho) {
   if constexpr (E == EquilibriumModel::Compressible) {
     return rho;
   } else {

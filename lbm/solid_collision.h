@@ -153,7 +153,7 @@ template <class L, class Collision, bool Forced, SolidOperator Op, bool WithFlui
       f[o] = fluidO + b * ((fi - fluidO) + even - odd);
     };
     if constexpr (WithFluid) {
-      const T fluid0 = collision.template relaxPairs<Forced, L>(f, m, force, post);
+      const T fluid0 = relaxPairs<Forced, L>(collision, f, m, force, post);
       f[0] = fluid0 + b * ((f[0] - fluid0) + parts.rest());
     } else {
 #pragma GCC unroll 9
