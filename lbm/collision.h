@@ -93,9 +93,10 @@ template <EquilibriumModel E = EquilibriumModel::Compressible>
 }
 
 // A collision's result handed over pair by pair: pair(i, -i, post_i, post_-i) for each pair
-// (i, -i) of the descriptor; returns post_0 (eq. 10's NT lines fuse it with their solid term,
-// solid_collision.h). relax() itself stays a plain loop over f: the 2D update's per-lane simd
-// loops vectorise it as it is (a callback holding f there made them scalar, 4 times slower).
+// (i, -i) of the descriptor; returns post_0 (eq. 10's NT lines combine it with their solid term,
+// solid_collision.h). relax() itself stays one plain loop over f, the form the 2D update's
+// per-lane simd loops vectorise (they also turn scalar when a helper there takes a per-lane
+// value by reference: a 4 x slower 2D bed, measured).
 template <bool Forced, class L, class Collision, class T, class Pair>
 [[gnu::always_inline]] inline T relaxPairs(const Collision& collision, const T (&f)[L::Q],
                                            const LatticeMoments<L, T>& m,

@@ -140,7 +140,8 @@ template <class L, class Collision, bool Forced, SolidOperator Op, bool WithFlui
   constexpr EquilibriumModel E = Collision::kEquilibrium;
   for (int d = 0; d < L::D; ++d) j[d] = T{};
   if constexpr (Op == SolidOperator::NobleTorczynski) {
-    // Each pair's fluid collision as it comes (nothing of it kept for all directions at once).
+    // The fluid collision handed over pair by pair (relaxPairs), each pair combined with its
+    // solid term at once.
     FluidSide<L, T> s;
     const LatticeMoments<L, T> m = sideMoments<L, E, Forced>(f, force, s);
     const SolidParts<L, E, T> parts{s, uSolid};
