@@ -90,7 +90,7 @@ template <class L, class A, class B>
 enum class EquilibriumModel { Compressible, Incompressible };
 
 // The density that multiplies the velocity terms of the equilibrium and divides the momentum:
-// rho itself, or rho0 = 1.
+// rho itself, or rho0 = 1. By value: a reference here made the 2D per-lane simd loops scalar.
 template <EquilibriumModel E, class T>
 [[gnu::always_inline]] constexpr T momentumDensity(T rho) {
   if constexpr (E == EquilibriumModel::Compressible) {
