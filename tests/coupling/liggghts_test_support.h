@@ -3,6 +3,7 @@
 // (test_liggghts_engine3d.cpp) share: the single particle's parameters, the ranks, a scratch
 // path, the state of a particle over all ranks. LBDEM_SOURCE_DIR and LBDEM_TEST_SCRATCH come from
 // the build.
+#include <gtest/gtest.h>
 #include <mpi.h>
 
 #include <cmath>
@@ -77,6 +78,31 @@ Global globalState(const std::vector<Particle>& ps, long id) {
 }
 
 double rel(double got, double want) { return std::abs(got - want) / std::abs(want); }
+
+// Every ghost copy of particle id on this rank carries the owner's state g (all components).
+void expectGhostsMatch(const std::vector<Particle>& ps, const Global& g) {
+  for (const auto& p : ps) {
+    if (!p.ghost || p.id != g.p.id) continue;
+    EXPECT_EQ(p.x, g.p.x);
+    EXPECT_EQ(p.y, g.p.y);
+    EXPECT_EQ(p.z, g.p.z);
+    EXPECT_EQ(p.radius, g.p.radius);
+    EXPECT_EQ(p.vx, g.p.vx);
+    EXPECT_EQ(p.vy, g.p.vy);
+    EXPECT_EQ(p.vz, g.p.vz);
+    EXPECT_EQ(p.omega, g.p.omega);
+    EXPECT_EQ(p.omegaX, g.p.omegaX);
+    EXPECT_EQ(p.omegaY, g.p.omegaY);
+  }
+}
+
+// A free fall of `steps` DEM steps in two calls of advance() (the state carried across them);
+// particle 1's state afterwards.
+Global fallFor(LiggghtsEngine& e, int steps) {
+  e.advance(steps / 2);
+  e.advance(steps - steps / 2);
+  return globalState(e.particles(), 1);
+}
 
 void writeFile(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
 

@@ -132,15 +132,7 @@ TEST(LiggghtsEngine, ParticlesReportsTheDisk) {
   EXPECT_NEAR(g.p.x, kX0 + 10 * kDt * 0.1, 1e-15);
   EXPECT_NEAR(g.p.y, kY0 - 10 * kDt * 0.2, 1e-15);
   // Ghost copies are up to date after advance(), velocities included.
-  for (const auto& p : ps) {
-    if (!p.ghost || p.id != 1) continue;
-    EXPECT_EQ(p.x, g.p.x);
-    EXPECT_EQ(p.y, g.p.y);
-    EXPECT_EQ(p.radius, g.p.radius);
-    EXPECT_EQ(p.vx, g.p.vx);
-    EXPECT_EQ(p.vy, g.p.vy);
-    EXPECT_EQ(p.omega, g.p.omega);
-  }
+  expectGhostsMatch(ps, g);
 }
 
 TEST(LiggghtsEngine, FreeFall) {
@@ -148,9 +140,7 @@ TEST(LiggghtsEngine, FreeFall) {
   LiggghtsEngine e(MPI_COMM_WORLD, diskSetup("free_fall", 0.0, gy));
   const int N = 1000;
   const double t = N * kDt;
-  e.advance(N / 2);
-  e.advance(N / 2);
-  const Global g = globalState(e.particles(), 1);
+  const Global g = fallFor(e, N);
   ASSERT_EQ(g.owners, 1);
   if (rank() == 0)
     std::printf("  free fall after %d steps: vy = %.17g (g t = %.17g, rel %.2e)\n", N, g.p.vy,

@@ -144,13 +144,7 @@ TEST(LiggghtsEngine3d, ParticlesReportsTheSphere) {
   EXPECT_NEAR(g.p.omegaY, -2.0, 1e-15);
   EXPECT_NEAR(g.p.omega, 3.0, 1e-15);
   EXPECT_NEAR(g.p.z, kZ0 + 10 * kDt * 0.3, 1e-15);
-  for (const auto& p : ps) {  // ghost copies up to date, z components included
-    if (!p.ghost || p.id != 1) continue;
-    EXPECT_EQ(p.z, g.p.z);
-    EXPECT_EQ(p.vz, g.p.vz);
-    EXPECT_EQ(p.omegaX, g.p.omegaX);
-    EXPECT_EQ(p.omegaY, g.p.omegaY);
-  }
+  expectGhostsMatch(ps, g);  // ghost copies up to date, z components included
 }
 
 TEST(LiggghtsEngine3d, FreeFall) {
@@ -158,9 +152,7 @@ TEST(LiggghtsEngine3d, FreeFall) {
   LiggghtsEngine e(MPI_COMM_WORLD, sphereSetup("free_fall3d", 0.0, 0.0, gz));
   const int N = 1000;
   const double t = N * kDt;
-  e.advance(N / 2);
-  e.advance(N / 2);
-  const Global g = globalState(e.particles(), 1);
+  const Global g = fallFor(e, N);
   ASSERT_EQ(g.owners, 1);
   if (rank() == 0)
     std::printf(
