@@ -2,26 +2,16 @@ lbdem_add_test(test_case_config SOURCES test_case_config.cpp LIBS lbdem_coupling
 lbdem_add_test(test_simulation SOURCES test_simulation.cpp
                LIBS lbdem_coupling nlohmann_json::nlohmann_json LABELS verification)
 
-# LiggghtsEngine (LIGGGHTS as a library) on liggghts_inputs/single_disk.lmp, 1 and 2 ranks.
+# LiggghtsEngine (LIGGGHTS as a library) on liggghts_inputs/single_disk.lmp, and in 3D on
+# single_sphere.lmp with the 60 mm cylinder pour; 1 and 2 ranks.
 set(LIGGGHTS_SCRATCH ${CMAKE_CURRENT_BINARY_DIR}/liggghts_scratch)
 file(MAKE_DIRECTORY ${LIGGGHTS_SCRATCH})
-lbdem_add_test(test_liggghts_engine SOURCES test_liggghts_engine.cpp LIBS lbdem_coupling LABELS unit)
-target_compile_definitions(test_liggghts_engine PRIVATE LBDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                           LBDEM_TEST_SCRATCH="${LIGGGHTS_SCRATCH}")
-add_test(NAME test_liggghts_engine_np2
-         COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --oversubscribe ${MPIEXEC_PREFLAGS}
-                 $<TARGET_FILE:test_liggghts_engine> ${MPIEXEC_POSTFLAGS})
-set_tests_properties(test_liggghts_engine_np2 PROPERTIES LABELS "unit;mpi"
-                     ENVIRONMENT "${LBDEM_MPI_ENV}" PROCESSORS 2)
-# The same in 3D on single_sphere.lmp, and the 60 mm cylinder pour.
-lbdem_add_test(test_liggghts_engine3d SOURCES test_liggghts_engine3d.cpp LIBS lbdem_coupling LABELS unit)
-target_compile_definitions(test_liggghts_engine3d PRIVATE LBDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                           LBDEM_TEST_SCRATCH="${LIGGGHTS_SCRATCH}")
-add_test(NAME test_liggghts_engine3d_np2
-         COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --oversubscribe ${MPIEXEC_PREFLAGS}
-                 $<TARGET_FILE:test_liggghts_engine3d> ${MPIEXEC_POSTFLAGS})
-set_tests_properties(test_liggghts_engine3d_np2 PROPERTIES LABELS "unit;mpi"
-                     ENVIRONMENT "${LBDEM_MPI_ENV}" PROCESSORS 2)
+foreach(engine_test test_liggghts_engine test_liggghts_engine3d)
+  lbdem_add_test(${engine_test} SOURCES ${engine_test}.cpp LIBS lbdem_coupling LABELS unit
+                 RANKS 1 2)
+  target_compile_definitions(${engine_test} PRIVATE LBDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                             LBDEM_TEST_SCRATCH="${LIGGGHTS_SCRATCH}")
+endforeach()
 
 # What a user sees of a bad deck: liggghts_deck_probe DECK LOG [NAME=VALUE...] starts a
 # LiggghtsEngine on it. LIGGGHTS ends the process on a deck error (status 1) and its ERROR line
