@@ -1,7 +1,10 @@
 #include "solid_field.h"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <stdexcept>
 #include <utility>
 
@@ -108,7 +111,6 @@ void SolidField::checkBlock(int nx, int ny, int nz) {
   if (nx != box.nx || ny != box.ny || nz != box.nz) {
     throw std::invalid_argument("SolidField: the lattice does not match the rank's block");
   }
-  cellOf_.assign(std::size_t(box.nx) * std::size_t(box.ny) * std::size_t(box.nz), -1);
 }
 
 // The cells of one particle (and of its periodic images) in this block, with their fractions:
@@ -118,27 +120,31 @@ void SolidField::computeFootprint(int disk, const Disk& d) {
   const Box& box = decomposition_.local();
   const bool threeD = threeD_();
   const int dims = threeD ? 3 : 2;
-  std::vector<Covered>& out = footprints_[std::size_t(disk)];
-  out.clear();
+  Footprint& out = footprints_[std::size_t(disk)];
+  out.runs.clear();
+  out.eps.clear();
   const double centre[3] = {d.x, d.y, threeD ? d.z : 0.0};
   if (!(d.r > 0.0) || !std::isfinite(d.r) || !std::isfinite(centre[0]) ||
       !std::isfinite(centre[1]) || !std::isfinite(centre[2]))
     return;
-  const std::size_t nx = std::size_t(box.nx), ny = std::size_t(box.ny);
   // Cells [lo, hi) (global indices; z is [0, 1) in 2D) against the particle centred at p.
   auto add = [&](const double(&p)[3], const int(&lo)[3], const int(&hi)[3]) {
     for (int gz = lo[2]; gz < hi[2]; ++gz) {
       for (int gy = lo[1]; gy < hi[1]; ++gy) {
+        const int row = (gy - box.y0) + box.ny * (gz - box.z0);
         for (int gx = lo[0]; gx < hi[0]; ++gx) {
           double eps = threeD ? sphereBoxOverlap(p[0], p[1], p[2], d.r, gx, gy, gz, gx + 1.0,
                                                  gy + 1.0, gz + 1.0)
                               : diskRectangleOverlap(p[0], p[1], d.r, gx, gy, gx + 1.0, gy + 1.0);
           if (d.container) eps = 1.0 - eps;
-          if (eps > 1e-14) {
-            out.push_back({std::size_t(gx - box.x0) +
-                               nx * (std::size_t(gy - box.y0) + ny * std::size_t(gz - box.z0)),
-                           eps});
+          if (!(eps > 1e-14)) continue;
+          const int x = gx - box.x0;
+          if (out.runs.empty() || out.runs.back().row != row ||
+              out.runs.back().x0 + out.runs.back().n != x) {
+            out.runs.push_back({row, x, 0, int(out.eps.size())});
           }
+          ++out.runs.back().n;
+          out.eps.push_back(eps);
         }
       }
     }
@@ -181,17 +187,17 @@ void SolidField::build(const std::vector<Disk>& disks, double tolerance) {
   bool changed = !sameSet || version_ == 0;
   footprints_.resize(disks.size());
   mapped_.resize(disks.size());
+  moved_.clear();
   for (std::size_t i = 0; i < disks.size(); ++i) {
     const Disk& d = disks[i];
     const Disk& m = mapped_[i];
     const bool moved = !sameSet || d.container != m.container || d.r != m.r ||
                        !(std::abs(d.x - m.x) <= tolerance) || !(std::abs(d.y - m.y) <= tolerance) ||
                        !(std::abs(d.z - m.z) <= tolerance);
-    if (!moved) continue;
-    computeFootprint(int(i), d);
-    mapped_[i] = d;
-    changed = true;
+    if (moved) moved_.push_back(int(i));
   }
+  mapMoved(disks);
+  changed = changed || !moved_.empty();
   disks_.assign(disks.begin(), disks.end());
   if (changed) {
     layOutCells();
@@ -200,57 +206,126 @@ void SolidField::build(const std::vector<Disk>& disks, double tolerance) {
   setSolidVelocities();
 }
 
+// The footprints of the disks in moved_ at their positions in `at`, which mapped_ then records.
+// Each footprint is its own disk's, so the threads share the disks; an exception (an allocation
+// that failed) is passed on once the loop is done.
+void SolidField::mapMoved(const std::vector<Disk>& at) {
+  const int count = int(moved_.size());
+  std::exception_ptr failure;
+#pragma omp parallel for schedule(dynamic) if (count > 1)
+  for (int k = 0; k < count; ++k) {
+    const std::size_t i = std::size_t(moved_[std::size_t(k)]);
+    try {
+      computeFootprint(int(i), at[i]);
+    } catch (...) {
+#pragma omp critical(lbdem_solid_field_failure)
+      failure = std::current_exception();
+    }
+    mapped_[i] = at[i];
+  }
+  if (failure) std::rethrow_exception(failure);
+}
+
 void SolidField::restore(const std::vector<Disk>& mapped, const std::vector<Disk>& disks) {
   if (mapped.size() != disks.size())
     throw std::invalid_argument("SolidField::restore: mapped and disks differ in number");
   footprints_.resize(disks.size());
-  mapped_ = mapped;
-  for (std::size_t i = 0; i < mapped.size(); ++i) computeFootprint(int(i), mapped[i]);
+  mapped_.resize(disks.size());
+  moved_.resize(disks.size());
+  for (std::size_t i = 0; i < moved_.size(); ++i) moved_[i] = int(i);
+  mapMoved(mapped);
   disks_ = disks;
   layOutCells();
   ++version_;
   setSolidVelocities();
 }
 
-// Groups the footprints by node with a counting sort (stable: disk order within a node, no
-// allocation once sizes settle), and caps each cell's total at 1 by scaling its entries by
-// 1 / sum.
+// Groups the footprints by node, in memory order: the runs are sorted into rows by a counting
+// sort (stable: disk order within a row); then, the rows shared among the threads, each row's
+// runs are put in increasing x and its cells and entries counted, the counts summed into each
+// row's place in the arrays, and the rows laid out there (layOutRow). Every step touches the
+// covered cells only, in order. Last, each cell's total is capped at 1 by scaling its entries
+// by 1 / sum.
 void SolidField::layOutCells() {
   const Box& box = decomposition_.local();
-  const int nx = box.nx, ny = box.ny, nz = box.nz;
-  cells_.clear();
-  std::fill(cellOf_.begin(), cellOf_.end(), 0);
-  std::size_t total = 0;
-  for (const auto& footprint : footprints_) {
-    for (const Covered& c : footprint) ++cellOf_[c.node];
-    total += footprint.size();
+  const int rows = box.ny * box.nz;
+  rowStart_.assign(std::size_t(rows) + 1, 0);
+  for (const Footprint& footprint : footprints_) {
+    for (const Run& run : footprint.runs) ++rowStart_[std::size_t(run.row) + 1];
   }
-  int first = 0;
-  std::size_t n = 0;
-  for (int z = 0; z < nz; ++z) {
-    for (int y = 0; y < ny; ++y) {
-      for (int x = 0; x < nx; ++x, ++n) {
-        int& c = cellOf_[n];
-        if (c == 0) {
-          c = -1;
-          continue;
-        }
-        cells_.push_back({index(x, y, z), x, y, 0.0, first, 0, z});
-        first += c;
-        c = int(cells_.size()) - 1;
-      }
+  for (int r = 0; r < rows; ++r) rowStart_[std::size_t(r) + 1] += rowStart_[std::size_t(r)];
+  byRow_.resize(std::size_t(rowStart_[std::size_t(rows)]));
+  for (int disk = 0; disk < int(footprints_.size()); ++disk) {
+    const std::vector<Run>& runs = footprints_[std::size_t(disk)].runs;
+    for (int k = 0; k < int(runs.size()); ++k) {
+      // rowStart_[row] counts up to the row's end; it is set back below.
+      byRow_[std::size_t(rowStart_[std::size_t(runs[std::size_t(k)].row)]++)] = {disk, k};
     }
   }
-  entries_.resize(total);
-  for (std::size_t disk = 0; disk < footprints_.size(); ++disk) {
-    for (const Covered& c : footprints_[disk]) {
-      Cell& cell = cells_[std::size_t(cellOf_[c.node])];
-      entries_[std::size_t(cell.first + cell.count++)] = {int(disk), c.eps, 0.0, 0.0, 0.0};
+  for (int r = rows; r > 0; --r) rowStart_[std::size_t(r)] = rowStart_[std::size_t(r) - 1];
+  rowStart_[0] = 0;
+
+  // Per row: its runs by x, and how many cells and entries it has (a union of intervals).
+  rowCells_.assign(std::size_t(rows) + 1, 0);
+  rowEntries_.assign(std::size_t(rows) + 1, 0);
+#pragma omp parallel for schedule(dynamic, 64)
+  for (int r = 0; r < rows; ++r) {
+    RunRef* refs = byRow_.data() + rowStart_[std::size_t(r)];
+    const int count = rowStart_[std::size_t(r) + 1] - rowStart_[std::size_t(r)];
+    for (int i = 1; i < count; ++i) {  // insertion sort by x0: a row has few runs
+      const RunRef key = refs[i];
+      int j = i;
+      for (; j > 0 && run(refs[j - 1]).x0 > run(key).x0; --j) refs[j] = refs[j - 1];
+      refs[j] = key;
+    }
+    int cells = 0, entries = 0, end = 0;
+    for (int i = 0; i < count; ++i) {
+      const Run& q = run(refs[i]);
+      entries += q.n;
+      cells += std::max(0, q.x0 + q.n - std::max(q.x0, end));
+      end = std::max(end, q.x0 + q.n);
+    }
+    rowCells_[std::size_t(r) + 1] = cells;
+    rowEntries_[std::size_t(r) + 1] = entries;
+  }
+  int widest = 0;  // most runs in a row
+  for (int r = 0; r < rows; ++r) {
+    rowCells_[std::size_t(r) + 1] += rowCells_[std::size_t(r)];
+    rowEntries_[std::size_t(r) + 1] += rowEntries_[std::size_t(r)];
+    widest = std::max(widest, rowStart_[std::size_t(r) + 1] - rowStart_[std::size_t(r)]);
+  }
+  // The arrays keep their capacity between layouts; resize() initialises only what it adds.
+  cells_.resize(std::size_t(rowCells_[std::size_t(rows)]));
+  entries_.resize(std::size_t(rowEntries_[std::size_t(rows)]));
+#if defined(_OPENMP)
+  const int threads = omp_get_max_threads();
+#else
+  const int threads = 1;
+#endif
+  scratchRuns_.resize(std::size_t(threads) * std::size_t(widest));
+  scratchX_.resize(std::size_t(threads) * std::size_t(box.nx));
+#pragma omp parallel
+  {
+#if defined(_OPENMP)
+    const std::size_t t = std::size_t(omp_get_thread_num());
+#else
+    const std::size_t t = 0;
+#endif
+    RowScratch scratch{scratchRuns_.data() + t * std::size_t(widest),
+                       scratchX_.data() + t * std::size_t(box.nx)};
+#pragma omp for schedule(dynamic, 64)
+    for (int r = 0; r < rows; ++r) {
+      if (rowStart_[std::size_t(r) + 1] > rowStart_[std::size_t(r)]) {
+        layOutRow(r, r % box.ny, r / box.ny, scratch);
+      }
     }
   }
   // Totals; an over-full cell is scaled to exactly 1, the last entry taking the remainder so
   // that its entries, added in order, give exactly 1.
-  for (Cell& cell : cells_) {
+  const std::ptrdiff_t n = std::ptrdiff_t(cells_.size());
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t c = 0; c < n; ++c) {
+    Cell& cell = cells_[std::size_t(c)];
     Entry* e = entries_.data() + cell.first;
     double sum = 0.0;
     for (int k = 0; k < cell.count; ++k) sum += e[k].eps;
@@ -267,10 +342,71 @@ void SolidField::layOutCells() {
   }
 }
 
+// The cells of one row, at its place in cells_ and entries_, from the runs that cross it
+// (byRow_, sorted by x). Where the runs are disjoint (the rule: particles rarely overlap) each
+// run's cells follow in increasing x, one entry each; where some overlap, the row's entries are
+// counted per x and placed in disk order (the order of the runs before the sort).
+void SolidField::layOutRow(int row, int y, int z, const RowScratch& scratch) {
+  const RunRef* refs = byRow_.data() + rowStart_[std::size_t(row)];
+  const int count = rowStart_[std::size_t(row) + 1] - rowStart_[std::size_t(row)];
+  Cell* cell = cells_.data() + rowCells_[std::size_t(row)];
+  Entry* entry = entries_.data() + rowEntries_[std::size_t(row)];
+  const int rowEntries = rowEntries_[std::size_t(row) + 1] - rowEntries_[std::size_t(row)];
+  if (rowCells_[std::size_t(row) + 1] - rowCells_[std::size_t(row)] == rowEntries) {
+    int first = rowEntries_[std::size_t(row)];
+    for (int k = 0; k < count; ++k) {
+      const Run& r = run(refs[k]);
+      const double* eps = footprints_[std::size_t(refs[k].disk)].eps.data() + r.first;
+      const std::ptrdiff_t start = index(r.x0, y, z);
+      for (int i = 0; i < r.n; ++i) {
+        cell[i] = {start + i, r.x0 + i, y, 0.0, first + i, 1, z};
+        entry[i] = {refs[k].disk, eps[i], 0.0, 0.0, 0.0};
+      }
+      cell += r.n;
+      entry += r.n;
+      first += r.n;
+    }
+    return;
+  }
+  // Overlapping runs: back in disk order, then a counting sort of the entries by x.
+  RunRef* order = scratch.runs;
+  std::copy(refs, refs + count, order);
+  std::sort(order, order + count, [](const RunRef& a, const RunRef& b) {
+    return a.disk != b.disk ? a.disk < b.disk : a.run < b.run;
+  });
+  const int x0 = run(refs[0]).x0;
+  int x1 = x0;
+  for (int k = 0; k < count; ++k) x1 = std::max(x1, run(refs[k]).x0 + run(refs[k]).n);
+  int* perX = scratch.x;
+  std::fill(perX, perX + (x1 - x0), 0);
+  for (int k = 0; k < count; ++k) {
+    const Run& r = run(order[k]);
+    for (int i = 0; i < r.n; ++i) ++perX[r.x0 + i - x0];
+  }
+  int first = rowEntries_[std::size_t(row)];
+  for (int x = x0; x < x1; ++x) {
+    int& n = perX[x - x0];
+    if (n == 0) continue;
+    *cell++ = {index(x, y, z), x, y, 0.0, first, n, z};
+    first += n;
+    n = first - n;  // from here on: where the next entry of x goes
+  }
+  for (int k = 0; k < count; ++k) {
+    const Run& r = run(order[k]);
+    const double* eps = footprints_[std::size_t(order[k].disk)].eps.data() + r.first;
+    for (int i = 0; i < r.n; ++i) {
+      entries_[std::size_t(perX[r.x0 + i - x0]++)] = {order[k].disk, eps[i], 0.0, 0.0, 0.0};
+    }
+  }
+}
+
 // u = V + omega x (x_c - X) at each cell centre (leverArm); in 2D omega is along z.
 void SolidField::setSolidVelocities() {
   const bool threeD = threeD_();
-  for (const Cell& cell : cells_) {
+  const std::ptrdiff_t n = std::ptrdiff_t(cells_.size());
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    const Cell& cell = cells_[std::size_t(i)];
     for (int k = cell.first; k < cell.first + cell.count; ++k) {
       Entry& e = entries_[std::size_t(k)];
       const Disk& d = disks_[std::size_t(e.disk)];
@@ -287,13 +423,29 @@ void SolidField::setSolidVelocities() {
   }
 }
 
-// Total fraction of local node (x, y, z): its cell's eps, 0 where none (or outside the block).
+// Total fraction of local node (x, y, z): its cell's eps (the cells are sorted by memory
+// index), 0 where none (or outside the block).
 double SolidField::fraction(int x, int y, int z) const {
   const Box& box = decomposition_.local();
   if (x < 0 || y < 0 || z < 0 || x >= box.nx || y >= box.ny || z >= box.nz) return 0.0;
-  const int c =
-      cellOf_[std::size_t(x) + std::size_t(box.nx) * (std::size_t(y) + std::size_t(box.ny) * z)];
-  return c < 0 ? 0.0 : cells_[std::size_t(c)].eps;
+  const std::ptrdiff_t node = index(x, y, z);
+  const auto c =
+      std::lower_bound(cells_.begin(), cells_.end(), node,
+                       [](const Cell& cell, std::ptrdiff_t i) { return cell.index < i; });
+  return c != cells_.end() && c->index == node ? c->eps : 0.0;
+}
+
+std::size_t SolidField::bytes() const {
+  std::size_t n = cells_.capacity() * sizeof(Cell) + entries_.capacity() * sizeof(Entry) +
+                  (rowStart_.capacity() + rowCells_.capacity() + rowEntries_.capacity() +
+                   scratchX_.capacity()) *
+                      sizeof(int) +
+                  (byRow_.capacity() + scratchRuns_.capacity()) * sizeof(RunRef) +
+                  footprints_.capacity() * sizeof(Footprint);
+  for (const Footprint& f : footprints_) {
+    n += f.runs.capacity() * sizeof(Run) + f.eps.capacity() * sizeof(double);
+  }
+  return n;
 }
 
 // The block's total fractions, x + nx (y + ny z), zero where no particle covers a node.

@@ -93,6 +93,8 @@ class SolidField {
   const std::vector<Disk>& mappedDisks() const { return mapped_; }
   void restore(const std::vector<Disk>& mapped, const std::vector<Disk>& disks);
   long version() const { return version_; }
+  // Bytes held: the cells, their entries, the footprints and the layout's work space.
+  std::size_t bytes() const;
 
   // From the centre of particle d to the centre of local cell (x, y, z), through the particle's
   // nearest periodic image (a container is not repeated): the lever arm of the solid velocity
@@ -108,7 +110,8 @@ class SolidField {
     return {rx, ry, rz};
   }
 
-  // Total solid fraction of local node (x, y, z), 0 where no particle covers it.
+  // Total solid fraction of local node (x, y, z), 0 where no particle covers it (a search of
+  // the cells: for single nodes; fractionField() for all of them).
   double fraction(int x, int y, int z = 0) const;
   // The same for the whole block, x + nx (y + ny z) (for output).
   std::vector<double> fractionField() const;
@@ -125,17 +128,40 @@ class SolidField {
   std::ptrdiff_t origin_, stride_, strideZ_;
   std::vector<Cell> cells_;
   std::vector<Entry> entries_;
-  std::vector<int> cellOf_;  // per local node: index into cells_, or -1
   void computeFootprint(int disk, const Disk& d);
+  void mapMoved(const std::vector<Disk>& at);
   void layOutCells();
   void setSolidVelocities();
-  // What each disk covers in this block, as of the position it had then (mapped_).
-  struct Covered {
-    std::size_t node;  // x + nx (y + ny z)
-    double eps;
+  // What each disk covers in this block, as of the position it had then (mapped_): runs of
+  // consecutive cells x0 .. x0 + n - 1 of one row (local y + ny z), their fractions
+  // eps[first, first + n). A sphere or disk meets a row of cells in one run, a container in two.
+  struct Run {
+    int row, x0, n, first;
   };
-  std::vector<std::vector<Covered>> footprints_;
+  struct Footprint {
+    std::vector<Run> runs;
+    std::vector<double> eps;
+  };
+  std::vector<Footprint> footprints_;
+  // layOutCells()' work space: every disk's runs grouped by row (rowStart_, byRow_), each row's
+  // first cell and entry (rowCells_, rowEntries_), and per thread room for a row's runs and a
+  // count per x (where runs overlap).
+  struct RunRef {
+    int disk, run;
+  };
+  const Run& run(const RunRef& ref) const {
+    return footprints_[std::size_t(ref.disk)].runs[std::size_t(ref.run)];
+  }
+  struct RowScratch {
+    RunRef* runs;
+    int* x;
+  };
+  void layOutRow(int row, int y, int z, const RowScratch& scratch);
+  std::vector<int> rowStart_, rowCells_, rowEntries_;
+  std::vector<RunRef> byRow_, scratchRuns_;
+  std::vector<int> scratchX_;
   std::vector<Disk> mapped_;
+  std::vector<int> moved_;   // build()'s disks to map again
   std::vector<Disk> disks_;  // set by build()
   long version_ = 0;         // incremented by build() when the cells changed
 };
