@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace lbdem::coupling {
 
@@ -52,11 +53,13 @@ FlowStatistics flowStatistics(const CaseConfig& config, const lbm::Decomposition
   constexpr int kS = lbm::kSides;
   double sums[2 + 3 * kS] = {};
   double maxSpeed = 0.0;
+  const std::vector<double> solid = solids ? solids->fractionField() : std::vector<double>();
+  std::size_t node = 0;  // x + nx (y + ny z), the order of fractionField()
   for (int z = 0; z < m.nz; ++z) {
     for (int y = 0; y < m.ny; ++y) {
-      for (int x = 0; x < m.nx; ++x) {
+      for (int x = 0; x < m.nx; ++x, ++node) {
         const std::size_t k = m.at(x, y, z);
-        const double fluid = solids ? 1.0 - solids->fraction(x, y) : 1.0;
+        const double fluid = solids ? 1.0 - solid[node] : 1.0;
         const double s = u.velocityToSI(m.threeD() ? std::hypot(m.ux[k], m.uy[k], m.uz[k])
                                                    : std::hypot(m.ux[k], m.uy[k]));
         sums[0] += fluid * s;

@@ -92,3 +92,5 @@ target_compile_definitions(test_packing PRIVATE LBDEM_SOURCE_DIR="${PROJECT_SOUR
 
 lbdem_add_test(test_column SOURCES test_column.cpp LIBS lbdem_coupling nlohmann_json::nlohmann_json LABELS verification)
 target_compile_definitions(test_column PRIVATE LBDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+lbdem_add_test(test_flow_statistics SOURCES test_flow_statistics.cpp LIBS lbdem_coupling LABELS unit)
+target_compile_definitions(test_flow_statistics PRIVATE LBDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
