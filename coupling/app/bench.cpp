@@ -177,19 +177,20 @@ void timeSteps(MPI_Comm comm, lbm::FluidSolver& solver, double nodes, double sec
   row.solverBytesPerNode = grown / nodes;
 }
 
-// Puts the bed on the solver: the row's covered fraction and solid-field bytes per node; returns
-// the solid field's bytes over all ranks (its cells and entries).
+// Puts the bed on the solver: the row's covered fraction and the solid field's bytes per node
+// (everything it holds: cells, entries, footprints and the layout's work space); returns the
+// bytes of its cells and entries over all ranks (what an update may read of it).
 double putBed(MPI_Comm comm, lbm::FluidSolver& solver, lbm::SolidField& solids,
               const std::vector<lbm::Disk>& bed, double nodes, BenchRow& row) {
   solids.build(bed);
   solver.setSolids(&solids);
-  double local[2] = {double(solids.cells().size()),
+  double local[3] = {double(solids.cells().size()), double(solids.bytes()),
                      double(solids.cells().size() * sizeof(lbm::SolidField::Cell) +
                             solids.entries().size() * sizeof(lbm::SolidField::Entry))};
-  MPI_Allreduce(MPI_IN_PLACE, local, 2, MPI_DOUBLE, MPI_SUM, comm);
+  MPI_Allreduce(MPI_IN_PLACE, local, 3, MPI_DOUBLE, MPI_SUM, comm);
   row.coveredFraction = local[0] / nodes;
   row.solidBytesPerNode = local[1] / nodes;
-  return local[1];
+  return local[2];
 }
 
 // MLUPS of the fluid kernel on a periodic nx x ny lattice (BGK, tau 0.55 as in the column),
