@@ -24,6 +24,9 @@ constexpr double kMoment3DBytes = 32.0;    // rho, ux, uy, uz
 constexpr double kSteady3DBytes = 72.0;    // two 3-component velocity fields and the weights
 constexpr double kOutput3DBytes = 88.0;
 constexpr double kBedBytes = 48.0;         // the solid field and the sweep's line lists
+// The solid field (41 B/node where a bed covers 42 % of the nodes: cells, entries, footprints)
+// and the update's line lists (25 B/node), measured by lbdem bench's packed_bed3d.
+constexpr double kBed3DBytes = 72.0;
 constexpr double kParticleBytes = 1024.0;  // a particle, its load, DEM and exchange copies
 constexpr double kLibraryBytes = 100.0 * 1024 * 1024;  // MPI, HDF5, VTK, LIGGGHTS
 
@@ -48,7 +51,8 @@ MemoryEstimate estimateMemory(const CaseConfig& c, const lbm::Decomposition& d,
                               std::size_t particles) {
   MemoryEstimate e;
   e.bytesPerNode = c.domain.threeD()
-                       ? 2.0 * kLattice3DBytes + kMoment3DBytes + kSteady3DBytes + kOutput3DBytes
+                       ? 2.0 * kLattice3DBytes + kMoment3DBytes + kSteady3DBytes +
+                             kOutput3DBytes + (c.hasParticles() ? kBed3DBytes : 0.0)
                        : kLatticeBytes + kHealthBytes + kMomentBytes + kSteadyBytes + kOutputBytes +
                              (c.hasParticles() ? kBedBytes : 0.0);
   const lbm::Box& box = d.local();
