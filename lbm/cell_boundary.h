@@ -154,7 +154,14 @@ class CellBoundary {
         __builtin_prefetch(in[i] + line.start + kAheadNodes, 0, 0);
         __builtin_prefetch(out[i] + line.start + kAheadNodes, 1, 0);
       }
-      if (line.allSolid) {
+      // One particle (most lines): its load sums stay in registers.
+      if (line.count == 1) {
+        if (line.allSolid) {
+          collideLine<Collision, Forced, Op, false, 1>(collision, line, in, out, force, loads);
+        } else {
+          collideLine<Collision, Forced, Op, true, 1>(collision, line, in, out, force, loads);
+        }
+      } else if (line.allSolid) {
         collideLine<Collision, Forced, Op, false>(collision, line, in, out, force, loads);
       } else {
         collideLine<Collision, Forced, Op, true>(collision, line, in, out, force, loads);
@@ -222,12 +229,12 @@ class CellBoundary {
   // their lanes, and each particle's load from the line's sums over its lanes,
   // F = -sum_l j_l and T = -(r_0 x sum_l j_l + x x sum_l l j_l) (fluid lanes have B = 0 and give
   // j = 0). No lane is visited one by one.
-  template <class Collision, bool Forced, SolidOperator Op, bool WithFluid>
+  template <class Collision, bool Forced, SolidOperator Op, bool WithFluid, int Count = 0>
   void collideLine(const Collision& collision, const SolidLine& line,
                    const double* const __restrict* in, double* const __restrict* out,
                    const Force& force, std::vector<DiskLoad>& loads) const {
     const auto& particles = solids_->disks();
-    const int count = line.count;
+    const int count = Count > 0 ? Count : line.count;
     std::array<double, 3> arm[kBlock];
     bool resting = true;
     for (int k = 0; k < count; ++k) {
