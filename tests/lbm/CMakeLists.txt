@@ -25,3 +25,4 @@ lbdem_add_test(test_spheres SOURCES test_spheres.cpp LIBS lbdem_lbm LABELS verif
 lbdem_add_test(test_cell_boundary SOURCES test_cell_boundary.cpp LIBS lbdem_lbm LABELS unit)
 # The tau study of the immersed boundary (a few minutes single-threaded): `ctest -L long`.
 lbdem_add_test(test_tau_dependence SOURCES test_tau_dependence.cpp LIBS lbdem_lbm LABELS verification long)
+lbdem_add_test(test_advection_diffusion SOURCES test_advection_diffusion.cpp LIBS lbdem_lbm LABELS verification)

@@ -1,0 +1,215 @@
+#include "advection_diffusion.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace lbdem::lbm {
+
+template <class L>
+AdvectionDiffusion<L>::AdvectionDiffusion(std::array<int, 3> n,
+                                          const TransportParameters& parameters)
+    : n_(n), sides_(parameters.sides) {
+  if (D == 2) n_[2] = 1;
+  for (int a = 0; a < 3; ++a) {
+    if (n_[a] < 1) throw std::invalid_argument("AdvectionDiffusion: a lattice size is below 1");
+  }
+  if (!(parameters.diffusivity > 0.0) || !std::isfinite(parameters.diffusivity)) {
+    throw std::invalid_argument("AdvectionDiffusion: the diffusivity must be positive");
+  }
+  if (!(parameters.magic > 0.0) || !std::isfinite(parameters.magic)) {
+    throw std::invalid_argument("AdvectionDiffusion: Lambda must be positive");
+  }
+  for (int a = 0; a < D; ++a) {
+    const bool low = sides_[2 * a].type == TransportSideType::Periodic;
+    const bool high = sides_[2 * a + 1].type == TransportSideType::Periodic;
+    if (low != high) {
+      throw std::invalid_argument("AdvectionDiffusion: a periodic side's opposite side is not");
+    }
+  }
+  nodes_ = std::size_t(n_[0]) * std::size_t(n_[1]) * std::size_t(n_[2]);
+  tauMinus_ = parameters.diffusivity / L::cs2 + 0.5;
+  tauPlus_ = 0.5 + parameters.magic / (tauMinus_ - 0.5);
+  g_.assign(std::size_t(Q) * nodes_, 0.0);
+  next_.assign(std::size_t(Q) * nodes_, 0.0);
+  for (auto& component : u_) component.assign(nodes_, 0.0);
+  solid_.assign(nodes_, 0);
+  linkSources();
+}
+
+// w_i C (1 + c_i.u / cs2), plus the axis part of C u u: C u_a^2 / 2 on each link along axis a
+// and -C |u|^2 at rest (sum over i unchanged, second moment C (cs2 I + diag(u u))).
+template <class L>
+double AdvectionDiffusion<L>::equilibrium(int i, double c, const double* u) {
+  double cu = 0.0, uu = 0.0;
+  for (int a = 0; a < D; ++a) {
+    cu += L::c[std::size_t(i)][std::size_t(a)] * u[a];
+    uu += u[a] * u[a];
+  }
+  if (i == 0) return c * (L::w[0] - uu);
+  int axis = 0;
+  while (L::c[std::size_t(i)][std::size_t(axis)] == 0) ++axis;
+  return c * (L::w[std::size_t(i)] * (1.0 + cu / L::cs2) + 0.5 * u[axis] * u[axis]);
+}
+
+// For every fluid node and direction, where the population that arrives along c_i comes from.
+template <class L>
+void AdvectionDiffusion<L>::linkSources() {
+  source_.assign(std::size_t(Q) * nodes_, kBounce);
+  for (int z = 0; z < n_[2]; ++z) {
+    for (int y = 0; y < n_[1]; ++y) {
+      for (int x = 0; x < n_[0]; ++x) {
+        const std::size_t here = node(x, y, z);
+        if (solid_[here]) continue;
+        for (int i = 1; i < Q; ++i) {
+          int from[3] = {x, y, z};
+          int side = -1;
+          for (int a = 0; a < D; ++a) {
+            from[a] -= L::c[std::size_t(i)][std::size_t(a)];
+            if (from[a] >= 0 && from[a] < n_[a]) continue;
+            side = 2 * a + (from[a] >= n_[a] ? 1 : 0);
+            if (sides_[std::size_t(side)].type == TransportSideType::Periodic) {
+              from[a] = (from[a] + n_[a]) % n_[a];
+              side = -1;
+            }
+          }
+          std::int32_t& s = source_[std::size_t(i) * nodes_ + here];
+          if (side >= 0) {
+            const TransportSideType t = sides_[std::size_t(side)].type;
+            s = t == TransportSideType::ZeroFlux ? kBounce : kSide + side;
+          } else {
+            const std::size_t there = node(from[0], from[1], from[2]);
+            s = solid_[there] ? kBounce : std::int32_t(there);
+          }
+        }
+      }
+    }
+  }
+}
+
+template <class L>
+void AdvectionDiffusion<L>::setVelocity(const std::array<std::vector<double>, D>& u) {
+  for (int a = 0; a < D; ++a) {
+    if (u[std::size_t(a)].size() != nodes_) {
+      throw std::invalid_argument("AdvectionDiffusion::setVelocity: not one value per node");
+    }
+  }
+  u_ = u;
+}
+
+template <class L>
+void AdvectionDiffusion<L>::setSolid(const std::vector<std::uint8_t>& solid) {
+  if (solid.size() != nodes_) {
+    throw std::invalid_argument("AdvectionDiffusion::setSolid: not one value per node");
+  }
+  solid_ = solid;
+  for (std::size_t n = 0; n < nodes_; ++n) {
+    if (!solid_[n]) continue;
+    for (int i = 0; i < Q; ++i) g_[std::size_t(i) * nodes_ + n] = 0.0;
+  }
+  linkSources();
+}
+
+template <class L>
+void AdvectionDiffusion<L>::setConcentration(const std::vector<double>& c) {
+  if (c.size() != nodes_) {
+    throw std::invalid_argument("AdvectionDiffusion::setConcentration: not one value per node");
+  }
+  for (std::size_t n = 0; n < nodes_; ++n) {
+    double u[3] = {0.0, 0.0, 0.0};
+    for (int a = 0; a < D; ++a) u[a] = u_[std::size_t(a)][n];
+    for (int i = 0; i < Q; ++i) {
+      g_[std::size_t(i) * nodes_ + n] = solid_[n] ? 0.0 : equilibrium(i, c[n], u);
+    }
+  }
+}
+
+// Collision (TRT, in place) at every fluid node, then streaming by pull from source_; the open
+// sides' incoming populations are their equilibrium (a concentration side) or the node's own
+// outgoing one in that direction (an outflow), and what leaves through them is the node's
+// population in the opposite direction.
+template <class L>
+void AdvectionDiffusion<L>::step() {
+  const double omegaPlus = 1.0 / tauPlus_, omegaMinus = 1.0 / tauMinus_;
+  const std::size_t N = nodes_;
+  for (std::size_t n = 0; n < N; ++n) {
+    if (solid_[n]) continue;
+    double c = 0.0;
+    for (int i = 0; i < Q; ++i) c += g_[std::size_t(i) * N + n];
+    double u[3] = {0.0, 0.0, 0.0};
+    for (int a = 0; a < D; ++a) u[a] = u_[std::size_t(a)][n];
+    double& g0 = g_[n];
+    g0 -= omegaPlus * (g0 - equilibrium(0, c, u));
+    for (int i : L::pairs) {
+      const int o = L::opposite[std::size_t(i)];
+      double& gi = g_[std::size_t(i) * N + n];
+      double& go = g_[std::size_t(o) * N + n];
+      const double ei = equilibrium(i, c, u), eo = equilibrium(o, c, u);
+      const double plus = 0.5 * ((gi + go) - (ei + eo)), minus = 0.5 * ((gi - go) - (ei - eo));
+      gi -= omegaPlus * plus + omegaMinus * minus;
+      go -= omegaPlus * plus - omegaMinus * minus;
+    }
+  }
+  std::array<double, kSides> in{}, out{};  // this step's, added to the totals below
+  for (std::size_t n = 0; n < N; ++n) {
+    if (solid_[n]) {
+      for (int i = 0; i < Q; ++i) next_[std::size_t(i) * N + n] = 0.0;
+      continue;
+    }
+    next_[n] = g_[n];
+    for (int i = 1; i < Q; ++i) {
+      const std::int32_t s = source_[std::size_t(i) * N + n];
+      const int o = L::opposite[std::size_t(i)];
+      double& incoming = next_[std::size_t(i) * N + n];
+      if (s >= 0) {
+        incoming = g_[std::size_t(i) * N + std::size_t(s)];
+      } else if (s == kBounce) {
+        incoming = g_[std::size_t(o) * N + n];
+      } else {
+        const int side = s - kSide;
+        if (sides_[std::size_t(side)].type == TransportSideType::Concentration) {
+          double u[3] = {0.0, 0.0, 0.0};
+          for (int a = 0; a < D; ++a) u[a] = u_[std::size_t(a)][n];
+          incoming = equilibrium(i, sides_[std::size_t(side)].concentration, u);
+        } else {
+          incoming = g_[std::size_t(i) * N + n];
+        }
+        in[std::size_t(side)] += incoming;
+        out[std::size_t(side)] += g_[std::size_t(o) * N + n];
+      }
+    }
+  }
+  // Compensated (Kahan) sums: the totals of many steps keep the round-off of one.
+  auto add = [](double& total, double& lost, double value) {
+    const double y = value - lost, t = total + y;
+    lost = (t - total) - y;
+    total = t;
+  };
+  for (int side = 0; side < kSides; ++side) {
+    add(in_[std::size_t(side)], inLost_[std::size_t(side)], in[std::size_t(side)]);
+    add(out_[std::size_t(side)], outLost_[std::size_t(side)], out[std::size_t(side)]);
+  }
+  g_.swap(next_);
+  ++steps_;
+}
+
+template <class L>
+std::vector<double> AdvectionDiffusion<L>::concentration() const {
+  std::vector<double> c(nodes_, 0.0);
+  for (int i = 0; i < Q; ++i) {
+    for (std::size_t n = 0; n < nodes_; ++n) c[n] += g_[std::size_t(i) * nodes_ + n];
+  }
+  return c;
+}
+
+template <class L>
+double AdvectionDiffusion<L>::mass() const {
+  double sum = 0.0;
+  for (double v : g_) sum += v;
+  return sum;
+}
+
+template class AdvectionDiffusion<D2Q5>;
+template class AdvectionDiffusion<D3Q7>;
+
+}  // namespace lbdem::lbm

@@ -1,0 +1,112 @@
+#pragma once
+// A passive solute (a tracer) carried by the flow: the advection-diffusion equation
+//   dC/dt + div(C u) = div(D grad C)
+// by a two-relaxation-time lattice Boltzmann scheme on D2Q5 or D3Q7 (transport_descriptor.h),
+// with the carrier's velocity u given per node (the fluid solver's, in lattice units).
+//
+// The scheme (Ginzburg 2005, Adv. Water Resour. 28, 1171): populations g_i, C = sum g_i;
+// equilibrium g_i^eq = w_i C (1 + c_i.u / cs2) + C (u_a^2 / 2 on the links along axis a, minus
+// sum_a u_a^2 at rest), whose second moment C (cs2 I + diag(u u)) cancels the -(tau- - 1/2) u u
+// numerical diffusion of the linear equilibrium along the axes (a D2Q5 / D3Q7 lattice has no
+// links to cancel its off-diagonal part: a flow oblique to the axes keeps -(tau- - 1/2) u_x u_y
+// there). The antisymmetric parts relax with tau- = D / cs2 + 1/2, which sets the diffusivity; the
+// symmetric parts with tau+ from the "magic" product Lambda = (tau+ - 1/2)(tau- - 1/2), 1/4 by
+// default (stable for any D; Lambda = 1/6 makes pure diffusion fourth-order).
+//
+// Solid nodes (the covered cells of a bed: a mask the caller sets, for example eps >= 1/2) hold no
+// solute; a link from a fluid node into a solid node bounces back (g_-i(x, t + 1) = g_i*(x, t)),
+// which makes the flux through the solid surface zero and conserves the solute exactly. Sides:
+// periodic, zero flux (bounce-back), a prescribed concentration (the incoming populations at the
+// equilibrium of that concentration and the node's velocity) or an outflow (the incoming
+// populations copied from the node's own outgoing ones: zero gradient to first order). The
+// solute that crosses the open sides is counted per side, so that the mass held changes by what
+// came in minus what went out, to round-off.
+//
+// One block, one rank, lattice units throughout; nodes x + nx (y + ny z).
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "decomposition.h"
+#include "transport_descriptor.h"
+
+namespace lbdem::lbm {
+
+enum class TransportSideType { Periodic, ZeroFlux, Concentration, Outflow };
+
+struct TransportSide {
+  TransportSideType type = TransportSideType::ZeroFlux;
+  double concentration = 0.0;  // Concentration sides
+};
+
+struct TransportParameters {
+  double diffusivity = 0.0;                   // D in lattice units (dx^2 / dt), > 0
+  double magic = 0.25;                        // Lambda = (tau+ - 1/2)(tau- - 1/2), > 0
+  std::array<TransportSide, kSides> sides{};  // indexed by Side; periodic in pairs
+};
+
+template <class L>
+class AdvectionDiffusion {
+ public:
+  static constexpr int D = L::D;
+  static constexpr int Q = L::Q;
+
+  // n: nodes per axis (n[2] = 1 in 2D). Throws std::invalid_argument for a non-positive size,
+  // diffusivity or Lambda, or a periodic side whose opposite is not.
+  AdvectionDiffusion(std::array<int, 3> n, const TransportParameters& parameters);
+
+  int nx() const { return n_[0]; }
+  int ny() const { return n_[1]; }
+  int nz() const { return n_[2]; }
+  std::size_t nodes() const { return nodes_; }
+  std::size_t node(int x, int y, int z = 0) const {
+    return std::size_t(x) + std::size_t(n_[0]) * (std::size_t(y) + std::size_t(n_[1]) * z);
+  }
+  double tauAntisymmetric() const { return tauMinus_; }
+  double tauSymmetric() const { return tauPlus_; }
+
+  // The carrier's velocity, lattice units, one array per component (D of them), per node.
+  void setVelocity(const std::array<std::vector<double>, D>& u);
+  // Solid nodes (nonzero): no solute there, bounce-back on the links into them. Sets the
+  // concentration at the solid nodes to 0.
+  void setSolid(const std::vector<std::uint8_t>& solid);
+  // Populations at the equilibrium of c (per node) and the current velocity; 0 on solid nodes.
+  void setConcentration(const std::vector<double>& c);
+  void setSideConcentration(Side side, double c) { sides_[int(side)].concentration = c; }
+
+  // One collision and streaming step.
+  void step();
+
+  // g_i^eq of concentration c at velocity u (D components).
+  static double equilibrium(int i, double c, const double* u);
+
+  std::vector<double> concentration() const;
+  // Solute held: sum of C over the fluid nodes (lattice units: per node volume 1).
+  double mass() const;
+  // Solute that came in and went out through each side since the start (lattice units).
+  const std::array<double, kSides>& inflow() const { return in_; }
+  const std::array<double, kSides>& outflow() const { return out_; }
+  long stepCount() const { return steps_; }
+
+ private:
+  void linkSources();
+  std::array<int, 3> n_;
+  std::size_t nodes_;
+  double tauMinus_, tauPlus_;
+  std::array<TransportSide, kSides> sides_;
+  std::vector<double> g_, next_;          // populations, direction-major: g_[i * nodes + n]
+  std::array<std::vector<double>, D> u_;  // carrier velocity per node
+  std::vector<std::uint8_t> solid_;       // per node
+  // Per direction and node, where the incoming population comes from: >= 0 the node it streams
+  // from; kBounce its own opposite population; kSide + s the open side s it enters through.
+  std::vector<std::int32_t> source_;
+  static constexpr std::int32_t kBounce = -1, kSide = -16;
+  std::array<double, kSides> in_{}, out_{}, inLost_{}, outLost_{};
+  long steps_ = 0;
+};
+
+extern template class AdvectionDiffusion<D2Q5>;
+extern template class AdvectionDiffusion<D3Q7>;
+
+}  // namespace lbdem::lbm
