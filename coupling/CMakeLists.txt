@@ -16,6 +16,7 @@ add_library(lbdem_coupling
   memory_estimate.cpp
   output_folder.cpp
   progress.cpp
+  residence_time.cpp
   run_checkpoint.cpp
   run_output.cpp
   run_summary.cpp
@@ -26,6 +27,6 @@ add_library(lbdem_coupling
 target_include_directories(lbdem_coupling PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lbdem_coupling
   PUBLIC lbdem_bed lbdem_dem lbdem_case lbdem_lbm lbdem_io lbdem_options
-  PRIVATE fmt::fmt nlohmann_json::nlohmann_json)
+  PRIVATE fmt::fmt nlohmann_json::nlohmann_json Eigen3::Eigen)
 
 add_subdirectory(app)
