@@ -34,6 +34,7 @@ AdvectionDiffusion<L>::AdvectionDiffusion(std::array<int, 3> n,
   next_.assign(std::size_t(Q) * nodes_, 0.0);
   for (auto& component : u_) component.assign(nodes_, 0.0);
   solid_.assign(nodes_, 0);
+  rowFlow_.assign(std::size_t(n_[1]) * std::size_t(n_[2]) * 2 * kSides, 0.0);
   linkSources();
 }
 
@@ -132,7 +133,9 @@ template <class L>
 void AdvectionDiffusion<L>::step() {
   const double omegaPlus = 1.0 / tauPlus_, omegaMinus = 1.0 / tauMinus_;
   const std::size_t N = nodes_;
-  for (std::size_t n = 0; n < N; ++n) {
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t node = 0; node < std::ptrdiff_t(N); ++node) {
+    const std::size_t n = std::size_t(node);
     if (solid_[n]) continue;
     double c = 0.0;
     for (int i = 0; i < Q; ++i) c += g_[std::size_t(i) * N + n];
@@ -150,33 +153,50 @@ void AdvectionDiffusion<L>::step() {
       go -= omegaPlus * plus - omegaMinus * minus;
     }
   }
-  std::array<double, kSides> in{}, out{};  // this step's, added to the totals below
-  for (std::size_t n = 0; n < N; ++n) {
-    if (solid_[n]) {
-      for (int i = 0; i < Q; ++i) next_[std::size_t(i) * N + n] = 0.0;
-      continue;
-    }
-    next_[n] = g_[n];
-    for (int i = 1; i < Q; ++i) {
-      const std::int32_t s = source_[std::size_t(i) * N + n];
-      const int o = L::opposite[std::size_t(i)];
-      double& incoming = next_[std::size_t(i) * N + n];
-      if (s >= 0) {
-        incoming = g_[std::size_t(i) * N + std::size_t(s)];
-      } else if (s == kBounce) {
-        incoming = g_[std::size_t(o) * N + n];
-      } else {
-        const int side = s - kSide;
-        if (sides_[std::size_t(side)].type == TransportSideType::Concentration) {
-          double u[3] = {0.0, 0.0, 0.0};
-          for (int a = 0; a < D; ++a) u[a] = u_[std::size_t(a)][n];
-          incoming = equilibrium(i, sides_[std::size_t(side)].concentration, u);
-        } else {
-          incoming = g_[std::size_t(i) * N + n];
-        }
-        in[std::size_t(side)] += incoming;
-        out[std::size_t(side)] += g_[std::size_t(o) * N + n];
+  // Streaming, the rows shared among the threads; what crosses the open sides is summed per
+  // row, then over the rows in order (the same sums for any number of threads).
+  const int rows = n_[1] * n_[2];
+#pragma omp parallel for schedule(static)
+  for (int row = 0; row < rows; ++row) {
+    double* in = rowFlow_.data() + std::size_t(row) * 2 * kSides;
+    double* out = in + kSides;
+    for (int side = 0; side < 2 * kSides; ++side) in[side] = 0.0;
+    const std::size_t begin = std::size_t(row) * std::size_t(n_[0]);
+    for (std::size_t n = begin; n < begin + std::size_t(n_[0]); ++n) {
+      if (solid_[n]) {
+        for (int i = 0; i < Q; ++i) next_[std::size_t(i) * N + n] = 0.0;
+        continue;
       }
+      next_[n] = g_[n];
+      for (int i = 1; i < Q; ++i) {
+        const std::int32_t s = source_[std::size_t(i) * N + n];
+        const int o = L::opposite[std::size_t(i)];
+        double& incoming = next_[std::size_t(i) * N + n];
+        if (s >= 0) {
+          incoming = g_[std::size_t(i) * N + std::size_t(s)];
+        } else if (s == kBounce) {
+          incoming = g_[std::size_t(o) * N + n];
+        } else {
+          const int side = s - kSide;
+          if (sides_[std::size_t(side)].type == TransportSideType::Concentration) {
+            double u[3] = {0.0, 0.0, 0.0};
+            for (int a = 0; a < D; ++a) u[a] = u_[std::size_t(a)][n];
+            incoming = equilibrium(i, sides_[std::size_t(side)].concentration, u);
+          } else {
+            incoming = g_[std::size_t(i) * N + n];
+          }
+          in[side] += incoming;
+          out[side] += g_[std::size_t(o) * N + n];
+        }
+      }
+    }
+  }
+  std::array<double, kSides> in{}, out{};  // this step's, added to the totals below
+  for (int row = 0; row < rows; ++row) {
+    const double* flow = rowFlow_.data() + std::size_t(row) * 2 * kSides;
+    for (int side = 0; side < kSides; ++side) {
+      in[std::size_t(side)] += flow[side];
+      out[std::size_t(side)] += flow[kSides + side];
     }
   }
   // Compensated (Kahan) sums: the totals of many steps keep the round-off of one.

@@ -22,7 +22,8 @@
 // solute that crosses the open sides is counted per side, so that the mass held changes by what
 // came in minus what went out, to round-off.
 //
-// One block, one rank, lattice units throughout; nodes x + nx (y + ny z).
+// One block, one rank (OpenMP threads share its nodes; the results do not depend on their
+// number), lattice units throughout; nodes x + nx (y + ny z).
 
 #include <array>
 #include <cstdint>
@@ -103,6 +104,7 @@ class AdvectionDiffusion {
   std::vector<std::int32_t> source_;
   static constexpr std::int32_t kBounce = -1, kSide = -16;
   std::array<double, kSides> in_{}, out_{}, inLost_{}, outLost_{};
+  std::vector<double> rowFlow_;  // per row: this step's inflow, then outflow, per side
   long steps_ = 0;
 };
 

@@ -4,12 +4,14 @@
 // Aris dispersion in plane Poiseuille flow, and the solute balance of a bed: conserved to
 // round-off in a closed box, and in minus out equal to the change held in an open channel.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <numeric>
 #include <random>
+#include <tuple>
 #include <vector>
 
 #include "advection_diffusion.h"
@@ -335,6 +337,30 @@ TEST(AdvectionDiffusion, OpenChannelBalancesInflowOutflowAndHoldup) {
   const double out = std::accumulate(s.outflow().begin(), s.outflow().end(), 0.0);
   ASSERT_GT(out, 0.1 * in);  // the front has reached the outlet
   EXPECT_NEAR(s.mass(), in - out, 1e-12 * in);
+}
+
+// The threads share the nodes and rows; the fields and the side balances do not depend on how
+// many there are (bitwise).
+TEST(AdvectionDiffusion, OneAndTwoThreadsGiveTheSameBits) {
+  auto run = [](int threads) {
+    omp_set_num_threads(threads);
+    TransportParameters p;
+    p.diffusivity = 0.01;
+    p.sides[int(Side::Bottom)] = {TransportSideType::Concentration, 1.0};
+    p.sides[int(Side::Top)] = {TransportSideType::Outflow, 0.0};
+    AdvectionDiffusion<D2Q5> s({37, 53, 1}, p);
+    std::array<std::vector<double>, 2> u{std::vector<double>(s.nodes(), 0.01),
+                                         std::vector<double>(s.nodes(), 0.03)};
+    s.setVelocity(u);
+    s.setConcentration(std::vector<double>(s.nodes(), 0.0));
+    for (int t = 0; t < 600; ++t) s.step();
+    omp_set_num_threads(1);
+    return std::make_tuple(s.concentration(), s.inflow(), s.outflow());
+  };
+  const auto one = run(1), two = run(2);
+  EXPECT_EQ(std::get<0>(one), std::get<0>(two));
+  EXPECT_EQ(std::get<1>(one), std::get<1>(two));
+  EXPECT_EQ(std::get<2>(one), std::get<2>(two));
 }
 
 }  // namespace
