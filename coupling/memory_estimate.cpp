@@ -23,7 +23,7 @@ constexpr double kLattice3DBytes = 152.0;  // 19 populations
 constexpr double kMoment3DBytes = 32.0;    // rho, ux, uy, uz
 constexpr double kSteady3DBytes = 72.0;    // two 3-component velocity fields and the weights
 constexpr double kOutput3DBytes = 88.0;
-constexpr double kBedBytes = 48.0;         // the solid field and the sweep's line lists
+constexpr double kBedBytes = 48.0;  // the solid field and the sweep's line lists
 // The solid field (41 B/node where a bed covers 42 % of the nodes: cells, entries, footprints)
 // and the update's line lists (25 B/node), measured by lbdem bench's packed_bed3d.
 constexpr double kBed3DBytes = 72.0;
@@ -50,11 +50,10 @@ std::optional<double> readNumber(const char* path) {
 MemoryEstimate estimateMemory(const CaseConfig& c, const lbm::Decomposition& d,
                               std::size_t particles) {
   MemoryEstimate e;
-  e.bytesPerNode = c.domain.threeD()
-                       ? 2.0 * kLattice3DBytes + kMoment3DBytes + kSteady3DBytes +
-                             kOutput3DBytes + (c.hasParticles() ? kBed3DBytes : 0.0)
-                       : kLatticeBytes + kHealthBytes + kMomentBytes + kSteadyBytes + kOutputBytes +
-                             (c.hasParticles() ? kBedBytes : 0.0);
+  e.bytesPerNode = c.domain.threeD() ? 2.0 * kLattice3DBytes + kMoment3DBytes + kSteady3DBytes +
+                                           kOutput3DBytes + (c.hasParticles() ? kBed3DBytes : 0.0)
+                                     : kLatticeBytes + kHealthBytes + kMomentBytes + kSteadyBytes +
+                                           kOutputBytes + (c.hasParticles() ? kBedBytes : 0.0);
   const lbm::Box& box = d.local();
   double nodes = double(box.nx + 2) * double(box.ny + 2) * (c.domain.threeD() ? box.nz + 2 : 1);
   double mine = e.bytesPerNode * nodes + kParticleBytes * double(particles) + kLibraryBytes;
