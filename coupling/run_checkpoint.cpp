@@ -44,7 +44,8 @@ bool changeableOnRestart(const std::string& key) {
   for (const char* k : keys) {
     if (key == k) return true;
   }
-  return key.rfind("output.", 0) == 0 || key.rfind("parallel.", 0) == 0;
+  return key.rfind("output.", 0) == 0 || key.rfind("parallel.", 0) == 0 ||
+         key.rfind("tracer.", 0) == 0;  // the tracer test follows the flow; none of its state
 }
 
 // A key that checkpoints of earlier lbdem versions do not record, with the value those runs
@@ -503,7 +504,7 @@ void checkInputs(const CaseConfig& config, const fs::path& checkpoint, MPI_Comm 
     const std::string allowed =
         "a restart continues the state the checkpoint holds, so only run.end_time, "
         "run.max_steps, run.steady_tolerance, run.progress_interval, run.checkpoint_interval, "
-        "output.* and parallel.* may change (docs/checkpoints.md)";
+        "output.*, parallel.* and tracer.* may change (docs/checkpoints.md)";
     if (saved.is_object() && saved.contains("files") && saved.contains("case")) {
       for (const auto& [k, f] : now["files"].items()) {
         const nlohmann::json was = saved["files"].value(k, nlohmann::json());

@@ -176,6 +176,41 @@ void writeSummary(const std::filesystem::path& outDir, const SummaryInputs& in,
         {"hydraulic_radius_ratio", rh},
         {"force_sign", "force and torque the fluid exerts on the particle"}};
   }
+  if (r.tracer) {
+    const TracerResult& t = *r.tracer;
+    auto fitted = [](const ModelFit& f) {
+      return json{{"mean_time_s", f.tau},
+                  {"peclet", f.peclet},
+                  {"residual", f.residual},
+                  {"converged", f.converged}};
+    };
+    json mim = fitted(t.mobileImmobile);
+    mim["mobile_fraction"] = t.mobileImmobile.mobileFraction;
+    // With beta at 1 there is no immobile liquid to exchange with: omega is undetermined.
+    mim["omega"] = t.mobileImmobile.mobileFraction < 0.999 ? json(t.mobileImmobile.omega) : json();
+    json ade = fitted(t.advectionDispersion);
+    ade["dispersion_m2_per_s"] = t.dispersion;
+    summary["tracer"] = {
+        {"note",
+         "E(t) of the flux-weighted outlet concentration (breakthrough.csv); the hydraulic "
+         "residence time is pore volume / flow rate; residuals are RMS / peak of E; omega = "
+         "alpha L / q"},
+        {"injection", choiceName(c.tracer.injection)},
+        {"diffusivity_m2_per_s", t.diffusivity},
+        {"grid_peclet", t.gridPeclet},
+        {"time_step_s", t.timeStep},
+        {"duration_s", t.duration},
+        {"length_m", t.length},
+        {threeD ? "flow_rate_m3_per_s" : "flow_rate_m2_per_s", t.flowRate},
+        {threeD ? "pore_volume_m3" : "pore_volume_m2", t.poreVolume},
+        {"hydraulic_residence_time_s", t.hydraulicTime},
+        {"mean_residence_time_s", t.moments.mean},
+        {"residence_time_variance_s2", t.moments.variance},
+        {"mean_over_hydraulic", t.moments.mean / t.hydraulicTime},
+        {"recovered_fraction", t.recovered},
+        {"advection_dispersion_fit", ade},
+        {"mobile_immobile_fit", mim}};
+  }
   writeAtomically(outDir / "summary.json", summary.dump(2) + "\n");
 }
 

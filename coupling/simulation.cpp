@@ -326,6 +326,11 @@ RunResult Simulation::run(const RunOptions& o) {
   const long last = solver_->stepCount();
   if (output.every() == 0 || last % output.every() != 0) output.write(last);
   if (checkpoints.every() == 0 || last % checkpoints.every() != 0) checkpoints.write();
+  if (config_.tracer.enabled && !r.signal) {
+    lbm::MacroscopicFields m;
+    solver_->computeMoments(m);
+    r.tracer = runTracerTest(config_, *decomposition_, m, coupler_->solids(), o.outDir, print);
+  }
   return finish(o, r);
 }
 
@@ -372,6 +377,19 @@ RunResult Simulation::finish(const RunOptions& o, RunResult r) {
     fmt::print("per lattice step: LBM {:.3f} ms, mapping {:.3f} ms, DEM {:.3f} ms ({} DEM steps)\n",
                1e3 * coupler_->lbmSeconds() / n, 1e3 * coupler_->mapSeconds() / n,
                1e3 * coupler_->demSeconds() / n, config_.dem.subSteps);
+  }
+  if (r.tracer) {
+    const TracerResult& t = *r.tracer;
+    fmt::print(
+        "tracer: mean residence time {:.4g} s against the hydraulic {:.4g} s ({:.3f}); recovered "
+        "{:.4f}; ADE fit Pe {:.3g}, D_L {:.3g} m^2/s (residual {:.2g}); mobile-immobile fit beta "
+        "{:.3f}, omega {} (residual {:.2g}): {}\n",
+        t.moments.mean, t.hydraulicTime, t.moments.mean / t.hydraulicTime, t.recovered,
+        t.advectionDispersion.peclet, t.dispersion, t.advectionDispersion.residual,
+        t.mobileImmobile.mobileFraction,
+        t.mobileImmobile.mobileFraction < 0.999 ? fmt::format("{:.3g}", t.mobileImmobile.omega)
+                                                : std::string("undetermined"),
+        t.mobileImmobile.residual, (o.outDir / "breakthrough.csv").string());
   }
   fmt::print("checkpoint: {}{}\n", (o.outDir / fmt::format("checkpoint_{:08d}", r.steps)).string(),
              r.signal ? fmt::format(" (stopped by signal {}; continue with --restart {})", r.signal,

@@ -8,6 +8,7 @@
 #include <array>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,7 @@
 #include "irrigation.h"
 #include "memory_estimate.h"
 #include "solid_field.h"
+#include "tracer_test.h"
 #include "units.h"
 
 namespace lbdem::coupling {
@@ -54,6 +56,7 @@ struct RunResult {
   std::vector<HydrodynamicLoad> loads;                // on each particle, last step [N/m, N]
   int signal = 0;                                     // SIGINT or SIGTERM that stopped the run
   long restartedFrom = -1;                            // the checkpoint's step, or -1
+  std::optional<TracerResult> tracer;                 // the tracer test, where the case has one
 };
 
 // What `lbdem check` does: the case's bed, decks and rank grid checked as a run would check

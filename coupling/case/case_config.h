@@ -149,6 +149,22 @@ struct CaseConfig {
     double velocity = 0.0;  // derived: the superficial velocity U [m/s] (0 without a rate)
   } irrigation;
 
+  // A tracer test on the flow the run ends with (issue 19): a passive solute injected at the
+  // inlet as a pulse or a step, carried by the frozen velocity field through the pore space
+  // (coupling/tracer_test.h). Present when the case has a [tracer] section.
+  struct Tracer {
+    bool enabled = false;
+    double diffusivity = 1.5e-9;  // [m^2/s] molecular diffusivity (a salt in water)
+    TracerInjection injection = TracerInjection::Pulse;
+    double pulseDuration = 1.0;      // [s]
+    double concentration = 1.0;      // at the inlet (any unit: the outputs are relative to it)
+    std::optional<double> duration;  // [s] of tracer time; default 3 hydraulic residence times
+    std::optional<double> timeStep;  // [s]; default: the fastest pore speed crosses 0.05 node
+    std::optional<lbm::Side> side;   // the inlet (the opposite side is the outlet); default
+                                     // irrigation.side
+    double maxGridPeclet = 10.0;     // largest pore speed x dx / D allowed
+  } tracer;
+
   struct Output {
     std::optional<double> interval;  // simulated seconds between field outputs; none: final only
     bool vtk = true;

@@ -274,6 +274,25 @@ CaseConfig readCase(const toml::table& root, const std::string& file) {
     t.finish();
   }
   {
+    TableReader t = top.sub("tracer");
+    c.tracer.enabled = top.has("tracer");
+    c.tracer.diffusivity =
+        positive(t, "diffusivity", t.number("diffusivity", c.tracer.diffusivity), " (m^2/s)");
+    c.tracer.injection = t.choice<TracerInjection>("injection").value_or(c.tracer.injection);
+    c.tracer.pulseDuration = positive(
+        t, "pulse_duration", t.number("pulse_duration", c.tracer.pulseDuration), " (seconds)");
+    c.tracer.concentration = positive(
+        t, "concentration", t.number("concentration", c.tracer.concentration), " (at the inlet)");
+    c.tracer.duration = t.number("duration");
+    if (c.tracer.duration) positive(t, "duration", *c.tracer.duration, " (seconds)");
+    c.tracer.timeStep = t.number("time_step");
+    if (c.tracer.timeStep) positive(t, "time_step", *c.tracer.timeStep, " (seconds)");
+    c.tracer.side = t.choice<lbm::Side>("side");
+    c.tracer.maxGridPeclet =
+        positive(t, "max_grid_peclet", t.number("max_grid_peclet", c.tracer.maxGridPeclet), "");
+    t.finish();
+  }
+  {
     TableReader t = top.sub("output");
     c.output.interval = t.number("interval");
     if (c.output.interval) {

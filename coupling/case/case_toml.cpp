@@ -159,6 +159,14 @@ std::string toToml(const CaseConfig& c) {
   if (c.irrigation.rate) irrigation.insert("rate", *c.irrigation.rate);
   if (c.irrigation.controlInterval)
     irrigation.insert("control_interval", *c.irrigation.controlInterval);
+  toml::table tracer{{"diffusivity", c.tracer.diffusivity},
+                     {"injection", choiceName(c.tracer.injection)},
+                     {"pulse_duration", c.tracer.pulseDuration},
+                     {"concentration", c.tracer.concentration},
+                     {"max_grid_peclet", c.tracer.maxGridPeclet}};
+  if (c.tracer.duration) tracer.insert("duration", *c.tracer.duration);
+  if (c.tracer.timeStep) tracer.insert("time_step", *c.tracer.timeStep);
+  if (c.tracer.side) tracer.insert("side", choiceName(*c.tracer.side));
   toml::table packing{{"porosity_of", choiceName(c.packing.porosityOf)},
                       {"relax_time", c.packing.relaxTime},
                       {"method", choiceName(c.packing.method)},
@@ -192,6 +200,7 @@ std::string toToml(const CaseConfig& c) {
       {"parallel", toml::table{{"grid", vec(c.parallel.grid)}, {"threads", c.parallel.threads}}},
   };
   if (threeD) root["domain"].as_table()->insert("dimension", 3);
+  if (c.tracer.enabled) root.insert("tracer", tracer);
   std::ostringstream s;
   s << fmt::format("# resolved case from {} ({} nodes)\n", c.sourceFile, c.domain.sizeText());
   std::ostringstream body;

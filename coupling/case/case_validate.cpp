@@ -119,6 +119,40 @@ void validateThreeD(const CaseConfig& c) {
   };
   if (c.packing.source != PackingSource::None) refuse("packing.source", "packing");
   if (c.irrigation.rate) refuse("irrigation.rate", "irrigation (the column's inflow)");
+  if (c.tracer.enabled) {
+    throw InputError(c.sourceFile, "tracer",
+                     "a 3D case (domain.dimension = 3) takes no tracer test yet: the tracer test "
+                     "runs on 2D flows for now");
+  }
+}
+
+// The tracer's inlet (tracer.side, else the irrigation's) must be an open side; its pulse at
+// least one of its time steps.
+void validateTracer(CaseConfig& c) {
+  if (!c.tracer.enabled) return;
+  const std::string& file = c.sourceFile;
+  if (!c.tracer.side) {
+    if (!c.irrigation.rate) {
+      throw InputError(file, "tracer.side",
+                       "not given, and the case has no irrigation to take it from: name the "
+                       "inlet side (left, right, bottom or top)");
+    }
+    c.tracer.side = c.irrigation.side;
+  }
+  const int inlet = int(*c.tracer.side);
+  if (c.sides[inlet].type == lbm::BoundaryType::Periodic ||
+      c.sides[inlet ^ 1].type == lbm::BoundaryType::Periodic) {
+    throw InputError(file, "tracer.side",
+                     fmt::format("'{}': that axis is periodic; a tracer test needs an inlet and "
+                                 "an outlet",
+                                 choiceName(*c.tracer.side)));
+  }
+  const double dt = c.tracer.timeStep.value_or(0.0);  // the default is set by the flow
+  if (c.tracer.injection == TracerInjection::Pulse && c.tracer.pulseDuration < dt) {
+    throw InputError(file, "tracer.pulse_duration",
+                     fmt::format("{} s is shorter than the tracer's time step, {} s",
+                                 c.tracer.pulseDuration, dt));
+  }
 }
 
 void validateBed(CaseConfig& c) {
@@ -283,6 +317,7 @@ void validate(CaseConfig& c) {
   validateThreeD(c);
   validateBed(c);
   validateIrrigation(c);
+  validateTracer(c);
   validateSpeeds(c);
   validateSchedule(c);
 }

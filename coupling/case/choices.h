@@ -22,6 +22,7 @@ enum class PorosityOf { Contact, Hydraulic };
 enum class ImageMethod { Distance, Hough };
 enum class IrrigationMapping { Superficial, Slab };
 enum class IrrigationInlet { Pressure, Velocity };
+enum class TracerInjection { Pulse, Step };
 
 template <class E>
 struct Choices;
@@ -97,6 +98,11 @@ template <>
 struct Choices<IrrigationMapping> {
   static constexpr ChoiceTable<IrrigationMapping, 2> table{
       {{IrrigationMapping::Superficial, "superficial"}, {IrrigationMapping::Slab, "slab"}}};
+};
+template <>
+struct Choices<TracerInjection> {
+  static constexpr ChoiceTable<TracerInjection, 2> table{
+      {{TracerInjection::Pulse, "pulse"}, {TracerInjection::Step, "step"}}};
 };
 template <>
 struct Choices<IrrigationInlet> {

@@ -217,6 +217,9 @@ class TableReader {
     return out;
   }
 
+  // Whether the table has key k (a section given, even empty).
+  bool has(const std::string& k) const { return table_ && table_->get(k); }
+
   TableReader sub(const std::string& k) {
     const toml::node* n = node(k);
     if (n && !n->is_table())

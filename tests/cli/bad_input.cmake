@@ -43,6 +43,17 @@ bad_input(bad_choice "cavity.toml: fluid.collision: \"mrt\" is not one of \"bgk\
 bad_input(bad_equilibrium
           "cavity.toml: fluid.equilibrium: \"linear\" is not one of \"compressible\", \"incompressible\""
           ${LBDEM} check ${CASES}/cavity.toml --set fluid.equilibrium=linear)
+bad_input(bad_tracer_diffusivity "cavity.toml: tracer.diffusivity: -1 must be positive"
+          ${LBDEM} check ${CASES}/cavity.toml --set tracer.diffusivity=-1)
+bad_input(tracer_without_side "cavity.toml: tracer.side: not given, and the case has no irrigation"
+          ${LBDEM} check ${CASES}/cavity.toml --set tracer.concentration=1)
+bad_input(tracer_periodic_side "fixed_bed.toml: tracer.side: 'left': that axis is periodic"
+          ${LBDEM} check ${CASES}/fixed_bed.toml --set boundary.left.type=periodic
+          --set boundary.right.type=periodic --set tracer.side=left)
+bad_input(tracer_in_3d "duct3d.toml: tracer: a 3D case .domain.dimension = 3. takes no tracer test yet"
+          ${LBDEM} check ${CASES}/duct3d.toml --set tracer.side=left)
+bad_input(tracer_short_pulse "column.toml: tracer.pulse_duration: 0.0001 s is shorter than the tracer's time step"
+          ${LBDEM} check ${CASES}/column.toml --set tracer.pulse_duration=1e-4 --set tracer.time_step=0.01)
 bad_input(number_for_path "fixed_bed.toml: particles.file: expected the path of a particle file .CSV. .a non-empty string., got an integer 3"
           ${LBDEM} check ${CASES}/fixed_bed.toml --set particles.file=3)
 

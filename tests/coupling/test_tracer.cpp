@@ -1,0 +1,111 @@
+// The tracer test through the whole driver (coupling/tracer_test.h): a pulse through a plane
+// channel between walls 2 mm apart, driven by a pressure drop, SI units end to end. With the
+// channel 3.0 Taylor times h^2 / D long in residence time, the ADE fitted to its breakthrough
+// has the Taylor-Aris dispersion D (1 + Pe_h^2 / 210), Pe_h = U h / D; the solute leaves whole;
+// the mean residence time is the hydraulic one, pore volume / flow rate, less about 1 / Pe_L of
+// it (the inlet holds a concentration, not a flux: docs/verification.md).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "case_config.h"
+#include "scratch_dir.h"
+#include "simulation.h"
+
+using namespace lbdem::coupling;
+namespace fs = std::filesystem;
+
+namespace {
+
+const char* const kChannel = R"(
+[domain]
+dx = 1.0e-4
+width = 0.02
+height = 0.002
+[fluid]
+rho = 1000.0
+nu = 1.0e-6
+tau = 0.8
+collision = "trt"
+[boundary.left]
+type = "pressure"
+pressure = 0.002
+[boundary.right]
+type = "pressure"
+pressure = 0.0
+[boundary.bottom]
+type = "wall"
+[boundary.top]
+type = "wall"
+[run]
+end_time = 20.0
+steady_tolerance = 1e-7
+[tracer]
+side = "left"
+diffusivity = 2e-8
+pulse_duration = 0.5
+[output]
+vtk = false
+hdf5 = false
+)";
+
+TEST(TracerTest, PulseThroughAChannelDispersesAsTaylorAndAris) {
+  int size = 1;
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  if (size > 1) GTEST_SKIP() << "serial test";
+  const fs::path dir = scratchDir("tracer_channel");
+  std::ofstream(dir / "channel.toml") << kChannel;
+  const CaseConfig config = loadCase((dir / "channel.toml").string());
+  Simulation sim(config, MPI_COMM_SELF);
+  RunOptions o;
+  o.outDir = dir / "out";
+  o.quiet = true;
+  const RunResult r = sim.run(o);
+  ASSERT_TRUE(r.converged);
+  ASSERT_TRUE(r.tracer.has_value());
+  const TracerResult& t = *r.tracer;
+  EXPECT_TRUE(fs::is_regular_file(o.outDir / "breakthrough.csv"));
+
+  const double h = 0.002, D = 2e-8;
+  const double U = t.flowRate / h;  // mean speed [m/s]
+  const double pe = U * h / D, taylor = D * (1.0 + pe * pe / 210.0);
+  std::printf(
+      "U %.4g m/s, Pe_h %.3f: D_L %.4g m^2/s (Taylor-Aris %.4g), Pe_L %.1f; mean / "
+      "hydraulic %.4f; recovered %.6f\n",
+      U, pe, t.dispersion, taylor, t.advectionDispersion.peclet, t.moments.mean / t.hydraulicTime,
+      t.recovered);
+  EXPECT_TRUE(t.advectionDispersion.converged);
+  // The first Taylor time of the residence disperses less, the fit sees a little of the inlet:
+  // a few percent.
+  EXPECT_NEAR(t.dispersion / taylor, 1.0, 0.03);
+  EXPECT_NEAR(t.recovered, 1.0, 1e-3);  // three residence times: the tail is below 1e-6
+  EXPECT_NEAR(t.moments.mean / t.hydraulicTime, 1.0, 2.0 / t.advectionDispersion.peclet);
+  EXPECT_LT(t.advectionDispersion.residual, 1e-2);
+}
+
+// A diffusivity the lattice does not resolve is refused, naming the key and the limit.
+TEST(TracerTest, RefusesADiffusivityTheLatticeCannotResolve) {
+  int size = 1;
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  if (size > 1) GTEST_SKIP() << "serial test";
+  const fs::path dir = scratchDir("tracer_refused");
+  std::string text = kChannel;
+  text.replace(text.find("diffusivity = 2e-8"), 18, "diffusivity = 1e-10");
+  std::ofstream(dir / "channel.toml") << text;
+  const CaseConfig config = loadCase((dir / "channel.toml").string());
+  Simulation sim(config, MPI_COMM_SELF);
+  RunOptions o;
+  o.outDir = dir / "out";
+  o.quiet = true;
+  try {
+    sim.run(o);
+    FAIL() << "not refused";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key(), "tracer.diffusivity");
+    EXPECT_NE(std::string(e.what()).find("grid Peclet number"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
