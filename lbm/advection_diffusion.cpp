@@ -6,6 +6,25 @@
 
 namespace lbdem::lbm {
 
+namespace {
+// What step() relies on: pair a is the +1 direction along axis a, every moving weight equal.
+template <class L>
+constexpr bool pairsAlongTheAxes() {
+  for (int a = 0; a < L::D; ++a) {
+    for (int b = 0; b < 3; ++b) {
+      if (L::c[std::size_t(L::pairs[std::size_t(a)])][std::size_t(b)] != (a == b ? 1 : 0)) {
+        return false;
+      }
+    }
+  }
+  for (int i = 2; i < L::Q; ++i) {
+    if (L::w[std::size_t(i)] != L::w[1]) return false;
+  }
+  return true;
+}
+static_assert(pairsAlongTheAxes<D2Q5>() && pairsAlongTheAxes<D3Q7>());
+}  // namespace
+
 template <class L>
 AdvectionDiffusion<L>::AdvectionDiffusion(std::array<int, 3> n,
                                           const TransportParameters& parameters)
@@ -133,22 +152,26 @@ template <class L>
 void AdvectionDiffusion<L>::step() {
   const double omegaPlus = 1.0 / tauPlus_, omegaMinus = 1.0 / tauMinus_;
   const std::size_t N = nodes_;
+  // Per pair (i, -i) along axis a (the descriptors list +x, +y (, +z) as their pairs): the
+  // equilibria's sum c (2 w + u_a^2) and difference 2 w c u_a / cs2.
+  constexpr double w0 = L::w[0], w = L::w[1], twoW = 2.0 * w / L::cs2;
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t node = 0; node < std::ptrdiff_t(N); ++node) {
     const std::size_t n = std::size_t(node);
     if (solid_[n]) continue;
     double c = 0.0;
     for (int i = 0; i < Q; ++i) c += g_[std::size_t(i) * N + n];
-    double u[3] = {0.0, 0.0, 0.0};
-    for (int a = 0; a < D; ++a) u[a] = u_[std::size_t(a)][n];
+    double uu = 0.0;
+    for (int a = 0; a < D; ++a) uu += u_[std::size_t(a)][n] * u_[std::size_t(a)][n];
     double& g0 = g_[n];
-    g0 -= omegaPlus * (g0 - equilibrium(0, c, u));
-    for (int i : L::pairs) {
-      const int o = L::opposite[std::size_t(i)];
+    g0 -= omegaPlus * (g0 - c * (w0 - uu));
+    for (int a = 0; a < D; ++a) {
+      const int i = L::pairs[std::size_t(a)], o = L::opposite[std::size_t(i)];
+      const double ua = u_[std::size_t(a)][n];
       double& gi = g_[std::size_t(i) * N + n];
       double& go = g_[std::size_t(o) * N + n];
-      const double ei = equilibrium(i, c, u), eo = equilibrium(o, c, u);
-      const double plus = 0.5 * ((gi + go) - (ei + eo)), minus = 0.5 * ((gi - go) - (ei - eo));
+      const double plus = 0.5 * ((gi + go) - c * (2.0 * w + ua * ua));
+      const double minus = 0.5 * ((gi - go) - c * twoW * ua);
       gi -= omegaPlus * plus + omegaMinus * minus;
       go -= omegaPlus * plus - omegaMinus * minus;
     }

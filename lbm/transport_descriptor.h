@@ -2,7 +2,9 @@
 // Velocity sets of the advection-diffusion lattice (a passive solute carried by the flow): the
 // nearest neighbours only, which is all a scalar needs (its equilibrium is linear in u).
 //   D, Q, c, opposite, pairs as in descriptor.h;
-//   w:   sum w = 1, sum w c c = cs2 I, with cs2 = (1 - w_0) / D the lattice's own c_s^2.
+//   w:   sum w = 1, sum w c c = cs2 I, with cs2 = (1 - w_0) / D the lattice's own c_s^2;
+//        every moving direction has the same weight.
+//   pairs: +x, +y (, +z) in axis order (the solver relies on it: pair a is along axis a).
 // The tests check these invariants (tests/lbm/test_advection_diffusion.cpp).
 
 #include <array>
