@@ -4,6 +4,7 @@
 #include <mpi.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <sstream>
@@ -191,7 +192,15 @@ TracerResult runOnRoot(const CaseConfig& c, const GlobalField& g, const std::fil
   }
   std::vector<double> times, concentration;
   double before = 0.0;
+  auto lastPrint = std::chrono::steady_clock::now();
   for (long step = 0; step < steps; ++step) {
+    if (print &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - lastPrint).count() >
+            c.run.progressInterval) {
+      lastPrint = std::chrono::steady_clock::now();
+      fmt::print("tracer: step {:>9}/{}  t = {:.6g} s\n", step, steps, step * r.timeStep);
+      std::fflush(stdout);
+    }
     const bool on = t.injection == TracerInjection::Step || step < pulse;
     solute.setSideConcentration(inlet, on ? t.concentration : 0.0);
     solute.step();
