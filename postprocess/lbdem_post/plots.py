@@ -370,3 +370,30 @@ def maxima_plot(cases, paper, path):
     else:
         fig.tight_layout()
     return _save(fig, path)
+
+
+def breakthrough_plot(t, c, e, tracer, path, title=None):
+    """The tracer test: the outlet concentration (relative to the inlet's) and E(t) against time,
+    with the fitted advection-dispersion model's E(t) (the inverse Gaussian of the fitted mean
+    time and Peclet number, as summary.json gives them) and the hydraulic residence time."""
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(6.0, 5.6), sharex=True, constrained_layout=True)
+    a1.plot(t, c, color="tab:blue", lw=1.2)
+    a1.set_ylabel("outlet C / C_in")
+    a2.plot(t, e, color="tab:blue", lw=1.2, label="lbdem E(t)")
+    ade = tracer.get("advection_dispersion_fit") or {}
+    tau, pe = ade.get("mean_time_s"), ade.get("peclet")
+    if tau and pe:
+        s = np.maximum(np.asarray(t, dtype=float), 1e-12)
+        model = np.sqrt(pe * tau / (4 * np.pi * s ** 3)) * np.exp(-pe * (tau - s) ** 2 / (4 * tau * s))
+        a2.plot(s, model, color="tab:orange", lw=1.0, ls="--", label=f"ADE fit (Pe {pe:.3g})")
+    th = tracer.get("hydraulic_residence_time_s")
+    for ax in (a1, a2):
+        if th:
+            ax.axvline(th, color="grey", ls=":", lw=1.0)
+        ax.grid(alpha=0.3)
+    a2.set_xlabel("time since injection [s] (dotted: hydraulic residence time)")
+    a2.set_ylabel("E(t) [1/s]")
+    a2.legend(fontsize=8)
+    if title:
+        _title(a1, title, 6.0)
+    return _save(fig, path)

@@ -58,6 +58,15 @@ add_test(NAME postprocess.run_fixed_bed3d
                  --out ${POST_SCRATCH}/fixed_bed3d --overwrite --quiet)
 set_tests_properties(postprocess.run_fixed_bed3d PROPERTIES LABELS postprocess ENVIRONMENT "${POST_RUN_ENV}"
                      FIXTURES_SETUP post_fixed_bed3d)
+# The fixed bed with a tracer test (a pulse from the top; the tracer's own step and duration
+# chosen to keep it short: about 10 000 tracer steps).
+add_test(NAME postprocess.run_fixed_bed_tracer
+         COMMAND $<TARGET_FILE:lbdem> run ${PROJECT_SOURCE_DIR}/cases/fixed_bed.toml
+                 --out ${POST_SCRATCH}/fixed_bed_tracer --overwrite --quiet
+                 --set tracer.side=top tracer.diffusivity=1e-8 tracer.time_step=0.07
+                       tracer.duration=700 output.vtk=false)
+set_tests_properties(postprocess.run_fixed_bed_tracer PROPERTIES LABELS postprocess
+                     ENVIRONMENT "${POST_RUN_ENV}" FIXTURES_SETUP post_fixed_bed_tracer)
 # The 3D duct on 2 ranks split along z (a .pvti of two pieces).
 add_test(NAME postprocess.run_duct3d_mpi2
          COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --oversubscribe ${MPIEXEC_PREFLAGS}
@@ -84,6 +93,8 @@ set_tests_properties(postprocess.vtk_readback_mpi2 PROPERTIES FIXTURES_REQUIRED 
 # postprocess/report end to end (each test works on its own copies of the run).
 post_test(report_run test_report.RunReport "LBDEM_POST_RUN=${POST_SCRATCH}/fixed_bed")
 set_tests_properties(postprocess.report_run PROPERTIES FIXTURES_REQUIRED post_fixed_bed)
+post_test(report_tracer test_report.TracerReport "LBDEM_POST_TRACER=${POST_SCRATCH}/fixed_bed_tracer")
+set_tests_properties(postprocess.report_tracer PROPERTIES FIXTURES_REQUIRED post_fixed_bed_tracer)
 post_test(report_bad_inputs test_report.BadInputs "LBDEM_POST_RUN=${POST_SCRATCH}/fixed_bed")
 set_tests_properties(postprocess.report_bad_inputs PROPERTIES FIXTURES_REQUIRED post_fixed_bed)
 post_test(report_sweep test_report.SweepReport "LBDEM_POST_SWEEP=${POST_SCRATCH}/sweep")

@@ -269,6 +269,52 @@ class RunReport(unittest.TestCase):
             self.assertEqual(a[k], b[k], k)
 
 
+TRACER = os.environ.get("LBDEM_POST_TRACER", "")
+
+
+@unittest.skipUnless(REPORT and TRACER, "LBDEM_POST_REPORT and LBDEM_POST_TRACER not set")
+class TracerReport(unittest.TestCase):
+    """A fixed bed with a tracer test: the report's tracer section and its picture."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.mkdtemp(prefix="lbdem_report_tracer_")
+        cls.dir = os.path.join(cls.tmp, "run")
+        os.makedirs(cls.dir)
+        for name in ("summary.json", "breakthrough.csv"):
+            shutil.copy(os.path.join(TRACER, name), cls.dir)
+        shutil.copy(last_h5(TRACER), cls.dir)
+        cls.result = report(cls.dir)
+        cls.summary = load(os.path.join(cls.dir, "summary.json"))
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.tmp, ignore_errors=True)
+
+    def test_section_and_picture(self):
+        self.assertEqual(self.result.returncode, 0, self.result.stderr)
+        text = open(os.path.join(self.dir, "report.md")).read()
+        self.assertIn("## Tracer test (residence time distribution)", text)
+        t = self.summary["tracer"]
+        # The report quotes lbdem's figures (4 significant digits), it does not recompute them.
+        self.assertIn(f"| hydraulic residence time (pore volume / flow rate) | "
+                      f"{t['hydraulic_residence_time_s']:.4g} s |", text)
+        self.assertIn(f"| mean residence time of E(t) | {t['mean_residence_time_s']:.4g} s |", text)
+        self.assertIn("![breakthrough](breakthrough.png)", text)
+        with Image.open(os.path.join(self.dir, "breakthrough.png")) as im:
+            self.assertGreater(im.size[0], 300)
+        manifest = open(os.path.join(self.dir, "MANIFEST")).read().split()
+        self.assertIn("breakthrough.png", manifest)
+
+    def test_breakthrough_csv(self):
+        rows = np.genfromtxt(os.path.join(self.dir, "breakthrough.csv"), delimiter=",", skip_header=1,
+                             names=True)
+        self.assertGreater(len(rows), 100)
+        self.assertTrue(np.all(np.diff(rows["time_s"]) > 0))
+        # E(t) of a pulse integrates to 1 (trapezoidal rule on the written samples).
+        self.assertAlmostEqual(float(np.trapz(rows["E_per_s"], rows["time_s"])), 1.0, places=6)
+
+
 @unittest.skipUnless(REPORT and SWEEP, "LBDEM_POST_REPORT and LBDEM_POST_SWEEP not set")
 class SweepReport(unittest.TestCase):
     @classmethod
