@@ -51,22 +51,32 @@ vtk = false
 hdf5 = false
 )";
 
-TEST(TracerTest, PulseThroughAChannelDispersesAsTaylorAndAris) {
-  int size = 1;
-  MPI_Comm_size(MPI_COMM_WORLD, &size);
-  if (size > 1) GTEST_SKIP() << "serial test";
-  const fs::path dir = scratchDir("tracer_channel");
-  std::ofstream(dir / "channel.toml") << kChannel;
-  const CaseConfig config = loadCase((dir / "channel.toml").string());
-  Simulation sim(config, MPI_COMM_SELF);
+// The case text run in its own scratch folder (serial), its output in <folder>/out.
+RunResult runChannel(const std::string& name, const std::string& text, fs::path* out = nullptr) {
+  const fs::path dir = scratchDir(name);
+  if (out) *out = dir / "out";
+  std::ofstream(dir / "channel.toml") << text;
+  Simulation sim(loadCase((dir / "channel.toml").string()), MPI_COMM_SELF);
   RunOptions o;
   o.outDir = dir / "out";
   o.quiet = true;
-  const RunResult r = sim.run(o);
+  return sim.run(o);
+}
+
+bool serial() {
+  int size = 1;
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  return size == 1;
+}
+
+TEST(TracerTest, PulseThroughAChannelDispersesAsTaylorAndAris) {
+  if (!serial()) GTEST_SKIP() << "serial test";
+  fs::path out;
+  const RunResult r = runChannel("tracer_channel", kChannel, &out);
   ASSERT_TRUE(r.converged);
   ASSERT_TRUE(r.tracer.has_value());
   const TracerResult& t = *r.tracer;
-  EXPECT_TRUE(fs::is_regular_file(o.outDir / "breakthrough.csv"));
+  EXPECT_TRUE(fs::is_regular_file(out / "breakthrough.csv"));
 
   const double h = 0.002, D = 2e-8;
   const double U = t.flowRate / h;  // mean speed [m/s]
@@ -87,20 +97,11 @@ TEST(TracerTest, PulseThroughAChannelDispersesAsTaylorAndAris) {
 
 // A diffusivity the lattice does not resolve is refused, naming the key and the limit.
 TEST(TracerTest, RefusesADiffusivityTheLatticeCannotResolve) {
-  int size = 1;
-  MPI_Comm_size(MPI_COMM_WORLD, &size);
-  if (size > 1) GTEST_SKIP() << "serial test";
-  const fs::path dir = scratchDir("tracer_refused");
+  if (!serial()) GTEST_SKIP() << "serial test";
   std::string text = kChannel;
   text.replace(text.find("diffusivity = 2e-8"), 18, "diffusivity = 1e-10");
-  std::ofstream(dir / "channel.toml") << text;
-  const CaseConfig config = loadCase((dir / "channel.toml").string());
-  Simulation sim(config, MPI_COMM_SELF);
-  RunOptions o;
-  o.outDir = dir / "out";
-  o.quiet = true;
   try {
-    sim.run(o);
+    runChannel("tracer_refused", text);
     FAIL() << "not refused";
   } catch (const InputError& e) {
     EXPECT_EQ(e.key(), "tracer.diffusivity");
