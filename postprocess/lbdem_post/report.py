@@ -19,6 +19,7 @@ from . import InputError
 from . import channel as chan
 from . import distribution as distmod
 from . import io
+from . import tracer as tracermod
 from . import manifest
 from . import zones as zonemod
 
@@ -384,14 +385,8 @@ def run_report(run_dir, o, measured=None):
     pics["zones"] = plots.zones_plot(f, run.particles, labels, th, os.path.join(run_dir, "zones.png"),
                                      title=f"{run.name}: zones ({o.zone_basis} basis {o.stagnant:g}/{o.flow:g})"
                                            " and throat centres")
-    tracer = run.summary.get("tracer")
-    bt_path = os.path.join(run_dir, "breakthrough.csv")
-    if tracer and os.path.isfile(bt_path):
-        bt = np.genfromtxt(bt_path, delimiter=",", skip_header=1, names=True)
-        pics["breakthrough"] = plots.breakthrough_plot(
-            bt["time_s"], bt["outlet_concentration"], bt["E_per_s"], tracer,
-            os.path.join(run_dir, "breakthrough.png"),
-            title=f"{run.name}: tracer {tracer.get('injection', '')} breakthrough and E(t)")
+    if (bt := tracermod.picture(run, run_dir)) is not None:
+        pics["breakthrough"] = bt
     pics = {k: str(v) for k, v in pics.items()}  # the paths (the figures are not kept)
     out["pictures"] = pics
 
@@ -570,29 +565,7 @@ def _run_markdown(run, o, d, measured, zones_json, throats_json, channel_json, z
     L.append(f"![zones]({os.path.basename(pics['zones'])})\n")
     L.append("Per throat: [throats.json](throats.json); zones: [zones.json](zones.json).\n")
 
-    tracer = s.get("tracer")
-    if tracer:
-        ade = tracer.get("advection_dispersion_fit") or {}
-        mim = tracer.get("mobile_immobile_fit") or {}
-        L.append("## Tracer test (residence time distribution)\n")
-        L.append(f"A {tracer.get('injection')} of solute at the inlet, D = {_fmt(tracer.get('diffusivity_m2_per_s'), 3)} "
-                 f"m^2/s (grid Peclet number {_fmt(tracer.get('grid_peclet'), 3)}), carried by the steady flow; "
-                 "from lbdem's summary.json and [breakthrough.csv](breakthrough.csv).\n")
-        L.append("| quantity | value |\n| --- | --- |")
-        L.append(f"| hydraulic residence time (pore volume / flow rate) | {_fmt(tracer.get('hydraulic_residence_time_s'))} s |")
-        L.append(f"| mean residence time of E(t) | {_fmt(tracer.get('mean_residence_time_s'))} s |")
-        L.append(f"| mean / hydraulic (below 1: liquid the tracer does not reach) | {_fmt(tracer.get('mean_over_hydraulic'))} |")
-        L.append(f"| variance of E(t) | {_fmt(tracer.get('residence_time_variance_s2'))} s^2 |")
-        L.append(f"| recovered share of the injected solute | {_fmt(tracer.get('recovered_fraction'), 6)} |")
-        L.append(f"| ADE fit: mean time, Peclet number, D_L | {_fmt(ade.get('mean_time_s'))} s, {_fmt(ade.get('peclet'))}, "
-                 f"{_fmt(ade.get('dispersion_m2_per_s'), 3)} m^2/s (residual {_fmt(ade.get('residual'), 2)}) |")
-        omega = mim.get("omega")
-        L.append(f"| mobile-immobile fit: mobile fraction, omega = alpha L / q | {_fmt(mim.get('mobile_fraction'))}, "
-                 f"{_fmt(omega, 3) if omega is not None else 'undetermined'} (residual {_fmt(mim.get('residual'), 2)}) |")
-        L.append(f"| stagnant share of the fluid area (zones above) | {_pct(z['zones']['stagnant']['fraction'])} |")
-        L.append("")
-        if "breakthrough" in pics:
-            L.append(f"![breakthrough]({os.path.basename(pics['breakthrough'])})\n")
+    L.extend(tracermod.section(s, pics, zones_json))
     L.append("## The paper's statements used here\n")
     for source, text in PAPER_QUOTES:
         L.append(f"- {source}: {text}.")
