@@ -103,9 +103,25 @@ std::string describeCase(const CaseConfig& config, const lbm::Decomposition& dec
                 "lattice: {} x {} nodes ({:.6g} m x {:.6g} m, 2D per {:g} m of depth), {} "
                 "rank(s) as {} x {}",
                 d.nx, d.ny, d.width, d.height, d.depth, decomposition.size(), grid[0], grid[1]);
+  // The tracer test's grid Peclet number is known only from the flow's pore speeds; at the
+  // estimated speed it is a first guess (pores run faster than a superficial speed).
+  const auto& t = config.tracer;
+  const std::string tracer =
+      t.enabled
+          ? fmt::format(
+                "tracer: a {} of {:g}{} at the {} side once the flow has ended, D = {:g} "
+                "m^2/s, grid Peclet number about {:.3g} at the estimated speed (the run "
+                "refuses above tracer.max_grid_peclet = {:g}, from the pore speeds it "
+                "reaches)\n",
+                choiceName(t.injection), t.concentration,
+                t.injection == TracerInjection::Pulse ? fmt::format(" for {:g} s", t.pulseDuration)
+                                                      : std::string(),
+                t.side ? choiceName(*t.side) : "?", t.diffusivity, u * d.dx / t.diffusivity,
+                t.maxGridPeclet)
+          : std::string();
   return fmt::format(
       "{}\n{} with {} thread(s) each, {} collision{}\nestimates{}: speed {:.4g} m/s, Mach {:.3g}, "
-      "Reynolds {:.4g} (on {:.4g} m)\n{}",
+      "Reynolds {:.4g} (on {:.4g} m)\n{}{}",
       units.describe(d.dimension), lattice, threads,
       config.fluid.collision == lbm::CollisionModel::Trt
           ? fmt::format("TRT (magic {:g})", config.fluid.magic)
@@ -116,7 +132,7 @@ std::string describeCase(const CaseConfig& config, const lbm::Decomposition& dec
       config.hasParticles() && bed.empty()
           ? " (the bed is made by the run: from the prescribed and superficial speeds only)"
           : "",
-      u, units.mach(u), units.reynolds(u, l), l, describeMemory(memory));
+      u, units.mach(u), units.reynolds(u, l), l, tracer, describeMemory(memory));
 }
 
 }  // namespace

@@ -271,3 +271,7 @@ bad_input(irrigation_in_3d "duct3d.toml: irrigation.rate: a 3D case .domain.dime
           ${LBDEM} check ${CASES}/duct3d.toml --set irrigation.rate=0.4)
 bad_input(grid_too_fine_3d "duct3d.toml: parallel.grid: parallel.grid = \\[1, 1, 20\\] needs 20 ranks but 1 were started"
           ${LBDEM} check ${CASES}/duct3d.toml --set "parallel.grid=[1, 1, 20]")
+# A case with a tracer test says so, with the grid Peclet number at the estimated speed.
+lbdem_cli_test(input_tracer_described 0
+               "tracer: a pulse of 1 for 2 s at the top side once the flow has ended, D = 5e-08 m.2/s, grid Peclet number about 1.06"
+               ${LBDEM} check ${CASES}/column_tracer.toml)
