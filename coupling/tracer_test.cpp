@@ -12,6 +12,7 @@
 
 #include "advection_diffusion.h"
 #include "choices.h"
+#include "flow_statistics.h"
 #include "health_check.h"
 #include "output_folder.h"
 
@@ -99,8 +100,8 @@ void share(Outcome& o, MPI_Comm comm) {
 }
 
 // The test on rank 0.
-TracerResult runOnRoot(const CaseConfig& c, const GlobalField& g, const std::filesystem::path& out,
-                       bool print, Outcome& outcome) {
+TracerResult runOnRoot(const CaseConfig& c, const GlobalField& g, double outletFlux,
+                       const std::filesystem::path& out, bool print, Outcome& outcome) {
   const auto& t = c.tracer;
   const int nx = c.domain.nx, ny = c.domain.ny;
   const double dx = c.domain.dx, flowDt = c.units.dt();
@@ -157,16 +158,10 @@ TracerResult runOnRoot(const CaseConfig& c, const GlobalField& g, const std::fil
   solute.setSolid(solid);
   solute.setConcentration(std::vector<double>(nodes, 0.0));
 
-  // The outlet's volume flux per tracer step (nodes x lattice speed along the outward normal).
+  // The outlet's volume flux per tracer step (nodes x lattice speed along the outward normal),
+  // as summary.json's outlet flux counts it.
   const int axis = int(outlet) / 2;
-  const double sign = int(outlet) % 2 ? 1.0 : -1.0;
-  double flux = 0.0;
-  const int across = axis == 0 ? ny : nx, at = int(outlet) % 2 ? (axis == 0 ? nx : ny) - 1 : 0;
-  for (int i = 0; i < across; ++i) {
-    const std::size_t k = axis == 0 ? std::size_t(at) + std::size_t(nx) * std::size_t(i)
-                                    : std::size_t(i) + std::size_t(nx) * std::size_t(at);
-    if (!solid[k]) flux += sign * u[std::size_t(axis)][k];
-  }
+  const double flux = outletFlux * toTracer;
   if (!(flux > 0.0)) {
     outcome = {1, "",
                fmt::format("the tracer test needs a flow out through the {} side; the "
@@ -264,13 +259,16 @@ TracerResult runTracerTest(const CaseConfig& config, const lbm::Decomposition& d
                            const std::filesystem::path& outDir, bool print) {
   const MPI_Comm comm = decomposition.comm();
   const GlobalField g = gather(config, decomposition, m, solids);
+  // The flow's outlet flux in its lattice units (the first layer of nodes, summed over ranks).
+  const lbm::Side outlet = lbm::Side(int(*config.tracer.side) ^ 1);
+  const double outletFlux = outwardLatticeFlux(decomposition, outlet, m);
   int rank = 0;
   MPI_Comm_rank(comm, &rank);
   Outcome outcome;
   TracerResult r;
   if (rank == 0) {
     try {
-      r = runOnRoot(config, g, outDir, print, outcome);
+      r = runOnRoot(config, g, outletFlux, outDir, print, outcome);
     } catch (const std::bad_alloc&) {
       outcome = {1, "", "the tracer test: out of memory"};
     }

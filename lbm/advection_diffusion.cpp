@@ -123,9 +123,11 @@ void AdvectionDiffusion<L>::setSolid(const std::vector<std::uint8_t>& solid) {
     throw std::invalid_argument("AdvectionDiffusion::setSolid: not one value per node");
   }
   solid_ = solid;
+  // Both population arrays hold 0 at the solid nodes, which step() then leaves alone.
   for (std::size_t n = 0; n < nodes_; ++n) {
     if (!solid_[n]) continue;
-    for (int i = 0; i < Q; ++i) g_[std::size_t(i) * nodes_ + n] = 0.0;
+    for (int i = 0; i < Q; ++i)
+      g_[std::size_t(i) * nodes_ + n] = next_[std::size_t(i) * nodes_ + n] = 0.0;
   }
   linkSources();
 }
@@ -186,10 +188,7 @@ void AdvectionDiffusion<L>::step() {
     for (int side = 0; side < 2 * kSides; ++side) in[side] = 0.0;
     const std::size_t begin = std::size_t(row) * std::size_t(n_[0]);
     for (std::size_t n = begin; n < begin + std::size_t(n_[0]); ++n) {
-      if (solid_[n]) {
-        for (int i = 0; i < Q; ++i) next_[std::size_t(i) * N + n] = 0.0;
-        continue;
-      }
+      if (solid_[n]) continue;
       next_[n] = g_[n];
       for (int i = 1; i < Q; ++i) {
         const std::int32_t s = source_[std::size_t(i) * N + n];
