@@ -15,7 +15,7 @@ import sys
 
 import numpy as np
 
-from . import InputError
+from . import InputError, fmt_number, fmt_percent
 from . import channel as chan
 from . import distribution as distmod
 from . import io
@@ -81,10 +81,7 @@ def paper_cases(rate, porosity):
     return out
 
 
-def _fmt(v, digits=4):
-    if v is None or (isinstance(v, float) and not math.isfinite(v)):
-        return "-"
-    return f"{v:.{digits}g}"
+_fmt = fmt_number
 
 
 def _cm(v):
@@ -95,8 +92,7 @@ def _mm(v):
     return "-" if v is None else f"{1e3 * v:.3g}"
 
 
-def _pct(v):
-    return "-" if v is None else f"{100 * v:.1f} %"
+_pct = fmt_percent
 
 
 def _write_json(path, data):

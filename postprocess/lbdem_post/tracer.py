@@ -5,11 +5,8 @@ import os
 
 import numpy as np
 
-from . import plots
-
-
-def _fmt(v, digits=4):
-    return "-" if v is None else f"{v:.{digits}g}"
+from . import fmt_number as _fmt
+from . import fmt_percent, plots
 
 
 def picture(run, run_dir):
@@ -47,7 +44,7 @@ def section(summary, pics, zones):
          f"{_fmt(ade.get('dispersion_m2_per_s'), 3)} m^2/s (residual {_fmt(ade.get('residual'), 2)}) |",
          f"| mobile-immobile fit: mobile fraction, omega = alpha L / q | {_fmt(mim.get('mobile_fraction'))}, "
          f"{_fmt(omega, 3) if omega is not None else 'undetermined'} (residual {_fmt(mim.get('residual'), 2)}) |",
-         f"| stagnant share of the fluid area (zones above) | {100 * stagnant:.1f} % |",
+         f"| stagnant share of the fluid area (zones above) | {fmt_percent(stagnant)} |",
          ""]
     if "breakthrough" in pics:
         L.append(f"![breakthrough]({os.path.basename(pics['breakthrough'])})\n")
