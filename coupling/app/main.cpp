@@ -2,6 +2,9 @@
 //   lbdem run CASE.toml [--set section.key=value ...] [--out DIR] [--overwrite] [--restart DIR]
 //   lbdem check CASE.toml [--set ...] [--print]
 //   lbdem sweep SWEEP.toml [--out DIR] [--overwrite] [--jobs N]
+//   lbdem sweep SWEEP.toml --emit slurm [--out DIR] [--overwrite] [--ranks N] [--threads T]
+//               [--time HH:MM:SS] [--partition P] [--account A]
+//   lbdem sweep SWEEP.toml [--out DIR] --tabulate
 //   lbdem bench [--json FILE] [--threads 1,2] [--quick]
 //   lbdem image-packing IMAGE --pixel-size M [--out FILE] [--threshold L] [--solid-dark] [--method
 //   M]
@@ -14,12 +17,14 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cctype>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
 #include <iostream>
 #include <new>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -207,29 +212,93 @@ int runMain(int argc, char** argv) {
   }
 }
 
+// A whole number from lo to hi written in decimal digits alone, or none.
+std::optional<int> wholeNumber(const std::string& text, int lo, int hi) {
+  if (text.empty() || text.size() > 9 || text.find_first_not_of("0123456789") != std::string::npos)
+    return std::nullopt;
+  const int v = std::stoi(text);
+  return v >= lo && v <= hi ? std::optional<int>(v) : std::nullopt;
+}
+
+// A wall-time limit HH:MM:SS (hours of one to four digits, minutes and seconds of two, under
+// 60), not zero.
+bool wallTime(const std::string& text) {
+  const auto first = text.find(':');
+  if (first == std::string::npos || first < 1 || first > 4 || text.size() != first + 6 ||
+      text[first + 3] != ':')
+    return false;
+  for (std::size_t k = 0; k < text.size(); ++k) {
+    if (k != first && k != first + 3 && !std::isdigit(static_cast<unsigned char>(text[k])))
+      return false;
+  }
+  return text[first + 1] < '6' && text[first + 4] < '6' &&
+         text.find_first_not_of("0:") != std::string::npos;
+}
+
+// A name for an #SBATCH line (a partition or account; a list of partitions with commas).
+bool slurmName(const std::string& text) {
+  return !text.empty() && text.size() <= 200 && std::all_of(text.begin(), text.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) ||
+           std::string("_.,+:@-").find(c) != std::string::npos;
+  });
+}
+
+// A command line's mistake, told as one line naming the option and its value (exit status 2).
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 }  // namespace
 
 // A sweep runs its cases as separate lbdem processes and needs no MPI itself.
 int sweepMain(int argc, char** argv) {
   using namespace lbdem::coupling;
   CLI::App app{
-      "lbdem sweep: run the cases of a sweep file, each in its own folder, and tabulate them",
+      "lbdem sweep: run the cases of a sweep file, each in its own folder, and tabulate them; or "
+      "write a Slurm job array that runs them on a cluster (--emit slurm) and tabulate its "
+      "folders afterwards (--tabulate)",
       "lbdem sweep"};
-  std::string file, outDir;
-  bool overwrite = false;
-  int jobs = 1;
+  // Every mistake of the command line in one line.
+  app.failure_message([](const CLI::App*, const CLI::Error& e) {
+    return fmt::format("lbdem: error: {} (lbdem sweep --help)\n", e.what());
+  });
+  std::string file, outDir, jobsText = "1", emit, ranksText = "1", threadsText = "1",
+                            time = "01:00:00", partition, account;
+  bool overwrite = false, tabulate = false;
   app.add_option("sweep", file, "sweep file (TOML)")->required();
-  app.add_option("--out", outDir, "output folder (default: runs/<sweep name>)");
-  app.add_flag("--overwrite", overwrite, "replace earlier runs of the cases");
-  app.add_option("--jobs", jobs, "cases run at once (1 to 64, default 1)")
-      ->check(CLI::Validator(
-          [](std::string& text) {
-            return text.find_first_not_of("0123456789") == std::string::npos && text.size() <= 2 &&
-                           std::stoi(text) >= 1 && std::stoi(text) <= 64
-                       ? std::string()
-                       : "--jobs " + text + ": expected a whole number of cases from 1 to 64";
-          },
-          "1-64"));
+  app.add_option("--out", outDir, "output folder (default: runs/<sweep name>)")->type_name("DIR");
+  CLI::Option* overwriteFlag =
+      app.add_flag("--overwrite", overwrite, "replace earlier runs of the cases");
+  CLI::Option* jobsOption =
+      app.add_option("--jobs", jobsText, "cases run at once (1 to 64, default 1)")->type_name("N");
+  CLI::Option* emitOption =
+      app.add_option("--emit", emit,
+                     "run nothing: write DIR/sweep.slurm, a Slurm job array with one task per case")
+          ->type_name("slurm");
+  CLI::Option* tabulateFlag = app.add_flag(
+      "--tabulate", tabulate,
+      "run nothing: write DIR/sweep.csv from the case folders of an emitted sweep that ran");
+  app.add_option("--ranks", ranksText, "with --emit: MPI ranks per case (default 1)")
+      ->type_name("N")
+      ->needs(emitOption);
+  app.add_option("--threads", threadsText,
+                 "with --emit: OpenMP threads per rank, --cpus-per-task (default 1)")
+      ->type_name("T")
+      ->needs(emitOption);
+  app.add_option("--time", time,
+                 "with --emit: wall-time limit per case, HH:MM:SS (default 01:00:00)")
+      ->type_name("HH:MM:SS")
+      ->needs(emitOption);
+  app.add_option("--partition", partition, "with --emit: Slurm partition (default: the cluster's)")
+      ->type_name("P")
+      ->needs(emitOption);
+  app.add_option("--account", account, "with --emit: Slurm account to charge (default: yours)")
+      ->type_name("A")
+      ->needs(emitOption);
+  jobsOption->excludes(emitOption);
+  jobsOption->excludes(tabulateFlag);
+  tabulateFlag->excludes(emitOption);
+  tabulateFlag->excludes(overwriteFlag);
   try {
     app.parse(argc - 1, argv + 1);
   } catch (const CLI::ParseError& e) {
@@ -237,11 +306,57 @@ int sweepMain(int argc, char** argv) {
     return e.get_exit_code() == 0 ? 0 : 2;
   }
   try {
+    const auto jobs = wholeNumber(jobsText, 1, 64);
+    if (!jobs)
+      throw UsageError("--jobs " + jobsText + ": expected a whole number of cases from 1 to 64");
+    BatchOptions batch;
+    if (!emitOption->empty()) {
+      if (emit != "slurm") {
+        throw UsageError("--emit " + emit +
+                         ": expected slurm (the one scheduler lbdem writes batch scripts for)");
+      }
+      const auto ranks = wholeNumber(ranksText, 1, 100000);
+      if (!ranks) {
+        throw UsageError("--ranks " + ranksText +
+                         ": expected a whole number of MPI ranks per case from 1 to 100000");
+      }
+      const auto threads = wholeNumber(threadsText, 1, 1024);
+      if (!threads) {
+        throw UsageError("--threads " + threadsText +
+                         ": expected a whole number of OpenMP threads per rank from 1 to 1024");
+      }
+      if (!wallTime(time)) {
+        throw UsageError("--time " + time +
+                         ": expected a wall-time limit HH:MM:SS (hours, minutes and seconds "
+                         "under 60, not zero; e.g. 02:30:00)");
+      }
+      if (!partition.empty() && !slurmName(partition)) {
+        throw UsageError("--partition " + partition +
+                         ": expected a Slurm partition name (letters, digits, _ . , + : @ -)");
+      }
+      if (!account.empty() && !slurmName(account)) {
+        throw UsageError("--account " + account +
+                         ": expected a Slurm account name (letters, digits, _ . , + : @ -)");
+      }
+      batch.ranks = *ranks;
+      batch.threads = *threads;
+      batch.time = time;
+      batch.partition = partition;
+      batch.account = account;
+    }
     const Sweep sweep = loadSweep(file);
     if (outDir.empty())
       outDir = (std::filesystem::path("runs") / std::filesystem::path(file).stem()).string();
     const std::string self = std::filesystem::canonical("/proc/self/exe").string();
-    return runSweep(sweep, self, outDir, overwrite, jobs) == 0 ? 0 : 1;
+    if (!emitOption->empty()) {
+      emitSlurm(sweep, self, outDir, overwrite, batch);
+      return 0;
+    }
+    if (tabulate) return tabulateSweep(sweep, outDir) == 0 ? 0 : 1;
+    return runSweep(sweep, self, outDir, overwrite, *jobs) == 0 ? 0 : 1;
+  } catch (const UsageError& e) {
+    fmt::print(stderr, "lbdem: error: {}\n", e.what());
+    return 2;
   } catch (const InputError& e) {
     fmt::print(stderr, "lbdem: error: {}\n", e.what());
     return 2;

@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <toml++/toml.h>
 
+#include <cctype>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -60,7 +61,8 @@ Sweep loadSweep(const std::string& path) {
     if (!t) throw InputError(path, where, "expected a table");
     SweepCase c;
     const auto name = (*t)["name"].value<std::string>();
-    if (!name || name->empty() || name->find_first_of("/\\ ") != std::string::npos) {
+    if (!name || name->empty() || *name == "." || *name == ".." ||
+        name->find_first_of("/\\ ") != std::string::npos) {
       throw InputError(path, where + ".name",
                        "every case needs a name usable as a folder name (no spaces or slashes)");
     }
@@ -143,7 +145,137 @@ std::string csvField(const std::string& text) {
   return out + "\"";
 }
 
+// What a case's folder says of its run: its exit status, or -1 when it has none (it has not
+// run or not finished).
+int readExitStatus(const fs::path& dir) {
+  std::ifstream in(dir / kExitStatusFile);
+  std::string text;
+  if (!(in >> text) || text.empty() || text.size() > 3 ||
+      text.find_first_not_of("0123456789") != std::string::npos) {
+    return -1;
+  }
+  return std::stoi(text);
+}
+
+void writeExitStatus(const fs::path& dir, int status) {
+  try {
+    io::writeFileAtomic(dir / kExitStatusFile, fmt::format("{}\n", status));
+  } catch (const io::WriteError& e) {
+    fmt::print(stderr, "lbdem: warning: {}\n", e.what());
+  }
+}
+
+// outDir/sweep.csv: one row per case, from its summary; a failed case with its status and the
+// first line of its error; a case that has not finished (status -1) as `unfinished`. Prints
+// the totals and a line per case that failed; returns how many failed or have not finished.
+int writeTable(const Sweep& sweep, const fs::path& outDir, const std::vector<int>& status) {
+  const fs::path table = outDir / "sweep.csv";
+  std::string out = fmt::format("# lbdem sweep {}; SI units, 2D per unit depth\n", sweep.file);
+  out +=
+      "case,status,rate_ml_per_s,target_porosity,porosity_contact,porosity_hydraulic,steps,"
+      "converged,max_speed_m_per_s,mean_speed_m_per_s,outlet_flux_m2_per_s,wall_time_s,error\n";
+  int failed = 0, unfinished = 0;
+  for (std::size_t k = 0; k < sweep.cases.size(); ++k) {
+    const SweepCase& c = sweep.cases[k];
+    const fs::path dir = outDir / c.name;
+    nlohmann::json s;
+    if (status[k] == 0) {
+      std::ifstream in(dir / "summary.json");
+      if (in) {
+        try {
+          s = nlohmann::json::parse(in);
+        } catch (const std::exception&) {
+        }
+      }
+    }
+    std::string error;
+    if (status[k] < 0) {
+      ++unfinished;
+      error = fmt::format("not finished: no {} in its folder", kExitStatusFile);
+    } else if (status[k] != 0) {
+      ++failed;
+      error = firstError(dir / "lbdem.log");
+      if (error.empty()) error = fmt::format("exit status {}", status[k]);
+    }
+    const nlohmann::json irrigation = object(s, "irrigation");
+    const nlohmann::json packing = object(s, "packing");
+    const bool converged = s.is_object() && s.contains("converged") && s["converged"].is_boolean();
+    out += fmt::format(
+        "{},{},{},{},{},{},{},{},{},{},{},{},{}\n", csvField(c.name),
+        status[k] < 0 ? std::string("unfinished") : std::to_string(status[k]),
+        number(irrigation, "rate_ml_per_s"), number(packing, "target_porosity"),
+        number(packing, "porosity_contact"), number(packing, "porosity_hydraulic"),
+        number(s, "steps"), converged ? (s["converged"].get<bool>() ? "true" : "false") : "",
+        number(s, "max_speed_m_per_s"), number(s, "mean_speed_m_per_s"),
+        number(irrigation, "outlet_flux_m2_per_s"), number(s, "wall_time_s"), csvField(error));
+  }
+  io::writeFileAtomic(table, out);
+  if (unfinished > 0) {
+    fmt::print("sweep: {} cases, {} failed, {} not finished; table {}\n", sweep.cases.size(),
+               failed, unfinished, table.string());
+  } else {
+    fmt::print("sweep: {} cases, {} failed; table {}\n", sweep.cases.size(), failed,
+               table.string());
+  }
+  for (std::size_t k = 0; k < sweep.cases.size(); ++k) {
+    const fs::path dir = outDir / sweep.cases[k].name;
+    if (status[k] < 0) {
+      fmt::print("sweep: {} has not finished (no {})\n", sweep.cases[k].name,
+                 (dir / kExitStatusFile).string());
+    } else if (status[k] != 0) {
+      fmt::print("sweep: {} failed (status {}); its log: {}\n", sweep.cases[k].name, status[k],
+                 (dir / "lbdem.log").string());
+    }
+  }
+  return failed + unfinished;
+}
+
+// A word for bash: as it is when it holds only characters bash takes literally, else in single
+// quotes.
+std::string shellWord(const std::string& text) {
+  static const char* plain =
+      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_./=:,+-@%^";
+  if (!text.empty() && text.find_first_not_of(plain) == std::string::npos) return text;
+  std::string out = "'";
+  for (char c : text) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+std::string shellWords(const std::vector<std::string>& words) {
+  std::string out;
+  for (const auto& w : words) out += (out.empty() ? "" : " ") + shellWord(w);
+  return out;
+}
+
+void makeFolder(const fs::path& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) {
+    throw io::WriteError(
+        fmt::format("{}: cannot create the folder: {}", dir.string(), ec.message()));
+  }
+}
+
+// An absolute, normal path without a trailing separator.
+fs::path absolutePath(const std::string& path) {
+  fs::path p = fs::absolute(path).lexically_normal();
+  if (!p.has_filename() && p.has_parent_path() && p != p.root_path()) p = p.parent_path();
+  return p;
+}
+
 }  // namespace
+
+std::vector<std::string> caseArguments(const Sweep& sweep, const SweepCase& c,
+                                       const std::string& dir, bool overwrite) {
+  // Not --quiet: the case's log holds its whole output (units, progress, the last line).
+  std::vector<std::string> args = {"run", sweep.base, "--out", dir};
+  if (overwrite) args.push_back("--overwrite");
+  if (!c.overrides.empty()) {
+    args.push_back("--set");
+    args.insert(args.end(), c.overrides.begin(), c.overrides.end());
+  }
+  return args;
+}
 
 int runSweep(const Sweep& sweep, const std::string& self, const std::string& outDir, bool overwrite,
              int jobs) {
@@ -164,6 +296,7 @@ int runSweep(const Sweep& sweep, const std::string& self, const std::string& out
     const std::size_t k = running[pid];
     running.erase(pid);
     status[k] = WIFEXITED(st) ? WEXITSTATUS(st) : WIFSIGNALED(st) ? 128 + WTERMSIG(st) : 1;
+    writeExitStatus(fs::path(outDir) / sweep.cases[k].name, status[k]);
     fmt::print("sweep: {} finished with status {}\n", sweep.cases[k].name, status[k]);
     std::fflush(stdout);
   };
@@ -172,68 +305,179 @@ int runSweep(const Sweep& sweep, const std::string& self, const std::string& out
       const SweepCase& c = sweep.cases[next];
       const fs::path dir = fs::path(outDir) / c.name;
       fs::create_directories(dir);
-      // Not --quiet: the case's log holds its whole output (units, progress, the last line).
-      std::vector<std::string> args = {"run", sweep.base, "--out", dir.string()};
-      if (overwrite) args.push_back("--overwrite");
-      if (!c.overrides.empty()) {
-        args.push_back("--set");
-        args.insert(args.end(), c.overrides.begin(), c.overrides.end());
-      }
+      std::error_code ignore;
+      fs::remove(dir / kExitStatusFile, ignore);  // an earlier run's, until this one ends
       fmt::print("sweep: starting {} (log {})\n", c.name, (dir / "lbdem.log").string());
       std::fflush(stdout);
-      running[launch(self, args, dir / "lbdem.log")] = next;
+      running[launch(self, caseArguments(sweep, c, dir.string(), overwrite), dir / "lbdem.log")] =
+          next;
       ++next;
     }
     reap();
   }
+  return writeTable(sweep, outDir, status);
+}
 
-  // The table: one row per case, from its summary; a failed case with its status and the
-  // first line of its error.
-  const fs::path table = fs::path(outDir) / "sweep.csv";
-  std::string out = fmt::format("# lbdem sweep {}; SI units, 2D per unit depth\n", sweep.file);
-  out +=
-      "case,status,rate_ml_per_s,target_porosity,porosity_contact,porosity_hydraulic,steps,"
-      "converged,max_speed_m_per_s,mean_speed_m_per_s,outlet_flux_m2_per_s,wall_time_s,error\n";
-  int failed = 0;
+int tabulateSweep(const Sweep& sweep, const std::string& outDir) {
+  if (!fs::is_directory(outDir)) {
+    throw InputError(sweep.file, "--out",
+                     fmt::format("{}: no such folder; --tabulate reads the case folders of a "
+                                 "sweep emitted there (--emit slurm) and run",
+                                 outDir));
+  }
+  std::vector<int> status;
+  for (const SweepCase& c : sweep.cases)
+    status.push_back(readExitStatus(fs::path(outDir) / c.name));
+  return writeTable(sweep, outDir, status);
+}
+
+void emitSlurm(const Sweep& input, const std::string& self, const std::string& outDir,
+               bool overwrite, const BatchOptions& o) {
+  // Every path absolute: the job runs on another node, from wherever sbatch was called.
+  Sweep sweep = input;
+  sweep.base = absolutePath(sweep.base).string();
+  const fs::path out = absolutePath(outDir);
+  const std::string sweepFile = absolutePath(sweep.file).string();
+  // Slurm reads #SBATCH --output=PATH as it is (% starts its patterns; no quoting).
+  if (out.string().find_first_of(" \t\n\r\"'\\%#") != std::string::npos) {
+    throw InputError(sweep.file, "--out",
+                     fmt::format("{}: a space, quote, backslash, % or # in the path; Slurm's "
+                                 "#SBATCH --output line cannot name it (choose another --out)",
+                                 out.string()));
+  }
+  const char* reserved[] = {"logs", "sweep.slurm", "cases.txt", "sweep.csv"};
   for (std::size_t k = 0; k < sweep.cases.size(); ++k) {
-    const SweepCase& c = sweep.cases[k];
-    const fs::path dir = fs::path(outDir) / c.name;
-    nlohmann::json s;
-    if (status[k] == 0) {
-      std::ifstream in(dir / "summary.json");
-      if (in) {
-        try {
-          s = nlohmann::json::parse(in);
-        } catch (const std::exception&) {
-        }
+    for (const char* r : reserved) {
+      if (sweep.cases[k].name == r) {
+        throw InputError(sweep.file, fmt::format("case[{}].name", k),
+                         fmt::format("\"{}\" is a name the batch script's folder uses itself "
+                                     "(logs, sweep.slurm, cases.txt, sweep.csv)",
+                                     r));
       }
     }
-    std::string error;
-    if (status[k] != 0) {
-      ++failed;
-      error = firstError(dir / "lbdem.log");
-      if (error.empty()) error = fmt::format("exit status {}", status[k]);
-    }
-    const nlohmann::json irrigation = object(s, "irrigation");
-    const nlohmann::json packing = object(s, "packing");
-    const bool converged = s.is_object() && s.contains("converged") && s["converged"].is_boolean();
-    out += fmt::format(
-        "{},{},{},{},{},{},{},{},{},{},{},{},{}\n", csvField(c.name), status[k],
-        number(irrigation, "rate_ml_per_s"), number(packing, "target_porosity"),
-        number(packing, "porosity_contact"), number(packing, "porosity_hydraulic"),
-        number(s, "steps"), converged ? (s["converged"].get<bool>() ? "true" : "false") : "",
-        number(s, "max_speed_m_per_s"), number(s, "mean_speed_m_per_s"),
-        number(irrigation, "outlet_flux_m2_per_s"), number(s, "wall_time_s"), csvField(error));
   }
-  io::writeFileAtomic(table, out);
-  fmt::print("sweep: {} cases, {} failed; table {}\n", sweep.cases.size(), failed, table.string());
-  for (std::size_t k = 0; k < sweep.cases.size(); ++k) {
-    if (status[k] != 0) {
-      fmt::print("sweep: {} failed (status {}); its log: {}\n", sweep.cases[k].name, status[k],
-                 (fs::path(outDir) / sweep.cases[k].name / "lbdem.log").string());
-    }
+  std::error_code ec;
+  if (fs::exists(out, ec) && !fs::is_directory(out, ec)) {
+    throw InputError(sweep.file, "--out", fmt::format("{}: is a file, not a folder", out.string()));
   }
-  return failed;
+  // Never over an earlier sweep's results unless asked: its folders stay as they are.
+  if (!overwrite && fs::is_directory(out, ec) && !fs::is_empty(out, ec)) {
+    throw InputError(sweep.file, "--out",
+                     fmt::format("{}: is not empty (an earlier sweep?); choose another --out or "
+                                 "pass --overwrite",
+                                 out.string()));
+  }
+
+  const std::size_t n = sweep.cases.size();
+  if (n > 1001) {
+    fmt::print(stderr,
+               "lbdem: warning: {} cases: a Slurm cluster with the default MaxArraySize (1001) "
+               "refuses array indices above 1000; split the sweep or ask its administrators\n",
+               n);
+  }
+  const std::string tabulate =
+      shellWords({self, "sweep", sweepFile, "--out", out.string(), "--tabulate"});
+  const std::string script = (out / "sweep.slurm").string();
+  const fs::path logs = out / "logs";
+  makeFolder(out);
+  makeFolder(logs);
+
+  std::string names, commands, list;
+  for (std::size_t k = 0; k < n; ++k) {
+    const SweepCase& c = sweep.cases[k];
+    const fs::path dir = out / c.name;
+    makeFolder(dir);
+    fs::remove(dir / kExitStatusFile, ec);  // an earlier run's: this case has not run yet
+    std::vector<std::string> command = {self};
+    const std::vector<std::string> args = caseArguments(sweep, c, dir.string(), overwrite);
+    command.insert(command.end(), args.begin(), args.end());
+    const std::string line = shellWords(command);
+    io::writeFileAtomic(
+        dir / "command.sh",
+        fmt::format("#!/bin/bash\n# lbdem sweep {}: case {}, task {} of {}; the command its task "
+                    "runs\n# (under srun, with OMP_NUM_THREADS={}, its output in lbdem.log). "
+                    "Options given to this\n# script are added: --restart {} continues the case "
+                    "from its newest checkpoint.\n{} \"$@\"\n",
+                    sweepFile, c.name, k, script, o.threads, shellWord(dir.string()), line));
+    fs::permissions(dir / "command.sh", fs::perms::owner_exec | fs::perms::group_exec,
+                    fs::perm_options::add, ec);
+    names += (k ? " " : "") + shellWord(c.name);
+    commands += fmt::format("  {}) command=({}) ;;\n", k, line);
+    list += fmt::format("{}\t{}\t{}\n", k, c.name, dir.string());
+  }
+
+  io::writeFileAtomic(out / "cases.txt",
+                      fmt::format("# lbdem sweep {}: the cases of {}, one Slurm array task each\n"
+                                  "# submit:   sbatch {}\n"
+                                  "# tabulate: {}   (when every task has finished; writes {})\n"
+                                  "task\tcase\tfolder\n{}",
+                                  sweepFile, script, shellWord(script), tabulate,
+                                  (out / "sweep.csv").string(), list));
+
+  std::string jobName = "lbdem_" + fs::path(sweep.file).stem().string();
+  for (char& ch : jobName) {
+    if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '_' && ch != '-' && ch != '.')
+      ch = '_';
+  }
+  std::string text = fmt::format(
+      "#!/bin/bash\n"
+      "# lbdem sweep {sweep}: {n} cases as a Slurm job array, one task per case\n"
+      "# (written by lbdem sweep --emit slurm; the list: {list}).\n"
+      "# Submit:   sbatch {script}\n"
+      "# Tabulate when every task has finished (writes {table}):\n"
+      "#   {tabulate}\n"
+      "#SBATCH --job-name={job}\n"
+      "#SBATCH --array=0-{last}\n"
+      "#SBATCH --ntasks={ranks}\n"
+      "#SBATCH --cpus-per-task={threads}\n"
+      "#SBATCH --time={time}\n",
+      fmt::arg("sweep", sweepFile), fmt::arg("n", n),
+      fmt::arg("list", (out / "cases.txt").string()), fmt::arg("script", shellWord(script)),
+      fmt::arg("table", (out / "sweep.csv").string()), fmt::arg("tabulate", tabulate),
+      fmt::arg("job", jobName), fmt::arg("last", n - 1), fmt::arg("ranks", o.ranks),
+      fmt::arg("threads", o.threads), fmt::arg("time", o.time));
+  if (!o.partition.empty()) text += fmt::format("#SBATCH --partition={}\n", o.partition);
+  if (!o.account.empty()) text += fmt::format("#SBATCH --account={}\n", o.account);
+  text += fmt::format(
+      "#SBATCH --output={logs}/task_%a_job_%A.out\n"
+      "\n"
+      "# The case of this array task; its lbdem output goes to its folder's lbdem.log and its "
+      "exit\n"
+      "# status to its folder's exit_status (what --tabulate reads).\n"
+      "cases=({names})\n"
+      "task=${{SLURM_ARRAY_TASK_ID:?is not set: submit this script with sbatch (a job array)}}\n"
+      "case $task in\n"
+      "{commands}"
+      "  *) echo \"sweep.slurm: no case has array task $task (0 to {last})\" >&2; exit 2 ;;\n"
+      "esac\n"
+      "name=${{cases[$task]}}\n"
+      "dir={out}/$name\n"
+      "mkdir -p \"$dir\" || exit 1\n"
+      "rm -f \"$dir/{status}\"\n"
+      "export OMP_NUM_THREADS={threads}\n"
+      "# At the time limit Slurm sends SIGTERM to this script and to the case: the case stops "
+      "after\n"
+      "# its step and writes a checkpoint (exit status 143); this script waits for it and records "
+      "that.\n"
+      "trap 'echo \"sweep.slurm: task $task: SIGTERM; waiting for case $name to stop\"' TERM\n"
+      "echo \"sweep.slurm: task $task: case $name on {ranks} rank(s) x {threads} thread(s); its "
+      "log: $dir/lbdem.log\"\n"
+      "srun --ntasks={ranks} --cpus-per-task={threads} \"${{command[@]}}\" > \"$dir/lbdem.log\" "
+      "2>&1\n"
+      "status=$?\n"
+      "echo \"$status\" > \"$dir/{status}\"\n"
+      "echo \"sweep.slurm: task $task: case $name finished with status $status\"\n"
+      "exit \"$status\"\n",
+      fmt::arg("logs", logs.string()), fmt::arg("names", names), fmt::arg("commands", commands),
+      fmt::arg("last", n - 1), fmt::arg("out", shellWord(out.string())),
+      fmt::arg("status", kExitStatusFile), fmt::arg("threads", o.threads),
+      fmt::arg("ranks", o.ranks));
+  io::writeFileAtomic(script, text);  // last: a script means every case folder is in place
+
+  fmt::print("sweep: wrote {}: {} cases as a Slurm job array (tasks 0-{}; the list in {})\n",
+             script, n, n - 1, (out / "cases.txt").string());
+  fmt::print("sweep: submit with: sbatch {}\n", shellWord(script));
+  fmt::print("sweep: when every task has finished, tabulate with: {}\n", tabulate);
 }
 
 }  // namespace lbdem::coupling

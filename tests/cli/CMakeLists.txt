@@ -73,6 +73,57 @@ lbdem_cli_test(unknown_command 2 "\"frobnicate\" is not a command. the commands 
 lbdem_cli_test(sweep_help 0 "Usage: lbdem sweep" $<TARGET_FILE:lbdem> sweep --help)
 lbdem_cli_test(sweep_jobs_zero 2 "--jobs 0: expected a whole number of cases from 1 to 64" $<TARGET_FILE:lbdem> sweep ${SCRATCH}/small_sweep.toml --jobs 0)
 lbdem_cli_test(sweep_base_self 2 "self_sweep.toml: base: .self_sweep.toml. is this sweep file itself" $<TARGET_FILE:lbdem> sweep ${SCRATCH}/self_sweep.toml --out ${SCRATCH}/self_sweep)
+
+# Sweeps on a cluster: --emit slurm writes the paper's five cases as a Slurm job array (nothing
+# runs); --tabulate writes sweep.csv from the case folders afterwards.
+# lbdem_cli_one_line(NAME STATUS PATTERN COMMAND...): COMMAND exits with STATUS and says
+# exactly one line, which matches PATTERN.
+function(lbdem_cli_one_line name status pattern)
+  add_test(NAME cli.${name}
+           COMMAND ${EXPECT} ${status} ${pattern} bash -c "out=$(\"$@\" 2>&1); rc=$?; printf '%s\\n' \"$out\"; if [ \"$(printf '%s\\n' \"$out\" | wc -l)\" -ne 1 ]; then echo 'not one line'; exit 1; fi; exit $rc" one_line ${ARGN})
+  set_tests_properties(cli.${name} PROPERTIES LABELS cli ENVIRONMENT "${LBDEM_MPI_ENV}")
+endfunction()
+set(EMIT ${SCRATCH}/sweep_slurm)
+set(EMITTED ${EMIT}/sweep.slurm)
+lbdem_cli_test(sweep_emit_slurm 0 "submit with: sbatch .*/sweep_slurm/sweep.slurm" bash -c "rm -rf ${EMIT} && $<TARGET_FILE:lbdem> sweep ${CASES}/column_sweep.toml --emit slurm --out ${EMIT} --ranks 2 --threads 3 --time 02:30:00 --partition short --account proj42")
+set_tests_properties(cli.sweep_emit_slurm PROPERTIES FIXTURES_SETUP sweep_slurm)
+# One array task per case, the resources as asked, Slurm's output in the logs folder.
+lbdem_cli_test(sweep_slurm_array 0 "^#SBATCH --array=0-4$" bash -c "test $(grep -c '^#SBATCH --array=' ${EMITTED}) -eq 1 && grep -qx '#SBATCH --ntasks=2' ${EMITTED} && grep -qx '#SBATCH --cpus-per-task=3' ${EMITTED} && grep -qx '#SBATCH --time=02:30:00' ${EMITTED} && grep -qx '#SBATCH --partition=short' ${EMITTED} && grep -qx '#SBATCH --account=proj42' ${EMITTED} && grep -qx '#SBATCH --output=${EMIT}/logs/task_%a_job_%A.out' ${EMITTED} && test -d ${EMIT}/logs && grep '^#SBATCH' ${EMITTED}")
+# Every case in the script's list and in cases.txt, in the sweep file's order, each with its folder.
+lbdem_cli_test(sweep_slurm_cases 0 "^cases=\\(Q0.3_n35 Q0.4_n35 Q0.5_n35 Q0.5_n30 Q0.5_n25\\)$" bash -c "test $(grep -c '^  [0-9]) command=(' ${EMITTED}) -eq 5 && test -d ${EMIT}/Q0.5_n25 && grep -qx '4	Q0.5_n25	${EMIT}/Q0.5_n25' ${EMIT}/cases.txt && test $(grep -c '^[0-9]	' ${EMIT}/cases.txt) -eq 5 && grep -q '^# submit: *sbatch ${EMITTED}$' ${EMIT}/cases.txt && grep -q '^# tabulate: .* --tabulate' ${EMIT}/cases.txt && grep '^cases=' ${EMITTED}")
+# The run command: this lbdem by its absolute path, run, the base case by its absolute path, the
+# case's folder and its overrides as the local sweep passes them, under srun with the threads.
+lbdem_cli_test(sweep_slurm_command 0 "^  3\\) command=\\(/.*/lbdem run /.*/cases/column.toml --out /.*/Q0.5_n30 --set 'irrigation.rate = 0.5' 'packing.target_porosity = 0.30'\\) ..$" bash -c "grep -qF \"  3) command=($<TARGET_FILE:lbdem> run ${CASES}/column.toml --out ${EMIT}/Q0.5_n30 --set 'irrigation.rate = 0.5' 'packing.target_porosity = 0.30') \" ${EMITTED} && grep -qxF 'srun --ntasks=2 --cpus-per-task=3 \"\${command[@]}\" > \"$dir/lbdem.log\" 2>&1' ${EMITTED} && grep -qx 'export OMP_NUM_THREADS=3' ${EMITTED} && grep -qF \"$<TARGET_FILE:lbdem> run ${CASES}/column.toml --out ${EMIT}/Q0.5_n30 --set 'irrigation.rate = 0.5' 'packing.target_porosity = 0.30'\" ${EMIT}/Q0.5_n30/command.sh && grep '^  3) ' ${EMITTED}")
+lbdem_cli_test(sweep_slurm_syntax 0 "^syntax ok$" bash -c "bash -n ${EMITTED} && bash -n ${EMIT}/Q0.3_n35/command.sh && echo syntax ok")
+lbdem_cli_test(sweep_slurm_no_task 2 "sweep.slurm: no case has array task 7 .0 to 4." env SLURM_ARRAY_TASK_ID=7 bash ${EMITTED})
+set_tests_properties(cli.sweep_slurm_array cli.sweep_slurm_cases cli.sweep_slurm_command cli.sweep_slurm_syntax cli.sweep_slurm_no_task PROPERTIES FIXTURES_REQUIRED sweep_slurm)
+# Refusals: one line naming the option and its value, exit 2; an earlier sweep's folder is kept.
+lbdem_cli_one_line(sweep_emit_unknown 2 "^lbdem: error: --emit pbs: expected slurm" $<TARGET_FILE:lbdem> sweep ${CASES}/column_sweep.toml --emit pbs --out ${SCRATCH}/sweep_refused)
+lbdem_cli_one_line(sweep_emit_ranks_zero 2 "^lbdem: error: --ranks 0: expected a whole number of MPI ranks per case from 1 to" $<TARGET_FILE:lbdem> sweep ${CASES}/column_sweep.toml --emit slurm --ranks 0 --out ${SCRATCH}/sweep_refused)
+lbdem_cli_one_line(sweep_emit_threads_zero 2 "^lbdem: error: --threads 0: expected a whole number of OpenMP threads" $<TARGET_FILE:lbdem> sweep ${CASES}/column_sweep.toml --emit slurm --threads 0 --out ${SCRATCH}/sweep_refused)
+lbdem_cli_one_line(sweep_emit_bad_time 2 "^lbdem: error: --time 1:30: expected a wall-time limit HH:MM:SS" $<TARGET_FILE:lbdem> sweep ${CASES}/column_sweep.toml --emit slurm --time 1:30 --out ${SCRATCH}/sweep_refused)
+lbdem_cli_one_line(sweep_emit_bad_minutes 2 "^lbdem: error: --time 01:75:00: expected a wall-time limit HH:MM:SS" $<TARGET_FILE:lbdem> sweep ${CASES}/column_sweep.toml --emit slurm --time 01:75:00 --out ${SCRATCH}/sweep_refused)
+lbdem_cli_one_line(sweep_emit_bad_partition 2 "^lbdem: error: --partition a.b: expected a Slurm partition name" $<TARGET_FILE:lbdem> sweep ${CASES}/column_sweep.toml --emit slurm "--partition=a b" --out ${SCRATCH}/sweep_refused)
+lbdem_cli_one_line(sweep_ranks_without_emit 2 "^lbdem: error: --ranks requires --emit" $<TARGET_FILE:lbdem> sweep ${CASES}/column_sweep.toml --ranks 2 --out ${SCRATCH}/sweep_refused)
+lbdem_cli_one_line(sweep_jobs_one_line 2 "^lbdem: error: --jobs 0: expected a whole number of cases from 1 to 64$" $<TARGET_FILE:lbdem> sweep ${CASES}/column_sweep.toml --jobs 0)
+lbdem_cli_test(sweep_emit_refused_nothing 0 "^nothing written$" bash -c "test ! -e ${SCRATCH}/sweep_refused && echo nothing written")
+set_tests_properties(cli.sweep_emit_refused_nothing PROPERTIES DEPENDS "cli.sweep_emit_unknown;cli.sweep_emit_ranks_zero;cli.sweep_emit_threads_zero;cli.sweep_emit_bad_time;cli.sweep_emit_bad_minutes;cli.sweep_emit_bad_partition;cli.sweep_ranks_without_emit")
+lbdem_cli_one_line(sweep_emit_not_empty 2 "^lbdem: error: .*column_sweep.toml: --out: .*/sweep_slurm: is not empty .*choose another --out or pass --overwrite$" $<TARGET_FILE:lbdem> sweep ${CASES}/column_sweep.toml --emit slurm --threads 7 --out ${EMIT})
+lbdem_cli_test(sweep_emit_kept 0 "^#SBATCH --cpus-per-task=3$" grep -x "#SBATCH --cpus-per-task=[0-9]*" ${EMITTED})
+set_tests_properties(cli.sweep_emit_not_empty cli.sweep_emit_kept PROPERTIES FIXTURES_REQUIRED sweep_slurm)
+set_tests_properties(cli.sweep_emit_kept PROPERTIES DEPENDS cli.sweep_emit_not_empty)
+# --tabulate: the local sweep's folder gives its sweep.csv again, byte for byte; the two-case
+# sweep emitted, tabulated before it ran (unfinished), its two array tasks run by bash with an
+# srun that runs the command here, then tabulated: the local table but for the wall time.
+lbdem_cli_test(sweep_tabulate_local 0 "^sweep: 2 cases, 0 failed. table" bash -c "rm -rf ${SCRATCH}/sweep_copy && cp -r ${SCRATCH}/sweep ${SCRATCH}/sweep_copy && rm ${SCRATCH}/sweep_copy/sweep.csv && $<TARGET_FILE:lbdem> sweep ${SCRATCH}/small_sweep.toml --out ${SCRATCH}/sweep_copy --tabulate && cmp ${SCRATCH}/sweep/sweep.csv ${SCRATCH}/sweep_copy/sweep.csv")
+file(WRITE ${SCRATCH}/fake_slurm/srun "#!/bin/bash\n# srun for the tests: runs its command once, here, without Slurm\nwhile true\ndo\n  case \"$1\" in\n    -*) shift ;;\n    *) break ;;\n  esac\ndone\nexec \"$@\"\n")
+file(CHMOD ${SCRATCH}/fake_slurm/srun PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
+set(EMIT2 ${SCRATCH}/sweep_emitted)
+lbdem_cli_test(sweep_emit_run 0 "^sweep: 2 cases, 0 failed. table .*sweep_emitted/sweep.csv" bash -c "rm -rf ${EMIT2} && $<TARGET_FILE:lbdem> sweep ${SCRATCH}/small_sweep.toml --emit slurm --out ${EMIT2} && grep -qx '#SBATCH --array=0-1' ${EMIT2}/sweep.slurm && ($<TARGET_FILE:lbdem> sweep ${SCRATCH}/small_sweep.toml --out ${EMIT2} --tabulate || test $? -eq 1) && grep -q '^Q0.5,unfinished,.*,not finished' ${EMIT2}/sweep.csv && SLURM_ARRAY_TASK_ID=0 PATH=${SCRATCH}/fake_slurm:$PATH bash ${EMIT2}/sweep.slurm && SLURM_ARRAY_TASK_ID=1 PATH=${SCRATCH}/fake_slurm:$PATH bash ${EMIT2}/sweep.slurm && grep -qx 0 ${EMIT2}/Q0.5/exit_status && grep -q '^done: ' ${EMIT2}/Q0.5/lbdem.log && $<TARGET_FILE:lbdem> sweep ${SCRATCH}/small_sweep.toml --out ${EMIT2} --tabulate && diff <(cut -d, -f1-11,13 ${SCRATCH}/sweep/sweep.csv) <(cut -d, -f1-11,13 ${EMIT2}/sweep.csv)")
+set_tests_properties(cli.sweep_tabulate_local cli.sweep_emit_run PROPERTIES FIXTURES_REQUIRED sweep_run)
+# A folder that cannot be made (its parent is a file): one line, exit 1.
+lbdem_cli_one_line(sweep_emit_cannot_write 1 "^lbdem: error: .*/small_sweep.toml/out: cannot create the folder: Not a directory$" $<TARGET_FILE:lbdem> sweep ${SCRATCH}/small_sweep.toml --emit slurm --out ${SCRATCH}/small_sweep.toml/out)
+lbdem_cli_one_line(sweep_tabulate_no_folder 2 "^lbdem: error: .*small_sweep.toml: --out: .*/sweep_never_emitted: no such folder" $<TARGET_FILE:lbdem> sweep ${SCRATCH}/small_sweep.toml --out ${SCRATCH}/sweep_never_emitted --tabulate)
 lbdem_cli_test(no_steady_stop 0 "no steady-state stop .run.steady_tolerance = 0." $<TARGET_FILE:lbdem> run ${CASES}/cavity.toml --out ${SCRATCH}/cavity_unsteady --overwrite --set run.end_time=0.1 run.steady_tolerance=0 output.vtk=false output.hdf5=false)
 # A rate the bed cannot take at this lattice: one line, exit 1 (not the MPI_Abort banner).
 lbdem_cli_test(irrigation_too_tight 1 "^lbdem: error: the irrigation's pressure inlet needs more than .* the bed is too tight" $<TARGET_FILE:lbdem> run ${CASES}/fixed_bed.toml --out ${SCRATCH}/too_tight --overwrite --quiet --set irrigation.rate=20 output.vtk=false output.hdf5=false)
