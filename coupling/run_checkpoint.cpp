@@ -156,11 +156,11 @@ std::vector<lbm::Disk> readMappedDisks(const fs::path& checkpoint, int dimension
             ? std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf,%d", &d.x, &d.y, &d.z, &d.r, &container) ==
                   5
             : std::sscanf(line.c_str(), "%lf,%lf,%lf,%d", &d.x, &d.y, &d.r, &container) == 4;
-    if (!read) {
+    if (!read || container < 0 || container > int(lbm::Container::Cylinder)) {
       throw InputError((checkpoint / "solid_mapped.csv").string(), "--restart",
                        fmt::format("unreadable line \"{}\"", line));
     }
-    d.container = container != 0;
+    d.container = lbm::Container(container);
     mapped.push_back(d);
   }
   return mapped;
@@ -359,10 +359,10 @@ void RunCheckpoints::write() const {
             "units)\n{}\n",
             threeD ? "x,y,z,r,container" : "x,y,r,container");
         for (const lbm::Disk& d : coupler.solids()->mappedDisks()) {
-          text += threeD ? fmt::format("{:.17g},{:.17g},{:.17g},{:.17g},{}\n", d.x, d.y, d.z, d.r,
-                                       d.container ? 1 : 0)
-                         : fmt::format("{:.17g},{:.17g},{:.17g},{}\n", d.x, d.y, d.r,
-                                       d.container ? 1 : 0);
+          text +=
+              threeD ? fmt::format("{:.17g},{:.17g},{:.17g},{:.17g},{}\n", d.x, d.y, d.z, d.r,
+                                   int(d.container))
+                     : fmt::format("{:.17g},{:.17g},{:.17g},{}\n", d.x, d.y, d.r, int(d.container));
         }
         writeAtomically(tmp / "solid_mapped.csv", text);
         files.push_back("solid_mapped.csv");

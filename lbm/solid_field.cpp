@@ -115,7 +115,8 @@ void SolidField::checkBlock(int nx, int ny, int nz) {
 
 // The cells of one particle (and of its periodic images) in this block, with their fractions:
 // a disk's exact area (2D) or a sphere's exact volume (3D) in each cell of each image's bounding
-// box, or 1 minus it over the whole block for a container (the solid outside it).
+// box, or 1 minus it over the whole block for a container (the solid outside it); a cylinder's
+// is 1 minus the circle's exact area in the cell's square, the same in every layer.
 void SolidField::computeFootprint(int disk, const Disk& d) {
   const Box& box = decomposition_.local();
   const bool threeD = threeD_();
@@ -127,16 +128,35 @@ void SolidField::computeFootprint(int disk, const Disk& d) {
   if (!(d.r > 0.0) || !std::isfinite(d.r) || !std::isfinite(centre[0]) ||
       !std::isfinite(centre[1]) || !std::isfinite(centre[2]))
     return;
+  // A cylinder's fractions in one layer of the block (x fastest), which every layer repeats.
+  const bool cylinder = threeD && d.container == Container::Cylinder;
+  const std::size_t width = std::size_t(box.nx);
+  std::vector<double> section;
+  if (cylinder) {
+    section.resize(width * std::size_t(box.ny));
+    for (int y = 0; y < box.ny; ++y) {
+      for (int x = 0; x < box.nx; ++x) {
+        const double gx = box.x0 + x, gy = box.y0 + y;
+        section[std::size_t(x) + std::size_t(y) * width] =
+            1.0 - diskRectangleOverlap(d.x, d.y, d.r, gx, gy, gx + 1.0, gy + 1.0);
+      }
+    }
+  }
   // Cells [lo, hi) (global indices; z is [0, 1) in 2D) against the particle centred at p.
   auto add = [&](const double(&p)[3], const int(&lo)[3], const int(&hi)[3]) {
     for (int gz = lo[2]; gz < hi[2]; ++gz) {
       for (int gy = lo[1]; gy < hi[1]; ++gy) {
         const int row = (gy - box.y0) + box.ny * (gz - box.z0);
         for (int gx = lo[0]; gx < hi[0]; ++gx) {
-          double eps = threeD ? sphereBoxOverlap(p[0], p[1], p[2], d.r, gx, gy, gz, gx + 1.0,
-                                                 gy + 1.0, gz + 1.0)
-                              : diskRectangleOverlap(p[0], p[1], d.r, gx, gy, gx + 1.0, gy + 1.0);
-          if (d.container) eps = 1.0 - eps;
+          double eps;
+          if (cylinder) {
+            eps = section[std::size_t(gx - lo[0]) + std::size_t(gy - lo[1]) * width];
+          } else {
+            eps = threeD ? sphereBoxOverlap(p[0], p[1], p[2], d.r, gx, gy, gz, gx + 1.0, gy + 1.0,
+                                            gz + 1.0)
+                         : diskRectangleOverlap(p[0], p[1], d.r, gx, gy, gx + 1.0, gy + 1.0);
+            if (d.container == Container::Round) eps = 1.0 - eps;
+          }
           if (!(eps > 1e-14)) continue;
           const int x = gx - box.x0;
           if (out.runs.empty() || out.runs.back().row != row ||
@@ -150,7 +170,7 @@ void SolidField::computeFootprint(int disk, const Disk& d) {
     }
   };
   int lo[3] = {box.x0, box.y0, box.z0}, hi[3] = {box.x0 + box.nx, box.y0 + box.ny, box.z0 + box.nz};
-  if (d.container) {
+  if (d.container != Container::None) {
     add(centre, lo, hi);
     return;
   }

@@ -22,6 +22,13 @@
 
 namespace lbdem::lbm {
 
+// Whether a Disk is a particle (its solid is inside it) or a container, whose solid is
+// everything outside it: Round is a circle in 2D and a sphere in 3D (the outer cylinder of a
+// Couette cell, a spherical container); Cylinder is, in 3D, the circle of radius r about
+// (x, y) in every layer z, the wall of a column along z (in 2D the same as Round). A container
+// moves rigidly like a disk and is not repeated across periodic axes.
+enum class Container { None = 0, Round = 1, Cylinder = 2 };
+
 // A disk (2D) or sphere (3D) in lattice units: position in global lattice coordinates,
 // velocity in lattice velocity, angular velocity in radians per time step. omega is the
 // component about z (counter-clockwise positive, the only one in 2D); a sphere's angular
@@ -29,10 +36,7 @@ namespace lbdem::lbm {
 struct Disk {
   double x = 0, y = 0, r = 0;
   double vx = 0, vy = 0, omega = 0;
-  // A circular (spherical) container: the solid is everything outside it (e.g. the outer
-  // cylinder of a Couette cell); it moves rigidly like a disk and is not repeated across
-  // periodic axes.
-  bool container = false;
+  Container container = Container::None;
   double z = 0, vz = 0;
   double omegaX = 0, omegaY = 0;
 };
@@ -103,7 +107,7 @@ class SolidField {
     const Box& box = decomposition_.local();
     double rx = box.x0 + x + 0.5 - d.x, ry = box.y0 + y + 0.5 - d.y;
     double rz = threeD_() ? box.z0 + z + 0.5 - d.z : 0.0;
-    if (d.container) return {rx, ry, rz};
+    if (d.container != Container::None) return {rx, ry, rz};
     if (periodic_(0)) rx -= period_(0) * std::nearbyint(rx / period_(0));
     if (periodic_(1)) ry -= period_(1) * std::nearbyint(ry / period_(1));
     if (threeD_() && periodic_(2)) rz -= period_(2) * std::nearbyint(rz / period_(2));

@@ -221,7 +221,7 @@ TEST(TaylorCouette, TorqueOnATurningDiskConverges) {
     const double c = 0.5 * n;
     Disk inner{c, c, double(a), 0, 0, omega};
     Disk outer{c, c, double(b), 0, 0, 0};
-    outer.container = true;
+    outer.container = Container::Round;
     solids.build({inner, outer});
     solver.setSolids(&solids);
     double last = 0;

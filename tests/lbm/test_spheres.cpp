@@ -275,7 +275,7 @@ TEST(Spheres, TorqueOnASphereTurningInsideASphericalContainer) {
     const double c = 0.5 * n;
     Disk inner = sphere(c, c, c, a), outer = sphere(c, c, c, b);
     inner.omega = omega;
-    outer.container = true;
+    outer.container = Container::Round;
     solids.build({inner, outer});
     solver.setSolids(&solids);
     double last = 0;
