@@ -18,7 +18,7 @@ double since(Clock::time_point t) {
 
 Coupler::Coupler(const CaseConfig& config, lbm::FluidSolver& solver)
     : config_(config), solver_(solver) {
-  if (!config.hasParticles()) return;
+  if (!config.hasSolids()) return;
   if (solver.dimension() == 3) {
     solids_ = std::make_unique<lbm::SolidField>(solver.decomposition(),
                                                 solver.solver<lbm::D3Q19>().lattice());
@@ -26,6 +26,7 @@ Coupler::Coupler(const CaseConfig& config, lbm::FluidSolver& solver)
     solids_ = std::make_unique<lbm::SolidField>(solver.decomposition(), solver.lattice());
   }
   solver_.setSolids(solids_.get(), {config.particles.solidOperator, config.particles.weighting});
+  if (!config.hasParticles()) solids_->build(disks());  // the wall alone
 }
 
 void Coupler::attach(std::unique_ptr<DemEngine> engine) {
@@ -37,11 +38,12 @@ void Coupler::attachRestored(std::unique_ptr<DemEngine> engine,
                              const std::vector<lbm::Disk>& mapped) {
   engine_ = std::move(engine);
   gather();
-  if (mapped.size() != particles_.size()) {
-    throw std::invalid_argument(
-        fmt::format("solid_mapped.csv has {} disks, the bed {}", mapped.size(), particles_.size()));
+  const std::vector<lbm::Disk> now = disks();
+  if (mapped.size() != now.size()) {
+    throw std::invalid_argument(fmt::format("solid_mapped.csv has {} disks, the bed and wall {}",
+                                            mapped.size(), now.size()));
   }
-  solids_->restore(mapped, disks());
+  solids_->restore(mapped, now);
 }
 
 // The bed every rank puts on its lattice: a prescribed bed as it is; LIGGGHTS' owned particles
@@ -49,6 +51,8 @@ void Coupler::attachRestored(std::unique_ptr<DemEngine> engine,
 // its block and the loads can be summed over ranks by position in the list.
 void Coupler::gather() { particles_ = gatherBed(*engine_, solver_.decomposition().comm()); }
 
+// The bed, then the column's wall when the case has one (a resting cylindrical container about
+// the box's axis, after the particles so that their loads keep their places).
 std::vector<lbm::Disk> Coupler::disks() const {
   const double dx = config_.domain.dx, rh = config_.particles.hydraulicRadiusRatio;
   const lbm::Units& u = config_.units;
@@ -67,6 +71,14 @@ std::vector<lbm::Disk> Coupler::disks() const {
       out[k].omegaX = q.omegaX * u.dt();
       out[k].omegaY = q.omegaY * u.dt();
     }
+  }
+  if (const auto& diameter = config_.domain.cylinderDiameter) {
+    lbm::Disk wall;
+    wall.x = 0.5 * config_.domain.width / dx;
+    wall.y = 0.5 * config_.domain.height / dx;
+    wall.r = 0.5 * *diameter / dx;
+    wall.container = lbm::Container::Cylinder;
+    out.push_back(wall);
   }
   return out;
 }

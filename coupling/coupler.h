@@ -34,13 +34,14 @@ class Coupler {
   // remapping (collective).
   void step();
 
-  bool hasParticles() const { return bool(solids_); }
+  bool hasParticles() const { return config_.hasParticles(); }
   const DemEngine* engine() const { return engine_.get(); }
   DemEngine* engine() { return engine_.get(); }
   // Whether the particles move (and are remapped every step).
   bool moves() const { return engine_ && engine_->moves(); }
   // The bed on the lattice now, by id, SI (every rank holds all of it).
   const std::vector<Particle>& particles() const { return particles_; }
+  // The particles and the column's wall on the lattice (none without either).
   const lbm::SolidField* solids() const { return solids_.get(); }
   // Loads of the last step on each particle, summed over ranks (collective), SI (per unit depth
   // in 2D).

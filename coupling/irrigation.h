@@ -22,7 +22,7 @@ class Irrigation {
   bool controlled() const { return controlled_; }
   lbm::Side inlet() const { return inlet_; }
   lbm::Side outlet() const { return lbm::Side(int(inlet_) ^ 1); }
-  double targetFluxSI() const;  // [m^2/s per unit depth], 0 when inactive
+  double targetFluxSI() const;  // [m^2/s per unit depth; 3D m^3/s], 0 when inactive
 
   // The inlet's condition at the start: the velocity inlet at U; the pressure inlet at a first
   // guess, Kozeny-Carman for the bed (its porosity seen by the fluid and its specific-surface

@@ -51,9 +51,9 @@ MemoryEstimate estimateMemory(const CaseConfig& c, const lbm::Decomposition& d,
                               std::size_t particles) {
   MemoryEstimate e;
   e.bytesPerNode = c.domain.threeD() ? 2.0 * kLattice3DBytes + kMoment3DBytes + kSteady3DBytes +
-                                           kOutput3DBytes + (c.hasParticles() ? kBed3DBytes : 0.0)
+                                           kOutput3DBytes + (c.hasSolids() ? kBed3DBytes : 0.0)
                                      : kLatticeBytes + kHealthBytes + kMomentBytes + kSteadyBytes +
-                                           kOutputBytes + (c.hasParticles() ? kBedBytes : 0.0);
+                                           kOutputBytes + (c.hasSolids() ? kBedBytes : 0.0);
   const lbm::Box& box = d.local();
   double nodes = double(box.nx + 2) * double(box.ny + 2) * (c.domain.threeD() ? box.nz + 2 : 1);
   double mine = e.bytesPerNode * nodes + kParticleBytes * double(particles) + kLibraryBytes;

@@ -116,14 +116,16 @@ void writeSummary(const std::filesystem::path& outDir, const SummaryInputs& in,
   if (in.irrigation.active()) {
     const int outletSide = int(in.irrigation.outlet());
     const double target = in.irrigation.targetFluxSI();
+    // Per unit depth in 2D, absolute in 3D (as the summary's side fluxes).
+    const std::string flux = c.domain.threeD() ? "_m3_per_s" : "_m2_per_s";
     summary["irrigation"] = {{"rate_ml_per_s", *c.irrigation.rate},
                              {"mapping", choiceName(c.irrigation.mapping)},
                              {"column_diameter_m", c.irrigation.columnDiameter},
                              {"superficial_velocity_m_per_s", c.irrigation.velocity},
                              {"inlet", choiceName(c.irrigation.inlet)},
                              {"inlet_side", lbm::sideName(in.irrigation.inlet())},
-                             {"target_flux_m2_per_s", target},
-                             {"outlet_flux_m2_per_s", r.outwardFlux[outletSide]},
+                             {"target_flux" + flux, target},
+                             {"outlet_flux" + flux, r.outwardFlux[outletSide]},
                              {"relative_flux_error", r.outwardFlux[outletSide] / target - 1.0},
                              {"inlet_pressure_pa", r.inletPressure},
                              {"pressure_updates", r.pressureUpdates}};

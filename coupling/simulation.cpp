@@ -103,6 +103,13 @@ std::string describeCase(const CaseConfig& config, const lbm::Decomposition& dec
                 "lattice: {} x {} nodes ({:.6g} m x {:.6g} m, 2D per {:g} m of depth), {} "
                 "rank(s) as {} x {}",
                 d.nx, d.ny, d.width, d.height, d.depth, decomposition.size(), grid[0], grid[1]);
+  const std::string wall =
+      d.cylinderDiameter
+          ? fmt::format(
+                "wall: a cylinder {:.6g} m across ({:.4g} nodes) along z about the box's axis, "
+                "the solid outside it partially saturated cells\n",
+                *d.cylinderDiameter, *d.cylinderDiameter / d.dx)
+          : std::string();
   // The tracer test's grid Peclet number is known only from the flow's pore speeds; at the
   // estimated speed it is a first guess (pores run faster than a superficial speed).
   const auto& t = config.tracer;
@@ -120,8 +127,8 @@ std::string describeCase(const CaseConfig& config, const lbm::Decomposition& dec
                 t.maxGridPeclet)
           : std::string();
   return fmt::format(
-      "{}\n{} with {} thread(s) each, {} collision{}\nestimates{}: speed {:.4g} m/s, Mach {:.3g}, "
-      "Reynolds {:.4g} (on {:.4g} m)\n{}{}",
+      "{}\n{} with {} thread(s) each, {} collision{}\n{}estimates{}: speed {:.4g} m/s, Mach "
+      "{:.3g}, Reynolds {:.4g} (on {:.4g} m)\n{}{}",
       units.describe(d.dimension), lattice, threads,
       config.fluid.collision == lbm::CollisionModel::Trt
           ? fmt::format("TRT (magic {:g})", config.fluid.magic)
@@ -129,6 +136,7 @@ std::string describeCase(const CaseConfig& config, const lbm::Decomposition& dec
       config.fluid.equilibrium == lbm::EquilibriumModel::Incompressible
           ? " with the incompressible equilibrium"
           : "",
+      wall,
       config.hasParticles() && bed.empty()
           ? " (the bed is made by the run: from the prescribed and superficial speeds only)"
           : "",

@@ -49,6 +49,10 @@ struct CaseConfig {
     double height = 0.0;  // along y [m]
     // 2D: the out-of-plane depth the 2D results are quoted for; 3D: the extent along z [m]
     double depth = 1.0;
+    // 3D: the inner diameter of a cylindrical wall along z about the box's axis (x = width / 2,
+    // y = height / 2), the column's wall: the solid outside it is partially saturated cells
+    // (lbm::Container::Cylinder) [m]
+    std::optional<double> cylinderDiameter;
     int nx = 0, ny = 0, nz = 1;  // derived: width / dx, height / dx, depth / dx (3D; 1 in 2D)
     bool threeD() const { return dimension == 3; }
     long cells() const { return long(nx) * long(ny) * long(nz); }
@@ -186,7 +190,13 @@ struct CaseConfig {
   bool hasParticles() const {
     return !particles.file.empty() || !dem.deck.empty() || packing.source != PackingSource::None;
   }
+  // Whether the lattice holds a solid field: particles, or the column's wall.
+  bool hasSolids() const { return hasParticles() || domain.cylinderDiameter.has_value(); }
 };
+
+// The area a 3D case's irrigation flows through [m^2]: the section of its cylindrical wall
+// (domain.cylinder_diameter) when it flows along z, else the box's face normal to the inflow.
+double irrigatedSection(const CaseConfig& config);
 
 // Checks the case as a whole and derives its node counts, units, irrigation inflow and DEM
 // sub-steps; throws InputError naming the key a user can change. loadCase and parseCase call it.

@@ -95,7 +95,13 @@ CaseConfig readCase(const toml::table& root, const std::string& file) {
     c.domain.height = need("height");
     if (c.domain.threeD()) {
       c.domain.depth = need("depth");
+      if (t.has("cylinder_diameter")) c.domain.cylinderDiameter = need("cylinder_diameter");
     } else {
+      if (t.has("cylinder_diameter")) {
+        t.fail("cylinder_diameter",
+               "is a 3D key (a column's wall along z): a 2D case's walls are its sides "
+               "(boundary.<side>.type = \"wall\")");
+      }
       c.domain.depth = positive(t, "depth", t.number("depth", 1.0), " (in metres)");
     }
     t.finish();
@@ -261,7 +267,9 @@ CaseConfig readCase(const toml::table& root, const std::string& file) {
                  " (in metres)");
     c.irrigation.mapping = t.choice<IrrigationMapping>("mapping").value_or(c.irrigation.mapping);
     c.irrigation.inlet = t.choice<IrrigationInlet>("inlet").value_or(c.irrigation.inlet);
-    c.irrigation.side = t.choice<lbm::Side>("side").value_or(c.irrigation.side);
+    // The column's top: y = height in 2D, z = depth (front) in 3D, where beds stand along z.
+    c.irrigation.side =
+        t.choice<lbm::Side>("side").value_or(dimension == 3 ? lbm::Side::Front : c.irrigation.side);
     c.irrigation.tolerance = t.number("tolerance", c.irrigation.tolerance);
     if (!(c.irrigation.tolerance > 0.0 && c.irrigation.tolerance < 0.5)) {
       t.fail("tolerance", fmt::format("{} must lie in (0, 0.5) (a relative flux error)",

@@ -200,6 +200,8 @@ std::string toToml(const CaseConfig& c) {
       {"parallel", toml::table{{"grid", vec(c.parallel.grid)}, {"threads", c.parallel.threads}}},
   };
   if (threeD) root["domain"].as_table()->insert("dimension", 3);
+  if (c.domain.cylinderDiameter)
+    root["domain"].as_table()->insert("cylinder_diameter", *c.domain.cylinderDiameter);
   if (c.tracer.enabled) root.insert("tracer", tracer);
   std::ostringstream s;
   s << fmt::format("# resolved case from {} ({} nodes)\n", c.sourceFile, c.domain.sizeText());

@@ -50,6 +50,21 @@ void validateDomain(CaseConfig& c) {
     throw InputError(c.sourceFile, "domain.width",
                      fmt::format("{} nodes: the lattice exceeds 2e9 nodes", c.domain.sizeText()));
   }
+  if (const auto& diameter = c.domain.cylinderDiameter) {
+    // A wall of at least 4 nodes across (a pipe of fewer carries no flow worth the name), inside
+    // the box's section.
+    const double across = std::min(c.domain.width, c.domain.height);
+    if (*diameter > across * (1.0 + 1e-12)) {
+      throw InputError(
+          c.sourceFile, "domain.cylinder_diameter",
+          fmt::format("{} m is wider than the box's section ({} m across)", *diameter, across));
+    }
+    if (*diameter < 4.0 * c.domain.dx) {
+      throw InputError(
+          c.sourceFile, "domain.cylinder_diameter",
+          fmt::format("{} m is under 4 nodes of dx = {} m across", *diameter, c.domain.dx));
+    }
+  }
   try {
     c.units =
         lbm::Units::fromInput({c.domain.dx, c.fluid.rho, c.fluid.nu, c.fluid.dt, c.fluid.tau});
@@ -118,7 +133,17 @@ void validateThreeD(const CaseConfig& c) {
                                  what));
   };
   if (c.packing.source != PackingSource::None) refuse("packing.source", "packing");
-  if (c.irrigation.rate) refuse("irrigation.rate", "irrigation (the column's inflow)");
+  if (c.irrigation.rate && c.irrigation.mapping == IrrigationMapping::Slab) {
+    throw InputError(c.sourceFile, "irrigation.mapping",
+                     "\"slab\" is the 2D model's (a slab standing for the column): a 3D case's "
+                     "irrigation is the flux through its own section (remove the key)");
+  }
+  if (c.irrigation.rate && c.irrigation.inlet == IrrigationInlet::Velocity) {
+    throw InputError(c.sourceFile, "irrigation.inlet",
+                     "\"velocity\": a 3D case is irrigated through the pressure inlet for now (a "
+                     "uniform velocity face would also push water into the solid outside the "
+                     "column's wall)");
+  }
   if (c.tracer.enabled) {
     throw InputError(c.sourceFile, "tracer",
                      "a 3D case (domain.dimension = 3) takes no tracer test yet: the tracer test "
@@ -221,18 +246,25 @@ void validateBed(CaseConfig& c) {
   }
 }
 
-// The irrigation rate Q [mL/s] as the section's inflow: the superficial velocity over the
+// The irrigation rate Q [mL/s] as the section's inflow. 2D: the superficial velocity over the
 // column's circular cross-section, U = Q / (pi D^2 / 4), or over the slab the 2D model stands
-// for, U = Q / (width depth). The inlet and the outlet (the opposite side, p = 0) are set.
+// for, U = Q / (width depth). 3D: over the case's own section normal to the inflow, the
+// cylinder's (domain.cylinder_diameter, which is then the column's diameter) or the box's face.
+// The inlet and the outlet (the opposite side, p = 0) are set.
 void validateIrrigation(CaseConfig& c) {
   auto& ir = c.irrigation;
   if (!ir.rate) return;
   const lbm::Side in = ir.side, out = lbm::Side(int(in) ^ 1);
   const double q = *ir.rate * 1e-6;  // m^3/s
   const double across = int(in) < 2 ? c.domain.height : c.domain.width;
-  ir.velocity = ir.mapping == IrrigationMapping::Superficial
-                    ? q / (M_PI * ir.columnDiameter * ir.columnDiameter / 4.0)
-                    : q / (across * c.domain.depth);
+  if (c.domain.threeD()) {
+    if (c.domain.cylinderDiameter) ir.columnDiameter = *c.domain.cylinderDiameter;
+    ir.velocity = q / irrigatedSection(c);
+  } else {
+    ir.velocity = ir.mapping == IrrigationMapping::Superficial
+                      ? q / (M_PI * ir.columnDiameter * ir.columnDiameter / 4.0)
+                      : q / (across * c.domain.depth);
+  }
   const double lu = c.units.velocityToLattice(ir.velocity);
   if (!(lu <= 0.3)) {
     throw InputError(c.sourceFile, "irrigation.rate",
@@ -372,12 +404,19 @@ double speedEstimate(const CaseConfig& c, const BedShape* bed) {
   // Plane Poiseuille peak between walls a distance h apart: G h^2 / (8 rho nu), G the driving
   // force density (body force, or pressure drop per length). A body force drives the clear
   // fluid around a bed as hard: the same estimate then.
-  // In 3D the plane estimate across the narrowest extent bounds a duct's peak from above.
+  // In 3D the plane estimate across the narrowest extent bounds a duct's peak from above, and
+  // a pipe's (G D^2 / (16 rho nu)) with h its diameter D. The extents across the body force
+  // confine it (a short periodic slab along the force does not).
   const std::array<double, 3> extent = {c.domain.width, c.domain.height,
                                         c.domain.threeD() ? c.domain.depth : c.domain.height};
-  const double h = std::min({extent[0], extent[1], extent[2]});
   const double g = norm(c.fluid.bodyAcceleration);
-  u = std::max(u, g * h * h / (8.0 * c.units.nu()));
+  double h = std::numeric_limits<double>::infinity();
+  for (int b = 0; b < c.domain.dimension; ++b) {
+    if (std::abs(c.fluid.bodyAcceleration[std::size_t(b)]) < g * (1.0 - 1e-12))
+      h = std::min(h, extent[std::size_t(b)]);
+  }
+  if (c.domain.cylinderDiameter) h = std::min(h, *c.domain.cylinderDiameter);
+  if (g > 0.0) u = std::max(u, g * h * h / (8.0 * c.units.nu()));
   if (c.hasParticles()) return u;
   for (int axis = 0; axis < c.domain.dimension; ++axis) {
     const double dp = std::abs(c.sides[2 * axis].pressure - c.sides[2 * axis + 1].pressure);
@@ -389,6 +428,17 @@ double speedEstimate(const CaseConfig& c, const BedShape* bed) {
     u = std::max(u, dp / length * across * across / (8.0 * mu));
   }
   return u;
+}
+
+// The area the irrigation flows through in 3D [m^2]: the cylinder's section when the case has
+// one and flows along z, else the box's face normal to the inlet side's axis.
+double irrigatedSection(const CaseConfig& c) {
+  const int axis = int(c.irrigation.side) / 2;
+  if (c.domain.cylinderDiameter && axis == 2) {
+    return M_PI * *c.domain.cylinderDiameter * *c.domain.cylinderDiameter / 4.0;
+  }
+  const double extent[3] = {c.domain.width, c.domain.height, c.domain.depth};
+  return extent[(axis + 1) % 3] * extent[(axis + 2) % 3];
 }
 
 }  // namespace lbdem::coupling

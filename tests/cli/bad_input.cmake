@@ -52,6 +52,14 @@ bad_input(tracer_periodic_side "fixed_bed.toml: tracer.side: 'left': that axis i
           --set boundary.right.type=periodic --set tracer.side=left)
 bad_input(tracer_in_3d "duct3d.toml: tracer: a 3D case .domain.dimension = 3. takes no tracer test yet"
           ${LBDEM} check ${CASES}/duct3d.toml --set tracer.side=left)
+bad_input(cylinder_in_2d "fixed_bed.toml: domain.cylinder_diameter: is a 3D key .a column's wall along z."
+          ${LBDEM} check ${CASES}/fixed_bed.toml --set domain.cylinder_diameter=0.01)
+bad_input(cylinder_too_wide "pipe3d.toml: domain.cylinder_diameter: 0.03 m is wider than the box's section .0.022 m across."
+          ${LBDEM} check ${CASES}/pipe3d.toml --set domain.cylinder_diameter=0.03)
+bad_input(cylinder_too_narrow "pipe3d.toml: domain.cylinder_diameter: 0.003 m is under 4 nodes of dx = 0.001 m across"
+          ${LBDEM} check ${CASES}/pipe3d.toml --set domain.cylinder_diameter=0.003)
+bad_input(cylinder_negative "pipe3d.toml: domain.cylinder_diameter: -0.02 must be positive .in metres."
+          ${LBDEM} check ${CASES}/pipe3d.toml --set domain.cylinder_diameter=-0.02)
 bad_input(tracer_short_pulse "column.toml: tracer.pulse_duration: 0.0001 s is shorter than the tracer's time step"
           ${LBDEM} check ${CASES}/column.toml --set tracer.pulse_duration=1e-4 --set tracer.time_step=0.01)
 bad_input(number_for_path "fixed_bed.toml: particles.file: expected the path of a particle file .CSV. .a non-empty string., got an integer 3"
@@ -267,8 +275,10 @@ bad_input(sphere_under_two_cells "fixed_bed3d_particles.csv: particle .*: the fl
           ${LBDEM} check ${CASES}/fixed_bed3d.toml --set domain.dx=0.001)
 bad_input(disk_deck_in_3d "dem.deck: .*single_disk.lmp:.*dimension 2: the case is 3D"
           ${LBDEM} check ${CASES}/duct3d.toml --set dem.deck=${PROJECT_SOURCE_DIR}/liggghts_inputs/single_disk.lmp)
-bad_input(irrigation_in_3d "duct3d.toml: irrigation.rate: a 3D case .domain.dimension = 3. takes no irrigation"
-          ${LBDEM} check ${CASES}/duct3d.toml --set irrigation.rate=0.4)
+bad_input(slab_irrigation_in_3d "pipe3d.toml: irrigation.mapping: .slab. is the 2D model's"
+          ${LBDEM} check ${CASES}/pipe3d.toml --set irrigation.rate=3e-3 --set irrigation.mapping=slab)
+bad_input(velocity_irrigation_in_3d "pipe3d.toml: irrigation.inlet: .velocity.: a 3D case is irrigated through the pressure inlet for now"
+          ${LBDEM} check ${CASES}/pipe3d.toml --set irrigation.rate=3e-3 --set irrigation.inlet=velocity)
 bad_input(grid_too_fine_3d "duct3d.toml: parallel.grid: parallel.grid = \\[1, 1, 20\\] needs 20 ranks but 1 were started"
           ${LBDEM} check ${CASES}/duct3d.toml --set "parallel.grid=[1, 1, 20]")
 # A case with a tracer test says so, with the grid Peclet number at the estimated speed.

@@ -1,6 +1,7 @@
 lbdem_add_test(test_case_config SOURCES test_case_config.cpp LIBS lbdem_coupling LABELS unit)
 lbdem_add_test(test_simulation SOURCES test_simulation.cpp
                LIBS lbdem_coupling nlohmann_json::nlohmann_json LABELS verification)
+target_compile_definitions(test_simulation PRIVATE LBDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # LiggghtsEngine (LIGGGHTS as a library) on liggghts_inputs/single_disk.lmp, and in 3D on
 # single_sphere.lmp with the 60 mm cylinder pour; 1 and 2 ranks.
