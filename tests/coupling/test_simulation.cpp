@@ -151,28 +151,48 @@ TEST(FlowBalance, WallsCarryNoFluxAndTheMassFluxBalances) {
   fs::remove_all(o.outDir);
 }
 
+namespace {
+
+// cases/pipe3d.toml (a pipe of radius 10 mm, 29 mm between its pressure faces, water) run with
+// the overrides into a scratch folder.
+constexpr double pi = 3.14159265358979323846;
+constexpr double length = 0.029, radius = 0.01, mu = 1000.0 * 1e-6;
+struct PipeRun {
+  CaseConfig config;
+  fs::path outDir;
+  RunResult result;
+};
+PipeRun runPipe(const std::vector<std::string>& overrides, const std::string& scratch) {
+  PipeRun run{loadCase(std::string(LBDEM_SOURCE_DIR) + "/cases/pipe3d.toml", overrides),
+              scratchDir(scratch),
+              {}};
+  Simulation sim(run.config, MPI_COMM_SELF);
+  RunOptions o;
+  o.outDir = run.outDir;
+  o.quiet = true;
+  run.result = sim.run(o);
+  return run;
+}
+
+}  // namespace
+
 TEST(Simulation, HagenPoiseuilleFluxThroughTheColumnsWall) {
   // cases/pipe3d.toml: a pipe of radius R = 10 nodes (domain.cylinder_diameter) driven by a
   // pressure difference dp over the L = 29 dx between the pressure nodes. Hagen-Poiseuille:
   // Q = pi (dp / L) R^4 / (8 mu). The wall's error is second order in 1 / R
   // (tests/lbm/test_cylinder_wall.cpp: +2.9 % at R = 8 and +0.7 % at R = 16 for a body force at
   // this tau, so at most 2 % here); measured +0.73 %.
-  const CaseConfig config = loadCase(std::string(LBDEM_SOURCE_DIR) + "/cases/pipe3d.toml");
-  Simulation sim(config, MPI_COMM_SELF);
-  RunOptions o;
-  o.outDir = scratchDir("pipe3d");
-  o.quiet = true;
-  const RunResult r = sim.run(o);
+  const PipeRun run = runPipe({}, "pipe3d");
+  const RunResult& r = run.result;
   ASSERT_TRUE(r.converged);
-  const double pi = 3.14159265358979323846;
-  const double dp = 2.4e-5, length = 0.029, radius = 0.01, mu = 1000.0 * 1e-6;
+  const double dp = 2.4e-5;
   const double exact = pi * dp / length * std::pow(radius, 4) / (8.0 * mu);
   const double outlet = r.outwardFlux[int(lbdem::lbm::Side::Back)];
   const double inlet = -r.outwardFlux[int(lbdem::lbm::Side::Front)];
   EXPECT_GT(outlet / exact - 1.0, 0.0);  // the partially covered cells widen the pipe
   EXPECT_LT(outlet / exact - 1.0, 0.02);
   // Steady mass balance: the volume fluxes differ by the density ratio of the two sides.
-  EXPECT_NEAR(outlet / inlet, sim.units().pressureToLatticeDensity(dp), 1e-6);
+  EXPECT_NEAR(outlet / inlet, run.config.units.pressureToLatticeDensity(dp), 1e-6);
   // The walls of the box lie in the solid outside the pipe: no flux through them.
   for (lbdem::lbm::Side s : {lbdem::lbm::Side::Left, lbdem::lbm::Side::Right,
                              lbdem::lbm::Side::Bottom, lbdem::lbm::Side::Top}) {
@@ -187,22 +207,17 @@ TEST(Simulation, IrrigatedPipeFindsTheHagenPoiseuillePressure) {
   // the pressure nodes, less the wall's error (the flux at a given dp is 0.73 % high here:
   // HagenPoiseuilleFluxThroughTheColumnsWall), within 2 %.
   const double rate = 3.2e-3;  // mL/s: 1.02e-5 m/s over the 20 mm section
-  const CaseConfig config = loadCase(std::string(LBDEM_SOURCE_DIR) + "/cases/pipe3d.toml",
-                                     {fmt::format("irrigation.rate = {}", rate)});
+  const PipeRun run = runPipe({fmt::format("irrigation.rate = {}", rate)}, "pipe3d_irrigated");
+  const RunResult& r = run.result;
+  const CaseConfig& config = run.config;
   EXPECT_EQ(config.irrigation.side, lbdem::lbm::Side::Front);
-  Simulation sim(config, MPI_COMM_SELF);
-  RunOptions o;
-  o.outDir = scratchDir("pipe3d_irrigated");
-  o.quiet = true;
-  const RunResult r = sim.run(o);
   ASSERT_TRUE(r.converged);
-  const double pi = 3.14159265358979323846;
-  const double q = rate * 1e-6, length = 0.029, radius = 0.01, mu = 1000.0 * 1e-6;
+  const double q = rate * 1e-6;
   EXPECT_NEAR(r.outwardFlux[int(lbdem::lbm::Side::Back)] / q, 1.0, config.irrigation.tolerance);
   const double dp = 8.0 * mu * q * length / (pi * std::pow(radius, 4));
   EXPECT_LT(r.inletPressure / dp, 1.0);
   EXPECT_GT(r.inletPressure / dp, 0.98);
-  std::ifstream in(o.outDir / "summary.json");
+  std::ifstream in(run.outDir / "summary.json");
   const auto summary = nlohmann::json::parse(in);
   EXPECT_NEAR(summary["irrigation"]["target_flux_m3_per_s"].get<double>(), q, 1e-12 * q);
   EXPECT_NEAR(summary["irrigation"]["superficial_velocity_m_per_s"].get<double>(),
