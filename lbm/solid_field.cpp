@@ -155,7 +155,7 @@ void SolidField::computeFootprint(int disk, const Disk& d) {
             eps = threeD ? sphereBoxOverlap(p[0], p[1], p[2], d.r, gx, gy, gz, gx + 1.0, gy + 1.0,
                                             gz + 1.0)
                          : diskRectangleOverlap(p[0], p[1], d.r, gx, gy, gx + 1.0, gy + 1.0);
-            if (d.container == Container::Round) eps = 1.0 - eps;
+            if (d.container != Container::None) eps = 1.0 - eps;  // a 2D cylinder is a circle
           }
           if (!(eps > 1e-14)) continue;
           const int x = gx - box.x0;

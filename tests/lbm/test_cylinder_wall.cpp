@@ -131,3 +131,21 @@ TEST(CylinderWall, HagenPoiseuilleFluxInAnEmptyPipe) {
   EXPECT_NEAR(errors[0] / errors[1], 4.0, 1.0);
   EXPECT_LT(std::abs(errors[1]), 0.01);
 }
+
+TEST(CylinderWall, InTwoDimensionsIsTheRoundContainer) {
+  // The section of a 2D case is one layer: the cylinder's solid is the round container's.
+  const int n = 24;
+  Decomposition d(MPI_COMM_SELF, n, n, {false, false});
+  FluidSolver solver(d, FluidParameters{});
+  SolidField round(d, solver.lattice()), cylinderField(d, solver.lattice());
+  Disk r = cylinder(11.37, 12.61, 7.3);
+  cylinderField.build({r});
+  r.container = Container::Round;
+  round.build({r});
+  ASSERT_EQ(round.cells().size(), cylinderField.cells().size());
+  for (std::size_t k = 0; k < round.cells().size(); ++k) {
+    EXPECT_EQ(round.cells()[k].index, cylinderField.cells()[k].index);
+    EXPECT_EQ(round.cells()[k].eps, cylinderField.cells()[k].eps);
+  }
+  EXPECT_NEAR(fluidArea(cylinderField, n, 0), pi * 7.3 * 7.3, 1e-10 * n * n);
+}
