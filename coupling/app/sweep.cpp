@@ -170,10 +170,14 @@ void writeExitStatus(const fs::path& dir, int status) {
 // the totals and a line per case that failed; returns how many failed or have not finished.
 int writeTable(const Sweep& sweep, const fs::path& outDir, const std::vector<int>& status) {
   const fs::path table = outDir / "sweep.csv";
-  std::string out = fmt::format("# lbdem sweep {}; SI units, 2D per unit depth\n", sweep.file);
+  std::string out = fmt::format(
+      "# lbdem sweep {}; SI units, 2D per unit depth (the outlet flux of a 2D case in "
+      "m^2/s, of a 3D case in m^3/s)\n",
+      sweep.file);
   out +=
       "case,status,rate_ml_per_s,target_porosity,porosity_contact,porosity_hydraulic,steps,"
-      "converged,max_speed_m_per_s,mean_speed_m_per_s,outlet_flux_m2_per_s,wall_time_s,error\n";
+      "converged,max_speed_m_per_s,mean_speed_m_per_s,outlet_flux_m2_per_s,outlet_flux_m3_per_s,"
+      "wall_time_s,error\n";
   int failed = 0, unfinished = 0;
   for (std::size_t k = 0; k < sweep.cases.size(); ++k) {
     const SweepCase& c = sweep.cases[k];
@@ -201,13 +205,14 @@ int writeTable(const Sweep& sweep, const fs::path& outDir, const std::vector<int
     const nlohmann::json packing = object(s, "packing");
     const bool converged = s.is_object() && s.contains("converged") && s["converged"].is_boolean();
     out += fmt::format(
-        "{},{},{},{},{},{},{},{},{},{},{},{},{}\n", csvField(c.name),
+        "{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", csvField(c.name),
         status[k] < 0 ? std::string("unfinished") : std::to_string(status[k]),
         number(irrigation, "rate_ml_per_s"), number(packing, "target_porosity"),
         number(packing, "porosity_contact"), number(packing, "porosity_hydraulic"),
         number(s, "steps"), converged ? (s["converged"].get<bool>() ? "true" : "false") : "",
         number(s, "max_speed_m_per_s"), number(s, "mean_speed_m_per_s"),
-        number(irrigation, "outlet_flux_m2_per_s"), number(s, "wall_time_s"), csvField(error));
+        number(irrigation, "outlet_flux_m2_per_s"), number(irrigation, "outlet_flux_m3_per_s"),
+        number(s, "wall_time_s"), csvField(error));
   }
   io::writeFileAtomic(table, out);
   if (unfinished > 0) {
