@@ -8,17 +8,13 @@ namespace lbdem::coupling {
 
 namespace {
 
-// Inward unit normal of each side, as (x, y, z).
-constexpr std::array<std::array<int, 3>, lbm::kSides> inwardNormal = {
-    {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}}};
-
 // Calls fn(k, u_n) for the local nodes of the first layer along a side of the domain (this
 // rank must touch it), with k the node in m and u_n its outward normal velocity.
 template <class Fn>
 void forEachSideNode(lbm::Side side, const lbm::MacroscopicFields& m, Fn&& fn) {
-  const int s = int(side), axis = lbm::axisOf(side);
+  const int axis = lbm::axisOf(side);
   const int n[3] = {m.nx, m.ny, m.nz};
-  const auto& normal = inwardNormal[s];
+  const std::array<int, 3> normal = lbm::inwardNormal(side);
   int first[3] = {0, 0, 0}, last[3] = {m.nx - 1, m.ny - 1, m.nz - 1};
   first[axis] = last[axis] = lbm::endOf(side) < 0 ? 0 : n[axis] - 1;
   for (int z = first[2]; z <= last[2]; ++z) {

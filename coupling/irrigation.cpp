@@ -7,6 +7,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "bed_builder.h"
 #include "d2q9.h"
 #include "flow_statistics.h"
 #include "health_check.h"
@@ -15,32 +16,29 @@
 namespace lbdem::coupling {
 
 namespace {
-// Inward unit normal of each side, as (x, y, z).
-constexpr std::array<std::array<int, 3>, lbm::kSides> inwardNormal = {
-    {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}}};
 
-// A 3D bed of spheres of radius factor rh r as the fluid sees it, in the section A over the
-// band its spheres span along the flow's axis: porosity 1 - sum V / (A band), and the
-// specific-surface diameter 6 V / S.
-struct SphereBed {
-  double porosity = 1.0, diameter = 0.0;
+// The bed as the fluid sees it (disks or spheres of R_h r), for Kozeny-Carman: its porosity and
+// diameter [m]. 2D: bedPorosity's, and the specific-surface diameter 4 A / P of the disks
+// (2 sum r^2 / sum r); 3D: 1 - sum V / (A band) over the band the spheres span along the flow's
+// axis in the irrigated section A, and the mean diameter (bedShape's, as the speed estimate).
+struct PorousBed {
+  double porosity, diameter;
 };
-SphereBed sphereBed(const std::vector<Particle>& bed, double rh, int axis, double section) {
-  double volume = 0.0, surface = 0.0;
-  double low = std::numeric_limits<double>::infinity(), high = -low;
-  for (const Particle& q : bed) {
-    const double r = rh * q.radius, at = axis == 0 ? q.x : axis == 1 ? q.y : q.z;
-    volume += 4.0 / 3.0 * M_PI * r * r * r;
-    surface += 4.0 * M_PI * r * r;
-    low = std::min(low, at - r);
-    high = std::max(high, at + r);
+PorousBed porousBed(const CaseConfig& c, const std::vector<Particle>& bed, int axis) {
+  if (c.domain.threeD()) {
+    const BedShape shape = bedShape(c, bed);
+    const double band = shape.high[std::size_t(axis)] - shape.low[std::size_t(axis)];
+    return {1.0 - shape.solid / (irrigatedSection(c) * band), 2.0 * shape.meanRadius};
   }
-  SphereBed b;
-  if (bed.empty() || !(high > low)) return b;
-  b.porosity = 1.0 - volume / (section * (high - low));
-  b.diameter = 6.0 * volume / surface;
-  return b;
+  const double rh = c.particles.hydraulicRadiusRatio;
+  double area = 0.0, perimeter = 0.0;
+  for (const Particle& q : bed) {
+    area += (rh * q.radius) * (rh * q.radius);
+    perimeter += rh * q.radius;
+  }
+  return {bedPorosity(bed, rh, c.domain.width, c.domain.height), 2.0 * area / perimeter};
 }
+
 }  // namespace
 
 Irrigation::Irrigation(const CaseConfig& config) : config_(config) {
@@ -72,51 +70,37 @@ double Irrigation::targetFluxSI() const {
 
 lbm::SideCondition Irrigation::startingInlet(const std::vector<Particle>& bed) const {
   const CaseConfig& c = config_;
-  const int s = int(inlet_);
   lbm::SideCondition in;
   in.type = controlled_ ? lbm::BoundaryType::Pressure : lbm::BoundaryType::Velocity;
   const double u = c.units.velocityToLattice(c.irrigation.velocity);
   if (!controlled_) {
-    in.velocity = {u * inwardNormal[s][0], u * inwardNormal[s][1], u * inwardNormal[s][2]};
+    const std::array<int, 3> normal = lbm::inwardNormal(inlet_);
+    in.velocity = {u * normal[0], u * normal[1], u * normal[2]};
     return in;
   }
-  const double dx = c.domain.dx;
-  if (c.domain.threeD()) {
-    // Hagen-Poiseuille in the column's wall (G = 8 nu U / R^2), plane Poiseuille across the
-    // box's narrower side without one; Kozeny-Carman for a bed of spheres.
-    const int axis = s / 2;
-    const double extent[3] = {c.domain.width, c.domain.height, c.domain.depth};
-    const double along = extent[axis] / dx;
-    const double narrow = std::min(extent[(axis + 1) % 3], extent[(axis + 2) % 3]) / dx;
-    const double radius =
-        c.domain.cylinderDiameter && axis == 2 ? 0.5 * *c.domain.cylinderDiameter / dx : 0.0;
-    double gradient = radius > 0.0 ? 8.0 * c.units.nuLattice() * u / (radius * radius)
-                                   : 12.0 * c.units.nuLattice() * u / (narrow * narrow);
-    const SphereBed b = sphereBed(bed, c.particles.hydraulicRadiusRatio, axis, irrigatedSection(c));
-    if (!bed.empty() && b.diameter > 0.0) {
-      const double n = std::clamp(b.porosity, 0.05, 0.95), d = b.diameter / dx;
-      gradient = 180.0 * c.units.nuLattice() * u * (1 - n) * (1 - n) / (n * n * n * d * d);
-    }
-    in.density = 1.0 + std::min(0.25, gradient * along / lbm::d2q9::cs2);
-    return in;
+  const double dx = c.domain.dx, nu = c.units.nuLattice();
+  const int axis = lbm::axisOf(inlet_);
+  const double extent[3] = {c.domain.width, c.domain.height, c.domain.depth};
+  // Without a bed: Hagen-Poiseuille in the column's wall (G = 8 nu U / R^2), else plane
+  // Poiseuille between the walls across the flow (the narrower pair in 3D).
+  double across = std::numeric_limits<double>::infinity();
+  for (int b = 0; b < c.domain.dimension; ++b) {
+    if (b != axis) across = std::min(across, extent[b]);
   }
-  const double length = (s < 2 ? c.domain.width : c.domain.height) / dx;
-  const double width = (s < 2 ? c.domain.height : c.domain.width) / dx;
-  double gradient = 12.0 * c.units.nuLattice() * u / (width * width);
+  const double width = across / dx;
+  double gradient = 12.0 * nu * u / (width * width);
+  if (c.domain.cylinderDiameter && axis == 2) {
+    const double radius = 0.5 * *c.domain.cylinderDiameter / dx;
+    gradient = 8.0 * nu * u / (radius * radius);
+  }
   if (!bed.empty()) {
     // Kozeny-Carman: G = 180 nu U (1 - n)^2 / (n^3 d^2).
-    const double rh = c.particles.hydraulicRadiusRatio;
-    const double n = std::clamp(bedPorosity(bed, rh, c.domain.width, c.domain.height), 0.05, 0.95);
-    double area = 0.0, perimeter = 0.0;
-    for (const Particle& q : bed) {
-      area += (rh * q.radius) * (rh * q.radius);
-      perimeter += rh * q.radius;
-    }
-    const double d = 2.0 * area / perimeter / dx;
-    gradient = 180.0 * c.units.nuLattice() * u * (1 - n) * (1 - n) / (n * n * n * d * d);
+    const PorousBed b = porousBed(c, bed, axis);
+    const double n = std::clamp(b.porosity, 0.05, 0.95), d = b.diameter / dx;
+    gradient = 180.0 * nu * u * (1 - n) * (1 - n) / (n * n * n * d * d);
   }
   // A guess only: the control corrects it, within the densities the scheme takes.
-  in.density = 1.0 + std::min(0.25, gradient * length / lbm::d2q9::cs2);
+  in.density = 1.0 + std::min(0.25, gradient * (extent[axis] / dx) / lbm::d2q9::cs2);
   return in;
 }
 

@@ -32,6 +32,12 @@ constexpr Side sideOf(int axis, bool high) { return Side(2 * axis + (high ? 1 : 
 // The axis a side is normal to, and +1 on its high end, -1 on its low end.
 constexpr int axisOf(Side s) { return int(s) / 2; }
 constexpr int endOf(Side s) { return int(s) % 2 ? 1 : -1; }
+// The unit normal of side s that points into the domain, as (x, y, z).
+constexpr std::array<int, 3> inwardNormal(Side s) {
+  std::array<int, 3> n{0, 0, 0};
+  n[std::size_t(axisOf(s))] = -endOf(s);
+  return n;
+}
 // The two axes along a face normal to `axis`, in x, y, z order (in 2D the second is z, which
 // has a single plane of nodes).
 constexpr std::array<int, 2> tangentialAxes(int axis) {

@@ -150,7 +150,7 @@ void SolidField::computeFootprint(int disk, const Disk& d) {
         for (int gx = lo[0]; gx < hi[0]; ++gx) {
           double eps;
           if (cylinder) {
-            eps = section[std::size_t(gx - lo[0]) + std::size_t(gy - lo[1]) * width];
+            eps = section[std::size_t(gx - box.x0) + std::size_t(gy - box.y0) * width];
           } else {
             eps = threeD ? sphereBoxOverlap(p[0], p[1], p[2], d.r, gx, gy, gz, gx + 1.0, gy + 1.0,
                                             gz + 1.0)

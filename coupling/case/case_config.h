@@ -202,10 +202,9 @@ double irrigatedSection(const CaseConfig& config);
 // sub-steps; throws InputError naming the key a user can change. loadCase and parseCase call it.
 void validate(CaseConfig& config);
 
-// The bed as the fluid sees it (disks of R_h r), for the speed estimate: the disks' total area
-// [m^2], their mean radius [m], and the box they span [m].
-// A bed's extent and solid content as the fluid sees it (R_h times the radii): the solid area
-// per unit depth in 2D, the solid volume in 3D [m^2 or m^3].
+// A bed as the fluid sees it (disks or spheres of R_h times the radii), for the speed estimate
+// and the irrigation's first pressure: its solid area per unit depth (2D) or volume (3D)
+// [m^2 or m^3], its particles' mean radius [m], and the box they span [m].
 struct BedShape {
   double solid = 0.0;
   double meanRadius = 0.0;

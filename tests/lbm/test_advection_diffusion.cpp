@@ -306,7 +306,9 @@ TEST(AdvectionDiffusion, ClosedBoxWithABedConservesTheSolute) {
   EXPECT_NEAR(s.mass() / mass, 1.0, 1e-13);
   const std::vector<double> after = s.concentration();
   for (std::size_t k = 0; k < after.size(); ++k) {
-    if (solid[k]) ASSERT_EQ(after[k], 0.0);
+    if (solid[k]) {
+      ASSERT_EQ(after[k], 0.0);
+    }
   }
   for (double in : s.inflow()) EXPECT_EQ(in, 0.0);
 }
