@@ -200,28 +200,13 @@ template <class Collision, bool Forced, SolidOperator Op, bool WithFluid, bool D
 
 }  // namespace
 
-template <class Collision, bool Forced, SolidOperator Op>
-void ImmersedBoundary::collideRow(const Collision& collision, Lattice& lattice, int y, double fx,
-                                  double fy, std::vector<DiskLoad>& loads) const {
-  const double* __restrict in[d2q9::Q];
-  double* __restrict out[d2q9::Q];
-  detail::pullPointers(lattice, in, out);
-  for (std::size_t s = rowSolidLines_[y]; s < rowSolidLines_[y + 1]; ++s) {
-    collideLine<Collision, Forced, Op>(collision, solidLines_[s], in, out, fx, fy, loads);
-  }
-  for (std::size_t c = rowBoundary_[y]; c < rowBoundary_[y + 1]; ++c) {
-    collideSharedCell<Collision, Forced, Op>(
-        collision, solids_->cells()[std::size_t(boundaryCells_[c])], in, out, fx, fy, loads);
-  }
-}
-
 // A line with covered cells: the lanes' solid velocities gathered from the solid field, eq. 10
 // as one SIMD loop, a masked store, and each covered lane's momentum taken from its disk.
 template <class Collision, bool Forced, SolidOperator Op>
-inline void ImmersedBoundary::collideLine(const Collision& collision, const SolidLine& line,
-                                          const double* const __restrict* in,
-                                          double* const __restrict* out, double fx, double fy,
-                                          std::vector<DiskLoad>& loads) const {
+void ImmersedBoundary::collideLine(const Collision& collision, const SolidLine& line,
+                                   const double* const __restrict* in,
+                                   double* const __restrict* out, double fx, double fy,
+                                   std::vector<DiskLoad>& loads) const {
   constexpr int Q = d2q9::Q;
   const auto& entries = solids_->entries();
   const auto& disks = solids_->disks();
@@ -312,11 +297,10 @@ inline void ImmersedBoundary::collideLine(const Collision& collision, const Soli
 
 // One cell shared by several disks: eq. 10 with each disk's share, and the loads on those disks.
 template <class Collision, bool Forced, SolidOperator Op>
-inline void ImmersedBoundary::collideSharedCell(const Collision& collision,
-                                                const SolidField::Cell& cell,
-                                                const double* const __restrict* in,
-                                                double* const __restrict* out, double fx, double fy,
-                                                std::vector<DiskLoad>& loads) const {
+void ImmersedBoundary::collideSharedCell(const Collision& collision, const SolidField::Cell& cell,
+                                         const double* const __restrict* in,
+                                         double* const __restrict* out, double fx, double fy,
+                                         std::vector<DiskLoad>& loads) const {
   using namespace d2q9;
   const auto& disks = solids_->disks();
   const auto& entries = solids_->entries();
@@ -376,9 +360,13 @@ inline void ImmersedBoundary::collideSharedCell(const Collision& collision,
 }
 
 // Every collision operator and equilibrium, forced or not, with both solid operators.
-#define LBDEM_COLLIDE_ROW(C, FORCED, OP)                                    \
-  template void ImmersedBoundary::collideRow<C, FORCED, SolidOperator::OP>( \
-      const C&, Lattice&, int, double, double, std::vector<DiskLoad>&) const;
+#define LBDEM_COLLIDE_ROW(C, FORCED, OP)                                                      \
+  template void ImmersedBoundary::collideLine<C, FORCED, SolidOperator::OP>(                  \
+      const C&, const SolidLine&, const double* const __restrict*, double* const __restrict*, \
+      double, double, std::vector<DiskLoad>&) const;                                          \
+  template void ImmersedBoundary::collideSharedCell<C, FORCED, SolidOperator::OP>(            \
+      const C&, const SolidField::Cell&, const double* const __restrict*,                     \
+      double* const __restrict*, double, double, std::vector<DiskLoad>&) const;
 #define LBDEM_COLLIDE_ROWS(C)                  \
   LBDEM_COLLIDE_ROW(C, false, NobleTorczynski) \
   LBDEM_COLLIDE_ROW(C, true, NobleTorczynski)  \

@@ -19,6 +19,7 @@
 #include "cache_lines.h"
 #include "collision.h"
 #include "lattice.h"
+#include "line_kernel.h"
 #include "particle_loads.h"
 #include "solid_field.h"
 
@@ -65,7 +66,39 @@ class ImmersedBoundary {
   // operators.
   template <class Collision, bool Forced, SolidOperator Op>
   void collideRow(const Collision& collision, Lattice& lattice, int y, double fx, double fy,
-                  std::vector<DiskLoad>& loads) const;
+                  std::vector<DiskLoad>& loads) const {
+    collideRow<Collision, Forced, Op>(collision, lattice, y, fx, fy, loads, [](std::ptrdiff_t) {});
+  }
+  // The same in address order: before each of the row's lines with covered cells fluid(start),
+  // which collides the row's fluid lines that begin before `start` (fluid(end of the row) after
+  // the last), so that the row is one stream.
+  template <class Collision, bool Forced, SolidOperator Op, class Fluid>
+  void collideRow(const Collision& collision, Lattice& lattice, int y, double fx, double fy,
+                  std::vector<DiskLoad>& loads, Fluid&& fluid) const {
+    const double* __restrict in[d2q9::Q];
+    double* __restrict out[d2q9::Q];
+    detail::pullPointers(lattice, in, out);
+    const std::size_t last = rowSolidLines_[y + 1];
+    for (std::size_t s = rowSolidLines_[y]; s < last; ++s) {
+      if (s + kAheadLines < last) {
+        const char* ahead = reinterpret_cast<const char*>(&solidLines_[s + kAheadLines]);
+        for (std::size_t byte = 0; byte < sizeof(SolidLine); byte += 64)
+          __builtin_prefetch(ahead + byte, 0, 3);
+      }
+      fluid(solidLines_[s].start);
+#pragma GCC unroll 9
+      for (int i = 0; i < d2q9::Q; ++i) {
+        __builtin_prefetch(in[i] + solidLines_[s].start + kAheadNodes, 0, 0);
+        __builtin_prefetch(out[i] + solidLines_[s].start + kAheadNodes, 1, 0);
+      }
+      collideLine<Collision, Forced, Op>(collision, solidLines_[s], in, out, fx, fy, loads);
+    }
+    fluid(lattice.index(0, y) + lattice.nx());
+    for (std::size_t c = rowBoundary_[y]; c < rowBoundary_[y + 1]; ++c) {
+      collideSharedCell<Collision, Forced, Op>(
+          collision, solids_->cells()[std::size_t(boundaryCells_[c])], in, out, fx, fy, loads);
+    }
+  }
 
   // The loads of one update: each thread sums its rows into threadLoads(t) (zeroed there), and
   // sumLoads adds those in thread order (the same order at every step) into loads().
@@ -101,6 +134,10 @@ class ImmersedBoundary {
   void collideSharedCell(const Collision& collision, const SolidField::Cell& cell,
                          const double* const __restrict* in, double* const __restrict* out,
                          double fx, double fy, std::vector<DiskLoad>& loads) const;
+
+  // How far ahead collideRow() prefetches the populations and the line lists.
+  static constexpr std::ptrdiff_t kAheadNodes = 4 * kLineDoubles;
+  static constexpr std::size_t kAheadLines = 2;
 
   const SolidField* solids_ = nullptr;
   ImmersedBoundaryParameters parameters_;

@@ -24,8 +24,9 @@ static_assert(crossingCount<D3Q19>(0) == 5 && crossingCount<D3Q19>(1) == 5 &&
 
 }  // namespace
 
-// One guard line before and after the arrays: the update reads whole cache lines, and a line at
-// the block's first or last node reaches up to a line beyond them.
+// One guard line before the arrays and eight after: the update reads whole cache lines, and a
+// line at the block's first or last node reaches up to a line beyond them; the software
+// prefetches of the last lines reach up to five lines ahead (kPrefetchLines, kAheadNodes).
 template <class L>
 BasicLattice<L>::BasicLattice(int nx, int ny, int nz)
     : nx_(nx),
@@ -35,7 +36,7 @@ BasicLattice<L>::BasicLattice(int nx, int ny, int nz)
       strideZ_(std::ptrdiff_t(nx + 2) * (ny + 2)),
       cells_(roundUp(std::size_t(nx + 2) * std::size_t(ny + 2) * std::size_t(nz + 2 * kHaloZ),
                      kAlignment)),
-      storage_(L::Q * cells_ + 2 * kAlignment),
+      storage_(L::Q * cells_ + 9 * kAlignment),
       data_(storage_.data() + kAlignment) {}
 
 template <class L>

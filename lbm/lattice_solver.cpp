@@ -178,6 +178,13 @@ void LatticeSolver<L>::fluidLines(const Collision& collision, std::size_t first,
     if (line.mask == kFullLine) {
       for (std::ptrdiff_t start = line.start; start < line.start + kBlock * line.count;
            start += kBlock) {
+        // As in 3D: the 2 x 9 streams are not followed either (2400 x 800 fluid, AVX-512: 297
+        // to 427-445 MLUPS on one thread).
+#pragma GCC unroll 19
+        for (int i = 0; i < Q; ++i) {
+          __builtin_prefetch(in[i] + start + kPrefetchLines * kBlock, 0, 0);
+          __builtin_prefetch(out[i] + start + kPrefetchLines * kBlock, 1, 0);
+        }
 #pragma omp simd
         for (int l = 0; l < kBlock; ++l) {
           double f[Q];
@@ -187,6 +194,11 @@ void LatticeSolver<L>::fluidLines(const Collision& collision, std::size_t first,
         }
       }
       continue;
+    }
+#pragma GCC unroll 19
+    for (int i = 0; i < Q; ++i) {
+      __builtin_prefetch(in[i] + line.start + kPrefetchLines * kBlock, 0, 0);
+      __builtin_prefetch(out[i] + line.start + kPrefetchLines * kBlock, 1, 0);
     }
     alignas(64) double tile[Q][kBlock];
 #pragma omp simd
@@ -201,10 +213,9 @@ void LatticeSolver<L>::fluidLines(const Collision& collision, std::size_t first,
   }
 }
 
-// One pass over the rows; in each row the fluid lines, then the immersed boundary's lines and
-// cells (eq. 10), so that the lines a row reads are still in cache when its covered cells need
-// them. Each thread sums the loads of its rows on the particles; the sums are added in thread
-// order (the same order at every step).
+// One pass over the rows; each row's fluid lines and the immersed boundary's lines (eq. 10) in
+// address order, then its cells shared by several disks. Each thread sums the loads of its rows on
+// the particles; the sums are added in thread order (the same order at every step).
 template <class L>
 template <class Collision, bool Forced, SolidOperator Op>
 void LatticeSolver<L>::streamCollide(const Collision& collision) {
@@ -222,13 +233,11 @@ void LatticeSolver<L>::streamCollide(const Collision& collision) {
     for (int r = 0; r < rows; ++r) {
       if (!solids) {
         fluidLines<Collision, Forced>(collision, rowLines_[r], rowLines_[r + 1]);
-      } else if constexpr (L::D == 2) {
-        fluidLines<Collision, Forced>(collision, rowLines_[r], rowLines_[r + 1]);
-        immersed_.template collideRow<Collision, Forced, Op>(collision, lattice_, r, bodyForce[0],
-                                                             bodyForce[1], loads);
       } else {
         // In address order, so that the row's lines are one prefetched stream (the fluid lines
-        // of a bed come in short runs between lines with covered cells: +15 % on the random bed).
+        // of a bed come in short runs between lines with covered cells: +15 % on the random 3D
+        // bed; in 2D, with the prefetches, 48 % of the bandwidth limit to 71-93 % on the
+        // 2400 x 800 bed, where a row's fluid lines and then its covered ones came to 48 %).
         std::size_t next = rowLines_[r];
         const std::size_t end = rowLines_[r + 1];
         const auto fluid = [&](std::ptrdiff_t limit) {
@@ -237,8 +246,13 @@ void LatticeSolver<L>::streamCollide(const Collision& collision) {
           if (stop > next) fluidLines<Collision, Forced>(collision, next, stop);
           next = stop;
         };
-        immersed_.template collideRow<Collision, Forced, Op>(collision, lattice_, r, bodyForce,
-                                                             loads, fluid);
+        if constexpr (L::D == 2) {
+          immersed_.template collideRow<Collision, Forced, Op>(collision, lattice_, r, bodyForce[0],
+                                                               bodyForce[1], loads, fluid);
+        } else {
+          immersed_.template collideRow<Collision, Forced, Op>(collision, lattice_, r, bodyForce,
+                                                               loads, fluid);
+        }
       }
     }
   }
