@@ -136,7 +136,7 @@ class CellBoundary {
   // kAheadNodes further on, as the fluid lines do, so that the row is one stream.
   template <class Collision, bool Forced, SolidOperator Op, class Fluid>
   void collideRow(const Collision& collision, BasicLattice<L>& lattice, int r, const Force& force,
-                  std::vector<DiskLoad>& loads, Fluid&& fluid) const {
+                  LoadAccumulator& loads, Fluid&& fluid) const {
     const double* __restrict in[Q];
     double* __restrict out[Q];
     detail::pullPointers(lattice, in, out);
@@ -186,13 +186,14 @@ class CellBoundary {
   // The same without fluid lines (the tests' use).
   template <class Collision, bool Forced, SolidOperator Op>
   void collideRow(const Collision& collision, BasicLattice<L>& lattice, int r, const Force& force,
-                  std::vector<DiskLoad>& loads) const {
+                  LoadAccumulator& loads) const {
     collideRow<Collision, Forced, Op>(collision, lattice, r, force, loads, [](std::ptrdiff_t) {});
   }
 
-  void prepareLoads(int maxThreads) { loads_.prepare(maxThreads); }
-  std::vector<DiskLoad>& threadLoads(int thread) { return loads_.thread(thread, count()); }
-  void sumLoads(int threads) { loads_.sum(threads, count()); }
+  void prepareLoads(int maxThreads, int rows) { loads_.prepare(maxThreads, rows, count()); }
+  LoadAccumulator& threadLoads(int thread) { return loads_.thread(thread); }
+  void endBand(int thread, int band) { loads_.endBand(thread, band); }
+  void sumLoads() { loads_.sum(); }
   const std::vector<DiskLoad>& loads() const { return loads_.loads(); }
 
  private:
@@ -232,7 +233,7 @@ class CellBoundary {
   template <class Collision, bool Forced, SolidOperator Op, bool WithFluid, int Count = 0>
   void collideLine(const Collision& collision, const SolidLine& line,
                    const double* const __restrict* in, double* const __restrict* out,
-                   const Force& force, std::vector<DiskLoad>& loads) const {
+                   const Force& force, LoadAccumulator& loads) const {
     const auto& particles = solids_->disks();
     const int count = Count > 0 ? Count : line.count;
     std::array<double, 3> arm[kBlock];
@@ -343,7 +344,7 @@ class CellBoundary {
   template <class Collision, bool Forced, SolidOperator Op>
   void collideCell(const Collision& collision, const SharedCell& shared,
                    const double* const __restrict* in, double* const __restrict* out,
-                   const Force& force, std::vector<DiskLoad>& loads) const {
+                   const Force& force, LoadAccumulator& loads) const {
     const SolidField::Cell& cell = shared.cell;
     const auto& entries = solids_->entries();
     const auto& particles = solids_->disks();

@@ -206,7 +206,7 @@ template <class Collision, bool Forced, SolidOperator Op>
 void ImmersedBoundary::collideLine(const Collision& collision, const SolidLine& line,
                                    const double* const __restrict* in,
                                    double* const __restrict* out, double fx, double fy,
-                                   std::vector<DiskLoad>& loads) const {
+                                   LoadAccumulator& loads) const {
   constexpr int Q = d2q9::Q;
   const auto& entries = solids_->entries();
   const auto& disks = solids_->disks();
@@ -300,7 +300,7 @@ template <class Collision, bool Forced, SolidOperator Op>
 void ImmersedBoundary::collideSharedCell(const Collision& collision, const SolidField::Cell& cell,
                                          const double* const __restrict* in,
                                          double* const __restrict* out, double fx, double fy,
-                                         std::vector<DiskLoad>& loads) const {
+                                         LoadAccumulator& loads) const {
   using namespace d2q9;
   const auto& disks = solids_->disks();
   const auto& entries = solids_->entries();
@@ -363,10 +363,10 @@ void ImmersedBoundary::collideSharedCell(const Collision& collision, const Solid
 #define LBDEM_COLLIDE_ROW(C, FORCED, OP)                                                      \
   template void ImmersedBoundary::collideLine<C, FORCED, SolidOperator::OP>(                  \
       const C&, const SolidLine&, const double* const __restrict*, double* const __restrict*, \
-      double, double, std::vector<DiskLoad>&) const;                                          \
+      double, double, LoadAccumulator&) const;                                                \
   template void ImmersedBoundary::collideSharedCell<C, FORCED, SolidOperator::OP>(            \
       const C&, const SolidField::Cell&, const double* const __restrict*,                     \
-      double* const __restrict*, double, double, std::vector<DiskLoad>&) const;
+      double* const __restrict*, double, double, LoadAccumulator&) const;
 #define LBDEM_COLLIDE_ROWS(C)                  \
   LBDEM_COLLIDE_ROW(C, false, NobleTorczynski) \
   LBDEM_COLLIDE_ROW(C, true, NobleTorczynski)  \

@@ -66,7 +66,7 @@ class ImmersedBoundary {
   // operators.
   template <class Collision, bool Forced, SolidOperator Op>
   void collideRow(const Collision& collision, Lattice& lattice, int y, double fx, double fy,
-                  std::vector<DiskLoad>& loads) const {
+                  LoadAccumulator& loads) const {
     collideRow<Collision, Forced, Op>(collision, lattice, y, fx, fy, loads, [](std::ptrdiff_t) {});
   }
   // The same in address order: before each of the row's lines with covered cells fluid(start),
@@ -74,7 +74,7 @@ class ImmersedBoundary {
   // the last), so that the row is one stream.
   template <class Collision, bool Forced, SolidOperator Op, class Fluid>
   void collideRow(const Collision& collision, Lattice& lattice, int y, double fx, double fy,
-                  std::vector<DiskLoad>& loads, Fluid&& fluid) const {
+                  LoadAccumulator& loads, Fluid&& fluid) const {
     const double* __restrict in[d2q9::Q];
     double* __restrict out[d2q9::Q];
     detail::pullPointers(lattice, in, out);
@@ -100,11 +100,13 @@ class ImmersedBoundary {
     }
   }
 
-  // The loads of one update: each thread sums its rows into threadLoads(t) (zeroed there), and
-  // sumLoads adds those in thread order (the same order at every step) into loads().
-  void prepareLoads(int maxThreads) { loads_.prepare(maxThreads); }
-  std::vector<DiskLoad>& threadLoads(int thread) { return loads_.thread(thread, diskCount()); }
-  void sumLoads(int threads) { loads_.sum(threads, diskCount()); }
+  // The loads of one update (particle_loads.h): each thread sums each band of rows it takes
+  // into threadLoads(t) and ends it with endBand(t, band); sumLoads adds the bands in order
+  // into loads().
+  void prepareLoads(int maxThreads, int rows) { loads_.prepare(maxThreads, rows, diskCount()); }
+  LoadAccumulator& threadLoads(int thread) { return loads_.thread(thread); }
+  void endBand(int thread, int band) { loads_.endBand(thread, band); }
+  void sumLoads() { loads_.sum(); }
   // Load of the last update on each disk of the field (the disks given to its last build()),
   // from this rank's cells only.
   const std::vector<DiskLoad>& loads() const { return loads_.loads(); }
@@ -129,11 +131,11 @@ class ImmersedBoundary {
   template <class Collision, bool Forced, SolidOperator Op>
   void collideLine(const Collision& collision, const SolidLine& line,
                    const double* const __restrict* in, double* const __restrict* out, double fx,
-                   double fy, std::vector<DiskLoad>& loads) const;
+                   double fy, LoadAccumulator& loads) const;
   template <class Collision, bool Forced, SolidOperator Op>
   void collideSharedCell(const Collision& collision, const SolidField::Cell& cell,
                          const double* const __restrict* in, double* const __restrict* out,
-                         double fx, double fy, std::vector<DiskLoad>& loads) const;
+                         double fx, double fy, LoadAccumulator& loads) const;
 
   // How far ahead collideRow() prefetches the populations and the line lists.
   static constexpr std::ptrdiff_t kAheadNodes = 4 * kLineDoubles;

@@ -2,6 +2,7 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "line_kernel.h"
@@ -214,26 +215,29 @@ void LatticeSolver<L>::fluidLines(const Collision& collision, std::size_t first,
 }
 
 // One pass over the rows; each row's fluid lines and the immersed boundary's lines (eq. 10) in
-// address order, then its cells shared by several disks. Each thread sums the loads of its rows on
-// the particles; the sums are added in thread order (the same order at every step).
+// address order, then its cells shared by several disks. The rows go to the threads in bands,
+// whose loads on the particles are summed band by band (particle_loads.h): the loads are the
+// same on any team.
 template <class L>
 template <class Collision, bool Forced, SolidOperator Op>
 void LatticeSolver<L>::streamCollide(const Collision& collision) {
   const int rows = lattice_.rows();
+  const int bands = LoadSums::bandCount(rows);
   const std::array<double, L::D> bodyForce = force();
   const bool solids = immersed_.active();
-  immersed_.prepareLoads(omp_get_max_threads());
-  int threads = 1;
+  immersed_.prepareLoads(omp_get_max_threads(), rows);
 #pragma omp parallel
   {
-#pragma omp master
-    threads = omp_get_num_threads();
-    std::vector<DiskLoad>& loads = immersed_.threadLoads(omp_get_thread_num());
+    const int thread = omp_get_thread_num();
+    LoadAccumulator& loads = immersed_.threadLoads(thread);
 #pragma omp for schedule(static) nowait
-    for (int r = 0; r < rows; ++r) {
-      if (!solids) {
-        fluidLines<Collision, Forced>(collision, rowLines_[r], rowLines_[r + 1]);
-      } else {
+    for (int band = 0; band < bands; ++band) {
+      const int bandEnd = std::min(rows, (band + 1) * LoadSums::kBandRows);
+      for (int r = band * LoadSums::kBandRows; r < bandEnd; ++r) {
+        if (!solids) {
+          fluidLines<Collision, Forced>(collision, rowLines_[r], rowLines_[r + 1]);
+          continue;
+        }
         // In address order, so that the row's lines are one prefetched stream (the fluid lines
         // of a bed come in short runs between lines with covered cells: +15 % on the random 3D
         // bed; in 2D, with the prefetches, 48 % of the bandwidth limit to 71-93 % on the
@@ -254,9 +258,10 @@ void LatticeSolver<L>::streamCollide(const Collision& collision) {
                                                                loads, fluid);
         }
       }
+      immersed_.endBand(thread, band);
     }
   }
-  immersed_.sumLoads(threads);
+  immersed_.sumLoads();
 }
 
 template <class L>

@@ -41,8 +41,8 @@ Result collide(Boundary& boundary, const SolidField& field, const Collision& col
   fill(lattice);
   boundary.set(&field, parameters);
   boundary.build(lattice, tau);
-  boundary.prepareLoads(1);
-  std::vector<DiskLoad>& loads = boundary.threadLoads(0);
+  boundary.prepareLoads(1, lattice.ny());
+  LoadAccumulator& loads = boundary.threadLoads(0);
   for (int y = 0; y < lattice.ny(); ++y) {
     if constexpr (std::is_same_v<Boundary, ImmersedBoundary>) {
       boundary.template collideRow<Collision, Forced, Op>(collision, lattice, y, fx, fy, loads);
@@ -50,7 +50,8 @@ Result collide(Boundary& boundary, const SolidField& field, const Collision& col
       boundary.template collideRow<Collision, Forced, Op>(collision, lattice, y, {fx, fy}, loads);
     }
   }
-  boundary.sumLoads(1);
+  for (int band = 0; band < LoadSums::bandCount(lattice.ny()); ++band) boundary.endBand(0, band);
+  boundary.sumLoads();
   Result r;
   for (const SolidField::Cell& cell : field.cells()) {
     for (int i = 0; i < D2Q9::Q; ++i) r.post.push_back(lattice.nextOutgoingBase(i)[cell.index]);

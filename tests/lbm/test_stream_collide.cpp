@@ -180,8 +180,10 @@ TEST(StreamCollide, TwoThreadsGiveTheNodeByNodeStep) {
 }
 
 // Rows shared among threads: each node's update is the same arithmetic whatever thread does it,
-// so the populations are bitwise those of one thread; the loads are summed in another order.
-TEST(StreamCollide, ThreadsChangeNoPopulation) {
+// so the populations are bitwise those of one thread; the loads are summed band by band in the
+// same order on any team (particle_loads.h), so they are bitwise the same too (with the sums
+// per thread of before, they differed in the last bits on 2 and 3 threads).
+TEST(StreamCollide, ThreadsChangeNoPopulationAndNoLoad) {
   std::vector<std::vector<double>> state;
   std::vector<std::vector<DiskLoad>> loads;
   for (int threads : {1, 2, 3}) {
@@ -200,9 +202,11 @@ TEST(StreamCollide, ThreadsChangeNoPopulation) {
   omp_set_num_threads(1);
   for (std::size_t t = 1; t < state.size(); ++t) {
     EXPECT_EQ(state[t], state[0]) << "threads " << t + 1;
+    ASSERT_EQ(loads[t].size(), loads[0].size());
     for (std::size_t d = 0; d < loads[0].size(); ++d) {
-      EXPECT_NEAR(loads[t][d].fx, loads[0][d].fx, 1e-14);
-      EXPECT_NEAR(loads[t][d].fy, loads[0][d].fy, 1e-14);
+      EXPECT_EQ(loads[t][d].fx, loads[0][d].fx) << "disk " << d << ", threads " << t + 1;
+      EXPECT_EQ(loads[t][d].fy, loads[0][d].fy) << "disk " << d << ", threads " << t + 1;
+      EXPECT_EQ(loads[t][d].torque, loads[0][d].torque) << "disk " << d << ", threads " << t + 1;
     }
   }
 }
