@@ -30,26 +30,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// OpenMP threads per rank: the case's parallel.threads, else OMP_NUM_THREADS, else the cores
-// of the node shared among the ranks on it (so that ranks x threads fills the node, no more),
-// the last one automatic (thread_governor.h may use fewer).
-struct Threads {
-  int count;
-  bool automatic;
-};
-Threads chooseThreads(int requested, MPI_Comm comm) {
-  if (requested > 0) return {requested, false};
-  if (const char* env = std::getenv("OMP_NUM_THREADS"); env && *env) {
-    return {omp_get_max_threads(), false};
-  }
-  MPI_Comm node;
-  MPI_Comm_split_type(comm, MPI_COMM_TYPE_SHARED, 0, MPI_INFO_NULL, &node);
-  int local = 1;
-  MPI_Comm_size(node, &local);
-  MPI_Comm_free(&node);
-  return {std::max(1, omp_get_num_procs() / local), true};
-}
-
 // Units, lattice size, ranks, Mach and Reynolds estimates, memory.
 std::string describeCase(const CaseConfig& config, const lbm::Decomposition& decomposition,
                          int threads, const MemoryEstimate& memory,
@@ -130,7 +110,7 @@ std::string describeCase(const CaseConfig& config, const lbm::Decomposition& dec
 
 Simulation::Simulation(const CaseConfig& config, MPI_Comm comm)
     : config_(config), irrigation_(config_) {
-  const Threads threads = chooseThreads(config_.parallel.threads, comm);
+  const TeamChoice threads = chooseTeam(config_.parallel.threads, comm);
   threads_ = threads.count;
   automaticThreads_ = threads.automatic;
   omp_set_num_threads(threads_);
@@ -159,7 +139,7 @@ Simulation::Simulation(const CaseConfig& config, MPI_Comm comm)
 
 std::string checkCase(const CaseConfig& config, MPI_Comm comm, std::vector<std::string>& warnings) {
   warnings = config.warnings;
-  const int threads = chooseThreads(config.parallel.threads, comm).count;
+  const int threads = chooseTeam(config.parallel.threads, comm).count;
   const auto decomposition = makeDecomposition(config, comm);
   std::vector<Particle> bed = readBed(config, &warnings);
   const MemoryEstimate memory = estimateMemory(config, *decomposition, bed.size());
@@ -250,9 +230,7 @@ RunResult Simulation::run(const RunOptions& o) {
                     config_.run.progressInterval, print);
   if (print) printStart(o, checkpoint, r.restartedFrom, totalSteps, steady.window());
   const SignalGuard signals;
-  // Not for a moving bed: the loads handed to the DEM are summed over the team's threads, and a
-  // team that changed with the machine's load would change them in round-off from run to run.
-  ThreadGovernor governor(threads_, automaticThreads_ && !coupler_->moves());
+  ThreadGovernor governor(threads_, automaticThreads_);
   if (!restart && *config_.run.coarseLevels > 0) {
     r.coarseStart = startFromCoarse(config_, coupler_->particles(), *solver_, governor, print);
     r.signal = r.coarseStart->signal;

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -28,6 +29,19 @@ std::vector<int> affinity() {
 }
 
 }  // namespace
+
+TeamChoice chooseTeam(int requested, MPI_Comm comm) {
+  if (requested > 0) return {requested, false};
+  if (const char* env = std::getenv("OMP_NUM_THREADS"); env && *env) {
+    return {omp_get_max_threads(), false};
+  }
+  MPI_Comm node;
+  MPI_Comm_split_type(comm, MPI_COMM_TYPE_SHARED, 0, MPI_INFO_NULL, &node);
+  int local = 1;
+  MPI_Comm_size(node, &local);
+  MPI_Comm_free(&node);
+  return {std::max(1, omp_get_num_procs() / local), true};
+}
 
 ThreadGovernor::ThreadGovernor(int maxThreads, bool active, double intervalSeconds)
     : max_(std::max(1, maxThreads)),
@@ -89,7 +103,9 @@ std::optional<ThreadGovernor::Sample> ThreadGovernor::sample() const {
 void ThreadGovernor::afterStep() {
   if (!active_) return;
   const auto now = std::chrono::steady_clock::now();
-  if (std::chrono::duration<double>(now - last_->at).count() < interval_) return;
+  // The first look comes early, so that a short run or benchmark starts on the right team.
+  const double wait = decided_ ? interval_ : std::min(interval_, kFirstLookSeconds);
+  if (std::chrono::duration<double>(now - last_->at).count() < wait) return;
   const std::optional<Sample> s = sample();
   if (!s) return;
   const double ticks =
@@ -97,6 +113,7 @@ void ThreadGovernor::afterStep() {
   const int team =
       teamFor(freeCores(cores_, s->busy - last_->busy, s->own - last_->own, ticks), max_);
   last_ = s;
+  decided_ = true;
   if (team == threads_) return;
   threads_ = team;
   fewest_ = std::min(fewest_, team);

@@ -12,14 +12,26 @@
 // How: every few seconds of wall time the governor reads the time the CPUs of this process's
 // affinity mask spent busy (/proc/stat) less this process's own (/proc/self/stat), so the
 // others' share of those cores, and sets the team to the cores left (at least 1, at most the
-// run's thread count). Each rank governs its own threads. The flow does not depend on the team's
-// size (every node is updated alike); the particles' loads do, in round-off (they are summed
-// over the threads), so a run whose bed moves keeps its team (simulation.cpp).
+// run's thread count); the first look comes a quarter of a second after the start. Each rank
+// governs its own threads. Nothing a run computes depends on the team's size: every node is
+// updated alike, and the particles' loads are summed band by band in a fixed order
+// (lbm/particle_loads.h), so a moving bed is governed too.
+
+#include <mpi.h>
 
 #include <chrono>
 #include <optional>
 
 namespace lbdem::coupling {
+
+// OpenMP threads per rank: `requested` (a case's parallel.threads) when positive, else
+// OMP_NUM_THREADS, else the cores of the node shared among the ranks on it (so that ranks x
+// threads fills the node, no more), the last one automatic (the governor may use fewer).
+struct TeamChoice {
+  int count;
+  bool automatic;
+};
+TeamChoice chooseTeam(int requested, MPI_Comm comm);
 
 class ThreadGovernor {
  public:
@@ -49,8 +61,11 @@ class ThreadGovernor {
   };
   std::optional<Sample> sample() const;
 
+  static constexpr double kFirstLookSeconds = 0.25;
+
   int max_, threads_, fewest_;
   bool active_;
+  bool decided_ = false;  // whether it has looked at the machine once
   double interval_;
   int cores_ = 0;  // CPUs in the affinity mask
   std::optional<Sample> last_;

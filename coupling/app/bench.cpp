@@ -26,6 +26,7 @@
 #include "particle_file.h"
 #include "simulation.h"
 #include "solid_field.h"
+#include "thread_governor.h"
 
 #ifndef LBDEM_SOURCE_DIR
 #define LBDEM_SOURCE_DIR "."
@@ -159,15 +160,27 @@ std::vector<lbm::Disk> columnDisks(const std::vector<Particle>& particles, int n
 // and as many to probe the step time: the row's seconds per step, MLUPS and resident memory
 // per node (the peak, and what grew since rssBefore).
 void timeSteps(MPI_Comm comm, lbm::FluidSolver& solver, double nodes, double seconds, int warmup,
-               double rssBefore, BenchRow& row) {
-  for (int k = 0; k < warmup; ++k) solver.step();
+               double rssBefore, ThreadGovernor& governor, BenchRow& row) {
+  const auto step = [&] {
+    solver.step();
+    governor.afterStep();
+  };
+  for (int k = 0; k < warmup; ++k) step();
+  if (governor.active()) {
+    // An automatic team: timed once the governor has looked at the machine, as a run's steps
+    // after its first quarter of a second are.
+    const auto start = std::chrono::steady_clock::now();
+    while (std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() < 0.3)
+      step();
+  }
   const double probe = timed(comm, [&] {
-    for (int k = 0; k < warmup; ++k) solver.step();
+    for (int k = 0; k < warmup; ++k) step();
   });
   const long steps = std::max(long(warmup), long(seconds / std::max(probe / warmup, 1e-9)));
   const double elapsed = timed(comm, [&] {
-    for (long k = 0; k < steps; ++k) solver.step();
+    for (long k = 0; k < steps; ++k) step();
   });
+  row.team = governor.threads();
   row.seconds = elapsed / double(steps);
   row.mlups = nodes / row.seconds / 1e6;
   double peak = peakRss(), grown = peakRss() - rssBefore;
@@ -197,7 +210,9 @@ double putBed(MPI_Comm comm, lbm::FluidSolver& solver, lbm::SolidField& solids,
 // with the packed bed when `disks` is not empty.
 BenchRow measureKernel(MPI_Comm comm, int nx, int ny, int threads,
                        const std::vector<lbm::Disk>& disks, double seconds) {
-  omp_set_num_threads(threads);
+  const TeamChoice team = chooseTeam(threads, comm);
+  omp_set_num_threads(team.count);
+  ThreadGovernor governor(team.count, team.automatic);
   resetPeakRss();
   const double rssBefore = currentRss();
   lbm::Decomposition decomposition(comm, nx, ny, {true, true});
@@ -221,7 +236,7 @@ BenchRow measureKernel(MPI_Comm comm, int nx, int ny, int threads,
     solids = std::make_unique<lbm::SolidField>(decomposition, solver.lattice());
     solidBytes = putBed(comm, solver, *solids, disks, nodes, row);
   }
-  timeSteps(comm, solver, nodes, seconds, 5, rssBefore, row);
+  timeSteps(comm, solver, nodes, seconds, 5, rssBefore, governor, row);
   row.bytesPerUpdate = 144.0 + solidBytes / nodes;
   return row;
 }
@@ -260,7 +275,9 @@ std::vector<lbm::Disk> randomSpheres(std::array<int, 3> n, double r, double frac
 // spheres when `spheres` is not empty.
 BenchRow measureKernel3D(MPI_Comm comm, std::array<int, 3> n, int threads, double seconds,
                          const std::vector<lbm::Disk>& spheres = {}) {
-  omp_set_num_threads(threads);
+  const TeamChoice team = chooseTeam(threads, comm);
+  omp_set_num_threads(team.count);
+  ThreadGovernor governor(team.count, team.automatic);
   resetPeakRss();
   const double rssBefore = currentRss();
   lbm::Decomposition decomposition(comm, n, {true, true, true});
@@ -286,7 +303,7 @@ BenchRow measureKernel3D(MPI_Comm comm, std::array<int, 3> n, int threads, doubl
         std::make_unique<lbm::SolidField>(decomposition, solver.solver<lbm::D3Q19>().lattice());
     solidBytes = putBed(comm, solver, *solids, spheres, nodes, row);
   }
-  timeSteps(comm, solver, nodes, seconds, 2, rssBefore, row);
+  timeSteps(comm, solver, nodes, seconds, 2, rssBefore, governor, row);
   row.bytesPerUpdate = 2.0 * 8.0 * lbm::D3Q19::Q + solidBytes / nodes;
   if (!spheres.empty()) {
     double pass = double(solver.solidPassBytes());
@@ -326,7 +343,7 @@ const char* builtFor() {
 // output, the LBM, mapping and DEM shares taken from the run's own timers.
 BenchRow measureCoupled(MPI_Comm comm, const std::string& casePath, int threads, long steps,
                         std::vector<std::string> overrides = {}) {
-  omp_set_num_threads(threads);
+  if (threads > 0) omp_set_num_threads(threads);  // 0: the run chooses and governs its team
   overrides.insert(
       overrides.end(),
       {fmt::format("run.max_steps={}", steps), "run.end_time=1e9", "run.steady_tolerance=0",
@@ -355,6 +372,7 @@ BenchRow measureCoupled(MPI_Comm comm, const std::string& casePath, int threads,
   MPI_Comm_size(comm, &row.ranks);
   row.threads = threads;
   const double n = double(std::max(1L, r.steps));
+  row.team = r.fewestThreads > 0 ? r.fewestThreads : threads;
   row.lbmSeconds = r.lbmSeconds / n;
   row.mapSeconds = r.mapSeconds / n;
   row.demSeconds = r.demSeconds / n;
@@ -397,7 +415,12 @@ int runBench(const BenchOptions& o, MPI_Comm comm) {
       fmt::format("lbdem bench: {} rank(s); memory bandwidth ({} MiB arrays; the limit is the best "
                   "of the three):\n",
                   ranks, n * 8 >> 20));
+  std::vector<int> teams;  // each thread count asked for, the automatic one as it starts
   for (int t : o.threads) {
+    const int team = chooseTeam(t, comm).count;
+    if (std::find(teams.begin(), teams.end(), team) == teams.end()) teams.push_back(team);
+  }
+  for (int t : teams) {
     bandwidth.push_back(measureBandwidth(comm, t, n));
     say(fmt::format(
         "  {} thread(s)/rank: copy {:.1f} GB/s, triad {:.1f} GB/s, in-place update {:.1f} GB/s\n",
@@ -413,7 +436,7 @@ int runBench(const BenchOptions& o, MPI_Comm comm) {
 
   std::vector<BenchRow> rows;
   auto finish = [&](BenchRow row) {
-    const double limit = limitBandwidth(row.threads) / row.bytesPerUpdate / 1e6;
+    const double limit = limitBandwidth(row.team) / row.bytesPerUpdate / 1e6;
     row.fractionOfLimit = row.mlups / limit;
     using Case = BenchRow::Case;
     const bool coupled = row.kind == Case::Coupled || row.kind == Case::Coupled3D;
@@ -435,11 +458,12 @@ int runBench(const BenchOptions& o, MPI_Comm comm) {
           row.particles, 1e3 * row.seconds, 1e3 * row.lbmSeconds, 1e3 * row.mapSeconds,
           1e3 * row.demSeconds, row.seconds / row.lbmSeconds);
     }
-    say(
-        fmt::format("  {:<12} {:>5} x {:<4} {} x {}  {:7.1f} MLUPS  {:5.1f} B/update  {:5.1f} % of "
-                    "{:.0f} MLUPS{}\n",
-                    row.name, row.nx, row.ny, row.ranks, row.threads, row.mlups, row.bytesPerUpdate,
-                    100 * row.fractionOfLimit, limit, extra));
+    say(fmt::format(
+        "  {:<12} {:>5} x {:<4} {} x {}  {:7.1f} MLUPS  {:5.1f} B/update  {:5.1f} % of "
+        "{:.0f} MLUPS{}\n",
+        row.name, row.nx, row.ny, row.ranks,
+        row.threads > 0 ? std::to_string(row.threads) : fmt::format("auto (ran {})", row.team),
+        row.mlups, row.bytesPerUpdate, 100 * row.fractionOfLimit, limit, extra));
     rows.push_back(row);
   };
 
@@ -470,7 +494,7 @@ int runBench(const BenchOptions& o, MPI_Comm comm) {
     for (int t : o.threads) finish(measureKernel3D(comm, size, t, seconds, spheres));
   }
   if (wanted("coupled")) {
-    for (int t : o.threads) finish(measureCoupled(comm, coupledCase, t, o.quick ? 10 : 300));
+    for (int t : o.threads) finish(measureCoupled(comm, coupledCase, t, o.quick ? 10 : 600));
   }
   if (wanted("coupled3d")) {
     // Quick: the same bed on a lattice twice as coarse (52 x 52 x 100, the same time step), a
@@ -508,6 +532,7 @@ int runBench(const BenchOptions& o, MPI_Comm comm) {
                             {"nz", r.nz},
                             {"ranks", r.ranks},
                             {"threads", r.threads},
+                            {"team", r.team},
                             {"mlups", r.mlups},
                             {"bytes_per_update", r.bytesPerUpdate},
                             {"fraction_of_limit", r.fractionOfLimit},

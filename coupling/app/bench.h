@@ -41,7 +41,10 @@ struct BenchRow {
   // the case's name in tables and JSON: "fluid", "packed_bed", "fluid3d", "packed_bed3d",
   // "coupled", "coupled3d"
   std::string name;
-  int nx = 0, ny = 0, nz = 1, ranks = 1, threads = 1;
+  int nx = 0, ny = 0, nz = 1, ranks = 1;
+  int threads = 1;  // as asked: 0 for the automatic team of a run (thread_governor.h)
+  int team =
+      1;  // the team it was timed with (automatic: what the governor left; coupled: the fewest)
   double mlups = 0, bytesPerUpdate = 0, fractionOfLimit = 0;
   double seconds = 0;              // per lattice step
   double lbmSeconds = 0;           // coupled: the LBM share of a step

@@ -117,9 +117,10 @@ int runMain(int argc, char** argv) {
   bench->add_option("--json", benchOptions.jsonFile, "also write the figures as JSON");
   bench
       ->add_option("--threads", benchOptions.threads,
-                   "OpenMP threads per rank to measure (default 1 2)")
+                   "OpenMP threads per rank to measure (default 1 2); 0: the automatic team of a "
+                   "run, one per core, fewer where other processes keep cores busy")
       ->delimiter(',')
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::NonNegativeNumber);
   bench
       ->add_option("--seconds", benchOptions.secondsPerMeasurement,
                    "seconds per kernel figure (default 1)")
