@@ -167,6 +167,15 @@ add_test(NAME cli.bench_quick
          COMMAND bash -c "$<TARGET_FILE:lbdem> bench --quick --threads 1 --json ${SCRATCH}/bench.json && /usr/bin/python3 -c \"import json; j = json.load(open('${SCRATCH}/bench.json')); rows = j['results']; assert j['bandwidth_bytes_per_s'] > 0; assert sorted(set(r['case'] for r in rows)) == ['coupled', 'coupled3d', 'fluid', 'fluid3d', 'packed_bed', 'packed_bed3d'], rows; assert all(0.3 < r['covered_fraction'] < 0.6 for r in rows if r['case'] == 'packed_bed3d'); assert all(r['particles'] == 150 for r in rows if r['case'] == 'coupled3d'); assert j['cpu'] and j['built_for'] in ('AVX-512', 'AVX2', 'AVX', 'SSE2'); assert all(r['nz'] > 1 for r in rows if r['case'] in ('fluid3d', 'packed_bed3d', 'coupled3d')); assert all(r[k] > 0 for r in rows for k in ('nx', 'ny', 'ranks', 'threads', 'mlups', 'bytes_per_update', 'fraction_of_limit')); bw = {b['threads']: max(b['copy_bytes_per_s'], b['triad_bytes_per_s'], b['update_bytes_per_s']) for b in j['bandwidth_by_threads']}; assert all(abs(r['fraction_of_limit'] - r['mlups'] * 1e6 * r['bytes_per_update'] / bw[r['threads']]) < 1e-9 * r['fraction_of_limit'] for r in rows); print('bench.json: %d rows' % len(rows))\"")
 set_tests_properties(cli.bench_quick PROPERTIES LABELS cli ENVIRONMENT "${LBDEM_MPI_ENV}")
 
+# The poured column coupled to LIGGGHTS for 100 lattice steps (6000 DEM steps, 90 disks in
+# contact) on 1 and on 2 threads: the particles, the checkpoint and the fields are bitwise the
+# same, as the band-ordered load sums promise (lbm/particle_loads.h), which lets the thread
+# governor change a moving bed's team. With the loads summed per thread the particle files
+# differed after these 100 steps.
+add_test(NAME cli.coupled_threads_bitwise
+         COMMAND bash -c "set -e; for t in 1 2; do $<TARGET_FILE:lbdem> run ${CASES}/pour_column.toml --out ${SCRATCH}/coupled_threads_$t --overwrite --quiet --set run.end_time=0.15 output.interval=0.15 parallel.threads=$t; done; for f in particles_00000100.vtp fields_00000100.vti checkpoint_00000100/particles.csv; do cmp ${SCRATCH}/coupled_threads_1/$f ${SCRATCH}/coupled_threads_2/$f; done; echo bitwise the same on 1 and 2 threads")
+set_tests_properties(cli.coupled_threads_bitwise PROPERTIES LABELS cli ENVIRONMENT "${LBDEM_MPI_ENV}" PROCESSORS 2)
+
 # Checkpoints and restarts of runs coupled to LIGGGHTS (tests/cli/restart_coupled.sh).
 add_test(NAME cli.restart_coupled
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/restart_coupled.sh $<TARGET_FILE:lbdem> ${MPIEXEC_EXECUTABLE} ${CASES} ${SCRATCH})
