@@ -57,6 +57,17 @@ static_assert(kBlock % kVectorDoubles == 0);
 inline void maskedLine(double* __restrict dst, const double* __restrict src, unsigned mask) {
 #if defined(__AVX512F__)
   _mm512_mask_storeu_pd(dst, __mmask8(mask), _mm512_loadu_pd(src));
+#elif defined(__AVX2__)
+  static_assert(kBlock == 8);
+  // Lane l of each half is written where bit l of the mask is set (its sign bit, after the
+  // shift, is what vmaskmovpd reads).
+  const __m256i shifts = _mm256_set_epi64x(60, 61, 62, 63);
+  const __m256i lo =
+      _mm256_sllv_epi64(_mm256_set1_epi64x(static_cast<long long>(mask & 15u)), shifts);
+  const __m256i hi =
+      _mm256_sllv_epi64(_mm256_set1_epi64x(static_cast<long long>(mask >> 4 & 15u)), shifts);
+  _mm256_maskstore_pd(dst, lo, _mm256_loadu_pd(src));
+  _mm256_maskstore_pd(dst + 4, hi, _mm256_loadu_pd(src + 4));
 #else
   for (int l = 0; l < kBlock; ++l) {
     if (mask >> l & 1u) dst[l] = src[l];

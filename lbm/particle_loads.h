@@ -29,8 +29,12 @@ struct DiskLoad {
   }
 };
 
-// One thread's sums over the band it is in: loads[p] is particle p's, zero until touched.
-class LoadAccumulator {
+// One thread's sums over the band it is in: loads[p] is particle p's, zero until touched. A
+// cache line of its own: the threads' accumulators lie side by side, and each push_back of
+// one would otherwise take the line from the other thread (the 600 x 200 bed on 2 threads ran
+// at 288-353 MLUPS without it, against 377-458 before the bands, and with it within the
+// noise of those).
+class alignas(64) LoadAccumulator {
  public:
   DiskLoad& operator[](std::size_t p) {
     if (!touched_[p]) {
