@@ -61,9 +61,9 @@ class ImmersedBoundary {
   RowClaims rowClaims(int y) const;
 
   // Eq. 10 on row y's lines with covered cells, then on its cells shared by several disks; the
-  // momentum of each covered cell's solid term taken from its disks into `loads`. Instantiated
-  // in immersed_boundary.cpp for Bgk and Trt with either equilibrium, forced or not, and both
-  // operators.
+  // momentum of each covered cell's solid term taken from its disks into `loads`. The line and
+  // cell kernels are instantiated in immersed_boundary.cpp for Bgk and Trt with either
+  // equilibrium, forced or not, and both operators.
   template <class Collision, bool Forced, SolidOperator Op>
   void collideRow(const Collision& collision, Lattice& lattice, int y, double fx, double fy,
                   LoadAccumulator& loads) const {
