@@ -132,8 +132,8 @@ class CellBoundary {
   // Eq. 10 on row r in address order: its lines with covered cells here, and before each of
   // them fluid(start), which collides the row's fluid lines that begin before `start`
   // (fluid(end of the row) after the last); then the row's shared cells. Their solid terms'
-  // momentum is taken from the particles into `loads`. Every line here prefetches the line
-  // kAheadNodes further on, as the fluid lines do, so that the row is one stream.
+  // momentum is taken from the particles into `loads`. Every line here prefetches the lattice
+  // ahead, as the fluid lines do (detail::prefetchStreams), so that the row is one stream.
   template <class Collision, bool Forced, SolidOperator Op, class Fluid>
   void collideRow(const Collision& collision, BasicLattice<L>& lattice, int r, const Force& force,
                   LoadAccumulator& loads, Fluid&& fluid) const {
@@ -143,17 +143,10 @@ class CellBoundary {
     const std::size_t first = rowLines_[std::size_t(r)], last = rowLines_[std::size_t(r) + 1];
     for (std::size_t n = first; n < last; ++n) {
       const SolidLine& line = lines_[n];
-      if (n + kAheadLines < last) {
-        const char* ahead = reinterpret_cast<const char*>(&lines_[n + kAheadLines]);
-        for (std::size_t byte = 0; byte < sizeof(SolidLine); byte += 64)
-          __builtin_prefetch(ahead + byte, 0, 3);
-      }
+      if (n + detail::kPrefetchEntries < last)
+        detail::prefetchEntry(lines_[n + detail::kPrefetchEntries]);
       fluid(line.start);
-#pragma GCC unroll 19
-      for (int i = 0; i < Q; ++i) {
-        __builtin_prefetch(in[i] + line.start + kAheadNodes, 0, 0);
-        __builtin_prefetch(out[i] + line.start + kAheadNodes, 1, 0);
-      }
+      detail::prefetchStreams<Q>(in, out, line.start);
       // One particle (most lines): its load sums stay in registers.
       if (line.count == 1) {
         if (line.allSolid) {
@@ -199,9 +192,6 @@ class CellBoundary {
  private:
   static constexpr int kBlock = detail::kBlock;
   using NodeVector = detail::NodeVector;
-  // How far ahead a line prefetches the lattice (as the fluid lines do) and the line list.
-  static constexpr std::ptrdiff_t kAheadNodes = 4 * detail::kBlock;
-  static constexpr std::size_t kAheadLines = 2;
   std::size_t count() const { return solids_ ? solids_->disks().size() : 0; }
 
   // A cache line of a row with cells covered by one particle each, and the row's fluid nodes in

@@ -13,6 +13,7 @@
 // term gives the fluid, sum_i c_i B_p Omega_i^s, is taken from disk p: its hydrodynamic force
 // per time step is F_p = -sum over its cells of that sum, and its torque (x - X_p) x F.
 
+#include <array>
 #include <cstddef>
 #include <vector>
 
@@ -65,32 +66,26 @@ class ImmersedBoundary {
   // cell kernels are instantiated in immersed_boundary.cpp for Bgk and Trt with either
   // equilibrium, forced or not, and both operators.
   template <class Collision, bool Forced, SolidOperator Op>
-  void collideRow(const Collision& collision, Lattice& lattice, int y, double fx, double fy,
-                  LoadAccumulator& loads) const {
-    collideRow<Collision, Forced, Op>(collision, lattice, y, fx, fy, loads, [](std::ptrdiff_t) {});
+  void collideRow(const Collision& collision, Lattice& lattice, int y,
+                  const std::array<double, 2>& force, LoadAccumulator& loads) const {
+    collideRow<Collision, Forced, Op>(collision, lattice, y, force, loads, [](std::ptrdiff_t) {});
   }
   // The same in address order: before each of the row's lines with covered cells fluid(start),
   // which collides the row's fluid lines that begin before `start` (fluid(end of the row) after
   // the last), so that the row is one stream.
   template <class Collision, bool Forced, SolidOperator Op, class Fluid>
-  void collideRow(const Collision& collision, Lattice& lattice, int y, double fx, double fy,
-                  LoadAccumulator& loads, Fluid&& fluid) const {
+  void collideRow(const Collision& collision, Lattice& lattice, int y,
+                  const std::array<double, 2>& force, LoadAccumulator& loads, Fluid&& fluid) const {
     const double* __restrict in[d2q9::Q];
     double* __restrict out[d2q9::Q];
     detail::pullPointers(lattice, in, out);
+    const auto [fx, fy] = force;
     const std::size_t last = rowSolidLines_[y + 1];
     for (std::size_t s = rowSolidLines_[y]; s < last; ++s) {
-      if (s + kAheadLines < last) {
-        const char* ahead = reinterpret_cast<const char*>(&solidLines_[s + kAheadLines]);
-        for (std::size_t byte = 0; byte < sizeof(SolidLine); byte += 64)
-          __builtin_prefetch(ahead + byte, 0, 3);
-      }
+      if (s + detail::kPrefetchEntries < last)
+        detail::prefetchEntry(solidLines_[s + detail::kPrefetchEntries]);
       fluid(solidLines_[s].start);
-#pragma GCC unroll 9
-      for (int i = 0; i < d2q9::Q; ++i) {
-        __builtin_prefetch(in[i] + solidLines_[s].start + kAheadNodes, 0, 0);
-        __builtin_prefetch(out[i] + solidLines_[s].start + kAheadNodes, 1, 0);
-      }
+      detail::prefetchStreams<d2q9::Q>(in, out, solidLines_[s].start);
       collideLine<Collision, Forced, Op>(collision, solidLines_[s], in, out, fx, fy, loads);
     }
     fluid(lattice.index(0, y) + lattice.nx());
@@ -136,10 +131,6 @@ class ImmersedBoundary {
   void collideSharedCell(const Collision& collision, const SolidField::Cell& cell,
                          const double* const __restrict* in, double* const __restrict* out,
                          double fx, double fy, LoadAccumulator& loads) const;
-
-  // How far ahead collideRow() prefetches the populations and the line lists.
-  static constexpr std::ptrdiff_t kAheadNodes = 4 * kLineDoubles;
-  static constexpr std::size_t kAheadLines = 2;
 
   const SolidField* solids_ = nullptr;
   ImmersedBoundaryParameters parameters_;

@@ -26,7 +26,7 @@ static_assert(crossingCount<D3Q19>(0) == 5 && crossingCount<D3Q19>(1) == 5 &&
 
 // One guard line before the arrays and eight after: the update reads whole cache lines, and a
 // line at the block's first or last node reaches up to a line beyond them; the software
-// prefetches of the last lines reach up to five lines ahead (kPrefetchLines, kAheadNodes).
+// prefetches of the last lines reach up to five lines ahead (line_kernel.h, kPrefetchNodes).
 template <class L>
 BasicLattice<L>::BasicLattice(int nx, int ny, int nz)
     : nx_(nx),

@@ -12,10 +12,6 @@ namespace lbdem::lbm {
 using detail::kBlock;
 using detail::kFullLine;
 
-// How far ahead the 3D update prefetches, in lines of kBlock nodes: of 2, 4, 6 and 8 (128^3,
-// 1 and 2 threads), 4 to 8 did equally well within the noise of this machine, 2 less.
-constexpr int kPrefetchLines = 4;
-
 template <class L>
 LatticeSolver<L>::LatticeSolver(const Decomposition& decomposition,
                                 const FluidParameters& parameters)
@@ -147,14 +143,7 @@ void LatticeSolver<L>::fluidLines(const Collision& collision, std::size_t first,
       const bool full = line.mask == kFullLine;
       for (std::ptrdiff_t start = line.start; start < line.start + kBlock * line.count;
            start += kBlock) {
-        // Software prefetch kPrefetchLines ahead on every stream: the hardware's stream
-        // prefetchers do not follow 2 x 19 streams (+20-70 % measured; the addresses stay
-        // inside the lattice's storage: a 3D block ends with its halo plane).
-#pragma GCC unroll 19
-        for (int i = 0; i < Q; ++i) {
-          __builtin_prefetch(in[i] + start + kPrefetchLines * kBlock, 0, 0);
-          __builtin_prefetch(out[i] + start + kPrefetchLines * kBlock, 1, 0);
-        }
+        detail::prefetchStreams<Q>(in, out, start);
         alignas(64) double tile[Q][kBlock];
         for (int h = 0; h < kBlock; h += kVectorDoubles) {
           NodeVector f[Q];
@@ -179,13 +168,7 @@ void LatticeSolver<L>::fluidLines(const Collision& collision, std::size_t first,
     if (line.mask == kFullLine) {
       for (std::ptrdiff_t start = line.start; start < line.start + kBlock * line.count;
            start += kBlock) {
-        // As in 3D: the 2 x 9 streams are not followed either (2400 x 800 fluid, AVX-512: 297
-        // to 427-445 MLUPS on one thread).
-#pragma GCC unroll 19
-        for (int i = 0; i < Q; ++i) {
-          __builtin_prefetch(in[i] + start + kPrefetchLines * kBlock, 0, 0);
-          __builtin_prefetch(out[i] + start + kPrefetchLines * kBlock, 1, 0);
-        }
+        detail::prefetchStreams<Q>(in, out, start);
 #pragma omp simd
         for (int l = 0; l < kBlock; ++l) {
           double f[Q];
@@ -196,11 +179,7 @@ void LatticeSolver<L>::fluidLines(const Collision& collision, std::size_t first,
       }
       continue;
     }
-#pragma GCC unroll 19
-    for (int i = 0; i < Q; ++i) {
-      __builtin_prefetch(in[i] + line.start + kPrefetchLines * kBlock, 0, 0);
-      __builtin_prefetch(out[i] + line.start + kPrefetchLines * kBlock, 1, 0);
-    }
+    detail::prefetchStreams<Q>(in, out, line.start);
     alignas(64) double tile[Q][kBlock];
 #pragma omp simd
     for (int l = 0; l < kBlock; ++l) {
@@ -250,13 +229,8 @@ void LatticeSolver<L>::streamCollide(const Collision& collision) {
           if (stop > next) fluidLines<Collision, Forced>(collision, next, stop);
           next = stop;
         };
-        if constexpr (L::D == 2) {
-          immersed_.template collideRow<Collision, Forced, Op>(collision, lattice_, r, bodyForce[0],
-                                                               bodyForce[1], loads, fluid);
-        } else {
-          immersed_.template collideRow<Collision, Forced, Op>(collision, lattice_, r, bodyForce,
-                                                               loads, fluid);
-        }
+        immersed_.template collideRow<Collision, Forced, Op>(collision, lattice_, r, bodyForce,
+                                                             loads, fluid);
       }
       immersed_.endBand(thread, band);
     }

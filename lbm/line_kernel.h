@@ -32,6 +32,32 @@ template <class L>
   }
 }
 
+// Software prefetch of the populations kPrefetchNodes beyond `at`, on every stream in and out:
+// the hardware's stream prefetchers do not follow 2 x 9 (2D) or 2 x 19 (3D) streams (3D:
+// +20-70 %; the 2D fluid at 2400 x 800 went from 297 to 427-445 MLUPS on one thread, AVX-512).
+// Of 2, 4, 6 and 8 lines ahead (3D, 128^3, 1 and 2 threads), 4 to 8 did equally well within
+// the noise of this machine, 2 less. The addresses stay inside the lattice's storage (its
+// trailing guard: lattice.cpp).
+inline constexpr std::ptrdiff_t kPrefetchNodes = 4 * kBlock;
+template <int Q>
+[[gnu::always_inline]] inline void prefetchStreams(const double* const __restrict (&in)[Q],
+                                                   double* const __restrict (&out)[Q],
+                                                   std::ptrdiff_t at) {
+#pragma GCC unroll 19
+  for (int i = 0; i < Q; ++i) {
+    __builtin_prefetch(in[i] + at + kPrefetchNodes, 0, 0);
+    __builtin_prefetch(out[i] + at + kPrefetchNodes, 1, 0);
+  }
+}
+// How many entries ahead the immersed boundary prefetches its list of lines with covered
+// cells, and the prefetch of one entry (all of its cache lines).
+inline constexpr std::size_t kPrefetchEntries = 2;
+template <class T>
+[[gnu::always_inline]] inline void prefetchEntry(const T& entry) {
+  const char* p = reinterpret_cast<const char*>(&entry);
+  for (std::size_t byte = 0; byte < sizeof(T); byte += 64) __builtin_prefetch(p + byte, 0, 3);
+}
+
 // Consecutive nodes of a line as one vector value of the machine's width (GCC's vector
 // extension: 8 doubles with AVX-512, 4 otherwise, two of them per line). The 3D update relaxes
 // a line this way, which keeps the 19 populations of each node in registers: the per-lane simd

@@ -44,11 +44,7 @@ Result collide(Boundary& boundary, const SolidField& field, const Collision& col
   boundary.prepareLoads(1, lattice.ny());
   LoadAccumulator& loads = boundary.threadLoads(0);
   for (int y = 0; y < lattice.ny(); ++y) {
-    if constexpr (std::is_same_v<Boundary, ImmersedBoundary>) {
-      boundary.template collideRow<Collision, Forced, Op>(collision, lattice, y, fx, fy, loads);
-    } else {
-      boundary.template collideRow<Collision, Forced, Op>(collision, lattice, y, {fx, fy}, loads);
-    }
+    boundary.template collideRow<Collision, Forced, Op>(collision, lattice, y, {fx, fy}, loads);
   }
   for (int band = 0; band < LoadSums::bandCount(lattice.ny()); ++band) boundary.endBand(0, band);
   boundary.sumLoads();
