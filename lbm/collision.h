@@ -36,24 +36,63 @@ struct LatticeMoments {
 
 namespace detail {
 
-// sum_i c_i,d f_i over the directions with c_i,d != 0, from the first of them on (no zero
-// terms: the 2D sums f1 - f3 + f5 - f6 - f7 + f8 keep their form).
-template <class L, int d, int i = 0, bool started = false, class T>
-[[gnu::always_inline]] inline T signedSum(const T (&f)[L::Q], T acc = T{}) {
-  if constexpr (i == L::Q) {
-    return acc;
-  } else if constexpr (L::c[i][d] == 0) {
-    return signedSum<L, d, i + 1, started>(f, acc);
-  } else if constexpr (!started) {
-    if constexpr (L::c[i][d] > 0)
-      return signedSum<L, d, i + 1, true>(f, f[i]);
-    else
-      return signedSum<L, d, i + 1, true>(f, -f[i]);
+// The moments as sums over the pairs (i, -i) in balanced trees: rho = f_0 + sum (f_i + f_-i),
+// j_d = sum c_i,d (f_i - f_-i). The additions of a level are independent, so a node's chain from
+// its loads to u is 4 additions deep in 2D and 5 in 3D, not 8 and 18 as running sums are (the
+// AVX2 update, whose 16 registers hold fewer nodes in flight, waited on that chain), and the
+// pair differences serve every component (2D: 16 additions, 3D: 39, for 18 and 45).
+template <int N, class T>
+[[gnu::always_inline]] inline T treeSum(const T* v) {
+  if constexpr (N == 1) {
+    return v[0];
   } else {
-    if constexpr (L::c[i][d] > 0)
-      return signedSum<L, d, i + 1, true>(f, acc + f[i]);
-    else
-      return signedSum<L, d, i + 1, true>(f, acc - f[i]);
+    return treeSum<N / 2>(v) + treeSum<N - N / 2>(v + N / 2);
+  }
+}
+
+// The pairs that j_d sums: +(k + 1) or -(k + 1) for pair k of L::pairs where c_i,d is 1 or -1.
+template <class L, int d>
+constexpr int momentTermCount() {
+  int n = 0;
+  for (int i : L::pairs) n += L::c[i][d] != 0;
+  return n;
+}
+template <class L, int d>
+constexpr std::array<int, momentTermCount<L, d>()> momentTerms() {
+  std::array<int, momentTermCount<L, d>()> terms{};
+  int n = 0;
+  for (int k = 0; k < int(L::pairs.size()); ++k) {
+    const int c = L::c[L::pairs[k]][d];
+    if (c != 0) terms[n++] = c > 0 ? k + 1 : -(k + 1);
+  }
+  return terms;
+}
+// Terms [lo, lo + n) of j_d over the pair differences, times the sign of term lo (so that a
+// subtree whose second half has the other sign subtracts it and no term is negated).
+template <class L, int d, int lo, int n, class T>
+[[gnu::always_inline]] inline T signedTree(const T (&diff)[L::pairs.size()]) {
+  constexpr auto terms = momentTerms<L, d>();
+  if constexpr (n == 1) {
+    return diff[(terms[lo] > 0 ? terms[lo] : -terms[lo]) - 1];
+  } else {
+    constexpr int half = n / 2;
+    const T left = signedTree<L, d, lo, half>(diff);
+    const T right = signedTree<L, d, lo + half, n - half>(diff);
+    if constexpr ((terms[lo] > 0) == (terms[lo + half] > 0)) {
+      return left + right;
+    } else {
+      return left - right;
+    }
+  }
+}
+template <class L, int d, class T>
+[[gnu::always_inline]] inline T momentComponent(const T (&diff)[L::pairs.size()]) {
+  constexpr auto terms = momentTerms<L, d>();
+  const T sum = signedTree<L, d, 0, int(terms.size())>(diff);
+  if constexpr (terms[0] > 0) {
+    return sum;
+  } else {
+    return -sum;
   }
 }
 
@@ -61,14 +100,21 @@ template <class L, EquilibriumModel E, class T, std::size_t... d>
 [[gnu::always_inline]] inline LatticeMoments<L, T> momentsOf(const T (&f)[L::Q],
                                                              const std::array<double, L::D>& force,
                                                              std::index_sequence<d...>) {
-  T rho = f[0];
-#pragma GCC unroll 19
-  for (int i = 1; i < L::Q; ++i) rho += f[i];
+  constexpr int P = int(L::pairs.size());
+  T sums[P + 1], diff[P];
+  sums[0] = f[0];
+#pragma GCC unroll 9
+  for (int k = 0; k < P; ++k) {
+    const int i = L::pairs[k], o = L::opposite[i];
+    sums[k + 1] = f[i] + f[o];
+    diff[k] = f[i] - f[o];
+  }
+  const T rho = treeSum<P + 1>(sums);
   if constexpr (E == EquilibriumModel::Compressible) {
     const T inv = 1.0 / rho;
-    return {rho, {(signedSum<L, int(d)>(f) + 0.5 * force[d]) * inv...}};
+    return {rho, {(momentComponent<L, int(d)>(diff) + 0.5 * force[d]) * inv...}};
   } else {
-    return {rho, {signedSum<L, int(d)>(f) + 0.5 * force[d]...}};
+    return {rho, {momentComponent<L, int(d)>(diff) + 0.5 * force[d]...}};
   }
 }
 
@@ -126,30 +172,31 @@ struct Bgk {
     const T uu = dot<L>(m.u, m.u);
     const T uf = dot<L>(m.u, force);
     const double sourceScale = 1.0 - 0.5 * omega;
+    // f_i <- (1 - omega) f_i + omega f_i^eq, with omega w_i folded into the equilibrium's
+    // factor (omega w_i rho, or omega w_i for He & Luo's): a pair takes 2 additions fewer than
+    // f_i += omega (f_i^eq - f_i) (the AVX2 2D fluid 8-15 % faster: docs/performance.md).
+    const double keep = 1.0 - omega;
     constexpr bool compressible = E == EquilibriumModel::Compressible;
-    const T base = 1.0 - 1.5 * uu;
-    if constexpr (compressible) {
-      f[0] += omega * (L::w[0] * m.rho * base - f[0]);
-    } else {
-      f[0] += omega * (L::w[0] * (m.rho - 1.5 * uu) - f[0]);
-    }
+    // The equilibrium's part without c_i: w_i rho (1 - 3/2 u.u), or w_i (rho - 3/2 u.u).
+    const T base = compressible ? T(1.0 - 1.5 * uu) : T(m.rho - 1.5 * uu);
+    const auto scale = [&](double weight) {
+      if constexpr (compressible) {
+        return T((omega * weight) * m.rho);
+      } else {
+        return T{} + omega * weight;
+      }
+    };
+    f[0] = keep * f[0] + scale(L::w[0]) * base;
     if constexpr (Forced) f[0] += sourceScale * L::w[0] * (-3.0 * uf);
 #pragma GCC unroll 9
     for (int k = 0; k < int(L::pairs.size()); ++k) {
       const int i = L::pairs[k];
       const int o = L::opposite[i];
-      const T cu = dot<L>(L::c[i], m.u);
-      T even, odd;
-      if constexpr (compressible) {
-        const T wr = L::w[i] * m.rho;
-        even = wr * (base + 4.5 * cu * cu);
-        odd = wr * 3.0 * cu;
-      } else {
-        even = L::w[i] * (m.rho + (4.5 * cu * cu - 1.5 * uu));
-        odd = L::w[i] * 3.0 * cu;
-      }
-      f[i] += omega * (even + odd - f[i]);
-      f[o] += omega * (even - odd - f[o]);
+      const T cu = velocityDot<L>(i, m.u);
+      const T even = scale(L::w[i]) * (base + 4.5 * cu * cu);
+      const T odd = scale(3.0 * L::w[i]) * cu;
+      f[i] = keep * f[i] + (even + odd);
+      f[o] = keep * f[o] + (even - odd);
       if constexpr (Forced) {
         const double cf = dot<L>(L::c[i], force);
         const T sEven = sourceScale * L::w[i] * (9.0 * cu * cf - 3.0 * uf);
@@ -198,7 +245,7 @@ struct Trt {
     for (int k = 0; k < int(L::pairs.size()); ++k) {
       const int i = L::pairs[k];
       const int o = L::opposite[i];
-      const T cu = dot<L>(L::c[i], m.u);
+      const T cu = velocityDot<L>(i, m.u);
       T eqPlus, eqMinus;
       if constexpr (compressible) {
         eqPlus = L::w[i] * m.rho * (1.0 + 4.5 * cu * cu - 1.5 * uu);

@@ -34,7 +34,7 @@ inline constexpr double cs2 = kCs2;
 // Second-order equilibrium (paper eq. 8, or He & Luo's: descriptor.h) in lattice units.
 template <EquilibriumModel E = EquilibriumModel::Compressible>
 constexpr double equilibrium(int i, double rho, double ux, double uy) {
-  const double cu = cx[i] * ux + cy[i] * uy;
+  const double cu = velocityDot<D2Q9, double>(i, {ux, uy});
   const double uu = ux * ux + uy * uy;
   if constexpr (E == EquilibriumModel::Compressible) {
     return w[i] * rho * (1.0 + 3.0 * cu + 4.5 * cu * cu - 1.5 * uu);

@@ -81,6 +81,29 @@ template <class L, class A, class B>
   return s;
 }
 
+// c_i . u for velocity i of the descriptor. Its components are -1, 0 or 1, so the terms are u's
+// components added or subtracted in order: the value dot(c[i], u) has (to the sign of a zero),
+// without the products 0 * u_d, which the compiler must keep (u_d could be infinite) and which
+// cost the update's unrolled loops, where c_i is a constant, a multiply-add a direction per zero
+// component (a fifth of a 3D node's arithmetic).
+template <class L, class T>
+[[gnu::always_inline]] constexpr T velocityDot(int i, std::array<T, L::D> u) {
+  T s{};
+  bool started = false;
+#pragma GCC unroll 3
+  for (int d = 0; d < L::D; ++d) {
+    const int c = L::c[i][d];
+    if (c == 0) continue;
+    if (started) {
+      s = c > 0 ? s + u[d] : s - u[d];
+    } else {
+      s = c > 0 ? u[d] : -u[d];
+    }
+    started = true;
+  }
+  return s;
+}
+
 // The equilibrium a run uses, chosen once per run (the update is a template on it):
 //   Compressible:   paper eq. 8, f_i^eq = w_i rho (1 + 3 c_i.u + 9/2 (c_i.u)^2 - 3/2 u.u), with
 //                   u = j / rho;

@@ -116,9 +116,11 @@ template <class Collision, bool Forced>
 // Eq. 10 on the 8 lanes of a line, B per lane (0: a fluid node, which then leaves exactly as
 // from the fluid collision), and the momentum each lane's solid term gives the fluid.
 // WithFluid false: every lane has B = 1 under the NT operator, which drops the fluid collision.
-// The NT operator in pairs (i, -i): Omega_i = (f_-i - f_i) + (even_s - even_f) + (odd_s + odd_f),
+// Eq. 10 as post = fluid + B (covered - fluid), covered = f + Omega^s the result at B = 1. The NT
+// operator in pairs (i, -i): Omega_i = (f_-i - f_i) + (even_s - even_f) + (odd_s + odd_f),
 // Omega_-i = -(f_-i - f_i) + (even_s - even_f) - (odd_s + odd_f), with the even and odd parts of
-// the equilibria at the solid velocity (s) and the fluid's (f).
+// the equilibria at the solid velocity (s) and the fluid's (f), so covered_i = f_-i + even + odd
+// and covered_-i = f_i + even - odd.
 // Direct: the lanes are written straight to the lattice (every lane stored), else to the tile.
 // Resting: the solid is at rest (a fixed bed), so u_s = 0 on every lane.
 template <class Collision, bool Forced, SolidOperator Op, bool WithFluid, bool Direct,
@@ -145,47 +147,50 @@ template <class Collision, bool Forced, SolidOperator Op, bool WithFluid, bool D
     }
     const double bl = WithFluid ? b[l] : 1.0;
     const double sx = Resting ? 0.0 : usx[l], sy = Resting ? 0.0 : usy[l];
-    double omega[Q];
+    double covered[Q];
     // Momentum of the solid term, sum_i c_i Omega_i, before the factor B.
     double jx = 0.0, jy = 0.0;
     if constexpr (Op == SolidOperator::NobleTorczynski) {
       const double baseF = 1.0 - 1.5 * (raw.ux * raw.ux + raw.uy * raw.uy);
       const double baseS = 1.0 - 1.5 * (sx * sx + sy * sy);
       const double rho = momentumDensity<E>(raw.rho);
-      omega[0] = w[0] * rho * (baseS - baseF);
+      covered[0] = f[0] + w[0] * rho * (baseS - baseF);
       constexpr int pairs[4] = {1, 2, 5, 6};
 #pragma GCC unroll 4
       for (int p = 0; p < 4; ++p) {
         const int i = pairs[p], o = opposite[i];
         const double wr = w[i] * rho;
-        const double cuF = cx[i] * raw.ux + cy[i] * raw.uy, cuS = cx[i] * sx + cy[i] * sy;
+        const double cuF = velocityDot<D2Q9, double>(i, {raw.ux, raw.uy});
+        const double cuS = velocityDot<D2Q9, double>(i, {sx, sy});
         const double even = wr * ((baseS + 4.5 * cuS * cuS) - (baseF + 4.5 * cuF * cuF));
         const double odd = wr * 3.0 * (cuS + cuF);
+        covered[i] = f[o] + (even + odd);
+        covered[o] = f[i] + (even - odd);
         const double d = f[o] - f[i];
-        omega[i] = d + even + odd;
-        omega[o] = -d + even - odd;
-        jx += 2.0 * cx[i] * (d + odd);  // (Omega_i - Omega_-i) c_i
-        jy += 2.0 * cy[i] * (d + odd);
+        // (Omega_i - Omega_-i) c_i, its components -1, 0 or 1 (see velocityDot)
+        const double pairMomentum = 2.0 * (d + odd);
+        if (cx[i] != 0) jx += cx[i] > 0 ? pairMomentum : -pairMomentum;
+        if (cy[i] != 0) jy += cy[i] > 0 ? pairMomentum : -pairMomentum;
       }
     } else {
       double fluidRaw[Q];
       relaxUnforced<Collision, Forced>(collision, f, raw, fluid, fluidRaw);
 #pragma GCC unroll 9
       for (int i = 0; i < Q; ++i) {
-        omega[i] = (fluidRaw[i] - f[i]) + equilibrium<E>(i, raw.rho, sx, sy) -
-                   equilibrium<E>(i, raw.rho, raw.ux, raw.uy);
-        jx += omega[i] * cx[i];
-        jy += omega[i] * cy[i];
+        const double omega = (fluidRaw[i] - f[i]) + equilibrium<E>(i, raw.rho, sx, sy) -
+                             equilibrium<E>(i, raw.rho, raw.ux, raw.uy);
+        covered[i] = f[i] + omega;
+        if (cx[i] != 0) jx += cx[i] > 0 ? omega : -omega;
+        if (cy[i] != 0) jy += cy[i] > 0 ? omega : -omega;
       }
     }
 #pragma GCC unroll 9
     for (int i = 0; i < Q; ++i) {
-      const double solid = bl * omega[i];
       double post;
       if constexpr (WithFluid || Op == SolidOperator::Superposition) {
-        post = fluid[i] + bl * (f[i] - fluid[i]) + solid;
+        post = fluid[i] + bl * (covered[i] - fluid[i]);
       } else {
-        post = f[i] + solid;
+        post = covered[i];
       }
       if constexpr (Direct) {
         out[i][start + l] = post;

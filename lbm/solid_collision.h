@@ -78,7 +78,7 @@ struct SolidParts {
   template <SolidOperator Op>
   [[gnu::always_inline]] void pair(int i, T& even, T& odd) const {
     const T wr = L::w[i] * rho;
-    const T cuF = dot<L>(L::c[i], s.raw.u), cuS = dot<L>(L::c[i], uSolid);
+    const T cuF = velocityDot<L>(i, s.raw.u), cuS = velocityDot<L>(i, uSolid);
     even = wr * ((baseS + 4.5 * cuS * cuS) - (s.base + 4.5 * cuF * cuF));
     constexpr double sign = Op == SolidOperator::NobleTorczynski ? 1.0 : -1.0;
     odd = wr * 3.0 * (cuS + sign * cuF);
