@@ -137,27 +137,26 @@ class CellBoundary {
   template <class Collision, bool Forced, SolidOperator Op, class Fluid>
   void collideRow(const Collision& collision, BasicLattice<L>& lattice, int r, const Force& force,
                   LoadAccumulator& loads, Fluid&& fluid) const {
-    const double* __restrict in[Q];
-    double* __restrict out[Q];
-    detail::pullPointers(lattice, in, out);
+    double* __restrict pops[Q];
+    detail::streamPointers(lattice, pops);
     const std::size_t first = rowLines_[std::size_t(r)], last = rowLines_[std::size_t(r) + 1];
     for (std::size_t n = first; n < last; ++n) {
       const SolidLine& line = lines_[n];
       if (n + detail::kPrefetchEntries < last)
         detail::prefetchEntry(lines_[n + detail::kPrefetchEntries]);
       fluid(line.start);
-      detail::prefetchStreams<Q>(in, out, line.start);
+      detail::prefetchStreams<Q>(pops, line.start);
       // One particle (most lines): its load sums stay in registers.
       if (line.count == 1) {
         if (line.allSolid) {
-          collideLine<Collision, Forced, Op, false, 1>(collision, line, in, out, force, loads);
+          collideLine<Collision, Forced, Op, false, 1>(collision, line, pops, force, loads);
         } else {
-          collideLine<Collision, Forced, Op, true, 1>(collision, line, in, out, force, loads);
+          collideLine<Collision, Forced, Op, true, 1>(collision, line, pops, force, loads);
         }
       } else if (line.allSolid) {
-        collideLine<Collision, Forced, Op, false>(collision, line, in, out, force, loads);
+        collideLine<Collision, Forced, Op, false>(collision, line, pops, force, loads);
       } else {
-        collideLine<Collision, Forced, Op, true>(collision, line, in, out, force, loads);
+        collideLine<Collision, Forced, Op, true>(collision, line, pops, force, loads);
       }
     }
     fluid(lattice.rowStart(r) + lattice.nx());
@@ -166,7 +165,7 @@ class CellBoundary {
       // The next shared cell's entries (few and scattered: not in cache).
       if (c + 1 < sharedEnd)
         __builtin_prefetch(&solids_->entries()[std::size_t(shared_[c + 1].cell.first)], 0, 3);
-      collideCell<Collision, Forced, Op>(collision, shared_[c], in, out, force, loads);
+      collideCell<Collision, Forced, Op>(collision, shared_[c], pops, force, loads);
     }
   }
 
@@ -222,8 +221,8 @@ class CellBoundary {
   // j = 0). No lane is visited one by one.
   template <class Collision, bool Forced, SolidOperator Op, bool WithFluid, int Count = 0>
   void collideLine(const Collision& collision, const SolidLine& line,
-                   const double* const __restrict* in, double* const __restrict* out,
-                   const Force& force, LoadAccumulator& loads) const {
+                   double* const __restrict* pops, const Force& force,
+                   LoadAccumulator& loads) const {
     const auto& particles = solids_->disks();
     const int count = Count > 0 ? Count : line.count;
     std::array<double, 3> arm[kBlock];
@@ -254,7 +253,7 @@ class CellBoundary {
       // Particles at rest (a fixed bed): u_s = 0, and the solid equilibria's velocity terms
       // drop out at compile time.
       collideLanes<Collision, Forced, Op, WithFluid>(
-          collision, line, in, out, force,
+          collision, line, pops, force,
           [](int, std::array<NodeVector, L::D>& u) {
             for (int d = 0; d < L::D; ++d) u[d] = NodeVector{};
           },
@@ -278,8 +277,7 @@ class CellBoundary {
           for (int d = 0; d < L::D; ++d) u[d] = k == 0 ? uk[d] : (slot == double(k) ? uk[d] : u[d]);
         }
       };
-      collideLanes<Collision, Forced, Op, WithFluid>(collision, line, in, out, force, solid,
-                                                     momentum);
+      collideLanes<Collision, Forced, Op, WithFluid>(collision, line, pops, force, solid, momentum);
     }
     for (int k = 0; k < count; ++k) {
       std::array<double, 3> j{0.0, 0.0, 0.0}, lj{0.0, 0.0, 0.0};
@@ -307,41 +305,42 @@ class CellBoundary {
   template <class Collision, bool Forced, SolidOperator Op, bool WithFluid, class Solid,
             class Momentum>
   [[gnu::always_inline]] inline void collideLanes(const Collision& collision, const SolidLine& line,
-                                                  const double* const __restrict* in,
-                                                  double* const __restrict* out, const Force& force,
-                                                  Solid&& solid, Momentum&& momentum) const {
+                                                  double* const __restrict* pops,
+                                                  const Force& force, Solid&& solid,
+                                                  Momentum&& momentum) const {
     const bool whole = line.mask == detail::kFullLine;
     alignas(64) double tile[Q][kBlock];
     for (int h = 0; h < kBlock; h += detail::kVectorDoubles) {
       NodeVector f[Q];
 #pragma GCC unroll 19
-      for (int i = 0; i < Q; ++i) f[i] = detail::loadNodes(in[i] + line.start + h);
+      for (int i = 0; i < Q; ++i) f[i] = detail::loadNodes(pops[i] + line.start + h);
       std::array<NodeVector, L::D> uSolid{}, jv;
       solid(h, uSolid);
       const NodeVector b = detail::loadNodes(line.b + h);
       collideSolid<L, Collision, Forced, Op, WithFluid>(collision, f, b, uSolid, force, jv);
 #pragma GCC unroll 19
       for (int i = 0; i < Q; ++i)
-        detail::storeNodes(whole ? out[i] + line.start + h : tile[i] + h, f[i]);
+        detail::storeNodes(whole ? pops[L::opposite[i]] + line.start + h : tile[i] + h, f[i]);
       momentum(h, jv);
     }
     if (!whole) {
 #pragma GCC unroll 19
-      for (int i = 0; i < Q; ++i) detail::maskedLine(out[i] + line.start, tile[i], line.mask);
+      for (int i = 0; i < Q; ++i)
+        detail::maskedLine(pops[L::opposite[i]] + line.start, tile[i], line.mask);
     }
   }
 
   template <class Collision, bool Forced, SolidOperator Op>
   void collideCell(const Collision& collision, const SharedCell& shared,
-                   const double* const __restrict* in, double* const __restrict* out,
-                   const Force& force, LoadAccumulator& loads) const {
+                   double* const __restrict* pops, const Force& force,
+                   LoadAccumulator& loads) const {
     const SolidField::Cell& cell = shared.cell;
     const auto& entries = solids_->entries();
     const auto& particles = solids_->disks();
     const std::ptrdiff_t k = cell.index;
     double f[Q];
 #pragma GCC unroll 19
-    for (int i = 0; i < Q; ++i) f[i] = in[i][k];
+    for (int i = 0; i < Q; ++i) f[i] = pops[i][k];
     // The fluid part is shared by the cell's particles (its collision skipped where B = 1 under
     // the NT operator); each particle's share B_p = B eps_p / eps of its solid term is added.
     const double b = shared.b;
@@ -371,7 +370,7 @@ class CellBoundary {
       }
     }
 #pragma GCC unroll 19
-    for (int i = 0; i < Q; ++i) out[i][k] = post[i];
+    for (int i = 0; i < Q; ++i) pops[L::opposite[i]][k] = post[i];
   }
 
   static std::array<double, L::D> solidVelocity(const SolidField::Entry& e) {

@@ -126,16 +126,16 @@ template <class Collision, bool Forced>
 template <class Collision, bool Forced, SolidOperator Op, bool WithFluid, bool Direct,
           bool Resting = false>
 [[gnu::always_inline]] inline void collideSolidLanes(
-    const double* const __restrict* in, double* const __restrict* out, std::ptrdiff_t start,
-    const Collision& collision, double fx, double fy, const double* __restrict b,
-    const double* __restrict usx, const double* __restrict usy, double (*__restrict tile)[kBlock],
-    double* __restrict jxOut, double* __restrict jyOut) {
+    double* const __restrict* pops, std::ptrdiff_t start, const Collision& collision, double fx,
+    double fy, const double* __restrict b, const double* __restrict usx,
+    const double* __restrict usy, double (*__restrict tile)[kBlock], double* __restrict jxOut,
+    double* __restrict jyOut) {
   using namespace d2q9;
 #pragma omp simd
   for (int l = 0; l < kBlock; ++l) {
     double f[Q];
 #pragma GCC unroll 9
-    for (int i = 0; i < Q; ++i) f[i] = in[i][start + l];
+    for (int i = 0; i < Q; ++i) f[i] = pops[i][start + l];
     constexpr EquilibriumModel E = Collision::kEquilibrium;
     const Moments m = moments<E>(f, fx, fy);
     const Moments raw = Forced ? moments<E>(f) : m;
@@ -193,7 +193,7 @@ template <class Collision, bool Forced, SolidOperator Op, bool WithFluid, bool D
         post = covered[i];
       }
       if constexpr (Direct) {
-        out[i][start + l] = post;
+        pops[opposite[i]][start + l] = post;
       } else {
         tile[i][l] = post;
       }
@@ -209,8 +209,7 @@ template <class Collision, bool Forced, SolidOperator Op, bool WithFluid, bool D
 // as one SIMD loop, a masked store, and each covered lane's momentum taken from its disk.
 template <class Collision, bool Forced, SolidOperator Op>
 void ImmersedBoundary::collideLine(const Collision& collision, const SolidLine& line,
-                                   const double* const __restrict* in,
-                                   double* const __restrict* out, double fx, double fy,
+                                   double* const __restrict* pops, double fx, double fy,
                                    LoadAccumulator& loads) const {
   constexpr int Q = d2q9::Q;
   const auto& entries = solids_->entries();
@@ -243,23 +242,24 @@ void ImmersedBoundary::collideLine(const Collision& collision, const SolidLine& 
                        disks[std::size_t(line.disk)].vy == 0.0 &&
                        disks[std::size_t(line.disk)].omega == 0.0;
   if (line.allSolid && whole && resting) {
-    collideSolidLanes<Collision, Forced, Op, false, true, true>(in, out, line.start, collision, fx,
-                                                                fy, line.b, usx, usy, tile, jx, jy);
+    collideSolidLanes<Collision, Forced, Op, false, true, true>(pops, line.start, collision, fx, fy,
+                                                                line.b, usx, usy, tile, jx, jy);
   } else if (line.allSolid && whole) {
-    collideSolidLanes<Collision, Forced, Op, false, true>(in, out, line.start, collision, fx, fy,
+    collideSolidLanes<Collision, Forced, Op, false, true>(pops, line.start, collision, fx, fy,
                                                           line.b, usx, usy, tile, jx, jy);
   } else if (whole && resting) {
-    collideSolidLanes<Collision, Forced, Op, true, true, true>(in, out, line.start, collision, fx,
-                                                               fy, line.b, usx, usy, tile, jx, jy);
+    collideSolidLanes<Collision, Forced, Op, true, true, true>(pops, line.start, collision, fx, fy,
+                                                               line.b, usx, usy, tile, jx, jy);
   } else if (whole) {
-    collideSolidLanes<Collision, Forced, Op, true, true>(in, out, line.start, collision, fx, fy,
+    collideSolidLanes<Collision, Forced, Op, true, true>(pops, line.start, collision, fx, fy,
                                                          line.b, usx, usy, tile, jx, jy);
   } else {
     // Part of a line: computed into the tile, the row's lanes stored under the mask.
-    collideSolidLanes<Collision, Forced, Op, true, false>(in, out, line.start, collision, fx, fy,
+    collideSolidLanes<Collision, Forced, Op, true, false>(pops, line.start, collision, fx, fy,
                                                           line.b, usx, usy, tile, jx, jy);
 #pragma GCC unroll 9
-    for (int i = 0; i < Q; ++i) detail::maskedLine(out[i] + line.start, tile[i], line.mask);
+    for (int i = 0; i < Q; ++i)
+      detail::maskedLine(pops[d2q9::opposite[i]] + line.start, tile[i], line.mask);
   }
   // Loads: the lanes' momenta (0 on fluid lanes) taken from the disk, with their torque.
   if (line.disk >= 0) {
@@ -303,8 +303,7 @@ void ImmersedBoundary::collideLine(const Collision& collision, const SolidLine& 
 // One cell shared by several disks: eq. 10 with each disk's share, and the loads on those disks.
 template <class Collision, bool Forced, SolidOperator Op>
 void ImmersedBoundary::collideSharedCell(const Collision& collision, const SolidField::Cell& cell,
-                                         const double* const __restrict* in,
-                                         double* const __restrict* out, double fx, double fy,
+                                         double* const __restrict* pops, double fx, double fy,
                                          LoadAccumulator& loads) const {
   using namespace d2q9;
   const auto& disks = solids_->disks();
@@ -312,7 +311,7 @@ void ImmersedBoundary::collideSharedCell(const Collision& collision, const Solid
   const std::ptrdiff_t k = cell.index;
   double f[Q];
 #pragma GCC unroll 9
-  for (int i = 0; i < Q; ++i) f[i] = in[i][k];
+  for (int i = 0; i < Q; ++i) f[i] = pops[i][k];
   // The fluid part carries the body force (Guo, with its half-force shift of u); the solid
   // term uses the unforced velocity j / rho, so that a fully covered cell leaves with exactly
   // the solid's momentum rho V_s and the body force acts on the fluid fraction (1 - B) only.
@@ -361,17 +360,17 @@ void ImmersedBoundary::collideSharedCell(const Collision& collision, const Solid
     load.torque -= rx * jy - ry * jx;
   }
 #pragma GCC unroll 9
-  for (int i = 0; i < Q; ++i) out[i][k] = post[i];
+  for (int i = 0; i < Q; ++i) pops[opposite[i]][k] = post[i];
 }
 
 // Every collision operator and equilibrium, forced or not, with both solid operators.
-#define LBDEM_COLLIDE_ROW(C, FORCED, OP)                                                      \
-  template void ImmersedBoundary::collideLine<C, FORCED, SolidOperator::OP>(                  \
-      const C&, const SolidLine&, const double* const __restrict*, double* const __restrict*, \
-      double, double, LoadAccumulator&) const;                                                \
-  template void ImmersedBoundary::collideSharedCell<C, FORCED, SolidOperator::OP>(            \
-      const C&, const SolidField::Cell&, const double* const __restrict*,                     \
-      double* const __restrict*, double, double, LoadAccumulator&) const;
+#define LBDEM_COLLIDE_ROW(C, FORCED, OP)                                                       \
+  template void ImmersedBoundary::collideLine<C, FORCED, SolidOperator::OP>(                   \
+      const C&, const SolidLine&, double* const __restrict*, double, double, LoadAccumulator&) \
+      const;                                                                                   \
+  template void ImmersedBoundary::collideSharedCell<C, FORCED, SolidOperator::OP>(             \
+      const C&, const SolidField::Cell&, double* const __restrict*, double, double,            \
+      LoadAccumulator&) const;
 #define LBDEM_COLLIDE_ROWS(C)                  \
   LBDEM_COLLIDE_ROW(C, false, NobleTorczynski) \
   LBDEM_COLLIDE_ROW(C, true, NobleTorczynski)  \

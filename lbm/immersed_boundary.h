@@ -76,22 +76,21 @@ class ImmersedBoundary {
   template <class Collision, bool Forced, SolidOperator Op, class Fluid>
   void collideRow(const Collision& collision, Lattice& lattice, int y,
                   const std::array<double, 2>& force, LoadAccumulator& loads, Fluid&& fluid) const {
-    const double* __restrict in[d2q9::Q];
-    double* __restrict out[d2q9::Q];
-    detail::pullPointers(lattice, in, out);
+    double* __restrict pops[d2q9::Q];
+    detail::streamPointers(lattice, pops);
     const auto [fx, fy] = force;
     const std::size_t last = rowSolidLines_[y + 1];
     for (std::size_t s = rowSolidLines_[y]; s < last; ++s) {
       if (s + detail::kPrefetchEntries < last)
         detail::prefetchEntry(solidLines_[s + detail::kPrefetchEntries]);
       fluid(solidLines_[s].start);
-      detail::prefetchStreams<d2q9::Q>(in, out, solidLines_[s].start);
-      collideLine<Collision, Forced, Op>(collision, solidLines_[s], in, out, fx, fy, loads);
+      detail::prefetchStreams<d2q9::Q>(pops, solidLines_[s].start);
+      collideLine<Collision, Forced, Op>(collision, solidLines_[s], pops, fx, fy, loads);
     }
     fluid(lattice.index(0, y) + lattice.nx());
     for (std::size_t c = rowBoundary_[y]; c < rowBoundary_[y + 1]; ++c) {
       collideSharedCell<Collision, Forced, Op>(
-          collision, solids_->cells()[std::size_t(boundaryCells_[c])], in, out, fx, fy, loads);
+          collision, solids_->cells()[std::size_t(boundaryCells_[c])], pops, fx, fy, loads);
     }
   }
 
@@ -125,12 +124,12 @@ class ImmersedBoundary {
   };
   template <class Collision, bool Forced, SolidOperator Op>
   void collideLine(const Collision& collision, const SolidLine& line,
-                   const double* const __restrict* in, double* const __restrict* out, double fx,
-                   double fy, LoadAccumulator& loads) const;
+                   double* const __restrict* pops, double fx, double fy,
+                   LoadAccumulator& loads) const;
   template <class Collision, bool Forced, SolidOperator Op>
   void collideSharedCell(const Collision& collision, const SolidField::Cell& cell,
-                         const double* const __restrict* in, double* const __restrict* out,
-                         double fx, double fy, LoadAccumulator& loads) const;
+                         double* const __restrict* pops, double fx, double fy,
+                         LoadAccumulator& loads) const;
 
   const SolidField* solids_ = nullptr;
   ImmersedBoundaryParameters parameters_;

@@ -112,11 +112,11 @@ namespace {
 
 // Pull and relax one node: the populations arriving at k, collided in place.
 template <class L, class Collision, bool Forced>
-inline void pullAndRelax(const double* const __restrict* in, std::ptrdiff_t k,
+inline void pullAndRelax(double* const __restrict* pops, std::ptrdiff_t k,
                          const Collision& collision, const std::array<double, L::D>& force,
                          double (&f)[L::Q]) {
 #pragma GCC unroll 19
-  for (int i = 0; i < L::Q; ++i) f[i] = in[i][k];
+  for (int i = 0; i < L::Q; ++i) f[i] = pops[i][k];
   const LatticeMoments<L> m = moments<L, Collision::kEquilibrium>(f, force);
   collision.template relax<Forced, L>(f, m, force);
 }
@@ -132,9 +132,8 @@ template <class L>
 template <class Collision, bool Forced>
 void LatticeSolver<L>::fluidLines(const Collision& collision, std::size_t first, std::size_t last) {
   const std::array<double, L::D> force = this->force();
-  const double* __restrict in[Q];
-  double* __restrict out[Q];
-  detail::pullPointers(lattice_, in, out);
+  double* __restrict pops[Q];
+  detail::streamPointers(lattice_, pops);
   if constexpr (kNodeVectors) {
     using detail::kVectorDoubles;
     using detail::NodeVector;
@@ -143,21 +142,22 @@ void LatticeSolver<L>::fluidLines(const Collision& collision, std::size_t first,
       const bool full = line.mask == kFullLine;
       for (std::ptrdiff_t start = line.start; start < line.start + kBlock * line.count;
            start += kBlock) {
-        detail::prefetchStreams<Q>(in, out, start);
+        detail::prefetchStreams<Q>(pops, start);
         alignas(64) double tile[Q][kBlock];
         for (int h = 0; h < kBlock; h += kVectorDoubles) {
           NodeVector f[Q];
 #pragma GCC unroll 19
-          for (int i = 0; i < Q; ++i) f[i] = detail::loadNodes(in[i] + start + h);
+          for (int i = 0; i < Q; ++i) f[i] = detail::loadNodes(pops[i] + start + h);
           const LatticeMoments<L, NodeVector> m = moments<L, Collision::kEquilibrium>(f, force);
           collision.template relax<Forced, L>(f, m, force);
 #pragma GCC unroll 19
           for (int i = 0; i < Q; ++i)
-            detail::storeNodes(full ? out[i] + start + h : tile[i] + h, f[i]);
+            detail::storeNodes(full ? pops[L::opposite[i]] + start + h : tile[i] + h, f[i]);
         }
         if (!full) {
 #pragma GCC unroll 19
-          for (int i = 0; i < Q; ++i) detail::maskedLine(out[i] + start, tile[i], line.mask);
+          for (int i = 0; i < Q; ++i)
+            detail::maskedLine(pops[L::opposite[i]] + start, tile[i], line.mask);
         }
       }
     }
@@ -168,28 +168,29 @@ void LatticeSolver<L>::fluidLines(const Collision& collision, std::size_t first,
     if (line.mask == kFullLine) {
       for (std::ptrdiff_t start = line.start; start < line.start + kBlock * line.count;
            start += kBlock) {
-        detail::prefetchStreams<Q>(in, out, start);
+        detail::prefetchStreams<Q>(pops, start);
 #pragma omp simd
         for (int l = 0; l < kBlock; ++l) {
           double f[Q];
-          pullAndRelax<L, Collision, Forced>(in, start + l, collision, force, f);
+          pullAndRelax<L, Collision, Forced>(pops, start + l, collision, force, f);
 #pragma GCC unroll 19
-          for (int i = 0; i < Q; ++i) out[i][start + l] = f[i];
+          for (int i = 0; i < Q; ++i) pops[L::opposite[i]][start + l] = f[i];
         }
       }
       continue;
     }
-    detail::prefetchStreams<Q>(in, out, line.start);
+    detail::prefetchStreams<Q>(pops, line.start);
     alignas(64) double tile[Q][kBlock];
 #pragma omp simd
     for (int l = 0; l < kBlock; ++l) {
       double f[Q];
-      pullAndRelax<L, Collision, Forced>(in, line.start + l, collision, force, f);
+      pullAndRelax<L, Collision, Forced>(pops, line.start + l, collision, force, f);
 #pragma GCC unroll 19
       for (int i = 0; i < Q; ++i) tile[i][l] = f[i];
     }
 #pragma GCC unroll 19
-    for (int i = 0; i < Q; ++i) detail::maskedLine(out[i] + line.start, tile[i], line.mask);
+    for (int i = 0; i < Q; ++i)
+      detail::maskedLine(pops[L::opposite[i]] + line.start, tile[i], line.mask);
   }
 }
 

@@ -18,18 +18,16 @@ inline constexpr int kBlock = int(kLineDoubles);
 // Every lane of a line.
 inline constexpr unsigned kFullLine = (1u << kBlock) - 1;
 
-// Node k reads the population arriving along c_i at in[i][k] and writes its post-collision
-// f*_i to out[i][k] (where the AA pattern puts them in this step: see Lattice). Each location
-// is read and written by one node only, so the restrict promise holds between nodes. Local
-// restrict arrays let the compiler vectorise the loops.
+// Node k reads the population arriving along c_i at pops[i][k] and writes its post-collision
+// f*_i to pops[opposite(i)][k]: in the AA pattern f*_i goes where f_-i came from, in either
+// step (Lattice; tests/lbm/test_lattice.cpp checks it), so Q pointers serve both, where the
+// update once held 2 Q (2D: 9 fit in the general registers, 18 were reloaded from the stack).
+// Each location is read and then written by one node only, and each pointer is a slot of its
+// own, so the restrict promise holds. Local restrict arrays let the compiler vectorise.
 template <class L>
-[[gnu::always_inline]] inline void pullPointers(BasicLattice<L>& lattice,
-                                                const double* __restrict (&in)[L::Q],
-                                                double* __restrict (&out)[L::Q]) {
-  for (int i = 0; i < L::Q; ++i) {
-    in[i] = lattice.incomingBase(i);
-    out[i] = lattice.nextOutgoingBase(i);
-  }
+[[gnu::always_inline]] inline void streamPointers(BasicLattice<L>& lattice,
+                                                  double* __restrict (&pops)[L::Q]) {
+  for (int i = 0; i < L::Q; ++i) pops[i] = lattice.incomingBase(i);
 }
 
 // Software prefetch of the populations kPrefetchNodes beyond `at`, on every stream in and out:
@@ -40,14 +38,10 @@ template <class L>
 // trailing guard: lattice.cpp).
 inline constexpr std::ptrdiff_t kPrefetchNodes = 4 * kBlock;
 template <int Q>
-[[gnu::always_inline]] inline void prefetchStreams(const double* const __restrict (&in)[Q],
-                                                   double* const __restrict (&out)[Q],
+[[gnu::always_inline]] inline void prefetchStreams(double* const __restrict (&pops)[Q],
                                                    std::ptrdiff_t at) {
 #pragma GCC unroll 19
-  for (int i = 0; i < Q; ++i) {
-    __builtin_prefetch(in[i] + at + kPrefetchNodes, 0, 0);
-    __builtin_prefetch(out[i] + at + kPrefetchNodes, 1, 0);
-  }
+  for (int i = 0; i < Q; ++i) __builtin_prefetch(pops[i] + at + kPrefetchNodes, 1, 0);
 }
 // How many entries ahead the immersed boundary prefetches its list of lines with covered
 // cells, and the prefetch of one entry (all of its cache lines).

@@ -210,3 +210,22 @@ TEST(StreamCollide, ThreadsChangeNoPopulationAndNoLoad) {
     }
   }
 }
+
+// The update holds one pointer per direction (streamPointers, line_kernel.h): node k's f*_i goes
+// where its f_-i came from, in both layouts of the AA pattern, in 2D and 3D.
+template <class L>
+void expectOutgoingWhereTheOppositeCameFrom() {
+  BasicLattice<L> lattice(7, 5, L::D == 3 ? 4 : 1);
+  for (int step = 0; step < 2; ++step) {
+    for (int i = 0; i < L::Q; ++i) {
+      EXPECT_EQ(lattice.nextOutgoingBase(i), lattice.incomingBase(L::opposite[i]))
+          << L::name << " direction " << i << (lattice.oddNext() ? ", odd step" : ", even step");
+    }
+    lattice.flip();
+  }
+}
+
+TEST(StreamCollide, PostCollisionGoesWhereTheOppositeCameFrom) {
+  expectOutgoingWhereTheOppositeCameFrom<D2Q9>();
+  expectOutgoingWhereTheOppositeCameFrom<D3Q19>();
+}
