@@ -74,7 +74,7 @@ class LatticeSolver {
  private:
   static constexpr int Q = L::Q;
   // 3D relaxes the nodes of a line as vector values (line_kernel.h); 2D keeps its per-lane simd
-  // loop, whose results the 2D suite was verified with (bitwise since).
+  // loop (the vector form measured no faster there, AVX2 and AVX-512: docs/performance.md).
   static constexpr bool kNodeVectors = L::D == 3;
   // Exchange and side conditions: every population the next step reads is then in place.
   void prepareHalo();
