@@ -20,8 +20,9 @@ inline constexpr unsigned kFullLine = (1u << kBlock) - 1;
 
 // Node k reads the population arriving along c_i at pops[i][k] and writes its post-collision
 // f*_i to pops[opposite(i)][k]: in the AA pattern f*_i goes where f_-i came from, in either
-// step (Lattice; tests/lbm/test_lattice.cpp checks it), so Q pointers serve both, where the
-// update once held 2 Q (2D: 9 fit in the general registers, 18 were reloaded from the stack).
+// step (Lattice; tests/lbm/test_stream_collide.cpp checks it), so Q pointers serve both, where
+// the update once held 2 Q (2D: 9 fit in the general registers, 18 were reloaded from the
+// stack).
 // Each location is read and then written by one node only, and each pointer is a slot of its
 // own, so the restrict promise holds. Local restrict arrays let the compiler vectorise.
 template <class L>
@@ -30,9 +31,11 @@ template <class L>
   for (int i = 0; i < L::Q; ++i) pops[i] = lattice.incomingBase(i);
 }
 
-// Software prefetch of the populations kPrefetchNodes beyond `at`, on every stream in and out:
-// the hardware's stream prefetchers do not follow 2 x 9 (2D) or 2 x 19 (3D) streams (3D:
-// +20-70 %; the 2D fluid at 2400 x 800 went from 297 to 427-445 MLUPS on one thread, AVX-512).
+// Software prefetch of the populations kPrefetchNodes beyond `at` on each of the Q streams, with
+// the intent to write (each is read and then written in place): the hardware's stream
+// prefetchers did not follow the update's streams (measured when it held a read and a write
+// pointer per direction; 3D: +20-70 %; the 2D fluid at 2400 x 800 went from 297 to 427-445
+// MLUPS on one thread, AVX-512).
 // Of 2, 4, 6 and 8 lines ahead (3D, 128^3, 1 and 2 threads), 4 to 8 did equally well within
 // the noise of this machine, 2 less. The addresses stay inside the lattice's storage (its
 // trailing guard: lattice.cpp).
