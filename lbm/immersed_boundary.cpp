@@ -2,6 +2,8 @@
 
 #include <immintrin.h>
 
+#include <type_traits>
+
 #include "line_kernel.h"
 
 namespace lbdem::lbm {
@@ -30,7 +32,7 @@ void ImmersedBoundary::build(const Lattice& lattice, double tau) {
     rowBoundary_[y] = boundaryCells_.size();
     const std::ptrdiff_t rowBegin = lattice.index(0, y), rowEnd = rowBegin + lattice.nx();
     for (std::ptrdiff_t start = rowBegin / kBlock * kBlock; start < rowEnd; start += kBlock) {
-      SolidLine line{start, int(start - rowBegin), y, 0u, nobleTorczynski, -1, {}, {}};
+      SolidLine line{start, int(start - rowBegin), y, 1, 0u, nobleTorczynski, -1, {}, {}};
       bool severalDisks = false;
       bool covered = false;
       for (int l = 0; l < kBlock; ++l) {
@@ -55,8 +57,16 @@ void ImmersedBoundary::build(const Lattice& lattice, double tau) {
         line.mask |= 1u << l;
         line.allSolid = line.allSolid && line.b[l] == 1.0;
       }
-      if (covered) {
-        if (severalDisks) line.disk = -1;
+      if (!covered) continue;
+      if (severalDisks) line.disk = -1;
+      const auto inside = [](const SolidLine& l) {
+        return l.allSolid && l.mask == detail::kFullLine && l.disk >= 0;
+      };
+      if (inside(line) && solidLines_.size() > rowSolidLines_[y] && inside(solidLines_.back()) &&
+          solidLines_.back().disk == line.disk &&
+          solidLines_.back().start + kBlock * solidLines_.back().count == start) {
+        ++solidLines_.back().count;
+      } else {
         solidLines_.push_back(line);
       }
     }
@@ -123,13 +133,15 @@ template <class Collision, bool Forced>
 // and covered_-i = f_i + even - odd.
 // Direct: the lanes are written straight to the lattice (every lane stored), else to the tile.
 // Resting: the solid is at rest (a fixed bed), so u_s = 0 on every lane.
+// The lanes' momenta are added to jx and jy, and n times their y components to jyRun (line n of
+// a run of lines: the torque's lever arm grows by kBlock per line).
 template <class Collision, bool Forced, SolidOperator Op, bool WithFluid, bool Direct,
           bool Resting = false>
 [[gnu::always_inline]] inline void collideSolidLanes(
     double* const __restrict* pops, std::ptrdiff_t start, const Collision& collision, double fx,
     double fy, const double* __restrict b, const double* __restrict usx,
     const double* __restrict usy, double (*__restrict tile)[kBlock], double* __restrict jxOut,
-    double* __restrict jyOut) {
+    double* __restrict jyOut, double* __restrict jyRun, double n) {
   using namespace d2q9;
 #pragma omp simd
   for (int l = 0; l < kBlock; ++l) {
@@ -198,15 +210,17 @@ template <class Collision, bool Forced, SolidOperator Op, bool WithFluid, bool D
         tile[i][l] = post;
       }
     }
-    jxOut[l] = bl * jx;
-    jyOut[l] = bl * jy;
+    jxOut[l] += bl * jx;
+    jyOut[l] += bl * jy;
+    jyRun[l] += n * (bl * jy);
   }
 }
 
 }  // namespace
 
-// A line with covered cells: the lanes' solid velocities gathered from the solid field, eq. 10
-// as one SIMD loop, a masked store, and each covered lane's momentum taken from its disk.
+// A line with covered cells (or a run of lines inside one disk): the lanes' solid velocities
+// from the disk's rigid motion or the solid field, eq. 10 as one SIMD loop per line, a masked
+// store where the line is not whole, and the covered lanes' momenta taken from their disks.
 template <class Collision, bool Forced, SolidOperator Op>
 void ImmersedBoundary::collideLine(const Collision& collision, const SolidLine& line,
                                    double* const __restrict* pops, double fx, double fy,
@@ -214,21 +228,18 @@ void ImmersedBoundary::collideLine(const Collision& collision, const SolidLine& 
   constexpr int Q = d2q9::Q;
   const auto& entries = solids_->entries();
   const auto& disks = solids_->disks();
-  alignas(64) double usx[kBlock], usy[kBlock], jx[kBlock], jy[kBlock];
-  // Lever arm of lane 0 to the disk (lane l's x arm is rx0 + l: a disk is far smaller than a
-  // period, so the lanes of a line share its nearest image).
+  alignas(64) double usx[kBlock], usy[kBlock];
+  alignas(64) double jx[kBlock] = {}, jy[kBlock] = {}, jyRun[kBlock] = {};
+  // Lever arm of lane 0 to the disk (lane l of line n's x arm is rx0 + kBlock n + l: a disk is
+  // far smaller than a period, so the lanes of a run share its nearest image).
   double rx0 = 0.0, ry = 0.0;
-  if (line.disk >= 0) {
-    // One disk: its rigid motion V + omega x r on every lane (fluid lanes have B = 0).
-    const Disk& d = disks[std::size_t(line.disk)];
-    const auto arm = solids_->leverArm(d, line.x, line.y);
+  bool resting = false;
+  const Disk* one = line.disk >= 0 ? &disks[std::size_t(line.disk)] : nullptr;
+  if (one) {
+    const auto arm = solids_->leverArm(*one, line.x, line.y);
     rx0 = arm[0];
     ry = arm[1];
-#pragma omp simd
-    for (int l = 0; l < kBlock; ++l) {
-      usx[l] = d.vx - d.omega * ry;
-      usy[l] = d.vy + d.omega * (rx0 + l);
-    }
+    resting = one->vx == 0.0 && one->vy == 0.0 && one->omega == 0.0;
   } else {
     for (int l = 0; l < kBlock; ++l) {
       const int e = line.entry[l];
@@ -237,34 +248,51 @@ void ImmersedBoundary::collideLine(const Collision& collision, const SolidLine& 
     }
   }
   alignas(64) double tile[Q][kBlock];
+  // Line n of the entry, with the variant of collideSolidLanes given by the flags' types.
+  const auto collideLines = [&](auto withFluid, auto direct, auto rest) {
+    constexpr bool WithFluid = decltype(withFluid)::value, Direct = decltype(direct)::value;
+    constexpr bool Resting = decltype(rest)::value;
+    for (int n = 0; n < line.count; ++n) {
+      const std::ptrdiff_t start = line.start + std::ptrdiff_t(kBlock) * n;
+      detail::prefetchStreams<Q>(pops, start);
+      if (!Resting && one) {
+        // One disk: its rigid motion V + omega x r on every lane (fluid lanes have B = 0).
+        const double x0 = rx0 + double(kBlock * n);
+#pragma omp simd
+        for (int l = 0; l < kBlock; ++l) {
+          usx[l] = one->vx - one->omega * ry;
+          usy[l] = one->vy + one->omega * (x0 + l);
+        }
+      }
+      collideSolidLanes<Collision, Forced, Op, WithFluid, Direct, Resting>(
+          pops, start, collision, fx, fy, line.b, usx, usy, tile, jx, jy, jyRun, double(n));
+    }
+  };
+  using Yes = std::true_type;
+  using No = std::false_type;
   const bool whole = line.mask == detail::kFullLine;
-  const bool resting = line.disk >= 0 && disks[std::size_t(line.disk)].vx == 0.0 &&
-                       disks[std::size_t(line.disk)].vy == 0.0 &&
-                       disks[std::size_t(line.disk)].omega == 0.0;
   if (line.allSolid && whole && resting) {
-    collideSolidLanes<Collision, Forced, Op, false, true, true>(pops, line.start, collision, fx, fy,
-                                                                line.b, usx, usy, tile, jx, jy);
+    collideLines(No{}, Yes{}, Yes{});
   } else if (line.allSolid && whole) {
-    collideSolidLanes<Collision, Forced, Op, false, true>(pops, line.start, collision, fx, fy,
-                                                          line.b, usx, usy, tile, jx, jy);
+    collideLines(No{}, Yes{}, No{});
   } else if (whole && resting) {
-    collideSolidLanes<Collision, Forced, Op, true, true, true>(pops, line.start, collision, fx, fy,
-                                                               line.b, usx, usy, tile, jx, jy);
+    collideLines(Yes{}, Yes{}, Yes{});
   } else if (whole) {
-    collideSolidLanes<Collision, Forced, Op, true, true>(pops, line.start, collision, fx, fy,
-                                                         line.b, usx, usy, tile, jx, jy);
+    collideLines(Yes{}, Yes{}, No{});
   } else {
     // Part of a line: computed into the tile, the row's lanes stored under the mask.
-    collideSolidLanes<Collision, Forced, Op, true, false>(pops, line.start, collision, fx, fy,
-                                                          line.b, usx, usy, tile, jx, jy);
+    collideLines(Yes{}, No{}, No{});
 #pragma GCC unroll 9
     for (int i = 0; i < Q; ++i)
       detail::maskedLine(pops[d2q9::opposite[i]] + line.start, tile[i], line.mask);
   }
   // Loads: the lanes' momenta (0 on fluid lanes) taken from the disk, with their torque.
-  if (line.disk >= 0) {
-    // Torque sum_l (rx0 + l) jy_l - ry jx_l = rx0 Jy + sum_l l jy_l - ry Jx.
-    const double sfx = laneSum(jx), sfy = laneSum(jy), moment = laneMoment(jy);
+  if (one) {
+    // Torque sum_n,l (rx0 + kBlock n + l) jy_nl - ry jx_nl
+    //      = rx0 Jy + sum_l l (sum_n jy_nl) + kBlock sum_l (sum_n n jy_nl) - ry Jx.
+    const double sfx = laneSum(jx), sfy = laneSum(jy);
+    double moment = laneMoment(jy);
+    if (line.count > 1) moment += double(kBlock) * laneSum(jyRun);
     DiskLoad& load = loads[std::size_t(line.disk)];
     load.fx -= sfx;
     load.fy -= sfy;

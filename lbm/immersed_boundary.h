@@ -84,7 +84,6 @@ class ImmersedBoundary {
       if (s + detail::kPrefetchEntries < last)
         detail::prefetchEntry(solidLines_[s + detail::kPrefetchEntries]);
       fluid(solidLines_[s].start);
-      detail::prefetchStreams<d2q9::Q>(pops, solidLines_[s].start);
       collideLine<Collision, Forced, Op>(collision, solidLines_[s], pops, fx, fy, loads);
     }
     fluid(lattice.index(0, y) + lattice.nx());
@@ -113,9 +112,13 @@ class ImmersedBoundary {
   // entry (index into the solid field's entries(), -1 where none) gives its solid velocity.
   // allSolid: every stored lane has B = 1 under the NT operator, which then needs no fluid
   // collision.
+  // count: the entry stands for that many consecutive whole lines of `disk` at B = 1 (allSolid),
+  // which one call collides one after the other (a disk's inside, most of the covered lines of
+  // a coarse bed: their setup and their loads' sums are paid once); 1 for any other line.
   struct SolidLine {
     std::ptrdiff_t start;
     int x, y;  // local coordinates of lane 0
+    int count;
     unsigned mask;
     bool allSolid;
     int disk;
@@ -157,9 +160,9 @@ class ImmersedBoundary::RowClaims {
  public:
   unsigned lanes(std::ptrdiff_t start) {
     constexpr std::ptrdiff_t width = std::ptrdiff_t(kLineDoubles);
-    while (line_ != lineEnd_ && line_->start < start) ++line_;
+    while (line_ != lineEnd_ && line_->start + width * line_->count <= start) ++line_;
     while (shared_ != sharedEnd_ && cells_[std::size_t(*shared_)].index < start) ++shared_;
-    if (line_ != lineEnd_ && line_->start == start) return (1u << kLineDoubles) - 1;
+    if (line_ != lineEnd_ && line_->start <= start) return (1u << kLineDoubles) - 1;
     unsigned mask = 0;
     for (; shared_ != sharedEnd_ && cells_[std::size_t(*shared_)].index < start + width;
          ++shared_) {

@@ -41,7 +41,7 @@ template <class L>
 // trailing guard: lattice.cpp).
 inline constexpr std::ptrdiff_t kPrefetchNodes = 4 * kBlock;
 template <int Q>
-[[gnu::always_inline]] inline void prefetchStreams(double* const __restrict (&pops)[Q],
+[[gnu::always_inline]] inline void prefetchStreams(double* const __restrict* pops,
                                                    std::ptrdiff_t at) {
 #pragma GCC unroll 19
   for (int i = 0; i < Q; ++i) __builtin_prefetch(pops[i] + at + kPrefetchNodes, 1, 0);

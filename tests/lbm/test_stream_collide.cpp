@@ -27,14 +27,17 @@ SideConditions periodicBox() {
   return s;
 }
 
-// Moving, turning disks: one wholly inside, two overlapping, one across the periodic edge.
-// At rest (a fixed bed) they take the update's path for resting solids.
+// Moving, turning disks: one wholly inside, two overlapping, one across the periodic edge, and
+// one across the other edge wide enough (26 cells) for rows of two or three whole lines wholly
+// inside it, which the update collides as one run. At rest (a fixed bed) they take the update's
+// path for resting solids.
 std::vector<Disk> bed(bool resting) {
-  std::vector<Disk> disks(4);
+  std::vector<Disk> disks(5);
   disks[0] = {20.3, 15.7, 9.2, 0.01, -0.004, 0.002};
   disks[1] = {42.0, 30.1, 6.4, -0.003, 0.0, -0.001};
   disks[2] = {48.5, 38.0, 5.1, 0.0, 0.002, 0.0};
   disks[3] = {2.0, 40.5, 7.3, 0.005, 0.005, 0.003};
+  disks[4] = {44.3, 9.5, 13.0, -0.006, 0.003, 0.0015};
   if (resting) {
     for (Disk& d : disks) d.vx = d.vy = d.omega = 0.0;
   }
@@ -152,7 +155,7 @@ void expectStepMatchesReference(SolidOperator op, int threads, int before, bool 
   const auto& loads = s.solver->diskLoads();
   ASSERT_EQ(loads.size(), expectedLoads.size());
   for (std::size_t d = 0; d < loads.size(); ++d) {
-    // Sums of a few hundred terms in another order; lever arms of up to ~10 cells.
+    // Sums of a few hundred terms in another order; lever arms of up to ~13 cells.
     const double scale = std::abs(expectedLoads[d].fx) + std::abs(expectedLoads[d].fy);
     EXPECT_NEAR(loads[d].fx, expectedLoads[d].fx, 1e-11 * scale) << "disk " << d;
     EXPECT_NEAR(loads[d].fy, expectedLoads[d].fy, 1e-11 * scale) << "disk " << d;
