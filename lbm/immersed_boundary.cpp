@@ -2,6 +2,7 @@
 
 #include <immintrin.h>
 
+#include <cmath>
 #include <type_traits>
 
 #include "line_kernel.h"
@@ -31,8 +32,11 @@ void ImmersedBoundary::build(const Lattice& lattice, double tau) {
     rowSolidLines_[y] = solidLines_.size();
     rowBoundary_[y] = boundaryCells_.size();
     const std::ptrdiff_t rowBegin = lattice.index(0, y), rowEnd = rowBegin + lattice.nx();
+    // The row's last entry of one disk, and its lane 0's x arm to the disk.
+    int lastDisk = -1, lastX = 0;
+    double lastArm = 0.0;
     for (std::ptrdiff_t start = rowBegin / kBlock * kBlock; start < rowEnd; start += kBlock) {
-      SolidLine line{start, int(start - rowBegin), y, 1, 0u, nobleTorczynski, -1, {}, {}};
+      SolidLine line{start, int(start - rowBegin), y, 1, 0u, nobleTorczynski, false, -1, {}, {}};
       bool severalDisks = false;
       bool covered = false;
       for (int l = 0; l < kBlock; ++l) {
@@ -66,9 +70,20 @@ void ImmersedBoundary::build(const Lattice& lattice, double tau) {
           solidLines_.back().disk == line.disk &&
           solidLines_.back().start + kBlock * solidLines_.back().count == start) {
         ++solidLines_.back().count;
-      } else {
-        solidLines_.push_back(line);
+        continue;
       }
+      if (line.disk >= 0) {
+        // The same disk as the row's last entry of one disk, and its same image (not the lanes
+        // of a disk across the period at the row's two ends).
+        const Disk& d = solids_->disks()[std::size_t(line.disk)];
+        const double arm = solids_->leverArm(d, line.x, y)[0];
+        line.continues =
+            lastDisk == line.disk && std::abs(arm - (lastArm + (line.x - lastX))) < 0.5;
+        lastDisk = line.disk;
+        lastX = line.x;
+        lastArm = arm;
+      }
+      solidLines_.push_back(line);
     }
   }
   rowSolidLines_[lattice.ny()] = solidLines_.size();
@@ -218,59 +233,90 @@ template <class Collision, bool Forced, SolidOperator Op, bool WithFluid, bool D
 
 }  // namespace
 
+void ImmersedBoundary::beginDisk(DiskLanes& lanes, const SolidLine& line,
+                                 LoadAccumulator& loads) const {
+  endDisk(lanes, loads);
+  const Disk& d = solids_->disks()[std::size_t(line.disk)];
+  const auto arm = solids_->leverArm(d, line.x, line.y);
+  lanes.disk = line.disk;
+  lanes.start = line.start;
+  lanes.rx0 = arm[0];
+  lanes.ry = arm[1];
+  lanes.resting = d.vx == 0.0 && d.vy == 0.0 && d.omega == 0.0;
+  for (int l = 0; l < kBlock; ++l) lanes.jx[l] = lanes.jy[l] = lanes.jyRun[l] = 0.0;
+}
+
+void ImmersedBoundary::endDisk(DiskLanes& lanes, LoadAccumulator& loads) const {
+  if (lanes.disk < 0) return;
+  // Torque sum_n,l (rx0 + kBlock n + l) jy_nl - ry jx_nl
+  //      = rx0 Jy + sum_l l (sum_n jy_nl) + kBlock sum_l (sum_n n jy_nl) - ry Jx.
+  const double sfx = laneSum(lanes.jx), sfy = laneSum(lanes.jy);
+  const double moment = laneMoment(lanes.jy) + double(kBlock) * laneSum(lanes.jyRun);
+  DiskLoad& load = loads[std::size_t(lanes.disk)];
+  load.fx -= sfx;
+  load.fy -= sfy;
+  load.torque -= lanes.rx0 * sfy + moment - lanes.ry * sfx;
+  lanes.disk = -1;
+}
+
 // A line with covered cells (or a run of lines inside one disk): the lanes' solid velocities
 // from the disk's rigid motion or the solid field, eq. 10 as one SIMD loop per line, a masked
-// store where the line is not whole, and the covered lanes' momenta taken from their disks.
+// store where the line is not whole, and the covered lanes' momenta added to the row's sums for
+// their disk (one disk) or taken from their disks (several).
 template <class Collision, bool Forced, SolidOperator Op>
-void ImmersedBoundary::collideLine(const Collision& collision, const SolidLine& line,
+void ImmersedBoundary::collideLine(const Collision& given, const SolidLine& line,
                                    double* const __restrict* pops, double fx, double fy,
-                                   LoadAccumulator& loads) const {
+                                   DiskLanes& lanes, LoadAccumulator& loads) const {
   constexpr int Q = d2q9::Q;
+  const Collision collision = given;  // a copy of the operator (line_kernel.h)
   const auto& entries = solids_->entries();
   const auto& disks = solids_->disks();
   alignas(64) double usx[kBlock], usy[kBlock];
+  // A line of several disks: its own sums, taken from each lane's disk below.
   alignas(64) double jx[kBlock] = {}, jy[kBlock] = {}, jyRun[kBlock] = {};
-  // Lever arm of lane 0 to the disk (lane l of line n's x arm is rx0 + kBlock n + l: a disk is
-  // far smaller than a period, so the lanes of a run share its nearest image).
-  double rx0 = 0.0, ry = 0.0;
-  bool resting = false;
-  const Disk* one = line.disk >= 0 ? &disks[std::size_t(line.disk)] : nullptr;
-  if (one) {
-    const auto arm = solids_->leverArm(*one, line.x, line.y);
-    rx0 = arm[0];
-    ry = arm[1];
-    resting = one->vx == 0.0 && one->vy == 0.0 && one->omega == 0.0;
-  } else {
+  const bool one = line.disk >= 0;
+  if (one && !line.continues) beginDisk(lanes, line, loads);
+  if (!one) {
     for (int l = 0; l < kBlock; ++l) {
       const int e = line.entry[l];
       usx[l] = e >= 0 ? entries[std::size_t(e)].ux : 0.0;
       usy[l] = e >= 0 ? entries[std::size_t(e)].uy : 0.0;
     }
   }
+  // Lines from the first of the disk's in this row (lane l of line n has the x arm
+  // rx0 + kBlock n + l: a disk is far smaller than a period, so the row's lanes of one disk
+  // share its nearest image).
+  const std::ptrdiff_t first = one ? (line.start - lanes.start) / kBlock : 0;
+  double* const sumX = one ? lanes.jx : jx;
+  double* const sumY = one ? lanes.jy : jy;
+  double* const sumRun = one ? lanes.jyRun : jyRun;
   alignas(64) double tile[Q][kBlock];
   // Line n of the entry, with the variant of collideSolidLanes given by the flags' types.
   const auto collideLines = [&](auto withFluid, auto direct, auto rest) {
     constexpr bool WithFluid = decltype(withFluid)::value, Direct = decltype(direct)::value;
     constexpr bool Resting = decltype(rest)::value;
-    for (int n = 0; n < line.count; ++n) {
-      const std::ptrdiff_t start = line.start + std::ptrdiff_t(kBlock) * n;
+    for (int k = 0; k < line.count; ++k) {
+      const std::ptrdiff_t start = line.start + std::ptrdiff_t(kBlock) * k;
+      const double n = double(first + k);
       detail::prefetchStreams<Q>(pops, start);
       if (!Resting && one) {
         // One disk: its rigid motion V + omega x r on every lane (fluid lanes have B = 0).
-        const double x0 = rx0 + double(kBlock * n);
+        const Disk& d = disks[std::size_t(line.disk)];
+        const double x0 = lanes.rx0 + double(kBlock) * n;
 #pragma omp simd
         for (int l = 0; l < kBlock; ++l) {
-          usx[l] = one->vx - one->omega * ry;
-          usy[l] = one->vy + one->omega * (x0 + l);
+          usx[l] = d.vx - d.omega * lanes.ry;
+          usy[l] = d.vy + d.omega * (x0 + l);
         }
       }
       collideSolidLanes<Collision, Forced, Op, WithFluid, Direct, Resting>(
-          pops, start, collision, fx, fy, line.b, usx, usy, tile, jx, jy, jyRun, double(n));
+          pops, start, collision, fx, fy, line.b, usx, usy, tile, sumX, sumY, sumRun, n);
     }
   };
   using Yes = std::true_type;
   using No = std::false_type;
   const bool whole = line.mask == detail::kFullLine;
+  const bool resting = one && lanes.resting;
   if (line.allSolid && whole && resting) {
     collideLines(No{}, Yes{}, Yes{});
   } else if (line.allSolid && whole) {
@@ -286,22 +332,10 @@ void ImmersedBoundary::collideLine(const Collision& collision, const SolidLine& 
     for (int i = 0; i < Q; ++i)
       detail::maskedLine(pops[d2q9::opposite[i]] + line.start, tile[i], line.mask);
   }
-  // Loads: the lanes' momenta (0 on fluid lanes) taken from the disk, with their torque.
-  if (one) {
-    // Torque sum_n,l (rx0 + kBlock n + l) jy_nl - ry jx_nl
-    //      = rx0 Jy + sum_l l (sum_n jy_nl) + kBlock sum_l (sum_n n jy_nl) - ry Jx.
-    const double sfx = laneSum(jx), sfy = laneSum(jy);
-    double moment = laneMoment(jy);
-    if (line.count > 1) moment += double(kBlock) * laneSum(jyRun);
-    DiskLoad& load = loads[std::size_t(line.disk)];
-    load.fx -= sfx;
-    load.fy -= sfy;
-    load.torque -= rx0 * sfy + moment - ry * sfx;
-    return;
-  }
+  if (one) return;
   // Several disks: summed in registers over each run of lanes of one disk.
   int disk = -1;
-  double sfx = 0.0, sfy = 0.0, storque = 0.0;
+  double sfx = 0.0, sfy = 0.0, storque = 0.0, rx0 = 0.0, ry = 0.0;
   auto flush = [&] {
     if (disk < 0) return;
     DiskLoad& load = loads[std::size_t(disk)];
@@ -330,10 +364,11 @@ void ImmersedBoundary::collideLine(const Collision& collision, const SolidLine& 
 
 // One cell shared by several disks: eq. 10 with each disk's share, and the loads on those disks.
 template <class Collision, bool Forced, SolidOperator Op>
-void ImmersedBoundary::collideSharedCell(const Collision& collision, const SolidField::Cell& cell,
+void ImmersedBoundary::collideSharedCell(const Collision& given, const SolidField::Cell& cell,
                                          double* const __restrict* pops, double fx, double fy,
                                          LoadAccumulator& loads) const {
   using namespace d2q9;
+  const Collision collision = given;  // a copy of the operator (line_kernel.h)
   const auto& disks = solids_->disks();
   const auto& entries = solids_->entries();
   const std::ptrdiff_t k = cell.index;
@@ -392,12 +427,12 @@ void ImmersedBoundary::collideSharedCell(const Collision& collision, const Solid
 }
 
 // Every collision operator and equilibrium, forced or not, with both solid operators.
-#define LBDEM_COLLIDE_ROW(C, FORCED, OP)                                                       \
-  template void ImmersedBoundary::collideLine<C, FORCED, SolidOperator::OP>(                   \
-      const C&, const SolidLine&, double* const __restrict*, double, double, LoadAccumulator&) \
-      const;                                                                                   \
-  template void ImmersedBoundary::collideSharedCell<C, FORCED, SolidOperator::OP>(             \
-      const C&, const SolidField::Cell&, double* const __restrict*, double, double,            \
+#define LBDEM_COLLIDE_ROW(C, FORCED, OP)                                                 \
+  template void ImmersedBoundary::collideLine<C, FORCED, SolidOperator::OP>(             \
+      const C&, const SolidLine&, double* const __restrict*, double, double, DiskLanes&, \
+      LoadAccumulator&) const;                                                           \
+  template void ImmersedBoundary::collideSharedCell<C, FORCED, SolidOperator::OP>(       \
+      const C&, const SolidField::Cell&, double* const __restrict*, double, double,      \
       LoadAccumulator&) const;
 #define LBDEM_COLLIDE_ROWS(C)                  \
   LBDEM_COLLIDE_ROW(C, false, NobleTorczynski) \

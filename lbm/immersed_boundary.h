@@ -80,12 +80,14 @@ class ImmersedBoundary {
     detail::streamPointers(lattice, pops);
     const auto [fx, fy] = force;
     const std::size_t last = rowSolidLines_[y + 1];
+    DiskLanes lanes;
     for (std::size_t s = rowSolidLines_[y]; s < last; ++s) {
       if (s + detail::kPrefetchEntries < last)
         detail::prefetchEntry(solidLines_[s + detail::kPrefetchEntries]);
       fluid(solidLines_[s].start);
-      collideLine<Collision, Forced, Op>(collision, solidLines_[s], pops, fx, fy, loads);
+      collideLine<Collision, Forced, Op>(collision, solidLines_[s], pops, fx, fy, lanes, loads);
     }
+    endDisk(lanes, loads);
     fluid(lattice.index(0, y) + lattice.nx());
     for (std::size_t c = rowBoundary_[y]; c < rowBoundary_[y + 1]; ++c) {
       collideSharedCell<Collision, Forced, Op>(
@@ -121,13 +123,29 @@ class ImmersedBoundary {
     int count;
     unsigned mask;
     bool allSolid;
+    // The row's entry of one disk before this one is of the same disk (and image): the loads of
+    // both are summed together (DiskLanes).
+    bool continues;
     int disk;
     int entry[kLineDoubles];
     double b[kLineDoubles];
   };
+  // The momenta of a row's consecutive lines of one disk, summed lane by lane (jyRun: n times
+  // line n's y components, n counted from the first line, for the torque), and taken from the
+  // disk once, when the row goes on to another disk or ends (endDisk).
+  struct alignas(64) DiskLanes {
+    double jx[kLineDoubles], jy[kLineDoubles], jyRun[kLineDoubles];
+    int disk = -1;
+    std::ptrdiff_t start = 0;    // the first line's
+    double rx0 = 0.0, ry = 0.0;  // lever arm of its lane 0
+    bool resting = false;        // the disk does not move (a fixed bed): u_s = 0
+  };
+  // Ends the lanes' disk, if any, and begins line's.
+  void beginDisk(DiskLanes& lanes, const SolidLine& line, LoadAccumulator& loads) const;
+  void endDisk(DiskLanes& lanes, LoadAccumulator& loads) const;
   template <class Collision, bool Forced, SolidOperator Op>
   void collideLine(const Collision& collision, const SolidLine& line,
-                   double* const __restrict* pops, double fx, double fy,
+                   double* const __restrict* pops, double fx, double fy, DiskLanes& lanes,
                    LoadAccumulator& loads) const;
   template <class Collision, bool Forced, SolidOperator Op>
   void collideSharedCell(const Collision& collision, const SolidField::Cell& cell,
