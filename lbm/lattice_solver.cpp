@@ -130,7 +130,8 @@ inline void pullAndRelax(double* const __restrict* pops, std::ptrdiff_t k,
 // ones: in place, each line written was just read.
 template <class L>
 template <class Collision, bool Forced>
-void LatticeSolver<L>::fluidLines(const Collision& collision, std::size_t first, std::size_t last) {
+void LatticeSolver<L>::fluidLines(const Collision& given, std::size_t first, std::size_t last) {
+  const Collision collision = given;  // a copy of the operator (line_kernel.h)
   const std::array<double, L::D> force = this->force();
   double* __restrict pops[Q];
   detail::streamPointers(lattice_, pops);

@@ -13,6 +13,11 @@
 
 namespace lbdem::lbm::detail {
 
+// The kernels take a copy of the collision operator (its rates) before their loops: the compiler
+// cannot tell the caller's object from the populations they store, so with a reference it read
+// omega again after every store and formed omega w_i anew (AVX2 2D fluid line: 222
+// instructions per 8 nodes, 193 with the copy).
+//
 // Nodes per line of the update: one 64-byte cache line of each direction's array.
 inline constexpr int kBlock = int(kLineDoubles);
 // Every lane of a line.
