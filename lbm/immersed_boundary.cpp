@@ -233,8 +233,9 @@ template <class Collision, bool Forced, SolidOperator Op, bool WithFluid, bool D
 
 }  // namespace
 
-void ImmersedBoundary::beginDisk(DiskLanes& lanes, const SolidLine& line,
-                                 LoadAccumulator& loads) const {
+// Inline: collideLine, below, is its only caller.
+inline void ImmersedBoundary::beginDisk(DiskLanes& lanes, const SolidLine& line,
+                                        LoadAccumulator& loads) const {
   endDisk(lanes, loads);
   const Disk& d = solids_->disks()[std::size_t(line.disk)];
   const auto arm = solids_->leverArm(d, line.x, line.y);
@@ -292,7 +293,10 @@ void ImmersedBoundary::collideLine(const Collision& given, const SolidLine& line
   double* const sumRun = one ? lanes.jyRun : jyRun;
   alignas(64) double tile[Q][kBlock];
   // Line n of the entry, with the variant of collideSolidLanes given by the flags' types.
-  const auto collideLines = [&](auto withFluid, auto direct, auto rest) {
+  // Inlined by force: the AVX-512 build called the five variants out of line, its captures
+  // read through memory (the 600 x 200 bed 7 % slower than with the lines one call each).
+  const auto collideLines = [&](auto withFluid, auto direct, auto rest)
+      __attribute__((always_inline)) {
     constexpr bool WithFluid = decltype(withFluid)::value, Direct = decltype(direct)::value;
     constexpr bool Resting = decltype(rest)::value;
     for (int k = 0; k < line.count; ++k) {
