@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <type_traits>
 
 #include "line_kernel.h"
 
@@ -131,7 +132,9 @@ inline void pullAndRelax(double* const __restrict* pops, std::ptrdiff_t k,
 template <class L>
 template <class Collision, bool Forced>
 void LatticeSolver<L>::fluidLines(const Collision& given, std::size_t first, std::size_t last) {
-  const Collision collision = given;  // a copy of the operator (line_kernel.h)
+  // A copy of the operator, or with AVX-512 the caller's (line_kernel.h).
+  using Held = std::conditional_t<detail::kCopyFluidOperator, const Collision, const Collision&>;
+  Held collision = given;
   const std::array<double, L::D> force = this->force();
   double* __restrict pops[Q];
   detail::streamPointers(lattice_, pops);
