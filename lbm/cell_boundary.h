@@ -220,9 +220,9 @@ class CellBoundary {
   // F = -sum_l j_l and T = -(r_0 x sum_l j_l + x x sum_l l j_l) (fluid lanes have B = 0 and give
   // j = 0). No lane is visited one by one.
   template <class Collision, bool Forced, SolidOperator Op, bool WithFluid, int Count = 0>
-  void collideLine(const Collision& given, const SolidLine& line, double* const __restrict* pops,
-                   const Force& force, LoadAccumulator& loads) const {
-    const Collision collision = given;  // a copy of the operator (line_kernel.h)
+  void collideLine(const Collision& collision, const SolidLine& line,
+                   double* const __restrict* pops, const Force& force,
+                   LoadAccumulator& loads) const {
     const auto& particles = solids_->disks();
     const int count = Count > 0 ? Count : line.count;
     std::array<double, 3> arm[kBlock];
@@ -331,9 +331,9 @@ class CellBoundary {
   }
 
   template <class Collision, bool Forced, SolidOperator Op>
-  void collideCell(const Collision& given, const SharedCell& shared, double* const __restrict* pops,
-                   const Force& force, LoadAccumulator& loads) const {
-    const Collision collision = given;  // a copy of the operator (line_kernel.h)
+  void collideCell(const Collision& collision, const SharedCell& shared,
+                   double* const __restrict* pops, const Force& force,
+                   LoadAccumulator& loads) const {
     const SolidField::Cell& cell = shared.cell;
     const auto& entries = solids_->entries();
     const auto& particles = solids_->disks();

@@ -132,8 +132,9 @@ inline void pullAndRelax(double* const __restrict* pops, std::ptrdiff_t k,
 template <class L>
 template <class Collision, bool Forced>
 void LatticeSolver<L>::fluidLines(const Collision& given, std::size_t first, std::size_t last) {
-  // A copy of the operator, or with AVX-512 the caller's (line_kernel.h).
-  using Held = std::conditional_t<detail::kCopyFluidOperator, const Collision, const Collision&>;
+  // A copy of the operator in 2D, or with AVX-512 the caller's (line_kernel.h).
+  constexpr bool copy = detail::kCopyFluidOperator && L::D == 2;
+  using Held = std::conditional_t<copy, const Collision, const Collision&>;
   Held collision = given;
   const std::array<double, L::D> force = this->force();
   double* __restrict pops[Q];
