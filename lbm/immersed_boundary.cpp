@@ -149,7 +149,7 @@ template <class Collision, bool Forced>
 // Direct: the lanes are written straight to the lattice (every lane stored), else to the tile.
 // Resting: the solid is at rest (a fixed bed), so u_s = 0 on every lane.
 // The lanes' momenta are added to jx and jy, and n times their y components to jyRun (line n of
-// a run of lines: the torque's lever arm grows by kBlock per line).
+// the row's lines of one disk: the torque's lever arm grows by kBlock per line).
 template <class Collision, bool Forced, SolidOperator Op, bool WithFluid, bool Direct,
           bool Resting = false>
 [[gnu::always_inline]] inline void collideSolidLanes(
@@ -273,20 +273,21 @@ void ImmersedBoundary::collideLine(const Collision& given, const SolidLine& line
   const auto& entries = solids_->entries();
   const auto& disks = solids_->disks();
   alignas(64) double usx[kBlock], usy[kBlock];
-  // A line of several disks: its own sums, taken from each lane's disk below.
-  alignas(64) double jx[kBlock] = {}, jy[kBlock] = {}, jyRun[kBlock] = {};
+  // A line of several disks: its own sums (zeroed below), taken from each lane's disk after.
+  alignas(64) double jx[kBlock], jy[kBlock], jyRun[kBlock];
   const bool one = line.disk >= 0;
   if (one && !line.continues) beginDisk(lanes, line, loads);
   if (!one) {
     for (int l = 0; l < kBlock; ++l) {
+      jx[l] = jy[l] = jyRun[l] = 0.0;
       const int e = line.entry[l];
       usx[l] = e >= 0 ? entries[std::size_t(e)].ux : 0.0;
       usy[l] = e >= 0 ? entries[std::size_t(e)].uy : 0.0;
     }
   }
-  // Lines from the first of the disk's in this row (lane l of line n has the x arm
-  // rx0 + kBlock n + l: a disk is far smaller than a period, so the row's lanes of one disk
-  // share its nearest image).
+  // Line n counts from the first of the row's lines of this disk, whose lane 0 has the arm
+  // (rx0, ry): lane l of line n has the x arm rx0 + kBlock n + l (build() ends the group where
+  // the nearest image changes).
   const std::ptrdiff_t first = one ? (line.start - lanes.start) / kBlock : 0;
   double* const sumX = one ? lanes.jx : jx;
   double* const sumY = one ? lanes.jy : jy;

@@ -13,20 +13,20 @@
 
 namespace lbdem::lbm::detail {
 
-// The 2D kernels take a copy of the collision operator (its rates) before their loops: the
-// compiler cannot tell the caller's object from the populations they store, so with a reference
-// it read omega again after every store and formed omega w_i anew (AVX2 2D fluid line: 222
-// instructions per 8 nodes, 193 with the copy; the 600 x 200 fluid 10-15 % faster on one
-// thread). The AVX-512 fluid lines keep the reference: there the copy saved 13 of 120
-// instructions but made the 2400 x 800 fluid, at the memory limit, slower on one thread
-// (best of 4 alternated runs 264 against 295-299 MLUPS, 2026-12-17). So do the 3D kernels,
-// whose figures with the copy were no better on either build (2 alternated runs).
+// The 2D kernels (fluid lines, ImmersedBoundary) take a copy of the collision operator (its
+// rates) before their loops: the compiler cannot tell the caller's object from the populations
+// they store, so with a reference it read omega again after every store and formed omega w_i
+// anew (AVX2 2D fluid line: 222 instructions per 8 nodes, 193 with the copy; the 600 x 200
+// fluid 10-15 % faster on one thread). The AVX-512 fluid lines keep the reference: there the
+// copy saved 13 of 120 instructions but made the 2400 x 800 fluid, at the memory limit, slower
+// on one thread (best of 4 alternated runs 264 against 295-299 MLUPS, 2026-12-17). So do the 3D
+// kernels, whose figures with the copy were no better on either build (2 alternated runs).
 #if defined(__AVX512F__)
 inline constexpr bool kCopyFluidOperator = false;
 #else
 inline constexpr bool kCopyFluidOperator = true;
 #endif
-//
+
 // Nodes per line of the update: one 64-byte cache line of each direction's array.
 inline constexpr int kBlock = int(kLineDoubles);
 // Every lane of a line.
