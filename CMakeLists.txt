@@ -34,6 +34,12 @@ target_compile_features(lbdem_options INTERFACE cxx_std_17)
 target_compile_options(lbdem_options INTERFACE -Wall -Wextra -Wpedantic)
 if(LBDEM_NATIVE)
   target_compile_options(lbdem_options INTERFACE $<$<CONFIG:Release,RelWithDebInfo>:-march=native>)
+  # Whether -march=native takes the kernels' AVX-512 path (lbm/CMakeLists.txt).
+  include(CheckCXXSourceCompiles)
+  set(CMAKE_REQUIRED_FLAGS -march=native)
+  check_cxx_source_compiles("#ifndef __AVX512F__\n#error no AVX-512\n#endif\nint main() {}"
+                            LBDEM_NATIVE_AVX512)
+  unset(CMAKE_REQUIRED_FLAGS)
 endif()
 if(LBDEM_SANITIZE)
   target_compile_options(lbdem_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)

@@ -1,6 +1,6 @@
 # The fluid solver (D2Q9 and D3Q19 lattice Boltzmann) and the solute's advection-diffusion
 # lattice (D2Q5, D3Q7); knows nothing of LIGGGHTS.
-add_library(lbdem_lbm
+set(LBDEM_LBM_SOURCES
   units.cpp
   decomposition.cpp
   lattice.cpp
@@ -13,7 +13,21 @@ add_library(lbdem_lbm
   advection_diffusion.cpp
   transport_exchange.cpp
 )
+add_library(lbdem_lbm ${LBDEM_LBM_SOURCES})
 target_include_directories(lbdem_lbm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lbdem_lbm PUBLIC lbdem_options MPI::MPI_CXX OpenMP::OpenMP_CXX PRIVATE fmt::fmt)
+
+# The kernels have AVX-512 and AVX2 paths (line_kernel.h, immersed_boundary.cpp). Where the
+# native build takes the AVX-512 one, the kernel tests also run on this copy of the library
+# built without AVX-512 (tests/lbm/CMakeLists.txt), so that the AVX2 path is tested too.
+if(LBDEM_BUILD_TESTS AND LBDEM_NATIVE_AVX512)
+  add_library(lbdem_avx2_options INTERFACE)
+  target_compile_options(lbdem_avx2_options INTERFACE -mno-avx512f)
+  add_library(lbdem_lbm_avx2 ${LBDEM_LBM_SOURCES})
+  target_include_directories(lbdem_lbm_avx2 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  # lbdem_avx2_options after lbdem_options: -mno-avx512f follows -march=native.
+  target_link_libraries(lbdem_lbm_avx2 PUBLIC lbdem_options lbdem_avx2_options MPI::MPI_CXX
+                                              OpenMP::OpenMP_CXX PRIVATE fmt::fmt)
+endif()
 
 add_subdirectory(io)

@@ -36,7 +36,8 @@ void ImmersedBoundary::build(const Lattice& lattice, double tau) {
     int lastDisk = -1, lastX = 0;
     double lastArm = 0.0;
     for (std::ptrdiff_t start = rowBegin / kBlock * kBlock; start < rowEnd; start += kBlock) {
-      SolidLine line{start, int(start - rowBegin), y, 1, 0u, nobleTorczynski, false, -1, {}, {}};
+      SolidLine line{start, int(start - rowBegin), y, 1, 0u, nobleTorczynski, false, 0, 0, -1, {},
+                     {}};
       bool severalDisks = false;
       bool covered = false;
       for (int l = 0; l < kBlock; ++l) {
@@ -63,6 +64,15 @@ void ImmersedBoundary::build(const Lattice& lattice, double tau) {
       }
       if (!covered) continue;
       if (severalDisks) line.disk = -1;
+      for (int c = 0; c < kBlock / detail::kVectorDoubles; ++c) {
+        bool fluid = true, inside = nobleTorczynski;
+        for (int l = c * detail::kVectorDoubles; l < (c + 1) * detail::kVectorDoubles; ++l) {
+          fluid = fluid && line.b[l] == 0.0;
+          inside = inside && line.b[l] == 1.0;
+        }
+        line.fluidChunks |= (fluid ? 1u : 0u) << c;
+        line.insideChunks |= (inside ? 1u : 0u) << c;
+      }
       const auto inside = [](const SolidLine& l) {
         return l.allSolid && l.mask == detail::kFullLine && l.disk >= 0;
       };
@@ -138,9 +148,19 @@ template <class Collision, bool Forced>
   }
 }
 
-// Eq. 10 on the 8 lanes of a line, B per lane (0: a fluid node, which then leaves exactly as
+// What the lanes of a call to collideSolidLanes hold: B per lane (Blend); B = 1 under the NT
+// operator on every lane, which drops the fluid collision (Inside); B = 0 on every lane, which
+// drops the solid term (Fluid). Each lane's arithmetic is that of Blend at its B, to the bit:
+// at B = 0, fluid + 0 (covered - fluid) is fluid; at B = 1, covered - fluid is exact (the two
+// lie within a factor 2 of each other, Sterbenz), so fluid + (covered - fluid) is covered.
+enum class LaneKind { Blend, Inside, Fluid };
+template <LaneKind K>
+using KindTag = std::integral_constant<LaneKind, K>;
+// The vectors of a line (collideLine's chunks; one with AVX-512).
+constexpr int kChunks = kBlock / detail::kVectorDoubles;
+
+// Eq. 10 on the lanes of a line, B per lane (0: a fluid node, which then leaves exactly as
 // from the fluid collision), and the momentum each lane's solid term gives the fluid.
-// WithFluid false: every lane has B = 1 under the NT operator, which drops the fluid collision.
 // Eq. 10 as post = fluid + B (covered - fluid), covered = f + Omega^s the result at B = 1. The NT
 // operator in pairs (i, -i): Omega_i = (f_-i - f_i) + (even_s - even_f) + (odd_s + odd_f),
 // Omega_-i = -(f_-i - f_i) + (even_s - even_f) - (odd_s + odd_f), with the even and odd parts of
@@ -150,16 +170,18 @@ template <class Collision, bool Forced>
 // Resting: the solid is at rest (a fixed bed), so u_s = 0 on every lane.
 // The lanes' momenta are added to jx and jy, and n times their y components to jyRun (line n of
 // the row's lines of one disk: the torque's lever arm grows by kBlock per line).
-template <class Collision, bool Forced, SolidOperator Op, bool WithFluid, bool Direct,
-          bool Resting = false>
+// Lanes: how many lanes from `start` (a line, or one vector of it: the chunks of collideLine).
+template <class Collision, bool Forced, SolidOperator Op, LaneKind Kind, bool Direct,
+          bool Resting = false, int Lanes = kBlock>
 [[gnu::always_inline]] inline void collideSolidLanes(
     double* const __restrict* pops, std::ptrdiff_t start, const Collision& collision, double fx,
     double fy, const double* __restrict b, const double* __restrict usx,
     const double* __restrict usy, double (*__restrict tile)[kBlock], double* __restrict jxOut,
     double* __restrict jyOut, double* __restrict jyRun, double n) {
   using namespace d2q9;
+  constexpr bool WithFluid = Kind != LaneKind::Inside;
 #pragma omp simd
-  for (int l = 0; l < kBlock; ++l) {
+  for (int l = 0; l < Lanes; ++l) {
     double f[Q];
 #pragma GCC unroll 9
     for (int i = 0; i < Q; ++i) f[i] = pops[i][start + l];
@@ -171,6 +193,18 @@ template <class Collision, bool Forced, SolidOperator Op, bool WithFluid, bool D
     for (int i = 0; i < Q; ++i) fluid[i] = f[i];
     if constexpr (WithFluid || Op == SolidOperator::Superposition) {
       collision.template relax<Forced>(fluid, m, fx, fy);
+    }
+    if constexpr (Kind == LaneKind::Fluid) {
+      // B = 0 on every lane: the fluid line's update, no solid term and no load.
+#pragma GCC unroll 9
+      for (int i = 0; i < Q; ++i) {
+        if constexpr (Direct) {
+          pops[opposite[i]][start + l] = fluid[i];
+        } else {
+          tile[i][l] = fluid[i];
+        }
+      }
+      continue;
     }
     const double bl = WithFluid ? b[l] : 1.0;
     const double sx = Resting ? 0.0 : usx[l], sy = Resting ? 0.0 : usy[l];
@@ -296,10 +330,9 @@ void ImmersedBoundary::collideLine(const Collision& given, const SolidLine& line
   // Line n of the entry, with the variant of collideSolidLanes given by the flags' types.
   // Inlined by force: the AVX-512 build called the five variants out of line, its captures
   // read through memory (the 600 x 200 bed 7 % slower than with the lines one call each).
-  const auto collideLines = [&](auto withFluid, auto direct, auto rest)
-      __attribute__((always_inline)) {
-    constexpr bool WithFluid = decltype(withFluid)::value, Direct = decltype(direct)::value;
-    constexpr bool Resting = decltype(rest)::value;
+  const auto collideLines = [&](auto kind, auto direct, auto rest) __attribute__((always_inline)) {
+    constexpr LaneKind Kind = decltype(kind)::value;
+    constexpr bool Direct = decltype(direct)::value, Resting = decltype(rest)::value;
     for (int k = 0; k < line.count; ++k) {
       const std::ptrdiff_t start = line.start + std::ptrdiff_t(kBlock) * k;
       const double n = double(first + k);
@@ -314,25 +347,47 @@ void ImmersedBoundary::collideLine(const Collision& given, const SolidLine& line
           usy[l] = d.vy + d.omega * (x0 + l);
         }
       }
-      collideSolidLanes<Collision, Forced, Op, WithFluid, Direct, Resting>(
-          pops, start, collision, fx, fy, line.b, usx, usy, tile, sumX, sumY, sumRun, n);
+      if constexpr (kChunks == 1 || Kind != LaneKind::Blend || !Direct) {
+        collideSolidLanes<Collision, Forced, Op, Kind, Direct, Resting>(
+            pops, start, collision, fx, fy, line.b, usx, usy, tile, sumX, sumY, sumRun, n);
+      } else {
+        // A whole line of mixed lanes, vector by vector (AVX2: two per line): a vector of fluid
+        // lanes or of inside lanes skips the other's half of the work.
+        const auto chunk = [&](int c, auto chunkKind) __attribute__((always_inline)) {
+          constexpr int V = detail::kVectorDoubles;
+          collideSolidLanes<Collision, Forced, Op, decltype(chunkKind)::value, true, Resting, V>(
+              pops, start + c * V, collision, fx, fy, line.b + c * V, usx + c * V, usy + c * V,
+              tile, sumX + c * V, sumY + c * V, sumRun + c * V, n);
+        };
+        for (int c = 0; c < kChunks; ++c) {
+          if (line.fluidChunks >> c & 1u) {
+            chunk(c, KindTag<LaneKind::Fluid>{});
+          } else if (line.insideChunks >> c & 1u) {
+            chunk(c, KindTag<LaneKind::Inside>{});
+          } else {
+            chunk(c, KindTag<LaneKind::Blend>{});
+          }
+        }
+      }
     }
   };
   using Yes = std::true_type;
   using No = std::false_type;
+  constexpr KindTag<LaneKind::Blend> blend;
+  constexpr KindTag<LaneKind::Inside> inside;
   const bool whole = line.mask == detail::kFullLine;
   const bool resting = one && lanes.resting;
   if (line.allSolid && whole && resting) {
-    collideLines(No{}, Yes{}, Yes{});
+    collideLines(inside, Yes{}, Yes{});
   } else if (line.allSolid && whole) {
-    collideLines(No{}, Yes{}, No{});
+    collideLines(inside, Yes{}, No{});
   } else if (whole && resting) {
-    collideLines(Yes{}, Yes{}, Yes{});
+    collideLines(blend, Yes{}, Yes{});
   } else if (whole) {
-    collideLines(Yes{}, Yes{}, No{});
+    collideLines(blend, Yes{}, No{});
   } else {
     // Part of a line: computed into the tile, the row's lanes stored under the mask.
-    collideLines(Yes{}, No{}, No{});
+    collideLines(blend, No{}, No{});
 #pragma GCC unroll 9
     for (int i = 0; i < Q; ++i)
       detail::maskedLine(pops[d2q9::opposite[i]] + line.start, tile[i], line.mask);

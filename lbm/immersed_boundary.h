@@ -126,6 +126,10 @@ class ImmersedBoundary {
     // The row's entry of one disk before this one is of the same disk (and image): the loads of
     // both are summed together (DiskLanes).
     bool continues;
+    // Bit c: vector c of the line (kVectorDoubles lanes) holds fluid lanes only (B = 0), or
+    // inside lanes only (B = 1, NT operator); collideLine gives them the fluid line's or the
+    // inside's work alone.
+    unsigned char fluidChunks, insideChunks;
     int disk;
     int entry[kLineDoubles];
     double b[kLineDoubles];

@@ -14,6 +14,13 @@ add_test(NAME test_immersed_boundary_long COMMAND test_immersed_boundary --gtest
 set_tests_properties(test_immersed_boundary_long PROPERTIES LABELS "verification;long"
                      ENVIRONMENT "LBDEM_LONG=1;${LBDEM_MPI_ENV}")
 lbdem_add_test(test_stream_collide SOURCES test_stream_collide.cpp LIBS lbdem_lbm LABELS unit)
+if(TARGET lbdem_lbm_avx2)
+  # The same on the AVX2 path, where the native build takes the AVX-512 one (lbm/CMakeLists.txt).
+  lbdem_add_test(test_stream_collide_avx2 SOURCES test_stream_collide.cpp
+                 LIBS lbdem_lbm_avx2 lbdem_avx2_options LABELS unit)
+  lbdem_add_test(test_cell_boundary_avx2 SOURCES test_cell_boundary.cpp
+                 LIBS lbdem_lbm_avx2 lbdem_avx2_options LABELS unit)
+endif()
 lbdem_add_test(test_lattice3d SOURCES test_lattice3d.cpp LIBS lbdem_lbm LABELS verification
                RANKS 1 2 4)
 lbdem_add_test(test_duct_flows SOURCES test_duct_flows.cpp LIBS lbdem_lbm LABELS verification)
