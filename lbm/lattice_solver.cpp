@@ -202,7 +202,10 @@ void LatticeSolver<L>::fluidLines(const Collision& given, std::size_t first, std
 // One pass over the rows; each row's fluid lines and the immersed boundary's lines (eq. 10) in
 // address order, then its cells shared by several disks. The rows go to the threads in bands,
 // whose loads on the particles are summed band by band (particle_loads.h): the loads are the
-// same on any team.
+// same on any team, and on any share of the bands among it. The bands are handed out as the
+// threads come for them: the cores of a shared machine do not run alike (on this project's
+// 2-core host one thread took 30-60 % longer for the same bands, an equal split waiting on it),
+// and a bed's bands do not cost alike.
 template <class L>
 template <class Collision, bool Forced, SolidOperator Op>
 void LatticeSolver<L>::streamCollide(const Collision& collision) {
@@ -215,7 +218,7 @@ void LatticeSolver<L>::streamCollide(const Collision& collision) {
   {
     const int thread = omp_get_thread_num();
     LoadAccumulator& loads = immersed_.threadLoads(thread);
-#pragma omp for schedule(static) nowait
+#pragma omp for schedule(dynamic, 1) nowait
     for (int band = 0; band < bands; ++band) {
       const int bandEnd = std::min(rows, (band + 1) * LoadSums::kBandRows);
       for (int r = band * LoadSums::kBandRows; r < bandEnd; ++r) {
