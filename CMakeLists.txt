@@ -34,7 +34,8 @@ target_compile_features(lbdem_options INTERFACE cxx_std_17)
 target_compile_options(lbdem_options INTERFACE -Wall -Wextra -Wpedantic)
 if(LBDEM_NATIVE)
   target_compile_options(lbdem_options INTERFACE $<$<CONFIG:Release,RelWithDebInfo>:-march=native>)
-  # Whether -march=native takes the kernels' AVX-512 path (lbm/CMakeLists.txt).
+  # Whether -march=native takes the kernels' AVX-512 path (lbm/CMakeLists.txt); only the
+  # configurations given -march=native do.
   include(CheckCXXSourceCompiles)
   set(CMAKE_REQUIRED_FLAGS -march=native)
   check_cxx_source_compiles("#ifndef __AVX512F__\n#error no AVX-512\n#endif\nint main() {}"

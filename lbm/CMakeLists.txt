@@ -20,7 +20,8 @@ target_link_libraries(lbdem_lbm PUBLIC lbdem_options MPI::MPI_CXX OpenMP::OpenMP
 # The kernels have AVX-512 and AVX2 paths (line_kernel.h, immersed_boundary.cpp). Where the
 # native build takes the AVX-512 one, the kernel tests also run on this copy of the library
 # built without AVX-512 (tests/lbm/CMakeLists.txt), so that the AVX2 path is tested too.
-if(LBDEM_BUILD_TESTS AND LBDEM_NATIVE_AVX512)
+if(LBDEM_BUILD_TESTS AND LBDEM_NATIVE_AVX512
+   AND CMAKE_BUILD_TYPE MATCHES "^(Release|RelWithDebInfo)$")
   add_library(lbdem_avx2_options INTERFACE)
   target_compile_options(lbdem_avx2_options INTERFACE -mno-avx512f)
   add_library(lbdem_lbm_avx2 ${LBDEM_LBM_SOURCES})

@@ -10,6 +10,11 @@
 namespace lbdem::lbm {
 
 using detail::kBlock;
+namespace {
+// The vectors of a line (AVX2: two; AVX-512: one), each marked in build() when it holds fluid
+// lanes only or inside lanes only, and collided one by one in collideLine.
+constexpr int kChunks = kBlock / detail::kVectorDoubles;
+}  // namespace
 
 void ImmersedBoundary::set(const SolidField* solids, const ImmersedBoundaryParameters& parameters) {
   solids_ = solids;
@@ -64,7 +69,7 @@ void ImmersedBoundary::build(const Lattice& lattice, double tau) {
       }
       if (!covered) continue;
       if (severalDisks) line.disk = -1;
-      for (int c = 0; c < kBlock / detail::kVectorDoubles; ++c) {
+      for (int c = 0; c < kChunks; ++c) {
         bool fluid = true, inside = nobleTorczynski;
         for (int l = c * detail::kVectorDoubles; l < (c + 1) * detail::kVectorDoubles; ++l) {
           fluid = fluid && line.b[l] == 0.0;
@@ -156,8 +161,6 @@ template <class Collision, bool Forced>
 enum class LaneKind { Blend, Inside, Fluid };
 template <LaneKind K>
 using KindTag = std::integral_constant<LaneKind, K>;
-// The vectors of a line (collideLine's chunks; one with AVX-512).
-constexpr int kChunks = kBlock / detail::kVectorDoubles;
 
 // Eq. 10 on the lanes of a line, B per lane (0: a fluid node, which then leaves exactly as
 // from the fluid collision), and the momentum each lane's solid term gives the fluid.

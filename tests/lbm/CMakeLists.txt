@@ -16,10 +16,11 @@ set_tests_properties(test_immersed_boundary_long PROPERTIES LABELS "verification
 lbdem_add_test(test_stream_collide SOURCES test_stream_collide.cpp LIBS lbdem_lbm LABELS unit)
 if(TARGET lbdem_lbm_avx2)
   # The same on the AVX2 path, where the native build takes the AVX-512 one (lbm/CMakeLists.txt).
-  lbdem_add_test(test_stream_collide_avx2 SOURCES test_stream_collide.cpp
-                 LIBS lbdem_lbm_avx2 lbdem_avx2_options LABELS unit)
-  lbdem_add_test(test_cell_boundary_avx2 SOURCES test_cell_boundary.cpp
-                 LIBS lbdem_lbm_avx2 lbdem_avx2_options LABELS unit)
+  # (lbdem_lbm_avx2 carries -mno-avx512f to the tests' own sources, after -march=native.)
+  lbdem_add_test(test_stream_collide_avx2 SOURCES test_stream_collide.cpp LIBS lbdem_lbm_avx2
+                 LABELS unit)
+  lbdem_add_test(test_cell_boundary_avx2 SOURCES test_cell_boundary.cpp LIBS lbdem_lbm_avx2
+                 LABELS unit)
 endif()
 lbdem_add_test(test_lattice3d SOURCES test_lattice3d.cpp LIBS lbdem_lbm LABELS verification
                RANKS 1 2 4)
