@@ -108,6 +108,29 @@ void BasicHaloExchange<L>::exchangeAxis(BasicLattice<L>& lattice, int axis) {
   const int sendLowLayer = odd ? 0 : -1, recvHighLayer = odd ? last : last - 1;
   auto slotOf = [&](int i) { return odd ? L::opposite[i] : i; };
 
+  // A periodic axis that this rank spans alone: each face copied straight to the other side's
+  // halo or first layer, direction by direction (the same values to the same places as through
+  // the buffers and MPI_Sendrecv to itself). On the 600 x 200 bed the exchange took 7.5 us
+  // instead of 11.8 (the x faces, one cache line per node, are most of it); copied node by node,
+  // the directions interleaved, it took 15 us.
+  if (low == decomposition_.rank() && high == low) {
+    for (int k = 0; k < crossing; ++k) {
+      double* fh = lattice.slot(slotOf(toHigh[k]));
+      double* fl = lattice.slot(slotOf(toLow[k]));
+      for (int b = vFirst; b <= vLast; ++b) {
+        double* to = fh + row(recvLowLayer, b);
+        const double* from = fh + row(sendHighLayer, b);
+        for (int a = uFirst; a <= uLast; ++a) to[a * su] = from[a * su];
+      }
+      for (int b = vFirst; b <= vLast; ++b) {
+        double* to = fl + row(recvHighLayer, b);
+        const double* from = fl + row(sendLowLayer, b);
+        for (int a = uFirst; a <= uLast; ++a) to[a * su] = from[a * su];
+      }
+    }
+    return;
+  }
+
   for (int k = 0; k < crossing; ++k) {
     const double* fh = lattice.slot(slotOf(toHigh[k]));
     const double* fl = lattice.slot(slotOf(toLow[k]));
