@@ -202,12 +202,12 @@ void LatticeSolver<L>::fluidLines(const Collision& given, std::size_t first, std
 // One pass over the rows; each row's fluid lines and the immersed boundary's lines (eq. 10) in
 // address order, then its cells shared by several disks. The rows go to the threads in bands,
 // whose loads on the particles are summed band by band (particle_loads.h): the loads are the
-// same on any team, and on any share of the bands among it. The bands are handed out as the
-// threads come for them: the cores of a shared machine do not run alike (on this project's
-// 2-core host one thread took 30-60 % longer for the same bands, an equal split waiting on it),
-// and a bed's bands do not cost alike. A thread takes a sixteenth of its share at a time (a band
-// at 600 x 200, 128 of the 4 096 bands of a 128^3 lattice), which keeps the rows it updates
-// together and the hand-outs few.
+// same on any team, and on any share of the bands among it. Each thread takes the bands of its
+// own contiguous share in order, then helps with the ends of the others' (band_queue.h): the
+// cores of a shared machine do not run alike (on this project's 2-core host one thread took
+// 30-60 % longer for the same bands, an equal split waiting on it), a bed's bands do not cost
+// alike, and bands handed out in turn from one count (both threads' rows interleaved) made the
+// 600 x 200 bed's step 12 % slower on 2 threads than contiguous shares.
 template <class L>
 template <class Collision, bool Forced, SolidOperator Op>
 void LatticeSolver<L>::streamCollide(const Collision& collision) {
@@ -216,13 +216,12 @@ void LatticeSolver<L>::streamCollide(const Collision& collision) {
   const std::array<double, L::D> bodyForce = force();
   const bool solids = immersed_.active();
   immersed_.prepareLoads(omp_get_max_threads(), rows);
-  const int chunk = std::max(1, bands / (16 * omp_get_max_threads()));
+  bands_.reset(bands, omp_get_max_threads());
 #pragma omp parallel
   {
     const int thread = omp_get_thread_num();
     LoadAccumulator& loads = immersed_.threadLoads(thread);
-#pragma omp for schedule(dynamic, chunk) nowait
-    for (int band = 0; band < bands; ++band) {
+    for (int band; (band = bands_.next(thread)) >= 0;) {
       const int bandEnd = std::min(rows, (band + 1) * LoadSums::kBandRows);
       for (int r = band * LoadSums::kBandRows; r < bandEnd; ++r) {
         if (!solids) {

@@ -11,6 +11,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "band_queue.h"
 #include "boundary.h"
 #include "cell_boundary.h"
 #include "collision.h"
@@ -111,6 +112,7 @@ class LatticeSolver {
   };
   std::vector<Line> lines_;
   std::vector<std::size_t> rowLines_;
+  BandQueue bands_;  // the update's bands of rows, handed to the threads
 };
 
 extern template class LatticeSolver<D2Q9>;
