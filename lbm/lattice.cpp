@@ -114,19 +114,16 @@ void BasicHaloExchange<L>::exchangeAxis(BasicLattice<L>& lattice, int axis) {
   // instead of 11.8 (the x faces, one cache line per node, are most of it); copied node by node,
   // the directions interleaved, it took 15 us.
   if (low == decomposition_.rank() && high == low) {
+    const auto copy = [&](double* f, int toLayer, int fromLayer) {
+      for (int b = vFirst; b <= vLast; ++b) {
+        double* to = f + row(toLayer, b);
+        const double* from = f + row(fromLayer, b);
+        for (int a = uFirst; a <= uLast; ++a) to[a * su] = from[a * su];
+      }
+    };
     for (int k = 0; k < crossing; ++k) {
-      double* fh = lattice.slot(slotOf(toHigh[k]));
-      double* fl = lattice.slot(slotOf(toLow[k]));
-      for (int b = vFirst; b <= vLast; ++b) {
-        double* to = fh + row(recvLowLayer, b);
-        const double* from = fh + row(sendHighLayer, b);
-        for (int a = uFirst; a <= uLast; ++a) to[a * su] = from[a * su];
-      }
-      for (int b = vFirst; b <= vLast; ++b) {
-        double* to = fl + row(recvHighLayer, b);
-        const double* from = fl + row(sendLowLayer, b);
-        for (int a = uFirst; a <= uLast; ++a) to[a * su] = from[a * su];
-      }
+      copy(lattice.slot(slotOf(toHigh[k])), recvLowLayer, sendHighLayer);
+      copy(lattice.slot(slotOf(toLow[k])), recvHighLayer, sendLowLayer);
     }
     return;
   }
