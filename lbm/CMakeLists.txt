@@ -13,9 +13,15 @@ set(LBDEM_LBM_SOURCES
   advection_diffusion.cpp
   transport_exchange.cpp
 )
-add_library(lbdem_lbm ${LBDEM_LBM_SOURCES})
-target_include_directories(lbdem_lbm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(lbdem_lbm PUBLIC lbdem_options MPI::MPI_CXX OpenMP::OpenMP_CXX PRIVATE fmt::fmt)
+# lbdem_lbm_library(NAME [OPTIONS...]): the library from these sources; OPTIONS (interface
+# targets) come after lbdem_options, so that their flags follow -march=native.
+function(lbdem_lbm_library name)
+  add_library(${name} ${LBDEM_LBM_SOURCES})
+  target_include_directories(${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PUBLIC lbdem_options ${ARGN} MPI::MPI_CXX OpenMP::OpenMP_CXX
+                                       PRIVATE fmt::fmt)
+endfunction()
+lbdem_lbm_library(lbdem_lbm)
 
 # The kernels have AVX-512 and AVX2 paths (line_kernel.h, immersed_boundary.cpp). Where the
 # native build takes the AVX-512 one, the kernel tests also run on this copy of the library
@@ -24,11 +30,7 @@ if(LBDEM_BUILD_TESTS AND LBDEM_NATIVE_AVX512
    AND CMAKE_BUILD_TYPE MATCHES "^(Release|RelWithDebInfo)$")
   add_library(lbdem_avx2_options INTERFACE)
   target_compile_options(lbdem_avx2_options INTERFACE -mno-avx512f)
-  add_library(lbdem_lbm_avx2 ${LBDEM_LBM_SOURCES})
-  target_include_directories(lbdem_lbm_avx2 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-  # lbdem_avx2_options after lbdem_options: -mno-avx512f follows -march=native.
-  target_link_libraries(lbdem_lbm_avx2 PUBLIC lbdem_options lbdem_avx2_options MPI::MPI_CXX
-                                              OpenMP::OpenMP_CXX PRIVATE fmt::fmt)
+  lbdem_lbm_library(lbdem_lbm_avx2 lbdem_avx2_options)
 endif()
 
 add_subdirectory(io)

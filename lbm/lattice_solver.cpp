@@ -215,8 +215,9 @@ void LatticeSolver<L>::streamCollide(const Collision& collision) {
   const int bands = LoadSums::bandCount(rows);
   const std::array<double, L::D> bodyForce = force();
   const bool solids = immersed_.active();
-  immersed_.prepareLoads(omp_get_max_threads(), rows);
-  bands_.reset(bands, omp_get_max_threads());
+  const int team = omp_get_max_threads();
+  immersed_.prepareLoads(team, rows);
+  bands_.reset(bands, team);
 #pragma omp parallel
   {
     const int thread = omp_get_thread_num();
