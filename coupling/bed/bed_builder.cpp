@@ -70,6 +70,22 @@ void checkBed(const CaseConfig& config, const std::vector<Particle>& bed, const 
                                      shape, at, q.radius));
       }
     }
+    // The column's wall (3D): the solid outside a cylinder along z about the box's axis. A
+    // sphere must lie inside it, clear of it but for the same wallOverlap as the box's walls.
+    if (threeD && dom.cylinderDiameter) {
+      const double R = 0.5 * *dom.cylinderDiameter;
+      const double off = std::hypot(q.x - 0.5 * dom.width, q.y - 0.5 * dom.height);
+      if (off + r > R) {
+        throw InputError(
+            source, where,
+            fmt::format("the sphere at {} m of radius {} m is {} the column's wall "
+                        "(domain.cylinder_diameter = {} m about x = {}, y = {} m: its centre "
+                        "lies {:.4g} m off the axis, at most {:.4g} m for this radius)",
+                        at, q.radius, off >= R + q.radius ? "wholly outside" : "cut by",
+                        *dom.cylinderDiameter, 0.5 * dom.width, 0.5 * dom.height, off,
+                        std::max(0.0, R - r)));
+      }
+    }
     if (2.0 * rh * q.radius < 2.0 * dx) {
       throw InputError(source, where,
                        fmt::format("the fluid sees a {} of diameter {:.4g} m (R_h = {} times "

@@ -173,6 +173,25 @@ void refuseZSideIn2D(const CaseConfig& c, const char* key, lbm::Side side) {
                                choiceName(side)));
 }
 
+// An inlet (or its outlet) on a face normal to x or y of a 3D case inside the column's wall
+// (domain.cylinder_diameter, a cylinder along z) lies in the solid outside the cylinder: the
+// face meets the fluid nowhere, or along a line where the cylinder spans the box. Refused,
+// naming `key`.
+void refuseSideAcrossCylinder(const CaseConfig& c, const char* key, lbm::Side side) {
+  if (!c.domain.threeD() || !c.domain.cylinderDiameter || int(side) >= 4) return;
+  const double across = int(side) < 2 ? c.domain.width : c.domain.height;
+  const double solid = 0.5 * (across - *c.domain.cylinderDiameter);  // wall to cylinder
+  throw InputError(
+      c.sourceFile, key,
+      fmt::format("\"{}\": the face normal to {} lies outside the column's wall "
+                  "(domain.cylinder_diameter = {} m runs along z, {}); an inlet must meet the "
+                  "fluid: use back or front, the column's ends",
+                  choiceName(side), int(side) < 2 ? "x" : "y", *c.domain.cylinderDiameter,
+                  solid >= c.domain.dx * (1.0 - 1e-9)
+                      ? fmt::format("{:.4g} m of solid between it and the face", solid)
+                      : std::string("touching the face along a line only")));
+}
+
 // The tracer's inlet (tracer.side, else the irrigation's) must be an open side; its pulse at
 // least one of its time steps.
 void validateTracer(CaseConfig& c) {
@@ -194,6 +213,19 @@ void validateTracer(CaseConfig& c) {
                      fmt::format("'{}': that axis is periodic; a tracer test needs an inlet and "
                                  "an outlet",
                                  choiceName(*c.tracer.side)));
+  }
+  // The solute enters where the water does: through an open side (pressure or velocity; the
+  // irrigation's are set above) that meets the fluid, and leaves through the opposite one.
+  refuseSideAcrossCylinder(c, "tracer.side", *c.tracer.side);
+  for (const int s : {inlet, inlet ^ 1}) {
+    if (c.sides[s].type != BoundaryType::Wall) continue;
+    throw InputError(
+        file, "tracer.side",
+        fmt::format("\"{}\": the {} side{} is a wall (boundary.{}.type); the tracer's inlet "
+                    "and its outlet, the opposite side, must be open sides (pressure or velocity) "
+                    "that the flow crosses",
+                    choiceName(*c.tracer.side), lbm::sideName(lbm::Side(s)),
+                    s == inlet ? "" : ", its outlet,", lbm::sideName(lbm::Side(s))));
   }
   // An irrigated case's superficial speed U is a lower bound of its largest pore speed (the
   // pores' mean is U / porosity): a grid Peclet number above the limit at U is refused now,
@@ -301,6 +333,7 @@ void validateIrrigation(CaseConfig& c) {
   auto& ir = c.irrigation;
   if (!ir.rate) return;
   refuseZSideIn2D(c, "irrigation.side", ir.side);
+  refuseSideAcrossCylinder(c, "irrigation.side", ir.side);
   const lbm::Side in = ir.side, out = lbm::Side(int(in) ^ 1);
   const double q = *ir.rate * 1e-6;  // m^3/s
   const double across = int(in) < 2 ? c.domain.height : c.domain.width;

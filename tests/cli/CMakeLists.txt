@@ -194,3 +194,20 @@ endforeach()
 # finds the known spheres of each (tests/cli/image_stacks.py).
 add_test(NAME cli.image_stacks COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/image_stacks.py $<TARGET_FILE:lbdem>)
 set_tests_properties(cli.image_stacks PROPERTIES LABELS cli ENVIRONMENT "${LBDEM_MPI_ENV}" TIMEOUT 300)
+
+# Cases that cannot be right (3D hardening): refused by `check` with one line, exit 2, naming the
+# file and particle or the key. Spheres outside the column's wall (domain.cylinder_diameter = 20 mm
+# about x = y = 11 mm in pipe3d) or cut by it, as the box's walls are refused.
+file(WRITE ${BAD}/outside_cylinder.csv "id,x,y,z,r\n1,0.002,0.002,0.015,0.0015\n")
+file(WRITE ${BAD}/cut_by_cylinder.csv "id,x,y,z,r\n1,0.011,0.0195,0.015,0.002\n")
+file(WRITE ${BAD}/inside_cylinder.csv "id,x,y,z,r\n1,0.011,0.011,0.015,0.002\n")
+lbdem_cli_one_line(sphere_outside_cylinder 2 "^lbdem: error: .*outside_cylinder.csv: particle 1: the sphere .* is wholly outside the column's wall" $<TARGET_FILE:lbdem> check ${CASES}/pipe3d.toml --set particles.file=${BAD}/outside_cylinder.csv)
+lbdem_cli_one_line(sphere_cut_by_cylinder 2 "^lbdem: error: .*cut_by_cylinder.csv: particle 1: the sphere .* is cut by the column's wall .*centre lies 0.0085 m off the axis, at most 0.008 m" $<TARGET_FILE:lbdem> check ${CASES}/pipe3d.toml --set particles.file=${BAD}/cut_by_cylinder.csv)
+lbdem_cli_test(sphere_inside_cylinder 0 "valid" $<TARGET_FILE:lbdem> check ${CASES}/pipe3d.toml --set particles.file=${BAD}/inside_cylinder.csv)
+# An inlet that the flow does not cross: a tracer on a wall (the duct's front face), a tracer or
+# an irrigation on a face outside the column's wall (pipe3d's left face, 1 mm of solid away).
+lbdem_cli_one_line(tracer_side_wall 2 "^lbdem: error: .*duct3d.toml: tracer.side: \"front\": the front side is a wall" $<TARGET_FILE:lbdem> check ${CASES}/duct3d.toml --set tracer.side=front)
+lbdem_cli_one_line(tracer_side_outlet_wall 2 "^lbdem: error: .*duct3d.toml: tracer.side: \"back\": the front side, its outlet, is a wall" $<TARGET_FILE:lbdem> check ${CASES}/duct3d.toml --set tracer.side=back boundary.back.type=pressure boundary.back.pressure=0.0)
+lbdem_cli_one_line(tracer_side_outside_cylinder 2 "^lbdem: error: .*pipe3d_tracer.toml: tracer.side: \"left\": the face normal to x lies outside the column's wall" $<TARGET_FILE:lbdem> check ${CASES}/pipe3d_tracer.toml --set tracer.side=left)
+lbdem_cli_one_line(irrigation_side_outside_cylinder 2 "^lbdem: error: .*pipe3d.toml: irrigation.side: \"left\": the face normal to x lies outside the column's wall" $<TARGET_FILE:lbdem> check ${CASES}/pipe3d.toml --set irrigation.rate=3.2e-3 irrigation.side=left)
+lbdem_cli_test(tracer_side_duct 0 "valid" $<TARGET_FILE:lbdem> check ${CASES}/duct3d.toml --set tracer.side=left)
