@@ -103,6 +103,146 @@ void checkBed(const CaseConfig& config, const std::vector<Particle>& bed, const 
   }
 }
 
+namespace {
+
+// The run's simulated time as the run counts it: run.end_time's steps, at most run.max_steps.
+double runDuration(const CaseConfig& config) {
+  const double dt = config.units.dt();
+  double steps = double(config.run.maxSteps);
+  if (config.run.endTime) steps = std::min(steps, std::ceil(*config.run.endTime / dt - 1e-9));
+  return steps * dt;
+}
+
+// The first t in [0, T] at which |d + v t| <= s (a, b, c of |d + v t|^2 - s^2), or -1 if none.
+double firstWithin(const double d[3], const double v[3], double s, double T) {
+  double a = 0, b = 0, c = -s * s;
+  for (int k = 0; k < 3; ++k) {
+    a += v[k] * v[k];
+    b += 2.0 * d[k] * v[k];
+    c += d[k] * d[k];
+  }
+  if (c <= 0) return 0.0;
+  if (!(a > 0)) return -1.0;
+  const double disc = b * b - 4.0 * a * c;
+  if (disc < 0) return -1.0;
+  const double t = (-b - std::sqrt(disc)) / (2.0 * a);  // the earlier root: entering
+  return t >= 0 && t <= T ? t : -1.0;
+}
+
+}  // namespace
+
+void checkPrescribedMotion(const CaseConfig& config, const std::vector<Particle>& bed,
+                           const std::string& source) {
+  if (config.particles.motion != ParticleMotion::Prescribed || !config.dem.deck.empty() ||
+      config.packing.source != PackingSource::None)
+    return;
+  const auto& dom = config.domain;
+  const bool threeD = dom.threeD();
+  const int dims = threeD ? 3 : 2;
+  const double T = runDuration(config);
+  const double extent[3] = {dom.width, dom.height, threeD ? dom.depth : 0.0};
+  const char* axes = "xyz";
+  bool periodic[3] = {false, false, false};
+  for (int a = 0; a < dims; ++a)
+    periodic[a] = config.sides[2 * a].type == lbm::BoundaryType::Periodic;
+  const std::string horizon =
+      config.run.endTime && runDuration(config) >= *config.run.endTime - config.units.dt()
+          ? fmt::format("run.end_time = {} s", *config.run.endTime)
+          : fmt::format("run.max_steps = {} steps of {:.6g} s", config.run.maxSteps,
+                        config.units.dt());
+  const auto velocityText = [&](const Particle& q) {
+    return vectorText(dom.dimension, {q.vx, q.vy, q.vz});
+  };
+  // Each particle against the walls: along each axis that is not periodic, and the cylinder.
+  for (const Particle& q : bed) {
+    const double c[3] = {q.x, q.y, q.z}, v[3] = {q.vx, q.vy, threeD ? q.vz : 0.0};
+    double first = -1.0;
+    std::string wall;
+    for (int a = 0; a < dims; ++a) {
+      if (periodic[a] || v[a] == 0.0) continue;
+      const double stop = v[a] > 0 ? extent[a] - q.radius : q.radius;
+      const double t = (stop - c[a]) / v[a];
+      if (t <= T && (first < 0 || t < first)) {
+        first = std::max(0.0, t);
+        wall = fmt::format("the wall at {} = {} m", axes[a], v[a] > 0 ? extent[a] : 0.0);
+      }
+    }
+    if (threeD && dom.cylinderDiameter && (v[0] != 0.0 || v[1] != 0.0)) {
+      // Outside the circle of radius R - r about the axis: the root where it leaves.
+      const double R = 0.5 * *dom.cylinderDiameter - q.radius;
+      const double px = q.x - 0.5 * dom.width, py = q.y - 0.5 * dom.height;
+      const double a = v[0] * v[0] + v[1] * v[1], b = 2.0 * (px * v[0] + py * v[1]),
+                   cc = px * px + py * py - R * R;
+      const double disc = b * b - 4.0 * a * cc;
+      const double t = disc >= 0 ? (-b + std::sqrt(disc)) / (2.0 * a) : 0.0;
+      if (t <= T && (first < 0 || t < first)) {
+        first = std::max(0.0, t);
+        wall = fmt::format("the column's wall (domain.cylinder_diameter = {} m)",
+                           *dom.cylinderDiameter);
+      }
+    }
+    if (first >= 0) {
+      throw InputError(
+          source, fmt::format("particle {}", q.id),
+          fmt::format("moving as prescribed at {} m/s (particles.motion = \"prescribed\"), the "
+                      "{} of radius {} m reaches {} at t = {:.4g} s, within the run ({}): "
+                      "every particle must stay clear of the walls",
+                      velocityText(q), threeD ? "sphere" : "disk", q.radius, wall, first, horizon));
+    }
+  }
+  // Each pair whose velocities differ: the first time the nearest images overlap by more than
+  // kMaxOverlap of the smaller radius. On a periodic axis the separation runs over [d, d + v T]
+  // and every image shift k L that brings it within reach is tried.
+  double worstT = -1.0;
+  const Particle *worstA = nullptr, *worstB = nullptr;
+  constexpr long kMaxImages = 4096;  // per pair; beyond it (a pair lapping the box) unchecked
+  for (std::size_t i = 0; i < bed.size(); ++i) {
+    for (std::size_t j = i + 1; j < bed.size(); ++j) {
+      const Particle &a = bed[i], &b = bed[j];
+      const double v[3] = {b.vx - a.vx, b.vy - a.vy, threeD ? b.vz - a.vz : 0.0};
+      if (v[0] == 0.0 && v[1] == 0.0 && v[2] == 0.0) continue;
+      const double d0[3] = {b.x - a.x, b.y - a.y, threeD ? b.z - a.z : 0.0};
+      const double s = a.radius + b.radius - kMaxOverlap * std::min(a.radius, b.radius);
+      long lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0}, combos = 1;
+      for (int k = 0; k < dims; ++k) {
+        if (!periodic[k]) continue;
+        const double L = extent[k];
+        const double low = std::min(d0[k], d0[k] + v[k] * T),
+                     high = std::max(d0[k], d0[k] + v[k] * T);
+        lo[k] = long(std::ceil((-s - high) / L));
+        hi[k] = long(std::floor((s - low) / L));
+        combos *= std::max(0L, hi[k] - lo[k] + 1);
+      }
+      if (combos == 0 || combos > kMaxImages) continue;
+      for (long kx = lo[0]; kx <= hi[0]; ++kx) {
+        for (long ky = lo[1]; ky <= hi[1]; ++ky) {
+          for (long kz = lo[2]; kz <= hi[2]; ++kz) {
+            const double d[3] = {d0[0] + double(kx) * extent[0], d0[1] + double(ky) * extent[1],
+                                 d0[2] + double(kz) * extent[2]};
+            const double t = firstWithin(d, v, s, T);
+            if (t >= 0 && (worstT < 0 || t < worstT)) {
+              worstT = t;
+              worstA = &a;
+              worstB = &b;
+            }
+          }
+        }
+      }
+    }
+  }
+  if (worstT >= 0) {
+    throw InputError(
+        source,
+        fmt::format("particles {} and {}", std::min(worstA->id, worstB->id),
+                    std::max(worstA->id, worstB->id)),
+        fmt::format("moving as prescribed (particles.motion = \"prescribed\", at {} and {} m/s), "
+                    "the {} overlap by more than {} of the smaller radius at t = {:.4g} s, "
+                    "within the run ({}); without a dem.deck nothing keeps them apart",
+                    velocityText(*worstA), velocityText(*worstB), threeD ? "spheres" : "disks",
+                    kMaxOverlap, worstT, horizon));
+  }
+}
+
 BedShape bedShape(const CaseConfig& config, const std::vector<Particle>& bed) {
   BedShape s;
   if (bed.empty()) return s;
@@ -189,6 +329,7 @@ std::vector<Particle> readBed(const CaseConfig& config, std::vector<std::string>
   std::vector<Particle> bed = readParticleFile(config.particles.file, config.domain.dimension);
   checkBed(config, bed, config.particles.file);
   add(checkOverlaps(config, bed, config.particles.file));
+  checkPrescribedMotion(config, bed, config.particles.file);
   return bed;
 }
 

@@ -46,6 +46,15 @@ inline constexpr double kMaxOverlap = 0.5;
 std::vector<std::string> checkOverlaps(const CaseConfig& config, const std::vector<Particle>& bed,
                                        const std::string& source);
 
+// A bed moving as prescribed (particles.motion = "prescribed", no dem.deck): each centre at
+// x_0 + v t (prescribed_engine.h) over the run, t up to run.end_time (or run.max_steps time
+// steps). Refused (InputError naming the file and the particle or pair) when a particle would
+// reach a wall of the domain or the column's wall (domain.cylinder_diameter) within it, or two
+// would overlap by more than kMaxOverlap of the smaller radius (periodic axes: their nearest
+// images). Nothing to check for a bed at rest or without prescribed motion.
+void checkPrescribedMotion(const CaseConfig& config, const std::vector<Particle>& bed,
+                           const std::string& source);
+
 // The bed as the fluid sees it (disks of R_h r) for speedEstimate: area, mean radius, extent.
 BedShape bedShape(const CaseConfig& config, const std::vector<Particle>& bed);
 

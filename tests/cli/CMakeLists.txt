@@ -211,3 +211,19 @@ lbdem_cli_one_line(tracer_side_outlet_wall 2 "^lbdem: error: .*duct3d.toml: trac
 lbdem_cli_one_line(tracer_side_outside_cylinder 2 "^lbdem: error: .*pipe3d_tracer.toml: tracer.side: \"left\": the face normal to x lies outside the column's wall" $<TARGET_FILE:lbdem> check ${CASES}/pipe3d_tracer.toml --set tracer.side=left)
 lbdem_cli_one_line(irrigation_side_outside_cylinder 2 "^lbdem: error: .*pipe3d.toml: irrigation.side: \"left\": the face normal to x lies outside the column's wall" $<TARGET_FILE:lbdem> check ${CASES}/pipe3d.toml --set irrigation.rate=3.2e-3 irrigation.side=left)
 lbdem_cli_test(tracer_side_duct 0 "valid" $<TARGET_FILE:lbdem> check ${CASES}/duct3d.toml --set tracer.side=left)
+# Prescribed motion (x_0 + v t, no DEM) that leaves the fluid within the run or drives two spheres
+# through each other: fixed_bed3d's 8 mm box, a sphere of r = 1 mm from x = 4 mm at 0.1 mm/s reaches
+# the wall at x = 8 mm after 30 s; two closing at 0.2 mm/s from 4 mm apart overlap by half a radius
+# after 12.5 s; through the periodic face x = 8 mm, a sphere at 6 mm reaches the image of one at
+# 1.2 mm (9.2 mm) so after 17 s. A slow sphere that stays clear is accepted.
+file(WRITE ${BAD}/moving_out.csv "id,x,y,z,r,vx\n1,0.004,0.004,0.008,0.001,0.0001\n")
+file(WRITE ${BAD}/moving_pair.csv "id,x,y,z,r,vx\n1,0.002,0.004,0.008,0.001,0.0001\n2,0.006,0.004,0.008,0.001,-0.0001\n")
+file(WRITE ${BAD}/moving_periodic.csv "id,x,y,z,r,vx\n1,0.006,0.004,0.008,0.001,0.0001\n2,0.0012,0.004,0.008,0.001,0\n")
+file(WRITE ${BAD}/moving_clear.csv "id,x,y,z,r,vx\n1,0.004,0.004,0.008,0.001,0.00001\n")
+file(WRITE ${BAD}/moving_cylinder.csv "id,x,y,z,r,vx,vy\n1,0.011,0.011,0.015,0.002,0.0001,0.0001\n")
+lbdem_cli_one_line(prescribed_leaves_box 2 "^lbdem: error: .*moving_out.csv: particle 1: moving as prescribed at .0.0001, 0, 0. m/s .* reaches the wall at x = 0.008 m at t = 30 s, within the run .run.end_time = 200 s." $<TARGET_FILE:lbdem> check ${CASES}/fixed_bed3d.toml --set particles.file=${BAD}/moving_out.csv particles.motion=prescribed)
+lbdem_cli_one_line(prescribed_leaves_cylinder 2 "^lbdem: error: .*moving_cylinder.csv: particle 1: moving as prescribed .* reaches the column's wall .* at t = 56.57 s" $<TARGET_FILE:lbdem> check ${CASES}/pipe3d.toml --set particles.file=${BAD}/moving_cylinder.csv particles.motion=prescribed)
+lbdem_cli_one_line(prescribed_pair_overlap 2 "^lbdem: error: .*moving_pair.csv: particles 1 and 2: moving as prescribed .* overlap by more than 0.5 of the smaller radius at t = 12.5 s" $<TARGET_FILE:lbdem> check ${CASES}/fixed_bed3d.toml --set particles.file=${BAD}/moving_pair.csv particles.motion=prescribed run.end_time=20)
+lbdem_cli_one_line(prescribed_periodic_overlap 2 "^lbdem: error: .*moving_periodic.csv: particles 1 and 2: moving as prescribed .* at t = 17 s" $<TARGET_FILE:lbdem> check ${CASES}/fixed_bed3d.toml --set particles.file=${BAD}/moving_periodic.csv particles.motion=prescribed boundary.left.type=periodic boundary.right.type=periodic)
+lbdem_cli_test(prescribed_stays_clear 0 "valid" $<TARGET_FILE:lbdem> check ${CASES}/fixed_bed3d.toml --set particles.file=${BAD}/moving_clear.csv particles.motion=prescribed)
+lbdem_cli_test(prescribed_through_periodic_face 0 "valid" $<TARGET_FILE:lbdem> check ${CASES}/fixed_bed3d.toml --set particles.file=${BAD}/moving_out.csv particles.motion=prescribed boundary.left.type=periodic boundary.right.type=periodic)
