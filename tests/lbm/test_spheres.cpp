@@ -11,8 +11,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 #include <vector>
 
 #include "drag_benchmarks.h"
@@ -114,6 +116,82 @@ TEST(SphereField, SolidVelocityIsTheRigidMotion) {
     EXPECT_NEAR(e.uy, s.vy + s.omega * rx - s.omegaX * rz, 1e-15);
     EXPECT_NEAR(e.uz, s.vz + s.omegaX * ry - s.omegaY * rx, 1e-15);
     EXPECT_LE(std::hypot(rx, ry, rz), s.r + std::sqrt(3.0) / 2 + 1e-12);
+  }
+}
+
+TEST(Spheres, OneStepFromRestGivesTheFluidTheRigidMotionOfEachCoveredCell) {
+  // The solid velocity the collision kernel gives each covered cell, seen through the fluid.
+  // From rest (f_i = w_i, rho = 1) the fluid's own collision changes nothing and the solid term
+  // adds B rho u_s to a covered cell's momentum exactly (the first moment of the equilibrium at
+  // u_s less that of rest; its second-order part has no first moment), for both operators and
+  // both weightings. Streaming keeps the total momentum and the moment sum_x X x c_i f_i (a
+  // population moves along its own c_i). So after one step the fluid holds
+  //   P = sum_cells B u_s,   L = sum_cells X x (B u_s),   u_s = V + omega x (X - centre),
+  // with u_s computed here from the sphere's motion: a component of the solid velocity measured
+  // from anywhere but the sphere's centre, or with a wrong sign, shows in P or L. Rotation about
+  // each axis in turn, an oblique one, and a translating sphere turning obliquely.
+  struct Motion {
+    const char* name;
+    std::array<double, 3> v, omega;
+  };
+  const Motion motions[] = {
+      {"about x", {0, 0, 0}, {0.003, 0, 0}},
+      {"about y", {0, 0, 0}, {0, 0.003, 0}},
+      {"about z", {0, 0, 0}, {0, 0, 0.003}},
+      {"oblique", {0, 0, 0}, {0.001, -0.002, 0.002}},
+      {"translating, oblique", {0.01, -0.004, 0.006}, {-0.002, 0.001, 0.0025}},
+  };
+  const int n = 24;
+  for (const auto& [op, weighting] : allVariants) {
+    for (const Motion& m : motions) {
+      FluidParameters p;
+      p.tau = 0.7;
+      p.sides = periodicBox();
+      Decomposition d(MPI_COMM_SELF, {n, n, n}, {true, true, true});
+      FluidSolver solver(d, p);
+      SolidField solids(d, solver.solver<D3Q19>().lattice());
+      // Off the lattice's planes, so that the covered cells are not symmetric about the centre.
+      Disk s = sphere(11.3, 12.6, 10.8, 5.2);
+      s.vx = m.v[0], s.vy = m.v[1], s.vz = m.v[2];
+      s.omegaX = m.omega[0], s.omegaY = m.omega[1], s.omega = m.omega[2];
+      solids.build({s});
+      solver.setSolids(&solids, {op, weighting});
+      std::array<long double, 3> expectedP{0, 0, 0}, expectedL{0, 0, 0};
+      for (const SolidField::Cell& cell : solids.cells()) {
+        const double b = solidWeight(weighting, cell.eps, p.tau);
+        const double X[3] = {cell.x + 0.5, cell.y + 0.5, cell.z + 0.5};
+        const double r[3] = {X[0] - s.x, X[1] - s.y, X[2] - s.z};
+        const double u[3] = {m.v[0] + m.omega[1] * r[2] - m.omega[2] * r[1],
+                             m.v[1] + m.omega[2] * r[0] - m.omega[0] * r[2],
+                             m.v[2] + m.omega[0] * r[1] - m.omega[1] * r[0]};
+        for (int k = 0; k < 3; ++k) expectedP[k] += b * u[k];
+        expectedL[0] += b * (X[1] * u[2] - X[2] * u[1]);
+        expectedL[1] += b * (X[2] * u[0] - X[0] * u[2]);
+        expectedL[2] += b * (X[0] * u[1] - X[1] * u[0]);
+      }
+      solver.step();
+      const BasicLattice<D3Q19>& lattice = solver.solver<D3Q19>().lattice();
+      std::array<long double, 3> P{0, 0, 0}, L{0, 0, 0};
+      for (int z = 0; z < n; ++z)
+        for (int y = 0; y < n; ++y)
+          for (int x = 0; x < n; ++x)
+            for (int i = 0; i < D3Q19::Q; ++i) {
+              const long double f = lattice.f(i, x, y, z);
+              const auto& c = D3Q19::c[i];
+              const double X[3] = {x + 0.5, y + 0.5, z + 0.5};
+              for (int k = 0; k < 3; ++k) P[k] += c[k] * f;
+              L[0] += (X[1] * c[2] - X[2] * c[1]) * f;
+              L[1] += (X[2] * c[0] - X[0] * c[2]) * f;
+              L[2] += (X[0] * c[1] - X[1] * c[0]) * f;
+            }
+      // Populations ~0.1 added over 19 n^3 = 263 000 terms in long double (1e-19 each), the
+      // kernel's own round-off ~1e-17 per covered cell (~600): P to 1e-13, L (arms up to 24) to
+      // 1e-11. A wrong arm or sign moves P or L by omega r B ~ 1e-2 times the covered cells.
+      for (int k = 0; k < 3; ++k) {
+        EXPECT_NEAR(double(P[k]), double(expectedP[k]), 1e-13) << m.name << ", P[" << k << "]";
+        EXPECT_NEAR(double(L[k]), double(expectedL[k]), 1e-11) << m.name << ", L[" << k << "]";
+      }
+    }
   }
 }
 
@@ -259,49 +337,89 @@ TEST(Spheres, DragInAPeriodicCubicArrayMatchesZickHomsy) {
 }
 
 TEST(Spheres, TorqueOnASphereTurningInsideASphericalContainer) {
-  // Inner sphere of radius a turning at Omega about z inside a resting concentric container of
-  // radius b = 2 a: T = 8 pi mu Omega a^3 b^3 / (b^3 - a^3) (rho = 1, mu = nu). The surface speed
-  // is kept at 0.002 (Stokes flow, Re = 0.04 a).
+  // Inner sphere of radius a turning at Omega inside a resting concentric container of radius
+  // b = 2 a: T = -8 pi mu a^3 b^3 / (b^3 - a^3) Omega (rho = 1, mu = nu), about z, x, y and an
+  // oblique axis. The surface speed is kept at 0.002 (Stokes flow, Re = 0.04 a). Box, spheres
+  // and lattice are unchanged by a permutation of the axes (the centre is the box's, the walls
+  // all bounce back), so the torques about x and y are the one about z to round-off, while the
+  // kernels see an x turn along their lines and a z turn across them; a sphere turning in place
+  // feels no net force.
   const double tau = 0.8, nu = (tau - 0.5) / 3.0;
-  std::vector<double> errors;
+  struct Axis {
+    const char* name;
+    std::array<double, 3> e;  // unit vector
+  };
+  const Axis axes[] = {{"z", {0, 0, 1}},
+                       {"x", {1, 0, 0}},
+                       {"y", {0, 1, 0}},
+                       {"oblique", {1.0 / 3.0, -2.0 / 3.0, 2.0 / 3.0}}};
+  std::vector<double> errors[2];
   for (int a : {5, 10}) {
     const int b = 2 * a, n = 2 * b + 4;
     const double omega = 0.002 / a;
-    FluidParameters p;
-    p.tau = tau;
-    Decomposition d(MPI_COMM_SELF, {n, n, n}, {false, false, false});
-    FluidSolver solver(d, p);
-    SolidField solids(d, solver.solver<D3Q19>().lattice());
-    const double c = 0.5 * n;
-    Disk inner = sphere(c, c, c, a), outer = sphere(c, c, c, b);
-    inner.omega = omega;
-    outer.container = Container::Round;
-    solids.build({inner, outer});
-    solver.setSolids(&solids);
-    double last = 0;
-    const long maxSteps = long(3.0 * b * b / nu);
-    for (long s = 1; s <= maxSteps; ++s) {
-      solver.step();
-      // The slowest mode decays in ~b^2 / (pi^2 nu) = 400 steps at a = 10: a change below 1e-5
-      // per 100 steps leaves the torque within ~1e-4 of its steady value.
-      if (s % 100 == 0) {
-        const double t = solver.diskLoads()[0].torque;
-        if (std::abs(t - last) < 1e-5 * std::abs(t)) break;
-        last = t;
-      }
-    }
     const double exact = -8.0 * pi * nu * omega * std::pow(a, 3) * std::pow(b, 3) /
                          (std::pow(b, 3) - std::pow(a, 3));
-    const DiskLoad& load = solver.diskLoads()[0];
-    errors.push_back(std::abs(load.torque / exact - 1.0));
-    std::printf(
-        "sphere in a spherical container, tau = %.2f, a = %d: torque %.6e, exact %.6e "
-        "(%.2f %%); off-axis %.1e, %.1e\n",
-        tau, a, load.torque, exact, 100 * (load.torque / exact - 1), load.torqueX, load.torqueY);
-    // By symmetry the torque has no x or y part, nor is there a net force.
-    EXPECT_LT(std::abs(load.torqueX), 1e-6 * std::abs(exact));
-    EXPECT_LT(std::abs(load.torqueY), 1e-6 * std::abs(exact));
+    double aboutZ = 0;
+    for (const Axis& axis : axes) {
+      FluidParameters p;
+      p.tau = tau;
+      Decomposition d(MPI_COMM_SELF, {n, n, n}, {false, false, false});
+      FluidSolver solver(d, p);
+      SolidField solids(d, solver.solver<D3Q19>().lattice());
+      const double c = 0.5 * n;
+      Disk inner = sphere(c, c, c, a), outer = sphere(c, c, c, b);
+      inner.omegaX = omega * axis.e[0];
+      inner.omegaY = omega * axis.e[1];
+      inner.omega = omega * axis.e[2];
+      outer.container = Container::Round;
+      solids.build({inner, outer});
+      solver.setSolids(&solids);
+      const auto torque = [&] {
+        const DiskLoad& l = solver.diskLoads()[0];
+        return std::array<double, 3>{l.torqueX, l.torqueY, l.torque};
+      };
+      const auto along = [&](const std::array<double, 3>& t) {
+        return t[0] * axis.e[0] + t[1] * axis.e[1] + t[2] * axis.e[2];
+      };
+      double last = 0;
+      const long maxSteps = long(3.0 * b * b / nu);
+      for (long s = 1; s <= maxSteps; ++s) {
+        solver.step();
+        // The slowest mode decays in ~b^2 / (pi^2 nu) = 400 steps at a = 10: a change below
+        // 1e-5 per 100 steps leaves the torque within ~1e-4 of its steady value.
+        if (s % 100 == 0) {
+          const double t = along(torque());
+          if (std::abs(t - last) < 1e-5 * std::abs(t)) break;
+          last = t;
+        }
+      }
+      const std::array<double, 3> t = torque();
+      const double tAlong = along(t);
+      const std::array<double, 3> across = {t[0] - tAlong * axis.e[0], t[1] - tAlong * axis.e[1],
+                                            t[2] - tAlong * axis.e[2]};
+      const DiskLoad& load = solver.diskLoads()[0];
+      const double force = std::hypot(load.fx, load.fy, load.fz);
+      std::printf(
+          "sphere in a spherical container, tau = %.2f, a = %d, about %s: torque %.6e, exact "
+          "%.6e (%.2f %%); across the axis %.1e, force %.1e\n",
+          tau, a, axis.name, tAlong, exact, 100 * (tAlong / exact - 1),
+          std::hypot(across[0], across[1], across[2]), force);
+      errors[a == 5 ? 0 : 1].push_back(std::abs(tAlong / exact - 1.0));
+      // The z case's tolerance: within 3 % at a = 10, closer than at a = 5 (below).
+      if (a == 10) EXPECT_LT(std::abs(tAlong / exact - 1.0), 0.03) << axis.name;
+      if (axis.name[0] == 'z') aboutZ = tAlong;
+      // Cubic symmetry: the same torque about x and y as about z, to the round-off of ~1000
+      // steps over the covered cells (1e-12 relative here; a solid velocity measured from the
+      // wrong point is a translation omega x d, which changes the torque by percents).
+      if (axis.e[2] == 0.0) EXPECT_NEAR(tAlong / aboutZ, 1.0, 1e-9) << axis.name;
+      // No torque across the axis: the resistance tensor of a sphere in a cubic lattice is
+      // isotropic; what inertia adds about the oblique axis (Re = 0.04 a) is 2e-8 of T here.
+      EXPECT_LT(std::hypot(across[0], across[1], across[2]), 1e-6 * std::abs(exact)) << axis.name;
+      // No net force on a sphere turning in place; the force scale of a torque T on a sphere of
+      // radius a is T / a (a translation at omega a would feel ~6 pi mu a omega a).
+      EXPECT_LT(force, 1e-9 * std::abs(exact) / a) << axis.name;
+    }
   }
-  EXPECT_LT(errors[1], errors[0]);
-  EXPECT_LT(errors[1], 0.03);
+  // The error falls with resolution about every axis, as about z.
+  for (std::size_t k = 0; k < std::size(axes); ++k) EXPECT_LT(errors[1][k], errors[0][k]);
 }
