@@ -3,8 +3,10 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
+#include <set>
 
 #include "engine_factory.h"
 #include "image_packing.h"
@@ -32,6 +34,53 @@ ImagePackingOptions imageOptions(const CaseConfig::Packing& pk) {
 ImagePacking packingFromCaseImage(const CaseConfig& config) {
   const ImagePackingOptions o = imageOptions(config.packing);
   return config.domain.threeD() ? packingFromStack(o) : packingFromImage(o);
+}
+
+// Radii grown at fixed centres reach through the walls: each particle is moved in along the
+// normal of each wall it crosses (the box's faces that are not periodic, the column's wall), until
+// it touches it; the ids of those moved join `moved`. A particle grown wider than the box or the
+// cylinder is refused (packing.target_porosity).
+void moveInside(const CaseConfig& config, std::vector<Particle>& bed, std::set<long>& moved) {
+  const auto& d = config.domain;
+  const bool threeD = d.threeD();
+  const double extent[3] = {d.width, d.height, d.depth};
+  const char* keys[3] = {"width", "height", "depth"};
+  for (Particle& q : bed) {
+    double* c[3] = {&q.x, &q.y, &q.z};
+    bool shifted = false;
+    for (int a = 0; a < (threeD ? 3 : 2); ++a) {
+      if (config.sides[2 * a].type == lbm::BoundaryType::Periodic) continue;
+      if (2.0 * q.radius > extent[a]) {
+        throw InputError(
+            config.sourceFile, "packing.target_porosity",
+            fmt::format("{}: grown to reach it, particle {} is {:.4g} m across, wider than the "
+                        "domain ({} = {} m)",
+                        *config.packing.targetPorosity, q.id, 2.0 * q.radius, keys[a], extent[a]));
+      }
+      const double inside = std::clamp(*c[a], q.radius, extent[a] - q.radius);
+      shifted = shifted || inside != *c[a];
+      *c[a] = inside;
+    }
+    if (threeD && d.cylinderDiameter) {
+      const double R = 0.5 * *d.cylinderDiameter;
+      if (q.radius > R) {
+        throw InputError(
+            config.sourceFile, "packing.target_porosity",
+            fmt::format("{}: grown to reach it, particle {} is {:.4g} m across, wider than the "
+                        "column (domain.cylinder_diameter = {} m)",
+                        *config.packing.targetPorosity, q.id, 2.0 * q.radius, *d.cylinderDiameter));
+      }
+      const double px = q.x - 0.5 * d.width, py = q.y - 0.5 * d.height;
+      const double off = std::hypot(px, py);
+      if (off + q.radius > R) {
+        const double k = (R - q.radius) / off;
+        q.x = 0.5 * d.width + k * px;
+        q.y = 0.5 * d.height + k * py;
+        shifted = true;
+      }
+    }
+    if (shifted) moved.insert(q.id);
+  }
 }
 
 }  // namespace
@@ -367,6 +416,7 @@ std::vector<Particle> makePacking(const CaseConfig& config, MPI_Comm comm,
     // are needed; each round closes most of the gap. relax_time = 0 grows them at their
     // centres, overlapping (the paper alters its particle sizes so), in one round.
     const std::size_t count = bed.size();
+    std::set<long> moved;  // the ids of the particles moved in clear of the walls
     for (int it = 0; it < kPorosityRounds; ++it) {
       const double n = porosity(bed, factor);
       if (std::abs(n - *pk.targetPorosity) < kPorosityTolerance) break;
@@ -375,6 +425,7 @@ std::vector<Particle> makePacking(const CaseConfig& config, MPI_Comm comm,
       ++report.iterations;
       if (!(pour && s > 1.0 && pk.relaxTime > 0)) {
         for (Particle& q : bed) q.radius *= s;
+        if (s > 1.0) moveInside(config, bed, moved);
         continue;
       }
       // Grown by at most kGrowthStep of the radius at a time, each step relaxed for its share of
@@ -402,19 +453,35 @@ std::vector<Particle> makePacking(const CaseConfig& config, MPI_Comm comm,
       }
     }
     report.reached = std::abs(porosity(bed, factor) - *pk.targetPorosity) < kPorosityTolerance;
+    report.movedInside = moved.size();
   }
   pour.reset();
   for (Particle& q : bed) q.vx = q.vy = q.vz = q.omega = q.omegaX = q.omegaY = 0.0;
   report.count = bed.size();
   report.porosityContact = porosity(bed, 1.0);
   report.porosityHydraulic = porosity(bed, rh);
+  // The union's, overlaps counted once: what the fluid sees of a bed grown at its centres.
+  {
+    const std::array<bool, 3> periodic = {config.sides[0].type == lbm::BoundaryType::Periodic,
+                                          config.sides[2].type == lbm::BoundaryType::Periodic,
+                                          config.sides[4].type == lbm::BoundaryType::Periodic};
+    const std::array<double, 3> extent = {d.width, d.height, d.depth};
+    const double spacing = d.dx / (d.threeD() ? kUnionSamples3D : kUnionSamples2D);
+    report.unionContact =
+        unionPorosity(bed, 1.0, d.dimension, extent, d.cylinderDiameter, periodic, spacing);
+    report.unionHydraulic =
+        unionPorosity(bed, rh, d.dimension, extent, d.cylinderDiameter, periodic, spacing);
+  }
   if (isRoot(comm)) {
     writeParticleFile((outDir / "packing.csv").string(), bed, config.domain.dimension);
     fmt::print(
         "packing: {} {}, porosity {:.4f} of the contact radii, {:.4f} seen by the fluid "
-        "(R_h = {}){}\n",
+        "(R_h = {}); of their union (overlaps counted once) {:.4f} and {:.4f}{}{}\n",
         bed.size(), d.threeD() ? "spheres" : "disks", report.porosityContact,
-        report.porosityHydraulic, rh,
+        report.porosityHydraulic, rh, report.unionContact, report.unionHydraulic,
+        report.movedInside ? fmt::format(", {} of them moved in clear of the walls after growing",
+                                         report.movedInside)
+                           : std::string(),
         pk.targetPorosity ? fmt::format(", target {:.4f} ({}), radii scaled by {:.4f}",
                                         *pk.targetPorosity, choiceName(pk.porosityOf), report.scale)
                           : std::string());
@@ -429,10 +496,8 @@ std::vector<Particle> makePacking(const CaseConfig& config, MPI_Comm comm,
     }
   }
   // A settled bed presses into the walls by its contact deformation (a few % of a radius); radii
-  // grown at their centres (relax_time = 0) press in by their growth as well.
-  const bool relaxed = pk.relaxTime > 0 && pk.source == PackingSource::Liggghts;
-  const double grownAtCentres = relaxed ? 1.0 : std::max(1.0, report.scale);
-  checkBed(config, bed, (outDir / "packing.csv").string(), 1.0 - 0.95 / grownAtCentres);
+  // grown at their centres were moved in clear of them (moveInside).
+  checkBed(config, bed, (outDir / "packing.csv").string(), 0.05);
   report.seconds = std::chrono::duration<double>(Clock::now() - start).count();
   return bed;
 }

@@ -22,13 +22,21 @@ constexpr double kPorosityTolerance = 1e-3;
 constexpr int kPorosityRounds = 20;
 constexpr double kGrowthStep = 0.01;
 
+// The union's porosity is sampled on a grid this many times finer than the lattice.
+constexpr int kUnionSamples2D = 4;
+constexpr int kUnionSamples3D = 2;
+
 struct PackingReport {
   std::size_t count = 0;
   double porosityContact = 1, porosityHydraulic = 1;  // of the contact radii and of R_h r
   double scale = 1;                                   // the radii's scale factor
   int iterations = 0;
-  bool reached = true;  // the target porosity, within kPorosityTolerance (true without one)
-  double seconds = 0;   // wall time
+  // The same of the union of the particles (overlaps counted once; packing.h's unionPorosity
+  // on a grid of dx / kUnionSamples*): what the fluid sees of a bed grown at its centres.
+  double unionContact = 1, unionHydraulic = 1;
+  std::size_t movedInside = 0;  // particles moved in clear of the walls after growing
+  bool reached = true;          // the target porosity, within kPorosityTolerance (true without one)
+  double seconds = 0;           // wall time
 };
 
 // Checks a bed against the domain and the lattice: centres inside, disks clear of the walls

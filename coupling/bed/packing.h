@@ -1,6 +1,7 @@
 #pragma once
 // Measures of a packed bed used to bring it to a target porosity.
 
+#include <array>
 #include <optional>
 #include <vector>
 
@@ -21,6 +22,16 @@ double bedPorosity(const std::vector<Particle>& bed, double radiusFactor, double
 // the box's section without one. Exact for spheres that do not overlap.
 double bedPorosity3D(const std::vector<Particle>& bed, double radiusFactor, double width,
                      double height, double depth, std::optional<double> cylinderDiameter);
+
+// The porosity of the union of the disks (2D) or spheres (3D) of radius radiusFactor * r, over
+// the band and the section bedPorosity and bedPorosity3D use (to the top of the highest
+// particle's contact radius, inside the column's wall where there is one): overlapping parts
+// count once, as the fluid sees them. Sampled at the centres of a grid of the given spacing
+// (dx / 2 in the run's report); on a periodic axis (periodic[a]) the parts beyond a face come
+// in through the opposite one. extent: width, height (and depth in 3D).
+double unionPorosity(const std::vector<Particle>& bed, double radiusFactor, int dimension,
+                     const std::array<double, 3>& extent, std::optional<double> cylinderDiameter,
+                     const std::array<bool, 3>& periodic, double spacing);
 
 // The radius scale factor that brings a bed of porosity n to the target n_t when the band stays
 // the same: the solid area (2D) or volume (3D) goes as s^dimension, so

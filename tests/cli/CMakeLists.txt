@@ -176,6 +176,16 @@ add_test(NAME cli.coupled_threads_bitwise
          COMMAND bash -c "set -e; for t in 1 2; do $<TARGET_FILE:lbdem> run ${CASES}/pour_column.toml --out ${SCRATCH}/coupled_threads_$t --overwrite --quiet --set run.end_time=0.15 output.interval=0.15 parallel.threads=$t; done; for f in particles_00000100.vtp fields_00000100.vti checkpoint_00000100/particles.csv; do cmp ${SCRATCH}/coupled_threads_1/$f ${SCRATCH}/coupled_threads_2/$f; done; echo bitwise the same on 1 and 2 threads")
 set_tests_properties(cli.coupled_threads_bitwise PROPERTIES LABELS cli ENVIRONMENT "${LBDEM_MPI_ENV}" PROCESSORS 2)
 
+# Runs stopped in any phase and continued (tests/cli/resume.sh): the tracer test stopped by a
+# signal or killed and continued bitwise, a restart with nothing left to run, state.json's own
+# checksum, sweeps that are restarted or signalled, sweep case names.
+foreach(check tracer_signal tracer_killed tracer_ranks nothing_left state_json)
+  add_test(NAME cli.resume_${check}
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/resume.sh ${check} $<TARGET_FILE:lbdem> ${MPIEXEC_EXECUTABLE} ${CASES} ${SCRATCH})
+  set_tests_properties(cli.resume_${check} PROPERTIES LABELS cli ENVIRONMENT "${LBDEM_MPI_ENV}" TIMEOUT 300)
+endforeach()
+set_tests_properties(cli.resume_tracer_ranks PROPERTIES LABELS "cli;mpi" PROCESSORS 2)
+
 # Checkpoints and restarts of runs coupled to LIGGGHTS (tests/cli/restart_coupled.sh).
 add_test(NAME cli.restart_coupled
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/restart_coupled.sh $<TARGET_FILE:lbdem> ${MPIEXEC_EXECUTABLE} ${CASES} ${SCRATCH})
@@ -227,3 +237,17 @@ lbdem_cli_one_line(prescribed_pair_overlap 2 "^lbdem: error: .*moving_pair.csv: 
 lbdem_cli_one_line(prescribed_periodic_overlap 2 "^lbdem: error: .*moving_periodic.csv: particles 1 and 2: moving as prescribed .* at t = 17 s" $<TARGET_FILE:lbdem> check ${CASES}/fixed_bed3d.toml --set particles.file=${BAD}/moving_periodic.csv particles.motion=prescribed boundary.left.type=periodic boundary.right.type=periodic)
 lbdem_cli_test(prescribed_stays_clear 0 "valid" $<TARGET_FILE:lbdem> check ${CASES}/fixed_bed3d.toml --set particles.file=${BAD}/moving_clear.csv particles.motion=prescribed)
 lbdem_cli_test(prescribed_through_periodic_face 0 "valid" $<TARGET_FILE:lbdem> check ${CASES}/fixed_bed3d.toml --set particles.file=${BAD}/moving_out.csv particles.motion=prescribed boundary.left.type=periodic boundary.right.type=periodic)
+
+# Memory limits and command-line messages (3D hardening)
+# A batch job's memory limit (tests/cli/memory_cgroup.sh): inside a 1 GiB memory cgroup, the 3D
+# column's check and run are refused (exit 2, one line naming the cgroup's limit) before
+# anything is allocated, and the spacing the refusal suggests passes there. Skips (77) where no
+# cgroup can be made.
+add_test(NAME cli.memory_cgroup_limit
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/memory_cgroup.sh $<TARGET_FILE:lbdem> ${CASES} ${SCRATCH})
+set_tests_properties(cli.memory_cgroup_limit PROPERTIES LABELS cli ENVIRONMENT "${LBDEM_MPI_ENV}" SKIP_RETURN_CODE 77)
+# fixed_bed3d's spheres as a packing grown at their centres (relax_time = 0) to a porosity of 0.3:
+# radii x 1.5, 11 of the 15 moved in clear of the box's walls; the packing line gives the union's
+# porosity (overlaps counted once) beside the sum's.
+file(WRITE ${SCRATCH}/grown_bed3d.toml "[domain]\ndimension = 3\ndx = 2.5e-4\nwidth = 0.008\nheight = 0.008\ndepth = 0.016\n[fluid]\nnu = 1.0e-6\ntau = 0.8\n[boundary.front]\ntype = \"pressure\"\npressure = 0.005\n[boundary.back]\ntype = \"pressure\"\npressure = 0.0\n[packing]\nsource = \"file\"\nfile = \"${CASES}/fixed_bed3d_particles.csv\"\ntarget_porosity = 0.3\nrelax_time = 0.0\n[run]\nmax_steps = 2\n[output]\nvtk = false\nhdf5 = false\n")
+lbdem_cli_test(grown_bed3d_inside_walls 0 "packing: 15 spheres, porosity 0.300. of the contact radii, .*. of their union .overlaps counted once. 0.4[0-9]+ and .*, 11 of them moved in clear of the walls after growing" $<TARGET_FILE:lbdem> run ${SCRATCH}/grown_bed3d.toml --out ${SCRATCH}/grown_bed3d --overwrite)

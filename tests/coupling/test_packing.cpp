@@ -69,6 +69,74 @@ TEST(Packing, PorosityOfAKnownBedOfSpheres) {
   EXPECT_NEAR(porosityScale(0.4, 0.3, 3), std::cbrt(0.7 / 0.6), 1e-15);
 }
 
+TEST(Packing, UnionPorosityCountsOverlapsOnce) {
+  // A sphere of radius 1 resting on the floor of a 4 x 4 box: the band is 2 high, 32 in volume.
+  Particle a{1, 2.0, 2.0, 1.0};
+  a.z = 1.0;
+  const double v = 4.0 / 3.0 * M_PI, band = 32.0;
+  const std::array<double, 3> box{4.0, 4.0, 10.0};
+  const std::array<bool, 3> walls{false, false, false};
+  // Sampled every 0.02 (50 samples per radius): within 0.2 % of the exact volume.
+  const double one = unionPorosity({a}, 1.0, 3, box, std::nullopt, walls, 0.02);
+  EXPECT_NEAR(one, 1.0 - v / band, 2e-3 * v / band);
+  EXPECT_NEAR(one, bedPorosity3D({a}, 1.0, 4.0, 4.0, 10.0, std::nullopt), 2e-3 * v / band);
+  // The same sphere twice: the sum counts it twice, the union once.
+  EXPECT_NEAR(bedPorosity3D({a, a}, 1.0, 4.0, 4.0, 10.0, std::nullopt), 1.0 - 2.0 * v / band,
+              1e-14);
+  EXPECT_DOUBLE_EQ(unionPorosity({a, a}, 1.0, 3, box, std::nullopt, walls, 0.02), one);
+  // Centred on the periodic face x = 0, half of it comes in through x = 4: the whole sphere's
+  // volume, as in the box; across a wall only the half inside counts.
+  Particle edge = a;
+  edge.x = 0.0;
+  EXPECT_NEAR(unionPorosity({edge}, 1.0, 3, box, std::nullopt, {true, false, false}, 0.02), one,
+              1e-12);
+  EXPECT_NEAR(unionPorosity({edge}, 1.0, 3, box, std::nullopt, walls, 0.02), 1.0 - 0.5 * v / band,
+              2e-3 * v / band);
+  // In 2D: two disks of radius 1 overlapping by half their centres' distance of 1: the lens
+  // 2 r^2 acos(d / 2r) - (d / 2) sqrt(4 r^2 - d^2) counts once, over a band 2 high in a width 6.
+  const std::vector<Particle> pair = {{1, 2.5, 1.0, 1.0}, {2, 3.5, 1.0, 1.0}};
+  const double lens = 2.0 * std::acos(0.5) - 0.5 * std::sqrt(3.0);
+  EXPECT_NEAR(unionPorosity(pair, 1.0, 2, {6.0, 8.0, 0.0}, std::nullopt, walls, 0.005),
+              1.0 - (2.0 * M_PI - lens) / 12.0, 1e-3);
+  EXPECT_NEAR(bedPorosity(pair, 1.0, 6.0, 8.0), 1.0 - 2.0 * M_PI / 12.0, 1e-14);
+}
+
+TEST(Packing, SpheresGrownAtTheirCentresStayInsideTheWalls) {
+  // The 15 spheres of fixed_bed3d taken as a packing, grown at their centres (relax_time = 0) to
+  // a porosity of 0.3: radii x 1.5, which took 11 of them through the box's walls. Each ends
+  // clear of the walls of the 8 x 8 x 16 mm box; the union's porosity, overlaps counted once,
+  // is above the sum's.
+  const fs::path dir = scratchDir("grown3d");
+  std::string text;
+  {
+    std::ifstream in(source + "/cases/fixed_bed3d.toml");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    text = ss.str();
+  }
+  const std::string csv = source + "/cases/fixed_bed3d_particles.csv";
+  const std::string key = "file = \"fixed_bed3d_particles.csv\"";
+  text.replace(text.find(key), key.size(), "");
+  text += "\n[packing]\nsource = \"file\"\nfile = \"" + csv + "\"\n";
+  const auto p = runPacking(dir, text,
+                            {"packing.target_porosity=0.3", "packing.relax_time=0",
+                             "run.max_steps=2", "output.vtk=false", "output.hdf5=false"});
+  EXPECT_NEAR(p["porosity_contact"].get<double>(), 0.3, 0.005);
+  const std::vector<Particle> bed = readParticleFile((dir / "out" / "packing.csv").string(), 3);
+  ASSERT_EQ(bed.size(), 15u);
+  const double extent[3] = {0.008, 0.008, 0.016};
+  for (const Particle& q : bed) {
+    const double c[3] = {q.x, q.y, q.z};
+    for (int a = 0; a < 3; ++a) {
+      EXPECT_GE(c[a] - q.radius, -1e-15) << "particle " << q.id;
+      EXPECT_LE(c[a] + q.radius, extent[a] + 1e-15) << "particle " << q.id;
+    }
+  }
+  EXPECT_GT(
+      unionPorosity(bed, 1.0, 3, {0.008, 0.008, 0.016}, std::nullopt, {false, false, false}, 1e-4),
+      0.3 + 0.05);
+}
+
 TEST(Packing, FileBedIsBroughtToTheTargetPorosity) {
   const fs::path dir = scratchDir("file");
   std::string text;
