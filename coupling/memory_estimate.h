@@ -11,7 +11,9 @@
 
 #include <mpi.h>
 
+#include <array>
 #include <cstddef>
+#include <filesystem>
 #include <optional>
 #include <string>
 
@@ -21,27 +23,49 @@
 namespace lbdem::coupling {
 
 struct MemoryEstimate {
-  double bytesPerNode = 0;  // of the kernel and the run's working fields
-  double nodesPerRank = 0;  // the largest rank's block, halo included
-  int ranks = 1;            // ranks sharing this node's memory
-  double perRank = 0;       // bytes of the largest rank
-  double total = 0;         // bytes of the ranks on one node (the fullest node)
-  // The memory available to the process (availableMemory(), the smallest over the ranks);
-  // none when it cannot be read.
+  double bytesPerNode = 0;            // of the kernel and the run's working fields
+  double nodesPerRank = 0;            // the largest rank's block, halo included
+  int ranks = 1;                      // ranks sharing this node's memory
+  double perRank = 0;                 // bytes of the largest rank
+  double total = 0;                   // bytes of the ranks on one node (the fullest node)
+  std::array<int, 3> block{0, 0, 1};  // the largest block's nodes along x, y, z (halo excluded)
+  int decompositionRanks = 1;         // ranks of the whole decomposition
+  // The memory available to the process (availableMemory(), the smallest over the ranks) and
+  // where that figure comes from (MemoryLimit::source); none when it cannot be read.
   std::optional<double> available;
+  std::string availableSource;
 };
+
+// The bytes per node of a case's kernel and working fields (the figures above), its coarse
+// start's lattices included for `coarseLevels` levels, on a decomposition of `ranks` ranks.
+double bytesPerNode(const CaseConfig& config, int coarseLevels, int ranks);
 
 // The estimate for this decomposition and the memory available (collective over its
 // communicator); `particles` is the bed's particle count (0 without one).
 MemoryEstimate estimateMemory(const CaseConfig& config, const lbm::Decomposition& decomposition,
                               std::size_t particles);
 
-// The memory the process may use [bytes]: the cgroup limit (/sys/fs/cgroup/memory.max, cgroup
-// v1's memory.limit_in_bytes) or MemAvailable of /proc/meminfo, the smaller of those known;
-// none when neither can be read.
-std::optional<double> availableMemory();
+// The memory the process may use [bytes] and where the figure comes from.
+struct MemoryLimit {
+  double bytes = 0;
+  // "memory.max of the cgroup /sys/fs/cgroup/job_12 (1.07 GB, 3.2 MB of it already in use)",
+  // "MemAvailable of /proc/meminfo"
+  std::string source;
+};
 
-// Refuses (InputError on domain.dx) an estimate above the available memory.
+// The memory the process may use: the tightest of the memory cgroups that hold it (its own
+// cgroup, named in PROC/self/cgroup, and every ancestor up to the hierarchy's root: cgroup v2's
+// memory.max and memory.high under CGROUP (or CGROUP/unified), cgroup v1's memory.limit_in_bytes
+// under CGROUP/memory, each less what the cgroup already uses other than the page cache and this
+// process itself) and MemAvailable of PROC/meminfo; none when neither can be read. The roots
+// are parameters for the tests; a run reads /proc and /sys/fs/cgroup.
+std::optional<MemoryLimit> availableMemory(const std::filesystem::path& proc = "/proc",
+                                           const std::filesystem::path& cgroup = "/sys/fs/cgroup");
+
+// Refuses (InputError on domain.dx) an estimate above the available memory, naming the
+// estimate, the memory available and where that figure comes from, and the finest domain.dx
+// that would fit and that the case takes (the domain's lengths whole multiples of it; the case
+// validated with it).
 void checkMemory(const CaseConfig& config, const MemoryEstimate& estimate);
 
 // "memory: an estimated 1.2 GB (320 bytes per node ...), 23.2 GB available".

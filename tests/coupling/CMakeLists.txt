@@ -109,6 +109,9 @@ lbdem_add_test(test_tracer_mpi SOURCES test_tracer_mpi.cpp LIBS lbdem_coupling L
                RANKS 2 4)
 target_compile_definitions(test_tracer_mpi PRIVATE LBDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 lbdem_add_test(test_thread_governor SOURCES test_thread_governor.cpp LIBS lbdem_coupling LABELS unit)
+# The memory a process may use: its cgroups' limits (v1, v2, nested) in fake /proc and
+# /sys/fs/cgroup trees, and the spacing the memory refusal suggests.
+lbdem_add_test(test_memory_limit SOURCES test_memory_limit.cpp LIBS lbdem_coupling LABELS unit)
 lbdem_add_test(test_coarse_start SOURCES test_coarse_start.cpp
   LIBS lbdem_coupling nlohmann_json::nlohmann_json fmt::fmt LABELS verification)
 target_compile_definitions(test_coarse_start PRIVATE LBDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
