@@ -358,6 +358,18 @@ std::vector<std::string> checkOverlaps(const CaseConfig& config, const std::vect
                       : "; without a dem.deck they stay so (the fluid sees their union)")};
 }
 
+namespace {
+
+// A particle file with its header and no particle: a bed of nothing, most likely a file cut short.
+void refuseEmpty(const std::vector<Particle>& bed, const std::string& file) {
+  if (!bed.empty()) return;
+  throw InputError(file, "",
+                   "the particle file has a header and no particles (a bed of none: is it "
+                   "complete?); a case without particles names no particle file");
+}
+
+}  // namespace
+
 std::vector<Particle> readBed(const CaseConfig& config, std::vector<std::string>* warnings) {
   const auto add = [&](std::vector<std::string> w) {
     if (warnings) warnings->insert(warnings->end(), w.begin(), w.end());
@@ -366,6 +378,7 @@ std::vector<Particle> readBed(const CaseConfig& config, std::vector<std::string>
   if (pk.source == PackingSource::Liggghts) checkDeck(config, pk.deck, "packing.deck");
   if (pk.source == PackingSource::File) {
     const std::vector<Particle> packed = readParticleFile(pk.file, config.domain.dimension);
+    refuseEmpty(packed, pk.file);
     checkBed(config, packed, pk.file);
     add(checkOverlaps(config, packed, pk.file));
   }
@@ -376,6 +389,7 @@ std::vector<Particle> readBed(const CaseConfig& config, std::vector<std::string>
   if (!config.dem.deck.empty()) checkDeck(config, config.dem.deck, "dem.deck");
   if (config.particles.file.empty()) return {};
   std::vector<Particle> bed = readParticleFile(config.particles.file, config.domain.dimension);
+  refuseEmpty(bed, config.particles.file);
   checkBed(config, bed, config.particles.file);
   add(checkOverlaps(config, bed, config.particles.file));
   checkPrescribedMotion(config, bed, config.particles.file);

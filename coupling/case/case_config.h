@@ -145,8 +145,9 @@ struct CaseConfig {
   // column of circular cross-section, mapped to the 2D section's inflow. Absent rate: the
   // boundary sides are as given.
   struct Irrigation {
-    std::optional<double> rate;    // Q [mL/s]
-    double columnDiameter = 0.06;  // [m] (the paper's column: 60 mm)
+    std::optional<double> rate;        // Q [mL/s]
+    double columnDiameter = 0.06;      // [m] (the paper's column: 60 mm)
+    bool columnDiameterGiven = false;  // column_diameter was in the case (not the default)
     // superficial: U = Q / (pi D^2 / 4); slab: U = Q / (width * domain.depth)
     IrrigationMapping mapping = IrrigationMapping::Superficial;
     // pressure: a pressure inlet adjusted until the outlet flux is U * width; velocity: a

@@ -269,6 +269,7 @@ CaseConfig readCase(const toml::table& root, const std::string& file) {
     TableReader t = top.sub("irrigation");
     c.irrigation.rate = t.number("rate");
     if (c.irrigation.rate) positive(t, "rate", *c.irrigation.rate, " (mL/s)");
+    c.irrigation.columnDiameterGiven = t.has("column_diameter");
     c.irrigation.columnDiameter =
         positive(t, "column_diameter", t.number("column_diameter", c.irrigation.columnDiameter),
                  " (in metres)");

@@ -237,6 +237,18 @@ lbdem_cli_one_line(prescribed_pair_overlap 2 "^lbdem: error: .*moving_pair.csv: 
 lbdem_cli_one_line(prescribed_periodic_overlap 2 "^lbdem: error: .*moving_periodic.csv: particles 1 and 2: moving as prescribed .* at t = 17 s" $<TARGET_FILE:lbdem> check ${CASES}/fixed_bed3d.toml --set particles.file=${BAD}/moving_periodic.csv particles.motion=prescribed boundary.left.type=periodic boundary.right.type=periodic)
 lbdem_cli_test(prescribed_stays_clear 0 "valid" $<TARGET_FILE:lbdem> check ${CASES}/fixed_bed3d.toml --set particles.file=${BAD}/moving_clear.csv particles.motion=prescribed)
 lbdem_cli_test(prescribed_through_periodic_face 0 "valid" $<TARGET_FILE:lbdem> check ${CASES}/fixed_bed3d.toml --set particles.file=${BAD}/moving_out.csv particles.motion=prescribed boundary.left.type=periodic boundary.right.type=periodic)
+# fixed_bed3d's spheres as a packing grown at their centres (relax_time = 0) to a porosity of 0.3:
+# radii x 1.5, 11 of the 15 moved in clear of the box's walls; the packing line gives the union's
+# porosity (overlaps counted once) beside the sum's.
+file(WRITE ${SCRATCH}/grown_bed3d.toml "[domain]\ndimension = 3\ndx = 2.5e-4\nwidth = 0.008\nheight = 0.008\ndepth = 0.016\n[fluid]\nnu = 1.0e-6\ntau = 0.8\n[boundary.front]\ntype = \"pressure\"\npressure = 0.005\n[boundary.back]\ntype = \"pressure\"\npressure = 0.0\n[packing]\nsource = \"file\"\nfile = \"${CASES}/fixed_bed3d_particles.csv\"\ntarget_porosity = 0.3\nrelax_time = 0.0\n[run]\nmax_steps = 2\n[output]\nvtk = false\nhdf5 = false\n")
+lbdem_cli_test(grown_bed3d_inside_walls 0 "packing: 15 spheres, porosity 0.300. of the contact radii, .*. of their union .overlaps counted once. 0.4[0-9]+ and .*, 11 of them moved in clear of the walls after growing" $<TARGET_FILE:lbdem> run ${SCRATCH}/grown_bed3d.toml --out ${SCRATCH}/grown_bed3d --overwrite)
+# A column diameter other than the cylinder's, in a 3D case irrigated through the cylinder; the
+# same diameter is accepted. A particle file with its header and no particle (a bed of none).
+file(WRITE ${BAD}/header_only.csv "# no particles below\nid,x,y,z,r\n")
+lbdem_cli_one_line(column_diameter_not_cylinder 2 "^lbdem: error: .*pipe3d.toml: irrigation.column_diameter: 0.06 m disagrees with domain.cylinder_diameter = 0.02 m" $<TARGET_FILE:lbdem> check ${CASES}/pipe3d.toml --set irrigation.rate=3.2e-3 irrigation.column_diameter=0.06)
+lbdem_cli_test(column_diameter_of_cylinder 0 "valid" $<TARGET_FILE:lbdem> check ${CASES}/pipe3d.toml --set irrigation.rate=3.2e-3 irrigation.column_diameter=0.02)
+lbdem_cli_one_line(particles_header_only 2 "^lbdem: error: .*header_only.csv: the particle file has a header and no particles" $<TARGET_FILE:lbdem> check ${CASES}/fixed_bed3d.toml --set particles.file=${BAD}/header_only.csv)
+lbdem_cli_one_line(packing_file_header_only 2 "^lbdem: error: .*header_only.csv: the particle file has a header and no particles" $<TARGET_FILE:lbdem> check ${SCRATCH}/grown_bed3d.toml --set packing.file=${BAD}/header_only.csv)
 
 # Memory limits and command-line messages (3D hardening)
 # A batch job's memory limit (tests/cli/memory_cgroup.sh): inside a 1 GiB memory cgroup, the 3D
@@ -246,8 +258,3 @@ lbdem_cli_test(prescribed_through_periodic_face 0 "valid" $<TARGET_FILE:lbdem> c
 add_test(NAME cli.memory_cgroup_limit
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/memory_cgroup.sh $<TARGET_FILE:lbdem> ${CASES} ${SCRATCH})
 set_tests_properties(cli.memory_cgroup_limit PROPERTIES LABELS cli ENVIRONMENT "${LBDEM_MPI_ENV}" SKIP_RETURN_CODE 77)
-# fixed_bed3d's spheres as a packing grown at their centres (relax_time = 0) to a porosity of 0.3:
-# radii x 1.5, 11 of the 15 moved in clear of the box's walls; the packing line gives the union's
-# porosity (overlaps counted once) beside the sum's.
-file(WRITE ${SCRATCH}/grown_bed3d.toml "[domain]\ndimension = 3\ndx = 2.5e-4\nwidth = 0.008\nheight = 0.008\ndepth = 0.016\n[fluid]\nnu = 1.0e-6\ntau = 0.8\n[boundary.front]\ntype = \"pressure\"\npressure = 0.005\n[boundary.back]\ntype = \"pressure\"\npressure = 0.0\n[packing]\nsource = \"file\"\nfile = \"${CASES}/fixed_bed3d_particles.csv\"\ntarget_porosity = 0.3\nrelax_time = 0.0\n[run]\nmax_steps = 2\n[output]\nvtk = false\nhdf5 = false\n")
-lbdem_cli_test(grown_bed3d_inside_walls 0 "packing: 15 spheres, porosity 0.300. of the contact radii, .*. of their union .overlaps counted once. 0.4[0-9]+ and .*, 11 of them moved in clear of the walls after growing" $<TARGET_FILE:lbdem> run ${SCRATCH}/grown_bed3d.toml --out ${SCRATCH}/grown_bed3d --overwrite)
