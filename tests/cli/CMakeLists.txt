@@ -249,6 +249,12 @@ lbdem_cli_one_line(column_diameter_not_cylinder 2 "^lbdem: error: .*pipe3d.toml:
 lbdem_cli_test(column_diameter_of_cylinder 0 "valid" $<TARGET_FILE:lbdem> check ${CASES}/pipe3d.toml --set irrigation.rate=3.2e-3 irrigation.column_diameter=0.02)
 lbdem_cli_one_line(particles_header_only 2 "^lbdem: error: .*header_only.csv: the particle file has a header and no particles" $<TARGET_FILE:lbdem> check ${CASES}/fixed_bed3d.toml --set particles.file=${BAD}/header_only.csv)
 lbdem_cli_one_line(packing_file_header_only 2 "^lbdem: error: .*header_only.csv: the particle file has a header and no particles" $<TARGET_FILE:lbdem> check ${SCRATCH}/grown_bed3d.toml --set packing.file=${BAD}/header_only.csv)
+# A tracer.duration under two tracer steps (the breakthrough curve needs two samples): of the
+# tracer.time_step given, or of the least step the default can be (0.05 dx^2 / (max_grid_peclet D)
+# = 0.25 s in pipe3d_tracer); two steps are accepted.
+lbdem_cli_one_line(tracer_duration_one_step 2 "^lbdem: error: .*pipe3d_tracer.toml: tracer.duration: 1 s is under two tracer steps of tracer.time_step = 0.8 s .*use at least 1.6 s$" $<TARGET_FILE:lbdem> check ${CASES}/pipe3d_tracer.toml --set tracer.duration=1 tracer.time_step=0.8)
+lbdem_cli_one_line(tracer_duration_under_least_step 2 "^lbdem: error: .*pipe3d_tracer.toml: tracer.duration: 0.2 s is under two tracer steps .* at least 0.25 s here.* use at least 0.5 s" $<TARGET_FILE:lbdem> check ${CASES}/pipe3d_tracer.toml --set tracer.duration=0.2)
+lbdem_cli_test(tracer_duration_two_steps 0 "valid" $<TARGET_FILE:lbdem> check ${CASES}/pipe3d_tracer.toml --set tracer.duration=1.6 tracer.time_step=0.8)
 
 # Memory limits and command-line messages (3D hardening)
 # A batch job's memory limit (tests/cli/memory_cgroup.sh): inside a 1 GiB memory cgroup, the 3D
@@ -258,3 +264,18 @@ lbdem_cli_one_line(packing_file_header_only 2 "^lbdem: error: .*header_only.csv:
 add_test(NAME cli.memory_cgroup_limit
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/memory_cgroup.sh $<TARGET_FILE:lbdem> ${CASES} ${SCRATCH})
 set_tests_properties(cli.memory_cgroup_limit PROPERTIES LABELS cli ENVIRONMENT "${LBDEM_MPI_ENV}" SKIP_RETURN_CODE 77)
+# Command-line mistakes of every command: one line, "lbdem: error: ...", naming the option and its
+# value (or what is missing), exit 2.
+set(IMAGE ${CMAKE_CURRENT_SOURCE_DIR}/data/black.png)
+lbdem_cli_one_line(usage_no_command 2 "^lbdem: error: a command is required: run, check, sweep, bench or image-packing .lbdem --help.$" $<TARGET_FILE:lbdem>)
+lbdem_cli_one_line(usage_run_no_case 2 "^lbdem: error: run: case is required .lbdem run --help.$" $<TARGET_FILE:lbdem> run)
+lbdem_cli_one_line(usage_check_no_case 2 "^lbdem: error: check: case is required .lbdem check --help.$" $<TARGET_FILE:lbdem> check)
+lbdem_cli_one_line(usage_run_unknown_option 2 "^lbdem: error: run: The following argument was not expected: --bogus .lbdem run --help.$" $<TARGET_FILE:lbdem> run ${CASES}/cavity.toml --bogus)
+lbdem_cli_one_line(usage_pixel_size_not_a_number 2 "^lbdem: error: --pixel-size: abc: expected a number, the pixel size in metres .lbdem image-packing --help.$" $<TARGET_FILE:lbdem> image-packing ${IMAGE} --pixel-size abc)
+lbdem_cli_one_line(usage_threshold_not_a_number 2 "^lbdem: error: --threshold: nan: expected a number" $<TARGET_FILE:lbdem> image-packing ${IMAGE} --pixel-size 1e-4 --threshold nan)
+lbdem_cli_one_line(usage_image_method 2 "^lbdem: error: --method: circles: expected one of distance, hough" $<TARGET_FILE:lbdem> image-packing ${IMAGE} --pixel-size 1e-4 --method circles)
+lbdem_cli_one_line(usage_image_no_image 2 "^lbdem: error: image-packing: image is required" $<TARGET_FILE:lbdem> image-packing --pixel-size 1e-4)
+lbdem_cli_one_line(usage_bench_threads_negative 2 "^lbdem: error: --threads: -1: expected a whole number of threads per rank .0: automatic. from 0 to 1024 .lbdem bench --help.$" $<TARGET_FILE:lbdem> bench --threads -1)
+lbdem_cli_one_line(usage_bench_threads_list 2 "^lbdem: error: --threads: two: expected a whole number" $<TARGET_FILE:lbdem> bench --threads 1,two)
+lbdem_cli_one_line(usage_bench_seconds_zero 2 "^lbdem: error: --seconds: 0: expected a positive number of seconds" $<TARGET_FILE:lbdem> bench --seconds 0)
+lbdem_cli_one_line(usage_bench_unknown_case 2 "^lbdem: error: --cases: fluid4d: expected one of fluid, packed_bed, fluid3d, packed_bed3d, coupled, coupled3d" $<TARGET_FILE:lbdem> bench --cases fluid,fluid4d)
