@@ -19,6 +19,7 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -63,6 +64,67 @@ void printError(const std::string& message) {
   }
 }
 
+// A number as a value of OPTION: decimal or scientific, finite, nothing after it.
+std::optional<double> finiteNumber(const std::string& text) {
+  try {
+    std::size_t used = 0;
+    const double v = std::stod(text, &used);
+    if (used != text.size() || !std::isfinite(v)) return std::nullopt;
+    return v;
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
+
+// Checks of an option's text, before CLI11 converts it: a refusal reads "VALUE: expected ...",
+// which CLI11 prefixes with the option ("--pixel-size: abc: expected a number ...").
+CLI::Validator numberOption(const std::string& what, bool positive = false) {
+  return CLI::Validator(
+      [what, positive](std::string& text) -> std::string {
+        const std::optional<double> v = finiteNumber(text);
+        if (v && (!positive || *v > 0)) return {};
+        return text + ": expected " + what;
+      },
+      positive ? "POSITIVE" : "NUMBER");
+}
+CLI::Validator wholeOption(const std::string& what, int lo, int hi) {
+  return CLI::Validator(
+      [what, lo, hi](std::string& text) -> std::string {
+        const bool digits = !text.empty() && text.size() <= 9 &&
+                            text.find_first_not_of("0123456789") == std::string::npos;
+        if (digits && std::stoi(text) >= lo && std::stoi(text) <= hi) return {};
+        return fmt::format("{}: expected {} from {} to {}", text, what, lo, hi);
+      },
+      "N");
+}
+CLI::Validator oneOf(const std::vector<std::string>& choices) {
+  return CLI::Validator(
+      [choices](std::string& text) -> std::string {
+        if (std::find(choices.begin(), choices.end(), text) != choices.end()) return {};
+        return fmt::format("{}: expected one of {}", text.empty() ? "\"\"" : text,
+                           fmt::join(choices, ", "));
+      },
+      "CHOICE");
+}
+
+// A command-line mistake CLI11 found, as one line: the command it was in, CLI11's words, and
+// where the options are listed ("lbdem: error: run: case is required (lbdem run --help)").
+std::string usageLine(const CLI::App& app, const CLI::ParseError& e) {
+  std::string what = e.what();
+  std::replace(what.begin(), what.end(), '\n', ' ');
+  std::string command;
+  for (const CLI::App* sub : app.get_subcommands()) command = sub->get_name();
+  if (command.empty()) {
+    if (dynamic_cast<const CLI::RequiredError*>(&e) && what.rfind("A subcommand", 0) == 0)
+      what = "a command is required: run, check, sweep, bench or image-packing";
+    return fmt::format("lbdem: error: {} (lbdem --help)", what);
+  }
+  // An option's value refused by its check already names the option and the value.
+  if (dynamic_cast<const CLI::ValidationError*>(&e))
+    return fmt::format("lbdem: error: {} (lbdem {} --help)", what, command);
+  return fmt::format("lbdem: error: {}: {} (lbdem {} --help)", command, what, command);
+}
+
 int runMain(int argc, char** argv) {
   using namespace lbdem::coupling;
   CLI::App app{"lbdem: coupled DEM-LBM simulation of saturated flow through particle beds"};
@@ -102,13 +164,15 @@ int runMain(int argc, char** argv) {
                    "PNG, TIFF or PGM image of a section; or a 3D stack: a folder (DICOM series, "
                    "PNG or TIFF slices), NIfTI, a DICOM file or a multi-page TIFF")
       ->required();
-  image->add_option("--pixel-size", pixelSize,
-                    "pixel (voxel) size [m]; a DICOM or NIfTI stack's own by default");
+  image
+      ->add_option("--pixel-size", pixelSize,
+                   "pixel (voxel) size [m]; a DICOM or NIfTI stack's own by default")
+      ->check(numberOption("a number, the pixel size in metres"));
   image->add_option("--out", particleOut, "particle file to write (default: IMAGE with .csv)");
-  image->add_option("--threshold", threshold, "grey level in [0, 1] (default: Otsu)");
+  image->add_option("--threshold", threshold, "grey level in [0, 1] (default: Otsu)")
+      ->check(numberOption("a number, a grey level in [0, 1]"));
   image->add_flag("--solid-dark", solidDark, "the particles are the dark phase");
-  image->add_option("--method", method, "distance or hough")
-      ->check(CLI::IsMember({"distance", "hough"}));
+  image->add_option("--method", method, "distance or hough")->check(oneOf({"distance", "hough"}));
   app.add_subcommand("sweep", "run a sweep file's cases (see lbdem sweep --help)");
 
   CLI::App* bench =
@@ -120,11 +184,11 @@ int runMain(int argc, char** argv) {
                    "OpenMP threads per rank to measure (default 1 2); 0: the automatic team of a "
                    "run, one per core, fewer where other processes keep cores busy")
       ->delimiter(',')
-      ->check(CLI::NonNegativeNumber);
+      ->check(wholeOption("a whole number of threads per rank (0: automatic)", 0, 1024));
   bench
       ->add_option("--seconds", benchOptions.secondsPerMeasurement,
                    "seconds per kernel figure (default 1)")
-      ->check(CLI::PositiveNumber);
+      ->check(numberOption("a positive number of seconds", true));
   bench->add_option("--packing", benchOptions.packingFile, "particle file of the packed bed");
   bench->add_option("--coupled-case", benchOptions.coupledCase, "case of the coupled step");
   bench->add_option("--coupled3d-case", benchOptions.coupled3dCase, "case of the 3D coupled step");
@@ -132,16 +196,19 @@ int runMain(int argc, char** argv) {
       ->add_option("--cases", benchOptions.cases,
                    "fluid, packed_bed, fluid3d, packed_bed3d, coupled, coupled3d (default all)")
       ->delimiter(',')
-      ->check(CLI::IsMember(
-          {"fluid", "packed_bed", "fluid3d", "packed_bed3d", "coupled", "coupled3d"}));
+      ->check(oneOf({"fluid", "packed_bed", "fluid3d", "packed_bed3d", "coupled", "coupled3d"}));
   bench->add_flag("--quick", benchOptions.quick,
                   "small arrays and short runs (checks that it works)");
 
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    if (rank() == 0) app.exit(e);
-    return e.get_exit_code() == 0 ? 0 : 2;
+    if (e.get_exit_code() == 0) {  // --help
+      if (rank() == 0) app.exit(e);
+      return 0;
+    }
+    if (rank() == 0) fmt::print(stderr, "{}\n", usageLine(app, e));
+    return 2;
   }
 
   try {
