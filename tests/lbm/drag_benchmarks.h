@@ -2,6 +2,7 @@
 // The drag benchmarks the immersed-boundary tests share (test_immersed_boundary.cpp,
 // test_spheres.cpp, test_tau_dependence.cpp), in lattice units with rho = 1:
 //   - Schafer & Turek (1996) 2D-1: a cylinder at Re = 20 in a channel;
+//   - a periodic square array of cylinders in Stokes flow (Sangani & Acrivos 1982);
 //   - a periodic simple cubic array of spheres in Stokes flow (Zick & Homsy 1982).
 #include <algorithm>
 #include <cmath>
@@ -128,6 +129,59 @@ inline CubicArray cubicArrayDrag(int n, double c, double tau, CollisionModel mod
     last = r.k;
   }
   return r;
+}
+
+struct ArrayDrag {
+  double diameter;      // 2 a in nodes
+  double drag;          // F / (4 pi mu U), F = g L^2
+  double reference;     // Sangani & Acrivos' series
+  double balanceError;  // |F_reported / (g (A - sum B)) - 1|
+};
+
+// One disk of solid fraction c in a periodic L x L box, L the nearest integer to give about
+// `diameter` nodes across it (the radius then gives c exactly), flow driven by g along x on
+// every node, at Re = U 2a / nu = 0.1. U is the flux through the column x = 0 (which the disk
+// does not cross) per unit width: in steady state the flux is the same through every column.
+inline ArrayDrag squareArray(double diameter, double c, double tau) {
+  constexpr double pi = 3.14159265358979323846;
+  const int L = int(std::lround(0.5 * diameter * std::sqrt(pi / c)));
+  const double a = L * std::sqrt(c / pi);
+  const double nu = (tau - 0.5) / 3.0;
+  const double reference =
+      1.0 / (-0.5 * std::log(c) - 0.738 + c - 0.887 * c * c + 2.038 * c * c * c);
+  const double uTarget = 0.1 * nu / (2.0 * a);
+  const double g = 4.0 * pi * reference * nu * uTarget / (L * L);
+  FluidParameters p;
+  p.tau = tau;
+  p.force = {g, 0.0, 0.0};
+  for (auto& side : p.sides) side.type = BoundaryType::Periodic;
+  Decomposition d(MPI_COMM_SELF, L, L, {true, true});
+  FluidSolver solver(d, p);
+  solver.initialiseEquilibrium(1.0, 0.0, 0.0);
+  SolidField solids(d, solver.lattice());
+  solids.build({{0.5 * L, 0.5 * L, a, 0, 0, 0}});
+  solver.setSolids(&solids, {SolidOperator::NobleTorczynski, SolidWeighting::TauDependent});
+  MacroscopicFields m;
+  // Checked every 0.05 L^2 / nu steps, about twice the slowest decay time L^2 / (4 pi^2 nu).
+  const long check = std::max(100L, long(0.05 * L * L / nu));
+  double last = 0, u = 0;
+  for (long s = 1; s <= 200L * long(L * L / nu); ++s) {
+    solver.step();
+    if (s % check == 0) {
+      solver.computeMoments(m);
+      double flux = 0;
+      for (int y = 0; y < L; ++y) flux += m.rho[m.at(0, y)] * m.ux[m.at(0, y)];
+      u = flux / L;
+      if (!std::isfinite(u) || std::abs(u - last) < 1e-9 * std::abs(u)) break;
+      last = u;
+    }
+  }
+  double sumB = 0;
+  for (const SolidField::Cell& cell : solids.cells())
+    sumB += solidWeight(SolidWeighting::TauDependent, cell.eps, tau);
+  const double reported = solver.diskLoads()[0].fx;
+  return {2.0 * a, g * L * L / (4.0 * pi * nu * u), reference,
+          std::abs(reported / (g * (L * L - sumB)) - 1.0)};
 }
 
 }  // namespace lbdem::test

@@ -5,6 +5,8 @@
 //   - the drag of the Schafer & Turek (1996) benchmark 2D-1 (a cylinder at Re = 20 in a
 //     channel), whose reference c_D = 5.57953523384 and c_L = 0.010618948146 are from John
 //     (2004), over 10, 20 (and, under the long label, 40) nodes per diameter;
+//   - Stokes drag through a periodic square array of cylinders against Sangani & Acrivos
+//     (1982), within 1 % at 20 nodes per diameter;
 //   - the torque on a disk turning inside a resting circular container (Taylor-Couette),
 //     T = 4 pi mu Omega a^2 b^2 / (b^2 - a^2) per unit depth.
 // The PSM drag depends on tau almost as much as on resolution, so each study fixes tau and
@@ -195,6 +197,26 @@ TEST(SchaferTurek, TrtWithTheIncompressibleEquilibriumHoldsAtLargeTau) {
       "(error %+.2f %%)\n",
       c.drag, 100 * error);
   EXPECT_LT(std::abs(error), 0.005);
+}
+
+TEST(SquareArray, StokesDragWithinOnePercentOfSanganiAcrivos) {
+  // The default suite's close drag check (the Schafer-Turek runs above allow 5 % at 20 nodes;
+  // their 1 % check at 40 nodes is under the long label). Stokes flow through a square array of
+  // cylinders at c = 0.1 with 20 nodes across a cylinder, NT + eq. 11, BGK, against Sangani &
+  // Acrivos' dilute series (accurate to ~0.1 % at c = 0.1). Measured: +0.18 % at tau = 0.6,
+  // -0.63 % at tau = 0.8 (test_tau_dependence's sweep); asserted 1 %. The drag at tau = 0.8
+  // is the one that sees B: B / 1.1 in every covered cell moves it to -1.44 % (and at tau = 0.6
+  // only to -0.25 %).
+  for (double tau : {0.6, 0.8}) {
+    const lbdem::test::ArrayDrag r = lbdem::test::squareArray(20.0, 0.1, tau);
+    const double error = r.drag / r.reference - 1.0;
+    std::printf(
+        "Square array, c = 0.10, NT + eq. 11, BGK, tau = %.2f, D = %.2f: F/(4 pi mu U) = %.5f, "
+        "Sangani-Acrivos %.5f (error %+.2f %%)\n",
+        tau, r.diameter, r.drag, r.reference, 100 * error);
+    EXPECT_LT(std::abs(error), 0.01) << "tau = " << tau;
+    EXPECT_LT(r.balanceError, 1e-8) << "tau = " << tau;
+  }
 }
 
 TEST(TaylorCouette, TorqueOnATurningDiskConverges) {

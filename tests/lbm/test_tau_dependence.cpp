@@ -39,58 +39,6 @@ namespace {
 
 constexpr double referenceDrag = 5.57953523384;  // John (2004)
 
-struct ArrayDrag {
-  double diameter;      // 2 a in nodes
-  double drag;          // F / (4 pi mu U), F = g L^2
-  double reference;     // Sangani & Acrivos' series
-  double balanceError;  // |F_reported / (g (A - sum B)) - 1|
-};
-
-// One disk of solid fraction c in a periodic L x L box, L the nearest integer to give about
-// `diameter` nodes across it (the radius then gives c exactly), flow driven by g along x on
-// every node, at Re = U 2a / nu = 0.1. U is the flux through the column x = 0 (which the disk
-// does not cross) per unit width: in steady state the flux is the same through every column.
-ArrayDrag squareArray(double diameter, double c, double tau) {
-  const int L = int(std::lround(0.5 * diameter * std::sqrt(M_PI / c)));
-  const double a = L * std::sqrt(c / M_PI);
-  const double nu = (tau - 0.5) / 3.0;
-  const double reference =
-      1.0 / (-0.5 * std::log(c) - 0.738 + c - 0.887 * c * c + 2.038 * c * c * c);
-  const double uTarget = 0.1 * nu / (2.0 * a);
-  const double g = 4.0 * M_PI * reference * nu * uTarget / (L * L);
-  FluidParameters p;
-  p.tau = tau;
-  p.force = {g, 0.0, 0.0};
-  for (auto& side : p.sides) side.type = BoundaryType::Periodic;
-  Decomposition d(MPI_COMM_SELF, L, L, {true, true});
-  FluidSolver solver(d, p);
-  solver.initialiseEquilibrium(1.0, 0.0, 0.0);
-  SolidField solids(d, solver.lattice());
-  solids.build({{0.5 * L, 0.5 * L, a, 0, 0, 0}});
-  solver.setSolids(&solids, {SolidOperator::NobleTorczynski, SolidWeighting::TauDependent});
-  MacroscopicFields m;
-  // Checked every 0.05 L^2 / nu steps, about twice the slowest decay time L^2 / (4 pi^2 nu).
-  const long check = std::max(100L, long(0.05 * L * L / nu));
-  double last = 0, u = 0;
-  for (long s = 1; s <= 200L * long(L * L / nu); ++s) {
-    solver.step();
-    if (s % check == 0) {
-      solver.computeMoments(m);
-      double flux = 0;
-      for (int y = 0; y < L; ++y) flux += m.rho[m.at(0, y)] * m.ux[m.at(0, y)];
-      u = flux / L;
-      if (!std::isfinite(u) || std::abs(u - last) < 1e-9 * std::abs(u)) break;
-      last = u;
-    }
-  }
-  double sumB = 0;
-  for (const SolidField::Cell& cell : solids.cells())
-    sumB += solidWeight(SolidWeighting::TauDependent, cell.eps, tau);
-  const double reported = solver.diskLoads()[0].fx;
-  return {2.0 * a, g * L * L / (4.0 * M_PI * nu * u), reference,
-          std::abs(reported / (g * (L * L - sumB)) - 1.0)};
-}
-
 }  // namespace
 
 TEST(TauDependence, CylinderDragErrorGrowsWithTauAndFallsWithResolution) {
@@ -173,7 +121,7 @@ TEST(TauDependence, SquareArrayDragFallsWithTau) {
   std::vector<double> coarse, fine;
   for (double tau : taus) {
     for (double diameter : {10.0, 20.0}) {
-      const ArrayDrag r = squareArray(diameter, c, tau);
+      const lbdem::test::ArrayDrag r = lbdem::test::squareArray(diameter, c, tau);
       const double error = r.drag / r.reference - 1.0;
       (diameter < 15 ? coarse : fine).push_back(error);
       std::printf(
