@@ -1,4 +1,6 @@
 lbdem_add_test(test_case_config SOURCES test_case_config.cpp LIBS lbdem_coupling LABELS unit)
+# The steady-state stop on a prescribed field whose change per window is known.
+lbdem_add_test(test_steady_check SOURCES test_steady_check.cpp LIBS lbdem_coupling LABELS unit)
 lbdem_add_test(test_simulation SOURCES test_simulation.cpp
                LIBS lbdem_coupling nlohmann_json::nlohmann_json LABELS verification)
 target_compile_definitions(test_simulation PRIVATE LBDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
