@@ -226,9 +226,14 @@ class ColumnRun(unittest.TestCase):
         self.assertIn("the longitudinal section through the column's axis", md)
 
     def test_distribution_weights_as_lbdem_does(self):
-        # summary.json's max and mean are lbdem's own, over the nodes weighted by their fluid fraction
+        # summary.json's max and mean are lbdem's own, over the nodes weighted by their fluid fraction.
+        # The report takes the speed from the written velocity, sqrt(ux^2 + uy^2 + uz^2) in numpy,
+        # lbdem in C++, whose compiler may contract the sum into fused multiply-adds: the same node's
+        # speed differs by a few units in the last place (2e-16 each), so 1e-12 relative is far
+        # below any real difference (another node, another weighting) and far above round-off.
         j = load(os.path.join(self.dir, "speed_distribution.json"))
-        self.assertEqual(j["max_speed_m_per_s"], self.summary["max_speed_m_per_s"])
+        self.assertAlmostEqual(j["max_speed_m_per_s"], self.summary["max_speed_m_per_s"],
+                               delta=1e-12 * self.summary["max_speed_m_per_s"])
         self.assertAlmostEqual(j["mean_speed_m_per_s"], self.summary["mean_speed_m_per_s"],
                                delta=1e-12 * self.summary["mean_speed_m_per_s"])
         header, a = read_distribution(os.path.join(self.dir, "speed_distribution.csv"))
