@@ -109,6 +109,12 @@ nlohmann::json inputsOf(const CaseConfig& config) {
   return {{"case", caseKeys(toToml(config))}, {"files", files}};
 }
 
+// state.json's checksum of its own contents: FNV-1a of the compact JSON of every other key.
+constexpr const char* kStateChecksum = "state_fnv1a64";
+std::string stateChecksum(const nlohmann::json& withoutIt) {
+  return io::hex64(io::fnv1a(withoutIt.dump()));
+}
+
 // A damaged checkpoint: "" when every file state.json lists has its recorded size and
 // checksum (a checkpoint without checksums, of an older lbdem, passes), else what is wrong.
 std::string damage(const fs::path& checkpoint) {
@@ -119,7 +125,19 @@ std::string damage(const fs::path& checkpoint) {
   } catch (const std::exception&) {
     return fmt::format("{}: unreadable or empty", (checkpoint / "state.json").string());
   }
+  const fs::path stateFile = checkpoint / "state.json";
+  if (state.is_object() && state.contains(kStateChecksum)) {
+    const nlohmann::json recorded = state[kStateChecksum];
+    state.erase(kStateChecksum);
+    if (!recorded.is_string() || recorded.get<std::string>() != stateChecksum(state)) {
+      return fmt::format("{}: its contents differ from the checksum it records (damaged)",
+                         stateFile.string());
+    }
+  }
   if (!state.is_object() || !state.contains("checksums")) return {};
+  if (!state["checksums"].is_object()) {
+    return fmt::format("{}: its checksums are not a table of files (damaged)", stateFile.string());
+  }
   for (const auto& [name, want] : state["checksums"].items()) {
     const fs::path file = checkpoint / name;
     io::FileDigest got;
@@ -222,9 +240,10 @@ void checkRestoredDem(const fs::path& checkpoint, const std::vector<Particle>& b
   }
 }
 
-// The lattice part: the populations, the side conditions and the loop's state; returns the
-// checkpoint's step.
-long restoreLattice(const CaseConfig& config, const fs::path& checkpoint, RunState s) {
+// The lattice part: the populations, the side conditions, the loop's state and a tracer
+// test's populations; returns the checkpoint's step.
+long restoreLattice(const CaseConfig& config, const fs::path& checkpoint, RunState s,
+                    RestoredRun& restored) {
   const MPI_Comm comm = s.solver.decomposition().comm();
   const lbm::Box& box = s.solver.decomposition().local();
   const lbm::Units& u = config.units;
@@ -264,7 +283,82 @@ long restoreLattice(const CaseConfig& config, const fs::path& checkpoint, RunSta
   s.packing.porosityContact = reader.number("packing_porosity_contact");
   s.packing.porosityHydraulic = reader.number("packing_porosity_hydraulic");
   s.packing.scale = reader.number("packing_scale");
+  restored.converged = reader.has("steady_converged") && reader.number("steady_converged") > 0.0;
+  if (reader.hasArray("tracer_populations")) {
+    restored.tracer.emplace();
+    restored.tracer->step = long(reader.number("tracer_step"));
+    restored.tracer->populations =
+        reader.array("tracer_populations", config.domain.threeD() ? 7 : 5);
+  }
   return step;
+}
+
+// loads.csv: the loads on each particle at the checkpoint's step (none where it has none).
+std::vector<HydrodynamicLoad> readLoads(const fs::path& checkpoint, std::size_t particles) {
+  std::vector<HydrodynamicLoad> loads;
+  std::ifstream in(checkpoint / "loads.csv");
+  if (!in) return loads;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#' || line[0] == 'f') continue;
+    HydrodynamicLoad l;
+    if (std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf,%lf,%lf", &l.fx, &l.fy, &l.fz, &l.torqueX,
+                    &l.torqueY, &l.torque) != 6) {
+      throw std::runtime_error(
+          fmt::format("{}: unreadable line \"{}\"", (checkpoint / "loads.csv").string(), line));
+    }
+    loads.push_back(l);
+  }
+  if (loads.size() != particles) {
+    throw std::runtime_error(fmt::format("{}: {} loads for {} particles",
+                                         (checkpoint / "loads.csv").string(), loads.size(),
+                                         particles));
+  }
+  return loads;
+}
+
+// tracer.json: the rest of a tracer test's state (collective: the root reads it, every rank
+// takes its block's counts; on another number of ranks the root holds the totals).
+void restoreTracer(const fs::path& checkpoint, MPI_Comm comm, TracerProgress& t) {
+  const fs::path file = checkpoint / "tracer.json";
+  std::string text, error;
+  if (isRoot(comm)) {
+    std::ifstream in(file);
+    std::ostringstream all;
+    all << in.rdbuf();
+    text = all.str();
+    if (!in)
+      error = fmt::format("{}: missing or unreadable (the tracer test's state)", file.string());
+  }
+  error = broadcast(error, comm);
+  if (!error.empty()) throw InputError(checkpoint.string(), "--restart", error);
+  text = broadcast(text, comm);
+  int rank = 0, ranks = 1;
+  MPI_Comm_rank(comm, &rank);
+  MPI_Comm_size(comm, &ranks);
+  try {
+    const nlohmann::json j = nlohmann::json::parse(text);
+    if (j.at("step").get<long>() != t.step) throw std::runtime_error("another tracer step");
+    const auto counts = j.at("counts").get<std::vector<double>>();
+    const int saved = j.at("ranks").get<int>();
+    const std::size_t n = t.counts.size();
+    if (saved < 1 || counts.size() != n * std::size_t(saved))
+      throw std::runtime_error("counts of another size");
+    t.counts.fill(0.0);
+    if (saved == ranks) {
+      for (std::size_t k = 0; k < n; ++k) t.counts[k] = counts[std::size_t(rank) * n + k];
+    } else if (rank == 0) {
+      for (std::size_t k = 0; k < counts.size(); ++k) t.counts[k % n] += counts[k];
+    }
+    t.times = j.at("times_s").get<std::vector<double>>();
+    t.concentration = j.at("concentration").get<std::vector<double>>();
+    if (t.times.size() != t.concentration.size()) throw std::runtime_error("a curve cut short");
+    t.before = j.at("before").get<double>();
+    t.keys = j.at("keys").get<std::string>();
+  } catch (const std::exception& e) {
+    throw InputError(file.string(), "--restart",
+                     fmt::format("not a tracer test's state ({})", e.what()));
+  }
 }
 
 }  // namespace
@@ -277,15 +371,28 @@ RunCheckpoints::RunCheckpoints(const CaseConfig& config, RunState state, fs::pat
   }
 }
 
-void RunCheckpoints::write() const {
+fs::path RunCheckpoints::write(const TracerProgress* tracer) const {
   const lbm::FluidSolver& solver = state_.solver;
   const Coupler& coupler = state_.coupler;
   const MPI_Comm comm = solver.decomposition().comm();
   const bool root = isRoot(comm);
   const lbm::Units& u = config_.units;
   const long step = solver.stepCount();
-  const fs::path done = outDir_ / fmt::format("checkpoint_{:08d}", step);
-  const fs::path tmp = outDir_ / fmt::format("checkpoint_{:08d}.tmp", step);
+  const std::string name = tracer
+                               ? fmt::format("checkpoint_{:08d}_tracer_{:08d}", step, tracer->step)
+                               : fmt::format("checkpoint_{:08d}", step);
+  const fs::path done = outDir_ / name;
+  const fs::path tmp = outDir_ / (name + ".tmp");
+  // The loads of the last step (collective), which a restart with nothing to run reports.
+  const std::vector<HydrodynamicLoad> loads =
+      coupler.engine() ? coupler.loads() : std::vector<HydrodynamicLoad>();
+  // Every block's counts through the sides, on the root.
+  std::vector<double> counts;
+  if (tracer) {
+    counts.resize(root ? tracer->counts.size() * std::size_t(solver.decomposition().size()) : 0);
+    MPI_Gather(tracer->counts.data(), int(tracer->counts.size()), MPI_DOUBLE, counts.data(),
+               int(tracer->counts.size()), MPI_DOUBLE, 0, comm);
+  }
   std::string error;
   if (root) {
     std::error_code ec;
@@ -313,6 +420,12 @@ void RunCheckpoints::write() const {
   c.numbers["packing_porosity_contact"] = state_.packing.porosityContact;
   c.numbers["packing_porosity_hydraulic"] = state_.packing.porosityHydraulic;
   c.numbers["packing_scale"] = state_.packing.scale;
+  c.numbers["steady_converged"] = state_.steady.converged() ? 1.0 : 0.0;
+  if (tracer) {
+    c.arrays.push_back({"tracer_populations", config_.domain.threeD() ? 7 : 5,
+                        tracer->populations.data(), "lattice units"});
+    c.numbers["tracer_step"] = double(tracer->step);
+  }
   for (int index = 0; index < 2 * config_.domain.dimension; ++index) {
     const lbm::SideCondition& sc = solver.parameters().sides[index];
     const std::string name = lbm::sideName(lbm::Side(index));
@@ -371,6 +484,29 @@ void RunCheckpoints::write() const {
         io::syncPath(tmp / "liggghts.restart");  // LIGGGHTS wrote it; now on the disk
         files.push_back("liggghts.restart");
       }
+      if (!loads.empty()) {
+        std::string text = fmt::format(
+            "# lbdem: the loads on each particle at step {}, SI ({})\n"
+            "fx,fy,fz,torque_x,torque_y,torque_z\n",
+            step, config_.domain.threeD() ? "N, N m" : "per unit depth: N/m, N");
+        for (const HydrodynamicLoad& l : loads) {
+          text += fmt::format("{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}\n", l.fx, l.fy, l.fz,
+                              l.torqueX, l.torqueY, l.torque);
+        }
+        writeAtomically(tmp / "loads.csv", text);
+        files.push_back("loads.csv");
+      }
+      if (tracer) {
+        const nlohmann::json t = {{"step", tracer->step},
+                                  {"ranks", solver.decomposition().size()},
+                                  {"counts", counts},
+                                  {"times_s", tracer->times},
+                                  {"concentration", tracer->concentration},
+                                  {"before", tracer->before},
+                                  {"keys", tracer->keys}};
+        writeAtomically(tmp / "tracer.json", t.dump() + "\n");
+        files.push_back("tracer.json");
+      }
       // state.json last: the size and checksum of every file, read back from the disk.
       nlohmann::json checksums = nlohmann::json::object();
       for (const std::string& name : files) {
@@ -388,6 +524,8 @@ void RunCheckpoints::write() const {
         state["dem_substeps"] = config_.dem.subSteps;
         state["dem_step"] = engine->stepCount();
       }
+      if (tracer) state["tracer_step"] = tracer->step;
+      state[kStateChecksum] = stateChecksum(state);
       writeAtomically(tmp / "state.json", state.dump(2) + "\n");
       io::syncPath(tmp);
       std::error_code ec;
@@ -414,12 +552,28 @@ void RunCheckpoints::write() const {
   }
   error = broadcast(error, comm);
   if (!error.empty()) throw io::WriteError(error);
+  return done;
 }
 
 fs::path findCheckpoint(const fs::path& from, MPI_Comm comm) {
   std::string found, error;
   // What keeps a complete checkpoint from being used: damage, or another format ("" if none).
+  // Another format first: its state.json need not checksum itself as this one's does.
   auto problem = [](const fs::path& p) -> std::string {
+    try {
+      std::ifstream in(p / "state.json");
+      const nlohmann::json state = nlohmann::json::parse(in);
+      const int format =
+          state.is_object() && state.contains("format") && state["format"].is_number_integer()
+              ? state["format"].get<int>()
+              : kCheckpointFormat;
+      if (format != kCheckpointFormat) {
+        return fmt::format("{}: checkpoint format {}; this lbdem reads format {}", p.string(),
+                           format, kCheckpointFormat);
+      }
+    } catch (const std::exception&) {
+      // unreadable: damage() says so
+    }
     std::string d = damage(p);
     if (!d.empty()) return d;
     try {
@@ -543,19 +697,22 @@ void checkInputs(const CaseConfig& config, const fs::path& checkpoint, MPI_Comm 
   if (!error.empty()) throw InputError(broadcast(file, comm), broadcast(key, comm), error);
 }
 
-long restoreCheckpoint(const CaseConfig& config, const fs::path& checkpoint, RunState state,
-                       const std::vector<Particle>& fileBed, const fs::path& outDir) {
-  long step = 0;
+RestoredRun restoreCheckpoint(const CaseConfig& config, const fs::path& checkpoint, RunState state,
+                              const std::vector<Particle>& fileBed, const fs::path& outDir) {
+  RestoredRun restored;
   try {
-    step = restoreLattice(config, checkpoint, state);
+    restored.step = restoreLattice(config, checkpoint, state, restored);
   } catch (const InputError&) {
     throw;
   } catch (const std::exception& e) {
     throw InputError(checkpoint.string(), "--restart", e.what());
   }
+  const long step = restored.step;
+  if (restored.tracer)
+    restoreTracer(checkpoint, state.solver.decomposition().comm(), *restored.tracer);
   if (!state.coupler.hasParticles()) {
     checkInputs(config, checkpoint, state.solver.decomposition().comm());
-    return step;
+    return restored;
   }
 
   // The bed, then the solid field as it was (the positions its cells were computed at, not
@@ -589,7 +746,17 @@ long restoreCheckpoint(const CaseConfig& config, const fs::path& checkpoint, Run
     throw InputError(checkpoint.string(), "--restart", e.what());
   }
   checkInputs(config, checkpoint, comm);
-  return step;
+  std::string error;
+  if (isRoot(comm)) {
+    try {
+      restored.loads = readLoads(checkpoint, state.coupler.particles().size());
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+  }
+  error = broadcast(error, comm);
+  if (!error.empty()) throw InputError(checkpoint.string(), "--restart", error);
+  return restored;
 }
 
 }  // namespace lbdem::coupling

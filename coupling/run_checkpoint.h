@@ -7,12 +7,19 @@
 // state (the resolved case less the keys that may change, the bed, image and deck files).
 // Written under a temporary name, flushed to the disk (fsync of every file and the folder)
 // and renamed when complete, the two newest kept. A restart repeats the uninterrupted run
-// bitwise.
+// bitwise. state.json carries the checksum of its own contents too (`state_fnv1a64`).
+//
+// During a tracer test the checkpoints are checkpoint_<step>_tracer_<tracer step>/: the same
+// files (the flow as it ended) and the test's state, its solute populations in lattice.h5
+// ("tracer_populations") and tracer.json (its step, every block's counts through the sides,
+// the curve sampled so far and the [tracer] keys it runs). loads.csv holds the particles' loads
+// of the last step, which a restart with nothing left to run reports.
 
 #include <mpi.h>
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <vector>
 
 #include "bed_builder.h"
@@ -21,6 +28,7 @@
 #include "fluid_solver.h"
 #include "irrigation.h"
 #include "steady_check.h"
+#include "tracer_test.h"
 
 namespace lbdem::coupling {
 
@@ -42,8 +50,9 @@ class RunCheckpoints {
   void afterStep(long step) const {
     if (every_ > 0 && step % every_ == 0) write();
   }
-  // A checkpoint of the current state (collective); throws std::runtime_error.
-  void write() const;
+  // A checkpoint of the current state, with a tracer test's where one is under way
+  // (collective); returns its folder. Throws std::runtime_error.
+  std::filesystem::path write(const TracerProgress* tracer = nullptr) const;
 
  private:
   const CaseConfig& config_;
@@ -58,12 +67,20 @@ class RunCheckpoints {
 // format (collective).
 std::filesystem::path findCheckpoint(const std::filesystem::path& from, MPI_Comm comm);
 
+// What a restart continues from beside the state restored into RunState.
+struct RestoredRun {
+  long step = 0;           // the flow's step
+  bool converged = false;  // the steady check had stopped the flow when it was written
+  std::optional<TracerProgress> tracer;  // a tracer test under way
+  std::vector<HydrodynamicLoad> loads;   // on each particle at `step` (empty: not recorded)
+};
+
 // Restores the lattice, the loop's state and the bed (collective): LIGGGHTS from the
 // checkpoint's restart file (its log in outDir), a packed bed from its particles.csv, a
-// prescribed bed moved on by its formula from fileBed; then the solid field as it was. Returns
-// the checkpoint's step. Throws InputError for a checkpoint of another case.
-long restoreCheckpoint(const CaseConfig& config, const std::filesystem::path& checkpoint,
-                       RunState state, const std::vector<Particle>& fileBed,
-                       const std::filesystem::path& outDir);
+// prescribed bed moved on by its formula from fileBed; then the solid field as it was, and a
+// tracer test's state. Throws InputError for a checkpoint of another case.
+RestoredRun restoreCheckpoint(const CaseConfig& config, const std::filesystem::path& checkpoint,
+                              RunState state, const std::vector<Particle>& fileBed,
+                              const std::filesystem::path& outDir);
 
 }  // namespace lbdem::coupling

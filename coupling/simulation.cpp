@@ -210,8 +210,10 @@ RunResult Simulation::run(const RunOptions& o) {
   SteadyCheck steady(config_, *solver_, *coupler_, irrigation_);
   const RunState state{*solver_, *coupler_, irrigation_, steady, packing_, massStart_};
   RunResult r;
+  RestoredRun restored;
   if (restart) {
-    r.restartedFrom = restoreCheckpoint(config_, checkpoint, state, fileBed_, o.outDir);
+    restored = restoreCheckpoint(config_, checkpoint, state, fileBed_, o.outDir);
+    r.restartedFrom = restored.step;
   } else {
     startBed(o.outDir);
   }
@@ -242,7 +244,12 @@ RunResult Simulation::run(const RunOptions& o) {
     if (output.every() > 0) output.write(0);
   }
 
-  while (!r.signal && solver_->stepCount() < totalSteps) {
+  // A flow the steady check had stopped stays stopped (unless run.steady_tolerance is now below
+  // its residual): the restart goes on with what followed it, the tracer test.
+  const double tolerance = config_.run.steadyTolerance;
+  const bool flowDone =
+      restart && restored.converged && tolerance > 0.0 && steady.residual() < tolerance;
+  while (!flowDone && !r.signal && solver_->stepCount() < totalSteps) {
     const auto t0 = std::chrono::steady_clock::now();
     coupler_->step();
     progress.stepping(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
@@ -258,7 +265,7 @@ RunResult Simulation::run(const RunOptions& o) {
     if (r.signal) break;
     progress.afterStep(step, steady.residual());
   }
-  r.converged = steady.converged();
+  r.converged = flowDone || steady.converged();
   r.residual = steady.residual();
   r.fewestThreads = governor.fewest();
   omp_set_num_threads(threads_);  // the tracer test and what follows with the whole team
@@ -266,12 +273,39 @@ RunResult Simulation::run(const RunOptions& o) {
   r.mlups = progress.mlups(solver_->stepCount());
   health.check();
   const long last = solver_->stepCount();
-  if (output.every() == 0 || last % output.every() != 0) output.write(last);
-  if (checkpoints.every() == 0 || last % checkpoints.every() != 0) checkpoints.write();
+  // A restart that took no step has its flow's fields and checkpoint already in place (and
+  // its loads in the checkpoint: the solver holds none before its first step).
+  std::error_code ec;
+  const bool stepped = !restart || last != r.restartedFrom ||
+                       !fs::equivalent(fs::path(checkpoint).parent_path(), o.outDir, ec);
+  if (!stepped) restoredLoads_ = restored.loads;
+  r.lastCheckpoint = checkpoint;
+  if (stepped && (output.every() == 0 || last % output.every() != 0)) output.write(last);
+  if (stepped && (checkpoints.every() == 0 || last % checkpoints.every() != 0)) {
+    r.lastCheckpoint = checkpoints.write();
+  }
   if (config_.tracer.enabled && !r.signal) {
+    // The checkpoint's tracer test goes on where the flow is the one it ran on, with the same
+    // [tracer] keys; otherwise a new one starts on the flow.
+    TracerCheckpoints tracerCheckpoints;
+    if (restored.tracer && last == r.restartedFrom) {
+      if (restored.tracer->keys == tracerKeys(config_)) {
+        tracerCheckpoints.resume = &*restored.tracer;
+      } else if (print) {
+        fmt::print(
+            "restart: the checkpoint's tracer test ran with other [tracer] keys; a new tracer "
+            "test starts on its flow\n");
+      }
+    }
+    if (config_.run.checkpointInterval)
+      tracerCheckpoints.interval = *config_.run.checkpointInterval;
+    tracerCheckpoints.write = [&](const TracerProgress& p) {
+      r.lastCheckpoint = checkpoints.write(&p);
+    };
     lbm::MacroscopicFields m;
     solver_->computeMoments(m);
-    r.tracer = runTracerTest(config_, *decomposition_, m, coupler_->solids(), o.outDir, print);
+    r.tracer = runTracerTest(config_, *decomposition_, m, coupler_->solids(), o.outDir, print,
+                             tracerCheckpoints, r.signal);
   }
   return finish(o, r);
 }
@@ -301,7 +335,12 @@ RunResult Simulation::finish(const RunOptions& o, RunResult r) {
         config_.units.pressureToSI(solver_->parameters().sides[int(irrigation_.inlet())].density);
   }
   r.pressureUpdates = irrigation_.pressureUpdates();
-  if (coupler_->engine()) r.loads = coupler_->loads();
+  if (coupler_->engine()) {
+    // A restart that took no step reports the loads its checkpoint recorded (on the root).
+    int recorded = restoredLoads_ && restoredLoads_->size() == coupler_->particles().size();
+    MPI_Bcast(&recorded, 1, MPI_INT, 0, comm);
+    r.loads = recorded ? *restoredLoads_ : coupler_->loads();
+  }
   const bool root = isRoot(comm);
   if (root) {
     writeSummary(o.outDir, {config_, *decomposition_, threads_, *coupler_, irrigation_, packing_},
@@ -354,7 +393,7 @@ RunResult Simulation::finish(const RunOptions& o, RunResult r) {
           t.recovered, t.duration);
     }
   }
-  fmt::print("checkpoint: {}{}\n", (o.outDir / fmt::format("checkpoint_{:08d}", r.steps)).string(),
+  fmt::print("checkpoint: {}{}\n", r.lastCheckpoint.string(),
              r.signal ? fmt::format(" (stopped by signal {}; continue with --restart {})", r.signal,
                                     o.outDir.string())
                       : "");

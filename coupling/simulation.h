@@ -57,6 +57,7 @@ struct RunResult {
   std::vector<HydrodynamicLoad> loads;                // on each particle, last step [N/m, N]
   int signal = 0;                                     // SIGINT or SIGTERM that stopped the run
   long restartedFrom = -1;                            // the checkpoint's step, or -1
+  std::filesystem::path lastCheckpoint;               // the newest checkpoint of the run
   std::optional<TracerResult> tracer;                 // the tracer test, where the case has one
   std::optional<CoarseStart> coarseStart;             // where the run started from one
   int fewestThreads = 0;  // the smallest OpenMP team the run stepped with (thread_governor.h)
@@ -123,6 +124,9 @@ class Simulation {
   PackingReport packing_;
   MemoryEstimate memory_;
   double massStart_ = 0.0;  // total mass at step 0
+  // A restart that took no step: the loads its checkpoint recorded (the root's; empty where it
+  // recorded none).
+  std::optional<std::vector<HydrodynamicLoad>> restoredLoads_;
 };
 
 }  // namespace lbdem::coupling

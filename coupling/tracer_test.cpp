@@ -19,6 +19,7 @@
 #include "flow_statistics.h"
 #include "health_check.h"
 #include "output_folder.h"
+#include "signal_guard.h"
 #include "transport_exchange.h"
 
 namespace lbdem::coupling {
@@ -129,9 +130,10 @@ void analyse(const CaseConfig& c, lbm::Side outlet, long pulse, const std::vecto
 
 // The test on the solute lattice L (D2Q5 in 2D, D3Q7 in 3D), each rank its own block.
 template <class L>
-TracerResult run(const CaseConfig& c, const lbm::Decomposition& d, const lbm::MacroscopicFields& m,
-                 const lbm::SolidField* solids, double outletFlux, const fs::path& out,
-                 bool print) {
+std::optional<TracerResult> run(const CaseConfig& c, const lbm::Decomposition& d,
+                                const lbm::MacroscopicFields& m, const lbm::SolidField* solids,
+                                double outletFlux, const fs::path& out, bool print,
+                                const TracerCheckpoints& checkpoints, int& signal) {
   constexpr int D = L::D;
   const auto& t = c.tracer;
   const MPI_Comm comm = d.comm();
@@ -195,6 +197,10 @@ TracerResult run(const CaseConfig& c, const lbm::Decomposition& d, const lbm::Ma
   // Snapshot k of n at the first step at or past k steps / n, the last at the end (n = 0: that
   // one only).
   const long snapshots = std::max(1L, long(t.snapshots));
+  const long checkpointEvery =
+      checkpoints.interval > 0.0
+          ? std::max(1L, long(std::llround(checkpoints.interval / r.timeStep)))
+          : 0;
 
   lbm::TransportParameters p;
   p.diffusivity = t.diffusivity * r.timeStep / (dx * dx);
@@ -220,13 +226,38 @@ TracerResult run(const CaseConfig& c, const lbm::Decomposition& d, const lbm::Ma
   if (failed) throw RunFailure("the tracer test: out of memory for the solute lattice");
   lbm::TransportExchange<L> exchange(d);
   exchange.shareSolid(*solute);
+  std::vector<double> times, concentration;
+  double before = 0.0;
+  long first = 0;  // the first step to take
+  if (const TracerProgress* resume = checkpoints.resume) {
+    solute->restore(resume->populations, resume->counts, resume->step);
+    times = resume->times;
+    concentration = resume->concentration;
+    before = resume->before;
+    first = resume->step;
+  }
+  // The state a checkpoint keeps after `done` steps.
+  auto progress = [&](long done) {
+    TracerProgress p;
+    p.step = done;
+    p.populations = solute->populationsByNode();
+    p.counts = solute->sideCounts();
+    p.times = times;
+    p.concentration = concentration;
+    p.before = before;
+    p.keys = tracerKeys(c);
+    return p;
+  };
 
   // The concentration fields (tracer.pvd / tracer_<step>.h5), time since the injection began.
   io::GridGeometry grid{c.domain.nx, c.domain.ny, dx};
   grid.nz = c.domain.nz;
   std::unique_ptr<io::VtkSeries> vtk;
   std::unique_ptr<io::Hdf5Fields> hdf5;
-  if (c.output.vtk) vtk = std::make_unique<io::VtkSeries>(comm, out, "tracer", grid, box);
+  if (c.output.vtk) {
+    vtk = std::make_unique<io::VtkSeries>(comm, out, "tracer", grid, box);
+    if (first > 0) vtk->resume(double(first) * r.timeStep);
+  }
   if (c.output.hdf5) hdf5 = std::make_unique<io::Hdf5Fields>(comm, out, "tracer", grid, box);
   std::vector<double> field;
   auto snapshot = [&](long step) {
@@ -247,14 +278,16 @@ TracerResult run(const CaseConfig& c, const lbm::Decomposition& d, const lbm::Ma
         "{:g} s on {} ({} rank{}); hydraulic residence time {:.4g} s\n",
         choiceName(t.injection), t.concentration, choiceName(inlet), t.diffusivity, r.gridPeclet,
         steps, r.timeStep, L::name, d.size(), d.size() > 1 ? "s" : "", r.hydraulicTime);
+    if (first > 0) {
+      fmt::print("tracer: continuing from step {} (t = {:.6g} s) of the checkpoint\n", first,
+                 double(first) * r.timeStep);
+    }
     std::fflush(stdout);
   }
-  std::vector<double> times, concentration;
   times.reserve(std::size_t(steps / every));
   concentration.reserve(std::size_t(steps / every));
-  double before = 0.0;
   auto lastPrint = std::chrono::steady_clock::now();
-  for (long step = 0; step < steps; ++step) {
+  for (long step = first; step < steps; ++step) {
     if (print &&
         std::chrono::duration<double>(std::chrono::steady_clock::now() - lastPrint).count() >
             c.run.progressInterval) {
@@ -272,7 +305,20 @@ TracerResult run(const CaseConfig& c, const lbm::Decomposition& d, const lbm::Ma
       before = left;
     }
     if ((step + 1) * snapshots / steps != step * snapshots / steps) snapshot(step + 1);
+    // A signal stops the test after its step (as it stops the flow), with a checkpoint.
+    const long done = step + 1;
+    if (done == steps) break;
+    signal = SignalGuard::received(comm);
+    if (signal) {
+      if (checkpoints.write) checkpoints.write(progress(done));
+      return std::nullopt;
+    }
+    if (checkpoints.write && checkpointEvery > 0 && done % checkpointEvery == 0) {
+      checkpoints.write(progress(done));
+    }
   }
+  // The test's end is kept too: a restart from it has nothing left to step.
+  if (checkpoints.write && first < steps) checkpoints.write(progress(steps));
   // Net amounts: in through the inlet (less what diffused back out there), out through the
   // outlet (less what its zero-gradient closure let back in).
   const double in = sum(solute->inflow()[int(inlet)] - solute->outflow()[int(inlet)], comm);
@@ -296,16 +342,34 @@ TracerResult run(const CaseConfig& c, const lbm::Decomposition& d, const lbm::Ma
 
 }  // namespace
 
-TracerResult runTracerTest(const CaseConfig& config, const lbm::Decomposition& decomposition,
-                           const lbm::MacroscopicFields& m, const lbm::SolidField* solids,
-                           const std::filesystem::path& outDir, bool print) {
+std::string tracerKeys(const CaseConfig& config) {
+  std::istringstream in(toToml(config));
+  std::string line, keys;
+  bool inside = false;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line[0] == '[')
+      inside = line == "[tracer]" || line.rfind("[tracer.", 0) == 0;
+    if (inside) keys += line + "\n";
+  }
+  return keys;
+}
+
+std::optional<TracerResult> runTracerTest(const CaseConfig& config,
+                                          const lbm::Decomposition& decomposition,
+                                          const lbm::MacroscopicFields& m,
+                                          const lbm::SolidField* solids,
+                                          const std::filesystem::path& outDir, bool print,
+                                          const TracerCheckpoints& checkpoints, int& signal) {
+  signal = 0;
   // The flow's outlet flux in its lattice units (the first layer of nodes, summed over ranks).
   const lbm::Side outlet = lbm::Side(int(*config.tracer.side) ^ 1);
   const double outletFlux = outwardLatticeFlux(decomposition, outlet, m);
   if (config.domain.threeD()) {
-    return run<lbm::D3Q7>(config, decomposition, m, solids, outletFlux, outDir, print);
+    return run<lbm::D3Q7>(config, decomposition, m, solids, outletFlux, outDir, print, checkpoints,
+                          signal);
   }
-  return run<lbm::D2Q5>(config, decomposition, m, solids, outletFlux, outDir, print);
+  return run<lbm::D2Q5>(config, decomposition, m, solids, outletFlux, outDir, print, checkpoints,
+                        signal);
 }
 
 }  // namespace lbdem::coupling

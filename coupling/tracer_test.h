@@ -17,8 +17,12 @@
 // resolve it: its fronts overshoot, docs/verification.md), and a time step in which the fastest
 // pore speed crosses more than 0.1 node.
 
+#include <array>
 #include <filesystem>
+#include <functional>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include "case_config.h"
 #include "decomposition.h"
@@ -51,11 +55,41 @@ struct TracerResult {
   double length = 0.0;  // inlet to outlet [m]
 };
 
+// A tracer test under way, as a checkpoint holds it (coupling/run_checkpoint.h): with the
+// frozen flow, which the checkpoint holds too, it continues the test bitwise.
+struct TracerProgress {
+  long step = 0;                    // tracer steps taken
+  std::vector<double> populations;  // this block's solute populations, node by node (Q each)
+  // This block's solute through each side (lbm::AdvectionDiffusion::sideCounts).
+  std::array<double, 4 * lbm::kSides> counts{};
+  std::vector<double> times, concentration;  // the breakthrough curve sampled so far
+  double before = 0.0;                       // the outlet's net count at the last sample
+  std::string keys;                          // the [tracer] section it runs (tracerKeys)
+};
+
+// The [tracer] section of the resolved case as TOML lines: a checkpoint's tracer test is
+// continued only by a case with the same (another one starts anew on the flow).
+std::string tracerKeys(const CaseConfig& config);
+
+// How the run keeps the test's state: every `interval` seconds of tracer time (0: never; at
+// least one tracer step) and when SIGINT or SIGTERM stops it, `write` (collective) is given the
+// progress; `resume` continues one.
+struct TracerCheckpoints {
+  const TracerProgress* resume = nullptr;
+  double interval = 0.0;  // [s]
+  std::function<void(const TracerProgress&)> write;
+};
+
 // Collective. m: the local block's moments at the end of the flow; solids: none without
 // particles or wall. Writes outDir/breakthrough.csv (rank 0) and the concentration fields
 // (collectively, as output.vtk and output.hdf5 choose), and returns the figures on every rank.
-TracerResult runTracerTest(const CaseConfig& config, const lbm::Decomposition& decomposition,
-                           const lbm::MacroscopicFields& m, const lbm::SolidField* solids,
-                           const std::filesystem::path& outDir, bool print);
+// A signal (SignalGuard) stops it after its step: then the progress goes to checkpoints.write,
+// `signal` is set to its number and the result is empty.
+std::optional<TracerResult> runTracerTest(const CaseConfig& config,
+                                          const lbm::Decomposition& decomposition,
+                                          const lbm::MacroscopicFields& m,
+                                          const lbm::SolidField* solids,
+                                          const std::filesystem::path& outDir, bool print,
+                                          const TracerCheckpoints& checkpoints, int& signal);
 
 }  // namespace lbdem::coupling

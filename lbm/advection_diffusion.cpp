@@ -329,6 +329,47 @@ double AdvectionDiffusion<L>::mass() const {
   return sum;
 }
 
+template <class L>
+std::vector<double> AdvectionDiffusion<L>::populationsByNode() const {
+  std::vector<double> f(std::size_t(Q) * nodes_);
+  for (std::size_t n = 0; n < nodes_; ++n) {
+    for (int i = 0; i < Q; ++i) f[n * Q + std::size_t(i)] = g_[std::size_t(i) * nodes_ + n];
+  }
+  return f;
+}
+
+template <class L>
+std::array<double, 4 * kSides> AdvectionDiffusion<L>::sideCounts() const {
+  std::array<double, 4 * kSides> counts{};
+  for (std::size_t s = 0; s < std::size_t(kSides); ++s) {
+    counts[s] = in_[s];
+    counts[kSides + s] = out_[s];
+    counts[2 * kSides + s] = inLost_[s];
+    counts[3 * kSides + s] = outLost_[s];
+  }
+  return counts;
+}
+
+template <class L>
+void AdvectionDiffusion<L>::restore(const std::vector<double>& byNode,
+                                    const std::array<double, 4 * kSides>& counts, long steps) {
+  if (byNode.size() != std::size_t(Q) * nodes_) {
+    throw std::invalid_argument("AdvectionDiffusion::restore: not Q populations per node");
+  }
+  for (std::size_t n = 0; n < nodes_; ++n) {
+    for (int i = 0; i < Q; ++i) {
+      g_[std::size_t(i) * nodes_ + n] = solid_[n] ? 0.0 : byNode[n * Q + std::size_t(i)];
+    }
+  }
+  for (std::size_t s = 0; s < std::size_t(kSides); ++s) {
+    in_[s] = counts[s];
+    out_[s] = counts[kSides + s];
+    inLost_[s] = counts[2 * kSides + s];
+    outLost_[s] = counts[3 * kSides + s];
+  }
+  steps_ = steps;
+}
+
 template class AdvectionDiffusion<D2Q5>;
 template class AdvectionDiffusion<D3Q7>;
 

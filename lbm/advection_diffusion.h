@@ -115,6 +115,16 @@ class AdvectionDiffusion {
   const std::array<double, kSides>& outflow() const { return out_; }
   long stepCount() const { return steps_; }
 
+  // The state a checkpoint holds beside the velocity and the solid nodes: the populations node
+  // by node (Q per node), and the solute counted through each side (in, out and the
+  // compensations of their sums, kSides each, in that order).
+  std::vector<double> populationsByNode() const;
+  std::array<double, 4 * kSides> sideCounts() const;
+  // Restores what those two returned and the step count, after setVelocity() and setSolid().
+  // Throws std::invalid_argument for a population array of another size.
+  void restore(const std::vector<double>& byNode, const std::array<double, 4 * kSides>& counts,
+               long steps);
+
  private:
   void linkSources();
   // The node of face index f on side s, and the face index of node (x, y, z).

@@ -95,6 +95,7 @@ inputs)
 import json, sys
 state = json.load(open(sys.argv[1]))
 del state["inputs"]["case"]["fluid.equilibrium"]
+state.pop("state_fnv1a64", None)  # which that lbdem did not write either
 json.dump(state, open(sys.argv[1], "w"))
 PY
   "$expect" 0 "restarted from step 100" "$lbdem" run "$cases/fixed_bed.toml" --restart "$dir/old" --out "$dir/old_b" \

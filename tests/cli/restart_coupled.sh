@@ -106,7 +106,7 @@ rm "$dir/no_dem_state/liggghts.restart"
 "$expect" 2 "no_dem_state: --restart: a damaged checkpoint: .*no_dem_state/liggghts.restart: No such file or directory" \
   "$lbdem" run "$cases/settling_disk.toml" --restart "$dir/no_dem_state" --out "$dir/r1" || fail "checkpoint that lost liggghts.restart"
 # A checkpoint of an lbdem that wrote no liggghts.restart (and no checksums).
-$py -c "import json, sys; p = sys.argv[1]; s = json.load(open(p)); s.pop('checksums'); s['files'].remove('liggghts.restart'); json.dump(s, open(p, 'w'))" \
+$py -c "import json, sys; p = sys.argv[1]; s = json.load(open(p)); s.pop('checksums'); s.pop('state_fnv1a64', None); s['files'].remove('liggghts.restart'); json.dump(s, open(p, 'w'))" \
   "$dir/no_dem_state/state.json" || fail "editing state.json"
 "$expect" 2 "no_dem_state: --restart: no liggghts.restart" \
   "$lbdem" run "$cases/settling_disk.toml" --restart "$dir/no_dem_state" --out "$dir/r1" || fail "checkpoint without liggghts.restart"

@@ -1,0 +1,146 @@
+#!/usr/bin/env bash
+# resume.sh CHECK LBDEM MPIEXEC CASES SCRATCH: runs stopped in any phase and continued.
+#   tracer_signal  SIGTERM during the tracer test: exit 143 after a checkpoint of the test;
+#                  --restart finishes it with bitwise the uninterrupted run's breakthrough.csv,
+#                  tracer figures and final checkpoint; SIGINT likewise exits 130
+#   tracer_killed  kill -9 during the tracer test, before its first checkpoint and after one:
+#                  --restart continues from the converged flow (no flow step taken) and from the
+#                  test's checkpoint, bitwise the uninterrupted run
+#   tracer_ranks   the same on 2 ranks: SIGTERM during the test, continued on 2 ranks, bitwise
+#   nothing_left   a restart with nothing left to run (a converged fixed bed, a coupled sphere
+#                  at its end time) keeps every particle's force and torque in summary.json
+#   state_json     state.json checksums itself: with its `checksums` key renamed and a byte of
+#                  lattice.h5 flipped the checkpoint is refused (exit 2, one line naming
+#                  state.json), and --restart of the run folder passes over it
+set -u
+check=$1; lbdem=$2; mpiexec=$3; cases=$4; scratch=$5
+here=$(cd "$(dirname "$0")" && pwd)
+compare="/usr/bin/python3 $here/compare_h5.py"
+expect="$here/expect.sh"
+dir="$scratch/resume_$check"
+rm -rf "$dir"; mkdir -p "$dir"
+fail() { echo "resume.sh $check: FAILED: $*"; exit 1; }
+# The fixed bed to steady state (14000 steps, about 1 s) and a tracer pulse through it for 400 s
+# of tracer time (11003 tracer steps, about 2 s).
+tracer=(--set tracer.side=top tracer.diffusivity=1e-8 tracer.duration=400 output.vtk=false output.hdf5=false run.progress_interval=0.2)
+bed="$cases/fixed_bed.toml"
+
+# wait_for FILE PATTERN: until FILE has a line matching PATTERN (at most 60 s).
+wait_for() {
+  for _ in $(seq 600); do grep -Eq "$2" "$1" 2>/dev/null && return 0; sleep 0.1; done
+  return 1
+}
+# same_tracer A B: breakthrough.csv and summary.json's tracer figures bitwise equal.
+same_tracer() {
+  cmp "$1/breakthrough.csv" "$2/breakthrough.csv" || fail "breakthrough.csv of $2 differs from $1's"
+  /usr/bin/python3 - "$1/summary.json" "$2/summary.json" <<'PY' || fail "tracer figures differ"
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:])
+assert a["tracer"] == b["tracer"], (a["tracer"], b["tracer"])
+assert a["steps"] == b["steps"], (a["steps"], b["steps"])
+assert "stopped_by_signal" not in b, b["stopped_by_signal"]
+print("tracer figures identical: mean residence time", a["tracer"]["mean_residence_time_s"], "s")
+PY
+}
+# interrupt SIGNAL OUT LOG ARGS...: starts lbdem run ARGS into OUT, sends SIGNAL once the tracer
+# test has printed a progress line, and returns lbdem's exit status.
+interrupt() {
+  local sig=$1 out=$2 log=$3; shift 3
+  "$lbdem" run "$@" --out "$out" > "$log" 2>&1 &
+  local pid=$!
+  wait_for "$log" '^tracer: step' || { kill -KILL "$pid"; cat "$log"; fail "the tracer test printed no progress"; }
+  kill "-$sig" "$pid"; wait "$pid"
+}
+
+case "$check" in
+tracer_signal)
+  "$lbdem" run "$bed" --out "$dir/a" --quiet "${tracer[@]}" || fail "run a"
+  interrupt TERM "$dir/b" "$dir/b.log" "$bed" "${tracer[@]}"; rc=$?
+  cat "$dir/b.log"
+  [ "$rc" -eq 143 ] || fail "exit status $rc after SIGTERM during the tracer test, wanted 143"
+  grep -q 'stopped by signal 15' "$dir/b.log" || fail "no word of the signal"
+  ls -d "$dir"/b/checkpoint_00014000_tracer_* > /dev/null 2>&1 || fail "no checkpoint of the tracer test"
+  [ ! -e "$dir/b/breakthrough.csv" ] || fail "a breakthrough.csv of a test cut short"
+  grep -q '"stopped_by_signal": 15' "$dir/b/summary.json" || fail "summary.json does not say the run was stopped"
+  "$expect" 0 "tracer: continuing from step [1-9][0-9]* " "$lbdem" run "$bed" --restart "$dir/b" "${tracer[@]}" || fail "restart b"
+  same_tracer "$dir/a" "$dir/b"
+  last=$(cd "$dir/a" && ls -d checkpoint_*_tracer_* | tail -1)
+  [ "$last" = "checkpoint_00014000_tracer_00011003" ] || fail "the uninterrupted run's last checkpoint is $last"
+  $compare "$dir/a/$last/lattice.h5" "$dir/b/$last/lattice.h5" || fail "final checkpoints differ"
+  interrupt INT "$dir/c" "$dir/c.log" "$bed" "${tracer[@]}"; rc=$?
+  [ "$rc" -eq 130 ] || { cat "$dir/c.log"; fail "exit status $rc after SIGINT during the tracer test, wanted 130"; }
+  ;;
+tracer_killed)
+  "$lbdem" run "$bed" --out "$dir/a" --quiet "${tracer[@]}" || fail "run a"
+  # Killed before the test's first checkpoint: only the converged flow's checkpoint is there.
+  interrupt KILL "$dir/b" "$dir/b.log" "$bed" "${tracer[@]}"
+  ls "$dir/b" | grep -q '^checkpoint_.*_tracer_' && fail "a tracer checkpoint without run.checkpoint_interval"
+  "$lbdem" run "$bed" --restart "$dir/b" "${tracer[@]}" > "$dir/b2.log" 2>&1 || { cat "$dir/b2.log"; fail "restart b"; }
+  grep -q 'restarted from step 14000' "$dir/b2.log" || fail "not restarted from the converged flow"
+  same_tracer "$dir/a" "$dir/b"
+  # Killed after a checkpoint of the test (every 40 s of simulated time: 1100 tracer steps).
+  "$lbdem" run "$bed" --out "$dir/c" "${tracer[@]}" run.checkpoint_interval=40 > "$dir/c.log" 2>&1 &
+  pid=$!
+  for _ in $(seq 600); do ls "$dir"/c/checkpoint_*_tracer_*/state.json > /dev/null 2>&1 && break; sleep 0.05; done
+  kill -KILL "$pid"; wait "$pid"
+  ls "$dir"/c/checkpoint_*_tracer_*/state.json > /dev/null 2>&1 || { cat "$dir/c.log"; fail "no tracer checkpoint to continue from"; }
+  "$expect" 0 "tracer: continuing from step [1-9][0-9]* " "$lbdem" run "$bed" --restart "$dir/c" "${tracer[@]}" run.checkpoint_interval=40 || fail "restart c"
+  same_tracer "$dir/a" "$dir/c"
+  ;;
+tracer_ranks)
+  "$mpiexec" -np 2 --oversubscribe "$lbdem" run "$bed" --out "$dir/a" --quiet "${tracer[@]}" || fail "run a on 2 ranks"
+  "$mpiexec" -np 2 --oversubscribe "$lbdem" run "$bed" --out "$dir/b" "${tracer[@]}" > "$dir/b.log" 2>&1 &
+  pid=$!
+  wait_for "$dir/b.log" '^tracer: step' || { kill -KILL "$pid"; cat "$dir/b.log"; fail "the tracer test printed no progress"; }
+  # The ranks themselves, as a batch system signals a job step (mpirun would answer 1).
+  pkill -TERM -P "$pid"; wait "$pid"
+  cat "$dir/b.log"
+  ls -d "$dir"/b/checkpoint_00014000_tracer_* > /dev/null 2>&1 || fail "no checkpoint of the tracer test"
+  grep -q '"stopped_by_signal": 15' "$dir/b/summary.json" || fail "summary.json does not say the run was stopped"
+  "$mpiexec" -np 2 --oversubscribe "$lbdem" run "$bed" --restart "$dir/b" --quiet "${tracer[@]}" || fail "restart b on 2 ranks"
+  same_tracer "$dir/a" "$dir/b"
+  ;;
+nothing_left)
+  quiet=(--quiet --set output.vtk=false output.hdf5=false)
+  "$lbdem" run "$bed" --out "$dir/a" "${quiet[@]}" || fail "run a"
+  cp "$dir/a/summary.json" "$dir/a.json"
+  "$expect" 0 "restarted from step 14000" "$lbdem" run "$bed" --restart "$dir/a" --set output.vtk=false output.hdf5=false || fail "restart a"
+  sphere=("${quiet[@]}" run.end_time=0.002)
+  "$lbdem" run "$cases/settling_sphere.toml" --out "$dir/s" "${sphere[@]}" || fail "run s"
+  cp "$dir/s/summary.json" "$dir/s.json"
+  "$lbdem" run "$cases/settling_sphere.toml" --restart "$dir/s" "${sphere[@]}" || fail "restart s"
+  /usr/bin/python3 - "$dir/a.json" "$dir/a/summary.json" "$dir/s.json" "$dir/s/summary.json" <<'PY' || fail "loads lost"
+import json, sys
+for before, after in zip(sys.argv[1::2], sys.argv[2::2]):
+    a, b = json.load(open(before)), json.load(open(after))
+    assert b["steps"] == a["steps"] and b["restarted_from_step"] == a["steps"], b
+    assert b["converged"] == a["converged"], (a["converged"], b["converged"])
+    loads = [k for k in a["particles"][0] if k.startswith(("force", "torque"))]
+    for p, q in zip(a["particles"], b["particles"]):
+        for k in loads:
+            assert p[k] == q[k], (after, p["id"], k, p[k], q[k])
+    assert any(p[loads[0]][1 if len(p[loads[0]]) == 2 else 2] != 0 for p in b["particles"]), b["particles"]
+    print(after, ": the loads of", len(b["particles"]), "particles kept, e.g.", b["particles"][0][loads[0]])
+PY
+  ;;
+state_json)
+  quiet=(--quiet --set run.steady_tolerance=0 output.vtk=false output.hdf5=false run.end_time=0.8)
+  "$lbdem" run "$bed" --out "$dir/a" "${quiet[@]}" run.checkpoint_interval=0.4 || fail "run a"
+  new="$dir/a/checkpoint_00000200"
+  grep -q '"state_fnv1a64"' "$new/state.json" || fail "state.json records no checksum of itself"
+  sed -i 's/"checksums"/"checksumz"/' "$new/state.json"
+  printf '\377' | dd of="$new/lattice.h5" bs=1 seek=100000 conv=notrunc 2>/dev/null
+  "$expect" 2 "^lbdem: error: .*checkpoint_00000200: --restart: a damaged checkpoint: .*checkpoint_00000200/state.json: its contents differ from the checksum it records" \
+    "$lbdem" run "$bed" --restart "$new" --out "$dir/b" "${quiet[@]}" || fail "a state.json without its checksums used"
+  [ "$("$lbdem" run "$bed" --restart "$new" --out "$dir/b2" "${quiet[@]}" 2>&1 | grep -c .)" -eq 1 ] || fail "not one line"
+  "$expect" 0 "passed over checkpoint_00000200 \(.*state.json: its contents differ" \
+    "$lbdem" run "$bed" --restart "$dir/a" --out "$dir/c" --set run.steady_tolerance=0 output.vtk=false output.hdf5=false run.end_time=0.8 || fail "not passed over"
+  grep -q '"restarted_from_step": 100' "$dir/c/summary.json" || fail "not continued from checkpoint_00000100"
+  # A value changed, the key intact: refused as well.
+  sed -i 's/"checksumz"/"checksums"/; s/"step": 200/"step": 300/' "$new/state.json"
+  "$expect" 2 "state.json: its contents differ from the checksum it records" \
+    "$lbdem" run "$bed" --restart "$new" --out "$dir/d" "${quiet[@]}" || fail "a changed step used"
+  ;;
+*) fail "unknown check" ;;
+esac
+echo "resume.sh $check: ok"
