@@ -186,6 +186,15 @@ foreach(check tracer_signal tracer_killed tracer_ranks nothing_left state_json)
 endforeach()
 set_tests_properties(cli.resume_tracer_ranks PROPERTIES LABELS "cli;mpi" PROCESSORS 2)
 
+# Every checksummed file of a checkpoint (lattice, particles, mapped solid, loads, tracer,
+# LIGGGHTS' restart, state.json itself) with one bit changed and its size kept: refused, exit 2,
+# naming the file (tests/cli/checksums.sh).
+foreach(kind fixed_bed tracer coupled)
+  add_test(NAME cli.checksums_${kind}
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/checksums.sh ${kind} $<TARGET_FILE:lbdem> ${CASES} ${SCRATCH})
+  set_tests_properties(cli.checksums_${kind} PROPERTIES LABELS cli ENVIRONMENT "${LBDEM_MPI_ENV}")
+endforeach()
+
 # Checkpoints and restarts of runs coupled to LIGGGHTS (tests/cli/restart_coupled.sh).
 add_test(NAME cli.restart_coupled
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/restart_coupled.sh $<TARGET_FILE:lbdem> ${MPIEXEC_EXECUTABLE} ${CASES} ${SCRATCH})
@@ -204,6 +213,12 @@ endforeach()
 # finds the known spheres of each (tests/cli/image_stacks.py).
 add_test(NAME cli.image_stacks COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/image_stacks.py $<TARGET_FILE:lbdem>)
 set_tests_properties(cli.image_stacks PROPERTIES LABELS cli ENVIRONMENT "${LBDEM_MPI_ENV}" TIMEOUT 300)
+# Damaged or inconsistent stacks (a corrupt PNG slice, truncated NIfTI / DICOM / TIFF, voxel sizes
+# that are none, NaN voxels, ...) are refused in one line naming the file, also by check, run and
+# mpirun -np 2 run (tests/cli/damaged_stacks.py).
+add_test(NAME cli.damaged_stacks
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/damaged_stacks.py $<TARGET_FILE:lbdem> ${MPIEXEC_EXECUTABLE} ${CASES})
+set_tests_properties(cli.damaged_stacks PROPERTIES LABELS "cli;mpi" ENVIRONMENT "${LBDEM_MPI_ENV}" PROCESSORS 2 TIMEOUT 300)
 
 # Cases that cannot be right (3D hardening): refused by `check` with one line, exit 2, naming the
 # file and particle or the key. Spheres outside the column's wall (domain.cylinder_diameter = 20 mm
@@ -255,6 +270,16 @@ lbdem_cli_one_line(packing_file_header_only 2 "^lbdem: error: .*header_only.csv:
 lbdem_cli_one_line(tracer_duration_one_step 2 "^lbdem: error: .*pipe3d_tracer.toml: tracer.duration: 1 s is under two tracer steps of tracer.time_step = 0.8 s .*use at least 1.6 s$" $<TARGET_FILE:lbdem> check ${CASES}/pipe3d_tracer.toml --set tracer.duration=1 tracer.time_step=0.8)
 lbdem_cli_one_line(tracer_duration_under_least_step 2 "^lbdem: error: .*pipe3d_tracer.toml: tracer.duration: 0.2 s is under two tracer steps .* at least 0.25 s here.* use at least 0.5 s" $<TARGET_FILE:lbdem> check ${CASES}/pipe3d_tracer.toml --set tracer.duration=0.2)
 lbdem_cli_test(tracer_duration_two_steps 0 "valid" $<TARGET_FILE:lbdem> check ${CASES}/pipe3d_tracer.toml --set tracer.duration=1.6 tracer.time_step=0.8)
+# Two spheres of r = 0.5 mm at x = 0.2 and 2.3 mm in a 2.4 mm box, periodic along x: 0.3 mm apart
+# through the face, an overlap of 1.4 radii, refused as the same pair 0.3 mm apart inside the box
+# is; 1.2 mm apart either way round (x = 0.6 and 1.8 mm), they are accepted.
+file(WRITE ${BAD}/periodic_pair.csv "id,x,y,z,r\n1,0.0002,0.0012,0.0012,0.0005\n2,0.0023,0.0012,0.0012,0.0005\n")
+file(WRITE ${BAD}/inside_pair.csv "id,x,y,z,r\n1,0.0009,0.0012,0.0012,0.0005\n2,0.0012,0.0012,0.0012,0.0005\n")
+file(WRITE ${BAD}/periodic_apart.csv "id,x,y,z,r\n1,0.0006,0.0012,0.0012,0.0005\n2,0.0018,0.0012,0.0012,0.0005\n")
+file(WRITE ${SCRATCH}/periodic_pair.toml "[domain]\ndimension = 3\ndx = 1e-4\nwidth = 0.0024\nheight = 0.0024\ndepth = 0.0024\n[fluid]\nnu = 1e-6\ntau = 0.8\n[boundary.left]\ntype = \"periodic\"\n[boundary.right]\ntype = \"periodic\"\n[particles]\nfile = \"${BAD}/periodic_pair.csv\"\n[run]\nmax_steps = 10\n")
+lbdem_cli_one_line(overlap_across_periodic_face 2 "^lbdem: error: .*periodic_pair.csv: particles 1 and 2: the spheres overlap by 1.4 of the smaller radius" $<TARGET_FILE:lbdem> check ${SCRATCH}/periodic_pair.toml)
+lbdem_cli_one_line(overlap_inside_periodic_box 2 "^lbdem: error: .*inside_pair.csv: particles 1 and 2: the spheres overlap by 1.4 of the smaller radius" $<TARGET_FILE:lbdem> check ${SCRATCH}/periodic_pair.toml --set particles.file=${BAD}/inside_pair.csv)
+lbdem_cli_test(apart_in_periodic_box 0 "valid" $<TARGET_FILE:lbdem> check ${SCRATCH}/periodic_pair.toml --set particles.file=${BAD}/periodic_apart.csv)
 
 # Memory limits and command-line messages (3D hardening)
 # A batch job's memory limit (tests/cli/memory_cgroup.sh): inside a 1 GiB memory cgroup, the 3D
