@@ -312,7 +312,18 @@ BedShape bedShape(const CaseConfig& config, const std::vector<Particle>& bed) {
 
 std::vector<std::string> checkOverlaps(const CaseConfig& config, const std::vector<Particle>& bed,
                                        const std::string& source) {
-  // Sweep along x: a pair can overlap only within r_i + r_max.
+  // Sweep along x: a pair can overlap only within r_i + r_max. On a periodic axis a pair is
+  // measured between its nearest images: along x the sweep runs on past the face x = width to the
+  // first particles again, and each pair is counted from the end whose forward separation is the
+  // nearest image's.
+  const auto& dom = config.domain;
+  const double extent[3] = {dom.width, dom.height, dom.depth};
+  bool periodic[3] = {false, false, false};
+  for (int a = 0; a < dom.dimension; ++a)
+    periodic[a] = config.sides[2 * a].type == lbm::BoundaryType::Periodic;
+  const auto nearest = [&](double d, int a) {
+    return periodic[a] ? d - extent[a] * std::round(d / extent[a]) : d;
+  };
   std::vector<std::size_t> order(bed.size());
   for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
   std::sort(order.begin(), order.end(), [&](auto a, auto b) { return bed[a].x < bed[b].x; });
@@ -321,12 +332,22 @@ std::vector<std::string> checkOverlaps(const CaseConfig& config, const std::vect
   std::size_t pairs = 0;
   double worst = 0;
   const Particle *worstA = nullptr, *worstB = nullptr;
-  for (std::size_t i = 0; i < order.size(); ++i) {
+  const std::size_t n = order.size();
+  for (std::size_t i = 0; i < n; ++i) {
     const Particle& a = bed[order[i]];
-    for (std::size_t j = i + 1; j < order.size(); ++j) {
+    for (std::size_t step = 1; step < n; ++step) {
+      const bool wrapped = i + step >= n;
+      if (wrapped && !periodic[0]) break;
+      const std::size_t j = (i + step) % n;
       const Particle& b = bed[order[j]];
-      if (b.x - a.x >= a.radius + rMax) break;
-      const double gap = a.radius + b.radius - std::hypot(b.x - a.x, b.y - a.y, b.z - a.z);
+      const double forward = b.x - a.x + (wrapped ? extent[0] : 0.0);
+      if (forward >= a.radius + rMax) break;
+      if (periodic[0]) {
+        const double back = extent[0] - forward;
+        if (back < forward || (back == forward && j < i)) continue;  // counted from b
+      }
+      const double gap =
+          a.radius + b.radius - std::hypot(forward, nearest(b.y - a.y, 1), nearest(b.z - a.z, 2));
       if (!(gap > 0)) continue;
       ++pairs;
       const double fraction = gap / std::min(a.radius, b.radius);

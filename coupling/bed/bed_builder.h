@@ -49,7 +49,7 @@ void checkBed(const CaseConfig& config, const std::vector<Particle>& bed, const 
 // Overlapping disks of a particle file: refused (InputError naming the file and the two
 // particle ids) when a pair overlaps by more than kMaxOverlap of the smaller radius and no
 // dem.deck will push them apart; otherwise one warning line saying how many pairs overlap and
-// by how much (none when no pair does). Periodic images are not compared.
+// by how much (none when no pair does). Across a periodic face the nearest images are compared.
 inline constexpr double kMaxOverlap = 0.5;
 std::vector<std::string> checkOverlaps(const CaseConfig& config, const std::vector<Particle>& bed,
                                        const std::string& source);

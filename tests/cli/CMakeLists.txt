@@ -280,6 +280,16 @@ file(WRITE ${SCRATCH}/periodic_pair.toml "[domain]\ndimension = 3\ndx = 1e-4\nwi
 lbdem_cli_one_line(overlap_across_periodic_face 2 "^lbdem: error: .*periodic_pair.csv: particles 1 and 2: the spheres overlap by 1.4 of the smaller radius" $<TARGET_FILE:lbdem> check ${SCRATCH}/periodic_pair.toml)
 lbdem_cli_one_line(overlap_inside_periodic_box 2 "^lbdem: error: .*inside_pair.csv: particles 1 and 2: the spheres overlap by 1.4 of the smaller radius" $<TARGET_FILE:lbdem> check ${SCRATCH}/periodic_pair.toml --set particles.file=${BAD}/inside_pair.csv)
 lbdem_cli_test(apart_in_periodic_box 0 "valid" $<TARGET_FILE:lbdem> check ${SCRATCH}/periodic_pair.toml --set particles.file=${BAD}/periodic_apart.csv)
+# Two spheres of r = 0.5 mm at x = 0.2 and 2.3 mm in a 2.4 mm box, periodic along x: 0.3 mm apart
+# through the face, an overlap of 1.4 radii, refused as the same pair 0.3 mm apart inside the box
+# is; 1.2 mm apart either way round (x = 0.6 and 1.8 mm), they are accepted.
+file(WRITE ${BAD}/periodic_pair.csv "id,x,y,z,r\n1,0.0002,0.0012,0.0012,0.0005\n2,0.0023,0.0012,0.0012,0.0005\n")
+file(WRITE ${BAD}/inside_pair.csv "id,x,y,z,r\n1,0.0009,0.0012,0.0012,0.0005\n2,0.0012,0.0012,0.0012,0.0005\n")
+file(WRITE ${BAD}/periodic_apart.csv "id,x,y,z,r\n1,0.0006,0.0012,0.0012,0.0005\n2,0.0018,0.0012,0.0012,0.0005\n")
+file(WRITE ${SCRATCH}/periodic_pair.toml "[domain]\ndimension = 3\ndx = 1e-4\nwidth = 0.0024\nheight = 0.0024\ndepth = 0.0024\n[fluid]\nnu = 1e-6\ntau = 0.8\n[boundary.left]\ntype = \"periodic\"\n[boundary.right]\ntype = \"periodic\"\n[particles]\nfile = \"${BAD}/periodic_pair.csv\"\n[run]\nmax_steps = 10\n")
+lbdem_cli_one_line(overlap_across_periodic_face 2 "^lbdem: error: .*periodic_pair.csv: particles 1 and 2: the spheres overlap by 1.4 of the smaller radius" $<TARGET_FILE:lbdem> check ${SCRATCH}/periodic_pair.toml)
+lbdem_cli_one_line(overlap_inside_periodic_box 2 "^lbdem: error: .*inside_pair.csv: particles 1 and 2: the spheres overlap by 1.4 of the smaller radius" $<TARGET_FILE:lbdem> check ${SCRATCH}/periodic_pair.toml --set particles.file=${BAD}/inside_pair.csv)
+lbdem_cli_test(apart_in_periodic_box 0 "valid" $<TARGET_FILE:lbdem> check ${SCRATCH}/periodic_pair.toml --set particles.file=${BAD}/periodic_apart.csv)
 
 # Memory limits and command-line messages (3D hardening)
 # A batch job's memory limit (tests/cli/memory_cgroup.sh): inside a 1 GiB memory cgroup, the 3D

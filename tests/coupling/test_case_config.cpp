@@ -255,6 +255,52 @@ TEST(CaseConfig, OverlappingDisksAreMeasuredAndRefusedBeyondHalfARadius) {
   EXPECT_EQ(checkOverlaps(withDem, coincident, "bed.csv").size(), 1u);
 }
 
+TEST(CaseConfig, OverlapsAcrossAPeriodicFaceAreMeasuredBetweenNearestImages) {
+  // Spheres of r = 0.5 mm at x = 0.2 and 2.3 mm in a box 2.4 mm wide: 2.1 mm apart inside it,
+  // 0.3 mm apart through the face x = 0 when x is periodic, an overlap of 0.7 mm, 1.4 radii.
+  const std::string box = R"(
+[domain]
+dimension = 3
+dx = 1e-4
+width = 0.0024
+height = 0.0024
+depth = 0.0024
+[fluid]
+nu = 1e-6
+tau = 0.8
+)";
+  const std::string periodicX =
+      box + "[boundary.left]\ntype = \"periodic\"\n[boundary.right]\ntype = \"periodic\"\n";
+  const std::vector<Particle> pair = parseParticleFile(
+      "id,x,y,z,r\n1,0.0002,0.0012,0.0012,0.0005\n2,0.0023,0.0012,0.0012,0.0005\n", "bed.csv", 3);
+  EXPECT_TRUE(checkOverlaps(parseCase(box, "case.toml"), pair, "bed.csv").empty());
+  try {
+    checkOverlaps(parseCase(periodicX, "case.toml"), pair, "bed.csv");
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(
+                  "bed.csv: particles 1 and 2: the spheres overlap by 1.4 of the smaller radius "
+                  "(1 pair(s)"),
+              std::string::npos)
+        << e.what();
+  }
+  // The same through a periodic y face, with a third sphere between them in x (the sweep's order),
+  // and a pair 1.5 mm apart inside the box, 0.9 mm through the face: an overlap of 0.2 radii,
+  // one warning, the pair counted once.
+  const std::string periodicY =
+      box + "[boundary.bottom]\ntype = \"periodic\"\n[boundary.top]\ntype = \"periodic\"\n";
+  const std::vector<Particle> across = parseParticleFile(
+      "id,x,y,z,r\n1,0.0012,0.0002,0.0012,0.0005\n2,0.0012,0.0023,0.0012,0.0005\n", "bed.csv", 3);
+  EXPECT_THROW(checkOverlaps(parseCase(periodicY, "case.toml"), across, "bed.csv"), InputError);
+  const std::vector<Particle> touching = parseParticleFile(
+      "id,x,y,z,r\n1,0.0004,0.0012,0.0012,0.0005\n2,0.0019,0.0012,0.0012,0.0005\n", "bed.csv", 3);
+  const auto w = checkOverlaps(parseCase(periodicX, "case.toml"), touching, "bed.csv");
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_NE(w[0].find("1 pair(s) of spheres overlap, the most by 0.2 of the smaller radius"),
+            std::string::npos)
+      << w[0];
+}
+
 TEST(CaseConfig, ByteOrderMarkIsAccepted) {
   const auto bed = parseParticleFile("\xEF\xBB\xBFid,x,y,r\n1,0.01,0.005,0.002\n", "bom.csv");
   ASSERT_EQ(bed.size(), 1u);
