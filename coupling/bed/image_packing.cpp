@@ -42,6 +42,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
@@ -404,6 +405,10 @@ DiskFit fitOfResiduals(const std::vector<double>& residuals, double radius, doub
 }
 
 ImagePacking packingFromImage(const ImagePackingOptions& o) {
+  // A path that does not exist is the first thing to say, before the options that go with it.
+  std::error_code ec;
+  if (!std::filesystem::exists(o.image, ec))
+    refuse(o.image, "image", "cannot be read: no such file or folder");
   checkOptions(o);
   return packingFromImageData(detail::readImageFile(o.image), o);
 }

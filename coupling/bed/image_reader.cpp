@@ -4,6 +4,7 @@
 #include "image_reader.h"
 
 #include <fmt/format.h>
+#include <zlib.h>
 
 #include <algorithm>
 #include <cctype>
@@ -116,7 +117,178 @@ void checkHeader(const std::string& bytes, const std::string& path) {
 
 std::string mebibytes(std::uintmax_t n) { return fmt::format("{:.4g} MiB", n / 1048576.0); }
 
+std::string showBytes(std::uint64_t n) { return fmt::format("{} bytes", n); }
+
 }  // namespace
+
+std::optional<std::string> pngDamage(const ReadAt& readAt, std::uint64_t size) {
+  static const std::string signature("\x89PNG\r\n\x1a\n", 8);
+  char head[8];
+  if (!readAt(0, 8, head) || std::string(head, 8) != signature) return std::nullopt;
+  std::uint64_t at = 8;
+  std::vector<char> data;
+  for (int chunks = 0;; ++chunks) {
+    char h[8];
+    if (!readAt(at, 8, h))
+      return fmt::format("truncated: the PNG ends at byte {} without its IEND chunk", size);
+    const std::string b(h, 8);
+    const std::uint64_t length = readUnsigned(b, 0, 4, true);
+    const std::string type = b.substr(4, 4);
+    const bool named = std::all_of(type.begin(), type.end(), [](char c) {
+      return std::isalpha(static_cast<unsigned char>(c)) != 0;
+    });
+    if (!named || length > 0x7fffffffu)
+      return fmt::format(
+          "damaged PNG: no chunk at byte {} (its type and length are not a "
+          "chunk's)",
+          at);
+    if (at + 12 + length > size)
+      return fmt::format(
+          "truncated: the PNG's chunk {} at byte {} runs to byte {}, the file "
+          "holds {}",
+          type, at, at + 12 + length, showBytes(size));
+    data.resize(static_cast<std::size_t>(length) + 8);
+    if (!readAt(at + 4, data.size(), data.data()))
+      return fmt::format("truncated: the file ends inside the PNG's chunk {} at byte {}", type, at);
+    const auto crc = static_cast<std::uint64_t>(
+        crc32(0L, reinterpret_cast<const Bytef*>(data.data()), static_cast<uInt>(length + 4)));
+    const std::string tail(data.data() + 4 + length, 4);
+    if (crc != readUnsigned(tail, 0, 4, true))
+      return fmt::format("damaged PNG: its chunk {} at byte {} fails its CRC", type, at);
+    if (type == "IEND") return std::nullopt;
+    at += 12 + length;
+  }
+}
+
+std::optional<std::string> tiffDamage(const ReadAt& readAt, std::uint64_t size,
+                                      std::uint64_t* pages) {
+  char h[16];
+  if (!readAt(0, 8, h)) return std::nullopt;
+  const std::string head(h, 8);
+  bool big = false;
+  if (head.compare(0, 2, "II") == 0)
+    big = false;
+  else if (head.compare(0, 2, "MM") == 0)
+    big = true;
+  else
+    return std::nullopt;
+  const std::uint64_t version = readUnsigned(head, 2, 2, big);
+  if (version != 42 && version != 43) return std::nullopt;
+  const bool wide = version == 43;  // BigTIFF: 8-byte offsets and counts
+  std::uint64_t ifd = 0;
+  if (wide) {
+    if (!readAt(0, 16, h)) return fmt::format("truncated: a BigTIFF of {}", showBytes(size));
+    ifd = readUnsigned(std::string(h, 16), 8, 8, big);
+  } else {
+    ifd = readUnsigned(head, 4, 4, big);
+  }
+  const int offsetBytes = wide ? 8 : 4, countBytes = wide ? 8 : 2, entryBytes = wide ? 20 : 12;
+  std::uint64_t page = 0;
+  std::vector<std::uint64_t> seen;
+  const auto valueSize = [](std::uint64_t type) -> int {
+    switch (type) {
+      case 3:
+        return 2;  // SHORT
+      case 4:
+      case 13:
+        return 4;  // LONG, IFD
+      case 16:
+      case 18:
+        return 8;  // LONG8, IFD8
+      default:
+        return 0;
+    }
+  };
+  while (ifd != 0) {
+    ++page;
+    if (pages) *pages = page;
+    if (page > 1'000'000) return std::string("damaged TIFF: over a million pages");
+    if (std::find(seen.begin(), seen.end(), ifd) != seen.end())
+      return fmt::format("damaged TIFF: its directories loop (page {} back at byte {})", page, ifd);
+    seen.push_back(ifd);
+    char cb[8];
+    if (ifd + countBytes > size || !readAt(ifd, static_cast<std::size_t>(countBytes), cb))
+      return fmt::format(
+          "truncated: the TIFF's page {} has its directory at byte {}, the file "
+          "holds {}",
+          page, ifd, showBytes(size));
+    const std::uint64_t n = readUnsigned(std::string(cb, countBytes), 0, countBytes, big);
+    const std::uint64_t end = ifd + countBytes + n * entryBytes + offsetBytes;
+    if (n > 100000 || end > size)
+      return fmt::format(
+          "truncated: the TIFF's page {} has its directory at bytes {} to {}, "
+          "the file holds {}",
+          page, ifd, end, showBytes(size));
+    std::string dir(static_cast<std::size_t>(end - ifd), '\0');
+    if (!readAt(ifd, dir.size(), dir.data()))
+      return fmt::format("truncated: the file ends inside the TIFF's page {} directory", page);
+    // Offsets and byte counts of the strips (273, 279) or tiles (324, 325).
+    std::vector<std::uint64_t> offsets, counts;
+    for (std::uint64_t e = 0; e < n; ++e) {
+      const std::size_t p = static_cast<std::size_t>(countBytes + e * entryBytes);
+      const std::uint64_t tag = readUnsigned(dir, p, 2, big);
+      if (tag != 273 && tag != 279 && tag != 324 && tag != 325) continue;
+      const std::uint64_t type = readUnsigned(dir, p + 2, 2, big);
+      const std::uint64_t count = readUnsigned(dir, p + 4, offsetBytes, big);
+      const int vs = valueSize(type);
+      if (vs == 0 || count > 10'000'000)
+        return fmt::format("damaged TIFF: page {}'s tag {} has type {} and {} values", page, tag,
+                           type, count);
+      std::string values;
+      const std::uint64_t bytes = count * static_cast<std::uint64_t>(vs);
+      if (bytes <= static_cast<std::uint64_t>(offsetBytes)) {
+        values = dir.substr(p + 4 + offsetBytes, offsetBytes);
+      } else {
+        const std::uint64_t at = readUnsigned(dir, p + 4 + offsetBytes, offsetBytes, big);
+        values.assign(static_cast<std::size_t>(bytes), '\0');
+        if (at + bytes > size || !readAt(at, values.size(), values.data()))
+          return fmt::format(
+              "truncated: the TIFF's page {} has its tag {} at bytes {} to {}, "
+              "the file holds {}",
+              page, tag, at, at + bytes, showBytes(size));
+      }
+      auto& out = (tag == 273 || tag == 324) ? offsets : counts;
+      out.clear();
+      for (std::uint64_t k = 0; k < count; ++k)
+        out.push_back(readUnsigned(values, static_cast<std::size_t>(k * vs), vs, big));
+    }
+    for (std::size_t k = 0; k < std::min(offsets.size(), counts.size()); ++k) {
+      if (offsets[k] + counts[k] > size)
+        return fmt::format(
+            "truncated: the TIFF's page {} has image data at bytes {} to {}, the "
+            "file holds {}",
+            page, offsets[k], offsets[k] + counts[k], showBytes(size));
+    }
+    ifd = readUnsigned(dir, dir.size() - offsetBytes, offsetBytes, big);
+  }
+  return std::nullopt;
+}
+
+std::optional<std::string> structureDamage(const std::string& bytes) {
+  const ReadAt at = [&](std::uint64_t offset, std::size_t n, char* out) {
+    if (offset > bytes.size() || n > bytes.size() - offset) return false;
+    std::memcpy(out, bytes.data() + offset, n);
+    return true;
+  };
+  if (auto d = pngDamage(at, bytes.size())) return d;
+  return tiffDamage(at, bytes.size());
+}
+
+std::optional<std::string> fileDamage(const std::string& path, std::uint64_t* tiffPages) {
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (ec) return std::nullopt;
+  std::FILE* in = std::fopen(path.c_str(), "rb");
+  if (in == nullptr) return std::nullopt;
+  const std::unique_ptr<std::FILE, int (*)(std::FILE*)> closer(in, std::fclose);
+  const ReadAt at = [&](std::uint64_t offset, std::size_t n, char* out) {
+    if (offset > size || n > size - offset) return false;
+    if (fseeko(in, static_cast<off_t>(offset), SEEK_SET) != 0) return false;
+    return std::fread(out, 1, n, in) == n;
+  };
+  if (auto d = pngDamage(at, size)) return d;
+  return tiffDamage(at, size, tiffPages);
+}
 
 std::optional<ImageSize> headerSize(const std::string& bytes) {
   if (auto s = pngSize(bytes)) return s;
@@ -166,6 +338,8 @@ std::string readImageFile(const std::string& path, std::size_t maxBytes) {
 cv::Mat decodeGrey(const std::string& bytes, const std::string& path) {
   if (bytes.empty()) refuse(path, "image", "cannot be read: the file is empty");
   checkHeader(bytes, path);
+  if (const auto damage = structureDamage(bytes))
+    refuse(path, "image", fmt::format("cannot be read as an image: {}", *damage));
   const std::string unreadable =
       "cannot be read as an image (PNG, TIFF or PGM expected; is the file complete?)";
   cv::Mat img;

@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <opencv2/core.hpp>
 #include <optional>
 #include <string>
@@ -26,6 +27,20 @@ struct ImageSize {
 // another format or a header too short to say.
 std::optional<ImageSize> headerSize(const std::string& bytes);
 
+// Damage in the structure of a PNG (chunks that run past the end of the file, a chunk failing
+// its CRC, no IEND chunk) or a TIFF (an image file directory, or a page's strips or tiles, past
+// the end of the file; a loop of directories) file, in words ("truncated: ..."); none for an
+// intact file or another format. For a TIFF, pages counts the directories its chain declares
+// (a last one past the end included). readAt(offset, n, out) reads n bytes at offset of a file
+// of size bytes, false where there are not n.
+using ReadAt = std::function<bool(std::uint64_t offset, std::size_t n, char* out)>;
+std::optional<std::string> pngDamage(const ReadAt& readAt, std::uint64_t size);
+std::optional<std::string> tiffDamage(const ReadAt& readAt, std::uint64_t size,
+                                      std::uint64_t* pages = nullptr);
+// The same on bytes in memory, and on the file path (which must exist); none for another format.
+std::optional<std::string> structureDamage(const std::string& bytes);
+std::optional<std::string> fileDamage(const std::string& path, std::uint64_t* tiffPages = nullptr);
+
 // The bytes of the image file path; refuses a missing file, a directory, an unreadable file, a
 // file of more than maxBytes (kMaxImageBytes) and, as soon as its header is read, an image of
 // more than kMaxImagePixels.
@@ -33,10 +48,10 @@ std::string readImageFile(const std::string& path, std::size_t maxBytes = kMaxIm
 
 // Grey image in [0, 1] of the full scale (CV_32F), decoded from the bytes of the file path
 // (which only names it in messages): 8 or 16 bit unsigned, or floating point in [0, 1]; colour
-// is converted to grey. Refuses empty bytes, a header claiming more than kMaxImagePixels (before
-// decoding), what OpenCV cannot decode (one line, without OpenCV's text), an image without
-// pixels, an unsupported pixel type, a floating-point image with levels outside [0, 1] (or NaN
-// or infinite ones).
+// is converted to grey. Refuses empty bytes, a damaged or truncated PNG or TIFF (structureDamage),
+// a header claiming more than kMaxImagePixels (before decoding), what OpenCV cannot decode (one
+// line, without OpenCV's text), an image without pixels, an unsupported pixel type, a
+// floating-point image with levels outside [0, 1] (or NaN or infinite ones).
 cv::Mat decodeGrey(const std::string& bytes, const std::string& path);
 
 // Otsu's level for the solid-bright image s (CV_32F) with levels in [lo, hi], lo < hi: the

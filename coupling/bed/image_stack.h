@@ -24,7 +24,10 @@ struct GreyVolume {
   std::array<int, 3> size{};        // voxels along x, y, z
   std::array<double, 3> spacing{};  // [m] as the header states it; 0 where the format has none
   std::string format;               // "DICOM series", "NIfTI", "multi-page TIFF", ...
-  std::vector<float> grey;          // [0, 1] of the full scale, i fastest, then j, then k
+  // Where the header states a voxel size that is none (0, NaN, infinite, under 1 nm or over 1 m
+  // along an axis): what it states, in words (spacing is then 0, as for a format without one).
+  std::string spacingIssue;
+  std::vector<float> grey;  // [0, 1] of the full scale, i fastest, then j, then k
   std::size_t index(int i, int j, int k) const {
     return (static_cast<std::size_t>(k) * size[1] + j) * size[0] + i;
   }

@@ -276,6 +276,11 @@ Vec3 voxelSpacing(const GreyVolume& v, const ImagePackingOptions& o,
     }
     return {o.pixelSize, o.pixelSize, o.pixelSize};
   }
+  if (!header && !v.spacingIssue.empty())
+    refuse(o.image, "pixel_size",
+           fmt::format("{}: give the voxel size (packing.pixel_size, or --pixel-size), in "
+                       "metres",
+                       v.spacingIssue));
   if (!header)
     refuse(o.image, "pixel_size",
            fmt::format("the stack ({}) states no voxel size: give it (packing.pixel_size, or "
