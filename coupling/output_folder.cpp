@@ -53,6 +53,48 @@ void noteOutput(const fs::path& path) {
 
 }  // namespace
 
+std::string outputPathProblem(const fs::path& path, std::size_t lastSuffix, std::size_t inside) {
+  std::error_code ec;
+  const fs::path absolute = fs::absolute(path, ec).lexically_normal();
+  // The file system the path would be on: that of its nearest existing folder.
+  fs::path existing = ec ? fs::path(".") : absolute;
+  while (!existing.empty() && !fs::exists(existing, ec) && existing != existing.parent_path())
+    existing = existing.parent_path();
+  const long nameMax = ::pathconf(existing.c_str(), _PC_NAME_MAX);
+  const long pathMax = ::pathconf(existing.c_str(), _PC_PATH_MAX);
+  const std::size_t mostName = nameMax > 0 ? std::size_t(nameMax) : 255;
+  const std::size_t mostPath = pathMax > 0 ? std::size_t(pathMax) : 4096;
+  std::vector<std::string> parts;
+  for (const auto& part : path) {
+    if (part != path.root_path() && !part.empty()) parts.push_back(part.string());
+  }
+  for (std::size_t k = 0; k < parts.size(); ++k) {
+    const std::string& name = parts[k];
+    const bool last = k + 1 == parts.size();
+    const std::size_t bytes = name.size() + (last ? lastSuffix : 0);
+    if (bytes <= mostName) continue;
+    const std::string shown =
+        name.size() > 40 ? name.substr(0, 24) + "..." + name.substr(name.size() - 8) : name;
+    return fmt::format(
+        "{}: the name \"{}\" is {} bytes{}, more than the {} a file or folder name may have "
+        "here (NAME_MAX)",
+        path.string(), shown, name.size(),
+        last && lastSuffix > 0 && name.size() <= mostName
+            ? fmt::format(" and {} with the temporary name it is written under", bytes)
+            : std::string(),
+        mostName);
+  }
+  const std::size_t total = absolute.string().size() + (inside > 0 ? inside + 1 : lastSuffix);
+  if (total >= mostPath) {
+    return fmt::format(
+        "{}: {} bytes as an absolute path{}, more than the {} a path may have here (PATH_MAX)",
+        path.string(), absolute.string().size(),
+        inside > 0 ? fmt::format(" and {} with the names written in it", total) : std::string(),
+        mostPath - 1);
+  }
+  return {};
+}
+
 std::vector<std::string> readManifest(const fs::path& outDir) {
   std::vector<std::string> entries;
   std::ifstream in(outDir / kManifest);
@@ -73,16 +115,17 @@ void recordOutput(const fs::path& path) { noteOutput(path); }
 void prepareOutputFolder(const CaseConfig& config, const fs::path& outDir, bool overwrite,
                          const fs::path& restart, MPI_Comm comm) {
   std::string error;
-  if (isRoot(comm)) {
+  if (isRoot(comm)) error = outputPathProblem(outDir, 0, kLongestNameInRunFolder);
+  if (error.empty() && isRoot(comm)) {
     std::error_code ec;
     // Continuing a run in its own folder: its outputs stay and go on.
     auto same = [](const fs::path& a, const fs::path& b) {
       std::error_code ignore;
-      return fs::exists(a) && fs::exists(b) && fs::equivalent(a, b, ignore);
+      return fs::exists(a, ignore) && fs::exists(b, ignore) && fs::equivalent(a, b, ignore);
     };
     const bool continuing =
         !restart.empty() && (same(outDir, restart) || same(outDir, restart.parent_path()));
-    if (!continuing && fs::exists(outDir / "summary.json") && !overwrite) {
+    if (!continuing && fs::exists(outDir / "summary.json", ec) && !overwrite) {
       error = fmt::format(
           "{}: holds an earlier run (summary.json); choose another --out or pass "
           "--overwrite",
@@ -98,7 +141,7 @@ void prepareOutputFolder(const CaseConfig& config, const fs::path& outDir, bool 
           // Exactly what the earlier runs (and their reports) listed; nothing else.
           for (const std::string& entry : readManifest(outDir)) fs::remove_all(outDir / entry, ec);
           fs::remove(outDir / kManifest, ec);
-        } else if (fs::exists(outDir / "summary.json")) {
+        } else if (fs::exists(outDir / "summary.json", ec)) {
           fmt::print(stderr,
                      "lbdem: warning: {}: no {} (an earlier run by an older lbdem): --overwrite "
                      "removes what it would have written (fields*, particles*, checkpoint_*, "

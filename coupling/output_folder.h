@@ -3,6 +3,7 @@
 
 #include <mpi.h>
 
+#include <cstddef>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -15,7 +16,21 @@ namespace lbdem::coupling {
 // to OUT, '#' comments allowed; postprocess/report appends its own files to it.
 inline constexpr const char* kManifest = "MANIFEST";
 
-// Makes outDir (collective). Refuses (InputError for --out) a folder that holds an earlier run
+// The most bytes of the names lbdem writes under a run folder ("checkpoint_00001000_tracer_
+// 00001000/populations.h5.tmp" and shorter): what outputPathProblem adds to the folder's path.
+inline constexpr std::size_t kLongestNameInRunFolder = 64;
+
+// Why `path` cannot name an output on this system, or empty when it can: a component (a folder
+// or file name) longer than NAME_MAX of the file system it would be on (pathconf of its nearest
+// existing folder; 255 where unknown), the last one with `lastSuffix` more bytes (".tmp", 4, for
+// a file written through a temporary), or the absolute path with `inside` more bytes (the names
+// written under a folder) longer than PATH_MAX. Such a path fails only when the first file is
+// written; it is refused before anything runs ("--out" in the callers' messages).
+std::string outputPathProblem(const std::filesystem::path& path, std::size_t lastSuffix,
+                              std::size_t inside);
+
+// Makes outDir (collective). Refuses (InputError for --out) a path outputPathProblem refuses, a
+// folder that holds an earlier run
 // (summary.json) unless overwriting, when exactly the entries of its MANIFEST are removed (a
 // folder of an older lbdem without one: fields*, particles*, checkpoint_*, summary.json, with
 // a warning); a restart that continues in its own run folder keeps them. Refuses a folder it

@@ -35,6 +35,7 @@
 #include "checked_write.h"
 #include "image_packing.h"
 #include "image_stack.h"
+#include "output_folder.h"
 #include "particle_file.h"
 #include "simulation.h"
 #include "stack_packing.h"
@@ -219,9 +220,12 @@ int runMain(int argc, char** argv) {
       o.threshold = threshold;
       o.solidIsDark = solidDark;
       o.method = *parseChoice<ImageMethod>(method);
+      if (particleOut.empty()) particleOut = defaultParticleFile(imagePath);
+      // Refused before the image is read: a name the file system cannot take.
+      if (const std::string why = outputPathProblem(particleOut, 4, 0); !why.empty())
+        throw InputError(imagePath, "--out", why);
       const bool stack = isImageStack(imagePath);
       const ImagePacking packing = stack ? packingFromStack(o) : packingFromImage(o);
-      if (particleOut.empty()) particleOut = defaultParticleFile(imagePath);
       if (rank() == 0) {
         const int dimension = stack ? 3 : 2;
         writeParticleFile(particleOut, packing.particles, dimension);
@@ -268,6 +272,13 @@ int runMain(int argc, char** argv) {
     }
     if (bench->parsed()) return runBench(benchOptions, MPI_COMM_WORLD);
     const CaseConfig config = loadCase(casePath, overrides);
+    // A run folder the file system cannot take, refused before the case's lattice and bed are
+    // made (prepareOutputFolder checks it again).
+    if (!outDir.empty()) {
+      if (const std::string why = outputPathProblem(outDir, 0, kLongestNameInRunFolder);
+          !why.empty())
+        throw InputError(casePath, "--out", why);
+    }
     if (check->parsed()) {
       // Validated as a run would be, without allocating the lattice (checkCase).
       std::vector<std::string> warnings;
@@ -448,6 +459,10 @@ int sweepMain(int argc, char** argv) {
     const Sweep sweep = loadSweep(file);
     if (outDir.empty())
       outDir = (std::filesystem::path("runs") / std::filesystem::path(file).stem()).string();
+    // The sweep's folder holds a folder per case, and each a run folder's files.
+    if (const std::string why = outputPathProblem(outDir, 0, 2 * kLongestNameInRunFolder);
+        !why.empty())
+      throw InputError(file, "--out", why);
     const std::string self = std::filesystem::canonical("/proc/self/exe").string();
     if (!emitOption->empty()) {
       emitSlurm(sweep, self, outDir, overwrite, batch);
