@@ -26,6 +26,7 @@ cleanup() {
   if [ -n "$enabled" ]; then echo "-memory" > "$enabled/cgroup.subtree_control" 2>/dev/null; fi
 }
 trap cleanup EXIT
+trap "exit 143" TERM INT
 
 name=lbdem_memory_test_$$
 # cgroup v1: the memory controller's hierarchy, a child of this process's own cgroup.
