@@ -99,10 +99,20 @@ std::string firstLine(const itk::ExceptionObject& e) {
   std::string d = e.GetDescription();
   const auto nl = d.find('\n');
   if (nl != std::string::npos) d.resize(nl);
-  // "ITK ERROR: NiftiImageIO(0x5609...): what": the class and its address say nothing to a user.
+  // "ITK ERROR: NiftiImageIO(0x5609...): what": the class and its address say nothing to a user,
+  // nor does "ITK ERROR: " alone.
   const std::string prefix = "ITK ERROR: ";
-  const auto close = d.find("): ");
-  if (d.rfind(prefix, 0) == 0 && close != std::string::npos) d.erase(0, close + 3);
+  if (d.rfind(prefix, 0) == 0) {
+    d.erase(0, prefix.size());
+    const auto close = d.find("): ");
+    const auto open = d.find('(');
+    if (close != std::string::npos && open != std::string::npos && open < close &&
+        d.find(' ') > open)
+      d.erase(0, close + 3);
+  }
+  if (d.find("orthonormal direction cosines") != std::string::npos)
+    d = "its orientation (qform or sform) is not a rotation: ITK reads only orthonormal direction "
+        "cosines";
   return d;
 }
 
@@ -284,8 +294,33 @@ NiftiFacts niftiHeader(const std::string& path, ByteSource& in, std::uint64_t& c
   f.voxOffset = pair ? static_cast<std::uint64_t>(offset)
                      : std::max<std::uint64_t>(static_cast<std::uint64_t>(offset), consumed);
   for (int a = 0; a < 3; ++a) f.pixdimMm[a] = a < f.dims ? std::abs(pixdim[a + 1]) : 1.0;
-  for (int a = 0; a < 3; ++a)
-    if (std::isnan(pixdim[a + 1])) f.pixdimMm[a] = pixdim[a + 1];
+  // The sform, where it is the header's only orientation (a qform, when there is one, is what
+  // ITK reads, with pixdim's voxel size): its columns' lengths are a voxel size, which must be
+  // pixdim's (ITK refuses the header otherwise, in words of its own).
+  const int qformCode =
+      two ? fromBytes<std::int32_t>(h + 344, f.swap) : fromBytes<std::int16_t>(h + 252, f.swap);
+  const int sformCode =
+      two ? fromBytes<std::int32_t>(h + 348, f.swap) : fromBytes<std::int16_t>(h + 254, f.swap);
+  if (sformCode > 0 && qformCode <= 0 && !pair) {
+    std::array<double, 3> columnMm{};
+    for (int a = 0; a < 3; ++a) {
+      double sum = 0;
+      for (int row = 0; row < 3; ++row) {
+        const double m = two ? fromBytes<double>(h + 400 + 32 * row + 8 * a, f.swap)
+                             : fromBytes<float>(h + 280 + 16 * row + 4 * a, f.swap);
+        sum += m * m;
+      }
+      columnMm[a] = std::sqrt(sum);
+    }
+    for (int a = 0; a < std::min(3, f.dims); ++a) {
+      if (!(std::abs(columnMm[a] - f.pixdimMm[a]) <= 1e-4 * std::max(columnMm[a], f.pixdimMm[a])))
+        refuse(path, fmt::format("the header disagrees with itself: its sform gives a voxel size "
+                                 "of {}, its pixdim {} (give the header one voxel size, or a "
+                                 "qform)",
+                                 showMm(columnMm, std::min(3, f.dims)),
+                                 showMm(f.pixdimMm, std::min(3, f.dims))));
+    }
+  }
   return f;
 }
 

@@ -174,6 +174,8 @@ class Checks:
         and no process may die on a signal or call MPI_Abort."""
         r = run(command, memory_limit)
         lines = r.stderr.splitlines()
+        if "ITK ERROR" in r.stderr or "ITK only" in r.stderr:
+            lines.append("(ITK's own words)")
         ours = [line for line in lines if line.startswith("lbdem")]
         text = ours[0] if ours else ""
         missing = [w for w in list(names) + list(words) if w.lower() not in text.lower()]
@@ -316,6 +318,27 @@ def main():
             f.write(nifti_header((NX, -NY, NZ)))
             f.write(np.ascontiguousarray(data.transpose(2, 1, 0)).tobytes(order="F"))
         c.refused("7 NIfTI negative dimension", pack(p, False), [p], ["-%d" % NY])
+        import nibabel as nib
+        arr = np.ascontiguousarray(data.transpose(2, 1, 0))
+        p = T("sform_disagrees.nii")
+        image = nib.Nifti1Image(arr, np.diag([0.5, 0.5, 0.5, 1.0]))
+        image.header.set_qform(None, code=0)
+        image.header["pixdim"][1:4] = VOXEL_MM
+        nib.save(image, p)
+        c.refused("7 NIfTI pixdim and sform disagree", pack(p, False), [p],
+                  ["sform", "pixdim", "0.5 x 0.5 x 0.5 mm", "0.25 x 0.25 x 0.25 mm"])
+        p = T("sheared.nii")
+        shear = np.diag([VOXEL_MM] * 3 + [1.0])
+        shear[0, 1] = 0.2
+        image = nib.Nifti1Image(arr, shear)
+        image.header.set_qform(None, code=0)
+        nib.save(image, p)
+        c.refused("7 NIfTI sheared sform: one clean line", pack(p, False), [p],
+                  ["orthonormal"])
+        folder, names = write_dicom(T("dicom_gap"), data)
+        os.remove(names[9])
+        c.refused("5 DICOM series missing a slice", pack(folder, False), [folder],
+                  ["evenly spaced", os.path.basename(names[8]), os.path.basename(names[10])])
         missing = T("no_such_stack")
         c.refused("7 missing path", pack(missing, False), [missing], ["no such file or folder"])
         cut_png_tif = T("cut_slices")
