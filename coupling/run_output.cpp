@@ -17,7 +17,9 @@ RunOutput::RunOutput(const CaseConfig& config, lbm::FluidSolver& solver, const C
   if (config.output.hdf5) {
     hdf5_ = std::make_unique<io::Hdf5Fields>(comm, outDir, "fields", grid, box);
   }
-  if (isRoot(comm) && coupler.engine() && config.output.vtk) {
+  // The particle files are the only record of the particles' loads at the intermediate outputs:
+  // written with either kind of field output (ParaView opens them beside the HDF5 fields too).
+  if (isRoot(comm) && coupler.engine() && (config.output.vtk || config.output.hdf5)) {
     particles_ =
         std::make_unique<io::ParticleSeries>(outDir, "particles", config_.domain.dimension);
   }
@@ -32,6 +34,30 @@ RunOutput::RunOutput(const CaseConfig& config, lbm::FluidSolver& solver, const C
 }
 
 RunOutput::~RunOutput() = default;
+
+// A cell wholly inside the solid (eps = 1, so B = 1 for either weighting) is solid: its
+// populations keep a reversed non-equilibrium part that is no flow, so the velocity written
+// there is the solid's own, V + omega x r at the cell centre (the sum over the particles that
+// share the cell, by their fractions). A partly covered cell keeps the fluid's velocity, the
+// moment of its populations: the statistics and the report weight it by its fluid fraction
+// 1 - eps, and that part is fluid.
+void RunOutput::writeSolidVelocity(const lbm::SolidField& solids) {
+  const lbm::Units& u = config_.units;
+  for (const lbm::SolidField::Cell& cell : solids.cells()) {
+    if (cell.eps < 1.0 - 1e-12) continue;
+    double sum[3] = {0.0, 0.0, 0.0}, eps = 0.0;
+    for (int e = cell.first; e < cell.first + cell.count; ++e) {
+      const lbm::SolidField::Entry& entry = solids.entries()[std::size_t(e)];
+      sum[0] += entry.eps * entry.ux;
+      sum[1] += entry.eps * entry.uy;
+      sum[2] += entry.eps * entry.uz;
+      eps += entry.eps;
+    }
+    const std::size_t k = m_.at(cell.x, cell.y, m_.threeD() ? cell.z : 0);
+    for (int d = 0; d < 3; ++d) velocity_[3 * k + d] = u.velocityToSI(sum[d] / eps);
+    if (!m_.threeD()) velocity_[3 * k + 2] = 0.0;
+  }
+}
 
 void RunOutput::write(long step) {
   const lbm::Units& u = config_.units;
@@ -50,9 +76,13 @@ void RunOutput::write(long step) {
     velocity_[3 * k] = ux;
     velocity_[3 * k + 1] = uy;
     velocity_[3 * k + 2] = uz;
-    speed_[k] = threeD ? std::hypot(ux, uy, uz) : std::hypot(ux, uy);
     pressure_[k] = u.pressureToSI(m_.rho[k]);
     density_[k] = u.densityToSI(m_.rho[k]);
+  }
+  if (coupler_.solids()) writeSolidVelocity(*coupler_.solids());
+  for (std::size_t k = 0; k < n; ++k) {
+    const double* v = &velocity_[3 * k];
+    speed_[k] = threeD ? std::hypot(v[0], v[1], v[2]) : std::hypot(v[0], v[1]);
   }
   const std::vector<io::CellField> fields = {{"velocity", 3, velocity_.data(), "m/s"},
                                              {"speed", 1, speed_.data(), "m/s"},

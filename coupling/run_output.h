@@ -31,6 +31,9 @@ class RunOutput {
   void write(long step);
 
  private:
+  // The solid's velocity in the cells wholly inside a particle (the written field).
+  void writeSolidVelocity(const lbm::SolidField& solids);
+
   const CaseConfig& config_;
   lbm::FluidSolver& solver_;
   const Coupler& coupler_;

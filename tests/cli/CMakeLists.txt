@@ -186,6 +186,13 @@ foreach(check tracer_signal tracer_killed tracer_ranks nothing_left state_json)
 endforeach()
 set_tests_properties(cli.resume_tracer_ranks PROPERTIES LABELS "cli;mpi" PROCESSORS 2)
 
+# The velocity written inside the particles: the solid's own in the cells wholly inside one
+# (fixed beds at rest, a settling sphere at V + omega x r), read with h5py and VTK; the particle
+# files kept without VTK output (tests/cli/solid_velocity.py).
+add_test(NAME cli.solid_velocity
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/solid_velocity.py $<TARGET_FILE:lbdem> ${CASES} ${SCRATCH})
+set_tests_properties(cli.solid_velocity PROPERTIES LABELS cli ENVIRONMENT "${LBDEM_MPI_ENV}")
+
 # Every checksummed file of a checkpoint (lattice, particles, mapped solid, loads, tracer,
 # LIGGGHTS' restart, state.json itself) with one bit changed and its size kept: refused, exit 2,
 # naming the file (tests/cli/checksums.sh).
@@ -270,16 +277,6 @@ lbdem_cli_one_line(packing_file_header_only 2 "^lbdem: error: .*header_only.csv:
 lbdem_cli_one_line(tracer_duration_one_step 2 "^lbdem: error: .*pipe3d_tracer.toml: tracer.duration: 1 s is under two tracer steps of tracer.time_step = 0.8 s .*use at least 1.6 s$" $<TARGET_FILE:lbdem> check ${CASES}/pipe3d_tracer.toml --set tracer.duration=1 tracer.time_step=0.8)
 lbdem_cli_one_line(tracer_duration_under_least_step 2 "^lbdem: error: .*pipe3d_tracer.toml: tracer.duration: 0.2 s is under two tracer steps .* at least 0.25 s here.* use at least 0.5 s" $<TARGET_FILE:lbdem> check ${CASES}/pipe3d_tracer.toml --set tracer.duration=0.2)
 lbdem_cli_test(tracer_duration_two_steps 0 "valid" $<TARGET_FILE:lbdem> check ${CASES}/pipe3d_tracer.toml --set tracer.duration=1.6 tracer.time_step=0.8)
-# Two spheres of r = 0.5 mm at x = 0.2 and 2.3 mm in a 2.4 mm box, periodic along x: 0.3 mm apart
-# through the face, an overlap of 1.4 radii, refused as the same pair 0.3 mm apart inside the box
-# is; 1.2 mm apart either way round (x = 0.6 and 1.8 mm), they are accepted.
-file(WRITE ${BAD}/periodic_pair.csv "id,x,y,z,r\n1,0.0002,0.0012,0.0012,0.0005\n2,0.0023,0.0012,0.0012,0.0005\n")
-file(WRITE ${BAD}/inside_pair.csv "id,x,y,z,r\n1,0.0009,0.0012,0.0012,0.0005\n2,0.0012,0.0012,0.0012,0.0005\n")
-file(WRITE ${BAD}/periodic_apart.csv "id,x,y,z,r\n1,0.0006,0.0012,0.0012,0.0005\n2,0.0018,0.0012,0.0012,0.0005\n")
-file(WRITE ${SCRATCH}/periodic_pair.toml "[domain]\ndimension = 3\ndx = 1e-4\nwidth = 0.0024\nheight = 0.0024\ndepth = 0.0024\n[fluid]\nnu = 1e-6\ntau = 0.8\n[boundary.left]\ntype = \"periodic\"\n[boundary.right]\ntype = \"periodic\"\n[particles]\nfile = \"${BAD}/periodic_pair.csv\"\n[run]\nmax_steps = 10\n")
-lbdem_cli_one_line(overlap_across_periodic_face 2 "^lbdem: error: .*periodic_pair.csv: particles 1 and 2: the spheres overlap by 1.4 of the smaller radius" $<TARGET_FILE:lbdem> check ${SCRATCH}/periodic_pair.toml)
-lbdem_cli_one_line(overlap_inside_periodic_box 2 "^lbdem: error: .*inside_pair.csv: particles 1 and 2: the spheres overlap by 1.4 of the smaller radius" $<TARGET_FILE:lbdem> check ${SCRATCH}/periodic_pair.toml --set particles.file=${BAD}/inside_pair.csv)
-lbdem_cli_test(apart_in_periodic_box 0 "valid" $<TARGET_FILE:lbdem> check ${SCRATCH}/periodic_pair.toml --set particles.file=${BAD}/periodic_apart.csv)
 # Two spheres of r = 0.5 mm at x = 0.2 and 2.3 mm in a 2.4 mm box, periodic along x: 0.3 mm apart
 # through the face, an overlap of 1.4 radii, refused as the same pair 0.3 mm apart inside the box
 # is; 1.2 mm apart either way round (x = 0.6 and 1.8 mm), they are accepted.
