@@ -253,7 +253,7 @@ void validateTracer(CaseConfig& c) {
     const double step = dt > 0.0 ? dt
                                  : 0.05 * c.domain.dx * c.domain.dx /
                                        (c.tracer.maxGridPeclet * c.tracer.diffusivity);
-    if (std::llround(*duration / step) < 2) {
+    if (!(*duration / step >= 1.5)) {  // llround(duration / step) < 2
       throw InputError(
           file, "tracer.duration",
           dt > 0.0

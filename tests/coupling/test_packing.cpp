@@ -5,6 +5,7 @@
 // DEM relaxation that pushes the overlapping disks apart).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -208,7 +209,8 @@ hdf5 = false
   const auto pour = readParticleFile((dir / "out" / "packing.csv").string());
   fs::remove_all(dir / "out");
   // relax_time = 0: the disks grow at their centres (overlapping, as the paper alters its
-  // particle sizes): the pour's centres, every radius times the one scale.
+  // particle sizes): every radius times the one scale, at the pour's centres but for those the
+  // growth took through a wall, moved in along its normal until they touch it.
   {
     const double target = n0 - 0.04;
     const auto p = runPacking(
@@ -220,9 +222,10 @@ hdf5 = false
     const auto grown = readParticleFile((dir / "out" / "packing.csv").string());
     ASSERT_EQ(grown.size(), pour.size());
     for (std::size_t k = 0; k < grown.size(); ++k) {
-      EXPECT_NEAR(grown[k].x, pour[k].x, 1e-12);
-      EXPECT_NEAR(grown[k].y, pour[k].y, 1e-12);
-      EXPECT_NEAR(grown[k].radius, scale * pour[k].radius, 1e-12);
+      const double r = scale * pour[k].radius;
+      EXPECT_NEAR(grown[k].x, std::clamp(pour[k].x, r, 0.024 - r), 1e-12);
+      EXPECT_NEAR(grown[k].y, std::clamp(pour[k].y, r, 0.06 - r), 1e-12);
+      EXPECT_NEAR(grown[k].radius, r, 1e-12);
     }
     fs::remove_all(dir / "out");
   }
