@@ -396,18 +396,23 @@ std::vector<Particle> readBed(const CaseConfig& config, std::vector<std::string>
     if (warnings) warnings->insert(warnings->end(), w.begin(), w.end());
   };
   const auto& pk = config.packing;
-  if (pk.source == PackingSource::Liggghts) checkDeck(config, pk.deck, "packing.deck");
+  if (pk.source == PackingSource::Liggghts) add(checkDeck(config, pk.deck, "packing.deck"));
   if (pk.source == PackingSource::File) {
     const std::vector<Particle> packed = readParticleFile(pk.file, config.domain.dimension);
     refuseEmpty(packed, pk.file);
     checkBed(config, packed, pk.file);
     add(checkOverlaps(config, packed, pk.file));
   }
-  if (pk.source == PackingSource::Image && packingFromCaseImage(config).particles.empty()) {
-    throw InputError(config.sourceFile, "packing.image",
-                     fmt::format("{}: no particle found in the image", pk.image));
+  if (pk.source == PackingSource::Image) {
+    const std::vector<Particle> found = packingFromCaseImage(config).particles;
+    if (found.empty())
+      throw InputError(config.sourceFile, "packing.image",
+                       fmt::format("{}: no particle found in the image", pk.image));
+    // As makePacking checks the bed it makes (check refuses what run would); a target
+    // porosity changes the radii first.
+    if (!pk.targetPorosity) checkBed(config, found, pk.image, 0.05);
   }
-  if (!config.dem.deck.empty()) checkDeck(config, config.dem.deck, "dem.deck");
+  if (!config.dem.deck.empty()) add(checkDeck(config, config.dem.deck, "dem.deck"));
   if (config.particles.file.empty()) return {};
   std::vector<Particle> bed = readParticleFile(config.particles.file, config.domain.dimension);
   refuseEmpty(bed, config.particles.file);

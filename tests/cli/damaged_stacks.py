@@ -247,6 +247,28 @@ def main():
                           [mpiexec, "-np", "2", "--oversubscribe", lbdem, "run", case] + out + sets,
                           [slice5], [], mpi=True)
 
+            # 8. check identifies the bed as run does: at 0.4 mm voxels the good PNG stack is
+            # 16 x 14.4 x 12 mm, its spheres' centres out to 11.2 mm along x in a box 8 mm
+            # wide. run refuses the bed before stepping; check must refuse it alike.
+            sets8 = ["--set", "packing.source=image", "packing.image=" + good_png,
+                     "packing.pixel_size=4e-4"]
+            r_run = run([lbdem, "run", case, "--out", T("run8")] + sets8)
+            r_check = run([lbdem, "check", case] + sets8)
+
+            def reason(r):
+                lines = r.stderr.splitlines()
+                return lines[-1].split(": particle ", 1)[-1] if lines else ""
+            ok = (r_run.returncode == 2 and r_check.returncode == 2
+                  and "outside the domain" in reason(r_run)
+                  and reason(r_check) == reason(r_run)
+                  and len(r_check.stderr.splitlines()) == 1)
+            c.record("8 check refuses the image bed run refuses", ok,
+                     "run: exit %d %r; check: exit %d %r" % (r_run.returncode, r_run.stderr[-600:],
+                                                           r_check.returncode,
+                                                           r_check.stderr[-600:]))
+            if ok:
+                print("    " + r_check.stderr.strip())
+
         # 2. Truncated NIfTI: half the voxels; and a header declaring 1000 x 1000 x 190.
         voxels = NX * NY * NZ
         cut = T("cut.nii")
