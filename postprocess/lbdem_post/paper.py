@@ -57,3 +57,51 @@ def paper_cases(rate, porosity):
                 continue
             out.append((source, row))
     return out
+
+
+# The paper's column (sections 3-5, cases/column.toml): a 60 mm wide, 180 mm high section (2D), or
+# a 60 mm cylinder of 180 mm of fluid along z (3D, cases/column3d.toml), packed with beads and
+# irrigated at Q through its top (2D: the top side; 3D: the front face, z = depth), Q mapped onto
+# the section through the 60 mm column's area.
+COLUMN_WIDTH_M = 0.06
+COLUMN_HEIGHT_M = 0.18
+COLUMN_INLET = {2: "top", 3: "front"}
+
+
+def paper_column(run, cylinder=None):
+    """(True, what) when the run is the paper's column, else (False, why not): its numbers compare
+    with the paper's only then. From what lbdem wrote: the domain (summary.json's lattice x the
+    fields' dx; in 3D the column's wall, `cylinder` = (x, y, radius) of geometry.cylinder_of) within
+    half a lattice spacing of the column's 60 mm x 180 mm, particles, and summary.json's irrigation
+    through the column's top with the 60 mm column's diameter. The rate and porosity then pick the
+    paper's rows (paper_cases)."""
+    f, s = run.fields, run.summary
+    tol = 0.5 * f.dx * (1 + 1e-9) + 1e-12
+
+    def mm(v):
+        return f"{1e3 * v:.4g} mm"
+
+    if f.dim == 3:
+        if cylinder is None:
+            return False, "a box without the column's cylindrical wall (domain.cylinder_diameter)"
+        width, what = 2.0 * cylinder[2], "the cylinder's diameter"
+    else:
+        width, what = f.nx * f.dx, "the section's width"
+    height = f.vertical_nodes * f.dx
+    if abs(width - COLUMN_WIDTH_M) > tol:
+        return False, f"{what} is {mm(width)}, the paper's column {mm(COLUMN_WIDTH_M)}"
+    if abs(height - COLUMN_HEIGHT_M) > tol:
+        return False, f"the fluid is {mm(height)} high, the paper's column {mm(COLUMN_HEIGHT_M)}"
+    if not run.particles:
+        return False, "no particles: no packed bed"
+    irr = s.get("irrigation") or {}
+    if irr.get("rate_ml_per_s") is None:
+        return False, "not irrigated at a rate Q (no [irrigation] in summary.json)"
+    inlet = COLUMN_INLET[f.dim]
+    if irr.get("inlet_side") != inlet:
+        return False, f"irrigated through the {irr.get('inlet_side')} side, the paper's column through its top ({inlet})"
+    d = irr.get("column_diameter_m")
+    if not isinstance(d, (int, float)) or abs(d - COLUMN_WIDTH_M) > 1e-6:
+        return False, f"Q mapped through a column diameter of {d} m, the paper's column's is {COLUMN_WIDTH_M} m"
+    return True, (f"the paper's column: {mm(width)} x {mm(height)} ({what} x the height), "
+                  f"{len(run.particles)} particles, irrigated at Q = {irr['rate_ml_per_s']:g} mL/s through its top")

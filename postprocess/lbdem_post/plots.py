@@ -345,7 +345,8 @@ def maxima_plot(cases, paper, path):
         else:
             what = "a porosity (packing.target_porosity)" if key == "porosity" else "an irrigation rate"
             at = "at Q = 0.5 mL/s" if key == "porosity" else "at n = 35 %"
-            ax.text(0.5, 0.5, f"no lbdem case with {what}\n{at}: only the paper's curves", transform=ax.transAxes,
+            only = ": only the paper's curves" if paper else ""
+            ax.text(0.5, 0.5, f"no lbdem case with {what}\n{at}{only}", transform=ax.transAxes,
                     ha="center", va="center", fontsize=NOTE, bbox=dict(fc="white", ec="0.6", alpha=0.9))
         ps = sorted([p for p in paper if abs(p[other] - fixed) < 5e-3], key=lambda p: p[key])
         if ps:

@@ -23,7 +23,7 @@ from . import io
 from . import tracer as tracermod
 from . import manifest
 from . import zones as zonemod
-from .paper import CM, paper_cases
+from .paper import CM, paper_cases, paper_column
 from .report_markdown import run_markdown
 
 
@@ -158,8 +158,10 @@ def run_report(run_dir, o, measured=None):
     fluid = f.fluid
     if not fluid.sum() > 0:
         raise InputError(f.source, "no fluid cell (solid_fraction is 1 everywhere)")
+    column = paper_column(run, g.cylinder)  # (is it the paper's column, what or why not)
     out = {"name": run.name, "path": run_dir, "rate": run.rate_ml_per_s, "porosity": run.porosity,
-           "dimension": g.dim}
+           "dimension": g.dim, "paper_column": column}
+    matches = paper_cases(run.rate_ml_per_s, run.porosity) if column[0] else []
     cell = f.dx ** g.dim  # m^2 per unit depth, or m^3
 
     # Distribution (Figs. 10, 12).
@@ -198,6 +200,8 @@ def run_report(run_dir, o, measured=None):
         }
     dist_json["region"] = "the keys at the top level are over the whole fluid; 'bed' over the bed alone"
     dist_json["compared_with_the_paper"] = "bed" if d_bed is not None else "whole fluid"
+    dist_json["paper_comparison"] = {"applies": column[0], "paper_column": column[1],
+                                     "paper_rows": [dict(source=src, **row) for src, row in matches]}
     _write_json(os.path.join(run_dir, "speed_distribution.json"), dist_json)
     out["dist"] = d
     out["bed"] = d_bed
@@ -308,7 +312,7 @@ def run_report(run_dir, o, measured=None):
         curves.insert(0, (f"{run.name}: bed (0-{band[1]:.3g} m)", d_bed))
     pics["distribution"] = plots.distribution_plot(
         curves, os.path.join(run_dir, "speed_distribution.png"), measured=measured,
-        paper=paper_cases(run.rate_ml_per_s, run.porosity),
+        paper=matches,
         title=f"{run.name}: speed distribution, {o.bins} bins (dotted: mode, triangle: max)")
     if fastest is not None:
         zc = fastest["centre_m"]
@@ -354,7 +358,7 @@ def run_report(run_dir, o, measured=None):
 
     _write_text(os.path.join(run_dir, "report.md"),
                 run_markdown(run, o, d, measured, zones_json, throats_json, channel_json, zoom_note, pics,
-                              d_bed=d_bed, g=g, sec=sec))
+                              d_bed=d_bed, g=g, sec=sec, column=column))
     out["manifest_added"] = manifest.append(run_dir, manifest.written_since(start, run_dir))
     return out
 

@@ -6,7 +6,7 @@ from . import fmt_number, fmt_percent
 from . import geometry
 from . import tracer as tracermod
 from . import zones as zonemod
-from .paper import CM, PAPER_FIG10, PAPER_FIG12, PAPER_QUOTES, paper_cases
+from .paper import CM, PAPER_FIG10, PAPER_FIG12, PAPER_QUOTES, paper_cases, paper_column
 
 _fmt = fmt_number
 
@@ -27,7 +27,7 @@ def _si(v):
 
 
 def run_markdown(run, o, d, measured, zones_json, throats_json, channel_json, zoom_note, pics, d_bed=None,
-                  g=None, sec=None):
+                  g=None, sec=None, column=None):
     f, s = run.fields, run.summary
     g = g or geometry.of(run)
     sec = sec or g.section()
@@ -97,35 +97,60 @@ def run_markdown(run, o, d, measured, zones_json, throats_json, channel_json, zo
                  "section (`--image` is a 2D run's).\n")
 
     L.append("## Speeds (Figs. 8-12)\n")
+    is_column, column_note = column if column is not None else paper_column(run, g.cylinder)
+    over = "Compared with the paper: the" if is_column else "Over the"
     if d_bed is not None:
-        L.append(f"Compared with the paper: the bed alone ({d_bed['band'][2]}; "
+        L.append(f"{over} bed alone ({d_bed['band'][2]}; "
                  f"{100 * d_bed['fluid_cells'] / whole['fluid_cells']:.3g} % of the {g.measure}), which leaves out the "
                  "clear layer above the bed. The whole fluid's numbers follow the table.\n")
     else:
-        L.append("Compared with the paper: the whole fluid (no particles and no --band: no bed).\n")
-    if three:
-        L.append("The paper's speeds are those of its 2D model of the column's section.\n")
-    matches = paper_cases(run.rate_ml_per_s, run.porosity)
-    L.append(f"| quantity | lbdem [{U}] | paper [{U}] | lbdem / paper | paper's source |\n"
-             "| --- | --- | --- | --- | --- |")
+        L.append(f"{over} whole fluid (no particles and no --band: no bed).\n")
+    matches = paper_cases(run.rate_ml_per_s, run.porosity) if is_column else []
+    fastest = throats_json.get("fastest")
+    if not is_column:
+        L.append(f"The comparison with the paper does not apply: this run is not the paper's column ({column_note}). "
+                 "The paper's numbers (sections 5.2-5.4) are those of its 60 mm x 180 mm column of beads irrigated "
+                 "through its top (docs/outputs.md says how a run is recognised as that column).\n")
+        L.append(f"| quantity | lbdem [{U}] |\n| --- | --- |")
+        L.append(f"| maximum speed | {sp(d['max'])} |")
+        L.append(f"| mode (peak of the distribution) | {sp(d['mode'])} |")
+        L.append(f"| mean speed over the {'bed' if d_bed is not None else 'fluid'} | {sp(d['mean'])} |")
+        if fastest:
+            L.append(f"| speed at the centre of the fastest throat | {sp(fastest['speed_m_per_s'])} |")
+    else:
+        L.append(f"This run is {column_note}.\n")
+        if three:
+            L.append("The paper's speeds are those of its 2D model of the column's section.\n")
+        L.append(f"| quantity | lbdem [{U}] | paper [{U}] | lbdem / paper | paper's source |\n"
+                 "| --- | --- | --- | --- | --- |")
+    # The paper's speed at the pore throat (Figs. 8 and 11: Q = 0.5 mL/s at n = 25, 30 and 35 %).
+    throat_rows = [row for source, row in matches if source.endswith("11-12")]
 
     def ratio(a, b):
         return f"{CM * a / b:.3g}" if b else "-"
 
-    if matches:
+    if is_column and matches:
         for source, row in matches:
             L.append(f"| maximum speed | {sp(d['max'])} | {paper(row['max_cm'])} | {ratio(d['max'], row['max_cm'])} "
                      f"| {source} (Q = {row['rate']} mL/s, n = {100 * row['porosity']:.0f} %) |")
             L.append(f"| mode (peak of the distribution) | {sp(d['mode'])} | {paper(row['peak_cm'])} "
                      f"| {ratio(d['mode'], row['peak_cm'])} | {source} |")
-    else:
+    elif is_column:
         L.append(f"| maximum speed | {sp(d['max'])} | - | - | - |")
         L.append(f"| mode (peak of the distribution) | {sp(d['mode'])} | - | - | - |")
-    L.append(f"| mean speed over the {'bed' if d_bed is not None else 'fluid'} | {sp(d['mean'])} | - | - "
-             "| not given |")
-    if fastest := throats_json.get("fastest"):
-        L.append(f"| speed at the centre of the fastest throat | {sp(fastest['speed_m_per_s'])} | {paper(2.0)} "
-                 f"| {ratio(fastest['speed_m_per_s'], 2.0)} | section 5.2, Fig. 8 (n = 35 %, Q = 0.5 mL/s) |")
+    if is_column:
+        L.append(f"| mean speed over the {'bed' if d_bed is not None else 'fluid'} | {sp(d['mean'])} | - | - "
+                 "| not given |")
+    if is_column and fastest:
+        if throat_rows:
+            row = throat_rows[0]
+            L.append(f"| speed at the centre of the fastest throat | {sp(fastest['speed_m_per_s'])} "
+                     f"| {paper(row['max_cm'])} | {ratio(fastest['speed_m_per_s'], row['max_cm'])} "
+                     f"| section 5.2, Fig. 8 and section 5.4, Fig. 11 (Q = {row['rate']} mL/s, "
+                     f"n = {100 * row['porosity']:.0f} %) |")
+        else:
+            L.append(f"| speed at the centre of the fastest throat | {sp(fastest['speed_m_per_s'])} | - | - "
+                     "| given at Q = 0.5 mL/s and n = 25, 30, 35 % only (Figs. 8, 11) |")
     L.append("")
     if matches and run.porosity is None:
         L.append("The bed's porosity is not set by the case (no `packing.target_porosity`): compared with the "
@@ -135,9 +160,9 @@ def run_markdown(run, o, d, measured, zones_json, throats_json, channel_json, zo
                  f"mean {sp(whole['mean'])} {U}.\n")
     L.append(f"summary.json (lbdem's own statistics, whole fluid): max {sp(s.get('max_speed_m_per_s'))}, mean "
              f"{sp(s.get('mean_speed_m_per_s'))} {U}.")
-    if not matches:
-        L.append("\nThis run is not one of the paper's cases (irrigation rate and porosity); the paper's "
-                 f"numbers, for reference ({U}):\n")
+    if is_column and not matches:
+        L.append("\nThis run is the paper's column but not one of its cases (irrigation rate and porosity); the "
+                 f"paper's numbers, for reference ({U}):\n")
         L.append("| Q [mL/s] | n | peak | max | source |\n| --- | --- | --- | --- | --- |")
         for source, table in (("section 5.3, Fig. 10", PAPER_FIG10), ("section 5.4, Figs. 11-12", PAPER_FIG12)):
             for row in table:
@@ -158,7 +183,7 @@ def run_markdown(run, o, d, measured, zones_json, throats_json, channel_json, zo
              f"[speed_distribution.csv](speed_distribution.csv), peak (mode) {sp(whole['mode'])} {U}, maximum "
              f"{sp(whole['max'])} {U}, the distribution sums to {whole['percent'].sum():.12g} %.")
     if d_bed is not None:
-        L.append(f"Bed alone ({d_bed['band'][2]}; the one compared with the paper): bins of "
+        L.append(f"Bed alone ({d_bed['band'][2]}{'; the one compared with the paper' if is_column else ''}): bins of "
                  f"{sp(d_bed['bin_width'])} {U}, [speed_distribution_bed.csv](speed_distribution_bed.csv), peak "
                  f"(mode) {sp(d_bed['mode'])} {U}, maximum {sp(d_bed['max'])} {U}, the distribution sums to "
                  f"{d_bed['percent'].sum():.12g} % of the bed's {g.measure}.")
@@ -187,8 +212,9 @@ def run_markdown(run, o, d, measured, zones_json, throats_json, channel_json, zo
                  f"{sp(fastest['peak_speed_m_per_s'])} {U} at {abs(fastest['peak_offset_from_centre']):.2f} of "
                  f"the gap from its centre. The fastest {node} of the field ({sp(mc['speed_m_per_s'])} {U}) lies "
                  f"{_mm(mc.get('distance_to_nearest_throat_centre_m'))} mm from the centre of the nearest throat "
-                 f"(particles {mc.get('nearest_throat')}). Paper (section 5.2): the maximum is obtained at the "
-                 "centre of the pore throat.\n")
+                 f"(particles {mc.get('nearest_throat')})."
+                 + (" Paper (section 5.2): the maximum is obtained at the centre of the pore throat." if is_column
+                    else "") + "\n")
     else:
         L.append(f"Vectors around {zoom_note}.\n")
     L.append(f"![velocity vectors]({os.path.basename(pics['zoom'])})\n")

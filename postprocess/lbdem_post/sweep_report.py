@@ -21,6 +21,11 @@ def _float(v):
         return None
 
 
+def _paper_rows(r):
+    """The paper's rows for a case's run report `r`: none unless it is the paper's column."""
+    return paper_cases(r["rate"], r["porosity"]) if r["paper_column"][0] else []
+
+
 def sweep_report(sweep_dir, o, measured=None):
     from . import plots
     start = manifest.mark()
@@ -67,7 +72,9 @@ def sweep_report(sweep_dir, o, measured=None):
                                        title=f"speed distributions, {o.bins} common bins (dotted: modes, triangles: maxima)")
     cases = [{"rate": r["rate"], "porosity": r["porosity"], "max": r["compared"]["max"],
               "mode": r["compared"]["mode"], "name": r["name"]} for r in done]
-    maxima_png = plots.maxima_plot(cases, PAPER_FIG10 + PAPER_FIG12, os.path.join(sweep_dir, "speed_maxima.png"))
+    columns = [r for r in done if r["paper_column"][0]]
+    maxima_png = plots.maxima_plot(cases, PAPER_FIG10 + PAPER_FIG12 if columns else [],
+                                   os.path.join(sweep_dir, "speed_maxima.png"))
 
     summary = {"cases": [], "skipped": [{"case": n, "reason": why} for n, why in skipped],
                "common_bins": {"bins": o.bins, "upper_m_per_s": upper}}
@@ -83,7 +90,8 @@ def sweep_report(sweep_dir, o, measured=None):
                 "mode_speed_m_per_s": r["bed"]["mode"], "mean_speed_m_per_s": r["bed"]["mean"]},
             "zones": {k: v["fraction"] for k, v in r["zones"].items()},
             "channel_mean_distance_m": cmp_.get("mean_distance_m"), "channel_hausdorff_m": cmp_.get("hausdorff_m"),
-            "paper": [dict(source=src, **row) for src, row in paper_cases(r["rate"], r["porosity"])],
+            "paper_column": r["paper_column"][0], "paper_column_note": r["paper_column"][1],
+            "paper": [dict(source=src, **row) for src, row in _paper_rows(r)],
         })
     # The cases' tracer tests (a [tracer] section, e.g. cases/column_tracer_sweep.toml).
     tracers = []
@@ -108,7 +116,7 @@ def sweep_report(sweep_dir, o, measured=None):
          "| stagnant / transition / flow | channel distance mean / Hausdorff [mm] |",
          "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     for r in done:
-        pc = paper_cases(r["rate"], r["porosity"])
+        pc = _paper_rows(r)
         pmax = " / ".join(f"{row['max_cm']:.3g}" for _, row in pc) or "-"
         ppeak = " / ".join(f"{row['peak_cm']:.3g}" for _, row in pc) or "-"
         z = r["zones"]
@@ -123,6 +131,14 @@ def sweep_report(sweep_dir, o, measured=None):
     L.append("")
     if skipped:
         L.append("Skipped: " + "; ".join(f"`{n}` ({why})" for n, why in skipped) + ".\n")
+    if not columns:
+        L.append("The comparison with the paper does not apply: no case is the paper's column ("
+                 f"{done[0]['name']}: {done[0]['paper_column'][1]}); the paper's columns are left empty, and "
+                 "speed_maxima.png draws lbdem's cases alone.\n")
+    elif len(columns) < len(done):
+        L.append("Not the paper's column, so not compared with it: "
+                 + "; ".join(f"`{r['name']}` ({r['paper_column'][1]})" for r in done if not r["paper_column"][0])
+                 + ".\n")
     L.append("Where the paper gives two numbers for a case (Q = 0.5 mL/s at n = 35 % appears in Figs. 10 and 12) "
              "both are shown; a case without a porosity (no `packing.target_porosity`) is compared with Fig. 10's "
              "row of its rate (n = 35 %).\n")

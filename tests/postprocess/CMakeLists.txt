@@ -35,6 +35,8 @@ post_test(unit_three_d test_three_d)
 post_test(report_3d_synthetic test_report3d.SyntheticRun)
 post_test(report_3d_bad_inputs test_report3d.BadInputs3D)
 post_test(cases_fixed_dp test_cases_fixed_dp)
+# report.md compares with the paper only the paper's column (synthetic 2D runs, docs/outputs.md).
+post_test(paper_column test_paper_column)
 
 # The fixed-pressure sweep's base case validates (cases/column_sweep_fixed_dp.toml, docs/column.md).
 add_test(NAME postprocess.check_column_fixed_dp

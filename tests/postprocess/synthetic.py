@@ -69,3 +69,39 @@ def write_run3d(folder, speed, solid_fraction, dx, spheres=(), velocity=None, st
                      ("tau", 0.8), ("nu", 1e-6)):
             h.attrs[k] = v
     return folder
+
+
+def write_run2d(folder, speed, solid_fraction, dx, disks=(), velocity=None, step=10, summary_extra=None):
+    """A 2D run folder as lbdem writes one (summary.json and fields_<step>.h5, datasets [ny][nx]):
+    pressure sides at the top (inlet) and the bottom, walls left and right; summary_extra adds to
+    (or replaces) summary.json's keys, e.g. an irrigation or packing block."""
+    import json
+    import os
+
+    import h5py
+    f = fields(speed, solid_fraction, dx, velocity)
+    ny, nx = f.speed.shape
+    w = 1.0 - f.solid_fraction
+    summary = {
+        "lattice": {"nx": nx, "ny": ny},
+        "max_speed_m_per_s": float(f.speed[w > 0].max()),
+        "mean_speed_m_per_s": float((w * f.speed).sum() / w.sum()),
+        "boundaries": {"top": {"type": "pressure", "mean_pressure_pa": 1e-3, "outward_flux_m2_per_s": -1e-7},
+                       "bottom": {"type": "pressure", "mean_pressure_pa": 0.0, "outward_flux_m2_per_s": 1e-7},
+                       **{s: {"type": "wall", "outward_flux_m2_per_s": 0.0} for s in ("left", "right")}},
+        "particles": [{"id": p.id, "position_m": [p.x, p.y], "radius_m": p.radius,
+                       "hydraulic_radius_m": p.hydraulic_radius} for p in disks],
+    }
+    summary.update(summary_extra or {})
+    os.makedirs(folder, exist_ok=True)
+    with open(os.path.join(folder, "summary.json"), "w") as out:
+        json.dump(summary, out)
+    with h5py.File(os.path.join(folder, f"fields_{step:08d}.h5"), "w") as h:
+        for name, data, unit in (("speed", f.speed, "m/s"), ("velocity", f.velocity, "m/s"),
+                                 ("pressure", f.pressure, "Pa (gauge)"), ("density", 1000.0 * f.density, "kg/m^3"),
+                                 ("solid_fraction", f.solid_fraction, "1")):
+            h.create_dataset(name, data=data).attrs["units"] = unit
+        for k, v in (("step", step), ("time", 1.0), ("dx", dx), ("nx", nx), ("ny", ny), ("dt", 1.0), ("tau", 0.8),
+                     ("nu", 1e-6)):
+            h.attrs[k] = v
+    return folder

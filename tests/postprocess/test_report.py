@@ -95,8 +95,13 @@ class RunReport(unittest.TestCase):
         self.assertAlmostEqual(j["bed"]["mode_speed_m_per_s"], 0.5 * (a[k, 0] + a[k, 1]), delta=1e-15)
         with open(os.path.join(self.dir, "report.md")) as f:
             md = f.read()
-        self.assertIn("Compared with the paper: the bed alone", md)
+        self.assertIn("Over the bed alone", md)
         self.assertIn("Over the whole fluid (bed and clear layer)", md)
+        # cases/fixed_bed.toml is not the paper's column (20 mm x 40 mm, not irrigated): no paper number
+        self.assertFalse(j["paper_comparison"]["applies"])
+        self.assertIn("The comparison with the paper does not apply: this run is not the paper's column "
+                      "(the section's width is 20 mm, the paper's column 60 mm)", md)
+        self.assertNotIn("lbdem / paper", md)
 
     def test_band_option(self):
         d = copy_run(RUN, os.path.join(self.tmp, "band"))
@@ -339,22 +344,26 @@ class SweepReport(unittest.TestCase):
         self.assertIn("## Tracer tests (residence time distributions)", text)
         self.assertIn(f"| {tracer['hydraulic_residence_time_s']:.4g} | {tracer['mean_residence_time_s']:.4g} |", text)
 
-    def test_paper_numbers_matched_by_rate(self):
+    def test_not_the_papers_column_not_compared(self):
+        # The sweep's cases are the fixed bed irrigated at the paper's rates, 0.3 and 0.5 mL/s: not the
+        # paper's column (20 mm x 40 mm), so no row of the paper's (lbdem_post.paper.paper_column).
         s = load(os.path.join(SWEEP, "sweep_summary.json"))
         by_case = {c["case"]: c for c in s["cases"]}
         for r in self.rows:
             c = by_case[r["case"]]
-            self.assertAlmostEqual(c["rate_ml_per_s"], float(r["rate_ml_per_s"]))
+            self.assertAlmostEqual(c["rate_ml_per_s"], float(r["rate_ml_per_s"]), delta=1e-12)  # sweep.csv: 6 digits
             self.assertAlmostEqual(c["max_speed_m_per_s"], float(r["max_speed_m_per_s"]),
                                    delta=1e-5 * float(r["max_speed_m_per_s"]))
-            paper = {0.3: (0.142, 1.68), 0.4: (0.284, 1.73), 0.5: (0.336, 1.99)}.get(float(r["rate_ml_per_s"]))
-            if paper:  # no porosity in the fixed bed: Fig. 10's row (n = 35 %) of its rate
-                self.assertEqual((c["paper"][0]["peak_cm"], c["paper"][0]["max_cm"]), paper)
+            self.assertFalse(c["paper_column"])
+            self.assertIn("the section's width is 20 mm, the paper's column 60 mm", c["paper_column_note"])
+            self.assertEqual(c["paper"], [])
         with open(os.path.join(SWEEP, "report.md")) as f:
             md = f.read()
         for r in self.rows:
             self.assertIn(f"[{r['case']}]({r['case']}/report.md)", md)
-        self.assertIn("| 1.68 |", md)
+        self.assertIn("The comparison with the paper does not apply: no case is the paper's column", md)
+        for number in ("| 1.68 |", "| 1.99 |", "| 0.142 |", "| 0.336 |"):
+            self.assertNotIn(number, md)
 
 
 @unittest.skipUnless(REPORT and RUN, "LBDEM_POST_REPORT and LBDEM_POST_RUN not set")

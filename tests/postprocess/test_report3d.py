@@ -82,6 +82,10 @@ class SyntheticRun(unittest.TestCase):
         self.assertIn("| dimension | 3 (D3Q19)", md)
         self.assertIn("| lattice | 10 x 8 x 24, dx = 0.001 m |", md)
         self.assertIn("the x-z plane of the node layer j = 4", md)  # the box's middle, y = 4 mm
+        # a box of 10 x 8 x 24 mm without the column's wall: not the paper's column
+        self.assertIn("The comparison with the paper does not apply: this run is not the paper's column (a box "
+                      "without the column's cylindrical wall", md)
+        self.assertNotIn("lbdem / paper", md)
 
     def test_distribution_over_the_pore_volume(self):
         j = load(os.path.join(self.dir, "speed_distribution.json"))
@@ -224,6 +228,20 @@ class ColumnRun(unittest.TestCase):
         md = check_files(self, self.dir)
         self.assertIn("| dimension | 3 (D3Q19)", md)
         self.assertIn("the longitudinal section through the column's axis", md)
+
+    def test_the_papers_column_in_3d(self):
+        # cases/column3d.toml is the paper's column in 3D (a 60 mm cylinder of 180 mm, 0.5 mL/s through
+        # the top face): compared with the paper, but its bed keeps its pour's porosity (0.51 at this
+        # coarse dx), none of the paper's cases: the paper's numbers for reference, no ratio
+        j = load(os.path.join(self.dir, "speed_distribution.json"))["paper_comparison"]
+        self.assertTrue(j["applies"], j)
+        self.assertEqual(j["paper_rows"], [])
+        with open(os.path.join(self.dir, "report.md")) as f:
+            md = f.read()
+        self.assertIn("This run is the paper's column: 60 mm x 180 mm (the cylinder's diameter x the height)", md)
+        self.assertIn("the paper's column but not one of its cases", md)
+        self.assertIn("| speed at the centre of the fastest throat | ", md)
+        self.assertNotIn("Fig. 8 and section 5.4, Fig. 11", md)
 
     def test_distribution_weights_as_lbdem_does(self):
         # summary.json's max and mean are lbdem's own, over the nodes weighted by their fluid fraction.

@@ -26,6 +26,48 @@ class PaperCases(unittest.TestCase):
         self.assertEqual(paper.paper_cases(0.7, 0.35), [])
 
 
+class PaperColumn(unittest.TestCase):
+    """paper.paper_column: the paper's column is told from what lbdem wrote (docs/outputs.md)."""
+
+    IRR = {"rate_ml_per_s": 0.5, "inlet_side": "top", "column_diameter_m": 0.06}
+
+    def run2d(self, nx=200, ny=600, dx=3e-4, irrigation=IRR, particles=1):
+        f = fields(np.zeros((ny, nx)), dx=dx)
+        return io.Run(path="r", summary={"irrigation": irrigation}, fields=f,
+                      particles=[disk(k, 0.01, 0.01, 0.005) for k in range(particles)])
+
+    def test_2d(self):
+        self.assertEqual(paper.paper_column(self.run2d())[0], True)  # cases/column.toml
+        self.assertEqual(paper.paper_column(self.run2d(nx=100, ny=300, dx=6e-4))[0], True)  # coarser
+        # cases/fixed_bed.toml: 20 mm x 40 mm, not irrigated
+        ok, why = paper.paper_column(self.run2d(nx=100, ny=200, dx=2e-4, irrigation=None))
+        self.assertEqual((ok, why), (False, "the section's width is 20 mm, the paper's column 60 mm"))
+        ok, why = paper.paper_column(self.run2d(ny=500))
+        self.assertEqual((ok, why), (False, "the fluid is 150 mm high, the paper's column 180 mm"))
+        self.assertFalse(paper.paper_column(self.run2d(particles=0))[0])
+        self.assertFalse(paper.paper_column(self.run2d(irrigation=None))[0])
+        self.assertFalse(paper.paper_column(self.run2d(irrigation=dict(self.IRR, inlet_side="bottom")))[0])
+        self.assertFalse(paper.paper_column(self.run2d(irrigation=dict(self.IRR, column_diameter_m=0.1)))[0])
+
+    def test_3d(self):
+        from synthetic import fields3d, sphere
+        irr = dict(self.IRR, inlet_side="front")
+
+        def run3d(nz=75, irrigation=irr, cylinder=(0.0312, 0.0312, 0.03)):
+            f = fields3d(np.zeros((nz, 26, 26)), dx=2.4e-3)  # cases/column3d.toml at dx = 2.4 mm
+            r = io.Run(path="r", summary={"irrigation": irrigation}, fields=f,
+                       particles=[sphere(1, 0.03, 0.03, 0.01, 0.005)])
+            return paper.paper_column(r, cylinder)
+
+        self.assertTrue(run3d()[0])
+        self.assertEqual(run3d(nz=50), (False, "the fluid is 120 mm high, the paper's column 180 mm"))
+        self.assertFalse(run3d(irrigation=self.IRR)[0])  # through y = height, not the top face z = depth
+        # cases/fixed_bed3d.toml and cases/settling_sphere.toml: boxes without the column's wall
+        self.assertEqual(run3d(cylinder=None)[0], False)
+        self.assertIn("without the column's cylindrical wall", run3d(cylinder=None)[1])
+        self.assertFalse(run3d(cylinder=(0.0312, 0.0312, 0.02))[0])
+
+
 class ChooseImage(unittest.TestCase):
     def options(self, **kw):
         o = argparse.Namespace(image=None, pixel_size=None, threshold=None, solid_dark=False)
