@@ -406,7 +406,9 @@ std::string describeMemory(const MemoryEstimate& e) {
       "memory: an estimated {} ({:.0f} bytes per node x {:.4g} nodes per rank x {} rank(s) on "
       "this node, plus particles and libraries); {}",
       formatBytes(e.total), e.bytesPerNode, e.nodesPerRank, e.ranks,
-      e.available ? fmt::format("{} available", formatBytes(*e.available))
+      e.available ? fmt::format("{} available{}", formatBytes(*e.available),
+                                e.availableSource.empty() ? std::string()
+                                                          : fmt::format(" ({})", e.availableSource))
                   : std::string("the memory available is unknown"));
 }
 

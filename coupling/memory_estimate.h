@@ -68,7 +68,8 @@ std::optional<MemoryLimit> availableMemory(const std::filesystem::path& proc = "
 // validated with it).
 void checkMemory(const CaseConfig& config, const MemoryEstimate& estimate);
 
-// "memory: an estimated 1.2 GB (320 bytes per node ...), 23.2 GB available".
+// "memory: an estimated 1.2 GB (320 bytes per node ...); 23.2 GB available (MemAvailable of
+// /proc/meminfo)".
 std::string describeMemory(const MemoryEstimate& estimate);
 
 // "1.23 GB" (decimal units).

@@ -75,7 +75,7 @@ set_levels=()
 [ -n "$levels" ] && set_levels=("run.coarse_levels=$levels")
 out=$(inside "$lbdem" check "$cases/column3d.toml" --set "domain.dx=$dx" "${set_levels[@]}"); s=$?
 printf '%s\n' "$out" | tail -1
-if [ $s -ne 0 ] || ! printf '%s\n' "$out" | grep -Eq '^memory: an estimated .* 1.0[0-9] GB available$'; then
+if [ $s -ne 0 ] || ! printf '%s\n' "$out" | grep -Eq "^memory: an estimated .* 1.0[0-9] GB available \\($file of the cgroup $made.*\\)$"; then
   echo "memory_cgroup: check at the suggested domain.dx = $dx ${set_levels[*]}: exit $s, wanted 0"
   fail=1
 fi
