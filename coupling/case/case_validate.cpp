@@ -403,6 +403,24 @@ void validateIrrigation(CaseConfig& c) {
   c.sides[int(out)] = {BoundaryType::Pressure, {0.0, 0.0}, 0.0, lbm::Profile::Uniform};
 }
 
+// The open sides a 3D case inside the column's wall gives itself (a pressure or velocity face
+// normal to x or y) lie in the solid outside the cylinder: refused, as an irrigation there is.
+void validateSidesAcrossCylinder(const CaseConfig& c) {
+  if (!c.domain.threeD() || !c.domain.cylinderDiameter) return;
+  for (int index = 0; index < 4; ++index) {
+    const BoundaryType t = c.sides[std::size_t(index)].type;
+    if (t != BoundaryType::Pressure && t != BoundaryType::Velocity) continue;
+    const lbm::Side s = lbm::Side(index);
+    throw InputError(
+        c.sourceFile, sideKey(s, "type"),
+        fmt::format("\"{}\": the {} face is normal to {} and lies outside the column's wall "
+                    "(domain.cylinder_diameter = {} m runs along z): an open side must meet the "
+                    "fluid; inside the cylinder the flow enters and leaves through back and front",
+                    t == BoundaryType::Pressure ? "pressure" : "velocity", lbm::sideName(s),
+                    index < 2 ? "x" : "y", *c.domain.cylinderDiameter));
+  }
+}
+
 // Lattice speeds: refused above 0.3, warned about above 0.1 (compressibility errors of order
 // Ma^2); a pressure side's lattice density near 1.
 void validateSpeeds(CaseConfig& c) {
@@ -463,6 +481,7 @@ void validate(CaseConfig& c) {
   validateThreeD(c);
   validateBed(c);
   validateIrrigation(c);
+  validateSidesAcrossCylinder(c);
   validateTracer(c);
   validateSpeeds(c);
   validateSchedule(c);

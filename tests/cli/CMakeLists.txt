@@ -243,6 +243,7 @@ lbdem_cli_one_line(tracer_side_outlet_wall 2 "^lbdem: error: .*duct3d.toml: trac
 lbdem_cli_one_line(tracer_side_outside_cylinder 2 "^lbdem: error: .*pipe3d_tracer.toml: tracer.side: \"left\": the face normal to x lies outside the column's wall" $<TARGET_FILE:lbdem> check ${CASES}/pipe3d_tracer.toml --set tracer.side=left)
 lbdem_cli_one_line(irrigation_side_outside_cylinder 2 "^lbdem: error: .*pipe3d.toml: irrigation.side: \"left\": the face normal to x lies outside the column's wall" $<TARGET_FILE:lbdem> check ${CASES}/pipe3d.toml --set irrigation.rate=3.2e-3 irrigation.side=left)
 lbdem_cli_test(tracer_side_duct 0 "valid" $<TARGET_FILE:lbdem> check ${CASES}/duct3d.toml --set tracer.side=left)
+lbdem_cli_one_line(pressure_side_outside_cylinder 2 "^lbdem: error: .*pipe3d.toml: boundary.left.type: \"pressure\": the left face is normal to x and lies outside the column's wall" $<TARGET_FILE:lbdem> check ${CASES}/pipe3d.toml --set boundary.left.type=pressure boundary.left.pressure=0.0)
 # Prescribed motion (x_0 + v t, no DEM) that leaves the fluid within the run or drives two spheres
 # through each other: fixed_bed3d's 8 mm box, a sphere of r = 1 mm from x = 4 mm at 0.1 mm/s reaches
 # the wall at x = 8 mm after 30 s; two closing at 0.2 mm/s from 4 mm apart overlap by half a radius
