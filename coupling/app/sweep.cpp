@@ -4,9 +4,12 @@
 #include <fmt/format.h>
 #include <spawn.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <toml++/toml.h>
 
 #include <cctype>
+#include <cerrno>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -23,6 +26,53 @@ extern char** environ;
 namespace lbdem::coupling {
 
 namespace fs = std::filesystem;
+
+namespace {
+
+// A case name as one line of a message: control characters escaped, a long one cut.
+std::string shownName(const std::string& name) {
+  std::string out;
+  for (const char ch : name) {
+    const unsigned char u = static_cast<unsigned char>(ch);
+    if (ch == '\n') {
+      out += "\\n";
+    } else if (ch == '\t') {
+      out += "\\t";
+    } else if (ch == '\r') {
+      out += "\\r";
+    } else if (u < 0x20 || u == 0x7f) {
+      out += fmt::format("\\x{:02x}", u);
+    } else {
+      out += ch;
+    }
+  }
+  if (out.size() > 40) out = out.substr(0, 32) + fmt::format("... ({} bytes)", name.size());
+  return out;
+}
+
+// Why a case name cannot be a folder name and a field of cases.txt, or "".
+std::string nameProblem(const std::string& name) {
+  if (name.empty()) return "an empty name";
+  if (name == "." || name == "..") return "names the folder itself or its parent";
+  if (name.find_first_of("/\\") != std::string::npos) return "a slash or backslash";
+  if (name.find(' ') != std::string::npos) return "a space";
+  for (const char ch : name) {
+    const unsigned char u = static_cast<unsigned char>(ch);
+    if (u < 0x20 || u == 0x7f) {
+      return ch == '\n' || ch == '\r'
+                 ? "a line break (it would break the lines of cases.txt and the scripts)"
+                 : "a control character (a tab, an escape ...: cases.txt separates its fields by "
+                   "tabs)";
+    }
+  }
+  // NAME_MAX of the usual file systems (ext4, xfs, btrfs, tmpfs, NFS).
+  if (name.size() > 255) {
+    return fmt::format("{} bytes, longer than the 255 a folder name can have", name.size());
+  }
+  return {};
+}
+
+}  // namespace
 
 Sweep loadSweep(const std::string& path) {
   Sweep s;
@@ -61,10 +111,15 @@ Sweep loadSweep(const std::string& path) {
     if (!t) throw InputError(path, where, "expected a table");
     SweepCase c;
     const auto name = (*t)["name"].value<std::string>();
-    if (!name || name->empty() || *name == "." || *name == ".." ||
-        name->find_first_of("/\\ ") != std::string::npos) {
+    if (!name) {
       throw InputError(path, where + ".name",
                        "every case needs a name usable as a folder name (no spaces or slashes)");
+    }
+    if (const std::string why = nameProblem(*name); !why.empty()) {
+      throw InputError(path, where + ".name",
+                       fmt::format("\"{}\": {}: every case needs a name usable as a folder name "
+                                   "(no spaces, slashes or control characters, at most 255 bytes)",
+                                   shownName(*name), why));
     }
     c.name = *name;
     if (seen[c.name]++)
@@ -120,19 +175,31 @@ nlohmann::json object(const nlohmann::json& j, const char* key) {
   return j.is_object() && j.contains(key) && j[key].is_object() ? j[key] : nlohmann::json::object();
 }
 
+// The line command.sh writes into a case's log before each run it makes (a --restart appends
+// to the log of the runs before it).
+constexpr const char* kAttemptMark = "command.sh: running";
+
 // The first line of a failed case's error in its log ("lbdem: error: ..." without the prefix),
-// else its last line; "" if the log says nothing.
+// else its last line; "" if the log says nothing. Of the last run the log holds.
 std::string firstError(const fs::path& log) {
   std::ifstream in(log);
-  std::string line, last;
+  std::string line, last, error;
   const std::string prefix = "lbdem: error: ";
   while (std::getline(in, line)) {
+    if (line.rfind(kAttemptMark, 0) == 0) {
+      last.clear();
+      error.clear();
+      continue;
+    }
     const auto at = line.find(prefix);
-    if (at != std::string::npos) return line.substr(at + prefix.size());
+    if (at != std::string::npos && error.empty()) error = line.substr(at + prefix.size());
     if (!line.empty()) last = line;
   }
-  return last;
+  return error.empty() ? last : error;
 }
+
+// A case stopped by SIGINT or SIGTERM after its checkpoint (lbdem's 130 and 143).
+bool interrupted(int status) { return status == 130 || status == 143; }
 
 // A CSV field: quoted when it holds a comma, a quote or a line break.
 std::string csvField(const std::string& text) {
@@ -180,7 +247,7 @@ int writeTable(const Sweep& sweep, const fs::path& outDir, const std::vector<int
       "wall_time_s,tracer_hydraulic_residence_time_s,tracer_mean_residence_time_s,"
       "tracer_mean_over_hydraulic,tracer_peclet,tracer_dispersion_m2_per_s,"
       "tracer_mobile_fraction,tracer_exchange_rate_per_s,tracer_recovered_fraction,error\n";
-  int failed = 0, unfinished = 0;
+  int failed = 0, unfinished = 0, stopped = 0;
   for (std::size_t k = 0; k < sweep.cases.size(); ++k) {
     const SweepCase& c = sweep.cases[k];
     const fs::path dir = outDir / c.name;
@@ -198,6 +265,11 @@ int writeTable(const Sweep& sweep, const fs::path& outDir, const std::vector<int
     if (status[k] < 0) {
       ++unfinished;
       error = fmt::format("not finished: no {} in its folder", kExitStatusFile);
+    } else if (interrupted(status[k])) {
+      ++stopped;
+      error = fmt::format(
+          "interrupted: stopped by signal {} after its checkpoint; --restart {} continues it",
+          status[k] - 128, dir.string());
     } else if (status[k] != 0) {
       ++failed;
       error = firstError(dir / "lbdem.log");
@@ -212,7 +284,9 @@ int writeTable(const Sweep& sweep, const fs::path& outDir, const std::vector<int
     const bool converged = s.is_object() && s.contains("converged") && s["converged"].is_boolean();
     out += fmt::format(
         "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", csvField(c.name),
-        status[k] < 0 ? std::string("unfinished") : std::to_string(status[k]),
+        status[k] < 0            ? std::string("unfinished")
+        : interrupted(status[k]) ? std::string("interrupted")
+                                 : std::to_string(status[k]),
         number(irrigation, "rate_ml_per_s"), number(packing, "target_porosity"),
         number(packing, "porosity_contact"), number(packing, "porosity_hydraulic"),
         number(s, "steps"), converged ? (s["converged"].get<bool>() ? "true" : "false") : "",
@@ -224,7 +298,12 @@ int writeTable(const Sweep& sweep, const fs::path& outDir, const std::vector<int
         number(mim, "exchange_rate_per_s"), number(tracer, "recovered_fraction"), csvField(error));
   }
   io::writeFileAtomic(table, out);
-  if (unfinished > 0) {
+  if (stopped > 0) {
+    fmt::print(
+        "sweep: {} cases, {} failed, {} interrupted, {} not started or not finished; table "
+        "{}\n",
+        sweep.cases.size(), failed, stopped, unfinished, table.string());
+  } else if (unfinished > 0) {
     fmt::print("sweep: {} cases, {} failed, {} not finished; table {}\n", sweep.cases.size(),
                failed, unfinished, table.string());
   } else {
@@ -236,13 +315,43 @@ int writeTable(const Sweep& sweep, const fs::path& outDir, const std::vector<int
     if (status[k] < 0) {
       fmt::print("sweep: {} has not finished (no {})\n", sweep.cases[k].name,
                  (dir / kExitStatusFile).string());
+    } else if (interrupted(status[k])) {
+      fmt::print("sweep: {} was interrupted (signal {}); --restart {} continues it\n",
+                 sweep.cases[k].name, status[k] - 128, dir.string());
     } else if (status[k] != 0) {
       fmt::print("sweep: {} failed (status {}); its log: {}\n", sweep.cases[k].name, status[k],
                  (dir / "lbdem.log").string());
     }
   }
-  return failed + unfinished;
+  return failed + unfinished + stopped;
 }
+
+// SIGINT and SIGTERM while a local sweep runs: only noted (no SA_RESTART: a wait returns).
+volatile std::sig_atomic_t sweepSignal = 0;
+extern "C" void onSweepSignal(int number) { sweepSignal = number; }
+
+class SweepSignals {
+ public:
+  SweepSignals() {
+    sweepSignal = 0;
+    struct sigaction a {};
+    a.sa_handler = onSweepSignal;
+    sigemptyset(&a.sa_mask);
+    sigaction(SIGINT, &a, &int_);
+    sigaction(SIGTERM, &a, &term_);
+  }
+  ~SweepSignals() { restore(); }
+  SweepSignals(const SweepSignals&) = delete;
+  SweepSignals& operator=(const SweepSignals&) = delete;
+  void restore() {
+    sigaction(SIGINT, &int_, nullptr);
+    sigaction(SIGTERM, &term_, nullptr);
+  }
+
+ private:
+  struct sigaction int_ {
+  }, term_{};
+};
 
 // A word for bash: as it is when it holds only characters bash takes literally, else in single
 // quotes.
@@ -303,10 +412,22 @@ int runSweep(const Sweep& sweep, const std::string& self, const std::string& out
   std::map<pid_t, std::size_t> running;
   std::vector<int> status(sweep.cases.size(), -1);
   std::size_t next = 0;
+  SweepSignals signals;
+  bool forwarded = false;
+  // One case that ended, or none after a short wait (a signal cuts it short).
   auto reap = [&]() {
     int st = 0;
-    const pid_t pid = ::wait(&st);
-    if (pid <= 0) return;
+    const pid_t pid = ::waitpid(-1, &st, WNOHANG);
+    if (pid == 0) {
+      const timespec pause{0, 50'000'000};
+      nanosleep(&pause, nullptr);
+      return;
+    }
+    if (pid < 0) {
+      if (errno == ECHILD) running.clear();  // none left to wait for
+      return;
+    }
+    if (!running.count(pid)) return;
     const std::size_t k = running[pid];
     running.erase(pid);
     status[k] = WIFEXITED(st) ? WEXITSTATUS(st) : WIFSIGNALED(st) ? 128 + WTERMSIG(st) : 1;
@@ -314,8 +435,19 @@ int runSweep(const Sweep& sweep, const std::string& self, const std::string& out
     fmt::print("sweep: {} finished with status {}\n", sweep.cases[k].name, status[k]);
     std::fflush(stdout);
   };
-  while (next < sweep.cases.size() || !running.empty()) {
-    while (next < sweep.cases.size() && int(running.size()) < std::max(1, jobs)) {
+  while ((next < sweep.cases.size() && !sweepSignal) || !running.empty()) {
+    // A signal: the running cases are given it (they stop after their step with a
+    // checkpoint), no other case starts, and the sweep waits for them.
+    if (sweepSignal && !forwarded) {
+      forwarded = true;
+      fmt::print(
+          "sweep: signal {}: passed to the {} running case(s); waiting for their "
+          "checkpoints\n",
+          int(sweepSignal), running.size());
+      std::fflush(stdout);
+      for (const auto& [pid, k] : running) ::kill(pid, sweepSignal);
+    }
+    while (!sweepSignal && next < sweep.cases.size() && int(running.size()) < std::max(1, jobs)) {
       const SweepCase& c = sweep.cases[next];
       const fs::path dir = fs::path(outDir) / c.name;
       fs::create_directories(dir);
@@ -327,9 +459,19 @@ int runSweep(const Sweep& sweep, const std::string& self, const std::string& out
           next;
       ++next;
     }
-    reap();
+    if (!running.empty()) reap();
   }
-  return writeTable(sweep, outDir, status);
+  const int failed = writeTable(sweep, outDir, status);
+  if (const int number = sweepSignal) {
+    // Ended as the signal ends a process (a shell sees 128 + its number: 130, 143).
+    fmt::print("sweep: stopped by signal {}\n", number);
+    std::fflush(stdout);
+    std::fflush(stderr);
+    signals.restore();
+    std::signal(number, SIG_DFL);
+    std::raise(number);
+  }
+  return failed;
 }
 
 int tabulateSweep(const Sweep& sweep, const std::string& outDir) {
@@ -408,11 +550,21 @@ void emitSlurm(const Sweep& input, const std::string& self, const std::string& o
     const std::string line = shellWords(command);
     io::writeFileAtomic(
         dir / "command.sh",
-        fmt::format("#!/bin/bash\n# lbdem sweep {}: case {}, task {} of {}; the command its task "
-                    "runs\n# (under srun, with OMP_NUM_THREADS={}, its output in lbdem.log). "
-                    "Options given to this\n# script are added: --restart {} continues the case "
-                    "from its newest checkpoint.\n{} \"$@\"\n",
-                    sweepFile, c.name, k, script, o.threads, shellWord(dir.string()), line));
+        fmt::format(
+            "#!/bin/bash\n# lbdem sweep {}: case {}, task {} of {}; the command its task runs\n"
+            "# (under srun, with OMP_NUM_THREADS={}). Options given to this script are added:\n"
+            "# --restart {} continues the case from its newest checkpoint. Its output is\n"
+            "# added to lbdem.log and its exit status written to {}, as the task does, so that\n"
+            "# --tabulate reads the outcome of this run.\n"
+            "dir={}\n"
+            "rm -f \"$dir/{}\"\n"
+            "echo \"{} $(date -u '+%Y-%m-%dT%H:%M:%SZ'): $0 $*\" >> \"$dir/lbdem.log\"\n"
+            "{} \"$@\" >> \"$dir/lbdem.log\" 2>&1\n"
+            "status=$?\n"
+            "echo \"$status\" > \"$dir/{}\"\n"
+            "exit \"$status\"\n",
+            sweepFile, c.name, k, script, o.threads, shellWord(dir.string()), kExitStatusFile,
+            shellWord(dir.string()), kExitStatusFile, kAttemptMark, line, kExitStatusFile));
     fs::permissions(dir / "command.sh", fs::perms::owner_exec | fs::perms::group_exec,
                     fs::perm_options::add, ec);
     names += (k ? " " : "") + shellWord(c.name);

@@ -179,7 +179,7 @@ set_tests_properties(cli.coupled_threads_bitwise PROPERTIES LABELS cli ENVIRONME
 # Runs stopped in any phase and continued (tests/cli/resume.sh): the tracer test stopped by a
 # signal or killed and continued bitwise, a restart with nothing left to run, state.json's own
 # checksum, sweeps that are restarted or signalled, sweep case names.
-foreach(check tracer_signal tracer_killed tracer_ranks nothing_left state_json)
+foreach(check tracer_signal tracer_killed tracer_ranks nothing_left state_json sweep_restart sweep_signal sweep_names)
   add_test(NAME cli.resume_${check}
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/resume.sh ${check} $<TARGET_FILE:lbdem> ${MPIEXEC_EXECUTABLE} ${CASES} ${SCRATCH})
   set_tests_properties(cli.resume_${check} PROPERTIES LABELS cli ENVIRONMENT "${LBDEM_MPI_ENV}" TIMEOUT 300)

@@ -12,6 +12,13 @@
 #   state_json     state.json checksums itself: with its `checksums` key renamed and a byte of
 #                  lattice.h5 flipped the checkpoint is refused (exit 2, one line naming
 #                  state.json), and --restart of the run folder passes over it
+#   sweep_restart  an emitted sweep's task stopped by SIGTERM (exit_status 143), then finished by
+#                  its command.sh --restart: exit_status 0, the log of both runs, --tabulate 0
+#   sweep_signal   SIGTERM to a local sweep: the running case gets it and writes its checkpoint,
+#                  sweep.csv lists it as interrupted and the case not started as unfinished,
+#                  then the sweep exits with 143
+#   sweep_names    a case name of 300 bytes, with a line break, a tab or empty: exit 2, one line
+#                  naming the sweep file, the case and the reason
 set -u
 check=$1; lbdem=$2; mpiexec=$3; cases=$4; scratch=$5
 here=$(cd "$(dirname "$0")" && pwd)
@@ -140,6 +147,57 @@ state_json)
   sed -i 's/"checksumz"/"checksums"/; s/"step": 200/"step": 300/' "$new/state.json"
   "$expect" 2 "state.json: its contents differ from the checksum it records" \
     "$lbdem" run "$bed" --restart "$new" --out "$dir/d" "${quiet[@]}" || fail "a changed step used"
+  ;;
+sweep_restart)
+  mkdir -p "$dir/bin"
+  printf '#!/bin/bash\n# srun for the test: runs its command here\nwhile [ "${1#-}" != "$1" ]; do shift; done\nexec "$@"\n' > "$dir/bin/srun"
+  chmod +x "$dir/bin/srun"
+  printf 'base = "%s"\n[[case]]\nname = "long"\nset = ["run.steady_tolerance = 0", "run.max_steps = 20000", "output.vtk = false", "output.hdf5 = false", "run.progress_interval = 0.2"]\n' "$bed" > "$dir/sweep.toml"
+  "$lbdem" sweep "$dir/sweep.toml" --emit slurm --out "$dir/out" > /dev/null || fail "emit"
+  SLURM_ARRAY_TASK_ID=0 PATH="$dir/bin:$PATH" bash "$dir/out/sweep.slurm" > "$dir/task.log" 2>&1 &
+  task=$!
+  wait_for "$dir/out/long/lbdem.log" '^step' || { kill -KILL "$task"; fail "the case printed no progress"; }
+  # Slurm's time limit signals the case's processes: here the case itself, the task's child.
+  case_pid=$(pgrep -P "$task")
+  [ -n "$case_pid" ] && kill -TERM $case_pid; wait "$task"
+  grep -qx 143 "$dir/out/long/exit_status" || fail "the task recorded $(cat "$dir/out/long/exit_status"), wanted 143"
+  "$lbdem" sweep "$dir/sweep.toml" --out "$dir/out" --tabulate
+  grep -Eq '^long,interrupted,.*--restart .*long continues it$' "$dir/out/sweep.csv" || fail "not listed as interrupted: $(cat "$dir/out/sweep.csv")"
+  "$dir/out/long/command.sh" --restart "$dir/out/long" || fail "command.sh --restart"
+  grep -qx 0 "$dir/out/long/exit_status" || fail "exit_status $(cat "$dir/out/long/exit_status") after the restart, wanted 0"
+  grep -q 'stopped by signal 15' "$dir/out/long/lbdem.log" && grep -q '^restart: restarted from step' "$dir/out/long/lbdem.log" \
+    && grep -q '^done: 20000 steps' "$dir/out/long/lbdem.log" || fail "lbdem.log does not hold both runs"
+  "$expect" 0 "sweep: 1 cases, 0 failed; table" "$lbdem" sweep "$dir/sweep.toml" --out "$dir/out" --tabulate || fail "tabulate after the restart"
+  grep -Eq '^long,0,.*,20000,' "$dir/out/sweep.csv" || fail "the row is not the finished run's: $(cat "$dir/out/sweep.csv")"
+  ;;
+sweep_signal)
+  printf 'base = "%s"\n[[case]]\nname = "long"\nset = ["run.steady_tolerance = 0", "run.max_steps = 40000", "output.vtk = false", "output.hdf5 = false", "run.progress_interval = 0.2"]\n[[case]]\nname = "later"\nset = ["run.max_steps = 100", "output.vtk = false", "output.hdf5 = false"]\n' "$bed" > "$dir/sweep.toml"
+  "$lbdem" sweep "$dir/sweep.toml" --out "$dir/out" --jobs 1 > "$dir/log" 2>&1 &
+  pid=$!
+  wait_for "$dir/out/long/lbdem.log" '^step' || { kill -KILL "$pid"; fail "the case printed no progress"; }
+  kill -TERM "$pid"; wait "$pid"; rc=$?
+  cat "$dir/log"
+  [ "$rc" -eq 143 ] || fail "exit status $rc, wanted 143"
+  grep -q 'stopped by signal 15' "$dir/out/long/lbdem.log" || fail "the running case was not stopped by the signal"
+  ls -d "$dir"/out/long/checkpoint_* > /dev/null 2>&1 || fail "the running case wrote no checkpoint"
+  grep -qx 143 "$dir/out/long/exit_status" || fail "no exit_status 143 of the running case"
+  grep -Eq '^long,interrupted,.*,interrupted: stopped by signal 15' "$dir/out/sweep.csv" || fail "sweep.csv lacks the interrupted case"
+  grep -Eq '^later,unfinished,' "$dir/out/sweep.csv" || fail "sweep.csv lacks the case not started"
+  [ ! -e "$dir/out/later/lbdem.log" ] || fail "a case started after the signal"
+  ;;
+sweep_names)
+  long=$(printf 'c%.0s' $(seq 300))
+  # The names as TOML strings: 300 bytes, a line break, a tab, empty.
+  for name in "$long" 'two\nlines' 'a\ttab' ''; do
+    printf 'base = "%s"\n[[case]]\nname = "%s"\nset = []\n' "$bed" "$name" > "$dir/sweep.toml"
+    out=$("$lbdem" sweep "$dir/sweep.toml" --out "$dir/out" 2>&1); rc=$?
+    printf '%s\n' "$out"
+    [ "$rc" -eq 2 ] || fail "exit status $rc for the name \"$name\", wanted 2"
+    [ "$(printf '%s\n' "$out" | grep -c .)" -eq 1 ] || fail "not one line"
+    printf '%s\n' "$out" | grep -Eq "^lbdem: error: .*sweep.toml: case\[0\]\.name: \".*\": (300 bytes, longer than the 255|a line break|a control character|an empty name)" \
+      || fail "the line does not name the file, the case and the reason"
+  done
+  [ ! -e "$dir/out" ] || fail "a refused sweep made its folder"
   ;;
 *) fail "unknown check" ;;
 esac
