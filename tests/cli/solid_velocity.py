@@ -80,6 +80,8 @@ fields = last_fields(out)
 step = os.path.basename(fields)[len("fields_"):-len(".h5")]
 vtp = os.path.join(out, f"particles_{step}.vtp")
 check(os.path.exists(vtp), f"output.vtk = false keeps particles_{step}.vtp")
+if failures:
+    sys.exit(f"solid_velocity.py: {len(failures)} failed")
 summary = json.load(open(os.path.join(out, "summary.json")))
 dx = summary["units"]["dx_m"]
 from vtkmodules.vtkIOXML import vtkXMLPolyDataReader
