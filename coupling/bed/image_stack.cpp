@@ -301,7 +301,8 @@ NiftiFacts niftiHeader(const std::string& path, ByteSource& in, std::uint64_t& c
       two ? fromBytes<std::int32_t>(h + 344, f.swap) : fromBytes<std::int16_t>(h + 252, f.swap);
   const int sformCode =
       two ? fromBytes<std::int32_t>(h + 348, f.swap) : fromBytes<std::int16_t>(h + 254, f.swap);
-  if (sformCode > 0 && qformCode <= 0 && !pair) {
+  const bool nifti = two || std::string(h + 344, 3) == "n+1" || std::string(h + 344, 3) == "ni1";
+  if (nifti && sformCode > 0 && qformCode <= 0) {
     std::array<double, 3> columnMm{};
     for (int a = 0; a < 3; ++a) {
       double sum = 0;
@@ -761,7 +762,8 @@ std::vector<DicomFacts> checkDicomSeries(const std::string& folder,
   std::vector<std::string> inSeries;
   for (const auto& f : files) inSeries.push_back(fs::weakly_canonical(f).string());
   for (const auto& n : names) {
-    if (!isDicomFile(n)) continue;
+    // A DICOMDIR indexes the files of a medium; it holds no image.
+    if (!isDicomFile(n) || lower(fs::path(n).filename().string()) == "dicomdir") continue;
     const std::string c = fs::weakly_canonical(n).string();
     if (std::find(inSeries.begin(), inSeries.end(), c) != inSeries.end()) continue;
     checkDicomFile(n);  // refuses what GDCM cannot read

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -381,6 +382,67 @@ TEST(StackPacking, Refusals) {
   std::fill(uniform.grey.begin(), uniform.grey.end(), 0.25f);
   expectRefusal([&] { packingFromVolume(uniform, options("uniform")); }, "uniform", "image",
                 "the stack is uniform");
+}
+
+// Damaged stacks, made from good ones written by writeImageStack: refused in one line naming
+// the file (the slice, in a folder), never read as zeros and never an abort.
+TEST(StackPacking, DamagedStacksRefused) {
+  TempDir dir;
+  const KnownStack& k = knownStack();
+  const GreyVolume v = renderSpheres(k.spheres, kVoxel, kSize);
+  const auto read = [](const std::string& p) { return [p] { readImageStack(p); }; };
+  const auto bytesOf = [](const std::string& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  const auto write = [](const std::string& p, const std::string& b) {
+    std::ofstream(p, std::ios::binary) << b;
+  };
+
+  // A PNG slice of the signature and random bytes: ITK's PNG reader aborted the process.
+  const std::string png = dir.file("png");
+  writeImageStack(v, png, StackFormat::PngSlices);
+  std::mt19937 rng(5);
+  std::string junk("\x89PNG\r\n\x1a\n", 8);
+  for (int q = 0; q < 100; ++q) junk += static_cast<char>(rng() & 0xff);
+  const std::string slice = dir.file("png/slice_0003.png");
+  write(slice, junk);
+  expectRefusal(read(png), slice, "image", "cannot be read as an image");
+
+  // A NIfTI cut in half: ITK zero-filled the missing voxels.
+  writeImageStack(v, dir.file("whole.nii"), StackFormat::Nifti);
+  const std::string whole = bytesOf(dir.file("whole.nii"));
+  write(dir.file("cut.nii"), whole.substr(0, whole.size() / 2));
+  const std::size_t voxels = static_cast<std::size_t>(kSize[0]) * kSize[1] * kSize[2];
+  expectRefusal(read(dir.file("cut.nii")), dir.file("cut.nii"), "image",
+                "truncated: the header declares " + std::to_string(voxels) + " bytes of voxels");
+
+  // pixdim[1], the voxel size along x (bytes 80-83 of the header), 0: no voxel size, unless
+  // pixel_size gives it.
+  std::string zero = whole;
+  const float nothing = 0.0f;
+  std::memcpy(zero.data() + 80, &nothing, 4);
+  write(dir.file("zero.nii"), zero);
+  ImagePackingOptions o = options(dir.file("zero.nii"), 0.0);
+  expectRefusal([&] { packingFromStack(o); }, dir.file("zero.nii"), "pixel_size",
+                "states a voxel size (pixdim) of");
+  o.pixelSize = kVoxel;
+  EXPECT_EQ(packingFromStack(o).particles.size(), k.spheres.size());
+
+  // A multi-page TIFF cut in half is a damaged stack, not the 2D section of its first page.
+  writeImageStack(v, dir.file("whole.tif"), StackFormat::MultiPageTiff);
+  const std::string tiff = bytesOf(dir.file("whole.tif"));
+  write(dir.file("cut.tif"), tiff.substr(0, tiff.size() / 2));
+  EXPECT_TRUE(isImageStack(dir.file("cut.tif")));
+  expectRefusal(read(dir.file("cut.tif")), dir.file("cut.tif"), "image", "truncated");
+
+  // A DICOM slice cut short: GDCM kept the declared length.
+  const std::string dicom = dir.file("dicom");
+  writeImageStack(v, dicom, StackFormat::DicomSeries);
+  const std::string cutSlice = dir.file("dicom/slice_0005.dcm");
+  const std::string sliceBytes = bytesOf(cutSlice);
+  write(cutSlice, sliceBytes.substr(0, sliceBytes.size() - 100));
+  expectRefusal(read(dicom), cutSlice, "image", "truncated");
 }
 
 // What lbdem writes for a 3D image packing reads back as a 3D particle file.
