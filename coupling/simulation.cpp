@@ -229,7 +229,7 @@ RunResult Simulation::run(const RunOptions& o) {
   const long totalSteps = lastStep(config_);
   const bool print = isRoot(comm) && !o.quiet;
   Progress progress(double(config_.domain.cells()), totalSteps, config_.units.dt(),
-                    config_.run.progressInterval, print);
+                    config_.run.progressInterval, print, std::max(0L, r.restartedFrom));
   if (print) printStart(o, checkpoint, r.restartedFrom, totalSteps, steady.window());
   const SignalGuard signals;
   ThreadGovernor governor(threads_, automaticThreads_);

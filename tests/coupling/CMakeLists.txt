@@ -1,4 +1,6 @@
 lbdem_add_test(test_case_config SOURCES test_case_config.cpp LIBS lbdem_coupling LABELS unit)
+# MLUPS and ETA of a run and of a restarted one.
+lbdem_add_test(test_progress SOURCES test_progress.cpp LIBS lbdem_coupling LABELS unit)
 # The steady-state stop on a prescribed field whose change per window is known.
 lbdem_add_test(test_steady_check SOURCES test_steady_check.cpp LIBS lbdem_coupling LABELS unit)
 lbdem_add_test(test_simulation SOURCES test_simulation.cpp
@@ -23,11 +25,13 @@ add_executable(liggghts_deck_probe liggghts_deck_probe.cpp)
 target_link_libraries(liggghts_deck_probe PRIVATE lbdem_coupling MPI::MPI_CXX)
 set(LIGGGHTS_DECKS ${CMAKE_CURRENT_BINARY_DIR}/liggghts_decks)
 file(WRITE ${LIGGGHTS_DECKS}/unknown_command.lmp
-     "units si\ndimension 2\nfrobnicate 1 2 3\nfix lb all couple/lb/onetoone\nfix e2d all enforce2d\n")
+     "units si\ndimension 2\nfrobnicate 1 2 3\nfix lb all couple/lb/onetoone\nfix i all nve/sphere\n"
+     "fix e2d all enforce2d\n")
 file(WRITE ${LIGGGHTS_DECKS}/zero_gravity.lmp
      "units si\ndimension 2\natom_style granular\nboundary f f p\n"
      "region box block 0 1 0 1 -0.5 0.5 units box\ncreate_box 1 box\n"
-     "fix grav all gravity 0 vector 0 0 0\nfix lb all couple/lb/onetoone\nfix e2d all enforce2d\n")
+     "fix grav all gravity 0 vector 0 0 0\nfix lb all couple/lb/onetoone\nfix i all nve/sphere\n"
+     "fix e2d all enforce2d\n")
 file(WRITE ${LIGGGHTS_DECKS}/enforce2d_first.lmp
      "units si\ndimension 2\nfix e2d all enforce2d\nfix lb all couple/lb/onetoone\n")
 set(PROBE $<TARGET_FILE:liggghts_deck_probe>)
