@@ -315,18 +315,19 @@ def run_report(run_dir, o, measured=None):
         paper=matches,
         title=f"{run.name}: speed distribution, {o.bins} bins (dotted: mode, triangle: max)")
     if fastest is not None:
-        zc = fastest["centre_m"]
         zoom_note = f"the fastest pore throat (particles {fastest['particles'][0]} and {fastest['particles'][1]})"
+        # 3D: the vertical plane through the throat's line, which cuts its sphere(s) through the centre
+        zsec, zoom_centre = g.section_of_throat(fastest)
     else:
-        zc = list(pmax)
         zoom_note = "the fastest cell (no pore throats: no particles)"
-    zsec = g.section_through(zc)  # 3D: the x-z plane through the throat's centre
+        zsec = g.section_through(pmax)  # 3D: the x-z plane through the fastest node
+        zoom_centre = g.project([pmax])[0]
     if zsec.note:
         zoom_note += f", in {zsec.note}"
     rh = [p.hydraulic_radius for p in run.particles]
     half = max(2.5 * (float(np.mean(rh)) if rh else 0.0), 12 * f.dx)
     half = min(half, 0.5 * max(zsec.fields.nx, zsec.fields.ny) * f.dx)
-    pics["zoom"] = plots.zoom_vectors(zsec.fields, zsec.particles, g.project([zc])[0], half,
+    pics["zoom"] = plots.zoom_vectors(zsec.fields, zsec.particles, zoom_centre, half,
                                       os.path.join(run_dir, "velocity_zoom.png"),
                                       title=f"{run.name}: velocity vectors at {zoom_note}")
     if inlet is not None:

@@ -218,7 +218,10 @@ def run_markdown(run, o, d, measured, zones_json, throats_json, channel_json, zo
     else:
         L.append(f"Vectors around {zoom_note}.\n")
     L.append(f"![velocity vectors]({os.path.basename(pics['zoom'])})\n")
-    if three:
+    if three and fastest:
+        L.append("The vectors are the velocity's components in that plane: along its horizontal direction and u_z; "
+                 "the throat's sphere(s) are cut through their centres.")
+    elif three:
         L.append("The vectors are the in-plane components (u_x, u_z).")
     L.append("The arrow key above the plot gives the speed of an arrow of its length in cm/s.\n")
 

@@ -204,5 +204,112 @@ class LongitudinalSection(unittest.TestCase):
         self.assertGreater(sec.particles[0].radius, 0.0)
 
 
+class ThroatPlane(unittest.TestCase):
+    """velocity_zoom.png's plane (geometry.Space.section_of_throat): the vertical plane through the
+    throat's line, which cuts both its spheres through their centres (the x-z plane through the
+    throat's centre can miss both: two spheres side by side along y)."""
+
+    NZ, NY, NX, DX = 10, 12, 12, 1e-3
+
+    def run_of(self, spheres):
+        kk, jj, ii = np.mgrid[0:self.NZ, 0:self.NY, 0:self.NX]
+        x, y, z = ((a + 0.5) * self.DX for a in (ii, jj, kk))
+        # linear fields (trilinear interpolation is exact on them between the node centres)
+        vel = np.stack([1.0 * x + 2.0 * y, 3.0 * y - z, 5.0 * z + x], axis=-1)
+        f = synthetic.fields3d(1.0 + 10.0 * x + 20.0 * y + 30.0 * z, dx=self.DX, velocity=vel)
+        from lbdem_post import io
+        return io.Run(path="r", summary={}, fields=f, particles=list(spheres))
+
+    def plane_of(self, spheres):
+        run = self.run_of(spheres)
+        th = [t for t in zm.throats(run.particles, run.fields) if t["kind"] == "particles"]
+        self.assertEqual(len(th), 1)
+        sec, centre = geometry.of(run).section_of_throat(th[0])
+        return run, th[0], sec, centre
+
+    def assert_cut_through_centres(self, sec, spheres, e):
+        cut = {p.id: p for p in sec.particles}
+        origin = sec.origin
+        for q in spheres:
+            self.assertIn(q.id, cut, f"the plane misses sphere {q.id}")
+            self.assertAlmostEqual(cut[q.id].hydraulic_radius, q.hydraulic_radius, delta=1e-12 * q.hydraulic_radius)
+            self.assertAlmostEqual(cut[q.id].radius, q.radius, delta=1e-12 * q.radius)
+            # where the sphere's centre lies in the plane's (s, z)
+            self.assertAlmostEqual(cut[q.id].x, float((np.array([q.x, q.y]) - origin) @ e), delta=1e-15)
+            self.assertEqual(cut[q.id].y, q.z)
+
+    def test_spheres_side_by_side_along_y(self):
+        a = synthetic.sphere(1, 6e-3, 2.5e-3, 5e-3, 2e-3, 1.6e-3)
+        b = synthetic.sphere(2, 6e-3, 9.5e-3, 5e-3, 2e-3, 1.6e-3)
+        run, th, sec, centre = self.plane_of([a, b])
+        self.assertEqual(th["centre_m"], [6e-3, 6e-3, 5e-3])
+        # the x-z plane through the throat's centre (node layer j = 6, y = 6.5 mm) cuts neither sphere
+        self.assertEqual(geometry.of(run).section_through(th["centre_m"]).particles, [])
+        # the chosen plane: the y-z plane x = 6 mm, s = y
+        np.testing.assert_array_equal(sec.direction, [0.0, 1.0])
+        self.assertEqual(sec.fields.axes, ("y", "z"))
+        self.assertIn("the y-z plane x = 0.006 m, through the centres of spheres 1 and 2", sec.note)
+        self.assert_cut_through_centres(sec, [a, b], np.array([0.0, 1.0]))
+        self.assertAlmostEqual(centre[0], 6e-3, delta=1e-15)
+        self.assertEqual(centre[1], 5e-3)
+        # the picture draws both spheres' great circles (solid: the hydraulic radius) about the throat
+        import tempfile
+        from matplotlib.patches import Circle
+        from lbdem_post import plots
+        with tempfile.TemporaryDirectory() as t:
+            pic = plots.zoom_vectors(sec.fields, sec.particles, centre, 5e-3, t + "/zoom.png")
+        circles = sorted((round(c.center[0], 12), round(c.center[1], 12), round(c.radius, 12))
+                         for c in pic.figure.axes[0].patches if isinstance(c, Circle) and c.get_linestyle() == "solid")
+        self.assertEqual(circles, [(2.5e-3, 5e-3, 1.6e-3), (9.5e-3, 5e-3, 1.6e-3)])
+        # samples at the node centres along y and z, the x = 6 mm face between nodes 5 and 6: the
+        # fields there are the linear ones (exact), the velocity shown (u_y, u_z)
+        self.assertEqual(sec.fields.speed.shape, (self.NZ, self.NY))
+        y = (np.arange(self.NY) + 0.5) * self.DX
+        z = ((np.arange(self.NZ) + 0.5) * self.DX)[:, None]
+        np.testing.assert_allclose(sec.fields.speed, 1.0 + 10.0 * 6e-3 + 20.0 * y + 30.0 * z, rtol=1e-13)
+        np.testing.assert_allclose(sec.fields.velocity[..., 0], 3.0 * y - z, rtol=0, atol=1e-15)
+        np.testing.assert_allclose(sec.fields.velocity[..., 1], np.broadcast_to(5.0 * z + 6e-3, (self.NZ, self.NY)), rtol=1e-13)
+
+    def test_diagonal_and_vertical_lines(self):
+        # centres apart along (1, 1, 1) / sqrt(3): the vertical plane along (1, 1) / sqrt(2) in x-y
+        a = synthetic.sphere(1, 3.5e-3, 3.5e-3, 3e-3, 1.5e-3, 1.2e-3)
+        b = synthetic.sphere(2, 8.5e-3, 8.5e-3, 7e-3, 1.5e-3, 1.2e-3)
+        run, th, sec, centre = self.plane_of([b, a])
+        e = np.array([1.0, 1.0]) / math.sqrt(2.0)
+        np.testing.assert_allclose(sec.direction, e, rtol=0, atol=1e-15)
+        self.assert_cut_through_centres(sec, [a, b], sec.direction)
+        self.assertEqual(sec.fields.axes, ("s along (0.707, 0.707) in x-y", "z"))
+        # the throat's centre lies in the plane, on the line of centres
+        self.assertAlmostEqual(centre[0], float((np.array(th["centre_m"][:2]) - sec.origin) @ sec.direction),
+                               delta=1e-15)
+        self.assertAlmostEqual(centre[1], th["centre_m"][2], delta=1e-18)
+        # the shown velocity is (u . e, u_z) at the samples
+        k, i = 4, 5
+        s_i = (i + 0.5) * self.DX
+        x, y = sec.origin + s_i * sec.direction
+        zk = (k + 0.5) * self.DX
+        self.assertAlmostEqual(sec.fields.velocity[k, i, 0], ((x + 2 * y) * e[0] + (3 * y - zk) * e[1]), delta=1e-14)
+        self.assertAlmostEqual(sec.fields.velocity[k, i, 1], 5 * zk + x, delta=1e-14)
+        # one sphere above the other: a vertical line, the x-z plane through both centres
+        a = synthetic.sphere(1, 5.2e-3, 6.3e-3, 2.5e-3, 1.5e-3, 1.2e-3)
+        b = synthetic.sphere(2, 5.2e-3, 6.3e-3, 7.5e-3, 1.5e-3, 1.2e-3)
+        run, th, sec, centre = self.plane_of([a, b])
+        np.testing.assert_array_equal(sec.direction, [1.0, 0.0])
+        self.assertEqual(sec.fields.axes, ("x", "z"))
+        self.assert_cut_through_centres(sec, [a, b], np.array([1.0, 0.0]))
+        self.assertAlmostEqual(centre[0], 5.2e-3, delta=1e-15)
+
+    def test_wall_throat_cuts_its_sphere_through_the_centre(self):
+        # a sphere's gap to the cylinder's wall: the plane through the axis and the sphere's centre
+        a = synthetic.sphere(1, 8e-3, 9e-3, 5e-3, 1.5e-3, 1.2e-3)
+        run = self.run_of([a])
+        th = zm.throats(run.particles, run.fields, cylinder=(6e-3, 6e-3, 5.9e-3))
+        self.assertEqual([t["particles"] for t in th], [[1, "cylinder"]])
+        sec, centre = geometry.of(run).section_of_throat(th[0])
+        np.testing.assert_allclose(sec.direction, np.array([2.0, 3.0]) / math.sqrt(13.0), rtol=0, atol=1e-15)
+        self.assert_cut_through_centres(sec, [a], sec.direction)
+        self.assertIn("along the cylinder wall's normal", sec.note)
+
+
 if __name__ == "__main__":
     unittest.main()
