@@ -11,7 +11,8 @@ fluid sees; --radius radius for the contact radius), at the last time step (or t
 --time), and saves the picture. The camera is fitted to the domain's bounds (parallel projection,
 the domain filling the picture's height, the colour bar to its right) and each disk is drawn as a
 smooth circle (a polyline of --segments points). Prints the domain's place in the picture:
-"domain at pixels x0 x1 y0 y1" (columns, rows from the top).
+"domain at pixels x0 x1 y0 y1" (columns, rows from the top). A 3D run (more than one cell along z)
+is refused, one line on stderr and exit status 2: postprocess/paraview_slice3d.py draws its slice.
 
 Needs ParaView's pvpython (paraview.simple). Run it with `postprocess/pvpython
 postprocess/paraview_speed.py RUN_DIR`: that wrapper finds the pvpython scripts/install_deps.sh
@@ -65,6 +66,11 @@ def main():
 
     fields_pvd, fields, t, info = pv_picture.open_fields("paraview_speed", a.run_dir, a.time)
     bounds = info.GetBounds()  # xmin, xmax, ymin, ymax, zmin, zmax [m]
+    extent = info.GetExtent()
+    if extent[5] - extent[4] > 1:  # as paraview_slice3d.py tells a 2D run (at most one cell along z)
+        fail(fields_pvd, f"a 3D run ({extent[5] - extent[4]} cells along z): this script draws a 2D run's field "
+                         "(looking down z it would show the box's top face); postprocess/paraview_slice3d.py draws "
+                         "a 3D run's longitudinal slice")
     if "speed" not in fields.CellData.keys():
         fail(fields_pvd, "no cell array 'speed'")
     width, height = bounds[1] - bounds[0], bounds[3] - bounds[2]

@@ -212,5 +212,22 @@ class Refusals(unittest.TestCase):
         self.refused(os.path.join(tempfile.gettempdir(), "lbdem_no_such_run"), "no such run folder")
 
 
+@unittest.skipUnless(RUN, "LBDEM_POST_RUN not set")
+class SpeedScriptRefuses3D(unittest.TestCase):
+    """postprocess/paraview_speed.py draws a 2D run's field looking down z: on a 3D run it would show
+    the box's top face, so it refuses it (one line, exit 2) and names paraview_slice3d.py."""
+
+    def test_a_3d_run_is_refused(self):
+        with tempfile.TemporaryDirectory() as t:
+            png = os.path.join(t, "speed.png")
+            r = pv([os.path.join(ROOT, "postprocess", "paraview_speed.py"), RUN, "--out", png])
+            self.assertEqual(r.returncode, 2, r.stdout[-1000:] + r.stderr[-2000:])
+            lines = [x for x in r.stderr.splitlines() if x.startswith("paraview_speed: ")]
+            self.assertEqual(len(lines), 1, r.stderr)
+            self.assertRegex(lines[0], r"fields\.pvd: a 3D run \(64 cells along z\): .*paraview_slice3d\.py")
+            self.assertNotIn("wrote", r.stdout)
+            self.assertFalse(os.path.exists(png))
+
+
 if __name__ == "__main__":
     unittest.main()
