@@ -292,7 +292,7 @@ NiftiFacts niftiHeader(const std::string& path, ByteSource& in, std::uint64_t& c
   if (!std::isfinite(offset) || offset < 0 || offset > 1e15)
     refuse(path, fmt::format("the header declares its voxels at byte {} (vox_offset)", offset));
   f.voxOffset = pair ? static_cast<std::uint64_t>(offset)
-                     : std::max<std::uint64_t>(static_cast<std::uint64_t>(offset), consumed);
+                     : std::max<std::uint64_t>(static_cast<std::uint64_t>(offset), two ? 544 : 352);
   for (int a = 0; a < 3; ++a) f.pixdimMm[a] = a < f.dims ? std::abs(pixdim[a + 1]) : 1.0;
   // The sform, where it is the header's only orientation (a qform, when there is one, is what
   // ITK reads, with pixdim's voxel size): its columns' lengths are a voxel size, which must be
@@ -334,8 +334,7 @@ NiftiFacts checkNifti(const std::string& path, std::uint64_t maxVoxels) {
     ByteSource header(path);
     f = niftiHeader(path, header, consumed);
   }
-  std::array<std::uint64_t, 3> size = f.size;
-  if (f.voxels > size[0] * size[1] * size[2]) size[2] = f.voxels / (size[0] * size[1]);
+  const std::array<std::uint64_t, 3>& size = f.size;
   for (auto n : size)
     if (n > maxVoxels)
       refuse(path, fmt::format("{} x {} x {} voxels, over the {} voxels lbdem reads (crop or "
