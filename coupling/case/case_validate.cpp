@@ -354,6 +354,19 @@ void validateBed(CaseConfig& c) {
 // The inlet and the outlet (the opposite side, p = 0) are set.
 void validateIrrigation(CaseConfig& c) {
   auto& ir = c.irrigation;
+  // In 3D the cylinder is the column: its diameter is the column's (also in the case as printed,
+  // which then reads back the same), and an irrigated case may give no other.
+  if (const auto& wall = c.domain.cylinderDiameter; wall && c.domain.threeD()) {
+    if (ir.rate && ir.columnDiameterGiven && std::abs(ir.columnDiameter - *wall) > 1e-9 * *wall) {
+      throw InputError(c.sourceFile, "irrigation.column_diameter",
+                       fmt::format("{} m disagrees with domain.cylinder_diameter = {} m, the "
+                                   "column's wall the 3D case is irrigated through (U = Q / (pi "
+                                   "D^2 / 4) over its section): remove the key, or give the same "
+                                   "diameter",
+                                   ir.columnDiameter, *wall));
+    }
+    ir.columnDiameter = *wall;
+  }
   if (!ir.rate) return;
   refuseZSideIn2D(c, "irrigation.side", ir.side);
   refuseSideAcrossCylinder(c, "irrigation.side", ir.side);
@@ -361,18 +374,6 @@ void validateIrrigation(CaseConfig& c) {
   const double q = *ir.rate * 1e-6;  // m^3/s
   const double across = int(in) < 2 ? c.domain.height : c.domain.width;
   if (c.domain.threeD()) {
-    if (const auto& wall = c.domain.cylinderDiameter) {
-      // The cylinder is the column: its diameter is the column's, and no other may be given.
-      if (ir.columnDiameterGiven && std::abs(ir.columnDiameter - *wall) > 1e-9 * *wall) {
-        throw InputError(
-            c.sourceFile, "irrigation.column_diameter",
-            fmt::format("{} m disagrees with domain.cylinder_diameter = {} m, the column's wall "
-                        "the 3D case is irrigated through (U = Q / (pi D^2 / 4) over its "
-                        "section): remove the key, or give the same diameter",
-                        ir.columnDiameter, *wall));
-      }
-      ir.columnDiameter = *wall;
-    }
     ir.velocity = q / irrigatedSection(c);
   } else {
     ir.velocity = ir.mapping == IrrigationMapping::Superficial

@@ -301,6 +301,34 @@ tau = 0.8
       << w[0];
 }
 
+TEST(CaseConfig, TheColumnDiameterOfA3DCylinderCaseIsTheCylinders) {
+  const std::string pipe = R"(
+[domain]
+dimension = 3
+dx = 1e-3
+width = 0.022
+height = 0.022
+depth = 0.03
+cylinder_diameter = 0.02
+[fluid]
+nu = 1e-6
+tau = 0.8
+)";
+  // Irrigated through the cylinder: another column diameter is refused, the same one accepted.
+  expectRefusal(pipe,
+                {"irrigation.column_diameter: 0.06 m disagrees with domain.cylinder_diameter"},
+                {"irrigation.rate=3.2e-3", "irrigation.column_diameter=0.06"});
+  EXPECT_DOUBLE_EQ(
+      parseCase(pipe, "case.toml", {"irrigation.rate=3.2e-3", "irrigation.column_diameter=0.02"})
+          .irrigation.columnDiameter,
+      0.02);
+  // The case as printed, without a rate, carries the cylinder's diameter: irrigated afterwards,
+  // it reads back as valid.
+  const CaseConfig printed =
+      parseCase(toToml(parseCase(pipe, "case.toml")), "printed.toml", {"irrigation.rate=3.2e-3"});
+  EXPECT_DOUBLE_EQ(printed.irrigation.columnDiameter, 0.02);
+}
+
 TEST(CaseConfig, ByteOrderMarkIsAccepted) {
   const auto bed = parseParticleFile("\xEF\xBB\xBFid,x,y,r\n1,0.01,0.005,0.002\n", "bom.csv");
   ASSERT_EQ(bed.size(), 1u);
