@@ -371,6 +371,11 @@ def main():
         bad_slice = os.path.join(cut_png_tif, "s04.tif")
         truncate(bad_slice, os.path.getsize(bad_slice) // 2)
         c.refused("7 truncated TIFF slice", pack(cut_png_tif), [bad_slice], ["truncated"])
+        # ... and a single-page TIFF cut short, read as a 2D section ("uniform" before).
+        section = T("section.tif")
+        shutil.copy(os.path.join(cut_png_tif, "s10.tif"), section)
+        truncate(section, os.path.getsize(section) // 2)
+        c.refused("7 truncated 2D TIFF section", pack(section), [section], ["truncated"])
 
     if c.failures:
         print("FAILED: %d checks: %s" % (len(c.failures), ", ".join(c.failures)))
