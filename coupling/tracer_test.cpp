@@ -192,6 +192,13 @@ std::optional<TracerResult> run(const CaseConfig& c, const lbm::Decomposition& d
                                  r.duration, r.timeStep, r.duration / r.timeStep));
   }
   const long steps = std::max(1L, long(std::llround(r.duration / r.timeStep)));
+  if (t.duration && steps < 2) {  // check refuses what it can see; the flow's step shows here
+    throw InputError(c.sourceFile, "tracer.duration",
+                     fmt::format("{} s is under two tracer steps of {:.6g} s (the fastest pore "
+                                 "speed crossing 0.05 node; the breakthrough curve needs two "
+                                 "samples): use at least {:.6g} s",
+                                 *t.duration, r.timeStep, 2.0 * r.timeStep));
+  }
   const long pulse = std::max(1L, long(std::llround(t.pulseDuration / r.timeStep)));
   const long every = std::max(1L, steps / 2000);  // samples of the curve
   // Snapshot k of n at the first step at or past k steps / n, the last at the end (n = 0: that
