@@ -275,9 +275,12 @@ RunResult Simulation::run(const RunOptions& o) {
   const long last = solver_->stepCount();
   // A restart that took no step has its flow's fields and checkpoint already in place (and
   // its loads in the checkpoint: the solver holds none before its first step).
-  std::error_code ec;
-  const bool stepped = !restart || last != r.restartedFrom ||
-                       !fs::equivalent(fs::path(checkpoint).parent_path(), o.outDir, ec);
+  int stepped = 1;
+  if (restart && last == r.restartedFrom && isRoot(comm)) {
+    std::error_code ec;
+    stepped = !fs::equivalent(fs::path(checkpoint).parent_path(), o.outDir, ec);
+  }
+  MPI_Bcast(&stepped, 1, MPI_INT, 0, comm);  // the writes below are collective
   if (!stepped) restoredLoads_ = restored.loads;
   r.lastCheckpoint = checkpoint;
   if (stepped && (output.every() == 0 || last % output.every() != 0)) output.write(last);
@@ -346,7 +349,7 @@ RunResult Simulation::finish(const RunOptions& o, RunResult r) {
     writeSummary(o.outDir, {config_, *decomposition_, threads_, *coupler_, irrigation_, packing_},
                  r);
   }
-  if (!root || o.quiet) return r;
+  if (!root) return r;  // --quiet leaves out the start and the progress lines, not the result
   fmt::print(
       "{}: {} steps, {:.6g} s simulated, {} wall, {:.1f} MLUPS, {} (residual {:.3g}); "
       "max speed {:.4g} m/s, mean {:.4g} m/s\n",

@@ -27,9 +27,9 @@ expect="$here/expect.sh"
 dir="$scratch/resume_$check"
 rm -rf "$dir"; mkdir -p "$dir"
 fail() { echo "resume.sh $check: FAILED: $*"; exit 1; }
-# The fixed bed to steady state (14000 steps, about 1 s) and a tracer pulse through it for 400 s
-# of tracer time (11003 tracer steps, about 2 s).
-tracer=(--set tracer.side=top tracer.diffusivity=1e-8 tracer.duration=400 output.vtk=false output.hdf5=false run.progress_interval=0.2)
+# The fixed bed to steady state (14000 steps, about 1 s) and a tracer pulse through it for 200 s
+# of tracer time (5502 tracer steps, about 1 s).
+tracer=(--set tracer.side=top tracer.diffusivity=1e-8 tracer.duration=200 output.vtk=false output.hdf5=false run.progress_interval=0.2)
 bed="$cases/fixed_bed.toml"
 
 # wait_for FILE PATTERN: until FILE has a line matching PATTERN (at most 60 s).
@@ -72,7 +72,7 @@ tracer_signal)
   "$expect" 0 "tracer: continuing from step [1-9][0-9]* " "$lbdem" run "$bed" --restart "$dir/b" "${tracer[@]}" || fail "restart b"
   same_tracer "$dir/a" "$dir/b"
   last=$(cd "$dir/a" && ls -d checkpoint_*_tracer_* | tail -1)
-  [ "$last" = "checkpoint_00014000_tracer_00011003" ] || fail "the uninterrupted run's last checkpoint is $last"
+  [ "$last" = "checkpoint_00014000_tracer_00005502" ] || fail "the uninterrupted run's last checkpoint is $last"
   $compare "$dir/a/$last/lattice.h5" "$dir/b/$last/lattice.h5" || fail "final checkpoints differ"
   interrupt INT "$dir/c" "$dir/c.log" "$bed" "${tracer[@]}"; rc=$?
   [ "$rc" -eq 130 ] || { cat "$dir/c.log"; fail "exit status $rc after SIGINT during the tracer test, wanted 130"; }
