@@ -14,13 +14,18 @@ namespace fs = std::filesystem;
 namespace {
 
 // What lbdem sets for every deck (liggghts_inputs/README.md), then the deck's own variables.
+// coupled: dem.deck (false: packing.deck, which only pours). outDir: the run folder, set as
+// ${run_dir} (absolute; "." where there is none).
 LiggghtsSetup deckSetup(const CaseConfig& config, const std::string& deck, const fs::path& log,
-                        const std::vector<std::pair<std::string, double>>& own) {
+                        const std::vector<std::pair<std::string, double>>& own, bool coupled,
+                        const fs::path& outDir) {
   const auto& d = config.dem;
   LiggghtsSetup setup;
   setup.deck = deck;
   setup.dimension = config.domain.dimension;
   setup.logFile = log.string();
+  setup.coupled = coupled;
+  if (!outDir.empty()) setup.runDir = fs::absolute(outDir).lexically_normal().string();
   setup.variables = {{"dt_dem", d.dt},
                      {"xmin", 0.0},
                      {"xmax", config.domain.width},
@@ -43,9 +48,15 @@ LiggghtsSetup deckSetup(const CaseConfig& config, const std::string& deck, const
 
 }  // namespace
 
-void checkDeck(const CaseConfig& config, const std::string& deck, const char* key) {
+std::vector<std::string> checkDeck(const CaseConfig& config, const std::string& deck,
+                                   const char* key) {
+  const bool pour = std::string(key) == "packing.deck";
+  const LiggghtsSetup setup = deckSetup(
+      config, deck, {}, pour ? config.packing.variables : config.dem.variables, !pour, {});
   try {
-    LiggghtsEngine::checkDeck(deck, config.domain.dimension);
+    std::vector<std::string> warnings = LiggghtsEngine::preflight(setup);
+    for (auto& w : warnings) w = fmt::format("{}: {}", key, w);
+    return warnings;
   } catch (const std::invalid_argument& e) {
     throw InputError(config.sourceFile, key, e.what());
   }
@@ -72,8 +83,14 @@ std::unique_ptr<DemEngine> makeEngine(const CaseConfig& config, MPI_Comm comm,
                         config.packing.source == PackingSource::None;
     return std::make_unique<PrescribedEngine>(bed, config.units.dt(), moving);
   }
-  auto engine = std::make_unique<LiggghtsEngine>(
-      comm, deckSetup(config, config.dem.deck, outDir / "liggghts.log", config.dem.variables));
+  std::unique_ptr<LiggghtsEngine> engine;
+  try {
+    engine = std::make_unique<LiggghtsEngine>(
+        comm, deckSetup(config, config.dem.deck, outDir / "liggghts.log", config.dem.variables,
+                        true, outDir));
+  } catch (const std::invalid_argument& e) {
+    throw InputError(config.sourceFile, "dem.deck", e.what());
+  }
   if (!bed.empty()) {
     long tag = 0;
     for (const Particle& q : engine->particles()) tag = std::max(tag, q.id);
@@ -97,8 +114,8 @@ std::unique_ptr<DemEngine> makeEngine(const CaseConfig& config, MPI_Comm comm,
 
 std::unique_ptr<DemEngine> restartEngine(const CaseConfig& config, MPI_Comm comm,
                                          const fs::path& checkpoint, const fs::path& outDir) {
-  LiggghtsSetup setup =
-      deckSetup(config, config.dem.deck, outDir / "liggghts.log", config.dem.variables);
+  LiggghtsSetup setup = deckSetup(config, config.dem.deck, outDir / "liggghts.log",
+                                  config.dem.variables, true, outDir);
   setup.restartFile = fs::absolute(checkpoint / "liggghts.restart").lexically_normal().string();
   try {
     return std::make_unique<LiggghtsEngine>(comm, setup);
@@ -109,12 +126,17 @@ std::unique_ptr<DemEngine> restartEngine(const CaseConfig& config, MPI_Comm comm
 
 std::unique_ptr<LiggghtsEngine> makePourEngine(const CaseConfig& config, MPI_Comm comm,
                                                const fs::path& outDir) {
-  const LiggghtsSetup setup = deckSetup(config, config.packing.deck,
-                                        outDir / "liggghts_packing.log", config.packing.variables);
+  const LiggghtsSetup setup =
+      deckSetup(config, config.packing.deck, outDir / "liggghts_packing.log",
+                config.packing.variables, false, outDir);
   if (isRoot(comm)) {
     fmt::print("packing: pouring with {} (log in {})\n", config.packing.deck, setup.logFile);
   }
-  return std::make_unique<LiggghtsEngine>(comm, setup);
+  try {
+    return std::make_unique<LiggghtsEngine>(comm, setup);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(config.sourceFile, "packing.deck", e.what());
+  }
 }
 
 }  // namespace lbdem::coupling

@@ -17,8 +17,12 @@
 
 namespace lbdem::coupling {
 
-// Static checks of a deck (LiggghtsEngine::checkDeck) as a refusal of the case key `key`.
-void checkDeck(const CaseConfig& config, const std::string& deck, const char* key);
+// The pre-flight check of a deck (LiggghtsEngine::preflight, with the variables lbdem sets for
+// it) as a refusal of the case key `key` ("dem.deck", or "packing.deck": a deck that only
+// pours, of which no coupling fix, integrator or time step is asked). Returns its warnings
+// ("KEY: DECK: ..."), e.g. the case keys the deck ignores.
+std::vector<std::string> checkDeck(const CaseConfig& config, const std::string& deck,
+                                   const char* key);
 
 // Whether LIGGGHTS can write its restart files into the checkpoints under outDir (runs coupled
 // to LIGGGHTS only); throws InputError for --out.

@@ -65,15 +65,21 @@ void writeAll(int fd, const char* data, std::size_t n) {
   }
 }
 
+std::string shortValue(double v) {  // for messages
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
+
 std::string formatValue(double v) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.17g", v);
   return buf;
 }
 
-// The variables lbdem itself sets for every deck (liggghts_inputs/README.md).
-constexpr const char* kRestartingVariable = "restarting";
-constexpr const char* kRestartFileVariable = "restart_file";
+using detail::kRestartFileVariable;
+using detail::kRestartingVariable;
+using detail::kRunDirVariable;
 
 // LIGGGHTS 3.8.0's read_restart prints "version 3 8" with printf on stdout, lbdem's own
 // output. While it lives, stdout goes to fd instead (the log on rank 0, /dev/null elsewhere).
@@ -159,6 +165,7 @@ LiggghtsEngine::LiggghtsEngine(MPI_Comm comm, const LiggghtsSetup& setup)
     : logFile_(setup.logFile), quietRuns_(setup.quietRuns), threeD_(setup.dimension == 3) {
   int rank = 0;
   MPI_Comm_rank(comm, &rank);
+  const std::string runDir = setup.runDir.empty() ? std::string(".") : setup.runDir;
 
   // Everything LIGGGHTS would die on that can be seen beforehand, checked on rank 0 (the rank
   // that reads the deck) and thrown on all.
@@ -168,7 +175,6 @@ LiggghtsEngine::LiggghtsEngine(MPI_Comm comm, const LiggghtsSetup& setup)
       if (setup.dimension != 2 && setup.dimension != 3)
         throw std::invalid_argument(
             "LiggghtsSetup::dimension = " + std::to_string(setup.dimension) + ": expected 2 or 3");
-      checkDeck(setup.deck, setup.dimension);
       for (const auto& [name, value] : setup.variables) {
         if (!validVariableName(name))
           throw std::invalid_argument("LIGGGHTS variable '" + name +
@@ -177,9 +183,19 @@ LiggghtsEngine::LiggghtsEngine(MPI_Comm comm, const LiggghtsSetup& setup)
           throw std::invalid_argument("LIGGGHTS variable '" + name +
                                       "': lbdem sets it itself (restarting and restart_file "
                                       "say whether the deck continues from a restart file)");
+        if (name == kRunDirVariable)
+          throw std::invalid_argument("LIGGGHTS variable '" + name +
+                                      "': lbdem sets it itself (the run folder)");
         if (!std::isfinite(value))
           throw std::invalid_argument("LIGGGHTS variable " + name + " = " + formatValue(value) +
                                       ": not a finite number");
+      }
+      const detail::DeckFacts facts = detail::scanDeck(setup, true);
+      if (facts.usesRunDir) {
+        const std::string bad = detail::badFileWord(runDir);
+        if (!bad.empty())
+          throw std::invalid_argument(setup.deck + ": ${run_dir}: the run folder " + runDir +
+                                      " has " + bad + " (choose another --out)");
       }
       if (!setup.restartFile.empty()) {
         checkRestartPath(setup.restartFile);
@@ -238,6 +254,8 @@ LiggghtsEngine::LiggghtsEngine(MPI_Comm comm, const LiggghtsSetup& setup)
     lmp_->input->one((std::string("variable ") + kRestartFileVariable + " string " +
                       (restarting ? setup.restartFile : std::string("none")))
                          .c_str());
+    if (detail::badFileWord(runDir).empty())  // else refused above where the deck reads it
+      lmp_->input->one((std::string("variable ") + kRunDirVariable + " string " + runDir).c_str());
     if (restarting) {
       const StdoutTo quiet(sink_->fd);
       lmp_->input->file(setup.deck.c_str());
@@ -257,9 +275,10 @@ LiggghtsEngine::LiggghtsEngine(MPI_Comm comm, const LiggghtsSetup& setup)
       throw std::runtime_error(setup.deck +
                                ": the atoms have no radius, mass, angular velocity "
                                "or torque: use `atom_style granular`");
-    int couplingIndex = -1, enforceIndex = -1, nCoupling = 0;
+    int couplingIndex = -1, enforceIndex = -1, nCoupling = 0, nIntegrators = 0;
     for (int i = 0; i < lmp_->modify->nfix; ++i) {
       const char* style = lmp_->modify->fix[i]->style;
+      if (lmp_->modify->fix[i]->time_integrate) ++nIntegrators;
       if (std::strcmp(style, kCouplingStyle) == 0) {
         ++nCoupling;
         couplingIndex = i;
@@ -267,9 +286,22 @@ LiggghtsEngine::LiggghtsEngine(MPI_Comm comm, const LiggghtsSetup& setup)
         enforceIndex = i;
       }
     }
-    if (nCoupling != 1)
+    if (nCoupling > 1 || (setup.coupled && nCoupling != 1))
       throw std::runtime_error(setup.deck + ": " + std::to_string(nCoupling) +
                                " fixes couple/lb/onetoone after the deck, lbdem needs one");
+    // What preflight checks in the text, checked on LIGGGHTS itself (if, include, expressions):
+    // a coupled deck integrates, and by dem.dt.
+    if (setup.coupled && nIntegrators == 0)
+      throw std::invalid_argument(setup.deck +
+                                  ": LIGGGHTS has no integrator after the deck (no fix "
+                                  "nve/sphere or the like): no particle would move");
+    for (const auto& [name, value] : setup.variables)
+      if (setup.coupled && name == "dt_dem" &&
+          std::abs(lmp_->update->dt - value) > 1e-12 * std::abs(value))
+        throw std::invalid_argument(setup.deck + ": LIGGGHTS steps by " +
+                                    shortValue(lmp_->update->dt) +
+                                    " s after the deck, the case by dem.dt = " + shortValue(value) +
+                                    " s: write `timestep ${dt_dem}`");
     if (threeD_ && enforceIndex >= 0)
       throw std::runtime_error(setup.deck +
                                ": LIGGGHTS has a fix enforce2d after the deck, and the case is "
@@ -278,7 +310,8 @@ LiggghtsEngine::LiggghtsEngine(MPI_Comm comm, const LiggghtsSetup& setup)
       throw std::runtime_error(setup.deck +
                                ": fix enforce2d is defined before fix "
                                "couple/lb/onetoone after the deck; define the coupling fix first");
-    fix_ = static_cast<LAMMPS_NS::FixLbCouplingOnetoone*>(lmp_->modify->fix[couplingIndex]);
+    if (couplingIndex >= 0)
+      fix_ = static_cast<LAMMPS_NS::FixLbCouplingOnetoone*>(lmp_->modify->fix[couplingIndex]);
 
     const bool quiet = quietRuns_;
     quietRuns_ = false;  // the first setup run is logged in full
@@ -307,6 +340,7 @@ void LiggghtsEngine::release() {
 }
 
 void LiggghtsEngine::addHeldLoadsToForces() {
+  if (!fix_) return;  // a pour deck without the coupling fix holds no loads
   LAMMPS_NS::Atom* atom = lmp_->atom;
   double** fd = fix_->get_force_ptr();
   double** td = fix_->get_torque_ptr();
@@ -372,6 +406,10 @@ void LiggghtsEngine::setHydrodynamicLoads(const std::vector<HydrodynamicLoad>& l
     throw std::logic_error(
         "LiggghtsEngine::setHydrodynamicLoads: the atoms may have been "
         "reordered since the last particles(); call particles() first");
+  if (!fix_)
+    throw std::logic_error(
+        "LiggghtsEngine::setHydrodynamicLoads: the deck has no fix couple/lb/onetoone (a "
+        "deck that only pours a packing)");
   LAMMPS_NS::Atom* atom = lmp_->atom;
   const int nlocal = atom->nlocal;
   const std::size_t n = std::size_t(nlocal + atom->nghost);

@@ -60,8 +60,17 @@ struct LiggghtsSetup {
   // WARNING lines always pass. The deck and the first setup run are always logged in full.
   bool quietRuns = true;
   // The case's dimension, 2 (disks, per unit depth) or 3 (spheres); the deck must have the
-  // same `dimension`.
+  // same `dimension` (LIGGGHTS' default, 3, needs no line).
   int dimension = 2;
+  // A deck lbdem couples to the fluid (dem.deck): it needs the coupling fix, an integrator,
+  // and its time step must be the variable dt_dem. false: a deck that only pours a packing
+  // (packing.deck), of which none of this is asked.
+  bool coupled = true;
+  // The run folder, set as the string variable `run_dir` (empty: "."), so that the deck's
+  // dumps and logs go there: `dump ... ${run_dir}/dump_*.txt`. A folder LIGGGHTS cannot take
+  // as a word (blanks, quotes, # $ & * %) is refused if the deck reads ${run_dir}, and not
+  // set otherwise.
+  std::string runDir;
 };
 
 class LiggghtsEngine : public DemEngine {
@@ -127,14 +136,33 @@ class LiggghtsEngine : public DemEngine {
 
   const std::string& logFile() const { return logFile_; }
 
-  // Static pre-flight check of a deck for a case of the given dimension (2 or 3), before
-  // LIGGGHTS could kill the process on it: the file can be read, has `dimension 2` (or
-  // `dimension 3`), and no other dimension, exactly one `fix ... couple/lb/onetoone`, and, in
-  // 2D, no `fix ... enforce2d` before it; in 3D no `fix ... enforce2d` at all. Comments and '&'
-  // continuation lines are understood; include files and if/then commands are not followed.
+  // Static pre-flight check of a deck's structure for a coupled case of the given dimension
+  // (2 or 3), before LIGGGHTS could kill the process on it: the file can be read, has
+  // `dimension 2` in 2D (in 3D `dimension 3` or none, LIGGGHTS' default) and no other
+  // dimension, exactly one `fix ... couple/lb/onetoone`, and, in 2D, no `fix ... enforce2d`
+  // before it; in 3D no `fix ... enforce2d` at all. Comments, '&' continuation lines and
+  // quotes are understood; `include FILE` is followed (FILE relative to the current
+  // directory, as LIGGGHTS opens it; one that does not exist is refused); the commands of an
+  // `if` count for what must be there (a coupling fix, the dimension), not for the order. An
+  // include whose name needs a variable, or inside an `if`, and `jump` to another file are
+  // not followed: what must be there is then not asked (preflight says so in a warning).
   // Throws std::invalid_argument "PATH:LINE: what is wrong" (PATH alone where no line is).
   // Defined in liggghts_deck.cpp, which parses text only and needs no LIGGGHTS header.
   static void checkDeck(const std::string& path, int dimension = 2);
+
+  // The whole pre-flight check of setup.deck with setup's variables (the constructor runs it):
+  // checkDeck's (the coupling fix only where setup.coupled), and
+  //  - every variable the deck reads (${NAME}, $X, v_NAME) is one lbdem sets (setup.variables,
+  //    restarting, restart_file, run_dir) or one the deck defines (`variable NAME ...`);
+  //  - setup.coupled: an integrator (fix nve/sphere, nve/asphere, nve, nve/limit, nve/line,
+  //    nve/superquadric, multisphere, rigid), and, where setup.variables has dt_dem, a
+  //    `timestep`, the last one outside any `if` equal to dt_dem where it is a number or a
+  //    variable lbdem sets (dt_dem, dem.variables).
+  // Throws std::invalid_argument "PATH:LINE: what is wrong". Returns warnings (one line each):
+  // the case keys whose variables the deck never reads (dem.gravity: gx gy gz, dem.density:
+  // rho_p, the contact material: young poisson restitution friction, the box: xmin ... zmax),
+  // naming the line where the deck sets its own; what it did not follow.
+  static std::vector<std::string> preflight(const LiggghtsSetup& setup);
 
  private:
   struct LogSink;

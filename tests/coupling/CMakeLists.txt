@@ -17,6 +17,12 @@ foreach(engine_test test_liggghts_engine test_liggghts_engine3d)
   target_compile_definitions(${engine_test} PRIVATE LBDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                              LBDEM_TEST_SCRATCH="${LIGGGHTS_SCRATCH}")
 endforeach()
+# A user's own deck: the pre-flight check (time step, ignored case keys, integrator, includes,
+# variables nobody sets, pour decks, ${run_dir}) and what the engine checks after the deck.
+lbdem_add_test(test_liggghts_engine_deck SOURCES test_liggghts_engine_deck.cpp LIBS lbdem_coupling
+               LABELS unit)
+target_compile_definitions(test_liggghts_engine_deck PRIVATE LBDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           LBDEM_TEST_SCRATCH="${LIGGGHTS_SCRATCH}")
 
 # What a user sees of a bad deck: liggghts_deck_probe DECK LOG [NAME=VALUE...] starts a
 # LiggghtsEngine on it. LIGGGHTS ends the process on a deck error (status 1) and its ERROR line

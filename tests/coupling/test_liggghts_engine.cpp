@@ -179,7 +179,8 @@ TEST(LiggghtsEngine, RefusesAtomsWithoutRotation) {
     writeFile(s.deck,
               "units si\ndimension 2\natom_style atomic\nboundary f f p\n"
               "region box block 0 1 0 1 -0.5 0.5 units box\ncreate_box 1 box\n"
-              "fix lb all couple/lb/onetoone\nfix e2d all enforce2d\n");
+              "fix lb all couple/lb/onetoone\nfix integr all nve\n"
+              "fix e2d all enforce2d\n");
   MPI_Barrier(MPI_COMM_WORLD);
   try {
     LiggghtsEngine e(MPI_COMM_WORLD, s);

@@ -239,8 +239,9 @@ TEST(LiggghtsEngineCheckDeck, RefusesTheOtherDimension) {
                      "needs `dimension 2` (a 3D deck needs a 3D case)"),
             std::string::npos)
       << msg;
+  // LIGGGHTS' default dimension is 3: a 3D deck needs no `dimension` line
   msg = checkMessage3d("no_dimension3d", "units si\nfix lb all couple/lb/onetoone\n", 3);
-  EXPECT_NE(msg.find(".lmp:2: no `dimension 3` line"), std::string::npos) << msg;
+  EXPECT_EQ(msg, "");
   msg = checkMessage3d("no_coupling3d", "units si\ndimension 3\nfix i all nve/sphere\n", 3);
   EXPECT_NE(msg.find(".lmp:3: no `fix ID all couple/lb/onetoone`"), std::string::npos) << msg;
   msg = checkMessage3d("two_couplings3d",
