@@ -140,7 +140,7 @@ int runMain(int argc, char** argv) {
   run->add_option("--set", overrides, "override a case key: section.key=value")->take_all();
   run->add_option("--out", outDir, "output folder (default: runs/<case name>)");
   run->add_flag("--overwrite", overwrite, "replace an earlier run in the output folder");
-  run->add_flag("--quiet", quiet, "no progress lines");
+  run->add_flag("--quiet", quiet, "no start or progress lines (the result lines stay)");
   std::string restartDir;
   run->add_option("--restart", restartDir,
                   "continue from the newest complete checkpoint in this run folder (or this "

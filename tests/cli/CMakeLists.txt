@@ -29,6 +29,9 @@ lbdem_cli_test(table1_conflict 2 "conflict" $<TARGET_FILE:lbdem> check ${CASES}/
 lbdem_cli_test(bad_command_line 2 "case is required" $<TARGET_FILE:lbdem> run)
 lbdem_cli_test(run_cavity 0 "done: .* steps" $<TARGET_FILE:lbdem> run ${CASES}/cavity.toml --out ${SCRATCH}/cavity --overwrite --set run.end_time=2.0 output.interval=1.0)
 set_tests_properties(cli.run_cavity PROPERTIES FIXTURES_SETUP cavity_run)
+# --quiet leaves out the start and the progress lines, not the result: the done line and the
+# checkpoint's path stay.
+lbdem_cli_test(quiet_keeps_the_result 0 "^done: .* steps.*\ncheckpoint: .*cavity_quiet/checkpoint_[0-9]+$" bash -c "out=$($<TARGET_FILE:lbdem> run ${CASES}/cavity.toml --out ${SCRATCH}/cavity_quiet --overwrite --quiet --set run.end_time=0.5 run.progress_interval=1e-6 output.vtk=false output.hdf5=false) && ! printf '%s\\n' \"$out\" | grep -Eq '^(running up to|step )' && printf '%s\\n' \"$out\"")
 lbdem_cli_test(refuses_earlier_run 2 "holds an earlier run" $<TARGET_FILE:lbdem> run ${CASES}/cavity.toml --out ${SCRATCH}/cavity --set run.end_time=2.0)
 set_tests_properties(cli.refuses_earlier_run PROPERTIES FIXTURES_REQUIRED cavity_run)
 add_test(NAME cli.run_cavity_mpi2
