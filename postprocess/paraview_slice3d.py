@@ -3,10 +3,12 @@
     pvpython postprocess/paraview_slice3d.py RUN_DIR [--out slice_paraview.png] [--time T]
                                             [--size W H] [--radius hydraulic_radius|radius]
                                             [--normal y|x] [--origin P] [--resolution 64]
+                                            [--colormap viridis|cividis|plasma|inferno|magma|jet]
 
 The picture an MRI slice of the leaching column gives: the plane through the column's axis (normal
 y by default, --normal x for the other one), coloured by the cell array `speed` (m/s) of
-RUN_DIR/fields.pvd in the Jet map of Figs. 8, 9 and 11, with the circles where the plane cuts the
+RUN_DIR/fields.pvd in the --colormap map (viridis by default, perceptually uniform; jet for the
+paper's look of Figs. 8, 9 and 11), with the circles where the plane cuts the
 spheres of RUN_DIR/particles.pvd drawn in white. The spheres are ParaView Glyphs (sphere source of
 radius 0.5, --resolution facets each way, scaled by 2 x the --radius array: the hydraulic radius by
 default, what the fluid sees) and the circles are their surfaces cut by the same plane (a Slice of
@@ -91,6 +93,7 @@ def main():
     p.add_argument("--origin", type=float, help="the plane's place along the normal [m] (default: the axis' cell layer)")
     p.add_argument("--resolution", type=int, default=64, help="sphere glyph facets, theta and phi (default 64)")
     a = p.parse_args()
+    pv_picture.check_colormap("paraview_slice3d", a.colormap)
 
     if not os.path.isdir(a.run_dir):
         fail(a.run_dir, "no such run folder")
@@ -139,7 +142,7 @@ def main():
     plane.UpdatePipeline(t)
     speed_range = list(plane.GetDataInformation().GetCellDataInformation().GetArrayInformation("speed")
                        .GetComponentRange(0))
-    pv_picture.colour_by_speed(Show(plane, view), view, size)
+    pv_picture.colour_by_speed(Show(plane, view), view, size, a.colormap, "paraview_slice3d")
 
     # Looking along `view_dir`, u to the right and z up (view_dir x z = u).
     view_dir = [0.0, 1.0, 0.0] if n == 1 else [-1.0, 0.0, 0.0]

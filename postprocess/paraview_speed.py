@@ -2,11 +2,14 @@
 
     pvpython postprocess/paraview_speed.py RUN_DIR [--out speed_paraview.png] [--time T]
                                           [--size 800 1200] [--radius hydraulic_radius|radius]
+                                          [--colormap viridis|cividis|plasma|inferno|magma|jet]
 
 Opens RUN_DIR/fields.pvd (one .vti per step, or .pvti with a piece per MPI rank) and, when the
 run has particles, RUN_DIR/particles.pvd (.vtp: one vertex per disk with its radius,
 hydraulic_radius, velocity, omega, force and torque). Colours the cell array `speed` (m/s) with
-the Jet map of Figs. 8, 9 and 11, draws every disk as a circle of its hydraulic radius (what the
+the --colormap map (viridis by default, perceptually uniform; `--colormap jet` for the paper's
+look, Figs. 8, 9 and 11; another name is refused in one line, exit status 2), draws every disk as
+a circle of its hydraulic radius (what the
 fluid sees; --radius radius for the contact radius), at the last time step (or the step nearest
 --time), and saves the picture. The camera is fitted to the domain's bounds (parallel projection,
 the domain filling the picture's height, the colour bar to its right) and each disk is drawn as a
@@ -63,6 +66,7 @@ def main():
     p = pv_picture.arguments(__doc__.splitlines()[0], "speed_paraview.png")
     p.add_argument("--segments", type=int, default=256, help="points per circle (default 256)")
     a = p.parse_args()
+    pv_picture.check_colormap("paraview_speed", a.colormap)
 
     fields_pvd, fields, t, info = pv_picture.open_fields("paraview_speed", a.run_dir, a.time)
     bounds = info.GetBounds()  # xmin, xmax, ymin, ymax, zmin, zmax [m]
@@ -80,7 +84,7 @@ def main():
     # on the right. --size W H: the domain fits inside W - BAR by H.
     size, upp = pv_picture.picture_size(width, height, a.size)
     view = pv_picture.render_view(size, t)
-    pv_picture.colour_by_speed(Show(fields, view), view, size)
+    pv_picture.colour_by_speed(Show(fields, view), view, size, a.colormap, "paraview_speed")
 
     particles_pvd = os.path.join(a.run_dir, "particles.pvd")
     if os.path.isfile(particles_pvd):

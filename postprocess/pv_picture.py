@@ -1,6 +1,6 @@
 """The pieces paraview_speed.py and paraview_slice3d.py share (pvpython, paraview.simple): their common
 options, the run's fields.pvd at the chosen time step, the picture's size and scale, the white render
-view, the speed in the Jet map with its colour bar, white outlines, the parallel-projection camera
+view, the speed in the chosen colour map (--colormap; viridis by default, jet the paper's) with its colour bar, white outlines, the parallel-projection camera
 fitted to the domain and the picture saved with its "domain at pixels" line.
 
 The picture: the domain fills its height less a margin of MARGIN on each side, the colour bar takes
@@ -14,6 +14,13 @@ import sys
 from paraview.simple import ColorBy, GetActiveViewOrCreate, GetColorTransferFunction, PVDReader, Render, SaveScreenshot
 
 BAR, MARGIN = 150, 0.03  # the colour bar's pixels right of the domain, the margin about the domain
+
+# The colour maps (--colormap): ParaView's presets of the names postprocess/report takes. The default
+# is perceptually uniform (equal steps in speed look like equal steps in colour, and it reads in grey
+# and to colour-blind eyes); jet is the paper's look (Figs. 8, 9 and 11).
+COLORMAPS = {"viridis": "Viridis (matplotlib)", "cividis": "Cividis", "plasma": "Plasma (matplotlib)",
+             "inferno": "Inferno (matplotlib)", "magma": "Magma (matplotlib)", "jet": "Jet"}
+DEFAULT_COLORMAP = "viridis"
 
 
 def fail(prog, path, message):
@@ -31,7 +38,23 @@ def arguments(description, default_png):
     p.add_argument("--time", type=float, help="simulated time [s] to show (default: the last step)")
     p.add_argument("--size", type=int, nargs=2, metavar=("W", "H"), help="picture size in pixels")
     p.add_argument("--radius", choices=("hydraulic_radius", "radius"), default="hydraulic_radius")
+    p.add_argument("--colormap", default=DEFAULT_COLORMAP, metavar="NAME",
+                   help=f"colour map of the speed: {', '.join(COLORMAPS)} (default {DEFAULT_COLORMAP}, perceptually "
+                        "uniform; jet is the paper's look)")
     return p
+
+
+def check_colormap(prog, name):
+    """The --colormap name, or one line "PROG: --colormap: NAME: ..." and exit status 2."""
+    if name not in COLORMAPS:
+        fail(prog, "--colormap", f"{name}: not a colour map of these pictures ({', '.join(COLORMAPS)})")
+    return name
+
+
+def bar_font(size):
+    """The colour bar's title and label font size for a picture `size` [W, H] pixels: 1/75 of its
+    height (16 for the default 1200 pixels), 10 to 18 so that the labels stay inside the BAR pixels."""
+    return int(min(18, max(10, round(size[1] / 75.0))))
 
 
 def time_steps(reader):
@@ -88,16 +111,16 @@ def render_view(size, t):
     return view
 
 
-def colour_by_speed(shown, view, size):
+def colour_by_speed(shown, view, size, colormap=DEFAULT_COLORMAP, prog="pv_picture"):
     """The representation `shown` as an unshaded surface coloured by the cell array `speed` in the
-    Jet map over its range, with the colour bar "speed [m/s]" in the BAR pixels on the right."""
+    colour map `colormap` (a name of COLORMAPS) over its range, with the colour bar "speed [m/s]" in
+    the BAR pixels on the right, its fonts sized to the picture (bar_font)."""
     shown.Representation = "Surface"
     shown.Ambient, shown.Diffuse, shown.Specular = 1.0, 0.0, 0.0  # the map's colours, unshaded
     ColorBy(shown, ("CELLS", "speed"))
     lut = GetColorTransferFunction("speed")
-    for preset in ("Jet", "jet", "Rainbow Uniform"):
-        if lut.ApplyPreset(preset, True):
-            break
+    if not lut.ApplyPreset(COLORMAPS[check_colormap(prog, colormap)], True):
+        fail(prog, "--colormap", f"{colormap}: ParaView has no preset {COLORMAPS[colormap]!r}")
     shown.RescaleTransferFunctionToDataRange(False, True)
     shown.SetScalarBarVisibility(view, True)
     try:
@@ -110,7 +133,7 @@ def colour_by_speed(shown, view, size):
         sb.Orientation = "Vertical"
         sb.Position = [(size[0] - BAR + 20) / size[0], 0.1]
         sb.ScalarBarLength = 0.8
-        sb.TitleFontSize = sb.LabelFontSize = 16
+        sb.TitleFontSize = sb.LabelFontSize = bar_font(size)
     except Exception:  # noqa: BLE001 (the bar's looks are optional)
         pass
 

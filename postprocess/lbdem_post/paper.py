@@ -99,7 +99,8 @@ def paper_column(run, cylinder=None):
         return False, "not irrigated at a rate Q (no [irrigation] in summary.json)"
     inlet = COLUMN_INLET[f.dim]
     if irr.get("inlet_side") != inlet:
-        return False, f"irrigated through the {irr.get('inlet_side')} side, the paper's column through its top ({inlet})"
+        return False, (f"irrigated through the {irr.get('inlet_side')} side, the paper's column through its top "
+                       f"({inlet})")
     d = irr.get("column_diameter_m")
     if not isinstance(d, (int, float)) or abs(d - COLUMN_WIDTH_M) > 1e-6:
         return False, f"Q mapped through a column diameter of {d} m, the paper's column's is {COLUMN_WIDTH_M} m"

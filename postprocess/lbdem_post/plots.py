@@ -3,7 +3,7 @@
 (Figs. 10, 12), the seepage channels (Fig. 6c) and the flow zones. Speeds are drawn in cm/s, as
 in the paper; lengths in m. Every file is written under a temporary name and renamed. The maps
 take 2D fields: a 2D run's, or a 3D run's section (geometry.section_at), whose axes (x, z) name
-the plot's.
+the plot's. The speed's colour map is viridis by default (COLORMAPS; jet for the paper's look).
 """
 import math
 import os
@@ -28,8 +28,15 @@ TITLE = 9
 LEGEND = 7
 NOTE = 7
 
-# Lines drawn over the jet colour map: colours jet does not hold, outlined in black so that they
-# stand apart from every speed (red is jet's fastest, the throats').
+# The colour maps of the speed (--colormap of postprocess/report and plot_fields.py, the names
+# postprocess/pv_picture.py gives ParaView): perceptually uniform by default (equal steps in speed look
+# like equal steps in colour, in grey and to colour-blind eyes too); jet is the paper's look (Figs. 8,
+# 9 and 11), whose bright yellow and cyan bands read as features the field does not have.
+COLORMAPS = ("viridis", "cividis", "plasma", "inferno", "magma", "jet")
+DEFAULT_COLORMAP = "viridis"
+
+# Lines drawn over the speed: colours none of these maps holds (magenta, white), outlined in black
+# so that they stand apart from every speed.
 FIELD_CHANNEL = dict(color="magenta", lw=1.6, path_effects=[patheffects.withStroke(linewidth=2.8, foreground="k")])
 IMAGE_CHANNEL = dict(color="white", lw=1.2, ls="--",
                      path_effects=[patheffects.withStroke(linewidth=2.4, foreground="k")])
@@ -87,6 +94,29 @@ def _log_ticks(ax):
     ax.set_ylim(lo, hi)
 
 
+def check_colormap(name):
+    """`name` if it is one of COLORMAPS, else a ValueError saying which are."""
+    if name not in COLORMAPS:
+        raise ValueError(f"{name}: not a colour map of these pictures ({', '.join(COLORMAPS)})")
+    return name
+
+
+def bar_font(fig):
+    """Font size [pt] of a colour bar's tick labels in `fig`: 2 pt per inch of the figure's smaller
+    side, 7 to 11 pt (the pictures are shown 1:1 at 150 dpi); its label a point larger."""
+    w, h = fig.get_size_inches()
+    return float(min(11.0, max(7.0, 2.0 * min(w, h))))
+
+
+def _colorbar(fig, mappable, ax, label, shrink=0.85):
+    """A colour bar beside `ax` with its label and tick labels sized to the figure (bar_font)."""
+    bar = fig.colorbar(mappable, ax=ax, shrink=shrink)
+    size = bar_font(fig)
+    bar.set_label(label, fontsize=size + 1)
+    bar.ax.tick_params(labelsize=size)
+    return bar
+
+
 def _figsize(nx, ny, width=4.0, extra=2.2):
     big = max(nx, ny)
     return (width * nx / big + extra, width * ny / big + 0.6)
@@ -108,12 +138,13 @@ def _axis_labels(ax, fields):
 
 
 def speed_map(fields, particles, path, title=None, channel=None, image_channel=None, mark_max=True,
-              units_label=None, image_label="channel of the image", max_label="max"):
-    """The speed as a colour map (cm/s) with the particles outlined; optionally the channels.
-    max_label names the fastest cell marked (a section's is not the run's)."""
+              units_label=None, image_label="channel of the image", max_label="max", cmap=DEFAULT_COLORMAP):
+    """The speed as a colour map (cm/s, in `cmap`) with the particles outlined; optionally the
+    channels. max_label names the fastest cell marked (a section's is not the run's)."""
     nx, ny, dx = fields.nx, fields.ny, fields.dx
     fig, ax = plt.subplots(figsize=_figsize(nx, ny), dpi=150)
-    image = ax.imshow(fields.speed * CM, origin="lower", extent=(0, nx * dx, 0, ny * dx), cmap="jet",
+    image = ax.imshow(fields.speed * CM, origin="lower", extent=(0, nx * dx, 0, ny * dx),
+                      cmap=check_colormap(cmap),
                       interpolation="nearest")
     outline_particles(ax, particles)
     if image_channel is not None:
@@ -129,8 +160,7 @@ def speed_map(fields, particles, path, title=None, channel=None, image_channel=N
                 label=f"{max_label} {CM * fields.speed[j, i]:.3g} cm/s")
     if channel is not None or image_channel is not None or mark_max:
         ax.legend(loc="upper right", fontsize=LEGEND, framealpha=0.7)
-    bar = fig.colorbar(image, ax=ax, shrink=0.85)
-    bar.set_label(units_label or "speed [cm/s]")
+    _colorbar(fig, image, ax, units_label or "speed [cm/s]")
     _axis_labels(ax, fields)
     ax.set_xlim(0, nx * dx)
     ax.set_ylim(0, ny * dx)
@@ -139,9 +169,9 @@ def speed_map(fields, particles, path, title=None, channel=None, image_channel=N
     return _save(fig, path)
 
 
-def zoom_vectors(fields, particles, centre, half, path, title=None, arrows=24):
+def zoom_vectors(fields, particles, centre, half, path, title=None, arrows=24, cmap=DEFAULT_COLORMAP):
     """Velocity vectors (length relative to the speed) around `centre` in a square of half-side
-    `half` (m), over the speed colour map, particles outlined: the zoomed view of Fig. 8."""
+    `half` (m), over the speed in the colour map `cmap`, particles outlined: the zoomed view of Fig. 8."""
     dx = fields.dx
     i0 = max(0, int(np.floor((centre[0] - half) / dx)))
     i1 = min(fields.nx, int(np.ceil((centre[0] + half) / dx)))
@@ -149,7 +179,8 @@ def zoom_vectors(fields, particles, centre, half, path, title=None, arrows=24):
     j1 = min(fields.ny, int(np.ceil((centre[1] + half) / dx)))
     fig, ax = plt.subplots(figsize=(4.8, 4.0), dpi=150)
     sub = fields.speed[j0:j1, i0:i1] * CM
-    image = ax.imshow(sub, origin="lower", extent=(i0 * dx, i1 * dx, j0 * dx, j1 * dx), cmap="jet",
+    image = ax.imshow(sub, origin="lower", extent=(i0 * dx, i1 * dx, j0 * dx, j1 * dx),
+                      cmap=check_colormap(cmap),
                       interpolation="nearest", alpha=0.55)
     step = max(1, int(np.ceil(max(i1 - i0, j1 - j0) / arrows)))
     jj, ii = np.mgrid[j0:j1:step, i0:i1:step]
@@ -168,8 +199,7 @@ def zoom_vectors(fields, particles, centre, half, path, title=None, arrows=24):
     ax.set_xlim(i0 * dx, i1 * dx)
     ax.set_ylim(j0 * dx, j1 * dx)
     ax.set_aspect("equal")
-    bar = fig.colorbar(image, ax=ax, shrink=0.85)
-    bar.set_label("speed [cm/s]")
+    _colorbar(fig, image, ax, "speed [cm/s]")
     _axis_labels(ax, fields)
     _title(ax, title or "velocity vectors at the fastest pore throat", 3.6, pad=15)
     fig.tight_layout()
@@ -248,7 +278,7 @@ def distribution_plot(curves, path, measured=None, title=None, mark=True, paper=
 
 
 def channel_plot(fields, particles, channel, image_channel, pore_up, pixel, path, title=None,
-                 image_label="channel of the image", pore_label="pore space"):
+                 image_label="channel of the image", pore_label="pore space", cmap=DEFAULT_COLORMAP):
     """(a) the pore space (white) with its channel (white, dashed) and the field's (magenta), as
     Fig. 6c; (b) the speed with the same two channels. image_label names the pore space's channel
     in the legends (the image's, or the run's own solid field's when no image was given)."""
@@ -267,7 +297,8 @@ def channel_plot(fields, particles, channel, image_channel, pore_up, pixel, path
         ax.plot(p[:, 0], p[:, 1], label="channel of the field", **FIELD_CHANNEL)
     _title(ax, f"(a) {pore_label} (white) and the channels", w - 0.6)
     ax = axes[1]
-    image = ax.imshow(fields.speed * CM, origin="lower", extent=(0, nx * dx, 0, ny * dx), cmap="jet",
+    image = ax.imshow(fields.speed * CM, origin="lower", extent=(0, nx * dx, 0, ny * dx),
+                      cmap=check_colormap(cmap),
                       interpolation="nearest")
     outline_particles(ax, particles, contact=False, lw=0.5)
     if image_channel is not None:
@@ -278,7 +309,7 @@ def channel_plot(fields, particles, channel, image_channel, pore_up, pixel, path
         ax.plot(p[:, 0], p[:, 1], label="channel of the field", **FIELD_CHANNEL)
     _title(ax, "(b) speed and the channels", w - 0.6)
     handles, labels = ax.get_legend_handles_labels()
-    fig.colorbar(image, ax=ax, shrink=0.85).set_label("speed [cm/s]")
+    _colorbar(fig, image, ax, "speed [cm/s]")
     for ax in axes:
         ax.set_xlim(0, nx * dx)
         ax.set_ylim(0, ny * dx)
@@ -294,22 +325,24 @@ def channel_plot(fields, particles, channel, image_channel, pore_up, pixel, path
     return _save(fig, path)
 
 
-def zones_plot(fields, particles, labels, throats, path, title=None):
-    """Stagnant / transition / flow zones (solid cells grey) with the open throats' centres."""
+def zones_plot(fields, particles, labels, throats, path, title=None, cmap=DEFAULT_COLORMAP):
+    """Stagnant / transition / flow zones (solid cells grey) with the open throats' centres coloured
+    by their speed in `cmap`."""
     nx, ny, dx = fields.nx, fields.ny, fields.dx
     z = labels.astype(float)
     z[fields.fluid < 0.5] = 3
-    cmap = ListedColormap(["#2c3e91", "#7fc97f", "#e8412c", "#b0b0b0"])
+    zone_colours = ListedColormap(["#2c3e91", "#7fc97f", "#e8412c", "#b0b0b0"])
     fig, ax = plt.subplots(figsize=_figsize(nx, ny), dpi=150)
-    ax.imshow(z, origin="lower", extent=(0, nx * dx, 0, ny * dx), cmap=cmap, vmin=-0.5, vmax=3.5,
+    ax.imshow(z, origin="lower", extent=(0, nx * dx, 0, ny * dx), cmap=zone_colours, vmin=-0.5, vmax=3.5,
               interpolation="nearest")
     outline_particles(ax, particles, colour="black", contact=False, lw=0.5)
     open_t = [t for t in throats if t["open"]]
     if open_t:
         c = np.array([t["centre_m"] for t in open_t])
         s = np.array([t["speed_m_per_s"] for t in open_t]) * CM
-        sc = ax.scatter(c[:, 0], c[:, 1], c=s, s=9, cmap="viridis", edgecolors="k", linewidths=0.3, zorder=3)
-        fig.colorbar(sc, ax=ax, shrink=0.7).set_label("speed at throat centre [cm/s]")
+        sc = ax.scatter(c[:, 0], c[:, 1], c=s, s=9, cmap=check_colormap(cmap), edgecolors="k", linewidths=0.3,
+                        zorder=3)
+        _colorbar(fig, sc, ax, "speed at throat centre [cm/s]", shrink=0.7)
     from matplotlib.patches import Patch
     ax.legend(handles=[Patch(color="#2c3e91", label="stagnant"), Patch(color="#7fc97f", label="transition"),
                        Patch(color="#e8412c", label="flow"), Patch(color="#b0b0b0", label="solid")],

@@ -94,6 +94,9 @@ def parser():
     p.add_argument("--band", type=float, nargs=2, metavar=("YMIN", "YMAX"),
                    help="the bed's band [m] along the vertical (y in 2D, z in 3D) for the bed-only distribution "
                         "(default: from the bottom of the domain to the top of the highest particle)")
+    p.add_argument("--colormap", default="viridis", metavar="NAME",
+                   help="colour map of the speed in the pictures: viridis (default, perceptually uniform), cividis, "
+                        "plasma, inferno, magma, or jet (the paper's look, Figs. 8, 9 and 11)")
     p.add_argument("--inlet", choices=io.SIDES_3D,
                    help="inlet side for the channels (default: from summary.json's irrigation or open sides; "
                         "back and front, z = 0 and z = depth, in 3D only)")
@@ -101,6 +104,11 @@ def parser():
 
 
 def _check_options(o):
+    from .plots import check_colormap
+    try:
+        check_colormap(o.colormap)
+    except ValueError as e:
+        raise InputError("--colormap", str(e))
     if o.bins < 1:
         raise InputError("--bins", f"{o.bins}: at least 1 bin")
     if not 0 <= o.stagnant <= o.flow:
@@ -306,7 +314,7 @@ def run_report(run_dir, o, measured=None):
         title += f"; the x-z plane at y = {sec.y:.4g} m"
     pics = {}
     pics["speed"] = plots.speed_map(sf, sec.particles, os.path.join(run_dir, "speed.png"), title=title,
-                                    max_label="max" if g.dim == 2 else "max in this plane")
+                                    max_label="max" if g.dim == 2 else "max in this plane", cmap=o.colormap)
     curves = [(f"{run.name}: whole fluid", d)]
     if d_bed is not None:
         curves.insert(0, (f"{run.name}: bed (0-{band[1]:.3g} m)", d_bed))
@@ -329,7 +337,7 @@ def run_report(run_dir, o, measured=None):
     half = min(half, 0.5 * max(zsec.fields.nx, zsec.fields.ny) * f.dx)
     pics["zoom"] = plots.zoom_vectors(zsec.fields, zsec.particles, zoom_centre, half,
                                       os.path.join(run_dir, "velocity_zoom.png"),
-                                      title=f"{run.name}: velocity vectors at {zoom_note}")
+                                      title=f"{run.name}: velocity vectors at {zoom_note}", cmap=o.colormap)
     if inlet is not None:
         if image_path is None:
             image_label = "channel of the run's solid field (no image)"
@@ -344,14 +352,15 @@ def run_report(run_dir, o, measured=None):
             plot_title += ", projected onto the x-z plane"
         pics["channel"] = plots.channel_plot(sf, sec.particles, _projected(g, fc), _projected(g, ic), pore_plane,
                                              pixel, os.path.join(run_dir, "channel.png"), title=plot_title,
-                                             image_label=image_label, pore_label=pore_label)
+                                             image_label=image_label, pore_label=pore_label, cmap=o.colormap)
     near = [t for t in th if g.dim == 2 or abs(t["centre_m"][1] - sec.y) <= f.dx]  # 3D: within dx of the plane
     near = [dict(t, centre_m=list(g.project([t["centre_m"]])[0])) for t in near]
     pics["zones"] = plots.zones_plot(sf, sec.particles, _plane_of(g, labels, sec), near,
                                      os.path.join(run_dir, "zones.png"),
                                      title=f"{run.name}: zones ({o.zone_basis} basis {o.stagnant:g}/{o.flow:g})"
                                            " and throat centres"
-                                           + (f", the x-z plane at y = {sec.y:.4g} m" if g.dim == 3 else ""))
+                                           + (f", the x-z plane at y = {sec.y:.4g} m" if g.dim == 3 else ""),
+                                     cmap=o.colormap)
     if (bt := tracermod.picture(run, run_dir)) is not None:
         pics["breakthrough"] = bt
     pics = {k: str(v) for k, v in pics.items()}  # the paths (the figures are not kept)

@@ -79,6 +79,9 @@ def run_markdown(run, o, d, measured, zones_json, throats_json, channel_json, zo
         L.append(f"| porosity | contact {_fmt(pk.get('porosity_contact'))}, seen by the fluid "
                  f"{_fmt(pk.get('porosity_hydraulic'))}, target {_fmt(pk.get('target_porosity'))} |")
     L.append(f"| particles | {len(run.particles)}{' spheres' if three else ''} |")
+    cmap = getattr(o, "colormap", "viridis")
+    look = "the paper's look" if cmap == "jet" else "perceptually uniform; `--colormap jet` gives the paper's look"
+    L.append(f"| colour map of the speed | {cmap} ({look}) |")
     L.append("")
 
     if three:

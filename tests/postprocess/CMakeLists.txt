@@ -37,6 +37,8 @@ post_test(report_3d_bad_inputs test_report3d.BadInputs3D)
 post_test(cases_fixed_dp test_cases_fixed_dp)
 # report.md compares with the paper only the paper's column (synthetic 2D runs, docs/outputs.md).
 post_test(paper_column test_paper_column)
+# The pictures' colour map: viridis by default, --colormap jet, a bad name refused; colour-bar fonts.
+post_test(colormap test_colormap)
 
 # The fixed-pressure sweep's base case validates (cases/column_sweep_fixed_dp.toml, docs/column.md).
 add_test(NAME postprocess.check_column_fixed_dp
@@ -139,7 +141,8 @@ set_tests_properties(postprocess.plot_fields PROPERTIES LABELS postprocess FIXTU
 
 # ParaView, the real client (scripts/install_deps.sh installs paraview and xvfb, and unpacks python3-paraview):
 # postprocess/paraview_speed.py rendered headless under xvfb-run, its picture checked (the domain
-# framed, the speed field in the Jet map, the disks as smooth circles), and fields.pvd and
+# framed, the speed field in the viridis map by default and in the Jet map with --colormap jet, a bad
+# map name refused, the disks as smooth circles), and fields.pvd and
 # particles.pvd opened with ParaView's reader (the documented arrays and units), on 1 and 2 ranks.
 # Registered where postprocess/pvpython finds a pvpython: ParaView's modules unpacked in
 # /opt/lbdem-paraview, or a system-wide pvpython; and xvfb-run for the virtual display.

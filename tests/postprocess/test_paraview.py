@@ -52,9 +52,12 @@ class ParaViewClient(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         cls.tmp = tempfile.mkdtemp(prefix="lbdem_pv_")
+        # --colormap jet: the paper's look, whose colours the checks below match; the default map
+        # (viridis, perceptually uniform) in a second picture
         cls.png = os.path.join(cls.tmp, "speed_paraview.png")
-        r = pv([SCRIPT, RUN, "--out", cls.png])
-        cls.render = r
+        cls.render = pv([SCRIPT, RUN, "--out", cls.png, "--colormap", "jet"])
+        cls.png_default = os.path.join(cls.tmp, "speed_paraview_default.png")
+        cls.render_default = pv([SCRIPT, RUN, "--out", cls.png_default])
         a = pv([os.path.join(HERE, "pv_arrays.py"), RUN])
         cls.arrays_run = a
         line = [x for x in a.stdout.splitlines() if x.startswith("pv_arrays: ")]
@@ -109,14 +112,14 @@ class ParaViewClient(unittest.TestCase):
         self.assertAlmostEqual(p["arrays"]["hydraulic_radius"]["max"] / p["arrays"]["radius"]["max"], 0.8, places=9)
 
     # --- the picture ------------------------------------------------------------------------------
-    def frame(self):
-        r = self.render
+    def frame(self, default=False):
+        r, png = (self.render_default, self.png_default) if default else (self.render, self.png)
         self.assertEqual(r.returncode, 0, r.stdout[-2000:] + r.stderr[-3000:])
         m = re.search(r"paraview_speed: wrote (\S+) .*domain at pixels (\S+) (\S+) (\S+) (\S+), (\S+) m per pixel",
                       r.stdout)
         self.assertIsNotNone(m, r.stdout)
-        self.assertEqual(m.group(1), self.png)
-        img = np.asarray(Image.open(self.png).convert("RGB")).astype(float)
+        self.assertEqual(m.group(1), png)
+        img = np.asarray(Image.open(png).convert("RGB")).astype(float)
         x0, x1, y0, y1, upp = (float(m.group(k)) for k in range(2, 7))
         return img, x0, x1, y0, y1, upp
 
@@ -135,12 +138,33 @@ class ParaViewClient(unittest.TestCase):
         self.assertGreater(white[int(y1) + 3:, :int(x1)].mean(), 0.95)
 
     def test_domain_shows_the_speed_field_in_the_jet_map(self):
-        img, x0, x1, y0, y1, upp = self.frame()
+        self.assert_speed_in_map(self.frame(), jet_table())  # --colormap jet
+
+    def test_default_map_is_viridis(self):
+        import matplotlib
+        pos = np.linspace(0.0, 1.0, 512)
+        table = matplotlib.colormaps["viridis"](pos)[:, :3] * 255.0
+        self.assert_speed_in_map(self.frame(default=True), (pos, table))
+        # and not jet's: its pure red and cyan are far from every colour of viridis
+        img = self.frame(default=True)[0]
+        self.assertLess(((np.abs(img - [255.0, 0.0, 0.0]).max(axis=2) < 40)).mean(), 1e-4)
+
+    def test_a_bad_colormap_is_refused(self):
+        out = os.path.join(self.tmp, "bad.png")
+        r = pv([SCRIPT, RUN, "--out", out, "--colormap", "nope"])
+        self.assertEqual(r.returncode, 2, r.stdout[-1000:] + r.stderr[-2000:])
+        lines = [x for x in r.stderr.splitlines() if x.startswith("paraview_speed: ")]
+        self.assertEqual(lines, ["paraview_speed: --colormap: nope: not a colour map of these pictures (viridis, "
+                                 "cividis, plasma, inferno, magma, jet)"], r.stderr)
+        self.assertFalse(os.path.exists(out))
+
+    def assert_speed_in_map(self, frame, map_table):
+        img, x0, x1, y0, y1, upp = frame
         # every other pixel each way is plenty (and four times quicker to match against the map)
         box = img[int(math.ceil(y0)) + 2:int(y1) - 2:2, int(math.ceil(x0)) + 2:int(x1) - 2:2].reshape(-1, 3)
         coloured = box[box.min(axis=1) < 230]  # not the white circles
         self.assertGreater(len(coloured), 0.9 * len(box))
-        pos, table = jet_table()
+        pos, table = map_table
         # nearest colour of the map, in chunks
         best_pos, best_d = [], []
         for chunk in np.array_split(coloured, max(1, len(coloured) // 20000)):
@@ -152,8 +176,8 @@ class ParaViewClient(unittest.TestCase):
         on_map = best_d < 25.0  # of 255 per channel: the map's colours, unshaded
         self.assertGreater(on_map.mean(), 0.95)
         lo, hi = np.percentile(best_pos[on_map], [0.5, 99.9])
-        self.assertLess(lo, 0.1)  # the slowest cells in the dark blue end
-        self.assertGreater(hi, 0.85)  # the fastest throats in the red end
+        self.assertLess(lo, 0.1)  # the slowest cells in the low end (jet's dark blue, viridis' dark purple)
+        self.assertGreater(hi, 0.85)  # the fastest throats in the high end (jet's red, viridis' yellow)
         # and the middle of the map is used too (a field, not two colours)
         hist, _ = np.histogram(best_pos[on_map], bins=10, range=(0.0, 1.0))
         self.assertGreaterEqual((hist > 0.001 * on_map.sum()).sum(), 8)
