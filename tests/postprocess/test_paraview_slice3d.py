@@ -211,6 +211,15 @@ class Refusals(unittest.TestCase):
     def test_a_missing_folder_is_refused(self):
         self.refused(os.path.join(tempfile.gettempdir(), "lbdem_no_such_run"), "no such run folder")
 
+    def test_a_bad_colormap_is_refused(self):
+        r = pv([SCRIPT, RUN or RUN2D, "--colormap", "rainbow",
+                "--out", os.path.join(tempfile.gettempdir(), "lbdem_slice3d_refused.png")])
+        self.assertEqual(r.returncode, 2, r.stdout[-1000:] + r.stderr[-2000:])
+        lines = [x for x in r.stderr.splitlines() if x.startswith("paraview_slice3d: ")]
+        self.assertEqual(lines, ["paraview_slice3d: --colormap: rainbow: not a colour map of these pictures "
+                                 "(viridis, cividis, plasma, inferno, magma, jet)"], r.stderr)
+        self.assertNotIn("wrote", r.stdout)
+
 
 @unittest.skipUnless(RUN, "LBDEM_POST_RUN not set")
 class SpeedScriptRefuses3D(unittest.TestCase):
