@@ -268,8 +268,8 @@ int writeTable(const Sweep& sweep, const fs::path& outDir, const std::vector<int
     } else if (interrupted(status[k])) {
       ++stopped;
       error = fmt::format(
-          "interrupted: stopped by signal {} after its checkpoint; --restart {} continues it",
-          status[k] - 128, dir.string());
+          "interrupted: stopped by signal {} after its checkpoint; {} --restart {} continues it",
+          status[k] - 128, (dir / "command.sh").string(), dir.string());
     } else if (status[k] != 0) {
       ++failed;
       error = firstError(dir / "lbdem.log");
@@ -316,8 +316,8 @@ int writeTable(const Sweep& sweep, const fs::path& outDir, const std::vector<int
       fmt::print("sweep: {} has not finished (no {})\n", sweep.cases[k].name,
                  (dir / kExitStatusFile).string());
     } else if (interrupted(status[k])) {
-      fmt::print("sweep: {} was interrupted (signal {}); --restart {} continues it\n",
-                 sweep.cases[k].name, status[k] - 128, dir.string());
+      fmt::print("sweep: {} was interrupted (signal {}); {} --restart {} continues it\n",
+                 sweep.cases[k].name, status[k] - 128, (dir / "command.sh").string(), dir.string());
     } else if (status[k] != 0) {
       fmt::print("sweep: {} failed (status {}); its log: {}\n", sweep.cases[k].name, status[k],
                  (dir / "lbdem.log").string());
@@ -384,6 +384,31 @@ fs::path absolutePath(const std::string& path) {
   fs::path p = fs::absolute(path).lexically_normal();
   if (!p.has_filename() && p.has_parent_path() && p != p.root_path()) p = p.parent_path();
   return p;
+}
+
+// DIR/command.sh: the case's command line, to be run by hand as its sweep runs it, with the
+// options given to it added (--restart DIR). Its output goes on in lbdem.log and its exit
+// status to exit_status, so that --tabulate reports the outcome of the run it makes.
+void writeCommandScript(const fs::path& dir, const std::string& about, const std::string& line) {
+  const std::string folder = shellWord(dir.string());
+  io::writeFileAtomic(
+      dir / "command.sh",
+      fmt::format("#!/bin/bash\n# {}\n# Options given to this script are added: --restart {} "
+                  "continues the case from its\n# newest checkpoint. Its output is added to "
+                  "lbdem.log and its exit status written to\n# {}, as the sweep does, so that "
+                  "--tabulate reads the outcome of this run.\n"
+                  "dir={}\n"
+                  "rm -f \"$dir/{}\"\n"
+                  "echo \"{} $(date -u '+%Y-%m-%dT%H:%M:%SZ'): $0 $*\" >> \"$dir/lbdem.log\"\n"
+                  "{} \"$@\" >> \"$dir/lbdem.log\" 2>&1\n"
+                  "status=$?\n"
+                  "echo \"$status\" > \"$dir/{}\"\n"
+                  "exit \"$status\"\n",
+                  about, folder, kExitStatusFile, folder, kExitStatusFile, kAttemptMark, line,
+                  kExitStatusFile));
+  std::error_code ec;
+  fs::permissions(dir / "command.sh", fs::perms::owner_exec | fs::perms::group_exec,
+                  fs::perm_options::add, ec);
 }
 
 }  // namespace
@@ -455,6 +480,19 @@ int runSweep(const Sweep& sweep, const std::string& self, const std::string& out
       fs::remove(dir / kExitStatusFile, ignore);  // an earlier run's, until this one ends
       fmt::print("sweep: starting {} (log {})\n", c.name, (dir / "lbdem.log").string());
       std::fflush(stdout);
+      {
+        // Its command by absolute paths, to continue it by hand (command.sh --restart DIR).
+        Sweep absolute = sweep;
+        absolute.base = absolutePath(sweep.base).string();
+        const fs::path where = absolutePath(dir.string());
+        std::vector<std::string> command = {self};
+        const auto args = caseArguments(absolute, c, where.string(), overwrite);
+        command.insert(command.end(), args.begin(), args.end());
+        writeCommandScript(where,
+                           fmt::format("lbdem sweep {}: case {}; the command the local sweep runs.",
+                                       absolutePath(sweep.file).string(), c.name),
+                           shellWords(command));
+      }
       running[launch(self, caseArguments(sweep, c, dir.string(), overwrite), dir / "lbdem.log")] =
           next;
       ++next;
@@ -548,25 +586,11 @@ void emitSlurm(const Sweep& input, const std::string& self, const std::string& o
     const std::vector<std::string> args = caseArguments(sweep, c, dir.string(), overwrite);
     command.insert(command.end(), args.begin(), args.end());
     const std::string line = shellWords(command);
-    io::writeFileAtomic(
-        dir / "command.sh",
-        fmt::format(
-            "#!/bin/bash\n# lbdem sweep {}: case {}, task {} of {}; the command its task runs\n"
-            "# (under srun, with OMP_NUM_THREADS={}). Options given to this script are added:\n"
-            "# --restart {} continues the case from its newest checkpoint. Its output is\n"
-            "# added to lbdem.log and its exit status written to {}, as the task does, so that\n"
-            "# --tabulate reads the outcome of this run.\n"
-            "dir={}\n"
-            "rm -f \"$dir/{}\"\n"
-            "echo \"{} $(date -u '+%Y-%m-%dT%H:%M:%SZ'): $0 $*\" >> \"$dir/lbdem.log\"\n"
-            "{} \"$@\" >> \"$dir/lbdem.log\" 2>&1\n"
-            "status=$?\n"
-            "echo \"$status\" > \"$dir/{}\"\n"
-            "exit \"$status\"\n",
-            sweepFile, c.name, k, script, o.threads, shellWord(dir.string()), kExitStatusFile,
-            shellWord(dir.string()), kExitStatusFile, kAttemptMark, line, kExitStatusFile));
-    fs::permissions(dir / "command.sh", fs::perms::owner_exec | fs::perms::group_exec,
-                    fs::perm_options::add, ec);
+    writeCommandScript(dir,
+                       fmt::format("lbdem sweep {}: case {}, task {} of {}; the command its task "
+                                   "runs\n# (under srun, with OMP_NUM_THREADS={}).",
+                                   sweepFile, c.name, k, script, o.threads),
+                       line);
     names += (k ? " " : "") + shellWord(c.name);
     commands += fmt::format("  {}) command=({}) ;;\n", k, line);
     list += fmt::format("{}\t{}\t{}\n", k, c.name, dir.string());
