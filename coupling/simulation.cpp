@@ -10,6 +10,7 @@
 #include <new>
 
 #include "coarse_start.h"
+#include "dem_time_step.h"
 #include "engine_factory.h"
 #include "flow_statistics.h"
 #include "lattice_setup.h"
@@ -75,6 +76,8 @@ std::string describeCase(const CaseConfig& config, const lbm::Decomposition& dec
                 t.side ? choiceName(*t.side) : "?", t.diffusivity, u * d.dx / t.diffusivity,
                 t.maxGridPeclet)
           : std::string();
+  const auto demStep = demTimeStep(config, bed);
+  const std::string dem = demStep ? describeDemTimeStep(config, *demStep) + "\n" : std::string();
   std::string start;
   if (const int levels = config.run.coarseLevels.value_or(0); levels > 0) {
     std::string lattices;
@@ -103,7 +106,7 @@ std::string describeCase(const CaseConfig& config, const lbm::Decomposition& dec
       config.hasParticles() && bed.empty()
           ? " (the bed is made by the run: from the prescribed and superficial speeds only)"
           : "",
-      u, units.mach(u), units.reynolds(u, l), l, tracer, describeMemory(memory));
+      u, units.mach(u), units.reynolds(u, l), l, tracer + dem, describeMemory(memory));
 }
 
 }  // namespace
@@ -121,6 +124,10 @@ Simulation::Simulation(const CaseConfig& config, MPI_Comm comm)
   if (!fileBed_.empty()) {
     const BedShape shape = bedShape(config_, fileBed_);
     const std::string w = speedWarning(config_, speedEstimate(config_, &shape));
+    if (!w.empty()) config_.warnings.push_back(w);
+  }
+  if (const auto dem = demTimeStep(config_, fileBed_)) {
+    const std::string w = demTimeStepWarning(config_, *dem);
     if (!w.empty()) config_.warnings.push_back(w);
   }
   lbm::FluidParameters p = fluidParameters(config_);
@@ -150,6 +157,10 @@ std::string checkCase(const CaseConfig& config, MPI_Comm comm, std::vector<std::
   if (!bed.empty()) {
     const BedShape shape = bedShape(config, bed);
     const std::string w = speedWarning(config, speedEstimate(config, &shape));
+    if (!w.empty()) warnings.push_back(w);
+  }
+  if (const auto dem = demTimeStep(config, bed)) {
+    const std::string w = demTimeStepWarning(config, *dem);
     if (!w.empty()) warnings.push_back(w);
   }
   return describeCase(config, *decomposition, threads, memory, bed);

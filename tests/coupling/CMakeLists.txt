@@ -1,4 +1,6 @@
 lbdem_add_test(test_case_config SOURCES test_case_config.cpp LIBS lbdem_coupling LABELS unit)
+# The DEM step against the Rayleigh time step of the case's particles.
+lbdem_add_test(test_dem_time_step SOURCES test_dem_time_step.cpp LIBS lbdem_coupling LABELS unit)
 # MLUPS and ETA of a run and of a restarted one.
 lbdem_add_test(test_progress SOURCES test_progress.cpp LIBS lbdem_coupling LABELS unit)
 # The steady-state stop on a prescribed field whose change per window is known.
