@@ -42,7 +42,8 @@ class FieldChannel(unittest.TestCase):
         self.assertTrue(all(fluid[j, i] >= 0.5 for j, i in c["cells"]))
         # travel time: at least the lane's length over its speed
         self.assertGreaterEqual(c["travel_time_s"], (ny - 1) * dx / 1e-2 * 0.999)
-        self.assertAlmostEqual(c["points_m"][0][1], (ny - 0.5) * dx)
+        # the first point is the inlet row's cell centre, (j + 1/2) dx computed again here: a few ulps
+        self.assertAlmostEqual(c["points_m"][0][1], (ny - 0.5) * dx, delta=1e-12 * ny * dx)
 
     def test_sides_left_to_right_and_no_path(self):
         speed = np.ones((20, 30))
@@ -69,7 +70,7 @@ class FieldChannel(unittest.TestCase):
         fluid[1, 0] = fluid[1, 2] = 1.0  # one side of each diagonal step open: allowed
         path, total = ch.min_cost_path(cost, fluid >= 0.5, src, dst)
         self.assertEqual(path, [(0, 0), (1, 1), (2, 2)])
-        self.assertAlmostEqual(total, 2 * np.sqrt(2))
+        self.assertAlmostEqual(total, 2 * np.sqrt(2), delta=1e-12)  # two diagonal steps of cost 1, summed
 
 
 class ImageChannel(unittest.TestCase):
@@ -118,8 +119,9 @@ class ImageChannel(unittest.TestCase):
         c = ch.image_channel(pore, 1.0, "top", "bottom", walls=("left", "right"))
         self.assertTrue(np.all(np.abs(c["points_m"][:, 0] - 10.5) <= 1e-12))
         d = ch.pore_distance(pore, walls=("left", "right"))
-        self.assertEqual(d[0, 0], 1.0)
-        self.assertEqual(d[0, 10], 11.0)
+        # Euclidean distances in cells, square roots of whole numbers: exact but for rounding
+        self.assertAlmostEqual(d[0, 0], 1.0, delta=1e-12)
+        self.assertAlmostEqual(d[0, 10], 11.0, delta=1e-12)
 
 
 class Compare(unittest.TestCase):
@@ -129,8 +131,9 @@ class Compare(unittest.TestCase):
         r = ch.compare(a, b, 1e-4, within=0.0031)
         self.assertAlmostEqual(r["mean_distance_m"], 0.003, delta=1e-12)
         self.assertAlmostEqual(r["hausdorff_m"], 0.003, delta=1e-12)
-        self.assertEqual(r["fraction_within"], 1.0)
-        self.assertEqual(ch.compare(a, b, 1e-4, within=0.0029)["fraction_within"], 0.0)
+        # shares of the resampled points (counts over counts): all or none of them
+        self.assertAlmostEqual(r["fraction_within"], 1.0, delta=1e-15)
+        self.assertAlmostEqual(ch.compare(a, b, 1e-4, within=0.0029)["fraction_within"], 0.0, delta=1e-15)
 
     def test_a_detour(self):
         # b leaves a for a third of its length, 0.1 to the side

@@ -73,13 +73,14 @@ class Figures(unittest.TestCase):
             for bar in bars:
                 ticks = [t for t in bar.get_yticklabels() if t.get_text()]
                 self.assertTrue(ticks, name)
-                self.assertEqual({t.get_fontsize() for t in ticks}, {size}, name)
-                self.assertEqual(bar.yaxis.label.get_fontsize(), size + 1, name)
+                for t in ticks:  # the formula computed again here: to rounding, in points
+                    self.assertAlmostEqual(t.get_fontsize(), size, delta=1e-9, msg=name)
+                self.assertAlmostEqual(bar.yaxis.label.get_fontsize(), size + 1, delta=1e-9, msg=name)
         # a figure twice as large gets larger labels, up to 11 pt
         import matplotlib.pyplot as plt
         small, large = plt.figure(figsize=(3.0, 4.0)), plt.figure(figsize=(6.0, 8.0))
-        self.assertEqual((plots.bar_font(small), plots.bar_font(large)), (7.0, 11.0))
-        self.assertEqual(plots.bar_font(plt.figure(figsize=(4.2, 4.6))), 8.4)
+        self.assertEqual((plots.bar_font(small), plots.bar_font(large)), (7.0, 11.0))  # the bounds, copied
+        self.assertAlmostEqual(plots.bar_font(plt.figure(figsize=(4.2, 4.6))), 8.4, delta=1e-9)  # 2 pt x 4.2 in
         plt.close("all")
 
 

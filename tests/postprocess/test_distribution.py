@@ -52,7 +52,7 @@ class Distribution(unittest.TestCase):
         speed = np.full((2, 2), 0.5)
         d = dm.distribution(speed, np.ones((2, 2)), bins=4, upper=2.0)
         self.assertAlmostEqual(d["percent"][1], 100.0, delta=1e-12)  # 0.5 in [0.5, 1.0)
-        self.assertEqual(d["edges"][-1], 2.0)
+        self.assertEqual(d["edges"][-1], 2.0)  # numpy.linspace's last edge is `upper` itself, not a sum
 
     def test_csv_round_trip(self):
         d = dm.distribution(np.linspace(0, 1, 50).reshape(5, 10), np.ones((5, 10)), bins=7)
@@ -80,7 +80,7 @@ class Measured(unittest.TestCase):
         np.testing.assert_allclose(m["centres"], [1e-3, 3e-3, 5e-3, 9e-3], rtol=1e-15)
         self.assertAlmostEqual(m["peak"], 3e-3, delta=1e-18)
         self.assertAlmostEqual(m["max"], 5e-3, delta=1e-18)  # the last non-zero share
-        self.assertEqual(m["sum_percent"], 75.0)
+        self.assertAlmostEqual(m["sum_percent"], 75.0, delta=1e-12)  # a sum of the four percentages
 
     def test_three_columns_without_header_in_m_per_s(self):
         m = dm.read_measured(self.write("0,0.001,20\n0.001,0.002,80\n"))
@@ -145,12 +145,13 @@ class BedBand(unittest.TestCase):
         f, particles = self.column()
         lo, hi, _ = dm.bed_band(particles, f.ny * f.dx)
         w = dm.band_weights(f.ny, f.dx, lo, hi)
-        self.assertEqual(w[:60].sum(), 60)  # cell centres 0.5 ... 59.5 mm are in the band
-        self.assertEqual(w[60:].sum(), 0)  # the clear layer is not
+        # sums of weights 0 and 1 (to rounding, the weights being floats)
+        self.assertAlmostEqual(w[:60].sum(), 60, delta=1e-12)  # cell centres 0.5 ... 59.5 mm are in the band
+        self.assertAlmostEqual(w[60:].sum(), 0, delta=1e-12)  # the clear layer is not
         whole = dm.distribution(f.speed, f.fluid, bins=100)
         bed = dm.distribution(f.speed, f.fluid * w, bins=100)
-        self.assertEqual(bed["fluid_cells"], 1200.0)
-        self.assertAlmostEqual(bed["max"], 1.0)  # no 2.5 m/s cell in the bed
+        self.assertAlmostEqual(bed["fluid_cells"], 1200.0, delta=1e-9)  # a sum of 1200 unit weights
+        self.assertEqual(bed["max"], 1.0)  # no 2.5 m/s cell in the bed (the maximum is one cell's speed, copied)
         # modes: the centres of the bins holding 1.0 (bins of 0.01 m/s) and 2.5 (bins of 0.025 m/s)
         self.assertAlmostEqual(bed["mode"], 0.995, places=12)  # 1.0 is the maximum: the last bin
         self.assertAlmostEqual(whole["mode"], 2.4875, places=12)

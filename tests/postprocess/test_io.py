@@ -37,10 +37,11 @@ class Interpolation(unittest.TestCase):
         jj, ii = np.mgrid[0:5, 0:7]
         f = fields(1.0 + 2.0 * ii + 10.0 * jj, dx=0.5)
         # cell (i, j) centred at ((i + 1/2) dx, (j + 1/2) dx)
-        self.assertAlmostEqual(f.speed_at(0.25, 0.25), 1.0)
-        self.assertAlmostEqual(f.speed_at(0.5, 0.75), 1.0 + 2.0 * 0.5 + 10.0)
-        self.assertAlmostEqual(f.speed_at(0.0, 0.0), 1.0)  # clamped at the edges
-        self.assertAlmostEqual(f.speed_at(3.5, 2.5), 1.0 + 12.0 + 40.0)
+        # bilinear interpolation is exact on a linear field, to rounding (values of order 10)
+        self.assertAlmostEqual(f.speed_at(0.25, 0.25), 1.0, delta=1e-12)
+        self.assertAlmostEqual(f.speed_at(0.5, 0.75), 1.0 + 2.0 * 0.5 + 10.0, delta=1e-12)
+        self.assertAlmostEqual(f.speed_at(0.0, 0.0), 1.0, delta=1e-12)  # clamped at the edges
+        self.assertAlmostEqual(f.speed_at(3.5, 2.5), 1.0 + 12.0 + 40.0, delta=1e-12)
 
 
 class Images(unittest.TestCase):

@@ -120,8 +120,9 @@ class SliceOfTheBed(unittest.TestCase):
                 self.assertEqual(s["layers"], [layer])
                 self.assertAlmostEqual(s["origin"][n], p0, delta=1e-12)
                 self.assertLessEqual(abs(s["origin"][n] - s["axis_m"][n]), 0.5 * dx + 1e-12)
-                self.assertEqual(s["axis_m"], [0.004, 0.004])  # the 8 mm x 8 mm box's middle
-                self.assertEqual(s["time_s"], self.h5_time)
+                # the 8 mm x 8 mm box's middle, half the sum of ParaView's bounds: to rounding
+                np.testing.assert_allclose(s["axis_m"], [0.004, 0.004], rtol=0, atol=1e-15)
+                self.assertEqual(s["time_s"], self.h5_time)  # copied: fields.pvd's time of the step, the .h5's
 
     def test_cut_spheres_are_the_circles_of_the_geometry(self):
         eps = 1.0 - math.cos(math.hypot(math.pi / RES, math.pi / (2 * (RES - 1))))  # 1.52e-3

@@ -80,7 +80,9 @@ class RunReport(unittest.TestCase):
         # with the paper; the whole fluid's numbers stay at the top level of the json
         j = load(os.path.join(self.dir, "speed_distribution.json"))
         top = max(p["position_m"][1] + p["radius_m"] for p in self.summary["particles"])
-        self.assertEqual(j["bed"]["band_m"], [0.0, top])
+        self.assertEqual(j["bed"]["band_m"][0], 0.0)
+        # the top of the highest particle, y + r, computed again here: to rounding (dx is 2e-4 m)
+        self.assertAlmostEqual(j["bed"]["band_m"][1], top, delta=1e-12 * top)
         self.assertEqual(j["compared_with_the_paper"], "bed")
         ny = self.speed.shape[0]
         rows = (np.arange(ny) + 0.5) * self.dx <= top
@@ -237,6 +239,8 @@ class RunReport(unittest.TestCase):
         a = load(os.path.join(d, "speed_distribution.json"))
         b = load(os.path.join(self.dir, "speed_distribution.json"))
         self.assertTrue(a["field_file"].endswith(".vti"))
+        # exactly: lbdem writes the same doubles into the .vti (Float64) and the .h5, and the report
+        # computes the same sums over them in the same order
         for k in ("max_speed_m_per_s", "mode_speed_m_per_s", "mean_speed_m_per_s"):
             self.assertEqual(a[k], b[k], k)
 

@@ -103,7 +103,8 @@ class SyntheticRun(unittest.TestCase):
         np.testing.assert_allclose(a[:, 1], np.arange(1, 11) * 1e-4, rtol=1e-15)
         # the bed: z from 0 to the top of the upper sphere, 9 + 3 mm
         bed = j["bed"]
-        self.assertEqual(bed["band_m"], [0.0, 12e-3])
+        self.assertEqual(bed["band_m"][0], 0.0)
+        self.assertAlmostEqual(bed["band_m"][1], 12e-3, delta=1e-18)  # 9 mm + 3 mm, a sum in floating point
         self.assertAlmostEqual(bed["pore_volume_m3"], 816 * DX ** 3, delta=1e-21)
         self.assertAlmostEqual(bed["share_of_the_pore_volume"], 0.5, delta=1e-15)
         self.assertAlmostEqual(bed["mode_speed_m_per_s"], U_BED, delta=1e-18)
@@ -263,7 +264,9 @@ class ColumnRun(unittest.TestCase):
         self.assertAlmostEqual(j["pore_volume_m3"], w.sum() * self.dx ** 3, delta=1e-12 * j["pore_volume_m3"])
         # the bed: the layers whose centre lies below the top of the highest bead
         layers = (np.arange(self.speed.shape[0]) + 0.5) * self.dx <= self.top
-        self.assertEqual(j["bed"]["band_m"], [0.0, self.top])
+        self.assertEqual(j["bed"]["band_m"][0], 0.0)
+        # the top of the highest sphere, z + r, computed again here: to rounding (dx is 2.4e-3 m)
+        self.assertAlmostEqual(j["bed"]["band_m"][1], self.top, delta=1e-12 * self.top)
         wb = w * layers[:, None, None]
         self.assertAlmostEqual(j["bed"]["pore_volume_m3"], wb.sum() * self.dx ** 3, delta=1e-12 * j["pore_volume_m3"])
         self.assertAlmostEqual(j["bed"]["mean_speed_m_per_s"], (wb * self.speed).sum() / wb.sum(),

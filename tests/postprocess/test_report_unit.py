@@ -97,7 +97,7 @@ class ChooseImage(unittest.TestCase):
             other = os.path.join(t, "other.png")
             Image.fromarray(np.zeros((2, 12), np.uint8) + np.uint8(255) * (np.arange(12) < 1)).save(other)
             pore, pixel, note, path = report._choose_image(run, self.options(image=other))
-            self.assertAlmostEqual(pixel, 6 * 0.01 / 12)
+            self.assertAlmostEqual(pixel, 6 * 0.01 / 12, delta=1e-15)  # the domain's width / the image's, to rounding
             self.assertEqual(pore.sum(), 22)  # the bright column is solid
             # without any image: the run's own solid field, at dx
             run.case = None

@@ -40,7 +40,8 @@ class PoreVolumeDistribution(unittest.TestCase):
         dx = 1e-3
         spheres = [synthetic.sphere(1, 2e-3, 2e-3, 3e-3, 1.2e-3), synthetic.sphere(2, 2e-3, 2e-3, 1e-3, 0.9e-3)]
         lo, hi, _ = dm.bed_band(spheres, 10 * dx, vertical="z")
-        self.assertEqual((lo, hi), (0.0, 3e-3 + 1.2e-3))
+        self.assertEqual(lo, 0.0)
+        self.assertAlmostEqual(hi, 3e-3 + 1.2e-3, delta=1e-18)  # z + r of the upper sphere, computed again here
         w = dm.band_weights(10, dx, lo, hi, ndim=3)
         self.assertEqual(w.shape, (10, 1, 1))
         np.testing.assert_array_equal(w[:, 0, 0], [1, 1, 1, 1, 0, 0, 0, 0, 0, 0])  # centres 0.5..3.5 mm
@@ -60,7 +61,8 @@ class ZonesAsVolumeShares(unittest.TestCase):
         fluid = np.ones_like(speed)
         fluid[1, :, 0] = 0.25
         lo, hi, ref = zm.thresholds(speed, fluid)
-        self.assertEqual((lo, hi, ref), (0.05, 0.5, 1.0))
+        self.assertEqual(ref, 1.0)  # the maximum: one node's speed, copied
+        np.testing.assert_allclose((lo, hi), (0.05, 0.5), rtol=1e-15, atol=0)  # A x ref, B x ref
         z, labels = zm.zone_fractions(speed, fluid, lo, hi, dx)
         total = 80 - 4 * 0.75
         expect = {"stagnant": 16, "transition": 48 - 3, "flow": 16}
@@ -122,8 +124,9 @@ class Channel3D(unittest.TestCase):
     def test_pore_distance_pads_walls_in_3d(self):
         pore = np.ones((3, 5, 7), bool)
         d = chan.pore_distance(pore, walls=("left", "right", "bottom", "top"))
-        self.assertEqual(d[1, 2, 3], 3.0)  # 3 nodes to the solid outside x (4 and 4) and y (3)
-        self.assertEqual(d[1, 0, 3], 1.0)
+        # Euclidean distances in nodes (square roots of whole numbers), to rounding
+        self.assertAlmostEqual(d[1, 2, 3], 3.0, delta=1e-12)  # 3 nodes to the solid outside x (4 and 4) and y (3)
+        self.assertAlmostEqual(d[1, 0, 3], 1.0, delta=1e-12)
         self.assertEqual(chan.side_cells((3, 5, 7), "front").sum(), 35)
         self.assertTrue(chan.side_cells((3, 5, 7), "back")[0].all())
         self.assertTrue(chan.side_cells((3, 5, 7), "top")[:, -1, :].all())
@@ -172,7 +175,7 @@ class SphereThroats(unittest.TestCase):
         self.assertAlmostEqual(w["gap_m"], 4.5e-3 - rho - 0.5e-3, delta=1e-15)
         out = (4.5e-3 - 0.5 * (4.5e-3 - rho - 0.5e-3)) / rho  # the gap's midpoint, along the radius
         np.testing.assert_allclose(w["centre_m"][:2], [5e-3 - 2e-3 * out, 5e-3 - 2e-3 * out], atol=1e-15)
-        self.assertEqual(w["centre_m"][2], 3e-3)
+        self.assertAlmostEqual(w["centre_m"][2], 3e-3, delta=1e-18)  # the sphere's z plus the radial step's 0
         on_axis = next(x for x in walls if x["particles"][0] == 4)
         self.assertAlmostEqual(on_axis["gap_m"], 4.5e-3 - 0.5e-3, delta=1e-15)  # on the axis: any radius
 
@@ -186,7 +189,8 @@ class LongitudinalSection(unittest.TestCase):
         s = synthetic.sphere(7, 2e-3, 3.2e-3, 4e-3, 1e-3, 0.8e-3)
         far = synthetic.sphere(8, 2e-3, 0.5e-3, 4e-3, 1e-3)  # misses the plane y = 3.5 mm
         sec = geometry.section_at(f, [s, far], 3.0e-3)
-        self.assertEqual((sec.layer, sec.y), (3, 3.5e-3))
+        self.assertEqual(sec.layer, 3)
+        self.assertAlmostEqual(sec.y, 3.5e-3, delta=1e-18)  # the layer's centre (j + 1/2) dx
         self.assertEqual(sec.fields.axes, ("x", "z"))
         self.assertEqual(sec.fields.speed.shape, (nz, nx))
         np.testing.assert_array_equal(sec.fields.speed, f.speed[:, 3, :])
@@ -242,7 +246,8 @@ class ThroatPlane(unittest.TestCase):
         a = synthetic.sphere(1, 6e-3, 2.5e-3, 5e-3, 2e-3, 1.6e-3)
         b = synthetic.sphere(2, 6e-3, 9.5e-3, 5e-3, 2e-3, 1.6e-3)
         run, th, sec, centre = self.plane_of([a, b])
-        self.assertEqual(th["centre_m"], [6e-3, 6e-3, 5e-3])
+        # the gap's midpoint a + u (r_a + gap / 2), computed: to rounding
+        np.testing.assert_allclose(th["centre_m"], [6e-3, 6e-3, 5e-3], rtol=0, atol=1e-18)
         # the x-z plane through the throat's centre (node layer j = 6, y = 6.5 mm) cuts neither sphere
         self.assertEqual(geometry.of(run).section_through(th["centre_m"]).particles, [])
         # the chosen plane: the y-z plane x = 6 mm, s = y
@@ -251,7 +256,7 @@ class ThroatPlane(unittest.TestCase):
         self.assertIn("the y-z plane x = 0.006 m, through the centres of spheres 1 and 2", sec.note)
         self.assert_cut_through_centres(sec, [a, b], np.array([0.0, 1.0]))
         self.assertAlmostEqual(centre[0], 6e-3, delta=1e-15)
-        self.assertEqual(centre[1], 5e-3)
+        self.assertAlmostEqual(centre[1], 5e-3, delta=1e-18)  # the throat's z
         # the picture draws both spheres' great circles (solid: the hydraulic radius) about the throat
         import tempfile
         from matplotlib.patches import Circle

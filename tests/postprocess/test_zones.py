@@ -26,13 +26,15 @@ class Zones(unittest.TestCase):
     def test_fractions_of_max(self):
         speed, fluid = self.field()
         lo, hi, ref = zm.thresholds(speed, fluid, 0.05, 0.5, "max")
-        self.assertEqual((lo, hi, ref), (0.05, 0.5, 1.0))
+        self.assertEqual(ref, 1.0)  # the maximum: one cell's speed, copied
+        # the thresholds are products A x ref, the shares sums of weights over their total: to rounding
+        np.testing.assert_allclose((lo, hi), (0.05, 0.5), rtol=1e-15, atol=0)
         fr, labels = zm.zone_fractions(speed, fluid, lo, hi, dx=0.5)
         total = 32 + 16 + 6 + 4  # fluid area in cells
-        self.assertEqual(fr["stagnant"]["fraction"], 32 / total)
-        self.assertEqual(fr["transition"]["fraction"], 16 / total)
-        self.assertEqual(fr["flow"]["fraction"], 10 / total)
-        self.assertEqual(fr["flow"]["area_m2"], 10 * 0.25)
+        self.assertAlmostEqual(fr["stagnant"]["fraction"], 32 / total, delta=1e-15)
+        self.assertAlmostEqual(fr["transition"]["fraction"], 16 / total, delta=1e-15)
+        self.assertAlmostEqual(fr["flow"]["fraction"], 10 / total, delta=1e-15)
+        self.assertAlmostEqual(fr["flow"]["area_m2"], 10 * 0.25, delta=1e-15)
         self.assertAlmostEqual(sum(v["fraction"] for v in fr.values()), 1.0, delta=1e-15)
         self.assertEqual(labels[0, 0], 0)
         self.assertEqual(labels[4, 0], 1)
@@ -45,12 +47,13 @@ class Zones(unittest.TestCase):
         self.assertAlmostEqual(ref, mean, delta=1e-15)
         fr, _ = zm.zone_fractions(speed, fluid, lo, hi)
         # 0.3 >= mean = 0.254: transition; 0.8 and 1.0 >= 2 mean: flow
-        self.assertEqual(fr["stagnant"]["fraction"], 32 / 58)
-        self.assertEqual(fr["transition"]["fraction"], 16 / 58)
+        # shares: sums of weights over their total, to rounding
+        self.assertAlmostEqual(fr["stagnant"]["fraction"], 32 / 58, delta=1e-15)
+        self.assertAlmostEqual(fr["transition"]["fraction"], 16 / 58, delta=1e-15)
         # a speed equal to a threshold belongs to the zone above it
         fr, _ = zm.zone_fractions(speed, fluid, 0.3, 0.8)
-        self.assertEqual(fr["transition"]["fraction"], 16 / 58)
-        self.assertEqual(fr["flow"]["fraction"], 10 / 58)
+        self.assertAlmostEqual(fr["transition"]["fraction"], 16 / 58, delta=1e-15)
+        self.assertAlmostEqual(fr["flow"]["fraction"], 10 / 58, delta=1e-15)
         with self.assertRaises(ValueError):
             zm.thresholds(speed, fluid, 0.6, 0.5)
 
