@@ -62,7 +62,7 @@ lbdem_cli_test(run_fixed_bed 0 "done: .* steady" $<TARGET_FILE:lbdem> run ${CASE
 
 # LIGGGHTS decks and sub-cycling.
 file(WRITE ${BAD}/no_coupling.lmp "units si\ndimension 2\natom_style granular\nfix two_d all enforce2d\n")
-file(WRITE ${BAD}/broken.lmp "units si\ndimension 2\natom_style granular\nboundary f f p\nregion domain block 0 0.02 0 0.06 -0.5 0.5 units box\ncreate_box 1 domain\nfix lb all couple/lb/onetoone\nfix two_d all enforce2d\nfrobnicate 1 2 3\n")
+file(WRITE ${BAD}/broken.lmp "units si\ndimension 2\natom_style granular\nboundary f f p\nregion domain block 0 0.02 0 0.06 -0.5 0.5 units box\ncreate_box 1 domain\ntimestep \${dt_dem}\nfix lb all couple/lb/onetoone\nfix integrate all nve/sphere\nfix two_d all enforce2d\nfrobnicate 1 2 3\n")
 lbdem_cli_test(check_settling_disk 0 "valid" $<TARGET_FILE:lbdem> check ${CASES}/settling_disk.toml)
 lbdem_cli_test(dem_substeps 2 "dem.dt: the lattice time step 4e-05 s is 1.33333 DEM time steps of 3e-05 s. it must be a whole number" $<TARGET_FILE:lbdem> check ${CASES}/settling_disk.toml --set dem.dt=3e-5)
 lbdem_cli_test(dem_missing_deck 2 "dem.deck: .*nope.lmp" $<TARGET_FILE:lbdem> check ${CASES}/settling_disk.toml --set dem.deck=${BAD}/nope.lmp)
@@ -336,3 +336,44 @@ lbdem_cli_one_line(out_name_too_long_with_tmp 2 "^lbdem: error: .*black.png: --o
 lbdem_cli_one_line(out_path_too_long_run 2 "^lbdem: error: .*cavity.toml: --out: .*: [0-9]+ bytes as an absolute path and [0-9]+ with the names written in it, more than the 4095 a path may have here .PATH_MAX.$" $<TARGET_FILE:lbdem> run ${CASES}/cavity.toml --out ${DEEP} --quiet --set run.end_time=0.1)
 lbdem_cli_test(out_too_long_nothing_made 0 "^nothing made$" bash -c "test ! -e ${SCRATCH}/${NAME300} && test ! -e ${SCRATCH}/${NAME250} && test ! -e ${SCRATCH}/${NAME253} && echo nothing made")
 set_tests_properties(cli.out_too_long_nothing_made PROPERTIES DEPENDS "cli.out_name_too_long_run;cli.out_name_too_long_sweep;cli.out_name_too_long_emit;cli.out_name_too_long_image;cli.out_name_too_long_with_tmp;cli.out_path_too_long_run")
+
+# A user's own LIGGGHTS deck (issue 36): what the pre-flight check of `lbdem check` refuses
+# (one line, exit 2) and warns of in a deck that is not one of the shipped ones, and the
+# worked adaptation of LIGGGHTS' packing tutorial (cases/user_deck3d.toml) run.
+set(USER_DECKS ${CMAKE_CURRENT_BINARY_DIR}/user_decks)
+file(READ ${PROJECT_SOURCE_DIR}/liggghts_inputs/single_disk.lmp USER_DISK)
+file(READ ${PROJECT_SOURCE_DIR}/liggghts_inputs/single_sphere.lmp USER_SPHERE)
+file(READ ${PROJECT_SOURCE_DIR}/liggghts_inputs/pour_cylinder3d.lmp USER_POUR)
+string(REPLACE "timestep        \${dt_dem}" "timestep 2e-6" USER_TEXT "${USER_DISK}")
+file(WRITE ${USER_DECKS}/own_timestep.lmp "${USER_TEXT}")
+string(REPLACE "fix             integrate all nve/sphere" "" USER_TEXT "${USER_DISK}")
+file(WRITE ${USER_DECKS}/no_integrator.lmp "${USER_TEXT}")
+string(REPLACE "\${x0}" "\${foo}" USER_TEXT "${USER_DISK}")
+file(WRITE ${USER_DECKS}/foo.lmp "${USER_TEXT}")
+string(REPLACE "dimension       3" "" USER_TEXT "${USER_SPHERE}")
+file(WRITE ${USER_DECKS}/no_dimension3d.lmp "${USER_TEXT}")
+string(REPLACE "fix             lb all couple/lb/onetoone" "" USER_TEXT "${USER_POUR}")
+file(WRITE ${USER_DECKS}/pour_no_coupling.lmp "${USER_TEXT}")
+# A deck of its own gravity, material, density and box (lines 4-10) that reads only ${dt_dem}.
+file(WRITE ${USER_DECKS}/own_values.lmp "units si\ndimension 2\natom_style granular\nboundary f f p\nregion box block 0 0.02 0 0.06 -0.5 0.5 units box\ncreate_box 1 box\nfix m1 all property/global youngsModulus peratomtype 5e6\nfix m2 all property/global poissonsRatio peratomtype 0.45\nfix m3 all property/global coefficientRestitution peratomtypepair 1 0.3\nfix m4 all property/global coefficientFriction peratomtypepair 1 0.3\npair_style gran model hertz tangential history\npair_coeff * *\ntimestep \${dt_dem}\nfix grav all gravity 9.81 vector 0 -1 0\ncreate_atoms 1 single 0.01 0.03 0 units box\nset atom 1 diameter 0.004 density 2500\nfix lb all couple/lb/onetoone\nfix integrate all nve/sphere\nfix two_d all enforce2d\n")
+# The README's "running a deck by hand": a driver that gives the variables defaults and
+# includes the shipped deck.
+file(WRITE ${USER_DECKS}/driver.lmp "variable x0 index 0.01\nvariable y0 index 0.03\nvariable d index 0.004\ninclude ${PROJECT_SOURCE_DIR}/liggghts_inputs/single_disk.lmp\n")
+lbdem_cli_one_line(user_deck_timestep 2 "^lbdem: error: .*settling_disk.toml: dem.deck: .*own_timestep.lmp:[0-9]+: timestep 2e-6: the deck steps the DEM by 2e-06 s, the case by dem.dt = 1e-05 s" $<TARGET_FILE:lbdem> check ${CASES}/settling_disk.toml --set dem.deck=${USER_DECKS}/own_timestep.lmp)
+lbdem_cli_test(user_deck_timestep_dt 0 "valid" $<TARGET_FILE:lbdem> check ${CASES}/settling_disk.toml --set dem.deck=${USER_DECKS}/own_timestep.lmp dem.dt=2e-6)
+lbdem_cli_one_line(user_deck_no_integrator 2 "^lbdem: error: .*dem.deck: .*no_integrator.lmp:[0-9]+: no integrator in the deck: LIGGGHTS would move no particle" $<TARGET_FILE:lbdem> check ${CASES}/settling_disk.toml --set dem.deck=${USER_DECKS}/no_integrator.lmp)
+lbdem_cli_one_line(user_deck_missing_variable 2 "^lbdem: error: .*dem.deck: .*foo.lmp:[0-9]+: .\\{foo\\}: no such variable: .* set it in the case file as dem.variables.foo = VALUE$" $<TARGET_FILE:lbdem> check ${CASES}/settling_disk.toml --set dem.deck=${USER_DECKS}/foo.lmp)
+lbdem_cli_test(user_deck_variable_set 0 "valid" $<TARGET_FILE:lbdem> check ${CASES}/settling_disk.toml --set dem.deck=${USER_DECKS}/foo.lmp dem.variables.foo=0.01)
+lbdem_cli_test(user_deck_ignored_keys 0 "^lbdem: warning: dem.deck: .*own_values.lmp: the deck ignores these case keys .*dem.gravity: the deck sets its own gravity \\(line 14\\) and never uses .\\{gx\\}, .\\{gy\\}. dem.density: the deck sets its own particle density \\(line 16\\).*. dem.young, dem.poisson, dem.restitution, dem.friction: the deck sets its own contact material \\(line 7\\).*. domain.width, domain.height: the deck sets its own box \\(line 5\\)" $<TARGET_FILE:lbdem> check ${CASES}/settling_disk.toml --set dem.deck=${USER_DECKS}/own_values.lmp)
+# The shipped decks read every variable of the case: no warning of the deck check.
+lbdem_cli_test(user_deck_shipped_no_warning 0 "^no warning$" bash -c "for c in settling_disk settling_sphere pour_column pour_column_hooke pour_cylinder3d column3d user_deck3d
+ do $<TARGET_FILE:lbdem> check ${CASES}/$c.toml 2>&1 >/dev/null | grep -E 'warning: (dem|packing).deck' && exit 1
+ done
+ echo no warning")
+lbdem_cli_test(user_deck_driver 0 "settling_disk.toml: valid" $<TARGET_FILE:lbdem> check ${CASES}/settling_disk.toml --set dem.deck=${USER_DECKS}/driver.lmp)
+lbdem_cli_test(user_deck_3d_no_dimension 0 "settling_sphere.toml: valid" $<TARGET_FILE:lbdem> check ${CASES}/settling_sphere.toml --set dem.deck=${USER_DECKS}/no_dimension3d.lmp)
+lbdem_cli_test(user_deck_pour_only 0 "column3d.toml: valid" $<TARGET_FILE:lbdem> check ${CASES}/column3d.toml --set packing.deck=${USER_DECKS}/pour_no_coupling.lmp)
+# The worked example: the packing tutorial grown and relaxed by LIGGGHTS, then coupled; its
+# dumps are in the run folder (${run_dir}), up to the coupled run's last DEM step
+# (25001 steps of the deck and 20 lattice steps of 100).
+lbdem_cli_test(user_deck_run 0 "^packing_27000.dump$" bash -c "rm -rf ${SCRATCH}/user_deck3d && $<TARGET_FILE:lbdem> run ${CASES}/user_deck3d.toml --out ${SCRATCH}/user_deck3d --set run.end_time=0.02 output.interval=0.01 >/dev/null && ls ${SCRATCH}/user_deck3d | grep -x packing_27000.dump")
