@@ -318,17 +318,22 @@ class ColumnRun(unittest.TestCase):
 
     def test_flux_through_horizontal_layers(self):
         # The fields' u_z (component 2, layer 0 at z = 0) against summary.json's fluxes. The outlet flux
-        # is lbdem's sum of u_z dx^2 over the outlet layer's nodes: the pore-volume-weighted mean of u_z
-        # times the layer's fluid area counts the partly covered nodes at their fluid fraction, and
-        # misses exactly the part they carry beyond it, sum phi u_z dx^2.
+        # is lbdem's sum of the populations' u_z dx^2 over the outlet layer's nodes; the fields write the
+        # solid's velocity (zero) in the nodes wholly inside the solid (the wall's outside, the lowest
+        # beads), whose populations move 1.7e-6 of the flux here: 1e-5 bounds that part, far below the
+        # 4.3 % the partly covered nodes carry beyond their fluid fraction (below). The pore-volume-
+        # weighted mean of u_z times the layer's fluid area counts the partly covered nodes at their
+        # fluid fraction, and misses exactly the part they carry beyond it, sum phi u_z dx^2.
         uz, phi, rho, dx = self.velocity[..., 2], self.solid, self.density, self.dx
         w = 1 - phi
         q_out = self.summary["outlet_flux_m3_per_s"]
-        self.assertAlmostEqual(-uz[0].sum() * dx * dx, q_out, delta=1e-12 * q_out)  # downward, layer 0 the outlet
+        self.assertTrue(np.all(uz[phi >= 1 - 1e-12] == 0.0))  # the fixed solid at rest
+        self.assertAlmostEqual(-uz[0].sum() * dx * dx, q_out, delta=1e-5 * q_out)  # downward, layer 0 the outlet
         area0 = w[0].sum() * dx * dx
         mean_uz0 = (w[0] * uz[0]).sum() / w[0].sum()
         in_partial = (phi[0] * -uz[0]).sum() * dx * dx
-        self.assertAlmostEqual(-mean_uz0 * area0 + in_partial, q_out, delta=1e-12 * q_out)
+        # the same sum regrouped: equal to round-off
+        self.assertAlmostEqual(-mean_uz0 * area0 + in_partial, -uz[0].sum() * dx * dx, delta=1e-12 * q_out)
         # The layers of the clear liquid above the bed (their centre a dx above the highest bead, below
         # the inlet layer): the fluid area is the cylinder's section, exactly (the wall's solid
         # fractions are its exact overlap), and the mass flux through each equals the outlet's within
