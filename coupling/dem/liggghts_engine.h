@@ -5,12 +5,14 @@
 // hydrodynamic loads over the DEM steps. This file and liggghts_engine.cpp are the only code of
 // lbdem that sees LIGGGHTS' headers.
 //
-// What a deck must contain (checkDeck() refuses the rest before LIGGGHTS starts, since LIGGGHTS
+// What a deck must contain (preflight() refuses the rest before LIGGGHTS starts, since LIGGGHTS
 // ends the whole process on an error in a deck): for a 2D case (LiggghtsSetup::dimension = 2)
 // `dimension 2`, and one `fix ID all couple/lb/onetoone` defined before `fix ID all enforce2d`
 // (enforce2d then zeroes the z components after the coupling fix has added its loads); for a
-// 3D case `dimension 3`, one `fix ID all couple/lb/onetoone` and no enforce2d (the loads' z
-// components and x, y torques act). See liggghts_inputs/.
+// 3D case no other dimension than 3, one `fix ID all couple/lb/onetoone` and no enforce2d (the
+// loads' z components and x, y torques act); an integrator, `timestep ${dt_dem}`, and no
+// variable that neither lbdem nor the deck sets. A deck that only pours (coupled = false)
+// needs neither the coupling fix nor the integrator nor lbdem's step. See liggghts_inputs/.
 // To continue from a checkpoint (LiggghtsSetup::restartFile) a deck must also honour
 // `restarting` / `restart_file`: read_restart in place of create_box, no atoms made, no steps
 // run (liggghts_inputs/README.md, "Restarts"); lbdem checks the result, the engine does not.
@@ -75,14 +77,17 @@ struct LiggghtsSetup {
 
 class LiggghtsEngine : public DemEngine {
  public:
-  // Checks the deck (checkDeck) and the variable names, starts LIGGGHTS on comm (collective),
-  // sets the variables (restarting and restart_file too), runs the deck, finds the
+  // Checks the deck (preflight) and the variable names, starts LIGGGHTS on comm (collective),
+  // sets the variables (restarting, restart_file and run_dir too), runs the deck, finds the
   // couple/lb/onetoone fix and runs the setup (`run 0`), so that particles() is valid at once.
-  // Throws std::invalid_argument for a deck checkDeck refuses, a bad variable name, one of the
-  // names lbdem sets itself (restarting, restart_file), a dimension other than 2 or 3, or a
-  // restart file that cannot be read or named to LIGGGHTS; std::runtime_error when the log
+  // Throws std::invalid_argument for a deck preflight refuses, a bad variable name, one of the
+  // names lbdem sets itself (restarting, restart_file, run_dir), a dimension other than 2 or 3,
+  // a restart file that cannot be read or named to LIGGGHTS, a run folder LIGGGHTS cannot name
+  // where the deck reads ${run_dir}, and, coupled, a deck that once run has no integrator or
+  // steps by another time step than the variable dt_dem; std::runtime_error when the log
   // cannot be opened or the deck, once run, has another dimension than setup.dimension, has
-  // no coupling fix before enforce2d (2D) or has an enforce2d (3D).
+  // no coupling fix (coupled) or more than one, one after enforce2d (2D) or an enforce2d (3D).
+  // Without a coupling fix (a pour deck) setHydrodynamicLoads throws std::logic_error.
   LiggghtsEngine(MPI_Comm comm, const LiggghtsSetup& setup);
   ~LiggghtsEngine() override;
   LiggghtsEngine(const LiggghtsEngine&) = delete;
