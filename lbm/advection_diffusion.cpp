@@ -1,9 +1,14 @@
 #include "advection_diffusion.h"
 
+#include <omp.h>
+
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 #include <utility>
+
+#include "solute_kernel.h"
 
 namespace lbdem::lbm {
 
@@ -26,6 +31,21 @@ constexpr bool pairsAlongTheAxes() {
 static_assert(pairsAlongTheAxes<D2Q5>() && pairsAlongTheAxes<D3Q7>());
 }  // namespace
 
+namespace {
+
+// n doubles, 64-byte aligned, zero-filled.
+std::unique_ptr<double[], void (*)(void*)> alignedZeros(std::size_t n) {
+  const std::size_t bytes = std::max<std::size_t>(64, (n * sizeof(double) + 63) / 64 * 64);
+  auto* p = static_cast<double*>(std::aligned_alloc(64, bytes));
+  if (!p) throw std::bad_alloc();
+  std::fill(p, p + bytes / sizeof(double), 0.0);
+  return {p, std::free};
+}
+
+constexpr long kRingGuard = 8;  // doubles before and after each row of the ring
+
+}  // namespace
+
 template <class L>
 AdvectionDiffusion<L>::AdvectionDiffusion(std::array<int, 3> n,
                                           const TransportParameters& parameters)
@@ -34,6 +54,8 @@ AdvectionDiffusion<L>::AdvectionDiffusion(std::array<int, 3> n,
   for (int a = 0; a < 3; ++a) {
     if (n_[a] < 1) throw std::invalid_argument("AdvectionDiffusion: a lattice size is below 1");
   }
+  if (n_[0] > 65535)
+    throw std::invalid_argument("AdvectionDiffusion: more than 65535 nodes along x");
   if (!(parameters.diffusivity > 0.0) || !std::isfinite(parameters.diffusivity)) {
     throw std::invalid_argument("AdvectionDiffusion: the diffusivity must be positive");
   }
@@ -51,17 +73,26 @@ AdvectionDiffusion<L>::AdvectionDiffusion(std::array<int, 3> n,
     if (sides_[std::size_t(side)].type != TransportSideType::Neighbour) continue;
     if (side >= 2 * D) throw std::invalid_argument("AdvectionDiffusion: a z side in 2D");
     entering_[std::size_t(side)].assign(faceNodes(Side(side)), 0.0);
+    leaving_[std::size_t(side)].assign(faceNodes(Side(side)), 0.0);
     neighbourSolid_[std::size_t(side)].assign(faceNodes(Side(side)), 0);
   }
   nodes_ = std::size_t(n_[0]) * std::size_t(n_[1]) * std::size_t(n_[2]);
   tauMinus_ = parameters.diffusivity / L::cs2 + 0.5;
   tauPlus_ = 0.5 + parameters.magic / (tauMinus_ - 0.5);
-  g_.assign(std::size_t(Q) * nodes_, 0.0);
-  next_.assign(std::size_t(Q) * nodes_, 0.0);
-  for (auto& component : u_) component.assign(nodes_, 0.0);
+  stride_ = (std::size_t(n_[0]) + detail::kBlock - 1) / detail::kBlock * detail::kBlock;
+  plane_ = stride_ * std::size_t(rows());
+  g_ = alignedZeros(std::size_t(Q) * plane_);
+  next_ = alignedZeros(std::size_t(Q) * plane_);
+  u_.assign(std::size_t(D) * plane_, 0.0f);
   solid_.assign(nodes_, 0);
-  rowFlow_.assign(std::size_t(n_[1]) * std::size_t(n_[2]) * 2 * kSides, 0.0);
-  linkSources();
+  rowFlow_.assign(std::size_t(rows()) * 2 * kSides, 0.0);
+  describeLines();
+}
+
+template <class L>
+std::size_t AdvectionDiffusion<L>::at(std::size_t n) const {
+  const std::size_t nx = std::size_t(n_[0]);
+  return n % nx + stride_ * (n / nx);
 }
 
 // w_i C (1 + c_i.u / cs2), plus the axis part of C u u: C u_a^2 / 2 on each link along axis a
@@ -79,15 +110,31 @@ double AdvectionDiffusion<L>::equilibrium(int i, double c, const double* u) {
   return c * (L::w[std::size_t(i)] * (1.0 + cu / L::cs2) + 0.5 * u[axis] * u[axis]);
 }
 
-// For every fluid node and direction, where the population that arrives along c_i comes from.
+// For every fluid node and direction, where the population that arrives along c_i comes from:
+// a fluid node of the block (pulled from the ring; across a periodic side the ring holds the
+// wrapped rows, and a row's guards its other end), its own opposite population (a solid node, a
+// zero-flux side, a solid node across a Neighbour side), or a side (a fix: open or Neighbour).
 template <class L>
-void AdvectionDiffusion<L>::linkSources() {
-  source_.assign(std::size_t(Q) * nodes_, kBounce);
-  for (int z = 0; z < n_[2]; ++z) {
-    for (int y = 0; y < n_[1]; ++y) {
-      for (int x = 0; x < n_[0]; ++x) {
-        const std::size_t here = node(x, y, z);
-        if (solid_[here]) continue;
+void AdvectionDiffusion<L>::describeLines() {
+  lines_.clear();
+  fixes_.clear();
+  rowLines_.assign(std::size_t(rows()) + 1, 0);
+  const int lineCount = int(stride_) / detail::kBlock;
+  for (int r = 0; r < rows(); ++r) {
+    rowLines_[std::size_t(r)] = std::uint32_t(lines_.size());
+    const int y = r % n_[1], z = r / n_[1];
+    for (int l = 0; l < lineCount; ++l) {
+      Line line;
+      line.line = std::uint16_t(l);
+      line.fixBegin = std::uint32_t(fixes_.size());
+      bool plain = true;
+      for (int lane = 0; lane < detail::kBlock; ++lane) {
+        const int x = l * detail::kBlock + lane;
+        if (x >= n_[0] || solid_[node(x, y, z)]) {
+          plain = false;
+          continue;
+        }
+        line.fluid |= std::uint8_t(1u << lane);
         for (int i = 1; i < Q; ++i) {
           int from[3] = {x, y, z};
           int side = -1;
@@ -100,22 +147,45 @@ void AdvectionDiffusion<L>::linkSources() {
               side = -1;
             }
           }
-          std::int32_t& s = source_[std::size_t(i) * nodes_ + here];
+          bool bounce = false;
           if (side >= 0) {
             const TransportSideType t = sides_[std::size_t(side)].type;
-            const bool wall =
-                t == TransportSideType::ZeroFlux ||
-                (t == TransportSideType::Neighbour &&
-                 neighbourSolid_[std::size_t(side)][faceIndex(Side(side), x, y, z)] != 0);
-            s = wall ? kBounce : kSide + side;
+            bounce = t == TransportSideType::ZeroFlux ||
+                     (t == TransportSideType::Neighbour &&
+                      neighbourSolid_[std::size_t(side)][faceIndex(Side(side), x, y, z)] != 0);
+            if (!bounce) {
+              fixes_.push_back({std::uint16_t(x), std::uint8_t(i), std::uint8_t(side),
+                                std::uint32_t(faceIndex(Side(side), x, y, z))});
+              plain = false;
+            }
           } else {
-            const std::size_t there = node(from[0], from[1], from[2]);
-            s = solid_[there] ? kBounce : std::int32_t(there);
+            bounce = solid_[node(from[0], from[1], from[2])] != 0;
+          }
+          if (bounce) {
+            line.bounce[i - 1] |= std::uint8_t(1u << lane);
+            plain = false;
           }
         }
       }
+      if (!line.fluid) continue;  // solid nodes (and padding) only: left alone
+      line.fixEnd = std::uint32_t(fixes_.size());
+      line.plain = plain;
+      lines_.push_back(line);
     }
   }
+  rowLines_[std::size_t(rows())] = std::uint32_t(lines_.size());
+}
+
+template <class L>
+double AdvectionDiffusion<L>::bytesPerUpdate() const {
+  const double line = detail::kBlock * (2.0 * Q * sizeof(double) + D * sizeof(float));
+  double faces = 0.0;  // collide(): the Neighbour faces' nodes, a line of each population
+  for (int s = 0; s < kSides; ++s) {
+    if (facesNeighbour(Side(s))) faces += double(faceNodes(Side(s))) * Q * 64.0;
+  }
+  return (double(lines_.size()) * (line + sizeof(Line)) + double(fixes_.size()) * sizeof(Fix) +
+          faces) /
+         double(nodes_);
 }
 
 template <class L>
@@ -143,14 +213,38 @@ std::size_t AdvectionDiffusion<L>::faceNode(Side s, std::size_t f) const {
   return node(at[0], at[1], at[2]);
 }
 
+// The collision of the Neighbour sides' face nodes: what leaves through each, one population
+// per face node (0 at the solid ones).
+template <class L>
+void AdvectionDiffusion<L>::collide() {
+  const double omegaPlus = 1.0 / tauPlus_, omegaMinus = 1.0 / tauMinus_;
+  for (int s = 0; s < kSides; ++s) {
+    if (!facesNeighbour(Side(s))) continue;
+    const int axis = axisOf(Side(s));
+    const int i = endOf(Side(s)) > 0 ? L::pairs[std::size_t(axis)]
+                                     : L::opposite[std::size_t(L::pairs[std::size_t(axis)])];
+    std::vector<double>& out = leaving_[std::size_t(s)];
+    const std::ptrdiff_t faces = std::ptrdiff_t(out.size());
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t f = 0; f < faces; ++f) {
+      const std::size_t n = faceNode(Side(s), std::size_t(f));
+      if (solid_[n]) {
+        out[std::size_t(f)] = 0.0;
+        continue;
+      }
+      const std::size_t k = at(n);
+      double g[Q], u[D];
+      for (int j = 0; j < Q; ++j) g[j] = g_[std::size_t(j) * plane_ + k];
+      for (int a = 0; a < D; ++a) u[a] = double(u_[std::size_t(a) * plane_ + k]);
+      detail::collideSolute<L>(g, u, omegaPlus, omegaMinus);
+      out[std::size_t(f)] = g[i];
+    }
+  }
+}
+
 template <class L>
 void AdvectionDiffusion<L>::leaving(Side s, std::vector<double>& out) const {
-  const int axis = axisOf(s);
-  const int i = endOf(s) > 0 ? L::pairs[std::size_t(axis)]
-                             : L::opposite[std::size_t(L::pairs[std::size_t(axis)])];
-  const std::size_t faces = faceNodes(s);
-  out.resize(faces);
-  for (std::size_t f = 0; f < faces; ++f) out[f] = g_[std::size_t(i) * nodes_ + faceNode(s, f)];
+  out = leaving_[std::size_t(int(s))];
 }
 
 template <class L>
@@ -171,9 +265,10 @@ void AdvectionDiffusion<L>::setNeighbourSolid(
     }
     neighbourSolid_[std::size_t(s)] = solid[std::size_t(s)];
   }
-  linkSources();
+  describeLines();
 }
 
+// Stored in single precision: each component within a relative 2^-24 (6e-8) of the given one.
 template <class L>
 void AdvectionDiffusion<L>::setVelocity(std::array<std::vector<double>, D> u) {
   for (int a = 0; a < D; ++a) {
@@ -181,7 +276,11 @@ void AdvectionDiffusion<L>::setVelocity(std::array<std::vector<double>, D> u) {
       throw std::invalid_argument("AdvectionDiffusion::setVelocity: not one value per node");
     }
   }
-  u_ = std::move(u);
+  for (int a = 0; a < D; ++a) {
+    for (std::size_t n = 0; n < nodes_; ++n) {
+      u_[std::size_t(a) * plane_ + at(n)] = float(u[std::size_t(a)][n]);
+    }
+  }
 }
 
 template <class L>
@@ -190,13 +289,14 @@ void AdvectionDiffusion<L>::setSolid(const std::vector<std::uint8_t>& solid) {
     throw std::invalid_argument("AdvectionDiffusion::setSolid: not one value per node");
   }
   solid_ = solid;
-  // Both population arrays hold 0 at the solid nodes, which step() then leaves alone.
+  // Both population arrays hold 0 at the solid nodes, which step() then leaves alone (or writes
+  // 0 to, in a line with fluid nodes).
   for (std::size_t n = 0; n < nodes_; ++n) {
     if (!solid_[n]) continue;
     for (int i = 0; i < Q; ++i)
-      g_[std::size_t(i) * nodes_ + n] = next_[std::size_t(i) * nodes_ + n] = 0.0;
+      g_[std::size_t(i) * plane_ + at(n)] = next_[std::size_t(i) * plane_ + at(n)] = 0.0;
   }
-  linkSources();
+  describeLines();
 }
 
 template <class L>
@@ -205,94 +305,205 @@ void AdvectionDiffusion<L>::setConcentration(const std::vector<double>& c) {
     throw std::invalid_argument("AdvectionDiffusion::setConcentration: not one value per node");
   }
   for (std::size_t n = 0; n < nodes_; ++n) {
+    const std::size_t k = at(n);
     double u[3] = {0.0, 0.0, 0.0};
-    for (int a = 0; a < D; ++a) u[a] = u_[std::size_t(a)][n];
+    for (int a = 0; a < D; ++a) u[a] = double(u_[std::size_t(a) * plane_ + k]);
     for (int i = 0; i < Q; ++i) {
-      g_[std::size_t(i) * nodes_ + n] = solid_[n] ? 0.0 : equilibrium(i, c[n], u);
+      g_[std::size_t(i) * plane_ + k] = solid_[n] ? 0.0 : equilibrium(i, c[n], u);
     }
   }
 }
 
-// Collision (TRT, in place) at every fluid node, then streaming by pull from source_; the open
-// sides' incoming populations are their equilibrium (a concentration side) or the node's own
-// outgoing one in that direction (an outflow), and what leaves through them is the node's
-// population in the opposite direction.
+// Virtual row v of the band's ring: row v of the block, or across the slowest axis (y in 2D, z
+// in 3D) where it is periodic the row it wraps to; none otherwise. Its lines with fluid are
+// collided into the ring's slot v mod (2 S + 1); along a periodic x, the guards before and after
+// the row take its other end.
 template <class L>
-void AdvectionDiffusion<L>::collide() {
+void AdvectionDiffusion<L>::collideRow(double* ring, long v) const {
+  const long rowCount = rows();
+  long p = v;
+  if (p < 0 || p >= rowCount) {
+    if (sides_[std::size_t(2 * (D - 1))].type != TransportSideType::Periodic) return;
+    p = ((p % rowCount) + rowCount) % rowCount;
+  }
+  const long span = 2L * (D == 2 ? 1 : n_[1]) + 1;
+  const std::size_t width = stride_ + 2 * kRingGuard;
+  double* slot = ring + std::size_t(((v % span) + span) % span) * Q * width + kRingGuard;
   const double omegaPlus = 1.0 / tauPlus_, omegaMinus = 1.0 / tauMinus_;
-  const std::size_t N = nodes_;
-  // Per pair (i, -i) along axis a (the descriptors list +x, +y (, +z) as their pairs): the
-  // equilibria's sum c (2 w + u_a^2) and difference 2 w c u_a / cs2.
-  constexpr double w0 = L::w[0], w = L::w[1], twoW = 2.0 * w / L::cs2;
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t node = 0; node < std::ptrdiff_t(N); ++node) {
-    const std::size_t n = std::size_t(node);
-    if (solid_[n]) continue;
-    double c = 0.0;
-    for (int i = 0; i < Q; ++i) c += g_[std::size_t(i) * N + n];
-    double uu = 0.0;
-    for (int a = 0; a < D; ++a) uu += u_[std::size_t(a)][n] * u_[std::size_t(a)][n];
-    double& g0 = g_[n];
-    g0 -= omegaPlus * (g0 - c * (w0 - uu));
-    for (int a = 0; a < D; ++a) {
-      const int i = L::pairs[std::size_t(a)], o = L::opposite[std::size_t(i)];
-      const double ua = u_[std::size_t(a)][n];
-      double& gi = g_[std::size_t(i) * N + n];
-      double& go = g_[std::size_t(o) * N + n];
-      const double plus = 0.5 * ((gi + go) - c * (2.0 * w + ua * ua));
-      const double minus = 0.5 * ((gi - go) - c * twoW * ua);
-      gi -= omegaPlus * plus + omegaMinus * minus;
-      go -= omegaPlus * plus - omegaMinus * minus;
+  using detail::NodeVector;
+  const double* g = g_.get() + std::size_t(p) * stride_;
+  const float* u = u_.data() + std::size_t(p) * stride_;
+  for (std::uint32_t k = rowLines_[std::size_t(p)]; k < rowLines_[std::size_t(p) + 1]; ++k) {
+    const std::size_t x0 = std::size_t(lines_[k].line) * detail::kBlock;
+    for (std::size_t h = 0; h < std::size_t(detail::kBlock); h += detail::kVectorDoubles) {
+      NodeVector f[Q], w[D];
+#pragma GCC unroll 7
+      for (int i = 0; i < Q; ++i) f[i] = detail::loadNodes(g + std::size_t(i) * plane_ + x0 + h);
+#pragma GCC unroll 3
+      for (int a = 0; a < D; ++a) w[a] = detail::loadWidened(u + std::size_t(a) * plane_ + x0 + h);
+      detail::collideSolute<L>(f, w, omegaPlus, omegaMinus);
+#pragma GCC unroll 7
+      for (int i = 0; i < Q; ++i) detail::storeNodes(slot + std::size_t(i) * width + x0 + h, f[i]);
     }
+  }
+  if (sides_[std::size_t(int(Side::Left))].type == TransportSideType::Periodic) {
+    const int px = L::pairs[0], mx = L::opposite[std::size_t(px)];
+    slot[std::size_t(px) * width - 1] = slot[std::size_t(px) * width + std::size_t(n_[0]) - 1];
+    slot[std::size_t(mx) * width + std::size_t(n_[0])] = slot[std::size_t(mx) * width];
   }
 }
 
+// Row r of the next step: each line's populations pulled out of the ring (the collided rows r -
+// S ... r + S), bounce-back and the solid lanes chosen per lane, then the links through the
+// sides: a prescribed concentration's equilibrium at the node's velocity, an outflow's own
+// population in that direction, a Neighbour side's entering one. What crosses the open sides is
+// summed into in[side] and out[side], node by node in x order.
 template <class L>
-void AdvectionDiffusion<L>::stream() {
-  const std::size_t N = nodes_;
-  // Streaming, the rows shared among the threads; what crosses the open sides is summed per
-  // row, then over the rows in order (the same sums for any number of threads).
-  const int rows = n_[1] * n_[2];
-#pragma omp parallel for schedule(static)
-  for (int row = 0; row < rows; ++row) {
-    double* in = rowFlow_.data() + std::size_t(row) * 2 * kSides;
-    double* out = in + kSides;
-    for (int side = 0; side < 2 * kSides; ++side) in[side] = 0.0;
-    const std::size_t begin = std::size_t(row) * std::size_t(n_[0]);
-    const int y = row % n_[1], z = row / n_[1];
-    for (std::size_t n = begin; n < begin + std::size_t(n_[0]); ++n) {
-      if (solid_[n]) continue;
-      next_[n] = g_[n];
-      for (int i = 1; i < Q; ++i) {
-        const std::int32_t s = source_[std::size_t(i) * N + n];
-        const int o = L::opposite[std::size_t(i)];
-        double& incoming = next_[std::size_t(i) * N + n];
-        if (s >= 0) {
-          incoming = g_[std::size_t(i) * N + std::size_t(s)];
-        } else if (s == kBounce) {
-          incoming = g_[std::size_t(o) * N + n];
-        } else {
-          const int side = s - kSide;
-          const TransportSideType type = sides_[std::size_t(side)].type;
-          if (type == TransportSideType::Neighbour) {
-            incoming = entering_[std::size_t(side)][faceIndex(Side(side), int(n - begin), y, z)];
-            continue;
-          }
-          if (type == TransportSideType::Concentration) {
-            double u[3] = {0.0, 0.0, 0.0};
-            for (int a = 0; a < D; ++a) u[a] = u_[std::size_t(a)][n];
-            incoming = equilibrium(i, sides_[std::size_t(side)].concentration, u);
-          } else {
-            incoming = g_[std::size_t(i) * N + n];
-          }
-          in[side] += incoming;
-          out[side] += g_[std::size_t(o) * N + n];
+template <bool Streaming>
+void AdvectionDiffusion<L>::streamRow(const double* ring, int r, double* in, double* out) {
+  for (int s = 0; s < 2 * kSides; ++s) in[s] = 0.0;
+  const int y = r % n_[1], z = r / n_[1];
+  const long span = 2L * (D == 2 ? 1 : n_[1]) + 1;
+  const std::size_t width = stride_ + 2 * kRingGuard;
+  auto slot = [&](long v) {
+    return ring + std::size_t(((v % span) + span) % span) * Q * width + kRingGuard;
+  };
+  const bool periodicY = sides_[std::size_t(int(Side::Bottom))].type == TransportSideType::Periodic;
+  // The rows the pulls along y (and z) come from; a row across a non-periodic side is never read
+  // where it matters (those links bounce back or are fixes), the row itself stands in for it.
+  long down = r - 1, up = r + 1, back = r, front = r;
+  if constexpr (D == 3) {
+    const long ny = n_[1];
+    if (y == 0) down = periodicY ? r + ny - 1 : r;
+    if (y == n_[1] - 1) up = periodicY ? r - ny + 1 : r;
+    const bool periodicZ = sides_[std::size_t(int(Side::Back))].type == TransportSideType::Periodic;
+    back = z > 0 || periodicZ ? r - ny : r;
+    front = z < n_[2] - 1 || periodicZ ? r + ny : r;
+  } else {
+    if (y == 0 && !periodicY) down = r;
+    if (y == n_[1] - 1 && !periodicY) up = r;
+  }
+  const double* own = slot(r);
+  const double* src[Q];
+  src[0] = own;
+  {
+    const int px = L::pairs[0], mx = L::opposite[std::size_t(px)];
+    src[px] = own + std::size_t(px) * width - 1;
+    src[mx] = own + std::size_t(mx) * width + 1;
+    const int py = L::pairs[1], my = L::opposite[std::size_t(py)];
+    src[py] = slot(down) + std::size_t(py) * width;
+    src[my] = slot(up) + std::size_t(my) * width;
+    if constexpr (D == 3) {
+      const int pz = L::pairs[2], mz = L::opposite[std::size_t(pz)];
+      src[pz] = slot(back) + std::size_t(pz) * width;
+      src[mz] = slot(front) + std::size_t(mz) * width;
+    }
+  }
+  double* next = next_.get() + std::size_t(r) * stride_;
+  using detail::kBlock;
+  using detail::kVectorDoubles;
+  using detail::NodeVector;
+  const NodeVector zero = NodeVector{} * 0.0;
+  for (std::uint32_t k = rowLines_[std::size_t(r)]; k < rowLines_[std::size_t(r) + 1]; ++k) {
+    const Line& line = lines_[k];
+    const std::size_t x0 = std::size_t(line.line) * kBlock;
+    if (line.plain) {
+      for (std::size_t h = 0; h < std::size_t(kBlock); h += kVectorDoubles) {
+#pragma GCC unroll 7
+        for (int i = 0; i < Q; ++i) {
+          detail::storeLine<Streaming>(next + std::size_t(i) * plane_ + x0 + h,
+                                       detail::loadNodes(src[i] + x0 + h));
         }
+      }
+      continue;
+    }
+    alignas(64) double tile[Q][kBlock];
+    for (std::size_t h = 0; h < std::size_t(kBlock); h += kVectorDoubles) {
+      const unsigned fluid = unsigned(line.fluid) >> h;
+#pragma GCC unroll 7
+      for (int i = 0; i < Q; ++i) {
+        NodeVector v = detail::loadNodes(src[i] + x0 + h);
+        if (i > 0) {
+          const int o = L::opposite[std::size_t(i)];
+          v = detail::select(unsigned(line.bounce[i - 1]) >> h,
+                             detail::loadNodes(own + std::size_t(o) * width + x0 + h), v);
+        }
+        detail::storeNodes(tile[i] + h, detail::select(fluid, v, zero));
+      }
+    }
+    for (std::uint32_t f = line.fixBegin; f < line.fixEnd; ++f) {
+      const Fix& fix = fixes_[f];
+      const int i = fix.i, o = L::opposite[std::size_t(i)], side = fix.side;
+      const std::size_t x = fix.x;
+      double& incoming = tile[i][x - x0];
+      const TransportSideType type = sides_[std::size_t(side)].type;
+      if (type == TransportSideType::Neighbour) {
+        incoming = entering_[std::size_t(side)][fix.face];
+        continue;
+      }
+      if (type == TransportSideType::Concentration) {
+        double u[3] = {0.0, 0.0, 0.0};
+        for (int a = 0; a < D; ++a)
+          u[a] = double(u_[std::size_t(a) * plane_ + std::size_t(r) * stride_ + x]);
+        incoming = equilibrium(i, sides_[std::size_t(side)].concentration, u);
+      } else {
+        incoming = own[std::size_t(i) * width + x];
+      }
+      in[side] += incoming;
+      out[side] += own[std::size_t(o) * width + x];
+    }
+#pragma GCC unroll 7
+    for (int i = 0; i < Q; ++i) {
+      for (std::size_t h = 0; h < std::size_t(kBlock); h += kVectorDoubles) {
+        detail::storeLine<Streaming>(next + std::size_t(i) * plane_ + x0 + h,
+                                     detail::loadNodes(tile[i] + h));
       }
     }
   }
+}
+
+// The step in one pass: the bands of rows taken by the threads in contiguous shares; in each,
+// row r + S collided into the ring and then row r streamed out of it, after a band that does not
+// follow the thread's last one the S rows on either side of its first row collided first. Above
+// a lattice the caches cannot hold, the next step's populations are written with non-temporal
+// stores (no read of the lines they replace). What crosses the open sides is summed per row,
+// then over the rows in order (the same sums for any number of threads).
+template <class L>
+void AdvectionDiffusion<L>::stream() {
+  const int rowCount = rows();
+  const long reach = D == 2 ? 1 : n_[1];
+  const int bandRows = D == 2 ? 16 : int(std::min<long>(rowCount, 4 * reach));
+  const int bandCount = (rowCount + bandRows - 1) / bandRows;
+  const int team = omp_get_max_threads();
+  const std::size_t ringSize = std::size_t(2 * reach + 1) * Q * (stride_ + 2 * kRingGuard);
+  while (int(rings_.size()) < team) rings_.push_back(alignedZeros(ringSize));
+  bands_.reset(bandCount, team);
+  const bool streaming = 2.0 * Q * double(plane_) * sizeof(double) > 24.0 * (1 << 20);
+#pragma omp parallel
+  {
+    const int thread = omp_get_thread_num();
+    double* ring = rings_[std::size_t(thread)].get();
+    int last = -2;
+    for (int band; (band = bands_.next(thread)) >= 0;) {
+      const int first = band * bandRows, end = std::min(rowCount, first + bandRows);
+      if (band != last + 1) {
+        for (long v = first - reach; v < first + reach; ++v) collideRow(ring, v);
+      }
+      last = band;
+      for (int r = first; r < end; ++r) {
+        collideRow(ring, r + reach);
+        double* in = rowFlow_.data() + std::size_t(r) * 2 * kSides;
+        if (streaming) {
+          streamRow<true>(ring, r, in, in + kSides);
+        } else {
+          streamRow<false>(ring, r, in, in + kSides);
+        }
+      }
+    }
+    _mm_sfence();
+  }
   std::array<double, kSides> in{}, out{};  // this step's, added to the totals below
-  for (int row = 0; row < rows; ++row) {
+  for (int row = 0; row < rowCount; ++row) {
     const double* flow = rowFlow_.data() + std::size_t(row) * 2 * kSides;
     for (int side = 0; side < kSides; ++side) {
       in[std::size_t(side)] += flow[side];
@@ -317,7 +528,7 @@ template <class L>
 std::vector<double> AdvectionDiffusion<L>::concentration() const {
   std::vector<double> c(nodes_, 0.0);
   for (int i = 0; i < Q; ++i) {
-    for (std::size_t n = 0; n < nodes_; ++n) c[n] += g_[std::size_t(i) * nodes_ + n];
+    for (std::size_t n = 0; n < nodes_; ++n) c[n] += g_[std::size_t(i) * plane_ + at(n)];
   }
   return c;
 }
@@ -325,7 +536,9 @@ std::vector<double> AdvectionDiffusion<L>::concentration() const {
 template <class L>
 double AdvectionDiffusion<L>::mass() const {
   double sum = 0.0;
-  for (double v : g_) sum += v;
+  for (int i = 0; i < Q; ++i) {
+    for (std::size_t n = 0; n < nodes_; ++n) sum += g_[std::size_t(i) * plane_ + at(n)];
+  }
   return sum;
 }
 
@@ -333,7 +546,7 @@ template <class L>
 std::vector<double> AdvectionDiffusion<L>::populationsByNode() const {
   std::vector<double> f(std::size_t(Q) * nodes_);
   for (std::size_t n = 0; n < nodes_; ++n) {
-    for (int i = 0; i < Q; ++i) f[n * Q + std::size_t(i)] = g_[std::size_t(i) * nodes_ + n];
+    for (int i = 0; i < Q; ++i) f[n * Q + std::size_t(i)] = g_[std::size_t(i) * plane_ + at(n)];
   }
   return f;
 }
@@ -358,7 +571,7 @@ void AdvectionDiffusion<L>::restore(const std::vector<double>& byNode,
   }
   for (std::size_t n = 0; n < nodes_; ++n) {
     for (int i = 0; i < Q; ++i) {
-      g_[std::size_t(i) * nodes_ + n] = solid_[n] ? 0.0 : byNode[n * Q + std::size_t(i)];
+      g_[std::size_t(i) * plane_ + at(n)] = solid_[n] ? 0.0 : byNode[n * Q + std::size_t(i)];
     }
   }
   for (std::size_t s = 0; s < std::size_t(kSides); ++s) {

@@ -31,8 +31,11 @@
 
 #include <array>
 #include <cstdint>
+#include <cstdlib>
+#include <memory>
 #include <vector>
 
+#include "band_queue.h"
 #include "decomposition.h"
 #include "transport_descriptor.h"
 
@@ -81,7 +84,12 @@ class AdvectionDiffusion {
   void setSideConcentration(Side side, double c) { sides_[int(side)].concentration = c; }
 
   // One collision and streaming step: collide(), then (with Neighbour sides) the faces'
-  // exchange, then stream().
+  // exchange, then stream(). collide() collides the nodes of the Neighbour sides' faces only
+  // (what leaving() hands over); stream() makes the whole step in one pass over the block:
+  // row by row, each row's lines collided into a small ring of rows that stays in cache and the
+  // rows behind streamed out of it into the next step's populations (a pull: each node takes
+  // what its neighbours' collisions sent it). OpenMP threads take bands of rows in contiguous
+  // shares (band_queue.h).
   void step() {
     collide();
     stream();
@@ -125,27 +133,66 @@ class AdvectionDiffusion {
   void restore(const std::vector<double>& byNode, const std::array<double, 4 * kSides>& counts,
                long steps);
 
+  // The memory one step moves, per node of the block (bytes): each line of 8 nodes that holds
+  // fluid reads its Q populations and D velocity components (single precision) and writes Q
+  // populations, and the update reads its description of the line; the lines of solid nodes
+  // only are left alone.
+  double bytesPerUpdate() const;
+
  private:
-  void linkSources();
+  // The update's description of the block (after setSolid or setNeighbourSolid).
+  void describeLines();
   // The node of face index f on side s, and the face index of node (x, y, z).
   std::size_t faceNode(Side s, std::size_t f) const;
   std::size_t faceIndex(Side s, int x, int y, int z) const;
+  // Where node (x, y, z) is stored: rows of stride_ doubles (nx rounded up to a cache line).
+  std::size_t at(std::size_t n) const;
+  // Collides virtual row v (rows below 0 or from rows() up: across a periodic slowest axis, or
+  // none) into slot v of the ring; streams row r from the ring into next_.
+  void collideRow(double* ring, long v) const;
+  template <bool Streaming>
+  void streamRow(const double* ring, int r, double* in, double* out);
+  int rows() const { return n_[1] * n_[2]; }
+
   std::array<int, 3> n_;
   std::size_t nodes_;
   double tauMinus_, tauPlus_;
   std::array<TransportSide, kSides> sides_;
-  std::vector<double> g_, next_;          // populations, direction-major: g_[i * nodes + n]
-  std::array<std::vector<double>, D> u_;  // carrier velocity per node
-  std::vector<std::uint8_t> solid_;       // per node
-  std::array<std::vector<double>, kSides> entering_;              // Neighbour sides, per face node
+  std::size_t stride_ = 0;  // doubles per row (nx rounded up to a multiple of 8)
+  std::size_t plane_ = 0;   // doubles per direction: stride_ x rows (direction-major)
+  // The populations before the collision, direction-major (g_[i * plane_ + at(n)]), and the next
+  // step's; 64-byte aligned, 0 at solid nodes and in the rows' padding.
+  std::unique_ptr<double[], void (*)(void*)> g_{nullptr, std::free}, next_{nullptr, std::free};
+  std::vector<float> u_;             // the carrier's velocity, u_[a * plane_ + at(n)]
+  std::vector<std::uint8_t> solid_;  // per node
+  std::array<std::vector<double>, kSides> entering_, leaving_;    // Neighbour sides, per face node
   std::array<std::vector<std::uint8_t>, kSides> neighbourSolid_;  // the same
-  // Per direction and node, where the incoming population comes from: >= 0 the node it streams
-  // from; kBounce its own opposite population; kSide + s the side s it enters through (open or
-  // Neighbour).
-  std::vector<std::int32_t> source_;
-  static constexpr std::int32_t kBounce = -1, kSide = -16;
+  // A line of 8 nodes of a row that holds fluid. A plain one (all its nodes fluid, every link
+  // pulled from a fluid node of the block) is copied out of the ring; the others choose per lane
+  // (bounce-back, 0 at solid nodes and in the padding) and then take their links through the
+  // block's sides from fixes_[fixBegin, fixEnd).
+  struct Line {
+    std::uint16_t line = 0;  // its index in the row
+    std::uint8_t fluid = 0;  // lanes of fluid nodes
+    std::uint8_t plain = 0;  // nothing but pulls
+    std::uint32_t fixBegin = 0, fixEnd = 0;
+    std::uint8_t bounce[Q - 1] = {};  // per moving direction i (at i - 1): lanes that bounce back
+  };
+  // A link that enters through an open or Neighbour side: lane x of its row, direction i, side.
+  struct Fix {
+    std::uint16_t x;
+    std::uint8_t i, side;
+    std::uint32_t face;  // the face index of the node on that side
+  };
+  std::vector<Line> lines_;
+  std::vector<std::uint32_t> rowLines_;  // row r's lines: [rowLines_[r], rowLines_[r + 1])
+  std::vector<Fix> fixes_;
+  // Per thread: the collided populations of the rows the streaming pulls from (2 S + 1 rows, S =
+  // 1 in 2D, ny in 3D), Q directions each with a guard of 8 on either side.
+  std::vector<std::unique_ptr<double[], void (*)(void*)>> rings_;
   std::array<double, kSides> in_{}, out_{}, inLost_{}, outLost_{};
   std::vector<double> rowFlow_;  // per row: this step's inflow, then outflow, per side
+  BandQueue bands_;
   long steps_ = 0;
 };
 

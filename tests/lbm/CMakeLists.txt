@@ -36,3 +36,8 @@ lbdem_add_test(test_cell_boundary SOURCES test_cell_boundary.cpp LIBS lbdem_lbm 
 # The tau study of the immersed boundary (a few minutes single-threaded): `ctest -L long`.
 lbdem_add_test(test_tau_dependence SOURCES test_tau_dependence.cpp LIBS lbdem_lbm LABELS verification long)
 lbdem_add_test(test_advection_diffusion SOURCES test_advection_diffusion.cpp LIBS lbdem_lbm LABELS verification)
+if(TARGET lbdem_lbm_avx2)
+  # The solute's line update on the AVX2 path too (two vectors per line).
+  lbdem_add_test(test_advection_diffusion_avx2 SOURCES test_advection_diffusion.cpp
+                 LIBS lbdem_lbm_avx2 LABELS verification)
+endif()
