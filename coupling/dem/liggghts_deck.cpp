@@ -19,6 +19,7 @@
 #include <cctype>
 #include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -65,6 +66,7 @@ const std::set<std::string> kIntegrators = {"nve/sphere",  "nve/asphere",       
 constexpr const char* kIntegratorList =
     "nve/sphere, nve/asphere, nve, nve/limit, nve/line, nve/superquadric, multisphere, rigid";
 constexpr int kMaxIncludeDepth = 16;
+constexpr std::uintmax_t kMaxDeckBytes = std::uintmax_t(16) << 20;  // per file
 
 // One command of the deck as LIGGGHTS would see it (before substitution).
 struct Command {
@@ -159,6 +161,13 @@ void readFile(const std::string& path, const std::string& deckDir, int depth, De
     throw std::invalid_argument(path + ": cannot open " + what + ": no such file");
   if (fs::is_directory(path, ec))
     throw std::invalid_argument(path + ": cannot open " + what + ": it is a directory");
+  // A device or a pipe (/dev/zero) would be read without end.
+  if (!fs::is_regular_file(path, ec))
+    throw std::invalid_argument(path + ": cannot read " + what + ": not a regular file");
+  if (fs::file_size(path, ec) > kMaxDeckBytes)
+    throw std::invalid_argument(path + ": " + what + " is larger than " +
+                                std::to_string(kMaxDeckBytes >> 20) +
+                                " MiB: not a LIGGGHTS input script");
   std::ifstream in(path);
   if (!in)
     throw std::invalid_argument(path + ": cannot open " + what + ": " + std::strerror(errno));

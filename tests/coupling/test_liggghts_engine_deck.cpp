@@ -289,3 +289,12 @@ TEST(DeckPreflight, RunDirVariable) {
   s.deck = kShipped + "single_disk.lmp";
   EXPECT_NO_THROW(LiggghtsEngine(MPI_COMM_WORLD, s));
 }
+
+// A deck that is no regular file (a device, which would be read without end) is refused.
+TEST(DeckPreflight, RefusesADeviceAsDeck) {
+  const std::string msg = refusal(setupFor("/dev/zero"));
+  EXPECT_TRUE(has(msg, "/dev/zero: cannot read the LIGGGHTS deck: not a regular file")) << msg;
+  const std::string inc = deckFile("includes_zero", "units si\ninclude /dev/zero\n");
+  EXPECT_TRUE(has(refusal(setupFor(inc)), "/dev/zero: cannot read the included file"))
+      << refusal(setupFor(inc));
+}
