@@ -28,9 +28,9 @@ dir="$scratch/resume_$check"
 rm -rf "$dir"; mkdir -p "$dir"
 fail() { echo "resume.sh $check: FAILED: $*"; exit 1; }
 # The fixed bed to steady state (14000 steps, about 1 s) and a tracer pulse through it for 200 s
-# of tracer time in steps of 5 ms (40000 tracer steps, a few seconds: the signals below are sent
-# once it has printed a progress line, every 0.2 s).
-tracer=(--set tracer.side=top tracer.diffusivity=1e-8 tracer.duration=200 tracer.time_step=0.005 output.vtk=false output.hdf5=false run.progress_interval=0.2)
+# of tracer time in steps of 10 ms (20000 tracer steps, a few seconds: the signals below are sent
+# once it has printed a progress line, every 0.05 s).
+tracer=(--set tracer.side=top tracer.diffusivity=1e-8 tracer.duration=200 tracer.time_step=0.01 output.vtk=false output.hdf5=false run.progress_interval=0.05)
 bed="$cases/fixed_bed.toml"
 
 # wait_for FILE PATTERN: until FILE has a line matching PATTERN (at most 60 s).
@@ -73,7 +73,7 @@ tracer_signal)
   "$expect" 0 "tracer: continuing from step [1-9][0-9]* " "$lbdem" run "$bed" --restart "$dir/b" "${tracer[@]}" || fail "restart b"
   same_tracer "$dir/a" "$dir/b"
   last=$(cd "$dir/a" && ls -d checkpoint_*_tracer_* | tail -1)
-  [ "$last" = "checkpoint_00014000_tracer_00040000" ] || fail "the uninterrupted run's last checkpoint is $last"
+  [ "$last" = "checkpoint_00014000_tracer_00020000" ] || fail "the uninterrupted run's last checkpoint is $last"
   $compare "$dir/a/$last/lattice.h5" "$dir/b/$last/lattice.h5" || fail "final checkpoints differ"
   interrupt INT "$dir/c" "$dir/c.log" "$bed" "${tracer[@]}"; rc=$?
   [ "$rc" -eq 130 ] || { cat "$dir/c.log"; fail "exit status $rc after SIGINT during the tracer test, wanted 130"; }
@@ -86,7 +86,7 @@ tracer_killed)
   "$lbdem" run "$bed" --restart "$dir/b" "${tracer[@]}" > "$dir/b2.log" 2>&1 || { cat "$dir/b2.log"; fail "restart b"; }
   grep -q 'restarted from step 14000' "$dir/b2.log" || fail "not restarted from the converged flow"
   same_tracer "$dir/a" "$dir/b"
-  # Killed after a checkpoint of the test (every 40 s of simulated time: 8000 tracer steps).
+  # Killed after a checkpoint of the test (every 40 s of simulated time: 4000 tracer steps).
   "$lbdem" run "$bed" --out "$dir/c" "${tracer[@]}" run.checkpoint_interval=40 > "$dir/c.log" 2>&1 &
   pid=$!
   for _ in $(seq 600); do ls "$dir"/c/checkpoint_*_tracer_*/state.json > /dev/null 2>&1 && break; sleep 0.05; done
