@@ -43,6 +43,10 @@ std::unique_ptr<double[], void (*)(void*)> alignedZeros(std::size_t n) {
 }
 
 constexpr long kRingGuard = 8;  // doubles before and after each row of the ring
+// How far ahead (nodes) the collision of a row prefetches its populations and velocity: the
+// hardware's prefetchers did not follow the update's streams (3D 128^3, one thread: 87-102 MLUPS
+// without, 113-155 with 64 nodes ahead, alternated runs on a shared host).
+constexpr std::size_t kPrefetchNodes = 64;
 
 }  // namespace
 
@@ -335,6 +339,12 @@ void AdvectionDiffusion<L>::collideRow(double* ring, long v) const {
   const float* u = u_.data() + std::size_t(p) * stride_;
   for (std::uint32_t k = rowLines_[std::size_t(p)]; k < rowLines_[std::size_t(p) + 1]; ++k) {
     const std::size_t x0 = std::size_t(lines_[k].line) * detail::kBlock;
+#pragma GCC unroll 7
+    for (int i = 0; i < Q; ++i)
+      __builtin_prefetch(g + std::size_t(i) * plane_ + x0 + kPrefetchNodes, 0, 0);
+#pragma GCC unroll 3
+    for (int a = 0; a < D; ++a)
+      __builtin_prefetch(u + std::size_t(a) * plane_ + x0 + kPrefetchNodes, 0, 0);
     for (std::size_t h = 0; h < std::size_t(detail::kBlock); h += detail::kVectorDoubles) {
       NodeVector f[Q], w[D];
 #pragma GCC unroll 7
@@ -365,8 +375,11 @@ void AdvectionDiffusion<L>::streamRow(const double* ring, int r, double* in, dou
   const int y = r % n_[1], z = r / n_[1];
   const long span = 2L * (D == 2 ? 1 : n_[1]) + 1;
   const std::size_t width = stride_ + 2 * kRingGuard;
+  const long here = r % span;  // the slot of row r; the others within S of it
   auto slot = [&](long v) {
-    return ring + std::size_t(((v % span) + span) % span) * Q * width + kRingGuard;
+    long s = here + (v - r);
+    s += s < 0 ? span : s >= span ? -span : 0;
+    return ring + std::size_t(s) * Q * width + kRingGuard;
   };
   const bool periodicY = sides_[std::size_t(int(Side::Bottom))].type == TransportSideType::Periodic;
   // The rows the pulls along y (and z) come from; a row across a non-periodic side is never read
@@ -478,6 +491,10 @@ void AdvectionDiffusion<L>::stream() {
   const std::size_t ringSize = std::size_t(2 * reach + 1) * Q * (stride_ + 2 * kRingGuard);
   while (int(rings_.size()) < team) rings_.push_back(alignedZeros(ringSize));
   bands_.reset(bandCount, team);
+  // The populations of both steps beyond 24 MB (the L3 cache of the machines measured is 32 MB):
+  // non-temporal stores (3D 256 x 256 x 128, one thread: 107-129 MLUPS with them, 66-108 without);
+  // within it ordinary stores, the lines read back from the cache (600 x 200: 300-400 MLUPS
+  // against 230-240).
   const bool streaming = 2.0 * Q * double(plane_) * sizeof(double) > 24.0 * (1 << 20);
 #pragma omp parallel
   {

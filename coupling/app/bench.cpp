@@ -14,9 +14,11 @@
 #include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <random>
 #include <string>
 
+#include "advection_diffusion.h"
 #include "cache_lines.h"
 #include "case_config.h"
 #include "decomposition.h"
@@ -27,6 +29,7 @@
 #include "simulation.h"
 #include "solid_field.h"
 #include "thread_governor.h"
+#include "transport_exchange.h"
 
 #ifndef LBDEM_SOURCE_DIR
 #define LBDEM_SOURCE_DIR "."
@@ -313,6 +316,110 @@ BenchRow measureKernel3D(MPI_Comm comm, std::array<int, 3> n, int threads, doubl
   return row;
 }
 
+// The solute lattice alone (D2Q5 in 2D, D3Q7 in 3D) in a periodic box of n nodes split over the
+// ranks as the flow's is, with the nodes whose centre lies in a disk or sphere of `bed` solid
+// (none: pure fluid), under a uniform velocity (its value changes nothing in the time of a
+// step), D = 0.01: its MLUPS (all nodes, solid ones included, as the fluid rows count them)
+// and the bytes a step moves per node (lbm::AdvectionDiffusion::bytesPerUpdate).
+template <class L>
+BenchRow measureSolute(MPI_Comm comm, std::array<int, 3> n, int threads, double seconds,
+                       const std::vector<lbm::Disk>& bed) {
+  constexpr int D = L::D;
+  const TeamChoice team = chooseTeam(threads, comm);
+  omp_set_num_threads(team.count);
+  resetPeakRss();
+  const double rssBefore = currentRss();
+  std::optional<lbm::Decomposition> decomposition;
+  if (D == 2) {
+    decomposition.emplace(comm, n[0], n[1], std::array<bool, 2>{true, true});
+  } else {
+    decomposition.emplace(comm, n, std::array<bool, 3>{true, true, true});
+  }
+  const lbm::Box& box = decomposition->local();
+  lbm::TransportParameters p;
+  p.diffusivity = 0.01;
+  int ranks = 1;
+  MPI_Comm_size(comm, &ranks);
+  for (auto& side : p.sides) side.type = lbm::TransportSideType::Periodic;
+  if (ranks > 1) {
+    for (auto& side : p.sides) side.type = lbm::TransportSideType::ZeroFlux;
+    lbm::markNeighbourSides(*decomposition, p.sides);
+  }
+  lbm::AdvectionDiffusion<L> solute({box.nx, box.ny, box.nz}, p);
+  const std::size_t nodes = solute.nodes();
+  std::array<std::vector<double>, D> u;
+  const double speed[3] = {0.02, 0.01, 0.005};
+  for (int a = 0; a < D; ++a) u[std::size_t(a)].assign(nodes, speed[a]);
+  solute.setVelocity(std::move(u));
+  std::vector<std::uint8_t> solid(nodes, 0);
+  double covered = 0.0;
+  for (const lbm::Disk& d : bed) {
+    const int r = int(std::ceil(d.r));
+    const double centre[3] = {d.x, d.y, d.z};
+    int lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1};
+    for (int a = 0; a < D; ++a) {
+      lo[a] = int(std::floor(centre[a])) - r;
+      hi[a] = int(std::floor(centre[a])) + r + 2;
+    }
+    for (int z = lo[2]; z < hi[2]; ++z) {
+      for (int y = lo[1]; y < hi[1]; ++y) {
+        for (int x = lo[0]; x < hi[0]; ++x) {
+          const int g[3] = {x, y, z};
+          double dist2 = 0.0;
+          int local[3] = {0, 0, 0};
+          bool inside = true;
+          for (int a = 0; a < D; ++a) {
+            const double dd = g[a] + 0.5 - centre[a];
+            dist2 += dd * dd;
+            const int wrapped = ((g[a] % n[a]) + n[a]) % n[a];
+            local[a] = wrapped - box.start(a);
+            inside = inside && local[a] >= 0 && local[a] < box.size(a);
+          }
+          if (inside && dist2 < d.r * d.r) solid[solute.node(local[0], local[1], local[2])] = 1;
+        }
+      }
+    }
+  }
+  for (std::uint8_t s : solid) covered += s;
+  solute.setSolid(solid);
+  solute.setConcentration(std::vector<double>(nodes, 1.0));
+  lbm::TransportExchange<L> exchange(*decomposition);
+  exchange.shareSolid(solute);
+  BenchRow row;
+  const bool threeD = D == 3;
+  row.kind = threeD ? (bed.empty() ? BenchRow::Case::Solute3D : BenchRow::Case::SoluteBed3D)
+                    : (bed.empty() ? BenchRow::Case::Solute : BenchRow::Case::SoluteBed);
+  row.name = threeD ? (bed.empty() ? "solute3d" : "solute_bed3d")
+                    : (bed.empty() ? "solute" : "solute_bed");
+  row.nx = n[0];
+  row.ny = n[1];
+  row.nz = D == 3 ? n[2] : 1;
+  row.ranks = ranks;
+  row.threads = threads;
+  row.team = team.count;
+  const double total = double(n[0]) * n[1] * (D == 3 ? n[2] : 1);
+  const auto step = [&] { exchange.step(solute); };
+  const int warmup = 5;
+  for (int k = 0; k < warmup; ++k) step();
+  const double probe = timed(comm, [&] {
+    for (int k = 0; k < warmup; ++k) step();
+  });
+  const long steps = std::max(long(warmup), long(seconds / std::max(probe / warmup, 1e-9)));
+  const double elapsed = timed(comm, [&] {
+    for (long k = 0; k < steps; ++k) step();
+  });
+  row.seconds = elapsed / double(steps);
+  row.mlups = total / row.seconds / 1e6;
+  double sums[4] = {solute.bytesPerUpdate() * double(nodes), covered, peakRss(),
+                    peakRss() - rssBefore};
+  MPI_Allreduce(MPI_IN_PLACE, sums, 4, MPI_DOUBLE, MPI_SUM, comm);
+  row.bytesPerUpdate = sums[0] / total;
+  row.coveredFraction = sums[1] / total;
+  row.peakRssBytesPerNode = sums[2] / total;
+  row.solverBytesPerNode = sums[3] / total;
+  return row;
+}
+
 // The CPU model (/proc/cpuinfo's "model name") and the widest vector instruction set this
 // build was compiled for, so that figures from two machines are never compared blind.
 std::string cpuModel() {
@@ -440,11 +547,14 @@ int runBench(const BenchOptions& o, MPI_Comm comm) {
     row.fractionOfLimit = row.mlups / limit;
     using Case = BenchRow::Case;
     const bool coupled = row.kind == Case::Coupled || row.kind == Case::Coupled3D;
-    const bool threeD =
-        row.kind == Case::Fluid3D || row.kind == Case::PackedBed3D || row.kind == Case::Coupled3D;
+    const bool threeD = row.kind == Case::Fluid3D || row.kind == Case::PackedBed3D ||
+                        row.kind == Case::Solute3D || row.kind == Case::SoluteBed3D ||
+                        row.kind == Case::Coupled3D;
     std::string extra = threeD ? fmt::format("  {} x {} x {}", row.nx, row.ny, row.nz) : "";
     if (row.kind == Case::PackedBed || row.kind == Case::PackedBed3D)
       extra += fmt::format("  {:.0f} % of nodes covered", 100 * row.coveredFraction);
+    if (row.kind == Case::SoluteBed || row.kind == Case::SoluteBed3D)
+      extra += fmt::format("  {:.0f} % of nodes solid", 100 * row.coveredFraction);
     if (row.kind == Case::PackedBed3D)
       extra += fmt::format(" (solid field {:.1f} B/node, the update's lists {:.1f} B/node)",
                            row.solidBytesPerNode, row.passBytesPerNode);
@@ -493,6 +603,31 @@ int runBench(const BenchOptions& o, MPI_Comm comm) {
     const auto spheres = randomSpheres(size, o.quick ? 4.0 : 6.0, 0.3);
     for (int t : o.threads) finish(measureKernel3D(comm, size, t, seconds, spheres));
   }
+  // The solute lattice: the 2D sizes (the column's bed laid on them as for packed_bed, the
+  // nodes inside its disks solid), and the 3D boxes of fluid3d and packed_bed3d.
+  for (const auto& size : o.sizes) {
+    const std::array<int, 3> n{size[0], size[1], 1};
+    if (wanted("solute")) {
+      for (int t : o.threads) finish(measureSolute<lbm::D2Q5>(comm, n, t, seconds, {}));
+    }
+    if (wanted("solute_bed")) {
+      const auto disks = columnDisks(packing, size[0], size[1]);
+      for (int t : o.threads) finish(measureSolute<lbm::D2Q5>(comm, n, t, seconds, disks));
+    }
+  }
+  const std::array<int, 3> soluteBox =
+      o.quick ? std::array<int, 3>{32, 32, 32} : std::array<int, 3>{128, 128, 128};
+  if (wanted("solute3d")) {
+    const std::vector<std::array<int, 3>> sizes3d =
+        o.quick ? std::vector<std::array<int, 3>>{soluteBox} : o.sizes3d;
+    for (const auto& size : sizes3d) {
+      for (int t : o.threads) finish(measureSolute<lbm::D3Q7>(comm, size, t, seconds, {}));
+    }
+  }
+  if (wanted("solute_bed3d")) {
+    const auto spheres = randomSpheres(soluteBox, o.quick ? 4.0 : 6.0, 0.3);
+    for (int t : o.threads) finish(measureSolute<lbm::D3Q7>(comm, soluteBox, t, seconds, spheres));
+  }
   if (wanted("coupled")) {
     for (int t : o.threads) finish(measureCoupled(comm, coupledCase, t, o.quick ? 10 : 600));
   }
@@ -538,7 +673,8 @@ int runBench(const BenchOptions& o, MPI_Comm comm) {
                             {"fraction_of_limit", r.fractionOfLimit},
                             {"seconds_per_step", r.seconds}};
       const bool coupled = r.kind == BenchRow::Case::Coupled || r.kind == BenchRow::Case::Coupled3D;
-      if (r.kind == BenchRow::Case::PackedBed || r.kind == BenchRow::Case::PackedBed3D)
+      if (r.kind == BenchRow::Case::PackedBed || r.kind == BenchRow::Case::PackedBed3D ||
+          r.kind == BenchRow::Case::SoluteBed || r.kind == BenchRow::Case::SoluteBed3D)
         row["covered_fraction"] = r.coveredFraction;
       if (r.kind == BenchRow::Case::PackedBed3D)
         row["solid_field_bytes_per_node"] = r.solidBytesPerNode;

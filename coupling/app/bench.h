@@ -9,7 +9,9 @@
 // update with ordinary ones, over arrays far larger than the caches; the limit takes the best) and
 // the MLUPS of the fluid kernel (pure fluid, the default column's packed bed, the 3D pure fluid,
 // a 3D random bed of spheres) and of one coupled step of the poured column (2D) and of the
-// poured 60 mm cylinder (3D), on 1 and 2 threads per rank, and prints each
+// poured 60 mm cylinder (3D), and of the solute lattice alone (D2Q5 and D3Q7, a tracer's
+// update: 5 or 7 populations read and written per node and the velocity in single precision,
+// 88 or 124 bytes) in the same boxes and beds, on 1 and 2 threads per rank, and prints each
 // against the limit, with the CPU model and the instruction set lbdem was built for.
 // A benchmark, never a test: nothing here asserts a timing.
 
@@ -32,14 +34,26 @@ struct BenchOptions {
   bool quick = false;                  // small arrays and short runs (a smoke test)
   std::string jsonFile;                // also write the figures here
   // which to measure
-  std::vector<std::string> cases{"fluid",        "packed_bed", "fluid3d",
-                                 "packed_bed3d", "coupled",    "coupled3d"};
+  std::vector<std::string> cases{"fluid",   "packed_bed", "fluid3d",  "packed_bed3d",
+                                 "solute",  "solute_bed", "solute3d", "solute_bed3d",
+                                 "coupled", "coupled3d"};
 };
 
 struct BenchRow {
-  enum class Case { Fluid, PackedBed, Fluid3D, PackedBed3D, Coupled, Coupled3D } kind = Case::Fluid;
+  enum class Case {
+    Fluid,
+    PackedBed,
+    Fluid3D,
+    PackedBed3D,
+    Solute,
+    SoluteBed,
+    Solute3D,
+    SoluteBed3D,
+    Coupled,
+    Coupled3D
+  } kind = Case::Fluid;
   // the case's name in tables and JSON: "fluid", "packed_bed", "fluid3d", "packed_bed3d",
-  // "coupled", "coupled3d"
+  // "solute", "solute_bed", "solute3d", "solute_bed3d", "coupled", "coupled3d"
   std::string name;
   int nx = 0, ny = 0, nz = 1, ranks = 1;
   int threads = 1;  // as asked: 0 for the automatic team of a run (thread_governor.h)

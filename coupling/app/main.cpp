@@ -195,9 +195,11 @@ int runMain(int argc, char** argv) {
   bench->add_option("--coupled3d-case", benchOptions.coupled3dCase, "case of the 3D coupled step");
   bench
       ->add_option("--cases", benchOptions.cases,
-                   "fluid, packed_bed, fluid3d, packed_bed3d, coupled, coupled3d (default all)")
+                   "fluid, packed_bed, fluid3d, packed_bed3d, coupled, coupled3d, solute, "
+                   "solute_bed, solute3d, solute_bed3d (default all)")
       ->delimiter(',')
-      ->check(oneOf({"fluid", "packed_bed", "fluid3d", "packed_bed3d", "coupled", "coupled3d"}));
+      ->check(oneOf({"fluid", "packed_bed", "fluid3d", "packed_bed3d", "coupled", "coupled3d",
+                     "solute", "solute_bed", "solute3d", "solute_bed3d"}));
   bench->add_flag("--quick", benchOptions.quick,
                   "small arrays and short runs (checks that it works)");
 
