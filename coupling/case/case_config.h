@@ -162,7 +162,7 @@ struct CaseConfig {
 
   // A tracer test on the flow the run ends with (issue 19): a passive solute injected at the
   // inlet as a pulse or a step, carried by the frozen velocity field through the pore space
-  // (coupling/tracer_test.h). Present when the case has a [tracer] section.
+  // (coupling/run/tracer_test.h). Present when the case has a [tracer] section.
   struct Tracer {
     bool enabled = false;
     double diffusivity = 1.5e-9;  // [m^2/s] molecular diffusivity (a salt in water)

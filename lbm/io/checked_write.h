@@ -32,7 +32,7 @@ std::string writeFailure(const std::filesystem::path& path, int err);
 bool fileSystemFull(const std::filesystem::path& path);
 
 // Called, when set, with every path a write of this process put in place (the run folder's
-// MANIFEST, coupling/output_folder.h).
+// MANIFEST, coupling/run/output_folder.h).
 using WrittenHook = void (*)(const std::filesystem::path&);
 inline WrittenHook& writtenHook() {
   static WrittenHook hook = nullptr;

@@ -7,7 +7,7 @@ written four ways, none of them by lbdem: a NIfTI file (nibabel), a DICOM series
 slice under shuffled names (pydicom), a multi-page TIFF (tifffile) and a folder of PNG slices
 slice_1.png ... slice_N.png (PIL). For each, `lbdem image-packing` must find the same spheres:
 one to one, every centre and radius within a quarter of a voxel (the bound of
-tests/coupling/test_stack_packing.cpp for the same blur and noise). NIfTI and DICOM are read without
+tests/coupling/bed/test_stack_packing.cpp for the same blur and noise). NIfTI and DICOM are read without
 --pixel-size, so the spacing must come from the header. A PNG folder without --pixel-size must be
 refused with exit status 2 and one line naming pixel_size.
 

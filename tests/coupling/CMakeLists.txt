@@ -1,11 +1,13 @@
-lbdem_add_test(test_case_config SOURCES test_case_config.cpp LIBS lbdem_coupling LABELS unit)
+# The driver's tests, in folders that mirror coupling/: case/, dem/, bed/, run/ (data/ holds the
+# inputs they share).
+lbdem_add_test(test_case_config SOURCES case/test_case_config.cpp LIBS lbdem_coupling LABELS unit)
 # The DEM step against the Rayleigh time step of the case's particles.
-lbdem_add_test(test_dem_time_step SOURCES test_dem_time_step.cpp LIBS lbdem_coupling LABELS unit)
+lbdem_add_test(test_dem_time_step SOURCES dem/test_dem_time_step.cpp LIBS lbdem_coupling LABELS unit)
 # MLUPS and ETA of a run and of a restarted one.
-lbdem_add_test(test_progress SOURCES test_progress.cpp LIBS lbdem_coupling LABELS unit)
+lbdem_add_test(test_progress SOURCES run/test_progress.cpp LIBS lbdem_coupling LABELS unit)
 # The steady-state stop on a prescribed field whose change per window is known.
-lbdem_add_test(test_steady_check SOURCES test_steady_check.cpp LIBS lbdem_coupling LABELS unit)
-lbdem_add_test(test_simulation SOURCES test_simulation.cpp
+lbdem_add_test(test_steady_check SOURCES run/test_steady_check.cpp LIBS lbdem_coupling LABELS unit)
+lbdem_add_test(test_simulation SOURCES run/test_simulation.cpp
                LIBS lbdem_coupling nlohmann_json::nlohmann_json LABELS verification)
 target_compile_definitions(test_simulation PRIVATE LBDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
@@ -14,14 +16,14 @@ target_compile_definitions(test_simulation PRIVATE LBDEM_SOURCE_DIR="${PROJECT_S
 set(LIGGGHTS_SCRATCH ${CMAKE_CURRENT_BINARY_DIR}/liggghts_scratch)
 file(MAKE_DIRECTORY ${LIGGGHTS_SCRATCH})
 foreach(engine_test test_liggghts_engine test_liggghts_engine3d)
-  lbdem_add_test(${engine_test} SOURCES ${engine_test}.cpp LIBS lbdem_coupling LABELS unit
+  lbdem_add_test(${engine_test} SOURCES dem/${engine_test}.cpp LIBS lbdem_coupling LABELS unit
                  RANKS 1 2)
   target_compile_definitions(${engine_test} PRIVATE LBDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                              LBDEM_TEST_SCRATCH="${LIGGGHTS_SCRATCH}")
 endforeach()
 # A user's own deck: the pre-flight check (time step, ignored case keys, integrator, includes,
 # variables nobody sets, pour decks, ${run_dir}) and what the engine checks after the deck.
-lbdem_add_test(test_liggghts_engine_deck SOURCES test_liggghts_engine_deck.cpp LIBS lbdem_coupling
+lbdem_add_test(test_liggghts_engine_deck SOURCES dem/test_liggghts_engine_deck.cpp LIBS lbdem_coupling
                LABELS unit)
 target_compile_definitions(test_liggghts_engine_deck PRIVATE LBDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            LBDEM_TEST_SCRATCH="${LIGGGHTS_SCRATCH}")
@@ -29,7 +31,7 @@ target_compile_definitions(test_liggghts_engine_deck PRIVATE LBDEM_SOURCE_DIR="$
 # What a user sees of a bad deck: liggghts_deck_probe DECK LOG [NAME=VALUE...] starts a
 # LiggghtsEngine on it. LIGGGHTS ends the process on a deck error (status 1) and its ERROR line
 # must be on the terminal; a deck checkDeck refuses never reaches LIGGGHTS (status 2).
-add_executable(liggghts_deck_probe liggghts_deck_probe.cpp)
+add_executable(liggghts_deck_probe dem/liggghts_deck_probe.cpp)
 target_link_libraries(liggghts_deck_probe PRIVATE lbdem_coupling MPI::MPI_CXX)
 set(LIGGGHTS_DECKS ${CMAKE_CURRENT_BINARY_DIR}/liggghts_decks)
 file(WRITE ${LIGGGHTS_DECKS}/unknown_command.lmp
@@ -69,13 +71,13 @@ set_tests_properties(liggghts.deck_ok liggghts.deck_error liggghts.deck_error_on
                      PROPERTIES LABELS cli ENVIRONMENT "${LBDEM_MPI_ENV}")
 set_tests_properties(liggghts.deck_error_np2 PROPERTIES LABELS "cli;mpi"
                      ENVIRONMENT "${LBDEM_MPI_ENV}" PROCESSORS 2)
-lbdem_add_test(test_fixed_bed SOURCES test_fixed_bed.cpp LIBS lbdem_coupling nlohmann_json::nlohmann_json
+lbdem_add_test(test_fixed_bed SOURCES run/test_fixed_bed.cpp LIBS lbdem_coupling nlohmann_json::nlohmann_json
                LABELS verification)
-lbdem_add_test(test_fixed_bed_mpi SOURCES test_fixed_bed.cpp LIBS lbdem_coupling nlohmann_json::nlohmann_json
+lbdem_add_test(test_fixed_bed_mpi SOURCES run/test_fixed_bed.cpp LIBS lbdem_coupling nlohmann_json::nlohmann_json
                LABELS verification RANKS 2 4)
 
 # lbdem driving LIGGGHTS: settling, shear, ranks.
-lbdem_add_test(test_coupled SOURCES test_coupled.cpp LIBS lbdem_coupling LABELS verification)
+lbdem_add_test(test_coupled SOURCES run/test_coupled.cpp LIBS lbdem_coupling LABELS verification)
 target_compile_definitions(test_coupled PRIVATE LBDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 foreach(n 2 4)
   add_test(NAME test_coupled_np${n}
@@ -85,7 +87,7 @@ foreach(n 2 4)
 endforeach()
 
 # The same in 3D: spheres on the D3Q19 lattice.
-lbdem_add_test(test_coupled3d SOURCES test_coupled3d.cpp LIBS lbdem_coupling LABELS verification)
+lbdem_add_test(test_coupled3d SOURCES run/test_coupled3d.cpp LIBS lbdem_coupling LABELS verification)
 target_compile_definitions(test_coupled3d PRIVATE LBDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 foreach(n 2 4)
   add_test(NAME test_coupled3d_np${n}
@@ -94,38 +96,38 @@ foreach(n 2 4)
   set_tests_properties(test_coupled3d_np${n} PROPERTIES LABELS "verification;mpi" ENVIRONMENT "${LBDEM_MPI_ENV}" PROCESSORS ${n})
 endforeach()
 
-lbdem_add_test(test_irrigation SOURCES test_irrigation.cpp LIBS lbdem_coupling LABELS verification)
+lbdem_add_test(test_irrigation SOURCES run/test_irrigation.cpp LIBS lbdem_coupling LABELS verification)
 target_compile_definitions(test_irrigation PRIVATE LBDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Disks from images of known packings (rendered, blurred, noisy, dark, 16 bit), and refusals;
 # the default bed (cases/column_packing.csv) at several noise levels.
-lbdem_add_test(test_image_packing SOURCES test_image_packing.cpp test_image_checks.cpp LIBS lbdem_coupling lbdem_opencv LABELS unit)
+lbdem_add_test(test_image_packing SOURCES bed/test_image_packing.cpp bed/test_image_checks.cpp LIBS lbdem_coupling lbdem_opencv LABELS unit)
 target_compile_definitions(test_image_packing PRIVATE LBDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Spheres from 3D image stacks of known packings (rendered exactly, blurred, noisy, anisotropic,
 # dark) written in each format ITK writes, and refusals.
 # A 3D fixed-bed case runs on the spheres of a rendered scan.
-lbdem_add_test(test_stack_packing SOURCES test_stack_packing.cpp LIBS lbdem_coupling lbdem_opencv LABELS unit)
+lbdem_add_test(test_stack_packing SOURCES bed/test_stack_packing.cpp LIBS lbdem_coupling lbdem_opencv LABELS unit)
 target_compile_definitions(test_stack_packing PRIVATE LBDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-lbdem_add_test(test_packing SOURCES test_packing.cpp LIBS lbdem_coupling nlohmann_json::nlohmann_json LABELS verification)
+lbdem_add_test(test_packing SOURCES bed/test_packing.cpp LIBS lbdem_coupling nlohmann_json::nlohmann_json LABELS verification)
 target_compile_definitions(test_packing PRIVATE LBDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-lbdem_add_test(test_column SOURCES test_column.cpp LIBS lbdem_coupling nlohmann_json::nlohmann_json LABELS verification)
+lbdem_add_test(test_column SOURCES run/test_column.cpp LIBS lbdem_coupling nlohmann_json::nlohmann_json LABELS verification)
 target_compile_definitions(test_column PRIVATE LBDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-lbdem_add_test(test_flow_statistics SOURCES test_flow_statistics.cpp LIBS lbdem_coupling LABELS unit)
+lbdem_add_test(test_flow_statistics SOURCES run/test_flow_statistics.cpp LIBS lbdem_coupling LABELS unit)
 target_compile_definitions(test_flow_statistics PRIVATE LBDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-lbdem_add_test(test_residence_time SOURCES test_residence_time.cpp LIBS lbdem_coupling LABELS unit)
-lbdem_add_test(test_radial_porosity SOURCES test_radial_porosity.cpp LIBS lbdem_coupling LABELS unit)
-lbdem_add_test(test_tracer SOURCES test_tracer.cpp LIBS lbdem_coupling LABELS verification)
+lbdem_add_test(test_residence_time SOURCES run/test_residence_time.cpp LIBS lbdem_coupling LABELS unit)
+lbdem_add_test(test_radial_porosity SOURCES bed/test_radial_porosity.cpp LIBS lbdem_coupling LABELS unit)
+lbdem_add_test(test_tracer SOURCES run/test_tracer.cpp LIBS lbdem_coupling LABELS verification)
 target_compile_definitions(test_tracer PRIVATE LBDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The tracer test on 2 and 4 ranks against one (each case run serially on rank 0 first).
-lbdem_add_test(test_tracer_mpi SOURCES test_tracer_mpi.cpp LIBS lbdem_coupling LABELS verification
+lbdem_add_test(test_tracer_mpi SOURCES run/test_tracer_mpi.cpp LIBS lbdem_coupling LABELS verification
                RANKS 2 4)
 target_compile_definitions(test_tracer_mpi PRIVATE LBDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-lbdem_add_test(test_thread_governor SOURCES test_thread_governor.cpp LIBS lbdem_coupling LABELS unit)
+lbdem_add_test(test_thread_governor SOURCES run/test_thread_governor.cpp LIBS lbdem_coupling LABELS unit)
 # The memory a process may use: its cgroups' limits (v1, v2, nested) in fake /proc and
 # /sys/fs/cgroup trees, and the spacing the memory refusal suggests.
-lbdem_add_test(test_memory_limit SOURCES test_memory_limit.cpp LIBS lbdem_coupling LABELS unit)
-lbdem_add_test(test_coarse_start SOURCES test_coarse_start.cpp
+lbdem_add_test(test_memory_limit SOURCES run/test_memory_limit.cpp LIBS lbdem_coupling LABELS unit)
+lbdem_add_test(test_coarse_start SOURCES run/test_coarse_start.cpp
   LIBS lbdem_coupling nlohmann_json::nlohmann_json fmt::fmt LABELS verification)
 target_compile_definitions(test_coarse_start PRIVATE LBDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -107,7 +107,7 @@ TEST(Simulation, RefusesALatticeSpeedAboveThreeTenths) {
       InputError);
 }
 
-// summary.json's fluxes at steady state (coupling/flow_statistics.cpp, run_summary.cpp): a
+// summary.json's fluxes at steady state (coupling/run/flow_statistics.cpp, run_summary.cpp): a
 // no-slip (bounce-back) wall carries no flux by construction, so it reports exactly 0; and the
 // balance of a pressure-driven flow is its mass flux, which the inlet and outlet carry equally,
 // while their volume fluxes differ by the density ratio of the two sides.

@@ -7,7 +7,7 @@
 // concentration field to tracer.pvd and tracer_<step>.h5 (tracer.snapshots of them over the
 // duration, and the last), and its residence time distribution, moments, the hydraulic
 // residence time (pore volume / flow rate) and the fitted advection-dispersion and
-// mobile-immobile models (coupling/residence_time.h) to summary.json.
+// mobile-immobile models (coupling/run/residence_time.h) to summary.json.
 //
 // The solute lattice is split over the ranks as the flow's is (each rank its own block, the
 // faces exchanged each step: lbm/transport_exchange.h), so any number of ranks gives the same
@@ -55,7 +55,7 @@ struct TracerResult {
   double length = 0.0;  // inlet to outlet [m]
 };
 
-// A tracer test under way, as a checkpoint holds it (coupling/run_checkpoint.h): with the
+// A tracer test under way, as a checkpoint holds it (coupling/run/run_checkpoint.h): with the
 // frozen flow, which the checkpoint holds too, it continues the test bitwise.
 struct TracerProgress {
   long step = 0;                    // tracer steps taken

@@ -1,4 +1,4 @@
-// Grid sequencing (coupling/coarse_start.h).
+// Grid sequencing (coupling/run/coarse_start.h).
 // - The hand-over from a coarse lattice to the fine one is exact for linear fields (the
 //   interpolation is linear between node centres and extended linearly past the outermost ones;
 //   the units convert the pressure with C^2 and the velocity with C = dx / dt), in 2D and 3D,

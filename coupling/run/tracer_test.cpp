@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 #include <mpi.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <chrono>
@@ -20,6 +21,7 @@
 #include "health_check.h"
 #include "output_folder.h"
 #include "signal_guard.h"
+#include "thread_governor.h"
 #include "transport_exchange.h"
 
 namespace lbdem::coupling {
@@ -291,6 +293,10 @@ std::optional<TracerResult> run(const CaseConfig& c, const lbm::Decomposition& d
     }
     std::fflush(stdout);
   }
+  // The team as the flow's (thread_governor.h): an automatic one leaves a core that another
+  // process keeps busy (2 threads beside one busy process ran the column's tracer at a third of
+  // one thread's speed); nothing the test computes depends on the team.
+  ThreadGovernor governor(omp_get_max_threads(), chooseTeam(c.parallel.threads, comm).automatic);
   times.reserve(std::size_t(steps / every));
   concentration.reserve(std::size_t(steps / every));
   auto lastPrint = std::chrono::steady_clock::now();
@@ -305,6 +311,7 @@ std::optional<TracerResult> run(const CaseConfig& c, const lbm::Decomposition& d
     const bool on = t.injection == TracerInjection::Step || step < pulse;
     solute->setSideConcentration(inlet, on ? t.concentration : 0.0);
     exchange.step(*solute);
+    governor.afterStep();
     if ((step + 1) % every == 0) {
       const double left = sum(solute->outflow()[int(outlet)] - solute->inflow()[int(outlet)], comm);
       times.push_back((step + 1 - 0.5 * every) * r.timeStep);

@@ -1,4 +1,4 @@
-// The tracer test through the whole driver (coupling/tracer_test.h): a pulse through a plane
+// The tracer test through the whole driver (coupling/run/tracer_test.h): a pulse through a plane
 // channel between walls 2 mm apart, driven by a pressure drop, SI units end to end. With the
 // channel 3.0 Taylor times h^2 / D long in residence time, the ADE fitted to its breakthrough
 // has the Taylor-Aris dispersion D (1 + Pe_h^2 / 210), Pe_h = U h / D; the solute leaves whole;

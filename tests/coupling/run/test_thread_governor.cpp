@@ -1,4 +1,4 @@
-// The thread governor's arithmetic (coupling/thread_governor.h): the cores the other processes
+// The thread governor's arithmetic (coupling/run/thread_governor.h): the cores the other processes
 // leave free over an interval, from the mask's busy clock ticks less this process's own, and
 // the team for them.
 #include <gtest/gtest.h>
