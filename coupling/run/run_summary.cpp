@@ -58,17 +58,21 @@ nlohmann::json radialPorosityJson(const CaseConfig& c, const std::vector<Particl
           {"shells", rows}};
 }
 
-}  // namespace
+using nlohmann::json;
 
-void writeSummary(const std::filesystem::path& outDir, const SummaryInputs& in,
-                  const RunResult& r) {
-  using nlohmann::json;
-  const CaseConfig& c = in.config;
+// 2D fluxes are per unit depth (m^2/s, kg/(m s)); 3D ones absolute (m^3/s, kg/s).
+std::string fluxUnit(const CaseConfig& c) {
+  return c.domain.threeD() ? "flux_m3_per_s" : "flux_m2_per_s";
+}
+std::string massFluxUnit(const CaseConfig& c) {
+  return c.domain.threeD() ? "mass_flux_kg_per_s" : "mass_flux_kg_per_m_s";
+}
+
+// Each side's type, outward fluxes and mean pressure, and the totals of the open (pressure and
+// velocity) sides: "boundaries", the inlet and outlet volume fluxes and "mass_balance".
+void addBoundaries(json& summary, const CaseConfig& c, const RunResult& r) {
   const lbm::Units& u = c.units;
-  // 2D fluxes are per unit depth (m^2/s, kg/(m s)); 3D ones absolute (m^3/s, kg/s).
-  const bool threeD = c.domain.threeD();
-  const std::string flux = threeD ? "flux_m3_per_s" : "flux_m2_per_s";
-  const std::string massFlux = threeD ? "mass_flux_kg_per_s" : "mass_flux_kg_per_m_s";
+  const std::string flux = fluxUnit(c), massFlux = massFluxUnit(c);
   json boundaries = json::object();
   double inlet = 0.0, outlet = 0.0, inletMass = 0.0, outletMass = 0.0;
   for (int s = 0; s < 2 * c.domain.dimension; ++s) {
@@ -90,8 +94,27 @@ void writeSummary(const std::filesystem::path& outDir, const SummaryInputs& in,
     }
     boundaries[lbm::sideName(lbm::Side(s))] = b;
   }
+  summary["boundaries"] = boundaries;
+  summary["inlet_" + flux] = inlet;
+  summary["outlet_" + flux] = outlet;
+  summary["mass_balance"] = {
+      {"inlet_" + massFlux, inletMass},
+      {"outlet_" + massFlux, outletMass},
+      {"relative_difference",
+       inletMass > 0 ? json((outletMass - inletMass) / inletMass) : json(nullptr)},
+      {"definition",
+       "(outlet - inlet) / inlet mass flux through the pressure and velocity sides; inlet_" + flux +
+           " and outlet_" + flux + " are the volume fluxes"}};
+}
+
+// What every run has: the case, the steps and times, the lattice, the parallel layout, the
+// units, the collision and the speeds.
+json runJson(const SummaryInputs& in, const RunResult& r) {
+  const CaseConfig& c = in.config;
+  const lbm::Units& u = c.units;
+  const bool threeD = c.domain.threeD();
   const auto grid = in.decomposition.grid3();
-  json summary = {
+  return {
       {"case", c.sourceFile},
       {"note",
        std::string(threeD ? "SI units; a 3D case: fluxes m^3/s, forces N. "
@@ -135,74 +158,164 @@ void writeSummary(const std::filesystem::path& outDir, const SummaryInputs& in,
       {"speed_statistics",
        "over the fluid: nodes weighted by their fluid fraction; the distribution and its mode "
        "are postprocess/report's"},
-      {"boundaries", boundaries},
-      {"inlet_" + flux, inlet},
-      {"outlet_" + flux, outlet},
-      {"mass_balance",
-       {{"inlet_" + massFlux, inletMass},
-        {"outlet_" + massFlux, outletMass},
-        {"relative_difference",
-         inletMass > 0 ? json((outletMass - inletMass) / inletMass) : json(nullptr)},
-        {"definition",
-         "(outlet - inlet) / inlet mass flux through the pressure and velocity sides; inlet_" +
-             flux + " and outlet_" + flux + " are the volume fluxes"}}},
       {"relative_mass_change", r.massChange},
   };
-  if (c.packing.source != PackingSource::None) {
-    json packing = {
-        {"source", choiceName(c.packing.source)},
-        {"particles", in.packing.count},
-        {"porosity_contact", in.packing.porosityContact},
-        {"porosity_hydraulic", in.packing.porosityHydraulic},
-        {"porosity_definition",
-         threeD ? "1 - sphere volume / volume of the band from the bottom to the top "
-                  "of the highest sphere, inside the column's wall (the box's section without one)"
-                : "1 - disk area / area of the band from the bottom to the top of "
-                  "the highest disk"},
-        {"radius_scale", in.packing.scale},
-        {"wall_time_s", in.packing.seconds},
-        {"file", (outDir / "packing.csv").string()}};
-    if (c.packing.targetPorosity) {
-      packing["target_porosity"] = *c.packing.targetPorosity;
-      packing["porosity_of"] = choiceName(c.packing.porosityOf);
+}
+
+// The bed as the packing made it (cases with [packing]).
+json packingJson(const std::filesystem::path& outDir, const SummaryInputs& in) {
+  const CaseConfig& c = in.config;
+  json packing = {
+      {"source", choiceName(c.packing.source)},
+      {"particles", in.packing.count},
+      {"porosity_contact", in.packing.porosityContact},
+      {"porosity_hydraulic", in.packing.porosityHydraulic},
+      {"porosity_definition",
+       c.domain.threeD()
+           ? "1 - sphere volume / volume of the band from the bottom to the top "
+             "of the highest sphere, inside the column's wall (the box's section without one)"
+           : "1 - disk area / area of the band from the bottom to the top of "
+             "the highest disk"},
+      {"radius_scale", in.packing.scale},
+      {"wall_time_s", in.packing.seconds},
+      {"file", (outDir / "packing.csv").string()}};
+  if (c.packing.targetPorosity) {
+    packing["target_porosity"] = *c.packing.targetPorosity;
+    packing["porosity_of"] = choiceName(c.packing.porosityOf);
+  }
+  return packing;
+}
+
+// The irrigation's target and what the outlet carried (cases with [irrigation]).
+json irrigationJson(const SummaryInputs& in, const RunResult& r) {
+  const CaseConfig& c = in.config;
+  const int outletSide = int(in.irrigation.outlet());
+  const double target = in.irrigation.targetFluxSI();
+  // Per unit depth in 2D, absolute in 3D (as the summary's side fluxes).
+  const std::string flux = c.domain.threeD() ? "_m3_per_s" : "_m2_per_s";
+  return {{"rate_ml_per_s", *c.irrigation.rate},
+          {"mapping", choiceName(c.irrigation.mapping)},
+          {"column_diameter_m", c.irrigation.columnDiameter},
+          {"superficial_velocity_m_per_s", c.irrigation.velocity},
+          {"inlet", choiceName(c.irrigation.inlet)},
+          {"inlet_side", lbm::sideName(in.irrigation.inlet())},
+          {"target_flux" + flux, target},
+          {"outlet_flux" + flux, r.outwardFlux[outletSide]},
+          {"relative_flux_error", r.outwardFlux[outletSide] / target - 1.0},
+          {"inlet_pressure_pa", r.inletPressure},
+          {"pressure_updates", r.pressureUpdates}};
+}
+
+// The coarse lattices the run started from (run.coarse_levels > 0).
+json coarseStartJson(const SummaryInputs& in, const CoarseStart& g) {
+  json lattice = {g.nx, g.ny};
+  if (in.config.domain.threeD()) lattice.push_back(g.nz);
+  json start = {{"levels", g.levels},
+                {"lattice", lattice},
+                {"dx_m", g.dx},
+                {"steps", g.steps},
+                {"steps_of_coarser_levels", g.coarserSteps},
+                {"converged", g.converged},
+                {"residual", g.residual},
+                {"wall_time_s", g.wallSeconds}};
+  if (in.irrigation.controlled()) start["inlet_pressure_pa"] = g.inletPressure;
+  return start;
+}
+
+// Every particle's state and load at the end (runs with particles).
+json particlesJson(const CaseConfig& c, const RunResult& r) {
+  const double rh = c.particles.hydraulicRadiusRatio;
+  json particles = json::array();
+  for (std::size_t k = 0; k < r.particles.size(); ++k) {
+    const Particle& q = r.particles[k];
+    const HydrodynamicLoad& l = r.loads[k];
+    if (c.domain.threeD()) {
+      particles.push_back({{"id", q.id},
+                           {"position_m", {q.x, q.y, q.z}},
+                           {"radius_m", q.radius},
+                           {"hydraulic_radius_m", q.radius * rh},
+                           {"velocity_m_per_s", {q.vx, q.vy, q.vz}},
+                           {"omega_rad_per_s", {q.omegaX, q.omegaY, q.omega}},
+                           {"force_N", {l.fx, l.fy, l.fz}},
+                           {"torque_N_m", {l.torqueX, l.torqueY, l.torque}}});
+      continue;
     }
-    summary["packing"] = packing;
+    particles.push_back({{"id", q.id},
+                         {"position_m", {q.x, q.y}},
+                         {"radius_m", q.radius},
+                         {"hydraulic_radius_m", q.radius * rh},
+                         {"velocity_m_per_s", {q.vx, q.vy}},
+                         {"omega_rad_per_s", q.omega},
+                         {"force_N_per_m", {l.fx, l.fy}},
+                         {"torque_N", l.torque}});
   }
-  if (in.irrigation.active()) {
-    const int outletSide = int(in.irrigation.outlet());
-    const double target = in.irrigation.targetFluxSI();
-    // Per unit depth in 2D, absolute in 3D (as the summary's side fluxes).
-    const std::string flux = c.domain.threeD() ? "_m3_per_s" : "_m2_per_s";
-    summary["irrigation"] = {{"rate_ml_per_s", *c.irrigation.rate},
-                             {"mapping", choiceName(c.irrigation.mapping)},
-                             {"column_diameter_m", c.irrigation.columnDiameter},
-                             {"superficial_velocity_m_per_s", c.irrigation.velocity},
-                             {"inlet", choiceName(c.irrigation.inlet)},
-                             {"inlet_side", lbm::sideName(in.irrigation.inlet())},
-                             {"target_flux" + flux, target},
-                             {"outlet_flux" + flux, r.outwardFlux[outletSide]},
-                             {"relative_flux_error", r.outwardFlux[outletSide] / target - 1.0},
-                             {"inlet_pressure_pa", r.inletPressure},
-                             {"pressure_updates", r.pressureUpdates}};
+  return particles;
+}
+
+// The tracer test's curve figures and fitted models (cases with [tracer]).
+json tracerJson(const CaseConfig& c, const TracerResult& t) {
+  const bool threeD = c.domain.threeD();
+  auto fitted = [](const ModelFit& f) {
+    return json{{"mean_time_s", f.tau},
+                {"peclet", f.peclet},
+                {"residual", f.residual},
+                {"converged", f.converged}};
+  };
+  json mim = fitted(t.mobileImmobile);
+  mim["mobile_fraction"] = t.mobileImmobile.mobileFraction;
+  // With beta at 1 there is no immobile liquid to exchange with: omega is undetermined.
+  mim["omega"] = t.mobileImmobile.mobileFraction < 0.999 ? json(t.mobileImmobile.omega) : json();
+  mim["exchange_rate_per_s"] = t.exchangeRate > 0.0 ? json(t.exchangeRate) : json();
+  if (!std::isfinite(t.mobileImmobile.residual)) {  // no fit: the model overflowed at its start
+    for (const char* key :
+         {"mean_time_s", "peclet", "residual", "mobile_fraction", "omega", "exchange_rate_per_s"}) {
+      mim[key] = json();
+    }
   }
-  const double steps = double(std::max(1L, r.steps));
-  if (r.coarseStart) {
-    const CoarseStart& g = *r.coarseStart;
-    json lattice = {g.nx, g.ny};
-    if (c.domain.threeD()) lattice.push_back(g.nz);
-    summary["coarse_start"] = {{"levels", g.levels},
-                               {"lattice", lattice},
-                               {"dx_m", g.dx},
-                               {"steps", g.steps},
-                               {"steps_of_coarser_levels", g.coarserSteps},
-                               {"converged", g.converged},
-                               {"residual", g.residual},
-                               {"wall_time_s", g.wallSeconds}};
-    if (in.irrigation.controlled()) summary["coarse_start"]["inlet_pressure_pa"] = g.inletPressure;
-  }
+  json ade = fitted(t.advectionDispersion);
+  ade["dispersion_m2_per_s"] = t.dispersion;
+  return {{"note",
+           "E(t) of the flux-weighted outlet concentration (breakthrough.csv); the hydraulic "
+           "residence time is pore volume / flow rate; the solute pore volume counts the nodes "
+           "below solid fraction 1/2, where the solute moves; residuals are RMS / peak of E; "
+           "omega = alpha L / q with q the Darcy flux (flow rate / section) and alpha the "
+           "exchange rate; "
+           "injected_solute is tracer.concentration's unit x m^3 (x m^2 per "
+           "unit depth in 2D)"},
+          {"injection", choiceName(c.tracer.injection)},
+          {"diffusivity_m2_per_s", t.diffusivity},
+          {"grid_peclet", t.gridPeclet},
+          {"time_step_s", t.timeStep},
+          {"duration_s", t.duration},
+          {"length_m", t.length},
+          {"darcy_flux_m_per_s", t.darcyFlux},
+          {threeD ? "flow_rate_m3_per_s" : "flow_rate_m2_per_s", t.flowRate},
+          {threeD ? "pore_volume_m3" : "pore_volume_m2", t.poreVolume},
+          {threeD ? "solute_pore_volume_m3" : "solute_pore_volume_m2", t.solutePoreVolume},
+          {"hydraulic_residence_time_s", t.hydraulicTime},
+          {"mean_residence_time_s", t.moments.mean},
+          {"residence_time_variance_s2", t.moments.variance},
+          {"mean_over_hydraulic", t.moments.mean / t.hydraulicTime},
+          {"injected_solute", t.injected},
+          {"recovered_fraction", t.recovered},
+          {"advection_dispersion_fit", ade},
+          {"mobile_immobile_fit", mim}};
+}
+
+}  // namespace
+
+void writeSummary(const std::filesystem::path& outDir, const SummaryInputs& in,
+                  const RunResult& r) {
+  const CaseConfig& c = in.config;
+  json summary = runJson(in, r);
+  addBoundaries(summary, c, r);
+  if (c.packing.source != PackingSource::None) summary["packing"] = packingJson(outDir, in);
+  if (in.irrigation.active()) summary["irrigation"] = irrigationJson(in, r);
+  if (r.coarseStart) summary["coarse_start"] = coarseStartJson(in, *r.coarseStart);
   if (r.restartedFrom >= 0) summary["restarted_from_step"] = r.restartedFrom;
   if (r.signal) summary["stopped_by_signal"] = r.signal;
   const Coupler& coupler = in.coupler;
+  const double steps = double(std::max(1L, r.steps));
   summary["timing_ms_per_step"] = {{"lbm", 1e3 * coupler.lbmSeconds() / steps},
                                    {"mapping", 1e3 * coupler.mapSeconds() / steps},
                                    {"dem", 1e3 * coupler.demSeconds() / steps}};
@@ -213,92 +326,18 @@ void writeSummary(const std::filesystem::path& outDir, const SummaryInputs& in,
                       {"log", (outDir / "liggghts.log").string()}};
   }
   if (coupler.engine()) {
-    const double rh = c.particles.hydraulicRadiusRatio;
-    json particles = json::array();
-    const bool threeD = c.domain.threeD();
-    for (std::size_t k = 0; k < r.particles.size(); ++k) {
-      const Particle& q = r.particles[k];
-      const HydrodynamicLoad& l = r.loads[k];
-      if (threeD) {
-        particles.push_back({{"id", q.id},
-                             {"position_m", {q.x, q.y, q.z}},
-                             {"radius_m", q.radius},
-                             {"hydraulic_radius_m", q.radius * rh},
-                             {"velocity_m_per_s", {q.vx, q.vy, q.vz}},
-                             {"omega_rad_per_s", {q.omegaX, q.omegaY, q.omega}},
-                             {"force_N", {l.fx, l.fy, l.fz}},
-                             {"torque_N_m", {l.torqueX, l.torqueY, l.torque}}});
-        continue;
-      }
-      particles.push_back({{"id", q.id},
-                           {"position_m", {q.x, q.y}},
-                           {"radius_m", q.radius},
-                           {"hydraulic_radius_m", q.radius * rh},
-                           {"velocity_m_per_s", {q.vx, q.vy}},
-                           {"omega_rad_per_s", q.omega},
-                           {"force_N_per_m", {l.fx, l.fy}},
-                           {"torque_N", l.torque}});
-    }
-    summary["particles"] = particles;
+    summary["particles"] = particlesJson(c, r);
     if (!c.particles.file.empty()) summary["particle_file"] = c.particles.file;
     summary["immersed_boundary"] = {
         {"solid_operator", choiceName(c.particles.solidOperator)},
         {"weighting", choiceName(c.particles.weighting)},
-        {"hydraulic_radius_ratio", rh},
+        {"hydraulic_radius_ratio", c.particles.hydraulicRadiusRatio},
         {"force_sign", "force and torque the fluid exerts on the particle"}};
   }
   if (c.domain.threeD() && c.domain.cylinderDiameter && !r.particles.empty()) {
     summary["radial_porosity"] = radialPorosityJson(c, r.particles);
   }
-  if (r.tracer) {
-    const TracerResult& t = *r.tracer;
-    auto fitted = [](const ModelFit& f) {
-      return json{{"mean_time_s", f.tau},
-                  {"peclet", f.peclet},
-                  {"residual", f.residual},
-                  {"converged", f.converged}};
-    };
-    json mim = fitted(t.mobileImmobile);
-    mim["mobile_fraction"] = t.mobileImmobile.mobileFraction;
-    // With beta at 1 there is no immobile liquid to exchange with: omega is undetermined.
-    mim["omega"] = t.mobileImmobile.mobileFraction < 0.999 ? json(t.mobileImmobile.omega) : json();
-    mim["exchange_rate_per_s"] = t.exchangeRate > 0.0 ? json(t.exchangeRate) : json();
-    if (!std::isfinite(t.mobileImmobile.residual)) {  // no fit: the model overflowed at its start
-      for (const char* key : {"mean_time_s", "peclet", "residual", "mobile_fraction", "omega",
-                              "exchange_rate_per_s"}) {
-        mim[key] = json();
-      }
-    }
-    json ade = fitted(t.advectionDispersion);
-    ade["dispersion_m2_per_s"] = t.dispersion;
-    summary["tracer"] = {
-        {"note",
-         "E(t) of the flux-weighted outlet concentration (breakthrough.csv); the hydraulic "
-         "residence time is pore volume / flow rate; the solute pore volume counts the nodes "
-         "below solid fraction 1/2, where the solute moves; residuals are RMS / peak of E; "
-         "omega = alpha L / q with q the Darcy flux (flow rate / section) and alpha the exchange "
-         "rate; "
-         "injected_solute is tracer.concentration's unit x m^3 (x m^2 per "
-         "unit depth in 2D)"},
-        {"injection", choiceName(c.tracer.injection)},
-        {"diffusivity_m2_per_s", t.diffusivity},
-        {"grid_peclet", t.gridPeclet},
-        {"time_step_s", t.timeStep},
-        {"duration_s", t.duration},
-        {"length_m", t.length},
-        {"darcy_flux_m_per_s", t.darcyFlux},
-        {threeD ? "flow_rate_m3_per_s" : "flow_rate_m2_per_s", t.flowRate},
-        {threeD ? "pore_volume_m3" : "pore_volume_m2", t.poreVolume},
-        {threeD ? "solute_pore_volume_m3" : "solute_pore_volume_m2", t.solutePoreVolume},
-        {"hydraulic_residence_time_s", t.hydraulicTime},
-        {"mean_residence_time_s", t.moments.mean},
-        {"residence_time_variance_s2", t.moments.variance},
-        {"mean_over_hydraulic", t.moments.mean / t.hydraulicTime},
-        {"injected_solute", t.injected},
-        {"recovered_fraction", t.recovered},
-        {"advection_dispersion_fit", ade},
-        {"mobile_immobile_fit", mim}};
-  }
+  if (r.tracer) summary["tracer"] = tracerJson(c, *r.tracer);
   writeAtomically(outDir / "summary.json", summary.dump(2) + "\n");
 }
 
