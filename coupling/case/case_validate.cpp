@@ -246,12 +246,12 @@ void validateTracer(CaseConfig& c) {
   }
   const double dt = c.tracer.timeStep.value_or(0.0);  // the default is set by the flow
   // The breakthrough curve needs two samples: two tracer steps (llround(duration / step) of them
-  // run). The default step is chosen after the flow, 0.05 node at the fastest pore speed; that
+  // run). The default step is chosen after the flow, 0.1 node at the fastest pore speed; that
   // speed is at most max_grid_peclet D / dx (else the test is refused), so the step is at least
-  // 0.05 dx^2 / (max_grid_peclet D).
+  // 0.1 dx^2 / (max_grid_peclet D).
   if (const auto& duration = c.tracer.duration) {
     const double step = dt > 0.0 ? dt
-                                 : 0.05 * c.domain.dx * c.domain.dx /
+                                 : 0.1 * c.domain.dx * c.domain.dx /
                                        (c.tracer.maxGridPeclet * c.tracer.diffusivity);
     if (!(*duration / step >= 1.5)) {  // llround(duration / step) < 2
       throw InputError(
@@ -262,7 +262,7 @@ void validateTracer(CaseConfig& c) {
                             *duration, dt, 2.0 * dt)
               : fmt::format("{} s is under two tracer steps (the breakthrough curve needs two "
                             "samples), and the step chosen after the flow (the fastest pore speed "
-                            "crossing 0.05 node) is at least {:.6g} s here, where the grid Peclet "
+                            "crossing 0.1 node) is at least {:.6g} s here, where the grid Peclet "
                             "number reaches tracer.max_grid_peclet = {:g}: use at least {:.6g} s "
                             "(more where the flow is slower), or give tracer.time_step",
                             *duration, step, c.tracer.maxGridPeclet, 2.0 * step));

@@ -55,13 +55,22 @@ double sum(double v, MPI_Comm comm) {
   return v;
 }
 
+// Nodes the fastest pore speed crosses per tracer step: the default step's, and the most a
+// given tracer.time_step may take (coupling/case/case_validate.cpp assumes the same default).
+constexpr double kDefaultCrossing = 0.1;
+
 // The time step, the grid Peclet number and their limits (the same on every rank: `fastest` is a
 // global maximum). Throws InputError naming the key.
 void chooseTimeStep(const CaseConfig& c, double fastest, TracerResult& r) {
   const auto& t = c.tracer;
   const double dx = c.domain.dx, flowDt = c.units.dt();
-  // Default: the step in which the fastest pore speed crosses 0.05 node.
-  r.timeStep = t.timeStep.value_or(fastest > 0.0 ? 0.05 / fastest * flowDt : flowDt);
+  // Default: the step in which the fastest pore speed crosses 0.1 node, the most a given step may
+  // (the flow is frozen, so the solute's step is not the flow's). The grid Peclet number does not
+  // depend on it; at one Peclet number the lattice's diffusivity and speed both grow with the
+  // step, and so do its time-discretisation errors: the column's breakthrough (grid Peclet 8)
+  // moved by +0.018 % in mean residence time, -0.006 % in the ADE's Peclet number and -0.002 % in
+  // the mobile fraction from 0.05 node per step to 0.1, +0.08 % in the mean at 0.2, +0.31 % at 0.4.
+  r.timeStep = t.timeStep.value_or(fastest > 0.0 ? kDefaultCrossing / fastest * flowDt : flowDt);
   r.gridPeclet = c.units.velocityToSI(fastest) * dx / t.diffusivity;
   if (r.gridPeclet > t.maxGridPeclet) {
     throw InputError(
@@ -75,7 +84,7 @@ void chooseTimeStep(const CaseConfig& c, double fastest, TracerResult& r) {
                     dx * t.maxGridPeclet / r.gridPeclet));
   }
   const double crossing = fastest * r.timeStep / flowDt;
-  if (crossing > 0.1) {
+  if (t.timeStep && crossing > kDefaultCrossing) {
     throw InputError(c.sourceFile, "tracer.time_step",
                      fmt::format("{} s: the largest pore speed would cross {:.3g} nodes per "
                                  "tracer step (at most 0.1); use at most {:.3g} s",
@@ -197,7 +206,7 @@ std::optional<TracerResult> run(const CaseConfig& c, const lbm::Decomposition& d
   if (t.duration && steps < 2) {  // check refuses what it can see; the flow's step shows here
     throw InputError(c.sourceFile, "tracer.duration",
                      fmt::format("{} s is under two tracer steps of {:.6g} s (the fastest pore "
-                                 "speed crossing 0.05 node; the breakthrough curve needs two "
+                                 "speed crossing 0.1 node; the breakthrough curve needs two "
                                  "samples): use at least {:.6g} s",
                                  *t.duration, r.timeStep, 2.0 * r.timeStep));
   }

@@ -15,7 +15,7 @@
 // (InputError naming tracer.diffusivity or tracer.time_step) a diffusivity whose grid Peclet
 // number, largest pore speed x dx / D, exceeds tracer.max_grid_peclet (the lattice does not
 // resolve it: its fronts overshoot, docs/verification.md), and a time step in which the fastest
-// pore speed crosses more than 0.1 node.
+// pore speed crosses more than 0.1 node; the default step is the one in which it crosses 0.1.
 
 #include <array>
 #include <filesystem>

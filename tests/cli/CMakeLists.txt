@@ -279,11 +279,11 @@ lbdem_cli_one_line(packing_file_header_only 2 "^lbdem: error: .*header_only.csv:
 # tracer.time_step given, or of the least step the default can be (0.05 dx^2 / (max_grid_peclet D)
 # = 0.25 s in pipe3d_tracer); two steps are accepted.
 lbdem_cli_one_line(tracer_duration_one_step 2 "^lbdem: error: .*pipe3d_tracer.toml: tracer.duration: 1 s is under two tracer steps of tracer.time_step = 0.8 s .*use at least 1.6 s$" $<TARGET_FILE:lbdem> check ${CASES}/pipe3d_tracer.toml --set tracer.duration=1 tracer.time_step=0.8)
-lbdem_cli_one_line(tracer_duration_under_least_step 2 "^lbdem: error: .*pipe3d_tracer.toml: tracer.duration: 0.2 s is under two tracer steps .* at least 0.25 s here.* use at least 0.5 s" $<TARGET_FILE:lbdem> check ${CASES}/pipe3d_tracer.toml --set tracer.duration=0.2)
+lbdem_cli_one_line(tracer_duration_under_least_step 2 "^lbdem: error: .*pipe3d_tracer.toml: tracer.duration: 0.2 s is under two tracer steps .* at least 0.5 s here.* use at least 1 s" $<TARGET_FILE:lbdem> check ${CASES}/pipe3d_tracer.toml --set tracer.duration=0.2)
 lbdem_cli_test(tracer_duration_two_steps 0 "valid" $<TARGET_FILE:lbdem> check ${CASES}/pipe3d_tracer.toml --set tracer.duration=1.6 tracer.time_step=0.8)
 # Without tracer.time_step the step is chosen from the flow (2.5 s in pipe3d_tracer, its peak
 # 2e-5 m/s crossing 0.05 mm): 3 s is one step, refused once the flow is known, naming the key.
-lbdem_cli_one_line(tracer_duration_one_flow_step 2 "^lbdem: error: .*pipe3d_tracer.toml: tracer.duration: 3 s is under two tracer steps of 2.5[0-9]* s .*use at least 5.0[0-9]* s$" $<TARGET_FILE:lbdem> run ${CASES}/pipe3d_tracer.toml --out ${SCRATCH}/tracer_one_step --overwrite --quiet --set tracer.duration=3 output.vtk=false output.hdf5=false)
+lbdem_cli_one_line(tracer_duration_one_flow_step 2 "^lbdem: error: .*pipe3d_tracer.toml: tracer.duration: 3 s is under two tracer steps of 5.0[0-9]* s .*use at least 10.0[0-9]* s$" $<TARGET_FILE:lbdem> run ${CASES}/pipe3d_tracer.toml --out ${SCRATCH}/tracer_one_step --overwrite --quiet --set tracer.duration=3 output.vtk=false output.hdf5=false)
 # Two spheres of r = 0.5 mm at x = 0.2 and 2.3 mm in a 2.4 mm box, periodic along x: 0.3 mm apart
 # through the face, an overlap of 1.4 radii, refused as the same pair 0.3 mm apart inside the box
 # is; 1.2 mm apart either way round (x = 0.6 and 1.8 mm), they are accepted.

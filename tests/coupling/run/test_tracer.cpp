@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "case_config.h"
 #include "scratch_dir.h"
@@ -131,6 +132,40 @@ TEST(TracerTest, PulseThroughAPipeDispersesAsTaylorAndAris) {
   const double solute = t.hydraulicTime * t.solutePoreVolume / t.poreVolume;
   EXPECT_NEAR(t.moments.mean / solute, 1.0, 2.0 / t.advectionDispersion.peclet);
   EXPECT_LT(t.advectionDispersion.residual, 1e-2);
+}
+
+// The default tracer step, in which the fastest pore speed crosses 0.1 node, against half of it
+// through the fixed bed (cases/fixed_bed.toml, grid Peclet 5.5): the breakthrough's mean
+// residence time, variance, ADE Peclet number and mobile fraction within 0.1 %, the recovery
+// within 1e-6 (the column, grid Peclet 8: 0.02 % in the mean; at 0.4 node per step 0.3 %).
+TEST(TracerTest, DefaultStepGivesTheBreakthroughOfHalfTheStep) {
+  if (!serial()) GTEST_SKIP() << "serial test";
+  const std::vector<std::string> keys = {"tracer.side=top", "tracer.diffusivity=1e-8",
+                                         "output.vtk=false", "output.hdf5=false"};
+  const CaseConfig config = loadCase(LBDEM_SOURCE_DIR "/cases/fixed_bed.toml", keys);
+  const RunResult a = runSerial(config, scratchDir("tracer_step") / "out");
+  ASSERT_TRUE(a.tracer.has_value());
+  std::vector<std::string> half = keys;
+  char step[64];
+  std::snprintf(step, sizeof step, "tracer.time_step=%.17g", 0.5 * a.tracer->timeStep);
+  half.push_back(step);
+  const RunResult b = runSerial(loadCase(LBDEM_SOURCE_DIR "/cases/fixed_bed.toml", half),
+                                scratchDir("tracer_half_step") / "out");
+  ASSERT_TRUE(b.tracer.has_value());
+  const TracerResult &s = *a.tracer, &h = *b.tracer;
+  std::printf(
+      "steps of %.5g s and %.5g s: mean residence time %.6g / %.6g s, variance %.6g / %.6g s^2, "
+      "ADE Pe %.6g / %.6g, mobile fraction %.6g / %.6g\n",
+      s.timeStep, h.timeStep, s.moments.mean, h.moments.mean, s.moments.variance,
+      h.moments.variance, s.advectionDispersion.peclet, h.advectionDispersion.peclet,
+      s.mobileImmobile.mobileFraction, h.mobileImmobile.mobileFraction);
+  EXPECT_NEAR(h.timeStep / s.timeStep, 0.5, 1e-6);
+  EXPECT_NEAR(s.moments.mean / h.moments.mean, 1.0, 1e-3);
+  EXPECT_NEAR(s.moments.variance / h.moments.variance, 1.0, 1e-3);
+  EXPECT_NEAR(s.advectionDispersion.peclet / h.advectionDispersion.peclet, 1.0, 1e-3);
+  EXPECT_NEAR(s.mobileImmobile.mobileFraction / h.mobileImmobile.mobileFraction, 1.0, 1e-3);
+  EXPECT_NEAR(s.recovered, h.recovered, 1e-6);
+  EXPECT_GT(s.recovered, 0.99);  // the whole curve
 }
 
 // A diffusivity the lattice does not resolve is refused, naming the key and the limit.
