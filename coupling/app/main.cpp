@@ -3,7 +3,7 @@
 //   lbdem check CASE.toml [--set ...] [--print]
 //   lbdem sweep SWEEP.toml [--out DIR] [--overwrite] [--jobs N]
 //   lbdem sweep SWEEP.toml --emit slurm [--out DIR] [--overwrite] [--ranks N] [--threads T]
-//               [--time HH:MM:SS] [--partition P] [--account A]
+//               [--time HH:MM:SS] [--partition P] [--account A] [--mem SIZE]
 //   lbdem sweep SWEEP.toml [--out DIR] --tabulate
 //   lbdem bench [--json FILE] [--threads 1,2] [--quick]
 //   lbdem image-packing IMAGE --pixel-size M [--out FILE] [--threshold L] [--solid-dark] [--method
@@ -357,6 +357,16 @@ bool slurmName(const std::string& text) {
   });
 }
 
+// A size for #SBATCH --mem: a whole number of up to 12 digits, with an optional unit K, M, G, T.
+bool slurmMemory(const std::string& text) {
+  std::string digits = text;
+  if (!digits.empty() && std::string("KMGTkmgt").find(digits.back()) != std::string::npos)
+    digits.pop_back();
+  return !digits.empty() && digits.size() <= 12 &&
+         std::all_of(digits.begin(), digits.end(),
+                     [](char c) { return std::isdigit(static_cast<unsigned char>(c)); });
+}
+
 // A command line's mistake, told as one line naming the option and its value (exit status 2).
 struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -377,7 +387,7 @@ int sweepMain(int argc, char** argv) {
     return fmt::format("lbdem: error: {} (lbdem sweep --help)\n", e.what());
   });
   std::string file, outDir, jobsText = "1", emit, ranksText = "1", threadsText = "1",
-                            time = "01:00:00", partition, account;
+                            time = "01:00:00", partition, account, memory;
   bool overwrite = false, tabulate = false;
   app.add_option("sweep", file, "sweep file (TOML)")->required();
   app.add_option("--out", outDir, "output folder (default: runs/<sweep name>)")->type_name("DIR");
@@ -408,6 +418,11 @@ int sweepMain(int argc, char** argv) {
       ->needs(emitOption);
   app.add_option("--account", account, "with --emit: Slurm account to charge (default: yours)")
       ->type_name("A")
+      ->needs(emitOption);
+  app.add_option("--mem", memory,
+                 "with --emit: #SBATCH --mem, memory per node (Slurm's SIZE[K|M|G|T]; default: "
+                 "1.25 x the estimate of the largest case)")
+      ->type_name("SIZE")
       ->needs(emitOption);
   jobsOption->excludes(emitOption);
   jobsOption->excludes(tabulateFlag);
@@ -455,8 +470,15 @@ int sweepMain(int argc, char** argv) {
       batch.ranks = *ranks;
       batch.threads = *threads;
       batch.time = time;
+      if (!memory.empty() && !slurmMemory(memory)) {
+        throw UsageError("--mem " + memory +
+                         ": expected a memory size for Slurm, a whole number with K, M, G or T "
+                         "(e.g. 4G; M without one)");
+      }
       batch.partition = partition;
       batch.account = account;
+      batch.memory = memory;
+      batch.calledAs.assign(argv, argv + argc);
     }
     const Sweep sweep = loadSweep(file);
     if (outDir.empty())

@@ -7,19 +7,24 @@
 #include <time.h>
 #include <toml++/toml.h>
 
+#include <array>
 #include <cctype>
 #include <cerrno>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <thread>
 
 #include "case_config.h"
 #include "checked_write.h"
+#include "memory_estimate.h"
+#include "particle_file.h"
 
 extern char** environ;
 
@@ -175,28 +180,70 @@ nlohmann::json object(const nlohmann::json& j, const char* key) {
   return j.is_object() && j.contains(key) && j[key].is_object() ? j[key] : nlohmann::json::object();
 }
 
-// The line command.sh writes into a case's log before each run it makes (a --restart appends
-// to the log of the runs before it).
-constexpr const char* kAttemptMark = "command.sh: running";
+// The outlet's volume flux: the irrigation's outlet side where the case has [irrigation], else
+// the summary's own (the open sides' total, at its top level).
+std::string outletFlux(const nlohmann::json& s, const nlohmann::json& irrigation, const char* key) {
+  const std::string own = number(irrigation, key);
+  return own.empty() ? number(s, key) : own;
+}
 
-// The first line of a failed case's error in its log ("lbdem: error: ..." without the prefix),
-// else its last line; "" if the log says nothing. Of the last run the log holds.
+// The line command.sh writes into a case's log before each run it makes (a --restart appends
+// to the log of the runs before it), and the lines of an emitted sweep.slurm: before each run
+// of its task, and when a sweep is emitted with --overwrite over a case folder that holds a log
+// (the runs above it are an earlier sweep's).
+constexpr const char* kAttemptMark = "command.sh: running";
+constexpr const char* kTaskMark = "sweep.slurm: running";
+constexpr const char* kEmittedMark = "sweep.slurm: emitted";
+
+bool startsWith(const std::string& line, const char* prefix) { return line.rfind(prefix, 0) == 0; }
+
+// A line of MPI's or the scheduler's own banners rather than the case's: blank, a rule of
+// dashes, equals signs or asterisks, Open MPI's "[host:pid] *** An error occurred in MPI_Init"
+// block and its "[host:pid] Local abort before MPI_INIT completed ..." line, or a line of the
+// sweep's scripts.
+bool bannerLine(const std::string& line) {
+  const auto first = line.find_first_not_of(" \t\r");
+  if (first == std::string::npos) return true;
+  // Open MPI's lines may start with "[host:pid] ".
+  std::string rest = line.substr(first);
+  if (rest[0] == '[') {
+    const auto close = rest.find("] ");
+    if (close != std::string::npos) rest = rest.substr(close + 2);
+  }
+  if (rest.empty() || rest[0] == '*') return true;
+  if (line.find_first_not_of("-=* \t\r") == std::string::npos) return true;
+  if (line.find("Local abort before MPI_INIT completed") != std::string::npos) return true;
+  if (line.find("Local abort after MPI_FINALIZE") != std::string::npos) return true;
+  return startsWith(line, "sweep.slurm: ") || startsWith(line, "command.sh: ");
+}
+
+// The first line of a failed case's error in its log ("lbdem: error: ..." without the prefix);
+// without one (a failure outside lbdem: MPI that could not start, a crash), the first line that
+// is not a banner (bannerLine), else the last line; "" if the log says nothing. Of the last run
+// the log holds.
 std::string firstError(const fs::path& log) {
   std::ifstream in(log);
-  std::string line, last, error;
+  std::string line, first, last, error;
   const std::string prefix = "lbdem: error: ";
   while (std::getline(in, line)) {
-    if (line.rfind(kAttemptMark, 0) == 0) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (startsWith(line, kAttemptMark) || startsWith(line, kTaskMark) ||
+        startsWith(line, kEmittedMark)) {
+      first.clear();
       last.clear();
       error.clear();
       continue;
     }
     const auto at = line.find(prefix);
     if (at != std::string::npos && error.empty()) error = line.substr(at + prefix.size());
+    if (first.empty() && !bannerLine(line)) first = line;
     if (!line.empty()) last = line;
   }
-  return error.empty() ? last : error;
+  return !error.empty() ? error : !first.empty() ? first : last;
 }
+
+// #SBATCH --mem: this much more than the estimate of the largest case.
+constexpr double kMemoryMargin = 1.25;
 
 // A case stopped by SIGINT or SIGTERM after its checkpoint (lbdem's 130 and 143).
 bool interrupted(int status) { return status == 130 || status == 143; }
@@ -291,10 +338,11 @@ int writeTable(const Sweep& sweep, const fs::path& outDir, const std::vector<int
         number(packing, "porosity_contact"), number(packing, "porosity_hydraulic"),
         number(s, "steps"), converged ? (s["converged"].get<bool>() ? "true" : "false") : "",
         number(s, "max_speed_m_per_s"), number(s, "mean_speed_m_per_s"),
-        number(irrigation, "outlet_flux_m2_per_s"), number(irrigation, "outlet_flux_m3_per_s"),
-        number(s, "wall_time_s"), number(tracer, "hydraulic_residence_time_s"),
-        number(tracer, "mean_residence_time_s"), number(tracer, "mean_over_hydraulic"),
-        number(ade, "peclet"), number(ade, "dispersion_m2_per_s"), number(mim, "mobile_fraction"),
+        outletFlux(s, irrigation, "outlet_flux_m2_per_s"),
+        outletFlux(s, irrigation, "outlet_flux_m3_per_s"), number(s, "wall_time_s"),
+        number(tracer, "hydraulic_residence_time_s"), number(tracer, "mean_residence_time_s"),
+        number(tracer, "mean_over_hydraulic"), number(ade, "peclet"),
+        number(ade, "dispersion_m2_per_s"), number(mim, "mobile_fraction"),
         number(mim, "exchange_rate_per_s"), number(tracer, "recovered_fraction"), csvField(error));
   }
   io::writeFileAtomic(table, out);
@@ -409,6 +457,60 @@ void writeCommandScript(const fs::path& dir, const std::string& about, const std
   std::error_code ec;
   fs::permissions(dir / "command.sh", fs::perms::owner_exec | fs::perms::group_exec,
                   fs::perm_options::add, ec);
+}
+
+// A command line as one line of a comment: its words for bash, line breaks and other control
+// characters escaped.
+std::string commentLine(const std::vector<std::string>& words) {
+  std::string out;
+  for (const auto& w : words) {
+    if (!out.empty()) out += ' ';
+    for (const char ch : shellWord(w)) {
+      const unsigned char u = static_cast<unsigned char>(ch);
+      out += u < 0x20 || u == 0x7f ? fmt::format("\\x{:02x}", u) : std::string(1, ch);
+    }
+  }
+  return out;
+}
+
+// The memory lbdem check estimates for a case on `ranks` ranks, all on one node (what Slurm's
+// --mem, per node, must cover when the tasks share a node): estimateMemory's figures
+// (memory_estimate.h) without MPI, each rank the largest block of the split the run makes
+// (lbm::Decomposition: parallel.grid, else the split with the least halo per rank, blocks at
+// least 2 nodes wide), its halo included, plus 1 KiB per particle of particles.file and 100 MiB
+// for the libraries.
+double caseMemory(const CaseConfig& c, int ranks) {
+  const int d = c.domain.threeD() ? 3 : 2;
+  const std::array<int, 3> n{c.domain.nx, c.domain.ny, d == 3 ? c.domain.nz : 1};
+  std::array<int, 3> grid{c.parallel.grid[0], c.parallel.grid[1], d == 3 ? c.parallel.grid[2] : 1};
+  if (grid[0] <= 0 || grid[1] <= 0 || grid[2] <= 0) {
+    grid = {1, 1, 1};  // where no split fits, the run refuses; the whole lattice bounds it
+    double best = std::numeric_limits<double>::max();
+    for (int px = 1; px <= ranks; ++px) {
+      if (ranks % px) continue;
+      for (int py = 1; py <= ranks / px; ++py) {
+        if ((ranks / px) % py) continue;
+        const int pz = ranks / px / py;
+        if (d == 2 && pz != 1) continue;
+        if (n[0] / px < 2 || n[1] / py < 2 || (d == 3 && n[2] / pz < 2)) continue;
+        const double cost = double(px) * n[1] * n[2] + double(py) * n[0] * n[2] +
+                            (d == 3 ? double(pz) * n[0] * n[1] : 0.0);
+        if (cost < best) {
+          best = cost;
+          grid = {px, py, pz};
+        }
+      }
+    }
+  }
+  double nodes = 1;
+  for (int a = 0; a < d; ++a) nodes *= double((n[a] + grid[a] - 1) / grid[a] + 2);
+  const double particles =
+      c.particles.file.empty()
+          ? 0.0
+          : double(readParticleFile(c.particles.file, c.domain.dimension).size());
+  const double perRank = bytesPerNode(c, c.run.coarseLevels.value_or(0), ranks) * nodes +
+                         1024.0 * particles + 100.0 * 1024 * 1024;
+  return perRank * ranks;
 }
 
 }  // namespace
@@ -576,12 +678,35 @@ void emitSlurm(const Sweep& input, const std::string& self, const std::string& o
   makeFolder(out);
   makeFolder(logs);
 
+  // The memory of the largest case, for #SBATCH --mem (unless --mem was given).
+  double largest = 0;
+  std::string largestCase;
+  for (const SweepCase& c : sweep.cases) {
+    const double bytes = caseMemory(loadCase(sweep.base, c.overrides), o.ranks);
+    if (bytes > largest) {
+      largest = bytes;
+      largestCase = c.name;
+    }
+  }
+  const std::string memory =
+      !o.memory.empty()
+          ? o.memory
+          : fmt::format("{}M", std::uint64_t(std::ceil(kMemoryMargin * largest / 1048576.0)));
+
   std::string names, commands, list;
   for (std::size_t k = 0; k < n; ++k) {
     const SweepCase& c = sweep.cases[k];
     const fs::path dir = out / c.name;
     makeFolder(dir);
     fs::remove(dir / kExitStatusFile, ec);  // an earlier run's: this case has not run yet
+    // An earlier sweep's log stays, marked: the task does not continue the runs above the mark.
+    if (fs::exists(dir / "lbdem.log", ec)) {
+      std::ofstream log(dir / "lbdem.log", std::ios::app);
+      log << fmt::format(
+          "{} by lbdem sweep --emit slurm --overwrite: the runs above are an "
+          "earlier sweep's; its task starts this case afresh\n",
+          kEmittedMark);
+    }
     std::vector<std::string> command = {self};
     const std::vector<std::string> args = caseArguments(sweep, c, dir.string(), overwrite);
     command.insert(command.end(), args.begin(), args.end());
@@ -609,31 +734,50 @@ void emitSlurm(const Sweep& input, const std::string& self, const std::string& o
     if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '_' && ch != '-' && ch != '.')
       ch = '_';
   }
+  const std::string memoryNote =
+      !o.memory.empty()
+          ? fmt::format("# --mem={}: as given (lbdem sweep --mem).\n", o.memory)
+          : fmt::format(
+                "# --mem={}: {:.0f} % of the memory lbdem check estimates for the largest "
+                "case, {} ({} on {} rank(s)\n#   on one node); lbdem sweep --mem SIZE "
+                "writes another.\n",
+                memory, 100.0 * kMemoryMargin, shownName(largestCase), formatBytes(largest),
+                o.ranks);
   std::string text = fmt::format(
       "#!/bin/bash\n"
       "# lbdem sweep {sweep}: {n} cases as a Slurm job array, one task per case\n"
       "# (written by lbdem sweep --emit slurm; the list: {list}).\n"
+      "# Called as: {called}\n"
       "# Submit:   sbatch {script}\n"
+      "# Resubmit (a task stopped at its time limit, or some of them): sbatch --array=0,3 "
+      "{script}\n"
+      "#   a case that finished (exit_status 0) is skipped; one with a checkpoint continues "
+      "from it.\n"
       "# Tabulate when every task has finished (writes {table}):\n"
       "#   {tabulate}\n"
+      "{memory_note}"
       "#SBATCH --job-name={job}\n"
       "#SBATCH --array=0-{last}\n"
       "#SBATCH --ntasks={ranks}\n"
       "#SBATCH --cpus-per-task={threads}\n"
+      "#SBATCH --mem={memory}\n"
       "#SBATCH --time={time}\n",
       fmt::arg("sweep", sweepFile), fmt::arg("n", n),
-      fmt::arg("list", (out / "cases.txt").string()), fmt::arg("script", shellWord(script)),
-      fmt::arg("table", (out / "sweep.csv").string()), fmt::arg("tabulate", tabulate),
-      fmt::arg("job", jobName), fmt::arg("last", n - 1), fmt::arg("ranks", o.ranks),
-      fmt::arg("threads", o.threads), fmt::arg("time", o.time));
+      fmt::arg("list", (out / "cases.txt").string()),
+      fmt::arg("called", o.calledAs.empty() ? std::string("lbdem sweep --emit slurm")
+                                            : commentLine(o.calledAs)),
+      fmt::arg("script", shellWord(script)), fmt::arg("table", (out / "sweep.csv").string()),
+      fmt::arg("tabulate", tabulate), fmt::arg("memory_note", memoryNote), fmt::arg("job", jobName),
+      fmt::arg("last", n - 1), fmt::arg("ranks", o.ranks), fmt::arg("threads", o.threads),
+      fmt::arg("memory", memory), fmt::arg("time", o.time));
   if (!o.partition.empty()) text += fmt::format("#SBATCH --partition={}\n", o.partition);
   if (!o.account.empty()) text += fmt::format("#SBATCH --account={}\n", o.account);
   text += fmt::format(
       "#SBATCH --output={logs}/task_%a_job_%A.out\n"
       "\n"
-      "# The case of this array task; its lbdem output goes to its folder's lbdem.log and its "
-      "exit\n"
-      "# status to its folder's exit_status (what --tabulate reads).\n"
+      "# The case of this array task; its lbdem output is added to its folder's lbdem.log and "
+      "its\n"
+      "# exit status written to its folder's exit_status (what --tabulate reads).\n"
       "cases=({names})\n"
       "task=${{SLURM_ARRAY_TASK_ID:?is not set: submit this script with sbatch (a job array)}}\n"
       "case $task in\n"
@@ -642,18 +786,47 @@ void emitSlurm(const Sweep& input, const std::string& self, const std::string& o
       "esac\n"
       "name=${{cases[$task]}}\n"
       "dir={out}/$name\n"
+      "log=$dir/lbdem.log\n"
       "mkdir -p \"$dir\" || exit 1\n"
+      "# Resubmitted: a case that finished is not run again.\n"
+      "if [ \"$(cat \"$dir/{status}\" 2>/dev/null)\" = 0 ]; then\n"
+      "  echo \"sweep.slurm: task $task: case $name finished earlier (exit_status 0); skipped\" "
+      "| tee -a \"$log\"\n"
+      "  exit 0\n"
+      "fi\n"
+      "# A case a run of this sweep started (its last mark in the log a run's, not an emission's)"
+      "\n# and that left a complete checkpoint continues from its newest one (lbdem run "
+      "--restart).\n"
+      "restart=()\n"
+      "last=$(grep -E '^(sweep\\.slurm|command\\.sh): (running|emitted)' \"$log\" 2>/dev/null "
+      "| tail -n 1)\n"
+      "resumable=no\n"
+      "case $last in 'sweep.slurm: running'*|'command.sh: running'*) resumable=yes ;; esac\n"
+      "for state in \"$dir\"/checkpoint_*/state.json; do\n"
+      "  case $state in *.tmp/*) continue ;; esac\n"
+      "  if [ -f \"$state\" ] && [ $resumable = yes ]; then restart=(--restart \"$dir\"); fi\n"
+      "done\n"
       "rm -f \"$dir/{status}\"\n"
-      "export OMP_NUM_THREADS={threads}\n"
+      "# The threads of each rank: sbatch --cpus-per-task on the command line overrides the line "
+      "above.\n"
+      "threads=${{SLURM_CPUS_PER_TASK:-{threads}}}\n"
+      "export OMP_NUM_THREADS=$threads\n"
+      "# srun's MPI plugin: pmix starts Open MPI (Debian's and most others'); MPICH and Intel MPI\n"
+      "# take pmi2 (srun --mpi=list shows the cluster's). LBDEM_SRUN_MPI=pmi2 sbatch ... "
+      "chooses another.\n"
+      "mpi=${{LBDEM_SRUN_MPI:-pmix}}\n"
       "# At the time limit Slurm sends SIGTERM to this script and to the case: the case stops "
       "after\n"
       "# its step and writes a checkpoint (exit status 143); this script waits for it and records "
       "that.\n"
       "trap 'echo \"sweep.slurm: task $task: SIGTERM; waiting for case $name to stop\"' TERM\n"
-      "echo \"sweep.slurm: task $task: case $name on {ranks} rank(s) x {threads} thread(s); its "
-      "log: $dir/lbdem.log\"\n"
-      "srun --ntasks={ranks} --cpus-per-task={threads} \"${{command[@]}}\" > \"$dir/lbdem.log\" "
-      "2>&1\n"
+      "mark=\"{mark} $(date -u '+%Y-%m-%dT%H:%M:%SZ'): task $task of job "
+      "${{SLURM_ARRAY_JOB_ID:-?}}: case $name on {ranks} rank(s) x $threads thread(s)"
+      "${{restart:+, continued from its checkpoint}}\"\n"
+      "echo \"$mark; its log: $log\"\n"
+      "echo \"$mark\" >> \"$log\"\n"
+      "srun --mpi=\"$mpi\" --ntasks={ranks} --cpus-per-task=\"$threads\" \"${{command[@]}}\" "
+      "\"${{restart[@]}}\" >> \"$log\" 2>&1\n"
       "status=$?\n"
       "echo \"$status\" > \"$dir/{status}\"\n"
       "echo \"sweep.slurm: task $task: case $name finished with status $status\"\n"
@@ -661,7 +834,7 @@ void emitSlurm(const Sweep& input, const std::string& self, const std::string& o
       fmt::arg("logs", logs.string()), fmt::arg("names", names), fmt::arg("commands", commands),
       fmt::arg("last", n - 1), fmt::arg("out", shellWord(out.string())),
       fmt::arg("status", kExitStatusFile), fmt::arg("threads", o.threads),
-      fmt::arg("ranks", o.ranks));
+      fmt::arg("ranks", o.ranks), fmt::arg("mark", kTaskMark));
   io::writeFileAtomic(script, text);  // last: a script means every case folder is in place
 
   fmt::print("sweep: wrote {}: {} cases as a Slurm job array (tasks 0-{}; the list in {})\n",

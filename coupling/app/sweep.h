@@ -52,6 +52,12 @@ struct BatchOptions {
   std::string time = "01:00:00";  // wall-time limit of each case, HH:MM:SS
   std::string partition;          // none: the cluster's default
   std::string account;
+  // #SBATCH --mem (Slurm's SIZE[K|M|G|T], per node); none: 1.25 times the memory lbdem check
+  // estimates for the largest case on `ranks` ranks of one node, in MiB.
+  std::string memory;
+  // The command line that emitted the script, for a comment line in it (the script itself
+  // names the lbdem executable by its absolute path).
+  std::vector<std::string> calledAs;
 };
 
 // Writes, without running anything, outDir/sweep.slurm (a Slurm job array with one task per

@@ -109,7 +109,7 @@ lbdem_cli_test(sweep_emit_slurm_3d 0 "^5 cases, tasks 0-4, 5 case folders$" bash
 lbdem_cli_test(sweep_slurm_cases 0 "^cases=\\(Q0.3_n35 Q0.4_n35 Q0.5_n35 Q0.5_n30 Q0.5_n25\\)$" bash -c "test $(grep -c '^  [0-9]) command=(' ${EMITTED}) -eq 5 && test -d ${EMIT}/Q0.5_n25 && grep -qx '4	Q0.5_n25	${EMIT}/Q0.5_n25' ${EMIT}/cases.txt && test $(grep -c '^[0-9]	' ${EMIT}/cases.txt) -eq 5 && grep -q '^# submit: *sbatch ${EMITTED}$' ${EMIT}/cases.txt && grep -q '^# tabulate: .* --tabulate' ${EMIT}/cases.txt && grep '^cases=' ${EMITTED}")
 # The run command: this lbdem by its absolute path, run, the base case by its absolute path, the
 # case's folder and its overrides as the local sweep passes them, under srun with the threads.
-lbdem_cli_test(sweep_slurm_command 0 "^  3\\) command=\\(/.*/lbdem run /.*/cases/column.toml --out /.*/Q0.5_n30 --set 'irrigation.rate = 0.5' 'packing.target_porosity = 0.30'\\) ..$" bash -c "grep -qF \"  3) command=($<TARGET_FILE:lbdem> run ${CASES}/column.toml --out ${EMIT}/Q0.5_n30 --set 'irrigation.rate = 0.5' 'packing.target_porosity = 0.30') \" ${EMITTED} && grep -qxF 'srun --ntasks=2 --cpus-per-task=3 \"\${command[@]}\" > \"$dir/lbdem.log\" 2>&1' ${EMITTED} && grep -qx 'export OMP_NUM_THREADS=3' ${EMITTED} && grep -qF \"$<TARGET_FILE:lbdem> run ${CASES}/column.toml --out ${EMIT}/Q0.5_n30 --set 'irrigation.rate = 0.5' 'packing.target_porosity = 0.30'\" ${EMIT}/Q0.5_n30/command.sh && grep '^  3) ' ${EMITTED}")
+lbdem_cli_test(sweep_slurm_command 0 "^  3\\) command=\\(/.*/lbdem run /.*/cases/column.toml --out /.*/Q0.5_n30 --set 'irrigation.rate = 0.5' 'packing.target_porosity = 0.30'\\) ..$" bash -c "grep -qF \"  3) command=($<TARGET_FILE:lbdem> run ${CASES}/column.toml --out ${EMIT}/Q0.5_n30 --set 'irrigation.rate = 0.5' 'packing.target_porosity = 0.30') \" ${EMITTED} && grep -qxF 'srun --mpi=\"$mpi\" --ntasks=2 --cpus-per-task=\"$threads\" \"\${command[@]}\" \"\${restart[@]}\" >> \"$log\" 2>&1' ${EMITTED} && grep -qx 'threads=\${SLURM_CPUS_PER_TASK:-3}' ${EMITTED} && grep -qx 'export OMP_NUM_THREADS=$threads' ${EMITTED} && grep -qF \"$<TARGET_FILE:lbdem> run ${CASES}/column.toml --out ${EMIT}/Q0.5_n30 --set 'irrigation.rate = 0.5' 'packing.target_porosity = 0.30'\" ${EMIT}/Q0.5_n30/command.sh && grep '^  3) ' ${EMITTED}")
 lbdem_cli_test(sweep_slurm_syntax 0 "^syntax ok$" bash -c "bash -n ${EMITTED} && bash -n ${EMIT}/Q0.3_n35/command.sh && echo syntax ok")
 lbdem_cli_test(sweep_slurm_no_task 2 "sweep.slurm: no case has array task 7 .0 to 4." env SLURM_ARRAY_TASK_ID=7 bash ${EMITTED})
 set_tests_properties(cli.sweep_slurm_array cli.sweep_slurm_cases cli.sweep_slurm_command cli.sweep_slurm_syntax cli.sweep_slurm_no_task PROPERTIES FIXTURES_REQUIRED sweep_slurm)
@@ -137,6 +137,20 @@ file(CHMOD ${SCRATCH}/fake_slurm/srun PERMISSIONS OWNER_READ OWNER_WRITE OWNER_E
 set(EMIT2 ${SCRATCH}/sweep_emitted)
 lbdem_cli_test(sweep_emit_run 0 "^sweep: 2 cases, 0 failed. table .*sweep_emitted/sweep.csv" bash -c "rm -rf ${EMIT2} && $<TARGET_FILE:lbdem> sweep ${SCRATCH}/small_sweep.toml --emit slurm --out ${EMIT2} && grep -qx '#SBATCH --array=0-1' ${EMIT2}/sweep.slurm && ($<TARGET_FILE:lbdem> sweep ${SCRATCH}/small_sweep.toml --out ${EMIT2} --tabulate || test $? -eq 1) && grep -q '^Q0.5,unfinished,.*,not finished' ${EMIT2}/sweep.csv && SLURM_ARRAY_TASK_ID=0 PATH=${SCRATCH}/fake_slurm:$PATH bash ${EMIT2}/sweep.slurm && SLURM_ARRAY_TASK_ID=1 PATH=${SCRATCH}/fake_slurm:$PATH bash ${EMIT2}/sweep.slurm && grep -qx 0 ${EMIT2}/Q0.5/exit_status && grep -q '^done: ' ${EMIT2}/Q0.5/lbdem.log && $<TARGET_FILE:lbdem> sweep ${SCRATCH}/small_sweep.toml --out ${EMIT2} --tabulate && diff <(cut -d, -f1-12,14- ${SCRATCH}/sweep/sweep.csv) <(cut -d, -f1-12,14- ${EMIT2}/sweep.csv)")
 set_tests_properties(cli.sweep_tabulate_local cli.sweep_emit_run PROPERTIES FIXTURES_REQUIRED sweep_run)
+# Slurm as emitted (issue 36): the array's tasks run by bash with an srun of the test's own
+# (tests/cli/slurm_emitted.sh): srun --mpi=pmix and the threads sbatch gives, #SBATCH --mem from
+# the memory estimate, a task submitted again continuing its case from its checkpoint or
+# skipping a finished one, sweep.csv's outlet flux and error columns. A real Slurm:
+# scripts/slurm_check.sh (docs/command_line.md).
+foreach(check srun_line memory resubmit resume_run table)
+  add_test(NAME cli.slurm_${check}
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm_emitted.sh ${check} $<TARGET_FILE:lbdem> ${CASES} ${SCRATCH})
+  set_tests_properties(cli.slurm_${check} PROPERTIES LABELS cli ENVIRONMENT "${LBDEM_MPI_ENV}" TIMEOUT 300)
+endforeach()
+lbdem_cli_one_line(slurm_mem_refused 2 "^lbdem: error: --mem 4GB: expected a memory size for Slurm" $<TARGET_FILE:lbdem> sweep ${CASES}/column_sweep.toml --emit slurm --mem 4GB --out ${SCRATCH}/sweep_refused_mem)
+lbdem_cli_one_line(slurm_mem_without_emit 2 "^lbdem: error: --mem requires --emit" $<TARGET_FILE:lbdem> sweep ${CASES}/column_sweep.toml --mem 4G --out ${SCRATCH}/sweep_refused_mem)
+lbdem_cli_test(slurm_mem_refused_nothing 0 "^nothing written$" bash -c "test ! -e ${SCRATCH}/sweep_refused_mem && echo nothing written")
+set_tests_properties(cli.slurm_mem_refused_nothing PROPERTIES DEPENDS "cli.slurm_mem_refused;cli.slurm_mem_without_emit")
 # A folder that cannot be made (its parent is a file): one line, exit 1.
 lbdem_cli_one_line(sweep_emit_cannot_write 1 "^lbdem: error: .*/small_sweep.toml/out: cannot create the folder: Not a directory$" $<TARGET_FILE:lbdem> sweep ${SCRATCH}/small_sweep.toml --emit slurm --out ${SCRATCH}/small_sweep.toml/out)
 lbdem_cli_one_line(sweep_tabulate_no_folder 2 "^lbdem: error: .*small_sweep.toml: --out: .*/sweep_never_emitted: no such folder" $<TARGET_FILE:lbdem> sweep ${SCRATCH}/small_sweep.toml --out ${SCRATCH}/sweep_never_emitted --tabulate)
