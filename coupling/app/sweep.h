@@ -61,13 +61,16 @@ struct BatchOptions {
 };
 
 // Writes, without running anything, outDir/sweep.slurm (a Slurm job array with one task per
-// case, each running `srun self caseArguments(...)` into outDir/<name>, its output in
-// outDir/<name>/lbdem.log and its exit status in outDir/<name>/exit_status), outDir/cases.txt
-// (task, case, folder), outDir/<name>/command.sh (the case's command line) and the folder
-// outDir/logs (Slurm's own output of each task); paths in them are absolute. Prints how to
-// submit and tabulate. Refuses (InputError for --out) an outDir that is not empty unless
-// overwrite, which replaces these files and passes --overwrite to the runs (nothing else in
-// the folder is removed). Throws io::WriteError when a folder or file cannot be written.
+// case, each running `srun --mpi=pmix self caseArguments(...)` into outDir/<name>, its output
+// added to outDir/<name>/lbdem.log and its exit status in outDir/<name>/exit_status; submitted
+// again, a task skips a case whose exit_status is 0 and continues one that holds a checkpoint of
+// its runs with --restart; #SBATCH --mem 1.25 times the estimate of the largest case unless
+// options.memory), outDir/cases.txt (task, case, folder), outDir/<name>/command.sh (the case's
+// command line) and the folder outDir/logs (Slurm's own output of each task); paths in them
+// are absolute. Prints how to submit and tabulate. Refuses (InputError for --out) an outDir
+// that is not empty unless overwrite, which replaces these files, marks the cases' logs (their
+// runs are not continued) and passes --overwrite to the runs (nothing else in the folder is
+// removed). Throws io::WriteError when a folder or file cannot be written.
 void emitSlurm(const Sweep& sweep, const std::string& self, const std::string& outDir,
                bool overwrite, const BatchOptions& options);
 
