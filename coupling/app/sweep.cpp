@@ -199,7 +199,8 @@ bool startsWith(const std::string& line, const char* prefix) { return line.rfind
 
 // A line of MPI's or the scheduler's own banners rather than the case's: blank, a rule of
 // dashes, equals signs or asterisks, Open MPI's "[host:pid] *** An error occurred in MPI_Init"
-// block and its "[host:pid] Local abort before MPI_INIT completed ..." line, or a line of the
+// block and its "[host:pid] Local abort before MPI_INIT completed ..." line, a line of srun's
+// or slurmstepd's ("srun: error: node7: task 0: Exited with exit code 1"), or a line of the
 // sweep's scripts.
 bool bannerLine(const std::string& line) {
   const auto first = line.find_first_not_of(" \t\r");
@@ -214,7 +215,8 @@ bool bannerLine(const std::string& line) {
   if (line.find_first_not_of("-=* \t\r") == std::string::npos) return true;
   if (line.find("Local abort before MPI_INIT completed") != std::string::npos) return true;
   if (line.find("Local abort after MPI_FINALIZE") != std::string::npos) return true;
-  return startsWith(line, "sweep.slurm: ") || startsWith(line, "command.sh: ");
+  return startsWith(line, "sweep.slurm: ") || startsWith(line, "command.sh: ") ||
+         startsWith(line, "srun: ") || startsWith(line, "slurmstepd");
 }
 
 // The first line of a failed case's error in its log ("lbdem: error: ..." without the prefix);

@@ -152,9 +152,10 @@ resume_run)
   grep -Eq '^long,0,.*,20000,' "$dir/out/sweep.csv" || fail "the row is not the finished run's: $(cat "$dir/out/sweep.csv")"
   ;;
 table)
-  # A case without [irrigation] (the fixed bed's own pressure drop), one with it, and three that
-  # fail: MPI that cannot start, the same with lbdem's own error after it, a crash with no line.
-  printf 'base = "%s"\n[[case]]\nname = "plain"\nset = ["run.max_steps = 300", %s]\n[[case]]\nname = "irrigated"\nset = ["run.max_steps = 300", "irrigation.rate = 0.3", %s]\n[[case]]\nname = "mpi"\nset = []\n[[case]]\nname = "mpi_lbdem"\nset = []\n[[case]]\nname = "stars"\nset = []\n' "$bed" "$quiet" "$quiet" > "$dir/sweep.toml"
+  # A case without [irrigation] (the fixed bed's own pressure drop), one with it, and four that
+  # fail: MPI that cannot start, the same with lbdem's own error in it, MPI's asterisk lines
+  # alone (the last line then), Open MPI under srun without PMIx.
+  printf 'base = "%s"\n[[case]]\nname = "plain"\nset = ["run.max_steps = 300", %s]\n[[case]]\nname = "irrigated"\nset = ["run.max_steps = 300", "irrigation.rate = 0.3", %s]\n[[case]]\nname = "mpi"\nset = []\n[[case]]\nname = "mpi_lbdem"\nset = []\n[[case]]\nname = "stars"\nset = []\n[[case]]\nname = "srun_none"\nset = []\n' "$bed" "$quiet" "$quiet" > "$dir/sweep.toml"
   "$lbdem" sweep "$dir/sweep.toml" --emit slurm --out "$dir/out" > /dev/null || fail "emit"
   for n in 0 1; do SLURM_ARRAY_TASK_ID=$n PATH="$dir/exec:$PATH" bash "$dir/out/sweep.slurm" > /dev/null || fail "task $n"; done
   # Open MPI's output when it cannot start (a component missing, srun without PMIx).
@@ -170,7 +171,22 @@ used on your system.
 [node7:05652] ***    and potentially your MPI job)
 [node7:05652] Local abort before MPI_INIT completed completed successfully, but am not able to aggregate error messages, and not able to guarantee that all other processes were killed!
 TXT
+  # Debian's Open MPI under srun --mpi=none (scripts/slurm_check.sh prints it).
+  cat > "$dir/srun_none.txt" <<'TXT'
+srun: error: node7: task 0: Exited with exit code 1
+--------------------------------------------------------------------------
+The application appears to have been direct launched using "srun",
+but OMPI was not built with SLURM's PMI support and therefore cannot
+execute.
+--------------------------------------------------------------------------
+*** An error occurred in MPI_Init
+*** on a NULL communicator
+*** MPI_ERRORS_ARE_FATAL (processes in this communicator will now abort,
+***    and potentially your MPI job)
+[node7:18280] Local abort before MPI_INIT completed completed successfully, but am not able to aggregate error messages, and not able to guarantee that all other processes were killed!
+TXT
   FAKE_RUN="cat $dir/banner.txt >> $dir/out/mpi/lbdem.log" FAKE_STATUS=1 task 2 > /dev/null
+  FAKE_RUN="cat $dir/srun_none.txt >> $dir/out/srun_none/lbdem.log" FAKE_STATUS=1 task 5 > /dev/null
   FAKE_RUN="{ head -n 5 $dir/banner.txt; echo 'lbdem: error: the run failed here'; tail -n 5 $dir/banner.txt; } >> $dir/out/mpi_lbdem/lbdem.log" FAKE_STATUS=1 task 3 > /dev/null
   FAKE_RUN="sed -n '6,9p' $dir/banner.txt >> $dir/out/stars/lbdem.log" FAKE_STATUS=134 task 4 > /dev/null
   "$lbdem" sweep "$dir/sweep.toml" --out "$dir/out" --tabulate
@@ -188,6 +204,7 @@ for name in ("plain", "irrigated"):
 assert "irrigation" not in json.load(open(out + "/plain/summary.json"))
 assert rows["mpi"]["error"] == "A requested component was not found, or was unable to be opened.  This", rows["mpi"]
 assert rows["mpi_lbdem"]["error"] == "the run failed here", rows["mpi_lbdem"]
+assert rows["srun_none"]["error"] == 'The application appears to have been direct launched using "srun",', rows["srun_none"]
 assert rows["stars"]["status"] == "134" and rows["stars"]["error"].endswith("and potentially your MPI job)"), rows["stars"]
 print("sweep.csv: fluxes and errors as expected")
 PY
