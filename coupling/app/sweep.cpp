@@ -673,17 +673,12 @@ void emitSlurm(const Sweep& input, const std::string& self, const std::string& o
                "refuses array indices above 1000; split the sweep or ask its administrators\n",
                n);
   }
-  const std::string tabulate =
-      shellWords({self, "sweep", sweepFile, "--out", out.string(), "--tabulate"});
-  const std::string script = (out / "sweep.slurm").string();
-  const fs::path logs = out / "logs";
-  makeFolder(out);
-  makeFolder(logs);
-
-  // The memory of the largest case, for #SBATCH --mem (unless --mem was given).
+  // The memory of the largest case, for #SBATCH --mem (unless --mem was given), before
+  // anything is written: a particle file that cannot be read is refused.
   double largest = 0;
   std::string largestCase;
   for (const SweepCase& c : sweep.cases) {
+    if (!o.memory.empty()) break;
     const double bytes = caseMemory(loadCase(sweep.base, c.overrides), o.ranks);
     if (bytes > largest) {
       largest = bytes;
@@ -694,6 +689,13 @@ void emitSlurm(const Sweep& input, const std::string& self, const std::string& o
       !o.memory.empty()
           ? o.memory
           : fmt::format("{}M", std::uint64_t(std::ceil(kMemoryMargin * largest / 1048576.0)));
+
+  const std::string tabulate =
+      shellWords({self, "sweep", sweepFile, "--out", out.string(), "--tabulate"});
+  const std::string script = (out / "sweep.slurm").string();
+  const fs::path logs = out / "logs";
+  makeFolder(out);
+  makeFolder(logs);
 
   std::string names, commands, list;
   for (std::size_t k = 0; k < n; ++k) {
