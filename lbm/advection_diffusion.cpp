@@ -86,7 +86,6 @@ AdvectionDiffusion<L>::AdvectionDiffusion(std::array<int, 3> n,
   stride_ = (std::size_t(n_[0]) + detail::kBlock - 1) / detail::kBlock * detail::kBlock;
   plane_ = stride_ * std::size_t(rows());
   g_ = alignedZeros(std::size_t(Q) * plane_);
-  next_ = alignedZeros(std::size_t(Q) * plane_);
   u_.assign(std::size_t(D) * plane_, 0.0f);
   solid_.assign(nodes_, 0);
   rowFlow_.assign(std::size_t(rows()) * 2 * kSides, 0.0);
@@ -297,8 +296,7 @@ void AdvectionDiffusion<L>::setSolid(const std::vector<std::uint8_t>& solid) {
   // 0 to, in a line with fluid nodes).
   for (std::size_t n = 0; n < nodes_; ++n) {
     if (!solid_[n]) continue;
-    for (int i = 0; i < Q; ++i)
-      g_[std::size_t(i) * plane_ + at(n)] = next_[std::size_t(i) * plane_ + at(n)] = 0.0;
+    for (int i = 0; i < Q; ++i) g_[std::size_t(i) * plane_ + at(n)] = 0.0;
   }
   describeLines();
 }
@@ -318,21 +316,20 @@ void AdvectionDiffusion<L>::setConcentration(const std::vector<double>& c) {
   }
 }
 
-// Virtual row v of the band's ring: row v of the block, or across the slowest axis (y in 2D, z
-// in 3D) where it is periodic the row it wraps to; none otherwise. Its lines with fluid are
-// collided into the ring's slot v mod (2 S + 1); along a periodic x, the guards before and after
-// the row take its other end.
+// Virtual row v: row v of the block, or across the slowest axis (y in 2D, z in 3D) where it is
+// periodic the row it wraps to; none otherwise (then `row` is left as it is). Its lines with fluid
+// are collided into `row` (Q rows of the ring's width); along a periodic x, the guards before and
+// after the row take its other end.
 template <class L>
-void AdvectionDiffusion<L>::collideRow(double* ring, long v) const {
+void AdvectionDiffusion<L>::collideRow(double* row, long v) const {
   const long rowCount = rows();
   long p = v;
   if (p < 0 || p >= rowCount) {
     if (sides_[std::size_t(2 * (D - 1))].type != TransportSideType::Periodic) return;
     p = ((p % rowCount) + rowCount) % rowCount;
   }
-  const long span = 2L * (D == 2 ? 1 : n_[1]) + 1;
   const std::size_t width = stride_ + 2 * kRingGuard;
-  double* slot = ring + std::size_t(((v % span) + span) % span) * Q * width + kRingGuard;
+  double* slot = row + kRingGuard;
   const double omegaPlus = 1.0 / tauPlus_, omegaMinus = 1.0 / tauMinus_;
   using detail::NodeVector;
   const double* g = g_.get() + std::size_t(p) * stride_;
@@ -369,7 +366,6 @@ void AdvectionDiffusion<L>::collideRow(double* ring, long v) const {
 // population in that direction, a Neighbour side's entering one. What crosses the open sides is
 // summed into in[side] and out[side], node by node in x order.
 template <class L>
-template <bool Streaming>
 void AdvectionDiffusion<L>::streamRow(const double* ring, int r, double* in, double* out) {
   for (int s = 0; s < 2 * kSides; ++s) in[s] = 0.0;
   const int y = r % n_[1], z = r / n_[1];
@@ -412,7 +408,7 @@ void AdvectionDiffusion<L>::streamRow(const double* ring, int r, double* in, dou
       src[mz] = slot(front) + std::size_t(mz) * width;
     }
   }
-  double* next = next_.get() + std::size_t(r) * stride_;
+  double* next = g_.get() + std::size_t(r) * stride_;  // in place: row r was collided S rows ago
   using detail::kBlock;
   using detail::kVectorDoubles;
   using detail::NodeVector;
@@ -424,8 +420,8 @@ void AdvectionDiffusion<L>::streamRow(const double* ring, int r, double* in, dou
       for (std::size_t h = 0; h < std::size_t(kBlock); h += kVectorDoubles) {
 #pragma GCC unroll 7
         for (int i = 0; i < Q; ++i) {
-          detail::storeLine<Streaming>(next + std::size_t(i) * plane_ + x0 + h,
-                                       detail::loadNodes(src[i] + x0 + h));
+          detail::storeNodes(next + std::size_t(i) * plane_ + x0 + h,
+                             detail::loadNodes(src[i] + x0 + h));
         }
       }
       continue;
@@ -468,56 +464,69 @@ void AdvectionDiffusion<L>::streamRow(const double* ring, int r, double* in, dou
 #pragma GCC unroll 7
     for (int i = 0; i < Q; ++i) {
       for (std::size_t h = 0; h < std::size_t(kBlock); h += kVectorDoubles) {
-        detail::storeLine<Streaming>(next + std::size_t(i) * plane_ + x0 + h,
-                                     detail::loadNodes(tile[i] + h));
+        detail::storeNodes(next + std::size_t(i) * plane_ + x0 + h, detail::loadNodes(tile[i] + h));
       }
     }
   }
 }
 
-// The step in one pass: the bands of rows taken by the threads in contiguous shares; in each,
-// row r + S collided into the ring and then row r streamed out of it, after a band that does not
-// follow the thread's last one the S rows on either side of its first row collided first. Above
-// a lattice the caches cannot hold, the next step's populations are written with non-temporal
-// stores (no read of the lines they replace). What crosses the open sides is summed per row,
+// The step in one pass, in place: the rows in contiguous shares, one per thread; in each share
+// row r + S collided into the thread's ring and then row r streamed out of it into the same
+// array, over the row it replaces (collided S rows before, its lines still in cache: no
+// write-allocate traffic, one population array). The rows a share needs from its neighbours'
+// (the S on either side of its ends, and across a periodic slowest axis the other end's) are
+// overwritten by them during the pass: each share's first 2 S rows about its start are collided
+// into an edge buffer before any row is written. What crosses the open sides is summed per row,
 // then over the rows in order (the same sums for any number of threads).
 template <class L>
 void AdvectionDiffusion<L>::stream() {
   const int rowCount = rows();
   const long reach = D == 2 ? 1 : n_[1];
-  const int bandRows = D == 2 ? 16 : int(std::min<long>(rowCount, 4 * reach));
-  const int bandCount = (rowCount + bandRows - 1) / bandRows;
+  const long span = 2 * reach + 1;
+  const std::size_t rowDoubles = std::size_t(Q) * (stride_ + 2 * kRingGuard);
   const int team = omp_get_max_threads();
-  const std::size_t ringSize = std::size_t(2 * reach + 1) * Q * (stride_ + 2 * kRingGuard);
-  while (int(rings_.size()) < team) rings_.push_back(alignedZeros(ringSize));
-  bands_.reset(bandCount, team);
-  // The populations of both steps beyond 24 MB (the L3 cache of the machines measured is 32 MB):
-  // non-temporal stores (3D 256 x 256 x 128, one thread: 107-129 MLUPS with them, 66-108 without);
-  // within it ordinary stores, the lines read back from the cache (600 x 200: 300-400 MLUPS
-  // against 230-240).
-  const bool streaming = 2.0 * Q * double(plane_) * sizeof(double) > 24.0 * (1 << 20);
+  while (int(rings_.size()) < team) rings_.push_back(alignedZeros(std::size_t(span) * rowDoubles));
+  while (int(edges_.size()) < team)
+    edges_.push_back(alignedZeros(std::size_t(2 * reach) * rowDoubles));
 #pragma omp parallel
   {
-    const int thread = omp_get_thread_num();
+    const int thread = omp_get_thread_num(), threads = omp_get_num_threads();
+    auto start = [&](int k) { return long(rowCount) * k / threads; };
+    // Edge k: the collided virtual rows [start(k) - S, start(k) + S).
+    for (long v = start(thread) - reach; v < start(thread) + reach; ++v) {
+      collideRow(
+          edges_[std::size_t(thread)].get() + std::size_t(v - start(thread) + reach) * rowDoubles,
+          v);
+    }
+#pragma omp barrier
+    const long a = start(thread), b = start(thread + 1);
     double* ring = rings_[std::size_t(thread)].get();
-    int last = -2;
-    for (int band; (band = bands_.next(thread)) >= 0;) {
-      const int first = band * bandRows, end = std::min(rowCount, first + bandRows);
-      if (band != last + 1) {
-        for (long v = first - reach; v < first + reach; ++v) collideRow(ring, v);
+    // Virtual row v into its slot: the share's own rows collided now (not written before row
+    // v - S is streamed), the others' taken from their edges.
+    auto place = [&](long v) {
+      double* slot = ring + std::size_t(((v % span) + span) % span) * rowDoubles;
+      if (v >= a && v < b) {
+        collideRow(slot, v);
+        return;
       }
-      last = band;
-      for (int r = first; r < end; ++r) {
-        collideRow(ring, r + reach);
+      const double* from;
+      if (v < a) {
+        from = edges_[std::size_t(thread)].get() + std::size_t(v - a + reach) * rowDoubles;
+      } else if (thread + 1 < threads) {
+        from = edges_[std::size_t(thread) + 1].get() + std::size_t(v - b + reach) * rowDoubles;
+      } else {  // past the last row: across the slowest axis, the first share's edge
+        from = edges_[0].get() + std::size_t(v - rowCount + reach) * rowDoubles;
+      }
+      std::copy(from, from + rowDoubles, slot);
+    };
+    if (a < b) {
+      for (long v = a - reach; v < a + reach; ++v) place(v);
+      for (long r = a; r < b; ++r) {
+        place(r + reach);
         double* in = rowFlow_.data() + std::size_t(r) * 2 * kSides;
-        if (streaming) {
-          streamRow<true>(ring, r, in, in + kSides);
-        } else {
-          streamRow<false>(ring, r, in, in + kSides);
-        }
+        streamRow(ring, int(r), in, in + kSides);
       }
     }
-    _mm_sfence();
   }
   std::array<double, kSides> in{}, out{};  // this step's, added to the totals below
   for (int row = 0; row < rowCount; ++row) {
@@ -537,7 +546,6 @@ void AdvectionDiffusion<L>::stream() {
     add(in_[std::size_t(side)], inLost_[std::size_t(side)], in[std::size_t(side)]);
     add(out_[std::size_t(side)], outLost_[std::size_t(side)], out[std::size_t(side)]);
   }
-  g_.swap(next_);
   ++steps_;
 }
 

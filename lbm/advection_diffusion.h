@@ -35,7 +35,6 @@
 #include <memory>
 #include <vector>
 
-#include "band_queue.h"
 #include "decomposition.h"
 #include "transport_descriptor.h"
 
@@ -85,11 +84,11 @@ class AdvectionDiffusion {
 
   // One collision and streaming step: collide(), then (with Neighbour sides) the faces'
   // exchange, then stream(). collide() collides the nodes of the Neighbour sides' faces only
-  // (what leaving() hands over); stream() makes the whole step in one pass over the block:
-  // row by row, each row's lines collided into a small ring of rows that stays in cache and the
-  // rows behind streamed out of it into the next step's populations (a pull: each node takes
-  // what its neighbours' collisions sent it). OpenMP threads take bands of rows in contiguous
-  // shares (band_queue.h).
+  // (what leaving() hands over); stream() makes the whole step in one pass over the block, in
+  // place: row by row, each row's lines collided into a small ring of rows that stays in cache
+  // and the row behind streamed out of it (a pull: each node takes what its neighbours'
+  // collisions sent it) over the populations it replaces. OpenMP threads take the rows in
+  // contiguous shares.
   void step() {
     collide();
     stream();
@@ -148,9 +147,8 @@ class AdvectionDiffusion {
   // Where node (x, y, z) is stored: rows of stride_ doubles (nx rounded up to a cache line).
   std::size_t at(std::size_t n) const;
   // Collides virtual row v (rows below 0 or from rows() up: across a periodic slowest axis, or
-  // none) into slot v of the ring; streams row r from the ring into next_.
+  // none) into a row of the ring; streams row r from the ring back into g_.
   void collideRow(double* ring, long v) const;
-  template <bool Streaming>
   void streamRow(const double* ring, int r, double* in, double* out);
   int rows() const { return n_[1] * n_[2]; }
 
@@ -160,9 +158,9 @@ class AdvectionDiffusion {
   std::array<TransportSide, kSides> sides_;
   std::size_t stride_ = 0;  // doubles per row (nx rounded up to a multiple of 8)
   std::size_t plane_ = 0;   // doubles per direction: stride_ x rows (direction-major)
-  // The populations before the collision, direction-major (g_[i * plane_ + at(n)]), and the next
-  // step's; 64-byte aligned, 0 at solid nodes and in the rows' padding.
-  std::unique_ptr<double[], void (*)(void*)> g_{nullptr, std::free}, next_{nullptr, std::free};
+  // The populations before the collision, direction-major (g_[i * plane_ + at(n)]); 64-byte
+  // aligned, 0 at solid nodes and in the rows' padding.
+  std::unique_ptr<double[], void (*)(void*)> g_{nullptr, std::free};
   std::vector<float> u_;             // the carrier's velocity, u_[a * plane_ + at(n)]
   std::vector<std::uint8_t> solid_;  // per node
   std::array<std::vector<double>, kSides> entering_, leaving_;    // Neighbour sides, per face node
@@ -190,9 +188,10 @@ class AdvectionDiffusion {
   // Per thread: the collided populations of the rows the streaming pulls from (2 S + 1 rows, S =
   // 1 in 2D, ny in 3D), Q directions each with a guard of 8 on either side.
   std::vector<std::unique_ptr<double[], void (*)(void*)>> rings_;
+  // Per thread: the collided rows about the start of its share (stream()).
+  std::vector<std::unique_ptr<double[], void (*)(void*)>> edges_;
   std::array<double, kSides> in_{}, out_{}, inLost_{}, outLost_{};
   std::vector<double> rowFlow_;  // per row: this step's inflow, then outflow, per side
-  BandQueue bands_;
   long steps_ = 0;
 };
 

@@ -22,9 +22,10 @@ fixed_bed)
   ;;
 tracer)
   # The tracer phase's checkpoint: a tracer pulse through the fixed bed's steady flow, stopped
-  # by SIGTERM once the test prints progress; the checkpoint then holds the tracer's state.
+  # by SIGTERM once the test prints progress; the checkpoint then holds the tracer's state. Steps of
+  # 10 ms (40000 of them, a few seconds), so that the test is still running when the signal comes.
   case_file="$cases/fixed_bed.toml"
-  "$lbdem" run "$case_file" --out "$dir/a" --set tracer.side=top tracer.diffusivity=1e-8 tracer.duration=400 \
+  "$lbdem" run "$case_file" --out "$dir/a" --set tracer.side=top tracer.diffusivity=1e-8 tracer.duration=400 tracer.time_step=0.01 \
     output.vtk=false output.hdf5=false run.progress_interval=0.2 > "$dir/a.log" 2>&1 &
   pid=$!
   for _ in $(seq 600); do grep -q '^tracer: step' "$dir/a.log" && break; sleep 0.1; done
@@ -32,7 +33,7 @@ tracer)
   wait "$pid"
   rc=$?
   [ "$rc" -eq 143 ] || { cat "$dir/a.log"; fail "exit status $rc after SIGTERM in the tracer test, wanted 143"; }
-  quiet+=(tracer.side=top tracer.diffusivity=1e-8 tracer.duration=400)
+  quiet+=(tracer.side=top tracer.diffusivity=1e-8 tracer.duration=400 tracer.time_step=0.01)
   ;;
 coupled)
   case_file="$cases/settling_disk.toml"
