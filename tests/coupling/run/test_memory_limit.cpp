@@ -1,6 +1,6 @@
-// The memory a process may use (coupling/run/memory_estimate.h): the limits of the cgroups that hold
-// it, read from fake /proc and /sys/fs/cgroup trees laid out as the kernel lays them out (cgroup
-// v2, v1 beside a v2 hierarchy without the memory controller, a container's namespace), and
+// The memory a process may use (coupling/run/memory_estimate.h): the limits of the cgroups that
+// hold it, read from fake /proc and /sys/fs/cgroup trees laid out as the kernel lays them out
+// (cgroup v2, v1 beside a v2 hierarchy without the memory controller, a container's namespace), and
 // the spacing the memory refusal suggests: one the case takes, and the finest such that fits.
 #include <gtest/gtest.h>
 #include <unistd.h>

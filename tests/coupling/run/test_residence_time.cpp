@@ -1,5 +1,5 @@
-// The residence-time analysis of a breakthrough curve (coupling/run/residence_time.h): moments of the
-// sampled curve, the two models against what is known of them in closed form, and the fits
+// The residence-time analysis of a breakthrough curve (coupling/run/residence_time.h): moments of
+// the sampled curve, the two models against what is known of them in closed form, and the fits
 // recovering the parameters of curves made from the models.
 #include <gtest/gtest.h>
 
