@@ -303,8 +303,9 @@ std::optional<TracerResult> run(const CaseConfig& c, const lbm::Decomposition& d
     std::fflush(stdout);
   }
   // The team as the flow's (thread_governor.h): an automatic one leaves a core that another
-  // process keeps busy (2 threads beside one busy process ran the column's tracer at a third of
-  // one thread's speed); nothing the test computes depends on the team.
+  // process keeps busy (the column's tracer, 173 000 steps, took 3.5 minutes on a team of 2
+  // beside other processes, where one thread takes about 30 s); nothing the test computes
+  // depends on the team.
   ThreadGovernor governor(omp_get_max_threads(), chooseTeam(c.parallel.threads, comm).automatic);
   times.reserve(std::size_t(steps / every));
   concentration.reserve(std::size_t(steps / every));
