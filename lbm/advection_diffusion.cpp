@@ -58,8 +58,8 @@ AdvectionDiffusion<L>::AdvectionDiffusion(std::array<int, 3> n,
   for (int a = 0; a < 3; ++a) {
     if (n_[a] < 1) throw std::invalid_argument("AdvectionDiffusion: a lattice size is below 1");
   }
-  if (n_[0] > 65535)
-    throw std::invalid_argument("AdvectionDiffusion: more than 65535 nodes along x");
+  if (n_[0] > 65536 * detail::kBlock)  // a line's index in its row is 16 bits
+    throw std::invalid_argument("AdvectionDiffusion: more than 524288 nodes along x");
   if (!(parameters.diffusivity > 0.0) || !std::isfinite(parameters.diffusivity)) {
     throw std::invalid_argument("AdvectionDiffusion: the diffusivity must be positive");
   }
@@ -157,7 +157,7 @@ void AdvectionDiffusion<L>::describeLines() {
                      (t == TransportSideType::Neighbour &&
                       neighbourSolid_[std::size_t(side)][faceIndex(Side(side), x, y, z)] != 0);
             if (!bounce) {
-              fixes_.push_back({std::uint16_t(x), std::uint8_t(i), std::uint8_t(side),
+              fixes_.push_back({std::uint32_t(x), std::uint8_t(i), std::uint8_t(side),
                                 std::uint32_t(faceIndex(Side(side), x, y, z))});
               plain = false;
             }

@@ -178,7 +178,7 @@ class AdvectionDiffusion {
   };
   // A link that enters through an open or Neighbour side: lane x of its row, direction i, side.
   struct Fix {
-    std::uint16_t x;
+    std::uint32_t x;
     std::uint8_t i, side;
     std::uint32_t face;  // the face index of the node on that side
   };
