@@ -28,7 +28,7 @@ constexpr double kR = kD / 2;
 constexpr double kRho = 2500.0;  // [kg/m^3]
 constexpr double kX0 = 0.05, kY0 = 0.05;
 
-int rank() {
+[[maybe_unused]] int rank() {
   int r = 0;
   MPI_Comm_rank(MPI_COMM_WORLD, &r);
   return r;
@@ -77,10 +77,12 @@ Global globalState(const std::vector<Particle>& ps, long id) {
   return g;
 }
 
-double rel(double got, double want) { return std::abs(got - want) / std::abs(want); }
+[[maybe_unused]] double rel(double got, double want) {
+  return std::abs(got - want) / std::abs(want);
+}
 
 // Every ghost copy of particle id on this rank carries the owner's state g (all components).
-void expectGhostsMatch(const std::vector<Particle>& ps, const Global& g) {
+[[maybe_unused]] void expectGhostsMatch(const std::vector<Particle>& ps, const Global& g) {
   for (const auto& p : ps) {
     if (!p.ghost || p.id != g.p.id) continue;
     EXPECT_EQ(p.x, g.p.x);
@@ -98,7 +100,7 @@ void expectGhostsMatch(const std::vector<Particle>& ps, const Global& g) {
 
 // A free fall of `steps` DEM steps in two calls of advance() (the state carried across them);
 // particle 1's state afterwards.
-Global fallFor(LiggghtsEngine& e, int steps) {
+[[maybe_unused]] Global fallFor(LiggghtsEngine& e, int steps) {
   e.advance(steps / 2);
   e.advance(steps - steps / 2);
   return globalState(e.particles(), 1);
@@ -107,7 +109,7 @@ Global fallFor(LiggghtsEngine& e, int steps) {
 void writeFile(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
 
 // The first lines of a 2D deck for the deck checks (line numbers in the comments).
-const char* kDeckHead =
+[[maybe_unused]] const char* kDeckHead =
     "units si\n"              // 1
     "dimension 2\n"           // 2
     "atom_style granular\n";  // 3
