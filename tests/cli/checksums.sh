@@ -50,7 +50,7 @@ files=$(/usr/bin/python3 -c "import json, sys; print(' '.join(json.load(open(sys
   || fail "state.json lists no checksums"
 [ -n "$files" ] || fail "state.json lists no checksums"
 case "$kind" in
-tracer) grep -q '"tracer_step"\|tracer' "$newest/state.json" || fail "the checkpoint holds no tracer state" ;;
+tracer) [[ " $files " == *" tracer.json "* ]] || fail "the checkpoint holds no tracer state (no tracer.json in $files)" ;;
 coupled) [[ " $files " == *" liggghts.restart "* ]] || fail "no liggghts.restart in $files" ;;
 esac
 

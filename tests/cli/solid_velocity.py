@@ -61,6 +61,7 @@ for case, sets in (("fixed_bed3d.toml", ()), ("fixed_bed.toml", ("run.max_steps=
     check(float(speed[eps == 0].max()) > 0.0, f"{case}: fluid speed {speed[eps == 0].max():.3e} m/s")
     # The .vti the user opens in ParaView carries the same field.
     vti = last_fields(out).replace(".h5", ".vti")
+    check(os.path.exists(vti), f"{case}: {os.path.basename(vti)} written beside the HDF5 fields")
     if os.path.exists(vti):
         from vtkmodules.vtkIOXML import vtkXMLImageDataReader
         from vtkmodules.util.numpy_support import vtk_to_numpy
