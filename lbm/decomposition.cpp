@@ -34,9 +34,25 @@ std::string sizeText(const std::array<int, 3>& n, int dimension) {
                         : fmt::format("{} x {} x {}", n[0], n[1], n[2]);
 }
 
-// The px x py (x pz) = size split with the least halo per rank (the sum over the axes of the
-// ranks along it times the face it cuts), blocks at least 2 nodes wide.
+// The split with the least halo (Decomposition::leastHaloGrid); throws where none fits.
 std::array<int, 3> chooseGrid(int size, std::array<int, 3> n, int dimension) {
+  const std::array<int, 3> best = Decomposition::leastHaloGrid(size, n, dimension);
+  if (best[0] == 0) {
+    throw std::invalid_argument(
+        fmt::format("cannot split a {} lattice over {} ranks (blocks need 2 nodes)",
+                    sizeText(n, dimension), size));
+  }
+  return best;
+}
+
+std::string gridText(const std::array<int, 3>& g, int dimension) {
+  return dimension == 2 ? fmt::format("[{}, {}]", g[0], g[1])
+                        : fmt::format("[{}, {}, {}]", g[0], g[1], g[2]);
+}
+
+}  // namespace
+
+std::array<int, 3> Decomposition::leastHaloGrid(int size, std::array<int, 3> n, int dimension) {
   std::array<int, 3> best{0, 0, 0};
   double bestCost = std::numeric_limits<double>::max();
   for (int px = 1; px <= size; ++px) {
@@ -54,20 +70,8 @@ std::array<int, 3> chooseGrid(int size, std::array<int, 3> n, int dimension) {
       }
     }
   }
-  if (best[0] == 0) {
-    throw std::invalid_argument(
-        fmt::format("cannot split a {} lattice over {} ranks (blocks need 2 nodes)",
-                    sizeText(n, dimension), size));
-  }
   return best;
 }
-
-std::string gridText(const std::array<int, 3>& g, int dimension) {
-  return dimension == 2 ? fmt::format("[{}, {}]", g[0], g[1])
-                        : fmt::format("[{}, {}, {}]", g[0], g[1], g[2]);
-}
-
-}  // namespace
 
 Decomposition::Decomposition(MPI_Comm comm, int nx, int ny, std::array<bool, 2> periodic,
                              std::array<int, 2> grid)

@@ -84,6 +84,11 @@ class Decomposition {
   // Balanced split of n nodes over p parts: the start of part k.
   static int splitStart(int n, int p, int k) { return int((long(n) * k) / p); }
 
+  // The px x py (x pz) = size split of an n lattice with the least halo per rank (the sum over
+  // the axes of the ranks along it times the face it cuts), blocks at least 2 nodes wide: the
+  // split the constructors make for a grid of zeros; {0, 0, 0} when none fits.
+  static std::array<int, 3> leastHaloGrid(int size, std::array<int, 3> n, int dimension);
+
  private:
   void create(MPI_Comm comm);
   MPI_Comm cart_ = MPI_COMM_NULL;

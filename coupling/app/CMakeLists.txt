@@ -2,6 +2,9 @@
 add_library(lbdem_app
   bench.cpp
   sweep.cpp
+  sweep_local.cpp
+  sweep_slurm.cpp
+  sweep_table.cpp
 )
 target_include_directories(lbdem_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # `lbdem bench` finds the default column's packing and coupled case in the source tree.

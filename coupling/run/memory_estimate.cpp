@@ -332,6 +332,16 @@ MemoryEstimate estimateMemory(const CaseConfig& c, const lbm::Decomposition& d,
   return e;
 }
 
+double estimatePerRank(const CaseConfig& c, std::array<int, 3> grid, std::size_t particles,
+                       int ranks) {
+  const int d = c.domain.threeD() ? 3 : 2;
+  const std::array<int, 3> n{c.domain.nx, c.domain.ny, d == 3 ? c.domain.nz : 1};
+  double nodes = 1;
+  for (int a = 0; a < d; ++a) nodes *= double((n[a] + grid[a] - 1) / grid[a] + 2);
+  return bytesPerNode(c, c.run.coarseLevels.value_or(0), ranks) * nodes +
+         kParticleBytes * double(particles) + kLibraryBytes;
+}
+
 std::optional<MemoryLimit> availableMemory(const fs::path& proc, const fs::path& cgroup) {
   std::optional<MemoryLimit> best;
   const double ownResident = keyedValue(proc / "self" / "status", "VmRSS:").value_or(0.0) * 1024;

@@ -45,6 +45,12 @@ double bytesPerNode(const CaseConfig& config, int coarseLevels, int ranks);
 MemoryEstimate estimateMemory(const CaseConfig& config, const lbm::Decomposition& decomposition,
                               std::size_t particles);
 
+// The bytes of the largest rank of a decomposition of `ranks` ranks split as `grid` (ranks along
+// x, y, z; z 1 in 2D), estimateMemory's perRank without a communicator: the largest block of
+// the balanced split, its halo included, and `particles` particles.
+double estimatePerRank(const CaseConfig& config, std::array<int, 3> grid, std::size_t particles,
+                       int ranks);
+
 // The memory the process may use [bytes] and where the figure comes from.
 struct MemoryLimit {
   double bytes = 0;
