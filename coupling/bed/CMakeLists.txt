@@ -42,6 +42,7 @@ add_library(lbdem_bed
   image_packing.cpp
   image_reader.cpp
   image_stack.cpp
+  stack_checks.cpp
   stack_packing.cpp
   voxel_maps.cpp
   packing.cpp
