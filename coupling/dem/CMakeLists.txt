@@ -2,6 +2,7 @@
 # place that chooses among them (engine_factory). LIGGGHTS' headers stay private to
 # liggghts_engine.cpp.
 add_library(lbdem_dem
+  deck_text.cpp
   dem_time_step.cpp
   engine_factory.cpp
   liggghts_deck.cpp

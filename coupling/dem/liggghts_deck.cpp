@@ -1,30 +1,16 @@
 // The static checks of LiggghtsEngine (liggghts_engine.h) on text only, before LIGGGHTS could
-// end the process on it: checkDeck / preflight / scanDeck read the user's deck (and the files
-// it includes), checkRestartPath looks at a file name that goes into a LIGGGHTS command. No
-// LIGGGHTS header is needed here.
-//
-// How LIGGGHTS 3.8.0 reads a deck, as far as these checks follow it: a command is one line,
-// continued by '&' as its last non-blank character; '#' outside quotes starts a comment; words
-// are separated by blanks, and a word in "...", '...' or """...""" keeps its blanks (the
-// quotes go). `include FILE` opens FILE as named, i.e. relative to the current directory of
-// the process, not to the deck's folder (input.cpp: fopen of the name; "Cannot open input
-// script" otherwise). `${NAME}`, `$X` (one character) and `$(expression)` are substituted
-// when a command runs, also inside the commands of an `if` and the text of a `print`, and a
-// name that is no variable ends LIGGGHTS with MPI_Abort ("Substitution for illegal
-// variable"); `v_NAME` reads a variable inside an expression. In `units si` the default time
-// step is 1e-8 s.
+// end the process on it: checkDeck / preflight / scanDeck check the commands of the user's deck
+// (and of the files it includes, as deck_text.cpp reads them), checkRestartPath looks at a file
+// name that goes into a LIGGGHTS command. No LIGGGHTS header is needed here. How LIGGGHTS 3.8.0
+// reads a deck: deck_text.cpp. In `units si` the default time step is 1e-8 s.
 
 #include "liggghts_deck.h"
 
 #include <cctype>
-#include <cerrno>
 #include <cmath>
-#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <filesystem>
-#include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
@@ -32,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "deck_text.h"
 #include "liggghts_engine.h"
 
 namespace lbdem::coupling {
@@ -55,7 +42,8 @@ std::string badFileWord(const std::string& path) {
 
 namespace {
 
-namespace fs = std::filesystem;
+using detail::Command;
+using detail::Deck;
 using detail::kCouplingStyle;
 using detail::kEnforce2dStyle;
 
@@ -65,210 +53,6 @@ const std::set<std::string> kIntegrators = {"nve/sphere",  "nve/asphere",       
                                             "multisphere", "multisphere/break", "rigid"};
 constexpr const char* kIntegratorList =
     "nve/sphere, nve/asphere, nve, nve/limit, nve/line, nve/superquadric, multisphere, rigid";
-constexpr int kMaxIncludeDepth = 16;
-constexpr std::uintmax_t kMaxDeckBytes = std::uintmax_t(16) << 20;  // per file
-
-// One command of the deck as LIGGGHTS would see it (before substitution).
-struct Command {
-  std::string file;  // as named (the deck's path, or the include's name)
-  int line = 0;      // its first line
-  std::vector<std::string> words;
-  std::string text;     // comments and continuations removed; quotes kept
-  bool branch = false;  // one of the commands of an `if` (runs only if its condition holds)
-};
-
-struct Deck {
-  std::vector<Command> commands;        // in the order of the files, includes in place
-  std::vector<std::string> unfollowed;  // "FILE:LINE: include NAME (why)"
-  int lastLine = 0;                     // the top deck's last line
-};
-
-// The words of a command: blanks separate them; "...", '...' and """...""" keep blanks.
-std::vector<std::string> splitWords(const std::string& cmd) {
-  std::vector<std::string> w;
-  std::size_t k = 0;
-  const std::size_t n = cmd.size();
-  while (k < n) {
-    while (k < n && std::isspace(static_cast<unsigned char>(cmd[k]))) ++k;
-    if (k >= n) break;
-    std::string word;
-    if (cmd.compare(k, 3, "\"\"\"") == 0) {
-      const std::size_t end = cmd.find("\"\"\"", k + 3);
-      word = cmd.substr(k + 3, end == std::string::npos ? std::string::npos : end - k - 3);
-      k = end == std::string::npos ? n : end + 3;
-    } else if (cmd[k] == '"' || cmd[k] == '\'') {
-      const char q = cmd[k];
-      const std::size_t end = cmd.find(q, k + 1);
-      word = cmd.substr(k + 1, end == std::string::npos ? std::string::npos : end - k - 1);
-      k = end == std::string::npos ? n : end + 1;
-    } else {
-      const std::size_t start = k;
-      while (k < n && !std::isspace(static_cast<unsigned char>(cmd[k]))) ++k;
-      word = cmd.substr(start, k - start);
-    }
-    w.push_back(word);
-  }
-  return w;
-}
-
-std::string stripComment(std::string cmd) {
-  char quote = 0;
-  for (std::size_t k = 0; k < cmd.size(); ++k) {
-    const char c = cmd[k];
-    if (quote) {
-      if (c == quote) quote = 0;
-    } else if (c == '"' || c == '\'') {
-      quote = c;
-    } else if (c == '#') {
-      cmd.erase(k);
-      break;
-    }
-  }
-  return cmd;
-}
-
-void readFile(const std::string& path, const std::string& deckDir, int depth, Deck& deck, bool top);
-
-// The commands of an `if` (after then, elif COND, else), as branch commands.
-void addBranches(const Command& c, Deck& deck) {
-  for (std::size_t k = 2; k < c.words.size(); ++k) {
-    if (c.words[k] == "elif") {
-      ++k;  // its condition
-      continue;
-    }
-    if (c.words[k] == "then" || c.words[k] == "else") continue;
-    Command b;
-    b.file = c.file;
-    b.line = c.line;
-    b.text = c.words[k];
-    b.words = splitWords(b.text);
-    b.branch = true;
-    if (b.words.empty()) continue;
-    if (b.words[0] == "include")
-      deck.unfollowed.push_back(c.file + ":" + std::to_string(c.line) + ": include " +
-                                (b.words.size() > 1 ? b.words[1] : std::string()) +
-                                " (a command of an `if`)");
-    deck.commands.push_back(b);
-    if (b.words[0] == "if") addBranches(b, deck);
-  }
-}
-
-void readFile(const std::string& path, const std::string& deckDir, int depth, Deck& deck,
-              bool top) {
-  std::error_code ec;
-  const char* what = top ? "the LIGGGHTS deck" : "the included file";
-  if (!fs::exists(path, ec))
-    throw std::invalid_argument(path + ": cannot open " + what + ": no such file");
-  if (fs::is_directory(path, ec))
-    throw std::invalid_argument(path + ": cannot open " + what + ": it is a directory");
-  // A device or a pipe (/dev/zero) would be read without end.
-  if (!fs::is_regular_file(path, ec))
-    throw std::invalid_argument(path + ": cannot read " + what + ": not a regular file");
-  if (fs::file_size(path, ec) > kMaxDeckBytes)
-    throw std::invalid_argument(path + ": " + what + " is larger than " +
-                                std::to_string(kMaxDeckBytes >> 20) +
-                                " MiB: not a LIGGGHTS input script");
-  std::ifstream in(path);
-  if (!in)
-    throw std::invalid_argument(path + ": cannot open " + what + ": " + std::strerror(errno));
-
-  int lineNo = 0;
-  std::string raw;
-  while (std::getline(in, raw)) {
-    ++lineNo;
-    const int start = lineNo;
-    // '&' as the last non-blank character continues the command on the next line.
-    std::string cmd = raw;
-    for (;;) {
-      const auto last = cmd.find_last_not_of(" \t\r");
-      if (last == std::string::npos || cmd[last] != '&') break;
-      cmd.erase(last);
-      std::string next;
-      if (!std::getline(in, next)) break;
-      ++lineNo;
-      cmd += " " + next;
-    }
-    Command c;
-    c.file = path;
-    c.line = start;
-    c.text = stripComment(cmd);
-    c.words = splitWords(c.text);
-    if (c.words.empty()) continue;
-    deck.commands.push_back(c);
-    const std::string where = path + ":" + std::to_string(start) + ": ";
-    if (c.words[0] == "if") {
-      addBranches(c, deck);
-    } else if (c.words[0] == "jump" && c.words.size() >= 2 && c.words[1] != "SELF") {
-      deck.unfollowed.push_back(where + "jump " + c.words[1] + " (another file)");
-    } else if (c.words[0] == "include" && c.words.size() >= 2) {
-      const std::string& name = c.words[1];
-      if (name.find('$') != std::string::npos) {
-        deck.unfollowed.push_back(where + "include " + name + " (its name needs a variable)");
-        continue;
-      }
-      if (depth >= kMaxIncludeDepth)
-        throw std::invalid_argument(where + "include " + name + ": includes nested " +
-                                    std::to_string(kMaxIncludeDepth) +
-                                    " deep (does a file include itself?)");
-      if (!fs::exists(name, ec)) {
-        const fs::path besideDeck = fs::path(deckDir) / name;
-        const std::string cwd = fs::current_path(ec).string();
-        if (fs::path(name).is_relative() && fs::exists(besideDeck, ec))
-          throw std::invalid_argument(
-              where + "include " + name + ": no such file in the current directory " + cwd +
-              " (LIGGGHTS opens an include file relative to the current directory, not to the "
-              "deck's folder): name it as " +
-              besideDeck.lexically_normal().string() + " or run lbdem from " + deckDir);
-        throw std::invalid_argument(where + "include " + name +
-                                    ": no such file (LIGGGHTS opens it relative to the "
-                                    "current directory, " +
-                                    cwd + ")");
-      }
-      readFile(name, deckDir, depth + 1, deck, false);
-    }
-  }
-  if (in.bad())
-    throw std::invalid_argument(path + ":" + std::to_string(lineNo) + ": read error in " + what);
-  if (top) deck.lastLine = lineNo;
-}
-
-bool isWordChar(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }
-
-// The variables a command's text reads: ${NAME}, $X and v_NAME (also inside $(...)).
-std::vector<std::string> variablesRead(const std::string& text) {
-  std::vector<std::string> names;
-  for (std::size_t k = 0; k < text.size(); ++k) {
-    if (text[k] == '$' && k + 1 < text.size()) {
-      if (text[k + 1] == '{') {
-        const std::size_t end = text.find('}', k + 2);
-        if (end == std::string::npos) continue;
-        const std::string name = text.substr(k + 2, end - k - 2);
-        bool plain = !name.empty();
-        for (char c : name) plain = plain && isWordChar(c);
-        if (plain) names.push_back(name);
-      } else if (std::isalpha(static_cast<unsigned char>(text[k + 1]))) {
-        names.push_back(std::string(1, text[k + 1]));
-      }
-    } else if (text.compare(k, 2, "v_") == 0 && (k == 0 || !isWordChar(text[k - 1]))) {
-      std::size_t end = k + 2;
-      while (end < text.size() && isWordChar(text[end])) ++end;
-      if (end > k + 2) names.push_back(text.substr(k + 2, end - k - 2));
-    }
-  }
-  return names;
-}
-
-// The variables a command defines (`variable NAME STYLE ...`, also among the commands of an
-// if), and the first command that gives one of them a value with another style than `index`
-// (which replaces a value lbdem set; an index variable does not).
-void variablesDefined(const Command& c, std::set<std::string>& names,
-                      std::map<std::string, const Command*>& replacing) {
-  if (c.words.size() < 2 || c.words[0] != "variable") return;
-  names.insert(c.words[1]);
-  if (c.words.size() >= 3 && c.words[2] != "index" && c.words[2] != "delete" &&
-      !replacing.count(c.words[1]))
-    replacing[c.words[1]] = &c;
-}
 
 std::string joinNames(const std::vector<std::string>& names) {
   std::string s;
@@ -331,8 +115,7 @@ DeckFacts scanDeck(const LiggghtsSetup& setup, bool full) {
                                 std::to_string(dimension) + ", expected 2 or 3");
   const bool threeD = dimension == 3;
   const std::string want = threeD ? "3" : "2";
-  Deck deck;
-  readFile(path, fs::path(path).parent_path().string(), 0, deck, true);
+  const Deck deck = readDeck(path);
   const std::string end = path + ":" + std::to_string(deck.lastLine) + ": ";
   const bool followed = deck.unfollowed.empty();
 

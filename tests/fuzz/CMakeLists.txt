@@ -18,6 +18,7 @@ if(LBDEM_FUZZ)
   set(C ${PROJECT_SOURCE_DIR}/coupling)
   add_library(lbdem_fuzz_readers STATIC
     ${C}/case/case_reader.cpp ${C}/case/case_validate.cpp ${C}/case/case_toml.cpp
+    ${C}/case/case_validate_sides.cpp ${C}/case/case_validate_tracer.cpp
     ${C}/bed/particle_file.cpp ${C}/bed/image_packing.cpp ${C}/bed/image_reader.cpp
     ${C}/bed/circle_fit.cpp ${C}/bed/ball_fit.cpp ${C}/bed/render_packing.cpp
     ${PROJECT_SOURCE_DIR}/lbm/units.cpp ${PROJECT_SOURCE_DIR}/lbm/decomposition.cpp)
