@@ -20,6 +20,14 @@ namespace lbdem::coupling {
 
 namespace {
 
+// Which axes of the domain are periodic (false beyond its dimension).
+std::array<bool, 3> periodicAxes(const CaseConfig& config) {
+  std::array<bool, 3> periodic{false, false, false};
+  for (int a = 0; a < config.domain.dimension; ++a)
+    periodic[a] = config.sides[2 * a].type == lbm::BoundaryType::Periodic;
+  return periodic;
+}
+
 ImagePackingOptions imageOptions(const CaseConfig::Packing& pk) {
   ImagePackingOptions o;
   o.image = pk.image;
@@ -91,8 +99,7 @@ void checkBed(const CaseConfig& config, const std::vector<Particle>& bed, const 
   const bool threeD = dom.threeD();
   const double dx = dom.dx;
   const double extent[3] = {dom.width, dom.height, threeD ? dom.depth : 0.0};
-  bool periodic[3];
-  for (int a = 0; a < 3; ++a) periodic[a] = config.sides[2 * a].type == lbm::BoundaryType::Periodic;
+  const std::array<bool, 3> periodic = periodicAxes(config);
   const double rh = config.particles.hydraulicRadiusRatio;
   const char* shape = threeD ? "sphere" : "disk";
   for (const Particle& q : bed) {
@@ -191,9 +198,7 @@ void checkPrescribedMotion(const CaseConfig& config, const std::vector<Particle>
   const double T = runDuration(config);
   const double extent[3] = {dom.width, dom.height, threeD ? dom.depth : 0.0};
   const char* axes = "xyz";
-  bool periodic[3] = {false, false, false};
-  for (int a = 0; a < dims; ++a)
-    periodic[a] = config.sides[2 * a].type == lbm::BoundaryType::Periodic;
+  const std::array<bool, 3> periodic = periodicAxes(config);
   const std::string horizon =
       config.run.endTime && runDuration(config) >= *config.run.endTime - config.units.dt()
           ? fmt::format("run.end_time = {} s", *config.run.endTime)
@@ -318,9 +323,7 @@ std::vector<std::string> checkOverlaps(const CaseConfig& config, const std::vect
   // nearest image's.
   const auto& dom = config.domain;
   const double extent[3] = {dom.width, dom.height, dom.depth};
-  bool periodic[3] = {false, false, false};
-  for (int a = 0; a < dom.dimension; ++a)
-    periodic[a] = config.sides[2 * a].type == lbm::BoundaryType::Periodic;
+  const std::array<bool, 3> periodic = periodicAxes(config);
   const auto nearest = [&](double d, int a) {
     return periodic[a] ? d - extent[a] * std::round(d / extent[a]) : d;
   };
@@ -502,9 +505,7 @@ std::vector<Particle> makePacking(const CaseConfig& config, MPI_Comm comm,
   report.porosityHydraulic = porosity(bed, rh);
   // The union's, overlaps counted once: what the fluid sees of a bed grown at its centres.
   {
-    const std::array<bool, 3> periodic = {config.sides[0].type == lbm::BoundaryType::Periodic,
-                                          config.sides[2].type == lbm::BoundaryType::Periodic,
-                                          config.sides[4].type == lbm::BoundaryType::Periodic};
+    const std::array<bool, 3> periodic = periodicAxes(config);
     const std::array<double, 3> extent = {d.width, d.height, d.depth};
     const double spacing = d.dx / (d.threeD() ? kUnionSamples3D : kUnionSamples2D);
     report.unionContact =

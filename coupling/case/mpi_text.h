@@ -1,6 +1,7 @@
 #pragma once
-// Two collective helpers of the driver: whether this is rank 0 of a communicator, and rank
-// 0's text on every rank (errors found by the rank that touches the file system, paths).
+// Two collective helpers of the driver: whether this is rank 0 of a communicator, and one
+// rank's text (rank 0's unless said) on every rank (errors found by the rank that touches the
+// file system, paths).
 
 #include <mpi.h>
 
@@ -14,12 +15,12 @@ inline bool isRoot(MPI_Comm comm) {
   return rank == 0;
 }
 
-// Collective: returns rank 0's `text` on every rank.
-inline std::string broadcast(std::string text, MPI_Comm comm) {
+// Collective: returns rank `root`'s `text` (rank 0's by default) on every rank.
+inline std::string broadcast(std::string text, MPI_Comm comm, int root = 0) {
   int length = int(text.size());
-  MPI_Bcast(&length, 1, MPI_INT, 0, comm);
+  MPI_Bcast(&length, 1, MPI_INT, root, comm);
   text.resize(std::size_t(length));
-  MPI_Bcast(text.data(), length, MPI_CHAR, 0, comm);
+  MPI_Bcast(text.data(), length, MPI_CHAR, root, comm);
   return text;
 }
 

@@ -12,6 +12,8 @@
 #include <utility>
 #include <vector>
 
+#include "mpi_text.h"
+
 namespace lbdem::coupling {
 
 namespace {
@@ -264,15 +266,6 @@ std::optional<Coarser> finestFittingDx(const CaseConfig& c, const MemoryEstimate
   return std::nullopt;
 }
 
-// MPI: rank `root`'s text on every rank.
-std::string broadcastFrom(std::string text, int root, MPI_Comm comm) {
-  int length = int(text.size());
-  MPI_Bcast(&length, 1, MPI_INT, root, comm);
-  text.resize(std::size_t(length));
-  MPI_Bcast(text.data(), length, MPI_CHAR, root, comm);
-  return text;
-}
-
 }  // namespace
 
 double bytesPerNode(const CaseConfig& c, int coarseLevels, int ranks) {
@@ -327,7 +320,7 @@ MemoryEstimate estimateMemory(const CaseConfig& c, const lbm::Decomposition& d,
   MPI_Allreduce(MPI_IN_PLACE, &least, 1, MPI_DOUBLE_INT, MPI_MINLOC, d.comm());
   if (std::isfinite(least.bytes)) {
     e.available = least.bytes;
-    e.availableSource = broadcastFrom(here ? here->source : std::string(), least.rank, d.comm());
+    e.availableSource = broadcast(here ? here->source : std::string(), d.comm(), least.rank);
   }
   return e;
 }
