@@ -11,6 +11,7 @@ set(LBDEM_LBM_SOURCES
   solid_field.cpp
   sphere_overlap.cpp
   advection_diffusion.cpp
+  solute_lines.cpp
   transport_exchange.cpp
 )
 # lbdem_lbm_library(NAME [OPTIONS...]): the library from these sources; OPTIONS (interface

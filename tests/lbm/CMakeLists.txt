@@ -41,3 +41,10 @@ if(TARGET lbdem_lbm_avx2)
   lbdem_add_test(test_advection_diffusion_avx2 SOURCES test_advection_diffusion.cpp
                  LIBS lbdem_lbm_avx2 LABELS verification)
 endif()
+# The solute's line update against the node-by-node reference, on the AVX2 path too.
+lbdem_add_test(test_solute_reference SOURCES test_solute_reference.cpp LIBS lbdem_lbm
+               LABELS verification)
+if(TARGET lbdem_lbm_avx2)
+  lbdem_add_test(test_solute_reference_avx2 SOURCES test_solute_reference.cpp
+                 LIBS lbdem_lbm_avx2 LABELS verification)
+endif()
