@@ -2,6 +2,7 @@
 # irrigation, output, checkpoints, progress), the start from a coarse lattice, the tracer test
 # on the flow it reached, and what the run writes at its end (summary).
 add_library(lbdem_coupling
+  checkpoint_integrity.cpp
   coupler.cpp
   flow_statistics.cpp
   coarse_start.cpp
@@ -12,6 +13,8 @@ add_library(lbdem_coupling
   output_folder.cpp
   progress.cpp
   residence_time.cpp
+  restart_inputs.cpp
+  restore_checkpoint.cpp
   run_checkpoint.cpp
   run_output.cpp
   run_summary.cpp

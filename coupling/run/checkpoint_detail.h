@@ -1,0 +1,42 @@
+#pragma once
+// What the checkpoint files share (internal to coupling/run): the checkpoint format and grid,
+// a folder's completeness and the checksums of its files and of state.json
+// (checkpoint_integrity.cpp), the inputs recorded and compared on a restart (restart_inputs.cpp).
+
+#include <mpi.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "case_config.h"
+#include "checked_write.h"
+#include "checkpoint.h"
+
+namespace lbdem::coupling::detail {
+
+constexpr int kCheckpointFormat = io::kCheckpointFormat;
+
+inline io::GridGeometry gridOf(const CaseConfig& config) {
+  io::GridGeometry g{config.domain.nx, config.domain.ny, config.domain.dx};
+  g.nz = config.domain.nz;
+  return g;
+}
+
+// checkpoint_integrity.cpp
+// A folder with both state.json and lattice.h5.
+bool complete(const std::filesystem::path& p);
+// {"bytes", "fnv1a64"} of a file's digest.
+nlohmann::json digestJson(const io::FileDigest& d);
+// state.json's checksum of its own contents: FNV-1a of the compact JSON of every other key.
+constexpr const char* kStateChecksum = "state_fnv1a64";
+std::string stateChecksum(const nlohmann::json& withoutIt);
+
+// restart_inputs.cpp
+// What the checkpoint records of the inputs (state.json "inputs").
+nlohmann::json inputsOf(const CaseConfig& config);
+// The inputs that define the state must be those the checkpoint recorded (collective); throws
+// InputError naming the file or key that changed. Checkpoints without the record pass.
+void checkInputs(const CaseConfig& config, const std::filesystem::path& checkpoint, MPI_Comm comm);
+
+}  // namespace lbdem::coupling::detail
