@@ -1,6 +1,8 @@
 # The lbdem executable: run and check (main.cpp), sweep (batches of runs), bench, image-packing.
 add_library(lbdem_app
   bench.cpp
+  bench_bandwidth.cpp
+  bench_solute.cpp
   sweep.cpp
   sweep_local.cpp
   sweep_slurm.cpp

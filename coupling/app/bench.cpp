@@ -1,3 +1,6 @@
+// lbdem bench (runBench): the cases it measures (the fluid kernel in 2D and 3D, pure and with a
+// bed, one coupled step in 2D and 3D), each row against the bandwidth's limit, and the table and
+// JSON it writes. The bandwidth: bench_bandwidth.cpp; the solute rows: bench_solute.cpp.
 #include "bench.h"
 
 #include <fmt/format.h>
@@ -19,6 +22,7 @@
 #include <string>
 
 #include "advection_diffusion.h"
+#include "bench_internal.h"
 #include "cache_lines.h"
 #include "case_config.h"
 #include "decomposition.h"
@@ -37,21 +41,7 @@
 
 namespace lbdem::coupling {
 
-namespace {
-
-using Clock = std::chrono::steady_clock;
-namespace fs = std::filesystem;
-
-// Wall time of fn() on the slowest rank, all ranks starting together.
-template <class Fn>
-double timed(MPI_Comm comm, Fn&& fn) {
-  MPI_Barrier(comm);
-  const auto t0 = Clock::now();
-  fn();
-  double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-  MPI_Allreduce(MPI_IN_PLACE, &seconds, 1, MPI_DOUBLE, MPI_MAX, comm);
-  return seconds;
-}
+namespace detail {
 
 // A size line of /proc/self/status ("VmHWM:" the peak resident set since the last
 // resetPeakRss(), "VmRSS:" the current one) [bytes].
@@ -73,70 +63,13 @@ double currentRss() { return statusBytes("VmRSS:"); }
 // Linux: writing 5 to clear_refs resets VmHWM to the current RSS.
 void resetPeakRss() { std::ofstream("/proc/self/clear_refs") << "5"; }
 
-struct Bandwidth {
-  int threads = 1;
-  double copy = 0, triad = 0, update = 0;  // bytes per second, all ranks together
-  double best() const { return std::max({copy, triad, update}); }
-};
+}  // namespace detail
 
-// Copy a = b and triad a = b + s c with non-temporal stores, and an in-place update
-// a = s a + t with ordinary stores (the access of the in-place lattice update: each line read,
-// then written back), each the best of 5, over arrays of `n` doubles per rank (every rank at
-// once: the figure is the machine's, for this many ranks).
-Bandwidth measureBandwidth(MPI_Comm comm, int threads, std::size_t n) {
-  omp_set_num_threads(threads);
-  lbm::AlignedDoubles a(n), b(n), c(n);
-  const std::ptrdiff_t lines = std::ptrdiff_t(n / 8);
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t l = 0; l < lines; ++l) {
-    for (int j = 0; j < 8; ++j) {
-      b.data()[8 * l + j] = 1.0 + j;
-      c.data()[8 * l + j] = 2.0 - j;
-    }
-  }
-  int ranks = 1;
-  MPI_Comm_size(comm, &ranks);
-  double copyTime = 1e30, triadTime = 1e30, updateTime = 1e30;
-  for (int repeat = 0; repeat < 5; ++repeat) {
-    copyTime = std::min(copyTime, timed(comm, [&] {
-#pragma omp parallel
-                          {
-#pragma omp for schedule(static) nowait
-                            for (std::ptrdiff_t l = 0; l < lines; ++l)
-                              lbm::streamLine(a.data() + 8 * l, b.data() + 8 * l);
-                            _mm_sfence();
-                          }
-                        }));
-    triadTime = std::min(triadTime, timed(comm, [&] {
-#pragma omp parallel
-                           {
-                             const double s = 0.5;
-#pragma omp for schedule(static) nowait
-                             for (std::ptrdiff_t l = 0; l < lines; ++l) {
-                               alignas(64) double t[8];
-#pragma omp simd
-                               for (int j = 0; j < 8; ++j)
-                                 t[j] = b.data()[8 * l + j] + s * c.data()[8 * l + j];
-                               lbm::streamLine(a.data() + 8 * l, t);
-                             }
-                             _mm_sfence();
-                           }
-                         }));
-    updateTime = std::min(updateTime, timed(comm, [&] {
-                            double* __restrict x = c.data();
-#pragma omp parallel for simd schedule(static)
-                            for (std::ptrdiff_t k = 0; k < lines * 8; ++k) x[k] = 0.5 * x[k] + 1.0;
-                          }));
-  }
-  if (a.data()[n / 2] == 12345.678 || c.data()[n / 3] == 12345.678)
-    std::fputs("", stdout);  // keep the stores
-  Bandwidth bw;
-  bw.threads = threads;
-  bw.copy = double(ranks) * 16.0 * double(lines * 8) / copyTime;
-  bw.triad = double(ranks) * 24.0 * double(lines * 8) / triadTime;
-  bw.update = double(ranks) * 16.0 * double(lines * 8) / updateTime;
-  return bw;
-}
+using namespace detail;
+
+namespace {
+
+namespace fs = std::filesystem;
 
 // The default column's packing (written by `lbdem run cases/column.toml` as packing.csv) on an
 // nx x ny lattice: the column (0.06 m x 0.18 m) laid along the lattice's long axis and scaled to
@@ -313,110 +246,6 @@ BenchRow measureKernel3D(MPI_Comm comm, std::array<int, 3> n, int threads, doubl
     MPI_Allreduce(MPI_IN_PLACE, &pass, 1, MPI_DOUBLE, MPI_SUM, comm);
     row.passBytesPerNode = pass / nodes;
   }
-  return row;
-}
-
-// The solute lattice alone (D2Q5 in 2D, D3Q7 in 3D) in a periodic box of n nodes split over the
-// ranks as the flow's is, with the nodes whose centre lies in a disk or sphere of `bed` solid
-// (none: pure fluid), under a uniform velocity (its value changes nothing in the time of a
-// step), D = 0.01: its MLUPS (all nodes, solid ones included, as the fluid rows count them)
-// and the bytes a step moves per node (lbm::AdvectionDiffusion::bytesPerUpdate).
-template <class L>
-BenchRow measureSolute(MPI_Comm comm, std::array<int, 3> n, int threads, double seconds,
-                       const std::vector<lbm::Disk>& bed) {
-  constexpr int D = L::D;
-  const TeamChoice team = chooseTeam(threads, comm);
-  omp_set_num_threads(team.count);
-  resetPeakRss();
-  const double rssBefore = currentRss();
-  std::optional<lbm::Decomposition> decomposition;
-  if (D == 2) {
-    decomposition.emplace(comm, n[0], n[1], std::array<bool, 2>{true, true});
-  } else {
-    decomposition.emplace(comm, n, std::array<bool, 3>{true, true, true});
-  }
-  const lbm::Box& box = decomposition->local();
-  lbm::TransportParameters p;
-  p.diffusivity = 0.01;
-  int ranks = 1;
-  MPI_Comm_size(comm, &ranks);
-  for (auto& side : p.sides) side.type = lbm::TransportSideType::Periodic;
-  if (ranks > 1) {
-    for (auto& side : p.sides) side.type = lbm::TransportSideType::ZeroFlux;
-    lbm::markNeighbourSides(*decomposition, p.sides);
-  }
-  lbm::AdvectionDiffusion<L> solute({box.nx, box.ny, box.nz}, p);
-  const std::size_t nodes = solute.nodes();
-  std::array<std::vector<double>, D> u;
-  const double speed[3] = {0.02, 0.01, 0.005};
-  for (int a = 0; a < D; ++a) u[std::size_t(a)].assign(nodes, speed[a]);
-  solute.setVelocity(std::move(u));
-  std::vector<std::uint8_t> solid(nodes, 0);
-  double covered = 0.0;
-  for (const lbm::Disk& d : bed) {
-    const int r = int(std::ceil(d.r));
-    const double centre[3] = {d.x, d.y, d.z};
-    int lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1};
-    for (int a = 0; a < D; ++a) {
-      lo[a] = int(std::floor(centre[a])) - r;
-      hi[a] = int(std::floor(centre[a])) + r + 2;
-    }
-    for (int z = lo[2]; z < hi[2]; ++z) {
-      for (int y = lo[1]; y < hi[1]; ++y) {
-        for (int x = lo[0]; x < hi[0]; ++x) {
-          const int g[3] = {x, y, z};
-          double dist2 = 0.0;
-          int local[3] = {0, 0, 0};
-          bool inside = true;
-          for (int a = 0; a < D; ++a) {
-            const double dd = g[a] + 0.5 - centre[a];
-            dist2 += dd * dd;
-            const int wrapped = ((g[a] % n[a]) + n[a]) % n[a];
-            local[a] = wrapped - box.start(a);
-            inside = inside && local[a] >= 0 && local[a] < box.size(a);
-          }
-          if (inside && dist2 < d.r * d.r) solid[solute.node(local[0], local[1], local[2])] = 1;
-        }
-      }
-    }
-  }
-  for (std::uint8_t s : solid) covered += s;
-  solute.setSolid(solid);
-  solute.setConcentration(std::vector<double>(nodes, 1.0));
-  lbm::TransportExchange<L> exchange(*decomposition);
-  exchange.shareSolid(solute);
-  BenchRow row;
-  const bool threeD = D == 3;
-  row.kind = threeD ? (bed.empty() ? BenchRow::Case::Solute3D : BenchRow::Case::SoluteBed3D)
-                    : (bed.empty() ? BenchRow::Case::Solute : BenchRow::Case::SoluteBed);
-  row.name = threeD ? (bed.empty() ? "solute3d" : "solute_bed3d")
-                    : (bed.empty() ? "solute" : "solute_bed");
-  row.nx = n[0];
-  row.ny = n[1];
-  row.nz = D == 3 ? n[2] : 1;
-  row.ranks = ranks;
-  row.threads = threads;
-  row.team = team.count;
-  const double total = double(n[0]) * n[1] * (D == 3 ? n[2] : 1);
-  const auto step = [&] { exchange.step(solute); };
-  const int warmup = 5;
-  for (int k = 0; k < warmup; ++k) step();
-  const double probe = timed(comm, [&] {
-    for (int k = 0; k < warmup; ++k) step();
-  });
-  const long steps = std::max(long(warmup), long(seconds / std::max(probe / warmup, 1e-9)));
-  const double elapsed = timed(comm, [&] {
-    for (long k = 0; k < steps; ++k) step();
-  });
-  row.seconds = elapsed / double(steps);
-  row.mlups = total / row.seconds / 1e6;
-  double sums[4] = {solute.bytesPerUpdate() * double(nodes), covered, peakRss(),
-                    peakRss() - rssBefore};
-  MPI_Allreduce(MPI_IN_PLACE, sums, 4, MPI_DOUBLE, MPI_SUM, comm);
-  row.bytesPerUpdate = sums[0] / total;
-  row.coveredFraction = sums[1] / total;
-  row.peakRssBytesPerNode = sums[2] / total;
-  row.solverBytesPerNode = sums[3] / total;
   return row;
 }
 
