@@ -72,6 +72,14 @@ class FluidSolver {
   void computeMoments(MacroscopicFields& out) {
     visit([&](auto& s) { s.computeMoments(out); });
   }
+  // The moments of the nodes of a part of the block (local coordinates: a slab of layers, the
+  // layer along a side), into out sized to it (3D fields on a 3D lattice whatever the part's
+  // thickness); what a check or a writer needs a part at a time, without a field of the whole
+  // block. Collective the first time after a step (the halo exchange): every rank calls it then,
+  // with an empty part if it has none.
+  void computeMoments(MacroscopicFields& out, const Box& region) {
+    visit([&](auto& s) { s.computeMoments(out, region); });
+  }
   // Total mass of the domain (sum of rho over the nodes), reduced over ranks.
   double totalMass() const {
     return visit([](auto& s) { return s.totalMass(); });
@@ -83,6 +91,16 @@ class FluidSolver {
   }
   void restorePopulations(const std::vector<double>& f, long stepCount) {
     visit([&](auto& s) { s.restorePopulations(f, stepCount); });
+  }
+  // The same one direction at a time, through a buffer of one value per node (a checkpoint
+  // written or read without a second copy of the populations): population(i, values) puts and
+  // fill(i, values) gives values[x + nx (y + ny z)], the post-collision f*_i of local node
+  // (x, y, z), for each i in [0, velocities()).
+  void population(int i, double* values) const {
+    visit([&](auto& s) { s.population(i, values); });
+  }
+  void restorePopulations(long stepCount, const std::function<void(int, double*)>& fill) {
+    visit([&](auto& s) { s.restorePopulations(stepCount, fill); });
   }
 
   long stepCount() const {

@@ -287,16 +287,26 @@ void LatticeSolver<L>::step() {
 
 template <class L>
 void LatticeSolver<L>::computeMoments(MacroscopicFields& out) {
+  computeMoments(out, Box{0, 0, lattice_.nx(), lattice_.ny(), 0, lattice_.nz()});
+}
+
+template <class L>
+void LatticeSolver<L>::computeMoments(MacroscopicFields& out, const Box& region) {
   prepareHalo();
-  const int nx = lattice_.nx(), ny = lattice_.ny(), nz = lattice_.nz();
-  if (out.nx != nx || out.ny != ny || out.nz != nz || out.rho.size() != out.size()) {
-    out.resize(nx, ny, nz);
+  const Box& r = region;
+  if (r.x0 < 0 || r.y0 < 0 || r.z0 < 0 || r.nx < 0 || r.ny < 0 || r.nz < 0 ||
+      r.x0 + r.nx > lattice_.nx() || r.y0 + r.ny > lattice_.ny() || r.z0 + r.nz > lattice_.nz()) {
+    throw std::invalid_argument("computeMoments: the region is not inside the block");
+  }
+  if (out.nx != r.nx || out.ny != r.ny || out.nz != r.nz || out.rho.size() != out.size() ||
+      out.threeD() != (L::D == 3)) {
+    out.resize(r.nx, r.ny, r.nz, L::D == 3);
   }
   const std::array<double, L::D> force = this->force();
-  for (int z = 0; z < nz; ++z) {
-    for (int y = 0; y < ny; ++y) {
-      for (int x = 0; x < nx; ++x) {
-        const auto k = lattice_.index(x, y, z);
+  for (int z = 0; z < r.nz; ++z) {
+    for (int y = 0; y < r.ny; ++y) {
+      for (int x = 0; x < r.nx; ++x) {
+        const auto k = lattice_.index(r.x0 + x, r.y0 + y, r.z0 + z);
         double f[Q];
 #pragma GCC unroll 19
         for (int i = 0; i < Q; ++i) f[i] = lattice_.incoming(i, k);
@@ -338,6 +348,39 @@ void LatticeSolver<L>::restorePopulations(const std::vector<double>& f, long ste
     for (int y = 0; y < ny; ++y) {
       for (int x = 0; x < nx; ++x) {
         for (int i = 0; i < Q; ++i) lattice_.f(i, x, y, z) = f[n++];
+      }
+    }
+  }
+  steps_ = stepCount;
+  haloFresh_ = false;
+}
+
+template <class L>
+void LatticeSolver<L>::population(int i, double* values) const {
+  if (i < 0 || i >= Q) throw std::invalid_argument("population: no such direction");
+  const double* f = lattice_.outgoingBase(i);
+  std::size_t n = 0;
+  for (int z = 0; z < lattice_.nz(); ++z) {
+    for (int y = 0; y < lattice_.ny(); ++y) {
+      const double* row = f + lattice_.index(0, y, z);
+      for (int x = 0; x < lattice_.nx(); ++x) values[n++] = row[x];
+    }
+  }
+}
+
+template <class L>
+void LatticeSolver<L>::restorePopulations(long stepCount,
+                                          const std::function<void(int, double*)>& fill) {
+  const int nx = lattice_.nx(), ny = lattice_.ny(), nz = lattice_.nz();
+  std::vector<double> values(std::size_t(nx) * std::size_t(ny) * std::size_t(nz));
+  for (int i = 0; i < Q; ++i) {
+    fill(i, values.data());
+    double* f = lattice_.outgoingBase(i);
+    std::size_t n = 0;
+    for (int z = 0; z < nz; ++z) {
+      for (int y = 0; y < ny; ++y) {
+        double* row = f + lattice_.index(0, y, z);
+        for (int x = 0; x < nx; ++x) row[x] = values[n++];
       }
     }
   }

@@ -8,6 +8,7 @@
 // Everything here is in lattice units; Units converts at the edges.
 
 #include <array>
+#include <functional>
 #include <type_traits>
 #include <vector>
 
@@ -56,9 +57,12 @@ class LatticeSolver {
 
   void step();
   void computeMoments(MacroscopicFields& out);
+  void computeMoments(MacroscopicFields& out, const Box& region);
   double totalMass() const;
   void populations(std::vector<double>& f) const;
   void restorePopulations(const std::vector<double>& f, long stepCount);
+  void population(int i, double* values) const;
+  void restorePopulations(long stepCount, const std::function<void(int, double*)>& fill);
 
   long stepCount() const { return steps_; }
   const Decomposition& decomposition() const { return decomposition_; }

@@ -12,6 +12,10 @@ struct MacroscopicFields {
   std::vector<double> rho, ux, uy, uz;
   // nz > 1 makes the fields 3D (uz allocated); a 3D block is at least 2 nodes thick.
   void resize(int nxLocal, int nyLocal, int nzLocal = 1) {
+    resize(nxLocal, nyLocal, nzLocal, nzLocal > 1);
+  }
+  // A part of a block (a slab, a face): 3D or not whatever its thickness.
+  void resize(int nxLocal, int nyLocal, int nzLocal, bool threeDimensional) {
     nx = nxLocal;
     ny = nyLocal;
     nz = nzLocal;
@@ -19,7 +23,7 @@ struct MacroscopicFields {
     rho.assign(n, 0.0);
     ux.assign(n, 0.0);
     uy.assign(n, 0.0);
-    uz.assign(nz > 1 ? n : 0, 0.0);
+    uz.assign(threeDimensional ? n : 0, 0.0);
   }
   std::size_t size() const { return std::size_t(nx) * std::size_t(ny) * std::size_t(nz); }
   bool threeD() const { return !uz.empty(); }

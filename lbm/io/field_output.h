@@ -17,6 +17,7 @@
 #include <mpi.h>
 
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -34,6 +35,11 @@ struct CellField {
   int components = 1;  // 1 (scalar) or 3 (vector; 2D vectors are padded with z = 0 by the caller)
   const double* data = nullptr;
   std::string units;  // e.g. "m/s"
+  // In place of data (null): fill(c, values) puts component c of every node of the block into
+  // values[x + nx (y + ny z)], called once per component while the field is written, so that a
+  // large field (a checkpoint's populations) is never held whole beside the lattice. The file is
+  // the one `data` would give.
+  std::function<void(int component, double* values)> fill;
 };
 
 struct GridGeometry {
