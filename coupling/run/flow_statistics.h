@@ -26,6 +26,11 @@ struct FlowStatistics {
 // Collective; m: the moments of the local block, solids: none without particles.
 FlowStatistics flowStatistics(const CaseConfig& config, const lbm::Decomposition& decomposition,
                               const lbm::MacroscopicFields& m, const lbm::SolidField* solids);
+// The same from the solver's current state, a slab of a few layers at a time (along z in 3D,
+// y in 2D), without the moments of the whole block: the values of the overload above to
+// rounding. Collective (the solver's halo exchange).
+FlowStatistics flowStatistics(const CaseConfig& config, const lbm::Decomposition& decomposition,
+                              lbm::FluidSolver& solver, const lbm::SolidField* solids);
 
 // Outward volume flux through one side in lattice units (nodes x lattice velocity), summed over
 // the first layer of nodes along it and over ranks (collective).

@@ -1,6 +1,9 @@
 #include "run_output.h"
 
+#include <algorithm>
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include "mpi_text.h"
 
@@ -35,60 +38,136 @@ RunOutput::RunOutput(const CaseConfig& config, lbm::FluidSolver& solver, const C
 
 RunOutput::~RunOutput() = default;
 
-// A cell wholly inside the solid (eps = 1, so B = 1 for either weighting) is solid: its
-// populations keep a reversed non-equilibrium part that is no flow, so the velocity written
-// there is the solid's own, V + omega x r at the cell centre (the sum over the particles that
-// share the cell, by their fractions). A partly covered cell keeps the fluid's velocity, the
-// moment of its populations: the statistics and the report weight it by its fluid fraction
-// 1 - eps, and that part is fluid.
-void RunOutput::writeSolidVelocity(const lbm::SolidField& solids) {
+namespace {
+
+// Layers of the local block per slab (along z in 3D, y in 2D): about this many nodes at a time.
+constexpr long kSlabNodes = 1L << 12;
+
+// Calls fn(m, region, offset) for the slabs of the local block in order: m the moments of the
+// slab `region` (local coordinates, every x and y of the block in 3D, every x in 2D) and offset
+// its first node in the block's order x + nx (y + ny z), which the slab's nodes then follow. Local
+// once the solver's halo exchange is done (the first computeMoments after a step).
+template <class Fn>
+void forEachSlab(lbm::FluidSolver& solver, Fn&& fn) {
+  const lbm::Box& local = solver.decomposition().local();
+  const bool d3 = solver.dimension() == 3;
+  const long perLayer = d3 ? long(local.nx) * long(local.ny) : long(local.nx);
+  const int layers = int(std::max(1L, kSlabNodes / std::max(1L, perLayer)));
+  const int count = d3 ? local.nz : local.ny;
+  lbm::MacroscopicFields m;
+  for (int o = 0; o < count; o += layers) {
+    lbm::Box region{0, 0, local.nx, local.ny, 0, d3 ? local.nz : 1};
+    const int n = std::min(layers, count - o);
+    if (d3) {
+      region.z0 = o;
+      region.nz = n;
+    } else {
+      region.y0 = o;
+      region.ny = n;
+    }
+    solver.computeMoments(m, region);
+    fn(std::as_const(m), region, std::size_t(o) * std::size_t(perLayer));
+  }
+}
+
+}  // namespace
+
+void RunOutput::slabVelocity(const lbm::MacroscopicFields& m, const lbm::Box& region,
+                             std::vector<double>& velocity) const {
   const lbm::Units& u = config_.units;
-  for (const lbm::SolidField::Cell& cell : solids.cells()) {
-    if (cell.eps < 1.0 - 1e-12) continue;
+  const std::size_t n = m.size();
+  const bool threeD = m.threeD();
+  velocity.resize(3 * n);
+  for (std::size_t k = 0; k < n; ++k) {
+    velocity[3 * k] = u.velocityToSI(m.ux[k]);
+    velocity[3 * k + 1] = u.velocityToSI(m.uy[k]);
+    velocity[3 * k + 2] = threeD ? u.velocityToSI(m.uz[k]) : 0.0;
+  }
+  const lbm::SolidField* solids = coupler_.solids();
+  if (!solids) return;
+  // A cell wholly inside the solid (eps = 1, so B = 1 for either weighting) is solid: its
+  // populations keep a reversed non-equilibrium part that is no flow, so the velocity written
+  // there is the solid's own, V + omega x r at the cell centre (the sum over the particles that
+  // share the cell, by their fractions). A partly covered cell keeps the fluid's velocity, the
+  // moment of its populations: the statistics and the report weight it by its fluid fraction
+  // 1 - eps, and that part is fluid.
+  // The covered cells are sorted by memory index, so by z, then y: the slab's are consecutive.
+  const auto& cells = solids->cells();
+  const auto outer = [threeD](const lbm::SolidField::Cell& c) { return threeD ? c.z : c.y; };
+  const int o0 = threeD ? region.z0 : region.y0, o1 = o0 + (threeD ? region.nz : region.ny);
+  auto cell = std::partition_point(cells.begin(), cells.end(),
+                                   [&](const lbm::SolidField::Cell& c) { return outer(c) < o0; });
+  for (; cell != cells.end() && outer(*cell) < o1; ++cell) {
+    if (cell->eps < 1.0 - 1e-12) continue;
     double sum[3] = {0.0, 0.0, 0.0}, eps = 0.0;
-    for (int e = cell.first; e < cell.first + cell.count; ++e) {
-      const lbm::SolidField::Entry& entry = solids.entries()[std::size_t(e)];
+    for (int e = cell->first; e < cell->first + cell->count; ++e) {
+      const lbm::SolidField::Entry& entry = solids->entries()[std::size_t(e)];
       sum[0] += entry.eps * entry.ux;
       sum[1] += entry.eps * entry.uy;
       sum[2] += entry.eps * entry.uz;
       eps += entry.eps;
     }
-    const std::size_t k = m_.at(cell.x, cell.y, m_.threeD() ? cell.z : 0);
-    for (int d = 0; d < 3; ++d) velocity_[3 * k + d] = u.velocityToSI(sum[d] / eps);
-    if (!m_.threeD()) velocity_[3 * k + 2] = 0.0;
+    const std::size_t k = m.at(cell->x, cell->y - region.y0, threeD ? cell->z - region.z0 : 0);
+    for (int d = 0; d < 3; ++d) velocity[3 * k + d] = u.velocityToSI(sum[d] / eps);
+    if (!threeD) velocity[3 * k + 2] = 0.0;
   }
 }
 
 void RunOutput::write(long step) {
   const lbm::Units& u = config_.units;
   const double time = step * u.dt();
-  solver_.computeMoments(m_);
-  const std::size_t n = m_.rho.size();
-  solid_ = coupler_.solids() ? coupler_.solids()->fractionField() : std::vector<double>(n, 0.0);
-  velocity_.resize(3 * n);
-  speed_.resize(n);
-  pressure_.resize(n);
-  density_.resize(n);
-  const bool threeD = m_.threeD();
-  for (std::size_t k = 0; k < n; ++k) {
-    const double ux = u.velocityToSI(m_.ux[k]), uy = u.velocityToSI(m_.uy[k]);
-    const double uz = threeD ? u.velocityToSI(m_.uz[k]) : 0.0;
-    velocity_[3 * k] = ux;
-    velocity_[3 * k + 1] = uy;
-    velocity_[3 * k + 2] = uz;
-    pressure_[k] = u.pressureToSI(m_.rho[k]);
-    density_[k] = u.densityToSI(m_.rho[k]);
-  }
-  if (coupler_.solids()) writeSolidVelocity(*coupler_.solids());
-  for (std::size_t k = 0; k < n; ++k) {
-    const double* v = &velocity_[3 * k];
-    speed_[k] = threeD ? std::hypot(v[0], v[1], v[2]) : std::hypot(v[0], v[1]);
-  }
-  const std::vector<io::CellField> fields = {{"velocity", 3, velocity_.data(), "m/s"},
-                                             {"speed", 1, speed_.data(), "m/s"},
-                                             {"pressure", 1, pressure_.data(), "Pa (gauge)"},
-                                             {"density", 1, density_.data(), "kg/m^3"},
-                                             {"solid_fraction", 1, solid_.data(), "1"}};
+  // The halo exchange, on every rank before any writer asks for a field: the slabs are local
+  // then, as they must be where a rank fills its VTK piece on its own.
+  lbm::MacroscopicFields none;
+  solver_.computeMoments(none, lbm::Box{0, 0, 0, 0, 0, 0});
+  const bool threeD = solver_.dimension() == 3;
+  using Slab = lbm::MacroscopicFields;
+  // Each field is computed when a writer asks for it, a slab at a time; what a slab needs
+  // (moments, velocities) is all that is held beside the writer's own array.
+  const auto velocity = [this](int c, double* values) {
+    std::vector<double> v;
+    forEachSlab(solver_, [&](const Slab& m, const lbm::Box& region, std::size_t offset) {
+      slabVelocity(m, region, v);
+      for (std::size_t k = 0; k < m.size(); ++k) values[offset + k] = v[3 * k + std::size_t(c)];
+    });
+  };
+  // The speed of the velocity written (the solid's in a covered cell).
+  const auto speed = [this, threeD](int, double* values) {
+    std::vector<double> v;
+    forEachSlab(solver_, [&](const Slab& m, const lbm::Box& region, std::size_t offset) {
+      slabVelocity(m, region, v);
+      for (std::size_t k = 0; k < m.size(); ++k) {
+        const double* w = &v[3 * k];
+        values[offset + k] = threeD ? std::hypot(w[0], w[1], w[2]) : std::hypot(w[0], w[1]);
+      }
+    });
+  };
+  const auto pressure = [this, &u](int, double* values) {
+    forEachSlab(solver_, [&](const Slab& m, const lbm::Box&, std::size_t offset) {
+      for (std::size_t k = 0; k < m.size(); ++k) values[offset + k] = u.pressureToSI(m.rho[k]);
+    });
+  };
+  const auto density = [this, &u](int, double* values) {
+    forEachSlab(solver_, [&](const Slab& m, const lbm::Box&, std::size_t offset) {
+      for (std::size_t k = 0; k < m.size(); ++k) values[offset + k] = u.densityToSI(m.rho[k]);
+    });
+  };
+  // SolidField::fractionField() written straight into the writer's array.
+  const auto solidFraction = [this](int, double* values) {
+    const lbm::Box& b = solver_.decomposition().local();
+    const std::size_t nx = std::size_t(b.nx), ny = std::size_t(b.ny);
+    std::fill(values, values + nx * ny * std::size_t(b.nz), 0.0);
+    if (!coupler_.solids()) return;
+    for (const lbm::SolidField::Cell& cell : coupler_.solids()->cells()) {
+      values[std::size_t(cell.x) + nx * (std::size_t(cell.y) + ny * std::size_t(cell.z))] =
+          cell.eps;
+    }
+  };
+  const std::vector<io::CellField> fields = {{"velocity", 3, nullptr, "m/s", velocity},
+                                             {"speed", 1, nullptr, "m/s", speed},
+                                             {"pressure", 1, nullptr, "Pa (gauge)", pressure},
+                                             {"density", 1, nullptr, "kg/m^3", density},
+                                             {"solid_fraction", 1, nullptr, "1", solidFraction}};
   if (vtk_) vtk_->write(step, time, fields);
   if (coupler_.engine()) {
     const auto loads = coupler_.loads();  // collective

@@ -31,8 +31,11 @@ class RunOutput {
   void write(long step);
 
  private:
-  // The solid's velocity in the cells wholly inside a particle (the written field).
-  void writeSolidVelocity(const lbm::SolidField& solids);
+  // The written velocity, SI, of the slab `region` of the local block whose moments are m:
+  // velocity[3 k + d] for node k of m (z = 0 in 2D), the solid's own in the cells wholly inside
+  // a particle.
+  void slabVelocity(const lbm::MacroscopicFields& m, const lbm::Box& region,
+                    std::vector<double>& velocity) const;
 
   const CaseConfig& config_;
   lbm::FluidSolver& solver_;
@@ -41,8 +44,8 @@ class RunOutput {
   std::unique_ptr<io::VtkSeries> vtk_;
   std::unique_ptr<io::Hdf5Fields> hdf5_;
   std::unique_ptr<io::ParticleSeries> particles_;
-  lbm::MacroscopicFields m_;
-  std::vector<double> velocity_, speed_, pressure_, density_, solid_;
+  // No fields of the whole block are kept: write() gives the writers functions that compute
+  // each field a slab at a time from the lattice when the writer asks for it.
 };
 
 }  // namespace lbdem::coupling

@@ -53,8 +53,29 @@ std::string writePiece(const fs::path& path, const GridGeometry& grid, const lbm
     vtkNew<vtkDoubleArray> array;
     array->SetName(f.name.c_str());
     array->SetNumberOfComponents(f.components);
-    array->SetNumberOfTuples(cells);
-    std::copy(f.data, f.data + cells * f.components, array->GetPointer(0));
+    if (f.data) {
+      // The caller's values themselves, not a copy: save = 1, so VTK never frees or reallocates
+      // them; the writer only reads them (and the array is gone when this function returns).
+      array->SetArray(const_cast<double*>(f.data), cells * f.components, 1);
+    } else {
+      // The interleaved array the caller's data would be, one component at a time: a scalar
+      // straight into the array, a vector through a buffer of one component.
+      array->SetNumberOfTuples(cells);
+      double* values = array->GetPointer(0);
+      try {
+        if (f.components == 1) {
+          f.fill(0, values);
+        } else {
+          std::vector<double> component(static_cast<std::size_t>(cells));
+          for (int c = 0; c < f.components; ++c) {
+            f.fill(c, component.data());
+            for (vtkIdType k = 0; k < cells; ++k) values[c + f.components * k] = component[k];
+          }
+        }
+      } catch (const std::exception& e) {  // reported on every rank by agree(), not thrown here
+        return fmt::format("VtkSeries: field {}: {}", f.name, e.what());
+      }
+    }
     image->GetCellData()->AddArray(array);
 
     vtkNew<vtkStringArray> units;
@@ -123,7 +144,7 @@ std::string checkFields(const std::vector<CellField>& fields) {
   for (const CellField& f : fields) {
     if (f.name.empty()) return "VtkSeries: a field has no name";
     if (f.components < 1) return fmt::format("VtkSeries: field {} has no components", f.name);
-    if (!f.data) return fmt::format("VtkSeries: field {} has no data", f.name);
+    if (!f.data && !f.fill) return fmt::format("VtkSeries: field {} has no data", f.name);
   }
   return {};
 }

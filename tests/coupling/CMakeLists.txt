@@ -116,6 +116,18 @@ lbdem_add_test(test_column SOURCES run/test_column.cpp LIBS lbdem_coupling nlohm
 target_compile_definitions(test_column PRIVATE LBDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 lbdem_add_test(test_flow_statistics SOURCES run/test_flow_statistics.cpp LIBS lbdem_coupling LABELS unit)
 target_compile_definitions(test_flow_statistics PRIVATE LBDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The run's fields and flow statistics computed slab by slab against the whole-block values:
+# the fields read back from VTK and HDF5 (bitwise), the statistics to rounding; 1 and 2 ranks.
+lbdem_add_test(test_run_output SOURCES run/test_run_output.cpp
+               LIBS lbdem_coupling fmt::fmt ${VTK_LIBRARIES} LABELS unit RANKS 1 2)
+target_compile_definitions(test_run_output PRIVATE LBDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(TARGET HDF5::HDF5)
+  target_link_libraries(test_run_output PRIVATE HDF5::HDF5)
+else()
+  target_include_directories(test_run_output PRIVATE ${HDF5_C_INCLUDE_DIRS})
+  target_link_libraries(test_run_output PRIVATE ${HDF5_C_LIBRARIES})
+endif()
+vtk_module_autoinit(TARGETS test_run_output MODULES ${VTK_LIBRARIES})
 lbdem_add_test(test_residence_time SOURCES run/test_residence_time.cpp LIBS lbdem_coupling LABELS unit)
 lbdem_add_test(test_radial_porosity SOURCES bed/test_radial_porosity.cpp LIBS lbdem_coupling LABELS unit)
 lbdem_add_test(test_tracer SOURCES run/test_tracer.cpp LIBS lbdem_coupling LABELS verification)
