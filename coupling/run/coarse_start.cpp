@@ -170,9 +170,9 @@ CoarseStart startFromCoarse(const CaseConfig& fine, const std::vector<Particle>&
     std::fflush(stdout);
   }
   SteadyCheck steady(c, *coarse, coupler, irrigation);
-  HealthCheck health(c, *coarse, [&](long) {
+  HealthCheck health(c, *coarse, [&] {
     return fmt::format(
-        "no file (the coarse start's lattice of {} nodes; run.coarse_levels = 0 "
+        "nothing is written of the coarse start's lattice of {} nodes (run.coarse_levels = 0 "
         "starts from rest)",
         c.domain.sizeText());
   });

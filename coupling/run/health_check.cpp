@@ -4,65 +4,52 @@
 
 #include <cmath>
 
+#include "block_slabs.h"
+
 namespace lbdem::coupling {
 
 HealthCheck::HealthCheck(const CaseConfig& config, lbm::FluidSolver& solver,
-                         std::function<std::string(long)> onFailure)
-    : config_(config),
-      solver_(solver),
-      onFailure_(std::move(onFailure)),
-      lastGoodStep_(solver.stepCount()),
-      lastGoodSides_(solver.parameters().sides) {
-  solver_.populations(lastGood_);
-}
+                         std::function<std::string()> lastGood)
+    : config_(config), solver_(solver), lastGood_(std::move(lastGood)) {}
 
 void HealthCheck::check() {
-  solver_.computeMoments(m_);
   const std::string problem = divergence();
-  if (problem.empty()) {
-    solver_.populations(lastGood_);
-    lastGoodStep_ = solver_.stepCount();
-    lastGoodSides_ = solver_.parameters().sides;
-    return;
-  }
-  solver_.restorePopulations(lastGood_, lastGoodStep_);
-  for (int side = 0; side < 2 * config_.domain.dimension; ++side) {
-    solver_.setSide(lbm::Side(side), lastGoodSides_[side]);
-  }
-  const std::string where = onFailure_(lastGoodStep_);
+  if (problem.empty()) return;
   throw RunFailure(
-      fmt::format("{}; the last good state (step {}, t = {:.6g} s) is in {}; a "
-                  "smaller time step (fluid.dt), a larger tau or a lower speed may "
-                  "help",
-                  problem, lastGoodStep_, lastGoodStep_ * config_.units.dt(), where));
+      fmt::format("{}; {}; a smaller time step (fluid.dt), a larger tau or a lower speed may help",
+                  problem, lastGood_()));
 }
 
-std::string HealthCheck::divergence() const {
+std::string HealthCheck::divergence() {
   const lbm::Decomposition& d = solver_.decomposition();
   const lbm::Box& box = d.local();
   const int nx = config_.domain.nx, ny = config_.domain.ny;
-  const bool threeD = m_.threeD();
+  const bool threeD = solver_.dimension() == 3;
   // This rank's first bad node: (global index, rho, ux, uy, uz), -1 when none.
   double bad[5] = {-1.0, 0.0, 0.0, 0.0, 0.0};
-  for (int z = 0; z < m_.nz && bad[0] < 0; ++z) {
-    for (int y = 0; y < m_.ny && bad[0] < 0; ++y) {
-      for (int x = 0; x < m_.nx; ++x) {
-        const std::size_t k = m_.at(x, y, z);
-        const double rho = m_.rho[k], ux = m_.ux[k], uy = m_.uy[k];
-        const double uz = threeD ? m_.uz[k] : 0.0;
-        if (!(std::isfinite(rho) && std::isfinite(ux) && std::isfinite(uy) && std::isfinite(uz) &&
-              rho > 0.0 && ux * ux + uy * uy + uz * uz <= 0.09)) {
-          bad[0] = double(box.x0 + x) +
-                   double(nx) * (double(box.y0 + y) + double(ny) * double(box.z0 + z));
-          bad[1] = rho;
-          bad[2] = ux;
-          bad[3] = uy;
-          bad[4] = uz;
-          break;
+  lbm::MacroscopicFields m;
+  forEachSlab(solver_, m, [&](const lbm::Box& slab, const lbm::MacroscopicFields& s) {
+    for (int z = 0; z < s.nz && bad[0] < 0; ++z) {
+      for (int y = 0; y < s.ny && bad[0] < 0; ++y) {
+        for (int x = 0; x < s.nx; ++x) {
+          const std::size_t k = s.at(x, y, z);
+          const double rho = s.rho[k], ux = s.ux[k], uy = s.uy[k];
+          const double uz = threeD ? s.uz[k] : 0.0;
+          if (!(std::isfinite(rho) && std::isfinite(ux) && std::isfinite(uy) && std::isfinite(uz) &&
+                rho > 0.0 && ux * ux + uy * uy + uz * uz <= 0.09)) {
+            const int gx = box.x0 + slab.x0 + x, gy = box.y0 + slab.y0 + y;
+            const int gz = box.z0 + slab.z0 + z;
+            bad[0] = double(gx) + double(nx) * (double(gy) + double(ny) * double(gz));
+            bad[1] = rho;
+            bad[2] = ux;
+            bad[3] = uy;
+            bad[4] = uz;
+            break;
+          }
         }
       }
     }
-  }
+  });
   const int size = d.size();
   std::vector<double> all(5 * std::size_t(size));
   MPI_Allgather(bad, 5, MPI_DOUBLE, all.data(), 5, MPI_DOUBLE, d.comm());

@@ -1,12 +1,13 @@
 #pragma once
-// The divergence stop: every 100 steps the moments are checked for NaN, a non-positive
-// density or a lattice speed above 0.3; the populations that passed last are kept (with the
-// side conditions), so that a run that blows up writes the last good state, not the wreck.
+// The divergence stop: every 100 steps, and before every output and checkpoint, the moments are
+// checked for NaN, a non-positive density or a lattice speed above 0.3, a slab of the block at a
+// time (no copy of the populations or of the moments is kept). Every state the run writes has
+// passed the check, so the last fields and checkpoint written before a blow-up are the last good
+// state, and the failure names them; the wreck itself is not written.
 
 #include <functional>
 #include <stdexcept>
 #include <string>
-#include <vector>
 
 #include "case_config.h"
 #include "fluid_solver.h"
@@ -24,29 +25,24 @@ class HealthCheck {
  public:
   static constexpr long kEvery = 100;  // steps between checks
 
-  // onFailure(step) writes what the run keeps of the last good state, restored at `step`, and
-  // returns the text that says where it went.
+  // lastGood() says where the last good state written is (or that none was), for the failure's
+  // message.
   HealthCheck(const CaseConfig& config, lbm::FluidSolver& solver,
-              std::function<std::string(long)> onFailure);
+              std::function<std::string()> lastGood);
 
   void afterStep(long step) {
     if (step % kEvery == 0) check();
   }
-  // Checks now (collective); throws RunFailure after restoring the last good state and calling
-  // onFailure.
+  // Checks now (collective); throws RunFailure naming the divergence and the last good state.
   void check();
 
  private:
   // A message naming the step, node, position and quantity; empty when all is well.
-  std::string divergence() const;
+  std::string divergence();
 
   const CaseConfig& config_;
   lbm::FluidSolver& solver_;
-  std::function<std::string(long)> onFailure_;
-  lbm::MacroscopicFields m_;
-  std::vector<double> lastGood_;
-  long lastGoodStep_;
-  lbm::SideConditions lastGoodSides_;
+  std::function<std::string()> lastGood_;
 };
 
 }  // namespace lbdem::coupling

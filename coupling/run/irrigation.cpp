@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "bed_builder.h"
+#include "block_slabs.h"
 #include "d2q9.h"
 #include "flow_statistics.h"
 #include "health_check.h"
@@ -106,7 +107,8 @@ lbm::SideCondition Irrigation::startingInlet(const std::vector<Particle>& bed) c
 
 void Irrigation::afterStep(long step, lbm::FluidSolver& solver) {
   if (!controlled_ || step % controlEvery_ != 0) return;
-  solver.computeMoments(moments_);
+  // The outlet's layer only (collective: every rank calls, with an empty layer if it has none).
+  solver.computeMoments(moments_, sideLayer(solver.decomposition(), outlet()));
   const double flux = outwardLatticeFlux(solver.decomposition(), outlet(), moments_);
   const double ratio = flux / targetFlux_;
   fluxError_ = std::abs(ratio - 1.0);

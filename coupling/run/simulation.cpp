@@ -230,12 +230,28 @@ RunResult Simulation::run(const RunOptions& o) {
   }
   RunOutput output(config_, *solver_, *coupler_, o.outDir, r.restartedFrom);
   const RunCheckpoints checkpoints(config_, state, o.outDir);
-  const bool exactState = !coupler_->engine() || coupler_->engine()->replicated();
-  HealthCheck health(config_, *solver_, [&](long step) {
-    output.write(step);
-    if (exactState) checkpoints.write();
-    return fmt::format("{} (fields_{:08d}.*{})", o.outDir.string(), step,
-                       exactState ? fmt::format(", checkpoint_{:08d}", step) : "");
+  // The last state written, each checked first: its step (-1: none yet) and its files.
+  long lastWritten = -1;
+  std::string lastWrittenFiles;
+  if (restart) {
+    lastWritten = restored.step;
+    lastWrittenFiles = checkpoint.string();
+  }
+  auto written = [&](long step, bool fields, bool checkpoint) {
+    if (!fields && !checkpoint) return;
+    lastWritten = step;
+    lastWrittenFiles = fmt::format(
+        "{} ({}{}{})", o.outDir.string(), fields ? fmt::format("fields_{:08d}.*", step) : "",
+        fields && checkpoint ? ", " : "", checkpoint ? fmt::format("checkpoint_{:08d}", step) : "");
+  };
+  HealthCheck health(config_, *solver_, [&] {
+    if (lastWritten < 0) {
+      return std::string(
+          "no state was written before it (output.interval and run.checkpoint_interval write "
+          "states as the run goes)");
+    }
+    return fmt::format("the last good state (step {}, t = {:.6g} s) is in {}", lastWritten,
+                       lastWritten * config_.units.dt(), lastWrittenFiles);
   });
   const long totalSteps = lastStep(config_);
   const bool print = isRoot(comm) && !o.quiet;
@@ -252,7 +268,10 @@ RunResult Simulation::run(const RunOptions& o) {
   }
   if (!restart) {
     massStart_ = solver_->totalMass();
-    if (output.every() > 0) output.write(0);
+    if (output.every() > 0) {
+      output.write(0);
+      written(0, true, false);
+    }
   }
 
   // A flow the steady check had stopped stays stopped (unless run.steady_tolerance is now below
@@ -266,11 +285,19 @@ RunResult Simulation::run(const RunOptions& o) {
     progress.stepping(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     const long step = solver_->stepCount();
     governor.afterStep();
-    health.afterStep(step);
+    // What is written has passed the health check.
+    const bool fields = output.every() > 0 && step % output.every() == 0;
+    const bool saved = checkpoints.every() > 0 && step % checkpoints.every() == 0;
+    if (fields || saved) {
+      health.check();
+    } else {
+      health.afterStep(step);
+    }
     irrigation_.afterStep(step, *solver_);
     steady.afterStep(step);
     output.afterStep(step);
     checkpoints.afterStep(step);
+    written(step, fields, saved);
     if (steady.converged()) break;
     r.signal = SignalGuard::received(comm);
     if (r.signal) break;

@@ -3,34 +3,9 @@
 #include <cmath>
 #include <limits>
 
+#include "block_slabs.h"
+
 namespace lbdem::coupling {
-
-namespace {
-
-// Interleaves (ux, uy) or (ux, uy, uz) of a field, for the checkpoint's arrays.
-std::vector<double> velocityComponents(const lbm::MacroscopicFields& m) {
-  const std::size_t c = m.threeD() ? 3 : 2;
-  std::vector<double> v(c * m.ux.size());
-  for (std::size_t k = 0; k < m.ux.size(); ++k) {
-    v[c * k] = m.ux[k];
-    v[c * k + 1] = m.uy[k];
-    if (c == 3) v[c * k + 2] = m.uz[k];
-  }
-  return v;
-}
-
-void setVelocityComponents(lbm::MacroscopicFields& m, int nx, int ny, int nz,
-                           const std::vector<double>& v) {
-  m.resize(nx, ny, nz);
-  const std::size_t c = m.threeD() ? 3 : 2;
-  for (std::size_t k = 0; k < m.ux.size(); ++k) {
-    m.ux[k] = v[c * k];
-    m.uy[k] = v[c * k + 1];
-    if (c == 3) m.uz[k] = v[c * k + 2];
-  }
-}
-
-}  // namespace
 
 SteadyCheck::SteadyCheck(const CaseConfig& config, lbm::FluidSolver& solver, const Coupler& coupler,
                          const Irrigation& irrigation)
@@ -38,7 +13,8 @@ SteadyCheck::SteadyCheck(const CaseConfig& config, lbm::FluidSolver& solver, con
       solver_(solver),
       coupler_(coupler),
       irrigation_(irrigation),
-      residual_(std::numeric_limits<double>::infinity()) {
+      residual_(std::numeric_limits<double>::infinity()),
+      components_(solver.dimension()) {
   // At least 2 steps: the check averages the last two.
   if (config.run.steadyWindow) {
     window_ = std::max(2L, long(std::lround(*config.run.steadyWindow / config.units.dt())));
@@ -46,55 +22,96 @@ SteadyCheck::SteadyCheck(const CaseConfig& config, lbm::FluidSolver& solver, con
 }
 
 void SteadyCheck::afterStep(long step) {
-  if ((step + 1) % window_ == 0) solver_.computeMoments(half_);
+  if ((step + 1) % window_ == 0) keepHalf();
   if (step % window_ != 0 || step < window_) return;
   residual_ = change();
   converged_ = config_.run.steadyTolerance > 0.0 && residual_ < config_.run.steadyTolerance &&
                irrigation_.settled();
 }
 
-double SteadyCheck::change() {
-  solver_.computeMoments(m_);
-  const lbm::SolidField* solids = coupler_.solids();
-  if (solids && (fluidWeight_.empty() || coupler_.moves())) {
-    fluidWeight_ = solids->fractionField();
-    for (double& w : fluidWeight_) w = 1.0 - w;
-  }
-  const bool threeD = m_.threeD();
-  for (std::size_t k = 0; k < m_.ux.size(); ++k) {
-    m_.ux[k] = 0.5 * (m_.ux[k] + half_.ux[k]);
-    m_.uy[k] = 0.5 * (m_.uy[k] + half_.uy[k]);
-    if (threeD) m_.uz[k] = 0.5 * (m_.uz[k] + half_.uz[k]);
-  }
-  double sums[2] = {0.0, 0.0};
-  const bool first = previous_.rho.empty();
-  for (std::size_t k = 0; k < m_.ux.size(); ++k) {
-    const double px = first ? 0.0 : previous_.ux[k], py = first ? 0.0 : previous_.uy[k];
-    const double w = fluidWeight_.empty() ? 1.0 : fluidWeight_[k];
-    double change = (m_.ux[k] - px) * (m_.ux[k] - px) + (m_.uy[k] - py) * (m_.uy[k] - py);
-    double size = m_.ux[k] * m_.ux[k] + m_.uy[k] * m_.uy[k];
-    if (threeD) {
-      const double pz = first ? 0.0 : previous_.uz[k];
-      change += (m_.uz[k] - pz) * (m_.uz[k] - pz);
-      size += m_.uz[k] * m_.uz[k];
+void SteadyCheck::keepHalf() {
+  const lbm::Box& box = solver_.decomposition().local();
+  const int c = components_;
+  half_.assign(std::size_t(c) * std::size_t(box.cells()), 0.0f);
+  const bool first = previous_.empty();
+  std::size_t n = 0;  // the node, x + nx (y + ny z)
+  lbm::MacroscopicFields m;
+  forEachSlab(solver_, m, [&](const lbm::Box&, const lbm::MacroscopicFields& s) {
+    for (std::size_t k = 0; k < s.size(); ++k, ++n) {
+      const double u[3] = {s.ux[k], s.uy[k], c == 3 ? s.uz[k] : 0.0};
+      for (int d = 0; d < c; ++d) {
+        const std::size_t j = std::size_t(c) * n + std::size_t(d);
+        half_[j] = float(first ? u[d] : u[d] - previous_[j]);
+      }
     }
-    sums[0] += w * change;
-    sums[1] += w * size;
+  });
+}
+
+void SteadyCheck::slabWeights(const lbm::Box& slab, std::size_t& cell) {
+  weight_.assign(std::size_t(slab.cells()), 1.0);
+  const lbm::SolidField* solids = coupler_.solids();
+  if (!solids) return;
+  // The covered cells in index order, that is by layer: those of this slab follow `cell`.
+  const auto& cells = solids->cells();
+  const bool threeD = components_ == 3;
+  const int last = threeD ? slab.z0 + slab.nz : slab.y0 + slab.ny;
+  for (; cell < cells.size() && (threeD ? cells[cell].z : cells[cell].y) < last; ++cell) {
+    const lbm::SolidField::Cell& q = cells[cell];
+    const std::size_t k =
+        std::size_t(q.x - slab.x0) +
+        std::size_t(slab.nx) *
+            (std::size_t(q.y - slab.y0) + std::size_t(slab.ny) * std::size_t(q.z - slab.z0));
+    weight_[k] = 1.0 - q.eps;
   }
+}
+
+double SteadyCheck::change() {
+  const int c = components_;
+  const bool first = previous_.empty();
+  const lbm::Box& box = solver_.decomposition().local();
+  if (first) previous_.assign(std::size_t(c) * std::size_t(box.cells()), 0.0);
+  const bool haveHalf = !half_.empty();
+  double sums[2] = {0.0, 0.0};
+  std::size_t n = 0, cell = 0;
+  lbm::MacroscopicFields m;
+  forEachSlab(solver_, m, [&](const lbm::Box& slab, const lbm::MacroscopicFields& s) {
+    slabWeights(slab, cell);
+    for (std::size_t k = 0; k < s.size(); ++k, ++n) {
+      const double u[3] = {s.ux[k], s.uy[k], c == 3 ? s.uz[k] : 0.0};
+      double change = 0.0, size = 0.0;
+      for (int d = 0; d < c; ++d) {
+        const std::size_t j = std::size_t(c) * n + std::size_t(d);
+        const double p = previous_[j];
+        // The mean of the half-way step and this one.
+        const double half = haveHalf ? (first ? 0.0 : p) + double(half_[j]) : u[d];
+        const double mean = 0.5 * (u[d] + half);
+        change += (mean - p) * (mean - p);
+        size += mean * mean;
+        previous_[j] = mean;
+      }
+      sums[0] += weight_[k] * change;
+      sums[1] += weight_[k] * size;
+    }
+  });
+  half_ = {};
   MPI_Allreduce(MPI_IN_PLACE, sums, 2, MPI_DOUBLE, MPI_SUM, solver_.decomposition().comm());
-  previous_ = m_;
   return sums[1] > 0.0 ? std::sqrt(sums[0] / sums[1]) : (first ? 1.0 : 0.0);
 }
 
 void SteadyCheck::save(io::CheckpointContents& c) const {
-  savedPrevious_ = velocityComponents(previous_);
-  savedHalf_ = velocityComponents(half_);
-  const int components = config_.domain.threeD() ? 3 : 2;
-  if (!previous_.ux.empty()) {
-    c.arrays.push_back({"previous_velocity", components, savedPrevious_.data(), "lattice units"});
+  const int n = components_;
+  if (!previous_.empty()) {
+    c.arrays.push_back({"previous_velocity", n, previous_.data(), "lattice units"});
   }
-  if (!half_.ux.empty())
-    c.arrays.push_back({"half_velocity", components, savedHalf_.data(), "lattice units"});
+  if (!half_.empty()) {
+    // The half-way field less the last checked one, in single precision: exact as doubles.
+    io::CellField f{"half_velocity_change", n, nullptr, "lattice units"};
+    f.fill = [this, n](int d, double* values) {
+      for (std::size_t k = 0; k < half_.size() / std::size_t(n); ++k)
+        values[k] = double(half_[std::size_t(n) * k + std::size_t(d)]);
+    };
+    c.arrays.push_back(std::move(f));
+  }
   c.numbers["residual"] = residual_;
 }
 
@@ -102,12 +119,21 @@ void SteadyCheck::restore(const io::CheckpointReader& reader, int nx, int ny, in
   residual_ = reader.number("residual");
   previous_ = {};
   half_ = {};
-  const int components = nz > 1 ? 3 : 2;
+  const int n = components_;
+  const std::size_t values = std::size_t(n) * std::size_t(nx) * std::size_t(ny) * std::size_t(nz);
   if (reader.hasArray("previous_velocity")) {
-    setVelocityComponents(previous_, nx, ny, nz, reader.array("previous_velocity", components));
+    previous_ = reader.array("previous_velocity", n);
+    if (previous_.size() != values) throw std::runtime_error("steady check: previous_velocity");
   }
-  if (reader.hasArray("half_velocity")) {
-    setVelocityComponents(half_, nx, ny, nz, reader.array("half_velocity", components));
+  if (reader.hasArray("half_velocity_change")) {
+    const std::vector<double> h = reader.array("half_velocity_change", n);
+    half_.assign(h.begin(), h.end());
+  } else if (reader.hasArray("half_velocity")) {
+    // A checkpoint written before the half-way field was kept as a difference.
+    const std::vector<double> h = reader.array("half_velocity", n);
+    half_.resize(h.size());
+    for (std::size_t j = 0; j < h.size(); ++j)
+      half_[j] = float(previous_.empty() ? h[j] : h[j] - previous_[j]);
   }
 }
 

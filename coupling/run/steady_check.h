@@ -6,6 +6,11 @@
 // two consecutive steps: a period-2 oscillation of the staggered momentum, which periodic and
 // pressure sides conserve and solids keep exciting, carries no flow and would otherwise stall
 // the check at its amplitude.
+// Memory: the check keeps the last checked field (double) and, for the one step between the
+// half-way field and the check, the half-way field's difference from it in single precision;
+// that difference is of the size of the change measured, so its rounding (2^-24 of it) stays far
+// below any tolerance. The current field is computed a slab at a time (block_slabs.h): 20 bytes
+// per node in 2D, 36 in 3D.
 
 #include "case_config.h"
 #include "checkpoint.h"
@@ -32,7 +37,11 @@ class SteadyCheck {
   void restore(const io::CheckpointReader& reader, int nx, int ny, int nz = 1);
 
  private:
+  // The half-way field's step: its difference from the last checked field.
+  void keepHalf();
   double change();
+  // The fluid weights 1 - eps of the nodes of a slab (local coordinates), into weight_.
+  void slabWeights(const lbm::Box& slab, std::size_t& cell);
 
   const CaseConfig& config_;
   lbm::FluidSolver& solver_;
@@ -41,10 +50,12 @@ class SteadyCheck {
   long window_ = 200;
   double residual_;
   bool converged_ = false;
-  lbm::MacroscopicFields m_, previous_, half_;
-  std::vector<double> fluidWeight_;
-  // The checkpoint's 2- or 3-component arrays of previous_ and half_ (kept alive while written).
-  mutable std::vector<double> savedPrevious_, savedHalf_;
+  int components_;
+  // The last checked field and the half-way field less it, interleaved (components_ per node);
+  // empty before the first check and outside the step between the half-way field and the check.
+  std::vector<double> previous_;
+  std::vector<float> half_;
+  std::vector<double> weight_;  // one slab's fluid weights
 };
 
 }  // namespace lbdem::coupling

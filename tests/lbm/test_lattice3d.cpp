@@ -4,8 +4,10 @@
 // under mpirun with 1, 2 and 4 ranks; the single-rank tests run on rank 0 alone.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 #include <vector>
 
 #include "fluid_solver.h"
@@ -362,4 +364,120 @@ TEST(Decomposition3D, FullyPeriodicForcedBoxMatchesOneRank) {
   p.force = {1e-5, -1e-5, 2e-5};
   p.sides = allPeriodic();
   compareDecompositions(p, {true, true, true}, "periodic box (TRT, forced)");
+}
+
+namespace {
+
+// Moments of a part of the block (the slabs and side layers that checks and writers read) equal
+// the whole block's at the same nodes, bitwise: the same populations through the same sums.
+void expectPartsMatchTheWhole(FluidSolver& solver) {
+  const Box& b = solver.decomposition().local();
+  const bool threeD = solver.dimension() == 3;
+  MacroscopicFields whole, part;
+  solver.computeMoments(whole);
+  std::vector<Box> parts;
+  for (int z = 0; z < b.nz; z += 3) parts.push_back({0, 0, b.nx, b.ny, z, std::min(3, b.nz - z)});
+  parts.push_back({1, 2, b.nx - 2, 1, threeD ? 1 : 0, 1});  // one row, off the block's edges
+  for (int s = 0; s < 2 * solver.dimension(); ++s) {
+    const int axis = s / 2;
+    Box layer{0, 0, b.nx, b.ny, 0, b.nz};
+    const int first = s % 2 ? b.size(axis) - 1 : 0;
+    if (axis == 0) layer.x0 = first, layer.nx = 1;
+    if (axis == 1) layer.y0 = first, layer.ny = 1;
+    if (axis == 2) layer.z0 = first, layer.nz = 1;
+    parts.push_back(layer);
+  }
+  for (const Box& r : parts) {
+    solver.computeMoments(part, r);
+    ASSERT_EQ(part.size(), std::size_t(r.cells()));
+    ASSERT_EQ(part.threeD(), threeD);  // a one-layer part of a 3D block is still 3D
+    for (int z = 0; z < r.nz; ++z) {
+      for (int y = 0; y < r.ny; ++y) {
+        for (int x = 0; x < r.nx; ++x) {
+          const std::size_t k = part.at(x, y, z), w = whole.at(r.x0 + x, r.y0 + y, r.z0 + z);
+          ASSERT_EQ(part.rho[k], whole.rho[w]);
+          ASSERT_EQ(part.ux[k], whole.ux[w]);
+          ASSERT_EQ(part.uy[k], whole.uy[w]);
+          if (threeD) ASSERT_EQ(part.uz[k], whole.uz[w]);
+        }
+      }
+    }
+  }
+  EXPECT_THROW(solver.computeMoments(part, Box{0, 0, b.nx + 1, b.ny, 0, b.nz}),
+               std::invalid_argument);
+}
+
+// The populations one direction at a time are those of the interleaved copy, and restoring
+// them so into another solver continues the run bitwise.
+void expectOneDirectionAtATimeRestarts(const Decomposition& d, const FluidParameters& p,
+                                       FluidSolver& solver) {
+  std::vector<double> f;
+  solver.populations(f);
+  const int q = solver.velocities();
+  const std::size_t cells = f.size() / std::size_t(q);
+  std::vector<std::vector<double>> byDirection(q, std::vector<double>(cells));
+  for (int i = 0; i < q; ++i) {
+    solver.population(i, byDirection[i].data());
+    for (std::size_t c = 0; c < cells; ++c) ASSERT_EQ(byDirection[i][c], f[i + q * c]);
+  }
+  FluidSolver copy(d, p);
+  int calls = 0;
+  copy.restorePopulations(solver.stepCount(), [&](int i, double* values) {
+    EXPECT_EQ(i, calls++);
+    std::copy(byDirection[i].begin(), byDirection[i].end(), values);
+  });
+  EXPECT_EQ(calls, q);
+  EXPECT_EQ(copy.stepCount(), solver.stepCount());
+  for (int s = 0; s < 7; ++s) {
+    solver.step();
+    copy.step();
+  }
+  std::vector<double> a, b;
+  solver.populations(a);
+  copy.populations(b);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t k = 0; k < a.size(); ++k) ASSERT_EQ(a[k], b[k]);
+}
+
+}  // namespace
+
+TEST(BlockParts, MomentsOfSlabsAndSideLayersAndPopulationsByDirectionMatchTheWholeBlock) {
+  // Walls, a moving lid, a pressure face and a force: the side layers read what the side
+  // conditions and the exchange put beside the halo. On every grid of the world's ranks.
+  FluidParameters p;
+  p.tau = 0.7;
+  p.force = {1e-5, -2e-5, 1e-5};
+  p.sides[int(Side::Top)].velocity = {0.03, 0.0, 0.01};
+  p.sides[int(Side::Left)].type = BoundaryType::Pressure;
+  p.sides[int(Side::Left)].density = 1.002;
+  Decomposition d(MPI_COMM_WORLD, {14, 12, 10}, {false, false, true});
+  FluidSolver solver(d, p);
+  solver.initialiseEquilibrium(wavyStart(d));
+  for (int s = 0; s < 11; ++s) solver.step();
+  expectPartsMatchTheWhole(solver);
+  expectOneDirectionAtATimeRestarts(d, p, solver);
+}
+
+TEST(BlockParts, TheSameOnATwoDimensionalLattice) {
+  FluidParameters p;
+  p.tau = 0.8;
+  p.force = {2e-5, -1e-5, 0.0};
+  p.sides[int(Side::Top)].velocity = {0.04, 0.0, 0.0};
+  Decomposition d(MPI_COMM_WORLD, 16, 9, {true, false});
+  FluidSolver solver(d, p);
+  const Box& b = d.local();
+  MacroscopicFields start;
+  start.resize(b.nx, b.ny);
+  for (int y = 0; y < b.ny; ++y) {
+    for (int x = 0; x < b.nx; ++x) {
+      const std::size_t k = start.at(x, y);
+      start.rho[k] = 1.0 + 1e-3 * std::sin(0.4 * (b.x0 + x)) * std::cos(0.3 * (b.y0 + y));
+      start.ux[k] = 0.01 * std::cos(0.2 * (b.y0 + y));
+      start.uy[k] = 0.01 * std::sin(0.35 * (b.x0 + x));
+    }
+  }
+  solver.initialiseEquilibrium(start);
+  for (int s = 0; s < 9; ++s) solver.step();
+  expectPartsMatchTheWhole(solver);
+  expectOneDirectionAtATimeRestarts(d, p, solver);
 }

@@ -195,3 +195,66 @@ TEST(SteadyCheck, AZeroToleranceNeverStops) {
   }
   EXPECT_EQ(steady.residual(), 0.0);
 }
+
+TEST(SteadyCheck, WeighsEachNodeByItsFluidFractionOnANonUniformFlow) {
+  // A field that varies from node to node inside the cylinder's wall cells: the populations
+  // set each step are the equilibrium of it, and the residual expected is computed here from
+  // the moments the solver gives at the steps the check reads (t - 1 and t of this window and of
+  // the last) and from the wall's solid fractions, so that a weight put on the wrong node or a
+  // half-way field kept wrongly shows. The check keeps the half-way field as its difference from
+  // the last checked one in single precision: 2^-24 of a difference of the size of the change,
+  // far inside the relative 1e-6 asserted.
+  Harness h(cylinder3d, "cylinder3d.toml");
+  SteadyCheck steady(h.config, *h.solver, *h.coupler, *h.irrigation);
+  const long window = steady.window();
+  const auto n = h.size();
+  auto field = [&](double t) {
+    lbdem::lbm::MacroscopicFields m;
+    m.resize(n[0], n[1], n[2]);
+    const double decay = 0.5 * std::exp(-t / 300.0);
+    for (int z = 0; z < n[2]; ++z)
+      for (int y = 0; y < n[1]; ++y)
+        for (int x = 0; x < n[0]; ++x) {
+          const std::size_t k = m.at(x, y, z);
+          m.rho[k] = 1.0;
+          m.ux[k] = 0.01 * (1.0 + 0.4 * std::sin(0.5 * x) + decay * std::cos(0.3 * y + 0.2 * z));
+          m.uy[k] = 0.004 * std::cos(0.4 * x + 0.1 * z) * (1.0 + decay * std::sin(0.7 * x));
+          m.uz[k] = -0.006 * decay * std::sin(0.6 * y) + 0.002 * std::cos(0.25 * x);
+        }
+    return m;
+  };
+  ASSERT_TRUE(h.coupler->solids());
+  const std::vector<double> eps = h.coupler->solids()->fractionField();
+  long covered = 0;
+  for (double e : eps) covered += e > 0.0 && e < 1.0;
+  ASSERT_GT(covered, 20);  // partly covered cells: weights between 0 and 1
+  lbdem::lbm::MacroscopicFields before, now, previousMean, mean;
+  for (long step = 1; step <= 4 * window; ++step) {
+    h.solver->initialiseEquilibrium(field(double(step)));
+    if ((step + 1) % window == 0) h.solver->computeMoments(before);
+    steady.afterStep(step);
+    if (step % window != 0) continue;
+    h.solver->computeMoments(now);
+    mean = now;
+    long double change = 0, norm = 0;
+    for (std::size_t k = 0; k < now.size(); ++k) {
+      const double w = 1.0 - eps[k];
+      const double u[3] = {0.5 * (now.ux[k] + before.ux[k]), 0.5 * (now.uy[k] + before.uy[k]),
+                           0.5 * (now.uz[k] + before.uz[k])};
+      const double p[3] = {previousMean.size() ? previousMean.ux[k] : 0.0,
+                           previousMean.size() ? previousMean.uy[k] : 0.0,
+                           previousMean.size() ? previousMean.uz[k] : 0.0};
+      mean.ux[k] = u[0];
+      mean.uy[k] = u[1];
+      mean.uz[k] = u[2];
+      for (int d = 0; d < 3; ++d) {
+        change += w * (u[d] - p[d]) * (u[d] - p[d]);
+        norm += w * u[d] * u[d];
+      }
+    }
+    previousMean = mean;
+    if (step < 2 * window) continue;  // the first check compares with nothing
+    const double expected = double(std::sqrt(change / norm));
+    EXPECT_NEAR(steady.residual() / expected, 1.0, 1e-6) << "step " << step;
+  }
+}
