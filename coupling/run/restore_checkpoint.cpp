@@ -129,7 +129,12 @@ long restoreLattice(const CaseConfig& config, const fs::path& checkpoint, RunSta
                                               : "the checkpoint has particles, the case none");
   }
   const long step = long(reader.number("step"));
-  s.solver.restorePopulations(reader.array("populations", s.solver.velocities()), step);
+  // One direction at a time (no second copy of the lattice); the first read checks that the
+  // array is there with the lattice's shape, before any population is replaced.
+  const int q = s.solver.velocities();
+  s.solver.restorePopulations(step, [&reader, q](int i, double* values) {
+    reader.arrayComponent("populations", q, i, values);
+  });
   const bool threeD = config.domain.threeD();
   for (int index = 0; index < 2 * config.domain.dimension; ++index) {
     const lbm::Side side = lbm::Side(index);

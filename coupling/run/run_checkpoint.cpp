@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <utility>
 
 #include "checked_write.h"
 #include "checkpoint.h"
@@ -61,10 +62,15 @@ fs::path RunCheckpoints::write(const TracerProgress* tracer) const {
   error = broadcast(error, comm);
   if (!error.empty()) throw io::WriteError(error);
 
-  std::vector<double> f;
-  solver.populations(f);
+  // The populations go to the file one direction at a time, through a buffer of one value per
+  // node: no second copy of the lattice while the checkpoint is written.
   io::CheckpointContents c;
-  c.arrays.push_back({"populations", solver.velocities(), f.data(), "lattice units"});
+  io::CellField populations;
+  populations.name = "populations";
+  populations.components = solver.velocities();
+  populations.units = "lattice units";
+  populations.fill = [&solver](int i, double* values) { solver.population(i, values); };
+  c.arrays.push_back(std::move(populations));
   state_.steady.save(c);
   state_.irrigation.save(c);
   c.numbers["step"] = double(step);

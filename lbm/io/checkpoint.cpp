@@ -176,6 +176,22 @@ bool CheckpointReader::hasArray(const std::string& name) const {
 }
 
 std::vector<double> CheckpointReader::array(const std::string& name, int components) const {
+  std::vector<double> out(std::size_t(local_.cells()) * std::size_t(components));
+  readBlock(name, components, -1, out.data());
+  return out;
+}
+
+void CheckpointReader::arrayComponent(const std::string& name, int components, int component,
+                                      double* values) const {
+  if (component < 0 || component >= components) {
+    throw std::invalid_argument(fmt::format("{}: array {}: no component {} of {}", path_.string(),
+                                            name, component, components));
+  }
+  readBlock(name, components, component, values);
+}
+
+void CheckpointReader::readBlock(const std::string& name, int components, int component,
+                                 double* values) const {
   std::string error;
   if (H5Lexists(hid_t(file_), name.c_str(), H5P_DEFAULT) <= 0) {
     error = fmt::format("{}: the checkpoint has no array {}", path_.string(), name);
@@ -185,7 +201,7 @@ std::vector<double> CheckpointReader::array(const std::string& name, int compone
       check(H5Dopen2(hid_t(file_), name.c_str(), H5P_DEFAULT), path_, ("H5Dopen2 " + name).c_str()),
       H5Dclose);
   Handle fileSpace(check(H5Dget_space(dset.get()), path_, "H5Dget_space"), H5Sclose);
-  const detail::BlockShape shape = detail::blockShape(grid_, local_, components, true);
+  detail::BlockShape shape = detail::blockShape(grid_, local_, components, true);
   hsize_t dims[4] = {0, 0, 0, 0};
   const int ndims = H5Sget_simple_extent_ndims(fileSpace.get());
   bool match = ndims == shape.rank &&
@@ -198,6 +214,12 @@ std::vector<double> CheckpointReader::array(const std::string& name, int compone
                         components);
   }
   agree(comm_, error);
+  // One component: the block one value wide along the last (components') axis, which the
+  // buffer, one value per node with x fastest, matches.
+  if (component >= 0) {
+    shape.start[shape.rank - 1] = hsize_t(component);
+    shape.count[shape.rank - 1] = 1;
+  }
   check(H5Sselect_hyperslab(fileSpace.get(), H5S_SELECT_SET, shape.start, nullptr, shape.count,
                             nullptr),
         path_, "H5Sselect_hyperslab");
@@ -206,13 +228,8 @@ std::vector<double> CheckpointReader::array(const std::string& name, int compone
       H5Sclose);
   Handle dxpl(check(H5Pcreate(H5P_DATASET_XFER), path_, "H5Pcreate"), H5Pclose);
   check(H5Pset_dxpl_mpio(dxpl.get(), H5FD_MPIO_COLLECTIVE), path_, "H5Pset_dxpl_mpio");
-  std::size_t values = 1;
-  for (int k = 0; k < shape.rank; ++k) values *= std::size_t(shape.count[k]);
-  std::vector<double> out(values);
-  check(H5Dread(dset.get(), H5T_NATIVE_DOUBLE, memSpace.get(), fileSpace.get(), dxpl.get(),
-                out.data()),
+  check(H5Dread(dset.get(), H5T_NATIVE_DOUBLE, memSpace.get(), fileSpace.get(), dxpl.get(), values),
         path_, ("H5Dread " + name).c_str());
-  return out;
 }
 
 }  // namespace lbdem::io

@@ -49,9 +49,15 @@ class CheckpointReader {
   bool hasArray(const std::string& name) const;
   // Reads this rank's block of an array of `components` values per node.
   std::vector<double> array(const std::string& name, int components) const;
+  // Reads one component of it into values[x + nx (y + ny z)] (one value per node of the block):
+  // an array read a component at a time, with the checks of array(). Collective.
+  void arrayComponent(const std::string& name, int components, int component, double* values) const;
 
  private:
   void checkHeader(const GridGeometry& grid);
+  // array() (component < 0) or arrayComponent(): checks that the array exists with the
+  // lattice's shape and `components`, then reads the block (collective).
+  void readBlock(const std::string& name, int components, int component, double* values) const;
 
   MPI_Comm comm_;
   std::filesystem::path path_;

@@ -36,7 +36,7 @@ std::filesystem::path Hdf5Fields::write(long step, double time,
 
   std::string error;
   for (const CellField& f : fields) {
-    if (f.name.empty() || f.components < 1 || !f.data) {
+    if (f.name.empty() || f.components < 1 || (!f.data && !f.fill)) {
       error = fmt::format("Hdf5Fields: field '{}' has no name, components or data ({})", f.name,
                           path.string());
     }

@@ -51,3 +51,13 @@ else()
   target_link_libraries(test_field_output_3d PRIVATE ${HDF5_C_LIBRARIES})
 endif()
 vtk_module_autoinit(TARGETS test_field_output_3d MODULES ${VTK_LIBRARIES})
+
+# Fields written from CellField::fill (a component at a time) against the same fields from
+# interleaved data, and checkpoint arrays read a component at a time, on 1 and 2 ranks.
+lbdem_add_test(test_field_fill SOURCES test_field_fill.cpp LIBS lbdem_io LABELS unit RANKS 1 2)
+if(TARGET HDF5::HDF5)
+  target_link_libraries(test_field_fill PRIVATE HDF5::HDF5)
+else()
+  target_include_directories(test_field_fill PRIVATE ${HDF5_C_INCLUDE_DIRS})
+  target_link_libraries(test_field_fill PRIVATE ${HDF5_C_LIBRARIES})
+endif()
