@@ -343,10 +343,8 @@ RunResult Simulation::run(const RunOptions& o) {
     tracerCheckpoints.write = [&](const TracerProgress& p) {
       r.lastCheckpoint = checkpoints.write(&p);
     };
-    lbm::MacroscopicFields m;
-    solver_->computeMoments(m);
-    r.tracer = runTracerTest(config_, *decomposition_, m, coupler_->solids(), o.outDir, print,
-                             tracerCheckpoints, r.signal);
+    r.tracer = runTracerTest(config_, *decomposition_, *solver_, coupler_->solids(), o.outDir,
+                             print, tracerCheckpoints, r.signal);
   }
   return finish(o, r);
 }
@@ -362,9 +360,8 @@ RunResult Simulation::finish(const RunOptions& o, RunResult r) {
   r.mapSeconds = parts[1];
   r.demSeconds = parts[2];
   r.massChange = solver_->totalMass() / massStart_ - 1.0;
-  lbm::MacroscopicFields m;
-  solver_->computeMoments(m);
-  const FlowStatistics flow = flowStatistics(config_, *decomposition_, m, coupler_->solids());
+  const FlowStatistics flow =
+      flowStatistics(config_, *decomposition_, *solver_, coupler_->solids());
   r.maxSpeed = flow.maxSpeed;
   r.meanSpeed = flow.meanSpeed;
   r.outwardFlux = flow.outwardFlux;

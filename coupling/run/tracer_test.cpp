@@ -15,6 +15,7 @@
 #include <utility>
 
 #include "advection_diffusion.h"
+#include "block_slabs.h"
 #include "choices.h"
 #include "field_output.h"
 #include "flow_statistics.h"
@@ -142,7 +143,7 @@ void analyse(const CaseConfig& c, lbm::Side outlet, long pulse, const std::vecto
 // The test on the solute lattice L (D2Q5 in 2D, D3Q7 in 3D), each rank its own block.
 template <class L>
 std::optional<TracerResult> run(const CaseConfig& c, const lbm::Decomposition& d,
-                                const lbm::MacroscopicFields& m, const lbm::SolidField* solids,
+                                lbm::FluidSolver& solver, const lbm::SolidField* solids,
                                 double outletFlux, const fs::path& out, bool print,
                                 const TracerCheckpoints& checkpoints, int& signal) {
   constexpr int D = L::D;
@@ -152,21 +153,34 @@ std::optional<TracerResult> run(const CaseConfig& c, const lbm::Decomposition& d
   const double dx = c.domain.dx, flowDt = c.units.dt();
   const std::size_t nodes = std::size_t(box.cells());
 
-  // The frozen flow on this block: nodes covered to eps >= 1/2 are solid.
-  const std::vector<double> eps =
-      solids ? solids->fractionField() : std::vector<double>(nodes, 0.0);
-  const std::array<const std::vector<double>*, 3> flow{&m.ux, &m.uy, &m.uz};
+  // The frozen flow on this block, read a slab at a time (no field of the moments is kept):
+  // its velocity, and the nodes covered to eps >= 1/2, which are solid.
+  std::array<std::vector<double>, D> u;
+  for (auto& component : u) component.resize(nodes);
+  {
+    std::size_t n = 0;
+    lbm::MacroscopicFields slab;
+    forEachSlab(solver, slab, [&](const lbm::Box&, const lbm::MacroscopicFields& s) {
+      const std::array<const std::vector<double>*, 3> flow{&s.ux, &s.uy, &s.uz};
+      for (std::size_t k = 0; k < s.size(); ++k, ++n)
+        for (int a = 0; a < D; ++a) u[std::size_t(a)][n] = (*flow[std::size_t(a)])[k];
+    });
+  }
   std::vector<std::uint8_t> solid(nodes, 0);
   // Lattice speed of the flow; pore volume in nodes, sum (1 - eps), and the solute's own, the
   // nodes below eps 1/2.
   double fastest = 0.0, pores = 0.0, solutePores = 0.0;
-  for (std::size_t k = 0; k < nodes; ++k) {
-    solid[k] = eps[k] >= 0.5;
-    pores += 1.0 - eps[k];
-    solutePores += solid[k] ? 0.0 : 1.0;
-    double uu = 0.0;
-    for (int a = 0; a < D; ++a) uu += (*flow[std::size_t(a)])[k] * (*flow[std::size_t(a)])[k];
-    if (!solid[k]) fastest = std::max(fastest, std::sqrt(uu));
+  {
+    const std::vector<double> eps =
+        solids ? solids->fractionField() : std::vector<double>(nodes, 0.0);
+    for (std::size_t k = 0; k < nodes; ++k) {
+      solid[k] = eps[k] >= 0.5;
+      pores += 1.0 - eps[k];
+      solutePores += solid[k] ? 0.0 : 1.0;
+      double uu = 0.0;
+      for (int a = 0; a < D; ++a) uu += u[std::size_t(a)][k] * u[std::size_t(a)][k];
+      if (!solid[k]) fastest = std::max(fastest, std::sqrt(uu));
+    }
   }
   MPI_Allreduce(MPI_IN_PLACE, &fastest, 1, MPI_DOUBLE, MPI_MAX, comm);
   pores = same(sum(pores, comm), comm);
@@ -230,11 +244,8 @@ std::optional<TracerResult> run(const CaseConfig& c, const lbm::Decomposition& d
   int failed = 0;
   try {
     solute.emplace(std::array<int, 3>{box.nx, box.ny, box.nz}, p);
-    std::array<std::vector<double>, D> u;
-    for (int a = 0; a < D; ++a) {
-      u[std::size_t(a)] = *flow[std::size_t(a)];
-      for (double& v : u[std::size_t(a)]) v *= toTracer;
-    }
+    for (auto& component : u)
+      for (double& v : component) v *= toTracer;
     solute->setVelocity(std::move(u));
     solute->setSolid(solid);
   } catch (const std::bad_alloc&) {
@@ -380,20 +391,21 @@ std::string tracerKeys(const CaseConfig& config) {
 
 std::optional<TracerResult> runTracerTest(const CaseConfig& config,
                                           const lbm::Decomposition& decomposition,
-                                          const lbm::MacroscopicFields& m,
-                                          const lbm::SolidField* solids,
+                                          lbm::FluidSolver& solver, const lbm::SolidField* solids,
                                           const std::filesystem::path& outDir, bool print,
                                           const TracerCheckpoints& checkpoints, int& signal) {
   signal = 0;
   // The flow's outlet flux in its lattice units (the first layer of nodes, summed over ranks).
   const lbm::Side outlet = lbm::Side(int(*config.tracer.side) ^ 1);
-  const double outletFlux = outwardLatticeFlux(decomposition, outlet, m);
+  lbm::MacroscopicFields layer;
+  solver.computeMoments(layer, sideLayer(decomposition, outlet));
+  const double outletFlux = outwardLatticeFlux(decomposition, outlet, layer);
   if (config.domain.threeD()) {
-    return run<lbm::D3Q7>(config, decomposition, m, solids, outletFlux, outDir, print, checkpoints,
-                          signal);
+    return run<lbm::D3Q7>(config, decomposition, solver, solids, outletFlux, outDir, print,
+                          checkpoints, signal);
   }
-  return run<lbm::D2Q5>(config, decomposition, m, solids, outletFlux, outDir, print, checkpoints,
-                        signal);
+  return run<lbm::D2Q5>(config, decomposition, solver, solids, outletFlux, outDir, print,
+                        checkpoints, signal);
 }
 
 }  // namespace lbdem::coupling

@@ -26,7 +26,7 @@
 
 #include "case_config.h"
 #include "decomposition.h"
-#include "macroscopic_fields.h"
+#include "fluid_solver.h"
 #include "residence_time.h"
 #include "solid_field.h"
 
@@ -80,15 +80,14 @@ struct TracerCheckpoints {
   std::function<void(const TracerProgress&)> write;
 };
 
-// Collective. m: the local block's moments at the end of the flow; solids: none without
+// Collective. solver: the flow at its end (read a slab at a time); solids: none without
 // particles or wall. Writes outDir/breakthrough.csv (rank 0) and the concentration fields
 // (collectively, as output.vtk and output.hdf5 choose), and returns the figures on every rank.
 // A signal (SignalGuard) stops it after its step: then the progress goes to checkpoints.write,
 // `signal` is set to its number and the result is empty.
 std::optional<TracerResult> runTracerTest(const CaseConfig& config,
                                           const lbm::Decomposition& decomposition,
-                                          const lbm::MacroscopicFields& m,
-                                          const lbm::SolidField* solids,
+                                          lbm::FluidSolver& solver, const lbm::SolidField* solids,
                                           const std::filesystem::path& outDir, bool print,
                                           const TracerCheckpoints& checkpoints, int& signal);
 

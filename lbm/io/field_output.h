@@ -36,10 +36,10 @@ struct CellField {
   const double* data = nullptr;
   std::string units;  // e.g. "m/s"
   // In place of data (null): fill(c, values) puts component c of every node of the block into
-  // values[x + nx (y + ny z)], called once per component while the field is written, so that a
-  // large field (a checkpoint's populations) is never held whole beside the lattice. The file is
-  // the one `data` would give.
-  std::function<void(int component, double* values)> fill;
+  // values[x + nx (y + ny z)], called once or more per component while the field is written (it
+  // must give the same values each time), so that a large field (a checkpoint's populations) is
+  // never held whole beside the lattice. The file is the one `data` would give.
+  std::function<void(int component, double* values)> fill = {};
 };
 
 struct GridGeometry {
