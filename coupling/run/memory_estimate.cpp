@@ -18,34 +18,26 @@ namespace lbdem::coupling {
 
 namespace {
 
-// Per node in 2D (D2Q9); a 3D node (D3Q19) holds 19 populations and one more velocity
-// component per moment field.
-constexpr double kLatticeBytes = 72.0;     // 9 populations, double
-constexpr double kHealthBytes = 72.0;      // the divergence check's copy of the populations
-constexpr double kMomentBytes = 24.0;      // rho, ux, uy
-constexpr double kSteadyBytes = 56.0;      // two moment fields and the fluid weights
-constexpr double kOutputBytes = 80.0;      // moments, velocity, speed, pressure, density, solid
-constexpr double kLattice3DBytes = 152.0;  // 19 populations
-// rho, ux, uy, uz: the run's moments, the divergence check's and the irrigation control's
-constexpr double kMoment3DBytes = 96.0;
-// three moment fields (the window's mean, its half-way field, the previous one) and the weights
-constexpr double kSteady3DBytes = 104.0;
-// the fields written and the writers' gathered copies: with the others above, the estimate of
-// cases/column3d.toml (3.4 M nodes, two coarse levels) is 2.9 GB against a measured peak
-// resident set of 2.76 GB (docs/column.md#the-3d-column)
-constexpr double kOutput3DBytes = 168.0;
-constexpr double kBedBytes = 48.0;  // the solid field and the sweep's line lists
-// The solid field (41 B/node where a bed covers 42 % of the nodes: cells, entries, footprints)
-// and the update's line lists (25 B/node), measured by lbdem bench's packed_bed3d.
-constexpr double kBed3DBytes = 72.0;
-// The tracer test's solute lattice, held beside the flow's: two population copies, the
-// velocity, the streaming sources, the solid flags (the solver's and the driver's), the solid
-// fraction and the snapshot's concentration: D2Q5 80 + 16 + 20 + 2 + 16, D3Q7 112 + 24 + 28 + 2
-// + 16.
-constexpr double kTracerBytes = 135.0;
-constexpr double kTracer3DBytes = 185.0;
+// Bytes per node (halo included) of what a run holds, by phase; the run's peak is its largest
+// phase. Each figure is what the structures hold (docs/performance.md#memory), checked against
+// peak resident sets measured with /usr/bin/time -v (the table there).
+struct NodeBytes {
+  double lattice;  // one copy of the populations, double (AA pattern: lattice.h)
+  double steady;   // the steady check: the last checked velocity, the half-way field's change
+  double bed;      // the solid field (cells, entries, footprints) and the update's line lists
+  double tracer;   // the solute lattice: two population copies, velocity, flags, snapshot
+};
+constexpr NodeBytes k2D{72.0, 16.0 + 8.0, 48.0, 80.0 + 16.0 + 2.0 + 8.0 + 3.0};
+constexpr NodeBytes k3D{152.0, 24.0 + 12.0, 72.0, 112.0 + 24.0 + 2.0 + 8.0};
+// An output's transient: the VTK piece holds every field at once (velocity, speed, pressure,
+// density, solid fraction: 7 doubles); the HDF5 writer and a checkpoint fill a part of the rows at
+// a time (two values per node).
+constexpr double kVtkOutputBytes = 56.0;
+constexpr double kPartWriteBytes = 16.0;
 constexpr double kParticleBytes = 1024.0;  // a particle, its load, DEM and exchange copies
-constexpr double kLibraryBytes = 100.0 * 1024 * 1024;  // MPI, HDF5, VTK, LIGGGHTS
+// MPI, HDF5, VTK, ITK, LIGGGHTS: the resident set of `lbdem check` is 80 MB, and a run's
+// LIGGGHTS instance, threads and heap add about 10 MB.
+constexpr double kLibraryBytes = 90.0 * 1024 * 1024;
 
 namespace fs = std::filesystem;
 
@@ -269,23 +261,26 @@ std::optional<Coarser> finestFittingDx(const CaseConfig& c, const MemoryEstimate
 }  // namespace
 
 double bytesPerNode(const CaseConfig& c, int coarseLevels, int ranks) {
-  double perNode = c.domain.threeD() ? 2.0 * kLattice3DBytes + kMoment3DBytes + kSteady3DBytes +
-                                           kOutput3DBytes + (c.hasSolids() ? kBed3DBytes : 0.0)
-                                     : kLatticeBytes + kHealthBytes + kMomentBytes + kSteadyBytes +
-                                           kOutputBytes + (c.hasSolids() ? kBedBytes : 0.0);
-  if (c.tracer.enabled) perNode += c.domain.threeD() ? kTracer3DBytes : kTracerBytes;
+  const bool threeD = c.domain.threeD();
+  const NodeBytes& n = threeD ? k3D : k2D;
+  // What every phase holds: the lattice, the steady check, the bed.
+  const double flow = n.lattice + n.steady + (c.hasSolids() ? n.bed : 0.0);
+  const double output = c.output.vtk ? kVtkOutputBytes : kPartWriteBytes;
+  double peak = flow + output;
+  if (c.tracer.enabled) peak = std::max(peak, flow + n.tracer);
   if (coarseLevels > 0) {
-    // The coarse start's lattices (coarse_start.h) run beside the fine one: each the fine one's
-    // figures less the output buffers on a quarter (2D) or an eighth (3D) of the nodes of the
-    // level above, and the first one's flow handed over a field at a time, the whole coarse
-    // field on every rank (the gather's two copies on the first): 16 bytes per coarse node.
-    const double shrink = c.domain.threeD() ? 0.125 : 0.25;
-    const double fine = perNode - (c.domain.threeD() ? kOutput3DBytes : kOutputBytes);
+    // The coarse start's lattices (coarse_start.h) run beside the fine one, its bed mapped,
+    // before the fine one steps: each level the fine figures on a quarter (2D) or an eighth (3D)
+    // of the nodes of the level above, and the first one's flow handed over a field at a time,
+    // the whole coarse field on every rank (the gather's two copies on the first): 16 bytes per
+    // coarse node.
+    const double shrink = threeD ? 0.125 : 0.25;
     double share = 0.0, level = 1.0;
     for (int l = 0; l < coarseLevels; ++l) share += (level *= shrink);
-    perNode += share * fine + 16.0 * shrink * double(ranks);
+    const double coarse = flow - n.steady + share * flow + 16.0 * shrink * double(ranks);
+    peak = std::max(peak, coarse);
   }
-  return perNode;
+  return peak;
 }
 
 MemoryEstimate estimateMemory(const CaseConfig& c, const lbm::Decomposition& d,

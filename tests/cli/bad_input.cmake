@@ -206,9 +206,9 @@ printf '%s\n' "$out"
 ]=])
 lbdem_cli_test(input_run_out_of_memory 0 "out_of_memory: ok"
                bash ${BAD_INPUT}/out_of_memory.sh ${LBDEM} ${BAD_INPUT}/large.toml ${SCRATCH}/out_of_memory)
-bad_input(memory_refused "cavity.toml: domain.dx: 2.5e-07 m gives 40000 x 40000 nodes. the run needs an estimated 487 GB .*more than the [0-9.]+ [GMk]B of memory available to the process .*. increase domain.dx .domain.dx = [0-9.e-]+ m would fit: [0-9]+ x [0-9]+ nodes, an estimated .*. the finest spacing that fits and divides the domain into whole nodes. or run on more nodes$"
+bad_input(memory_refused "cavity.toml: domain.dx: 2.5e-07 m gives 40000 x 40000 nodes. the run needs an estimated 243 GB .*more than the [0-9.]+ [GMk]B of memory available to the process .*. increase domain.dx .domain.dx = [0-9.e-]+ m would fit: [0-9]+ x [0-9]+ nodes, an estimated .*. the finest spacing that fits and divides the domain into whole nodes. or run on more nodes$"
           ${LBDEM} check ${CASES}/cavity.toml --set domain.dx=2.5e-7 fluid.dt=1e-9)
-bad_input(run_memory_refused "cavity.toml: domain.dx: 2.5e-07 m gives 40000 x 40000 nodes. the run needs an estimated 487 GB"
+bad_input(run_memory_refused "cavity.toml: domain.dx: 2.5e-07 m gives 40000 x 40000 nodes. the run needs an estimated 243 GB"
           ${LBDEM} run ${CASES}/cavity.toml --out ${SCRATCH}/memory_refused --overwrite --quiet --set domain.dx=2.5e-7 fluid.dt=1e-9)
 
 # Size caps on the readers (issue 13), checked while reading: /dev/zero never ends.

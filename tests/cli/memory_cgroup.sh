@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # memory_cgroup.sh LBDEM CASES SCRATCH: lbdem inside a memory cgroup of 1 GiB, as a batch job
-# (Slurm) gets one. The 3D column needs an estimated 2.9 GB: `check` and `run` refuse it, one
+# (Slurm) gets one. The 3D column needs an estimated 1.17 GB: `check` and `run` refuse it, one
 # line and exit 2, naming the cgroup's limit and where it was read, before allocating anything
 # (an OOM kill would be exit 137 with no word); the spacing the refusal suggests is valid and fits
 # in the same cgroup. The cgroup is made under this process's own (cgroup v1's memory hierarchy)
@@ -63,7 +63,7 @@ fail=0
 # check: refused, one line naming the estimate, the 1.07 GB and the cgroup's file.
 out=$(inside "$lbdem" check "$cases/column3d.toml"); s=$?
 printf '%s\n' "$out"
-pattern="^lbdem: error: .*column3d.toml: domain.dx: 0.0006 m gives 104 x 104 x 300 nodes; the run needs an estimated 2.9[0-9] GB .*more than the 1.0[0-9] GB of memory available to the process \\($file of the cgroup $made.*\\); increase domain.dx \\(domain.dx = [0-9.e-]+ m (with run.coarse_levels = [0-9] )?would fit: [0-9]+ x [0-9]+ x [0-9]+ nodes, an estimated [0-9.]+ [MGk]B; the finest spacing that fits and divides the domain into whole nodes\\) or run on more nodes$"
+pattern="^lbdem: error: .*column3d.toml: domain.dx: 0.0006 m gives 104 x 104 x 300 nodes; the run needs an estimated 1.1[0-9] GB .*more than the 1.0[0-9] GB of memory available to the process \\($file of the cgroup $made.*\\); increase domain.dx \\(domain.dx = [0-9.e-]+ m (with run.coarse_levels = [0-9] )?would fit: [0-9]+ x [0-9]+ x [0-9]+ nodes, an estimated [0-9.]+ [MGk]B; the finest spacing that fits and divides the domain into whole nodes\\) or run on more nodes$"
 if [ $s -ne 2 ] || [ "$(printf '%s\n' "$out" | wc -l)" -ne 1 ] || ! printf '%s\n' "$out" | grep -Eq "$pattern"; then
   echo "memory_cgroup: check: exit $s, wanted 2 and one line matching /$pattern/"
   fail=1

@@ -78,7 +78,7 @@ memory)
   sed -i 's/"irrigation.rate = 0.5", /"irrigation.rate = 0.5", "domain.dx = 0.0001", /' "$dir/sweep.toml"
   "$lbdem" sweep "$dir/sweep.toml" --emit slurm --out "$dir/out" > /dev/null || fail "emit"
   grep '^#SBATCH --mem=\|^# --mem' "$dir/out/sweep.slurm"
-  est=$("$lbdem" check "$bed" --set irrigation.rate=0.5 domain.dx=0.0001 | sed -n 's/^memory: an estimated \([0-9.]*\) MB .*/\1/p')
+  est=$("$lbdem" check "$bed" --set irrigation.rate=0.5 domain.dx=0.0001 output.vtk=false output.hdf5=false | sed -n 's/^memory: an estimated \([0-9.]*\) MB .*/\1/p')
   [ -n "$est" ] || fail "lbdem check printed no estimate in MB"
   grep -q "^# --mem=[0-9]*M: 125 % of the memory lbdem check estimates for the largest case, b ($est MB on 1 rank(s)" "$dir/out/sweep.slurm" \
     || fail "the script does not name case b and check's estimate, $est MB"
