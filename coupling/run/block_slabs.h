@@ -4,22 +4,26 @@
 // moments of one slab, not of the whole block, beside the lattice.
 
 #include <algorithm>
+#include <cstddef>
+#include <utility>
 
 #include "fluid_solver.h"
 #include "macroscopic_fields.h"
 
 namespace lbdem::coupling {
 
-inline constexpr long kSlabNodes = 1L << 16;
+inline constexpr long kSlabNodes = 1L << 12;
 
-// Calls fn(region, m) for each slab of the local block in order, m the moments of `region`
-// (local coordinates; m.at(x, y, z) for node (region.x0 + x, region.y0 + y, region.z0 + z)).
-// Collective: the first moments after a step exchange the halo, so every rank makes that call,
-// with an empty region, before its slabs.
+// Calls fn(m, region, offset) for each slab of the local block in order: m the moments of the
+// slab `region` (local coordinates; m.at(x, y, z) for node (region.x0 + x, region.y0 + y,
+// region.z0 + z)) and offset its first node in the block's order x + nx (y + ny z), which the
+// slab's nodes then follow. Collective: the first moments after a step exchange the halo, so
+// every rank makes that call, with an empty region, before its slabs (which are then local).
 template <class Fn>
-void forEachSlab(lbm::FluidSolver& solver, lbm::MacroscopicFields& m, Fn&& fn) {
+void forEachSlab(lbm::FluidSolver& solver, Fn&& fn) {
   const lbm::Box& box = solver.decomposition().local();
   const bool threeD = solver.dimension() == 3;
+  lbm::MacroscopicFields m;
   solver.computeMoments(m, lbm::Box{0, 0, 0, 0, 0, 0});
   const int layers = threeD ? box.nz : box.ny;
   const long perLayer = threeD ? long(box.nx) * box.ny : long(box.nx);
@@ -29,7 +33,7 @@ void forEachSlab(lbm::FluidSolver& solver, lbm::MacroscopicFields& m, Fn&& fn) {
     const lbm::Box region = threeD ? lbm::Box{0, 0, box.nx, box.ny, first, count}
                                    : lbm::Box{0, first, box.nx, count, 0, 1};
     solver.computeMoments(m, region);
-    fn(region, m);
+    fn(std::as_const(m), region, std::size_t(first) * std::size_t(perLayer));
   }
 }
 

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <vector>
 
+#include "block_slabs.h"
+
 namespace lbdem::coupling {
 
 namespace {
@@ -137,9 +139,6 @@ class FlowSums {
   double maxSpeed_ = 0.0;
 };
 
-// Layers of the local block per slab (along z in 3D, y in 2D): about this many nodes at a time.
-constexpr long kSlabNodes = 1L << 12;
-
 }  // namespace
 
 double outwardLatticeFlux(const lbm::Decomposition& decomposition, lbm::Side side,
@@ -164,26 +163,9 @@ FlowStatistics flowStatistics(const CaseConfig& config, const lbm::Decomposition
   const lbm::Box& local = decomposition.local();
   const lbm::Box block{0, 0, local.nx, local.ny, 0, local.nz};
   FlowSums sums(config, decomposition, block, solids);
-  lbm::MacroscopicFields slab;
-  // The halo exchange, on every rank whatever its number of slabs; the slabs are local then.
-  solver.computeMoments(slab, lbm::Box{0, 0, 0, 0, 0, 0});
-  const bool d3 = decomposition.dimension() == 3;
-  const int outer = d3 ? 2 : 1;  // the slabs' axis
-  const long perLayer = d3 ? long(local.nx) * local.ny : long(local.nx);
-  const int layers = int(std::max(1L, kSlabNodes / std::max(1L, perLayer)));
-  for (int o = 0; o < block.size(outer); o += layers) {
-    lbm::Box region = block;
-    const int n = std::min(layers, block.size(outer) - o);
-    if (d3) {
-      region.z0 = o;
-      region.nz = n;
-    } else {
-      region.y0 = o;
-      region.ny = n;
-    }
-    solver.computeMoments(slab, region);
+  forEachSlab(solver, [&](const lbm::MacroscopicFields& slab, const lbm::Box& region, std::size_t) {
     sums.add(slab, region);
-  }
+  });
   return sums.result();
 }
 

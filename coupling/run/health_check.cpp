@@ -27,8 +27,7 @@ std::string HealthCheck::divergence() {
   const bool threeD = solver_.dimension() == 3;
   // This rank's first bad node: (global index, rho, ux, uy, uz), -1 when none.
   double bad[5] = {-1.0, 0.0, 0.0, 0.0, 0.0};
-  lbm::MacroscopicFields m;
-  forEachSlab(solver_, m, [&](const lbm::Box& slab, const lbm::MacroscopicFields& s) {
+  forEachSlab(solver_, [&](const lbm::MacroscopicFields& s, const lbm::Box& slab, std::size_t) {
     for (int z = 0; z < s.nz && bad[0] < 0; ++z) {
       for (int y = 0; y < s.ny && bad[0] < 0; ++y) {
         for (int x = 0; x < s.nx; ++x) {

@@ -5,6 +5,7 @@
 #include <utility>
 #include <vector>
 
+#include "block_slabs.h"
 #include "mpi_text.h"
 
 namespace lbdem::coupling {
@@ -37,40 +38,6 @@ RunOutput::RunOutput(const CaseConfig& config, lbm::FluidSolver& solver, const C
 }
 
 RunOutput::~RunOutput() = default;
-
-namespace {
-
-// Layers of the local block per slab (along z in 3D, y in 2D): about this many nodes at a time.
-constexpr long kSlabNodes = 1L << 12;
-
-// Calls fn(m, region, offset) for the slabs of the local block in order: m the moments of the
-// slab `region` (local coordinates, every x and y of the block in 3D, every x in 2D) and offset
-// its first node in the block's order x + nx (y + ny z), which the slab's nodes then follow. Local
-// once the solver's halo exchange is done (the first computeMoments after a step).
-template <class Fn>
-void forEachSlab(lbm::FluidSolver& solver, Fn&& fn) {
-  const lbm::Box& local = solver.decomposition().local();
-  const bool d3 = solver.dimension() == 3;
-  const long perLayer = d3 ? long(local.nx) * long(local.ny) : long(local.nx);
-  const int layers = int(std::max(1L, kSlabNodes / std::max(1L, perLayer)));
-  const int count = d3 ? local.nz : local.ny;
-  lbm::MacroscopicFields m;
-  for (int o = 0; o < count; o += layers) {
-    lbm::Box region{0, 0, local.nx, local.ny, 0, d3 ? local.nz : 1};
-    const int n = std::min(layers, count - o);
-    if (d3) {
-      region.z0 = o;
-      region.nz = n;
-    } else {
-      region.y0 = o;
-      region.ny = n;
-    }
-    solver.computeMoments(m, region);
-    fn(std::as_const(m), region, std::size_t(o) * std::size_t(perLayer));
-  }
-}
-
-}  // namespace
 
 void RunOutput::slabVelocity(const lbm::MacroscopicFields& m, const lbm::Box& region,
                              std::vector<double>& velocity) const {

@@ -35,8 +35,7 @@ void SteadyCheck::keepHalf() {
   half_.assign(std::size_t(c) * std::size_t(box.cells()), 0.0f);
   const bool first = previous_.empty();
   std::size_t n = 0;  // the node, x + nx (y + ny z)
-  lbm::MacroscopicFields m;
-  forEachSlab(solver_, m, [&](const lbm::Box&, const lbm::MacroscopicFields& s) {
+  forEachSlab(solver_, [&](const lbm::MacroscopicFields& s, const lbm::Box&, std::size_t) {
     for (std::size_t k = 0; k < s.size(); ++k, ++n) {
       const double u[3] = {s.ux[k], s.uy[k], c == 3 ? s.uz[k] : 0.0};
       for (int d = 0; d < c; ++d) {
@@ -73,8 +72,7 @@ double SteadyCheck::change() {
   const bool haveHalf = !half_.empty();
   double sums[2] = {0.0, 0.0};
   std::size_t n = 0, cell = 0;
-  lbm::MacroscopicFields m;
-  forEachSlab(solver_, m, [&](const lbm::Box& slab, const lbm::MacroscopicFields& s) {
+  forEachSlab(solver_, [&](const lbm::MacroscopicFields& s, const lbm::Box& slab, std::size_t) {
     slabWeights(slab, cell);
     for (std::size_t k = 0; k < s.size(); ++k, ++n) {
       const double u[3] = {s.ux[k], s.uy[k], c == 3 ? s.uz[k] : 0.0};

@@ -159,8 +159,7 @@ std::optional<TracerResult> run(const CaseConfig& c, const lbm::Decomposition& d
   for (auto& component : u) component.resize(nodes);
   {
     std::size_t n = 0;
-    lbm::MacroscopicFields slab;
-    forEachSlab(solver, slab, [&](const lbm::Box&, const lbm::MacroscopicFields& s) {
+    forEachSlab(solver, [&](const lbm::MacroscopicFields& s, const lbm::Box&, std::size_t) {
       const std::array<const std::vector<double>*, 3> flow{&s.ux, &s.uy, &s.uz};
       for (std::size_t k = 0; k < s.size(); ++k, ++n)
         for (int a = 0; a < D; ++a) u[std::size_t(a)][n] = (*flow[std::size_t(a)])[k];
