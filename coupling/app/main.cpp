@@ -10,7 +10,7 @@
 //   M]
 //   lbdem image-packing STACK [--pixel-size M] [--out FILE] [--threshold L] [--solid-dark]
 // Exit status: 0 success, 2 invalid input (the message names file, key and reason),
-// 1 failure during the run (divergence: the last good state is written), 130 / 143 after
+// 1 failure during the run (divergence: the last good state written is named), 130 / 143 after
 // SIGINT / SIGTERM (the run stopped after its current step and wrote a checkpoint).
 
 #include <fmt/format.h>
