@@ -499,6 +499,12 @@ std::vector<double> AdvectionDiffusion<L>::populationsByNode() const {
 }
 
 template <class L>
+void AdvectionDiffusion<L>::population(int i, double* values) const {
+  if (i < 0 || i >= Q) throw std::invalid_argument("AdvectionDiffusion: no such direction");
+  for (std::size_t n = 0; n < nodes_; ++n) values[n] = g_[std::size_t(i) * plane_ + at(n)];
+}
+
+template <class L>
 std::array<double, 4 * kSides> AdvectionDiffusion<L>::sideCounts() const {
   std::array<double, 4 * kSides> counts{};
   for (std::size_t s = 0; s < std::size_t(kSides); ++s) {

@@ -126,6 +126,9 @@ class AdvectionDiffusion {
   // by node (Q per node), and the solute counted through each side (in, out and the
   // compensations of their sums, kSides each, in that order).
   std::vector<double> populationsByNode() const;
+  // The same one direction at a time: values[n] = population i of node n (a checkpoint written
+  // without a copy of the lattice).
+  void population(int i, double* values) const;
   std::array<double, 4 * kSides> sideCounts() const;
   // Restores what those two returned and the step count, after setVelocity() and setSolid().
   // Throws std::invalid_argument for a population array of another size.

@@ -86,8 +86,16 @@ fs::path RunCheckpoints::write(const TracerProgress* tracer) const {
   c.numbers["packing_scale"] = state_.packing.scale;
   c.numbers["steady_converged"] = state_.steady.converged() ? 1.0 : 0.0;
   if (tracer) {
-    c.arrays.push_back({"tracer_populations", config_.domain.threeD() ? 7 : 5,
-                        tracer->populations.data(), "lattice units"});
+    io::CellField solute;
+    solute.name = "tracer_populations";
+    solute.components = config_.domain.threeD() ? 7 : 5;
+    solute.units = "lattice units";
+    if (tracer->population) {
+      solute.fill = tracer->population;
+    } else {
+      solute.data = tracer->populations.data();
+    }
+    c.arrays.push_back(std::move(solute));
     c.numbers["tracer_step"] = double(tracer->step);
   }
   for (int index = 0; index < 2 * config_.domain.dimension; ++index) {

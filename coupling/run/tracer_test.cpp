@@ -268,7 +268,7 @@ std::optional<TracerResult> run(const CaseConfig& c, const lbm::Decomposition& d
   auto progress = [&](long done) {
     TracerProgress p;
     p.step = done;
-    p.populations = solute->populationsByNode();
+    p.population = [&solute](int i, double* values) { solute->population(i, values); };
     p.counts = solute->sideCounts();
     p.times = times;
     p.concentration = concentration;

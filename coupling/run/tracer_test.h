@@ -60,6 +60,9 @@ struct TracerResult {
 struct TracerProgress {
   long step = 0;                    // tracer steps taken
   std::vector<double> populations;  // this block's solute populations, node by node (Q each)
+  // Written in place of populations (empty then): population(i, values) puts direction i of
+  // every node, so that a checkpoint holds no copy of the solute lattice.
+  std::function<void(int, double*)> population;
   // This block's solute through each side (lbm::AdvectionDiffusion::sideCounts).
   std::array<double, 4 * lbm::kSides> counts{};
   std::vector<double> times, concentration;  // the breakthrough curve sampled so far
