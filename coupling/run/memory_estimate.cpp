@@ -25,10 +25,13 @@ struct NodeBytes {
   double lattice;  // one copy of the populations, double (AA pattern: lattice.h)
   double steady;   // the steady check: the last checked velocity, the half-way field's change
   double bed;      // the solid field (cells, entries, footprints) and the update's line lists
-  double tracer;   // the solute lattice: two population copies, velocity, flags, snapshot
+  // The solute lattice (advection_diffusion.h): one copy of its populations (double), the
+  // velocity (single), the solver's and the driver's solid flags and the line list; at its start
+  // the flow's velocity in double beside them (the largest of its phases).
+  double tracer;
 };
-constexpr NodeBytes k2D{72.0, 16.0 + 8.0, 48.0, 80.0 + 16.0 + 2.0 + 8.0 + 3.0};
-constexpr NodeBytes k3D{152.0, 24.0 + 12.0, 72.0, 112.0 + 24.0 + 2.0 + 8.0};
+constexpr NodeBytes k2D{72.0, 16.0 + 8.0, 48.0, 40.0 + 8.0 + 2.0 + 3.0 + 16.0};
+constexpr NodeBytes k3D{152.0, 24.0 + 12.0, 72.0, 56.0 + 12.0 + 2.0 + 3.0 + 24.0};
 // An output's transient: the VTK piece holds every field at once (velocity, speed, pressure,
 // density, solid fraction: 7 doubles); the HDF5 writer and a checkpoint fill a part of the rows at
 // a time (two values per node).
