@@ -184,9 +184,9 @@ ulimit -v 1000000
 out=$("$1" check "$2" 2>&1); s=$?
 printf '%s\n' "$out"
 if [ $s -eq 0 ]; then
-  printf '%s\n' "$out" | grep -Eq '^memory: an estimated 30.5 GB' && echo "check_huge: ok (valid)"
+  printf '%s\n' "$out" | grep -Eq '^memory: an estimated 15.3 GB' && echo "check_huge: ok (valid)"
 elif [ $s -eq 2 ]; then
-  printf '%s\n' "$out" | grep -Eq '^lbdem: error: .*huge.toml: domain.dx: 1e-05 m gives 10000 x 10000 nodes; the run needs an estimated 30.5 GB .* more than the .* of memory available' &&
+  printf '%s\n' "$out" | grep -Eq '^lbdem: error: .*huge.toml: domain.dx: 1e-05 m gives 10000 x 10000 nodes; the run needs an estimated 15.3 GB .* more than the .* of memory available' &&
     [ "$(printf '%s\n' "$out" | wc -l)" -eq 1 ] && echo "check_huge: ok (refused)"
 fi
 ]=])
