@@ -417,12 +417,17 @@ RunResult Simulation::finish(const RunOptions& o, RunResult r) {
             : std::string(
                   "none (the model overflows at the advection-dispersion fit's "
                   "parameters: a curve cut short? see tracer.duration)");
+    // A figure a curve without solute out cannot give (summary.json writes null): "none".
+    auto figure = [](double v, const char* form) {
+      return std::isfinite(v) ? fmt::format(fmt::runtime(form), v) : std::string("none");
+    };
     fmt::print(
-        "tracer: mean residence time {:.4g} s against the hydraulic {:.4g} s ({:.3f}); recovered "
-        "{:.4f}; ADE fit Pe {:.3g}, D_L {:.3g} m^2/s (residual {:.2g}); mobile-immobile fit {}: "
-        "{}\n",
-        t.moments.mean, t.hydraulicTime, t.moments.mean / t.hydraulicTime, t.recovered,
-        t.advectionDispersion.peclet, t.dispersion, t.advectionDispersion.residual, mobileImmobile,
+        "tracer: mean residence time {} against the hydraulic {:.4g} s ({}); recovered "
+        "{:.4f}; ADE fit Pe {}, D_L {} (residual {}); mobile-immobile fit {}: {}\n",
+        figure(t.moments.mean, "{:.4g} s"), t.hydraulicTime,
+        figure(t.moments.mean / t.hydraulicTime, "{:.3f}"), t.recovered,
+        figure(t.advectionDispersion.peclet, "{:.3g}"), figure(t.dispersion, "{:.3g} m^2/s"),
+        figure(t.advectionDispersion.residual, "{:.2g}"), mobileImmobile,
         (o.outDir / "breakthrough.csv").string());
     if (t.recovered < 0.95) {
       fmt::print(
