@@ -1,13 +1,12 @@
 #pragma once
 // What a run of a case will allocate, estimated before anything is allocated, and the memory the
 // process may use: `lbdem check` prints the estimate, `check` and `run` refuse (exit 2) a case
-// whose estimate exceeds what is available. Bytes per node of each part of a run, the figures of
-// docs/case_keys.md#memory (measured in docs/performance.md):
-//   lattice populations 72 (9 doubles, halo nodes included), the divergence check's copy of them
-//   72, moments 24, the steady check's two fields and its fluid weights 56, output buffers 80,
-//   and with a bed the solid field and the sweep's line lists 48; a coarse start's lattices
-//   (run.coarse_levels) their share of these figures;
-// plus 1 KiB per particle and 100 MiB for the libraries, per rank.
+// whose estimate exceeds what is available. Bytes per node (halo nodes included) of the largest of
+// a run's phases, the figures of docs/case_keys.md#limits-estimates-and-warnings (measured in
+// docs/performance.md#memory-per-node): the flow (one copy of the populations, the steady
+// check's fields, a bed's solid field and line lists, an output's transient), the tracer test
+// (the flow's less the output, and the solute lattice), and a coarse start (the fine lattice and
+// bed beside the coarse lattices); plus 1 KiB per particle and 90 MiB for the libraries, per rank.
 
 #include <mpi.h>
 
