@@ -42,6 +42,14 @@ LiggghtsSetup deckSetup(const CaseConfig& config, const std::string& deck, const
     setup.variables.insert(setup.variables.end(),
                            {{"zmin", 0.0}, {"zmax", config.domain.depth}, {"gz", d.gravity[2]}});
   }
+  if (config.domain.threeD() && config.domain.cylinderDiameter) {
+    // The lattice's cylinder (domain.cylinder_diameter about the box's axis), for a deck that
+    // walls the particles in it (pour_cylinder3d.lmp): the pour follows the domain. The deck's
+    // own variables, set after these, replace them (LIGGGHTS redefines an equal-style variable).
+    setup.variables.insert(setup.variables.end(), {{"cyl_r", 0.5 * *config.domain.cylinderDiameter},
+                                                   {"cyl_cx", 0.5 * config.domain.width},
+                                                   {"cyl_cy", 0.5 * config.domain.height}});
+  }
   setup.variables.insert(setup.variables.end(), own.begin(), own.end());
   return setup;
 }

@@ -24,6 +24,10 @@ lbdem_cli_test(image_packing_3d_hough 2 "packing.method: .hough. finds circles i
 lbdem_cli_test(image_packing_2d_folder 2 "packing.image: .*: a directory, not an image .a stack of slices is for a 3D case" $<TARGET_FILE:lbdem> check ${CASES}/column.toml --set packing.source=image packing.image=${CASES} packing.pixel_size=1e-4)
 # A 3D pour grown towards a porosity its spheres cannot pack to, relaxed by the DEM: refused when
 # the DEM pushes spheres out of the domain, naming relax_time = 0 (growth at the centres).
+# The pour's wall follows the lattice's cylinder (lbdem sets cyl_r, cyl_cx, cyl_cy from
+# domain.cylinder_diameter): a narrower box moves the axis, and no poured sphere is cut by the wall
+# (the run refuses one with exit 2).
+lbdem_cli_test(pour_follows_the_cylinder 0 "^done: 2 steps" $<TARGET_FILE:lbdem> run ${CASES}/column3d.toml --out ${SCRATCH}/pour_follows --overwrite --quiet --set domain.dx=1.2e-3 domain.width=0.0612 domain.height=0.0612 run.coarse_levels=0 run.max_steps=2)
 lbdem_cli_test(target_porosity_3d_pushed_out 2 "packing.target_porosity: 0.35: growing the radii by .* the DEM pushed .* of the 420 particles out of the domain. set packing.relax_time = 0" $<TARGET_FILE:lbdem> run ${CASES}/column3d.toml --out ${SCRATCH}/pushed_out --overwrite --set packing.target_porosity=0.35 run.end_time=0.006 run.coarse_levels=0)
 lbdem_cli_test(table1_conflict 2 "conflict" $<TARGET_FILE:lbdem> check ${CASES}/poiseuille.toml --set fluid.dt=1e-4)
 lbdem_cli_test(bad_command_line 2 "case is required" $<TARGET_FILE:lbdem> run)
