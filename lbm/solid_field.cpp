@@ -471,11 +471,32 @@ std::size_t SolidField::bytes() const {
 // The block's total fractions, x + nx (y + ny z), zero where no particle covers a node.
 std::vector<double> SolidField::fractionField() const {
   const Box& box = decomposition_.local();
-  const std::size_t nx = std::size_t(box.nx), ny = std::size_t(box.ny);
-  std::vector<double> field(nx * ny * std::size_t(box.nz), 0.0);
-  for (const Cell& cell : cells_)
-    field[std::size_t(cell.x) + nx * (std::size_t(cell.y) + ny * std::size_t(cell.z))] = cell.eps;
+  std::vector<double> field(std::size_t(box.cells()), 0.0);
+  fractions(Box{0, 0, box.nx, box.ny, 0, box.nz}, field.data());
   return field;
+}
+
+std::pair<std::vector<SolidField::Cell>::const_iterator,
+          std::vector<SolidField::Cell>::const_iterator>
+SolidField::layerCells(int first, int count) const {
+  const bool d3 = threeD_();
+  const auto layer = [d3](const Cell& c) { return d3 ? c.z : c.y; };
+  const auto begin = std::partition_point(cells_.begin(), cells_.end(),
+                                          [&](const Cell& c) { return layer(c) < first; });
+  const auto end = std::partition_point(begin, cells_.end(),
+                                        [&](const Cell& c) { return layer(c) < first + count; });
+  return {begin, end};
+}
+
+void SolidField::fractions(const Box& part, double* out) const {
+  const std::size_t nx = std::size_t(part.nx), ny = std::size_t(part.ny);
+  std::fill(out, out + std::size_t(part.cells()), 0.0);
+  const auto [begin, end] = threeD_() ? layerCells(part.z0, part.nz) : layerCells(part.y0, part.ny);
+  for (auto c = begin; c != end; ++c) {
+    const int x = c->x - part.x0, y = c->y - part.y0, z = c->z - part.z0;
+    if (x < 0 || x >= part.nx || y < 0 || y >= part.ny || z < 0 || z >= part.nz) continue;
+    out[std::size_t(x) + nx * (std::size_t(y) + ny * std::size_t(z))] = c->eps;
+  }
 }
 
 }  // namespace lbdem::lbm

@@ -15,6 +15,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <utility>
 #include <vector>
 
 #include "decomposition.h"
@@ -119,6 +120,13 @@ class SolidField {
   double fraction(int x, int y, int z = 0) const;
   // The same for the whole block, x + nx (y + ny z) (for output).
   std::vector<double> fractionField() const;
+  // The same for a part of the block (local coordinates), into out[x + nx (y + ny z)] over the
+  // part's own sizes: what a check or a writer reading the block a slab at a time needs.
+  void fractions(const Box& part, double* out) const;
+  // The covered cells of the layers [first, first + count) along the block's outermost axis (z in
+  // 3D, y in 2D): a range of cells(), which are sorted by node (z, then y, then x).
+  std::pair<std::vector<Cell>::const_iterator, std::vector<Cell>::const_iterator> layerCells(
+      int first, int count) const;
 
  private:
   bool threeD_() const { return decomposition_.dimension() == 3; }

@@ -52,24 +52,15 @@ class FlowSums {
   // The moments m of the part `region` of the block (local coordinates).
   void add(const lbm::MacroscopicFields& m, const lbm::Box& region) {
     const lbm::Units& u = config_.units;
-    // The covered cells are sorted as the nodes are (z, then y, then x): one pass over those
-    // from the region's first node on gives each node's fraction.
-    const auto& cells = solids_ ? solids_->cells() : noCells_;
-    const auto before = [](const lbm::SolidField::Cell& c, int x, int y, int z) {
-      return c.z != z ? c.z < z : c.y != y ? c.y < y : c.x < x;
-    };
-    auto cell = std::partition_point(cells.begin(), cells.end(), [&](const auto& c) {
-      return before(c, region.x0, region.y0, region.z0);
-    });
+    if (solids_) {
+      fluid_.resize(std::size_t(region.cells()));
+      solids_->fractions(region, fluid_.data());
+    }
     for (int z = 0; z < m.nz; ++z) {
       for (int y = 0; y < m.ny; ++y) {
         for (int x = 0; x < m.nx; ++x) {
-          const int gx = region.x0 + x, gy = region.y0 + y, gz = region.z0 + z;
-          while (cell != cells.end() && before(*cell, gx, gy, gz)) ++cell;
-          const bool covered =
-              cell != cells.end() && cell->x == gx && cell->y == gy && cell->z == gz;
           const std::size_t k = m.at(x, y, z);
-          const double fluid = solids_ ? 1.0 - (covered ? cell->eps : 0.0) : 1.0;
+          const double fluid = solids_ ? 1.0 - fluid_[k] : 1.0;
           const double s = u.velocityToSI(m.threeD() ? std::hypot(m.ux[k], m.uy[k], m.uz[k])
                                                      : std::hypot(m.ux[k], m.uy[k]));
           sums_[0] += fluid * s;
@@ -133,7 +124,7 @@ class FlowSums {
   const lbm::Decomposition& decomposition_;
   lbm::Box block_;
   const lbm::SolidField* solids_;
-  const std::vector<lbm::SolidField::Cell> noCells_;
+  std::vector<double> fluid_;  // the part's solid fractions (then read as 1 - eps)
   // weighted speed, fluid volume; per side: outward volume flux, mass flux / rho_0, mean density
   double sums_[2 + 3 * kS] = {};
   double maxSpeed_ = 0.0;

@@ -58,13 +58,9 @@ void RunOutput::slabVelocity(const lbm::MacroscopicFields& m, const lbm::Box& re
   // share the cell, by their fractions). A partly covered cell keeps the fluid's velocity, the
   // moment of its populations: the statistics and the report weight it by its fluid fraction
   // 1 - eps, and that part is fluid.
-  // The covered cells are sorted by memory index, so by z, then y: the slab's are consecutive.
-  const auto& cells = solids->cells();
-  const auto outer = [threeD](const lbm::SolidField::Cell& c) { return threeD ? c.z : c.y; };
-  const int o0 = threeD ? region.z0 : region.y0, o1 = o0 + (threeD ? region.nz : region.ny);
-  auto cell = std::partition_point(cells.begin(), cells.end(),
-                                   [&](const lbm::SolidField::Cell& c) { return outer(c) < o0; });
-  for (; cell != cells.end() && outer(*cell) < o1; ++cell) {
+  const auto [first, last] =
+      threeD ? solids->layerCells(region.z0, region.nz) : solids->layerCells(region.y0, region.ny);
+  for (auto cell = first; cell != last; ++cell) {
     if (cell->eps < 1.0 - 1e-12) continue;
     double sum[3] = {0.0, 0.0, 0.0}, eps = 0.0;
     for (int e = cell->first; e < cell->first + cell->count; ++e) {
@@ -119,15 +115,14 @@ void RunOutput::write(long step) {
       for (std::size_t k = 0; k < m.size(); ++k) values[offset + k] = u.densityToSI(m.rho[k]);
     });
   };
-  // SolidField::fractionField() written straight into the writer's array.
+  // The solid fractions straight into the writer's array.
   const auto solidFraction = [this](int, double* values) {
     const lbm::Box& b = solver_.decomposition().local();
-    const std::size_t nx = std::size_t(b.nx), ny = std::size_t(b.ny);
-    std::fill(values, values + nx * ny * std::size_t(b.nz), 0.0);
-    if (!coupler_.solids()) return;
-    for (const lbm::SolidField::Cell& cell : coupler_.solids()->cells()) {
-      values[std::size_t(cell.x) + nx * (std::size_t(cell.y) + ny * std::size_t(cell.z))] =
-          cell.eps;
+    const lbm::Box block{0, 0, b.nx, b.ny, 0, b.nz};
+    if (coupler_.solids()) {
+      coupler_.solids()->fractions(block, values);
+    } else {
+      std::fill(values, values + block.cells(), 0.0);
     }
   };
   const std::vector<io::CellField> fields = {{"velocity", 3, nullptr, "m/s", velocity},

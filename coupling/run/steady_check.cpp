@@ -1,5 +1,6 @@
 #include "steady_check.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -46,22 +47,15 @@ void SteadyCheck::keepHalf() {
   });
 }
 
-void SteadyCheck::slabWeights(const lbm::Box& slab, std::size_t& cell) {
-  weight_.assign(std::size_t(slab.cells()), 1.0);
+void SteadyCheck::slabWeights(const lbm::Box& slab) {
+  weight_.resize(std::size_t(slab.cells()));
   const lbm::SolidField* solids = coupler_.solids();
-  if (!solids) return;
-  // The covered cells in index order, that is by layer: those of this slab follow `cell`.
-  const auto& cells = solids->cells();
-  const bool threeD = components_ == 3;
-  const int last = threeD ? slab.z0 + slab.nz : slab.y0 + slab.ny;
-  for (; cell < cells.size() && (threeD ? cells[cell].z : cells[cell].y) < last; ++cell) {
-    const lbm::SolidField::Cell& q = cells[cell];
-    const std::size_t k =
-        std::size_t(q.x - slab.x0) +
-        std::size_t(slab.nx) *
-            (std::size_t(q.y - slab.y0) + std::size_t(slab.ny) * std::size_t(q.z - slab.z0));
-    weight_[k] = 1.0 - q.eps;
+  if (!solids) {
+    std::fill(weight_.begin(), weight_.end(), 1.0);
+    return;
   }
+  solids->fractions(slab, weight_.data());
+  for (double& w : weight_) w = 1.0 - w;
 }
 
 double SteadyCheck::change() {
@@ -71,9 +65,9 @@ double SteadyCheck::change() {
   if (first) previous_.assign(std::size_t(c) * std::size_t(box.cells()), 0.0);
   const bool haveHalf = !half_.empty();
   double sums[2] = {0.0, 0.0};
-  std::size_t n = 0, cell = 0;
+  std::size_t n = 0;
   forEachSlab(solver_, [&](const lbm::MacroscopicFields& s, const lbm::Box& slab, std::size_t) {
-    slabWeights(slab, cell);
+    slabWeights(slab);
     for (std::size_t k = 0; k < s.size(); ++k, ++n) {
       const double u[3] = {s.ux[k], s.uy[k], c == 3 ? s.uz[k] : 0.0};
       double change = 0.0, size = 0.0;

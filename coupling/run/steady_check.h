@@ -41,7 +41,7 @@ class SteadyCheck {
   void keepHalf();
   double change();
   // The fluid weights 1 - eps of the nodes of a slab (local coordinates), into weight_.
-  void slabWeights(const lbm::Box& slab, std::size_t& cell);
+  void slabWeights(const lbm::Box& slab);
 
   const CaseConfig& config_;
   lbm::FluidSolver& solver_;

@@ -398,7 +398,9 @@ void expectPartsMatchTheWhole(FluidSolver& solver) {
           ASSERT_EQ(part.rho[k], whole.rho[w]);
           ASSERT_EQ(part.ux[k], whole.ux[w]);
           ASSERT_EQ(part.uy[k], whole.uy[w]);
-          if (threeD) ASSERT_EQ(part.uz[k], whole.uz[w]);
+          if (threeD) {
+            ASSERT_EQ(part.uz[k], whole.uz[w]);
+          }
         }
       }
     }

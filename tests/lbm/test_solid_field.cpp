@@ -272,6 +272,31 @@ TEST(SolidField, CellsAreSortedAndEntriesPointAtTheirDisks) {
   }
 }
 
+TEST(SolidField, FractionsOfAPartAndTheCellsOfLayersAreThoseOfTheWholeField) {
+  // The part-by-part reads (the checks and writers that go a slab at a time) give what
+  // fraction(x, y) and the sorted cell list give node by node: slabs of rows, a box off the
+  // edges, a single row, an empty part.
+  SerialField s({true, false});
+  s.field.build({{15.0, 15.0, 5.0}, {16.5, 15.5, 5.0}, {38.7, 20.2, 4.1}, {1.0, 22.0, 2.0}});
+  for (const Box part : {Box{0, 0, NX, NY, 0, 1}, Box{0, 7, NX, 5, 0, 1}, Box{11, 9, 13, 14, 0, 1},
+                         Box{0, 20, NX, 1, 0, 1}, Box{0, 3, NX, 0, 0, 1}}) {
+    std::vector<double> f(std::size_t(part.cells()), -1.0);
+    s.field.fractions(part, f.data());
+    for (int y = 0; y < part.ny; ++y) {
+      for (int x = 0; x < part.nx; ++x) {
+        ASSERT_EQ(f[std::size_t(x) + std::size_t(part.nx) * std::size_t(y)],
+                  s.field.fraction(part.x0 + x, part.y0 + y))
+            << x << ", " << y;
+      }
+    }
+    const auto [first, last] = s.field.layerCells(part.y0, part.ny);
+    long inside = 0;
+    for (const auto& c : s.field.cells()) inside += c.y >= part.y0 && c.y < part.y0 + part.ny;
+    EXPECT_EQ(last - first, inside);
+    for (auto c = first; c != last; ++c) EXPECT_TRUE(c->y >= part.y0 && c->y < part.y0 + part.ny);
+  }
+}
+
 TEST(SolidField, RebuildingLeavesNoStaleCellsAndReusesStorage) {
   SerialField s({true, true}), fresh({true, true});
   const Disk a{10.3, 12.7, 4.0}, moved{27.1, 16.4, 4.0};
