@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <string>
+#include <system_error>
 
 inline std::filesystem::path scratchDir(const std::string& name) {
   long id = ::getpid();
@@ -21,3 +22,21 @@ inline std::filesystem::path scratchDir(const std::string& name) {
   MPI_Barrier(MPI_COMM_WORLD);
   return p;
 }
+
+// The same folder for the length of a scope: made on construction, removed (by rank 0, after every
+// rank is done with it) on destruction. Collective over MPI_COMM_WORLD.
+struct ScratchDir {
+  std::filesystem::path path;
+  explicit ScratchDir(const std::string& name = "scratch") : path(scratchDir(name)) {}
+  ~ScratchDir() {
+    MPI_Barrier(MPI_COMM_WORLD);
+    int rank = 0;
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+    if (rank == 0) {
+      std::error_code ignore;
+      std::filesystem::remove_all(path, ignore);
+    }
+  }
+  ScratchDir(const ScratchDir&) = delete;
+  ScratchDir& operator=(const ScratchDir&) = delete;
+};

@@ -8,9 +8,7 @@
 #include <gtest/gtest.h>
 #include <hdf5.h>
 #include <mpi.h>
-#include <unistd.h>
 
-#include <chrono>
 #include <cstdint>
 #include <cstring>
 #include <string>
@@ -18,6 +16,7 @@
 
 #include "checkpoint.h"
 #include "field_output.h"
+#include "scratch_dir.h"
 
 namespace {
 
@@ -125,33 +124,6 @@ Fields makeFields(const GridGeometry& g, const Box& b, const std::vector<int>& c
   }
   return out;
 }
-
-// A fresh, uniquely named folder agreed on by every rank; removed again by the destructor.
-struct ScratchDir {
-  fs::path path;
-  ScratchDir() {
-    std::string name;
-    if (rankOf(MPI_COMM_WORLD) == 0) {
-      const auto ticks = std::chrono::steady_clock::now().time_since_epoch().count();
-      name = (fs::temp_directory_path() /
-              ("lbdem_fill_test_" + std::to_string(getpid()) + "_" + std::to_string(ticks)))
-                 .string();
-      fs::create_directories(name);
-    }
-    int len = int(name.size());
-    MPI_Bcast(&len, 1, MPI_INT, 0, MPI_COMM_WORLD);
-    name.resize(std::size_t(len));
-    MPI_Bcast(name.data(), len, MPI_CHAR, 0, MPI_COMM_WORLD);
-    path = name;
-  }
-  ~ScratchDir() {
-    MPI_Barrier(MPI_COMM_WORLD);
-    if (rankOf(MPI_COMM_WORLD) == 0) {
-      std::error_code ec;
-      fs::remove_all(path, ec);
-    }
-  }
-};
 
 // The names of an object's attributes, by name.
 std::vector<std::string> attributeNames(hid_t object) {
@@ -269,7 +241,7 @@ int bitMismatches(const std::vector<double>& got, const std::vector<double>& wan
 void hdf5FieldsAgree(const GridGeometry& grid, int axis) {
   const int rank = rankOf(MPI_COMM_WORLD), size = sizeOf(MPI_COMM_WORLD);
   const Box box = blockOf(grid, rank, size, axis);
-  ScratchDir scratch;
+  ScratchDir scratch("field_fill");
   const std::vector<int> comps = {1, 3, 9};
   const Fields data = makeFields(grid, box, comps, false);
   const Fields fill = makeFields(grid, box, comps, true);
@@ -298,7 +270,7 @@ TEST(FieldFill, Hdf5FieldsWithFillAreThoseWithData3D) {
 void checkpointsAgree(const GridGeometry& grid, int q) {
   const int rank = rankOf(MPI_COMM_WORLD), size = sizeOf(MPI_COMM_WORLD);
   const Box box = blockOf(grid, rank, size);
-  ScratchDir scratch;
+  ScratchDir scratch("field_fill");
   const std::vector<int> comps = {q, 1};
   const Fields data = makeFields(grid, box, comps, false);
   const Fields fill = makeFields(grid, box, comps, true);
@@ -367,7 +339,7 @@ TEST(FieldFill, CheckpointWithFillIsThatWithDataAndReadsByComponent3D) {
 
 TEST(FieldFill, Hdf5FieldsRefusesAFieldWithNeitherDataNorFill) {
   const Box box = blockOf(kGrid2d, rankOf(MPI_COMM_WORLD), sizeOf(MPI_COMM_WORLD));
-  ScratchDir scratch;
+  ScratchDir scratch("field_fill");
   lbdem::io::Hdf5Fields out(MPI_COMM_WORLD, scratch.path, "f", kGrid2d, box);
   CellField neither;
   neither.name = "empty";

@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 #include <hdf5.h>
 #include <mpi.h>
-#include <unistd.h>
 #include <vtkCellData.h>
 #include <vtkDataArray.h>
 #include <vtkFieldData.h>
@@ -15,7 +14,6 @@
 #include <vtkXMLImageDataReader.h>
 #include <vtkXMLPImageDataReader.h>
 
-#include <chrono>
 #include <fstream>
 #include <regex>
 #include <sstream>
@@ -23,6 +21,7 @@
 #include <vector>
 
 #include "field_output.h"
+#include "scratch_dir.h"
 
 namespace {
 
@@ -70,32 +69,6 @@ std::vector<double> fieldData(const Box& b, int comps, int f, long s) {
         d[c + comps * (x + b.nx * std::size_t(y))] = pattern(b.x0 + x, b.y0 + y, c, f, s);
   return d;
 }
-
-// A fresh, uniquely named folder agreed on by every rank; removed again by the destructor.
-struct ScratchDir {
-  fs::path path;
-  ScratchDir() {
-    std::string name;
-    if (worldRank() == 0) {
-      const auto ticks = std::chrono::steady_clock::now().time_since_epoch().count();
-      name = (fs::temp_directory_path() /
-              ("lbdem_io_test_" + std::to_string(getpid()) + "_" + std::to_string(ticks)))
-                 .string();
-    }
-    int len = int(name.size());
-    MPI_Bcast(&len, 1, MPI_INT, 0, MPI_COMM_WORLD);
-    name.resize(std::size_t(len));
-    MPI_Bcast(name.data(), len, MPI_CHAR, 0, MPI_COMM_WORLD);
-    path = name;
-  }
-  ~ScratchDir() {
-    MPI_Barrier(MPI_COMM_WORLD);
-    if (worldRank() == 0) {
-      std::error_code ec;
-      fs::remove_all(path, ec);
-    }
-  }
-};
 
 // Files under dir whose name ends in ".tmp" (anywhere in the tree).
 std::vector<fs::path> tmpFiles(const fs::path& dir) {
@@ -240,7 +213,7 @@ void checkVtkSeries(const fs::path& dir, const std::vector<Box>& boxes) {
 TEST(VtkSeries, WritesSeriesThatVtkReadsBack) {
   const int rank = worldRank(), size = worldSize();
   const Box box = rowBlock(rank, size);
-  ScratchDir scratch;
+  ScratchDir scratch("field_output");
   const fs::path dir = scratch.path / "vtk";  // does not exist yet: write() creates it
   lbdem::io::VtkSeries series(MPI_COMM_WORLD, dir, "flow", GridGeometry{kNx, kNy, kDx}, box);
   EXPECT_EQ(series.pvdPath(), dir / "flow.pvd");
@@ -343,7 +316,7 @@ void checkHdf5File(const fs::path& file) {
 TEST(Hdf5Fields, WritesGlobalDatasetsAndAttributes) {
   const int rank = worldRank(), size = worldSize();
   const Box box = rowBlock(rank, size);
-  ScratchDir scratch;
+  ScratchDir scratch("field_output");
   const fs::path dir = scratch.path / "h5";
   lbdem::io::Hdf5Fields out(MPI_COMM_WORLD, dir, "fields", GridGeometry{kNx, kNy, kDx}, box);
   const Fields f = makeFields(box, 42);
@@ -359,7 +332,7 @@ TEST(Hdf5Fields, WritesGlobalDatasetsAndAttributes) {
 
 TEST(Hdf5Fields, FailureThrowsNamingTheFileOnEveryRank) {
   const Box box = rowBlock(worldRank(), worldSize());
-  ScratchDir scratch;
+  ScratchDir scratch("field_output");
   const fs::path dir = scratch.path / "bad";
   lbdem::io::Hdf5Fields out(MPI_COMM_WORLD, dir, "dup", GridGeometry{kNx, kNy, kDx}, box);
   Fields f = makeFields(box, 1);

@@ -5,7 +5,6 @@
 #include <gtest/gtest.h>
 #include <hdf5.h>
 #include <mpi.h>
-#include <unistd.h>
 #include <vtkCellData.h>
 #include <vtkDataArray.h>
 #include <vtkFieldData.h>
@@ -16,7 +15,6 @@
 #include <vtkXMLImageDataReader.h>
 #include <vtkXMLPImageDataReader.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -28,6 +26,7 @@
 
 #include "checkpoint.h"
 #include "field_output.h"
+#include "scratch_dir.h"
 
 namespace {
 
@@ -114,32 +113,6 @@ Fields makeFields(const Box& b) {
   return f;
 }
 
-// A fresh, uniquely named folder agreed on by every rank; removed again by the destructor.
-struct ScratchDir {
-  fs::path path;
-  ScratchDir() {
-    std::string name;
-    if (rankOf(MPI_COMM_WORLD) == 0) {
-      const auto ticks = std::chrono::steady_clock::now().time_since_epoch().count();
-      name = (fs::temp_directory_path() /
-              ("lbdem_io3d_test_" + std::to_string(getpid()) + "_" + std::to_string(ticks)))
-                 .string();
-    }
-    int len = int(name.size());
-    MPI_Bcast(&len, 1, MPI_INT, 0, MPI_COMM_WORLD);
-    name.resize(std::size_t(len));
-    MPI_Bcast(name.data(), len, MPI_CHAR, 0, MPI_COMM_WORLD);
-    path = name;
-  }
-  ~ScratchDir() {
-    MPI_Barrier(MPI_COMM_WORLD);
-    if (rankOf(MPI_COMM_WORLD) == 0) {
-      std::error_code ec;
-      fs::remove_all(path, ec);
-    }
-  }
-};
-
 std::string readText(const fs::path& p) {
   std::ifstream in(p);
   std::stringstream ss;
@@ -204,7 +177,7 @@ void checkImage(vtkImageData* image) {
 void writeAndReadSeries(BlockFn blockOf) {
   const int rank = rankOf(MPI_COMM_WORLD), size = sizeOf(MPI_COMM_WORLD);
   const Box box = blockOf(rank, size);
-  ScratchDir scratch;
+  ScratchDir scratch("field_output_3d");
   const fs::path dir = scratch.path / "vtk";
   lbdem::io::VtkSeries series(MPI_COMM_WORLD, dir, "flow", kGrid, box);
   const Fields f = makeFields(box);
@@ -307,7 +280,7 @@ void checkHdf5File(const fs::path& file) {
 void writeAndReadHdf5(BlockFn blockOf) {
   const int rank = rankOf(MPI_COMM_WORLD), size = sizeOf(MPI_COMM_WORLD);
   const Box box = blockOf(rank, size);
-  ScratchDir scratch;
+  ScratchDir scratch("field_output_3d");
   lbdem::io::Hdf5Fields out(MPI_COMM_WORLD, scratch.path, "fields", kGrid, box);
   const Fields f = makeFields(box);
   const fs::path written = out.write(3, 0.5, f.list);
@@ -388,7 +361,7 @@ void readBackBitwise(MPI_Comm comm, const fs::path& path, BlockFn blockOf) {
 // (4 ranks: 2 x 1 x 2 blocks), bit for bit.
 TEST(Checkpoint3D, WrittenOnTwoRanksReadsBackOnOneAndOnFour) {
   const int rank = rankOf(MPI_COMM_WORLD);
-  ScratchDir scratch;
+  ScratchDir scratch("field_output_3d");
   const fs::path path = scratch.path / "lattice.h5";
   if (rank == 0) fs::create_directories(scratch.path);
 
@@ -442,7 +415,7 @@ std::string readerError(const fs::path& path, const GridGeometry& grid, const Bo
 
 TEST(Checkpoint3D, RefusesTheOtherDimensionAndAnotherDepth) {
   const int rank = rankOf(MPI_COMM_WORLD), size = sizeOf(MPI_COMM_WORLD);
-  ScratchDir scratch;
+  ScratchDir scratch("field_output_3d");
   if (rank == 0) fs::create_directories(scratch.path);
   MPI_Barrier(MPI_COMM_WORLD);
 

@@ -9,7 +9,6 @@
 #include <gtest/gtest.h>
 #include <hdf5.h>
 #include <mpi.h>
-#include <unistd.h>
 #include <vtkCellData.h>
 #include <vtkDataArray.h>
 #include <vtkImageData.h>
@@ -17,7 +16,6 @@
 #include <vtkXMLImageDataReader.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -36,6 +34,7 @@
 #include "lattice_setup.h"
 #include "particle_file.h"
 #include "run_output.h"
+#include "scratch_dir.h"
 
 using namespace lbdem;
 using namespace lbdem::coupling;
@@ -54,31 +53,6 @@ int worldSize() {
   MPI_Comm_size(MPI_COMM_WORLD, &s);
   return s;
 }
-
-// A fresh folder agreed on by every rank, removed again by the destructor.
-struct ScratchDir {
-  fs::path path;
-  ScratchDir() {
-    std::string name;
-    if (worldRank() == 0) {
-      const auto ticks = std::chrono::steady_clock::now().time_since_epoch().count();
-      name = (fs::temp_directory_path() / fmt::format("lbdem_run_output_{}_{}", getpid(), ticks))
-                 .string();
-    }
-    int len = int(name.size());
-    MPI_Bcast(&len, 1, MPI_INT, 0, MPI_COMM_WORLD);
-    name.resize(std::size_t(len));
-    MPI_Bcast(name.data(), len, MPI_CHAR, 0, MPI_COMM_WORLD);
-    path = name;
-  }
-  ~ScratchDir() {
-    MPI_Barrier(MPI_COMM_WORLD);
-    if (worldRank() == 0) {
-      std::error_code ec;
-      fs::remove_all(path, ec);
-    }
-  }
-};
 
 // A case's lattice with its bed on it and a fluid a few steps from a non-uniform start. The
 // particles are given velocities and angular velocities (the bed stays where it is): the
@@ -251,7 +225,7 @@ std::string readBytes(const fs::path& p) {
 void checkOutput(const std::string& caseFile, const std::string& particleFile) {
   Fixture f(caseFile, particleFile);
   EXPECT_TRUE(f.severalSlabs());
-  const ScratchDir dir;
+  const ScratchDir dir("run_output");
   const long step = 3;
   {
     RunOutput output(f.config, *f.solver, *f.coupler, dir.path, -1);
