@@ -47,8 +47,9 @@ class RunCheckpoints {
   RunCheckpoints(const CaseConfig& config, RunState state, std::filesystem::path outDir);
 
   long every() const { return every_; }  // [steps], 0: at the end only
+  bool due(long step) const { return every_ > 0 && step % every_ == 0; }  // afterStep writes
   void afterStep(long step) const {
-    if (every_ > 0 && step % every_ == 0) write();
+    if (due(step)) write();
   }
   // A checkpoint of the current state, with a tracer test's where one is under way
   // (collective); returns its folder. Throws std::runtime_error.

@@ -24,8 +24,9 @@ class RunOutput {
   ~RunOutput();
 
   long every() const { return every_; }  // [steps], 0: the final fields only
+  bool due(long step) const { return every_ > 0 && step % every_ == 0; }  // afterStep writes
   void afterStep(long step) {
-    if (every_ > 0 && step % every_ == 0) write(step);
+    if (due(step)) write(step);
   }
   // The fields (and particles) of the current state, as step `step` (collective).
   void write(long step);

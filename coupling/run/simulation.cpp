@@ -286,8 +286,7 @@ RunResult Simulation::run(const RunOptions& o) {
     const long step = solver_->stepCount();
     governor.afterStep();
     // What is written has passed the health check.
-    const bool fields = output.every() > 0 && step % output.every() == 0;
-    const bool saved = checkpoints.every() > 0 && step % checkpoints.every() == 0;
+    const bool fields = output.due(step), saved = checkpoints.due(step);
     if (fields || saved) {
       health.check();
     } else {
