@@ -28,7 +28,7 @@ struct Face {
   // In the face and moving along t[k] (c_t != 0), for the tangential momentum S_t.
   std::array<Directions<L>, 2> alongT;
 
-  Face(Side s, const BasicLattice<L>& l)
+  Face(Side s, const LatticeLayout& l)
       : axis(axisOf(s)), inward(-endOf(s)), t(tangentialAxes(axis)), n{l.nx(), l.ny(), l.nz()} {
     normal[axis] = inward;
     for (int i = 0; i < L::Q; ++i) {
@@ -43,7 +43,7 @@ struct Face {
     }
   }
   // The first-layer node at positions (a, b) along t[0] and t[1].
-  std::ptrdiff_t node(const BasicLattice<L>& l, int a, int b) const {
+  std::ptrdiff_t node(const LatticeLayout& l, int a, int b) const {
     std::array<int, 3> p{0, 0, 0};
     p[axis] = inward > 0 ? 0 : n[axis] - 1;
     p[t[0]] = a;
@@ -58,8 +58,8 @@ Boundaries::Boundaries(const Decomposition& decomposition, const SideConditions&
                        EquilibriumModel equilibrium)
     : decomposition_(decomposition), sides_(sides), equilibrium_(equilibrium) {}
 
-template <class L>
-void Boundaries::apply(BasicLattice<L>& lattice) const {
+template <class L, class S>
+void Boundaries::apply(BasicLattice<L, S>& lattice) const {
   const int sides = 2 * L::D;
   for (int s = 0; s < sides; ++s) {
     if (sides_[s].type == BoundaryType::Wall && decomposition_.touches(Side(s))) {
@@ -89,8 +89,8 @@ std::array<double, 3> Boundaries::inletVelocity(Side s, int alongGlobal, int acr
   return {c.velocity[0] * shape, c.velocity[1] * shape, c.velocity[2] * shape};
 }
 
-template <class L>
-void Boundaries::applyWall(BasicLattice<L>& lattice, Side s) const {
+template <class L, class S>
+void Boundaries::applyWall(BasicLattice<L, S>& lattice, Side s) const {
   const Face<L> face(s, lattice);
   const SideCondition& c = sides_[int(s)];
   for (int e = 0; e < face.entering.count; ++e) {
@@ -106,8 +106,8 @@ void Boundaries::applyWall(BasicLattice<L>& lattice, Side s) const {
   }
 }
 
-template <class L>
-void Boundaries::applyZouHe(BasicLattice<L>& lattice, Side s) const {
+template <class L, class S>
+void Boundaries::applyZouHe(BasicLattice<L, S>& lattice, Side s) const {
   const Face<L> face(s, lattice);
   const SideCondition& c = sides_[int(s)];
   const Box& box = decomposition_.local();
@@ -161,7 +161,9 @@ void Boundaries::applyZouHe(BasicLattice<L>& lattice, Side s) const {
   }
 }
 
-template void Boundaries::apply(BasicLattice<D2Q9>&) const;
-template void Boundaries::apply(BasicLattice<D3Q19>&) const;
+template void Boundaries::apply(BasicLattice<D2Q9, double>&) const;
+template void Boundaries::apply(BasicLattice<D3Q19, double>&) const;
+template void Boundaries::apply(BasicLattice<D2Q9, float>&) const;
+template void Boundaries::apply(BasicLattice<D3Q19, float>&) const;
 
 }  // namespace lbdem::lbm

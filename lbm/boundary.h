@@ -51,8 +51,8 @@ class Boundaries {
   // The Zou-He closures follow the run's equilibrium (its momentum j = rho u or rho0 u).
   Boundaries(const Decomposition& decomposition, const SideConditions& sides,
              EquilibriumModel equilibrium = EquilibriumModel::Compressible);
-  template <class L>
-  void apply(BasicLattice<L>& lattice) const;
+  template <class L, class S>
+  void apply(BasicLattice<L, S>& lattice) const;
   const SideConditions& sides() const { return sides_; }
   // Changes the condition of one side (e.g. a controlled inlet pressure) between steps.
   void set(Side s, const SideCondition& condition) { sides_[int(s)] = condition; }
@@ -62,10 +62,10 @@ class Boundaries {
   std::array<double, 3> inletVelocity(Side s, int alongGlobal, int acrossGlobal = 0) const;
 
  private:
-  template <class L>
-  void applyWall(BasicLattice<L>& lattice, Side s) const;
-  template <class L>
-  void applyZouHe(BasicLattice<L>& lattice, Side s) const;
+  template <class L, class S>
+  void applyWall(BasicLattice<L, S>& lattice, Side s) const;
+  template <class L, class S>
+  void applyZouHe(BasicLattice<L, S>& lattice, Side s) const;
   const Decomposition& decomposition_;
   SideConditions sides_;
   EquilibriumModel equilibrium_;

@@ -14,26 +14,29 @@ namespace lbdem::lbm {
 
 inline constexpr std::size_t kLineDoubles = 8;  // doubles per 64-byte cache line
 
-// n doubles, 64-byte aligned, zero-filled.
-class AlignedDoubles {
+// n values of T (double, or float for single-precision populations), 64-byte aligned,
+// zero-filled.
+template <class T>
+class AlignedArray {
  public:
-  explicit AlignedDoubles(std::size_t n) : size_(n) {
-    const std::size_t bytes = (n * sizeof(double) + 63) / 64 * 64;
-    data_.reset(static_cast<double*>(std::aligned_alloc(64, bytes > 0 ? bytes : 64)));
+  explicit AlignedArray(std::size_t n) : size_(n) {
+    const std::size_t bytes = (n * sizeof(T) + 63) / 64 * 64;
+    data_.reset(static_cast<T*>(std::aligned_alloc(64, bytes > 0 ? bytes : 64)));
     if (!data_) throw std::bad_alloc();
-    for (std::size_t k = 0; k < n; ++k) data_[k] = 0.0;
+    for (std::size_t k = 0; k < n; ++k) data_[k] = T(0);
   }
-  double* data() { return data_.get(); }
-  const double* data() const { return data_.get(); }
+  T* data() { return data_.get(); }
+  const T* data() const { return data_.get(); }
   std::size_t size() const { return size_; }
 
  private:
   struct Free {
-    void operator()(double* p) const { std::free(p); }
+    void operator()(T* p) const { std::free(p); }
   };
-  std::unique_ptr<double[], Free> data_;
+  std::unique_ptr<T[], Free> data_;
   std::size_t size_;
 };
+using AlignedDoubles = AlignedArray<double>;
 
 // Writes one cache line (kLineDoubles doubles) to 64-byte aligned memory with non-temporal
 // stores: the line goes straight to memory instead of being read into the cache first (which

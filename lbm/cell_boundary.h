@@ -45,7 +45,7 @@ class CellBoundary {
 
   // Per row of the lattice: its lines with cells covered by one particle each (B per lane) and
   // its cells shared by several, from the field as it is now.
-  void build(const BasicLattice<L>& lattice, double tau) {
+  void build(const LatticeLayout& lattice, double tau) {
     const int rows = lattice.rows();
     lines_.clear();
     shared_.clear();
@@ -134,10 +134,10 @@ class CellBoundary {
   // (fluid(end of the row) after the last); then the row's shared cells. Their solid terms'
   // momentum is taken from the particles into `loads`. Every line here prefetches the lattice
   // ahead, as the fluid lines do (detail::prefetchStreams), so that the row is one stream.
-  template <class Collision, bool Forced, SolidOperator Op, class Fluid>
-  void collideRow(const Collision& collision, BasicLattice<L>& lattice, int r, const Force& force,
-                  LoadAccumulator& loads, Fluid&& fluid) const {
-    double* __restrict pops[Q];
+  template <class Collision, bool Forced, SolidOperator Op, class S, class Fluid>
+  void collideRow(const Collision& collision, BasicLattice<L, S>& lattice, int r,
+                  const Force& force, LoadAccumulator& loads, Fluid&& fluid) const {
+    S* __restrict pops[Q];
     detail::streamPointers(lattice, pops);
     const std::size_t first = rowLines_[std::size_t(r)], last = rowLines_[std::size_t(r) + 1];
     for (std::size_t n = first; n < last; ++n) {
@@ -176,9 +176,9 @@ class CellBoundary {
   }
 
   // The same without fluid lines (the tests' use).
-  template <class Collision, bool Forced, SolidOperator Op>
-  void collideRow(const Collision& collision, BasicLattice<L>& lattice, int r, const Force& force,
-                  LoadAccumulator& loads) const {
+  template <class Collision, bool Forced, SolidOperator Op, class S>
+  void collideRow(const Collision& collision, BasicLattice<L, S>& lattice, int r,
+                  const Force& force, LoadAccumulator& loads) const {
     collideRow<Collision, Forced, Op>(collision, lattice, r, force, loads, [](std::ptrdiff_t) {});
   }
 
@@ -219,10 +219,9 @@ class CellBoundary {
   // their lanes, and each particle's load from the line's sums over its lanes,
   // F = -sum_l j_l and T = -(r_0 x sum_l j_l + x x sum_l l j_l) (fluid lanes have B = 0 and give
   // j = 0). No lane is visited one by one.
-  template <class Collision, bool Forced, SolidOperator Op, bool WithFluid, int Count = 0>
-  void collideLine(const Collision& collision, const SolidLine& line,
-                   double* const __restrict* pops, const Force& force,
-                   LoadAccumulator& loads) const {
+  template <class Collision, bool Forced, SolidOperator Op, bool WithFluid, int Count = 0, class S>
+  void collideLine(const Collision& collision, const SolidLine& line, S* const __restrict* pops,
+                   const Force& force, LoadAccumulator& loads) const {
     const auto& particles = solids_->disks();
     const int count = Count > 0 ? Count : line.count;
     std::array<double, 3> arm[kBlock];
@@ -302,25 +301,26 @@ class CellBoundary {
 
   // Eq. 10 on the line's lanes as vector values: solid(h, u) gives the solid velocity of the
   // lanes from h, momentum(h, j) takes their solid terms' momentum.
-  template <class Collision, bool Forced, SolidOperator Op, bool WithFluid, class Solid,
+  template <class Collision, bool Forced, SolidOperator Op, bool WithFluid, class S, class Solid,
             class Momentum>
   [[gnu::always_inline]] inline void collideLanes(const Collision& collision, const SolidLine& line,
-                                                  double* const __restrict* pops,
-                                                  const Force& force, Solid&& solid,
-                                                  Momentum&& momentum) const {
+                                                  S* const __restrict* pops, const Force& force,
+                                                  Solid&& solid, Momentum&& momentum) const {
     const bool whole = line.mask == detail::kFullLine;
-    alignas(64) double tile[Q][kBlock];
+    alignas(64) S tile[Q][kBlock];
     for (int h = 0; h < kBlock; h += detail::kVectorDoubles) {
       NodeVector f[Q];
 #pragma GCC unroll 19
-      for (int i = 0; i < Q; ++i) f[i] = detail::loadNodes(pops[i] + line.start + h);
+      for (int i = 0; i < Q; ++i) f[i] = detail::loadPopulations(pops[i] + line.start + h, L::w[i]);
       std::array<NodeVector, L::D> uSolid{}, jv;
       solid(h, uSolid);
       const NodeVector b = detail::loadNodes(line.b + h);
       collideSolid<L, Collision, Forced, Op, WithFluid>(collision, f, b, uSolid, force, jv);
 #pragma GCC unroll 19
-      for (int i = 0; i < Q; ++i)
-        detail::storeNodes(whole ? pops[L::opposite[i]] + line.start + h : tile[i] + h, f[i]);
+      for (int i = 0; i < Q; ++i) {
+        detail::storePopulations(whole ? pops[L::opposite[i]] + line.start + h : tile[i] + h, f[i],
+                                 L::w[i]);
+      }
       momentum(h, jv);
     }
     if (!whole) {
@@ -330,17 +330,16 @@ class CellBoundary {
     }
   }
 
-  template <class Collision, bool Forced, SolidOperator Op>
-  void collideCell(const Collision& collision, const SharedCell& shared,
-                   double* const __restrict* pops, const Force& force,
-                   LoadAccumulator& loads) const {
+  template <class Collision, bool Forced, SolidOperator Op, class S>
+  void collideCell(const Collision& collision, const SharedCell& shared, S* const __restrict* pops,
+                   const Force& force, LoadAccumulator& loads) const {
     const SolidField::Cell& cell = shared.cell;
     const auto& entries = solids_->entries();
     const auto& particles = solids_->disks();
     const std::ptrdiff_t k = cell.index;
     double f[Q];
 #pragma GCC unroll 19
-    for (int i = 0; i < Q; ++i) f[i] = pops[i][k];
+    for (int i = 0; i < Q; ++i) f[i] = detail::widen(pops[i][k], L::w[i]);
     // The fluid part is shared by the cell's particles (its collision skipped where B = 1 under
     // the NT operator); each particle's share B_p = B eps_p / eps of its solid term is added.
     const double b = shared.b;
@@ -370,7 +369,7 @@ class CellBoundary {
       }
     }
 #pragma GCC unroll 19
-    for (int i = 0; i < Q; ++i) pops[L::opposite[i]][k] = post[i];
+    for (int i = 0; i < Q; ++i) pops[L::opposite[i]][k] = detail::narrow<S>(post[i], L::w[i]);
   }
 
   static std::array<double, L::D> solidVelocity(const SolidField::Entry& e) {

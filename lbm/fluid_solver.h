@@ -1,12 +1,14 @@
 #pragma once
 // The fluid of one run on one rank's block: the lattice update of the descriptor the run uses
-// (D2Q9 for a 2D decomposition, D3Q19 for a 3D one), chosen once when the solver is made;
-// every call forwards to that one LatticeSolver<L> (no choice per node). The rest of lbdem
-// talks to the fluid through this class and MacroscopicFields, in lattice units.
+// (D2Q9 for a 2D decomposition, D3Q19 for a 3D one) in the precision it stores its populations
+// in (FluidParameters::precision), chosen once when the solver is made; every call forwards to
+// that one LatticeSolver<L, S> (no choice per node). The rest of lbdem talks to the fluid
+// through this class and MacroscopicFields, in lattice units.
 
 #include <array>
 #include <memory>
 #include <stdexcept>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -15,15 +17,19 @@
 namespace lbdem::lbm {
 
 class FluidSolver {
-  // Calls f with the run's LatticeSolver (both branches return the same type).
+  // Calls f with the run's LatticeSolver (every branch returns the same type).
   template <class F>
   decltype(auto) visit(F&& f) {
     if (d3_) return f(*d3_);
+    if (d3Single_) return f(*d3Single_);
+    if (d2Single_) return f(*d2Single_);
     return f(*d2_);
   }
   template <class F>
   decltype(auto) visit(F&& f) const {
     if (d3_) return f(std::as_const(*d3_));
+    if (d3Single_) return f(std::as_const(*d3Single_));
+    if (d2Single_) return f(std::as_const(*d2Single_));
     return f(std::as_const(*d2_));
   }
 
@@ -33,9 +39,16 @@ class FluidSolver {
   FluidSolver(const FluidSolver&) = delete;
   FluidSolver& operator=(const FluidSolver&) = delete;
 
-  int dimension() const { return d3_ ? 3 : 2; }
+  int dimension() const { return d3_ || d3Single_ ? 3 : 2; }
   // The number of velocities of the run's descriptor (9 or 19).
-  int velocities() const { return d3_ ? D3Q19::Q : D2Q9::Q; }
+  int velocities() const { return dimension() == 3 ? D3Q19::Q : D2Q9::Q; }
+  Precision precision() const {
+    return d2Single_ || d3Single_ ? Precision::Single : Precision::Double;
+  }
+  // The block's memory layout, the same in either precision (what a SolidField is built on).
+  const LatticeLayout& layout() const {
+    return visit([](auto& s) -> const LatticeLayout& { return s.lattice(); });
+  }
 
   // Sets every node to the equilibrium of (rho, u).
   void initialiseEquilibrium(double rho, double ux, double uy, double uz = 0.0) {
@@ -92,10 +105,12 @@ class FluidSolver {
   void restorePopulations(const std::vector<double>& f, long stepCount) {
     visit([&](auto& s) { s.restorePopulations(f, stepCount); });
   }
-  // The same one direction at a time, through a buffer of one value per node (a checkpoint
-  // written or read without a second copy of the populations): population(i, values) puts and
-  // fill(i, values) gives values[x + nx (y + ny z)], the post-collision f*_i of local node
-  // (x, y, z), for each i in [0, velocities()).
+  // The stored state one direction at a time, through a buffer of one value per node (a
+  // checkpoint written or read without a second copy of the populations): population(i, values)
+  // puts and fill(i, values) gives values[x + nx (y + ny z)], for each i in [0, velocities()),
+  // the post-collision f*_i of local node (x, y, z) in double precision, and in single
+  // precision what the lattice stores, f*_i - w_i (exact as a double, so that restoring the
+  // values restores the state bit for bit).
   void population(int i, double* values) const {
     visit([&](auto& s) { s.population(i, values); });
   }
@@ -117,25 +132,28 @@ class FluidSolver {
   void setSide(Side s, const SideCondition& condition) {
     visit([&](auto& solver) { solver.setSide(s, condition); });
   }
-  // The 2D lattice (throws std::logic_error for a 3D solver).
+  // The 2D lattice in double precision (throws std::logic_error for any other).
   Lattice& lattice();
   const Lattice& lattice() const;
-  // The update of descriptor L (throws std::logic_error when the run uses the other one).
-  template <class L>
-  LatticeSolver<L>& solver() {
-    if constexpr (L::D == 3) {
-      if (!d3_) throw std::logic_error("FluidSolver: the run's lattice is D2Q9, not D3Q19");
-      return *d3_;
-    } else {
-      if (!d2_) throw std::logic_error("FluidSolver: the run's lattice is D3Q19, not D2Q9");
-      return *d2_;
-    }
+  // The update of descriptor L in storage S (throws std::logic_error when the run uses
+  // another).
+  template <class L, class S = double>
+  LatticeSolver<L, S>& solver() {
+    LatticeSolver<L, S>* s = nullptr;
+    if constexpr (L::D == 3 && std::is_same_v<S, double>) s = d3_.get();
+    if constexpr (L::D == 3 && std::is_same_v<S, float>) s = d3Single_.get();
+    if constexpr (L::D == 2 && std::is_same_v<S, double>) s = d2_.get();
+    if constexpr (L::D == 2 && std::is_same_v<S, float>) s = d2Single_.get();
+    if (!s) throw std::logic_error("FluidSolver: the run's lattice is not the one asked for");
+    return *s;
   }
 
  private:
   const Decomposition& decomposition_;
-  std::unique_ptr<LatticeSolver<D2Q9>> d2_;
-  std::unique_ptr<LatticeSolver<D3Q19>> d3_;
+  std::unique_ptr<LatticeSolver<D2Q9, double>> d2_;
+  std::unique_ptr<LatticeSolver<D3Q19, double>> d3_;
+  std::unique_ptr<LatticeSolver<D2Q9, float>> d2Single_;
+  std::unique_ptr<LatticeSolver<D3Q19, float>> d3Single_;
 };
 
 }  // namespace lbdem::lbm

@@ -22,7 +22,7 @@ void ImmersedBoundary::set(const SolidField* solids, const ImmersedBoundaryParam
   loads_.clear();
 }
 
-void ImmersedBoundary::build(const Lattice& lattice, double tau) {
+void ImmersedBoundary::build(const LatticeLayout& lattice, double tau) {
   tau_ = tau;
   solidLines_.clear();
   boundaryCells_.clear();
@@ -174,12 +174,13 @@ using KindTag = std::integral_constant<LaneKind, K>;
 // The lanes' momenta are added to jx and jy, and n times their y components to jyRun (line n of
 // the row's lines of one disk: the torque's lever arm grows by kBlock per line).
 // Lanes: how many lanes from `start` (a line, or one vector of it: the chunks of collideLine).
+// S: the populations' storage (BasicLattice), widened to double on loading.
 template <class Collision, bool Forced, SolidOperator Op, LaneKind Kind, bool Direct,
-          bool Resting = false, int Lanes = kBlock>
+          bool Resting = false, int Lanes = kBlock, class S>
 [[gnu::always_inline]] inline void collideSolidLanes(
-    double* const __restrict* pops, std::ptrdiff_t start, const Collision& collision, double fx,
+    S* const __restrict* pops, std::ptrdiff_t start, const Collision& collision, double fx,
     double fy, const double* __restrict b, const double* __restrict usx,
-    const double* __restrict usy, double (*__restrict tile)[kBlock], double* __restrict jxOut,
+    const double* __restrict usy, S (*__restrict tile)[kBlock], double* __restrict jxOut,
     double* __restrict jyOut, double* __restrict jyRun, double n) {
   using namespace d2q9;
   constexpr bool WithFluid = Kind != LaneKind::Inside;
@@ -187,7 +188,7 @@ template <class Collision, bool Forced, SolidOperator Op, LaneKind Kind, bool Di
   for (int l = 0; l < Lanes; ++l) {
     double f[Q];
 #pragma GCC unroll 9
-    for (int i = 0; i < Q; ++i) f[i] = pops[i][start + l];
+    for (int i = 0; i < Q; ++i) f[i] = lbm::detail::widen(pops[i][start + l], w[i]);
     constexpr EquilibriumModel E = Collision::kEquilibrium;
     const Moments m = moments<E>(f, fx, fy);
     const Moments raw = Forced ? moments<E>(f) : m;
@@ -202,9 +203,9 @@ template <class Collision, bool Forced, SolidOperator Op, LaneKind Kind, bool Di
 #pragma GCC unroll 9
       for (int i = 0; i < Q; ++i) {
         if constexpr (Direct) {
-          pops[opposite[i]][start + l] = fluid[i];
+          pops[opposite[i]][start + l] = lbm::detail::narrow<S>(fluid[i], w[i]);
         } else {
-          tile[i][l] = fluid[i];
+          tile[i][l] = lbm::detail::narrow<S>(fluid[i], w[i]);
         }
       }
       continue;
@@ -257,9 +258,9 @@ template <class Collision, bool Forced, SolidOperator Op, LaneKind Kind, bool Di
         post = covered[i];
       }
       if constexpr (Direct) {
-        pops[opposite[i]][start + l] = post;
+        pops[opposite[i]][start + l] = lbm::detail::narrow<S>(post, w[i]);
       } else {
-        tile[i][l] = post;
+        tile[i][l] = lbm::detail::narrow<S>(post, w[i]);
       }
     }
     jxOut[l] += bl * jx;
@@ -301,9 +302,9 @@ void ImmersedBoundary::endDisk(DiskLanes& lanes, LoadAccumulator& loads) const {
 // from the disk's rigid motion or the solid field, eq. 10 as one SIMD loop per line, a masked
 // store where the line is not whole, and the covered lanes' momenta added to the row's sums for
 // their disk (one disk) or taken from their disks (several).
-template <class Collision, bool Forced, SolidOperator Op>
+template <class Collision, bool Forced, SolidOperator Op, class S>
 void ImmersedBoundary::collideLine(const Collision& given, const SolidLine& line,
-                                   double* const __restrict* pops, double fx, double fy,
+                                   S* const __restrict* pops, double fx, double fy,
                                    DiskLanes& lanes, LoadAccumulator& loads) const {
   constexpr int Q = d2q9::Q;
   const Collision collision = given;  // a copy of the operator (line_kernel.h)
@@ -329,7 +330,7 @@ void ImmersedBoundary::collideLine(const Collision& given, const SolidLine& line
   double* const sumX = one ? lanes.jx : jx;
   double* const sumY = one ? lanes.jy : jy;
   double* const sumRun = one ? lanes.jyRun : jyRun;
-  alignas(64) double tile[Q][kBlock];
+  alignas(64) S tile[Q][kBlock];
   // Line n of the entry, with the variant of collideSolidLanes given by the flags' types.
   // Inlined by force: the AVX-512 build called the five variants out of line, its captures
   // read through memory (the 600 x 200 bed 7 % slower than with the lines one call each).
@@ -426,9 +427,9 @@ void ImmersedBoundary::collideLine(const Collision& given, const SolidLine& line
 }
 
 // One cell shared by several disks: eq. 10 with each disk's share, and the loads on those disks.
-template <class Collision, bool Forced, SolidOperator Op>
+template <class Collision, bool Forced, SolidOperator Op, class S>
 void ImmersedBoundary::collideSharedCell(const Collision& given, const SolidField::Cell& cell,
-                                         double* const __restrict* pops, double fx, double fy,
+                                         S* const __restrict* pops, double fx, double fy,
                                          LoadAccumulator& loads) const {
   using namespace d2q9;
   const Collision collision = given;  // a copy of the operator (line_kernel.h)
@@ -437,7 +438,7 @@ void ImmersedBoundary::collideSharedCell(const Collision& given, const SolidFiel
   const std::ptrdiff_t k = cell.index;
   double f[Q];
 #pragma GCC unroll 9
-  for (int i = 0; i < Q; ++i) f[i] = pops[i][k];
+  for (int i = 0; i < Q; ++i) f[i] = lbm::detail::widen(pops[i][k], w[i]);
   // The fluid part carries the body force (Guo, with its half-force shift of u); the solid
   // term uses the unforced velocity j / rho, so that a fully covered cell leaves with exactly
   // the solid's momentum rho V_s and the body force acts on the fluid fraction (1 - B) only.
@@ -486,17 +487,20 @@ void ImmersedBoundary::collideSharedCell(const Collision& given, const SolidFiel
     load.torque -= rx * jy - ry * jx;
   }
 #pragma GCC unroll 9
-  for (int i = 0; i < Q; ++i) pops[opposite[i]][k] = post[i];
+  for (int i = 0; i < Q; ++i) pops[opposite[i]][k] = lbm::detail::narrow<S>(post[i], w[i]);
 }
 
 // Every collision operator and equilibrium, forced or not, with both solid operators.
-#define LBDEM_COLLIDE_ROW(C, FORCED, OP)                                                 \
-  template void ImmersedBoundary::collideLine<C, FORCED, SolidOperator::OP>(             \
-      const C&, const SolidLine&, double* const __restrict*, double, double, DiskLanes&, \
-      LoadAccumulator&) const;                                                           \
-  template void ImmersedBoundary::collideSharedCell<C, FORCED, SolidOperator::OP>(       \
-      const C&, const SolidField::Cell&, double* const __restrict*, double, double,      \
-      LoadAccumulator&) const;
+#define LBDEM_COLLIDE_ROW_S(C, FORCED, OP, S)                                                    \
+  template void ImmersedBoundary::collideLine<C, FORCED, SolidOperator::OP, S>(                  \
+      const C&, const SolidLine&, S* const __restrict*, double, double, DiskLanes&,              \
+      LoadAccumulator&) const;                                                                   \
+  template void ImmersedBoundary::collideSharedCell<C, FORCED, SolidOperator::OP, S>(            \
+      const C&, const SolidField::Cell&, S* const __restrict*, double, double, LoadAccumulator&) \
+      const;
+#define LBDEM_COLLIDE_ROW(C, FORCED, OP)     \
+  LBDEM_COLLIDE_ROW_S(C, FORCED, OP, double) \
+  LBDEM_COLLIDE_ROW_S(C, FORCED, OP, float)
 #define LBDEM_COLLIDE_ROWS(C)                  \
   LBDEM_COLLIDE_ROW(C, false, NobleTorczynski) \
   LBDEM_COLLIDE_ROW(C, true, NobleTorczynski)  \
@@ -508,5 +512,6 @@ LBDEM_COLLIDE_ROWS(Trt<EquilibriumModel::Compressible>)
 LBDEM_COLLIDE_ROWS(Trt<EquilibriumModel::Incompressible>)
 #undef LBDEM_COLLIDE_ROWS
 #undef LBDEM_COLLIDE_ROW
+#undef LBDEM_COLLIDE_ROW_S
 
 }  // namespace lbdem::lbm

@@ -55,7 +55,7 @@ class ImmersedBoundary {
 
   // Per row of the lattice: the cache lines with cells covered by one disk (B of eq. 11 per
   // lane) and the cells shared by several disks, from the field as it is now.
-  void build(const Lattice& lattice, double tau);
+  void build(const LatticeLayout& lattice, double tau);
 
   class RowClaims;
   // The lanes of row y's cache lines that collideRow() writes.
@@ -65,18 +65,18 @@ class ImmersedBoundary {
   // momentum of each covered cell's solid term taken from its disks into `loads`. The line and
   // cell kernels are instantiated in immersed_boundary.cpp for Bgk and Trt with either
   // equilibrium, forced or not, and both operators.
-  template <class Collision, bool Forced, SolidOperator Op>
-  void collideRow(const Collision& collision, Lattice& lattice, int y,
+  template <class Collision, bool Forced, SolidOperator Op, class S>
+  void collideRow(const Collision& collision, BasicLattice<D2Q9, S>& lattice, int y,
                   const std::array<double, 2>& force, LoadAccumulator& loads) const {
     collideRow<Collision, Forced, Op>(collision, lattice, y, force, loads, [](std::ptrdiff_t) {});
   }
   // The same in address order: before each of the row's lines with covered cells fluid(start),
   // which collides the row's fluid lines that begin before `start` (fluid(end of the row) after
   // the last), so that the row is one stream.
-  template <class Collision, bool Forced, SolidOperator Op, class Fluid>
-  void collideRow(const Collision& collision, Lattice& lattice, int y,
+  template <class Collision, bool Forced, SolidOperator Op, class S, class Fluid>
+  void collideRow(const Collision& collision, BasicLattice<D2Q9, S>& lattice, int y,
                   const std::array<double, 2>& force, LoadAccumulator& loads, Fluid&& fluid) const {
-    double* __restrict pops[d2q9::Q];
+    S* __restrict pops[d2q9::Q];
     detail::streamPointers(lattice, pops);
     const auto [fx, fy] = force;
     const std::size_t last = rowSolidLines_[y + 1];
@@ -147,13 +147,12 @@ class ImmersedBoundary {
   // Ends the lanes' disk, if any, and begins line's.
   void beginDisk(DiskLanes& lanes, const SolidLine& line, LoadAccumulator& loads) const;
   void endDisk(DiskLanes& lanes, LoadAccumulator& loads) const;
-  template <class Collision, bool Forced, SolidOperator Op>
-  void collideLine(const Collision& collision, const SolidLine& line,
-                   double* const __restrict* pops, double fx, double fy, DiskLanes& lanes,
-                   LoadAccumulator& loads) const;
-  template <class Collision, bool Forced, SolidOperator Op>
+  template <class Collision, bool Forced, SolidOperator Op, class S>
+  void collideLine(const Collision& collision, const SolidLine& line, S* const __restrict* pops,
+                   double fx, double fy, DiskLanes& lanes, LoadAccumulator& loads) const;
+  template <class Collision, bool Forced, SolidOperator Op, class S>
   void collideSharedCell(const Collision& collision, const SolidField::Cell& cell,
-                         double* const __restrict* pops, double fx, double fy,
+                         S* const __restrict* pops, double fx, double fy,
                          LoadAccumulator& loads) const;
 
   const SolidField* solids_ = nullptr;

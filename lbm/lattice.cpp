@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <type_traits>
 
 namespace lbdem::lbm {
 
@@ -24,24 +25,30 @@ static_assert(crossingCount<D3Q19>(0) == 5 && crossingCount<D3Q19>(1) == 5 &&
 
 }  // namespace
 
-// One guard line before the arrays and eight after: the update reads whole cache lines, and a
-// line at the block's first or last node reaches up to a line beyond them; the software
-// prefetches of the last lines reach up to five lines ahead (line_kernel.h, kPrefetchNodes).
-template <class L>
-BasicLattice<L>::BasicLattice(int nx, int ny, int nz)
+LatticeLayout::LatticeLayout(int nx, int ny, int nz, bool haloZ)
     : nx_(nx),
       ny_(ny),
       nz_(nz),
       stride_(nx + 2),
       strideZ_(std::ptrdiff_t(nx + 2) * (ny + 2)),
-      cells_(roundUp(std::size_t(nx + 2) * std::size_t(ny + 2) * std::size_t(nz + 2 * kHaloZ),
-                     kAlignment)),
-      storage_(L::Q * cells_ + 9 * kAlignment),
+      origin_((haloZ ? strideZ_ : 0) + stride_ + 1),
+      cells_(roundUp(std::size_t(nx + 2) * std::size_t(ny + 2) * std::size_t(nz + (haloZ ? 2 : 0)),
+                     kAlignment)) {}
+
+// One guard line before the arrays and eight after: the update reads whole cache lines, and a
+// line at the block's first or last node reaches up to a line beyond them; the software
+// prefetches of the last lines reach up to five lines ahead (line_kernel.h, kPrefetchNodes).
+// (Lines of kAlignment nodes: in single precision half a cache line each, so the guards are at
+// least as wide as they need to be.)
+template <class L, class S>
+BasicLattice<L, S>::BasicLattice(int nx, int ny, int nz)
+    : LatticeLayout(nx, ny, nz, L::D == 3),
+      storage_(L::Q * cellsWithHalo() + 9 * kAlignment),
       data_(storage_.data() + kAlignment) {}
 
-template <class L>
-BasicHaloExchange<L>::BasicHaloExchange(const Decomposition& decomposition,
-                                        const BasicLattice<L>& lattice)
+template <class L, class S>
+BasicHaloExchange<L, S>::BasicHaloExchange(const Decomposition& decomposition,
+                                           const BasicLattice<L, S>& lattice)
     : decomposition_(decomposition) {
   // The largest face, halo included (axis 0: y z, axis 1: x z, axis 2 in 3D: x y), times the
   // directions that cross it.
@@ -63,8 +70,8 @@ BasicHaloExchange<L>::BasicHaloExchange(const Decomposition& decomposition,
   recvHigh_.resize(n);
 }
 
-template <class L>
-void BasicHaloExchange<L>::exchange(BasicLattice<L>& lattice) {
+template <class L, class S>
+void BasicHaloExchange<L, S>::exchange(BasicLattice<L, S>& lattice) {
   // Before an odd step the populations leave the last node layers for the neighbours' halo:
   // x over the interior, then y over whole rows including the x halo (and z over whole
   // planes), so that the later axes carry the edges and corners on. Before an even step they
@@ -76,8 +83,8 @@ void BasicHaloExchange<L>::exchange(BasicLattice<L>& lattice) {
   }
 }
 
-template <class L>
-void BasicHaloExchange<L>::exchangeAxis(BasicLattice<L>& lattice, int axis) {
+template <class L, class S>
+void BasicHaloExchange<L, S>::exchangeAxis(BasicLattice<L, S>& lattice, int axis) {
   const Side lowSide = sideOf(axis, false), highSide = sideOf(axis, true);
   const int low = decomposition_.neighbour(lowSide);
   const int high = decomposition_.neighbour(highSide);
@@ -114,10 +121,10 @@ void BasicHaloExchange<L>::exchangeAxis(BasicLattice<L>& lattice, int axis) {
   // instead of 11.8 (the x faces, one cache line per node, are most of it); copied node by node,
   // the directions interleaved, it took 15 us.
   if (low == decomposition_.rank() && high == low) {
-    const auto copy = [&](double* f, int toLayer, int fromLayer) {
+    const auto copy = [&](S* f, int toLayer, int fromLayer) {
       for (int b = vFirst; b <= vLast; ++b) {
-        double* to = f + row(toLayer, b);
-        const double* from = f + row(fromLayer, b);
+        S* to = f + row(toLayer, b);
+        const S* from = f + row(fromLayer, b);
         for (int a = uFirst; a <= uLast; ++a) to[a * su] = from[a * su];
       }
     };
@@ -129,12 +136,12 @@ void BasicHaloExchange<L>::exchangeAxis(BasicLattice<L>& lattice, int axis) {
   }
 
   for (int k = 0; k < crossing; ++k) {
-    const double* fh = lattice.slot(slotOf(toHigh[k]));
-    const double* fl = lattice.slot(slotOf(toLow[k]));
+    const S* fh = lattice.slot(slotOf(toHigh[k]));
+    const S* fl = lattice.slot(slotOf(toLow[k]));
     std::size_t m = std::size_t(k) * count;
     for (int b = vFirst; b <= vLast; ++b) {
-      const double* h = fh + row(sendHighLayer, b);
-      const double* l = fl + row(sendLowLayer, b);
+      const S* h = fh + row(sendHighLayer, b);
+      const S* l = fl + row(sendLowLayer, b);
       for (int a = uFirst; a <= uLast; ++a, ++m) {
         sendHigh_[m] = h[a * su];
         sendLow_[m] = l[a * su];
@@ -143,17 +150,18 @@ void BasicHaloExchange<L>::exchangeAxis(BasicLattice<L>& lattice, int axis) {
   }
   const MPI_Comm comm = decomposition_.comm();
   const int size = int(std::size_t(crossing) * count);
-  MPI_Sendrecv(sendHigh_.data(), size, MPI_DOUBLE, high, 10 + axis, recvLow_.data(), size,
-               MPI_DOUBLE, low, 10 + axis, comm, MPI_STATUS_IGNORE);
-  MPI_Sendrecv(sendLow_.data(), size, MPI_DOUBLE, low, 20 + axis, recvHigh_.data(), size,
-               MPI_DOUBLE, high, 20 + axis, comm, MPI_STATUS_IGNORE);
+  const MPI_Datatype type = std::is_same_v<S, float> ? MPI_FLOAT : MPI_DOUBLE;
+  MPI_Sendrecv(sendHigh_.data(), size, type, high, 10 + axis, recvLow_.data(), size, type, low,
+               10 + axis, comm, MPI_STATUS_IGNORE);
+  MPI_Sendrecv(sendLow_.data(), size, type, low, 20 + axis, recvHigh_.data(), size, type, high,
+               20 + axis, comm, MPI_STATUS_IGNORE);
   for (int k = 0; k < crossing; ++k) {
-    double* fh = lattice.slot(slotOf(toHigh[k]));
-    double* fl = lattice.slot(slotOf(toLow[k]));
+    S* fh = lattice.slot(slotOf(toHigh[k]));
+    S* fl = lattice.slot(slotOf(toLow[k]));
     std::size_t m = std::size_t(k) * count;
     for (int b = vFirst; b <= vLast; ++b, m += std::size_t(uLast - uFirst + 1)) {
-      double* h = fh + row(recvLowLayer, b);
-      double* l = fl + row(recvHighLayer, b);
+      S* h = fh + row(recvLowLayer, b);
+      S* l = fl + row(recvHighLayer, b);
       if (low != MPI_PROC_NULL) {
         for (int a = uFirst; a <= uLast; ++a) h[a * su] = recvLow_[m + std::size_t(a - uFirst)];
       }
@@ -164,9 +172,13 @@ void BasicHaloExchange<L>::exchangeAxis(BasicLattice<L>& lattice, int axis) {
   }
 }
 
-template class BasicLattice<D2Q9>;
-template class BasicLattice<D3Q19>;
-template class BasicHaloExchange<D2Q9>;
-template class BasicHaloExchange<D3Q19>;
+template class BasicLattice<D2Q9, double>;
+template class BasicLattice<D3Q19, double>;
+template class BasicLattice<D2Q9, float>;
+template class BasicLattice<D3Q19, float>;
+template class BasicHaloExchange<D2Q9, double>;
+template class BasicHaloExchange<D3Q19, double>;
+template class BasicHaloExchange<D2Q9, float>;
+template class BasicHaloExchange<D3Q19, float>;
 
 }  // namespace lbdem::lbm

@@ -19,24 +19,29 @@
 // Every direction's array starts on a 64-byte boundary (cellsWithHalo() is a multiple of 8),
 // so that node k of every direction shares its alignment. Nodes are stored x fastest, then y,
 // then z; a row is the nx nodes of one (y, z).
+// S is the type a population is stored as (precision.h): double holds f_i itself; float holds
+// f_i - w_i, and the accessors below add and take away w_i, so that everything outside the
+// update reads and writes f_i in either precision.
 
 #include <array>
 #include <cstddef>
+#include <type_traits>
 #include <vector>
 
 #include "cache_lines.h"
 #include "decomposition.h"
 #include "descriptor.h"
+#include "precision.h"
 
 namespace lbdem::lbm {
 
-template <class L>
-class BasicLattice {
+// The memory layout of a block, which the lattices of both precisions (and the solid field
+// over them) share: nodes x fastest, a halo layer on every side (in 2D none along z), rows of
+// nx nodes.
+class LatticeLayout {
  public:
-  using Descriptor = L;
-  static constexpr int Q = L::Q;
   // nz is 1 in 2D (no halo along z).
-  BasicLattice(int nx, int ny, int nz = 1);
+  LatticeLayout(int nx, int ny, int nz, bool haloZ);
 
   int nx() const { return nx_; }
   int ny() const { return ny_; }
@@ -53,19 +58,62 @@ class BasicLattice {
   // Memory index of local node (x, y, z), x in [-1, nx], y in [-1, ny], z in [-1, nz] (halo
   // included; z = 0 in 2D).
   std::ptrdiff_t index(int x, int y, int z) const {
-    return std::ptrdiff_t(z + kHaloZ) * strideZ_ + std::ptrdiff_t(y + 1) * stride_ + (x + 1);
+    return origin_ + std::ptrdiff_t(z) * strideZ_ + std::ptrdiff_t(y) * stride_ + x;
   }
   std::ptrdiff_t index(int x, int y) const { return index(x, y, 0); }
   // Index of the first node of row r.
   std::ptrdiff_t rowStart(int r) const { return index(0, r % ny_, r / ny_); }
+
+ private:
+  int nx_, ny_, nz_;
+  std::ptrdiff_t stride_, strideZ_, origin_;
+  std::size_t cells_;
+};
+
+// One population of a single-precision lattice as the rest of lbdem sees it: f_i, stored as
+// f_i - w_i.
+template <class S>
+class ShiftedPopulation {
+ public:
+  ShiftedPopulation(S& stored, double shift) : stored_(stored), shift_(shift) {}
+  operator double() const { return double(stored_) + shift_; }
+  ShiftedPopulation& operator=(double f) {
+    stored_ = S(f - shift_);
+    return *this;
+  }
+  ShiftedPopulation& operator=(const ShiftedPopulation& other) { return *this = double(other); }
+  ShiftedPopulation& operator+=(double d) { return *this = double(*this) + d; }
+
+ private:
+  S& stored_;
+  double shift_;
+};
+
+template <class L, class S = double>
+class BasicLattice : public LatticeLayout {
+ public:
+  using Descriptor = L;
+  using Storage = S;
+  static constexpr int Q = L::Q;
+  static constexpr Precision kPrecision = kPrecisionOf<S>;
+  // Whether a slot holds f_i - w_i (single precision) rather than f_i.
+  static constexpr bool kShifted = !std::is_same_v<S, double>;
+  // What a stored value is short of f_i.
+  static constexpr double shift(int i) { return kShifted ? L::w[i] : 0.0; }
+  // A population of the lattice outside the update: double& in double precision.
+  using Population = std::conditional_t<kShifted, ShiftedPopulation<S>, double&>;
+
+  // nz is 1 in 2D (no halo along z).
+  BasicLattice(int nx, int ny, int nz = 1);
+
   // Offset that takes a node to its neighbour along c_i: index(x + c_i) - index(x).
   std::ptrdiff_t offset(int i) const {
-    return L::c[i][0] + L::c[i][1] * stride_ + L::c[i][2] * strideZ_;
+    return L::c[i][0] + L::c[i][1] * stride() + L::c[i][2] * strideZ();
   }
 
   // The array of slot i (the raw storage; its meaning depends on oddNext()).
-  double* slot(int i) { return data_ + std::size_t(i) * cells_; }
-  const double* slot(int i) const { return data_ + std::size_t(i) * cells_; }
+  S* slot(int i) { return data_ + std::size_t(i) * cellsWithHalo(); }
+  const S* slot(int i) const { return data_ + std::size_t(i) * cellsWithHalo(); }
 
   // True when the next step is an odd one (the last one was even).
   bool oddNext() const { return oddNext_; }
@@ -73,25 +121,31 @@ class BasicLattice {
   // Base pointers: outgoingBase(i)[k] is outgoing(i, k) and incomingBase(i)[k] is
   // incoming(i, k) in the current layout; nextOutgoingBase(i)[k] is where an update writes the
   // post-collision f*_i of node k, which is outgoing(i, k) once flip() has been called.
-  double* outgoingBase(int i) {
+  S* outgoingBase(int i) { return slot(outgoingSlot(i, oddNext_)) + outgoingShift(i, oddNext_); }
+  const S* outgoingBase(int i) const {
     return slot(outgoingSlot(i, oddNext_)) + outgoingShift(i, oddNext_);
   }
-  const double* outgoingBase(int i) const {
-    return slot(outgoingSlot(i, oddNext_)) + outgoingShift(i, oddNext_);
-  }
-  double* incomingBase(int i) { return oddNext_ ? slot(L::opposite[i]) - offset(i) : slot(i); }
-  double* nextOutgoingBase(int i) {
+  S* incomingBase(int i) { return oddNext_ ? slot(L::opposite[i]) - offset(i) : slot(i); }
+  S* nextOutgoingBase(int i) {
     return slot(outgoingSlot(i, !oddNext_)) + outgoingShift(i, !oddNext_);
   }
 
-  double& outgoing(int i, std::ptrdiff_t k) { return outgoingBase(i)[k]; }
-  double outgoing(int i, std::ptrdiff_t k) const { return outgoingBase(i)[k]; }
-  double& incoming(int i, std::ptrdiff_t k) { return incomingBase(i)[k]; }
+  Population outgoing(int i, std::ptrdiff_t k) { return population(outgoingBase(i)[k], i); }
+  double outgoing(int i, std::ptrdiff_t k) const { return value(outgoingBase(i)[k], i); }
+  // f_i from its stored value s.
+  static double value(S s, int i) {
+    if constexpr (kShifted) {
+      return double(s) + L::w[i];
+    } else {
+      return s;
+    }
+  }
+  Population incoming(int i, std::ptrdiff_t k) { return population(incomingBase(i)[k], i); }
 
   // The post-collision population f*_i of local node (x, y) or (x, y, z).
-  double& f(int i, int x, int y) { return outgoing(i, index(x, y)); }
+  Population f(int i, int x, int y) { return outgoing(i, index(x, y)); }
   double f(int i, int x, int y) const { return outgoing(i, index(x, y)); }
-  double& f(int i, int x, int y, int z) { return outgoing(i, index(x, y, z)); }
+  Population f(int i, int x, int y, int z) { return outgoing(i, index(x, y, z)); }
   double f(int i, int x, int y, int z) const { return outgoing(i, index(x, y, z)); }
 
   // After an update has written every node: its output becomes the current state.
@@ -102,13 +156,16 @@ class BasicLattice {
   // k + c_i) or after an even one (odd = true: slot -i of node k).
   static int outgoingSlot(int i, bool odd) { return odd ? L::opposite[i] : i; }
   std::ptrdiff_t outgoingShift(int i, bool odd) const { return odd ? 0 : offset(i); }
-  static constexpr int kHaloZ = L::D == 3 ? 1 : 0;
+  static Population population(S& stored, int i) {
+    if constexpr (kShifted) {
+      return ShiftedPopulation<S>(stored, shift(i));
+    } else {
+      return stored;
+    }
+  }
 
-  int nx_, ny_, nz_;
-  std::ptrdiff_t stride_, strideZ_;
-  std::size_t cells_;
-  AlignedDoubles storage_;  // Q * cells_, and a guard line at each end
-  double* data_;
+  AlignedArray<S> storage_;  // Q * cellsWithHalo(), and guard lines at each end
+  S* data_;
   bool oddNext_ = false;
 };
 
@@ -122,20 +179,20 @@ using Lattice = BasicLattice<D2Q9>;
 // layer. Axes go x, y, z before an odd step and z, y, x before an even one; the face of axis a
 // covers the halo of the axes below a and the interior of those above, so that corners and
 // edges are carried on by the later axes.
-template <class L>
+template <class L, class S = double>
 class BasicHaloExchange {
  public:
-  BasicHaloExchange(const Decomposition& decomposition, const BasicLattice<L>& lattice);
-  void exchange(BasicLattice<L>& lattice);
+  BasicHaloExchange(const Decomposition& decomposition, const BasicLattice<L, S>& lattice);
+  void exchange(BasicLattice<L, S>& lattice);
 
  private:
-  void exchangeAxis(BasicLattice<L>& lattice, int axis);
+  void exchangeAxis(BasicLattice<L, S>& lattice, int axis);
   // Per axis, the directions that cross a face towards the high neighbour (c > 0) and towards
   // the low one (c < 0): kCrossing of each, the same number on every axis.
   static constexpr int kCrossing = L::D == 3 ? 5 : 3;
   std::array<std::array<int, kCrossing>, L::D> toHigh_{}, toLow_{};
   const Decomposition& decomposition_;
-  std::vector<double> sendLow_, sendHigh_, recvLow_, recvHigh_;
+  std::vector<S> sendLow_, sendHigh_, recvLow_, recvHigh_;
 };
 
 using HaloExchange = BasicHaloExchange<D2Q9>;

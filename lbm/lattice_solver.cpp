@@ -13,9 +13,9 @@ namespace lbdem::lbm {
 using detail::kBlock;
 using detail::kFullLine;
 
-template <class L>
-LatticeSolver<L>::LatticeSolver(const Decomposition& decomposition,
-                                const FluidParameters& parameters)
+template <class L, class S>
+LatticeSolver<L, S>::LatticeSolver(const Decomposition& decomposition,
+                                   const FluidParameters& parameters)
     : decomposition_(decomposition),
       parameters_(parameters),
       lattice_(decomposition.local().nx, decomposition.local().ny, decomposition.local().nz),
@@ -25,28 +25,28 @@ LatticeSolver<L>::LatticeSolver(const Decomposition& decomposition,
   initialiseEquilibrium(1.0, {0.0, 0.0, 0.0});
 }
 
-template <class L>
-std::array<double, L::D> LatticeSolver<L>::force() const {
+template <class L, class S>
+std::array<double, L::D> LatticeSolver<L, S>::force() const {
   std::array<double, L::D> f{};
   for (int d = 0; d < L::D; ++d) f[d] = parameters_.force[d];
   return f;
 }
 
-template <class L>
-void LatticeSolver<L>::initialiseEquilibrium(double rho, const std::array<double, 3>& u) {
+template <class L, class S>
+void LatticeSolver<L, S>::initialiseEquilibrium(double rho, const std::array<double, 3>& u) {
   // Every slot of every node, halo included: slot j holds f*_j, or f*_-j after an even step.
 #pragma GCC unroll 19
   for (int j = 0; j < Q; ++j) {
     const int i = lattice_.oddNext() ? L::opposite[j] : j;
-    const double feq = equilibrium<L>(parameters_.equilibrium, i, rho, u);
-    double* f = lattice_.slot(j);
+    const S feq = detail::narrow<S>(equilibrium<L>(parameters_.equilibrium, i, rho, u), L::w[i]);
+    S* f = lattice_.slot(j);
     for (std::size_t k = 0; k < lattice_.cellsWithHalo(); ++k) f[k] = feq;
   }
   haloFresh_ = false;
 }
 
-template <class L>
-void LatticeSolver<L>::initialiseEquilibrium(const MacroscopicFields& m) {
+template <class L, class S>
+void LatticeSolver<L, S>::initialiseEquilibrium(const MacroscopicFields& m) {
   for (int z = 0; z < lattice_.nz(); ++z) {
     for (int y = 0; y < lattice_.ny(); ++y) {
       for (int x = 0; x < lattice_.nx(); ++x) {
@@ -61,17 +61,17 @@ void LatticeSolver<L>::initialiseEquilibrium(const MacroscopicFields& m) {
   haloFresh_ = false;
 }
 
-template <class L>
-void LatticeSolver<L>::prepareHalo() {
+template <class L, class S>
+void LatticeSolver<L, S>::prepareHalo() {
   if (haloFresh_) return;
   halo_.exchange(lattice_);
   boundaries_.apply(lattice_);
   haloFresh_ = true;
 }
 
-template <class L>
-void LatticeSolver<L>::setSolids(const SolidField* solids,
-                                 const ImmersedBoundaryParameters& parameters) {
+template <class L, class S>
+void LatticeSolver<L, S>::setSolids(const SolidField* solids,
+                                    const ImmersedBoundaryParameters& parameters) {
   if (solids && solids->dimension() != L::D)
     throw std::logic_error("setSolids: the solid field is not of the lattice's dimension");
   immersed_.set(solids, parameters);
@@ -79,8 +79,8 @@ void LatticeSolver<L>::setSolids(const SolidField* solids,
 }
 
 // The fluid lines of each row: its cache lines less the lanes the immersed boundary collides.
-template <class L>
-void LatticeSolver<L>::updateSpans() {
+template <class L, class S>
+void LatticeSolver<L, S>::updateSpans() {
   const long version = immersed_.version();
   if (version == spansVersion_ && !lines_.empty()) return;
   spansVersion_ = version;
@@ -112,12 +112,11 @@ void LatticeSolver<L>::updateSpans() {
 namespace {
 
 // Pull and relax one node: the populations arriving at k, collided in place.
-template <class L, class Collision, bool Forced>
-inline void pullAndRelax(double* const __restrict* pops, std::ptrdiff_t k,
-                         const Collision& collision, const std::array<double, L::D>& force,
-                         double (&f)[L::Q]) {
+template <class L, class Collision, bool Forced, class S>
+inline void pullAndRelax(S* const __restrict* pops, std::ptrdiff_t k, const Collision& collision,
+                         const std::array<double, L::D>& force, double (&f)[L::Q]) {
 #pragma GCC unroll 19
-  for (int i = 0; i < L::Q; ++i) f[i] = pops[i][k];
+  for (int i = 0; i < L::Q; ++i) f[i] = detail::widen(pops[i][k], L::w[i]);
   const LatticeMoments<L> m = moments<L, Collision::kEquilibrium>(f, force);
   collision.template relax<Forced, L>(f, m, force);
 }
@@ -129,15 +128,15 @@ inline void pullAndRelax(double* const __restrict* pops, std::ptrdiff_t k,
 // with a masked store (the other lanes are computed and dropped: covered cells or the
 // neighbouring row own them). No branch depends on a node's content. The stores are ordinary
 // ones: in place, each line written was just read.
-template <class L>
+template <class L, class S>
 template <class Collision, bool Forced>
-void LatticeSolver<L>::fluidLines(const Collision& given, std::size_t first, std::size_t last) {
+void LatticeSolver<L, S>::fluidLines(const Collision& given, std::size_t first, std::size_t last) {
   // A copy of the operator in 2D, or with AVX-512 the caller's (line_kernel.h).
   constexpr bool copy = detail::kCopyFluidOperator && L::D == 2;
   using Held = std::conditional_t<copy, const Collision, const Collision&>;
   Held collision = given;
   const std::array<double, L::D> force = this->force();
-  double* __restrict pops[Q];
+  S* __restrict pops[Q];
   detail::streamPointers(lattice_, pops);
   if constexpr (kNodeVectors) {
     using detail::kVectorDoubles;
@@ -148,16 +147,18 @@ void LatticeSolver<L>::fluidLines(const Collision& given, std::size_t first, std
       for (std::ptrdiff_t start = line.start; start < line.start + kBlock * line.count;
            start += kBlock) {
         detail::prefetchStreams<Q>(pops, start);
-        alignas(64) double tile[Q][kBlock];
+        alignas(64) S tile[Q][kBlock];
         for (int h = 0; h < kBlock; h += kVectorDoubles) {
           NodeVector f[Q];
 #pragma GCC unroll 19
-          for (int i = 0; i < Q; ++i) f[i] = detail::loadNodes(pops[i] + start + h);
+          for (int i = 0; i < Q; ++i) f[i] = detail::loadPopulations(pops[i] + start + h, L::w[i]);
           const LatticeMoments<L, NodeVector> m = moments<L, Collision::kEquilibrium>(f, force);
           collision.template relax<Forced, L>(f, m, force);
 #pragma GCC unroll 19
-          for (int i = 0; i < Q; ++i)
-            detail::storeNodes(full ? pops[L::opposite[i]] + start + h : tile[i] + h, f[i]);
+          for (int i = 0; i < Q; ++i) {
+            detail::storePopulations(full ? pops[L::opposite[i]] + start + h : tile[i] + h, f[i],
+                                     L::w[i]);
+          }
         }
         if (!full) {
 #pragma GCC unroll 19
@@ -179,19 +180,20 @@ void LatticeSolver<L>::fluidLines(const Collision& given, std::size_t first, std
           double f[Q];
           pullAndRelax<L, Collision, Forced>(pops, start + l, collision, force, f);
 #pragma GCC unroll 19
-          for (int i = 0; i < Q; ++i) pops[L::opposite[i]][start + l] = f[i];
+          for (int i = 0; i < Q; ++i)
+            pops[L::opposite[i]][start + l] = detail::narrow<S>(f[i], L::w[i]);
         }
       }
       continue;
     }
     detail::prefetchStreams<Q>(pops, line.start);
-    alignas(64) double tile[Q][kBlock];
+    alignas(64) S tile[Q][kBlock];
 #pragma omp simd
     for (int l = 0; l < kBlock; ++l) {
       double f[Q];
       pullAndRelax<L, Collision, Forced>(pops, line.start + l, collision, force, f);
 #pragma GCC unroll 19
-      for (int i = 0; i < Q; ++i) tile[i][l] = f[i];
+      for (int i = 0; i < Q; ++i) tile[i][l] = detail::narrow<S>(f[i], L::w[i]);
     }
 #pragma GCC unroll 19
     for (int i = 0; i < Q; ++i)
@@ -208,9 +210,9 @@ void LatticeSolver<L>::fluidLines(const Collision& given, std::size_t first, std
 // 30-60 % longer for the same bands, an equal split waiting on it), a bed's bands do not cost
 // alike, and bands handed out in turn from one count (both threads' rows interleaved) made the
 // 600 x 200 bed's step 12 % slower on 2 threads than contiguous shares.
-template <class L>
+template <class L, class S>
 template <class Collision, bool Forced, SolidOperator Op>
-void LatticeSolver<L>::streamCollide(const Collision& collision) {
+void LatticeSolver<L, S>::streamCollide(const Collision& collision) {
   const int rows = lattice_.rows();
   const int bands = LoadSums::bandCount(rows);
   const std::array<double, L::D> bodyForce = force();
@@ -250,9 +252,9 @@ void LatticeSolver<L>::streamCollide(const Collision& collision) {
   immersed_.sumLoads();
 }
 
-template <class L>
+template <class L, class S>
 template <class Collision, bool Forced>
-void LatticeSolver<L>::collideAll(const Collision& collision) {
+void LatticeSolver<L, S>::collideAll(const Collision& collision) {
   if (immersed_.active() && immersed_.parameters().solidOperator == SolidOperator::Superposition) {
     streamCollide<Collision, Forced, SolidOperator::Superposition>(collision);
   } else {
@@ -260,8 +262,8 @@ void LatticeSolver<L>::collideAll(const Collision& collision) {
   }
 }
 
-template <class L>
-void LatticeSolver<L>::step() {
+template <class L, class S>
+void LatticeSolver<L, S>::step() {
   prepareHalo();
   updateSpans();
   bool forced = false;
@@ -285,13 +287,13 @@ void LatticeSolver<L>::step() {
   ++steps_;
 }
 
-template <class L>
-void LatticeSolver<L>::computeMoments(MacroscopicFields& out) {
+template <class L, class S>
+void LatticeSolver<L, S>::computeMoments(MacroscopicFields& out) {
   computeMoments(out, Box{0, 0, lattice_.nx(), lattice_.ny(), 0, lattice_.nz()});
 }
 
-template <class L>
-void LatticeSolver<L>::computeMoments(MacroscopicFields& out, const Box& region) {
+template <class L, class S>
+void LatticeSolver<L, S>::computeMoments(MacroscopicFields& out, const Box& region) {
   prepareHalo();
   const Box& r = region;
   if (r.x0 < 0 || r.y0 < 0 || r.z0 < 0 || r.nx < 0 || r.ny < 0 || r.nz < 0 ||
@@ -323,8 +325,8 @@ void LatticeSolver<L>::computeMoments(MacroscopicFields& out, const Box& region)
   }
 }
 
-template <class L>
-void LatticeSolver<L>::populations(std::vector<double>& f) const {
+template <class L, class S>
+void LatticeSolver<L, S>::populations(std::vector<double>& f) const {
   const int nx = lattice_.nx(), ny = lattice_.ny(), nz = lattice_.nz();
   f.resize(std::size_t(Q) * std::size_t(nx) * std::size_t(ny) * std::size_t(nz));
   std::size_t n = 0;
@@ -337,8 +339,8 @@ void LatticeSolver<L>::populations(std::vector<double>& f) const {
   }
 }
 
-template <class L>
-void LatticeSolver<L>::restorePopulations(const std::vector<double>& f, long stepCount) {
+template <class L, class S>
+void LatticeSolver<L, S>::restorePopulations(const std::vector<double>& f, long stepCount) {
   const int nx = lattice_.nx(), ny = lattice_.ny(), nz = lattice_.nz();
   if (f.size() != std::size_t(Q) * std::size_t(nx) * std::size_t(ny) * std::size_t(nz)) {
     throw std::invalid_argument("restorePopulations: not the size of the block");
@@ -355,32 +357,32 @@ void LatticeSolver<L>::restorePopulations(const std::vector<double>& f, long ste
   haloFresh_ = false;
 }
 
-template <class L>
-void LatticeSolver<L>::population(int i, double* values) const {
+template <class L, class S>
+void LatticeSolver<L, S>::population(int i, double* values) const {
   if (i < 0 || i >= Q) throw std::invalid_argument("population: no such direction");
-  const double* f = lattice_.outgoingBase(i);
+  const S* f = lattice_.outgoingBase(i);
   std::size_t n = 0;
   for (int z = 0; z < lattice_.nz(); ++z) {
     for (int y = 0; y < lattice_.ny(); ++y) {
-      const double* row = f + lattice_.index(0, y, z);
+      const S* row = f + lattice_.index(0, y, z);
       for (int x = 0; x < lattice_.nx(); ++x) values[n++] = row[x];
     }
   }
 }
 
-template <class L>
-void LatticeSolver<L>::restorePopulations(long stepCount,
-                                          const std::function<void(int, double*)>& fill) {
+template <class L, class S>
+void LatticeSolver<L, S>::restorePopulations(long stepCount,
+                                             const std::function<void(int, double*)>& fill) {
   const int nx = lattice_.nx(), ny = lattice_.ny(), nz = lattice_.nz();
   std::vector<double> values(std::size_t(nx) * std::size_t(ny) * std::size_t(nz));
   for (int i = 0; i < Q; ++i) {
     fill(i, values.data());
-    double* f = lattice_.outgoingBase(i);
+    S* f = lattice_.outgoingBase(i);
     std::size_t n = 0;
     for (int z = 0; z < nz; ++z) {
       for (int y = 0; y < ny; ++y) {
-        double* row = f + lattice_.index(0, y, z);
-        for (int x = 0; x < nx; ++x) row[x] = values[n++];
+        S* row = f + lattice_.index(0, y, z);
+        for (int x = 0; x < nx; ++x) row[x] = S(values[n++]);
       }
     }
   }
@@ -388,24 +390,29 @@ void LatticeSolver<L>::restorePopulations(long stepCount,
   haloFresh_ = false;
 }
 
-template <class L>
-double LatticeSolver<L>::totalMass() const {
+template <class L, class S>
+double LatticeSolver<L, S>::totalMass() const {
+  // In single precision the stored deviations are summed, and the nodes' rest mass added.
+  const double nodes = double(lattice_.nx()) * lattice_.ny() * lattice_.nz();
   double local = 0.0;
 #pragma GCC unroll 19
   for (int i = 0; i < Q; ++i) {
-    const double* f = lattice_.outgoingBase(i);
+    const S* f = lattice_.outgoingBase(i);
     for (int z = 0; z < lattice_.nz(); ++z) {
       for (int y = 0; y < lattice_.ny(); ++y) {
         for (int x = 0; x < lattice_.nx(); ++x) local += f[lattice_.index(x, y, z)];
       }
     }
+    if constexpr (BasicLattice<L, S>::kShifted) local += L::w[i] * nodes;
   }
   double global = 0.0;
   MPI_Allreduce(&local, &global, 1, MPI_DOUBLE, MPI_SUM, decomposition_.comm());
   return global;
 }
 
-template class LatticeSolver<D2Q9>;
-template class LatticeSolver<D3Q19>;
+template class LatticeSolver<D2Q9, double>;
+template class LatticeSolver<D3Q19, double>;
+template class LatticeSolver<D2Q9, float>;
+template class LatticeSolver<D3Q19, float>;
 
 }  // namespace lbdem::lbm

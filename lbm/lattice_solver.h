@@ -20,6 +20,7 @@
 #include "immersed_boundary.h"
 #include "lattice.h"
 #include "macroscopic_fields.h"
+#include "precision.h"
 #include "solid_field.h"
 
 namespace lbdem::lbm {
@@ -32,9 +33,12 @@ struct FluidParameters {
   double magic = 3.0 / 16.0;             // TRT magic parameter Lambda
   std::array<double, 3> force{0, 0, 0};  // body-force density (Guo), lattice units
   SideConditions sides{};
+  // How the populations are stored (precision.h); chosen once per run.
+  Precision precision = Precision::Double;
 };
 
-template <class L>
+// S: double, or float for single-precision populations (precision.h, BasicLattice).
+template <class L, class S = double>
 class LatticeSolver {
  public:
   LatticeSolver(const Decomposition& decomposition, const FluidParameters& parameters);
@@ -73,8 +77,8 @@ class LatticeSolver {
     parameters_.sides[int(s)] = condition;
     haloFresh_ = false;
   }
-  BasicLattice<L>& lattice() { return lattice_; }
-  const BasicLattice<L>& lattice() const { return lattice_; }
+  BasicLattice<L, S>& lattice() { return lattice_; }
+  const BasicLattice<L, S>& lattice() const { return lattice_; }
 
  private:
   static constexpr int Q = L::Q;
@@ -96,8 +100,8 @@ class LatticeSolver {
 
   const Decomposition& decomposition_;
   FluidParameters parameters_;
-  BasicLattice<L> lattice_;
-  BasicHaloExchange<L> halo_;
+  BasicLattice<L, S> lattice_;
+  BasicHaloExchange<L, S> halo_;
   Boundaries boundaries_;
   bool haloFresh_ = false;
   long steps_ = 0;
@@ -119,7 +123,9 @@ class LatticeSolver {
   BandQueue bands_;  // the update's bands of rows, handed to the threads
 };
 
-extern template class LatticeSolver<D2Q9>;
-extern template class LatticeSolver<D3Q19>;
+extern template class LatticeSolver<D2Q9, double>;
+extern template class LatticeSolver<D3Q19, double>;
+extern template class LatticeSolver<D2Q9, float>;
+extern template class LatticeSolver<D3Q19, float>;
 
 }  // namespace lbdem::lbm

@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <cstring>
+#include <type_traits>
 
 #include "cache_lines.h"
 #include "lattice.h"
@@ -39,10 +40,30 @@ inline constexpr unsigned kFullLine = (1u << kBlock) - 1;
 // stack).
 // Each location is read and then written by one node only, and each pointer is a slot of its
 // own, so the restrict promise holds. Local restrict arrays let the compiler vectorise.
-template <class L>
-[[gnu::always_inline]] inline void streamPointers(BasicLattice<L>& lattice,
-                                                  double* __restrict (&pops)[L::Q]) {
+template <class L, class S>
+[[gnu::always_inline]] inline void streamPointers(BasicLattice<L, S>& lattice,
+                                                  S* __restrict (&pops)[L::Q]) {
   for (int i = 0; i < L::Q; ++i) pops[i] = lattice.incomingBase(i);
+}
+
+// A stored population as f_i and back (BasicLattice): in double precision the value itself, in
+// single precision f_i - w_i, the shift given as w_i. The update widens what it loads, collides
+// in double and rounds what it stores.
+template <class S>
+[[gnu::always_inline]] inline double widen(S stored, double shift) {
+  if constexpr (std::is_same_v<S, double>) {
+    return stored;
+  } else {
+    return double(stored) + shift;
+  }
+}
+template <class S>
+[[gnu::always_inline]] inline S narrow(double f, double shift) {
+  if constexpr (std::is_same_v<S, double>) {
+    return f;
+  } else {
+    return S(f - shift);
+  }
 }
 
 // Software prefetch of the populations kPrefetchNodes beyond `at` on each of the Q streams, with
@@ -53,12 +74,14 @@ template <class L>
 // Of 2, 4, 6 and 8 lines ahead (3D, 128^3, 1 and 2 threads), 4 to 8 did equally well within
 // the noise of this machine, 2 less. The addresses stay inside the lattice's storage (its
 // trailing guard: lattice.cpp).
+// Single precision prefetches as many bytes ahead, twice the nodes (each cache line then gets
+// two prefetches, one per line of nodes).
 inline constexpr std::ptrdiff_t kPrefetchNodes = 4 * kBlock;
-template <int Q>
-[[gnu::always_inline]] inline void prefetchStreams(double* const __restrict* pops,
-                                                   std::ptrdiff_t at) {
+template <int Q, class S>
+[[gnu::always_inline]] inline void prefetchStreams(S* const __restrict* pops, std::ptrdiff_t at) {
+  constexpr std::ptrdiff_t ahead = kPrefetchNodes * std::ptrdiff_t(sizeof(double) / sizeof(S));
 #pragma GCC unroll 19
-  for (int i = 0; i < Q; ++i) __builtin_prefetch(pops[i] + at + kPrefetchNodes, 1, 0);
+  for (int i = 0; i < Q; ++i) __builtin_prefetch(pops[i] + at + ahead, 1, 0);
 }
 // How many entries ahead the immersed boundary prefetches its list of lines with covered
 // cells, and the prefetch of one entry (all of its cache lines).
@@ -90,6 +113,29 @@ static_assert(kBlock % kVectorDoubles == 0);
   std::memcpy(p, &v, sizeof v);
 }
 
+// The same for stored populations of either precision: loaded as f_i (the stored value plus
+// the shift w_i in single precision, widened) and stored back from f_i.
+using FloatNodes = float __attribute__((vector_size(kVectorDoubles * sizeof(float))));
+template <class S>
+[[gnu::always_inline]] inline NodeVector loadPopulations(const S* p, double shift) {
+  if constexpr (std::is_same_v<S, double>) {
+    return loadNodes(p);
+  } else {
+    FloatNodes v;
+    std::memcpy(&v, p, sizeof v);
+    return __builtin_convertvector(v, NodeVector) + shift;
+  }
+}
+template <class S>
+[[gnu::always_inline]] inline void storePopulations(S* p, const NodeVector& f, double shift) {
+  if constexpr (std::is_same_v<S, double>) {
+    storeNodes(p, f);
+  } else {
+    const FloatNodes v = __builtin_convertvector(f - shift, FloatNodes);
+    std::memcpy(p, &v, sizeof v);
+  }
+}
+
 // Writes the lanes of `mask` of a tile row to a cache line (the others keep their values).
 inline void maskedLine(double* __restrict dst, const double* __restrict src, unsigned mask) {
 #if defined(__AVX512F__)
@@ -105,6 +151,21 @@ inline void maskedLine(double* __restrict dst, const double* __restrict src, uns
       _mm256_sllv_epi64(_mm256_set1_epi64x(static_cast<long long>(mask >> 4 & 15u)), shifts);
   _mm256_maskstore_pd(dst, lo, _mm256_loadu_pd(src));
   _mm256_maskstore_pd(dst + 4, hi, _mm256_loadu_pd(src + 4));
+#else
+  for (int l = 0; l < kBlock; ++l) {
+    if (mask >> l & 1u) dst[l] = src[l];
+  }
+#endif
+}
+// The same for a line of single-precision populations (half a cache line).
+inline void maskedLine(float* __restrict dst, const float* __restrict src, unsigned mask) {
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+  _mm256_mask_storeu_ps(dst, __mmask8(mask), _mm256_loadu_ps(src));
+#elif defined(__AVX2__)
+  static_assert(kBlock == 8);
+  const __m256i shifts = _mm256_set_epi32(24, 25, 26, 27, 28, 29, 30, 31);
+  const __m256i lanes = _mm256_sllv_epi32(_mm256_set1_epi32(int(mask & 255u)), shifts);
+  _mm256_maskstore_ps(dst, lanes, _mm256_loadu_ps(src));
 #else
   for (int l = 0; l < kBlock; ++l) {
     if (mask >> l & 1u) dst[l] = src[l];

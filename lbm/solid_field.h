@@ -68,9 +68,8 @@ class SolidField {
   };
 
   // The decomposition describes the whole domain (its dimension: disks or spheres); lattice
-  // gives the block's memory layout (D2Q9 in 2D, D3Q19 in 3D).
-  template <class L>
-  SolidField(const Decomposition& decomposition, const BasicLattice<L>& lattice)
+  // gives the block's memory layout (a lattice of either precision, or FluidSolver::layout()).
+  SolidField(const Decomposition& decomposition, const LatticeLayout& lattice)
       : decomposition_(decomposition),
         origin_(lattice.index(0, 0, 0)),
         stride_(lattice.stride()),

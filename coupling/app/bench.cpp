@@ -169,7 +169,7 @@ BenchRow measureKernel(MPI_Comm comm, int nx, int ny, int threads,
   const double nodes = double(nx) * ny;
   double solidBytes = 0.0;
   if (!disks.empty()) {
-    solids = std::make_unique<lbm::SolidField>(decomposition, solver.lattice());
+    solids = std::make_unique<lbm::SolidField>(decomposition, solver.layout());
     solidBytes = putBed(comm, solver, *solids, disks, nodes, row);
   }
   timeSteps(comm, solver, nodes, seconds, 5, rssBefore, governor, row);
@@ -235,8 +235,7 @@ BenchRow measureKernel3D(MPI_Comm comm, std::array<int, 3> n, int threads, doubl
   std::unique_ptr<lbm::SolidField> solids;
   double solidBytes = 0.0;
   if (!spheres.empty()) {
-    solids =
-        std::make_unique<lbm::SolidField>(decomposition, solver.solver<lbm::D3Q19>().lattice());
+    solids = std::make_unique<lbm::SolidField>(decomposition, solver.layout());
     solidBytes = putBed(comm, solver, *solids, spheres, nodes, row);
   }
   timeSteps(comm, solver, nodes, seconds, 2, rssBefore, governor, row);

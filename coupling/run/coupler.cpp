@@ -19,12 +19,7 @@ double since(Clock::time_point t) {
 Coupler::Coupler(const CaseConfig& config, lbm::FluidSolver& solver)
     : config_(config), solver_(solver) {
   if (!config.hasSolids()) return;
-  if (solver.dimension() == 3) {
-    solids_ = std::make_unique<lbm::SolidField>(solver.decomposition(),
-                                                solver.solver<lbm::D3Q19>().lattice());
-  } else {
-    solids_ = std::make_unique<lbm::SolidField>(solver.decomposition(), solver.lattice());
-  }
+  solids_ = std::make_unique<lbm::SolidField>(solver.decomposition(), solver.layout());
   solver_.setSolids(solids_.get(), {config.particles.solidOperator, config.particles.weighting});
   if (!config.hasParticles()) solids_->build(disks());  // the wall alone
 }
