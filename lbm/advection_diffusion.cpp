@@ -6,6 +6,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <utility>
 
 #include "solute_kernel.h"
@@ -33,12 +34,13 @@ static_assert(pairsAlongTheAxes<D2Q5>() && pairsAlongTheAxes<D3Q7>());
 
 namespace {
 
-// n doubles, 64-byte aligned, zero-filled.
-std::unique_ptr<double[], void (*)(void*)> alignedZeros(std::size_t n) {
-  const std::size_t bytes = std::max<std::size_t>(64, (n * sizeof(double) + 63) / 64 * 64);
-  auto* p = static_cast<double*>(std::aligned_alloc(64, bytes));
+// n values of T, 64-byte aligned, zero-filled.
+template <class T = double>
+std::unique_ptr<T[], void (*)(void*)> alignedZeros(std::size_t n) {
+  const std::size_t bytes = std::max<std::size_t>(64, (n * sizeof(T) + 63) / 64 * 64);
+  auto* p = static_cast<T*>(std::aligned_alloc(64, bytes));
   if (!p) throw std::bad_alloc();
-  std::fill(p, p + bytes / sizeof(double), 0.0);
+  std::fill(p, p + bytes / sizeof(T), T(0));
   return {p, std::free};
 }
 
@@ -53,7 +55,7 @@ constexpr std::size_t kPrefetchNodes = 64;
 template <class L>
 AdvectionDiffusion<L>::AdvectionDiffusion(std::array<int, 3> n,
                                           const TransportParameters& parameters)
-    : n_(n), sides_(parameters.sides) {
+    : n_(n), sides_(parameters.sides), precision_(parameters.precision) {
   if (D == 2) n_[2] = 1;
   for (int a = 0; a < 3; ++a) {
     if (n_[a] < 1) throw std::invalid_argument("AdvectionDiffusion: a lattice size is below 1");
@@ -85,7 +87,11 @@ AdvectionDiffusion<L>::AdvectionDiffusion(std::array<int, 3> n,
   tauPlus_ = 0.5 + parameters.magic / (tauMinus_ - 0.5);
   stride_ = (std::size_t(n_[0]) + detail::kBlock - 1) / detail::kBlock * detail::kBlock;
   plane_ = stride_ * std::size_t(rows());
-  g_ = alignedZeros(std::size_t(Q) * plane_);
+  if (precision_ == Precision::Single) {
+    g_ = {alignedZeros<float>(std::size_t(Q) * plane_).release(), std::free};
+  } else {
+    g_ = {alignedZeros<double>(std::size_t(Q) * plane_).release(), std::free};
+  }
   u_.assign(std::size_t(D) * plane_, 0.0f);
   solid_.assign(nodes_, 0);
   rowFlow_.assign(std::size_t(rows()) * 2 * kSides, 0.0);
@@ -150,20 +156,22 @@ void AdvectionDiffusion<L>::collide() {
                                      : L::opposite[std::size_t(L::pairs[std::size_t(axis)])];
     std::vector<double>& out = leaving_[std::size_t(s)];
     const std::ptrdiff_t faces = std::ptrdiff_t(out.size());
+    withStored([&](const auto* stored) {
 #pragma omp parallel for schedule(static)
-    for (std::ptrdiff_t f = 0; f < faces; ++f) {
-      const std::size_t n = faceNode(Side(s), std::size_t(f));
-      if (solid_[n]) {
-        out[std::size_t(f)] = 0.0;
-        continue;
+      for (std::ptrdiff_t f = 0; f < faces; ++f) {
+        const std::size_t n = faceNode(Side(s), std::size_t(f));
+        if (solid_[n]) {
+          out[std::size_t(f)] = 0.0;
+          continue;
+        }
+        const std::size_t k = at(n);
+        double g[Q], u[D];
+        for (int j = 0; j < Q; ++j) g[j] = double(stored[std::size_t(j) * plane_ + k]);
+        for (int a = 0; a < D; ++a) u[a] = double(u_[std::size_t(a) * plane_ + k]);
+        detail::collideSolute<L>(g, u, omegaPlus, omegaMinus);
+        out[std::size_t(f)] = g[i];
       }
-      const std::size_t k = at(n);
-      double g[Q], u[D];
-      for (int j = 0; j < Q; ++j) g[j] = g_[std::size_t(j) * plane_ + k];
-      for (int a = 0; a < D; ++a) u[a] = double(u_[std::size_t(a) * plane_ + k]);
-      detail::collideSolute<L>(g, u, omegaPlus, omegaMinus);
-      out[std::size_t(f)] = g[i];
-    }
+    });
   }
 }
 
@@ -216,10 +224,12 @@ void AdvectionDiffusion<L>::setSolid(const std::vector<std::uint8_t>& solid) {
   solid_ = solid;
   // Both population arrays hold 0 at the solid nodes, which step() then leaves alone (or writes
   // 0 to, in a line with fluid nodes).
-  for (std::size_t n = 0; n < nodes_; ++n) {
-    if (!solid_[n]) continue;
-    for (int i = 0; i < Q; ++i) g_[std::size_t(i) * plane_ + at(n)] = 0.0;
-  }
+  withStored([&](auto* g) {
+    for (std::size_t n = 0; n < nodes_; ++n) {
+      if (!solid_[n]) continue;
+      for (int i = 0; i < Q; ++i) g[std::size_t(i) * plane_ + at(n)] = 0;
+    }
+  });
   describeLines();
 }
 
@@ -228,14 +238,17 @@ void AdvectionDiffusion<L>::setConcentration(const std::vector<double>& c) {
   if (c.size() != nodes_) {
     throw std::invalid_argument("AdvectionDiffusion::setConcentration: not one value per node");
   }
-  for (std::size_t n = 0; n < nodes_; ++n) {
-    const std::size_t k = at(n);
-    double u[3] = {0.0, 0.0, 0.0};
-    for (int a = 0; a < D; ++a) u[a] = double(u_[std::size_t(a) * plane_ + k]);
-    for (int i = 0; i < Q; ++i) {
-      g_[std::size_t(i) * plane_ + k] = solid_[n] ? 0.0 : equilibrium(i, c[n], u);
+  withStored([&](auto* g) {
+    using S = std::remove_reference_t<decltype(*g)>;
+    for (std::size_t n = 0; n < nodes_; ++n) {
+      const std::size_t k = at(n);
+      double u[3] = {0.0, 0.0, 0.0};
+      for (int a = 0; a < D; ++a) u[a] = double(u_[std::size_t(a) * plane_ + k]);
+      for (int i = 0; i < Q; ++i) {
+        g[std::size_t(i) * plane_ + k] = S(solid_[n] ? 0.0 : equilibrium(i, c[n], u));
+      }
     }
-  }
+  });
 }
 
 // Virtual row v: row v of the block, or across the slowest axis (y in 2D, z in 3D) where it is
@@ -243,6 +256,7 @@ void AdvectionDiffusion<L>::setConcentration(const std::vector<double>& c) {
 // are collided into `row` (Q rows of the ring's width); along a periodic x, the guards before and
 // after the row take its other end.
 template <class L>
+template <class S>
 void AdvectionDiffusion<L>::collideRow(double* row, long v) const {
   const long rowCount = rows();
   long p = v;
@@ -254,7 +268,7 @@ void AdvectionDiffusion<L>::collideRow(double* row, long v) const {
   double* slot = row + kRingGuard;
   const double omegaPlus = 1.0 / tauPlus_, omegaMinus = 1.0 / tauMinus_;
   using detail::NodeVector;
-  const double* g = g_.get() + std::size_t(p) * stride_;
+  const S* g = stored<S>() + std::size_t(p) * stride_;
   const float* u = u_.data() + std::size_t(p) * stride_;
   for (std::uint32_t k = rowLines_[std::size_t(p)]; k < rowLines_[std::size_t(p) + 1]; ++k) {
     const std::size_t x0 = std::size_t(lines_[k].line) * detail::kBlock;
@@ -267,7 +281,7 @@ void AdvectionDiffusion<L>::collideRow(double* row, long v) const {
     for (std::size_t h = 0; h < std::size_t(detail::kBlock); h += detail::kVectorDoubles) {
       NodeVector f[Q], w[D];
 #pragma GCC unroll 7
-      for (int i = 0; i < Q; ++i) f[i] = detail::loadNodes(g + std::size_t(i) * plane_ + x0 + h);
+      for (int i = 0; i < Q; ++i) f[i] = detail::loadStored(g + std::size_t(i) * plane_ + x0 + h);
 #pragma GCC unroll 3
       for (int a = 0; a < D; ++a) w[a] = detail::loadWidened(u + std::size_t(a) * plane_ + x0 + h);
       detail::collideSolute<L>(f, w, omegaPlus, omegaMinus);
@@ -286,8 +300,10 @@ void AdvectionDiffusion<L>::collideRow(double* row, long v) const {
 // S ... r + S), bounce-back and the solid lanes chosen per lane, then the links through the
 // sides: a prescribed concentration's equilibrium at the node's velocity, an outflow's own
 // population in that direction, a Neighbour side's entering one. What crosses the open sides is
-// summed into in[side] and out[side], node by node in x order.
+// summed into in[side] and out[side], node by node in x order; what comes in is counted as it is
+// stored (rounded to S).
 template <class L>
+template <class S>
 void AdvectionDiffusion<L>::streamRow(const double* ring, int r, double* in, double* out) {
   for (int s = 0; s < 2 * kSides; ++s) in[s] = 0.0;
   const int y = r % n_[1], z = r / n_[1];
@@ -330,7 +346,7 @@ void AdvectionDiffusion<L>::streamRow(const double* ring, int r, double* in, dou
       src[mz] = slot(front) + std::size_t(mz) * width;
     }
   }
-  double* next = g_.get() + std::size_t(r) * stride_;  // in place: row r was collided S rows ago
+  S* next = stored<S>() + std::size_t(r) * stride_;  // in place: row r was collided S rows ago
   using detail::kBlock;
   using detail::kVectorDoubles;
   using detail::NodeVector;
@@ -342,8 +358,8 @@ void AdvectionDiffusion<L>::streamRow(const double* ring, int r, double* in, dou
       for (std::size_t h = 0; h < std::size_t(kBlock); h += kVectorDoubles) {
 #pragma GCC unroll 7
         for (int i = 0; i < Q; ++i) {
-          detail::storeNodes(next + std::size_t(i) * plane_ + x0 + h,
-                             detail::loadNodes(src[i] + x0 + h));
+          detail::storeRounded(next + std::size_t(i) * plane_ + x0 + h,
+                               detail::loadNodes(src[i] + x0 + h));
         }
       }
       continue;
@@ -380,13 +396,15 @@ void AdvectionDiffusion<L>::streamRow(const double* ring, int r, double* in, dou
       } else {
         incoming = own[std::size_t(i) * width + x];
       }
+      incoming = double(S(incoming));
       in[side] += incoming;
       out[side] += own[std::size_t(o) * width + x];
     }
 #pragma GCC unroll 7
     for (int i = 0; i < Q; ++i) {
       for (std::size_t h = 0; h < std::size_t(kBlock); h += kVectorDoubles) {
-        detail::storeNodes(next + std::size_t(i) * plane_ + x0 + h, detail::loadNodes(tile[i] + h));
+        detail::storeRounded(next + std::size_t(i) * plane_ + x0 + h,
+                             detail::loadNodes(tile[i] + h));
       }
     }
   }
@@ -402,6 +420,16 @@ void AdvectionDiffusion<L>::streamRow(const double* ring, int r, double* in, dou
 // then over the rows in order (the same sums for any number of threads).
 template <class L>
 void AdvectionDiffusion<L>::stream() {
+  if (precision_ == Precision::Single) {
+    streamStored<float>();
+  } else {
+    streamStored<double>();
+  }
+}
+
+template <class L>
+template <class S>
+void AdvectionDiffusion<L>::streamStored() {
   const int rowCount = rows();
   const long reach = D == 2 ? 1 : n_[1];
   const long span = 2 * reach + 1;
@@ -416,7 +444,7 @@ void AdvectionDiffusion<L>::stream() {
     auto start = [&](int k) { return long(rowCount) * k / threads; };
     // Edge k: the collided virtual rows [start(k) - S, start(k) + S).
     for (long v = start(thread) - reach; v < start(thread) + reach; ++v) {
-      collideRow(
+      collideRow<S>(
           edges_[std::size_t(thread)].get() + std::size_t(v - start(thread) + reach) * rowDoubles,
           v);
     }
@@ -428,7 +456,7 @@ void AdvectionDiffusion<L>::stream() {
     auto place = [&](long v) {
       double* slot = ring + std::size_t(((v % span) + span) % span) * rowDoubles;
       if (v >= a && v < b) {
-        collideRow(slot, v);
+        collideRow<S>(slot, v);
         return;
       }
       const double* from;
@@ -446,7 +474,7 @@ void AdvectionDiffusion<L>::stream() {
       for (long r = a; r < b; ++r) {
         place(r + reach);
         double* in = rowFlow_.data() + std::size_t(r) * 2 * kSides;
-        streamRow(ring, int(r), in, in + kSides);
+        streamRow<S>(ring, int(r), in, in + kSides);
       }
     }
   }
@@ -474,34 +502,44 @@ void AdvectionDiffusion<L>::stream() {
 template <class L>
 std::vector<double> AdvectionDiffusion<L>::concentration() const {
   std::vector<double> c(nodes_, 0.0);
-  for (int i = 0; i < Q; ++i) {
-    for (std::size_t n = 0; n < nodes_; ++n) c[n] += g_[std::size_t(i) * plane_ + at(n)];
-  }
+  withStored([&](const auto* g) {
+    for (int i = 0; i < Q; ++i) {
+      for (std::size_t n = 0; n < nodes_; ++n) c[n] += double(g[std::size_t(i) * plane_ + at(n)]);
+    }
+  });
   return c;
 }
 
 template <class L>
 double AdvectionDiffusion<L>::mass() const {
   double sum = 0.0;
-  for (int i = 0; i < Q; ++i) {
-    for (std::size_t n = 0; n < nodes_; ++n) sum += g_[std::size_t(i) * plane_ + at(n)];
-  }
+  withStored([&](const auto* g) {
+    for (int i = 0; i < Q; ++i) {
+      for (std::size_t n = 0; n < nodes_; ++n) sum += double(g[std::size_t(i) * plane_ + at(n)]);
+    }
+  });
   return sum;
 }
 
 template <class L>
 std::vector<double> AdvectionDiffusion<L>::populationsByNode() const {
   std::vector<double> f(std::size_t(Q) * nodes_);
-  for (std::size_t n = 0; n < nodes_; ++n) {
-    for (int i = 0; i < Q; ++i) f[n * Q + std::size_t(i)] = g_[std::size_t(i) * plane_ + at(n)];
-  }
+  withStored([&](const auto* g) {
+    for (std::size_t n = 0; n < nodes_; ++n) {
+      for (int i = 0; i < Q; ++i) {
+        f[n * Q + std::size_t(i)] = double(g[std::size_t(i) * plane_ + at(n)]);
+      }
+    }
+  });
   return f;
 }
 
 template <class L>
 void AdvectionDiffusion<L>::population(int i, double* values) const {
   if (i < 0 || i >= Q) throw std::invalid_argument("AdvectionDiffusion: no such direction");
-  for (std::size_t n = 0; n < nodes_; ++n) values[n] = g_[std::size_t(i) * plane_ + at(n)];
+  withStored([&](const auto* g) {
+    for (std::size_t n = 0; n < nodes_; ++n) values[n] = double(g[std::size_t(i) * plane_ + at(n)]);
+  });
 }
 
 template <class L>
@@ -522,11 +560,14 @@ void AdvectionDiffusion<L>::restore(const std::vector<double>& byNode,
   if (byNode.size() != std::size_t(Q) * nodes_) {
     throw std::invalid_argument("AdvectionDiffusion::restore: not Q populations per node");
   }
-  for (std::size_t n = 0; n < nodes_; ++n) {
-    for (int i = 0; i < Q; ++i) {
-      g_[std::size_t(i) * plane_ + at(n)] = solid_[n] ? 0.0 : byNode[n * Q + std::size_t(i)];
+  withStored([&](auto* g) {
+    using S = std::remove_reference_t<decltype(*g)>;
+    for (std::size_t n = 0; n < nodes_; ++n) {
+      for (int i = 0; i < Q; ++i) {
+        g[std::size_t(i) * plane_ + at(n)] = S(solid_[n] ? 0.0 : byNode[n * Q + std::size_t(i)]);
+      }
     }
-  }
+  });
   for (std::size_t s = 0; s < std::size_t(kSides); ++s) {
     in_[s] = counts[s];
     out_[s] = counts[kSides + s];

@@ -28,6 +28,22 @@
 // its incoming populations from that block's face: D2Q5 and D3Q7 link only face neighbours, so
 // one value per face node crosses it per step, handed over between collide() and stream()
 // (transport_exchange.h does it over MPI). A single block with no Neighbour side steps alone.
+//
+// Precision (TransportParameters::precision, precision.h): Double stores the populations as
+// 64-bit numbers; Single stores g_i itself (no shift) as 32-bit ones, the update loading them
+// into double, colliding and streaming in double and rounding each population once, when it is
+// stored. Unlike the fluid's f_i, which stay near w_i and keep their information in a small
+// departure from it (hence the fluid's f_i - w_i), a concentration runs from 0 to the inlet's
+// over a run and its tails matter (a breakthrough curve's first and last arrivals): stored as
+// it is, every g_i keeps 24 bits relative to its own value, down to C = 0, where a shift by
+// w_i C_ref would leave an error of 2^-24 w_i C_ref on a tail of any smallness (and solid
+// nodes, 0, would no longer be 0). The rounding changes the solute held by at most 2^-24 of it
+// per step (were every population rounded the same way by its most; tests/lbm measure 0.1 to 7
+// % of that, most in nearly uniform fields, whose values round alike step after step), what
+// enters through an open side is counted as it is stored, and the faces between blocks cross
+// in double and are rounded where they are stored, as a single block rounds what it pulls (the
+// same bits). One implementation serves both, templated on the storage type; the double path's
+// results are those it had before single precision existed.
 
 #include <array>
 #include <cstdint>
@@ -36,6 +52,7 @@
 #include <vector>
 
 #include "decomposition.h"
+#include "precision.h"
 #include "transport_descriptor.h"
 
 namespace lbdem::lbm {
@@ -51,6 +68,7 @@ struct TransportParameters {
   double diffusivity = 0.0;                   // D in lattice units (dx^2 / dt), > 0
   double magic = 0.25;                        // Lambda = (tau+ - 1/2)(tau- - 1/2), > 0
   std::array<TransportSide, kSides> sides{};  // indexed by Side; periodic in pairs
+  Precision precision = Precision::Double;    // how the populations are stored
 };
 
 template <class L>
@@ -72,6 +90,7 @@ class AdvectionDiffusion {
   }
   double tauAntisymmetric() const { return tauMinus_; }
   double tauSymmetric() const { return tauPlus_; }
+  Precision precision() const { return precision_; }
 
   // The carrier's velocity, lattice units, one array per component (D of them), per node.
   void setVelocity(std::array<std::vector<double>, D> u);
@@ -123,22 +142,24 @@ class AdvectionDiffusion {
   long stepCount() const { return steps_; }
 
   // The state a checkpoint holds beside the velocity and the solid nodes: the populations node
-  // by node (Q per node), and the solute counted through each side (in, out and the
-  // compensations of their sums, kSides each, in that order).
+  // by node (Q per node; in single precision the stored floats, exact as doubles), and the
+  // solute counted through each side (in, out and the compensations of their sums, kSides each,
+  // in that order).
   std::vector<double> populationsByNode() const;
   // The same one direction at a time: values[n] = population i of node n (a checkpoint written
   // without a copy of the lattice).
   void population(int i, double* values) const;
   std::array<double, 4 * kSides> sideCounts() const;
-  // Restores what those two returned and the step count, after setVelocity() and setSolid().
+  // Restores what those two returned and the step count, after setVelocity() and setSolid();
+  // a state of the same precision to the bit (a double one into a single lattice is rounded).
   // Throws std::invalid_argument for a population array of another size.
   void restore(const std::vector<double>& byNode, const std::array<double, 4 * kSides>& counts,
                long steps);
 
   // The memory one step moves, per node of the block (bytes): each line of 8 nodes that holds
-  // fluid reads its Q populations and D velocity components (single precision) and writes Q
-  // populations, and the update reads its description of the line; the lines of solid nodes
-  // only are left alone.
+  // fluid reads its Q populations (8 or 4 bytes each) and D velocity components (single
+  // precision) and writes Q populations, and the update reads its description of the line; the
+  // lines of solid nodes only are left alone.
   double bytesPerUpdate() const;
 
  private:
@@ -147,23 +168,48 @@ class AdvectionDiffusion {
   // The node of face index f on side s, and the face index of node (x, y, z).
   std::size_t faceNode(Side s, std::size_t f) const;
   std::size_t faceIndex(Side s, int x, int y, int z) const;
-  // Where node (x, y, z) is stored: rows of stride_ doubles (nx rounded up to a cache line).
+  // Where node (x, y, z) is stored: rows of stride_ values (nx rounded up to 8).
   std::size_t at(std::size_t n) const;
+  // The populations as their storage type S (double or float: precision_), and f(populations)
+  // called with the one this lattice stores: the branch on the precision is taken once per call,
+  // never per node.
+  template <class S>
+  S* stored() {
+    return static_cast<S*>(g_.get());
+  }
+  template <class S>
+  const S* stored() const {
+    return static_cast<const S*>(g_.get());
+  }
+  template <class F>
+  decltype(auto) withStored(F&& f) {
+    return precision_ == Precision::Single ? f(stored<float>()) : f(stored<double>());
+  }
+  template <class F>
+  decltype(auto) withStored(F&& f) const {
+    return precision_ == Precision::Single ? f(stored<float>()) : f(stored<double>());
+  }
   // Collides virtual row v (rows below 0 or from rows() up: across a periodic slowest axis, or
-  // none) into a row of the ring; streams row r from the ring back into g_.
+  // none) into a row of the ring (double, in either precision); streams row r from the ring back
+  // into the populations, rounded to S; stream() for storage type S.
+  template <class S>
   void collideRow(double* ring, long v) const;
+  template <class S>
   void streamRow(const double* ring, int r, double* in, double* out);
+  template <class S>
+  void streamStored();
   int rows() const { return n_[1] * n_[2]; }
 
   std::array<int, 3> n_;
   std::size_t nodes_;
   double tauMinus_, tauPlus_;
   std::array<TransportSide, kSides> sides_;
-  std::size_t stride_ = 0;  // doubles per row (nx rounded up to a multiple of 8)
-  std::size_t plane_ = 0;   // doubles per direction: stride_ x rows (direction-major)
-  // The populations before the collision, direction-major (g_[i * plane_ + at(n)]); 64-byte
-  // aligned, 0 at solid nodes and in the rows' padding.
-  std::unique_ptr<double[], void (*)(void*)> g_{nullptr, std::free};
+  Precision precision_;
+  std::size_t stride_ = 0;  // values per row (nx rounded up to a multiple of 8)
+  std::size_t plane_ = 0;   // values per direction: stride_ x rows (direction-major)
+  // The populations before the collision, direction-major (stored<S>()[i * plane_ + at(n)]), as
+  // double or float (precision_); 64-byte aligned, 0 at solid nodes and in the rows' padding.
+  std::unique_ptr<void, void (*)(void*)> g_{nullptr, std::free};
   std::vector<float> u_;             // the carrier's velocity, u_[a * plane_ + at(n)]
   std::vector<std::uint8_t> solid_;  // per node
   std::array<std::vector<double>, kSides> entering_, leaving_;    // Neighbour sides, per face node

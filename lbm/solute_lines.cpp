@@ -77,7 +77,8 @@ void AdvectionDiffusion<L>::describeLines() {
 
 template <class L>
 double AdvectionDiffusion<L>::bytesPerUpdate() const {
-  const double line = detail::kBlock * (2.0 * Q * sizeof(double) + D * sizeof(float));
+  const double population = precision_ == Precision::Single ? sizeof(float) : sizeof(double);
+  const double line = detail::kBlock * (2.0 * Q * population + D * sizeof(float));
   double faces = 0.0;  // collide(): the Neighbour faces' nodes, a line of each population
   for (int s = 0; s < kSides; ++s) {
     if (facesNeighbour(Side(s))) faces += double(faceNodes(Side(s))) * Q * 64.0;

@@ -1,6 +1,6 @@
 // lbdem bench's solute rows (measureSolute): the solute lattice alone (D2Q5, D3Q7) in a periodic
-// box split over the ranks, pure or with a bed of disks or spheres solid, its MLUPS, the bytes a
-// step moves per node and its resident set.
+// box split over the ranks, pure or with a bed of disks or spheres solid, in double or single
+// precision, its MLUPS, the bytes a step moves per node and its resident set.
 #include <omp.h>
 
 #include <algorithm>
@@ -20,7 +20,7 @@ namespace lbdem::coupling::detail {
 
 template <class L>
 BenchRow measureSolute(MPI_Comm comm, std::array<int, 3> n, int threads, double seconds,
-                       const std::vector<lbm::Disk>& bed) {
+                       const std::vector<lbm::Disk>& bed, lbm::Precision precision) {
   constexpr int D = L::D;
   const TeamChoice team = chooseTeam(threads, comm);
   omp_set_num_threads(team.count);
@@ -35,6 +35,7 @@ BenchRow measureSolute(MPI_Comm comm, std::array<int, 3> n, int threads, double 
   const lbm::Box& box = decomposition->local();
   lbm::TransportParameters p;
   p.diffusivity = 0.01;
+  p.precision = precision;
   int ranks = 1;
   MPI_Comm_size(comm, &ranks);
   for (auto& side : p.sides) side.type = lbm::TransportSideType::Periodic;
@@ -88,6 +89,7 @@ BenchRow measureSolute(MPI_Comm comm, std::array<int, 3> n, int threads, double 
                     : (bed.empty() ? BenchRow::Case::Solute : BenchRow::Case::SoluteBed);
   row.name = threeD ? (bed.empty() ? "solute3d" : "solute_bed3d")
                     : (bed.empty() ? "solute" : "solute_bed");
+  if (precision == lbm::Precision::Single) row.name += "_single";
   row.nx = n[0];
   row.ny = n[1];
   row.nz = D == 3 ? n[2] : 1;
@@ -118,8 +120,8 @@ BenchRow measureSolute(MPI_Comm comm, std::array<int, 3> n, int threads, double 
 }
 
 template BenchRow measureSolute<lbm::D2Q5>(MPI_Comm, std::array<int, 3>, int, double,
-                                           const std::vector<lbm::Disk>&);
+                                           const std::vector<lbm::Disk>&, lbm::Precision);
 template BenchRow measureSolute<lbm::D3Q7>(MPI_Comm, std::array<int, 3>, int, double,
-                                           const std::vector<lbm::Disk>&);
+                                           const std::vector<lbm::Disk>&, lbm::Precision);
 
 }  // namespace lbdem::coupling::detail

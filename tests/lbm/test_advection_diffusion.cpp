@@ -66,9 +66,20 @@ TYPED_TEST(TransportStencil, MomentsOfTheWeightsAndTheEquilibrium) {
   }
 }
 
-TransportParameters periodicBox(double diffusivity) {
+// Single precision rounds every population to float where it is stored, once a step: each by
+// at most 2^-24 of itself (half an ulp), so that the mass (the sum of the stored values, the
+// populations nonnegative in these tests) changes by at most 2^-24 of itself per step from the
+// rounding, T 2^-24 over T steps, if every rounding erred the same way by its most. Rounding to
+// nearest errs either way, and the drift measured is 0.1 to 7 % of T 2^-24 (most where the
+// field is nearly uniform and changes slowly: there the same values round alike step after
+// step, the errors no longer independent); a rounding toward zero would drift by about half
+// of it. The bound the tests take: a quarter of T 2^-24.
+double singleDriftBound(long steps) { return double(steps) * 0x1p-24 / 4; }
+
+TransportParameters periodicBox(double diffusivity, Precision precision) {
   TransportParameters p;
   p.diffusivity = diffusivity;
+  p.precision = precision;
   for (auto& s : p.sides) s.type = TransportSideType::Periodic;
   return p;
 }
@@ -80,8 +91,8 @@ TransportParameters periodicBox(double diffusivity) {
 // round-off (a relative 1e-15 per node update, summed as a random walk). The box is wide enough
 // that the Gaussian is more than 6 sigma from its periodic image at the end.
 template <class L>
-void diffusingGaussian(int n, double diffusivity, int steps) {
-  AdvectionDiffusion<L> s({n, n, n}, periodicBox(diffusivity));
+void diffusingGaussian(int n, double diffusivity, int steps, Precision precision) {
+  AdvectionDiffusion<L> s({n, n, n}, periodicBox(diffusivity, precision));
   const double centre = 0.5 * (n - 1), sigma0 = 4.0;
   const int nz = L::D == 3 ? n : 1;
   std::vector<double> c(s.nodes());
@@ -118,20 +129,37 @@ void diffusingGaussian(int n, double diffusivity, int steps) {
   const auto before = variance(s.concentration());
   for (int t = 0; t < steps; ++t) s.step();
   const auto after = variance(s.concentration());
+  const bool single = precision == Precision::Single;
   for (int a = 0; a < L::D; ++a) {
-    EXPECT_NEAR((after[a] - before[a]) / (2 * diffusivity * steps), 1.0, 1e-6) << "axis " << a;
+    const double ratio = (after[a] - before[a]) / (2 * diffusivity * steps);
+    std::printf("%s %s, n %d, D %g: variance growth / 2 D t - 1 = %.3e (axis %d)\n", L::name,
+                precisionName(precision).data(), n, diffusivity, ratio - 1.0, a);
+    EXPECT_NEAR(ratio, 1.0, 1e-6) << "axis " << a;
   }
   const double updates = double(s.nodes()) * (settle + steps);
-  EXPECT_NEAR(s.mass() / mass, 1.0, 1e-15 * std::sqrt(updates) * 10);
+  std::printf("%s %s: mass drift %.3e over %d steps (%.1f %% of T 2^-24)\n", L::name,
+              precisionName(precision).data(), s.mass() / mass - 1.0, settle + steps,
+              100.0 * std::abs(s.mass() / mass - 1.0) / ((settle + steps) * 0x1p-24));
+  EXPECT_NEAR(s.mass() / mass, 1.0,
+              single ? singleDriftBound(settle + steps) : 1e-15 * std::sqrt(updates) * 10);
 }
 
 TEST(AdvectionDiffusion, GaussianVarianceGrowsAsTwoDtInTwoDimensions) {
-  diffusingGaussian<D2Q5>(96, 0.05, 400);
-  diffusingGaussian<D2Q5>(160, 0.5, 60);
+  diffusingGaussian<D2Q5>(96, 0.05, 400, Precision::Double);
+  diffusingGaussian<D2Q5>(160, 0.5, 60, Precision::Double);
 }
 
 TEST(AdvectionDiffusion, GaussianVarianceGrowsAsTwoDtInThreeDimensions) {
-  diffusingGaussian<D3Q7>(64, 0.05, 100);
+  diffusingGaussian<D3Q7>(64, 0.05, 100, Precision::Double);
+}
+
+TEST(AdvectionDiffusionSingle, GaussianVarianceGrowsAsTwoDtInTwoDimensions) {
+  diffusingGaussian<D2Q5>(96, 0.05, 400, Precision::Single);
+  diffusingGaussian<D2Q5>(160, 0.5, 60, Precision::Single);
+}
+
+TEST(AdvectionDiffusionSingle, GaussianVarianceGrowsAsTwoDtInThreeDimensions) {
+  diffusingGaussian<D3Q7>(64, 0.05, 100, Precision::Single);
 }
 
 // A band of solute carried along `axis` by a uniform flow in a periodic box: each front is the
@@ -140,11 +168,11 @@ TEST(AdvectionDiffusion, GaussianVarianceGrowsAsTwoDtInThreeDimensions) {
 // by u t and its variance is 2 D t; the second-order equilibrium leaves no -(tau- - 1/2) u^2
 // numerical diffusion along an axis.
 template <class L>
-void carriedFront(int axis, double speed, double diffusivity, int steps) {
+void carriedFront(int axis, double speed, double diffusivity, int steps, Precision precision) {
   const int length = 320, width = 4;
   std::array<int, 3> n{width, width, width};
   n[axis] = length;
-  AdvectionDiffusion<L> s(n, periodicBox(diffusivity));
+  AdvectionDiffusion<L> s(n, periodicBox(diffusivity, precision));
   std::array<std::vector<double>, L::D> u;
   for (auto& component : u) component.assign(s.nodes(), 0.0);
   u[axis].assign(s.nodes(), speed);
@@ -189,22 +217,36 @@ void carriedFront(int axis, double speed, double diffusivity, int steps) {
   const auto end = front();
   const double shift = speed * steps, growth = (end[2] - half[2]) / (2 * diffusivity * (steps / 2));
   std::printf(
-      "%s along %d: front moved %.6f (u t %.1f), variance %.4f (2 D t %.1f), growth over "
-      "the second half / 2 D t = %.6f\n",
-      L::name, axis, end[1] - 59.5, shift, end[2], 2 * diffusivity * steps, growth);
-  // The front's full rise, less the erf tails beyond the band's middle (5 sigma away: 6e-7).
-  EXPECT_NEAR(end[0], 1.0, 2e-6);
+      "%s %s along %d: front moved %.6f (u t %.1f), variance %.4f (2 D t %.1f), growth over "
+      "the second half / 2 D t = %.6f, rise - 1 = %.2e\n",
+      L::name, precisionName(precision).data(), axis, end[1] - 59.5, shift, end[2],
+      2 * diffusivity * steps, growth, end[0] - 1.0);
+  // The front's full rise, less the erf tails beyond the band's middle (5 sigma away: 6e-7); in
+  // single precision less the drift of the band's plateau too (its nearly uniform values round
+  // alike step after step: singleDriftBound; measured 0.7 to 1.4e-5).
+  const bool single = precision == Precision::Single;
+  EXPECT_NEAR(end[0], 1.0, 2e-6 + (single ? singleDriftBound(steps) : 0.0));
   EXPECT_NEAR(end[1] - 59.5, shift, 1e-3);  // carried at u
   // Spread as 2 D t: the variance within the offset the sharp start leaves (its first steps'
-  // non-equilibrium layer, 0.2 % here), its growth over the second half within 1e-4.
+  // non-equilibrium layer, 0.2 % here), its growth over the second half within 1e-4. In single
+  // precision the plateau's drift, delta = 1 - rise, nonuniform over the L = 50 nodes between
+  // the front and the band's middle, moves the front's second moment by up to delta L^2: its
+  // growth within 1e-4 + delta L^2 / (2 D t / 2) (measured 3 to 5e-4, bounds 6 to 8e-4).
   EXPECT_NEAR(end[2] / (2 * diffusivity * steps), 1.0, 5e-3);
-  EXPECT_NEAR(growth, 1.0, 1e-4);
+  const double plateau = single ? std::abs(1.0 - end[0]) * 50.0 * 50.0 : 0.0;
+  EXPECT_NEAR(growth, 1.0, 1e-4 + plateau / (2 * diffusivity * (steps / 2)));
 }
 
 TEST(AdvectionDiffusion, FrontCarriedByAUniformFlowMovesAtUAndSpreadsAsTwoDt) {
-  carriedFront<D2Q5>(0, 0.05, 0.02, 2000);
-  carriedFront<D2Q5>(1, 0.1, 0.05, 1000);
-  carriedFront<D3Q7>(2, 0.05, 0.02, 2000);
+  carriedFront<D2Q5>(0, 0.05, 0.02, 2000, Precision::Double);
+  carriedFront<D2Q5>(1, 0.1, 0.05, 1000, Precision::Double);
+  carriedFront<D3Q7>(2, 0.05, 0.02, 2000, Precision::Double);
+}
+
+TEST(AdvectionDiffusionSingle, FrontCarriedByAUniformFlowMovesAtUAndSpreadsAsTwoDt) {
+  carriedFront<D2Q5>(0, 0.05, 0.02, 2000, Precision::Single);
+  carriedFront<D2Q5>(1, 0.1, 0.05, 1000, Precision::Single);
+  carriedFront<D3Q7>(2, 0.05, 0.02, 2000, Precision::Single);
 }
 
 // Taylor-Aris dispersion: a pulse in plane Poiseuille flow between two zero-flux walls h apart
@@ -212,10 +254,11 @@ TEST(AdvectionDiffusion, FrontCarriedByAUniformFlowMovesAtUAndSpreadsAsTwoDt) {
 // Once the cross-channel transient has decayed (its slowest mode as exp(-pi^2 D t / h^2)), the
 // section-averaged pulse moves at U and its variance grows as 2 D_eff t with
 // D_eff = D (1 + Pe^2 / 210), Pe = U h / D (Taylor 1953, Aris 1956; the plates' coefficient).
-double taylorArisRatio(double meanSpeed, double diffusivity, int h) {
+double taylorArisRatio(double meanSpeed, double diffusivity, int h, Precision precision) {
   const int length = 1024;
   TransportParameters p;
   p.diffusivity = diffusivity;
+  p.precision = precision;
   p.sides[int(Side::Left)].type = p.sides[int(Side::Right)].type = TransportSideType::Periodic;
   AdvectionDiffusion<D2Q5> s({length, h, 1}, p);
   std::array<std::vector<double>, 2> u{std::vector<double>(s.nodes()),
@@ -258,23 +301,38 @@ double taylorArisRatio(double meanSpeed, double diffusivity, int h) {
   const double measured = (after - before) / (2.0 * measure);
   const double pe = meanSpeed * h / diffusivity;
   const double taylor = diffusivity * (1.0 + pe * pe / 210.0);
-  std::printf("Taylor-Aris, Pe %.1f: D_eff / D %.5f measured, %.5f (1 + Pe^2 / 210)\n", pe,
-              measured / diffusivity, taylor / diffusivity);
+  std::printf("Taylor-Aris, %s, Pe %.1f: D_eff / D %.7f measured, %.5f (1 + Pe^2 / 210)\n",
+              precisionName(precision).data(), pe, measured / diffusivity, taylor / diffusivity);
   return measured / taylor;
 }
 
 // At h = 20 nodes the sampled parabola and the halfway walls leave errors of order 1 / h^2
 // (0.25 %) in the Taylor integral.
 TEST(AdvectionDiffusion, TaylorArisDispersionInPlanePoiseuilleFlow) {
-  EXPECT_NEAR(taylorArisRatio(0.05, 0.1, 20), 1.0, 5e-3);  // Pe 10
-  EXPECT_NEAR(taylorArisRatio(0.1, 0.1, 20), 1.0, 5e-3);   // Pe 20
+  EXPECT_NEAR(taylorArisRatio(0.05, 0.1, 20, Precision::Double), 1.0, 5e-3);  // Pe 10
+  EXPECT_NEAR(taylorArisRatio(0.1, 0.1, 20, Precision::Double), 1.0, 5e-3);   // Pe 20
+}
+
+// The same in single precision: the dispersion coefficient within 0.5 % of double's (issue 37's
+// target) and of Taylor's.
+TEST(AdvectionDiffusionSingle, TaylorArisDispersionInPlanePoiseuilleFlow) {
+  for (double speed : {0.05, 0.1}) {  // Pe 10, 20
+    const double single = taylorArisRatio(speed, 0.1, 20, Precision::Single);
+    const double twice = taylorArisRatio(speed, 0.1, 20, Precision::Double);
+    std::printf("Taylor-Aris, U %.2f: D_eff single / double - 1 = %.3e\n", speed,
+                single / twice - 1.0);
+    EXPECT_NEAR(single / twice, 1.0, 5e-3);
+    EXPECT_NEAR(single, 1.0, 5e-3);
+  }
 }
 
 // Random solid nodes (a bed) in a box with zero-flux sides and a swirling velocity field: the
-// solute is conserved to round-off and none enters the solid.
-TEST(AdvectionDiffusion, ClosedBoxWithABedConservesTheSolute) {
+// solute is conserved to round-off and none enters the solid. Returns the relative change of the
+// mass over the run.
+double closedBox(Precision precision, int steps) {
   TransportParameters p;
   p.diffusivity = 0.02;
+  p.precision = precision;
   const int n = 40;
   AdvectionDiffusion<D2Q5> s({n, n, 1}, p);
   std::mt19937 rng(7);
@@ -302,22 +360,36 @@ TEST(AdvectionDiffusion, ClosedBoxWithABedConservesTheSolute) {
   for (std::size_t k = 0; k < c.size(); ++k) c[k] = unit(rng);
   s.setConcentration(c);
   const double mass = s.mass();
-  for (int t = 0; t < 2000; ++t) s.step();
-  EXPECT_NEAR(s.mass() / mass, 1.0, 1e-13);
+  for (int t = 0; t < steps; ++t) s.step();
   const std::vector<double> after = s.concentration();
   for (std::size_t k = 0; k < after.size(); ++k) {
     if (solid[k]) {
-      ASSERT_EQ(after[k], 0.0);
+      EXPECT_EQ(after[k], 0.0);
     }
   }
   for (double in : s.inflow()) EXPECT_EQ(in, 0.0);
+  std::printf("closed box, %s: mass drift %.3e over %d steps (%.1f %% of T 2^-24)\n",
+              precisionName(precision).data(), s.mass() / mass - 1.0, steps,
+              100.0 * std::abs(s.mass() / mass - 1.0) / (steps * 0x1p-24));
+  return s.mass() / mass - 1.0;
+}
+
+TEST(AdvectionDiffusion, ClosedBoxWithABedConservesTheSolute) {
+  EXPECT_NEAR(closedBox(Precision::Double, 2000), 0.0, 1e-13);
+}
+
+TEST(AdvectionDiffusionSingle, ClosedBoxWithABedConservesTheSolute) {
+  EXPECT_NEAR(closedBox(Precision::Single, 2000), 0.0, singleDriftBound(2000));
 }
 
 // An open channel through a bed, solute entering at concentration 1 on the left and leaving on
-// the right: the mass held changes by what came in minus what went out, to round-off.
-TEST(AdvectionDiffusion, OpenChannelBalancesInflowOutflowAndHoldup) {
+// the right: the mass held changes by what came in minus what went out, to round-off (in single
+// precision: to the rounding of the populations held, at most singleDriftBound(T) of the mass
+// held; what comes in is counted as it is stored). Returns held - (in - out), held and in.
+std::tuple<double, double, double> openChannel(Precision precision) {
   TransportParameters p;
   p.diffusivity = 0.01;
+  p.precision = precision;
   p.sides[int(Side::Left)] = {TransportSideType::Concentration, 1.0};
   p.sides[int(Side::Right)] = {TransportSideType::Outflow, 0.0};
   const int nx = 120, ny = 30;
@@ -337,18 +409,34 @@ TEST(AdvectionDiffusion, OpenChannelBalancesInflowOutflowAndHoldup) {
   for (int t = 0; t < 4000; ++t) s.step();
   const double in = std::accumulate(s.inflow().begin(), s.inflow().end(), 0.0);
   const double out = std::accumulate(s.outflow().begin(), s.outflow().end(), 0.0);
-  ASSERT_GT(out, 0.1 * in);  // the front has reached the outlet
-  EXPECT_NEAR(s.mass(), in - out, 1e-12 * in);
+  EXPECT_GT(out, 0.1 * in);  // the front has reached the outlet
+  std::printf(
+      "open channel, %s: in %.6f, out %.6f, held %.6f, held / (in - out) - 1 = %.3e (%.1f %% "
+      "of T 2^-24)\n",
+      precisionName(precision).data(), in, out, s.mass(), s.mass() / (in - out) - 1.0,
+      100.0 * std::abs(s.mass() / (in - out) - 1.0) / (4000 * 0x1p-24));
+  return {s.mass() - (in - out), s.mass(), in};
+}
+
+TEST(AdvectionDiffusion, OpenChannelBalancesInflowOutflowAndHoldup) {
+  const auto [imbalance, held, in] = openChannel(Precision::Double);
+  EXPECT_NEAR(imbalance, 0.0, 1e-12 * in);
+}
+
+TEST(AdvectionDiffusionSingle, OpenChannelBalancesInflowOutflowAndHoldup) {
+  const auto [imbalance, held, in] = openChannel(Precision::Single);
+  EXPECT_NEAR(imbalance, 0.0, singleDriftBound(4000) * held);
 }
 
 // Neighbour sides: a D3Q7 box cut in two along x, the halves handing each other the populations
 // that cross the cut (leaving() into the other's entering(), as transport_exchange.h does over
 // MPI), and periodic along y through Neighbour sides that face themselves, gives the single
 // block's concentration and side balances to the bit; spheres of solid lie across the cut.
-TEST(AdvectionDiffusion, TwoBlocksExchangingTheirFacesAreOneBlock) {
+void twoBlocks(Precision precision) {
   const int nx = 30, ny = 12, nz = 10, cut = 13;
   TransportParameters whole;
   whole.diffusivity = 0.03;
+  whole.precision = precision;
   whole.sides[int(Side::Left)] = {TransportSideType::Concentration, 1.0};
   whole.sides[int(Side::Right)] = {TransportSideType::Outflow, 0.0};
   whole.sides[int(Side::Bottom)].type = whole.sides[int(Side::Top)].type =
@@ -444,13 +532,22 @@ TEST(AdvectionDiffusion, TwoBlocksExchangingTheirFacesAreOneBlock) {
   EXPECT_EQ(a.inflow()[int(Side::Right)], 0.0);     // the cut is not an open side
 }
 
+TEST(AdvectionDiffusion, TwoBlocksExchangingTheirFacesAreOneBlock) { twoBlocks(Precision::Double); }
+
+// The faces cross in double (the collided value) and are rounded where they are stored, as the
+// single block rounds what it pulls: the same bits.
+TEST(AdvectionDiffusionSingle, TwoBlocksExchangingTheirFacesAreOneBlock) {
+  twoBlocks(Precision::Single);
+}
+
 // The threads share the nodes and rows; the fields and the side balances do not depend on how
 // many there are (bitwise).
-TEST(AdvectionDiffusion, OneAndTwoThreadsGiveTheSameBits) {
-  auto run = [](int threads) {
+void oneAndTwoThreads(Precision precision) {
+  auto run = [precision](int threads) {
     omp_set_num_threads(threads);
     TransportParameters p;
     p.diffusivity = 0.01;
+    p.precision = precision;
     p.sides[int(Side::Bottom)] = {TransportSideType::Concentration, 1.0};
     p.sides[int(Side::Top)] = {TransportSideType::Outflow, 0.0};
     AdvectionDiffusion<D2Q5> s({37, 53, 1}, p);
@@ -466,6 +563,73 @@ TEST(AdvectionDiffusion, OneAndTwoThreadsGiveTheSameBits) {
   EXPECT_EQ(std::get<0>(one), std::get<0>(two));
   EXPECT_EQ(std::get<1>(one), std::get<1>(two));
   EXPECT_EQ(std::get<2>(one), std::get<2>(two));
+}
+
+TEST(AdvectionDiffusion, OneAndTwoThreadsGiveTheSameBits) { oneAndTwoThreads(Precision::Double); }
+
+TEST(AdvectionDiffusionSingle, OneAndTwoThreadsGiveTheSameBits) {
+  oneAndTwoThreads(Precision::Single);
+}
+
+// A checkpoint's state (populationsByNode or population(i) one direction at a time, sideCounts,
+// the step count) restored into a new lattice steps on to the bits of the lattice it came from:
+// in single precision the stored floats are given as doubles, exactly, and restored as they were.
+void restoredStepsOn(Precision precision) {
+  TransportParameters p;
+  p.diffusivity = 0.015;
+  p.precision = precision;
+  p.sides[int(Side::Left)] = {TransportSideType::Concentration, 1.0};
+  p.sides[int(Side::Right)] = {TransportSideType::Outflow, 0.0};
+  const int nx = 45, ny = 21;
+  std::vector<std::uint8_t> solid(std::size_t(nx) * ny, 0);
+  std::array<std::vector<double>, 2> u{std::vector<double>(solid.size()),
+                                       std::vector<double>(solid.size())};
+  for (int y = 0; y < ny; ++y) {
+    for (int x = 0; x < nx; ++x) {
+      const std::size_t k = std::size_t(x) + std::size_t(nx) * y;
+      solid[k] = (x - 22) * (x - 22) + (y - 10) * (y - 10) < 16;
+      u[0][k] = 0.03 + 0.01 * std::sin(0.3 * y);
+      u[1][k] = 0.01 * std::cos(0.2 * x);
+    }
+  }
+  auto make = [&] {
+    AdvectionDiffusion<D2Q5> s({nx, ny, 1}, p);
+    s.setVelocity(u);
+    s.setSolid(solid);
+    return s;
+  };
+  AdvectionDiffusion<D2Q5> a = make();
+  a.setConcentration(std::vector<double>(a.nodes(), 0.0));
+  for (int t = 0; t < 300; ++t) a.step();
+  const std::vector<double> byNode = a.populationsByNode();
+  std::vector<double> direction(a.nodes());
+  for (int i = 0; i < D2Q5::Q; ++i) {
+    a.population(i, direction.data());
+    for (std::size_t n = 0; n < a.nodes(); ++n) {
+      ASSERT_EQ(direction[n], byNode[n * D2Q5::Q + std::size_t(i)]);
+    }
+  }
+  if (precision == Precision::Single) {
+    for (double v : byNode) ASSERT_EQ(v, double(float(v)));  // the stored floats
+  }
+  AdvectionDiffusion<D2Q5> b = make();
+  b.restore(byNode, a.sideCounts(), a.stepCount());
+  EXPECT_EQ(b.populationsByNode(), byNode);
+  for (int t = 0; t < 200; ++t) {
+    a.step();
+    b.step();
+  }
+  EXPECT_EQ(b.populationsByNode(), a.populationsByNode());
+  EXPECT_EQ(b.inflow(), a.inflow());
+  EXPECT_EQ(b.outflow(), a.outflow());
+  EXPECT_EQ(b.stepCount(), 500);
+  EXPECT_GT(a.mass(), 10.0);  // the solute has come in
+}
+
+TEST(AdvectionDiffusion, RestoredStateStepsOnToTheSameBits) { restoredStepsOn(Precision::Double); }
+
+TEST(AdvectionDiffusionSingle, RestoredStateStepsOnToTheSameBits) {
+  restoredStepsOn(Precision::Single);
 }
 
 }  // namespace

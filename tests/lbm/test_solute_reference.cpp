@@ -1,7 +1,7 @@
 // The solute lattice's one-pass line update (lbm/advection_diffusion.h) against a node-by-node
 // reference update kept here (the scheme as it was first written: a collision pass and a pull
-// through a table of sources): random fields, every side type, 1 to 3 threads; the populations
-// and the side counts agree to the bit.
+// through a table of sources): random fields, every side type, 1 to 3 threads, both precisions;
+// the populations and the side counts agree to the bit.
 #include <gtest/gtest.h>
 #include <omp.h>
 
@@ -19,7 +19,9 @@ namespace reference {
 
 // The solute update as it was first written (one pass colliding every node in place, a second
 // streaming by pull from a table of sources), kept here to check the one-pass line update
-// against: the same scheme node by node, the carrier's velocity in double precision.
+// against: the same scheme node by node, the carrier's velocity in double precision. `single`:
+// every population rounded to float where it is stored (the start, and after each streaming;
+// what enters through an open side counted rounded), the rest in double.
 template <class L>
 struct Solute {
   static constexpr int D = L::D, Q = L::Q;
@@ -32,8 +34,10 @@ struct Solute {
   std::vector<std::uint8_t> solid;
   std::vector<std::int32_t> source;  // >= 0 a node, -1 bounce-back, -16 + s side s
   std::array<double, kSides> in{}, out{}, inLost{}, outLost{};
+  bool single;
 
-  Solute(std::array<int, 3> size, const TransportParameters& p) : n(size), sides(p.sides) {
+  Solute(std::array<int, 3> size, const TransportParameters& p)
+      : n(size), sides(p.sides), single(p.precision == Precision::Single) {
     if (D == 2) n[2] = 1;
     N = std::size_t(n[0]) * n[1] * n[2];
     tauMinus = p.diffusivity / L::cs2 + 0.5;
@@ -123,6 +127,7 @@ struct Solute {
           } else {
             incoming = g[i * N + k];
           }
+          if (single) incoming = double(float(incoming));
           rowIn[side] += incoming;
           rowOut[side] += g[o * N + k];
         }
@@ -145,6 +150,9 @@ struct Solute {
       add(out[s], outLost[s], stepOut[s]);
     }
     g.swap(next);
+    if (single) {
+      for (double& v : g) v = double(float(v));
+    }
   }
   std::vector<double> concentration() const {
     std::vector<double> c(N, 0.0);
@@ -161,13 +169,15 @@ struct Solute {
 // quarter), random velocities (exact in single precision, as the lattice stores them) and
 // concentrations, every side type (periodic pairs, zero flux, a prescribed concentration that
 // changes from step to step, outflow), odd sizes (rows not a whole number of cache lines), on 1,
-// 2 and 3 threads. The populations and the side counts agree to the bit.
+// 2 and 3 threads, in double and in single precision. The populations and the side counts agree
+// to the bit.
 template <class L>
 void againstReference(std::array<int, 3> n, std::array<TransportSideType, kSides> types,
-                      int threads, unsigned seed) {
+                      int threads, unsigned seed, Precision precision) {
   omp_set_num_threads(threads);
   TransportParameters p;
   p.diffusivity = 0.013;
+  p.precision = precision;
   for (int s = 0; s < kSides; ++s) p.sides[s] = {types[s], 0.7};
   AdvectionDiffusion<L> lattice(n, p);
   reference::Solute<L> ref(n, p);
@@ -190,11 +200,13 @@ void againstReference(std::array<int, 3> n, std::array<TransportSideType, kSides
   ref.sources();
   for (std::size_t k = 0; k < ref.N; ++k) {
     for (int i = 0; i < L::Q; ++i) {
-      ref.g[i * ref.N + k] = solid[k] ? 0.0 : AdvectionDiffusion<L>::equilibrium(i, c0[k], [&] {
+      double& g = ref.g[i * ref.N + k];
+      g = solid[k] ? 0.0 : AdvectionDiffusion<L>::equilibrium(i, c0[k], [&] {
         static thread_local double v[3];
         for (int a = 0; a < 3; ++a) v[a] = a < L::D ? u[a][k] : 0.0;
         return v;
       }());
+      if (ref.single) g = double(float(g));
     }
   }
   for (int t = 0; t < 60; ++t) {
@@ -213,7 +225,7 @@ void againstReference(std::array<int, 3> n, std::array<TransportSideType, kSides
     for (int i = 0; i < L::Q; ++i) differ += byNode[k * L::Q + i] != ref.g[i * ref.N + k];
   }
   EXPECT_EQ(differ, 0) << L::name << " " << n[0] << " x " << n[1] << " x " << n[2] << ", "
-                       << threads << " threads";
+                       << threads << " threads, " << precisionName(precision);
   EXPECT_EQ(lattice.concentration(), ref.concentration());
   for (int s = 0; s < kSides; ++s) {
     EXPECT_EQ(lattice.inflow()[s], ref.in[s]) << "side " << s;
@@ -238,13 +250,15 @@ TEST(AdvectionDiffusion, LineUpdateMatchesTheNodeByNodeReferenceToTheBit) {
                                         T::Periodic, T::Outflow, T::Concentration};
   const std::array<T, kSides> walls3d = {T::Concentration, T::ZeroFlux, T::Outflow,
                                          T::ZeroFlux,      T::Periodic, T::Periodic};
-  for (int threads : {1, 2, 3}) {
-    againstReference<D2Q5>({37, 29, 1}, open2d, threads, 1);
-    againstReference<D2Q5>({16, 40, 1}, periodic2d, threads, 2);
-    againstReference<D2Q5>({21, 33, 1}, wrapped2d, threads, 3);
-    againstReference<D2Q5>({5, 3, 1}, wrapped2d, threads, 4);
-    againstReference<D3Q7>({13, 11, 9}, periodic3d, threads, 5);
-    againstReference<D3Q7>({16, 7, 10}, open3d, threads, 6);
-    againstReference<D3Q7>({9, 12, 11}, walls3d, threads, 7);
+  for (Precision precision : {Precision::Double, Precision::Single}) {
+    for (int threads : {1, 2, 3}) {
+      againstReference<D2Q5>({37, 29, 1}, open2d, threads, 1, precision);
+      againstReference<D2Q5>({16, 40, 1}, periodic2d, threads, 2, precision);
+      againstReference<D2Q5>({21, 33, 1}, wrapped2d, threads, 3, precision);
+      againstReference<D2Q5>({5, 3, 1}, wrapped2d, threads, 4, precision);
+      againstReference<D3Q7>({13, 11, 9}, periodic3d, threads, 5, precision);
+      againstReference<D3Q7>({16, 7, 10}, open3d, threads, 6, precision);
+      againstReference<D3Q7>({9, 12, 11}, walls3d, threads, 7, precision);
+    }
   }
 }
