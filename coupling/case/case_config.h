@@ -67,6 +67,9 @@ struct CaseConfig {
     lbm::CollisionModel collision = lbm::CollisionModel::Bgk;
     // Paper eq. 8, or He & Luo's incompressible equilibrium (lbm/descriptor.h).
     lbm::EquilibriumModel equilibrium = lbm::EquilibriumModel::Compressible;
+    // How the populations are stored: f_i in double, or f_i - w_i in float (lbm/precision.h);
+    // the arithmetic is double either way.
+    lbm::Precision precision = lbm::Precision::Double;
     double magic = 3.0 / 16.0;                              // TRT magic parameter
     std::array<double, 3> bodyAcceleration{0.0, 0.0, 0.0};  // body force per unit mass [m/s^2]
     std::array<double, 3> initialVelocity{0.0, 0.0, 0.0};   // [m/s]
@@ -248,6 +251,18 @@ double speedEstimate(const CaseConfig& config, const BedShape* bed = nullptr);
 
 // The warning for an estimated speed above 0.1 in lattice units (empty below it).
 std::string speedWarning(const CaseConfig& config, double speed);
+
+// The largest lattice density deviation |rho - 1| the case's sides and body force impose: over
+// its pressure sides, and the hydrostatic range 3 |g| L along a body force the sides bound.
+double densityDeviation(const CaseConfig& config);
+
+// Where single-precision populations (fluid.precision = "single") are not good enough for the
+// case, one line each (none in double precision): an expected lattice speed below 1e-5, density
+// deviations `density` (lattice units: densityDeviation, or a larger one the run knows) above
+// 1e3 times the speed, or a run long enough for the rounding to reach 1e-3 of the velocity
+// (the arithmetic in case_validate.cpp and docs/case_keys.md#precision). `speed` [m/s]: the
+// expected flow speed (speedEstimate); none where it is 0 (no estimate).
+std::vector<std::string> precisionWarnings(const CaseConfig& config, double speed, double density);
 
 // Reads and validates a case file; overrides are "section.key=value" (value in TOML syntax,
 // bare words taken as strings), applied before validation. Throws InputError.

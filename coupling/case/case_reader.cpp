@@ -116,6 +116,7 @@ CaseConfig readCase(const toml::table& root, const std::string& file) {
     c.fluid.collision = t.choice<lbm::CollisionModel>("collision").value_or(c.fluid.collision);
     c.fluid.equilibrium =
         t.choice<lbm::EquilibriumModel>("equilibrium").value_or(c.fluid.equilibrium);
+    c.fluid.precision = t.choice<lbm::Precision>("precision").value_or(c.fluid.precision);
     c.fluid.magic = positive(t, "magic", t.number("magic", c.fluid.magic), "");
     c.fluid.bodyAcceleration =
         t.array<3, double>("body_acceleration", dimension).value_or(c.fluid.bodyAcceleration);

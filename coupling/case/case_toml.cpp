@@ -108,6 +108,7 @@ std::string toToml(const CaseConfig& c) {
   toml::table fluid{{"rho", c.fluid.rho},
                     {"collision", choiceName(c.fluid.collision)},
                     {"equilibrium", choiceName(c.fluid.equilibrium)},
+                    {"precision", choiceName(c.fluid.precision)},
                     {"magic", c.fluid.magic},
                     {"body_acceleration", vec(c.fluid.bodyAcceleration)},
                     {"initial_velocity", vec(c.fluid.initialVelocity)}};

@@ -7,6 +7,9 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "case_config.h"
 #include "case_validate_detail.h"
@@ -333,8 +336,11 @@ void validateSpeeds(CaseConfig& c) {
   }
   // With a bed, the estimate needs the bed (checkCase and the run give it).
   if (!c.hasParticles()) {
-    const std::string w = speedWarning(c, speedEstimate(c));
+    const double speed = speedEstimate(c);
+    const std::string w = speedWarning(c, speed);
     if (!w.empty()) c.warnings.push_back(w);
+    for (std::string& p : precisionWarnings(c, speed, densityDeviation(c)))
+      c.warnings.push_back(std::move(p));
   }
 }
 
@@ -461,6 +467,87 @@ double speedEstimate(const CaseConfig& c, const BedShape* bed) {
     u = std::max(u, dp / length * across * across / (8.0 * mu));
   }
   return u;
+}
+
+double densityDeviation(const CaseConfig& c) {
+  const lbm::Units& u = c.units;
+  double deviation = 0.0;
+  for (int index = 0; index < 2 * c.domain.dimension; ++index) {
+    const SideConfig& side = c.sides[index];
+    if (side.type == BoundaryType::Pressure)
+      deviation = std::max(deviation, std::abs(u.pressureToLatticeDensity(side.pressure) - 1.0));
+  }
+  // A body force the sides hold back (not periodic along it) builds a hydrostatic density
+  // gradient g / c_s^2: 3 |g| across the nodes along it.
+  const int n[3] = {c.domain.nx, c.domain.ny, c.domain.nz};
+  for (int axis = 0; axis < c.domain.dimension; ++axis) {
+    const double g = u.accelerationToLattice(c.fluid.bodyAcceleration[std::size_t(axis)]);
+    if (g != 0.0 && c.sides[2 * axis].type != BoundaryType::Periodic)
+      deviation = std::max(deviation, 3.0 * std::abs(g) * n[axis]);
+  }
+  return deviation;
+}
+
+// Single precision stores d_i = f_i - w_i as a float: its rounding is 2^-24 (eps = 6e-8) of
+// |d_i| = w_i |drho + 3 c_i.u + ...|, about w_i (|drho| + 3 |u|), while the velocity is the
+// first moment, sum c_i d_i, of size w_i 3 |u|. So each step the velocity is rounded by about
+//   r = eps (|drho| + |u|) / |u|
+// of itself (a little more than the 3 |u| would give): eps alone where the density deviations
+// are of the velocity's size or below, more where they dominate. The roundings are unbiased
+// (round to nearest) and differ from node to node and step to step, so over N steps they add up
+// as a random walk, r sqrt(N); the flow's relaxation damps them further, which makes this
+// estimate pessimistic. A linear sum, r N, would say 1e-3 after 1.7e4 steps of any flow, which
+// FluidX3D's comparisons of single-precision with double runs over 1e5 and more steps refute
+// (Lehmann et al. 2022, Computation 10, 92). The warnings:
+//   - D = max |drho| > 1e3 |u|: r > 6e-5 every step, six times the steady check's 1e-5 (the
+//     column's) and 60 times its default 1e-6, and sqrt(N) r reaches 1e-3 after 280 steps;
+//   - sqrt(N) r > 1e-3 over the run's steps N (end time or max_steps): its accumulated rounding
+//     reaches a tenth of a per cent of the velocity, the size of the effects a run reports (the
+//     steady check's change, a flux error);
+//   - |u| < 1e-5: the velocity part of the populations is then under 3e-5 w_i, so a density
+//     deviation of 1e-2 the check cannot see beforehand (the start's sound waves, a controlled
+//     inlet's pressure found by the run, a moving bed's) is already 1e3 |u|: the first case.
+// A case without a speed estimate (0: a bed the run pours under a pressure drop, a particle
+// settling in still fluid) gets none of them.
+std::vector<std::string> precisionWarnings(const CaseConfig& c, double speed, double density) {
+  std::vector<std::string> out;
+  if (c.fluid.precision != lbm::Precision::Single) return out;
+  constexpr double eps = 0x1p-24;  // 5.96e-8, float's rounding (half its spacing) relative
+  const double u = std::abs(c.units.velocityToLattice(speed));
+  double steps = double(c.run.maxSteps);
+  if (c.run.endTime) steps = std::min(steps, std::ceil(*c.run.endTime / c.units.dt() - 1e-9));
+  const std::string head = fmt::format(
+      "{}: fluid.precision = \"single\" (f_i - w_i stored in float, rounded by 2^-24 "
+      "= 6e-8 of its size, about w_i (|drho| + 3 |u|))",
+      c.sourceFile);
+  const std::string advice = "; fluid.precision = \"double\" keeps 2^-53";
+  // No estimate (a bed the run makes under a pressure drop, a particle settling in still
+  // fluid): nothing to judge the rounding against.
+  if (!(u > 0.0)) return out;
+  if (u < 1e-5) {
+    out.push_back(fmt::format(
+        "{} at an expected lattice speed of {:.3g}, below 1e-5: the velocity part of a "
+        "population is then under 3e-5 w_i, and a density deviation of 1e-2 that the check "
+        "cannot foresee (the start's sound waves, a pressure the run sets, a moving bed) is 1e3 "
+        "times the speed, rounding the velocity by 6e-5 of itself every step{}",
+        head, u, advice));
+  }
+  const double r = eps * (density + u) / u;  // the velocity's relative rounding per step
+  if (density > 1e3 * u) {
+    out.push_back(fmt::format(
+        "{} with density deviations |drho| up to {:.3g} (the pressure sides, a body force's "
+        "hydrostatic range) against an expected lattice speed of {:.3g}: |drho| / |u| = {:.3g}, "
+        "above 1e3, so every step rounds the velocity by 6e-8 (|drho| + |u|) / |u| = {:.2g} of "
+        "itself (above 6e-5, more than the steady check's tolerances){}",
+        head, density, u, density / u, r, advice));
+  } else if (r * std::sqrt(steps) > 1e-3) {
+    out.push_back(fmt::format(
+        "{} over up to {:.0f} steps: the velocity is rounded by 6e-8 (|drho| + |u|) / |u| = "
+        "{:.2g} of itself every step (|drho| up to {:.3g}, |u| about {:.3g}), and unbiased "
+        "roundings add up to about sqrt(steps) x {:.2g} = {:.2g} of it, above 1e-3{}",
+        head, steps, r, density, u, r, r * std::sqrt(steps), advice));
+  }
+  return out;
 }
 
 double crossSection(const CaseConfig& c, int axis) {

@@ -13,6 +13,7 @@
 #include "collision.h"
 #include "decomposition.h"
 #include "immersed_boundary.h"
+#include "precision.h"
 
 namespace lbdem::coupling {
 
@@ -40,6 +41,11 @@ struct Choices<lbm::EquilibriumModel> {
   static constexpr ChoiceTable<lbm::EquilibriumModel, 2> table{
       {{lbm::EquilibriumModel::Compressible, "compressible"},
        {lbm::EquilibriumModel::Incompressible, "incompressible"}}};
+};
+template <>
+struct Choices<lbm::Precision> {
+  static constexpr ChoiceTable<lbm::Precision, 2> table{
+      {{lbm::Precision::Double, "double"}, {lbm::Precision::Single, "single"}}};
 };
 template <>
 struct Choices<lbm::BoundaryType> {

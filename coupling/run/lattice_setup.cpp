@@ -12,6 +12,7 @@ lbm::FluidParameters fluidParameters(const CaseConfig& c) {
   lbm::FluidParameters p;
   p.collision = c.fluid.collision;
   p.equilibrium = c.fluid.equilibrium;
+  p.precision = c.fluid.precision;
   p.tau = u.tau();
   p.magic = c.fluid.magic;
   p.force = {u.accelerationToLattice(c.fluid.bodyAcceleration[0]),

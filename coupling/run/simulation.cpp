@@ -8,6 +8,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <new>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "coarse_start.h"
 #include "dem_time_step.h"
@@ -93,7 +96,7 @@ std::string describeCase(const CaseConfig& config, const lbm::Decomposition& dec
         lattices, levels);
   }
   return fmt::format(
-      "{}\n{} with {} thread(s) each, {} collision{}\n{}{}estimates{}: speed {:.4g} m/s, Mach "
+      "{}\n{} with {} thread(s) each, {} collision{}{}\n{}{}estimates{}: speed {:.4g} m/s, Mach "
       "{:.3g}, Reynolds {:.4g} (on {:.4g} m)\n{}{}",
       units.describe(d.dimension), lattice, threads,
       config.fluid.collision == lbm::CollisionModel::Trt
@@ -102,11 +105,29 @@ std::string describeCase(const CaseConfig& config, const lbm::Decomposition& dec
       config.fluid.equilibrium == lbm::EquilibriumModel::Incompressible
           ? " with the incompressible equilibrium"
           : "",
+      config.fluid.precision == lbm::Precision::Single
+          ? ", populations in single precision (f_i - w_i as float, arithmetic in double)"
+          : "",
       wall, start,
       config.hasParticles() && bed.empty()
           ? " (the bed is made by the run: from the prescribed and superficial speeds only)"
           : "",
       u, units.mach(u), units.reynolds(u, l), l, tracer + dem, describeMemory(memory));
+}
+
+// The precision warnings of a case with a bed (validate() gives a case without one its own): at
+// the speed estimated from the bed where it is known, with a controlled inlet's first pressure
+// for that bed among the density deviations.
+std::vector<std::string> bedPrecisionWarnings(const CaseConfig& config,
+                                              const std::vector<Particle>& bed) {
+  if (!config.hasParticles() || config.fluid.precision != lbm::Precision::Single) return {};
+  const BedShape shape = bedShape(config, bed);
+  const double speed = speedEstimate(config, bed.empty() ? nullptr : &shape);
+  double density = densityDeviation(config);
+  const Irrigation irrigation(config);
+  if (irrigation.controlled() && !bed.empty())
+    density = std::max(density, std::abs(irrigation.startingInlet(bed).density - 1.0));
+  return precisionWarnings(config, speed, density);
 }
 
 }  // namespace
@@ -130,6 +151,8 @@ Simulation::Simulation(const CaseConfig& config, MPI_Comm comm)
     const std::string w = demTimeStepWarning(config_, *dem);
     if (!w.empty()) config_.warnings.push_back(w);
   }
+  for (std::string& w : bedPrecisionWarnings(config_, fileBed_))
+    config_.warnings.push_back(std::move(w));
   lbm::FluidParameters p = fluidParameters(config_);
   if (irrigation_.active()) p.sides[int(irrigation_.inlet())] = irrigation_.startingInlet(fileBed_);
   solver_ = allocateSolver(*decomposition_, p);
@@ -163,6 +186,7 @@ std::string checkCase(const CaseConfig& config, MPI_Comm comm, std::vector<std::
     const std::string w = demTimeStepWarning(config, *dem);
     if (!w.empty()) warnings.push_back(w);
   }
+  for (std::string& w : bedPrecisionWarnings(config, bed)) warnings.push_back(std::move(w));
   return describeCase(config, *decomposition, threads, memory, bed);
 }
 

@@ -45,6 +45,8 @@ bad_input(number_for_choice "cavity.toml: fluid.collision: expected one of \"bgk
           ${LBDEM} check ${CASES}/cavity.toml --set fluid.collision=3)
 bad_input(bad_choice "cavity.toml: fluid.collision: \"mrt\" is not one of \"bgk\", \"trt\""
           ${LBDEM} check ${CASES}/cavity.toml --set fluid.collision=mrt)
+bad_input(bad_precision "cavity.toml: fluid.precision: \"half\" is not one of \"double\", \"single\""
+          ${LBDEM} check ${CASES}/cavity.toml --set fluid.precision=half)
 bad_input(bad_equilibrium
           "cavity.toml: fluid.equilibrium: \"linear\" is not one of \"compressible\", \"incompressible\""
           ${LBDEM} check ${CASES}/cavity.toml --set fluid.equilibrium=linear)

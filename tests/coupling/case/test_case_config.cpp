@@ -44,6 +44,7 @@ TEST(CaseConfig, MinimalCaseGetsDefaults) {
   EXPECT_DOUBLE_EQ(c.fluid.rho, 1000.0);
   EXPECT_EQ(c.fluid.collision, lbdem::lbm::CollisionModel::Bgk);
   EXPECT_EQ(c.fluid.equilibrium, lbdem::lbm::EquilibriumModel::Compressible);
+  EXPECT_EQ(c.fluid.precision, lbdem::lbm::Precision::Double);
   for (const auto& s : c.sides) EXPECT_EQ(s.type, lbdem::lbm::BoundaryType::Wall);
   EXPECT_TRUE(c.output.vtk);
 }
@@ -85,6 +86,17 @@ TEST(CaseConfig, WrongTypesAreNamed) {
                 {"fluid.body_acceleration=[1,2,3]"});
   expectRefusal(minimal, {"boundary.top.type", "\"slip\" is not one of", "\"wall\""},
                 {"boundary.top.type=slip"});
+}
+
+// fluid.precision: "double" (the default) or "single", read, printed back, and refused otherwise.
+TEST(CaseConfig, PrecisionIsAChoice) {
+  const CaseConfig c = parseCase(minimal, "case.toml", {"fluid.precision=single"});
+  EXPECT_EQ(c.fluid.precision, lbdem::lbm::Precision::Single);
+  EXPECT_EQ(parseCase(toToml(c), "printed.toml").fluid.precision, lbdem::lbm::Precision::Single);
+  EXPECT_NE(toToml(c).find("precision = 'single'"), std::string::npos) << toToml(c);
+  expectRefusal(minimal, {"fluid.precision", "\"half\" is not one of \"double\", \"single\""},
+                {"fluid.precision=half"});
+  expectRefusal(minimal, {"fluid.precision", "expected one of"}, {"fluid.precision=32"});
 }
 
 TEST(CaseConfig, SyntaxErrorsGiveTheLine) { expectRefusal("[domain]\ndx = = 3\n", {"line 2"}); }
@@ -137,6 +149,7 @@ void expectChoicesRoundTrip() {
 TEST(CaseConfig, EveryChoiceReadsBackFromItsText) {
   expectChoicesRoundTrip<lbdem::lbm::CollisionModel>();
   expectChoicesRoundTrip<lbdem::lbm::EquilibriumModel>();
+  expectChoicesRoundTrip<lbdem::lbm::Precision>();
   expectChoicesRoundTrip<lbdem::lbm::BoundaryType>();
   expectChoicesRoundTrip<lbdem::lbm::Profile>();
   expectChoicesRoundTrip<lbdem::lbm::Side>();
@@ -185,6 +198,53 @@ TEST(CaseConfig, TauCloseToHalfIsWarnedAbout) {
   EXPECT_TRUE(warns(c, {"fluid.tau = 0.5000000001", "within 0.01 of 1/2"}));
   EXPECT_NE(c.units.describe().find("tau = 0.5000000001,"), std::string::npos);
   EXPECT_FALSE(warns(parseCase(minimal, "case.toml"), {"fluid.tau"}));
+}
+
+// Single precision's warnings (precisionWarnings): the minimal case's lattice speed is 100 u
+// [m/s] (dx / dt = 1e-3 / 0.1 m/s); eps = 2^-24, r = eps (|drho| + |u|) / |u| per step.
+TEST(CaseConfig, SinglePrecisionIsWarnedAboutWhereItIsNotGoodEnough) {
+  const CaseConfig d = parseCase(minimal, "case.toml", {"run.max_steps=1000"});
+  const CaseConfig s =
+      parseCase(minimal, "case.toml", {"run.max_steps=1000", "fluid.precision=single"});
+  auto lines = [](const CaseConfig& c, double speed, double density) {
+    return precisionWarnings(c, speed, density);
+  };
+  auto says = [](const std::vector<std::string>& w, const std::string& fragment) {
+    return w.size() == 1 && w[0].rfind("case.toml: fluid.precision = \"single\"", 0) == 0 &&
+           w[0].find(fragment) != std::string::npos;
+  };
+  // A lattice speed of 1e-2 without density deviations: 1000 steps round it by sqrt(1000) eps.
+  EXPECT_TRUE(lines(s, 1e-4, 0.0).empty());
+  EXPECT_TRUE(lines(d, 1e-9, 1.0).empty());  // double precision: never
+  // Below a lattice speed of 1e-5 (5e-6 here).
+  EXPECT_TRUE(says(lines(s, 5e-8, 0.0), "expected lattice speed of 5e-06, below 1e-5"));
+  EXPECT_TRUE(lines(s, 2e-7, 0.0).empty());
+  EXPECT_TRUE(lines(s, 0.0, 0.1).empty());  // no estimate: nothing to judge against
+  // |drho| / |u| above 1e3 (2000 at u = 1e-4): r = 1.2e-4 every step.
+  EXPECT_TRUE(says(lines(s, 1e-6, 0.2), "|drho| / |u| = 2e+03, above 1e3"));
+  EXPECT_TRUE(says(lines(s, 1e-6, 0.2), "= 0.00012 of itself"));
+  // |drho| / |u| = 500: r = 3e-5, and sqrt(steps) r passes 1e-3 between 1000 and 1200 steps.
+  EXPECT_TRUE(lines(s, 1e-6, 0.05).empty());
+  const CaseConfig longer =
+      parseCase(minimal, "case.toml", {"run.max_steps=1200", "fluid.precision=single"});
+  EXPECT_TRUE(says(lines(longer, 1e-6, 0.05), "over up to 1200 steps"));
+  EXPECT_TRUE(says(lines(longer, 1e-6, 0.05), "sqrt(steps) x 3e-05 = 0.001"));
+  // The end time counts where it comes first: 100 steps of 0.1 s.
+  const CaseConfig shorter = parseCase(
+      minimal, "case.toml", {"run.max_steps=1200", "run.end_time=10", "fluid.precision=single"});
+  EXPECT_TRUE(lines(shorter, 1e-6, 0.05).empty());
+  // validate() warns a case without a bed at its own estimates: a lid of 5e-8 m/s.
+  EXPECT_TRUE(warns(parseCase(minimal, "case.toml",
+                              {"fluid.precision=single", "boundary.top.velocity=[5e-8, 0]"}),
+                    {"fluid.precision", "below 1e-5"}));
+  EXPECT_FALSE(warns(parseCase(minimal, "case.toml", {"boundary.top.velocity=[5e-8, 0]"}),
+                     {"fluid.precision"}));
+  // The pressure sides' density deviations: 0.005 Pa is a lattice density of 1.15.
+  EXPECT_NEAR(densityDeviation(
+                  parseCase(minimal, "case.toml",
+                            {"boundary.left.type=pressure", "boundary.left.pressure=0.005",
+                             "boundary.right.type=pressure", "boundary.right.pressure=0.001"})),
+              0.15, 1e-12);
 }
 
 // dt of the minimal case: (0.8 - 1/2) (1e-3)^2 / (3e-6) = 0.1 s.
