@@ -22,7 +22,7 @@ namespace {
 // phase. Each figure is what the structures hold (docs/performance.md#memory), checked against
 // peak resident sets measured with /usr/bin/time -v (the table there).
 struct NodeBytes {
-  double lattice;  // one copy of the populations, double (AA pattern: lattice.h)
+  double lattice;  // one copy of the populations, double (AA pattern: lattice.h); half in single
   double steady;   // the steady check: the last checked velocity, the half-way field's change
   double bed;      // the solid field (cells, entries, footprints) and the update's line lists
   // The solute lattice (advection_diffusion.h): one copy of its populations (double), the
@@ -266,8 +266,11 @@ std::optional<Coarser> finestFittingDx(const CaseConfig& c, const MemoryEstimate
 double bytesPerNode(const CaseConfig& c, int coarseLevels, int ranks) {
   const bool threeD = c.domain.threeD();
   const NodeBytes& n = threeD ? k3D : k2D;
-  // What every phase holds: the lattice, the steady check, the bed.
-  const double flow = n.lattice + n.steady + (c.hasSolids() ? n.bed : 0.0);
+  // What every phase holds: the lattice, the steady check, the bed. Single precision stores the
+  // populations as floats (f_i - w_i, lbm/precision.h): 4 bytes each instead of 8, 36 and 76
+  // bytes per node; the rest (the steady check, the bed, the outputs, the solute) is the same.
+  const double lattice = c.fluid.precision == lbm::Precision::Single ? n.lattice / 2.0 : n.lattice;
+  const double flow = lattice + n.steady + (c.hasSolids() ? n.bed : 0.0);
   const double output = c.output.vtk ? kVtkOutputBytes : kPartWriteBytes;
   double peak = flow + output;
   if (c.tracer.enabled) peak = std::max(peak, flow + n.tracer);

@@ -3,10 +3,11 @@
 // process may use: `lbdem check` prints the estimate, `check` and `run` refuse (exit 2) a case
 // whose estimate exceeds what is available. Bytes per node (halo nodes included) of the largest of
 // a run's phases, the figures of docs/case_keys.md#limits-estimates-and-warnings (measured in
-// docs/performance.md#memory-per-node): the flow (one copy of the populations, the steady
-// check's fields, a bed's solid field and line lists, an output's transient), the tracer test
-// (the flow's less the output, and the solute lattice), and a coarse start (the fine lattice and
-// bed beside the coarse lattices); plus 1 KiB per particle and 90 MiB for the libraries, per rank.
+// docs/performance.md#memory-per-node): the flow (one copy of the populations, 8 bytes each, 4
+// in single precision; the steady check's fields, a bed's solid field and line lists, an output's
+// transient), the tracer test (the flow's less the output, and the solute lattice), and a coarse
+// start (the fine lattice and bed beside the coarse lattices); plus 1 KiB per particle and 90 MiB
+// for the libraries, per rank.
 
 #include <mpi.h>
 

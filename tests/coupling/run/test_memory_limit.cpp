@@ -11,6 +11,7 @@
 #include <numeric>
 #include <regex>
 #include <string>
+#include <utility>
 
 #include "case_config.h"
 #include "memory_estimate.h"
@@ -268,6 +269,22 @@ TEST(MemoryRefusal, SuggestsAFittingSpacingThatDividesTheDomain3D) {
   const CaseConfig c = parseCase(text, "case.toml");
   const double needed = singleRank(c, 0).total;
   expectFinestValid(text, 100.0 * kMiB + (needed - 100.0 * kMiB) / 5.0);
+}
+
+// Single-precision populations take half the lattice's bytes per node (72 -> 36 in 2D, 152 -> 76
+// in 3D); every other entry (the steady check, the bed, the output) stays.
+TEST(MemoryEstimate, SinglePrecisionHalvesTheLattice) {
+  const std::string box2 =
+      "[domain]\ndx = 1e-3\nwidth = 0.06\nheight = 0.18\n[fluid]\nnu = 1e-6\ntau = 0.8\n";
+  const std::string box3 =
+      "[domain]\ndimension = 3\ndx = 1e-3\nwidth = 0.04\nheight = 0.04\ndepth = 0.1\n"
+      "cylinder_diameter = 0.03\n[fluid]\nnu = 1e-6\ntau = 0.8\n";
+  for (const auto& [text, lattice] : {std::pair{box2, 72.0}, std::pair{box3, 152.0}}) {
+    const CaseConfig d = parseCase(text, "case.toml");
+    const CaseConfig s = parseCase(text, "case.toml", {"fluid.precision=single"});
+    ASSERT_EQ(s.fluid.precision, lbdem::lbm::Precision::Single);
+    EXPECT_DOUBLE_EQ(bytesPerNode(d, 0, 1) - bytesPerNode(s, 0, 1), lattice / 2.0) << text;
+  }
 }
 
 // No coarser spacing divides 61 x 60 nodes: the refusal says so instead of naming one.
