@@ -12,10 +12,24 @@
 #include "case_config.h"
 #include "checked_write.h"
 #include "checkpoint.h"
+#include "precision.h"
 
 namespace lbdem::coupling::detail {
 
 constexpr int kCheckpointFormat = io::kCheckpointFormat;
+
+// The populations' array in lattice.h5 and its units, by the precision the run stores them in:
+// f*_i in double ("populations"); in single precision the deviations f*_i - w_i the lattice
+// stores as floats, written as doubles (exact), under a name of their own so that no reader
+// takes them for populations. lattice.h5's text "precision" and state.json's "precision" say
+// which ("double" where absent: every checkpoint written before single precision existed).
+constexpr const char* kPrecisionKey = "precision";
+inline const char* populationArray(lbm::Precision p) {
+  return p == lbm::Precision::Single ? "population_deviations" : "populations";
+}
+inline const char* populationUnits(lbm::Precision p) {
+  return p == lbm::Precision::Single ? "lattice units, f_i - w_i" : "lattice units";
+}
 
 inline io::GridGeometry gridOf(const CaseConfig& config) {
   io::GridGeometry g{config.domain.nx, config.domain.ny, config.domain.dx};

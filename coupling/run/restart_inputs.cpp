@@ -34,6 +34,7 @@ bool changeableOnRestart(const std::string& key) {
 // had (null for any other key: then its absence is a change).
 nlohmann::json addedLater(const std::string& key) {
   if (key == "fluid.equilibrium") return "'compressible'";  // as toToml writes it
+  if (key == "fluid.precision") return "'double'";
   return nullptr;
 }
 

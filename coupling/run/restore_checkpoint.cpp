@@ -128,12 +128,28 @@ long restoreLattice(const CaseConfig& config, const fs::path& checkpoint, RunSta
                      s.coupler.hasParticles() ? "the case has particles, the checkpoint none"
                                               : "the checkpoint has particles, the case none");
   }
+  // The precision the populations were stored in must be the run's: a single-precision
+  // checkpoint holds f_i - w_i rounded to float, a double one f_i, and a restart continues
+  // that state bit for bit. A checkpoint without the record is double (written before single
+  // precision existed).
+  const std::string saved = reader.has(kPrecisionKey) ? reader.text(kPrecisionKey) : "double";
+  const lbm::Precision precision = s.solver.precision();
+  if (saved != lbm::precisionName(precision)) {
+    throw InputError(
+        (checkpoint / "lattice.h5").string(), "fluid.precision",
+        fmt::format("the checkpoint's populations are in \"{}\" precision, the case's "
+                    "fluid.precision is \"{}\": a restart continues the stored state bit for "
+                    "bit, so it runs in the precision it was written in (set fluid.precision = "
+                    "\"{}\", or start afresh without --restart)",
+                    saved, lbm::precisionName(precision), saved));
+  }
   const long step = long(reader.number("step"));
   // One direction at a time (no second copy of the lattice); the first read checks that the
   // array is there with the lattice's shape, before any population is replaced.
   const int q = s.solver.velocities();
-  s.solver.restorePopulations(step, [&reader, q](int i, double* values) {
-    reader.arrayComponent("populations", q, i, values);
+  const char* array = populationArray(precision);
+  s.solver.restorePopulations(step, [&reader, q, array](int i, double* values) {
+    reader.arrayComponent(array, q, i, values);
   });
   const bool threeD = config.domain.threeD();
   for (int index = 0; index < 2 * config.domain.dimension; ++index) {

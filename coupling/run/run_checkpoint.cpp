@@ -64,11 +64,12 @@ fs::path RunCheckpoints::write(const TracerProgress* tracer) const {
 
   // The populations go to the file one direction at a time, through a buffer of one value per
   // node: no second copy of the lattice while the checkpoint is written.
+  // In single precision the stored deviations f*_i - w_i (checkpoint_detail.h).
   io::CheckpointContents c;
   io::CellField populations;
-  populations.name = "populations";
+  populations.name = populationArray(solver.precision());
   populations.components = solver.velocities();
-  populations.units = "lattice units";
+  populations.units = populationUnits(solver.precision());
   populations.fill = [&solver](int i, double* values) { solver.population(i, values); };
   c.arrays.push_back(std::move(populations));
   state_.steady.save(c);
@@ -106,7 +107,9 @@ fs::path RunCheckpoints::write(const TracerProgress* tracer) const {
     c.numbers["side_" + name + "_velocity_y"] = sc.velocity[1];
     if (config_.domain.threeD()) c.numbers["side_" + name + "_velocity_z"] = sc.velocity[2];
   }
-  c.texts = {{"case", toToml(config_)}, {"case_file", config_.sourceFile}};
+  c.texts = {{"case", toToml(config_)},
+             {"case_file", config_.sourceFile},
+             {kPrecisionKey, std::string(lbm::precisionName(solver.precision()))}};
   // On any failure the partial folder goes (the previous checkpoint stays as it was) and
   // every rank throws io::WriteError with the one line "PATH: reason".
   auto discard = [&]() {
@@ -189,6 +192,7 @@ fs::path RunCheckpoints::write(const TracerProgress* tracer) const {
                               {"time_s", step * u.dt()},
                               {"case", config_.sourceFile},
                               {"ranks", solver.decomposition().size()},
+                              {kPrecisionKey, lbm::precisionName(solver.precision())},
                               {"files", files},
                               {"checksums", checksums},
                               {"inputs", inputs_}};
