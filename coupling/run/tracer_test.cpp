@@ -235,6 +235,7 @@ std::optional<TracerResult> run(const CaseConfig& c, const lbm::Decomposition& d
 
   lbm::TransportParameters p;
   p.diffusivity = t.diffusivity * r.timeStep / (dx * dx);
+  p.precision = c.fluid.precision;  // the solute's populations stored as the fluid's are
   if (d.touches(inlet))
     p.sides[int(inlet)] = {lbm::TransportSideType::Concentration, t.concentration};
   if (d.touches(outlet)) p.sides[int(outlet)].type = lbm::TransportSideType::Outflow;
