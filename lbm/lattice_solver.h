@@ -83,8 +83,11 @@ class LatticeSolver {
  private:
   static constexpr int Q = L::Q;
   // 3D relaxes the nodes of a line as vector values (line_kernel.h); 2D keeps its per-lane simd
-  // loop (the vector form measured no faster there, AVX2 and AVX-512: docs/performance.md).
-  static constexpr bool kNodeVectors = L::D == 3;
+  // loop in double precision (the vector form measured no faster there, AVX2 and AVX-512:
+  // docs/performance.md), but not in single, where the per-lane loop over float loads came out
+  // a third slower than the vector form (600 x 200 fluid, AVX-512, one thread: 200-220 against
+  // 280-300 MLUPS).
+  static constexpr bool kNodeVectors = L::D == 3 || !std::is_same_v<S, double>;
   // Exchange and side conditions: every population the next step reads is then in place.
   void prepareHalo();
   template <class Collision, bool Forced, SolidOperator Op>

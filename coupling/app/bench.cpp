@@ -142,10 +142,14 @@ double putBed(MPI_Comm comm, lbm::FluidSolver& solver, lbm::SolidField& solids,
   return local[2];
 }
 
+// Bytes of one stored population.
+double populationBytes(lbm::Precision p) { return p == lbm::Precision::Single ? 4.0 : 8.0; }
+
 // MLUPS of the fluid kernel on a periodic nx x ny lattice (BGK, tau 0.55 as in the column),
 // with the packed bed when `disks` is not empty.
 BenchRow measureKernel(MPI_Comm comm, int nx, int ny, int threads,
-                       const std::vector<lbm::Disk>& disks, double seconds) {
+                       const std::vector<lbm::Disk>& disks, double seconds,
+                       lbm::Precision precision) {
   const TeamChoice team = chooseTeam(threads, comm);
   omp_set_num_threads(team.count);
   ThreadGovernor governor(team.count, team.automatic);
@@ -155,11 +159,13 @@ BenchRow measureKernel(MPI_Comm comm, int nx, int ny, int threads,
   lbm::FluidParameters p;
   p.collision = lbm::CollisionModel::Bgk;
   p.tau = 0.55;
+  p.precision = precision;
   for (auto& side : p.sides) side.type = lbm::BoundaryType::Periodic;
   lbm::FluidSolver solver(decomposition, p);
   solver.initialiseEquilibrium(1.0, 0.02, 0.01);
   std::unique_ptr<lbm::SolidField> solids;
   BenchRow row;
+  row.precision = precision;
   row.kind = disks.empty() ? BenchRow::Case::Fluid : BenchRow::Case::PackedBed;
   row.name = disks.empty() ? "fluid" : "packed_bed";
   row.nx = nx;
@@ -173,7 +179,7 @@ BenchRow measureKernel(MPI_Comm comm, int nx, int ny, int threads,
     solidBytes = putBed(comm, solver, *solids, disks, nodes, row);
   }
   timeSteps(comm, solver, nodes, seconds, 5, rssBefore, governor, row);
-  row.bytesPerUpdate = 144.0 + solidBytes / nodes;
+  row.bytesPerUpdate = 2.0 * populationBytes(precision) * lbm::D2Q9::Q + solidBytes / nodes;
   return row;
 }
 
@@ -210,7 +216,7 @@ std::vector<lbm::Disk> randomSpheres(std::array<int, 3> n, double r, double frac
 // MLUPS of the D3Q19 kernel on a periodic nx x ny x nz box (BGK, tau 0.55), with a bed of
 // spheres when `spheres` is not empty.
 BenchRow measureKernel3D(MPI_Comm comm, std::array<int, 3> n, int threads, double seconds,
-                         const std::vector<lbm::Disk>& spheres = {}) {
+                         lbm::Precision precision, const std::vector<lbm::Disk>& spheres = {}) {
   const TeamChoice team = chooseTeam(threads, comm);
   omp_set_num_threads(team.count);
   ThreadGovernor governor(team.count, team.automatic);
@@ -220,10 +226,12 @@ BenchRow measureKernel3D(MPI_Comm comm, std::array<int, 3> n, int threads, doubl
   lbm::FluidParameters p;
   p.collision = lbm::CollisionModel::Bgk;
   p.tau = 0.55;
+  p.precision = precision;
   for (auto& side : p.sides) side.type = lbm::BoundaryType::Periodic;
   lbm::FluidSolver solver(decomposition, p);
   solver.initialiseEquilibrium(1.0, 0.02, 0.01, 0.005);
   BenchRow row;
+  row.precision = precision;
   row.kind = spheres.empty() ? BenchRow::Case::Fluid3D : BenchRow::Case::PackedBed3D;
   row.name = spheres.empty() ? "fluid3d" : "packed_bed3d";
   row.nx = n[0];
@@ -239,7 +247,7 @@ BenchRow measureKernel3D(MPI_Comm comm, std::array<int, 3> n, int threads, doubl
     solidBytes = putBed(comm, solver, *solids, spheres, nodes, row);
   }
   timeSteps(comm, solver, nodes, seconds, 2, rssBefore, governor, row);
-  row.bytesPerUpdate = 2.0 * 8.0 * lbm::D3Q19::Q + solidBytes / nodes;
+  row.bytesPerUpdate = 2.0 * populationBytes(precision) * lbm::D3Q19::Q + solidBytes / nodes;
   if (!spheres.empty()) {
     double pass = double(solver.solidPassBytes());
     MPI_Allreduce(MPI_IN_PLACE, &pass, 1, MPI_DOUBLE, MPI_SUM, comm);
@@ -397,9 +405,9 @@ int runBench(const BenchOptions& o, MPI_Comm comm) {
           1e3 * row.demSeconds, row.seconds / row.lbmSeconds);
     }
     say(fmt::format(
-        "  {:<12} {:>5} x {:<4} {} x {}  {:7.1f} MLUPS  {:5.1f} B/update  {:5.1f} % of "
+        "  {:<12} {:<6} {:>5} x {:<4} {} x {}  {:7.1f} MLUPS  {:5.1f} B/update  {:5.1f} % of "
         "{:.0f} MLUPS{}\n",
-        row.name, row.nx, row.ny, row.ranks,
+        row.name, lbm::precisionName(row.precision), row.nx, row.ny, row.ranks,
         row.threads > 0 ? std::to_string(row.threads) : fmt::format("auto (ran {})", row.team),
         row.mlups, row.bytesPerUpdate, 100 * row.fractionOfLimit, limit, extra));
     rows.push_back(row);
@@ -408,39 +416,51 @@ int runBench(const BenchOptions& o, MPI_Comm comm) {
   auto wanted = [&](const char* name) {
     return std::find(o.cases.begin(), o.cases.end(), name) != o.cases.end();
   };
-  say("case          lattice     ranks x threads\n");
+  say("case         precision lattice     ranks x threads\n");
   for (const auto& size : o.sizes) {
-    if (wanted("fluid")) {
-      for (int t : o.threads) finish(measureKernel(comm, size[0], size[1], t, {}, seconds));
-    }
-    if (wanted("packed_bed")) {
-      const auto disks = columnDisks(packing, size[0], size[1]);
-      for (int t : o.threads) finish(measureKernel(comm, size[0], size[1], t, disks, seconds));
+    for (const lbm::Precision precision : o.precisions) {
+      if (wanted("fluid")) {
+        for (int t : o.threads)
+          finish(measureKernel(comm, size[0], size[1], t, {}, seconds, precision));
+      }
+      if (wanted("packed_bed")) {
+        const auto disks = columnDisks(packing, size[0], size[1]);
+        for (int t : o.threads)
+          finish(measureKernel(comm, size[0], size[1], t, disks, seconds, precision));
+      }
     }
   }
   if (wanted("fluid3d")) {
     const std::vector<std::array<int, 3>> sizes3d =
         o.quick ? std::vector<std::array<int, 3>>{{32, 32, 32}} : o.sizes3d;
-    for (const auto& size : sizes3d) {
-      for (int t : o.threads) finish(measureKernel3D(comm, size, t, seconds));
+    for (const lbm::Precision precision : o.precisions) {
+      for (const auto& size : sizes3d) {
+        for (int t : o.threads) finish(measureKernel3D(comm, size, t, seconds, precision));
+      }
     }
   }
   if (wanted("packed_bed3d")) {
     const std::array<int, 3> size =
         o.quick ? std::array<int, 3>{32, 32, 32} : std::array<int, 3>{128, 128, 128};
     const auto spheres = randomSpheres(size, o.quick ? 4.0 : 6.0, 0.3);
-    for (int t : o.threads) finish(measureKernel3D(comm, size, t, seconds, spheres));
+    for (const lbm::Precision precision : o.precisions) {
+      for (int t : o.threads) finish(measureKernel3D(comm, size, t, seconds, precision, spheres));
+    }
   }
   // The solute lattice: the 2D sizes (the column's bed laid on them as for packed_bed, the
   // nodes inside its disks solid), and the 3D boxes of fluid3d and packed_bed3d.
   for (const auto& size : o.sizes) {
     const std::array<int, 3> n{size[0], size[1], 1};
-    if (wanted("solute")) {
-      for (int t : o.threads) finish(measureSolute<lbm::D2Q5>(comm, n, t, seconds, {}));
-    }
-    if (wanted("solute_bed")) {
-      const auto disks = columnDisks(packing, size[0], size[1]);
-      for (int t : o.threads) finish(measureSolute<lbm::D2Q5>(comm, n, t, seconds, disks));
+    for (const lbm::Precision precision : o.precisions) {
+      if (wanted("solute")) {
+        for (int t : o.threads)
+          finish(measureSolute<lbm::D2Q5>(comm, n, t, seconds, {}, precision));
+      }
+      if (wanted("solute_bed")) {
+        const auto disks = columnDisks(packing, size[0], size[1]);
+        for (int t : o.threads)
+          finish(measureSolute<lbm::D2Q5>(comm, n, t, seconds, disks, precision));
+      }
     }
   }
   const std::array<int, 3> soluteBox =
@@ -448,13 +468,19 @@ int runBench(const BenchOptions& o, MPI_Comm comm) {
   if (wanted("solute3d")) {
     const std::vector<std::array<int, 3>> sizes3d =
         o.quick ? std::vector<std::array<int, 3>>{soluteBox} : o.sizes3d;
-    for (const auto& size : sizes3d) {
-      for (int t : o.threads) finish(measureSolute<lbm::D3Q7>(comm, size, t, seconds, {}));
+    for (const lbm::Precision precision : o.precisions) {
+      for (const auto& size : sizes3d) {
+        for (int t : o.threads)
+          finish(measureSolute<lbm::D3Q7>(comm, size, t, seconds, {}, precision));
+      }
     }
   }
   if (wanted("solute_bed3d")) {
     const auto spheres = randomSpheres(soluteBox, o.quick ? 4.0 : 6.0, 0.3);
-    for (int t : o.threads) finish(measureSolute<lbm::D3Q7>(comm, soluteBox, t, seconds, spheres));
+    for (const lbm::Precision precision : o.precisions) {
+      for (int t : o.threads)
+        finish(measureSolute<lbm::D3Q7>(comm, soluteBox, t, seconds, spheres, precision));
+    }
   }
   if (wanted("coupled")) {
     for (int t : o.threads) finish(measureCoupled(comm, coupledCase, t, o.quick ? 10 : 600));
@@ -490,6 +516,7 @@ int runBench(const BenchOptions& o, MPI_Comm comm) {
     }
     for (const BenchRow& r : rows) {
       nlohmann::json row = {{"case", r.name},
+                            {"precision", std::string(lbm::precisionName(r.precision))},
                             {"nx", r.nx},
                             {"ny", r.ny},
                             {"nz", r.nz},

@@ -8,12 +8,12 @@
 // in one run, the bandwidth (a copy and a STREAM triad with non-temporal stores, and an in-place
 // update with ordinary ones, over arrays far larger than the caches; the limit takes the best) and
 // the MLUPS of the fluid kernel (pure fluid, the default column's packed bed, the 3D pure fluid,
-// a 3D random bed of spheres) and of one coupled step of the poured column (2D) and of the
-// poured 60 mm cylinder (3D), and of the solute lattice alone (D2Q5 and D3Q7, a tracer's
-// update: 5 or 7 populations read and written per node and the velocity in single precision,
-// 88 or 124 bytes) in the same boxes and beds, on 1 and 2 threads per rank, and prints each
-// against the limit, with the CPU model and the instruction set lbdem was built for.
-// A benchmark, never a test: nothing here asserts a timing.
+// a 3D random bed of spheres; in double precision, 8 bytes per population, and in single, 4) and of
+// one coupled step of the poured column (2D) and of the poured 60 mm cylinder (3D), and of the
+// solute lattice alone (D2Q5 and D3Q7, a tracer's update: 5 or 7 populations read and written per
+// node and the velocity in single precision, 88 or 124 bytes) in the same boxes and beds, on 1 and
+// 2 threads per rank, and prints each against the limit, with the CPU model and the instruction set
+// lbdem was built for. A benchmark, never a test: nothing here asserts a timing.
 
 #include <mpi.h>
 
@@ -21,10 +21,15 @@
 #include <string>
 #include <vector>
 
+#include "precision.h"
+
 namespace lbdem::coupling {
 
 struct BenchOptions {
   std::vector<int> threads{1, 2};  // OpenMP threads per rank, each measured
+  // the populations' precisions of the fluid and solute rows, each measured (the coupled rows
+  // run their cases as they are)
+  std::vector<lbm::Precision> precisions{lbm::Precision::Double, lbm::Precision::Single};
   std::vector<std::array<int, 2>> sizes{{600, 200}, {2400, 800}};
   std::vector<std::array<int, 3>> sizes3d{{128, 128, 128}, {256, 256, 128}};  // fluid3d (D3Q19)
   std::string packingFile;             // the packed bed (default: cases/column_packing.csv)
@@ -56,6 +61,7 @@ struct BenchRow {
   // "solute", "solute_bed", "solute3d", "solute_bed3d", "coupled", "coupled3d"
   std::string name;
   int nx = 0, ny = 0, nz = 1, ranks = 1;
+  lbm::Precision precision = lbm::Precision::Double;  // the populations'
   int threads = 1;  // as asked: 0 for the automatic team of a run (thread_governor.h)
   int team =
       1;  // the team it was timed with (automatic: what the governor left; coupled: the fewest)

@@ -55,8 +55,8 @@ Bandwidth measureBandwidth(MPI_Comm comm, int threads, std::size_t n);
 // ranks as the flow's is, with the nodes whose centre lies in a disk or sphere of `bed` solid
 // (none: pure fluid), under a uniform velocity (its value changes nothing in the time of a
 // step), D = 0.01: its MLUPS (all nodes, solid ones included, as the fluid rows count them)
-// and the bytes a step moves per node (lbm::AdvectionDiffusion::bytesPerUpdate). In single
-// precision (the populations stored as float) the row's name ends in "_single".
+// and the bytes a step moves per node (lbm::AdvectionDiffusion::bytesPerUpdate). The row's
+// precision is that of the populations (single: stored as float).
 // Defined for lbm::D2Q5 and lbm::D3Q7 (bench_solute.cpp).
 template <class L>
 BenchRow measureSolute(MPI_Comm comm, std::array<int, 3> n, int threads, double seconds,

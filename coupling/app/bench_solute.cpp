@@ -89,7 +89,7 @@ BenchRow measureSolute(MPI_Comm comm, std::array<int, 3> n, int threads, double 
                     : (bed.empty() ? BenchRow::Case::Solute : BenchRow::Case::SoluteBed);
   row.name = threeD ? (bed.empty() ? "solute3d" : "solute_bed3d")
                     : (bed.empty() ? "solute" : "solute_bed");
-  if (precision == lbm::Precision::Single) row.name += "_single";
+  row.precision = precision;
   row.nx = n[0];
   row.ny = n[1];
   row.nz = D == 3 ? n[2] : 1;

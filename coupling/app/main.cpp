@@ -200,6 +200,12 @@ int runMain(int argc, char** argv) {
       ->delimiter(',')
       ->check(oneOf({"fluid", "packed_bed", "fluid3d", "packed_bed3d", "coupled", "coupled3d",
                      "solute", "solute_bed", "solute3d", "solute_bed3d"}));
+  std::vector<std::string> benchPrecisions;
+  bench
+      ->add_option("--precision", benchPrecisions,
+                   "precisions of the fluid kernel rows: double, single (default both)")
+      ->delimiter(',')
+      ->check(oneOf({"double", "single"}));
   bench->add_flag("--quick", benchOptions.quick,
                   "small arrays and short runs (checks that it works)");
 
@@ -272,7 +278,16 @@ int runMain(int argc, char** argv) {
       }
       return 0;
     }
-    if (bench->parsed()) return runBench(benchOptions, MPI_COMM_WORLD);
+    if (bench->parsed()) {
+      if (!benchPrecisions.empty()) {
+        benchOptions.precisions.clear();
+        for (const std::string& p : benchPrecisions) {
+          benchOptions.precisions.push_back(p == "single" ? lbdem::lbm::Precision::Single
+                                                          : lbdem::lbm::Precision::Double);
+        }
+      }
+      return runBench(benchOptions, MPI_COMM_WORLD);
+    }
     const CaseConfig config = loadCase(casePath, overrides);
     // A run folder the file system cannot take, refused before the case's lattice and bed are
     // made (prepareOutputFolder checks it again).
