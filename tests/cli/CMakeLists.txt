@@ -180,13 +180,15 @@ foreach(check fluid prescribed ranks duct3d refusals signal)
 endforeach()
 set_tests_properties(cli.restart_ranks cli.restart_duct3d PROPERTIES LABELS "cli;mpi" PROCESSORS 2)
 # Single-precision populations (tests/cli/precision.sh): lbdem check's warnings, a bitwise
-# restart in single precision, a restart in the other precision refused.
-foreach(check warnings restart refusals)
+# restart in single precision, a restart in the other precision refused, the default column in
+# single precision against double.
+foreach(check warnings restart refusals column)
   add_test(NAME cli.precision_${check}
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/precision.sh ${check} $<TARGET_FILE:lbdem> ${MPIEXEC_EXECUTABLE} ${CASES} ${SCRATCH})
   set_tests_properties(cli.precision_${check} PROPERTIES LABELS cli ENVIRONMENT "${LBDEM_MPI_ENV}")
 endforeach()
 set_tests_properties(cli.precision_restart PROPERTIES LABELS "cli;mpi" PROCESSORS 2)
+set_tests_properties(cli.precision_column PROPERTIES PROCESSORS 2)
 lbdem_cli_test(diverges 1 "the run diverged at step 100 .*density is .*not positive at node .*the last good state \\(step 0"
                $<TARGET_FILE:lbdem> run ${CASES}/cavity.toml --out ${SCRATCH}/diverges --overwrite --quiet
                --set fluid.collision=bgk fluid.nu=1e-9 boundary.top.velocity=[0.029,0.0])

@@ -9,6 +9,10 @@
 #             (lattice.h5 and state.json "precision") and names its array
 #             "population_deviations" (units "lattice units, f_i - w_i"), floats written exactly
 #             as doubles; the run stays within 1e-5 of the double run's velocities
+#   column    the default column (cases/column.toml, pour and coarse start included) in single
+#             precision: its steady maximum and mean speeds within 0.1 % of the double run's
+#             (issue 37's bound; measured 3.5e-7 and 2.3e-8 apart), both steady, and the mass
+#             change of the two runs (the pressure sides' own) within 1e-6 of the total mass
 #   refusals  a checkpoint restarted in the other precision: exit 2, one line naming the
 #             checkpoint's lattice.h5, fluid.precision and both values; a checkpoint without the
 #             record (an earlier lbdem's) is double
@@ -77,6 +81,23 @@ with h5py.File(f"{single}/fields_00001000.h5", "r") as a, h5py.File(f"{double}/f
     diff = np.abs(u - v).max()
     print(f"single against double after 1000 steps: max |du| {diff:.3e} of max |u| {scale:.3e}")
     assert diff <= 1e-5 * scale, (diff, scale)
+PY
+  ;;
+column)
+  for p in double single; do
+    "$lbdem" run "$cases/column.toml" --out "$dir/$p" --quiet --set fluid.precision=$p \
+      || fail "the column in $p precision"
+  done
+  /usr/bin/python3 - "$dir" <<'PY' || fail "single precision is not the double run's column"
+import json, sys
+d, s = (json.load(open(f"{sys.argv[1]}/{p}/summary.json")) for p in ("double", "single"))
+for k in ("max_speed_m_per_s", "mean_speed_m_per_s", "inlet_flux_m2_per_s"):
+    print(f"{k}: double {d[k]:.7g}, single {s[k]:.7g}, single/double - 1 = {s[k] / d[k] - 1:.2e}")
+    assert abs(s[k] / d[k] - 1) < 1e-3, k
+print(f"steps: double {d['steps']}, single {s['steps']}; relative mass change: double "
+      f"{d['relative_mass_change']:.6e}, single {s['relative_mass_change']:.6e}")
+assert d["converged"] and s["converged"]
+assert abs(s["relative_mass_change"] - d["relative_mass_change"]) < 1e-6
 PY
   ;;
 refusals)
