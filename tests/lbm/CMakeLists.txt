@@ -48,3 +48,17 @@ if(TARGET lbdem_lbm_avx2)
   lbdem_add_test(test_solute_reference_avx2 SOURCES test_solute_reference.cpp
                  LIBS lbdem_lbm_avx2 LABELS verification)
 endif()
+# Single-precision populations against double (issue 37): convergence, drag, conservation,
+# restarts; on the AVX2 path too; and the 2-rank state against the 1-rank one, bitwise.
+lbdem_add_test(test_single_precision SOURCES test_single_precision.cpp LIBS lbdem_lbm
+               LABELS verification)
+if(TARGET lbdem_lbm_avx2)
+  lbdem_add_test(test_single_precision_avx2 SOURCES test_single_precision.cpp
+                 LIBS lbdem_lbm_avx2 LABELS verification)
+endif()
+add_test(NAME test_single_precision_np2
+         COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --oversubscribe ${MPIEXEC_PREFLAGS}
+                 $<TARGET_FILE:test_single_precision> ${MPIEXEC_POSTFLAGS}
+                 --gtest_filter=SinglePrecisionRanks.*)
+set_tests_properties(test_single_precision_np2 PROPERTIES LABELS "verification;mpi"
+                     ENVIRONMENT "${LBDEM_MPI_ENV}" PROCESSORS 2)

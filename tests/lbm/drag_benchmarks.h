@@ -84,9 +84,11 @@ struct CubicArray {
 // report balances the body force on the fluid part, g (n^3 - sum B). The slowest mode decays as
 // exp(-nu (2 pi / n)^2 t): the steady state is taken when K changes by less than 1e-6 per tenth of
 // its time (the change falls by ~0.9 per check, so K is then within ~1e-5 of its limit).
+// The populations are stored in `precision` (double unless told).
 inline CubicArray cubicArrayDrag(int n, double c, double tau, CollisionModel model,
                                  SolidOperator op, SolidWeighting weighting,
-                                 EquilibriumModel equilibrium = EquilibriumModel::Compressible) {
+                                 EquilibriumModel equilibrium = EquilibriumModel::Compressible,
+                                 Precision precision = Precision::Double) {
   constexpr double pi = 3.14159265358979323846;
   const double a = n * std::cbrt(3.0 * c / (4.0 * pi));
   const double nu = (tau - 0.5) / 3.0;
@@ -97,9 +99,10 @@ inline CubicArray cubicArrayDrag(int n, double c, double tau, CollisionModel mod
   p.equilibrium = equilibrium;
   for (auto& side : p.sides) side.type = BoundaryType::Periodic;
   p.force = {g, 0.0, 0.0};
+  p.precision = precision;
   Decomposition d(MPI_COMM_SELF, {n, n, n}, {true, true, true});
   FluidSolver solver(d, p);
-  SolidField solids(d, solver.solver<D3Q19>().lattice());
+  SolidField solids(d, solver.layout());
   Disk sphere;
   sphere.x = sphere.y = sphere.z = 0.5 * n;
   sphere.r = a;

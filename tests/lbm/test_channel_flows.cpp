@@ -15,81 +15,11 @@
 #include <cstdio>
 #include <vector>
 
+#include "flow_benchmarks.h"
 #include "fluid_solver.h"
 
 using namespace lbdem::lbm;
-
-namespace {
-
-struct ColumnProfile {
-  std::vector<double> u;  // ux along y at one column
-};
-
-// Runs to steady state (relative change of ux at the column below 1e-12 over 100 steps).
-ColumnProfile runToSteady(FluidSolver& solver, int column, long maxSteps) {
-  MacroscopicFields m;
-  std::vector<double> last;
-  for (long s = 0; s < maxSteps; s += 100) {
-    for (int k = 0; k < 100; ++k) solver.step();
-    solver.computeMoments(m);
-    std::vector<double> u(m.ny);
-    double change = 0, norm = 0;
-    for (int y = 0; y < m.ny; ++y) {
-      u[y] = m.ux[m.at(column, y)];
-      if (!last.empty()) change += (u[y] - last[y]) * (u[y] - last[y]);
-      norm += u[y] * u[y];
-    }
-    if (!last.empty() && std::sqrt(change / norm) < 1e-12) return {u};
-    last = u;
-  }
-  ADD_FAILURE() << "no steady state within " << maxSteps << " steps";
-  return {last};
-}
-
-double relativeL2(const std::vector<double>& u, const std::vector<double>& exact) {
-  double e = 0, n = 0;
-  for (std::size_t k = 0; k < u.size(); ++k) {
-    e += (u[k] - exact[k]) * (u[k] - exact[k]);
-    n += exact[k] * exact[k];
-  }
-  return std::sqrt(e / n);
-}
-
-std::vector<double> parabola(int ny, double peak) {
-  std::vector<double> u(ny);
-  for (int j = 0; j < ny; ++j) {
-    const double y = j + 0.5;
-    u[j] = 4.0 * peak * y * (ny - y) / (double(ny) * ny);
-  }
-  return u;
-}
-
-SideConditions channel(BoundaryType x) {
-  SideConditions s;
-  s[int(Side::Left)].type = x;
-  s[int(Side::Right)].type = x;
-  return s;  // bottom and top stay resting walls
-}
-
-// Body-force Poiseuille at ny nodes across: the error against the parabola. Diffusive
-// scaling: the peak velocity is 0.05 * 16 / ny in lattice units.
-double bodyForcePoiseuilleError(int ny, CollisionModel model, double tau) {
-  const double nu = (tau - 0.5) / 3.0;
-  const double peak = 0.05 * 16.0 / ny;
-  FluidParameters p;
-  p.collision = model;
-  p.tau = tau;
-  p.force = {8.0 * nu * peak / (double(ny) * ny), 0.0};
-  p.sides = channel(BoundaryType::Periodic);
-  Decomposition d(MPI_COMM_SELF, 4, ny, {true, false});
-  FluidSolver solver(d, p);
-  const ColumnProfile u = runToSteady(solver, 1, 400L * ny * ny);
-  return relativeL2(u.u, parabola(ny, peak));
-}
-
-double order(double coarse, double fine) { return std::log2(coarse / fine); }
-
-}  // namespace
+using namespace lbdem::test;
 
 TEST(PoiseuilleBodyForce, BgkConvergesAtSecondOrder) {
   const double tau = 0.8;
@@ -114,40 +44,6 @@ TEST(PoiseuilleBodyForce, TrtWithMagicThreeSixteenthsIsExact) {
     EXPECT_LT(bodyForcePoiseuilleError(16, CollisionModel::Trt, tau), 1e-10) << "tau " << tau;
   }
 }
-
-namespace {
-
-// Pressure-driven Poiseuille through Zou-He density nodes on the left and right, nx = 2 ny.
-// Diffusive scaling: the density drop falls as 1/ny^2 and the peak lattice speed as 1/ny
-// (0.017 at ny = 16), so the compressibility error, of order Ma^2 = 3 u_max^2, is O(dx^2) as
-// well. Compared at the middle column.
-// The channel's densities on the left and right: rho = 1 +- drop / 2.
-SideConditions pressureChannel(double drop) {
-  SideConditions sides = channel(BoundaryType::Pressure);
-  sides[int(Side::Left)].density = 1.0 + 0.5 * drop;
-  sides[int(Side::Right)].density = 1.0 - 0.5 * drop;
-  return sides;
-}
-
-// The peak of the parabola of the pressure gradient c_s^2 drop / (nx - 1).
-double pressurePeak(int nx, int ny, double tau, double drop) {
-  const double nu = (tau - 0.5) / 3.0;
-  return (1.0 / 3.0) * drop / (nx - 1) * double(ny) * ny / (8.0 * nu);
-}
-
-double pressurePoiseuilleError(int ny, double tau) {
-  const int nx = 2 * ny;
-  const double drop = 0.005 * (16.0 / ny) * (16.0 / ny);
-  FluidParameters p;
-  p.tau = tau;
-  p.sides = pressureChannel(drop);
-  Decomposition d(MPI_COMM_SELF, nx, ny, {false, false});
-  FluidSolver solver(d, p);
-  const ColumnProfile u = runToSteady(solver, nx / 2, 400L * nx * nx);
-  return relativeL2(u.u, parabola(ny, pressurePeak(nx, ny, tau, drop)));
-}
-
-}  // namespace
 
 TEST(PoiseuillePressure, ZouHeBgkConvergesAtSecondOrder) {
   const double tau = 0.8;
@@ -183,7 +79,7 @@ TEST(PoiseuillePressure, IncompressibleEquilibriumKeepsTheParabolaAlongTheChanne
     p.sides = pressureChannel(drop);
     Decomposition d(MPI_COMM_SELF, nx, ny, {false, false});
     FluidSolver solver(d, p);
-    runToSteady(solver, nx / 2, 400L * nx * nx);
+    steadyColumn(solver, nx / 2, 400L * nx * nx);
     MacroscopicFields m;
     solver.computeMoments(m);
     std::vector<double> first(ny), last(ny), middle(ny);
@@ -225,7 +121,7 @@ TEST(Couette, MovingTopWallGivesTheLinearProfile) {
     p.sides[int(Side::Top)].velocity = {u0, 0.0};
     Decomposition d(MPI_COMM_SELF, 4, ny, {true, false});
     FluidSolver solver(d, p);
-    const ColumnProfile u = runToSteady(solver, 2, 200000);
+    const ColumnProfile u = steadyColumn(solver, 2, 200000);
     double worst = 0;
     for (int j = 0; j < ny; ++j) worst = std::max(worst, std::abs(u.u[j] - u0 * (j + 0.5) / ny));
     // Exact up to the steady-state stop (1e-12 relative change per 100 steps).
@@ -248,7 +144,7 @@ TEST(VelocityInlet, ParabolicInletIsCarriedDownstreamAndMassIsConserved) {
   p.sides[int(Side::Left)].profile = lbdem::lbm::Profile::Parabolic;
   Decomposition d(MPI_COMM_SELF, nx, ny, {false, false});
   FluidSolver solver(d, p);
-  const ColumnProfile mid = runToSteady(solver, nx / 2, 400000);
+  const ColumnProfile mid = steadyColumn(solver, nx / 2, 400000);
   MacroscopicFields m;
   solver.computeMoments(m);
   const std::vector<double> inlet = parabola(ny, peak);

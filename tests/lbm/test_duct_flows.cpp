@@ -21,104 +21,13 @@
 #include <memory>
 #include <vector>
 
+#include "flow_benchmarks.h"
 #include "fluid_solver.h"
 
 using namespace lbdem::lbm;
+using namespace lbdem::test;
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-
-// cosh(p) / cosh(q) for 0 <= p <= q without overflow.
-double coshRatio(double p, double q) {
-  return std::exp(p - q) * (1.0 + std::exp(-2.0 * p)) / (1.0 + std::exp(-2.0 * q));
-}
-
-// Duct velocity at (y, z) from the centre, half-widths a (y) and b (z); terms to n = 2001:
-// the 1/n^3 tail beyond is below 1e-7 of the first term.
-double ductVelocity(double y, double z, double a, double b, double g, double mu) {
-  double sum = 0.0;
-  for (int n = 1; n <= 2001; n += 2) {
-    const double k = n * kPi / (2.0 * a);
-    const double sign = ((n - 1) / 2) % 2 ? -1.0 : 1.0;
-    sum += sign * (1.0 - coshRatio(k * std::abs(z), k * b)) * std::cos(k * y) / (double(n) * n * n);
-  }
-  return 16.0 * g * a * a / (mu * kPi * kPi * kPi) * sum;
-}
-
-// Duct volume flux, a <= b.
-double ductFlux(double a, double b, double g, double mu) {
-  double sum = 0.0;
-  for (int n = 1; n <= 201; n += 2) sum += std::tanh(n * kPi * b / (2.0 * a)) / std::pow(n, 5);
-  return 4.0 * b * a * a * a * g / (3.0 * mu) * (1.0 - 192.0 * a / (std::pow(kPi, 5) * b) * sum);
-}
-
-double order(double coarse, double fine) { return std::log2(coarse / fine); }
-
-// Steps until the relative L2 change of ux over 100 steps falls below `residual` (then the
-// distance to the steady state is residual / (1 - e^{-100 lambda}), lambda the slowest decay
-// rate), and returns the fields.
-MacroscopicFields runToSteady(FluidSolver& solver, double residual, long maxSteps) {
-  MacroscopicFields m;
-  std::vector<double> last;
-  for (long s = 0; s < maxSteps; s += 100) {
-    for (int k = 0; k < 100; ++k) solver.step();
-    solver.computeMoments(m);
-    if (!last.empty()) {
-      double change = 0, norm = 0;
-      for (std::size_t k = 0; k < m.ux.size(); ++k) {
-        change += (m.ux[k] - last[k]) * (m.ux[k] - last[k]);
-        norm += m.ux[k] * m.ux[k];
-      }
-      if (std::sqrt(change / norm) < residual) return m;
-    }
-    last = m.ux;
-  }
-  ADD_FAILURE() << "no steady state within " << maxSteps << " steps";
-  return m;
-}
-
-// Square duct of n x n nodes across (walls on y and z), 4 nodes along the periodic x, driven
-// by a body force: the relative L2 error of ux over the cross-section against the series.
-// Diffusive scaling: the centre velocity is 0.4 / n. Started from the analytic field, so the
-// run only has to relax the discretisation error.
-double bodyForceDuctError(int n, CollisionModel model, double tau) {
-  const double nu = kCs2 * (tau - 0.5);
-  const double a = 0.5 * n;
-  const double g = (0.4 / n) / ductVelocity(0.0, 0.0, a, a, 1.0, nu);
-  FluidParameters p;
-  p.collision = model;
-  p.tau = tau;
-  p.force = {g, 0.0, 0.0};
-  p.sides[int(Side::Left)].type = BoundaryType::Periodic;
-  p.sides[int(Side::Right)].type = BoundaryType::Periodic;
-  Decomposition d(MPI_COMM_SELF, {4, n, n}, {true, false, false});
-  FluidSolver solver(d, p);
-  MacroscopicFields init;
-  init.resize(4, n, n);
-  std::vector<double> exact(std::size_t(n) * n);
-  for (int z = 0; z < n; ++z) {
-    for (int y = 0; y < n; ++y) {
-      exact[y + n * z] = ductVelocity(y + 0.5 - a, z + 0.5 - a, a, a, g, nu);
-      for (int x = 0; x < 4; ++x) {
-        init.rho[init.at(x, y, z)] = 1.0;
-        init.ux[init.at(x, y, z)] = exact[y + n * z];
-      }
-    }
-  }
-  solver.initialiseEquilibrium(init);
-  // Slowest decay rate 2 nu pi^2 / n^2: a 1e-11 change per 100 steps leaves < 1e-9 relative.
-  const MacroscopicFields m = runToSteady(solver, 1e-11, 400L * n * n);
-  double e = 0, norm = 0;
-  for (int z = 0; z < n; ++z) {
-    for (int y = 0; y < n; ++y) {
-      const double u = m.ux[m.at(1, y, z)], ue = exact[y + n * z];
-      e += (u - ue) * (u - ue);
-      norm += ue * ue;
-    }
-  }
-  return std::sqrt(e / norm);
-}
 
 bool longRuns() { return std::getenv("LBDEM_LONG") != nullptr; }
 
@@ -298,7 +207,7 @@ DuctFlux pressureDuctFlux(int n, double tau) {
   p.sides[int(Side::Right)].density = 1.0 - 0.5 * drop;
   Decomposition d(MPI_COMM_SELF, {nx, n, n}, {false, false, false});
   FluidSolver solver(d, p);
-  const MacroscopicFields m = runToSteady(solver, 1e-10, 400L * nx * nx);
+  const MacroscopicFields m = steadyFields(solver, 1e-10, 400L * nx * nx);
   double flux = 0;
   for (int z = 0; z < n; ++z) {
     for (int y = 0; y < n; ++y) flux += m.rho[m.at(nx / 2, y, z)] * m.ux[m.at(nx / 2, y, z)];
@@ -344,7 +253,7 @@ TEST(DuctVelocityFace, MassFluxInEqualsMassFluxOut) {
     p.sides[int(Side::Right)].density = 1.0;
     Decomposition d(MPI_COMM_SELF, {nx, n, n}, {false, false, false});
     FluidSolver solver(d, p);
-    const MacroscopicFields m = runToSteady(solver, 1e-10, 400L * nx * nx);
+    const MacroscopicFields m = steadyFields(solver, 1e-10, 400L * nx * nx);
     double in = 0, out = 0, worstInlet = 0;
     for (int z = 0; z < n; ++z) {
       for (int y = 0; y < n; ++y) {
