@@ -311,16 +311,17 @@ class CellBoundary {
     for (int h = 0; h < kBlock; h += detail::kVectorDoubles) {
       NodeVector f[Q];
 #pragma GCC unroll 19
-      for (int i = 0; i < Q; ++i) f[i] = detail::loadPopulations(pops[i] + line.start + h, L::w[i]);
+      for (int i = 0; i < Q; ++i) f[i] = detail::loadStored(pops[i] + line.start + h);
       std::array<NodeVector, L::D> uSolid{}, jv;
       solid(h, uSolid);
       const NodeVector b = detail::loadNodes(line.b + h);
-      collideSolid<L, Collision, Forced, Op, WithFluid>(collision, f, b, uSolid, force, jv);
+      // The stored values as they are: in single precision the deviations f_i - w_i.
+      constexpr bool shifted = BasicLattice<L, S>::kShifted;
+      collideSolid<L, Collision, Forced, Op, WithFluid, NodeVector, shifted>(collision, f, b,
+                                                                             uSolid, force, jv);
 #pragma GCC unroll 19
-      for (int i = 0; i < Q; ++i) {
-        detail::storePopulations(whole ? pops[L::opposite[i]] + line.start + h : tile[i] + h, f[i],
-                                 L::w[i]);
-      }
+      for (int i = 0; i < Q; ++i)
+        detail::storeStored(whole ? pops[L::opposite[i]] + line.start + h : tile[i] + h, f[i]);
       momentum(h, jv);
     }
     if (!whole) {

@@ -16,6 +16,12 @@
 // The 2D overloads (Moments, fx, fy) are what the immersed boundary of disks calls. The value
 // type T is a double (one node) or a NodeVector (several nodes of a line at once, the 3D
 // update: line_kernel.h).
+// Shifted (moments and relax): the values are the deviations d_i = f_i - w_i that a
+// single-precision lattice stores (lattice.h), collided as they are: rho = 1 + sum d_i, j is
+// the same sum (sum w_i c_i = 0), and d_i relaxes towards f_i^eq - w_i, the equilibrium's part
+// without c_i taking 1 / rho (compressible) or 1 (incompressible) less. A fluid line then
+// converts what it loads and stores and adds and takes away no w_i: 2 Q operations per node
+// fewer.
 
 #include <array>
 #include <utility>
@@ -96,7 +102,7 @@ template <class L, int d, class T>
   }
 }
 
-template <class L, EquilibriumModel E, class T, std::size_t... d>
+template <class L, EquilibriumModel E, bool Shifted, class T, std::size_t... d>
 [[gnu::always_inline]] inline LatticeMoments<L, T> momentsOf(const T (&f)[L::Q],
                                                              const std::array<double, L::D>& force,
                                                              std::index_sequence<d...>) {
@@ -109,7 +115,7 @@ template <class L, EquilibriumModel E, class T, std::size_t... d>
     sums[k + 1] = f[i] + f[o];
     diff[k] = f[i] - f[o];
   }
-  const T rho = treeSum<P + 1>(sums);
+  const T rho = Shifted ? treeSum<P + 1>(sums) + 1.0 : treeSum<P + 1>(sums);
   if constexpr (E == EquilibriumModel::Compressible) {
     const T inv = 1.0 / rho;
     return {rho, {(momentComponent<L, int(d)>(diff) + 0.5 * force[d]) * inv...}};
@@ -120,10 +126,11 @@ template <class L, EquilibriumModel E, class T, std::size_t... d>
 
 }  // namespace detail
 
-template <class L, EquilibriumModel E = EquilibriumModel::Compressible, class T>
+template <class L, EquilibriumModel E = EquilibriumModel::Compressible, class T = double,
+          bool Shifted = false>
 [[gnu::always_inline]] inline LatticeMoments<L, T> moments(const T (&f)[L::Q],
                                                            const std::array<double, L::D>& force) {
-  return detail::momentsOf<L, E, T>(f, force, std::make_index_sequence<L::D>{});
+  return detail::momentsOf<L, E, Shifted, T>(f, force, std::make_index_sequence<L::D>{});
 }
 
 // The 2D moments as the disks' code reads them.
@@ -143,14 +150,14 @@ template <EquilibriumModel E = EquilibriumModel::Compressible>
 // solid_collision.h). relax() itself stays one plain loop over f, the form the 2D update's
 // per-lane simd loops vectorise (they also turn scalar when a helper there takes a per-lane
 // value by reference: a 4 x slower 2D bed, measured).
-template <bool Forced, class L, class Collision, class T, class Pair>
+template <bool Forced, class L, bool Shifted = false, class Collision, class T, class Pair>
 [[gnu::always_inline]] inline T relaxPairs(const Collision& collision, const T (&f)[L::Q],
                                            const LatticeMoments<L, T>& m,
                                            const std::array<double, L::D>& force, Pair&& pair) {
   T post[L::Q];
 #pragma GCC unroll 19
   for (int i = 0; i < L::Q; ++i) post[i] = f[i];
-  collision.template relax<Forced, L>(post, m, force);
+  collision.template relax<Forced, L, T, Shifted>(post, m, force);
 #pragma GCC unroll 9
   for (int k = 0; k < int(L::pairs.size()); ++k) {
     const int i = L::pairs[k];
@@ -166,7 +173,7 @@ struct Bgk {
 
   explicit Bgk(double tau) : omega(1.0 / tau) {}
 
-  template <bool Forced, class L, class T>
+  template <bool Forced, class L, class T = double, bool Shifted = false>
   [[gnu::always_inline]] void relax(T (&f)[L::Q], const LatticeMoments<L, T>& m,
                                     const std::array<double, L::D>& force) const {
     const T uu = dot<L>(m.u, m.u);
@@ -177,8 +184,14 @@ struct Bgk {
     // f_i += omega (f_i^eq - f_i) (the AVX2 2D fluid 8-15 % faster: docs/performance.md).
     const double keep = 1.0 - omega;
     constexpr bool compressible = E == EquilibriumModel::Compressible;
-    // The equilibrium's part without c_i: w_i rho (1 - 3/2 u.u), or w_i (rho - 3/2 u.u).
-    const T base = compressible ? T(1.0 - 1.5 * uu) : T(m.rho - 1.5 * uu);
+    // The equilibrium's part without c_i: w_i rho (1 - 3/2 u.u), or w_i (rho - 3/2 u.u); less
+    // w_i when the values are deviations (Shifted).
+    T base;
+    if constexpr (!Shifted) {
+      base = compressible ? T(1.0 - 1.5 * uu) : T(m.rho - 1.5 * uu);
+    } else {
+      base = compressible ? T((1.0 - 1.5 * uu) - 1.0 / m.rho) : T((m.rho - 1.0) - 1.5 * uu);
+    }
     const auto scale = [&](double weight) {
       if constexpr (compressible) {
         return T((omega * weight) * m.rho);
@@ -223,7 +236,7 @@ struct Trt {
   Trt(double tau, double magic)
       : omegaPlus(1.0 / tau), omegaMinus(1.0 / (0.5 + magic / (tau - 0.5))) {}
 
-  template <bool Forced, class L, class T>
+  template <bool Forced, class L, class T = double, bool Shifted = false>
   [[gnu::always_inline]] void relax(T (&f)[L::Q], const LatticeMoments<L, T>& m,
                                     const std::array<double, L::D>& force) const {
     const T uu = dot<L>(m.u, m.u);
@@ -231,10 +244,21 @@ struct Trt {
     const double sp = 1.0 - 0.5 * omegaPlus;
     const double sm = 1.0 - 0.5 * omegaMinus;
     constexpr bool compressible = E == EquilibriumModel::Compressible;
+    // The symmetric equilibrium less w_i when the values are deviations (Shifted): its 1 (of
+    // rho (1 + ...)) less 1 / rho, or its rho less 1.
+    T one{}, rho = m.rho;
+    if constexpr (Shifted) {
+      one = compressible ? T(1.0 - 1.0 / m.rho) : T{} + 1.0;
+      rho = compressible ? m.rho : T(m.rho - 1.0);
+    }
     {
       T feq;
-      if constexpr (compressible) {
+      if constexpr (compressible && Shifted) {
+        feq = L::w[0] * m.rho * (one - 1.5 * uu);
+      } else if constexpr (compressible) {
         feq = L::w[0] * m.rho * (1.0 - 1.5 * uu);
+      } else if constexpr (Shifted) {
+        feq = L::w[0] * (rho - 1.5 * uu);
       } else {
         feq = L::w[0] * (m.rho - 1.5 * uu);
       }
@@ -248,10 +272,12 @@ struct Trt {
       const T cu = velocityDot<L>(i, m.u);
       T eqPlus, eqMinus;
       if constexpr (compressible) {
-        eqPlus = L::w[i] * m.rho * (1.0 + 4.5 * cu * cu - 1.5 * uu);
+        eqPlus = Shifted ? T(L::w[i] * m.rho * (one + 4.5 * cu * cu - 1.5 * uu))
+                         : T(L::w[i] * m.rho * (1.0 + 4.5 * cu * cu - 1.5 * uu));
         eqMinus = L::w[i] * m.rho * 3.0 * cu;
       } else {
-        eqPlus = L::w[i] * (m.rho + (4.5 * cu * cu - 1.5 * uu));
+        eqPlus = Shifted ? T(L::w[i] * (rho + (4.5 * cu * cu - 1.5 * uu)))
+                         : T(L::w[i] * (m.rho + (4.5 * cu * cu - 1.5 * uu)));
         eqMinus = L::w[i] * 3.0 * cu;
       }
       const T fPlus = 0.5 * (f[i] + f[o]);

@@ -149,16 +149,17 @@ void LatticeSolver<L, S>::fluidLines(const Collision& given, std::size_t first, 
         detail::prefetchStreams<Q>(pops, start);
         alignas(64) S tile[Q][kBlock];
         for (int h = 0; h < kBlock; h += kVectorDoubles) {
+          // The stored values as they are (in single precision the deviations f_i - w_i:
+          // collision.h, Shifted).
           NodeVector f[Q];
 #pragma GCC unroll 19
-          for (int i = 0; i < Q; ++i) f[i] = detail::loadPopulations(pops[i] + start + h, L::w[i]);
-          const LatticeMoments<L, NodeVector> m = moments<L, Collision::kEquilibrium>(f, force);
-          collision.template relax<Forced, L>(f, m, force);
+          for (int i = 0; i < Q; ++i) f[i] = detail::loadStored(pops[i] + start + h);
+          const LatticeMoments<L, NodeVector> m =
+              moments<L, Collision::kEquilibrium, NodeVector, kShifted>(f, force);
+          collision.template relax<Forced, L, NodeVector, kShifted>(f, m, force);
 #pragma GCC unroll 19
-          for (int i = 0; i < Q; ++i) {
-            detail::storePopulations(full ? pops[L::opposite[i]] + start + h : tile[i] + h, f[i],
-                                     L::w[i]);
-          }
+          for (int i = 0; i < Q; ++i)
+            detail::storeStored(full ? pops[L::opposite[i]] + start + h : tile[i] + h, f[i]);
         }
         if (!full) {
 #pragma GCC unroll 19

@@ -87,6 +87,9 @@ class LatticeSolver {
   // docs/performance.md), but not in single, where the per-lane loop over float loads came out
   // a third slower than the vector form (600 x 200 fluid, AVX-512, one thread: 200-220 against
   // 280-300 MLUPS).
+  // Whether the lattice stores deviations f_i - w_i (single precision), which the fluid lines
+  // collide as they are.
+  static constexpr bool kShifted = BasicLattice<L, S>::kShifted;
   static constexpr bool kNodeVectors = L::D == 3 || !std::is_same_v<S, double>;
   // Exchange and side conditions: every population the next step reads is then in place.
   void prepareHalo();

@@ -126,6 +126,27 @@ template <class S>
     return __builtin_convertvector(v, NodeVector) + shift;
   }
 }
+// The stored values themselves, widened and rounded (f_i in double precision, d_i = f_i - w_i
+// in single): what the fluid lines collide as they are (collision.h, Shifted).
+template <class S>
+[[gnu::always_inline]] inline NodeVector loadStored(const S* p) {
+  if constexpr (std::is_same_v<S, double>) {
+    return loadNodes(p);
+  } else {
+    FloatNodes v;
+    std::memcpy(&v, p, sizeof v);
+    return __builtin_convertvector(v, NodeVector);
+  }
+}
+template <class S>
+[[gnu::always_inline]] inline void storeStored(S* p, const NodeVector& value) {
+  if constexpr (std::is_same_v<S, double>) {
+    storeNodes(p, value);
+  } else {
+    const FloatNodes v = __builtin_convertvector(value, FloatNodes);
+    std::memcpy(p, &v, sizeof v);
+  }
+}
 template <class S>
 [[gnu::always_inline]] inline void storePopulations(S* p, const NodeVector& f, double shift) {
   if constexpr (std::is_same_v<S, double>) {

@@ -15,6 +15,9 @@
 //   superposition: Omega_+-i = (fluidRaw_+-i - f_+-i) + (even_s - even_f) +- (odd_s - odd_f),
 // fluidRaw the fluid collision without the body force.
 // WithFluid false: every node has B = 1 under the NT operator, which needs no fluid collision.
+// Shifted: f holds the deviations f_i - w_i of a single-precision lattice (collision.h); only
+// the moments and the fluid collision see it, the solid term being made of differences of
+// populations and of equilibria, in which w_i cancels (w_-i = w_i).
 
 #include <array>
 
@@ -35,29 +38,31 @@ struct FluidSide {
 };
 
 // The forced moments (returned) and the unforced ones with their base (s.raw, s.base).
-template <class L, EquilibriumModel E, bool Forced, class T>
+template <class L, EquilibriumModel E, bool Forced, class T, bool Shifted = false>
 [[gnu::always_inline]] inline LatticeMoments<L, T> sideMoments(
     const T (&f)[L::Q], const std::array<double, L::D>& force, FluidSide<L, T>& s) {
-  const LatticeMoments<L, T> m = moments<L, E>(f, force);
-  s.raw = Forced ? moments<L, E>(f, std::array<double, L::D>{}) : m;
+  const LatticeMoments<L, T> m = moments<L, E, T, Shifted>(f, force);
+  s.raw = Forced ? moments<L, E, T, Shifted>(f, std::array<double, L::D>{}) : m;
   s.base = 1.0 - 1.5 * dot<L>(s.raw.u, s.raw.u);
   return m;
 }
 
-template <class L, class Collision, bool Forced, SolidOperator Op, class T>
+template <class L, class Collision, bool Forced, SolidOperator Op, class T, bool Shifted = false>
 [[gnu::always_inline]] inline void fluidSide(const Collision& collision, const T (&f)[L::Q],
                                              const std::array<double, L::D>& force, bool withFluid,
                                              FluidSide<L, T>& s) {
   using Force = std::array<double, L::D>;
-  const LatticeMoments<L, T> m = sideMoments<L, Collision::kEquilibrium, Forced>(f, force, s);
+  const LatticeMoments<L, T> m =
+      sideMoments<L, Collision::kEquilibrium, Forced, T, Shifted>(f, force, s);
 #pragma GCC unroll 19
   for (int i = 0; i < L::Q; ++i) s.fluid[i] = f[i];
   if (withFluid || Op == SolidOperator::Superposition)
-    collision.template relax<Forced, L>(s.fluid, m, force);
+    collision.template relax<Forced, L, T, Shifted>(s.fluid, m, force);
   if constexpr (Op == SolidOperator::Superposition) {
 #pragma GCC unroll 19
     for (int i = 0; i < L::Q; ++i) s.fluidRaw[i] = Forced ? f[i] : s.fluid[i];
-    if constexpr (Forced) collision.template relax<false, L>(s.fluidRaw, s.raw, Force{});
+    if constexpr (Forced)
+      collision.template relax<false, L, T, Shifted>(s.fluidRaw, s.raw, Force{});
   }
 }
 
@@ -131,7 +136,8 @@ template <class L, EquilibriumModel E, SolidOperator Op, class T>
 // NT operator the pair's terms combine: post_i = fluid_i + B (f_-i - fluid_i + even + odd),
 // post_-i = fluid_-i + B (f_i - fluid_-i + even - odd) (with fluid = f where WithFluid is
 // false), and the pair's momentum is 2 B (f_-i - f_i + odd).
-template <class L, class Collision, bool Forced, SolidOperator Op, bool WithFluid, class T>
+template <class L, class Collision, bool Forced, SolidOperator Op, bool WithFluid, class T,
+          bool Shifted = false>
 [[gnu::always_inline]] inline void collideSolid(const Collision& collision, T (&f)[L::Q],
                                                 const T& b, const std::array<T, L::D>& uSolid,
                                                 const std::array<double, L::D>& force,
@@ -143,7 +149,7 @@ template <class L, class Collision, bool Forced, SolidOperator Op, bool WithFlui
     // The fluid collision handed over pair by pair (relaxPairs), each pair combined with its
     // solid term at once.
     FluidSide<L, T> s;
-    const LatticeMoments<L, T> m = sideMoments<L, E, Forced>(f, force, s);
+    const LatticeMoments<L, T> m = sideMoments<L, E, Forced, T, Shifted>(f, force, s);
     const SolidParts<L, E, T> parts{s, uSolid};
     const auto post = [&](int i, int o, const T& fluidI, const T& fluidO) {
       T even, odd;
@@ -154,7 +160,7 @@ template <class L, class Collision, bool Forced, SolidOperator Op, bool WithFlui
       f[o] = fluidO + b * ((fi - fluidO) + even - odd);
     };
     if constexpr (WithFluid) {
-      const T fluid0 = relaxPairs<Forced, L>(collision, f, m, force, post);
+      const T fluid0 = relaxPairs<Forced, L, Shifted>(collision, f, m, force, post);
       f[0] = fluid0 + b * ((f[0] - fluid0) + parts.rest());
     } else {
 #pragma GCC unroll 9
@@ -166,7 +172,7 @@ template <class L, class Collision, bool Forced, SolidOperator Op, bool WithFlui
     }
   } else {
     FluidSide<L, T> s;
-    fluidSide<L, Collision, Forced, Op>(collision, f, force, WithFluid, s);
+    fluidSide<L, Collision, Forced, Op, T, Shifted>(collision, f, force, WithFluid, s);
     T omega[Q];
     solidTerm<L, E, Op>(f, s, uSolid, b, omega, j);
 #pragma GCC unroll 19
