@@ -25,13 +25,15 @@ struct NodeBytes {
   double lattice;  // one copy of the populations, double (AA pattern: lattice.h); half in single
   double steady;   // the steady check: the last checked velocity, the half-way field's change
   double bed;      // the solid field (cells, entries, footprints) and the update's line lists
-  // The solute lattice (advection_diffusion.h): one copy of its populations (double), the
-  // velocity (single), the solver's and the driver's solid flags and the line list; at its start
-  // the flow's velocity in double beside them (the largest of its phases).
+  // The solute lattice (advection_diffusion.h): one copy of its populations (double; half in
+  // single, which the tracer follows), the velocity (single), the solver's and the driver's solid
+  // flags and the line list; at its start the flow's velocity in double beside them (the largest
+  // of its phases).
   double tracer;
+  double solutePopulations;  // the part of `tracer` that single precision halves
 };
-constexpr NodeBytes k2D{72.0, 16.0 + 8.0, 48.0, 40.0 + 8.0 + 2.0 + 3.0 + 16.0};
-constexpr NodeBytes k3D{152.0, 24.0 + 12.0, 72.0, 56.0 + 12.0 + 2.0 + 3.0 + 24.0};
+constexpr NodeBytes k2D{72.0, 16.0 + 8.0, 48.0, 40.0 + 8.0 + 2.0 + 3.0 + 16.0, 40.0};
+constexpr NodeBytes k3D{152.0, 24.0 + 12.0, 72.0, 56.0 + 12.0 + 2.0 + 3.0 + 24.0, 56.0};
 // An output's transient: the VTK piece holds every field at once (velocity, speed, pressure,
 // density, solid fraction: 7 doubles); the HDF5 writer and a checkpoint fill a part of the rows at
 // a time (two values per node).
@@ -268,12 +270,15 @@ double bytesPerNode(const CaseConfig& c, int coarseLevels, int ranks) {
   const NodeBytes& n = threeD ? k3D : k2D;
   // What every phase holds: the lattice, the steady check, the bed. Single precision stores the
   // populations as floats (f_i - w_i, lbm/precision.h): 4 bytes each instead of 8, 36 and 76
-  // bytes per node; the rest (the steady check, the bed, the outputs, the solute) is the same.
-  const double lattice = c.fluid.precision == lbm::Precision::Single ? n.lattice / 2.0 : n.lattice;
+  // bytes per node, and the tracer's solute populations (20 and 28); the rest (the steady check,
+  // the bed, the outputs, the solute's velocity and flags) is the same.
+  const bool single = c.fluid.precision == lbm::Precision::Single;
+  const double lattice = single ? n.lattice / 2.0 : n.lattice;
+  const double tracer = single ? n.tracer - n.solutePopulations / 2.0 : n.tracer;
   const double flow = lattice + n.steady + (c.hasSolids() ? n.bed : 0.0);
   const double output = c.output.vtk ? kVtkOutputBytes : kPartWriteBytes;
   double peak = flow + output;
-  if (c.tracer.enabled) peak = std::max(peak, flow + n.tracer);
+  if (c.tracer.enabled) peak = std::max(peak, flow + tracer);
   if (coarseLevels > 0) {
     // The coarse start's lattices (coarse_start.h) run beside the fine one, its bed mapped,
     // before the fine one steps: each level the fine figures on a quarter (2D) or an eighth (3D)
