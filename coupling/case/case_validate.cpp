@@ -507,6 +507,15 @@ double densityDeviation(const CaseConfig& c) {
 //   - |u| < 1e-5: the velocity part of the populations is then under 3e-5 w_i, so a density
 //     deviation of 1e-2 the check cannot see beforehand (the start's sound waves, a controlled
 //     inlet's pressure found by the run, a moving bed's) is already 1e3 |u|: the first case.
+//   - a clear flow (no bed, no wall of solids) that settles: a settled float run stops at a
+//     fixed point of the rounded update, where the roundings no longer differ from step to step
+//     but repeat, so the state is off the exact one by up to r T, T = W^2 / (pi^2 nu) the
+//     e-folding steps of the slowest viscous mode across the smallest walled extent W (lattice
+//     units). Measured (tests/lbm/test_single_precision.cpp): the exact TRT channel's single
+//     error is 0.22-0.33 of 2^-24 T at 16 to 64 nodes, the BGK channel's 64-node error 29 %
+//     above its double discretisation error. Warned where r T > 1e-3 (a 128-node channel at
+//     tau 0.8). A bed's drag relaxes its flow in far fewer steps than T: the 2D column's single
+//     run is 3.5e-7 off the double one (tests/cli/precision.sh), so beds are not judged by it.
 // A case without a speed estimate (0: a bed the run pours under a pressure drop, a particle
 // settling in still fluid) gets none of them.
 std::vector<std::string> precisionWarnings(const CaseConfig& c, double speed, double density) {
@@ -546,6 +555,26 @@ std::vector<std::string> precisionWarnings(const CaseConfig& c, double speed, do
         "{:.2g} of itself every step (|drho| up to {:.3g}, |u| about {:.3g}), and unbiased "
         "roundings add up to about sqrt(steps) x {:.2g} = {:.2g} of it, above 1e-3{}",
         head, steps, r, density, u, r, r * std::sqrt(steps), advice));
+  }
+  // The slowest viscous mode of a clear flow across its smallest walled extent.
+  if (!c.hasSolids()) {
+    const int n[3] = {c.domain.nx, c.domain.ny, c.domain.nz};
+    int walled = 0;
+    for (int axis = 0; axis < c.domain.dimension; ++axis) {
+      if (c.sides[2 * axis].type == BoundaryType::Periodic) continue;
+      walled = walled == 0 ? n[axis] : std::min(walled, n[axis]);
+    }
+    const double nu = (c.units.tau() - 0.5) / 3.0;
+    const double relaxation = double(walled) * walled / (M_PI * M_PI * nu);
+    if (walled > 0 && r * std::min(relaxation, steps) > 1e-3) {
+      out.push_back(fmt::format(
+          "{}: a clear flow settling across {} nodes (nu = {:.3g} in lattice units) relaxes its "
+          "slowest mode over W^2 / (pi^2 nu) = {:.3g} steps, and a settled float run stops where "
+          "its roundings repeat, up to {:.2g} x {:.3g} = {:.2g} of the velocity off the exact "
+          "state, above 1e-3{}",
+          head, walled, nu, relaxation, r, std::min(relaxation, steps),
+          r * std::min(relaxation, steps), advice));
+    }
   }
   return out;
 }

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # precision.sh CHECK LBDEM MPIEXEC CASES SCRATCH: single-precision populations (fluid.precision).
 #   warnings  lbdem check warns where single precision is not good enough (a lattice speed
-#             below 1e-5, a run whose rounding adds up to 1e-3 of the velocity) and not for the
-#             default column; the description names the precision and the lattice's halved bytes
+#             below 1e-5, a run whose rounding adds up to 1e-3 of the velocity, a clear channel
+#             whose settled state can be 1e-3 off) and not for the default column; the description names the precision and the lattice's halved bytes
 #   restart   a single-precision run of 2N steps and one of N steps continued for N more give
 #             bitwise the same stored deviations, steady-check fields and output fields (fixed
 #             bed, 1 rank; the second half on 2 ranks too); the checkpoint records its precision
@@ -39,6 +39,12 @@ warnings)
   # A lid of 1e-7 m/s: a lattice speed of 1e-6.
   "$expect" 0 'warning: .*cavity.toml: fluid.precision = "single" .* at an expected lattice speed of 1e-06, below 1e-5' \
     "$lbdem" check "$cases/cavity.toml" --set "${single[@]}" "boundary.top.velocity=[1e-7, 0.0]" || fail "slow lid"
+  # A clear channel settles to a fixed point of the rounded update up to r W^2 / (pi^2 nu) off:
+  # 200 nodes across at tau 0.8 (nu 0.1): 6.2e-8 x 4.05e4 = 2.5e-3; the case's own 50 nodes: 1.6e-4.
+  "$expect" 0 'warning: .*poiseuille.toml: fluid.precision = "single" .* a clear flow settling across 200 nodes .* = 4.05e\+04 steps.* = 0.0025 of the velocity off the exact state, above 1e-3' \
+    "$lbdem" check "$cases/poiseuille.toml" --set "${single[@]}" domain.dx=2.5e-5 || fail "wide channel"
+  out=$("$lbdem" check "$cases/poiseuille.toml" --set "${single[@]}" 2>&1) || fail "check poiseuille: $out"
+  printf '%s\n' "$out" | grep -q 'clear flow' && fail "the 50-node channel is warned about"
   # 3e8 steps of the cavity (lattice speed 0.1): sqrt(3e8) x 6e-8 = 1.03e-3.
   "$expect" 0 'warning: .*cavity.toml: fluid.precision = "single" .* over up to 300000000 steps: .* = 0.001 of it, above 1e-3' \
     "$lbdem" check "$cases/cavity.toml" --set "${single[@]}" run.end_time=3e5 run.max_steps=300000000 || fail "long run"
