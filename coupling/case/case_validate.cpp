@@ -556,8 +556,9 @@ std::vector<std::string> precisionWarnings(const CaseConfig& c, double speed, do
         "roundings add up to about sqrt(steps) x {:.2g} = {:.2g} of it, above 1e-3{}",
         head, steps, r, density, u, r, r * std::sqrt(steps), advice));
   }
-  // The slowest viscous mode of a clear flow across its smallest walled extent.
-  if (!c.hasSolids()) {
+  // The slowest viscous mode of a clear flow across its smallest walled extent (where no
+  // warning above has said already that the rounding is too large).
+  if (out.empty() && !c.hasSolids()) {
     const int n[3] = {c.domain.nx, c.domain.ny, c.domain.nz};
     int walled = 0;
     for (int axis = 0; axis < c.domain.dimension; ++axis) {

@@ -201,11 +201,18 @@ TEST(CaseConfig, TauCloseToHalfIsWarnedAbout) {
 }
 
 // Single precision's warnings (precisionWarnings): the minimal case's lattice speed is 100 u
-// [m/s] (dx / dt = 1e-3 / 0.1 m/s); eps = 2^-24, r = eps (|drho| + |u|) / |u| per step.
+// [m/s] (dx / dt = 1e-3 / 0.1 m/s); eps = 2^-24, r = eps (|drho| + |u|) / |u| per step. The
+// cases are periodic (no walled extent: no settled floor) but the last, which has its walls.
 TEST(CaseConfig, SinglePrecisionIsWarnedAboutWhereItIsNotGoodEnough) {
-  const CaseConfig d = parseCase(minimal, "case.toml", {"run.max_steps=1000"});
-  const CaseConfig s =
-      parseCase(minimal, "case.toml", {"run.max_steps=1000", "fluid.precision=single"});
+  const std::vector<std::string> periodic = {
+      "boundary.left.type=periodic", "boundary.right.type=periodic",
+      "boundary.bottom.type=periodic", "boundary.top.type=periodic"};
+  const auto with = [&](std::vector<std::string> set) {
+    set.insert(set.end(), periodic.begin(), periodic.end());
+    return parseCase(minimal, "case.toml", set);
+  };
+  const CaseConfig d = with({"run.max_steps=1000"});
+  const CaseConfig s = with({"run.max_steps=1000", "fluid.precision=single"});
   auto lines = [](const CaseConfig& c, double speed, double density) {
     return precisionWarnings(c, speed, density);
   };
@@ -225,14 +232,21 @@ TEST(CaseConfig, SinglePrecisionIsWarnedAboutWhereItIsNotGoodEnough) {
   EXPECT_TRUE(says(lines(s, 1e-6, 0.2), "= 0.00012 of itself"));
   // |drho| / |u| = 500: r = 3e-5, and sqrt(steps) r passes 1e-3 between 1000 and 1200 steps.
   EXPECT_TRUE(lines(s, 1e-6, 0.05).empty());
-  const CaseConfig longer =
-      parseCase(minimal, "case.toml", {"run.max_steps=1200", "fluid.precision=single"});
+  const CaseConfig longer = with({"run.max_steps=1200", "fluid.precision=single"});
   EXPECT_TRUE(says(lines(longer, 1e-6, 0.05), "over up to 1200 steps"));
   EXPECT_TRUE(says(lines(longer, 1e-6, 0.05), "sqrt(steps) x 3e-05 = 0.001"));
   // The end time counts where it comes first: 100 steps of 0.1 s.
-  const CaseConfig shorter = parseCase(
-      minimal, "case.toml", {"run.max_steps=1200", "run.end_time=10", "fluid.precision=single"});
+  const CaseConfig shorter =
+      with({"run.max_steps=1200", "run.end_time=10", "fluid.precision=single"});
   EXPECT_TRUE(lines(shorter, 1e-6, 0.05).empty());
+  // With its walls, the 1000 steps settle across 10 nodes: W^2 / (pi^2 nu) = 101 steps at
+  // nu = 0.1, and r = 3e-5 puts the settled state up to 3.0e-3 off; at r = 6e-8 (no density
+  // deviations) 6e-6.
+  const CaseConfig walled =
+      parseCase(minimal, "case.toml", {"run.max_steps=1000", "fluid.precision=single"});
+  EXPECT_TRUE(says(lines(walled, 1e-6, 0.05), "a clear flow settling across 10 nodes"));
+  EXPECT_TRUE(says(lines(walled, 1e-6, 0.05), "= 0.003 of the velocity off the exact state"));
+  EXPECT_TRUE(lines(walled, 1e-4, 0.0).empty());
   // validate() warns a case without a bed at its own estimates: a lid of 5e-8 m/s.
   EXPECT_TRUE(warns(parseCase(minimal, "case.toml",
                               {"fluid.precision=single", "boundary.top.velocity=[5e-8, 0]"}),
