@@ -283,7 +283,7 @@ void AdvectionDiffusion<L>::collideRow(double* row, long v) const {
 #pragma GCC unroll 7
       for (int i = 0; i < Q; ++i) f[i] = detail::loadStored(g + std::size_t(i) * plane_ + x0 + h);
 #pragma GCC unroll 3
-      for (int a = 0; a < D; ++a) w[a] = detail::loadWidened(u + std::size_t(a) * plane_ + x0 + h);
+      for (int a = 0; a < D; ++a) w[a] = detail::loadStored(u + std::size_t(a) * plane_ + x0 + h);
       detail::collideSolute<L>(f, w, omegaPlus, omegaMinus);
 #pragma GCC unroll 7
       for (int i = 0; i < Q; ++i) detail::storeNodes(slot + std::size_t(i) * width + x0 + h, f[i]);
@@ -358,8 +358,8 @@ void AdvectionDiffusion<L>::streamRow(const double* ring, int r, double* in, dou
       for (std::size_t h = 0; h < std::size_t(kBlock); h += kVectorDoubles) {
 #pragma GCC unroll 7
         for (int i = 0; i < Q; ++i) {
-          detail::storeRounded(next + std::size_t(i) * plane_ + x0 + h,
-                               detail::loadNodes(src[i] + x0 + h));
+          detail::storeStored(next + std::size_t(i) * plane_ + x0 + h,
+                              detail::loadNodes(src[i] + x0 + h));
         }
       }
       continue;
@@ -403,8 +403,8 @@ void AdvectionDiffusion<L>::streamRow(const double* ring, int r, double* in, dou
 #pragma GCC unroll 7
     for (int i = 0; i < Q; ++i) {
       for (std::size_t h = 0; h < std::size_t(kBlock); h += kVectorDoubles) {
-        detail::storeRounded(next + std::size_t(i) * plane_ + x0 + h,
-                             detail::loadNodes(tile[i] + h));
+        detail::storeStored(next + std::size_t(i) * plane_ + x0 + h,
+                            detail::loadNodes(tile[i] + h));
       }
     }
   }

@@ -31,7 +31,6 @@
 #include "cache_lines.h"
 #include "decomposition.h"
 #include "descriptor.h"
-#include "precision.h"
 
 namespace lbdem::lbm {
 
@@ -95,11 +94,8 @@ class BasicLattice : public LatticeLayout {
   using Descriptor = L;
   using Storage = S;
   static constexpr int Q = L::Q;
-  static constexpr Precision kPrecision = kPrecisionOf<S>;
   // Whether a slot holds f_i - w_i (single precision) rather than f_i.
   static constexpr bool kShifted = !std::is_same_v<S, double>;
-  // What a stored value is short of f_i.
-  static constexpr double shift(int i) { return kShifted ? L::w[i] : 0.0; }
   // A population of the lattice outside the update: double& in double precision.
   using Population = std::conditional_t<kShifted, ShiftedPopulation<S>, double&>;
 
@@ -158,7 +154,7 @@ class BasicLattice : public LatticeLayout {
   std::ptrdiff_t outgoingShift(int i, bool odd) const { return odd ? 0 : offset(i); }
   static Population population(S& stored, int i) {
     if constexpr (kShifted) {
-      return ShiftedPopulation<S>(stored, shift(i));
+      return ShiftedPopulation<S>(stored, L::w[i]);
     } else {
       return stored;
     }

@@ -113,21 +113,11 @@ static_assert(kBlock % kVectorDoubles == 0);
   std::memcpy(p, &v, sizeof v);
 }
 
-// The same for stored populations of either precision: loaded as f_i (the stored value plus
-// the shift w_i in single precision, widened) and stored back from f_i.
+// Single-precision values of a line, as many as a NodeVector holds.
 using FloatNodes = float __attribute__((vector_size(kVectorDoubles * sizeof(float))));
-template <class S>
-[[gnu::always_inline]] inline NodeVector loadPopulations(const S* p, double shift) {
-  if constexpr (std::is_same_v<S, double>) {
-    return loadNodes(p);
-  } else {
-    FloatNodes v;
-    std::memcpy(&v, p, sizeof v);
-    return __builtin_convertvector(v, NodeVector) + shift;
-  }
-}
-// The stored values themselves, widened and rounded (f_i in double precision, d_i = f_i - w_i
-// in single): what the fluid lines collide as they are (collision.h, Shifted).
+// Stored values of a line, widened (exactly) and rounded back to nearest: f_i in double
+// precision, d_i = f_i - w_i in single, what the fluid lines collide as they are (collision.h,
+// Shifted); the solute's populations and velocity (solute_kernel.h) alike.
 template <class S>
 [[gnu::always_inline]] inline NodeVector loadStored(const S* p) {
   if constexpr (std::is_same_v<S, double>) {
@@ -144,15 +134,6 @@ template <class S>
     storeNodes(p, value);
   } else {
     const FloatNodes v = __builtin_convertvector(value, FloatNodes);
-    std::memcpy(p, &v, sizeof v);
-  }
-}
-template <class S>
-[[gnu::always_inline]] inline void storePopulations(S* p, const NodeVector& f, double shift) {
-  if constexpr (std::is_same_v<S, double>) {
-    storeNodes(p, f);
-  } else {
-    const FloatNodes v = __builtin_convertvector(f - shift, FloatNodes);
     std::memcpy(p, &v, sizeof v);
   }
 }

@@ -9,7 +9,6 @@
 //           92), and the memory traffic of a node is half.
 
 #include <string_view>
-#include <type_traits>
 
 namespace lbdem::lbm {
 
@@ -18,12 +17,5 @@ enum class Precision { Double, Single };
 inline constexpr std::string_view precisionName(Precision p) {
   return p == Precision::Single ? "single" : "double";
 }
-
-// The storage type of a precision, and back.
-template <Precision P>
-using PopulationType = std::conditional_t<P == Precision::Single, float, double>;
-template <class S>
-inline constexpr Precision kPrecisionOf =
-    std::is_same_v<S, float> ? Precision::Single : Precision::Double;
 
 }  // namespace lbdem::lbm

@@ -2,9 +2,10 @@
 // Internal to the solute lattice (advection_diffusion.cpp): its TRT collision, written once for a
 // node (double) and for the nodes of a line (NodeVector, line_kernel.h), so that the faces the
 // blocks hand each other (collided node by node) and the lines of the update (collided a vector
-// at a time) give the same bits; and the few vector operations of its line update: the velocity
-// read in single precision and widened, the populations loaded from and stored to either
-// precision, a per-lane choice, the store of a line.
+// at a time) give the same bits; and the few vector operations of its line update beyond those of
+// line_kernel.h (whose loadStored and storeStored widen the single-precision velocity and
+// populations and round them back, to nearest, as float(x) rounds one node's value, so that the
+// faces, collided node by node, round alike): a per-lane choice, the store of a line.
 
 #include <immintrin.h>
 
@@ -14,28 +15,7 @@
 
 namespace lbdem::lbm::detail {
 
-// Consecutive single-precision values of a line, as many as a NodeVector holds.
-using FloatVector = float __attribute__((vector_size(kVectorDoubles * sizeof(float))));
 using LaneBits = long long __attribute__((vector_size(kVectorDoubles * sizeof(long long))));
-
-[[gnu::always_inline]] inline NodeVector loadWidened(const float* p) {
-  FloatVector v;
-  std::memcpy(&v, p, sizeof v);
-  return __builtin_convertvector(v, NodeVector);
-}
-
-// A vector's worth of a line of stored populations (advection_diffusion.h: double, or float
-// widened exactly), and its store, rounded to the storage type (to nearest, as float(x) rounds
-// one node's value: the faces, collided node by node, round alike).
-[[gnu::always_inline]] inline NodeVector loadStored(const double* p) { return loadNodes(p); }
-[[gnu::always_inline]] inline NodeVector loadStored(const float* p) { return loadWidened(p); }
-[[gnu::always_inline]] inline void storeRounded(double* p, const NodeVector& v) {
-  storeNodes(p, v);
-}
-[[gnu::always_inline]] inline void storeRounded(float* p, const NodeVector& v) {
-  const FloatVector f = __builtin_convertvector(v, FloatVector);
-  std::memcpy(p, &f, sizeof f);
-}
 
 // Lane l of the result is a's where bit l of `bits` is set, b's elsewhere.
 [[gnu::always_inline]] inline NodeVector select(unsigned bits, NodeVector a, NodeVector b) {

@@ -35,12 +35,14 @@ lbdem_add_test(test_cylinder_wall SOURCES test_cylinder_wall.cpp LIBS lbdem_lbm 
 lbdem_add_test(test_cell_boundary SOURCES test_cell_boundary.cpp LIBS lbdem_lbm LABELS unit)
 # The tau study of the immersed boundary (a few minutes single-threaded): `ctest -L long`.
 lbdem_add_test(test_tau_dependence SOURCES test_tau_dependence.cpp LIBS lbdem_lbm LABELS verification long)
-lbdem_add_test(test_advection_diffusion SOURCES test_advection_diffusion.cpp LIBS lbdem_lbm LABELS verification)
-if(TARGET lbdem_lbm_avx2)
-  # The solute's line update on the AVX2 path too (two vectors per line).
-  lbdem_add_test(test_advection_diffusion_avx2 SOURCES test_advection_diffusion.cpp
-                 LIBS lbdem_lbm_avx2 LABELS verification)
-endif()
+# The solute lattice against analytic results, and its balance and exactness; on the AVX2 path
+# too (two vectors per line).
+foreach(name test_advection_diffusion test_solute_balance)
+  lbdem_add_test(${name} SOURCES ${name}.cpp LIBS lbdem_lbm LABELS verification)
+  if(TARGET lbdem_lbm_avx2)
+    lbdem_add_test(${name}_avx2 SOURCES ${name}.cpp LIBS lbdem_lbm_avx2 LABELS verification)
+  endif()
+endforeach()
 # The solute's line update against the node-by-node reference, on the AVX2 path too.
 lbdem_add_test(test_solute_reference SOURCES test_solute_reference.cpp LIBS lbdem_lbm
                LABELS verification)
@@ -50,15 +52,15 @@ if(TARGET lbdem_lbm_avx2)
 endif()
 # Single-precision populations against double (issue 37): convergence, drag, conservation,
 # restarts; on the AVX2 path too; and the 2-rank state against the 1-rank one, bitwise.
-lbdem_add_test(test_single_precision SOURCES test_single_precision.cpp LIBS lbdem_lbm
-               LABELS verification)
-if(TARGET lbdem_lbm_avx2)
-  lbdem_add_test(test_single_precision_avx2 SOURCES test_single_precision.cpp
-                 LIBS lbdem_lbm_avx2 LABELS verification)
-endif()
-add_test(NAME test_single_precision_np2
+foreach(name test_single_precision test_single_precision_rounding)
+  lbdem_add_test(${name} SOURCES ${name}.cpp LIBS lbdem_lbm LABELS verification)
+  if(TARGET lbdem_lbm_avx2)
+    lbdem_add_test(${name}_avx2 SOURCES ${name}.cpp LIBS lbdem_lbm_avx2 LABELS verification)
+  endif()
+endforeach()
+add_test(NAME test_single_precision_rounding_np2
          COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --oversubscribe ${MPIEXEC_PREFLAGS}
-                 $<TARGET_FILE:test_single_precision> ${MPIEXEC_POSTFLAGS}
+                 $<TARGET_FILE:test_single_precision_rounding> ${MPIEXEC_POSTFLAGS}
                  --gtest_filter=SinglePrecisionRanks.*)
-set_tests_properties(test_single_precision_np2 PROPERTIES LABELS "verification;mpi"
+set_tests_properties(test_single_precision_rounding_np2 PROPERTIES LABELS "verification;mpi"
                      ENVIRONMENT "${LBDEM_MPI_ENV}" PROCESSORS 2)

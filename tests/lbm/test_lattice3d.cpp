@@ -11,30 +11,16 @@
 #include <vector>
 
 #include "fluid_solver.h"
+#include "lattice_test_support.h"
 
 using namespace lbdem::lbm;
+using lbdem::test::periodicSides;
+using lbdem::test::worldRank;
+using lbdem::test::worldSize;
 
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-
-int worldRank() {
-  int rank = 0;
-  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-  return rank;
-}
-
-int worldSize() {
-  int size = 1;
-  MPI_Comm_size(MPI_COMM_WORLD, &size);
-  return size;
-}
-
-SideConditions allPeriodic() {
-  SideConditions s;
-  for (auto& c : s) c.type = BoundaryType::Periodic;
-  return s;
-}
 
 // Amplitude of the mode sin(k q), k = 2 pi / n, of velocity component `component` along axis
 // `axis` (q the node index): |sum u e^{i k q}| * 2 / cells, whatever the phase.
@@ -65,7 +51,7 @@ double shearWaveDecayRate(CollisionModel model, double tau, int component, int a
   FluidParameters p;
   p.collision = model;
   p.tau = tau;
-  p.sides = allPeriodic();
+  p.sides = periodicSides();
   Decomposition d(MPI_COMM_SELF, size, {true, true, true});
   FluidSolver solver(d, p);
   MacroscopicFields init;
@@ -146,7 +132,7 @@ TEST(TaylorGreen3D, KineticEnergyDecaysAtTheViscousRate) {
     FluidParameters p;
     p.collision = model;
     p.tau = tau;
-    p.sides = allPeriodic();
+    p.sides = periodicSides();
     Decomposition d(MPI_COMM_SELF, {n, n, n}, {true, true, true});
     FluidSolver solver(d, p);
     MacroscopicFields init;
@@ -232,7 +218,7 @@ TEST(MassConservation3D, PeriodicBoxKeepsItsMass) {
     p.collision = model;
     p.tau = 0.7;
     p.force = {1e-5, -2e-5, 3e-5};
-    p.sides = allPeriodic();
+    p.sides = periodicSides();
     const double drift = massDrift(p, {true, true, true}, 200);
     std::printf("periodic box, %s: relative mass change over 200 steps %.3e\n",
                 model == CollisionModel::Bgk ? "BGK" : "TRT", drift);
@@ -362,7 +348,7 @@ TEST(Decomposition3D, FullyPeriodicForcedBoxMatchesOneRank) {
   p.collision = CollisionModel::Trt;
   p.tau = 0.9;
   p.force = {1e-5, -1e-5, 2e-5};
-  p.sides = allPeriodic();
+  p.sides = periodicSides();
   compareDecompositions(p, {true, true, true}, "periodic box (TRT, forced)");
 }
 

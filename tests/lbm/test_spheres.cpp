@@ -19,28 +19,16 @@
 
 #include "drag_benchmarks.h"
 #include "fluid_solver.h"
+#include "lattice_test_support.h"
 #include "measured_note.h"
 #include "solid_field.h"
 
 using namespace lbdem::lbm;
+using lbdem::test::periodicSides;
 using lbdem::test::pi;
+using lbdem::test::sphere;
 
 namespace {
-
-SideConditions periodicBox() {
-  SideConditions s;
-  for (auto& side : s) side.type = BoundaryType::Periodic;
-  return s;
-}
-
-Disk sphere(double x, double y, double z, double r) {
-  Disk d;
-  d.x = x;
-  d.y = y;
-  d.z = z;
-  d.r = r;
-  return d;
-}
 
 // Total momentum and mass of the stored populations (what streaming carries), lattice units.
 // Summed in long double, so that the sums' own round-off stays below the conservation checked.
@@ -146,7 +134,7 @@ TEST(Spheres, OneStepFromRestGivesTheFluidTheRigidMotionOfEachCoveredCell) {
     for (const Motion& m : motions) {
       FluidParameters p;
       p.tau = 0.7;
-      p.sides = periodicBox();
+      p.sides = periodicSides();
       Decomposition d(MPI_COMM_SELF, {n, n, n}, {true, true, true});
       FluidSolver solver(d, p);
       SolidField solids(d, solver.solver<D3Q19>().lattice());
@@ -202,7 +190,7 @@ TEST(Spheres, SphereMovingWithAUniformFlowFeelsNoForce) {
   for (const auto& [op, weighting] : allVariants) {
     FluidParameters p;
     p.tau = 0.7;
-    p.sides = periodicBox();
+    p.sides = periodicSides();
     Decomposition d(MPI_COMM_SELF, {24, 22, 20}, {true, true, true});
     FluidSolver solver(d, p);
     solver.initialiseEquilibrium(1.0, u[0], u[1], u[2]);
@@ -245,7 +233,7 @@ TEST(Spheres, MomentumLostByTheFluidIsWhatTheSpheresReceive) {
     FluidParameters p;
     p.collision = CollisionModel::Trt;
     p.tau = 0.65;
-    p.sides = periodicBox();
+    p.sides = periodicSides();
     p.force = {1e-5, 2e-5, -1e-5};
     const int n[3] = {26, 24, 22};
     Decomposition d(MPI_COMM_SELF, {n[0], n[1], n[2]}, {true, true, true});
