@@ -123,9 +123,18 @@ template <class S>
   if constexpr (std::is_same_v<S, double>) {
     return loadNodes(p);
   } else {
+    // One widening load (vcvtps2pd from memory): GCC 12 tuned for Zen splits the vector
+    // extension's conversion into halves, extracts and inserts, three times the instructions
+    // on the single-precision lines (the solute's collision spent a third of its time there).
+#if defined(__AVX512F__)
+    return NodeVector(_mm512_maskz_cvtps_pd(0xff, _mm256_loadu_ps(p)));  // (maskz: no -Wuninitialized)
+#elif defined(__AVX__)
+    return NodeVector(_mm256_cvtps_pd(_mm_loadu_ps(p)));
+#else
     FloatNodes v;
     std::memcpy(&v, p, sizeof v);
     return __builtin_convertvector(v, NodeVector);
+#endif
   }
 }
 template <class S>
