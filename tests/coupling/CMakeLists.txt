@@ -1,6 +1,8 @@
-# The driver's tests, in folders that mirror coupling/: case/, dem/, bed/, run/ (data/ holds the
-# inputs they share).
+# The driver's tests, in folders that mirror coupling/: case/, leach/, dem/, bed/, run/ (data/
+# holds the inputs they share).
 lbdem_add_test(test_case_config SOURCES case/test_case_config.cpp LIBS lbdem_coupling LABELS unit)
+# The shrinking core and shrinking particle against Levenspiel's closed forms and an RK4 leach.
+lbdem_add_test(test_shrinking_core SOURCES leach/test_shrinking_core.cpp LIBS lbdem_leach LABELS unit)
 # The DEM step against the Rayleigh time step of the case's particles.
 lbdem_add_test(test_dem_time_step SOURCES dem/test_dem_time_step.cpp LIBS lbdem_coupling LABELS unit)
 # MLUPS and ETA of a run and of a restarted one.

@@ -1,0 +1,7 @@
+# The leach's particle models (shrinking_core): how fast the mineral of one particle dissolves
+# (shrinking core, shrinking particle; sphere and cylinder), SI, standing on its own.
+add_library(lbdem_leach
+  shrinking_core.cpp
+)
+target_include_directories(lbdem_leach PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(lbdem_leach PUBLIC lbdem_options)
