@@ -12,6 +12,7 @@ set(LBDEM_LBM_SOURCES
   sphere_overlap.cpp
   advection_diffusion.cpp
   solute_lines.cpp
+  solute_reactions.cpp
   transport_exchange.cpp
 )
 # lbdem_lbm_library(NAME [OPTIONS...]): the library from these sources; OPTIONS (interface

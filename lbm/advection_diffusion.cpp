@@ -222,6 +222,9 @@ void AdvectionDiffusion<L>::setSolid(const std::vector<std::uint8_t>& solid) {
     throw std::invalid_argument("AdvectionDiffusion::setSolid: not one value per node");
   }
   solid_ = solid;
+  sinks_.clear();
+  sources_.clear();
+  consumed_.clear();
   // Both population arrays hold 0 at the solid nodes, which step() then leaves alone (or writes
   // 0 to, in a line with fluid nodes).
   withStored([&](auto* g) {

@@ -95,7 +95,8 @@ class AdvectionDiffusion {
   // The carrier's velocity, lattice units, one array per component (D of them), per node.
   void setVelocity(std::array<std::vector<double>, D> u);
   // Solid nodes (nonzero): no solute there, bounce-back on the links into them. Sets the
-  // concentration at the solid nodes to 0.
+  // concentration at the solid nodes to 0 and clears the reactions (setSinks, setSources: set
+  // them after the solid nodes).
   void setSolid(const std::vector<std::uint8_t>& solid);
   // Populations at the equilibrium of c (per node) and the current velocity; 0 on solid nodes.
   void setConcentration(const std::vector<double>& c);
@@ -109,9 +110,13 @@ class AdvectionDiffusion {
   // collisions sent it) over the populations it replaces. OpenMP threads take the rows in
   // contiguous shares.
   void step() {
+    react();
     collide();
     stream();
   }
+  // The step's reactions alone (step() calls it first; with Neighbour sides call it before
+  // collide()).
+  void react();
   void collide();
   void stream();
 
@@ -140,6 +145,38 @@ class AdvectionDiffusion {
   const std::array<double, kSides>& inflow() const { return in_; }
   const std::array<double, kSides>& outflow() const { return out_; }
   long stepCount() const { return steps_; }
+
+  // Reactions at fluid nodes (lbm/solute_reactions.cpp), applied at the start of each step, before
+  // its collision (operator splitting, first order in time): a first-order sink takes the
+  // fraction `rate` of the node's concentration each step (a reagent consumed at a particle's
+  // surface: rate = the uptake coefficient's share of the node times dt), a source adds `rate`
+  // of solute each step (a product released there). Both act on the populations in proportion to
+  // the weights, -w_i rate C and +w_i rate, which change C alone, not its flux. A node may appear
+  // once in each list. Throws std::invalid_argument for a node outside the block or solid, a
+  // repeated node, or a rate that is negative, not finite or (a sink) above 1/2: an explicit
+  // sink above 1/2 per step overshoots (C (1 - rate) with rate near 1 drives the populations
+  // negative); a faster reaction needs a shorter step.
+  struct NodeRate {
+    std::size_t node;  // x + nx (y + ny z)
+    double rate;       // sinks: fraction of C per step; sources: solute per step (lattice units)
+  };
+  void setSinks(std::vector<NodeRate> sinks);
+  void setSources(std::vector<NodeRate> sources);
+  const std::vector<NodeRate>& sinks() const { return sinks_; }
+  const std::vector<NodeRate>& sources() const { return sources_; }
+  // What the last step's sinks took at each node (in the order of sinks()), as the populations
+  // stored it (rounded to the storage type): what a product lattice releases in the same step.
+  const std::vector<double>& consumed() const { return consumed_; }
+  // Solute the sinks took and the sources added since the start (lattice units; compensated
+  // sums), so that mass() = initial + inflow - outflow - reacted + released to round-off.
+  double reacted() const { return reacted_; }
+  double released() const { return released_; }
+  // For a checkpoint: reacted, released and the compensations of their sums; restored after
+  // restore().
+  std::array<double, 4> reactionCounts() const {
+    return {reacted_, released_, reactedLost_, releasedLost_};
+  }
+  void restoreReactionCounts(const std::array<double, 4>& counts);
 
   // The state a checkpoint holds beside the velocity and the solid nodes: the populations node
   // by node (Q per node; in single precision the stored floats, exact as doubles), and the
@@ -241,6 +278,12 @@ class AdvectionDiffusion {
   std::vector<std::unique_ptr<double[], void (*)(void*)>> edges_;
   std::array<double, kSides> in_{}, out_{}, inLost_{}, outLost_{};
   std::vector<double> rowFlow_;  // per row: this step's inflow, then outflow, per side
+  // The reactions (setSinks, setSources) and their totals; reactStored<S>() applies them.
+  template <class S>
+  void reactStored();
+  std::vector<NodeRate> sinks_, sources_;
+  std::vector<double> consumed_;
+  double reacted_ = 0.0, released_ = 0.0, reactedLost_ = 0.0, releasedLost_ = 0.0;
   long steps_ = 0;
 };
 

@@ -58,6 +58,7 @@ void TransportExchange<L>::shareSolid(AdvectionDiffusion<L>& solute) const {
 
 template <class L>
 void TransportExchange<L>::step(AdvectionDiffusion<L>& solute) {
+  solute.react();  // the reactions first: the faces leaving below are collided after them
   solute.collide();
   std::vector<double>* receive[kSides] = {};
   for (int s = 0; s < kSides; ++s) {

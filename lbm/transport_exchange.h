@@ -24,7 +24,8 @@ class TransportExchange {
   // face nodes are solid. Both calls exchange across the solute's Neighbour sides (those
   // markNeighbourSides set).
   void shareSolid(AdvectionDiffusion<L>& solute) const;
-  // Collective: one step, the faces exchanged between the collision and the streaming.
+  // Collective: one step (the reactions, the collision of the faces, their exchange, the
+  // streaming), as AdvectionDiffusion::step() on a block with no Neighbour side.
   void step(AdvectionDiffusion<L>& solute);
 
  private:

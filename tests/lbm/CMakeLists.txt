@@ -35,9 +35,9 @@ lbdem_add_test(test_cylinder_wall SOURCES test_cylinder_wall.cpp LIBS lbdem_lbm 
 lbdem_add_test(test_cell_boundary SOURCES test_cell_boundary.cpp LIBS lbdem_lbm LABELS unit)
 # The tau study of the immersed boundary (a few minutes single-threaded): `ctest -L long`.
 lbdem_add_test(test_tau_dependence SOURCES test_tau_dependence.cpp LIBS lbdem_lbm LABELS verification long)
-# The solute lattice against analytic results, and its balance and exactness; on the AVX2 path
-# too (two vectors per line).
-foreach(name test_advection_diffusion test_solute_balance)
+# The solute lattice against analytic results, its balance and exactness, and its reactions
+# (sinks and sources); on the AVX2 path too (two vectors per line).
+foreach(name test_advection_diffusion test_solute_balance test_solute_reactions)
   lbdem_add_test(${name} SOURCES ${name}.cpp LIBS lbdem_lbm LABELS verification)
   if(TARGET lbdem_lbm_avx2)
     lbdem_add_test(${name}_avx2 SOURCES ${name}.cpp LIBS lbdem_lbm_avx2 LABELS verification)
