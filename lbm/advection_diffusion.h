@@ -71,6 +71,12 @@ struct TransportParameters {
   Precision precision = Precision::Double;    // how the populations are stored
 };
 
+// A reaction at one node (AdvectionDiffusion::setSinks, setSources).
+struct NodeRate {
+  std::size_t node;  // x + nx (y + ny z)
+  double rate;       // sinks: fraction of C per step; sources: solute per step (lattice units)
+};
+
 template <class L>
 class AdvectionDiffusion {
  public:
@@ -156,10 +162,7 @@ class AdvectionDiffusion {
   // repeated node, or a rate that is negative, not finite or (a sink) above 1/2: an explicit
   // sink above 1/2 per step overshoots (C (1 - rate) with rate near 1 drives the populations
   // negative); a faster reaction needs a shorter step.
-  struct NodeRate {
-    std::size_t node;  // x + nx (y + ny z)
-    double rate;       // sinks: fraction of C per step; sources: solute per step (lattice units)
-  };
+  using NodeRate = lbm::NodeRate;
   void setSinks(std::vector<NodeRate> sinks);
   void setSources(std::vector<NodeRate> sources);
   const std::vector<NodeRate>& sinks() const { return sinks_; }
