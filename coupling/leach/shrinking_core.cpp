@@ -157,6 +157,29 @@ LeachStep LeachingLaw::advance(LeachingParticle& p, double cs, double dt) const 
   return step;
 }
 
+LeachStep LeachingLaw::dissolve(LeachingParticle& p, double mineral) const {
+  if (!(mineral >= 0.0) || !std::isfinite(mineral)) {
+    std::ostringstream m;
+    m << "LeachingLaw::dissolve: the mineral must be non-negative and finite, got " << mineral;
+    throw std::invalid_argument(m.str());
+  }
+  const double rc0 = p.coreRadius, held = mineralHeld(p);
+  double rc1 = 0.0;
+  if (mineral < held) {
+    // The core that holds what is left: rhoB (4/3) pi rc^3 (sphere), rhoB pi rc^2 (cylinder).
+    const double left = (held - mineral) / mineral_.molarDensity;
+    rc1 =
+        geometry_ == Geometry::Sphere ? std::cbrt(left * 3.0 / (4.0 * kPi)) : std::sqrt(left / kPi);
+    rc1 = std::min(rc1, rc0);
+  }
+  p.coreRadius = rc1;
+  if (model_ == ParticleModel::ShrinkingParticle) p.radius = rc1;
+  LeachStep step;
+  step.mineralDissolved = mineralBetween(rc0, rc1);
+  step.reagentConsumed = mineral_.stoichiometry * step.mineralDissolved;
+  return step;
+}
+
 double LeachingLaw::timeToConvert(const LeachingParticle& p, double cs, double dX) const {
   if (!(dX >= 0.0)) {
     std::ostringstream m;

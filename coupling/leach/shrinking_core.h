@@ -98,6 +98,11 @@ class LeachingLaw {
   // what was left. cs <= 0 (or dt = 0) changes nothing. Throws std::invalid_argument for a
   // negative or non-finite dt.
   LeachStep advance(LeachingParticle& p, double cs, double dt) const;
+  // Dissolves `mineral` mol (mol/m for Cylinder) of p's core, or what is left of it, and returns
+  // what it dissolved and consumed: the step of a scheme that takes the consumption from
+  // elsewhere (the lattice's uptake over a quasi-steady step). Throws std::invalid_argument for a
+  // negative or non-finite amount.
+  LeachStep dissolve(LeachingParticle& p, double mineral) const;
   // The time (s) after which p's conversion has grown by dX at constant cs: the quasi-steady
   // scheme's step control. The time to full conversion when X + dX >= 1 (0 with no core left),
   // infinity for cs <= 0, 0 for dX = 0. Throws std::invalid_argument for a negative or NaN dX.

@@ -7,6 +7,9 @@ lbdem_add_test(test_shrinking_core SOURCES leach/test_shrinking_core.cpp LIBS lb
 # the surface sinks' balance and sharing, split over blocks.
 lbdem_add_test(test_particle_surfaces SOURCES leach/test_particle_surfaces.cpp LIBS lbdem_leach
                LABELS verification)
+# The quasi-steady leach of a fixed bed: its balances, its step's error, the closed form.
+lbdem_add_test(test_quasi_steady_leach SOURCES leach/test_quasi_steady_leach.cpp LIBS lbdem_leach
+               LABELS verification)
 # The DEM step against the Rayleigh time step of the case's particles.
 lbdem_add_test(test_dem_time_step SOURCES dem/test_dem_time_step.cpp LIBS lbdem_coupling LABELS unit)
 # MLUPS and ETA of a run and of a restarted one.

@@ -233,6 +233,30 @@ TEST(ShrinkingCore, StepPastFullConversionDissolvesOnlyWhatWasLeft) {
     }
 }
 
+// dissolve() takes an amount from elsewhere (the lattice's uptake over a quasi-steady step): the
+// core then holds that much less, to the round-off of a cube or square root (1e-14 of the held
+// mineral), the reagent is sigma times it, a shrinking particle's radius follows its core, and
+// more than is left dissolves what is left.
+TEST(ShrinkingCore, DissolveTakesAGivenAmountOrWhatIsLeft) {
+  for (Geometry g : kGeometries)
+    for (ParticleModel model : kModels) {
+      const LeachingLaw law(g, model, mineral(g, 1.0));
+      LeachingParticle p = atConversion(g, model, 0.3);
+      const double held = law.mineralHeld(p);
+      const LeachStep step = law.dissolve(p, 0.25 * held);
+      EXPECT_NEAR(step.mineralDissolved, 0.25 * held, 1e-14 * held)
+          << name(g) << ", " << name(model);
+      EXPECT_NEAR(law.mineralHeld(p), 0.75 * held, 1e-14 * held);
+      EXPECT_EQ(step.reagentConsumed, kSigma * step.mineralDissolved);
+      EXPECT_EQ(p.radius, model == ParticleModel::ShrinkingCore ? kRadius : p.coreRadius);
+      const double left = law.mineralHeld(p);
+      EXPECT_NEAR(law.dissolve(p, 2.0 * left).mineralDissolved, left, 1e-14 * held);
+      EXPECT_EQ(p.coreRadius, 0.0);
+      EXPECT_EQ(law.dissolve(p, 1.0).mineralDissolved, 0.0);
+      EXPECT_THROW(law.dissolve(p, -1.0), std::invalid_argument);
+    }
+}
+
 // No reagent, no reaction: cs <= 0 takes up nothing, changes nothing, and never converts.
 TEST(ShrinkingCore, NoReagentNoReaction) {
   for (Geometry g : kGeometries)

@@ -1,0 +1,205 @@
+#include "quasi_steady_leach.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <stdexcept>
+#include <string>
+#include <unordered_map>
+
+namespace lbdem::leach {
+
+namespace {
+
+void requirePositive(const char* name, double value) {
+  if (std::isfinite(value) && value > 0.0) return;
+  throw std::invalid_argument(std::string("QuasiSteadyLeach: ") + name +
+                              " must be positive and finite, got " + std::to_string(value));
+}
+
+lbm::Side onlySide(const std::array<lbm::TransportSide, lbm::kSides>& sides,
+                   lbm::TransportSideType type, const char* what) {
+  int found = -1;
+  for (int s = 0; s < lbm::kSides; ++s) {
+    if (sides[std::size_t(s)].type != type) continue;
+    if (found >= 0) {
+      throw std::invalid_argument(std::string("QuasiSteadyLeach: more than one ") + what);
+    }
+    found = s;
+  }
+  if (found < 0) throw std::invalid_argument(std::string("QuasiSteadyLeach: no ") + what);
+  return lbm::Side(found);
+}
+
+template <class L>
+lbm::TransportParameters soluteParameters(const std::array<lbm::TransportSide, lbm::kSides>& sides,
+                                          double diffusivity, const LeachSettings& s) {
+  lbm::TransportParameters p;
+  p.diffusivity = diffusivity * s.dt / (s.dx * s.dx);
+  p.sides = sides;
+  p.precision = s.precision;
+  return p;
+}
+
+}  // namespace
+
+template <class L>
+QuasiSteadyLeach<L>::QuasiSteadyLeach(std::array<int, 3> n,
+                                      const std::array<lbm::TransportSide, lbm::kSides>& sides,
+                                      std::array<std::vector<double>, D> velocity,
+                                      std::vector<LatticeParticle> particles,
+                                      std::vector<LeachingParticle> states, const LeachingLaw& law,
+                                      const LeachSettings& settings)
+    : n_(n),
+      inlet_(onlySide(sides, lbm::TransportSideType::Concentration, "inlet (Concentration side)")),
+      outlet_(onlySide(sides, lbm::TransportSideType::Outflow, "outlet (Outflow side)")),
+      law_(law),
+      settings_(settings),
+      lattice_(std::move(particles)),
+      states_(std::move(states)),
+      reagent_(n, soluteParameters<L>(sides, settings.reagentDiffusivity, settings)),
+      product_(n, soluteParameters<L>(sides, settings.productDiffusivity, settings)) {
+  requirePositive("dx", settings.dx);
+  requirePositive("dt", settings.dt);
+  requirePositive("inletReagent", settings.inletReagent);
+  requirePositive("productPerMineral", settings.productPerMineral);
+  requirePositive("conversionStep", settings.conversionStep);
+  requirePositive("steadyTolerance", settings.steadyTolerance);
+  if (settings.window < 1) throw std::invalid_argument("QuasiSteadyLeach: window below 1");
+  if (lattice_.size() != states_.size()) {
+    throw std::invalid_argument("QuasiSteadyLeach: not one state per particle");
+  }
+  LatticeBlock block;
+  for (int a = 0; a < D; ++a) {
+    block.size[std::size_t(a)] = block.global[std::size_t(a)] = n[std::size_t(a)];
+    block.periodic[std::size_t(a)] =
+        sides[std::size_t(2 * a)].type == lbm::TransportSideType::Periodic;
+  }
+  if (D == 2) block.size[2] = block.global[2] = 1;
+  surfaces_ = particleSurfaces<L>(block, lattice_);
+  for (auto* s : {&reagent_, &product_}) {
+    s->setVelocity(velocity);
+    s->setSolid(surfaces_.solid);
+  }
+  reagent_.setSideConcentration(inlet_, settings.inletReagent);
+  product_.setSideConcentration(inlet_, 0.0);
+  // The flow out through the outlet's fluid nodes: the outward velocity summed over its face.
+  const int axis = lbm::axisOf(outlet_), end = lbm::endOf(outlet_);
+  const int at = end > 0 ? n[std::size_t(axis)] - 1 : 0;
+  for (int z = 0; z < (D == 3 ? n[2] : 1); ++z) {
+    for (int y = 0; y < n[1]; ++y) {
+      for (int x = 0; x < n[0]; ++x) {
+        const int c[3] = {x, y, z};
+        if (c[axis] != at) continue;
+        const std::size_t k = reagent_.node(x, y, z);
+        if (!surfaces_.solid[k]) outletFlow_ += end * velocity[std::size_t(axis)][k];
+      }
+    }
+  }
+  if (!(outletFlow_ > 0.0)) {
+    throw std::invalid_argument("QuasiSteadyLeach: no flow leaves through the outlet");
+  }
+  for (const LeachingParticle& p : states_) initialMineral_ += law_.mineralHeld(p);
+}
+
+template <class L>
+double QuasiSteadyLeach<L>::amount(double latticeAmount) const {
+  return latticeAmount * std::pow(settings_.dx, D);
+}
+
+template <class L>
+long QuasiSteadyLeach<L>::settle(lbm::AdvectionDiffusion<L>& lattice, Rates& rates) const {
+  Rates last;
+  long steps = 0;
+  for (;;) {
+    // Net through the inlet and through the outlet (the solver counts each side both ways).
+    auto in = [&] {
+      return lattice.inflow()[std::size_t(inlet_)] - lattice.outflow()[std::size_t(inlet_)];
+    };
+    auto out = [&] {
+      return lattice.outflow()[std::size_t(outlet_)] - lattice.inflow()[std::size_t(outlet_)];
+    };
+    const double in0 = in(), out0 = out();
+    const double reacted0 = lattice.reacted(), released0 = lattice.released();
+    for (int t = 0; t < settings_.window; ++t) lattice.step();
+    steps += settings_.window;
+    const double w = settings_.window;
+    rates = {(in() - in0) / w, (out() - out0) / w, (lattice.reacted() - reacted0) / w,
+             (lattice.released() - released0) / w};
+    const double scale = std::max({std::abs(rates.in), std::abs(rates.out), std::abs(rates.reacted),
+                                   std::abs(rates.released), std::numeric_limits<double>::min()});
+    const double change = std::max({std::abs(rates.in - last.in), std::abs(rates.out - last.out),
+                                    std::abs(rates.reacted - last.reacted),
+                                    std::abs(rates.released - last.released)});
+    if (steps > settings_.window && change <= settings_.steadyTolerance * scale) return steps;
+    if (steps >= settings_.maxSolveSteps) {
+      throw std::runtime_error("QuasiSteadyLeach: the solute did not settle within " +
+                               std::to_string(settings_.maxSolveSteps) + " steps");
+    }
+    last = rates;
+  }
+}
+
+template <class L>
+LeachPoint QuasiSteadyLeach<L>::advance(double until) {
+  const std::size_t count = states_.size();
+  const double dt = settings_.dt, sigma = law_.mineral().stoichiometry;
+  // The reagent's sinks on the cores of now, and its steady field.
+  std::vector<double> uptake(count);
+  for (std::size_t p = 0; p < count; ++p) {
+    uptake[p] = latticeUptake(law_.uptakeRate(states_[p], 1.0), dt, settings_.dx, D);
+  }
+  const SurfaceSinks sinks = surfaceSinks(surfaces_, uptake, surfaces_.links);
+  reagent_.setSinks(sinks.sinks);
+  Rates reagent, product;
+  long steps = settle(reagent_, reagent);
+  const std::vector<double> taken = particleConsumption(sinks, reagent_.consumed(), count);
+  // Each particle's surface concentration, and the step: no conversion grows by more than
+  // conversionStep, no core dissolves more than it holds at the steady uptake.
+  double span = std::max(until - point_.time, 0.0);
+  std::vector<double> rate(count, 0.0);  // reagent taken up, mol/s (mol/(s m) in 2D)
+  for (std::size_t p = 0; p < count; ++p) {
+    rate[p] = amount(taken[p]) / dt;
+    if (uptake[p] <= 0.0 || rate[p] <= 0.0) continue;
+    const double cs = taken[p] / uptake[p];
+    span = std::min(span, law_.timeToConvert(states_[p], cs, settings_.conversionStep));
+    span = std::min(span, sigma * law_.mineralHeld(states_[p]) / rate[p]);
+  }
+  // The cores dissolve what the steady field takes up over the step; the product they release
+  // is the product lattice's sources.
+  double dissolved = 0.0;
+  std::unordered_map<std::size_t, std::size_t> sourceOf;
+  std::vector<lbm::NodeRate> sources;
+  for (std::size_t p = 0; p < count; ++p) {
+    const LeachStep step = law_.dissolve(states_[p], rate[p] * span / sigma);
+    dissolved += step.mineralDissolved;
+    if (span <= 0.0 || surfaces_.links[p] == 0) continue;
+    // Released per solute step, in lattice amounts, shared over the surface by links.
+    const double release =
+        settings_.productPerMineral * step.mineralDissolved / span * dt / std::pow(settings_.dx, D);
+    for (const SurfaceNode& s : surfaces_.nodes[p]) {
+      auto [it, added] = sourceOf.try_emplace(s.node, sources.size());
+      if (added) sources.push_back({s.node, 0.0});
+      sources[it->second].rate += release * double(s.links) / double(surfaces_.links[p]);
+    }
+  }
+  product_.setSources(sources);
+  steps += settle(product_, product);
+  point_.time += span;
+  point_.mineralDissolved += dissolved;
+  point_.extraction = initialMineral_ > 0.0 ? point_.mineralDissolved / initialMineral_ : 0.0;
+  point_.effluentReagent = reagent.out / outletFlow_;
+  point_.effluentProduct = product.out / outletFlow_;
+  point_.reagentIn += amount(reagent.in) / dt * span;
+  point_.reagentOut += amount(reagent.out) / dt * span;
+  point_.productOut += amount(product.out) / dt * span;
+  point_.productIn += amount(product.in) / dt * span;
+  point_.solveSteps = steps;
+  return point_;
+}
+
+template class QuasiSteadyLeach<lbm::D2Q5>;
+template class QuasiSteadyLeach<lbm::D3Q7>;
+
+}  // namespace lbdem::leach

@@ -1,0 +1,108 @@
+#pragma once
+// The leach of a fixed bed on one block, quasi-steady: a leach lasts days and the reagent and
+// product fields settle in minutes, so the leach advances in steps over which the fields are
+// held at their steady state on the cores of the step's start.
+//
+// Each step: the reagent lattice (a solute lattice with the particles' surface sinks,
+// particle_surfaces.h, their coefficients from each core's uptake at unit concentration) is
+// brought to steady state from its last state; each particle's surface concentration is then
+// what its sinks take over its coefficient. The step is as long as lets no particle's conversion
+// grow by more than `conversionStep` at that concentration (LeachingLaw::timeToConvert), and each
+// particle dissolves what the steady lattice takes up over it (LeachingLaw::dissolve): the
+// reagent that came in minus what went out over the step is, by the lattice's steady balance,
+// sigma times the mineral dissolved, to the steady tolerance. The product lattice, with the
+// particles' release rates as sources on their surface nodes, is brought to steady state the
+// same way and gives the effluent's product. The error of holding the fields over a step is first
+// order in it: halving `conversionStep` is the check.
+//
+// SI outside, lattice units inside: the lattice's concentrations are mol/m^3 as they are, its
+// amounts per node volume dx^D (per metre of depth in 2D), its step dt seconds. The velocity is
+// the flow's, frozen, in lattice units of this step (nodes per step).
+
+#include <array>
+#include <vector>
+
+#include "advection_diffusion.h"
+#include "particle_surfaces.h"
+#include "shrinking_core.h"
+
+namespace lbdem::leach {
+
+struct LeachSettings {
+  double dx = 0.0;                  // m
+  double dt = 0.0;                  // s per solute step
+  double reagentDiffusivity = 0.0;  // m^2/s
+  double productDiffusivity = 0.0;  // m^2/s
+  double inletReagent = 0.0;        // mol/m^3 at the inlet
+  double productPerMineral = 1.0;   // mol of product released per mol of mineral dissolved
+  double conversionStep = 0.01;     // the most a particle's conversion grows in one step
+  double steadyTolerance = 1e-9;    // relative change of the rates over a window: steady
+  int window = 250;                 // steps between the checks of steadiness
+  long maxSolveSteps = 2'000'000;   // a solve that has not settled by then fails
+  lbm::Precision precision = lbm::Precision::Double;
+};
+
+// Where the leach stands after a step.
+struct LeachPoint {
+  double time = 0.0;             // s since the start
+  double extraction = 0.0;       // mineral dissolved over the mineral at the start
+  double effluentReagent = 0.0;  // mol/m^3, flow-weighted over the outlet, this step's field
+  double effluentProduct = 0.0;  // mol/m^3, the same
+  double reagentIn = 0.0;        // mol (mol/m in 2D) since the start, at the steady rates
+  double reagentOut = 0.0;
+  double productOut = 0.0;
+  double productIn = 0.0;         // net through the inlet: negative, what diffuses into the feed
+  double mineralDissolved = 0.0;  // mol (mol/m in 2D) since the start
+  long solveSteps = 0;            // solute steps this leach step took, both lattices
+};
+
+template <class L>
+class QuasiSteadyLeach {
+ public:
+  static constexpr int D = L::D;
+  // n: nodes per axis; sides of the solute lattices (the inlet a Concentration side, set to
+  // settings.inletReagent for the reagent and 0 for the product; the outlet an Outflow side);
+  // velocity: per node, lattice units; particles in lattice units and their states in SI (the
+  // same order). Throws std::invalid_argument for non-positive settings, a particle count that
+  // does not match, or sinks the lattice cannot take (surfaceSinks).
+  QuasiSteadyLeach(std::array<int, 3> n, const std::array<lbm::TransportSide, lbm::kSides>& sides,
+                   std::array<std::vector<double>, D> velocity,
+                   std::vector<LatticeParticle> particles, std::vector<LeachingParticle> states,
+                   const LeachingLaw& law, const LeachSettings& settings);
+
+  // One leach step, no longer than up to `until` seconds (the end of the run). Throws
+  // std::runtime_error when a lattice does not settle within maxSolveSteps.
+  LeachPoint advance(double until);
+  const LeachPoint& point() const { return point_; }
+  const std::vector<LeachingParticle>& particles() const { return states_; }
+  double initialMineral() const { return initialMineral_; }
+
+ private:
+  // What crossed a lattice per step, averaged over the last window of settle(): in through the
+  // inlet and out through the outlet (each net of what crossed it the other way), what reacted
+  // and what was released.
+  struct Rates {
+    double in = 0, out = 0, reacted = 0, released = 0;
+  };
+  // Steps `lattice` in windows until its rates change by less than the tolerance from one window
+  // to the next (relative to the largest of them); returns the steps taken.
+  long settle(lbm::AdvectionDiffusion<L>& lattice, Rates& rates) const;
+  double amount(double latticeAmount) const;  // node volumes x mol/m^3 to mol (mol/m in 2D)
+
+  std::array<int, 3> n_;
+  lbm::Side inlet_, outlet_;
+  LeachingLaw law_;
+  LeachSettings settings_;
+  std::vector<LatticeParticle> lattice_;
+  std::vector<LeachingParticle> states_;
+  ParticleSurfaces surfaces_;
+  lbm::AdvectionDiffusion<L> reagent_, product_;
+  double outletFlow_ = 0.0;  // node volumes per step through the outlet
+  double initialMineral_ = 0.0;
+  LeachPoint point_;
+};
+
+extern template class QuasiSteadyLeach<lbm::D2Q5>;
+extern template class QuasiSteadyLeach<lbm::D3Q7>;
+
+}  // namespace lbdem::leach

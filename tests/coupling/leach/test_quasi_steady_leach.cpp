@@ -1,0 +1,164 @@
+// The quasi-steady leach of a fixed bed (leach/quasi_steady_leach.h), 2D: the reagent that came in
+// less what went out is sigma times the mineral dissolved and the product that went out is the
+// product released, at every step; halving the conversion step moves the recovery curve by less
+// than 0.5 % (the issue's bound); a particle in a fast, strong flow leaches as the closed form at
+// the inlet's concentration.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "quasi_steady_leach.h"
+
+using namespace lbdem;
+using leach::LeachPoint;
+
+namespace {
+
+struct Bed {
+  double u = 0.02;                  // lattice units, along x
+  double rateConstant = 1e-6;       // m/s
+  double shellDiffusivity = 1e-10;  // m^2/s
+  double reagentDiffusivity = 1e-9;
+  double productDiffusivity = 0.7e-9;
+  std::vector<leach::LatticeParticle> disks = {
+      {12.0, 8.0, 0, 3.5}, {24.0, 8.3, 0, 3.5}, {36.0, 7.6, 0, 3.5}};
+};
+
+// A channel of 48 x 16 nodes, periodic across, the reagent fed at 50 mol/m^3 on the left and
+// leaving on the right, dx = 0.1 mm and a solute step of 1 s (D = 1e-9 m^2/s is 0.1 in lattice
+// units); mineral 200 mol/m^3, 1.5 mol of reagent per mol.
+leach::QuasiSteadyLeach<lbm::D2Q5> channel(const Bed& bed, double conversionStep) {
+  std::array<lbm::TransportSide, lbm::kSides> sides{};
+  sides[int(lbm::Side::Left)] = {lbm::TransportSideType::Concentration, 0.0};
+  sides[int(lbm::Side::Right)].type = lbm::TransportSideType::Outflow;
+  sides[int(lbm::Side::Bottom)].type = sides[int(lbm::Side::Top)].type =
+      lbm::TransportSideType::Periodic;
+  const std::array<int, 3> n = {48, 16, 1};
+  const std::size_t nodes = std::size_t(n[0] * n[1]);
+  leach::MineralProperties mineral;
+  mineral.molarDensity = 200.0;
+  mineral.stoichiometry = 1.5;
+  mineral.rateConstant = bed.rateConstant;
+  mineral.shellDiffusivity = bed.shellDiffusivity;
+  const leach::LeachingLaw law(leach::Geometry::Cylinder, leach::ParticleModel::ShrinkingCore,
+                               mineral);
+  std::vector<leach::LeachingParticle> states;
+  for (const auto& d : bed.disks) states.push_back(leach::LeachingLaw::fresh(d.r * 1e-4));
+  leach::LeachSettings s;
+  s.dx = 1e-4;
+  s.dt = 1.0;
+  s.reagentDiffusivity = bed.reagentDiffusivity;
+  s.productDiffusivity = bed.productDiffusivity;
+  s.inletReagent = 50.0;
+  s.conversionStep = conversionStep;
+  // The carrier: potential flow past each disk, superposed on the mean flow u (its normal
+  // velocity vanishes on a lone disk's surface, so that no solute is driven into it and piled up
+  // there): u_x = u (1 - sum R^2 cos 2t / r^2), u_y = -u sum R^2 sin 2t / r^2.
+  std::array<std::vector<double>, 2> velocity = {std::vector<double>(nodes, bed.u),
+                                                 std::vector<double>(nodes, 0.0)};
+  for (int y = 0; y < n[1]; ++y) {
+    for (int x = 0; x < n[0]; ++x) {
+      const std::size_t k = std::size_t(x + n[0] * y);
+      for (const auto& d : bed.disks) {
+        const double dx = x - d.x, dy = y - d.y, r2 = dx * dx + dy * dy;
+        if (r2 < d.r * d.r) {
+          velocity[0][k] = velocity[1][k] = 0.0;
+          break;
+        }
+        const double a = d.r * d.r / (r2 * r2);  // R^2 / r^2 over r^2
+        velocity[0][k] -= bed.u * a * (dx * dx - dy * dy);
+        velocity[1][k] -= bed.u * a * 2.0 * dx * dy;
+      }
+    }
+  }
+  return leach::QuasiSteadyLeach<lbm::D2Q5>(n, sides, velocity, bed.disks, states, law, s);
+}
+
+std::vector<LeachPoint> curve(const Bed& bed, double conversionStep, double until) {
+  auto leach = channel(bed, conversionStep);
+  std::vector<LeachPoint> points;
+  while (leach.point().time < until) points.push_back(leach.advance(until));
+  return points;
+}
+
+}  // namespace
+
+TEST(QuasiSteadyLeach, ReagentAndProductBalanceTheMineralDissolved) {
+  const Bed bed;
+  auto leach = channel(bed, 0.02);
+  for (int k = 0; k < 12; ++k) {
+    const LeachPoint p = leach.advance(1e9);
+    // The steady fields' balances, held to the steady tolerance (1e-9 of the rates over a
+    // window) and the round-off of sums over some 700 nodes: 1e-7 leaves room for both.
+    EXPECT_NEAR(p.reagentIn - p.reagentOut, 1.5 * p.mineralDissolved, 1e-7 * p.reagentIn)
+        << "in " << p.reagentIn << " out " << p.reagentOut;
+    // The product leaves through the outlet and, diffusing against the flow, a little through
+    // the inlet (its feed holds none).
+    EXPECT_NEAR(p.productOut - p.productIn, p.mineralDissolved, 1e-7 * p.mineralDissolved);
+    EXPECT_LT(p.productIn, 0.0);
+    EXPECT_LT(-p.productIn, 0.1 * p.productOut);
+    EXPECT_GT(p.effluentReagent, 0.0);
+    EXPECT_LT(p.effluentReagent, 50.0);
+  }
+  const LeachPoint& last = leach.point();
+  EXPECT_GT(last.extraction, 0.1);  // the bed has leached
+  EXPECT_NEAR(last.extraction, last.mineralDissolved / leach.initialMineral(), 1e-15);
+  std::printf(
+      "12 steps: %.0f s, extraction %.4f, effluent reagent %.3f and product %.4f "
+      "mol/m^3\n",
+      last.time, last.extraction, last.effluentReagent, last.effluentProduct);
+}
+
+// The fields held over a step: an error first order in the step, checked the issue's way.
+TEST(QuasiSteadyLeach, HalvingTheConversionStepMovesTheRecoveryCurveByLessThanHalfAPercent) {
+  const Bed bed;
+  const double until = 1500.0;
+  const std::vector<LeachPoint> coarse = curve(bed, 0.04, until), fine = curve(bed, 0.02, until);
+  // The coarse curve, piecewise linear from (0, 0), at the fine curve's times.
+  auto at = [&](double t) {
+    double t0 = 0.0, x0 = 0.0;
+    for (const LeachPoint& p : coarse) {
+      if (p.time >= t) return x0 + (p.extraction - x0) * (t - t0) / (p.time - t0);
+      t0 = p.time;
+      x0 = p.extraction;
+    }
+    return x0;
+  };
+  double worst = 0.0;
+  for (const LeachPoint& p : fine) worst = std::max(worst, std::abs(p.extraction - at(p.time)));
+  std::printf("extraction %.4f at %.0f s; %zu and %zu steps; largest difference %.2e\n",
+              fine.back().extraction, until, coarse.size(), fine.size(), worst);
+  EXPECT_GT(fine.back().extraction, 0.2);
+  EXPECT_LT(worst, 0.005);
+}
+
+// One disk reacting slowly (Da = k R / D = 9e-5, the shell's resistance 1e-4 of the
+// reaction's) in a reagent that reaches it by diffusion from the inlet 20 nodes upstream (D = 0.4
+// in lattice units, the flow a trickle, u = 1e-4 node per step): the uptake, 0.011 node volumes x
+// mol/m^3 per step, drops the concentration over the 20 nodes of the channel's 16-node width by
+// some 0.07 % of the inlet's, so the disk leaches as the reaction-controlled closed form at the
+// inlet's concentration, t / tau_r = 1 - (1 - X)^(1/2), tau_r = sigma rhoB R / (k C): within 1 %
+// of tau_r, as the issue asks. What is left is the scheme's own: each step dissolves at the
+// uptake of its start, which falls as the core shrinks (first order in the step: 0.7 % of tau_r
+// at conversion steps of 0.02).
+TEST(QuasiSteadyLeach, ASlowReactionFedByDiffusionFollowsTheClosedForm) {
+  Bed bed;
+  bed.u = 1e-4;
+  bed.reagentDiffusivity = bed.productDiffusivity = 4e-9;  // 0.4 in lattice units
+  bed.rateConstant = 1e-9;
+  bed.shellDiffusivity = 1e-3;
+  bed.disks = {{20.0, 8.0, 0, 3.5}};
+  const double tau = 1.5 * 200.0 * 3.5e-4 / (1e-9 * 50.0);
+  const std::vector<LeachPoint> points = curve(bed, 0.02, 0.6 * tau);
+  double worst = 0.0;
+  for (const LeachPoint& p : points) {
+    const double t = tau * (1.0 - std::sqrt(1.0 - p.extraction));
+    worst = std::max(worst, std::abs(t - p.time) / tau);
+  }
+  std::printf("tau_r %.4g s, %zu steps to X = %.3f; largest |t - t_closed| %.2e tau\n", tau,
+              points.size(), points.back().extraction, worst);
+  EXPECT_GT(points.back().extraction, 0.8);
+  EXPECT_LT(worst, 0.01);
+}
