@@ -162,3 +162,64 @@ TEST(QuasiSteadyLeach, ASlowReactionFedByDiffusionFollowsTheClosedForm) {
   EXPECT_GT(points.back().extraction, 0.8);
   EXPECT_LT(worst, 0.01);
 }
+
+// The same balances in 3D: two spheres in potential flow (u_x = u (1 + R^3 / 2 r^3 - 3 R^3 x^2 /
+// 2 r^5), u_y and u_z = -3 u R^3 x (y, z) / 2 r^5 about each) through a box periodic across.
+TEST(QuasiSteadyLeach, ReagentAndProductBalanceTheMineralDissolvedIn3D) {
+  const std::array<int, 3> n = {32, 12, 12};
+  const std::size_t nodes = std::size_t(n[0] * n[1] * n[2]);
+  const std::vector<leach::LatticeParticle> spheres = {{10.0, 6.0, 5.5, 3.0},
+                                                       {22.0, 5.6, 6.2, 3.0}};
+  const double u = 0.02;
+  std::array<std::vector<double>, 3> velocity = {std::vector<double>(nodes, u),
+                                                 std::vector<double>(nodes, 0.0),
+                                                 std::vector<double>(nodes, 0.0)};
+  for (int z = 0; z < n[2]; ++z) {
+    for (int y = 0; y < n[1]; ++y) {
+      for (int x = 0; x < n[0]; ++x) {
+        const std::size_t k = std::size_t(x + n[0] * (y + n[1] * z));
+        for (const auto& s : spheres) {
+          const double d[3] = {x - s.x, y - s.y, z - s.z};
+          const double r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+          if (r2 < s.r * s.r) {
+            velocity[0][k] = velocity[1][k] = velocity[2][k] = 0.0;
+            break;
+          }
+          const double r3 = s.r * s.r * s.r, r5 = r2 * r2 * std::sqrt(r2);
+          velocity[0][k] += u * r3 * (0.5 / (r2 * std::sqrt(r2)) - 1.5 * d[0] * d[0] / r5);
+          velocity[1][k] -= 1.5 * u * r3 * d[0] * d[1] / r5;
+          velocity[2][k] -= 1.5 * u * r3 * d[0] * d[2] / r5;
+        }
+      }
+    }
+  }
+  std::array<lbm::TransportSide, lbm::kSides> sides{};
+  sides[int(lbm::Side::Left)] = {lbm::TransportSideType::Concentration, 0.0};
+  sides[int(lbm::Side::Right)].type = lbm::TransportSideType::Outflow;
+  for (lbm::Side s : {lbm::Side::Bottom, lbm::Side::Top, lbm::Side::Back, lbm::Side::Front}) {
+    sides[int(s)].type = lbm::TransportSideType::Periodic;
+  }
+  leach::MineralProperties mineral{200.0, 1.5, 1e-6, 1e-10};
+  const leach::LeachingLaw law(leach::Geometry::Sphere, leach::ParticleModel::ShrinkingCore,
+                               mineral);
+  std::vector<leach::LeachingParticle> states(2, leach::LeachingLaw::fresh(3e-4));
+  leach::LeachSettings s;
+  s.dx = 1e-4;
+  s.dt = 1.0;
+  s.reagentDiffusivity = 1e-9;
+  s.productDiffusivity = 0.7e-9;
+  s.inletReagent = 50.0;
+  s.conversionStep = 0.05;
+  leach::QuasiSteadyLeach<lbm::D3Q7> leach(n, sides, velocity, spheres, states, law, s);
+  for (int k = 0; k < 5; ++k) {
+    const LeachPoint p = leach.advance(1e9);
+    EXPECT_NEAR(p.reagentIn - p.reagentOut, 1.5 * p.mineralDissolved, 1e-7 * p.reagentIn);
+    EXPECT_NEAR(p.productOut - p.productIn, p.mineralDissolved, 1e-7 * p.mineralDissolved);
+  }
+  EXPECT_GT(leach.point().extraction, 0.1);
+  std::printf(
+      "3D, 5 steps: %.0f s, extraction %.4f, effluent reagent %.3f and product %.4f "
+      "mol/m^3\n",
+      leach.point().time, leach.point().extraction, leach.point().effluentReagent,
+      leach.point().effluentProduct);
+}
