@@ -127,7 +127,9 @@ template <class S>
     // extension's conversion into halves, extracts and inserts, three times the instructions
     // on the single-precision lines (the solute's collision spent a third of its time there).
 #if defined(__AVX512F__)
-    return NodeVector(_mm512_maskz_cvtps_pd(0xff, _mm256_loadu_ps(p)));  // (maskz: no -Wuninitialized)
+    // (The zero-masked form with every lane set: the same instruction, without the plain
+    // intrinsic's -Wuninitialized from its undefined pass-through operand.)
+    return NodeVector(_mm512_maskz_cvtps_pd(0xff, _mm256_loadu_ps(p)));
 #elif defined(__AVX__)
     return NodeVector(_mm256_cvtps_pd(_mm_loadu_ps(p)));
 #else
