@@ -3,6 +3,7 @@
 // start of each step and counted as the populations store them.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -19,56 +20,38 @@ void addCompensated(double& total, double& lost, double value) {
   total = t;
 }
 
+// Throws std::invalid_argument, naming `who`, the node and the rate, for a node outside the
+// block, solid or listed twice, or a rate that is not finite, negative or above `most`.
+void checkReactions(const char* who, const std::vector<NodeRate>& list,
+                    const std::vector<std::uint8_t>& solid, double most) {
+  std::vector<std::uint8_t> seen(solid.size(), 0);
+  for (const NodeRate& r : list) {
+    auto refuse = [&](const std::string& why) {
+      throw std::invalid_argument(std::string("AdvectionDiffusion::") + who + ": node " +
+                                  std::to_string(r.node) + " " + why);
+    };
+    if (r.node >= solid.size()) refuse("is outside the block");
+    if (solid[r.node]) refuse("is solid");
+    if (seen[r.node]++) refuse("is listed twice");
+    if (!std::isfinite(r.rate) || r.rate < 0.0 || r.rate > most) {
+      refuse("has rate " + std::to_string(r.rate) +
+             (std::isinf(most) ? ", negative or not finite" : ", not in [0, 1/2] per step"));
+    }
+  }
+}
+
 }  // namespace
 
 template <class L>
 void AdvectionDiffusion<L>::setSinks(std::vector<NodeRate> sinks) {
-  std::vector<std::uint8_t> seen(nodes_, 0);
-  for (const NodeRate& s : sinks) {
-    if (s.node >= nodes_) {
-      throw std::invalid_argument("AdvectionDiffusion::setSinks: node " + std::to_string(s.node) +
-                                  " is outside the block");
-    }
-    if (solid_[s.node]) {
-      throw std::invalid_argument("AdvectionDiffusion::setSinks: node " + std::to_string(s.node) +
-                                  " is solid");
-    }
-    if (seen[s.node]++) {
-      throw std::invalid_argument("AdvectionDiffusion::setSinks: node " + std::to_string(s.node) +
-                                  " is listed twice");
-    }
-    if (!std::isfinite(s.rate) || s.rate < 0.0 || s.rate > 0.5) {
-      throw std::invalid_argument("AdvectionDiffusion::setSinks: rate " + std::to_string(s.rate) +
-                                  " at node " + std::to_string(s.node) +
-                                  " is not in [0, 1/2] per step");
-    }
-  }
+  checkReactions("setSinks", sinks, solid_, 0.5);
   sinks_ = std::move(sinks);
   consumed_.assign(sinks_.size(), 0.0);
 }
 
 template <class L>
 void AdvectionDiffusion<L>::setSources(std::vector<NodeRate> sources) {
-  std::vector<std::uint8_t> seen(nodes_, 0);
-  for (const NodeRate& s : sources) {
-    if (s.node >= nodes_) {
-      throw std::invalid_argument("AdvectionDiffusion::setSources: node " + std::to_string(s.node) +
-                                  " is outside the block");
-    }
-    if (solid_[s.node]) {
-      throw std::invalid_argument("AdvectionDiffusion::setSources: node " + std::to_string(s.node) +
-                                  " is solid");
-    }
-    if (seen[s.node]++) {
-      throw std::invalid_argument("AdvectionDiffusion::setSources: node " + std::to_string(s.node) +
-                                  " is listed twice");
-    }
-    if (!std::isfinite(s.rate) || s.rate < 0.0) {
-      throw std::invalid_argument("AdvectionDiffusion::setSources: rate " + std::to_string(s.rate) +
-                                  " at node " + std::to_string(s.node) +
-                                  " is negative or not finite");
-    }
-  }
+  checkReactions("setSources", sources, solid_, std::numeric_limits<double>::infinity());
   sources_ = std::move(sources);
 }
 

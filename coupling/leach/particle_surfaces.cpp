@@ -227,10 +227,6 @@ std::vector<double> particleConsumption(const SurfaceSinks& sinks,
   return taken;
 }
 
-double latticeUptake(double coefficient, double dt, double dx, int dimensions) {
-  return coefficient * dt / std::pow(dx, dimensions);
-}
-
 template ParticleSurfaces particleSurfaces<lbm::D2Q5>(const LatticeBlock&,
                                                       const std::vector<LatticeParticle>&);
 template ParticleSurfaces particleSurfaces<lbm::D3Q7>(const LatticeBlock&,

@@ -1,7 +1,7 @@
 #pragma once
 // Where the leach's particles meet the solute lattice: which nodes of a block they cover (the
 // solute's solid nodes) and, per particle, the fluid nodes on its surface, with the sinks that
-// take up its reagent there. Lattice units (node spacing 1) throughout, but for latticeUptake.
+// take up its reagent there. Lattice units (node spacing 1) throughout.
 //
 // A node is covered by a particle when its centre lies within the particle's radius; the
 // solute bounces back on the links into covered nodes (AdvectionDiffusion::setSolid), half-way
@@ -80,9 +80,5 @@ SurfaceSinks surfaceSinks(const ParticleSurfaces& surfaces, const std::vector<do
 std::vector<double> particleConsumption(const SurfaceSinks& sinks,
                                         const std::vector<double>& consumed,
                                         std::size_t particleCount);
-
-// An uptake coefficient in SI (m^3/s in 3D; in 2D m^2/s, per metre of a disk's length) as node
-// volumes per step of dt seconds on a lattice of spacing dx metres, in D dimensions.
-double latticeUptake(double coefficient, double dt, double dx, int dimensions);
 
 }  // namespace lbdem::leach

@@ -104,8 +104,8 @@ QuasiSteadyLeach<L>::QuasiSteadyLeach(std::array<int, 3> n,
 }
 
 template <class L>
-double QuasiSteadyLeach<L>::amount(double latticeAmount) const {
-  return latticeAmount * std::pow(settings_.dx, D);
+double QuasiSteadyLeach<L>::perStep(double perSecond) const {
+  return perSecond * settings_.dt / std::pow(settings_.dx, D);
 }
 
 template <class L>
@@ -144,11 +144,11 @@ long QuasiSteadyLeach<L>::settle(lbm::AdvectionDiffusion<L>& lattice, Rates& rat
 template <class L>
 LeachPoint QuasiSteadyLeach<L>::advance(double until) {
   const std::size_t count = states_.size();
-  const double dt = settings_.dt, sigma = law_.mineral().stoichiometry;
+  const double sigma = law_.mineral().stoichiometry;
   // The reagent's sinks on the cores of now, and its steady field.
   std::vector<double> uptake(count);
   for (std::size_t p = 0; p < count; ++p) {
-    uptake[p] = latticeUptake(law_.uptakeRate(states_[p], 1.0), dt, settings_.dx, D);
+    uptake[p] = perStep(law_.uptakeRate(states_[p], 1.0));
   }
   const SurfaceSinks sinks = surfaceSinks(surfaces_, uptake, surfaces_.links);
   reagent_.setSinks(sinks.sinks);
@@ -160,7 +160,7 @@ LeachPoint QuasiSteadyLeach<L>::advance(double until) {
   double span = std::max(until - point_.time, 0.0);
   std::vector<double> rate(count, 0.0);  // reagent taken up, mol/s (mol/(s m) in 2D)
   for (std::size_t p = 0; p < count; ++p) {
-    rate[p] = amount(taken[p]) / dt;
+    rate[p] = taken[p] / perStep(1.0);
     if (uptake[p] <= 0.0 || rate[p] <= 0.0) continue;
     const double cs = taken[p] / uptake[p];
     span = std::min(span, law_.timeToConvert(states_[p], cs, settings_.conversionStep));
@@ -176,8 +176,7 @@ LeachPoint QuasiSteadyLeach<L>::advance(double until) {
     dissolved += step.mineralDissolved;
     if (span <= 0.0 || surfaces_.links[p] == 0) continue;
     // Released per solute step, in lattice amounts, shared over the surface by links.
-    const double release =
-        settings_.productPerMineral * step.mineralDissolved / span * dt / std::pow(settings_.dx, D);
+    const double release = perStep(settings_.productPerMineral * step.mineralDissolved / span);
     for (const SurfaceNode& s : surfaces_.nodes[p]) {
       auto [it, added] = sourceOf.try_emplace(s.node, sources.size());
       if (added) sources.push_back({s.node, 0.0});
@@ -191,10 +190,10 @@ LeachPoint QuasiSteadyLeach<L>::advance(double until) {
   point_.extraction = initialMineral_ > 0.0 ? point_.mineralDissolved / initialMineral_ : 0.0;
   point_.effluentReagent = reagent.out / outletFlow_;
   point_.effluentProduct = product.out / outletFlow_;
-  point_.reagentIn += amount(reagent.in) / dt * span;
-  point_.reagentOut += amount(reagent.out) / dt * span;
-  point_.productOut += amount(product.out) / dt * span;
-  point_.productIn += amount(product.in) / dt * span;
+  point_.reagentIn += reagent.in / perStep(1.0) * span;
+  point_.reagentOut += reagent.out / perStep(1.0) * span;
+  point_.productOut += product.out / perStep(1.0) * span;
+  point_.productIn += product.in / perStep(1.0) * span;
   point_.solveSteps = steps;
   return point_;
 }

@@ -87,7 +87,10 @@ class QuasiSteadyLeach {
   // Steps `lattice` in windows until its rates change by less than the tolerance from one window
   // to the next (relative to the largest of them); returns the steps taken.
   long settle(lbm::AdvectionDiffusion<L>& lattice, Rates& rates) const;
-  double amount(double latticeAmount) const;  // node volumes x mol/m^3 to mol (mol/m in 2D)
+  // An SI rate (mol/s; mol/(s m) in 2D, or m^3/s and m^2/s for a coefficient) as lattice
+  // amounts (node volumes x mol/m^3) per solute step: x dt / dx^D; its inverse divides by
+  // perStep(1).
+  double perStep(double perSecond) const;
 
   std::array<int, 3> n_;
   lbm::Side inlet_, outlet_;

@@ -148,7 +148,11 @@ LeachStep LeachingLaw::advance(LeachingParticle& p, double cs, double dt) const 
       if (converged) break;
     }
   }
-  const double rc1 = std::max(rc0 - u, 0.0);
+  return shrinkCore(p, std::max(rc0 - u, 0.0));
+}
+
+LeachStep LeachingLaw::shrinkCore(LeachingParticle& p, double rc1) const {
+  const double rc0 = p.coreRadius;
   p.coreRadius = rc1;
   if (model_ == ParticleModel::ShrinkingParticle) p.radius = rc1;
   LeachStep step;
@@ -172,12 +176,7 @@ LeachStep LeachingLaw::dissolve(LeachingParticle& p, double mineral) const {
         geometry_ == Geometry::Sphere ? std::cbrt(left * 3.0 / (4.0 * kPi)) : std::sqrt(left / kPi);
     rc1 = std::min(rc1, rc0);
   }
-  p.coreRadius = rc1;
-  if (model_ == ParticleModel::ShrinkingParticle) p.radius = rc1;
-  LeachStep step;
-  step.mineralDissolved = mineralBetween(rc0, rc1);
-  step.reagentConsumed = mineral_.stoichiometry * step.mineralDissolved;
-  return step;
+  return shrinkCore(p, rc1);
 }
 
 double LeachingLaw::timeToConvert(const LeachingParticle& p, double cs, double dX) const {

@@ -116,6 +116,9 @@ class LeachingLaw {
   double shellIntegral(double rc0, double u, double R) const;
   // Cs t / (sigma rhoB) for the core to shrink from rc0 to rc0 - u under outer radius R (m).
   double reducedTime(double rc0, double u, double R) const;
+  // Moves p's core to rc1 <= its radius (the outer radius with it for ShrinkingParticle) and
+  // returns what that dissolved and consumed: the volume between the radii, stored as they are.
+  LeachStep shrinkCore(LeachingParticle& p, double rc1) const;
   // rhoB times the volume between core radii rc1 <= rc0 (mol, mol/m for Cylinder).
   double mineralBetween(double rc0, double rc1) const;
 

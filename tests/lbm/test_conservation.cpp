@@ -7,24 +7,12 @@
 #include <cmath>
 
 #include "fluid_solver.h"
+#include "lattice_test_support.h"
 
 using namespace lbdem::lbm;
+using lbdem::test::perturbedState;
 
 namespace {
-
-MacroscopicFields perturbedState(int nx, int ny) {
-  MacroscopicFields m;
-  m.resize(nx, ny);
-  for (int y = 0; y < ny; ++y) {
-    for (int x = 0; x < nx; ++x) {
-      const double a = 2 * M_PI * x / nx, b = 2 * M_PI * y / ny;
-      m.rho[m.at(x, y)] = 1.0 + 0.01 * std::sin(a) * std::cos(2 * b);
-      m.ux[m.at(x, y)] = 0.03 * std::sin(b) + 0.01 * std::cos(3 * a);
-      m.uy[m.at(x, y)] = 0.02 * std::cos(a + b);
-    }
-  }
-  return m;
-}
 
 constexpr EquilibriumModel kEquilibria[] = {EquilibriumModel::Compressible,
                                             EquilibriumModel::Incompressible};

@@ -15,6 +15,7 @@
 
 using namespace lbdem::lbm;
 using lbdem::test::periodicSides;
+using lbdem::test::wavyStart;
 using lbdem::test::worldRank;
 using lbdem::test::worldSize;
 
@@ -175,26 +176,6 @@ TEST(TaylorGreen3D, KineticEnergyDecaysAtTheViscousRate) {
 }
 
 namespace {
-
-// A non-uniform start: density and velocity varying along all three axes (global indices).
-MacroscopicFields wavyStart(const Decomposition& d) {
-  const Box& b = d.local();
-  MacroscopicFields m;
-  m.resize(b.nx, b.ny, b.nz);
-  for (int z = 0; z < b.nz; ++z) {
-    for (int y = 0; y < b.ny; ++y) {
-      for (int x = 0; x < b.nx; ++x) {
-        const double gx = b.x0 + x, gy = b.y0 + y, gz = b.z0 + z;
-        const std::size_t k = m.at(x, y, z);
-        m.rho[k] = 1.0 + 2e-3 * std::sin(0.3 * gx + 0.2 * gy) * std::cos(0.45 * gz);
-        m.ux[k] = 0.01 * std::cos(0.25 * gy + 0.1 * gz);
-        m.uy[k] = 0.01 * std::sin(0.15 * gx) * std::cos(0.3 * gz);
-        m.uz[k] = 0.008 * std::sin(0.2 * gx + 0.35 * gy);
-      }
-    }
-  }
-  return m;
-}
 
 // Relative change of the total mass over `steps` steps from the wavy start.
 double massDrift(const FluidParameters& p, std::array<bool, 3> periodic, int steps) {

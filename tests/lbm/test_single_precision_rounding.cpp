@@ -83,45 +83,6 @@ void checkMassDrift(FluidSolver& solver, int steps, const char* what) {
   EXPECT_LT(std::abs(change), 6.0 * budget.coherent) << what;
 }
 
-MacroscopicFields perturbedState(int nx, int ny) {
-  MacroscopicFields m;
-  m.resize(nx, ny);
-  for (int y = 0; y < ny; ++y) {
-    for (int x = 0; x < nx; ++x) {
-      const double a = 2 * kPi * x / nx, b = 2 * kPi * y / ny;
-      m.rho[m.at(x, y)] = 1.0 + 0.01 * std::sin(a) * std::cos(2 * b);
-      m.ux[m.at(x, y)] = 0.03 * std::sin(b) + 0.01 * std::cos(3 * a);
-      m.uy[m.at(x, y)] = 0.02 * std::cos(a + b);
-    }
-  }
-  return m;
-}
-
-// Density and velocity varying along all three axes (global indices, so the same field on any
-// decomposition).
-MacroscopicFields wavyStart(const Decomposition& d) {
-  const Box& b = d.local();
-  MacroscopicFields m;
-  if (d.dimension() == 2) {
-    m.resize(b.nx, b.ny);
-  } else {
-    m.resize(b.nx, b.ny, b.nz);
-  }
-  for (int z = 0; z < b.nz; ++z) {
-    for (int y = 0; y < b.ny; ++y) {
-      for (int x = 0; x < b.nx; ++x) {
-        const double gx = b.x0 + x, gy = b.y0 + y, gz = b.z0 + z;
-        const std::size_t k = m.at(x, y, z);
-        m.rho[k] = 1.0 + 2e-3 * std::sin(0.3 * gx + 0.2 * gy) * std::cos(0.45 * gz);
-        m.ux[k] = 0.01 * std::cos(0.25 * gy + 0.1 * gz);
-        m.uy[k] = 0.01 * std::sin(0.15 * gx) * std::cos(0.3 * gz);
-        if (m.threeD()) m.uz[k] = 0.008 * std::sin(0.2 * gx + 0.35 * gy);
-      }
-    }
-  }
-  return m;
-}
-
 }  // namespace
 
 TEST(SinglePrecisionMass, PeriodicAndClosedBoxes) {
@@ -297,17 +258,7 @@ TEST(SinglePrecisionMomentum, SpheresGiveWhatTheFluidLoses) {
   p.sides = periodicSides();
   p.force = {1e-5, 2e-5, -1e-5};
   Decomposition d(MPI_COMM_SELF, {n[0], n[1], n[2]}, {true, true, true});
-  MacroscopicFields init;
-  init.resize(n[0], n[1], n[2]);
-  for (int z = 0; z < n[2]; ++z)
-    for (int y = 0; y < n[1]; ++y)
-      for (int x = 0; x < n[0]; ++x) {
-        const std::size_t k = init.at(x, y, z);
-        init.rho[k] = 1.0 + 0.002 * std::sin(0.3 * x);
-        init.ux[k] = 0.03 * std::sin(2 * kPi * y / n[1]);
-        init.uy[k] = 0.01 * std::cos(2 * kPi * z / n[2]);
-        init.uz[k] = 0.02 * std::sin(2 * kPi * x / n[0]);
-      }
+  const MacroscopicFields init = spheresCaseStart(n);
   Disk a = sphere(8.0, 11.0, 10.0, 5.2), b = sphere(16.9, 12.5, 11.0, 4.5);
   a.vx = 0.01;
   b.omegaX = 0.002;

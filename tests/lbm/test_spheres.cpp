@@ -238,18 +238,7 @@ TEST(Spheres, MomentumLostByTheFluidIsWhatTheSpheresReceive) {
     const int n[3] = {26, 24, 22};
     Decomposition d(MPI_COMM_SELF, {n[0], n[1], n[2]}, {true, true, true});
     FluidSolver solver(d, p);
-    MacroscopicFields init;
-    init.resize(n[0], n[1], n[2]);
-    for (int z = 0; z < n[2]; ++z)
-      for (int y = 0; y < n[1]; ++y)
-        for (int x = 0; x < n[0]; ++x) {
-          const std::size_t k = init.at(x, y, z);
-          init.rho[k] = 1.0 + 0.002 * std::sin(0.3 * x);
-          init.ux[k] = 0.03 * std::sin(2 * pi * y / n[1]);
-          init.uy[k] = 0.01 * std::cos(2 * pi * z / n[2]);
-          init.uz[k] = 0.02 * std::sin(2 * pi * x / n[0]);
-        }
-    solver.initialiseEquilibrium(init);
+    solver.initialiseEquilibrium(lbdem::test::spheresCaseStart(n));
     const long double m0 = totals(solver.solver<D3Q19>().lattice()).mass;
     SolidField solids(d, solver.solver<D3Q19>().lattice());
     Disk a = sphere(8.0, 11.0, 10.0, 5.2), b = sphere(16.9, 12.5, 11.0, 4.5);
