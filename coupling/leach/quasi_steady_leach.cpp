@@ -14,6 +14,9 @@ namespace lbdem::leach {
 
 namespace {
 
+// What is left of a core below this fraction of its mineral is a remnant (advance()).
+constexpr double kRemnant = 1e-6;
+
 void requirePositive(const char* name, double value) {
   if (std::isfinite(value) && value > 0.0) return;
   throw std::invalid_argument(std::string("QuasiSteadyLeach: ") + name +
@@ -243,8 +246,19 @@ LeachPoint QuasiSteadyLeach<L>::advance(double until) {
   // last surface concentration, its sink takes what it holds left over that step (the law's
   // uptake averaged over the step: until the core is gone, and none after).
   std::vector<double> uptake(count);
-  std::vector<std::uint8_t> finishing(count, 0);
+  std::vector<std::uint8_t> finishing(count, 0), remnant(count, 0);
   for (std::size_t p = 0; p < count; ++p) {
+    // A remnant (under 1e-6 of what the core held: what a finishing core's last step leaves
+    // within its tolerance) takes no reagent from the lattice and dissolves with this step,
+    // whatever its length: as a sink it would cap the step at the moment it runs out (a whole
+    // steady solve for a millionth of a core). The reagent it would have taken, at most 1e-6 of
+    // one core's, is left out of the lattice's balance.
+    const double held = law_.mineralHeld(states_[p]);
+    remnant[p] = held > 0.0 && held <= kRemnant * initialMineralOf_[p];
+    if (remnant[p]) {
+      uptake[p] = 0.0;
+      continue;
+    }
     uptake[p] = perStep(law_.uptakeRate(states_[p], 1.0));
     finishing[p] = law_.conversion(states_[p]) + settings_.conversionStep >= 1.0;
     if (!finishing[p] || !(lastSpan_ > 0.0) || !(surfaceReagent_[p] > 0.0)) continue;
@@ -280,11 +294,8 @@ LeachPoint QuasiSteadyLeach<L>::advance(double until) {
       // the reaction lets it, far faster than once a shell has formed).
       span = std::min(span, sigma * settings_.conversionStep * initialMineralOf_[p] / rate[p]);
       if (finishing[p]) {
-        // A remnant (under 1e-6 of what the core held) ends with the step, whatever its length.
         const double held = law_.mineralHeld(states_[p]);
-        if (held > 1e-6 * initialMineralOf_[p]) {
-          finished = std::max(finished, sigma * held / law_.uptakeRate(states_[p], cs));
-        }
+        finished = std::max(finished, sigma * held / law_.uptakeRate(states_[p], cs));
         continue;
       }
       span = std::min(span, law_.timeToConvert(states_[p], cs, settings_.conversionStep));
@@ -319,7 +330,9 @@ LeachPoint QuasiSteadyLeach<L>::advance(double until) {
   std::unordered_map<std::size_t, std::size_t> sourceOf;
   std::vector<lbm::NodeRate> sources;
   for (std::size_t p = 0; p < count; ++p) {
-    const LeachStep step = law_.dissolve(states_[p], rate[p] * span / sigma);
+    const double amount =
+        remnant[p] ? law_.mineralHeld(states_[p]) : rate[p] * span / sigma;
+    const LeachStep step = law_.dissolve(states_[p], amount);
     dissolved += step.mineralDissolved;
     if (span <= 0.0 || surfaces_.links[p] == 0) continue;
     // Released per solute step, in lattice amounts, shared over the surface by links.

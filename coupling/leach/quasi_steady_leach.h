@@ -17,7 +17,9 @@
 // order in it: halving `conversionStep` is the check. A core within conversionStep of its end
 // ends no step: where it would run out within a step as long as the last, its sink takes, over
 // the step, what it holds left (the law's uptake averaged over the step), so that a bed's
-// particles running out one after another do not each take a step (and a steady solve).
+// particles running out one after another do not each take a step (and a steady solve); what
+// such a core leaves within the tolerance of that sink (under 1e-6 of its mineral) dissolves
+// with the next step, without a sink of its own.
 //
 // The solute lattices are split over the ranks of the flow's Decomposition (each rank its own
 // block, the faces exchanged each step: lbm/transport_exchange.h); every rank holds every
