@@ -10,6 +10,8 @@
 #include <string>
 #include <unordered_map>
 
+#include "conserving_carrier.h"
+
 namespace lbdem::leach {
 
 namespace {
@@ -116,6 +118,7 @@ QuasiSteadyLeach<L>::QuasiSteadyLeach(const lbm::Decomposition& d,
     }
     for (std::size_t k = 0; k < walls.size(); ++k) surfaces_.solid[k] |= walls[k];
   }
+  fitCarrier(sides, velocity);
   std::vector<double> links(surfaces_.links.begin(), surfaces_.links.end());
   sumOverRanks(links.data(), int(links.size()));
   totalLinks_.assign(links.size(), 0);
@@ -155,6 +158,69 @@ QuasiSteadyLeach<L>::QuasiSteadyLeach(const lbm::Decomposition& d,
     initialMineral_ += law_.mineralHeld(p);
   }
   surfaceReagent_.assign(states_.size(), 0.0);
+}
+
+template <class L>
+void QuasiSteadyLeach<L>::fitCarrier(const std::array<lbm::TransportSide, lbm::kSides>& sides,
+                                     std::array<std::vector<double>, D>& velocity) {
+  // On the whole lattice, on rank 0 (conservingCarrier is serial: every split gets the same
+  // carrier to the bit), each block's part handed back.
+  const lbm::Box& box = d_.local();
+  CarrierLattice whole;
+  whole.dimension = D;
+  for (int a = 0; a < D; ++a) {
+    whole.n[std::size_t(a)] = d_.globalSize(a);
+    whole.periodic[std::size_t(a)] = d_.periodicAxis(a);
+  }
+  for (int side = 0; side < lbm::kSides; ++side) {
+    const auto type = sides[std::size_t(side)].type;
+    whole.open[std::size_t(side)] =
+        type == lbm::TransportSideType::Concentration || type == lbm::TransportSideType::Outflow;
+  }
+  whole.keepFlowThrough = int(outlet_);
+  const std::size_t nodes = std::size_t(d_.globalCells());
+  std::vector<double> solid(surfaces_.solid.begin(), surfaces_.solid.end());
+  solid = d_.gather(solid);
+  std::vector<std::vector<double>> u(D);
+  for (int a = 0; a < D; ++a) u[std::size_t(a)] = d_.gather(velocity[std::size_t(a)]);
+  double fit[3] = {0.0, 0.0, 0.0};
+  std::string failure;
+  if (d_.rank() == 0) {
+    std::vector<std::uint8_t> mask(nodes);
+    for (std::size_t k = 0; k < nodes; ++k) mask[k] = solid[k] != 0.0;
+    try {
+      const CarrierFit f = conservingCarrier(whole, mask, u);
+      fit[0] = f.before;
+      fit[1] = f.after;
+      fit[2] = f.iterations;
+    } catch (const std::runtime_error& e) {
+      failure = e.what();
+      fit[2] = -1.0;
+    }
+  }
+  if (d_.size() > 1) MPI_Bcast(fit, 3, MPI_DOUBLE, 0, d_.comm());
+  if (fit[2] < 0.0) {
+    throw std::runtime_error(d_.rank() == 0 ? failure : "conservingCarrier failed on rank 0");
+  }
+  carrierFit_ = {fit[0], fit[1], int(fit[2])};
+  for (int a = 0; a < D; ++a) {
+    std::vector<double>& ua = u[std::size_t(a)];
+    ua.resize(nodes);
+    if (d_.size() > 1) MPI_Bcast(ua.data(), int(nodes), MPI_DOUBLE, 0, d_.comm());
+    std::vector<double>& local = velocity[std::size_t(a)];
+    for (int z = 0; z < box.nz; ++z) {
+      for (int y = 0; y < box.ny; ++y) {
+        for (int x = 0; x < box.nx; ++x) {
+          const std::size_t g =
+              std::size_t(box.x0 + x) +
+              std::size_t(d_.globalNx()) *
+                  (std::size_t(box.y0 + y) + std::size_t(d_.globalNy()) * std::size_t(box.z0 + z));
+          local[std::size_t(x) + std::size_t(box.nx) * (std::size_t(y) + std::size_t(box.ny) * z)] =
+              ua[g];
+        }
+      }
+    }
+  }
 }
 
 template <class L>
@@ -330,8 +396,7 @@ LeachPoint QuasiSteadyLeach<L>::advance(double until) {
   std::unordered_map<std::size_t, std::size_t> sourceOf;
   std::vector<lbm::NodeRate> sources;
   for (std::size_t p = 0; p < count; ++p) {
-    const double amount =
-        remnant[p] ? law_.mineralHeld(states_[p]) : rate[p] * span / sigma;
+    const double amount = remnant[p] ? law_.mineralHeld(states_[p]) : rate[p] * span / sigma;
     const LeachStep step = law_.dissolve(states_[p], amount);
     dissolved += step.mineralDissolved;
     if (span <= 0.0 || surfaces_.links[p] == 0) continue;

@@ -39,6 +39,7 @@
 #include <vector>
 
 #include "advection_diffusion.h"
+#include "conserving_carrier.h"
 #include "decomposition.h"
 #include "particle_surfaces.h"
 #include "shrinking_core.h"
@@ -113,6 +114,9 @@ class QuasiSteadyLeach {
   const std::vector<double>& surfaceReagent() const { return surfaceReagent_; }
   // The flow out through the outlet, node volumes per solute step, summed over the ranks.
   double outletFlow() const { return outletFlow_; }
+  // How far the flow's velocity was from conserving volume on the solute's nodes, and after the
+  // fit that makes it (conserving_carrier.h): the carrier both lattices use.
+  const CarrierFit& carrierFit() const { return carrierFit_; }
 
  private:
   // What crossed a lattice per step, averaged over the last window of settle(): in through the
@@ -124,6 +128,10 @@ class QuasiSteadyLeach {
   // Steps `lattice` in windows until its rates change by less than the tolerance from one window
   // to the next (relative to the largest of them); returns the steps taken.
   long settle(lbm::AdvectionDiffusion<L>& lattice, Rates& rates);
+  // The velocity made to conserve volume on the solute's nodes (conservingCarrier), fitted on
+  // rank 0 over the whole lattice. Collective.
+  void fitCarrier(const std::array<lbm::TransportSide, lbm::kSides>& sides,
+                  std::array<std::vector<double>, D>& velocity);
   // Sums over the ranks, the same on every rank (rank 0's reduction, broadcast).
   void sumOverRanks(double* values, int count) const;
   // An SI rate (mol/s; mol/(s m) in 2D, or m^3/s and m^2/s for a coefficient) as lattice
@@ -145,6 +153,7 @@ class QuasiSteadyLeach {
   double lastSpan_ = 0.0;  // s, the last step's
   std::function<void()> afterWindow_;
   double outletFlow_ = 0.0;  // node volumes per step through the outlet
+  CarrierFit carrierFit_;
   double initialMineral_ = 0.0;
   std::vector<double> initialMineralOf_;  // each particle's mineral at X = 0
   LeachPoint point_;

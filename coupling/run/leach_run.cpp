@@ -204,6 +204,7 @@ std::optional<LeachResult> run(const CaseConfig& c, const lbm::Decomposition& d,
   ThreadGovernor governor(omp_get_max_threads(), chooseTeam(c.parallel.threads, comm).automatic);
   leach->setAfterWindow([&governor] { governor.afterStep(); });
   r.initialMineral = leach->initialMineral();
+  r.carrier = leach->carrierFit();
   r.flowRate = leach->outletFlow() * std::pow(dx, D) / r.timeStep;
   r.darcyFlux = r.flowRate / crossSection(c, lbm::axisOf(outlet));
   r.permeability = r.pressureDrop > 0.0
@@ -263,11 +264,12 @@ std::optional<LeachResult> run(const CaseConfig& c, const lbm::Decomposition& d,
     fmt::print(
         "leach: {} of {:g} mol/m^3 at the {} side for {:.4g} days ({:.4g} s), {} particles of "
         "{:.4g} mol/m^3 mineral ({:.4g} mol{} in all); D = {:g} and {:g} m^2/s (grid Peclet "
-        "{:.3g}), solute step {:.4g} s on {} ({} rank{}), conversion step {:g}\n",
+        "{:.3g}), solute step {:.4g} s on {} ({} rank{}), conversion step {:g}; the flow's volume "
+        "balance on the solute's nodes fitted from {:.2g} to {:.2g} of its largest speed\n",
         "reagent", *l.reagentConcentration, lbm::sideName(inlet), *l.duration / kSecondsPerDay,
         *l.duration, bed.size(), r.molarDensity, r.initialMineral, D == 3 ? "" : "/m",
         *l.reagentDiffusivity, *l.productDiffusivity, r.gridPeclet, r.timeStep, L::name, d.size(),
-        d.size() > 1 ? "s" : "", l.conversionStep);
+        d.size() > 1 ? "s" : "", l.conversionStep, r.carrier.before, r.carrier.after);
     std::fflush(stdout);
   }
   writeCurve();

@@ -34,6 +34,7 @@ namespace lbdem::coupling {
 struct LeachResult {
   double timeStep = 0.0;      // [s] per solute step
   double gridPeclet = 0.0;    // largest pore speed x dx / D, of the smaller diffusivity
+  leach::CarrierFit carrier;  // the flow's volume balance on the solute's nodes, before and after
   double duration = 0.0;      // [s] asked
   double molarDensity = 0.0;  // rhoB [mol/m^3 of particle]
   // Amounts in mol (3D) or mol per metre of depth (2D), as leach::LeachPoint's.

@@ -283,6 +283,7 @@ json leachJson(const CaseConfig& c, const LeachResult& l) {
           {"solute_steps", l.solveSteps},
           {"solute_time_step_s", l.timeStep},
           {"grid_peclet", l.gridPeclet},
+          {"carrier_imbalance", {{"flow", l.carrier.before}, {"fitted", l.carrier.after}}},
           {"flow_rate" + std::string(threeD ? "_m3_per_s" : "_m2_per_s"), l.flowRate},
           {"darcy_flux_m_per_s", l.darcyFlux},
           {"pressure_drop_pa", l.pressureDrop},

@@ -14,8 +14,8 @@ json, h5py, VTK's reader):
   - 2 ranks give the 1-rank curve to 1e-9 (the populations are the same to the bit, the sums over
     the blocks differ in round-off, and each solve stops at the same window);
   - the species' fields (HDF5): the reagent and the product not below 0, the solid at 0, the
-    effluent's reagent not above the feed's; the particles' conversion (VTK) in [0, 1] early, 1 at
-    the end.
+    effluent's reagent not above the feed's (to 1e-4); the particles' conversion (VTK) in [0, 1]
+    early, 1 at the end.
 """
 import csv
 import glob
@@ -101,12 +101,14 @@ last = sorted(glob.glob(os.path.join(one, "leach_*.h5")))[-1]
 with h5py.File(last, "r") as f:
     reagent, product = f["reagent"][...], f["product"][...]
     check(reagent.shape == (200, 100), f"{os.path.basename(last)}: reagent {reagent.shape}")
-    # Not asserted: the largest, above the feed's where the flow runs into the particles' upstream
-    # faces (the solute's solid, the nodes covered to 1/2, drops the flow through the partly
-    # covered cells: docs/verification.md#the-leach).
+    # Not asserted: the largest, above the feed's by up to the scheme's own second-order error
+    # where the carrier turns around a particle, (tau- - 1/2) U / R (tests/coupling/leach/
+    # test_conserving_carrier.cpp): 2 % here, at a solute step that lets the fastest pore speed
+    # cross 0.25 node. It decays over a particle's size: the effluent, clear of the bed, is held
+    # to the feed within 1e-4.
     check(float(reagent.min()) >= 0.0,
           f"reagent from {reagent.min():.3g} (largest {reagent.max():.4g}) mol/m^3, feed {FEED}")
-    check(leach["effluent_reagent_mol_per_m3"] <= FEED,
+    check(leach["effluent_reagent_mol_per_m3"] <= FEED * (1.0 + 1e-4),
           f"the effluent's reagent {leach['effluent_reagent_mol_per_m3']:.6g} mol/m^3, feed {FEED}")
     check(float(product.min()) >= -1e-9 * max(float(product.max()), 1e-300),
           f"product from {product.min():.3g} to {product.max():.3g} mol/m^3")

@@ -10,6 +10,12 @@ lbdem_add_test(test_particle_surfaces SOURCES leach/test_particle_surfaces.cpp L
 # The quasi-steady leach of a fixed bed: its balances, its step's error, the closed form.
 lbdem_add_test(test_quasi_steady_leach SOURCES leach/test_quasi_steady_leach.cpp LIBS lbdem_leach
                LABELS verification)
+# The leach's carrier: a uniform feed stays uniform past disks and a sphere on it.
+lbdem_add_test(test_conserving_carrier SOURCES leach/test_conserving_carrier.cpp LIBS lbdem_leach
+               LABELS verification)
+# A regular bed at low conversion against a one-dimensional advection-dispersion-reaction model.
+lbdem_add_test(test_leach_adr_1d SOURCES leach/test_leach_adr_1d.cpp LIBS lbdem_leach
+               LABELS verification)
 # The same leach split over 2 and 4 ranks against one block: the same curve to round-off.
 lbdem_add_test(test_quasi_steady_leach_ranks SOURCES leach/test_quasi_steady_leach_ranks.cpp
                LIBS lbdem_leach LABELS verification RANKS 2 4)
