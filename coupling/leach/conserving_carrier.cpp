@@ -188,7 +188,8 @@ CarrierFit conservingCarrier(const CarrierLattice& lattice, const std::vector<st
   for (int round = 0; round < 8; ++round) {
     fitOnce(k, lattice, u, speed, target, fit);
     if (before < 0.0) before = fit.before;
-    if (lattice.keepFlowThrough < 0) break;
+    // No flow out to keep: the caller's own check says so (the leach: "no flow leaves").
+    if (lattice.keepFlowThrough < 0 || !(keep > 0.0)) break;
     const double now = flowThrough(u);
     if (!(now > 0.0)) {
       throw std::runtime_error("conservingCarrier: no flow left through the kept side");

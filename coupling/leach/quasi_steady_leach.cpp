@@ -424,6 +424,57 @@ LeachPoint QuasiSteadyLeach<L>::advance(double until) {
   return point_;
 }
 
+template <class L>
+std::vector<double> QuasiSteadyLeach<L>::state() const {
+  const LeachPoint& p = point_;
+  std::vector<double> s = {
+      p.time,       p.extraction, p.effluentReagent, p.effluentProduct,  p.reagentIn,
+      p.reagentOut, p.productOut, p.productIn,       p.mineralDissolved, double(p.solveSteps),
+      lastSpan_};
+  for (std::size_t k = 0; k < states_.size(); ++k) {
+    const LeachingParticle& q = states_[k];
+    s.insert(s.end(), {q.radius, q.initialRadius, q.coreRadius, surfaceReagent_[k]});
+  }
+  return s;
+}
+
+template <class L>
+void QuasiSteadyLeach<L>::restore(const std::vector<double>& state,
+                                  const std::vector<double>& reagentPopulations,
+                                  const std::vector<double>& productPopulations,
+                                  const std::vector<double>& counts) {
+  if (state.size() != 11 + 4 * states_.size() || counts.size() != 2 * kCountsPerLattice) {
+    throw std::invalid_argument("QuasiSteadyLeach::restore: a state of another leach");
+  }
+  LeachPoint& p = point_;
+  p.time = state[0];
+  p.extraction = state[1];
+  p.effluentReagent = state[2];
+  p.effluentProduct = state[3];
+  p.reagentIn = state[4];
+  p.reagentOut = state[5];
+  p.productOut = state[6];
+  p.productIn = state[7];
+  p.mineralDissolved = state[8];
+  p.solveSteps = long(state[9]);
+  lastSpan_ = state[10];
+  for (std::size_t k = 0; k < states_.size(); ++k) {
+    const double* q = state.data() + 11 + 4 * k;
+    states_[k] = {q[0], q[1], q[2]};
+    surfaceReagent_[k] = q[3];
+  }
+  auto put = [&](lbm::AdvectionDiffusion<L>& lattice, const std::vector<double>& populations,
+                 const double* c) {
+    std::array<double, 4 * lbm::kSides> sides{};
+    std::copy(c, c + sides.size(), sides.begin());
+    lattice.restore(populations, sides, long(c[4 * lbm::kSides + 4]));
+    lattice.restoreReactionCounts({c[4 * lbm::kSides], c[4 * lbm::kSides + 1],
+                                   c[4 * lbm::kSides + 2], c[4 * lbm::kSides + 3]});
+  };
+  put(reagent_, reagentPopulations, counts.data());
+  put(product_, productPopulations, counts.data() + kCountsPerLattice);
+}
+
 template class QuasiSteadyLeach<lbm::D2Q5>;
 template class QuasiSteadyLeach<lbm::D3Q7>;
 

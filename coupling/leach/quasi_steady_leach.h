@@ -118,6 +118,19 @@ class QuasiSteadyLeach {
   // fit that makes it (conserving_carrier.h): the carrier both lattices use.
   const CarrierFit& carrierFit() const { return carrierFit_; }
 
+  // A checkpoint's parts: this block's lattices (their populations and counts), and the leach's
+  // own state beside them (where it stands, the last step's length, every particle's radii and
+  // surface concentration), which restore() puts back with the lattices' so that the leach goes
+  // on to the same bits.
+  const lbm::AdvectionDiffusion<L>& reagentLattice() const { return reagent_; }
+  const lbm::AdvectionDiffusion<L>& productLattice() const { return product_; }
+  std::vector<double> state() const;
+  // counts: per lattice its sideCounts(), reactionCounts() and step count (4 kSides + 5 values,
+  // the reagent's first). Throws std::invalid_argument for parts of another size.
+  void restore(const std::vector<double>& state, const std::vector<double>& reagentPopulations,
+               const std::vector<double>& productPopulations, const std::vector<double>& counts);
+  static constexpr std::size_t kCountsPerLattice = 4 * lbm::kSides + 5;
+
  private:
   // What crossed a lattice per step, averaged over the last window of settle(): in through the
   // inlet and out through the outlet (each net of what crossed it the other way), what reacted

@@ -40,6 +40,9 @@ inline io::GridGeometry gridOf(const CaseConfig& config) {
 // checkpoint_integrity.cpp
 // A folder with both state.json and lattice.h5.
 bool complete(const std::filesystem::path& p);
+// Whether checkpoint folder a was written before b: by the flow's step, then the phase (the flow
+// at its step, then a tracer test's, then a leach's checkpoints), then the phase's step.
+bool writtenBefore(const std::filesystem::path& a, const std::filesystem::path& b);
 // {"bytes", "fnv1a64"} of a file's digest.
 nlohmann::json digestJson(const io::FileDigest& d);
 // state.json's checksum of its own contents: FNV-1a of the compact JSON of every other key.

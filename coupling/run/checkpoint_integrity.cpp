@@ -8,6 +8,8 @@
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <string>
+#include <utility>
 
 #include "checked_write.h"
 #include "checkpoint_detail.h"
@@ -84,6 +86,19 @@ std::string damage(const fs::path& checkpoint) {
 
 }  // namespace
 
+bool detail::writtenBefore(const fs::path& a, const fs::path& b) {
+  // checkpoint_<step>[_tracer_<n> | _leach_<n>]: the phase's name ranked as its place in a run.
+  auto key = [](const fs::path& p) {
+    std::string n = p.filename().string();
+    for (const auto& [phase, rank] : {std::pair{"_tracer_", "_1_"}, std::pair{"_leach_", "_2_"}}) {
+      const std::size_t at = n.find(phase);
+      if (at != std::string::npos) n.replace(at, std::string(phase).size(), rank);
+    }
+    return n;
+  };
+  return key(a) < key(b);
+}
+
 fs::path findCheckpoint(const fs::path& from, MPI_Comm comm) {
   std::string found, error;
   // What keeps a complete checkpoint from being used: damage, or another format ("" if none).
@@ -143,7 +158,7 @@ fs::path findCheckpoint(const fs::path& from, MPI_Comm comm) {
           all.push_back(entry.path());
         }
       }
-      std::sort(all.rbegin(), all.rend());
+      std::sort(all.rbegin(), all.rend(), writtenBefore);
       std::vector<std::string> passed;  // the newer ones passed over, and why
       for (const fs::path& p : all) {
         const std::string why = complete(p) ? problem(p) : "lacks state.json or lattice.h5";

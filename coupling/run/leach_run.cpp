@@ -110,7 +110,7 @@ template <class L>
 std::optional<LeachResult> run(const CaseConfig& c, const lbm::Decomposition& d,
                                lbm::FluidSolver& solver, const lbm::SolidField* solids,
                                const std::vector<Particle>& bed, LeachResult r, const fs::path& out,
-                               bool print, int& signal) {
+                               bool print, const LeachCheckpoints& checkpoints, int& signal) {
   constexpr int D = L::D;
   const auto& l = c.leach;
   const MPI_Comm comm = d.comm();
@@ -260,7 +260,50 @@ std::optional<LeachResult> run(const CaseConfig& c, const lbm::Decomposition& d,
     if (root) writeAtomically(out / "recovery.csv", csv);
   };
 
-  if (print) {
+  // A checkpoint's leach goes on from its state: the lattices, the cores, the curve so far and
+  // the snapshots' series up to its time.
+  long written = 0;  // snapshots written so far
+  if (const LeachProgress* resume = checkpoints.resume) {
+    try {
+      leach->restore(resume->state, resume->reagentPopulations, resume->productPopulations,
+                     resume->counts);
+    } catch (const std::invalid_argument& e) {
+      throw RunFailure(fmt::format("the leach's checkpoint: {}", e.what()));
+    }
+    r.leachSteps = resume->step;
+    r.solveSteps = resume->solveSteps;
+    csv = resume->csv;
+    written = resume->written;
+    const double time = leach->point().time;
+    if (vtk) vtk->resume(time);
+    if (particleSeries) particleSeries->resume(time);
+  }
+  auto progress = [&] {
+    LeachProgress p;
+    p.step = r.leachSteps;
+    p.solveSteps = r.solveSteps;
+    p.population = [&](int lattice, int i, double* values) {
+      (lattice == 0 ? leach->reagentLattice() : leach->productLattice()).population(i, values);
+    };
+    for (const auto* lattice : {&leach->reagentLattice(), &leach->productLattice()}) {
+      const auto sides = lattice->sideCounts();
+      const auto reactions = lattice->reactionCounts();
+      p.counts.insert(p.counts.end(), sides.begin(), sides.end());
+      p.counts.insert(p.counts.end(), reactions.begin(), reactions.end());
+      p.counts.push_back(double(lattice->stepCount()));
+    }
+    p.state = leach->state();
+    p.csv = csv;
+    p.written = written;
+    p.keys = leachKeys(c);
+    return p;
+  };
+
+  if (print && checkpoints.resume) {
+    fmt::print("leach: continuing from leach step {} (t = {:.6g} days) of the checkpoint\n",
+               r.leachSteps, leach->point().time / kSecondsPerDay);
+    std::fflush(stdout);
+  } else if (print) {
     fmt::print(
         "leach: {} of {:g} mol/m^3 at the {} side for {:.4g} days ({:.4g} s), {} particles of "
         "{:.4g} mol/m^3 mineral ({:.4g} mol{} in all); D = {:g} and {:g} m^2/s (grid Peclet "
@@ -275,7 +318,6 @@ std::optional<LeachResult> run(const CaseConfig& c, const lbm::Decomposition& d,
   writeCurve();
   auto lastPrint = std::chrono::steady_clock::now();
   const long snapshots = std::max(1L, long(l.snapshots));
-  long written = 0;  // snapshots written so far
   // A rest under 1e-6 of the duration (a step that a core's cap stopped just short of the end)
   // is not stepped: it would take a whole steady solve for seconds of a leach of days.
   const double end = *l.duration * (1.0 - 1e-6);
@@ -313,6 +355,9 @@ std::optional<LeachResult> run(const CaseConfig& c, const lbm::Decomposition& d,
           p.solveSteps);
       std::fflush(stdout);
     }
+    // Each leach step is a checkpoint's worth (a steady solve of both lattices); a signal stops
+    // the leach after it.
+    if (checkpoints.write) checkpoints.write(progress());
     if (last) break;
     signal = SignalGuard::received(comm);
     if (signal) break;
@@ -331,11 +376,23 @@ std::optional<LeachResult> run(const CaseConfig& c, const lbm::Decomposition& d,
 
 }  // namespace
 
+std::string leachKeys(const CaseConfig& config) {
+  std::istringstream in(toToml(config));
+  std::string line, keys;
+  bool inside = false;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line[0] == '[') inside = line == "[leach]";
+    if (inside) keys += line + "\n";
+  }
+  return keys;
+}
+
 std::optional<LeachResult> runLeach(const CaseConfig& config,
                                     const lbm::Decomposition& decomposition,
                                     lbm::FluidSolver& solver, const lbm::SolidField* solids,
                                     const std::vector<Particle>& bed, double porosity,
-                                    const std::filesystem::path& outDir, bool print, int& signal) {
+                                    const std::filesystem::path& outDir, bool print,
+                                    const LeachCheckpoints& checkpoints, int& signal) {
   signal = 0;
   LeachResult r;
   r.duration = *config.leach.duration;
@@ -353,9 +410,11 @@ std::optional<LeachResult> runLeach(const CaseConfig& config,
   }
   r.bedHeight = high - low;
   if (config.domain.threeD()) {
-    return run<lbm::D3Q7>(config, decomposition, solver, solids, bed, r, outDir, print, signal);
+    return run<lbm::D3Q7>(config, decomposition, solver, solids, bed, r, outDir, print, checkpoints,
+                          signal);
   }
-  return run<lbm::D2Q5>(config, decomposition, solver, solids, bed, r, outDir, print, signal);
+  return run<lbm::D2Q5>(config, decomposition, solver, solids, bed, r, outDir, print, checkpoints,
+                        signal);
 }
 
 }  // namespace lbdem::coupling

@@ -19,7 +19,9 @@
 // more than half a node's reagent per step.
 
 #include <filesystem>
+#include <functional>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "case_config.h"
@@ -54,14 +56,43 @@ struct LeachResult {
   double wallTime = 0.0;      // [s]
 };
 
+// A leach under way, as a checkpoint holds it (run_checkpoint.h): the leach steps taken, this
+// block's solute lattices and the leach's own state (QuasiSteadyLeach::state, restore), the
+// curve so far and the [leach] keys it runs.
+struct LeachProgress {
+  long step = 0;        // leach steps taken
+  long solveSteps = 0;  // solute steps over them
+  // Written: population(lattice, i, values) puts direction i of every node of lattice 0 (the
+  // reagent) or 1 (the product). Restored: the populations node by node.
+  std::function<void(int, int, double*)> population;
+  std::vector<double> reagentPopulations, productPopulations;
+  std::vector<double> counts;  // this block's (QuasiSteadyLeach::restore)
+  std::vector<double> state;   // QuasiSteadyLeach::state
+  std::string csv;             // recovery.csv so far
+  long written = 0;            // snapshots written
+  std::string keys;            // the [leach] section it runs (leachKeys)
+};
+
+// The [leach] section of the resolved case as TOML lines: a checkpoint's leach goes on only in a
+// case with the same (another one starts anew on the flow).
+std::string leachKeys(const CaseConfig& config);
+
+// After every leach step and when a signal stops the leach, `write` (collective) is given the
+// progress; `resume` continues one.
+struct LeachCheckpoints {
+  const LeachProgress* resume = nullptr;
+  std::function<void(const LeachProgress&)> write;
+};
+
 // Collective. solver: the flow at its end (read a slab at a time); solids: none without
 // particles or wall; bed: the run's particles (SI, every one on every rank); porosity: the bed's.
-// A signal (SignalGuard) stops it after its leach step: `signal` is set to its number, and the
-// figures so far are returned.
+// A signal (SignalGuard) stops it after its leach step, with a checkpoint: `signal` is set to
+// its number, and the figures so far are returned.
 std::optional<LeachResult> runLeach(const CaseConfig& config,
                                     const lbm::Decomposition& decomposition,
                                     lbm::FluidSolver& solver, const lbm::SolidField* solids,
                                     const std::vector<Particle>& bed, double porosity,
-                                    const std::filesystem::path& outDir, bool print, int& signal);
+                                    const std::filesystem::path& outDir, bool print,
+                                    const LeachCheckpoints& checkpoints, int& signal);
 
 }  // namespace lbdem::coupling

@@ -28,7 +28,7 @@ bool changeableOnRestart(const std::string& key) {
   }
   return key.rfind("output.", 0) == 0 || key.rfind("parallel.", 0) == 0 ||
          key.rfind("tracer.", 0) == 0 ||  // the tracer test follows the flow; none of its state
-         key.rfind("leach.", 0) == 0;     // nor the leach's, which a restart starts anew
+         key.rfind("leach.", 0) == 0;     // a leach's checkpoint goes on only with the same keys
 }
 
 // A key that checkpoints of earlier lbdem versions do not record, with the value those runs

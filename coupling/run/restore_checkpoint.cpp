@@ -176,6 +176,13 @@ long restoreLattice(const CaseConfig& config, const fs::path& checkpoint, RunSta
     restored.tracer->populations =
         reader.array("tracer_populations", config.domain.threeD() ? 7 : 5);
   }
+  if (reader.hasArray("leach_reagent_populations")) {
+    const int q = config.domain.threeD() ? 7 : 5;
+    restored.leach.emplace();
+    restored.leach->step = long(reader.number("leach_step"));
+    restored.leach->reagentPopulations = reader.array("leach_reagent_populations", q);
+    restored.leach->productPopulations = reader.array("leach_product_populations", q);
+  }
   return step;
 }
 
@@ -247,6 +254,53 @@ void restoreTracer(const fs::path& checkpoint, MPI_Comm comm, TracerProgress& t)
   }
 }
 
+// leach.json: the rest of a leach's state (collective: the root reads it, every rank takes its
+// block's counts; on another number of ranks the root holds the totals, and the leach goes on to
+// round-off, not to the bit).
+void restoreLeach(const fs::path& checkpoint, MPI_Comm comm, LeachProgress& l) {
+  const fs::path file = checkpoint / "leach.json";
+  std::string text, error;
+  if (isRoot(comm)) {
+    std::ifstream in(file);
+    std::ostringstream all;
+    all << in.rdbuf();
+    text = all.str();
+    if (!in) error = fmt::format("{}: missing or unreadable (the leach's state)", file.string());
+  }
+  error = broadcast(error, comm);
+  if (!error.empty()) throw InputError(checkpoint.string(), "--restart", error);
+  text = broadcast(text, comm);
+  int rank = 0, ranks = 1;
+  MPI_Comm_rank(comm, &rank);
+  MPI_Comm_size(comm, &ranks);
+  try {
+    const nlohmann::json j = nlohmann::json::parse(text);
+    if (j.at("step").get<long>() != l.step) throw std::runtime_error("another leach step");
+    const auto counts = j.at("counts").get<std::vector<double>>();
+    const int saved = j.at("ranks").get<int>();
+    const std::size_t n = 2 * leach::QuasiSteadyLeach<lbm::D2Q5>::kCountsPerLattice;
+    if (saved < 1 || counts.size() != n * std::size_t(saved))
+      throw std::runtime_error("counts of another size");
+    l.counts.assign(n, 0.0);
+    if (saved == ranks) {
+      for (std::size_t k = 0; k < n; ++k) l.counts[k] = counts[std::size_t(rank) * n + k];
+    } else if (rank == 0) {
+      for (std::size_t k = 0; k < counts.size(); ++k) l.counts[k % n] += counts[k];
+    }
+    // The step counts are every block's own, not a sum.
+    const std::size_t per = n / 2;
+    l.counts[per - 1] = counts[per - 1];
+    l.counts[n - 1] = counts[n - 1];
+    l.solveSteps = j.at("solve_steps").get<long>();
+    l.state = j.at("state").get<std::vector<double>>();
+    l.csv = j.at("recovery_csv").get<std::string>();
+    l.written = j.at("snapshots_written").get<long>();
+    l.keys = j.at("keys").get<std::string>();
+  } catch (const std::exception& e) {
+    throw InputError(file.string(), "--restart", fmt::format("not a leach's state ({})", e.what()));
+  }
+}
+
 }  // namespace
 
 RestoredRun restoreCheckpoint(const CaseConfig& config, const fs::path& checkpoint, RunState state,
@@ -262,6 +316,8 @@ RestoredRun restoreCheckpoint(const CaseConfig& config, const fs::path& checkpoi
   const long step = restored.step;
   if (restored.tracer)
     restoreTracer(checkpoint, state.solver.decomposition().comm(), *restored.tracer);
+  if (restored.leach)
+    restoreLeach(checkpoint, state.solver.decomposition().comm(), *restored.leach);
   if (!state.coupler.hasParticles()) {
     checkInputs(config, checkpoint, state.solver.decomposition().comm());
     return restored;

@@ -1,6 +1,6 @@
 // Writing a run's checkpoints (RunCheckpoints): lattice.h5, particles.csv, solid_mapped.csv,
-// liggghts.restart, loads.csv, tracer.json and state.json last, under a temporary name renamed
-// when complete, the two newest kept.
+// liggghts.restart, loads.csv, tracer.json, leach.json and state.json last, under a temporary
+// name renamed when complete, the two newest kept.
 #include "run_checkpoint.h"
 
 #include <fmt/format.h>
@@ -30,16 +30,17 @@ RunCheckpoints::RunCheckpoints(const CaseConfig& config, RunState state, fs::pat
   }
 }
 
-fs::path RunCheckpoints::write(const TracerProgress* tracer) const {
+fs::path RunCheckpoints::write(const TracerProgress* tracer, const LeachProgress* leach) const {
   const lbm::FluidSolver& solver = state_.solver;
   const Coupler& coupler = state_.coupler;
   const MPI_Comm comm = solver.decomposition().comm();
   const bool root = isRoot(comm);
   const lbm::Units& u = config_.units;
   const long step = solver.stepCount();
-  const std::string name = tracer
-                               ? fmt::format("checkpoint_{:08d}_tracer_{:08d}", step, tracer->step)
-                               : fmt::format("checkpoint_{:08d}", step);
+  const std::string name =
+      tracer  ? fmt::format("checkpoint_{:08d}_tracer_{:08d}", step, tracer->step)
+      : leach ? fmt::format("checkpoint_{:08d}_leach_{:08d}", step, leach->step)
+              : fmt::format("checkpoint_{:08d}", step);
   const fs::path done = outDir_ / name;
   const fs::path tmp = outDir_ / (name + ".tmp");
   // The loads of the last step (collective), which a restart with nothing to run reports.
@@ -51,6 +52,13 @@ fs::path RunCheckpoints::write(const TracerProgress* tracer) const {
     counts.resize(root ? tracer->counts.size() * std::size_t(solver.decomposition().size()) : 0);
     MPI_Gather(tracer->counts.data(), int(tracer->counts.size()), MPI_DOUBLE, counts.data(),
                int(tracer->counts.size()), MPI_DOUBLE, 0, comm);
+  }
+  std::vector<double> leachCounts;
+  if (leach) {
+    leachCounts.resize(root ? leach->counts.size() * std::size_t(solver.decomposition().size())
+                            : 0);
+    MPI_Gather(leach->counts.data(), int(leach->counts.size()), MPI_DOUBLE, leachCounts.data(),
+               int(leach->counts.size()), MPI_DOUBLE, 0, comm);
   }
   std::string error;
   if (root) {
@@ -98,6 +106,19 @@ fs::path RunCheckpoints::write(const TracerProgress* tracer) const {
     }
     c.arrays.push_back(std::move(solute));
     c.numbers["tracer_step"] = double(tracer->step);
+  }
+  if (leach) {
+    for (int lattice = 0; lattice < 2; ++lattice) {
+      io::CellField solute;
+      solute.name = lattice == 0 ? "leach_reagent_populations" : "leach_product_populations";
+      solute.components = config_.domain.threeD() ? 7 : 5;
+      solute.units = "lattice units (mol/m^3)";
+      solute.fill = [leach, lattice](int i, double* values) {
+        leach->population(lattice, i, values);
+      };
+      c.arrays.push_back(std::move(solute));
+    }
+    c.numbers["leach_step"] = double(leach->step);
   }
   for (int index = 0; index < 2 * config_.domain.dimension; ++index) {
     const lbm::SideCondition& sc = solver.parameters().sides[index];
@@ -182,6 +203,18 @@ fs::path RunCheckpoints::write(const TracerProgress* tracer) const {
         writeAtomically(tmp / "tracer.json", t.dump() + "\n");
         files.push_back("tracer.json");
       }
+      if (leach) {
+        const nlohmann::json j = {{"step", leach->step},
+                                  {"solve_steps", leach->solveSteps},
+                                  {"ranks", solver.decomposition().size()},
+                                  {"counts", leachCounts},
+                                  {"state", leach->state},
+                                  {"recovery_csv", leach->csv},
+                                  {"snapshots_written", leach->written},
+                                  {"keys", leach->keys}};
+        writeAtomically(tmp / "leach.json", j.dump() + "\n");
+        files.push_back("leach.json");
+      }
       // state.json last: the size and checksum of every file, read back from the disk.
       nlohmann::json checksums = nlohmann::json::object();
       for (const std::string& name : files) {
@@ -201,6 +234,7 @@ fs::path RunCheckpoints::write(const TracerProgress* tracer) const {
         state["dem_step"] = engine->stepCount();
       }
       if (tracer) state["tracer_step"] = tracer->step;
+      if (leach) state["leach_step"] = leach->step;
       state[kStateChecksum] = stateChecksum(state);
       writeAtomically(tmp / "state.json", state.dump(2) + "\n");
       io::syncPath(tmp);
@@ -219,7 +253,7 @@ fs::path RunCheckpoints::write(const TracerProgress* tracer) const {
           all.push_back(entry.path());
         }
       }
-      std::sort(all.begin(), all.end());
+      std::sort(all.begin(), all.end(), writtenBefore);
       for (std::size_t k = 0; k + 2 < all.size(); ++k) fs::remove_all(all[k], ec);
     } catch (const std::exception& e) {
       error = e.what();

@@ -13,7 +13,11 @@
 // files (the flow as it ended) and the test's state, its solute populations in lattice.h5
 // ("tracer_populations") and tracer.json (its step, every block's counts through the sides,
 // the curve sampled so far and the [tracer] keys it runs). loads.csv holds the particles' loads
-// of the last step, which a restart with nothing left to run reports.
+// of the last step, which a restart with nothing left to run reports. During a leach they are
+// checkpoint_<step>_leach_<leach step>/, written after every leach step: the flow as it ended,
+// the two solute lattices in lattice.h5 ("leach_reagent_populations", "leach_product_populations")
+// and leach.json (its step, every block's counts, the leach's state: the cores, the curve so far,
+// the [leach] keys it runs).
 
 #include <mpi.h>
 
@@ -27,6 +31,7 @@
 #include "coupler.h"
 #include "fluid_solver.h"
 #include "irrigation.h"
+#include "leach_run.h"
 #include "steady_check.h"
 #include "tracer_test.h"
 
@@ -51,9 +56,10 @@ class RunCheckpoints {
   void afterStep(long step) const {
     if (due(step)) write();
   }
-  // A checkpoint of the current state, with a tracer test's where one is under way
-  // (collective); returns its folder. Throws std::runtime_error.
-  std::filesystem::path write(const TracerProgress* tracer = nullptr) const;
+  // A checkpoint of the current state, with a tracer test's or a leach's where one is under
+  // way (collective); returns its folder. Throws std::runtime_error.
+  std::filesystem::path write(const TracerProgress* tracer = nullptr,
+                              const LeachProgress* leach = nullptr) const;
 
  private:
   const CaseConfig& config_;
@@ -73,6 +79,7 @@ struct RestoredRun {
   long step = 0;           // the flow's step
   bool converged = false;  // the steady check had stopped the flow when it was written
   std::optional<TracerProgress> tracer;  // a tracer test under way
+  std::optional<LeachProgress> leach;    // a leach under way
   std::vector<HydrodynamicLoad> loads;   // on each particle at `step` (empty: not recorded)
 };
 

@@ -370,8 +370,24 @@ RunResult Simulation::run(const RunOptions& o) {
                              print, tracerCheckpoints, r.signal);
   }
   if (config_.leach.enabled && !r.signal) {
-    r.leach = runLeach(config_, *decomposition_, *solver_, coupler_->solids(),
-                       coupler_->particles(), packing_.porosityContact, o.outDir, print, r.signal);
+    // The checkpoint's leach goes on where the flow is the one it ran on, with the same [leach]
+    // keys; otherwise a new one starts on the flow. Each leach step writes a checkpoint.
+    LeachCheckpoints leachCheckpoints;
+    if (restored.leach && last == r.restartedFrom) {
+      if (restored.leach->keys == leachKeys(config_)) {
+        leachCheckpoints.resume = &*restored.leach;
+      } else if (print) {
+        fmt::print(
+            "restart: the checkpoint's leach ran with other [leach] keys; a new leach starts on "
+            "its flow\n");
+      }
+    }
+    leachCheckpoints.write = [&](const LeachProgress& p) {
+      r.lastCheckpoint = checkpoints.write(nullptr, &p);
+    };
+    r.leach =
+        runLeach(config_, *decomposition_, *solver_, coupler_->solids(), coupler_->particles(),
+                 packing_.porosityContact, o.outDir, print, leachCheckpoints, r.signal);
   }
   return finish(o, r);
 }

@@ -208,14 +208,15 @@ add_test(NAME cli.coupled_threads_bitwise
 set_tests_properties(cli.coupled_threads_bitwise PROPERTIES LABELS cli ENVIRONMENT "${LBDEM_MPI_ENV}" PROCESSORS 2)
 
 # Runs stopped in any phase and continued (tests/cli/resume.sh): the tracer test stopped by a
-# signal or killed and continued bitwise, a restart with nothing left to run, state.json's own
-# checksum, sweeps that are restarted or signalled, sweep case names.
-foreach(check tracer_signal tracer_killed tracer_ranks nothing_left state_json sweep_restart sweep_signal sweep_names)
+# signal or killed and continued bitwise, the leach likewise, a restart with nothing left to
+# run, state.json's own checksum, sweeps that are restarted or signalled, sweep case names.
+foreach(check tracer_signal tracer_killed tracer_ranks leach_signal leach_ranks nothing_left state_json sweep_restart sweep_signal sweep_names)
   add_test(NAME cli.resume_${check}
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/resume.sh ${check} $<TARGET_FILE:lbdem> ${MPIEXEC_EXECUTABLE} ${CASES} ${SCRATCH})
   set_tests_properties(cli.resume_${check} PROPERTIES LABELS cli ENVIRONMENT "${LBDEM_MPI_ENV}" TIMEOUT 300)
 endforeach()
-set_tests_properties(cli.resume_tracer_ranks PROPERTIES LABELS "cli;mpi" PROCESSORS 2)
+set_tests_properties(cli.resume_tracer_ranks cli.resume_leach_ranks PROPERTIES LABELS "cli;mpi"
+                     PROCESSORS 2)
 
 # The velocity written inside the particles: the solid's own in the cells wholly inside one
 # (fixed beds at rest, a settling sphere at V + omega x r), read with h5py and VTK; the particle

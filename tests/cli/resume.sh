@@ -7,6 +7,10 @@
 #                  --restart continues from the converged flow (no flow step taken) and from the
 #                  test's checkpoint, bitwise the uninterrupted run
 #   tracer_ranks   the same on 2 ranks: SIGTERM during the test, continued on 2 ranks, bitwise
+#   leach_signal   SIGTERM during the leach: exit 143 after a checkpoint of its last leach step;
+#                  --restart finishes it with bitwise the uninterrupted run's recovery.csv, leach
+#                  figures, species' fields and final checkpoint
+#   leach_ranks    the same on 2 ranks, continued on 2 ranks, bitwise
 #   nothing_left   a restart with nothing left to run (a converged fixed bed, a coupled sphere
 #                  at its end time) keeps every particle's force and torque in summary.json
 #   state_json     state.json checksums itself: with its `checksums` key renamed and a byte of
@@ -33,6 +37,10 @@ fail() { echo "resume.sh $check: FAILED: $*"; exit 1; }
 tracer=(--set tracer.side=top tracer.diffusivity=1e-8 tracer.duration=200 tracer.time_step=0.01 output.vtk=false output.hdf5=false run.progress_interval=0.05)
 bed="$cases/fixed_bed.toml"
 
+# The fixed bed leached to the end (3.5 days, 14 leach steps of a fraction of a second each, a
+# progress line after each): the signals below are sent once the third step has printed.
+leach=(--set leach.side=top leach.duration=3e5 leach.reagent_concentration=100 leach.reagent_diffusivity=2e-8 leach.rate_constant=1e-5 leach.shell_diffusivity=2e-11 leach.molar_density=400 leach.stoichiometry=1.5 leach.conversion_step=0.1 leach.steady_tolerance=1e-7 leach.snapshots=4 output.vtk=false output.hdf5=true run.progress_interval=0.01)
+
 # wait_for FILE PATTERN: until FILE has a line matching PATTERN (at most 60 s).
 wait_for() {
   for _ in $(seq 600); do grep -Eq "$2" "$1" 2>/dev/null && return 0; sleep 0.1; done
@@ -49,6 +57,27 @@ assert a["steps"] == b["steps"], (a["steps"], b["steps"])
 assert "stopped_by_signal" not in b, b["stopped_by_signal"]
 print("tracer figures identical: mean residence time", a["tracer"]["mean_residence_time_s"], "s")
 PY
+}
+# same_leach A B: recovery.csv, summary.json's leach figures (but its wall time), the last
+# species' fields and the last checkpoint bitwise equal.
+same_leach() {
+  cmp "$1/recovery.csv" "$2/recovery.csv" || fail "recovery.csv of $2 differs from $1's"
+  /usr/bin/python3 - "$1/summary.json" "$2/summary.json" <<'PY' || fail "leach figures differ"
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:])
+for s in (a, b):
+    s["leach"].pop("wall_time_s")
+assert a["leach"] == b["leach"], (a["leach"], b["leach"])
+assert "stopped_by_signal" not in b, b["stopped_by_signal"]
+print("leach figures identical: extraction", a["leach"]["extraction"], "after", a["leach"]["time_days"], "days")
+PY
+  local fields last
+  fields=$(cd "$1" && ls leach_*.h5 | tail -1)
+  $compare "$1/$fields" "$2/$fields" || fail "$fields differs"
+  last=$(cd "$1" && ls -d checkpoint_*_leach_* | tail -1)
+  [ -d "$2/$last" ] || fail "no $last in $2"
+  $compare "$1/$last/lattice.h5" "$2/$last/lattice.h5" || fail "final checkpoints differ"
+  cmp "$1/$last/leach.json" "$2/$last/leach.json" || fail "the final checkpoints' leach.json differ"
 }
 # interrupt SIGNAL OUT LOG ARGS...: starts lbdem run ARGS into OUT, sends SIGNAL once the tracer
 # test has printed a progress line, and returns lbdem's exit status.
@@ -107,6 +136,31 @@ tracer_ranks)
   grep -q '"stopped_by_signal": 15' "$dir/b/summary.json" || fail "summary.json does not say the run was stopped"
   "$mpiexec" -np 2 --oversubscribe "$lbdem" run "$bed" --restart "$dir/b" --quiet "${tracer[@]}" || fail "restart b on 2 ranks"
   same_tracer "$dir/a" "$dir/b"
+  ;;
+leach_signal)
+  "$lbdem" run "$bed" --out "$dir/a" --quiet "${leach[@]}" || fail "run a"
+  "$lbdem" run "$bed" --out "$dir/b" "${leach[@]}" > "$dir/b.log" 2>&1 &
+  pid=$!
+  wait_for "$dir/b.log" '^leach: step +3 ' || { kill -KILL "$pid"; cat "$dir/b.log"; fail "the leach printed no third step"; }
+  kill -TERM "$pid"; wait "$pid"; rc=$?
+  cat "$dir/b.log"
+  [ "$rc" -eq 143 ] || fail "exit status $rc after SIGTERM during the leach, wanted 143"
+  ls -d "$dir"/b/checkpoint_00014000_leach_* > /dev/null 2>&1 || fail "no checkpoint of the leach"
+  grep -q '"stopped_by_signal": 15' "$dir/b/summary.json" || fail "summary.json does not say the run was stopped"
+  "$expect" 0 "leach: continuing from leach step [1-9][0-9]* " "$lbdem" run "$bed" --restart "$dir/b" "${leach[@]}" || fail "restart b"
+  same_leach "$dir/a" "$dir/b"
+  ;;
+leach_ranks)
+  "$mpiexec" -np 2 --oversubscribe "$lbdem" run "$bed" --out "$dir/a" --quiet "${leach[@]}" || fail "run a on 2 ranks"
+  "$mpiexec" -np 2 --oversubscribe "$lbdem" run "$bed" --out "$dir/b" "${leach[@]}" > "$dir/b.log" 2>&1 &
+  pid=$!
+  wait_for "$dir/b.log" '^leach: step +3 ' || { kill -KILL "$pid"; cat "$dir/b.log"; fail "the leach printed no third step"; }
+  pkill -TERM -P "$pid"; wait "$pid"
+  cat "$dir/b.log"
+  ls -d "$dir"/b/checkpoint_00014000_leach_* > /dev/null 2>&1 || fail "no checkpoint of the leach"
+  grep -q '"stopped_by_signal": 15' "$dir/b/summary.json" || fail "summary.json does not say the run was stopped"
+  "$mpiexec" -np 2 --oversubscribe "$lbdem" run "$bed" --restart "$dir/b" --quiet "${leach[@]}" || fail "restart b on 2 ranks"
+  same_leach "$dir/a" "$dir/b"
   ;;
 nothing_left)
   quiet=(--quiet --set output.vtk=false output.hdf5=false)
