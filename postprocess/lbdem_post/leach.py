@@ -155,3 +155,55 @@ def section(summary, pics):
                  "main seepage channels leach ahead of those in the slow pore space.\n")
         L.append(f"![conversion]({os.path.basename(pics['conversion'])})\n")
     return L
+
+
+SWEEP_DAYS = (1.0, 3.0, 7.0)
+SWEEP_LEVELS = (0.5, 0.9)
+
+
+def _at(x, xs, ys):
+    """ys at x, linear between the leach steps' ends (None outside the curve)."""
+    if len(xs) == 0 or x < xs[0] or x > xs[-1]:
+        return None
+    return float(np.interp(x, xs, ys))
+
+
+def curve_figures(run_dir):
+    """A leached case's recovery curve as a sweep compares it: the extraction at SWEEP_DAYS and the
+    days to each of SWEEP_LEVELS, linear between the leach steps' ends (the curve is concave, so
+    this understates both a little, alike for every case); None where the curve does not reach."""
+    rec = read_recovery(os.path.join(run_dir, "recovery.csv"))
+    days, x = np.asarray(rec["time_days"], float), np.asarray(rec["extraction"], float)
+    out = {"extraction_at_days": {f"{d:g}": _at(d, days, x) for d in SWEEP_DAYS}, "days_to": {}}
+    for level in SWEEP_LEVELS:
+        above = np.nonzero(x >= level)[0]
+        if len(above) == 0:
+            out["days_to"][f"{level:g}"] = None
+            continue
+        k = int(above[0])
+        out["days_to"][f"{level:g}"] = (float(days[0]) if k == 0 else
+                                        float(np.interp(level, x[k - 1:k + 1], days[k - 1:k + 1])))
+    return out
+
+
+def sweep_section(cases):
+    """The sweep report's "Leach" lines for [(report row r, summary's leach block)], [] for none."""
+    if not cases:
+        return []
+    L = ["## Leach (recovery curves)\n",
+         "Each case's leach on its own bed and flow (the curve and the particles' conversion are in its "
+         "report): the extraction after each number of days and the days to each extraction, linear between "
+         "the quasi-steady steps' ends; the bed's permeability from its pressure drop and flux.\n",
+         "| case | Q [mL/s] | n | permeability [m^2] | "
+         + " | ".join(f"X at {d:g} d" for d in SWEEP_DAYS) + " | "
+         + " | ".join(f"days to X = {v:g}" for v in SWEEP_LEVELS) + " | extraction at the end |",
+         "| --- | --- | --- | --- | " + " | ".join("---" for _ in SWEEP_DAYS + SWEEP_LEVELS) + " | --- |"]
+    for r, block in cases:
+        f = curve_figures(r["path"])
+        n = "-" if r["porosity"] is None else f"{100 * r['porosity']:.0f} %"
+        xs = " | ".join(_fmt(f["extraction_at_days"][f"{d:g}"], 3) for d in SWEEP_DAYS)
+        ts = " | ".join(_fmt(f["days_to"][f"{v:g}"], 3) for v in SWEEP_LEVELS)
+        L.append(f"| [{r['name']}]({r['name']}/report.md) | {_fmt(r['rate'])} | {n} "
+                 f"| {_fmt(block.get('permeability_m2'), 3)} | {xs} | {ts} | {_fmt(block.get('extraction'), 4)} |")
+    L.append("")
+    return L

@@ -7,6 +7,7 @@ import os
 from . import InputError
 from . import distribution as distmod
 from . import io
+from . import leach as leachmod
 from . import manifest
 from .paper import PAPER_FIG10, PAPER_FIG12, PAPER_QUOTES, paper_cases
 from .report import _write_json, _write_text, run_report
@@ -102,6 +103,15 @@ def sweep_report(sweep_dir, o, measured=None):
             entry["tracer"] = {k: t.get(k) for k in (
                 "hydraulic_residence_time_s", "mean_residence_time_s", "mean_over_hydraulic",
                 "recovered_fraction", "diffusivity_m2_per_s", "advection_dispersion_fit", "mobile_immobile_fit")}
+    # The cases' leaches (a [leach] section, e.g. cases/column_leach_sweep.toml).
+    leaches = []
+    for r, entry in zip(done, summary["cases"]):
+        block = io.read_json(os.path.join(r["path"], "summary.json")).get("leach")
+        if block and os.path.isfile(os.path.join(r["path"], "recovery.csv")):
+            leaches.append((r, block))
+            entry["leach"] = dict(leachmod.curve_figures(r["path"]),
+                                  permeability_m2=block.get("permeability_m2"),
+                                  extraction=block.get("extraction"))
     _write_json(os.path.join(sweep_dir, "sweep_summary.json"), summary)
 
     L = [f"# Report of the sweep `{os.path.basename(os.path.normpath(sweep_dir))}`\n",
@@ -165,6 +175,7 @@ def sweep_report(sweep_dir, o, measured=None):
                      f"| {_pct(mim.get('residual'))} "
                      f"| {_fmt(t.get('recovered_fraction'), 4)} |")
         L.append("")
+    L.extend(leachmod.sweep_section(leaches))
     L.append("## Overlaid distributions (Figs. 10 and 12)\n")
     L.append(f"All cases over their beds on the same {o.bins} bins from 0 to {_cm(upper)} cm/s (the largest maximum): "
              "[speed_distribution.csv](speed_distribution.csv), one percent column per case.\n")

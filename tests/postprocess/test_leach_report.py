@@ -161,6 +161,37 @@ class Pictures2D(unittest.TestCase):
         np.testing.assert_allclose([t for t, _ in snaps], [0.6 * s * DAY for s in (2, 5, 8)])
 
 
+class SweepFigures(unittest.TestCase):
+    """A sweep's leach table: the synthetic curve (step k at 0.6 k days) read between its steps."""
+
+    def setUp(self):
+        self.tmp = tempfile.mkdtemp(prefix="lbdem_leach_sweep_")
+        write_recovery(self.tmp)
+
+    def tearDown(self):
+        shutil.rmtree(self.tmp, ignore_errors=True)
+
+    def test_extraction_at_days_and_days_to_levels(self):
+        f = leach.curve_figures(self.tmp)
+        # 1 day: two thirds of the way from step 1 (0.6 d, 0.2) to step 2 (1.2 d, 0.35).
+        self.assertAlmostEqual(f["extraction_at_days"]["1"], 0.3, places=12)
+        self.assertAlmostEqual(f["extraction_at_days"]["3"], 0.72, places=12)  # step 5's end
+        self.assertIsNone(f["extraction_at_days"]["7"])  # the curve ends at 4.8 days
+        self.assertAlmostEqual(f["days_to"]["0.5"], 1.8, places=12)  # step 3's end
+        self.assertIsNone(f["days_to"]["0.9"])  # never reached
+
+    def test_section_rows(self):
+        r = {"name": "Q0.5_n35", "path": self.tmp, "rate": 0.5, "porosity": 0.35}
+        lines = leach.sweep_section([(r, LEACH_2D)])
+        row = [line for line in lines if line.startswith("| [Q0.5_n35]")]
+        self.assertEqual(len(row), 1)
+        cells = [c.strip() for c in row[0].strip("|").split("|")]
+        self.assertEqual(cells[2], "35 %")
+        self.assertEqual(cells[4], fmt_number(0.3, 3))
+        self.assertEqual(cells[6], "-")  # no extraction at 7 days
+        self.assertEqual(leach.sweep_section([]), [])
+
+
 class NoLeach(unittest.TestCase):
     def test_no_pictures_and_no_lines(self):
         tmp = tempfile.mkdtemp(prefix="lbdem_leach_")
