@@ -203,23 +203,39 @@ void QuasiSteadyLeach<L>::fitCarrier(const std::array<lbm::TransportSide, lbm::k
     throw std::runtime_error(d_.rank() == 0 ? failure : "conservingCarrier failed on rank 0");
   }
   carrierFit_ = {fit[0], fit[1], int(fit[2])};
-  for (int a = 0; a < D; ++a) {
-    std::vector<double>& ua = u[std::size_t(a)];
-    ua.resize(nodes);
-    if (d_.size() > 1) MPI_Bcast(ua.data(), int(nodes), MPI_DOUBLE, 0, d_.comm());
-    std::vector<double>& local = velocity[std::size_t(a)];
-    for (int z = 0; z < box.nz; ++z) {
-      for (int y = 0; y < box.ny; ++y) {
-        for (int x = 0; x < box.nx; ++x) {
-          const std::size_t g =
-              std::size_t(box.x0 + x) +
-              std::size_t(d_.globalNx()) *
-                  (std::size_t(box.y0 + y) + std::size_t(d_.globalNy()) * std::size_t(box.z0 + z));
-          local[std::size_t(x) + std::size_t(box.nx) * (std::size_t(y) + std::size_t(box.ny) * z)] =
-              ua[g];
-        }
+  // Each block's part from rank 0, its D components one after another, x fastest: no rank but
+  // the first holds the whole lattice.
+  const int nx = d_.globalNx(), ny = d_.globalNy();
+  auto pack = [&](const int* b, std::vector<double>& out) {
+    out.clear();
+    for (int a = 0; a < D; ++a)
+      for (int z = b[2]; z < b[2] + b[5]; ++z)
+        for (int y = b[1]; y < b[1] + b[4]; ++y)
+          for (int x = b[0]; x < b[0] + b[3]; ++x)
+            out.push_back(u[std::size_t(
+                a)][std::size_t(x) + std::size_t(nx) * (std::size_t(y) + std::size_t(ny) * z)]);
+  };
+  const int mine[6] = {box.x0, box.y0, box.z0, box.nx, box.ny, box.nz};
+  std::vector<double> part;
+  if (d_.size() > 1) {
+    std::vector<int> boxes(d_.rank() == 0 ? 6 * std::size_t(d_.size()) : 0);
+    MPI_Gather(mine, 6, MPI_INT, boxes.data(), 6, MPI_INT, 0, d_.comm());
+    if (d_.rank() == 0) {
+      for (int r = 1; r < d_.size(); ++r) {
+        pack(boxes.data() + 6 * r, part);
+        MPI_Send(part.data(), int(part.size()), MPI_DOUBLE, r, 0, d_.comm());
       }
+    } else {
+      part.resize(std::size_t(D) * std::size_t(box.cells()));
+      MPI_Recv(part.data(), int(part.size()), MPI_DOUBLE, 0, 0, d_.comm(), MPI_STATUS_IGNORE);
     }
+  }
+  if (d_.rank() == 0) pack(mine, part);
+  const std::size_t cells = std::size_t(box.cells());
+  for (int a = 0; a < D; ++a) {
+    std::copy(part.begin() + std::ptrdiff_t(std::size_t(a) * cells),
+              part.begin() + std::ptrdiff_t(std::size_t(a + 1) * cells),
+              velocity[std::size_t(a)].begin());
   }
 }
 
