@@ -303,5 +303,8 @@ CaseConfig parseCase(const std::string& text, const std::string& name,
 
 // The whole resolved case, defaults and derived values included, as TOML.
 std::string toToml(const CaseConfig& config);
+// One section of it ("tracer": [tracer] and its [tracer.*] tables), as TOML lines: what a phase's
+// checkpoint records of the keys it ran with.
+std::string tomlSection(const CaseConfig& config, const std::string& section);
 
 }  // namespace lbdem::coupling

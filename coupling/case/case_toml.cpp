@@ -235,4 +235,16 @@ std::string toToml(const CaseConfig& c) {
   return s.str();
 }
 
+std::string tomlSection(const CaseConfig& config, const std::string& section) {
+  std::istringstream in(toToml(config));
+  std::string line, keys;
+  bool inside = false;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line[0] == '[')
+      inside = line == "[" + section + "]" || line.rfind("[" + section + ".", 0) == 0;
+    if (inside) keys += line + "\n";
+  }
+  return keys;
+}
+
 }  // namespace lbdem::coupling

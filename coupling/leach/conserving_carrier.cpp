@@ -138,7 +138,51 @@ double dot(const Links& k, const std::vector<double>& a, const std::vector<doubl
 }
 
 void fitOnce(const Links& k, const CarrierLattice& lattice, std::vector<std::vector<double>>& u,
-             double speed, double target, CarrierFit& fit);
+             double speed, double target, CarrierFit& fit) {
+  // Gauss-Newton: the least change dv with J dv = -outflow(u), J at u, by conjugate gradients on
+  // J J^T mu = outflow(u) (dv = -J^T mu), each solved to a thousandth of the outflow (or the
+  // target), until the outflow is at most the target. J is B plus the second-order part's
+  // derivative, which is of the order of the speed: two to four steps.
+  const std::size_t nodes = u[0].size();
+  std::vector<double> rhs(nodes, 0.0), mu(nodes, 0.0), r(nodes, 0.0), p(nodes, 0.0), ap(nodes, 0.0);
+  std::vector<std::vector<double>> w(u.size(), std::vector<double>(nodes, 0.0));
+  const int maxIterations = 50 * int(std::max({lattice.n[0], lattice.n[1], lattice.n[2]})) + 1000;
+  outflow(k, u, rhs);
+  fit.before = largest(k, rhs) / speed;
+  for (int step = 0; step < 12; ++step) {
+    const double now = largest(k, rhs);
+    if (now <= target) break;
+    for (long node : k.fluid) {
+      mu[std::size_t(node)] = 0.0;
+      r[std::size_t(node)] = p[std::size_t(node)] = rhs[std::size_t(node)];
+    }
+    double rr = dot(k, r, r);
+    const double enough = std::max(0.25 * target, 1e-3 * now);
+    for (int it = 0; it < maxIterations && largest(k, r) > enough; ++it) {
+      transposedOutflow(k, u, p, w);
+      linearOutflow(k, u, w, ap);
+      const double pap = dot(k, p, ap);
+      if (!(pap > 0.0)) break;
+      const double alpha = rr / pap;
+      for (long node : k.fluid) {
+        mu[std::size_t(node)] += alpha * p[std::size_t(node)];
+        r[std::size_t(node)] -= alpha * ap[std::size_t(node)];
+      }
+      const double next = dot(k, r, r);
+      const double beta = next / rr;
+      rr = next;
+      for (long node : k.fluid)
+        p[std::size_t(node)] = r[std::size_t(node)] + beta * p[std::size_t(node)];
+      ++fit.iterations;
+    }
+    transposedOutflow(k, u, mu, w);
+    for (std::size_t a = 0; a < u.size(); ++a) {
+      for (long node : k.fluid) u[a][std::size_t(node)] -= w[a][std::size_t(node)];
+    }
+    outflow(k, u, rhs);
+  }
+  fit.after = largest(k, rhs) / speed;
+}
 
 }  // namespace
 
@@ -211,56 +255,5 @@ CarrierFit conservingCarrier(const CarrierLattice& lattice, const std::vector<st
   }
   return fit;
 }
-
-namespace {
-
-void fitOnce(const Links& k, const CarrierLattice& lattice, std::vector<std::vector<double>>& u,
-             double speed, double target, CarrierFit& fit) {
-  // Gauss-Newton: the least change dv with J dv = -outflow(u), J at u, by conjugate gradients on
-  // J J^T mu = outflow(u) (dv = -J^T mu), each solved to a thousandth of the outflow (or the
-  // target), until the outflow is at most the target. J is B plus the second-order part's
-  // derivative, which is of the order of the speed: two to four steps.
-  const std::size_t nodes = u[0].size();
-  std::vector<double> rhs(nodes, 0.0), mu(nodes, 0.0), r(nodes, 0.0), p(nodes, 0.0), ap(nodes, 0.0);
-  std::vector<std::vector<double>> w(u.size(), std::vector<double>(nodes, 0.0));
-  const int maxIterations = 50 * int(std::max({lattice.n[0], lattice.n[1], lattice.n[2]})) + 1000;
-  outflow(k, u, rhs);
-  fit.before = largest(k, rhs) / speed;
-  for (int step = 0; step < 12; ++step) {
-    const double now = largest(k, rhs);
-    if (now <= target) break;
-    for (long node : k.fluid) {
-      mu[std::size_t(node)] = 0.0;
-      r[std::size_t(node)] = p[std::size_t(node)] = rhs[std::size_t(node)];
-    }
-    double rr = dot(k, r, r);
-    const double enough = std::max(0.25 * target, 1e-3 * now);
-    for (int it = 0; it < maxIterations && largest(k, r) > enough; ++it) {
-      transposedOutflow(k, u, p, w);
-      linearOutflow(k, u, w, ap);
-      const double pap = dot(k, p, ap);
-      if (!(pap > 0.0)) break;
-      const double alpha = rr / pap;
-      for (long node : k.fluid) {
-        mu[std::size_t(node)] += alpha * p[std::size_t(node)];
-        r[std::size_t(node)] -= alpha * ap[std::size_t(node)];
-      }
-      const double next = dot(k, r, r);
-      const double beta = next / rr;
-      rr = next;
-      for (long node : k.fluid)
-        p[std::size_t(node)] = r[std::size_t(node)] + beta * p[std::size_t(node)];
-      ++fit.iterations;
-    }
-    transposedOutflow(k, u, mu, w);
-    for (std::size_t a = 0; a < u.size(); ++a) {
-      for (long node : k.fluid) u[a][std::size_t(node)] -= w[a][std::size_t(node)];
-    }
-    outflow(k, u, rhs);
-  }
-  fit.after = largest(k, rhs) / speed;
-}
-
-}  // namespace
 
 }  // namespace lbdem::leach

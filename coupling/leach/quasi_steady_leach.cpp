@@ -16,6 +16,10 @@ namespace lbdem::leach {
 
 namespace {
 
+// state(): the leach's point and the last step's length (kStateHead values), then per particle
+// its radius, initial radius, core radius and surface concentration.
+constexpr std::size_t kStateHead = 11;
+
 // What is left of a core below this fraction of its mineral is a remnant (advance()).
 constexpr double kRemnant = 1e-6;
 
@@ -459,7 +463,7 @@ void QuasiSteadyLeach<L>::restore(const std::vector<double>& state,
                                   const std::vector<double>& reagentPopulations,
                                   const std::vector<double>& productPopulations,
                                   const std::vector<double>& counts) {
-  if (state.size() != 11 + 4 * states_.size() || counts.size() != 2 * kCountsPerLattice) {
+  if (state.size() != kStateHead + 4 * states_.size() || counts.size() != 2 * kCountsPerLattice) {
     throw std::invalid_argument("QuasiSteadyLeach::restore: a state of another leach");
   }
   LeachPoint& p = point_;
@@ -475,7 +479,7 @@ void QuasiSteadyLeach<L>::restore(const std::vector<double>& state,
   p.solveSteps = long(state[9]);
   lastSpan_ = state[10];
   for (std::size_t k = 0; k < states_.size(); ++k) {
-    const double* q = state.data() + 11 + 4 * k;
+    const double* q = state.data() + kStateHead + 4 * k;
     states_[k] = {q[0], q[1], q[2]};
     surfaceReagent_[k] = q[3];
   }

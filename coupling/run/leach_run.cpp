@@ -9,7 +9,6 @@
 #include <cmath>
 #include <cstdint>
 #include <memory>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -376,16 +375,7 @@ std::optional<LeachResult> run(const CaseConfig& c, const lbm::Decomposition& d,
 
 }  // namespace
 
-std::string leachKeys(const CaseConfig& config) {
-  std::istringstream in(toToml(config));
-  std::string line, keys;
-  bool inside = false;
-  while (std::getline(in, line)) {
-    if (!line.empty() && line[0] == '[') inside = line == "[leach]";
-    if (inside) keys += line + "\n";
-  }
-  return keys;
-}
+std::string leachKeys(const CaseConfig& config) { return tomlSection(config, "leach"); }
 
 std::optional<LeachResult> runLeach(const CaseConfig& config,
                                     const lbm::Decomposition& decomposition,

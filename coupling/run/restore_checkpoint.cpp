@@ -1,13 +1,15 @@
 // Restoring a run from a checkpoint (restoreCheckpoint): the lattice and the loop's state, the
 // bed (LIGGGHTS from its restart file, a packed or prescribed bed), the solid field as it was
-// mapped, the loads of the last step and a tracer test's state.
+// mapped, the loads of the last step and a tracer test's or a leach's state.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <vector>
 
 #include "checkpoint.h"
 #include "checkpoint_detail.h"
@@ -210,94 +212,87 @@ std::vector<HydrodynamicLoad> readLoads(const fs::path& checkpoint, std::size_t 
   return loads;
 }
 
-// tracer.json: the rest of a tracer test's state (collective: the root reads it, every rank
-// takes its block's counts; on another number of ranks the root holds the totals).
-void restoreTracer(const fs::path& checkpoint, MPI_Comm comm, TracerProgress& t) {
-  const fs::path file = checkpoint / "tracer.json";
+// A phase's state file (tracer.json, leach.json), read by the root and broadcast (collective);
+// InputError naming the checkpoint where it is missing or unreadable.
+nlohmann::json readPhaseState(const fs::path& file, const char* what, MPI_Comm comm) {
   std::string text, error;
   if (isRoot(comm)) {
     std::ifstream in(file);
     std::ostringstream all;
     all << in.rdbuf();
     text = all.str();
-    if (!in)
-      error = fmt::format("{}: missing or unreadable (the tracer test's state)", file.string());
+    if (!in) error = fmt::format("{}: missing or unreadable ({})", file.string(), what);
   }
   error = broadcast(error, comm);
-  if (!error.empty()) throw InputError(checkpoint.string(), "--restart", error);
+  if (!error.empty()) throw InputError(file.parent_path().string(), "--restart", error);
   text = broadcast(text, comm);
+  try {
+    return nlohmann::json::parse(text);
+  } catch (const std::exception& e) {
+    throw InputError(file.string(), "--restart", fmt::format("not {} ({})", what, e.what()));
+  }
+}
+
+// This rank's part of every block's counts (j["counts"], n per block, j["ranks"] blocks): its own
+// block's on as many ranks as wrote them, else the totals on the root and zeros elsewhere (the
+// sums over the ranks are what the solutes use). Throws std::runtime_error for another size.
+std::vector<double> blockCounts(const nlohmann::json& j, std::size_t n, MPI_Comm comm) {
   int rank = 0, ranks = 1;
   MPI_Comm_rank(comm, &rank);
   MPI_Comm_size(comm, &ranks);
+  const auto counts = j.at("counts").get<std::vector<double>>();
+  const int saved = j.at("ranks").get<int>();
+  if (saved < 1 || counts.size() != n * std::size_t(saved))
+    throw std::runtime_error("counts of another size");
+  std::vector<double> mine(n, 0.0);
+  if (saved == ranks) {
+    for (std::size_t k = 0; k < n; ++k) mine[k] = counts[std::size_t(rank) * n + k];
+  } else if (rank == 0) {
+    for (std::size_t k = 0; k < counts.size(); ++k) mine[k % n] += counts[k];
+  }
+  return mine;
+}
+
+// tracer.json: the rest of a tracer test's state (collective).
+void restoreTracer(const fs::path& checkpoint, MPI_Comm comm, TracerProgress& t) {
+  const fs::path file = checkpoint / "tracer.json";
+  const char* what = "a tracer test's state";
+  const nlohmann::json j = readPhaseState(file, what, comm);
   try {
-    const nlohmann::json j = nlohmann::json::parse(text);
     if (j.at("step").get<long>() != t.step) throw std::runtime_error("another tracer step");
-    const auto counts = j.at("counts").get<std::vector<double>>();
-    const int saved = j.at("ranks").get<int>();
-    const std::size_t n = t.counts.size();
-    if (saved < 1 || counts.size() != n * std::size_t(saved))
-      throw std::runtime_error("counts of another size");
-    t.counts.fill(0.0);
-    if (saved == ranks) {
-      for (std::size_t k = 0; k < n; ++k) t.counts[k] = counts[std::size_t(rank) * n + k];
-    } else if (rank == 0) {
-      for (std::size_t k = 0; k < counts.size(); ++k) t.counts[k % n] += counts[k];
-    }
+    const std::vector<double> counts = blockCounts(j, t.counts.size(), comm);
+    std::copy(counts.begin(), counts.end(), t.counts.begin());
     t.times = j.at("times_s").get<std::vector<double>>();
     t.concentration = j.at("concentration").get<std::vector<double>>();
     if (t.times.size() != t.concentration.size()) throw std::runtime_error("a curve cut short");
     t.before = j.at("before").get<double>();
     t.keys = j.at("keys").get<std::string>();
   } catch (const std::exception& e) {
-    throw InputError(file.string(), "--restart",
-                     fmt::format("not a tracer test's state ({})", e.what()));
+    throw InputError(file.string(), "--restart", fmt::format("not {} ({})", what, e.what()));
   }
 }
 
-// leach.json: the rest of a leach's state (collective: the root reads it, every rank takes its
-// block's counts; on another number of ranks the root holds the totals, and the leach goes on to
-// round-off, not to the bit).
+// leach.json: the rest of a leach's state (collective; on another number of ranks the leach goes
+// on to round-off, not to the bit).
 void restoreLeach(const fs::path& checkpoint, MPI_Comm comm, LeachProgress& l) {
   const fs::path file = checkpoint / "leach.json";
-  std::string text, error;
-  if (isRoot(comm)) {
-    std::ifstream in(file);
-    std::ostringstream all;
-    all << in.rdbuf();
-    text = all.str();
-    if (!in) error = fmt::format("{}: missing or unreadable (the leach's state)", file.string());
-  }
-  error = broadcast(error, comm);
-  if (!error.empty()) throw InputError(checkpoint.string(), "--restart", error);
-  text = broadcast(text, comm);
-  int rank = 0, ranks = 1;
-  MPI_Comm_rank(comm, &rank);
-  MPI_Comm_size(comm, &ranks);
+  const char* what = "a leach's state";
+  const nlohmann::json j = readPhaseState(file, what, comm);
   try {
-    const nlohmann::json j = nlohmann::json::parse(text);
     if (j.at("step").get<long>() != l.step) throw std::runtime_error("another leach step");
+    const std::size_t per = leach::QuasiSteadyLeach<lbm::D2Q5>::kCountsPerLattice;
+    l.counts = blockCounts(j, 2 * per, comm);
+    // Each lattice's step count (its last count) is every block's own, not a sum.
     const auto counts = j.at("counts").get<std::vector<double>>();
-    const int saved = j.at("ranks").get<int>();
-    const std::size_t n = 2 * leach::QuasiSteadyLeach<lbm::D2Q5>::kCountsPerLattice;
-    if (saved < 1 || counts.size() != n * std::size_t(saved))
-      throw std::runtime_error("counts of another size");
-    l.counts.assign(n, 0.0);
-    if (saved == ranks) {
-      for (std::size_t k = 0; k < n; ++k) l.counts[k] = counts[std::size_t(rank) * n + k];
-    } else if (rank == 0) {
-      for (std::size_t k = 0; k < counts.size(); ++k) l.counts[k % n] += counts[k];
-    }
-    // The step counts are every block's own, not a sum.
-    const std::size_t per = n / 2;
     l.counts[per - 1] = counts[per - 1];
-    l.counts[n - 1] = counts[n - 1];
+    l.counts[2 * per - 1] = counts[2 * per - 1];
     l.solveSteps = j.at("solve_steps").get<long>();
     l.state = j.at("state").get<std::vector<double>>();
     l.csv = j.at("recovery_csv").get<std::string>();
     l.written = j.at("snapshots_written").get<long>();
     l.keys = j.at("keys").get<std::string>();
   } catch (const std::exception& e) {
-    throw InputError(file.string(), "--restart", fmt::format("not a leach's state ({})", e.what()));
+    throw InputError(file.string(), "--restart", fmt::format("not {} ({})", what, e.what()));
   }
 }
 

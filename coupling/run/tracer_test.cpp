@@ -368,17 +368,7 @@ std::optional<TracerResult> run(const CaseConfig& c, const lbm::Decomposition& d
 
 }  // namespace
 
-std::string tracerKeys(const CaseConfig& config) {
-  std::istringstream in(toToml(config));
-  std::string line, keys;
-  bool inside = false;
-  while (std::getline(in, line)) {
-    if (!line.empty() && line[0] == '[')
-      inside = line == "[tracer]" || line.rfind("[tracer.", 0) == 0;
-    if (inside) keys += line + "\n";
-  }
-  return keys;
-}
+std::string tracerKeys(const CaseConfig& config) { return tomlSection(config, "tracer"); }
 
 std::optional<TracerResult> runTracerTest(const CaseConfig& config,
                                           const lbm::Decomposition& decomposition,
