@@ -397,7 +397,19 @@ void AdvectionDiffusion<L>::streamRow(const double* ring, int r, double* in, dou
           u[a] = double(u_[std::size_t(a) * plane_ + std::size_t(r) * stride_ + x]);
         incoming = equilibrium(i, sides_[std::size_t(side)].concentration, u);
       } else {
-        incoming = own[std::size_t(i) * width + x];
+        // An outflow: where the flow leaves, the node's own population in that direction (zero
+        // gradient); where it comes back in (a recirculation through the side), nothing: the
+        // fluid that re-enters brings no solute; nothing either where the next node inwards is
+        // solid, whose bounce-back already returns that population to the node. A copy there is
+        // a second one of what also bounces back, and around a pocket that only the side feeds
+        // (a node or two between a particle on the outlet and a wall) that loop gains solute
+        // without bound.
+        double inward = 0.0;
+        for (int a = 0; a < D; ++a) {
+          inward += L::c[std::size_t(i)][std::size_t(a)] *
+                    double(u_[std::size_t(a) * plane_ + std::size_t(r) * stride_ + x]);
+        }
+        incoming = inward > 0.0 || fix.walled ? 0.0 : own[std::size_t(i) * width + x];
       }
       incoming = double(S(incoming));
       in[side] += incoming;

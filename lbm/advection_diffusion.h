@@ -18,7 +18,9 @@
 // which makes the flux through the solid surface zero and conserves the solute exactly. Sides:
 // periodic, zero flux (bounce-back), a prescribed concentration (the incoming populations at the
 // equilibrium of that concentration and the node's velocity) or an outflow (the incoming
-// populations copied from the node's own outgoing ones: zero gradient to first order). The
+// populations copied from the node's own outgoing ones: zero gradient to first order; none
+// where the carrier points back in through the side, whose fluid brings no solute, or where the
+// next node inwards is solid, whose bounce-back already returns that population). The
 // solute that crosses the open sides is counted per side, so that the mass held changes by what
 // came in minus what went out, to round-off.
 //
@@ -205,6 +207,7 @@ class AdvectionDiffusion {
  private:
   // The update's description of the block (after setSolid or setNeighbourSolid).
   void describeLines();
+  bool walledOnward(int i, int x, int y, int z) const;
   // The node of face index f on side s, and the face index of node (x, y, z).
   std::size_t faceNode(Side s, std::size_t f) const;
   std::size_t faceIndex(Side s, int x, int y, int z) const;
@@ -270,6 +273,9 @@ class AdvectionDiffusion {
     std::uint32_t x;
     std::uint8_t i, side;
     std::uint32_t face;  // the face index of the node on that side
+    // The node the entering population streams on to, x + c_i, is solid (or behind a zero-flux
+    // side): what an outflow would copy there also bounces back into the node.
+    bool walled;
   };
   std::vector<Line> lines_;
   std::vector<std::uint32_t> rowLines_;  // row r's lines: [rowLines_[r], rowLines_[r + 1])

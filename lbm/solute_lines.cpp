@@ -13,6 +13,29 @@ namespace lbdem::lbm {
 // a fluid node of the block (pulled from the ring; across a periodic side the ring holds the
 // wrapped rows, and a row's guards its other end), its own opposite population (a solid node, a
 // zero-flux side, a solid node across a Neighbour side), or a side (a fix: open or Neighbour).
+// Whether the node that a population entering (x, y, z) along c_i streams on to is solid, or lies
+// behind a zero-flux side or a Neighbour side's solid node: that population then also bounces
+// back into the node.
+template <class L>
+bool AdvectionDiffusion<L>::walledOnward(int i, int x, int y, int z) const {
+  int to[3] = {x, y, z};
+  int across = -1;
+  for (int a = 0; a < D; ++a) {
+    to[a] += L::c[std::size_t(i)][std::size_t(a)];
+    if (to[a] >= 0 && to[a] < n_[a]) continue;
+    across = 2 * a + (to[a] >= n_[a] ? 1 : 0);
+    if (sides_[std::size_t(across)].type == TransportSideType::Periodic) {
+      to[a] = (to[a] + n_[a]) % n_[a];
+      across = -1;
+    }
+  }
+  if (across < 0) return solid_[node(to[0], to[1], to[2])] != 0;
+  const TransportSideType t = sides_[std::size_t(across)].type;
+  return t == TransportSideType::ZeroFlux ||
+         (t == TransportSideType::Neighbour &&
+          neighbourSolid_[std::size_t(across)][faceIndex(Side(across), x, y, z)] != 0);
+}
+
 template <class L>
 void AdvectionDiffusion<L>::describeLines() {
   lines_.clear();
@@ -54,7 +77,8 @@ void AdvectionDiffusion<L>::describeLines() {
                       neighbourSolid_[std::size_t(side)][faceIndex(Side(side), x, y, z)] != 0);
             if (!bounce) {
               fixes_.push_back({std::uint32_t(x), std::uint8_t(i), std::uint8_t(side),
-                                std::uint32_t(faceIndex(Side(side), x, y, z))});
+                                std::uint32_t(faceIndex(Side(side), x, y, z)),
+                                walledOnward(i, x, y, z)});
               plain = false;
             }
           } else {
@@ -88,6 +112,8 @@ double AdvectionDiffusion<L>::bytesPerUpdate() const {
          double(nodes_);
 }
 
+template bool AdvectionDiffusion<D2Q5>::walledOnward(int, int, int, int) const;
+template bool AdvectionDiffusion<D3Q7>::walledOnward(int, int, int, int) const;
 template void AdvectionDiffusion<D2Q5>::describeLines();
 template void AdvectionDiffusion<D3Q7>::describeLines();
 template double AdvectionDiffusion<D2Q5>::bytesPerUpdate() const;

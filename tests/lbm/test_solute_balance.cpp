@@ -328,3 +328,50 @@ TEST(AdvectionDiffusionSingle, RestoredStateStepsOnToTheSameBits) {
 }
 
 }  // namespace
+
+// A pocket that only an outflow side feeds: two fluid nodes in a corner of the outlet, walled
+// in by solid and a zero-flux side, the carrier coming in through the outlet at one and leaving
+// through it at the other (a recirculation under a particle resting on the outlet, as a
+// pressure outlet gives it). What comes back in through an outflow side brings no solute, and
+// what the walled node would copy also bounces back, so the pocket can only lose what it holds,
+// at any speed the solute lattice takes (to 0.3 nodes per step). Copying the inflowing populations
+// from the node's own (the outflow's rule where the flow leaves), or setting them to the
+// equilibrium of its concentration, duplicates what also bounces back there: the loop then grew by
+// 90 orders of magnitude over these steps at u = 0.05.
+template <class L>
+void outflowPocket(double speed) {
+  TransportParameters p;
+  p.diffusivity = 0.01;
+  p.sides[int(Side::Bottom)] = {TransportSideType::Outflow, 0.0};
+  const std::array<int, 3> n{6, 4, L::D == 3 ? 3 : 1};
+  AdvectionDiffusion<L> s(n, p);
+  std::vector<std::uint8_t> solid(s.nodes(), 1);
+  const std::size_t in = s.node(5, 0, 0), out = s.node(4, 0, 0);
+  solid[in] = solid[out] = 0;
+  std::array<std::vector<double>, L::D> u;
+  for (auto& component : u) component.assign(s.nodes(), 0.0);
+  u[0][in] = u[0][out] = -speed;  // across, from the corner to its neighbour
+  u[1][in] = speed;               // in through the outlet
+  u[1][out] = -speed;             // and out again
+  s.setVelocity(u);
+  s.setSolid(solid);
+  std::vector<double> c(s.nodes(), 0.0);
+  c[in] = c[out] = 1.0;
+  s.setConcentration(c);
+  double most = 0.0;
+  for (int t = 0; t < 20000; ++t) {
+    s.step();
+    most = std::max(most, s.mass());
+  }
+  std::printf("%s pocket at u %.3g: mass %.9f after 20000 steps, at most %.9f\n", L::name, speed,
+              s.mass(), most);
+  EXPECT_LE(most, 2.0 * (1.0 + 1e-12));
+  EXPECT_LT(std::abs(s.mass()), 1e-9);  // washed out, to round-off
+}
+
+TEST(AdvectionDiffusion, AnOutflowPocketFedOnlyThroughTheSideGainsNoSolute) {
+  for (double speed : {0.009, 0.05, 0.2, 0.3}) {
+    outflowPocket<D2Q5>(speed);
+    outflowPocket<D3Q7>(speed);
+  }
+}

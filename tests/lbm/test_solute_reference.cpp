@@ -125,7 +125,27 @@ struct Solute {
             for (int a = 0; a < D; ++a) v[a] = u[a][k];
             incoming = AdvectionDiffusion<L>::equilibrium(i, sides[side].concentration, v);
           } else {
-            incoming = g[i * N + k];
+            // An outflow copies the node's own population, but none where the carrier points in
+            // through the side or where the node onwards along c_i is solid (or behind a
+            // zero-flux side), which would also bounce that population back.
+            double inward = 0.0;
+            for (int a = 0; a < D; ++a) inward += L::c[i][a] * u[a][k];
+            const std::size_t nx = std::size_t(n[0]), ny = std::size_t(n[1]);
+            int to[3] = {int(k % nx), int(k / nx % ny), int(k / (nx * ny))};
+            int across = -1;
+            for (int a = 0; a < D; ++a) {
+              to[a] += L::c[i][a];
+              if (to[a] >= 0 && to[a] < n[a]) continue;
+              const int beyond = 2 * a + (to[a] >= n[a] ? 1 : 0);
+              if (sides[beyond].type == TransportSideType::Periodic) {
+                to[a] = (to[a] + n[a]) % n[a];
+              } else {
+                across = beyond;
+              }
+            }
+            const bool walled = across >= 0 ? sides[across].type == TransportSideType::ZeroFlux
+                                            : solid[node(to[0], to[1], to[2])] != 0;
+            incoming = inward > 0.0 || walled ? 0.0 : g[i * N + k];
           }
           if (single) incoming = double(float(incoming));
           rowIn[side] += incoming;
