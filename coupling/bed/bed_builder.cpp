@@ -426,7 +426,8 @@ std::vector<Particle> readBed(const CaseConfig& config, std::vector<std::string>
 }
 
 std::vector<Particle> makePacking(const CaseConfig& config, MPI_Comm comm,
-                                  const std::filesystem::path& outDir, PackingReport& report) {
+                                  const std::filesystem::path& outDir, PackingReport& report,
+                                  std::unique_ptr<LiggghtsEngine>* keep) {
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
   const auto& pk = config.packing;
@@ -498,8 +499,25 @@ std::vector<Particle> makePacking(const CaseConfig& config, MPI_Comm comm,
     report.reached = std::abs(porosity(bed, factor) - *pk.targetPorosity) < kPorosityTolerance;
     report.movedInside = moved.size();
   }
-  pour.reset();
   for (Particle& q : bed) q.vx = q.vy = q.vz = q.omega = q.omegaX = q.omegaY = 0.0;
+  if (keep && pour) {
+    // The atoms where the bed is (radii scaled at their centres, some moved in from the walls),
+    // at rest.
+    const bool threeD = config.domain.threeD();
+    for (const Particle& q : bed) {
+      pour->command(fmt::format(
+          "set atom {} x {:.17g} y {:.17g}{} diameter {:.17g} density {:.17g} vx 0 vy 0{}", q.id,
+          q.x, q.y, threeD ? fmt::format(" z {:.17g}", q.z) : std::string(), 2.0 * q.radius,
+          config.dem.density, threeD ? " vz 0 omegax 0 omegay 0 omegaz 0" : " omegaz 0"));
+    }
+    // No spatial sorting of the atoms: LIGGGHTS 3.8 sizes its bins from the neighbour cutoff,
+    // which it finds to be 0 once the settling deletes particles (\"Atom sorting has bin size =
+    // 0.0\"); a bed of thousands of particles does not need it.
+    pour->command("atom_modify sort 0 0.0");
+    pour->advance(0);
+    *keep = std::move(pour);
+  }
+  pour.reset();
   report.count = bed.size();
   report.porosityContact = porosity(bed, 1.0);
   report.porosityHydraulic = porosity(bed, rh);

@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,8 @@
 #include "dem_engine.h"
 
 namespace lbdem::coupling {
+
+class LiggghtsEngine;
 
 // What the packing made (summary.json's "packing", kept in checkpoints).
 // The target porosity: reached within this, in at most this many rounds of growth (or shrinking)
@@ -76,8 +79,11 @@ std::vector<Particle> readBed(const CaseConfig& config,
 // Makes the bed of [packing] (collective): the pour, file or image, then the target porosity
 // (radii scaled about the fixed centres; where they grew, LIGGGHTS pushes overlapping disks
 // apart for packing.relax_time, and the porosity is measured again). Rank 0 writes it to
-// outDir/packing.csv. The particles are at rest.
+// outDir/packing.csv. The particles are at rest. keep (a LIGGGHTS pour only; null: the pour
+// ends): the pour's LIGGGHTS is handed over with its atoms put where the bed is, at rest, with
+// its radii (a shrinking-particle leach settles the bed on it).
 std::vector<Particle> makePacking(const CaseConfig& config, MPI_Comm comm,
-                                  const std::filesystem::path& outDir, PackingReport& report);
+                                  const std::filesystem::path& outDir, PackingReport& report,
+                                  std::unique_ptr<LiggghtsEngine>* keep = nullptr);
 
 }  // namespace lbdem::coupling

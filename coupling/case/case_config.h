@@ -197,7 +197,8 @@ struct CaseConfig {
     double stoichiometry = 1.0;              // mol of reagent per mol of mineral
     std::optional<double> rateConstant;      // k [m/s], first order at the core (required)
     std::optional<double> shellDiffusivity;  // De [m^2/s] in the reacted shell (shrinking core)
-    double conversionStep = 0.02;       // the most a particle's conversion grows in one leach step
+    double conversionStep = 0.02;  // the most a particle's conversion grows in one leach step
+    double settleTime = 0.5;  // [s] of DEM alone settling a shrinking-particle bed after each step
     double steadyTolerance = 1e-7;      // relative change of the solute rates over a window: steady
     std::optional<double> timeStep;     // [s] of the solute lattices; default as the tracer's
     std::optional<lbm::Side> side;      // the inlet; default irrigation.side

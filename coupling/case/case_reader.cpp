@@ -347,6 +347,8 @@ CaseConfig readCase(const toml::table& root, const std::string& file) {
                          "leach step)",
                          l.conversionStep));
     }
+    l.settleTime = positive(t, "settle_time", t.number("settle_time", l.settleTime),
+                            " (seconds of DEM settling the shrunken bed after each leach step)");
     l.steadyTolerance = t.number("steady_tolerance", l.steadyTolerance);
     if (!(l.steadyTolerance > 0.0 && l.steadyTolerance <= 1e-3)) {
       t.fail("steady_tolerance",

@@ -190,6 +190,7 @@ std::string toToml(const CaseConfig& c) {
     if (value) leach.insert(key, *value);
   }
   if (l.side) leach.insert("side", choiceName(*l.side));
+  if (l.model == LeachModel::ShrinkingParticle) leach.insert("settle_time", l.settleTime);
   toml::table packing{{"porosity_of", choiceName(c.packing.porosityOf)},
                       {"relax_time", c.packing.relaxTime},
                       {"method", choiceName(c.packing.method)},

@@ -33,16 +33,20 @@ void validateLeach(CaseConfig& c) {
                      "DEM deck)");
   }
   if (l.model == LeachModel::ShrinkingParticle) {
-    if (c.dem.deck.empty() && c.packing.source != PackingSource::Liggghts) {
+    if (c.packing.source != PackingSource::Liggghts) {
       throw InputError(file, "leach.model",
                        "\"shrinking_particle\": the particles shrink and the bed settles under "
-                       "gravity in the DEM, and this case has none (a [packing] poured by "
-                       "LIGGGHTS or dem.deck); \"shrinking_core\" keeps the particles' size");
+                       "gravity in the DEM, and this case has none to settle it (a [packing] "
+                       "with source = \"liggghts\", whose pour deck settles the shrunken bed); "
+                       "\"shrinking_core\" keeps the particles' size");
     }
-    throw InputError(file, "leach.model",
-                     "\"shrinking_particle\": the settling bed is not available yet (the DEM "
-                     "re-packing the shrunken particles between leach steps); use "
-                     "\"shrinking_core\"");
+    if (!c.dem.deck.empty()) {
+      throw InputError(file, "leach.model",
+                       fmt::format("\"shrinking_particle\" with dem.deck = \"{}\": the bed "
+                                   "settles on the packing's LIGGGHTS (packing.deck), not on a "
+                                   "coupled deck; leave dem.deck out",
+                                   c.dem.deck));
+    }
   }
   require(c, l.duration, "duration", "the leach time in seconds (30 days are 2.592e6 s)");
   require(c, l.reagentConcentration, "reagent_concentration",

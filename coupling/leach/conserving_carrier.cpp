@@ -248,6 +248,12 @@ CarrierFit conservingCarrier(const CarrierLattice& lattice, const std::vector<st
       for (long node : k.fluid) ua[std::size_t(node)] *= fit.flowScale;
   }
   fit.before = before;
+  fit.speedBefore = speed;
+  for (long node : k.fluid) {
+    double uu = 0.0;
+    for (const auto& ua : u) uu += ua[std::size_t(node)] * ua[std::size_t(node)];
+    fit.speedAfter = std::max(fit.speedAfter, std::sqrt(uu));
+  }
   if (!(fit.after <= tolerance)) {
     throw std::runtime_error("conservingCarrier: the carrier's volume balance reached only " +
                              std::to_string(fit.after) + " of the largest speed after " +

@@ -51,6 +51,8 @@ struct CarrierFit {
   double after = 0.0;      // the same after the fit
   int iterations = 0;      // conjugate-gradient iterations, all passes
   double flowScale = 1.0;  // the last round's scaling to the kept flow (1 with none kept)
+  double speedBefore = 0.0,
+         speedAfter = 0.0;  // the largest speed of a fluid node, before and after
 };
 
 // u: one array per axis (dimension of them), a value per node; solid: nonzero at solid nodes

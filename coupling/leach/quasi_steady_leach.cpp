@@ -162,6 +162,15 @@ QuasiSteadyLeach<L>::QuasiSteadyLeach(const lbm::Decomposition& d,
     initialMineral_ += law_.mineralHeld(p);
   }
   surfaceReagent_.assign(states_.size(), 0.0);
+  if (settings_.floorRadius > 0.0) {
+    floorMineral_ =
+        law_.mineralHeld({settings_.floorRadius, settings_.floorRadius, settings_.floorRadius});
+  }
+}
+
+template <class L>
+double QuasiSteadyLeach<L>::available(std::size_t p) const {
+  return std::max(0.0, law_.mineralHeld(states_[p]) - floorMineral_);
 }
 
 template <class L>
@@ -187,7 +196,7 @@ void QuasiSteadyLeach<L>::fitCarrier(const std::array<lbm::TransportSide, lbm::k
   solid = d_.gather(solid);
   std::vector<std::vector<double>> u(D);
   for (int a = 0; a < D; ++a) u[std::size_t(a)] = d_.gather(velocity[std::size_t(a)]);
-  double fit[3] = {0.0, 0.0, 0.0};
+  double fit[5] = {0.0, 0.0, 0.0, 0.0, 0.0};
   std::string failure;
   if (d_.rank() == 0) {
     std::vector<std::uint8_t> mask(nodes);
@@ -197,16 +206,22 @@ void QuasiSteadyLeach<L>::fitCarrier(const std::array<lbm::TransportSide, lbm::k
       fit[0] = f.before;
       fit[1] = f.after;
       fit[2] = f.iterations;
+      fit[3] = f.speedBefore;
+      fit[4] = f.speedAfter;
     } catch (const std::runtime_error& e) {
       failure = e.what();
       fit[2] = -1.0;
     }
   }
-  if (d_.size() > 1) MPI_Bcast(fit, 3, MPI_DOUBLE, 0, d_.comm());
+  if (d_.size() > 1) MPI_Bcast(fit, 5, MPI_DOUBLE, 0, d_.comm());
   if (fit[2] < 0.0) {
     throw std::runtime_error(d_.rank() == 0 ? failure : "conservingCarrier failed on rank 0");
   }
-  carrierFit_ = {fit[0], fit[1], int(fit[2])};
+  carrierFit_.before = fit[0];
+  carrierFit_.after = fit[1];
+  carrierFit_.iterations = int(fit[2]);
+  carrierFit_.speedBefore = fit[3];
+  carrierFit_.speedAfter = fit[4];
   // Each block's part from rank 0, its D components one after another, x fastest: no rank but
   // the first holds the whole lattice.
   const int nx = d_.globalNx(), ny = d_.globalNy();
@@ -339,17 +354,17 @@ LeachPoint QuasiSteadyLeach<L>::advance(double until) {
     // whatever its length: as a sink it would cap the step at the moment it runs out (a whole
     // steady solve for a millionth of a core). The reagent it would have taken, at most 1e-6 of
     // one core's, is left out of the lattice's balance.
-    const double held = law_.mineralHeld(states_[p]);
+    const double held = available(p);
     remnant[p] = held > 0.0 && held <= kRemnant * initialMineralOf_[p];
-    if (remnant[p]) {
+    if (remnant[p] || !(held > 0.0)) {
       uptake[p] = 0.0;
       continue;
     }
     uptake[p] = perStep(law_.uptakeRate(states_[p], 1.0));
-    finishing[p] = law_.conversion(states_[p]) + settings_.conversionStep >= 1.0;
+    finishing[p] = held <= settings_.conversionStep * initialMineralOf_[p];
     if (!finishing[p] || !(lastSpan_ > 0.0) || !(surfaceReagent_[p] > 0.0)) continue;
     const double wanted = law_.uptakeRate(states_[p], surfaceReagent_[p]) * lastSpan_;
-    const double left = sigma * law_.mineralHeld(states_[p]);
+    const double left = sigma * held;
     if (wanted > left) uptake[p] *= left / wanted;
   }
   Rates reagent, product;
@@ -380,12 +395,11 @@ LeachPoint QuasiSteadyLeach<L>::advance(double until) {
       // the reaction lets it, far faster than once a shell has formed).
       span = std::min(span, sigma * settings_.conversionStep * initialMineralOf_[p] / rate[p]);
       if (finishing[p]) {
-        const double held = law_.mineralHeld(states_[p]);
-        finished = std::max(finished, sigma * held / law_.uptakeRate(states_[p], cs));
+        finished = std::max(finished, sigma * available(p) / law_.uptakeRate(states_[p], cs));
         continue;
       }
       span = std::min(span, law_.timeToConvert(states_[p], cs, settings_.conversionStep));
-      span = std::min(span, sigma * law_.mineralHeld(states_[p]) / rate[p]);
+      span = std::min(span, sigma * available(p) / rate[p]);
     }
     if (finished > 0.0) span = std::min(span, finished);
     // A finishing core takes over the step what the law takes up at the step's surface
@@ -397,7 +411,7 @@ LeachPoint QuasiSteadyLeach<L>::advance(double until) {
     double runsOut = span;
     for (std::size_t p = 0; p < count; ++p) {
       if (!finishing[p] || !(rate[p] > 0.0)) continue;
-      const double need = rate[p] * span, left = sigma * law_.mineralHeld(states_[p]);
+      const double need = rate[p] * span, left = sigma * available(p);
       runsOut = std::min(runsOut, left / rate[p]);
       const double target = std::min(left, law_.uptakeRate(states_[p], surfaceReagent_[p]) * span);
       if (std::abs(need - target) <= 1e-6 * target) continue;
@@ -416,7 +430,8 @@ LeachPoint QuasiSteadyLeach<L>::advance(double until) {
   std::unordered_map<std::size_t, std::size_t> sourceOf;
   std::vector<lbm::NodeRate> sources;
   for (std::size_t p = 0; p < count; ++p) {
-    const double amount = remnant[p] ? law_.mineralHeld(states_[p]) : rate[p] * span / sigma;
+    const double amount =
+        remnant[p] ? available(p) : std::min(rate[p] * span / sigma, available(p));
     const LeachStep step = law_.dissolve(states_[p], amount);
     dissolved += step.mineralDissolved;
     if (span <= 0.0 || surfaces_.links[p] == 0) continue;
@@ -493,6 +508,19 @@ void QuasiSteadyLeach<L>::restore(const std::vector<double>& state,
   };
   put(reagent_, reagentPopulations, counts.data());
   put(product_, productPopulations, counts.data() + kCountsPerLattice);
+}
+
+template <class L>
+void QuasiSteadyLeach<L>::continueFrom(const LeachPoint& point, double initialMineral,
+                                       double lastSpan, const std::vector<double>& surfaceReagent) {
+  if (surfaceReagent.size() != states_.size()) {
+    throw std::invalid_argument("QuasiSteadyLeach::continueFrom: another count of particles");
+  }
+  point_ = point;
+  point_.solveSteps = 0;
+  initialMineral_ = initialMineral;
+  lastSpan_ = lastSpan;
+  surfaceReagent_ = surfaceReagent;
 }
 
 template class QuasiSteadyLeach<lbm::D2Q5>;

@@ -55,6 +55,9 @@ struct LeachSettings {
   double inletReagent = 0.0;        // mol/m^3 at the inlet
   double productPerMineral = 1.0;   // mol of product released per mol of mineral dissolved
   double conversionStep = 0.01;     // the most a particle's conversion grows in one step
+  // m: a core leaches down to this radius and no further (a shrinking particle leaves the bed
+  // there, as fines: leach_run.h); no step takes a core past it. 0: to the end.
+  double floorRadius = 0.0;
   // Steady: the rates change by less than this over a window (relative to the largest), and the
   // lattice's holding changes by less than this of what reacts.
   double steadyTolerance = 1e-9;
@@ -117,6 +120,7 @@ class QuasiSteadyLeach {
   // How far the flow's velocity was from conserving volume on the solute's nodes, and after the
   // fit that makes it (conserving_carrier.h): the carrier both lattices use.
   const CarrierFit& carrierFit() const { return carrierFit_; }
+  double lastSpan() const { return lastSpan_; }  // s, the last step's length (0 before one)
 
   // A checkpoint's parts: this block's lattices (their populations and counts), and the leach's
   // own state beside them (where it stands, the last step's length, every particle's radii and
@@ -130,6 +134,15 @@ class QuasiSteadyLeach {
   void restore(const std::vector<double>& state, const std::vector<double>& reagentPopulations,
                const std::vector<double>& productPopulations, const std::vector<double>& counts);
   static constexpr std::size_t kCountsPerLattice = 4 * lbm::kSides + 5;
+
+  // Goes on where an earlier leach of the same particles on another bed stopped (a shrinking
+  // particle's bed settled and its flow solved again): its point (time and amounts since the
+  // leach began), the mineral the particles held when it began (what the extraction is measured
+  // against, the particles gone since included), its last step's length and each particle's
+  // surface concentration (this leach's particles, in its order). The lattices start empty.
+  // Throws std::invalid_argument for surface concentrations of another count.
+  void continueFrom(const LeachPoint& point, double initialMineral, double lastSpan,
+                    const std::vector<double>& surfaceReagent);
 
  private:
   // What crossed a lattice per step, averaged over the last window of settle(): in through the
@@ -147,6 +160,8 @@ class QuasiSteadyLeach {
                   std::array<std::vector<double>, D>& velocity);
   // Sums over the ranks, the same on every rank (rank 0's reduction, broadcast).
   void sumOverRanks(double* values, int count) const;
+  // The mineral particle p can still dissolve: what its core holds above the floor radius's.
+  double available(std::size_t p) const;
   // An SI rate (mol/s; mol/(s m) in 2D, or m^3/s and m^2/s for a coefficient) as lattice
   // amounts (node volumes x mol/m^3) per solute step: x dt / dx^D; its inverse divides by
   // perStep(1).
@@ -169,6 +184,7 @@ class QuasiSteadyLeach {
   CarrierFit carrierFit_;
   double initialMineral_ = 0.0;
   std::vector<double> initialMineralOf_;  // each particle's mineral at X = 0
+  double floorMineral_ = 0.0;             // a core's at settings_.floorRadius
   LeachPoint point_;
 };
 

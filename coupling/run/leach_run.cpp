@@ -19,6 +19,7 @@
 #include "flow_statistics.h"
 #include "health_check.h"
 #include "output_folder.h"
+#include "packing.h"
 #include "particle_output.h"
 #include "signal_guard.h"
 #include "thread_governor.h"
@@ -36,10 +37,17 @@ constexpr double kSecondsPerDay = 86400.0;
 // backward population w (1 - u / cs2) + u^2 / 2 of D2Q5 and D3Q7): the column's first leach step
 // moved by ... from 0.1 to 0.25 (docs/verification.md).
 constexpr double kCrossing = 0.25, kMostCrossing = 0.3;
+// A shrinking particle whose hydraulic radius falls below this many nodes (the smallest disk or
+// sphere the bed check lets the fluid resolve) leaves the bed with the effluent, as fines.
+constexpr double kFinesCells = 2.0;
 
 // The time step and the grid Peclet numbers (the same on every rank: `fastest` is a global
 // maximum). Throws InputError naming the key.
-double chooseTimeStep(const CaseConfig& c, double fastest, LeachResult& r) {
+// settled: the flow of a bed the DEM settled since the leach began (a shrinking particle's), whose
+// pore speeds have grown: its grid Peclet number above the limit is a warning on stderr (rank 0),
+// not a refusal, the leach being under way.
+double chooseTimeStep(const CaseConfig& c, double fastest, LeachResult& r, bool settled,
+                      bool root) {
   const auto& l = c.leach;
   const double dx = c.domain.dx, flowDt = c.units.dt();
   const double dt = l.timeStep.value_or(fastest > 0.0 ? kCrossing / fastest * flowDt : flowDt);
@@ -49,6 +57,17 @@ double chooseTimeStep(const CaseConfig& c, double fastest, LeachResult& r) {
     const double peclet = speed * dx / d;
     r.gridPeclet = std::max(r.gridPeclet, peclet);
     if (peclet <= l.maxGridPeclet) continue;
+    if (settled) {
+      if (root) {
+        fmt::print(stderr,
+                   "lbdem: warning: leach.{}: {} m^2/s: the settled bed's largest pore speed "
+                   "{:.3g} m/s raises its grid Peclet number to {:.3g}, above "
+                   "leach.max_grid_peclet = {:g} (fronts may overshoot; {:.3g} m^2/s would "
+                   "resolve them)\n",
+                   key, d, speed, peclet, l.maxGridPeclet, speed * dx / l.maxGridPeclet);
+      }
+      continue;
+    }
     throw InputError(
         c.sourceFile, fmt::format("leach.{}", key),
         fmt::format("{} m^2/s is not resolved by this lattice: its grid Peclet number (largest "
@@ -88,28 +107,58 @@ std::string csvHeader(const CaseConfig& c) {
   return fmt::format(
       "# lbdem leach: each row a quasi-steady step's end; the effluent's concentrations are "
       "flow-weighted over the {} side (the step's steady fields, mol/m^3); amounts in {} since "
-      "the start (reagent_consumed = reagent_in - reagent_out); porosity, permeability and bed "
-      "height are the bed's, which a shrinking core keeps\n"
+      "the start (reagent_consumed = reagent_in - reagent_out); {}\n"
       "time_s,time_days,extraction,effluent_product_mol_per_m3,effluent_reagent_mol_per_m3,"
       "reagent_in_mol,reagent_out_mol,reagent_consumed_mol,product_out_mol,mineral_dissolved_mol,"
-      "porosity,permeability_m2,bed_height_m,solute_steps\n",
-      lbm::sideName(lbm::Side(int(*c.leach.side) ^ 1)), amount);
+      "porosity,permeability_m2,bed_height_m,solute_steps,particles,mineral_in_fines_mol\n",
+      lbm::sideName(lbm::Side(int(*c.leach.side) ^ 1)), amount,
+      c.leach.model == LeachModel::ShrinkingParticle
+          ? "porosity, permeability, bed height and particles are the bed's once the DEM has "
+            "settled it after the step and the flow is solved again on it; the particles that "
+            "shrank below 2 nodes of hydraulic radius left it as fines, with the mineral they "
+            "held (not dissolved)"
+          : "porosity, permeability and bed height are the bed's, which a shrinking core keeps");
 }
 
-std::string csvRow(const leach::LeachPoint& p, const LeachResult& r) {
+std::string csvRow(const leach::LeachPoint& p, const LeachResult& r, std::size_t particles) {
   return fmt::format(
       "{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.6g},"
-      "{:.6g},{:.6g},{}\n",
+      "{:.6g},{:.6g},{},{},{:.9g}\n",
       p.time, p.time / kSecondsPerDay, p.extraction, p.effluentProduct, p.effluentReagent,
       p.reagentIn, p.reagentOut, p.reagentIn - p.reagentOut, p.productOut, p.mineralDissolved,
-      r.porosity, r.permeability, r.bedHeight, p.solveSteps);
+      r.porosity, r.permeability, r.bedHeight, p.solveSteps, particles, r.finesMineral);
+}
+
+// The bed's figures the curve reports beside the leach: its height (the particles' extent along
+// the flow), its porosity (of the contact radii, packing.h) and the flow's pressure drop.
+void bedFigures(const CaseConfig& c, const lbm::Decomposition& d, lbm::FluidSolver& solver,
+                const lbm::SolidField* solids, const std::vector<Particle>& bed, LeachResult& r) {
+  const lbm::Side inlet = *c.leach.side, outlet = lbm::Side(int(inlet) ^ 1);
+  const FlowStatistics flow = flowStatistics(c, d, solver, solids);
+  r.pressureDrop = flow.sidePressure[std::size_t(inlet)] - flow.sidePressure[std::size_t(outlet)];
+  const int axis = lbm::axisOf(outlet);
+  double low = 0.0, high = 0.0;
+  for (std::size_t k = 0; k < bed.size(); ++k) {
+    const Particle& p = bed[k];
+    const double at = axis == 0 ? p.x : axis == 1 ? p.y : p.z;
+    low = k == 0 ? at - p.radius : std::min(low, at - p.radius);
+    high = k == 0 ? at + p.radius : std::max(high, at + p.radius);
+  }
+  r.bedHeight = high - low;
+}
+
+double contactPorosity(const CaseConfig& c, const std::vector<Particle>& bed) {
+  const auto& d = c.domain;
+  return d.threeD() ? bedPorosity3D(bed, 1.0, d.width, d.height, d.depth, d.cylinderDiameter)
+                    : bedPorosity(bed, 1.0, d.width, d.height);
 }
 
 template <class L>
 std::optional<LeachResult> run(const CaseConfig& c, const lbm::Decomposition& d,
                                lbm::FluidSolver& solver, const lbm::SolidField* solids,
-                               const std::vector<Particle>& bed, LeachResult r, const fs::path& out,
-                               bool print, const LeachCheckpoints& checkpoints, int& signal) {
+                               std::vector<Particle> bed, LeachResult r, const fs::path& out,
+                               bool print, const LeachCheckpoints& checkpoints,
+                               const SettleBed& settle, int& signal) {
   constexpr int D = L::D;
   const auto& l = c.leach;
   const MPI_Comm comm = d.comm();
@@ -117,56 +166,9 @@ std::optional<LeachResult> run(const CaseConfig& c, const lbm::Decomposition& d,
   const double dx = c.domain.dx, flowDt = c.units.dt();
   const std::size_t nodes = std::size_t(box.cells());
   const auto wallStart = std::chrono::steady_clock::now();
-
-  // The frozen flow on this block, read a slab at a time.
-  std::array<std::vector<double>, D> u = blockVelocity<D>(solver, nodes);
-  // The particles as the solute lattice sees them (global node coordinates: node i's centre is
-  // at (i + 1/2) dx), and the nodes they cover; the solid the fluid saw covering the rest (the
-  // column's wall) is the walls'.
   const double rh = c.particles.hydraulicRadiusRatio;
-  std::vector<leach::LatticeParticle> particles;
-  std::vector<leach::LeachingParticle> states;
-  for (const Particle& p : bed) {
-    particles.push_back(
-        {p.x / dx - 0.5, p.y / dx - 0.5, D == 3 ? p.z / dx - 0.5 : 0.0, rh * p.radius / dx});
-    states.push_back(leach::LeachingLaw::fresh(rh * p.radius));
-  }
-  std::vector<std::uint8_t> walls(nodes, 0);
-  double fastest = 0.0;
-  {
-    const std::vector<double> eps =
-        solids ? solids->fractionField() : std::vector<double>(nodes, 0.0);
-    std::vector<std::uint8_t> covered(nodes, 0);
-    for (const auto& p : particles) {
-      const int lo[3] = {int(std::floor(p.x - p.r)), int(std::floor(p.y - p.r)),
-                         D == 3 ? int(std::floor(p.z - p.r)) : 0};
-      const int hi[3] = {int(std::ceil(p.x + p.r)), int(std::ceil(p.y + p.r)),
-                         D == 3 ? int(std::ceil(p.z + p.r)) : 0};
-      for (int z = std::max(lo[2], box.z0); z <= std::min(hi[2], box.z0 + box.nz - 1); ++z) {
-        for (int y = std::max(lo[1], box.y0); y <= std::min(hi[1], box.y0 + box.ny - 1); ++y) {
-          for (int x = std::max(lo[0], box.x0); x <= std::min(hi[0], box.x0 + box.nx - 1); ++x) {
-            const double dz = D == 3 ? z - p.z : 0.0;
-            if ((x - p.x) * (x - p.x) + (y - p.y) * (y - p.y) + dz * dz > p.r * p.r) continue;
-            covered[std::size_t((x - box.x0) + box.nx * ((y - box.y0) + box.ny * (z - box.z0)))] =
-                1;
-          }
-        }
-      }
-    }
-    for (std::size_t k = 0; k < nodes; ++k) {
-      walls[k] = eps[k] >= 0.5 && !covered[k];
-      if (eps[k] >= 0.5 || covered[k]) continue;
-      double uu = 0.0;
-      for (int a = 0; a < D; ++a) uu += u[std::size_t(a)][k] * u[std::size_t(a)][k];
-      fastest = std::max(fastest, std::sqrt(uu));
-    }
-  }
-  MPI_Allreduce(MPI_IN_PLACE, &fastest, 1, MPI_DOUBLE, MPI_MAX, comm);  // exact
-  r.timeStep = chooseTimeStep(c, fastest, r);
-  const double toLeach = r.timeStep / flowDt;  // flow lattice velocity -> solute lattice
-  for (auto& component : u)
-    for (double& v : component) v *= toLeach;
-
+  const leach::LeachingLaw law = leachingLaw(c);
+  r.molarDensity = law.mineral().molarDensity;
   const lbm::Side inlet = *l.side, outlet = lbm::Side(int(inlet) ^ 1);
   std::array<lbm::TransportSide, lbm::kSides> sides{};
   for (int s = 0; s < 2 * D; ++s) {
@@ -175,45 +177,130 @@ std::optional<LeachResult> run(const CaseConfig& c, const lbm::Decomposition& d,
   }
   sides[int(inlet)] = {lbm::TransportSideType::Concentration, *l.reagentConcentration};
   sides[int(outlet)].type = lbm::TransportSideType::Outflow;
-  leach::LeachSettings s;
-  s.dx = dx;
-  s.dt = r.timeStep;
-  s.reagentDiffusivity = *l.reagentDiffusivity;
-  s.productDiffusivity = *l.productDiffusivity;
-  s.inletReagent = *l.reagentConcentration;
-  s.productPerMineral = l.productPerMineral;
-  s.conversionStep = l.conversionStep;
-  s.steadyTolerance = l.steadyTolerance;
-  s.precision = c.fluid.precision;
-  const leach::LeachingLaw law = leachingLaw(c);
-  r.molarDensity = law.mineral().molarDensity;
-  std::optional<leach::QuasiSteadyLeach<L>> leach;
-  int failed = 0;
-  try {
-    leach.emplace(d, sides, std::move(u), std::move(particles), std::move(states), law, s, walls);
-  } catch (const std::bad_alloc&) {
-    failed = 1;
-  } catch (const std::invalid_argument& e) {
-    throw RunFailure(fmt::format("the leach: {}", e.what()));
-  }
-  MPI_Allreduce(MPI_IN_PLACE, &failed, 1, MPI_INT, MPI_MAX, comm);
-  if (failed) throw RunFailure("the leach: out of memory for the solute lattices");
   // The team as the flow's (thread_governor.h): an automatic one leaves a core that another
   // process keeps busy; nothing the leach computes depends on the team.
   ThreadGovernor governor(omp_get_max_threads(), chooseTeam(c.parallel.threads, comm).automatic);
-  leach->setAfterWindow([&governor] { governor.afterStep(); });
+
+  // The leach on the flow of now and the bed (every particle, SI, by id) with its particles'
+  // states: the frozen flow on this block, read a slab at a time; the particles as the solute
+  // lattice sees them (global node coordinates: node i's centre is at (i + 1/2) dx, the radius
+  // the state's), and the nodes they cover; the solid the fluid saw covering the rest (the
+  // column's wall) is the walls'.
+  std::optional<leach::QuasiSteadyLeach<L>> leach;
+  auto start = [&](const std::vector<Particle>& particlesNow,
+                   std::vector<leach::LeachingParticle> states) {
+    std::array<std::vector<double>, D> u = blockVelocity<D>(solver, nodes);
+    std::vector<leach::LatticeParticle> particles;
+    for (std::size_t k = 0; k < particlesNow.size(); ++k) {
+      const Particle& p = particlesNow[k];
+      particles.push_back(
+          {p.x / dx - 0.5, p.y / dx - 0.5, D == 3 ? p.z / dx - 0.5 : 0.0, states[k].radius / dx});
+    }
+    std::vector<std::uint8_t> walls(nodes, 0);
+    double fastest = 0.0;
+    {
+      const std::vector<double> eps =
+          solids ? solids->fractionField() : std::vector<double>(nodes, 0.0);
+      std::vector<std::uint8_t> covered(nodes, 0);
+      for (const auto& p : particles) {
+        const int lo[3] = {int(std::floor(p.x - p.r)), int(std::floor(p.y - p.r)),
+                           D == 3 ? int(std::floor(p.z - p.r)) : 0};
+        const int hi[3] = {int(std::ceil(p.x + p.r)), int(std::ceil(p.y + p.r)),
+                           D == 3 ? int(std::ceil(p.z + p.r)) : 0};
+        for (int z = std::max(lo[2], box.z0); z <= std::min(hi[2], box.z0 + box.nz - 1); ++z) {
+          for (int y = std::max(lo[1], box.y0); y <= std::min(hi[1], box.y0 + box.ny - 1); ++y) {
+            for (int x = std::max(lo[0], box.x0); x <= std::min(hi[0], box.x0 + box.nx - 1); ++x) {
+              const double dz = D == 3 ? z - p.z : 0.0;
+              if ((x - p.x) * (x - p.x) + (y - p.y) * (y - p.y) + dz * dz > p.r * p.r) continue;
+              covered[std::size_t((x - box.x0) + box.nx * ((y - box.y0) + box.ny * (z - box.z0)))] =
+                  1;
+            }
+          }
+        }
+      }
+      for (std::size_t k = 0; k < nodes; ++k) {
+        walls[k] = eps[k] >= 0.5 && !covered[k];
+        if (eps[k] >= 0.5 || covered[k]) continue;
+        double uu = 0.0;
+        for (int a = 0; a < D; ++a) uu += u[std::size_t(a)][k] * u[std::size_t(a)][k];
+        fastest = std::max(fastest, std::sqrt(uu));
+      }
+    }
+    MPI_Allreduce(MPI_IN_PLACE, &fastest, 1, MPI_DOUBLE, MPI_MAX, comm);  // exact
+    r.gridPeclet = 0.0;
+    r.timeStep = chooseTimeStep(c, fastest, r, leach.has_value(), d.rank() == 0);
+    leach::LeachSettings s;
+    s.dx = dx;
+    s.reagentDiffusivity = *l.reagentDiffusivity;
+    s.productDiffusivity = *l.productDiffusivity;
+    s.inletReagent = *l.reagentConcentration;
+    s.productPerMineral = l.productPerMineral;
+    s.conversionStep = l.conversionStep;
+    s.steadyTolerance = l.steadyTolerance;
+    s.precision = c.fluid.precision;
+    if (settle) s.floorRadius = kFinesCells * dx;
+    // The carrier fitted to conserve volume (conserving_carrier.h) runs faster than the flow
+    // where it squeezes through a gap of a node or two (a particle on the outlet, two almost
+    // touching): the step is shortened until the fitted carrier's fastest node crosses at most
+    // kMostCrossing nodes per step too (a few percent shorter each time: the fit is almost linear
+    // in the speed), and a given leach.time_step whose carrier does not is refused.
+    for (int attempt = 0;; ++attempt) {
+      s.dt = r.timeStep;
+      const double toLeach = r.timeStep / flowDt;  // flow lattice velocity -> solute lattice
+      std::array<std::vector<double>, D> carrier = u;
+      for (auto& component : carrier)
+        for (double& v : component) v *= toLeach;
+      int failed = 0;
+      try {
+        leach.reset();
+        leach.emplace(d, sides, std::move(carrier), particles, states, law, s, walls);
+      } catch (const std::bad_alloc&) {
+        failed = 1;
+      } catch (const std::invalid_argument& e) {
+        throw RunFailure(fmt::format("the leach: {}", e.what()));
+      }
+      MPI_Allreduce(MPI_IN_PLACE, &failed, 1, MPI_INT, MPI_MAX, comm);
+      if (failed) throw RunFailure("the leach: out of memory for the solute lattices");
+      const double crossing = leach->carrierFit().speedAfter;
+      if (crossing <= kMostCrossing) break;
+      if (l.timeStep) {
+        throw InputError(c.sourceFile, "leach.time_step",
+                         fmt::format("{} s: the flow fitted to conserve volume on the solute's "
+                                     "nodes would cross {:.3g} nodes per solute step in its "
+                                     "narrowest gaps (at most {:g}); use at most {:.3g} s",
+                                     *l.timeStep, crossing, kMostCrossing,
+                                     0.95 * kMostCrossing / crossing * r.timeStep));
+      }
+      if (attempt == 5) {
+        throw RunFailure(
+            fmt::format("the leach: the carrier fitted to conserve volume still "
+                        "crosses {:.3g} nodes per solute step at a step of {:.4g} s",
+                        crossing, r.timeStep));
+      }
+      r.timeStep *= 0.95 * kMostCrossing / crossing;
+    }
+    leach->setAfterWindow([&governor] { governor.afterStep(); });
+    r.carrier = leach->carrierFit();
+    r.flowRate = leach->outletFlow() * std::pow(dx, D) / r.timeStep;
+    r.darcyFlux = r.flowRate / crossSection(c, lbm::axisOf(outlet));
+    r.permeability = r.pressureDrop > 0.0
+                         ? r.darcyFlux * c.units.rho() * c.units.nu() *
+                               d.globalSize(lbm::axisOf(outlet)) * dx / r.pressureDrop
+                         : 0.0;
+  };
+  {
+    std::vector<leach::LeachingParticle> states;
+    for (const Particle& p : bed) states.push_back(leach::LeachingLaw::fresh(rh * p.radius));
+    start(bed, std::move(states));
+  }
   r.initialMineral = leach->initialMineral();
-  r.carrier = leach->carrierFit();
-  r.flowRate = leach->outletFlow() * std::pow(dx, D) / r.timeStep;
-  r.darcyFlux = r.flowRate / crossSection(c, lbm::axisOf(outlet));
-  r.permeability = r.pressureDrop > 0.0
-                       ? r.darcyFlux * c.units.rho() * c.units.nu() *
-                             d.globalSize(lbm::axisOf(outlet)) * dx / r.pressureDrop
-                       : 0.0;
+  r.startPorosity = r.porosity;
+  r.startPermeability = r.permeability;
+  r.startBedHeight = r.bedHeight;
 
   // Outputs: the curve (rank 0), the species' fields and the particles' conversion.
   const bool root = d.rank() == 0;
-  std::string csv = csvHeader(c) + csvRow(leach->point(), r);
+  std::string csv = csvHeader(c) + csvRow(leach->point(), r, bed.size());
   io::GridGeometry grid{c.domain.nx, c.domain.ny, dx};
   grid.nz = c.domain.nz;
   std::unique_ptr<io::VtkSeries> vtk;
@@ -246,7 +333,7 @@ std::optional<LeachResult> run(const CaseConfig& c, const lbm::Decomposition& d,
       row.x = q.x;
       row.y = q.y;
       row.z = q.z;
-      row.radius = q.radius;
+      row.radius = p.radius / rh;  // the contact radius as leached
       row.hydraulicRadius = p.radius;
       rows.push_back(row);
       extra[0].values.push_back(leach->law().conversion(p));
@@ -307,11 +394,15 @@ std::optional<LeachResult> run(const CaseConfig& c, const lbm::Decomposition& d,
         "leach: {} of {:g} mol/m^3 at the {} side for {:.4g} days ({:.4g} s), {} particles of "
         "{:.4g} mol/m^3 mineral ({:.4g} mol{} in all); D = {:g} and {:g} m^2/s (grid Peclet "
         "{:.3g}), solute step {:.4g} s on {} ({} rank{}), conversion step {:g}; the flow's volume "
-        "balance on the solute's nodes fitted from {:.2g} to {:.2g} of its largest speed\n",
+        "balance on the solute's nodes fitted from {:.2g} to {:.2g} of its largest speed{}\n",
         "reagent", *l.reagentConcentration, lbm::sideName(inlet), *l.duration / kSecondsPerDay,
         *l.duration, bed.size(), r.molarDensity, r.initialMineral, D == 3 ? "" : "/m",
         *l.reagentDiffusivity, *l.productDiffusivity, r.gridPeclet, r.timeStep, L::name, d.size(),
-        d.size() > 1 ? "s" : "", l.conversionStep, r.carrier.before, r.carrier.after);
+        d.size() > 1 ? "s" : "", l.conversionStep, r.carrier.before, r.carrier.after,
+        settle ? fmt::format("; the particles shrink, and after every leach step the DEM settles "
+                             "the bed for {:g} s and the flow is solved again on it",
+                             l.settleTime)
+               : std::string());
     std::fflush(stdout);
   }
   writeCurve();
@@ -335,13 +426,50 @@ std::optional<LeachResult> run(const CaseConfig& c, const lbm::Decomposition& d,
     }
     ++r.leachSteps;
     r.solveSteps += p.solveSteps;
-    csv += csvRow(p, r);
-    writeCurve();
     const bool last = !(p.time < end);
     if (last || long(p.time / *l.duration * double(snapshots)) > written) {
       written = long(p.time / *l.duration * double(snapshots));
       snapshot(r.leachSteps);
     }
+    if (settle) {
+      // The particles as they have shrunk (contact radius = the leached radius / R_h); one under
+      // kFinesCells of hydraulic radius (the smallest the fluid resolves, checkBed) leaves the
+      // bed with the effluent as fines, with the mineral it still holds. The DEM settles the
+      // rest, and the leach goes on from where it stands on the new bed's flow.
+      std::vector<Particle> shrunk;
+      std::vector<leach::LeachingParticle> kept;
+      std::vector<double> surface;
+      for (std::size_t k = 0; k < bed.size(); ++k) {
+        const leach::LeachingParticle& q = leach->particles()[k];
+        if (q.radius <= kFinesCells * dx * (1.0 + 1e-9)) {
+          r.fines += 1;
+          r.finesMineral += law.mineralHeld(q);
+          continue;
+        }
+        Particle shrinking = bed[k];
+        shrinking.radius = q.radius / rh;
+        shrunk.push_back(shrinking);
+        kept.push_back(q);
+        surface.push_back(leach->surfaceReagent()[k]);
+      }
+      const leach::LeachPoint at = leach->point();
+      const double span = leach->lastSpan();
+      std::vector<Particle> settled = settle(shrunk, signal);
+      if (settled.size() != shrunk.size()) {
+        throw RunFailure(
+            fmt::format("the leach: the DEM settled {} of the {} particles (the "
+                        "rest left the domain)",
+                        settled.size(), shrunk.size()));
+      }
+      bed = std::move(settled);
+      r.porosity = contactPorosity(c, bed);
+      bedFigures(c, d, solver, solids, bed, r);
+      r.resettles += 1;
+      start(bed, std::move(kept));
+      leach->continueFrom(at, r.initialMineral, span, surface);
+    }
+    csv += csvRow(p, r, bed.size());
+    writeCurve();
     if (print &&
         (last ||
          std::chrono::duration<double>(std::chrono::steady_clock::now() - lastPrint).count() >
@@ -349,15 +477,19 @@ std::optional<LeachResult> run(const CaseConfig& c, const lbm::Decomposition& d,
       lastPrint = std::chrono::steady_clock::now();
       fmt::print(
           "leach: step {:>4}  t = {:8.4g} days  extraction {:.4f}  effluent product {:.4g} and "
-          "reagent {:.4g} mol/m^3  ({} solute steps)\n",
+          "reagent {:.4g} mol/m^3  ({} solute steps){}\n",
           r.leachSteps, p.time / kSecondsPerDay, p.extraction, p.effluentProduct, p.effluentReagent,
-          p.solveSteps);
+          p.solveSteps,
+          settle ? fmt::format("; bed {:.4g} m high, porosity {:.4f}, permeability {:.4g} m^2, {} "
+                               "particles",
+                               r.bedHeight, r.porosity, r.permeability, bed.size())
+                 : std::string());
       std::fflush(stdout);
     }
     // Each leach step is a checkpoint's worth (a steady solve of both lattices); a signal stops
-    // the leach after it.
-    if (checkpoints.write) checkpoints.write(progress());
-    if (last) break;
+    // the leach after it. A settling bed's leach writes none: its bed and DEM are not in them.
+    if (checkpoints.write && !settle) checkpoints.write(progress());
+    if (last || signal) break;
     signal = SignalGuard::received(comm);
     if (signal) break;
   }
@@ -382,29 +514,19 @@ std::optional<LeachResult> runLeach(const CaseConfig& config,
                                     lbm::FluidSolver& solver, const lbm::SolidField* solids,
                                     const std::vector<Particle>& bed, double porosity,
                                     const std::filesystem::path& outDir, bool print,
-                                    const LeachCheckpoints& checkpoints, int& signal) {
+                                    const LeachCheckpoints& checkpoints, const SettleBed& settle,
+                                    int& signal) {
   signal = 0;
   LeachResult r;
   r.duration = *config.leach.duration;
   r.porosity = porosity;
-  const lbm::Side inlet = *config.leach.side, outlet = lbm::Side(int(inlet) ^ 1);
-  const FlowStatistics flow = flowStatistics(config, decomposition, solver, solids);
-  r.pressureDrop = flow.sidePressure[std::size_t(inlet)] - flow.sidePressure[std::size_t(outlet)];
-  const int axis = lbm::axisOf(outlet);
-  double low = 0.0, high = 0.0;
-  for (std::size_t k = 0; k < bed.size(); ++k) {
-    const Particle& p = bed[k];
-    const double at = axis == 0 ? p.x : axis == 1 ? p.y : p.z;
-    low = k == 0 ? at - p.radius : std::min(low, at - p.radius);
-    high = k == 0 ? at + p.radius : std::max(high, at + p.radius);
-  }
-  r.bedHeight = high - low;
+  bedFigures(config, decomposition, solver, solids, bed, r);
   if (config.domain.threeD()) {
     return run<lbm::D3Q7>(config, decomposition, solver, solids, bed, r, outDir, print, checkpoints,
-                          signal);
+                          settle, signal);
   }
   return run<lbm::D2Q5>(config, decomposition, solver, solids, bed, r, outDir, print, checkpoints,
-                        signal);
+                        settle, signal);
 }
 
 }  // namespace lbdem::coupling

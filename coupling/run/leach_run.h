@@ -8,7 +8,10 @@
 // The particles are the ones the fluid sees (particles.hydraulic_radius_ratio x the contact
 // radius): their nodes are the solute's solid, the fluid nodes linked into them their surface.
 // A shrinking core keeps the bed as it is, so the flow, its porosity and permeability hold over
-// the leach.
+// the leach. Shrinking particles shrink with their cores: after every leach step the DEM settles
+// the shrunken bed under gravity (alone, for leach.settle_time), the fluid sees the settled bed,
+// its flow is solved again to steady state from where it was, and the leach goes on from where
+// it stood on the new flow.
 //
 // Writes recovery.csv (rank 0, rewritten after every leach step, so that a run stopped by a
 // signal keeps its curve so far), the species' fields (leach.pvd, leach_<step>.h5: leach.snapshots
@@ -53,7 +56,14 @@ struct LeachResult {
   double permeability = 0.0;  // Darcy's, q mu L / dp [m^2], L the domain's length along the flow
   double porosity = 0.0;      // the bed's (the packing's, of the contact radii)
   double bedHeight = 0.0;     // [m] the particles' extent along the flow
-  double wallTime = 0.0;      // [s]
+  // A shrinking particle's bed (leach.model = "shrinking_particle"): the figures above are the
+  // last settled bed's, these the bed's before the leach; the settlings; the particles that left
+  // the bed as fines (under 2 nodes of hydraulic radius) and the mineral they took with them.
+  double startPorosity = 0.0, startPermeability = 0.0, startBedHeight = 0.0;
+  long resettles = 0;
+  long fines = 0;
+  double finesMineral = 0.0;
+  double wallTime = 0.0;  // [s]
 };
 
 // A leach under way, as a checkpoint holds it (run_checkpoint.h): the leach steps taken, this
@@ -84,15 +94,24 @@ struct LeachCheckpoints {
   std::function<void(const LeachProgress&)> write;
 };
 
+// A shrinking-particle leach's bed between its steps (collective): handed the particles as they
+// have shrunk (SI contact radii, by id; one missing has left the bed), the DEM settles them and
+// the flow is solved again on the settled bed, which it returns (every particle on every rank,
+// by id). Sets `signal` where a signal stopped the flow's solve.
+using SettleBed = std::function<std::vector<Particle>(const std::vector<Particle>&, int& signal)>;
+
 // Collective. solver: the flow at its end (read a slab at a time); solids: none without
 // particles or wall; bed: the run's particles (SI, every one on every rank); porosity: the bed's.
-// A signal (SignalGuard) stops it after its leach step, with a checkpoint: `signal` is set to
-// its number, and the figures so far are returned.
+// settle: a shrinking particle's (empty for a shrinking core, whose bed stays as it is), called
+// after every leach step. A signal (SignalGuard) stops it after its leach step, with a
+// checkpoint (none for a settling bed): `signal` is set to its number, and the figures so far
+// are returned.
 std::optional<LeachResult> runLeach(const CaseConfig& config,
                                     const lbm::Decomposition& decomposition,
                                     lbm::FluidSolver& solver, const lbm::SolidField* solids,
                                     const std::vector<Particle>& bed, double porosity,
                                     const std::filesystem::path& outDir, bool print,
-                                    const LeachCheckpoints& checkpoints, int& signal);
+                                    const LeachCheckpoints& checkpoints, const SettleBed& settle,
+                                    int& signal);
 
 }  // namespace lbdem::coupling

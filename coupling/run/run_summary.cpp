@@ -257,40 +257,49 @@ json leachJson(const CaseConfig& c, const LeachResult& l) {
   const bool threeD = c.domain.threeD();
   const std::string amount = threeD ? "_mol" : "_mol_per_m";
   const leach::LeachPoint& e = l.last;
-  return {{"note",
-           "quasi-steady: the reagent's and the product's fields steady on the cores of each "
-           "step's start (docs/outputs.md#leach); amounts since the start, per metre of depth "
-           "in 2D; the balances relative to the reagent fed and the product released"},
-          {"model", choiceName(c.leach.model)},
-          {"file", "recovery.csv"},
-          {"duration_s", l.duration},
-          {"time_s", e.time},
-          {"time_days", e.time / 86400.0},
-          {"extraction", e.extraction},
-          {"effluent_product_mol_per_m3", e.effluentProduct},
-          {"effluent_reagent_mol_per_m3", e.effluentReagent},
-          {"initial_mineral" + amount, l.initialMineral},
-          {"mineral_dissolved" + amount, e.mineralDissolved},
-          {"reagent_in" + amount, e.reagentIn},
-          {"reagent_out" + amount, e.reagentOut},
-          {"reagent_consumed" + amount, e.reagentIn - e.reagentOut},
-          {"product_out" + amount, e.productOut},
-          {"product_into_feed" + amount, -e.productIn},
-          {"reagent_balance", l.reagentBalance},
-          {"product_balance", l.productBalance},
-          {"molar_density_mol_per_m3", l.molarDensity},
-          {"leach_steps", l.leachSteps},
-          {"solute_steps", l.solveSteps},
-          {"solute_time_step_s", l.timeStep},
-          {"grid_peclet", l.gridPeclet},
-          {"carrier_imbalance", {{"flow", l.carrier.before}, {"fitted", l.carrier.after}}},
-          {"flow_rate" + std::string(threeD ? "_m3_per_s" : "_m2_per_s"), l.flowRate},
-          {"darcy_flux_m_per_s", l.darcyFlux},
-          {"pressure_drop_pa", l.pressureDrop},
-          {"permeability_m2", l.permeability},
-          {"porosity", l.porosity},
-          {"bed_height_m", l.bedHeight},
-          {"wall_time_s", l.wallTime}};
+  json out = {{"note",
+               "quasi-steady: the reagent's and the product's fields steady on the cores of each "
+               "step's start (docs/outputs.md#leach); amounts since the start, per metre of depth "
+               "in 2D; the balances relative to the reagent fed and the product released"},
+              {"model", choiceName(c.leach.model)},
+              {"file", "recovery.csv"},
+              {"duration_s", l.duration},
+              {"time_s", e.time},
+              {"time_days", e.time / 86400.0},
+              {"extraction", e.extraction},
+              {"effluent_product_mol_per_m3", e.effluentProduct},
+              {"effluent_reagent_mol_per_m3", e.effluentReagent},
+              {"initial_mineral" + amount, l.initialMineral},
+              {"mineral_dissolved" + amount, e.mineralDissolved},
+              {"reagent_in" + amount, e.reagentIn},
+              {"reagent_out" + amount, e.reagentOut},
+              {"reagent_consumed" + amount, e.reagentIn - e.reagentOut},
+              {"product_out" + amount, e.productOut},
+              {"product_into_feed" + amount, -e.productIn},
+              {"reagent_balance", l.reagentBalance},
+              {"product_balance", l.productBalance},
+              {"molar_density_mol_per_m3", l.molarDensity},
+              {"leach_steps", l.leachSteps},
+              {"solute_steps", l.solveSteps},
+              {"solute_time_step_s", l.timeStep},
+              {"grid_peclet", l.gridPeclet},
+              {"carrier_imbalance", {{"flow", l.carrier.before}, {"fitted", l.carrier.after}}},
+              {"flow_rate" + std::string(threeD ? "_m3_per_s" : "_m2_per_s"), l.flowRate},
+              {"darcy_flux_m_per_s", l.darcyFlux},
+              {"pressure_drop_pa", l.pressureDrop},
+              {"permeability_m2", l.permeability},
+              {"porosity", l.porosity},
+              {"bed_height_m", l.bedHeight},
+              {"wall_time_s", l.wallTime}};
+  if (c.leach.model == LeachModel::ShrinkingParticle) {
+    // The bed before the leach; porosity, permeability and bed height above are the last
+    // settled bed's.
+    out["settling_bed"] = {
+        {"porosity_start", l.startPorosity},      {"permeability_start_m2", l.startPermeability},
+        {"bed_height_start_m", l.startBedHeight}, {"settlings", l.resettles},
+        {"particles_left_as_fines", l.fines},     {"mineral_in_fines" + amount, l.finesMineral}};
+  }
+  return out;
 }
 
 // The tracer test's curve figures and fitted models (cases with [tracer]).

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <new>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -19,6 +20,7 @@
 #include "lattice_setup.h"
 #include "mpi_text.h"
 #include "output_folder.h"
+#include "particle_exchange.h"
 #include "particle_file.h"
 #include "progress.h"
 #include "run_checkpoint.h"
@@ -198,7 +200,10 @@ void Simulation::startBed(const fs::path& outDir) {
   const MPI_Comm comm = decomposition_->comm();
   std::vector<Particle> bed = fileBed_;
   if (config_.packing.source != PackingSource::None)
-    bed = makePacking(config_, comm, outDir, packing_);
+    bed = makePacking(config_, comm, outDir, packing_,
+                      config_.leach.enabled && config_.leach.model == LeachModel::ShrinkingParticle
+                          ? &settleEngine_
+                          : nullptr);
   if (!config_.dem.deck.empty()) {
     coupler_->attach(makeEngine(config_, comm, bed, outDir));
     checkBed(config_, coupler_->particles(), config_.dem.deck, 0.05);
@@ -246,6 +251,13 @@ RunResult Simulation::run(const RunOptions& o) {
   const RunState state{*solver_, *coupler_, irrigation_, steady, packing_, massStart_};
   RunResult r;
   RestoredRun restored;
+  const bool settling =
+      config_.leach.enabled && config_.leach.model == LeachModel::ShrinkingParticle;
+  if (restart && settling) {
+    throw InputError(checkpoint.string(), "--restart",
+                     "a shrinking-particle leach does not continue from a checkpoint: the pour's "
+                     "LIGGGHTS, which settles its bed, is not kept in one; run the case anew");
+  }
   if (restart) {
     restored = restoreCheckpoint(config_, checkpoint, state, fileBed_, o.outDir);
     r.restartedFrom = restored.step;
@@ -385,11 +397,77 @@ RunResult Simulation::run(const RunOptions& o) {
     leachCheckpoints.write = [&](const LeachProgress& p) {
       r.lastCheckpoint = checkpoints.write(nullptr, &p);
     };
+    SettleBed settle;
+    if (settling) {
+      settle = [&](const std::vector<Particle>& shrunk, int& signal) {
+        return settleBed(shrunk, health, print, signal);
+      };
+    }
     r.leach =
         runLeach(config_, *decomposition_, *solver_, coupler_->solids(), coupler_->particles(),
-                 packing_.porosityContact, o.outDir, print, leachCheckpoints, r.signal);
+                 packing_.porosityContact, o.outDir, print, leachCheckpoints, settle, r.signal);
+    // The flow on the last settled bed.
+    if (settling) output.write(solver_->stepCount());
   }
   return finish(o, r);
+}
+
+std::vector<Particle> Simulation::settleBed(const std::vector<Particle>& shrunk,
+                                            HealthCheck& health, bool print, int& signal) {
+  const MPI_Comm comm = decomposition_->comm();
+  if (!settleEngine_) throw RunFailure("the leach: no LIGGGHTS to settle the shrinking bed on");
+  LiggghtsEngine& dem = *settleEngine_;
+  std::set<long> kept;
+  for (const Particle& q : shrunk) kept.insert(q.id);
+  std::string gone;
+  for (const Particle& q : gatherBed(dem, comm))
+    if (!kept.count(q.id)) gone += fmt::format(" {}", q.id);
+  if (!gone.empty()) {
+    // compress no: the ids stay the particles' own.
+    dem.command("group lbdem_fines id" + gone);
+    dem.command("delete_atoms group lbdem_fines compress no");
+    dem.command("group lbdem_fines delete");
+  }
+  for (const Particle& q : shrunk) {
+    dem.command(fmt::format("set atom {} diameter {:.17g} density {:.17g}", q.id, 2.0 * q.radius,
+                            config_.dem.density));
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  dem.advance(int(std::max(1L, std::lround(config_.leach.settleTime / dem.timestep()))));
+  const double demSeconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::vector<Particle> bed = gatherBed(dem, comm);
+  double fastest = 0.0;
+  for (Particle& q : bed) {
+    fastest = std::max(fastest, std::hypot(q.vx, q.vy, q.vz));
+    q.vx = q.vy = q.vz = q.omega = q.omegaX = q.omegaY = 0.0;
+  }
+  coupler_->attach(makeEngine(config_, comm, bed, {}));
+  SteadyCheck steady(config_, *solver_, *coupler_, irrigation_);
+  const long first = solver_->stepCount(), most = lastStep(config_);
+  const auto t1 = std::chrono::steady_clock::now();
+  while (solver_->stepCount() - first < most) {
+    coupler_->step();
+    const long step = solver_->stepCount();
+    health.afterStep(step);
+    irrigation_.afterStep(step, *solver_);
+    steady.afterStep(step);
+    if (steady.converged()) break;
+    signal = SignalGuard::received(comm);
+    if (signal) break;
+  }
+  health.check();
+  if (print) {
+    fmt::print(
+        "leach: the bed settled ({} particles, {:.3g} s of DEM alone in {:.1f} s, largest speed "
+        "left {:.2g} m/s); the flow {} after {} steps ({:.1f} s, residual {:.3g})\n",
+        bed.size(), config_.leach.settleTime, demSeconds, fastest,
+        steady.converged() ? "steady" : "NOT steady", solver_->stepCount() - first,
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count(),
+        steady.residual());
+    std::fflush(stdout);
+  }
+  return bed;
 }
 
 // The run's figures (flow statistics, timings, the bed), summary.json and the closing lines.

@@ -109,6 +109,13 @@ class Simulation {
  private:
   // Makes the bed and starts the DEM of a new run.
   void startBed(const std::filesystem::path& outDir);
+  // A shrinking-particle leach's bed after a leach step (SettleBed, leach_run.h): the particles'
+  // radii (and those gone) set in the pour's LIGGGHTS, leach.settle_time of DEM alone, the
+  // settled bed put on the lattice, and the flow solved again to steady state from where it was
+  // (the health check, the irrigation's control and the steady check as in the run, no
+  // outputs), for at most the run's own steps. Collective.
+  std::vector<Particle> settleBed(const std::vector<Particle>& shrunk, HealthCheck& health,
+                                  bool print, int& signal);
   void printStart(const RunOptions& options, const std::filesystem::path& checkpoint,
                   long restartStep, long totalSteps, long window) const;
   RunResult finish(const RunOptions& options, RunResult r);
@@ -123,6 +130,8 @@ class Simulation {
   Irrigation irrigation_;
   std::unique_ptr<Coupler> coupler_;
   std::vector<Particle> fileBed_;  // particles.file's bed (empty without one)
+  // The pour's LIGGGHTS, kept for a shrinking-particle leach to settle its bed (bed_builder.h).
+  std::unique_ptr<LiggghtsEngine> settleEngine_;
   PackingReport packing_;
   MemoryEstimate memory_;
   double massStart_ = 0.0;  // total mass at step 0

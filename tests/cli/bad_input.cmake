@@ -342,6 +342,10 @@ bad_input(leach_without_particles "cavity.toml: leach: the case has no particles
           ${LBDEM} check ${CASES}/cavity.toml ${LEACH_KEYS})
 bad_input(leach_shrinking_particle_without_dem "fixed_bed.toml: leach.model: \"shrinking_particle\": the particles shrink and the bed settles under gravity in the DEM, and this case has none"
           ${LBDEM} check ${CASES}/fixed_bed.toml ${LEACH_KEYS} --set leach.model=shrinking_particle)
+bad_input(leach_shrinking_particle_coupled "column.toml: leach.model: \"shrinking_particle\" with dem.deck = \"[^\"]*single_disk.lmp\": the bed settles on the packing's LIGGGHTS"
+          ${LBDEM} check ${CASES}/column.toml ${LEACH_KEYS} --set leach.model=shrinking_particle dem.deck=../liggghts_inputs/single_disk.lmp)
+bad_input(leach_settle_time "column.toml: leach.settle_time: 0 must be positive"
+          ${LBDEM} check ${CASES}/column.toml ${LEACH_KEYS} --set leach.model=shrinking_particle leach.settle_time=0)
 bad_input(leach_bad_model "column.toml: leach.model: \"shrinking\" is not one of \"shrinking_core\", \"shrinking_particle\""
           ${LBDEM} check ${CASES}/column.toml ${LEACH_KEYS} --set leach.model=shrinking)
 # A rate constant the lattice cannot take: refused once the flow is known (the solute step follows
