@@ -12,4 +12,4 @@ add_library(lbdem_case
 target_include_directories(lbdem_case PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lbdem_case
   PUBLIC lbdem_lbm lbdem_options MPI::MPI_CXX
-  PRIVATE fmt::fmt tomlplusplus::tomlplusplus)
+  PRIVATE lbdem_leach fmt::fmt tomlplusplus::tomlplusplus)

@@ -199,6 +199,10 @@ struct CaseConfig {
     std::optional<double> shellDiffusivity;  // De [m^2/s] in the reacted shell (shrinking core)
     double conversionStep = 0.02;  // the most a particle's conversion grows in one leach step
     double settleTime = 0.5;  // [s] of DEM alone settling a shrinking-particle bed after each step
+    // The particles' grades about the case's (leach/grade_spread.h): the coefficient of variation
+    // of a lognormal spread (0: every particle the case's) and the seed of its draw.
+    double gradeSpread = 0.0;
+    long gradeSeed = 1;
     double steadyTolerance = 1e-7;      // relative change of the solute rates over a window: steady
     std::optional<double> timeStep;     // [s] of the solute lattices; default as the tracer's
     std::optional<lbm::Side> side;      // the inlet; default irrigation.side

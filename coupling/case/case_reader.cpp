@@ -347,6 +347,15 @@ CaseConfig readCase(const toml::table& root, const std::string& file) {
                          "leach step)",
                          l.conversionStep));
     }
+    l.gradeSpread = t.number("grade_spread", l.gradeSpread);
+    if (!(l.gradeSpread >= 0.0 && l.gradeSpread <= 2.0)) {
+      t.fail("grade_spread",
+             fmt::format("{} must lie in [0, 2] (the coefficient of variation of the particles' "
+                         "grades about the case's)",
+                         l.gradeSpread));
+    }
+    l.gradeSeed = t.integerIn("grade_seed", l.gradeSeed, 0, 2147483647,
+                              "a seed of the particles' grades from 0 to 2147483647");
     l.settleTime = positive(t, "settle_time", t.number("settle_time", l.settleTime),
                             " (seconds of DEM settling the shrunken bed after each leach step)");
     l.steadyTolerance = t.number("steady_tolerance", l.steadyTolerance);

@@ -191,6 +191,10 @@ std::string toToml(const CaseConfig& c) {
   }
   if (l.side) leach.insert("side", choiceName(*l.side));
   if (l.model == LeachModel::ShrinkingParticle) leach.insert("settle_time", l.settleTime);
+  if (l.gradeSpread > 0.0) {
+    leach.insert("grade_spread", l.gradeSpread);
+    leach.insert("grade_seed", l.gradeSeed);
+  }
   toml::table packing{{"porosity_of", choiceName(c.packing.porosityOf)},
                       {"relax_time", c.packing.relaxTime},
                       {"method", choiceName(c.packing.method)},

@@ -10,6 +10,7 @@
 
 #include "case_config.h"
 #include "case_validate_detail.h"
+#include "grade_spread.h"
 
 namespace lbdem::coupling::detail {
 
@@ -76,6 +77,16 @@ void validateLeach(CaseConfig& c) {
             "the mineral's mass fraction in the particles (or leach.molar_density, mol/m^3)");
     require(c, l.mineralMolarMass, "mineral_molar_mass", "the mineral's molar mass, kg/mol");
     if (!l.particleDensity) l.particleDensity = c.dem.density;
+    // The richest particle a spread can draw (3 standard deviations of its normal deviate) may not
+    // hold more than itself.
+    const double richest = *l.grade * leach::largestGradeFactor(l.gradeSpread);
+    if (richest > 1.0) {
+      throw InputError(file, "leach.grade_spread",
+                       fmt::format("{}: about a grade of {}, the richest particles (3 standard "
+                                   "deviations of the spread's normal deviate) would have a "
+                                   "grade of {:.4g}, above 1; lower the spread",
+                                   l.gradeSpread, *l.grade, richest));
+    }
   }
   l.side = soluteInlet(c, "leach", l.side);
   refuseUnresolvedDiffusivity(c, "leach", *l.reagentDiffusivity, l.maxGridPeclet, *l.side,

@@ -2,9 +2,11 @@
 # (shrinking core, shrinking particle; sphere and cylinder), SI; and where the particles meet the
 # solute lattice (particle_surfaces): their covered nodes, surfaces and reagent sinks; the
 # quasi-steady leach of a fixed bed, split over the flow's ranks (quasi_steady_leach), on the
-# flow's velocity made to conserve volume on the solute's nodes (conserving_carrier).
+# flow's velocity made to conserve volume on the solute's nodes (conserving_carrier); the
+# particles' grades drawn about the case's (grade_spread).
 add_library(lbdem_leach
   shrinking_core.cpp
+  grade_spread.cpp
   particle_surfaces.cpp
   conserving_carrier.cpp
   quasi_steady_leach.cpp

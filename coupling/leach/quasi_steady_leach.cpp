@@ -162,15 +162,14 @@ QuasiSteadyLeach<L>::QuasiSteadyLeach(const lbm::Decomposition& d,
     initialMineral_ += law_.mineralHeld(p);
   }
   surfaceReagent_.assign(states_.size(), 0.0);
-  if (settings_.floorRadius > 0.0) {
-    floorMineral_ =
-        law_.mineralHeld({settings_.floorRadius, settings_.floorRadius, settings_.floorRadius});
-  }
 }
 
 template <class L>
 double QuasiSteadyLeach<L>::available(std::size_t p) const {
-  return std::max(0.0, law_.mineralHeld(states_[p]) - floorMineral_);
+  const LeachingParticle& q = states_[p];
+  const double floor = settings_.floorRadius;
+  const double below = floor > 0.0 ? law_.mineralHeld({floor, floor, floor, q.molarDensity}) : 0.0;
+  return std::max(0.0, law_.mineralHeld(q) - below);
 }
 
 template <class L>
@@ -468,7 +467,8 @@ std::vector<double> QuasiSteadyLeach<L>::state() const {
       lastSpan_};
   for (std::size_t k = 0; k < states_.size(); ++k) {
     const LeachingParticle& q = states_[k];
-    s.insert(s.end(), {q.radius, q.initialRadius, q.coreRadius, surfaceReagent_[k]});
+    s.insert(s.end(),
+             {q.radius, q.initialRadius, q.coreRadius, surfaceReagent_[k], q.molarDensity});
   }
   return s;
 }
@@ -478,7 +478,11 @@ void QuasiSteadyLeach<L>::restore(const std::vector<double>& state,
                                   const std::vector<double>& reagentPopulations,
                                   const std::vector<double>& productPopulations,
                                   const std::vector<double>& counts) {
-  if (state.size() != kStateHead + 4 * states_.size() || counts.size() != 2 * kCountsPerLattice) {
+  // Five values per particle; a checkpoint written before the particles had their own molar
+  // density holds four (the law's for every particle).
+  const std::size_t n = states_.size();
+  const std::size_t per = state.size() == kStateHead + 4 * n && n > 0 ? 4 : 5;
+  if (state.size() != kStateHead + per * n || counts.size() != 2 * kCountsPerLattice) {
     throw std::invalid_argument("QuasiSteadyLeach::restore: a state of another leach");
   }
   LeachPoint& p = point_;
@@ -494,8 +498,8 @@ void QuasiSteadyLeach<L>::restore(const std::vector<double>& state,
   p.solveSteps = long(state[9]);
   lastSpan_ = state[10];
   for (std::size_t k = 0; k < states_.size(); ++k) {
-    const double* q = state.data() + kStateHead + 4 * k;
-    states_[k] = {q[0], q[1], q[2]};
+    const double* q = state.data() + kStateHead + per * k;
+    states_[k] = {q[0], q[1], q[2], per == 5 ? q[4] : 0.0};
     surfaceReagent_[k] = q[3];
   }
   auto put = [&](lbm::AdvectionDiffusion<L>& lattice, const std::vector<double>& populations,

@@ -184,7 +184,6 @@ class QuasiSteadyLeach {
   CarrierFit carrierFit_;
   double initialMineral_ = 0.0;
   std::vector<double> initialMineralOf_;  // each particle's mineral at X = 0
-  double floorMineral_ = 0.0;             // a core's at settings_.floorRadius
   LeachPoint point_;
 };
 

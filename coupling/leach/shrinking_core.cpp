@@ -45,9 +45,10 @@ LeachingLaw::LeachingLaw(Geometry geometry, ParticleModel model, const MineralPr
     requirePositive("LeachingLaw", "shellDiffusivity", mineral.shellDiffusivity);
 }
 
-LeachingParticle LeachingLaw::fresh(double radius) {
+LeachingParticle LeachingLaw::fresh(double radius, double molarDensity) {
   requirePositive("LeachingLaw::fresh", "radius", radius);
-  return {radius, radius, radius};
+  if (molarDensity != 0.0) requirePositive("LeachingLaw::fresh", "molarDensity", molarDensity);
+  return {radius, radius, radius, molarDensity};
 }
 
 double LeachingLaw::conversion(const LeachingParticle& p) const {
@@ -59,15 +60,15 @@ double LeachingLaw::conversion(const LeachingParticle& p) const {
   return (r0 - rc) * (r0 + rc) / (r0 * r0);
 }
 
-double LeachingLaw::mineralBetween(double rc0, double rc1) const {
+double LeachingLaw::mineralBetween(double rhoB, double rc0, double rc1) const {
   const double du = rc0 - rc1;
   if (geometry_ == Geometry::Sphere)
-    return mineral_.molarDensity * (4.0 / 3.0) * kPi * du * (rc0 * rc0 + rc0 * rc1 + rc1 * rc1);
-  return mineral_.molarDensity * kPi * du * (rc0 + rc1);
+    return rhoB * (4.0 / 3.0) * kPi * du * (rc0 * rc0 + rc0 * rc1 + rc1 * rc1);
+  return rhoB * kPi * du * (rc0 + rc1);
 }
 
 double LeachingLaw::mineralHeld(const LeachingParticle& p) const {
-  return mineralBetween(p.coreRadius, 0.0);
+  return mineralBetween(molarDensityOf(p), p.coreRadius, 0.0);
 }
 
 double LeachingLaw::shellFactor(double r, double R) const {
@@ -124,7 +125,7 @@ LeachStep LeachingLaw::advance(LeachingParticle& p, double cs, double dt) const 
   if (!(cs > 0.0) || dt == 0.0 || rc0 <= 0.0) return {};
   const double R = p.radius;
   // The core shrinks by u in [0, rc0] with F(u) = reducedTime(u) - target = 0, F increasing.
-  const double target = cs * dt / (mineral_.stoichiometry * mineral_.molarDensity);
+  const double target = cs * dt / (mineral_.stoichiometry * molarDensityOf(p));
   double u = 0.0;
   if (model_ == ParticleModel::ShrinkingParticle) {
     u = std::min(rc0, mineral_.rateConstant * target);
@@ -156,7 +157,7 @@ LeachStep LeachingLaw::shrinkCore(LeachingParticle& p, double rc1) const {
   p.coreRadius = rc1;
   if (model_ == ParticleModel::ShrinkingParticle) p.radius = rc1;
   LeachStep step;
-  step.mineralDissolved = mineralBetween(rc0, rc1);
+  step.mineralDissolved = mineralBetween(molarDensityOf(p), rc0, rc1);
   step.reagentConsumed = mineral_.stoichiometry * step.mineralDissolved;
   return step;
 }
@@ -171,7 +172,7 @@ LeachStep LeachingLaw::dissolve(LeachingParticle& p, double mineral) const {
   double rc1 = 0.0;
   if (mineral < held) {
     // The core that holds what is left: rhoB (4/3) pi rc^3 (sphere), rhoB pi rc^2 (cylinder).
-    const double left = (held - mineral) / mineral_.molarDensity;
+    const double left = (held - mineral) / molarDensityOf(p);
     rc1 =
         geometry_ == Geometry::Sphere ? std::cbrt(left * 3.0 / (4.0 * kPi)) : std::sqrt(left / kPi);
     rc1 = std::min(rc1, rc0);
@@ -192,7 +193,7 @@ double LeachingLaw::timeToConvert(const LeachingParticle& p, double cs, double d
   const double d = geometry_ == Geometry::Sphere ? 3.0 : 2.0;
   const double q = dX * std::pow(p.initialRadius / rc0, d);
   const double u = q >= 1.0 ? rc0 : -rc0 * std::expm1(std::log1p(-q) / d);
-  return reducedTime(rc0, u, p.radius) * mineral_.stoichiometry * mineral_.molarDensity / cs;
+  return reducedTime(rc0, u, p.radius) * mineral_.stoichiometry * molarDensityOf(p) / cs;
 }
 
 }  // namespace lbdem::leach

@@ -61,6 +61,9 @@ struct LeachingParticle {
   double radius = 0.0;         // outer radius R, m
   double initialRadius = 0.0;  // R0, m: what the conversion is measured against
   double coreRadius = 0.0;     // rc, m: the unreacted core, which holds all the mineral left
+  // rhoB of this particle, mol/m^3 (a bed whose grade varies from particle to particle); 0: the
+  // law's MineralProperties::molarDensity.
+  double molarDensity = 0.0;
 };
 
 // What one advance() did: reagentConsumed = stoichiometry * mineralDissolved.
@@ -82,9 +85,10 @@ class LeachingLaw {
   ParticleModel model() const { return model_; }
   const MineralProperties& mineral() const { return mineral_; }
 
-  // An unleached particle of this radius (m): X = 0. Throws std::invalid_argument for a
-  // non-positive or non-finite radius.
-  static LeachingParticle fresh(double radius);
+  // An unleached particle of this radius (m): X = 0, with its own molar density (mol/m^3; 0: the
+  // law's). Throws std::invalid_argument for a non-positive or non-finite radius, or a negative
+  // or non-finite molar density.
+  static LeachingParticle fresh(double radius, double molarDensity = 0.0);
 
   // X = 1 - (rc/R0)^3 (sphere) or 1 - (rc/R0)^2 (cylinder), in [0, 1].
   double conversion(const LeachingParticle& p) const;
@@ -120,7 +124,11 @@ class LeachingLaw {
   // returns what that dissolved and consumed: the volume between the radii, stored as they are.
   LeachStep shrinkCore(LeachingParticle& p, double rc1) const;
   // rhoB times the volume between core radii rc1 <= rc0 (mol, mol/m for Cylinder).
-  double mineralBetween(double rc0, double rc1) const;
+  double mineralBetween(double rhoB, double rc0, double rc1) const;
+  // p's molar density: its own, or the mineral's.
+  double molarDensityOf(const LeachingParticle& p) const {
+    return p.molarDensity > 0.0 ? p.molarDensity : mineral_.molarDensity;
+  }
 
   Geometry geometry_;
   ParticleModel model_;

@@ -17,6 +17,7 @@
 #include "choices.h"
 #include "field_output.h"
 #include "flow_statistics.h"
+#include "grade_spread.h"
 #include "health_check.h"
 #include "output_folder.h"
 #include "packing.h"
@@ -290,7 +291,14 @@ std::optional<LeachResult> run(const CaseConfig& c, const lbm::Decomposition& d,
   };
   {
     std::vector<leach::LeachingParticle> states;
-    for (const Particle& p : bed) states.push_back(leach::LeachingLaw::fresh(rh * p.radius));
+    // A spread of grades gives each particle its own molar density about the case's.
+    for (const Particle& p : bed) {
+      const double own =
+          l.gradeSpread > 0.0
+              ? r.molarDensity * leach::gradeFactor(l.gradeSpread, std::uint64_t(l.gradeSeed), p.id)
+              : 0.0;
+      states.push_back(leach::LeachingLaw::fresh(rh * p.radius, own));
+    }
     start(bed, std::move(states));
   }
   r.initialMineral = leach->initialMineral();
@@ -323,8 +331,10 @@ std::optional<LeachResult> run(const CaseConfig& c, const lbm::Decomposition& d,
     }
     if (!particleSeries) return;
     std::vector<io::ParticleRow> rows;
-    std::vector<io::ParticleScalar> extra = {
-        {"conversion", "1", {}}, {"core_radius", "m", {}}, {"surface_reagent", "mol/m^3", {}}};
+    std::vector<io::ParticleScalar> extra = {{"conversion", "1", {}},
+                                             {"core_radius", "m", {}},
+                                             {"surface_reagent", "mol/m^3", {}},
+                                             {"molar_density", "mol/m^3", {}}};
     for (std::size_t k = 0; k < bed.size(); ++k) {
       const Particle& q = bed[k];
       const leach::LeachingParticle& p = leach->particles()[k];
@@ -339,6 +349,7 @@ std::optional<LeachResult> run(const CaseConfig& c, const lbm::Decomposition& d,
       extra[0].values.push_back(leach->law().conversion(p));
       extra[1].values.push_back(p.coreRadius);
       extra[2].values.push_back(leach->surfaceReagent()[k]);
+      extra[3].values.push_back(p.molarDensity > 0.0 ? p.molarDensity : r.molarDensity);
     }
     particleSeries->write(step, time, rows, extra);
   };
@@ -392,13 +403,19 @@ std::optional<LeachResult> run(const CaseConfig& c, const lbm::Decomposition& d,
   } else if (print) {
     fmt::print(
         "leach: {} of {:g} mol/m^3 at the {} side for {:.4g} days ({:.4g} s), {} particles of "
-        "{:.4g} mol/m^3 mineral ({:.4g} mol{} in all); D = {:g} and {:g} m^2/s (grid Peclet "
+        "{:.4g} mol/m^3 mineral{} ({:.4g} mol{} in all); D = {:g} and {:g} m^2/s (grid Peclet "
         "{:.3g}), solute step {:.4g} s on {} ({} rank{}), conversion step {:g}; the flow's volume "
         "balance on the solute's nodes fitted from {:.2g} to {:.2g} of its largest speed{}\n",
         "reagent", *l.reagentConcentration, lbm::sideName(inlet), *l.duration / kSecondsPerDay,
-        *l.duration, bed.size(), r.molarDensity, r.initialMineral, D == 3 ? "" : "/m",
-        *l.reagentDiffusivity, *l.productDiffusivity, r.gridPeclet, r.timeStep, L::name, d.size(),
-        d.size() > 1 ? "s" : "", l.conversionStep, r.carrier.before, r.carrier.after,
+        *l.duration, bed.size(), r.molarDensity,
+        l.gradeSpread > 0.0
+            ? fmt::format(
+                  " on average (lognormal over the particles, coefficient of variation {:g})",
+                  l.gradeSpread)
+            : std::string(),
+        r.initialMineral, D == 3 ? "" : "/m", *l.reagentDiffusivity, *l.productDiffusivity,
+        r.gridPeclet, r.timeStep, L::name, d.size(), d.size() > 1 ? "s" : "", l.conversionStep,
+        r.carrier.before, r.carrier.after,
         settle ? fmt::format("; the particles shrink, and after every leach step the DEM settles "
                              "the bed for {:g} s and the flow is solved again on it",
                              l.settleTime)

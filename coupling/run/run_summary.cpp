@@ -279,6 +279,7 @@ json leachJson(const CaseConfig& c, const LeachResult& l) {
               {"reagent_balance", l.reagentBalance},
               {"product_balance", l.productBalance},
               {"molar_density_mol_per_m3", l.molarDensity},
+              {"grade_spread", c.leach.gradeSpread},
               {"leach_steps", l.leachSteps},
               {"solute_steps", l.solveSteps},
               {"solute_time_step_s", l.timeStep},

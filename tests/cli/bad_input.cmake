@@ -346,6 +346,10 @@ bad_input(leach_shrinking_particle_coupled "column.toml: leach.model: \"shrinkin
           ${LBDEM} check ${CASES}/column.toml ${LEACH_KEYS} --set leach.model=shrinking_particle dem.deck=../liggghts_inputs/single_disk.lmp)
 bad_input(leach_settle_time "column.toml: leach.settle_time: 0 must be positive"
           ${LBDEM} check ${CASES}/column.toml ${LEACH_KEYS} --set leach.model=shrinking_particle leach.settle_time=0)
+bad_input(leach_grade_spread_range "column.toml: leach.grade_spread: 3 must lie in .0, 2."
+          ${LBDEM} check ${CASES}/column.toml ${LEACH_KEYS} --set leach.grade_spread=3)
+bad_input(leach_grade_spread_rich "column_leach.toml: leach.grade_spread: 0.5: about a grade of 0.5, the richest particles .3 standard deviations of the spread's normal deviate. would have a grade of 1.851, above 1"
+          ${LBDEM} check ${CASES}/column_leach.toml --set leach.grade=0.5 leach.grade_spread=0.5)
 bad_input(leach_bad_model "column.toml: leach.model: \"shrinking\" is not one of \"shrinking_core\", \"shrinking_particle\""
           ${LBDEM} check ${CASES}/column.toml ${LEACH_KEYS} --set leach.model=shrinking)
 # A rate constant the lattice cannot take: refused once the flow is known (the solute step follows

@@ -15,11 +15,15 @@ json, h5py, VTK's reader):
     the blocks differ in round-off, and each solve stops at the same window);
   - the species' fields (HDF5): the reagent and the product not below 0, the solid at 0, the
     effluent's reagent not above the feed's (to 1e-4); the particles' conversion (VTK) in [0, 1]
-    early, 1 at the end.
+    early, 1 at the end;
+  - with leach.grade_spread = 0.5: the particles' molar densities within the truncated
+    lognormal's bounds and the mineral at the start their sum, the balances, and the conversion
+    falling with rho_B R_h^2 while they leach (the shell-controlled core's time).
 """
 import csv
 import glob
 import json
+import math
 import os
 import subprocess
 import sys
@@ -45,9 +49,9 @@ def check(ok, what):
         failures.append(what)
 
 
-def run(out, ranks):
+def run(out, ranks, *extra):
     cmd = [lbdem, "run", os.path.join(cases, "fixed_bed.toml"), "--out", out, "--overwrite",
-           "--quiet", "--set", *LEACH]
+           "--quiet", "--set", *LEACH, *extra]
     if ranks > 1:
         cmd = [mpiexec, "-n", str(ranks), "--oversubscribe", *cmd]
     r = subprocess.run(cmd, capture_output=True, text=True)
@@ -134,6 +138,39 @@ early = first.GetOutput().GetPointData().GetArray("conversion")
 values = [early.GetValue(k) for k in range(early.GetNumberOfTuples())]
 check(0.0 < min(values) and max(values) < 1.0, f"{os.path.basename(vtp[0])}: conversion "
       f"{min(values):.3f} to {max(values):.3f}, the top's first")
+
+# A spread of grades (coefficient of variation 0.5 about the 400 mol/m^3): every particle's molar
+# density within the truncated lognormal's bounds, exp(+-3 sigma - sigma^2/2) over its mean; the
+# mineral at the start the sum of each particle's (molar density x its area); the balances; and
+# while they leach, the conversion falling with rho_B R_h^2, as the shell-controlled core's time
+# to a conversion rises (tau_d = sigma rho_B R^2 / (4 D_e C_s)).
+spread = os.path.join(scratch, "leach_run_spread")
+_, leach_spread = run(spread, 1, "leach.grade_spread=0.5")
+check(abs(leach_spread["reagent_balance"]) < 1e-6 and abs(leach_spread["product_balance"]) < 1e-6,
+      f"spread: balances {leach_spread['reagent_balance']:.2e}, {leach_spread['product_balance']:.2e}")
+sigma = math.sqrt(math.log(1.0 + 0.5 ** 2))
+phi = lambda x: 0.5 * math.erfc(-x / math.sqrt(2.0))  # noqa: E731
+mean = (phi(3.0 - sigma) - phi(-3.0 - sigma)) / (phi(3.0) - phi(-3.0))
+low, high = (400.0 * math.exp(b * sigma - 0.5 * sigma * sigma) / mean for b in (-3.0, 3.0))
+snapshots = []
+for name in sorted(glob.glob(os.path.join(spread, "leach_particles_*.vtp"))):
+    r = vtkXMLPolyDataReader()
+    r.SetFileName(name)
+    r.Update()
+    d = r.GetOutput().GetPointData()
+    snapshots.append({key: np.array([d.GetArray(key).GetValue(k) for k in range(d.GetArray(key).GetNumberOfTuples())])
+                      for key in ("conversion", "molar_density", "hydraulic_radius")})
+rho, rh = snapshots[0]["molar_density"], snapshots[0]["hydraulic_radius"]
+print(f"spread: molar densities {rho.min():.1f} to {rho.max():.1f} mol/m^3 (bounds {low:.1f}, "
+      f"{high:.1f}), coefficient of variation {rho.std() / rho.mean():.3f} over {len(rho)}")
+check(rho.min() >= low * (1 - 1e-12) and rho.max() <= high * (1 + 1e-12) and rho.std() > 0.1 * rho.mean(),
+      "spread: the molar densities differ, within the truncated lognormal's bounds")
+held = float((rho * math.pi * rh ** 2).sum())
+check(abs(held / leach_spread["initial_mineral_mol_per_m"] - 1.0) < 1e-12,
+      f"spread: the mineral at the start is the particles' sum ({held:.12g})")
+leaching = next(s for s in snapshots if s["conversion"].min() < 0.9)
+correlation = float(np.corrcoef(leaching["conversion"], rho * rh ** 2)[0, 1])
+check(correlation < -0.8, f"spread: conversion against rho_B R_h^2, correlation {correlation:.3f}")
 
 if failures:
     sys.exit(f"leach_run.py: {len(failures)} check(s) failed")

@@ -3,6 +3,8 @@
 lbdem_add_test(test_case_config SOURCES case/test_case_config.cpp LIBS lbdem_coupling LABELS unit)
 # The shrinking core and shrinking particle against Levenspiel's closed forms and an RK4 leach.
 lbdem_add_test(test_shrinking_core SOURCES leach/test_shrinking_core.cpp LIBS lbdem_leach LABELS unit)
+# The particles' grades about the case's: the truncated lognormal, and the law in proportion.
+lbdem_add_test(test_grade_spread SOURCES leach/test_grade_spread.cpp LIBS lbdem_leach LABELS unit)
 # A sphere's and a disk's uptake through a resolved film against the concentric closed forms;
 # the surface sinks' balance and sharing, split over blocks.
 lbdem_add_test(test_particle_surfaces SOURCES leach/test_particle_surfaces.cpp LIBS lbdem_leach
