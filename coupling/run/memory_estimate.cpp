@@ -38,6 +38,12 @@ constexpr NodeBytes k3D{152.0, 24.0 + 12.0, 72.0, 56.0 + 12.0 + 2.0 + 3.0 + 24.0
 // density, solid fraction: 7 doubles); the HDF5 writer and a checkpoint fill a part of the rows at
 // a time (two values per node).
 constexpr double kVtkOutputBytes = 56.0;
+// The leach's carrier fit (leach/conserving_carrier.h), on rank 0 over the whole lattice while
+// both solute lattices are allocated: the gathered solid flags and velocity (doubles), the mask,
+// the fluid nodes and their neighbours (longs), the five conjugate-gradient vectors and the
+// correction, per node of the whole lattice.
+constexpr double kCarrierBytes2D = 8.0 + 16.0 + 1.0 + 8.0 + 32.0 + 40.0 + 16.0;
+constexpr double kCarrierBytes3D = 8.0 + 24.0 + 1.0 + 8.0 + 48.0 + 40.0 + 24.0;
 constexpr double kPartWriteBytes = 16.0;
 constexpr double kParticleBytes = 1024.0;  // a particle, its load, DEM and exchange copies
 // MPI, HDF5, VTK, ITK, LIGGGHTS: the resident set of `lbdem check` is 80 MB, and a run's
@@ -281,8 +287,12 @@ double bytesPerNode(const CaseConfig& c, int coarseLevels, int ranks) {
   if (c.tracer.enabled) peak = std::max(peak, flow + tracer);
   // The leach (coupling/run/leach_run.h): two solute lattices of the tracer's kind (the reagent's
   // and the product's), the particles' and the walls' solid flags (3 bytes) and, at a snapshot,
-  // both species' concentrations (16).
-  if (c.leach.enabled) peak = std::max(peak, flow + 2.0 * tracer + 3.0 + 16.0);
+  // both species' concentrations (16), or, when it starts, the carrier's fit on rank 0 (the whole
+  // lattice's: every rank's block).
+  if (c.leach.enabled) {
+    const double carrier = (threeD ? kCarrierBytes3D : kCarrierBytes2D) * double(ranks);
+    peak = std::max(peak, flow + 2.0 * tracer + 3.0 + std::max(16.0, carrier));
+  }
   if (coarseLevels > 0) {
     // The coarse start's lattices (coarse_start.h) run beside the fine one, its bed mapped,
     // before the fine one steps: each level the fine figures on a quarter (2D) or an eighth (3D)
