@@ -513,7 +513,7 @@ std::vector<Particle> makePacking(const CaseConfig& config, MPI_Comm comm,
     // No spatial sorting of the atoms: LIGGGHTS 3.8 sizes its bins from the neighbour cutoff,
     // which it finds to be 0 once the settling deletes particles (\"Atom sorting has bin size =
     // 0.0\"); a bed of thousands of particles does not need it.
-    pour->command("atom_modify sort 0 0.0");
+    pour->command(kSettleNoSorting);
     pour->advance(0);
     *keep = std::move(pour);
   }

@@ -147,4 +147,19 @@ std::unique_ptr<LiggghtsEngine> makePourEngine(const CaseConfig& config, MPI_Com
   }
 }
 
+std::unique_ptr<LiggghtsEngine> restartSettleEngine(const CaseConfig& config, MPI_Comm comm,
+                                                    const fs::path& checkpoint,
+                                                    const fs::path& outDir) {
+  LiggghtsSetup setup = deckSetup(config, config.packing.deck, outDir / "liggghts_packing.log",
+                                  config.packing.variables, false, outDir);
+  setup.restartFile =
+      fs::absolute(checkpoint / "settle_liggghts.restart").lexically_normal().string();
+  setup.afterDeck = {kSettleNoSorting};
+  try {
+    return std::make_unique<LiggghtsEngine>(comm, setup);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(checkpoint.string(), "--restart", e.what());
+  }
+}
+
 }  // namespace lbdem::coupling

@@ -47,4 +47,15 @@ std::unique_ptr<DemEngine> restartEngine(const CaseConfig& config, MPI_Comm comm
 std::unique_ptr<LiggghtsEngine> makePourEngine(const CaseConfig& config, MPI_Comm comm,
                                                const std::filesystem::path& outDir);
 
+// The LIGGGHTS a shrinking-particle leach settles its bed on (the pour's, kept: bed_builder.h):
+// without atom sorting, which LIGGGHTS 3.8 cannot do once particles are deleted ("Atom sorting
+// has bin size = 0.0"). The command that turns it off, run on the pour's engine when it is kept.
+inline constexpr const char* kSettleNoSorting = "atom_modify sort 0 0.0";
+// The same continuing from a checkpoint's settle_liggghts.restart (collective): packing.deck
+// with restarting = 1 (liggghts_inputs/README.md), sorting off before its first setup. Throws
+// InputError naming the checkpoint.
+std::unique_ptr<LiggghtsEngine> restartSettleEngine(const CaseConfig& config, MPI_Comm comm,
+                                                    const std::filesystem::path& checkpoint,
+                                                    const std::filesystem::path& outDir);
+
 }  // namespace lbdem::coupling

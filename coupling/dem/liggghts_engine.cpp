@@ -313,6 +313,7 @@ LiggghtsEngine::LiggghtsEngine(MPI_Comm comm, const LiggghtsSetup& setup)
     if (couplingIndex >= 0)
       fix_ = static_cast<LAMMPS_NS::FixLbCouplingOnetoone*>(lmp_->modify->fix[couplingIndex]);
 
+    for (const std::string& line : setup.afterDeck) lmp_->input->one(line.c_str());
     const bool quiet = quietRuns_;
     quietRuns_ = false;  // the first setup run is logged in full
     setupRun();

@@ -73,6 +73,9 @@ struct LiggghtsSetup {
   // as a word (blanks, quotes, # $ & * %) is refused if the deck reads ${run_dir}, and not
   // set otherwise.
   std::string runDir;
+  // LIGGGHTS commands run after the deck and before the first setup run (`run 0`), e.g.
+  // `atom_modify sort 0 0.0`, which must hold before the setup sorts the atoms.
+  std::vector<std::string> afterDeck;
 };
 
 class LiggghtsEngine : public DemEngine {

@@ -17,7 +17,7 @@ namespace lbdem::leach {
 namespace {
 
 // state(): the leach's point and the last step's length (kStateHead values), then per particle
-// its radius, initial radius, core radius and surface concentration.
+// its radius, initial radius, core radius, surface concentration and molar density.
 constexpr std::size_t kStateHead = 11;
 
 // What is left of a core below this fraction of its mineral is a remnant (advance()).
@@ -512,6 +512,17 @@ void QuasiSteadyLeach<L>::restore(const std::vector<double>& state,
   };
   put(reagent_, reagentPopulations, counts.data());
   put(product_, productPopulations, counts.data() + kCountsPerLattice);
+}
+
+template <class L>
+std::vector<LeachingParticle> QuasiSteadyLeach<L>::statesIn(const std::vector<double>& state) {
+  std::vector<LeachingParticle> out;
+  if (state.size() < kStateHead || (state.size() - kStateHead) % 5 != 0) {
+    throw std::invalid_argument("QuasiSteadyLeach::statesIn: a state of another leach");
+  }
+  for (std::size_t at = kStateHead; at < state.size(); at += 5)
+    out.push_back({state[at], state[at + 1], state[at + 2], state[at + 4]});
+  return out;
 }
 
 template <class L>

@@ -143,6 +143,11 @@ class QuasiSteadyLeach {
   // Throws std::invalid_argument for surface concentrations of another count.
   void continueFrom(const LeachPoint& point, double initialMineral, double lastSpan,
                     const std::vector<double>& surfaceReagent);
+  // The particles' states a state() holds (a settling bed's leach is rebuilt on them before it
+  // restores, so that its particles are the ones it had); the mineral at the start of a leach
+  // that has gone on over beds since (continueFrom's), which restore() does not know.
+  static std::vector<LeachingParticle> statesIn(const std::vector<double>& state);
+  void setInitialMineral(double initialMineral) { initialMineral_ = initialMineral; }
 
  private:
   // What crossed a lattice per step, averaged over the last window of settle(): in through the

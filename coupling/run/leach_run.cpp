@@ -289,7 +289,20 @@ std::optional<LeachResult> run(const CaseConfig& c, const lbm::Decomposition& d,
                                d.globalSize(lbm::axisOf(outlet)) * dx / r.pressureDrop
                          : 0.0;
   };
-  {
+  if (settle && checkpoints.resume) {
+    // A settling bed's leach goes on with the particles it had, as they had shrunk.
+    std::vector<leach::LeachingParticle> states;
+    try {
+      states = leach::QuasiSteadyLeach<L>::statesIn(checkpoints.resume->state);
+    } catch (const std::invalid_argument& e) {
+      throw RunFailure(fmt::format("the leach's checkpoint: {}", e.what()));
+    }
+    if (states.size() != bed.size()) {
+      throw RunFailure(fmt::format("the leach's checkpoint: {} particles leaching, the bed {}",
+                                   states.size(), bed.size()));
+    }
+    start(bed, std::move(states));
+  } else {
     std::vector<leach::LeachingParticle> states;
     // A spread of grades gives each particle its own molar density about the case's.
     for (const Particle& p : bed) {
@@ -369,6 +382,19 @@ std::optional<LeachResult> run(const CaseConfig& c, const lbm::Decomposition& d,
     }
     r.leachSteps = resume->step;
     r.solveSteps = resume->solveSteps;
+    if (settle) {
+      const std::vector<double>& b = resume->settling;
+      if (b.size() != 7) throw RunFailure("the leach's checkpoint: no settling bed's figures");
+      r.fines = long(b[0]);
+      r.finesMineral = b[1];
+      r.resettles = long(b[2]);
+      r.startPorosity = b[3];
+      r.startPermeability = b[4];
+      r.startBedHeight = b[5];
+      r.initialMineral = b[6];
+      r.porosity = contactPorosity(c, bed);
+      leach->setInitialMineral(r.initialMineral);
+    }
     csv = resume->csv;
     written = resume->written;
     const double time = leach->point().time;
@@ -393,6 +419,10 @@ std::optional<LeachResult> run(const CaseConfig& c, const lbm::Decomposition& d,
     p.csv = csv;
     p.written = written;
     p.keys = leachKeys(c);
+    if (settle) {
+      p.settling = {double(r.fines),     r.finesMineral,   double(r.resettles), r.startPorosity,
+                    r.startPermeability, r.startBedHeight, r.initialMineral};
+    }
     return p;
   };
 
@@ -503,9 +533,9 @@ std::optional<LeachResult> run(const CaseConfig& c, const lbm::Decomposition& d,
                  : std::string());
       std::fflush(stdout);
     }
-    // Each leach step is a checkpoint's worth (a steady solve of both lattices); a signal stops
-    // the leach after it. A settling bed's leach writes none: its bed and DEM are not in them.
-    if (checkpoints.write && !settle) checkpoints.write(progress());
+    // Each leach step is a checkpoint's worth (a steady solve of both lattices, and a settling
+    // bed's settling and flow); a signal stops the leach after it.
+    if (checkpoints.write) checkpoints.write(progress());
     if (last || signal) break;
     signal = SignalGuard::received(comm);
     if (signal) break;

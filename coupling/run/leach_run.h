@@ -81,6 +81,9 @@ struct LeachProgress {
   std::string csv;             // recovery.csv so far
   long written = 0;            // snapshots written
   std::string keys;            // the [leach] section it runs (leachKeys)
+  // A settling bed's figures so far (LeachResult): the fines, their mineral, the settlings, and
+  // the bed's porosity, permeability and height at the start; empty for a shrinking core.
+  std::vector<double> settling;
 };
 
 // The [leach] section of the resolved case as TOML lines: a checkpoint's leach goes on only in a
@@ -104,8 +107,7 @@ using SettleBed = std::function<std::vector<Particle>(const std::vector<Particle
 // particles or wall; bed: the run's particles (SI, every one on every rank); porosity: the bed's.
 // settle: a shrinking particle's (empty for a shrinking core, whose bed stays as it is), called
 // after every leach step. A signal (SignalGuard) stops it after its leach step, with a
-// checkpoint (none for a settling bed): `signal` is set to its number, and the figures so far
-// are returned.
+// checkpoint: `signal` is set to its number, and the figures so far are returned.
 std::optional<LeachResult> runLeach(const CaseConfig& config,
                                     const lbm::Decomposition& decomposition,
                                     lbm::FluidSolver& solver, const lbm::SolidField* solids,

@@ -291,6 +291,7 @@ void restoreLeach(const fs::path& checkpoint, MPI_Comm comm, LeachProgress& l) {
     l.csv = j.at("recovery_csv").get<std::string>();
     l.written = j.at("snapshots_written").get<long>();
     l.keys = j.at("keys").get<std::string>();
+    if (j.contains("settling")) l.settling = j.at("settling").get<std::vector<double>>();
   } catch (const std::exception& e) {
     throw InputError(file.string(), "--restart", fmt::format("not {} ({})", what, e.what()));
   }

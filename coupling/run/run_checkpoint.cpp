@@ -13,6 +13,7 @@
 #include "checked_write.h"
 #include "checkpoint.h"
 #include "checkpoint_detail.h"
+#include "liggghts_engine.h"
 #include "mpi_text.h"
 #include "output_folder.h"
 #include "particle_file.h"
@@ -152,6 +153,9 @@ fs::path RunCheckpoints::write(const TracerProgress* tracer, const LeachProgress
   // would (LiggghtsEngine::writeRestart).
   DemEngine* engine = state_.coupler.engine();
   const bool demRestart = engine && engine->writeRestart((tmp / "liggghts.restart").string());
+  const bool settleRestart =
+      state_.settle && *state_.settle &&
+      (*state_.settle)->writeRestart((tmp / "settle_liggghts.restart").string());
 
   if (root) {
     try {
@@ -179,6 +183,10 @@ fs::path RunCheckpoints::write(const TracerProgress* tracer, const LeachProgress
       if (demRestart) {
         io::syncPath(tmp / "liggghts.restart");  // LIGGGHTS wrote it; now on the disk
         files.push_back("liggghts.restart");
+      }
+      if (settleRestart) {
+        io::syncPath(tmp / "settle_liggghts.restart");
+        files.push_back("settle_liggghts.restart");
       }
       if (!loads.empty()) {
         std::string text = fmt::format(
@@ -211,7 +219,8 @@ fs::path RunCheckpoints::write(const TracerProgress* tracer, const LeachProgress
                                   {"state", leach->state},
                                   {"recovery_csv", leach->csv},
                                   {"snapshots_written", leach->written},
-                                  {"keys", leach->keys}};
+                                  {"keys", leach->keys},
+                                  {"settling", leach->settling}};
         writeAtomically(tmp / "leach.json", j.dump() + "\n");
         files.push_back("leach.json");
       }

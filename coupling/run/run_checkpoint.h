@@ -2,7 +2,8 @@
 // Checkpoints of a run: OUT/checkpoint_<step>/ with lattice.h5 (populations, the steady
 // check's fields, side conditions, the loop's state, the resolved case), particles.csv,
 // solid_mapped.csv (where each disk was when its cells were last computed), LIGGGHTS' own
-// liggghts.restart for a coupled run, and state.json, written last, with the size and
+// liggghts.restart for a coupled run (settle_liggghts.restart, the pour's, for a shrinking-particle
+// leach), and state.json, written last, with the size and
 // checksum (64-bit FNV-1a) of every other file and a digest of the inputs that define the
 // state (the resolved case less the keys that may change, the bed, image and deck files).
 // Written under a temporary name, flushed to the disk (fsync of every file and the folder)
@@ -45,6 +46,9 @@ struct RunState {
   SteadyCheck& steady;
   PackingReport& packing;
   double& massStart;
+  // The LIGGGHTS a shrinking-particle leach settles its bed on (none: null or empty), whose own
+  // restart file settle_liggghts.restart the checkpoints hold.
+  std::unique_ptr<LiggghtsEngine>* settle = nullptr;
 };
 
 class RunCheckpoints {

@@ -248,19 +248,29 @@ RunResult Simulation::run(const RunOptions& o) {
   prepareOutputFolder(config_, o.outDir, o.overwrite, o.restart, comm);
   checkDemOutput(config_, o.outDir);
   SteadyCheck steady(config_, *solver_, *coupler_, irrigation_);
-  const RunState state{*solver_, *coupler_, irrigation_, steady, packing_, massStart_};
-  RunResult r;
-  RestoredRun restored;
   const bool settling =
       config_.leach.enabled && config_.leach.model == LeachModel::ShrinkingParticle;
-  if (restart && settling) {
+  const RunState state{*solver_,
+                       *coupler_,
+                       irrigation_,
+                       steady,
+                       packing_,
+                       massStart_,
+                       settling ? &settleEngine_ : nullptr};
+  RunResult r;
+  RestoredRun restored;
+  if (restart && settling && !fs::is_regular_file(checkpoint / "settle_liggghts.restart")) {
     throw InputError(checkpoint.string(), "--restart",
-                     "a shrinking-particle leach does not continue from a checkpoint: the pour's "
-                     "LIGGGHTS, which settles its bed, is not kept in one; run the case anew");
+                     "no settle_liggghts.restart: the checkpoint holds no state of the LIGGGHTS "
+                     "that settles a shrinking-particle bed (written by a run of another "
+                     "leach.model, or by an lbdem that did not save it); run the case anew");
   }
   if (restart) {
     restored = restoreCheckpoint(config_, checkpoint, state, fileBed_, o.outDir);
     r.restartedFrom = restored.step;
+    if (settling) {
+      settleEngine_ = restartSettleEngine(config_, decomposition_->comm(), checkpoint, o.outDir);
+    }
   } else {
     startBed(o.outDir);
   }

@@ -418,7 +418,7 @@ set_tests_properties(cli.leach_run PROPERTIES LABELS "cli;mpi" ENVIRONMENT "${LB
 # The shrinking-particle leach (tests/cli/leach_settling.py): 14 soluble disks poured by LIGGGHTS,
 # the bed settled and the flow solved again after every leach step; the balances, the mineral
 # with the fines, the falling bed and rising permeability, the quasi-steady check with the bed
-# settling, the restart refused.
+# settling, a SIGTERM and --restart giving the uninterrupted curve bitwise.
 add_test(NAME cli.leach_settling
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/leach_settling.py $<TARGET_FILE:lbdem> ${CMAKE_CURRENT_SOURCE_DIR}/data/settling_leach.toml ${SCRATCH})
 set_tests_properties(cli.leach_settling PROPERTIES LABELS "cli" PROCESSORS 2 TIMEOUT 600)

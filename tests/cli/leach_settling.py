@@ -16,13 +16,15 @@ pour's LIGGGHTS settles the shrunken bed and the flow is solved again on it. Che
     start's as the disks shrink; it settled once per leach step;
   - halving leach.conversion_step moves the extraction curve by less than 0.005 at every time of
     the coarser run's (the quasi-steady scheme's check, with the bed settled after every step);
-  - a restart of such a run is refused with one line and exit status 2 (its DEM is in no
-    checkpoint).
+  - stopped by SIGTERM after its fifth leach step and continued with --restart (the checkpoint
+    holds the settled bed, the flow on it, the leach and the pour's LIGGGHTS), the run gives the
+    uninterrupted run's recovery.csv and summary.json figures bitwise.
 """
 import bisect
 import csv
 import json
 import os
+import signal
 import subprocess
 import sys
 
@@ -112,12 +114,29 @@ moved = max(abs(r["extraction"] - extraction_at(r["time_s"])) for r in rows)
 print(f"halving the conversion step moves the extraction by at most {moved:.4f}")
 check(moved < 0.005, "halving the conversion step moves the curve by less than 0.005")
 
-r = subprocess.run([lbdem, "run", case, "--out", os.path.join(scratch, "settling_restart"),
-                    "--overwrite", "--restart", coarse], capture_output=True, text=True)
-lines = [line for line in r.stderr.splitlines() if line.strip()]
-print(r.stderr.strip())
-check(r.returncode == 2 and len(lines) == 1 and "--restart" in lines[0] and
-      "shrinking-particle" in lines[0], "a restart is refused with one line and exit status 2")
+# Stopped by SIGTERM after the fifth leach step (its checkpoint holds the flow, the settled bed,
+# the pour's LIGGGHTS and the leach), then continued: the uninterrupted run's curve, bitwise.
+stopped = os.path.join(scratch, "settling_stopped")
+cmd = [lbdem, "run", case, "--out", stopped, "--overwrite", "--set", "leach.conversion_step=0.04",
+       "parallel.threads=2", "run.progress_interval=0.001"]
+process = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+for line in process.stdout:
+    if line.startswith("leach: step    5 "):
+        process.send_signal(signal.SIGTERM)
+        break
+rest = process.communicate()[0]
+check(process.returncode == 143, f"SIGTERM during the settling leach: exit status {process.returncode}")
+check(any(n.startswith("checkpoint_") and "_leach_" in n and
+          os.path.isfile(os.path.join(stopped, n, "settle_liggghts.restart"))
+          for n in os.listdir(stopped)), "a leach checkpoint with the settling LIGGGHTS")
+r = subprocess.run(cmd[:5] + ["--restart", stopped] + cmd[6:], capture_output=True, text=True)
+check(r.returncode == 0, f"--restart of the stopped run: exit status {r.returncode} {r.stderr.strip()}")
+with open(os.path.join(coarse, "recovery.csv")) as a, open(os.path.join(stopped, "recovery.csv")) as b:
+    check(a.read() == b.read(), "stopped and continued, recovery.csv is the uninterrupted run's, bitwise")
+with open(os.path.join(stopped, "summary.json")) as f:
+    again = json.load(f)["leach"]
+differ = [k for k in leach if k != "wall_time_s" and leach[k] != again.get(k)]
+check(not differ, f"summary.json's leach block the same but its wall time (differ: {differ})")
 
 if failures:
     sys.exit("FAILED: " + "; ".join(failures))
