@@ -425,6 +425,14 @@ std::vector<Particle> readBed(const CaseConfig& config, std::vector<std::string>
   return bed;
 }
 
+double bedPorosityOf(const CaseConfig& config, const std::vector<Particle>& bed,
+                     double radiusFactor) {
+  const auto& d = config.domain;
+  return d.threeD()
+             ? bedPorosity3D(bed, radiusFactor, d.width, d.height, d.depth, d.cylinderDiameter)
+             : bedPorosity(bed, radiusFactor, d.width, d.height);
+}
+
 std::vector<Particle> makePacking(const CaseConfig& config, MPI_Comm comm,
                                   const std::filesystem::path& outDir, PackingReport& report,
                                   std::unique_ptr<LiggghtsEngine>* keep) {
@@ -433,10 +441,8 @@ std::vector<Particle> makePacking(const CaseConfig& config, MPI_Comm comm,
   const auto& pk = config.packing;
   const auto& d = config.domain;
   const double rh = config.particles.hydraulicRadiusRatio;
-  // The bed's porosity (packing.h) of the radii times `factor`.
   const auto porosity = [&](const std::vector<Particle>& bed, double factor) {
-    return d.threeD() ? bedPorosity3D(bed, factor, d.width, d.height, d.depth, d.cylinderDiameter)
-                      : bedPorosity(bed, factor, d.width, d.height);
+    return bedPorosityOf(config, bed, factor);
   };
   std::vector<Particle> bed;
   std::unique_ptr<LiggghtsEngine> pour;

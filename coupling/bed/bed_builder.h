@@ -66,6 +66,12 @@ std::vector<std::string> checkOverlaps(const CaseConfig& config, const std::vect
 void checkPrescribedMotion(const CaseConfig& config, const std::vector<Particle>& bed,
                            const std::string& source);
 
+// The bed's porosity with its radii times radiusFactor (packing.h's bedPorosity, or bedPorosity3D
+// inside the column's wall): 1 for the contact radii, particles.hydraulic_radius_ratio for what
+// the fluid sees.
+double bedPorosityOf(const CaseConfig& config, const std::vector<Particle>& bed,
+                     double radiusFactor);
+
 // The bed as the fluid sees it (disks of R_h r) for speedEstimate: area, mean radius, extent.
 BedShape bedShape(const CaseConfig& config, const std::vector<Particle>& bed);
 

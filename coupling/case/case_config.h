@@ -203,11 +203,13 @@ struct CaseConfig {
     // of a lognormal spread (0: every particle the case's) and the seed of its draw.
     double gradeSpread = 0.0;
     long gradeSeed = 1;
-    double steadyTolerance = 1e-7;      // relative change of the solute rates over a window: steady
-    std::optional<double> timeStep;     // [s] of the solute lattices; default as the tracer's
-    std::optional<lbm::Side> side;      // the inlet; default irrigation.side
-    double maxGridPeclet = 10.0;        // largest pore speed x dx / D allowed
-    int snapshots = 4;                  // species fields written over the leach (leach.pvd, .h5)
+    double steadyTolerance = 1e-7;   // relative change of the solute rates over a window: steady
+    std::optional<double> timeStep;  // [s] of the solute lattices; default as the tracer's
+    std::optional<lbm::Side> side;   // the inlet; default irrigation.side
+    double maxGridPeclet = 10.0;     // largest pore speed x dx / D allowed
+    int snapshots = 4;               // species fields written over the leach (leach.pvd, .h5)
+    // A leach of shrinking particles, whose bed the pour's LIGGGHTS settles after every step.
+    bool settles() const { return enabled && model == LeachModel::ShrinkingParticle; }
     double molarDensityValue() const {  // derived: rhoB [mol/m^3] from what was given
       return molarDensity ? *molarDensity
                           : grade.value_or(0.0) * particleDensity.value_or(0.0) /

@@ -497,11 +497,7 @@ void QuasiSteadyLeach<L>::restore(const std::vector<double>& state,
   p.mineralDissolved = state[8];
   p.solveSteps = long(state[9]);
   lastSpan_ = state[10];
-  for (std::size_t k = 0; k < states_.size(); ++k) {
-    const double* q = state.data() + kStateHead + per * k;
-    states_[k] = {q[0], q[1], q[2], per == 5 ? q[4] : 0.0};
-    surfaceReagent_[k] = q[3];
-  }
+  unpackParticles(state, per, states_, surfaceReagent_);
   auto put = [&](lbm::AdvectionDiffusion<L>& lattice, const std::vector<double>& populations,
                  const double* c) {
     std::array<double, 4 * lbm::kSides> sides{};
@@ -515,13 +511,27 @@ void QuasiSteadyLeach<L>::restore(const std::vector<double>& state,
 }
 
 template <class L>
+void QuasiSteadyLeach<L>::unpackParticles(const std::vector<double>& state, std::size_t per,
+                                          std::vector<LeachingParticle>& states,
+                                          std::vector<double>& surface) {
+  const std::size_t n = (state.size() - kStateHead) / per;
+  states.resize(n);
+  surface.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const double* q = state.data() + kStateHead + per * k;
+    states[k] = {q[0], q[1], q[2], per == 5 ? q[4] : 0.0};
+    surface[k] = q[3];
+  }
+}
+
+template <class L>
 std::vector<LeachingParticle> QuasiSteadyLeach<L>::statesIn(const std::vector<double>& state) {
-  std::vector<LeachingParticle> out;
   if (state.size() < kStateHead || (state.size() - kStateHead) % 5 != 0) {
     throw std::invalid_argument("QuasiSteadyLeach::statesIn: a state of another leach");
   }
-  for (std::size_t at = kStateHead; at < state.size(); at += 5)
-    out.push_back({state[at], state[at + 1], state[at + 2], state[at + 4]});
+  std::vector<LeachingParticle> out;
+  std::vector<double> surface;
+  unpackParticles(state, 5, out, surface);
   return out;
 }
 

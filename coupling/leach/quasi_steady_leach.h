@@ -165,6 +165,10 @@ class QuasiSteadyLeach {
                   std::array<std::vector<double>, D>& velocity);
   // Sums over the ranks, the same on every rank (rank 0's reduction, broadcast).
   void sumOverRanks(double* values, int count) const;
+  // The particles of a state() with `per` values each (5; 4 in a checkpoint written before the
+  // particles had their own molar density): their states and surface concentrations.
+  static void unpackParticles(const std::vector<double>& state, std::size_t per,
+                              std::vector<LeachingParticle>& states, std::vector<double>& surface);
   // The mineral particle p can still dissolve: what its core holds above the floor radius's.
   double available(std::size_t p) const;
   // An SI rate (mol/s; mol/(s m) in 2D, or m^3/s and m^2/s for a coefficient) as lattice

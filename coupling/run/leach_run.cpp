@@ -13,6 +13,7 @@
 #include <string>
 #include <utility>
 
+#include "bed_builder.h"
 #include "block_slabs.h"
 #include "choices.h"
 #include "field_output.h"
@@ -20,7 +21,6 @@
 #include "grade_spread.h"
 #include "health_check.h"
 #include "output_folder.h"
-#include "packing.h"
 #include "particle_output.h"
 #include "signal_guard.h"
 #include "thread_governor.h"
@@ -148,10 +148,59 @@ void bedFigures(const CaseConfig& c, const lbm::Decomposition& d, lbm::FluidSolv
   r.bedHeight = high - low;
 }
 
-double contactPorosity(const CaseConfig& c, const std::vector<Particle>& bed) {
-  const auto& d = c.domain;
-  return d.threeD() ? bedPorosity3D(bed, 1.0, d.width, d.height, d.depth, d.cylinderDiameter)
-                    : bedPorosity(bed, 1.0, d.width, d.height);
+// A settling bed's figures in a checkpoint's leach (LeachProgress::settling), and back: the one
+// place that orders them.
+std::vector<double> settlingFigures(const LeachResult& r) {
+  return {double(r.fines),     r.finesMineral,   double(r.resettles), r.startPorosity,
+          r.startPermeability, r.startBedHeight, r.initialMineral};
+}
+void restoreSettlingFigures(const std::vector<double>& b, LeachResult& r) {
+  if (b.size() != 7) throw RunFailure("the leach's checkpoint: no settling bed's figures");
+  r.fines = long(b[0]);
+  r.finesMineral = b[1];
+  r.resettles = long(b[2]);
+  r.startPorosity = b[3];
+  r.startPermeability = b[4];
+  r.startBedHeight = b[5];
+  r.initialMineral = b[6];
+}
+
+// The nodes of this block the fluid saw as solid (eps >= 1/2) that no leaching particle covers
+// (the column's wall: no particle takes up reagent through a link from it), into walls; returns
+// the fastest speed (lattice units) of this block's nodes that neither covers.
+template <int D>
+double wallsAndFastest(const lbm::Box& box, const std::vector<leach::LatticeParticle>& particles,
+                       const lbm::SolidField* solids, const std::array<std::vector<double>, D>& u,
+                       std::vector<std::uint8_t>& walls) {
+  const std::size_t nodes = std::size_t(box.cells());
+  const std::vector<double> eps =
+      solids ? solids->fractionField() : std::vector<double>(nodes, 0.0);
+  std::vector<std::uint8_t> covered(nodes, 0);
+  for (const auto& p : particles) {
+    const int lo[3] = {int(std::floor(p.x - p.r)), int(std::floor(p.y - p.r)),
+                       D == 3 ? int(std::floor(p.z - p.r)) : 0};
+    const int hi[3] = {int(std::ceil(p.x + p.r)), int(std::ceil(p.y + p.r)),
+                       D == 3 ? int(std::ceil(p.z + p.r)) : 0};
+    for (int z = std::max(lo[2], box.z0); z <= std::min(hi[2], box.z0 + box.nz - 1); ++z) {
+      for (int y = std::max(lo[1], box.y0); y <= std::min(hi[1], box.y0 + box.ny - 1); ++y) {
+        for (int x = std::max(lo[0], box.x0); x <= std::min(hi[0], box.x0 + box.nx - 1); ++x) {
+          const double dz = D == 3 ? z - p.z : 0.0;
+          if ((x - p.x) * (x - p.x) + (y - p.y) * (y - p.y) + dz * dz > p.r * p.r) continue;
+          covered[std::size_t((x - box.x0) + box.nx * ((y - box.y0) + box.ny * (z - box.z0)))] = 1;
+        }
+      }
+    }
+  }
+  walls.assign(nodes, 0);
+  double fastest = 0.0;
+  for (std::size_t k = 0; k < nodes; ++k) {
+    walls[k] = eps[k] >= 0.5 && !covered[k];
+    if (eps[k] >= 0.5 || covered[k]) continue;
+    double uu = 0.0;
+    for (int a = 0; a < D; ++a) uu += u[std::size_t(a)][k] * u[std::size_t(a)][k];
+    fastest = std::max(fastest, std::sqrt(uu));
+  }
+  return fastest;
 }
 
 template <class L>
@@ -197,36 +246,8 @@ std::optional<LeachResult> run(const CaseConfig& c, const lbm::Decomposition& d,
       particles.push_back(
           {p.x / dx - 0.5, p.y / dx - 0.5, D == 3 ? p.z / dx - 0.5 : 0.0, states[k].radius / dx});
     }
-    std::vector<std::uint8_t> walls(nodes, 0);
-    double fastest = 0.0;
-    {
-      const std::vector<double> eps =
-          solids ? solids->fractionField() : std::vector<double>(nodes, 0.0);
-      std::vector<std::uint8_t> covered(nodes, 0);
-      for (const auto& p : particles) {
-        const int lo[3] = {int(std::floor(p.x - p.r)), int(std::floor(p.y - p.r)),
-                           D == 3 ? int(std::floor(p.z - p.r)) : 0};
-        const int hi[3] = {int(std::ceil(p.x + p.r)), int(std::ceil(p.y + p.r)),
-                           D == 3 ? int(std::ceil(p.z + p.r)) : 0};
-        for (int z = std::max(lo[2], box.z0); z <= std::min(hi[2], box.z0 + box.nz - 1); ++z) {
-          for (int y = std::max(lo[1], box.y0); y <= std::min(hi[1], box.y0 + box.ny - 1); ++y) {
-            for (int x = std::max(lo[0], box.x0); x <= std::min(hi[0], box.x0 + box.nx - 1); ++x) {
-              const double dz = D == 3 ? z - p.z : 0.0;
-              if ((x - p.x) * (x - p.x) + (y - p.y) * (y - p.y) + dz * dz > p.r * p.r) continue;
-              covered[std::size_t((x - box.x0) + box.nx * ((y - box.y0) + box.ny * (z - box.z0)))] =
-                  1;
-            }
-          }
-        }
-      }
-      for (std::size_t k = 0; k < nodes; ++k) {
-        walls[k] = eps[k] >= 0.5 && !covered[k];
-        if (eps[k] >= 0.5 || covered[k]) continue;
-        double uu = 0.0;
-        for (int a = 0; a < D; ++a) uu += u[std::size_t(a)][k] * u[std::size_t(a)][k];
-        fastest = std::max(fastest, std::sqrt(uu));
-      }
-    }
+    std::vector<std::uint8_t> walls;
+    double fastest = wallsAndFastest<D>(box, particles, solids, u, walls);
     MPI_Allreduce(MPI_IN_PLACE, &fastest, 1, MPI_DOUBLE, MPI_MAX, comm);  // exact
     r.gridPeclet = 0.0;
     r.timeStep = chooseTimeStep(c, fastest, r, leach.has_value(), d.rank() == 0);
@@ -383,16 +404,8 @@ std::optional<LeachResult> run(const CaseConfig& c, const lbm::Decomposition& d,
     r.leachSteps = resume->step;
     r.solveSteps = resume->solveSteps;
     if (settle) {
-      const std::vector<double>& b = resume->settling;
-      if (b.size() != 7) throw RunFailure("the leach's checkpoint: no settling bed's figures");
-      r.fines = long(b[0]);
-      r.finesMineral = b[1];
-      r.resettles = long(b[2]);
-      r.startPorosity = b[3];
-      r.startPermeability = b[4];
-      r.startBedHeight = b[5];
-      r.initialMineral = b[6];
-      r.porosity = contactPorosity(c, bed);
+      restoreSettlingFigures(resume->settling, r);
+      r.porosity = bedPorosityOf(c, bed, 1.0);
       leach->setInitialMineral(r.initialMineral);
     }
     csv = resume->csv;
@@ -419,10 +432,7 @@ std::optional<LeachResult> run(const CaseConfig& c, const lbm::Decomposition& d,
     p.csv = csv;
     p.written = written;
     p.keys = leachKeys(c);
-    if (settle) {
-      p.settling = {double(r.fines),     r.finesMineral,   double(r.resettles), r.startPorosity,
-                    r.startPermeability, r.startBedHeight, r.initialMineral};
-    }
+    if (settle) p.settling = settlingFigures(r);
     return p;
   };
 
@@ -509,7 +519,7 @@ std::optional<LeachResult> run(const CaseConfig& c, const lbm::Decomposition& d,
                         settled.size(), shrunk.size()));
       }
       bed = std::move(settled);
-      r.porosity = contactPorosity(c, bed);
+      r.porosity = bedPorosityOf(c, bed, 1.0);
       bedFigures(c, d, solver, solids, bed, r);
       r.resettles += 1;
       start(bed, std::move(kept));

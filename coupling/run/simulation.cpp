@@ -201,9 +201,7 @@ void Simulation::startBed(const fs::path& outDir) {
   std::vector<Particle> bed = fileBed_;
   if (config_.packing.source != PackingSource::None)
     bed = makePacking(config_, comm, outDir, packing_,
-                      config_.leach.enabled && config_.leach.model == LeachModel::ShrinkingParticle
-                          ? &settleEngine_
-                          : nullptr);
+                      config_.leach.settles() ? &settleEngine_ : nullptr);
   if (!config_.dem.deck.empty()) {
     coupler_->attach(makeEngine(config_, comm, bed, outDir));
     checkBed(config_, coupler_->particles(), config_.dem.deck, 0.05);
@@ -248,8 +246,7 @@ RunResult Simulation::run(const RunOptions& o) {
   prepareOutputFolder(config_, o.outDir, o.overwrite, o.restart, comm);
   checkDemOutput(config_, o.outDir);
   SteadyCheck steady(config_, *solver_, *coupler_, irrigation_);
-  const bool settling =
-      config_.leach.enabled && config_.leach.model == LeachModel::ShrinkingParticle;
+  const bool settling = config_.leach.settles();
   const RunState state{*solver_,
                        *coupler_,
                        irrigation_,

@@ -79,14 +79,25 @@ PY
   $compare "$1/$last/lattice.h5" "$2/$last/lattice.h5" || fail "final checkpoints differ"
   cmp "$1/$last/leach.json" "$2/$last/leach.json" || fail "the final checkpoints' leach.json differ"
 }
-# interrupt SIGNAL OUT LOG ARGS...: starts lbdem run ARGS into OUT, sends SIGNAL once the tracer
-# test has printed a progress line, and returns lbdem's exit status.
+# interrupt SIGNAL OUT LOG ARGS...: starts lbdem run ARGS into OUT, sends SIGNAL once LOG has a
+# line matching $progress (the tracer test's progress line unless set), and returns lbdem's exit
+# status.
+progress='^tracer: step'
 interrupt() {
   local sig=$1 out=$2 log=$3; shift 3
   "$lbdem" run "$@" --out "$out" > "$log" 2>&1 &
   local pid=$!
-  wait_for "$log" '^tracer: step' || { kill -KILL "$pid"; cat "$log"; fail "the tracer test printed no progress"; }
+  wait_for "$log" "$progress" || { kill -KILL "$pid"; cat "$log"; fail "no line matching '$progress'"; }
   kill "-$sig" "$pid"; wait "$pid"
+}
+# interrupt_ranks OUT LOG ARGS...: the same on 2 ranks, SIGTERM sent to the ranks themselves, as a
+# batch system signals a job step (mpirun would answer 1).
+interrupt_ranks() {
+  local out=$1 log=$2; shift 2
+  "$mpiexec" -np 2 --oversubscribe "$lbdem" run "$@" --out "$out" > "$log" 2>&1 &
+  local pid=$!
+  wait_for "$log" "$progress" || { kill -KILL "$pid"; cat "$log"; fail "no line matching '$progress'"; }
+  pkill -TERM -P "$pid"; wait "$pid"
 }
 
 case "$check" in
@@ -126,11 +137,7 @@ tracer_killed)
   ;;
 tracer_ranks)
   "$mpiexec" -np 2 --oversubscribe "$lbdem" run "$bed" --out "$dir/a" --quiet "${tracer[@]}" || fail "run a on 2 ranks"
-  "$mpiexec" -np 2 --oversubscribe "$lbdem" run "$bed" --out "$dir/b" "${tracer[@]}" > "$dir/b.log" 2>&1 &
-  pid=$!
-  wait_for "$dir/b.log" '^tracer: step' || { kill -KILL "$pid"; cat "$dir/b.log"; fail "the tracer test printed no progress"; }
-  # The ranks themselves, as a batch system signals a job step (mpirun would answer 1).
-  pkill -TERM -P "$pid"; wait "$pid"
+  interrupt_ranks "$dir/b" "$dir/b.log" "$bed" "${tracer[@]}"
   cat "$dir/b.log"
   ls -d "$dir"/b/checkpoint_00014000_tracer_* > /dev/null 2>&1 || fail "no checkpoint of the tracer test"
   grep -q '"stopped_by_signal": 15' "$dir/b/summary.json" || fail "summary.json does not say the run was stopped"
@@ -139,10 +146,8 @@ tracer_ranks)
   ;;
 leach_signal)
   "$lbdem" run "$bed" --out "$dir/a" --quiet "${leach[@]}" || fail "run a"
-  "$lbdem" run "$bed" --out "$dir/b" "${leach[@]}" > "$dir/b.log" 2>&1 &
-  pid=$!
-  wait_for "$dir/b.log" '^leach: step +3 ' || { kill -KILL "$pid"; cat "$dir/b.log"; fail "the leach printed no third step"; }
-  kill -TERM "$pid"; wait "$pid"; rc=$?
+  progress='^leach: step +3 '
+  interrupt TERM "$dir/b" "$dir/b.log" "$bed" "${leach[@]}"; rc=$?
   cat "$dir/b.log"
   [ "$rc" -eq 143 ] || fail "exit status $rc after SIGTERM during the leach, wanted 143"
   ls -d "$dir"/b/checkpoint_00014000_leach_* > /dev/null 2>&1 || fail "no checkpoint of the leach"
@@ -152,10 +157,8 @@ leach_signal)
   ;;
 leach_ranks)
   "$mpiexec" -np 2 --oversubscribe "$lbdem" run "$bed" --out "$dir/a" --quiet "${leach[@]}" || fail "run a on 2 ranks"
-  "$mpiexec" -np 2 --oversubscribe "$lbdem" run "$bed" --out "$dir/b" "${leach[@]}" > "$dir/b.log" 2>&1 &
-  pid=$!
-  wait_for "$dir/b.log" '^leach: step +3 ' || { kill -KILL "$pid"; cat "$dir/b.log"; fail "the leach printed no third step"; }
-  pkill -TERM -P "$pid"; wait "$pid"
+  progress='^leach: step +3 '
+  interrupt_ranks "$dir/b" "$dir/b.log" "$bed" "${leach[@]}"
   cat "$dir/b.log"
   ls -d "$dir"/b/checkpoint_00014000_leach_* > /dev/null 2>&1 || fail "no checkpoint of the leach"
   grep -q '"stopped_by_signal": 15' "$dir/b/summary.json" || fail "summary.json does not say the run was stopped"

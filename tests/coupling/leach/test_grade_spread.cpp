@@ -3,8 +3,10 @@
 // with a particle's own molar density: twice the mineral takes twice as long.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
 #include "grade_spread.h"
 #include "shrinking_core.h"
@@ -67,14 +69,30 @@ TEST(GradeSpread, FollowsTheTruncatedLognormal) {
   }
 }
 
-// A particle's factor is a function of the seed and its id alone.
-TEST(GradeSpread, ThePairOfSeedAndIdFixesTheFactor) {
-  int same = 0;
-  for (long id = 1; id <= 1000; ++id) {
-    EXPECT_EQ(gradeFactor(0.5, 7, id), gradeFactor(0.5, 7, id));
-    same += gradeFactor(0.5, 7, id) == gradeFactor(0.5, 8, id);
+// A particle's factor follows from the seed and its id, both mixed in: neighbouring ids and
+// neighbouring seeds draw unrelated factors (no two of 1000 consecutive ids alike, nor any id's
+// under two seeds; the lag-one correlation along the ids within 4 standard errors of 0).
+TEST(GradeSpread, TheSeedAndTheIdBothChooseTheFactor) {
+  const int n = 1000;
+  std::vector<double> f(n);
+  int sameSeed = 0;
+  for (int k = 0; k < n; ++k) {
+    f[std::size_t(k)] = gradeFactor(0.5, 7, k + 1);
+    sameSeed += f[std::size_t(k)] == gradeFactor(0.5, 8, k + 1);
   }
-  EXPECT_EQ(same, 0);
+  EXPECT_EQ(sameSeed, 0);
+  std::vector<double> sorted = f;
+  std::sort(sorted.begin(), sorted.end());
+  EXPECT_EQ(std::adjacent_find(sorted.begin(), sorted.end()), sorted.end());
+  double mean = 0.0;
+  for (double v : f) mean += v / n;
+  double lag = 0.0, var = 0.0;
+  for (int k = 0; k < n; ++k) {
+    var += (f[std::size_t(k)] - mean) * (f[std::size_t(k)] - mean);
+    if (k > 0) lag += (f[std::size_t(k)] - mean) * (f[std::size_t(k - 1)] - mean);
+  }
+  std::printf("lag-one correlation over %d ids: %.4f\n", n, lag / var);
+  EXPECT_LT(std::abs(lag / var), 4.0 / std::sqrt(double(n)));
 }
 
 // Twice the molar density holds twice the mineral and takes twice as long to the same conversion
