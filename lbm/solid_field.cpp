@@ -124,6 +124,10 @@ void SolidField::computeFootprint(int disk, const Disk& d) {
   Footprint& out = footprints_[std::size_t(disk)];
   out.runs.clear();
   out.eps.clear();
+  if (d.container == Container::Fixed) {
+    out = fixed_;
+    return;
+  }
   const double centre[3] = {d.x, d.y, threeD ? d.z : 0.0};
   if (!(d.r > 0.0) || !std::isfinite(d.r) || !std::isfinite(centre[0]) ||
       !std::isfinite(centre[1]) || !std::isfinite(centre[2]))
@@ -197,6 +201,30 @@ void SolidField::computeFootprint(int disk, const Disk& d) {
       }
     }
   }
+}
+
+// Runs of the covered cells of each row, as computeFootprint lays a container's out.
+void SolidField::setFixedSolid(const std::vector<float>& eps) {
+  const Box& box = decomposition_.local();
+  const std::size_t nx = std::size_t(box.nx), rows = std::size_t(box.ny) * std::size_t(box.nz);
+  if (eps.size() != nx * rows)
+    throw std::invalid_argument("SolidField::setFixedSolid: the field does not match the block");
+  Footprint out;
+  for (std::size_t row = 0; row < rows; ++row) {
+    const float* line = eps.data() + row * nx;
+    for (std::size_t x = 0; x < nx; ++x) {
+      const double e = line[x];
+      if (!(e >= 0.0 && e <= 1.0))
+        throw std::invalid_argument("SolidField::setFixedSolid: a fraction outside [0, 1]");
+      if (!(e > 1e-14)) continue;
+      if (out.runs.empty() || out.runs.back().row != int(row) ||
+          out.runs.back().x0 + out.runs.back().n != int(x))
+        out.runs.push_back({int(row), int(x), 0, int(out.eps.size())});
+      ++out.runs.back().n;
+      out.eps.push_back(e);
+    }
+  }
+  fixed_ = std::move(out);
 }
 
 // Recomputes the footprints of the disks that moved by more than the tolerance (all of them
@@ -465,7 +493,7 @@ std::size_t SolidField::bytes() const {
   for (const Footprint& f : footprints_) {
     n += f.runs.capacity() * sizeof(Run) + f.eps.capacity() * sizeof(double);
   }
-  return n;
+  return n + fixed_.runs.capacity() * sizeof(Run) + fixed_.eps.capacity() * sizeof(double);
 }
 
 // The block's total fractions, x + nx (y + ny z), zero where no particle covers a node.

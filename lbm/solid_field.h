@@ -27,8 +27,10 @@ namespace lbdem::lbm {
 // everything outside it: Round is a circle in 2D and a sphere in 3D (the outer cylinder of a
 // Couette cell, a spherical container); Cylinder is, in 3D, the circle of radius r about
 // (x, y) in every layer z, the wall of a column along z (in 2D the same as Round). A container
-// moves rigidly like a disk and is not repeated across periodic axes.
-enum class Container { None = 0, Round = 1, Cylinder = 2 };
+// moves rigidly like a disk and is not repeated across periodic axes. Fixed is a body at rest
+// whose fractions are given cell by cell (setFixedSolid: a bed taken from a scan's voxels); its
+// disk only names it (r > 0, its centre the lever arms' origin).
+enum class Container { None = 0, Round = 1, Cylinder = 2, Fixed = 3 };
 
 // A disk (2D) or sphere (3D) in lattice units: position in global lattice coordinates,
 // velocity in lattice velocity, angular velocity in radians per time step. omega is the
@@ -97,6 +99,11 @@ class SolidField {
   const std::vector<Disk>& mappedDisks() const { return mapped_; }
   void restore(const std::vector<Disk>& mapped, const std::vector<Disk>& disks);
   long version() const { return version_; }
+  // The fractions of the Fixed container, over this rank's block, x + nx (y + ny z) in local
+  // coordinates (values in [0, 1]; below 1e-14 is no solid): what a disk of that kind covers
+  // from the next build() on. Throws std::invalid_argument for a field of the wrong size or a
+  // value outside [0, 1].
+  void setFixedSolid(const std::vector<float>& eps);
   // Bytes held: the cells, their entries, the footprints and the layout's work space.
   std::size_t bytes() const;
 
@@ -154,6 +161,7 @@ class SolidField {
     std::vector<double> eps;
   };
   std::vector<Footprint> footprints_;
+  Footprint fixed_;  // setFixedSolid's, which a Fixed container's footprint copies
   // layOutCells()' work space: every disk's runs grouped by row (rowStart_, byRow_), each row's
   // first cell and entry (rowCells_, rowEntries_), and per thread room for a row's runs and a
   // count per x (where runs overlap).

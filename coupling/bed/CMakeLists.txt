@@ -44,6 +44,7 @@ add_library(lbdem_bed
   image_stack.cpp
   stack_checks.cpp
   stack_packing.cpp
+  voxel_bed.cpp
   voxel_maps.cpp
   packing.cpp
   particle_file.cpp

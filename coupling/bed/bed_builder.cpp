@@ -15,6 +15,7 @@
 #include "particle_exchange.h"
 #include "particle_file.h"
 #include "stack_packing.h"
+#include "voxel_bed.h"
 
 namespace lbdem::coupling {
 
@@ -394,7 +395,8 @@ void refuseEmpty(const std::vector<Particle>& bed, const std::string& file) {
 
 }  // namespace
 
-std::vector<Particle> readBed(const CaseConfig& config, std::vector<std::string>* warnings) {
+std::vector<Particle> readBed(const CaseConfig& config, std::vector<std::string>* warnings,
+                              std::uint64_t* stackVoxels) {
   const auto add = [&](std::vector<std::string> w) {
     if (warnings) warnings->insert(warnings->end(), w.begin(), w.end());
   };
@@ -414,6 +416,11 @@ std::vector<Particle> readBed(const CaseConfig& config, std::vector<std::string>
     // As makePacking checks the bed it makes (check refuses what run would); a target
     // porosity changes the radii first.
     if (!pk.targetPorosity) checkBed(config, found, pk.image, 0.05);
+  }
+  if (pk.source == PackingSource::Voxels) {
+    const VoxelBed voxels = readVoxelBed(config);
+    add(voxels.warnings);
+    if (stackVoxels) *stackVoxels = voxels.solid.size();
   }
   if (!config.dem.deck.empty()) add(checkDeck(config, config.dem.deck, "dem.deck"));
   if (config.particles.file.empty()) return {};

@@ -6,6 +6,7 @@
 #include <mpi.h>
 
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -76,11 +77,13 @@ double bedPorosityOf(const CaseConfig& config, const std::vector<Particle>& bed,
 BedShape bedShape(const CaseConfig& config, const std::vector<Particle>& bed);
 
 // Reads and checks what the bed will be made of, so that `lbdem check` refuses what a run
-// would: the decks, the packing's particle file or image (its disks identified), the particle
-// file. Returns the bed of particles.file (empty without one); what deserves a word (overlapping
-// disks) is added to `warnings` when given.
+// would: the decks, the packing's particle file or image (its disks identified), the stack of a
+// bed of voxels, the particle file. Returns the bed of particles.file (empty without one); what
+// deserves a word (overlapping disks) is added to `warnings` when given; a bed of voxels' voxel
+// count goes to `stackVoxels` when given (the memory estimate's).
 std::vector<Particle> readBed(const CaseConfig& config,
-                              std::vector<std::string>* warnings = nullptr);
+                              std::vector<std::string>* warnings = nullptr,
+                              std::uint64_t* stackVoxels = nullptr);
 
 // Makes the bed of [packing] (collective): the pour, file or image, then the target porosity
 // (radii scaled about the fixed centres; where they grew, LIGGGHTS pushes overlapping disks

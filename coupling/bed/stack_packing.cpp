@@ -258,37 +258,6 @@ double coverage(const std::vector<Sphere>& spheres, const std::vector<std::uint8
   return solid > 0 ? static_cast<double>(covered) / static_cast<double>(solid) : 0.0;
 }
 
-// The voxel spacing [m]: the one given, or the header's.
-Vec3 voxelSpacing(const GreyVolume& v, const ImagePackingOptions& o,
-                  std::vector<std::string>& warnings) {
-  const bool header = v.spacing[0] > 0 && v.spacing[1] > 0 && v.spacing[2] > 0;
-  if (o.pixelSize > 0) {
-    if (header) {
-      for (int a = 0; a < 3; ++a)
-        if (std::abs(v.spacing[a] - o.pixelSize) > 1e-3 * o.pixelSize) {
-          warnings.push_back(fmt::format(
-              "{}: image: the voxel size given, {} m, is used; the {} header states {} x {} x {} "
-              "m",
-              o.image, show(o.pixelSize), v.format, show(v.spacing[0]), show(v.spacing[1]),
-              show(v.spacing[2])));
-          break;
-        }
-    }
-    return {o.pixelSize, o.pixelSize, o.pixelSize};
-  }
-  if (!header && !v.spacingIssue.empty())
-    refuse(o.image, "pixel_size",
-           fmt::format("{}: give the voxel size (packing.pixel_size, or --pixel-size), in "
-                       "metres",
-                       v.spacingIssue));
-  if (!header)
-    refuse(o.image, "pixel_size",
-           fmt::format("the stack ({}) states no voxel size: give it (packing.pixel_size, or "
-                       "--pixel-size), in metres",
-                       v.format));
-  return v.spacing;
-}
-
 void checkOptions(const ImagePackingOptions& o) {
   if (!(o.pixelSize >= 0) || !std::isfinite(o.pixelSize))
     refuse(o.image, "pixel_size",
@@ -344,6 +313,50 @@ void addWarnings(ImagePacking& out, const std::vector<Sphere>& spheres,
 
 }  // namespace
 
+std::array<double, 3> stackSpacing(const GreyVolume& v, const ImagePackingOptions& o,
+                                   std::vector<std::string>& warnings) {
+  const bool header = v.spacing[0] > 0 && v.spacing[1] > 0 && v.spacing[2] > 0;
+  if (o.pixelSize > 0) {
+    if (header) {
+      for (int a = 0; a < 3; ++a)
+        if (std::abs(v.spacing[a] - o.pixelSize) > 1e-3 * o.pixelSize) {
+          warnings.push_back(fmt::format(
+              "{}: image: the voxel size given, {} m, is used; the {} header states {} x {} x {} "
+              "m",
+              o.image, show(o.pixelSize), v.format, show(v.spacing[0]), show(v.spacing[1]),
+              show(v.spacing[2])));
+          break;
+        }
+    }
+    return {o.pixelSize, o.pixelSize, o.pixelSize};
+  }
+  if (!header && !v.spacingIssue.empty())
+    refuse(o.image, "pixel_size",
+           fmt::format("{}: give the voxel size (packing.pixel_size, or --pixel-size), in "
+                       "metres",
+                       v.spacingIssue));
+  if (!header)
+    refuse(o.image, "pixel_size",
+           fmt::format("the stack ({}) states no voxel size: give it (packing.pixel_size, or "
+                       "--pixel-size), in metres",
+                       v.format));
+  return v.spacing;
+}
+
+double stackSolidLevel(const std::vector<float>& s, const ImagePackingOptions& o) {
+  if (o.threshold) return o.solidIsDark ? 1 - *o.threshold : *o.threshold;
+  const auto [loIt, hiIt] = std::minmax_element(s.begin(), s.end());
+  const double lo = *loIt, hi = *hiIt;
+  if (hi - lo <= 1e-9)
+    refuse(o.image, "image",
+           fmt::format("empty after thresholding: the stack is uniform (grey level {}), no "
+                       "solid to find",
+                       show(o.solidIsDark ? 1 - lo : lo)));
+  // Otsu on a 1 x N view of the levels (N is under kMaxStackVoxels, within an int).
+  const cv::Mat view(1, static_cast<int>(s.size()), CV_32F, const_cast<float*>(s.data()));
+  return detail::otsuLevel(view, lo, hi);
+}
+
 ImagePacking packingFromStack(const ImagePackingOptions& o) {
   checkOptions(o);
   return packingFromVolume(readImageStack(o.image), o);
@@ -353,7 +366,7 @@ ImagePacking packingFromVolume(GreyVolume volume, const ImagePackingOptions& o) 
   checkOptions(o);
   const std::string& file = o.image;
   ImagePacking out;
-  const Vec3 spacing = voxelSpacing(volume, o, out.warnings);
+  const Vec3 spacing = stackSpacing(volume, o, out.warnings);
   const double h = std::min({spacing[0], spacing[1], spacing[2]});
   VoxelGrid g;
   g.n = volume.size;
@@ -371,19 +384,7 @@ ImagePacking packingFromVolume(GreyVolume volume, const ImagePackingOptions& o) 
   const double lo = *loIt, hi = *hiIt;
   const bool twoLevel =
       std::all_of(s.begin(), s.end(), [&](float x) { return x == lo || x == hi; });
-  double level = 0;
-  if (o.threshold) {
-    level = o.solidIsDark ? 1 - *o.threshold : *o.threshold;
-  } else if (hi - lo <= 1e-9) {
-    refuse(file, "image",
-           fmt::format("empty after thresholding: the stack is uniform (grey level {}), no "
-                       "solid to find",
-                       show(o.solidIsDark ? 1 - lo : lo)));
-  } else {
-    // Otsu on a 1 x N view of the levels (N is under kMaxStackVoxels, within an int).
-    const cv::Mat view(1, static_cast<int>(s.size()), CV_32F, s.data());
-    level = detail::otsuLevel(view, lo, hi);
-  }
+  const double level = stackSolidLevel(s, o);
   out.threshold = o.solidIsDark ? 1 - level : level;
 
   std::vector<std::uint8_t> mask(s.size());

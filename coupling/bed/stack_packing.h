@@ -23,6 +23,16 @@ ImagePacking packingFromStack(const ImagePackingOptions& options);
 // The same from a volume already read (tests): options.image only names it in messages.
 ImagePacking packingFromVolume(GreyVolume volume, const ImagePackingOptions& options);
 
+// The stack's voxel size along x, y, z [m]: options.pixelSize where given (a warning where the
+// header states another), else the header's; refused (InputError, key "pixel_size") where
+// neither states one.
+std::array<double, 3> stackSpacing(const GreyVolume& volume, const ImagePackingOptions& options,
+                                   std::vector<std::string>& warnings);
+// The grey level that splits the solid from the pore on levels with the solid bright
+// (1 - grey where options.solidIsDark): options.threshold (turned round for a dark solid) or
+// Otsu's; a voxel is solid above it. Refuses a uniform stack when Otsu's is asked for.
+double stackSolidLevel(const std::vector<float>& solidBright, const ImagePackingOptions& options);
+
 // Renders spheres (SI, the convention above) into a grey volume of size voxels of voxelSize [m]:
 // each voxel gets the volume the spheres cover in it (exact, lbm::sphereBoxOverlap; overlaps
 // added, at most full), solid 1 and pore 0 (the other way round if solidIsDark). Throws

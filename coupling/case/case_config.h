@@ -99,12 +99,16 @@ struct CaseConfig {
     PackingSource source = PackingSource::None;
     std::string deck;  // liggghts: the pour deck (relative to the case file)
     std::vector<std::pair<std::string, double>> variables;  // liggghts: its deck variables
-    std::vector<std::string> integerVariables;    // those given as integers (printed as such)
-    std::string file;                             // file: a particle file
-    std::string image;                            // image: PNG, TIFF or PGM of the section
-    double pixelSize = 0.0;                       // image: [m] per pixel
-    std::optional<double> threshold;              // image: grey level in [0, 1]; none: Otsu
-    bool solidIsDark = false;                     // image: the particles are the dark phase
+    std::vector<std::string> integerVariables;  // those given as integers (printed as such)
+    std::string file;                           // file: a particle file
+    std::string image;                          // image: PNG, TIFF or PGM of the section
+                                                // (2D), an image stack (3D; voxels too)
+    double pixelSize = 0.0;                     // image, voxels: [m] per pixel (or voxel)
+    std::optional<double> threshold;            // image, voxels: grey level in [0, 1];
+                                                // none: Otsu
+    bool solidIsDark = false;                   // image, voxels: the solid is the dark phase
+    // voxels: the grey levels binarised at the threshold, or each voxel's solid fraction
+    VoxelLevels levels = VoxelLevels::Threshold;
     ImageMethod method = ImageMethod::Distance;   // image: how the disks are found
     std::optional<double> targetPorosity;         // bring the bed to this porosity (0-1)
     PorosityOf porosityOf = PorosityOf::Contact;  // of the contact radii, or of R_h r
@@ -235,11 +239,19 @@ struct CaseConfig {
   lbm::Units units;
   std::vector<std::string> warnings;
 
-  bool hasParticles() const {
-    return !particles.file.empty() || !dem.deck.empty() || packing.source != PackingSource::None;
+  // Whether a packing makes particles (a bed of voxels has none).
+  bool packsParticles() const {
+    return packing.source != PackingSource::None && packing.source != PackingSource::Voxels;
   }
-  // Whether the lattice holds a solid field: particles, or the column's wall.
-  bool hasSolids() const { return hasParticles() || domain.cylinderDiameter.has_value(); }
+  bool hasParticles() const {
+    return !particles.file.empty() || !dem.deck.empty() || packsParticles();
+  }
+  // The solid of a scan's voxels (packing.source = "voxels"), at rest: no particles.
+  bool hasVoxelBed() const { return packing.source == PackingSource::Voxels; }
+  // Whether the lattice holds a solid field: particles, a bed of voxels, or the column's wall.
+  bool hasSolids() const {
+    return hasParticles() || hasVoxelBed() || domain.cylinderDiameter.has_value();
+  }
 };
 
 // The section across a flow along `axis` (0 x, 1 y, 2 z): in 3D its area [m^2], the inside of

@@ -190,11 +190,12 @@ CaseConfig readCase(const toml::table& root, const std::string& file) {
     c.packing.source = t.choice<PackingSource>("source").value_or(PackingSource::None);
     c.packing.deck = t.path("deck", "a LIGGGHTS pour deck");
     c.packing.file = t.path("file", "a particle file (CSV)");
-    c.packing.image = t.path("image", "an image (PNG, TIFF or PGM)");
+    c.packing.image = t.path("image", "an image (PNG, TIFF or PGM) or an image stack");
     c.packing.pixelSize = t.number("pixel_size", 0.0);
     c.packing.threshold = t.number("threshold");
     c.packing.solidIsDark = t.boolean("solid_is_dark").value_or(false);
     c.packing.method = t.choice<ImageMethod>("method").value_or(c.packing.method);
+    c.packing.levels = t.choice<VoxelLevels>("levels").value_or(c.packing.levels);
     c.packing.targetPorosity = t.number("target_porosity");
     c.packing.porosityOf = t.choice<PorosityOf>("porosity_of").value_or(c.packing.porosityOf);
     c.packing.relaxTime = t.number("relax_time", c.packing.relaxTime);

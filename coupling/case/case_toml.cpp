@@ -198,7 +198,8 @@ std::string toToml(const CaseConfig& c) {
   toml::table packing{{"porosity_of", choiceName(c.packing.porosityOf)},
                       {"relax_time", c.packing.relaxTime},
                       {"method", choiceName(c.packing.method)},
-                      {"solid_is_dark", c.packing.solidIsDark}};
+                      {"solid_is_dark", c.packing.solidIsDark},
+                      {"levels", choiceName(c.packing.levels)}};
   if (c.packing.source != PackingSource::None) {
     packing.insert("source", choiceName(c.packing.source));
   }

@@ -149,6 +149,46 @@ void validatePeriodicPairs(const CaseConfig& c) {
   }
 }
 
+// packing.source = "voxels": a 3D stack whose solid the lattice takes as it is (no particles, no
+// DEM, no porosity to reach); the stack itself is read and checked with the bed (bed_builder.h).
+void validateVoxelBed(const CaseConfig& c) {
+  const std::string& file = c.sourceFile;
+  const auto& pk = c.packing;
+  if (!c.domain.threeD())
+    throw InputError(file, "packing.source",
+                     "\"voxels\": the solid of a 3D image stack, for a 3D case "
+                     "(domain.dimension = 3); a 2D section's disks come from \"image\"");
+  if (pk.image.empty())
+    throw InputError(file, "packing.image",
+                     "a bed of voxels needs the image stack (a DICOM series, NIfTI, multi-page "
+                     "TIFF or a folder of slices)");
+  std::error_code ec;
+  if (!std::filesystem::exists(std::filesystem::status(pk.image, ec)))
+    throw InputError(file, "packing.image",
+                     fmt::format("{}: no such file or folder (the image stack: a DICOM series, "
+                                 "NIfTI, multi-page TIFF or a folder of slices)",
+                                 pk.image));
+  if (!(pk.pixelSize >= 0.0) || !std::isfinite(pk.pixelSize))
+    throw InputError(file, "packing.pixel_size",
+                     fmt::format("{} must be positive (in metres), or left out for the stack's "
+                                 "own voxel size",
+                                 pk.pixelSize));
+  if (pk.targetPorosity)
+    throw InputError(file, "packing.target_porosity",
+                     "a bed of voxels keeps the scan's porosity: there are no particles to grow");
+  if (pk.levels == VoxelLevels::SolidFraction && pk.threshold)
+    throw InputError(file, "packing.threshold",
+                     "packing.levels = \"solid_fraction\" takes each grey level as the voxel's "
+                     "solid fraction: there is nothing to threshold");
+  if (!c.dem.deck.empty())
+    throw InputError(file, "dem.deck",
+                     "a bed of voxels is at rest, with no particles for a DEM to move");
+  if (c.leach.enabled)
+    throw InputError(file, "leach",
+                     "a bed of voxels has no particles to hold the mineral (its grains are not "
+                     "segmented); leach a bed of particles");
+}
+
 // The 2D model's choices a 3D case refuses.
 void validateThreeD(const CaseConfig& c) {
   if (!c.domain.threeD()) return;
@@ -183,7 +223,8 @@ void validateBed(CaseConfig& c) {
   if (pk.source == PackingSource::None &&
       (!pk.deck.empty() || !pk.file.empty() || !pk.image.empty() || pk.targetPorosity)) {
     throw InputError(file, "packing.source",
-                     "say where the bed comes from: \"liggghts\", \"file\" or \"image\"");
+                     "say where the bed comes from: \"liggghts\", \"file\", \"image\" or "
+                     "\"voxels\"");
   }
   if (pk.source == PackingSource::Liggghts && pk.deck.empty()) {
     throw InputError(file, "packing.deck", "a LIGGGHTS packing needs the pour deck");
@@ -191,6 +232,7 @@ void validateBed(CaseConfig& c) {
   if (pk.source == PackingSource::File && pk.file.empty()) {
     throw InputError(file, "packing.file", "a file packing needs the particle file");
   }
+  if (pk.source == PackingSource::Voxels) validateVoxelBed(c);
   if (pk.source == PackingSource::Image) {
     if (pk.image.empty())
       throw InputError(file, "packing.image", "an image packing needs the image");

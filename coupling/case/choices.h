@@ -18,7 +18,8 @@
 namespace lbdem::coupling {
 
 enum class ParticleMotion { Fixed, Prescribed };
-enum class PackingSource { None, Liggghts, File, Image };
+enum class PackingSource { None, Liggghts, File, Image, Voxels };
+enum class VoxelLevels { Threshold, SolidFraction };
 enum class PorosityOf { Contact, Hydraulic };
 enum class ImageMethod { Distance, Hough };
 enum class IrrigationMapping { Superficial, Slab };
@@ -90,9 +91,15 @@ struct Choices<ParticleMotion> {
 // PackingSource::None has no text: the key is absent.
 template <>
 struct Choices<PackingSource> {
-  static constexpr ChoiceTable<PackingSource, 3> table{{{PackingSource::Liggghts, "liggghts"},
+  static constexpr ChoiceTable<PackingSource, 4> table{{{PackingSource::Liggghts, "liggghts"},
                                                         {PackingSource::File, "file"},
-                                                        {PackingSource::Image, "image"}}};
+                                                        {PackingSource::Image, "image"},
+                                                        {PackingSource::Voxels, "voxels"}}};
+};
+template <>
+struct Choices<VoxelLevels> {
+  static constexpr ChoiceTable<VoxelLevels, 2> table{
+      {{VoxelLevels::Threshold, "threshold"}, {VoxelLevels::SolidFraction, "solid_fraction"}}};
 };
 template <>
 struct Choices<PorosityOf> {

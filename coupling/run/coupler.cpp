@@ -2,10 +2,12 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <stdexcept>
 
 #include "particle_exchange.h"
+#include "voxel_bed.h"
 
 namespace lbdem::coupling {
 
@@ -21,7 +23,8 @@ Coupler::Coupler(const CaseConfig& config, lbm::FluidSolver& solver)
   if (!config.hasSolids()) return;
   solids_ = std::make_unique<lbm::SolidField>(solver.decomposition(), solver.layout());
   solver_.setSolids(solids_.get(), {config.particles.solidOperator, config.particles.weighting});
-  if (!config.hasParticles()) solids_->build(disks());  // the wall alone
+  if (config.hasVoxelBed()) layVoxelBed();
+  if (!config.hasParticles()) solids_->build(disks());  // the wall or the voxels alone
 }
 
 void Coupler::attach(std::unique_ptr<DemEngine> engine) {
@@ -75,7 +78,42 @@ std::vector<lbm::Disk> Coupler::disks() const {
     wall.container = lbm::Container::Cylinder;
     out.push_back(wall);
   }
+  if (voxelBed_) {
+    lbm::Disk voxels;  // its fractions are setFixedSolid's; the box's centre its lever arms'
+    voxels.x = 0.5 * config_.domain.nx;
+    voxels.y = 0.5 * config_.domain.ny;
+    voxels.z = 0.5 * config_.domain.nz;
+    voxels.r = 1.0;
+    voxels.container = lbm::Container::Fixed;
+    out.push_back(voxels);
+  }
   return out;
+}
+
+// Every rank reads the stack and lays the solid of its own block (collective: the solid summed).
+void Coupler::layVoxelBed() {
+  const VoxelBed bed = readVoxelBed(config_);
+  const lbm::Box& box = solver_.decomposition().local();
+  const std::vector<float> eps = voxelCellFractions(
+      bed, config_.domain.dx, {box.x0, box.y0, box.z0}, {box.nx, box.ny, box.nz});
+  solids_->setFixedSolid(eps);
+  double local = 0.0;
+  for (const float e : eps) local += e;
+  double cells = 0.0;
+  MPI_Allreduce(&local, &cells, 1, MPI_DOUBLE, MPI_SUM, solver_.decomposition().comm());
+  const double dx = config_.domain.dx, cell = dx * dx * dx;
+  VoxelBedFigures f;
+  f.size = bed.size;
+  f.spacing = bed.spacing;
+  f.format = bed.format;
+  f.level = bed.level;
+  f.scanPorosity = bed.porosity();
+  f.latticeSolid = cells * cell;
+  const std::array<double, 3> extent = bed.extent();
+  const int n[3] = {config_.domain.nx, config_.domain.ny, config_.domain.nz};
+  f.stackVolume = 1.0;
+  for (int a = 0; a < 3; ++a) f.stackVolume *= std::min(extent[a], n[a] * dx);
+  voxelBed_ = f;
 }
 
 void Coupler::map() {

@@ -7,7 +7,10 @@
 
 #include <mpi.h>
 
+#include <array>
 #include <memory>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "case_config.h"
@@ -16,6 +19,17 @@
 #include "solid_field.h"
 
 namespace lbdem::coupling {
+
+// A bed of voxels as the lattice holds it (packing.source = "voxels"; voxel_bed.h).
+struct VoxelBedFigures {
+  std::array<int, 3> size{};        // voxels along x, y, z
+  std::array<double, 3> spacing{};  // [m]
+  std::string format;
+  double level = -1;        // the grey level that split solid from pore; -1: fractions
+  double scanPorosity = 0;  // 1 - the voxels' solid volume / the stack's volume
+  double latticeSolid = 0;  // [m^3] the solid the lattice holds of it (all ranks)
+  double stackVolume = 0;   // [m^3] the stack's volume within the lattice
+};
 
 class Coupler {
  public:
@@ -43,6 +57,8 @@ class Coupler {
   const std::vector<Particle>& particles() const { return particles_; }
   // The particles and the column's wall on the lattice (none without either).
   const lbm::SolidField* solids() const { return solids_.get(); }
+  // The bed of voxels the lattice holds (cases with packing.source = "voxels"), else nullptr.
+  const VoxelBedFigures* voxelBed() const { return voxelBed_ ? &*voxelBed_ : nullptr; }
   // Loads of the last step on each particle, summed over ranks (collective), SI (per unit depth
   // in 2D).
   std::vector<HydrodynamicLoad> loads() const;
@@ -56,12 +72,14 @@ class Coupler {
   void gather();
   std::vector<lbm::Disk> disks() const;  // the bed in lattice units, radius R_h r
   void map();
+  void layVoxelBed();
 
   const CaseConfig& config_;
   lbm::FluidSolver& solver_;
   std::unique_ptr<lbm::SolidField> solids_;
   std::unique_ptr<DemEngine> engine_;
   std::vector<Particle> particles_;
+  std::optional<VoxelBedFigures> voxelBed_;
   double lbmSeconds_ = 0, mapSeconds_ = 0, demSeconds_ = 0;
 };
 

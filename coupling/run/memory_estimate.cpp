@@ -309,13 +309,14 @@ double bytesPerNode(const CaseConfig& c, int coarseLevels, int ranks) {
 }
 
 MemoryEstimate estimateMemory(const CaseConfig& c, const lbm::Decomposition& d,
-                              std::size_t particles) {
+                              std::size_t particles, std::uint64_t stackVoxels) {
   MemoryEstimate e;
   e.bytesPerNode = bytesPerNode(c, c.run.coarseLevels.value_or(0), d.size());
   e.decompositionRanks = d.size();
   const lbm::Box& box = d.local();
   double nodes = double(box.nx + 2) * double(box.ny + 2) * (c.domain.threeD() ? box.nz + 2 : 1);
-  double mine = e.bytesPerNode * nodes + kParticleBytes * double(particles) + kLibraryBytes;
+  double mine = e.bytesPerNode * nodes + kParticleBytes * double(particles) + kLibraryBytes +
+                kStackBytesPerVoxel * double(stackVoxels);
   MPI_Comm node;
   MPI_Comm_split_type(d.comm(), MPI_COMM_TYPE_SHARED, 0, MPI_INFO_NULL, &node);
   MPI_Comm_size(node, &e.ranks);

@@ -13,6 +13,7 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -41,9 +42,12 @@ struct MemoryEstimate {
 double bytesPerNode(const CaseConfig& config, int coarseLevels, int ranks);
 
 // The estimate for this decomposition and the memory available (collective over its
-// communicator); `particles` is the bed's particle count (0 without one).
+// communicator); `particles` is the bed's particle count (0 without one), `stackVoxels` the
+// voxels of a bed of voxels' stack (0 without one), which every rank reads whole while it lays
+// its block's solid: kStackBytesPerVoxel each, counted as if held throughout.
+inline constexpr double kStackBytesPerVoxel = 5.0;  // the levels as float, the reader's bytes
 MemoryEstimate estimateMemory(const CaseConfig& config, const lbm::Decomposition& decomposition,
-                              std::size_t particles);
+                              std::size_t particles, std::uint64_t stackVoxels = 0);
 
 // The bytes of the largest rank of a decomposition of `ranks` ranks split as `grid` (ranks along
 // x, y, z; z 1 in 2D), estimateMemory's perRank without a communicator: the largest block of

@@ -186,6 +186,28 @@ json packingJson(const std::filesystem::path& outDir, const SummaryInputs& in) {
   return packing;
 }
 
+// A bed of voxels (packing.source = "voxels"): the stack, and the solid the lattice holds of it.
+json voxelBedJson(const SummaryInputs& in) {
+  const CaseConfig& c = in.config;
+  const VoxelBedFigures* v = in.coupler.voxelBed();
+  if (!v) return json::object();
+  json bed = {{"source", "voxels"},
+              {"image", c.packing.image},
+              {"format", v->format},
+              {"voxels", {v->size[0], v->size[1], v->size[2]}},
+              {"voxel_size_m", {v->spacing[0], v->spacing[1], v->spacing[2]}},
+              {"levels", choiceName(c.packing.levels)},
+              {"porosity_scan", v->scanPorosity},
+              {"porosity_lattice", 1.0 - v->latticeSolid / v->stackVolume},
+              {"porosity_definition",
+               "1 - solid volume / the stack's volume: of the voxels (scan), of the partially "
+               "saturated cells' fractions over the stack's box within the lattice (lattice)"},
+              {"solid_volume_lattice_m3", v->latticeSolid}};
+  if (v->level >= 0) bed["threshold"] = v->level;
+  bed["solid_is_dark"] = c.packing.solidIsDark;
+  return bed;
+}
+
 // The irrigation's target and what the outlet carried (cases with [irrigation]).
 json irrigationJson(const SummaryInputs& in, const RunResult& r) {
   const CaseConfig& c = in.config;
@@ -360,7 +382,8 @@ void writeSummary(const std::filesystem::path& outDir, const SummaryInputs& in,
   const CaseConfig& c = in.config;
   json summary = runJson(in, r);
   addBoundaries(summary, c, r);
-  if (c.packing.source != PackingSource::None) summary["packing"] = packingJson(outDir, in);
+  if (c.packsParticles()) summary["packing"] = packingJson(outDir, in);
+  if (c.hasVoxelBed()) summary["packing"] = voxelBedJson(in);
   if (in.irrigation.active()) summary["irrigation"] = irrigationJson(in, r);
   if (r.coarseStart) summary["coarse_start"] = coarseStartJson(in, *r.coarseStart);
   if (r.restartedFrom >= 0) summary["restarted_from_step"] = r.restartedFrom;
@@ -384,6 +407,12 @@ void writeSummary(const std::filesystem::path& outDir, const SummaryInputs& in,
         {"weighting", choiceName(c.particles.weighting)},
         {"hydraulic_radius_ratio", c.particles.hydraulicRadiusRatio},
         {"force_sign", "force and torque the fluid exerts on the particle"}};
+  }
+  if (coupler.voxelBed()) {
+    summary["immersed_boundary"] = {
+        {"solid_operator", choiceName(c.particles.solidOperator)},
+        {"weighting", choiceName(c.particles.weighting)},
+        {"solid", "the stack's voxels, each cell's fraction their solid volume in it"}};
   }
   if (c.domain.threeD() && c.domain.cylinderDiameter && !r.particles.empty()) {
     summary["radial_porosity"] = radialPorosityJson(c, r.particles);

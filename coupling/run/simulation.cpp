@@ -58,13 +58,23 @@ std::string describeCase(const CaseConfig& config, const lbm::Decomposition& dec
                 "lattice: {} x {} nodes ({:.6g} m x {:.6g} m, 2D per {:g} m of depth), {} "
                 "rank(s) as {} x {}",
                 d.nx, d.ny, d.width, d.height, d.depth, decomposition.size(), grid[0], grid[1]);
-  const std::string wall =
+  std::string wall =
       d.cylinderDiameter
           ? fmt::format(
                 "wall: a cylinder {:.6g} m across ({:.4g} nodes) along z about the box's axis, "
                 "the solid outside it partially saturated cells\n",
                 *d.cylinderDiameter, *d.cylinderDiameter / d.dx)
           : std::string();
+  if (config.hasVoxelBed())
+    wall += fmt::format(
+        "bed: the voxels of {} ({}), each cell's solid fraction the solid volume of the voxels "
+        "in it; no particles\n",
+        config.packing.image,
+        config.packing.levels == VoxelLevels::Threshold
+            ? (config.packing.threshold
+                   ? fmt::format("solid above grey level {:g}", *config.packing.threshold)
+                   : std::string("solid above Otsu's grey level"))
+            : std::string("each grey level its voxel's solid fraction"));
   // The tracer test's grid Peclet number is known only from the flow's pore speeds; at the
   // estimated speed it is a first guess (pores run faster than a superficial speed).
   const auto& t = config.tracer;
@@ -113,7 +123,8 @@ std::string describeCase(const CaseConfig& config, const lbm::Decomposition& dec
       wall, start,
       config.hasParticles() && bed.empty()
           ? " (the bed is made by the run: from the prescribed and superficial speeds only)"
-          : "",
+      : config.hasVoxelBed() ? " (a clear box's: the bed of voxels is not counted)"
+                             : "",
       u, units.mach(u), units.reynolds(u, l), l, tracer + dem, describeMemory(memory));
 }
 
@@ -141,8 +152,9 @@ Simulation::Simulation(const CaseConfig& config, MPI_Comm comm)
   automaticThreads_ = threads.automatic;
   omp_set_num_threads(threads_);
   decomposition_ = makeDecomposition(config_, comm);
-  fileBed_ = readBed(config_, &config_.warnings);
-  memory_ = estimateMemory(config_, *decomposition_, fileBed_.size());
+  std::uint64_t stackVoxels = 0;
+  fileBed_ = readBed(config_, &config_.warnings, &stackVoxels);
+  memory_ = estimateMemory(config_, *decomposition_, fileBed_.size(), stackVoxels);
   checkMemory(config_, memory_);
   if (!fileBed_.empty()) {
     const BedShape shape = bedShape(config_, fileBed_);
@@ -173,8 +185,9 @@ std::string checkCase(const CaseConfig& config, MPI_Comm comm, std::vector<std::
   warnings = config.warnings;
   const int threads = chooseTeam(config.parallel.threads, comm).count;
   const auto decomposition = makeDecomposition(config, comm);
-  std::vector<Particle> bed = readBed(config, &warnings);
-  const MemoryEstimate memory = estimateMemory(config, *decomposition, bed.size());
+  std::uint64_t stackVoxels = 0;
+  std::vector<Particle> bed = readBed(config, &warnings, &stackVoxels);
+  const MemoryEstimate memory = estimateMemory(config, *decomposition, bed.size(), stackVoxels);
   checkMemory(config, memory);
   if (bed.empty() && config.packing.source == PackingSource::File)
     bed = readParticleFile(config.packing.file,
@@ -199,7 +212,7 @@ Simulation::~Simulation() = default;
 void Simulation::startBed(const fs::path& outDir) {
   const MPI_Comm comm = decomposition_->comm();
   std::vector<Particle> bed = fileBed_;
-  if (config_.packing.source != PackingSource::None)
+  if (config_.packsParticles())
     bed = makePacking(config_, comm, outDir, packing_,
                       config_.leach.settles() ? &settleEngine_ : nullptr);
   if (!config_.dem.deck.empty()) {

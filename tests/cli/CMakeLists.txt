@@ -252,6 +252,13 @@ endforeach()
 # finds the known spheres of each (tests/cli/image_stacks.py).
 add_test(NAME cli.image_stacks COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/image_stacks.py $<TARGET_FILE:lbdem>)
 set_tests_properties(cli.image_stacks PROPERTIES LABELS cli ENVIRONMENT "${LBDEM_MPI_ENV}" TIMEOUT 300)
+# A bed straight from a scan's voxels (packing.source = "voxels") on stacks written by nibabel:
+# the sphere bed's permeability at 2 and 4 voxels per spacing, the scan's porosity, solid
+# fractions, a dark solid, 2 ranks, a restart, a tracer, and stacks refused
+# (tests/cli/voxel_bed.py).
+add_test(NAME cli.voxel_bed
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/voxel_bed.py $<TARGET_FILE:lbdem> ${MPIEXEC_EXECUTABLE} ${CASES} ${SCRATCH}/voxel_bed)
+set_tests_properties(cli.voxel_bed PROPERTIES LABELS "cli;mpi" ENVIRONMENT "${LBDEM_MPI_ENV}" PROCESSORS 2 TIMEOUT 300)
 # Damaged or inconsistent stacks (a corrupt PNG slice, truncated NIfTI / DICOM / TIFF, voxel sizes
 # that are none, NaN voxels, ...) are refused in one line naming the file, also by check, run and
 # mpirun -np 2 run (tests/cli/damaged_stacks.py).

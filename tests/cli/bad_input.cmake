@@ -148,6 +148,25 @@ bad_input(packing_image_missing "column.toml: packing.image: .*nope.png: no such
           ${LBDEM} check ${CASES}/column.toml --set packing.source=image packing.image=${BAD_INPUT}/nope.png packing.pixel_size=1e-4)
 bad_input(packing_pixel_size_missing "column.toml: packing.pixel_size: an image packing needs the pixel size"
           ${LBDEM} check ${CASES}/column.toml --set packing.source=image packing.image=${CLI_DATA}/black.png)
+# A bed of voxels (packing.source = "voxels"): 3D only, a stack (not a 2D image), no porosity to
+# reach, no threshold for solid fractions, no DEM, no leach; the stack's own refusals
+# (no solid, no pore, wider than the domain) are tests/cli/voxel_bed.py's.
+bad_input(voxels_2d "column.toml: packing.source: \"voxels\": the solid of a 3D image stack, for a 3D case"
+          ${LBDEM} check ${CASES}/column.toml --set packing.source=voxels)
+bad_input(voxels_missing_stack "fixed_bed_voxels3d.toml: packing.image: .*nope.nii: no such file or folder"
+          ${LBDEM} check ${CASES}/fixed_bed_voxels3d.toml --set packing.image=${BAD_INPUT}/nope.nii)
+bad_input(voxels_flat_image "black.png: image: not an image stack lbdem reads"
+          ${LBDEM} check ${CASES}/fixed_bed_voxels3d.toml --set packing.image=${CLI_DATA}/black.png)
+bad_input(voxels_target_porosity "fixed_bed_voxels3d.toml: packing.target_porosity: a bed of voxels keeps the scan's porosity"
+          ${LBDEM} check ${CASES}/fixed_bed_voxels3d.toml --set packing.target_porosity=0.4)
+bad_input(voxels_threshold_of_fractions "fixed_bed_voxels3d.toml: packing.threshold: packing.levels = \"solid_fraction\" takes each grey level"
+          ${LBDEM} check ${CASES}/fixed_bed_voxels3d.toml --set packing.levels=solid_fraction packing.threshold=0.5)
+bad_input(voxels_levels "fixed_bed_voxels3d.toml: packing.levels: \"fraction\" is not one of \"threshold\", \"solid_fraction\""
+          ${LBDEM} check ${CASES}/fixed_bed_voxels3d.toml --set packing.levels=fraction)
+bad_input(voxels_dem "fixed_bed_voxels3d.toml: dem.deck: a bed of voxels is at rest"
+          ${LBDEM} check ${CASES}/fixed_bed_voxels3d.toml --set dem.deck=../liggghts_inputs/pour_cylinder3d.lmp)
+bad_input(voxels_leach "fixed_bed_voxels3d.toml: leach: a bed of voxels has no particles to hold the mineral"
+          ${LBDEM} check ${CASES}/fixed_bed_voxels3d.toml --set leach.duration=10)
 bad_input(image_missing "nope.png: image: cannot be read: no such file"
           ${LBDEM} image-packing ${BAD_INPUT}/nope.png --pixel-size 1e-4 --out ${BAD_INPUT}/nope.csv)
 bad_input(image_unreadable "not_an_image.png: image: cannot be read as an image .PNG, TIFF or PGM expected"

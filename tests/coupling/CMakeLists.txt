@@ -127,6 +127,7 @@ target_compile_definitions(test_image_packing PRIVATE LBDEM_SOURCE_DIR="${PROJEC
 # dark) written in each format ITK writes, and refusals.
 # A 3D fixed-bed case runs on the spheres of a rendered scan.
 lbdem_add_test(test_stack_packing SOURCES bed/test_stack_packing.cpp LIBS lbdem_coupling lbdem_opencv LABELS unit)
+lbdem_add_test(test_voxel_bed SOURCES bed/test_voxel_bed.cpp LIBS lbdem_coupling LABELS unit)
 target_compile_definitions(test_stack_packing PRIVATE LBDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 lbdem_add_test(test_packing SOURCES bed/test_packing.cpp LIBS lbdem_coupling nlohmann_json::nlohmann_json LABELS verification)
