@@ -10,6 +10,7 @@ set(LBDEM_LBM_SOURCES
   immersed_boundary.cpp
   solid_field.cpp
   sphere_overlap.cpp
+  union_overlap.cpp
   advection_diffusion.cpp
   solute_lines.cpp
   solute_reactions.cpp

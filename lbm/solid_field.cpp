@@ -10,6 +10,7 @@
 
 #include "axis_pieces.h"
 #include "sphere_overlap.h"
+#include "union_overlap.h"
 
 namespace lbdem::lbm {
 
@@ -239,7 +240,7 @@ void SolidField::build(const std::vector<Disk>& disks, double tolerance) {
   for (std::size_t i = 0; i < disks.size(); ++i) {
     const Disk& d = disks[i];
     const Disk& m = mapped_[i];
-    const bool moved = !sameSet || d.container != m.container || d.r != m.r ||
+    const bool moved = !sameSet || d.container != m.container || d.r != m.r || d.body != m.body ||
                        !(std::abs(d.x - m.x) <= tolerance) || !(std::abs(d.y - m.y) <= tolerance) ||
                        !(std::abs(d.z - m.z) <= tolerance);
     if (moved) moved_.push_back(int(i));
@@ -368,6 +369,7 @@ void SolidField::layOutCells() {
       }
     }
   }
+  mergeBodies();
   // Totals; an over-full cell is scaled to exactly 1, the last entry taking the remainder so
   // that its entries, added in order, give exactly 1.
   const std::ptrdiff_t n = std::ptrdiff_t(cells_.size());
@@ -388,6 +390,52 @@ void SolidField::layOutCells() {
     }
     cell.eps = sum;
   }
+}
+
+// Where two or more spheres (disks) of one body cover a cell, their entries become one, the
+// first's, of the fraction their union covers there (unionBoxOverlap, each sphere at its
+// image nearest the cell, as mapped). Entries keep their order; nothing is done without bodies.
+void SolidField::mergeBodies() {
+  if (std::none_of(mapped_.begin(), mapped_.end(), [](const Disk& d) { return d.body >= 0; }))
+    return;
+  const Box& box = decomposition_.local();
+  const int dims = threeD_() ? 3 : 2;
+  std::vector<Entry> merged;
+  merged.reserve(entries_.size());
+  constexpr int kMaxParts = 64;
+  Ball balls[kMaxParts];
+  for (Cell& cell : cells_) {
+    const Entry* e = entries_.data() + cell.first;
+    const int first = int(merged.size());
+    for (int k = 0; k < cell.count; ++k) {
+      const int body = mapped_[std::size_t(e[k].disk)].body;
+      if (body < 0 || cell.count == 1) {
+        merged.push_back(e[k]);
+        continue;
+      }
+      bool seen = false;
+      for (int j = 0; j < k && !seen; ++j) seen = mapped_[std::size_t(e[j].disk)].body == body;
+      if (seen) continue;
+      int parts = 0;
+      for (int j = k; j < cell.count && parts < kMaxParts; ++j) {
+        const Disk& d = mapped_[std::size_t(e[j].disk)];
+        if (d.body != body) continue;
+        const std::array<double, 3> arm = leverArm(d, cell.x, cell.y, cell.z);
+        balls[parts++] = {box.x0 + cell.x + 0.5 - arm[0], box.y0 + cell.y + 0.5 - arm[1],
+                          threeD_() ? box.z0 + cell.z + 0.5 - arm[2] : 0.0, d.r};
+      }
+      Entry out = e[k];
+      if (parts > 1) {
+        const double gx = box.x0 + cell.x, gy = box.y0 + cell.y,
+                     gz = threeD_() ? box.z0 + cell.z : 0.0;
+        out.eps = unionBoxOverlap(balls, parts, dims, gx, gy, gz, gx + 1.0, gy + 1.0, gz + 1.0);
+      }
+      merged.push_back(out);
+    }
+    cell.first = first;
+    cell.count = int(merged.size()) - first;
+  }
+  entries_.swap(merged);
 }
 
 // The cells of one row, at its place in cells_ and entries_, from the runs that cross it

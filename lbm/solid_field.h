@@ -36,12 +36,18 @@ enum class Container { None = 0, Round = 1, Cylinder = 2, Fixed = 3 };
 // velocity in lattice velocity, angular velocity in radians per time step. omega is the
 // component about z (counter-clockwise positive, the only one in 2D); a sphere's angular
 // velocity is (omegaX, omegaY, omega). z, vz, omegaX and omegaY stay 0 in 2D.
+// body >= 0 makes the disk one sphere (disk) of a clump, a rigid body of overlapping spheres
+// that share the number: a cell inside several of them is covered by their union, counted once
+// (union_overlap.h), as one entry of the body's first sphere in the cell. Each sphere's velocity
+// is then the body's rigid motion at its centre and its omega the body's, so that every entry's
+// solid velocity is the body's rigid motion at the cell.
 struct Disk {
   double x = 0, y = 0, r = 0;
   double vx = 0, vy = 0, omega = 0;
   Container container = Container::None;
   double z = 0, vz = 0;
   double omegaX = 0, omegaY = 0;
+  int body = -1;
 };
 
 // Exact area of the intersection of the disk of centre (cx, cy) and radius r with the
@@ -176,6 +182,7 @@ class SolidField {
     int* x;
   };
   void layOutRow(int row, int y, int z, const RowScratch& scratch);
+  void mergeBodies();
   std::vector<int> rowStart_, rowCells_, rowEntries_;
   std::vector<RunRef> byRow_, scratchRuns_;
   std::vector<int> scratchX_;

@@ -6,6 +6,8 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <functional>
+#include <map>
 #include <set>
 
 #include "engine_factory.h"
@@ -350,6 +352,7 @@ std::vector<std::string> checkOverlaps(const CaseConfig& config, const std::vect
         const double back = extent[0] - forward;
         if (back < forward || (back == forward && j < i)) continue;  // counted from b
       }
+      if (a.clump >= 0 && a.clump == b.clump) continue;  // one body: its spheres overlap
       const double gap =
           a.radius + b.radius - std::hypot(forward, nearest(b.y - a.y, 1), nearest(b.z - a.z, 2));
       if (!(gap > 0)) continue;
@@ -395,6 +398,55 @@ void refuseEmpty(const std::vector<Particle>& bed, const std::string& file) {
 
 }  // namespace
 
+void checkClumps(const CaseConfig& config, const std::vector<Particle>& bed,
+                 const std::string& source) {
+  std::map<long, std::vector<const Particle*>> clumps;
+  for (const Particle& q : bed)
+    if (q.clump >= 0) clumps[q.clump].push_back(&q);
+  if (clumps.empty()) return;
+  if (!config.dem.deck.empty())
+    throw InputError(source, "clump",
+                     "clumps are rigid bodies of the fluid's alone here: a DEM deck moves each "
+                     "sphere on its own (give the clumps with particles.motion = \"fixed\" or "
+                     "\"prescribed\", no dem.deck)");
+  for (const auto& [id, parts] : clumps) {
+    // Connected: the spheres that touch or overlap, joined until none is left apart.
+    std::vector<int> group(parts.size());
+    for (std::size_t k = 0; k < parts.size(); ++k) group[k] = int(k);
+    const std::function<int(int)> root = [&](int k) {
+      return group[std::size_t(k)] == k ? k : group[std::size_t(k)] = root(group[std::size_t(k)]);
+    };
+    for (std::size_t i = 0; i < parts.size(); ++i)
+      for (std::size_t j = i + 1; j < parts.size(); ++j) {
+        const Particle &a = *parts[i], &b = *parts[j];
+        const double d = std::sqrt((a.x - b.x) * (a.x - b.x) + (a.y - b.y) * (a.y - b.y) +
+                                   (a.z - b.z) * (a.z - b.z));
+        if (d <= (a.radius + b.radius) * (1.0 + 1e-9))
+          group[std::size_t(root(int(i)))] = root(int(j));
+      }
+    for (std::size_t k = 1; k < parts.size(); ++k) {
+      if (root(int(k)) != root(0))
+        throw InputError(source, "clump",
+                         fmt::format("clump {} is in pieces: particle {} touches none of the "
+                                     "spheres of particle {}'s part (a clump's spheres must "
+                                     "touch or overlap)",
+                                     id, parts[k]->id, parts[0]->id));
+    }
+    if (config.particles.motion == ParticleMotion::Prescribed) {
+      for (const Particle* q : parts) {
+        const Particle& f = *parts[0];
+        if (q->vx != f.vx || q->vy != f.vy || q->vz != f.vz || q->omega != 0.0 ||
+            q->omegaX != 0.0 || q->omegaY != 0.0)
+          throw InputError(source, "clump",
+                           fmt::format("clump {}: a prescribed clump translates as one body: "
+                                       "particle {} moves otherwise than particle {} (the same "
+                                       "velocity for all its spheres, no rotation)",
+                                       id, q->id, f.id));
+      }
+    }
+  }
+}
+
 std::vector<Particle> readBed(const CaseConfig& config, std::vector<std::string>* warnings,
                               std::uint64_t* stackVoxels) {
   const auto add = [&](std::vector<std::string> w) {
@@ -406,6 +458,7 @@ std::vector<Particle> readBed(const CaseConfig& config, std::vector<std::string>
     const std::vector<Particle> packed = readParticleFile(pk.file, config.domain.dimension);
     refuseEmpty(packed, pk.file);
     checkBed(config, packed, pk.file);
+    checkClumps(config, packed, pk.file);
     add(checkOverlaps(config, packed, pk.file));
   }
   if (pk.source == PackingSource::Image) {
@@ -427,6 +480,7 @@ std::vector<Particle> readBed(const CaseConfig& config, std::vector<std::string>
   std::vector<Particle> bed = readParticleFile(config.particles.file, config.domain.dimension);
   refuseEmpty(bed, config.particles.file);
   checkBed(config, bed, config.particles.file);
+  checkClumps(config, bed, config.particles.file);
   add(checkOverlaps(config, bed, config.particles.file));
   checkPrescribedMotion(config, bed, config.particles.file);
   return bed;

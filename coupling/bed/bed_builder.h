@@ -76,6 +76,13 @@ double bedPorosityOf(const CaseConfig& config, const std::vector<Particle>& bed,
 // The bed as the fluid sees it (disks of R_h r) for speedEstimate: area, mean radius, extent.
 BedShape bedShape(const CaseConfig& config, const std::vector<Particle>& bed);
 
+// Clumps (particles sharing a clump number): refused (InputError naming the source and the
+// clump) where a clump is in pieces (its spheres must touch or overlap, each joined to the rest),
+// where a DEM deck would move its spheres one by one, and where a prescribed motion is not one
+// translation for all its spheres.
+void checkClumps(const CaseConfig& config, const std::vector<Particle>& bed,
+                 const std::string& source);
+
 // Reads and checks what the bed will be made of, so that `lbdem check` refuses what a run
 // would: the decks, the packing's particle file or image (its disks identified), the stack of a
 // bed of voxels, the particle file. Returns the bed of particles.file (empty without one); what

@@ -37,7 +37,7 @@ std::vector<std::string> split(const std::string& line) {
 struct Column {
   const char* name;
   bool required;
-  double Particle::*field;  // nullptr for the id
+  double Particle::*field;  // nullptr for the integer columns, id and clump
 };
 const std::vector<Column>& columnsOf(int dimension) {
   static const std::vector<Column> two = {{"id", true, nullptr},
@@ -46,7 +46,8 @@ const std::vector<Column>& columnsOf(int dimension) {
                                           {"r", true, &Particle::radius},
                                           {"vx", false, &Particle::vx},
                                           {"vy", false, &Particle::vy},
-                                          {"omega", false, &Particle::omega}};
+                                          {"omega", false, &Particle::omega},
+                                          {"clump", false, nullptr}};
   static const std::vector<Column> three = {{"id", true, nullptr},
                                             {"x", true, &Particle::x},
                                             {"y", true, &Particle::y},
@@ -57,7 +58,8 @@ const std::vector<Column>& columnsOf(int dimension) {
                                             {"vz", false, &Particle::vz},
                                             {"omega_x", false, &Particle::omegaX},
                                             {"omega_y", false, &Particle::omegaY},
-                                            {"omega_z", false, &Particle::omega}};
+                                            {"omega_z", false, &Particle::omega},
+                                            {"clump", false, nullptr}};
   return dimension == 3 ? three : two;
 }
 
@@ -143,7 +145,7 @@ std::vector<Particle> parseParticleFile(const std::string& text, const std::stri
           fmt::format("{} values, but the header has {} columns", cells.size(), columns));
     }
     Particle p;
-    double id = 0.0;
+    double id = 0.0, clump = -1.0;
     for (std::size_t k = 0; k < known.size(); ++k) {
       if (column[k] < 0) continue;
       const std::string& cell = cells[std::size_t(column[k])];
@@ -156,12 +158,21 @@ std::vector<Particle> parseParticleFile(const std::string& text, const std::stri
       }
       if (known[k].field)
         p.*known[k].field = v;
-      else
+      else if (k == 0)
         id = v;
+      else
+        clump = v;
     }
     if (id != std::floor(id) || std::abs(id) > 9e15) {
       throw InputError(path, where, fmt::format("id = {} is not an integer", id));
     }
+    if (clump != std::floor(clump) || clump < -1.0 || clump > 2e9) {
+      throw InputError(path, where,
+                       fmt::format("clump = {} is not a clump number (an integer from 0, or -1 "
+                                   "for a particle of its own)",
+                                   clump));
+    }
+    p.clump = long(clump);
     if (!(p.radius > 0.0))
       throw InputError(path, where, fmt::format("r = {} must be positive", p.radius));
     p.id = long(id);
@@ -185,14 +196,18 @@ void writeParticleFile(const std::string& path, const std::vector<Particle>& par
                                  path));
   }
   const std::vector<Column>& known = columnsOf(dimension);
+  // The clump column only where a particle is part of one.
+  const bool clumps = std::any_of(particles.begin(), particles.end(),
+                                  [](const Particle& p) { return p.clump >= 0; });
+  const std::size_t columns = known.size() - (clumps ? 0 : 1);
   std::string text = "# lbdem particle file: SI units (m, m/s, rad/s); r is the contact radius\n";
-  for (std::size_t k = 0; k < known.size(); ++k)
-    text += (k ? "," : "") + std::string(known[k].name);
+  for (std::size_t k = 0; k < columns; ++k) text += (k ? "," : "") + std::string(known[k].name);
   text += "\n";
   for (const Particle& p : particles) {
     text += fmt::format("{}", p.id);
-    for (std::size_t k = 1; k < known.size(); ++k)
+    for (std::size_t k = 1; k + 1 < known.size(); ++k)
       text += fmt::format(",{:.17g}", p.*known[k].field);
+    if (clumps) text += fmt::format(",{}", p.clump);
     text += "\n";
   }
   io::writeFileAtomic(path, text);  // PATH.tmp, flushed, renamed; throws io::WriteError

@@ -20,6 +20,7 @@ struct Particle {
   bool ghost = false;             // a copy of a particle owned by another rank
   double z = 0, vz = 0;           // [m], [m/s]
   double omegaX = 0, omegaY = 0;  // angular velocity about x and y [rad/s]
+  long clump = -1;                // the clump (rigid body of spheres) it is part of; -1: none
 };
 
 // torque is the component about z (the only one in 2D). 3D: forces [N], torques [N m].

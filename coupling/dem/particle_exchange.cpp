@@ -7,12 +7,12 @@ namespace lbdem::coupling {
 std::vector<Particle> gatherBed(const DemEngine& engine, MPI_Comm comm) {
   if (engine.replicated()) return engine.particles();
   // Each owned particle as kValues doubles (the id exact up to 2^53).
-  constexpr int kValues = 11;
+  constexpr int kValues = 12;
   std::vector<double> mine;
   for (const Particle& q : engine.particles()) {
     if (!q.ghost) {
       mine.insert(mine.end(), {double(q.id), q.x, q.y, q.radius, q.vx, q.vy, q.omega, q.z, q.vz,
-                               q.omegaX, q.omegaY});
+                               q.omegaX, q.omegaY, double(q.clump)});
     }
   }
   int size = 1;
@@ -28,7 +28,8 @@ std::vector<Particle> gatherBed(const DemEngine& engine, MPI_Comm comm) {
   std::vector<Particle> out(std::size_t(total / kValues));
   for (std::size_t k = 0; k < out.size(); ++k) {
     const double* v = &all[kValues * k];
-    out[k] = {long(v[0]), v[1], v[2], v[3], v[4], v[5], v[6], false, v[7], v[8], v[9], v[10]};
+    out[k] = {long(v[0]), v[1], v[2], v[3], v[4],  v[5],       v[6],
+              false,      v[7], v[8], v[9], v[10], long(v[11])};
   }
   std::sort(out.begin(), out.end(),
             [](const Particle& a, const Particle& b) { return a.id < b.id; });

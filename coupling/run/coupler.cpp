@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <map>
 #include <stdexcept>
 
 #include "particle_exchange.h"
@@ -32,8 +33,7 @@ void Coupler::attach(std::unique_ptr<DemEngine> engine) {
   map();
 }
 
-void Coupler::attachRestored(std::unique_ptr<DemEngine> engine,
-                             const std::vector<lbm::Disk>& mapped) {
+void Coupler::attachRestored(std::unique_ptr<DemEngine> engine, std::vector<lbm::Disk> mapped) {
   engine_ = std::move(engine);
   gather();
   const std::vector<lbm::Disk> now = disks();
@@ -41,7 +41,36 @@ void Coupler::attachRestored(std::unique_ptr<DemEngine> engine,
     throw std::invalid_argument(fmt::format("solid_mapped.csv has {} disks, the bed and wall {}",
                                             mapped.size(), now.size()));
   }
+  // The clumps a sphere belongs to are the bed's, which a run does not change.
+  for (std::size_t k = 0; k < mapped.size(); ++k) mapped[k].body = now[k].body;
   solids_->restore(mapped, now);
+}
+
+std::map<long, ClumpCentre> clumpCentres(const std::vector<Particle>& bed, int dimension) {
+  std::map<long, ClumpCentre> out;
+  std::map<long, double> weight;
+  for (std::size_t k = 0; k < bed.size(); ++k) {
+    const Particle& q = bed[k];
+    if (q.clump < 0) continue;
+    const double w = dimension == 3 ? q.radius * q.radius * q.radius : q.radius * q.radius;
+    auto [it, fresh] = out.try_emplace(q.clump);
+    ClumpCentre& c = it->second;
+    if (fresh) c.first = int(k);
+    const double x[3] = {q.x, q.y, q.z}, v[3] = {q.vx, q.vy, q.vz};
+    for (int a = 0; a < 3; ++a) {
+      c.x[a] += w * x[a];
+      c.v[a] += w * v[a];
+    }
+    weight[q.clump] += w;
+    ++c.spheres;
+  }
+  for (auto& [id, c] : out) {
+    for (int a = 0; a < 3; ++a) {
+      c.x[a] /= weight[id];
+      c.v[a] /= weight[id];
+    }
+  }
+  return out;
 }
 
 // The bed every rank puts on its lattice: a prescribed bed as it is; LIGGGHTS' owned particles
@@ -50,19 +79,35 @@ void Coupler::attachRestored(std::unique_ptr<DemEngine> engine,
 void Coupler::gather() { particles_ = gatherBed(*engine_, solver_.decomposition().comm()); }
 
 // The bed, then the column's wall when the case has one (a resting cylindrical container about
-// the box's axis, after the particles so that their loads keep their places).
+// the box's axis, after the particles so that their loads keep their places). A clump's spheres
+// are one body (lbm::Disk::body, numbered by the clump's first sphere) and shrink to R_h about
+// the clump's centre (clumpCentres), not each about its own, so that the body keeps its shape:
+// centre X + R_h (c - X), velocity V + R_h (v - V), the rigid motion there.
 std::vector<lbm::Disk> Coupler::disks() const {
   const double dx = config_.domain.dx, rh = config_.particles.hydraulicRadiusRatio;
   const lbm::Units& u = config_.units;
+  const std::map<long, ClumpCentre> clumps = clumpCentres(particles_, config_.domain.dimension);
   std::vector<lbm::Disk> out(particles_.size());
   for (std::size_t k = 0; k < particles_.size(); ++k) {
-    const Particle& q = particles_[k];
+    Particle q = particles_[k];
+    int body = -1;
+    if (q.clump >= 0) {
+      const ClumpCentre& c = clumps.at(q.clump);
+      body = c.first;
+      double* at[3] = {&q.x, &q.y, &q.z};
+      double* v[3] = {&q.vx, &q.vy, &q.vz};
+      for (int a = 0; a < 3; ++a) {
+        *at[a] = c.x[a] + rh * (*at[a] - c.x[a]);
+        *v[a] = c.v[a] + rh * (*v[a] - c.v[a]);
+      }
+    }
     out[k] = {q.x / dx,
               q.y / dx,
               rh * q.radius / dx,
               u.velocityToLattice(q.vx),
               u.velocityToLattice(q.vy),
               q.omega * u.dt()};
+    out[k].body = body;
     if (config_.domain.threeD()) {
       out[k].z = q.z / dx;
       out[k].vz = u.velocityToLattice(q.vz);

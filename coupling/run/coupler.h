@@ -8,6 +8,7 @@
 #include <mpi.h>
 
 #include <array>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -31,6 +32,17 @@ struct VoxelBedFigures {
   double stackVolume = 0;   // [m^3] the stack's volume within the lattice
 };
 
+// A clump's centre and the rigid body's velocity there: the means of its spheres' centres and
+// velocities weighted by their volumes (r^3; r^2 in 2D), the centre of mass where the spheres
+// overlap symmetrically; `first` is the index in the bed of its first sphere, the body's number.
+struct ClumpCentre {
+  double x[3] = {0, 0, 0};
+  double v[3] = {0, 0, 0};
+  int first = -1;
+  int spheres = 0;
+};
+std::map<long, ClumpCentre> clumpCentres(const std::vector<Particle>& bed, int dimension);
+
 class Coupler {
  public:
   // Without particles in the case the step is the fluid's alone. With them the solid field is
@@ -42,7 +54,7 @@ class Coupler {
   // The same, with the solid field as a checkpoint recorded it: `mapped` gives where each disk
   // was when its cells were computed (collective). Throws std::invalid_argument when `mapped`
   // does not have a disk for each particle.
-  void attachRestored(std::unique_ptr<DemEngine> engine, const std::vector<lbm::Disk>& mapped);
+  void attachRestored(std::unique_ptr<DemEngine> engine, std::vector<lbm::Disk> mapped);
 
   // One lattice step and, for a moving bed, the loads handed to the DEM, its sub-steps and the
   // remapping (collective).

@@ -274,6 +274,49 @@ json particlesJson(const CaseConfig& c, const RunResult& r) {
   return particles;
 }
 
+// Each clump's state and load at the end: its centre (clumpCentres), the rigid body's velocity
+// there, the force summed over its spheres and the torque about the centre (each sphere's own
+// torque plus its force's moment from where the fluid saw it, R_h of the way out). Empty
+// without clumps.
+json clumpsJson(const CaseConfig& c, const RunResult& r) {
+  const bool threeD = c.domain.threeD();
+  const double rh = c.particles.hydraulicRadiusRatio;
+  json clumps = json::array();
+  for (const auto& [id, centre] : clumpCentres(r.particles, c.domain.dimension)) {
+    double f[3] = {0, 0, 0}, t[3] = {0, 0, 0};
+    json members = json::array();
+    for (std::size_t k = 0; k < r.particles.size(); ++k) {
+      const Particle& q = r.particles[k];
+      if (q.clump != id) continue;
+      const HydrodynamicLoad& l = r.loads[k];
+      const double arm[3] = {rh * (q.x - centre.x[0]), rh * (q.y - centre.x[1]),
+                             rh * (q.z - centre.x[2])};
+      const double load[3] = {l.fx, l.fy, l.fz};
+      for (int a = 0; a < 3; ++a) f[a] += load[a];
+      t[0] += l.torqueX + arm[1] * load[2] - arm[2] * load[1];
+      t[1] += l.torqueY + arm[2] * load[0] - arm[0] * load[2];
+      t[2] += l.torque + arm[0] * load[1] - arm[1] * load[0];
+      members.push_back(q.id);
+    }
+    if (threeD) {
+      clumps.push_back({{"clump", id},
+                        {"particles", members},
+                        {"centre_m", {centre.x[0], centre.x[1], centre.x[2]}},
+                        {"velocity_m_per_s", {centre.v[0], centre.v[1], centre.v[2]}},
+                        {"force_N", {f[0], f[1], f[2]}},
+                        {"torque_N_m", {t[0], t[1], t[2]}}});
+    } else {
+      clumps.push_back({{"clump", id},
+                        {"particles", members},
+                        {"centre_m", {centre.x[0], centre.x[1]}},
+                        {"velocity_m_per_s", {centre.v[0], centre.v[1]}},
+                        {"force_N_per_m", {f[0], f[1]}},
+                        {"torque_N", t[2]}});
+    }
+  }
+  return clumps;
+}
+
 // The leach's figures (cases with [leach]): where it ended, its balances, the bed it leached.
 json leachJson(const CaseConfig& c, const LeachResult& l) {
   const bool threeD = c.domain.threeD();
@@ -401,6 +444,7 @@ void writeSummary(const std::filesystem::path& outDir, const SummaryInputs& in,
   }
   if (coupler.engine()) {
     summary["particles"] = particlesJson(c, r);
+    if (json clumps = clumpsJson(c, r); !clumps.empty()) summary["clumps"] = clumps;
     if (!c.particles.file.empty()) summary["particle_file"] = c.particles.file;
     summary["immersed_boundary"] = {
         {"solid_operator", choiceName(c.particles.solidOperator)},

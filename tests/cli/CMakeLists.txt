@@ -252,6 +252,12 @@ endforeach()
 # finds the known spheres of each (tests/cli/image_stacks.py).
 add_test(NAME cli.image_stacks COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/image_stacks.py $<TARGET_FILE:lbdem>)
 set_tests_properties(cli.image_stacks PROPERTIES LABELS cli ENVIRONMENT "${LBDEM_MPI_ENV}" TIMEOUT 300)
+# A fixed bed with a clump (particles.file's clump column): the clump's summed load and torque
+# about its centre, its checkpoint and bitwise restart, its spheres one body at R_h
+# (tests/cli/clump_bed.py).
+add_test(NAME cli.clump_bed
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/clump_bed.py $<TARGET_FILE:lbdem> ${CASES} ${SCRATCH}/clump_bed)
+set_tests_properties(cli.clump_bed PROPERTIES LABELS cli ENVIRONMENT "${LBDEM_MPI_ENV}")
 # A bed straight from a scan's voxels (packing.source = "voxels") on stacks written by nibabel:
 # the sphere bed's permeability at 2 and 4 voxels per spacing, the scan's porosity, solid
 # fractions, a dark solid, 2 ranks, a restart, a tracer, and stacks refused

@@ -148,6 +148,12 @@ bad_input(packing_image_missing "column.toml: packing.image: .*nope.png: no such
           ${LBDEM} check ${CASES}/column.toml --set packing.source=image packing.image=${BAD_INPUT}/nope.png packing.pixel_size=1e-4)
 bad_input(packing_pixel_size_missing "column.toml: packing.pixel_size: an image packing needs the pixel size"
           ${LBDEM} check ${CASES}/column.toml --set packing.source=image packing.image=${CLI_DATA}/black.png)
+# A clump in pieces: its two spheres 2 mm apart (tests/coupling/case/test_case_config.cpp checks
+# the other clump refusals).
+file(WRITE ${BAD_INPUT}/clump_in_pieces.csv
+     "id,x,y,z,r,clump\n1,0.002,0.004,0.008,0.001,3\n2,0.006,0.004,0.008,0.001,3\n")
+bad_input(clump_in_pieces "clump_in_pieces.csv: clump: clump 3 is in pieces: particle 2 touches none"
+          ${LBDEM} check ${CASES}/fixed_bed3d.toml --set particles.file=${BAD_INPUT}/clump_in_pieces.csv)
 # A bed of voxels (packing.source = "voxels"): 3D only, a stack (not a 2D image), no porosity to
 # reach, no threshold for solid fractions, no DEM, no leach; the stack's own refusals
 # (no solid, no pore, wider than the domain) are tests/cli/voxel_bed.py's.
@@ -304,7 +310,7 @@ bad_input(back_periodic_alone "duct3d.toml: boundary.front.type: boundary.back i
           ${LBDEM} check ${CASES}/duct3d.toml --set boundary.back.type=periodic)
 bad_input(back_side_in_2d "cavity.toml: boundary.back: unknown key"
           ${LBDEM} check ${CASES}/cavity.toml --set boundary.back.type=wall)
-bad_input(disk_file_in_3d "fixed_bed_particles.csv: line 3: the header must name the columns id, x, y, z, r .and optionally vx, vy, vz, omega_x, omega_y, omega_z. in a 3D case. \"z\" is missing"
+bad_input(disk_file_in_3d "fixed_bed_particles.csv: line 3: the header must name the columns id, x, y, z, r .and optionally vx, vy, vz, omega_x, omega_y, omega_z, clump. in a 3D case. \"z\" is missing"
           ${LBDEM} check ${CASES}/duct3d.toml --set particles.file=${CASES}/fixed_bed_particles.csv)
 bad_input(sphere_file_in_2d "fixed_bed3d_particles.csv: line 4: unknown column \"z\" .allowed: id, x, y, r, vx, vy, omega."
           ${LBDEM} check ${CASES}/fixed_bed.toml --set particles.file=${CASES}/fixed_bed3d_particles.csv)

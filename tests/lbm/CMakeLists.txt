@@ -31,6 +31,7 @@ add_test(NAME test_duct_flows_long COMMAND test_duct_flows --gtest_filter=*Long*
 set_tests_properties(test_duct_flows_long PROPERTIES LABELS "verification;long"
                      ENVIRONMENT "LBDEM_LONG=1;${LBDEM_MPI_ENV}")
 lbdem_add_test(test_spheres SOURCES test_spheres.cpp LIBS lbdem_lbm LABELS verification)
+lbdem_add_test(test_clumps SOURCES test_clumps.cpp LIBS lbdem_lbm LABELS verification)
 lbdem_add_test(test_cylinder_wall SOURCES test_cylinder_wall.cpp LIBS lbdem_lbm LABELS verification)
 lbdem_add_test(test_cell_boundary SOURCES test_cell_boundary.cpp LIBS lbdem_lbm LABELS unit)
 # The tau study of the immersed boundary (a few minutes single-threaded): `ctest -L long`.

@@ -329,6 +329,49 @@ TEST(CaseConfig, OverlappingDisksAreMeasuredAndRefusedBeyondHalfARadius) {
   EXPECT_EQ(checkOverlaps(withDem, coincident, "bed.csv").size(), 1u);
 }
 
+// Clumps: the particle file's clump column joins spheres (disks) into one body; their overlaps
+// are the body's own, not refused; a clump in pieces, one moved by a DEM deck, or one whose
+// prescribed motion is not one translation is refused, naming the clump and the particles; a
+// clump number that is no integer is refused; the column is written back where a clump exists.
+TEST(CaseConfig, ClumpsAreOneBodyWhoseSpheresMustHoldTogether) {
+  const CaseConfig c = parseCase(minimal, "case.toml");
+  const std::vector<Particle> doublet = parseParticleFile(
+      "id,x,y,r,clump\n1,0.004,0.005,0.002,0\n2,0.006,0.005,0.002,0\n3,0.015,0.005,0.002,-1\n",
+      "bed.csv");
+  ASSERT_EQ(doublet.size(), 3u);
+  EXPECT_EQ(doublet[0].clump, 0);
+  EXPECT_EQ(doublet[2].clump, -1);
+  EXPECT_TRUE(checkOverlaps(c, doublet, "bed.csv").empty());  // half a radius: the body's own
+  EXPECT_NO_THROW(checkClumps(c, doublet, "bed.csv"));
+  const auto refused = [&](const std::string& text, const CaseConfig& config,
+                           const std::string& fragment) {
+    try {
+      checkClumps(config, parseParticleFile(text, "bed.csv"), "bed.csv");
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+    }
+  };
+  refused("id,x,y,r,clump\n1,0.004,0.005,0.002,4\n2,0.0081,0.005,0.002,4\n", c,
+          "bed.csv: clump: clump 4 is in pieces: particle 2 touches none of the spheres of "
+          "particle 1's part");
+  CaseConfig withDem = c;
+  withDem.dem.deck = "deck.lmp";
+  refused("id,x,y,r,clump\n1,0.004,0.005,0.002,0\n2,0.006,0.005,0.002,0\n", withDem,
+          "a DEM deck moves each sphere on its own");
+  CaseConfig prescribed = c;
+  prescribed.particles.motion = ParticleMotion::Prescribed;
+  refused("id,x,y,r,vx,clump\n1,0.004,0.005,0.002,0.01,0\n2,0.006,0.005,0.002,0.02,0\n", prescribed,
+          "clump 0: a prescribed clump translates as one body: particle 2");
+  try {
+    parseParticleFile("id,x,y,r,clump\n1,0.004,0.005,0.002,0.5\n", "bed.csv");
+    ADD_FAILURE() << "a clump of 0.5 accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("clump = 0.5 is not a clump number"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(CaseConfig, OverlapsAcrossAPeriodicFaceAreMeasuredBetweenNearestImages) {
   // Spheres of r = 0.5 mm at x = 0.2 and 2.3 mm in a box 2.4 mm wide: 2.1 mm apart inside it,
   // 0.3 mm apart through the face x = 0 when x is periodic, an overlap of 0.7 mm, 1.4 radii.
