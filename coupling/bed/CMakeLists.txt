@@ -37,6 +37,7 @@ target_link_libraries(lbdem_itk INTERFACE ${ITK_LIBRARIES})
 # bed builder (pour, file, image, target porosity).
 add_library(lbdem_bed
   bed_builder.cpp
+  bed_checks.cpp
   ball_fit.cpp
   circle_fit.cpp
   image_packing.cpp

@@ -5,6 +5,7 @@
 
 #include <mpi.h>
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
@@ -14,6 +15,7 @@
 
 #include "case_config.h"
 #include "dem_engine.h"
+#include "image_packing.h"
 
 namespace lbdem::coupling {
 
@@ -75,6 +77,11 @@ double bedPorosityOf(const CaseConfig& config, const std::vector<Particle>& bed,
 
 // The bed as the fluid sees it (disks of R_h r) for speedEstimate: area, mean radius, extent.
 BedShape bedShape(const CaseConfig& config, const std::vector<Particle>& bed);
+
+// Which axes of the case's domain are periodic (false beyond its dimension).
+std::array<bool, 3> periodicAxes(const CaseConfig& config);
+// The options of the image or stack of [packing] (source "image" or "voxels").
+ImagePackingOptions imageOptions(const CaseConfig::Packing& packing);
 
 // Clumps (particles sharing a clump number): refused (InputError naming the source and the
 // clump) where a clump is in pieces (its spheres must touch or overlap, each joined to the rest),

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "bed_builder.h"
 #include "image_stack.h"
 #include "stack_packing.h"
 
@@ -44,11 +45,7 @@ AxisOverlaps axisOverlaps(int origin, int count, double dx, double spacing, int 
 
 VoxelBed readVoxelBed(const CaseConfig& config) {
   const auto& pk = config.packing;
-  ImagePackingOptions o;
-  o.image = pk.image;
-  o.pixelSize = pk.pixelSize;
-  o.threshold = pk.threshold;
-  o.solidIsDark = pk.solidIsDark;
+  const ImagePackingOptions o = imageOptions(pk);
   GreyVolume volume = readImageStack(pk.image);
   VoxelBed bed;
   bed.size = volume.size;

@@ -8,6 +8,7 @@ add_library(lbdem_case
   case_validate_sides.cpp
   case_validate_tracer.cpp
   case_validate_leach.cpp
+  case_validate_bed.cpp
 )
 target_include_directories(lbdem_case PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lbdem_case

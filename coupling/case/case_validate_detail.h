@@ -39,6 +39,10 @@ void refuseUnresolvedDiffusivity(const CaseConfig& c, const char* section, doubl
                                  double maxGridPeclet, lbm::Side inlet,
                                  const char* key = "diffusivity");
 
+// The bed's checks (case_validate_bed.cpp): [packing], [particles] and [dem] together, a bed of
+// voxels, the DEM's whole sub-steps (dem.subSteps derived).
+void validateBed(CaseConfig& c);
+
 // The leach's checks (case_validate_leach.cpp): the keys it needs, the mineral given one way,
 // its inlet and diffusivities, a shrinking-particle model's DEM.
 void validateLeach(CaseConfig& c);
